@@ -1,0 +1,17 @@
+#version 450
+// Forward Lambert (lecture section 41): L = Le + rho * La + sum_i rho/pi * E_i,
+// with E_i the irradiance of point light i. Oracle: src/reference/cornell.rs.
+#include "draw.glsl"
+#include "lights.glsl"
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 0) out vec4 radiance;
+void main() {
+    vec3 n = normalize(v_normal);
+    vec3 rho = draw.albedo.rgb;
+    vec3 L = draw.emission.rgb + rho * lights.ambient.rgb;
+    for (uint i = 0; i < lights.count.x; ++i) {
+        L += rho / PI * point_light_irradiance(i, v_world, n);
+    }
+    radiance = vec4(L, 1.0);
+}
