@@ -1,1 +1,46 @@
+//! Vulkan plumbing on raw `ash`; knows nothing of scenes or passes.
+//!
+//! - [`context`]: instance, validation and messenger, device choice, queue,
+//!   allocator, timeline-semaphore submission
+//! - [`memory`]: RAII buffers and images over gpu-allocator, staging uploads,
+//!   host readback
+//! - [`commands`]: command pools and one-shot recording
+//! - [`pipeline`]: shader modules, descriptor-set and pipeline layouts built
+//!   from the build-time reflection, graphics pipelines, samplers
+//! - [`timestamps`]: timestamp query pools
+
+pub mod commands;
+pub mod context;
+pub mod debug;
+pub mod memory;
+pub mod pipeline;
 pub mod reflect;
+pub mod timestamps;
+
+pub use ash::vk as raw;
+pub use context::{Context, ContextOptions, DeviceInfo};
+pub use debug::ValidationCounts;
+pub use memory::{Buffer, Image, ImageDesc, Memory};
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{0}. Install a Vulkan driver: on Debian, `apt-get install mesa-vulkan-drivers libvulkan1` (lavapipe runs on the CPU)")]
+    NoDriver(String),
+    #[error("the Vulkan validation layer VK_LAYER_KHRONOS_validation (with VK_EXT_debug_utils) is not installed: on Debian, `apt-get install vulkan-validationlayers`")]
+    NoValidationLayer,
+    #[error("{0}")]
+    Unsupported(String),
+    #[error("{call} failed: {result}")]
+    Vk { call: &'static str, result: ash::vk::Result },
+    #[error("GPU memory allocation failed: {0}")]
+    Alloc(#[from] gpu_allocator::AllocationError),
+    #[error("{0}")]
+    Mismatch(String),
+}
+
+impl Error {
+    /// `map_err` adapter naming the Vulkan call that failed.
+    pub fn vk(call: &'static str) -> impl Fn(ash::vk::Result) -> Error {
+        move |result| Error::Vk { call, result }
+    }
+}

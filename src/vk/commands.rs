@@ -1,0 +1,69 @@
+//! Command pools and one-shot recording.
+
+use super::{Context, Error};
+use ash::vk;
+use std::sync::Arc;
+
+/// A command pool with one primary command buffer, reset before each use.
+pub struct Commands {
+    ctx: Arc<Context>,
+    pool: vk::CommandPool,
+    pub buffer: vk::CommandBuffer,
+}
+
+impl Commands {
+    pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Commands, Error> {
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        let pool = unsafe { ctx.device.create_command_pool(&info, None) }.map_err(Error::vk("vkCreateCommandPool"))?;
+        ctx.name(pool, name);
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        let buffer = match unsafe { ctx.device.allocate_command_buffers(&alloc) } {
+            Ok(b) => b[0],
+            Err(e) => {
+                unsafe { ctx.device.destroy_command_pool(pool, None) };
+                return Err(Error::vk("vkAllocateCommandBuffers")(e));
+            }
+        };
+        ctx.name(buffer, name);
+        Ok(Commands { ctx: ctx.clone(), pool, buffer })
+    }
+
+    pub fn begin(&self) -> Result<vk::CommandBuffer, Error> {
+        unsafe {
+            self.ctx
+                .device
+                .reset_command_pool(self.pool, vk::CommandPoolResetFlags::empty())
+                .map_err(Error::vk("vkResetCommandPool"))?;
+            let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            self.ctx.device.begin_command_buffer(self.buffer, &info).map_err(Error::vk("vkBeginCommandBuffer"))?;
+        }
+        Ok(self.buffer)
+    }
+
+    /// End recording, submit, and wait for completion.
+    pub fn submit_and_wait(&self) -> Result<(), Error> {
+        unsafe { self.ctx.device.end_command_buffer(self.buffer) }.map_err(Error::vk("vkEndCommandBuffer"))?;
+        let value = self.ctx.submit(&[self.buffer])?;
+        self.ctx.wait(value)
+    }
+}
+
+impl Drop for Commands {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_command_pool(self.pool, None) };
+    }
+}
+
+/// Record `f` into a fresh command buffer, submit it and wait. Used for
+/// uploads before a frame; the timeline semaphore orders it before every
+/// later submission.
+pub fn one_shot(ctx: &Arc<Context>, name: &str, f: impl FnOnce(vk::CommandBuffer)) -> Result<(), Error> {
+    let commands = Commands::new(ctx, name)?;
+    f(commands.begin()?);
+    commands.submit_and_wait()
+}

@@ -1,0 +1,423 @@
+//! The Vulkan context: instance, validation layer and debug messenger,
+//! physical-device choice, the logical device with its one graphics+compute
+//! queue, the memory allocator and the timeline semaphore every submission
+//! signals. Shared by `Arc`; every RAII object holds one, so the device is
+//! destroyed only after the last object, and the validation layer's report
+//! of objects left alive comes through the messenger before the summary.
+
+use super::debug::{messenger_info, ValidationCounts};
+use super::Error;
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use std::ffi::{CStr, CString};
+use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// How to create a context.
+#[derive(Debug, Clone, Default)]
+pub struct ContextOptions {
+    /// Enable `VK_LAYER_KHRONOS_validation` with synchronization validation.
+    pub validation: bool,
+    /// Pick the first device whose name contains this (case-insensitive).
+    pub device: Option<String>,
+}
+
+impl ContextOptions {
+    /// Validation as the environment asks: on when `UMBRA_VALIDATION=1`.
+    pub fn from_env() -> Self {
+        ContextOptions {
+            validation: std::env::var("UMBRA_VALIDATION").is_ok_and(|v| v == "1"),
+            device: None,
+        }
+    }
+}
+
+/// What a physical device is and offers.
+#[derive(Debug, Clone)]
+pub struct DeviceInfo {
+    pub name: String,
+    pub kind: vk::PhysicalDeviceType,
+    pub api_version: u32,
+    pub timestamp_period_ns: f32,
+}
+
+pub struct Context {
+    pub entry: ash::Entry,
+    pub instance: ash::Instance,
+    pub physical: vk::PhysicalDevice,
+    pub device: ash::Device,
+    pub info: DeviceInfo,
+    pub queue_family: u32,
+    queue: Mutex<vk::Queue>,
+    debug_instance: Option<ash::ext::debug_utils::Instance>,
+    messenger: vk::DebugUtilsMessengerEXT,
+    pub(crate) debug_device: Option<ash::ext::debug_utils::Device>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    timeline: vk::Semaphore,
+    last_submitted: AtomicU64,
+    validation: Option<Arc<ValidationCounts>>,
+}
+
+/// The three Vulkan 1.3 features umbra cannot run without.
+struct RequiredFeatures {
+    dynamic_rendering: bool,
+    synchronization2: bool,
+    timeline_semaphore: bool,
+}
+
+impl RequiredFeatures {
+    fn query(instance: &ash::Instance, pd: vk::PhysicalDevice) -> Self {
+        let mut f12 = vk::PhysicalDeviceVulkan12Features::default();
+        let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
+        {
+            let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f12).push_next(&mut f13);
+            unsafe { instance.get_physical_device_features2(pd, &mut f2) };
+        }
+        RequiredFeatures {
+            dynamic_rendering: f13.dynamic_rendering == vk::TRUE,
+            synchronization2: f13.synchronization2 == vk::TRUE,
+            timeline_semaphore: f12.timeline_semaphore == vk::TRUE,
+        }
+    }
+
+    fn missing(&self) -> Vec<&'static str> {
+        let mut m = Vec::new();
+        if !self.dynamic_rendering {
+            m.push("dynamicRendering");
+        }
+        if !self.synchronization2 {
+            m.push("synchronization2");
+        }
+        if !self.timeline_semaphore {
+            m.push("timelineSemaphore");
+        }
+        m
+    }
+}
+
+fn type_rank(kind: vk::PhysicalDeviceType) -> u32 {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+fn version_string(v: u32) -> String {
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
+}
+
+fn load_entry() -> Result<ash::Entry, Error> {
+    // SAFETY: loading the system Vulkan loader; nothing else is assumed.
+    unsafe { ash::Entry::load() }.map_err(|e| Error::NoDriver(format!("the Vulkan loader could not be loaded ({e})")))
+}
+
+/// Every physical device the loader reports, for `umbra info`.
+pub fn list_devices() -> Result<Vec<DeviceInfo>, Error> {
+    let entry = load_entry()?;
+    let instance = create_instance(&entry, false, None)?;
+    let result = enumerate(&instance).map(|v| v.into_iter().map(|(_, i)| i).collect());
+    unsafe { instance.destroy_instance(None) };
+    result
+}
+
+fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDevice, DeviceInfo)>, Error> {
+    let devices = unsafe { instance.enumerate_physical_devices() }.map_err(Error::vk("vkEnumeratePhysicalDevices"))?;
+    Ok(devices
+        .into_iter()
+        .map(|pd| {
+            let p = unsafe { instance.get_physical_device_properties(pd) };
+            let name = p.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+            let info = DeviceInfo {
+                name,
+                kind: p.device_type,
+                api_version: p.api_version,
+                timestamp_period_ns: p.limits.timestamp_period,
+            };
+            (pd, info)
+        })
+        .collect())
+}
+
+fn create_instance(
+    entry: &ash::Entry,
+    validation: bool,
+    counts: Option<&Arc<ValidationCounts>>,
+) -> Result<ash::Instance, Error> {
+    let version = unsafe { entry.try_enumerate_instance_version() }
+        .map_err(Error::vk("vkEnumerateInstanceVersion"))?
+        .unwrap_or(vk::API_VERSION_1_0);
+    if version < vk::API_VERSION_1_3 {
+        return Err(Error::NoDriver(format!(
+            "the Vulkan loader supports only {}; umbra needs 1.3",
+            version_string(version)
+        )));
+    }
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"umbra")
+        .engine_name(c"umbra")
+        .api_version(vk::API_VERSION_1_3);
+    let available = unsafe { entry.enumerate_instance_extension_properties(None) }
+        .map_err(Error::vk("vkEnumerateInstanceExtensionProperties"))?;
+    let has = |name: &CStr| available.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
+    let mut extensions = Vec::new();
+    if has(ash::ext::debug_utils::NAME) {
+        extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+    }
+    let mut layers = Vec::new();
+    if validation {
+        let layer_props =
+            unsafe { entry.enumerate_instance_layer_properties() }.map_err(Error::vk("vkEnumerateInstanceLayerProperties"))?;
+        if !layer_props.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER)) {
+            return Err(Error::NoValidationLayer);
+        }
+        if !has(ash::ext::debug_utils::NAME) {
+            return Err(Error::NoValidationLayer);
+        }
+        layers.push(VALIDATION_LAYER.as_ptr());
+        extensions.push(ash::ext::validation_features::NAME.as_ptr());
+    }
+    let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+    let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+    let mut messenger = counts.map(messenger_info);
+    let mut info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_layer_names(&layers)
+        .enabled_extension_names(&extensions);
+    if validation {
+        info = info.push_next(&mut features);
+        if let Some(m) = messenger.as_mut() {
+            info = info.push_next(m);
+        }
+    }
+    unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
+        vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDriver("no Vulkan driver (ICD) is installed".into()),
+        e => Error::Vk { call: "vkCreateInstance", result: e },
+    })
+}
+
+impl Context {
+    pub fn new(options: &ContextOptions) -> Result<Arc<Context>, Error> {
+        let entry = load_entry()?;
+        let counts = options.validation.then(|| Arc::new(ValidationCounts::default()));
+        let instance = create_instance(&entry, options.validation, counts.as_ref())?;
+        // From here on, a failure must destroy the instance.
+        match Self::with_instance(entry, instance.clone(), options, counts) {
+            Ok(ctx) => Ok(ctx),
+            Err((e, debug)) => {
+                unsafe {
+                    if let Some((d, m)) = debug {
+                        d.destroy_debug_utils_messenger(m, None);
+                    }
+                    instance.destroy_instance(None);
+                }
+                Err(e)
+            }
+        }
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn with_instance(
+        entry: ash::Entry,
+        instance: ash::Instance,
+        options: &ContextOptions,
+        counts: Option<Arc<ValidationCounts>>,
+    ) -> Result<Arc<Context>, (Error, Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>)> {
+        let debug_instance = counts.as_ref().map(|_| ash::ext::debug_utils::Instance::new(&entry, &instance));
+        let mut messenger = vk::DebugUtilsMessengerEXT::null();
+        if let (Some(d), Some(c)) = (&debug_instance, &counts) {
+            messenger = unsafe { d.create_debug_utils_messenger(&messenger_info(c), None) }
+                .map_err(|e| (Error::Vk { call: "vkCreateDebugUtilsMessengerEXT", result: e }, None))?;
+        }
+        let cleanup = debug_instance.clone().map(|d| (d, messenger));
+        let fail = |e: Error| (e, cleanup.clone());
+
+        let (physical, info) = choose_device(&instance, options.device.as_deref()).map_err(fail)?;
+        let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
+        let queue_family = families
+            .iter()
+            .position(|f| {
+                f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
+            })
+            .ok_or_else(|| {
+                fail(Error::Unsupported(format!(
+                    "{} has no queue family with graphics, compute and timestamps",
+                    info.name
+                )))
+            })? as u32;
+
+        let priorities = [1.0];
+        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let mut f12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
+        let mut f13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let device_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .push_next(&mut f12)
+            .push_next(&mut f13);
+        let device = unsafe { instance.create_device(physical, &device_info, None) }
+            .map_err(|e| fail(Error::Vk { call: "vkCreateDevice", result: e }))?;
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let debug_device = debug_instance.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: device.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { device.destroy_device(None) };
+                return Err(fail(Error::Alloc(e)));
+            }
+        };
+        let mut type_info =
+            vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
+        let timeline =
+            match unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut type_info), None) } {
+                Ok(s) => s,
+                Err(e) => {
+                    drop(allocator);
+                    unsafe { device.destroy_device(None) };
+                    return Err(fail(Error::Vk { call: "vkCreateSemaphore", result: e }));
+                }
+            };
+
+        let ctx = Context {
+            entry,
+            instance,
+            physical,
+            device,
+            info,
+            queue_family,
+            queue: Mutex::new(queue),
+            debug_instance,
+            messenger,
+            debug_device,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            timeline,
+            last_submitted: AtomicU64::new(0),
+            validation: counts,
+        };
+        ctx.name(ctx.timeline, "timeline");
+        ctx.name(queue, "queue");
+        Ok(Arc::new(ctx))
+    }
+
+    /// The validation counters, when validation is on.
+    pub fn validation(&self) -> Option<Arc<ValidationCounts>> {
+        self.validation.clone()
+    }
+
+    /// Give a Vulkan object a debug name (when debug utils are loaded).
+    pub fn name<H: vk::Handle>(&self, handle: H, name: &str) {
+        if let Some(d) = &self.debug_device {
+            let cname = CString::new(name.replace('\0', " ")).unwrap_or_default();
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&cname);
+            // Naming is diagnostics only; a failure to name is not an error.
+            let _ = unsafe { d.set_debug_utils_object_name(&info) };
+        }
+    }
+
+    pub(crate) fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Submit command buffers. Each submission waits for the previous one on
+    /// the timeline semaphore (so everything submitted earlier is complete
+    /// and visible to it) and signals the next value, which it returns.
+    pub fn submit(&self, commands: &[vk::CommandBuffer]) -> Result<u64, Error> {
+        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+        let previous = self.last_submitted.load(Ordering::SeqCst);
+        let value = previous + 1;
+        let waits = [vk::SemaphoreSubmitInfo::default()
+            .semaphore(self.timeline)
+            .value(previous)
+            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+        let signals = [vk::SemaphoreSubmitInfo::default()
+            .semaphore(self.timeline)
+            .value(value)
+            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+        let cmds: Vec<_> =
+            commands.iter().map(|&c| vk::CommandBufferSubmitInfo::default().command_buffer(c)).collect();
+        let submit = vk::SubmitInfo2::default()
+            .wait_semaphore_infos(&waits)
+            .command_buffer_infos(&cmds)
+            .signal_semaphore_infos(&signals);
+        unsafe { self.device.queue_submit2(*queue, &[submit], vk::Fence::null()) }
+            .map_err(Error::vk("vkQueueSubmit2"))?;
+        self.last_submitted.store(value, Ordering::SeqCst);
+        Ok(value)
+    }
+
+    /// Block until the submission that returned `value` has completed.
+    pub fn wait(&self, value: u64) -> Result<(), Error> {
+        let semaphores = [self.timeline];
+        let values = [value];
+        let info = vk::SemaphoreWaitInfo::default().semaphores(&semaphores).values(&values);
+        unsafe { self.device.wait_semaphores(&info, u64::MAX) }.map_err(Error::vk("vkWaitSemaphores"))
+    }
+}
+
+fn choose_device(instance: &ash::Instance, wanted: Option<&str>) -> Result<(vk::PhysicalDevice, DeviceInfo), Error> {
+    let devices = enumerate(instance)?;
+    if devices.is_empty() {
+        return Err(Error::NoDriver("the Vulkan loader found no device".into()));
+    }
+    let mut candidates: Vec<_> = match wanted {
+        Some(w) => {
+            let w = w.to_lowercase();
+            let found: Vec<_> = devices.iter().filter(|(_, i)| i.name.to_lowercase().contains(&w)).cloned().collect();
+            if found.is_empty() {
+                let names: Vec<_> = devices.iter().map(|(_, i)| i.name.clone()).collect();
+                return Err(Error::Unsupported(format!(
+                    "no Vulkan device matches --device {w:?}; devices: {}",
+                    names.join(", ")
+                )));
+            }
+            found
+        }
+        None => devices,
+    };
+    candidates.sort_by_key(|(_, i)| type_rank(i.kind));
+    let mut reasons = Vec::new();
+    for (pd, info) in candidates {
+        if info.api_version < vk::API_VERSION_1_3 {
+            reasons.push(format!("{}: Vulkan {} (needs 1.3)", info.name, version_string(info.api_version)));
+            continue;
+        }
+        let missing = RequiredFeatures::query(instance, pd).missing();
+        if !missing.is_empty() {
+            reasons.push(format!("{}: lacks {}", info.name, missing.join(", ")));
+            continue;
+        }
+        return Ok((pd, info));
+    }
+    Err(Error::Unsupported(format!("no usable Vulkan device: {}", reasons.join("; "))))
+}
+
+impl Drop for Context {
+    fn drop(&mut self) {
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.device.destroy_semaphore(self.timeline, None);
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+            if let Some(d) = &self.debug_instance {
+                d.destroy_debug_utils_messenger(self.messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+        if let Some(c) = &self.validation {
+            eprintln!("{}", c.summary());
+        }
+    }
+}

@@ -1,0 +1,267 @@
+//! RAII buffers and images over gpu-allocator, each with a debug name;
+//! staging uploads and host readback.
+//!
+//! An [`Image`] or [`Buffer`] either owns its allocation or is bound into a
+//! [`Memory`] block that the frame graph shares between transients whose
+//! lifetimes do not overlap (aliasing).
+
+use super::commands::one_shot;
+use super::{Context, Error};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// A block of device memory that resources are bound into.
+pub struct Memory {
+    ctx: Arc<Context>,
+    allocation: Option<Allocation>,
+}
+
+impl Memory {
+    pub fn new(
+        ctx: &Arc<Context>,
+        name: &str,
+        requirements: vk::MemoryRequirements,
+        location: MemoryLocation,
+        linear: bool,
+    ) -> Result<Memory, Error> {
+        let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })?;
+        Ok(Memory { ctx: ctx.clone(), allocation: Some(allocation) })
+    }
+
+    fn allocation(&self) -> &Allocation {
+        self.allocation.as_ref().expect("allocation present until drop")
+    }
+
+    /// The `VkDeviceMemory` and offset a resource binds to.
+    pub fn binding(&self) -> (vk::DeviceMemory, u64) {
+        let a = self.allocation();
+        // SAFETY: the memory outlives every resource bound to it: the frame
+        // graph drops its resources before its memory blocks.
+        (unsafe { a.memory() }, a.offset())
+    }
+}
+
+impl Drop for Memory {
+    fn drop(&mut self) {
+        if let Some(a) = self.allocation.take() {
+            let _ = self.ctx.allocator().free(a);
+        }
+    }
+}
+
+pub struct Buffer {
+    ctx: Arc<Context>,
+    pub raw: vk::Buffer,
+    pub size: u64,
+    pub name: String,
+    memory: Option<Memory>,
+}
+
+impl Buffer {
+    /// A buffer with its own memory.
+    pub fn new(
+        ctx: &Arc<Context>,
+        name: &str,
+        size: u64,
+        usage: vk::BufferUsageFlags,
+        location: MemoryLocation,
+    ) -> Result<Buffer, Error> {
+        let mut buffer = Self::unbound(ctx, name, size, usage)?;
+        let memory = Memory::new(ctx, name, buffer.requirements(), location, true)?;
+        buffer.bind(&memory)?;
+        buffer.memory = Some(memory);
+        Ok(buffer)
+    }
+
+    /// A buffer without memory; bind it with [`Buffer::bind`].
+    pub fn unbound(ctx: &Arc<Context>, name: &str, size: u64, usage: vk::BufferUsageFlags) -> Result<Buffer, Error> {
+        let info = vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let raw = unsafe { ctx.device.create_buffer(&info, None) }.map_err(Error::vk("vkCreateBuffer"))?;
+        ctx.name(raw, name);
+        Ok(Buffer { ctx: ctx.clone(), raw, size, name: name.to_string(), memory: None })
+    }
+
+    pub fn requirements(&self) -> vk::MemoryRequirements {
+        unsafe { self.ctx.device.get_buffer_memory_requirements(self.raw) }
+    }
+
+    pub fn bind(&self, memory: &Memory) -> Result<(), Error> {
+        let (mem, offset) = memory.binding();
+        unsafe { self.ctx.device.bind_buffer_memory(self.raw, mem, offset) }.map_err(Error::vk("vkBindBufferMemory"))
+    }
+
+    /// A device-local buffer filled from `data` through a staging buffer.
+    pub fn with_data(ctx: &Arc<Context>, name: &str, usage: vk::BufferUsageFlags, data: &[u8]) -> Result<Buffer, Error> {
+        let buffer = Buffer::new(ctx, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let mut staging = Buffer::new(
+            ctx,
+            &format!("{name} (staging)"),
+            data.len() as u64,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
+        staging.write(data)?;
+        one_shot(ctx, &format!("upload {name}"), |cmd| unsafe {
+            let region = [vk::BufferCopy::default().size(data.len() as u64)];
+            ctx.device.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &region);
+        })?;
+        Ok(buffer)
+    }
+
+    fn mapped(&mut self) -> Result<&mut [u8], Error> {
+        let name = self.name.clone();
+        self.memory
+            .as_mut()
+            .and_then(|m| m.allocation.as_mut())
+            .and_then(|a| a.mapped_slice_mut())
+            .ok_or_else(|| Error::Mismatch(format!("buffer {name} is not host-visible")))
+    }
+
+    /// Copy bytes into a host-visible buffer.
+    pub fn write(&mut self, data: &[u8]) -> Result<(), Error> {
+        let size = self.size as usize;
+        let dst = self.mapped()?;
+        if data.len() > size {
+            return Err(Error::Mismatch(format!("{} bytes do not fit a {size}-byte buffer", data.len())));
+        }
+        dst[..data.len()].copy_from_slice(data);
+        Ok(())
+    }
+
+    /// Read a host-visible buffer. The GPU writes must have been made
+    /// available to the host (the frame graph's `HostRead` final access)
+    /// and their submission waited for.
+    pub fn read(&mut self) -> Result<Vec<u8>, Error> {
+        let size = self.size as usize;
+        Ok(self.mapped()?[..size].to_vec())
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_buffer(self.raw, None) };
+    }
+}
+
+/// What an image is; its usage flags come from how it is used.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ImageDesc {
+    pub width: u32,
+    pub height: u32,
+    pub format: vk::Format,
+}
+
+impl ImageDesc {
+    pub fn new(width: u32, height: u32, format: vk::Format) -> Self {
+        ImageDesc { width, height, format }
+    }
+
+    pub fn extent(&self) -> vk::Extent2D {
+        vk::Extent2D { width: self.width, height: self.height }
+    }
+
+    pub fn aspect(&self) -> vk::ImageAspectFlags {
+        aspect_of(self.format)
+    }
+
+    /// Bytes per texel of the formats umbra reads back.
+    pub fn texel_size(&self) -> Option<u32> {
+        Some(match self.format {
+            vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB | vk::Format::R32_UINT | vk::Format::R32_SFLOAT => 4,
+            vk::Format::D32_SFLOAT => 4,
+            vk::Format::R16G16B16A16_SFLOAT => 8,
+            vk::Format::R32G32B32A32_SFLOAT => 16,
+            _ => return None,
+        })
+    }
+}
+
+pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    match format {
+        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::X8_D24_UNORM_PACK32 => vk::ImageAspectFlags::DEPTH,
+        vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT | vk::Format::D16_UNORM_S8_UINT => {
+            vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+        }
+        vk::Format::S8_UINT => vk::ImageAspectFlags::STENCIL,
+        _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+pub struct Image {
+    ctx: Arc<Context>,
+    pub raw: vk::Image,
+    pub view: vk::ImageView,
+    pub desc: ImageDesc,
+    pub name: String,
+    memory: Option<Memory>,
+}
+
+impl Image {
+    /// A 2D image with its own device-local memory.
+    pub fn new(ctx: &Arc<Context>, name: &str, desc: &ImageDesc, usage: vk::ImageUsageFlags) -> Result<Image, Error> {
+        let mut image = Self::unbound(ctx, name, desc, usage)?;
+        let memory = Memory::new(ctx, name, image.requirements(), MemoryLocation::GpuOnly, false)?;
+        image.bind(&memory)?;
+        image.memory = Some(memory);
+        Ok(image)
+    }
+
+    /// An image without memory or view; [`Image::bind`] gives it both.
+    pub fn unbound(ctx: &Arc<Context>, name: &str, desc: &ImageDesc, usage: vk::ImageUsageFlags) -> Result<Image, Error> {
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        let raw = unsafe { ctx.device.create_image(&info, None) }.map_err(Error::vk("vkCreateImage"))?;
+        ctx.name(raw, name);
+        Ok(Image { ctx: ctx.clone(), raw, view: vk::ImageView::null(), desc: desc.clone(), name: name.into(), memory: None })
+    }
+
+    pub fn requirements(&self) -> vk::MemoryRequirements {
+        unsafe { self.ctx.device.get_image_memory_requirements(self.raw) }
+    }
+
+    /// Bind to memory and create the image's view.
+    pub fn bind(&mut self, memory: &Memory) -> Result<(), Error> {
+        let (mem, offset) = memory.binding();
+        unsafe { self.ctx.device.bind_image_memory(self.raw, mem, offset) }.map_err(Error::vk("vkBindImageMemory"))?;
+        let info = vk::ImageViewCreateInfo::default()
+            .image(self.raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(self.desc.format)
+            .subresource_range(subresource_range(self.desc.aspect()));
+        self.view = unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
+        self.ctx.name(self.view, &format!("{} view", self.name));
+        Ok(())
+    }
+}
+
+pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1)
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        unsafe {
+            if self.view != vk::ImageView::null() {
+                self.ctx.device.destroy_image_view(self.view, None);
+            }
+            self.ctx.device.destroy_image(self.raw, None);
+        }
+    }
+}

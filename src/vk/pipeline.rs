@@ -1,0 +1,402 @@
+//! Pipelines from reflection: the descriptor-set layouts, push-constant
+//! range and vertex input of a pipeline are derived from the `Reflection`
+//! tables `build.rs` generated for its shaders, never typed by hand.
+//! Also descriptor sets (allocated and written against those layouts, with
+//! a check that each write matches a reflected binding) and samplers.
+
+use super::reflect::{Binding, DescriptorKind, Shader, Stage};
+use super::{Context, Error};
+use ash::vk;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+/// One binding of a pipeline layout: the union over its shader stages.
+#[derive(Debug, Clone, Copy)]
+pub struct LayoutBinding {
+    pub binding: Binding,
+    pub stages: vk::ShaderStageFlags,
+}
+
+/// Merge the reflections of a pipeline's shaders. Two stages declaring the
+/// same (set, binding) with different kinds or counts is an error.
+pub fn merge_bindings(shaders: &[&Shader]) -> Result<BTreeMap<(u32, u32), LayoutBinding>, Error> {
+    let mut merged: BTreeMap<(u32, u32), LayoutBinding> = BTreeMap::new();
+    for s in shaders {
+        for b in s.reflection.bindings {
+            let stages = s.reflection.stage.flags();
+            match merged.get_mut(&(b.set, b.binding)) {
+                Some(m) if m.binding.kind != b.kind || m.binding.count != b.count => {
+                    return Err(Error::Mismatch(format!(
+                        "set {} binding {} is {:?}[{}] in one shader and {:?}[{}] in {}",
+                        b.set, b.binding, m.binding.kind, m.binding.count, b.kind, b.count, s.name
+                    )))
+                }
+                Some(m) => m.stages |= stages,
+                None => {
+                    merged.insert((b.set, b.binding), LayoutBinding { binding: *b, stages });
+                }
+            }
+        }
+    }
+    Ok(merged)
+}
+
+/// A pipeline layout with its descriptor-set layouts, built from reflection.
+pub struct PipelineLayout {
+    ctx: Arc<Context>,
+    pub raw: vk::PipelineLayout,
+    pub set_layouts: Vec<vk::DescriptorSetLayout>,
+    pub bindings: BTreeMap<(u32, u32), LayoutBinding>,
+    pub push_stages: vk::ShaderStageFlags,
+    pub push_size: u32,
+    pub name: String,
+}
+
+impl PipelineLayout {
+    pub fn new(ctx: &Arc<Context>, name: &str, shaders: &[&Shader]) -> Result<PipelineLayout, Error> {
+        let bindings = merge_bindings(shaders)?;
+        let set_count = bindings.keys().map(|(s, _)| s + 1).max().unwrap_or(0);
+        let mut layout = PipelineLayout {
+            ctx: ctx.clone(),
+            raw: vk::PipelineLayout::null(),
+            set_layouts: Vec::new(),
+            bindings,
+            push_stages: vk::ShaderStageFlags::empty(),
+            push_size: 0,
+            name: name.into(),
+        };
+        for set in 0..set_count {
+            let vk_bindings: Vec<_> = layout
+                .bindings
+                .values()
+                .filter(|b| b.binding.set == set)
+                .map(|b| {
+                    vk::DescriptorSetLayoutBinding::default()
+                        .binding(b.binding.binding)
+                        .descriptor_type(b.binding.kind.vk())
+                        .descriptor_count(b.binding.count)
+                        .stage_flags(b.stages)
+                })
+                .collect();
+            let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&vk_bindings);
+            let raw = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }
+                .map_err(Error::vk("vkCreateDescriptorSetLayout"))?;
+            ctx.name(raw, &format!("{name} set {set}"));
+            layout.set_layouts.push(raw);
+        }
+        for s in shaders {
+            if s.reflection.push_constant_size > 0 {
+                layout.push_stages |= s.reflection.stage.flags();
+                layout.push_size = layout.push_size.max(s.reflection.push_constant_size);
+            }
+        }
+        let ranges = [vk::PushConstantRange::default().stage_flags(layout.push_stages).size(layout.push_size)];
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&layout.set_layouts)
+            .push_constant_ranges(if layout.push_size > 0 { &ranges } else { &[] });
+        layout.raw =
+            unsafe { ctx.device.create_pipeline_layout(&info, None) }.map_err(Error::vk("vkCreatePipelineLayout"))?;
+        ctx.name(layout.raw, name);
+        Ok(layout)
+    }
+
+    /// Record push constants; `data` must be exactly the reflected size.
+    pub fn push(&self, cmd: vk::CommandBuffer, data: &[u8]) {
+        assert_eq!(data.len() as u32, self.push_size, "push constants of {} must be {} bytes", self.name, self.push_size);
+        unsafe { self.ctx.device.cmd_push_constants(cmd, self.raw, self.push_stages, 0, data) };
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        unsafe {
+            self.ctx.device.destroy_pipeline_layout(self.raw, None);
+            for &s in &self.set_layouts {
+                self.ctx.device.destroy_descriptor_set_layout(s, None);
+            }
+        }
+    }
+}
+
+struct ShaderModule<'a> {
+    ctx: &'a Context,
+    raw: vk::ShaderModule,
+}
+
+impl<'a> ShaderModule<'a> {
+    fn new(ctx: &'a Context, shader: &Shader) -> Result<Self, Error> {
+        let words = ash::util::read_spv(&mut std::io::Cursor::new(shader.spirv))
+            .map_err(|e| Error::Mismatch(format!("{}: bad SPIR-V: {e}", shader.name)))?;
+        let info = vk::ShaderModuleCreateInfo::default().code(&words);
+        let raw = unsafe { ctx.device.create_shader_module(&info, None) }.map_err(Error::vk("vkCreateShaderModule"))?;
+        ctx.name(raw, shader.name);
+        Ok(ShaderModule { ctx, raw })
+    }
+}
+
+impl Drop for ShaderModule<'_> {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_shader_module(self.raw, None) };
+    }
+}
+
+/// Depth testing of a graphics pipeline.
+#[derive(Debug, Clone, Copy)]
+pub struct DepthState {
+    pub test: bool,
+    pub write: bool,
+    pub compare: vk::CompareOp,
+}
+
+impl DepthState {
+    pub const NONE: DepthState = DepthState { test: false, write: false, compare: vk::CompareOp::ALWAYS };
+}
+
+/// Fixed-function state of a graphics pipeline for dynamic rendering.
+#[derive(Debug, Clone)]
+pub struct GraphicsDesc<'a> {
+    pub vertex: &'a Shader,
+    pub fragment: Option<&'a Shader>,
+    pub color_formats: &'a [vk::Format],
+    pub depth_format: Option<vk::Format>,
+    pub depth: DepthState,
+    pub cull: vk::CullModeFlags,
+}
+
+pub struct Pipeline {
+    ctx: Arc<Context>,
+    pub raw: vk::Pipeline,
+    pub layout: PipelineLayout,
+    pub bind_point: vk::PipelineBindPoint,
+}
+
+impl Pipeline {
+    /// A graphics pipeline. Vertex input: one stream per reflected vertex
+    /// input, binding number = location, tightly packed. Viewport and
+    /// scissor are dynamic; front faces are counter-clockwise.
+    pub fn graphics(ctx: &Arc<Context>, name: &str, desc: &GraphicsDesc) -> Result<Pipeline, Error> {
+        if desc.vertex.reflection.stage != Stage::Vertex {
+            return Err(Error::Mismatch(format!("{} is not a vertex shader", desc.vertex.name)));
+        }
+        let mut shaders = vec![desc.vertex];
+        shaders.extend(desc.fragment);
+        let layout = PipelineLayout::new(ctx, name, &shaders)?;
+        let modules: Vec<ShaderModule> = shaders.iter().map(|s| ShaderModule::new(ctx, s)).collect::<Result<_, _>>()?;
+        let stages: Vec<_> = shaders
+            .iter()
+            .zip(&modules)
+            .map(|(s, m)| {
+                vk::PipelineShaderStageCreateInfo::default().stage(s.reflection.stage.flags()).module(m.raw).name(c"main")
+            })
+            .collect();
+        let inputs = desc.vertex.reflection.vertex_inputs;
+        let vb: Vec<_> = inputs
+            .iter()
+            .map(|i| {
+                vk::VertexInputBindingDescription::default()
+                    .binding(i.location)
+                    .stride(i.format.size())
+                    .input_rate(vk::VertexInputRate::VERTEX)
+            })
+            .collect();
+        let va: Vec<_> = inputs
+            .iter()
+            .map(|i| vk::VertexInputAttributeDescription::default().location(i.location).binding(i.location).format(i.format.vk()))
+            .collect();
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&vb)
+            .vertex_attribute_descriptions(&va);
+        let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(desc.cull)
+            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .line_width(1.0);
+        let multisample =
+            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(desc.depth.test)
+            .depth_write_enable(desc.depth.write)
+            .depth_compare_op(desc.depth.compare);
+        let attachments: Vec<_> = desc
+            .color_formats
+            .iter()
+            .map(|_| vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA))
+            .collect();
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let mut rendering = vk::PipelineRenderingCreateInfo::default()
+            .color_attachment_formats(desc.color_formats)
+            .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.raw)
+            .push_next(&mut rendering);
+        let raw = unsafe { ctx.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| Error::vk("vkCreateGraphicsPipelines")(e))?[0];
+        ctx.name(raw, name);
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS })
+    }
+
+    /// A compute pipeline from one compute shader.
+    pub fn compute(ctx: &Arc<Context>, name: &str, shader: &Shader) -> Result<Pipeline, Error> {
+        if shader.reflection.stage != Stage::Compute {
+            return Err(Error::Mismatch(format!("{} is not a compute shader", shader.name)));
+        }
+        let layout = PipelineLayout::new(ctx, name, &[shader])?;
+        let module = ShaderModule::new(ctx, shader)?;
+        let stage =
+            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
+        let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
+        ctx.name(raw, name);
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE })
+    }
+
+    pub fn bind(&self, cmd: vk::CommandBuffer) {
+        unsafe { self.ctx.device.cmd_bind_pipeline(cmd, self.bind_point, self.raw) };
+    }
+
+    pub fn bind_set(&self, cmd: vk::CommandBuffer, set: u32, descriptors: &DescriptorSet) {
+        unsafe {
+            self.ctx.device.cmd_bind_descriptor_sets(cmd, self.bind_point, self.layout.raw, set, &[descriptors.raw], &[])
+        };
+    }
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_pipeline(self.raw, None) };
+    }
+}
+
+/// A descriptor set in a pool of its own, sized from the layout's reflected
+/// bindings for that set.
+pub struct DescriptorSet {
+    ctx: Arc<Context>,
+    pool: vk::DescriptorPool,
+    pub raw: vk::DescriptorSet,
+    bindings: Vec<LayoutBinding>,
+    name: String,
+}
+
+/// A resource to write into a descriptor binding.
+pub enum Descriptor {
+    Buffer(vk::Buffer),
+    Image(vk::ImageView, vk::ImageLayout),
+    Sampler(vk::Sampler),
+}
+
+impl DescriptorSet {
+    pub fn new(ctx: &Arc<Context>, name: &str, layout: &PipelineLayout, set: u32) -> Result<DescriptorSet, Error> {
+        let bindings: Vec<LayoutBinding> = layout.bindings.values().filter(|b| b.binding.set == set).copied().collect();
+        let set_layout = *layout
+            .set_layouts
+            .get(set as usize)
+            .ok_or_else(|| Error::Mismatch(format!("{} has no descriptor set {set}", layout.name)))?;
+        let sizes: Vec<_> = bindings
+            .iter()
+            .map(|b| vk::DescriptorPoolSize::default().ty(b.binding.kind.vk()).descriptor_count(b.binding.count))
+            .collect();
+        let info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
+        let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }.map_err(Error::vk("vkCreateDescriptorPool"))?;
+        ctx.name(pool, name);
+        let layouts = [set_layout];
+        let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+        let raw = match unsafe { ctx.device.allocate_descriptor_sets(&alloc) } {
+            Ok(s) => s[0],
+            Err(e) => {
+                unsafe { ctx.device.destroy_descriptor_pool(pool, None) };
+                return Err(Error::vk("vkAllocateDescriptorSets")(e));
+            }
+        };
+        ctx.name(raw, name);
+        Ok(DescriptorSet { ctx: ctx.clone(), pool, raw, bindings, name: name.into() })
+    }
+
+    /// Write one binding, checking it against the reflection.
+    pub fn write(&self, binding: u32, what: Descriptor) -> Result<(), Error> {
+        let b = self
+            .bindings
+            .iter()
+            .find(|b| b.binding.binding == binding)
+            .ok_or_else(|| Error::Mismatch(format!("{}: the shaders declare no binding {binding}", self.name)))?;
+        let kind = b.binding.kind;
+        let ok = matches!(
+            (&what, kind),
+            (Descriptor::Buffer(_), DescriptorKind::UniformBuffer | DescriptorKind::StorageBuffer)
+                | (Descriptor::Image(..), DescriptorKind::SampledImage | DescriptorKind::StorageImage)
+                | (Descriptor::Sampler(_), DescriptorKind::Sampler)
+        );
+        if !ok {
+            return Err(Error::Mismatch(format!(
+                "{}: binding {binding} ({}) is a {kind:?}",
+                self.name, b.binding.name
+            )));
+        }
+        let buffers;
+        let images;
+        let mut write =
+            vk::WriteDescriptorSet::default().dst_set(self.raw).dst_binding(binding).descriptor_type(kind.vk());
+        match what {
+            Descriptor::Buffer(buffer) => {
+                buffers = [vk::DescriptorBufferInfo::default().buffer(buffer).range(vk::WHOLE_SIZE)];
+                write = write.buffer_info(&buffers);
+            }
+            Descriptor::Image(view, layout) => {
+                images = [vk::DescriptorImageInfo::default().image_view(view).image_layout(layout)];
+                write = write.image_info(&images);
+            }
+            Descriptor::Sampler(sampler) => {
+                images = [vk::DescriptorImageInfo::default().sampler(sampler)];
+                write = write.image_info(&images);
+            }
+        }
+        unsafe { self.ctx.device.update_descriptor_sets(&[write], &[]) };
+        Ok(())
+    }
+}
+
+impl Drop for DescriptorSet {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_descriptor_pool(self.pool, None) };
+    }
+}
+
+pub struct Sampler {
+    ctx: Arc<Context>,
+    pub raw: vk::Sampler,
+}
+
+impl Sampler {
+    /// Nearest-neighbour, clamp to edge.
+    pub fn nearest(ctx: &Arc<Context>, name: &str) -> Result<Sampler, Error> {
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        let raw = unsafe { ctx.device.create_sampler(&info, None) }.map_err(Error::vk("vkCreateSampler"))?;
+        ctx.name(raw, name);
+        Ok(Sampler { ctx: ctx.clone(), raw })
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_sampler(self.raw, None) };
+    }
+}
