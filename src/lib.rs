@@ -1,1 +1,2 @@
 pub mod vk;
+pub mod graph;

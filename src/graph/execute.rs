@@ -1,0 +1,363 @@
+//! Executing a compiled frame graph on the GPU: transients are created
+//! unbound, their memory requirements feed the compiler's aliasing, slots are
+//! allocated and bound; then every pass is recorded with its barrier batch,
+//! a debug label, a timestamp pair and, for raster passes, dynamic rendering
+//! over its attachments. One submission, waited for; the report gives each
+//! pass's GPU time (timestamps) and CPU recording time.
+
+use super::compile::{compile, Barrier, Compiled, MemoryNeeds};
+use super::{FrameGraph, Load, PassKind, RawResource, ResourceKind};
+use crate::vk::commands::Commands;
+use crate::vk::memory::{aspect_of, subresource_range};
+use crate::vk::timestamps::Timestamps;
+use crate::vk::{Buffer, Context, Error, Image, ImageDesc, Memory};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::ffi::CString;
+use std::fmt;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The Vulkan handles of a graph's resources while its passes record.
+pub struct Resources {
+    entries: Vec<Option<Entry>>,
+}
+
+#[derive(Clone, Copy)]
+enum Entry {
+    Image { image: vk::Image, view: vk::ImageView, extent: vk::Extent2D },
+    Buffer(vk::Buffer),
+}
+
+impl Resources {
+    pub fn image(&self, h: super::ImageHandle) -> vk::Image {
+        match self.entries[h.0 .0] {
+            Some(Entry::Image { image, .. }) => image,
+            _ => panic!("image handle {:?} has no image (its pass was culled?)", h),
+        }
+    }
+
+    pub fn view(&self, h: super::ImageHandle) -> vk::ImageView {
+        match self.entries[h.0 .0] {
+            Some(Entry::Image { view, .. }) => view,
+            _ => panic!("image handle {:?} has no view", h),
+        }
+    }
+
+    pub fn extent(&self, h: super::ImageHandle) -> vk::Extent2D {
+        match self.entries[h.0 .0] {
+            Some(Entry::Image { extent, .. }) => extent,
+            _ => panic!("image handle {:?} has no extent", h),
+        }
+    }
+
+    pub fn buffer(&self, h: super::BufferHandle) -> vk::Buffer {
+        match self.entries[h.0 .0] {
+            Some(Entry::Buffer(b)) => b,
+            _ => panic!("buffer handle {:?} has no buffer", h),
+        }
+    }
+}
+
+/// One pass's times.
+#[derive(Debug, Clone)]
+pub struct PassTiming {
+    pub name: String,
+    pub gpu_ms: f64,
+    pub cpu_record_ms: f64,
+}
+
+/// The per-pass report of one execution.
+#[derive(Debug, Clone, Default)]
+pub struct Timings {
+    pub passes: Vec<PassTiming>,
+    /// How many transient memory blocks were allocated, and for how many
+    /// transients.
+    pub memory_blocks: usize,
+    pub transients: usize,
+}
+
+impl fmt::Display for Timings {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let w = self.passes.iter().map(|p| p.name.len()).max().unwrap_or(4).max(5);
+        writeln!(f, "{:<w$}  {:>9}  {:>14}", "pass", "GPU ms", "CPU record ms")?;
+        for p in &self.passes {
+            writeln!(f, "{:<w$}  {:>9.3}  {:>14.3}", p.name, p.gpu_ms, p.cpu_record_ms)?;
+        }
+        let gpu: f64 = self.passes.iter().map(|p| p.gpu_ms).sum();
+        let cpu: f64 = self.passes.iter().map(|p| p.cpu_record_ms).sum();
+        write!(f, "{:<w$}  {:>9.3}  {:>14.3}", "total", gpu, cpu)
+    }
+}
+
+enum Transient {
+    Image(Image),
+    Buffer(Buffer),
+}
+
+/// The transients of one execution: objects first, so they are destroyed
+/// before the memory they are bound to.
+struct Transients {
+    objects: Vec<Option<Transient>>,
+    _memory: Vec<Memory>,
+}
+
+fn needs_of(req: vk::MemoryRequirements) -> MemoryNeeds {
+    MemoryNeeds { size: req.size, alignment: req.alignment, type_bits: req.memory_type_bits }
+}
+
+impl<'a> FrameGraph<'a> {
+    /// Compile against the device's memory requirements, creating the
+    /// (unbound) transients on the way.
+    fn compile_on(&self, ctx: &Arc<Context>) -> Result<(Compiled, Vec<Option<Transient>>), Error> {
+        let mut objects: Vec<Option<Transient>> = (0..self.resources.len()).map(|_| None).collect();
+        let mut failure = None;
+        let compiled = compile(&self.resources, &self.passes, &mut |r, decl, usage| {
+            let made = match &decl.kind {
+                ResourceKind::Image(desc) => Image::unbound(ctx, &decl.name, desc, usage.image).map(Transient::Image),
+                ResourceKind::Buffer { size } => {
+                    Buffer::unbound(ctx, &decl.name, *size, usage.buffer).map(Transient::Buffer)
+                }
+            };
+            match made {
+                Ok(t) => {
+                    let req = match &t {
+                        Transient::Image(i) => i.requirements(),
+                        Transient::Buffer(b) => b.requirements(),
+                    };
+                    objects[r.0] = Some(t);
+                    needs_of(req)
+                }
+                Err(e) => {
+                    failure = Some(e);
+                    MemoryNeeds { size: 0, alignment: 1, type_bits: u32::MAX }
+                }
+            }
+        })
+        .map_err(|e| Error::Mismatch(format!("frame graph: {e}")))?;
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        Ok((compiled, objects))
+    }
+
+    /// Compile without recording (for `umbra graph`).
+    pub fn compile_for(&self, ctx: &Arc<Context>) -> Result<Compiled, Error> {
+        self.compile_on(ctx).map(|(c, _)| c)
+    }
+
+    fn allocate(&self, ctx: &Arc<Context>, compiled: &Compiled, mut objects: Vec<Option<Transient>>) -> Result<Transients, Error> {
+        let mut memory = Vec::with_capacity(compiled.slots.len());
+        for (i, slot) in compiled.slots.iter().enumerate() {
+            let names: Vec<&str> = slot.members.iter().map(|m| self.resources[m.0].name.as_str()).collect();
+            let req = vk::MemoryRequirements {
+                size: slot.needs.size,
+                alignment: slot.needs.alignment,
+                memory_type_bits: slot.needs.type_bits,
+            };
+            let m = Memory::new(ctx, &format!("transient slot {i}: {}", names.join(" + ")), req, MemoryLocation::GpuOnly, slot.linear)?;
+            for r in &slot.members {
+                match objects[r.0].as_mut() {
+                    Some(Transient::Image(img)) => img.bind(&m)?,
+                    Some(Transient::Buffer(buf)) => buf.bind(&m)?,
+                    None => unreachable!("every slot member was created"),
+                }
+            }
+            memory.push(m);
+        }
+        Ok(Transients { objects, _memory: memory })
+    }
+
+    /// Compile, record, submit and wait. Returns the per-pass timings.
+    pub fn execute(mut self, ctx: &Arc<Context>) -> Result<Timings, Error> {
+        let (compiled, objects) = self.compile_on(ctx)?;
+        let transients = self.allocate(ctx, &compiled, objects)?;
+        let resources = Resources {
+            entries: self
+                .resources
+                .iter()
+                .zip(&transients.objects)
+                .map(|(decl, t)| match (&decl.imported, t) {
+                    (Some(imp), _) => Some(match imp.raw {
+                        RawResource::Image { image, view } => {
+                            let extent = match &decl.kind {
+                                ResourceKind::Image(d) => d.extent(),
+                                ResourceKind::Buffer { .. } => vk::Extent2D::default(),
+                            };
+                            Entry::Image { image, view, extent }
+                        }
+                        RawResource::Buffer(b) => Entry::Buffer(b),
+                    }),
+                    (None, Some(Transient::Image(i))) => {
+                        Some(Entry::Image { image: i.raw, view: i.view, extent: i.desc.extent() })
+                    }
+                    (None, Some(Transient::Buffer(b))) => Some(Entry::Buffer(b.raw)),
+                    (None, None) => None,
+                })
+                .collect(),
+        };
+
+        let commands = Commands::new(ctx, "frame graph")?;
+        let timestamps = Timestamps::new(ctx, "pass timestamps", 2 * compiled.order.len() as u32)?;
+        let cmd = commands.begin()?;
+        timestamps.reset(cmd);
+        let mut cpu_ms = Vec::with_capacity(compiled.order.len());
+        for (pos, &p) in compiled.order.iter().enumerate() {
+            let start = Instant::now();
+            let pass = &self.passes[p];
+            let label = CString::new(pass.name.replace('\0', " ")).unwrap_or_default();
+            if let Some(d) = &ctx.debug_device {
+                let info = vk::DebugUtilsLabelEXT::default().label_name(&label);
+                unsafe { d.cmd_begin_debug_utils_label(cmd, &info) };
+            }
+            timestamps.write(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, 2 * pos as u32);
+            record_barriers(ctx, cmd, &self.resources, &resources, &compiled.barriers[pos]);
+            let record = self.records[p].take();
+            if pass.kind == PassKind::Raster {
+                begin_rendering(ctx, cmd, pass, &self.resources, &resources)?;
+            }
+            if let Some(record) = record {
+                record(cmd, &resources);
+            }
+            if pass.kind == PassKind::Raster {
+                unsafe { ctx.device.cmd_end_rendering(cmd) };
+            }
+            timestamps.write(cmd, vk::PipelineStageFlags2::BOTTOM_OF_PIPE, 2 * pos as u32 + 1);
+            if let Some(d) = &ctx.debug_device {
+                unsafe { d.cmd_end_debug_utils_label(cmd) };
+            }
+            cpu_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+        record_barriers(ctx, cmd, &self.resources, &resources, &compiled.final_barriers);
+        commands.submit_and_wait()?;
+        let ns = timestamps.read_ns(2 * compiled.order.len() as u32)?;
+        let passes = compiled
+            .order
+            .iter()
+            .enumerate()
+            .map(|(pos, &p)| PassTiming {
+                name: self.passes[p].name.clone(),
+                gpu_ms: (ns[2 * pos + 1] - ns[2 * pos]) / 1e6,
+                cpu_record_ms: cpu_ms[pos],
+            })
+            .collect();
+        Ok(Timings {
+            passes,
+            memory_blocks: compiled.slots.len(),
+            transients: compiled.slots.iter().map(|s| s.members.len()).sum(),
+        })
+    }
+}
+
+/// One `vkCmdPipelineBarrier2` for a batch.
+fn record_barriers(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    decls: &[super::ResourceDecl],
+    resources: &Resources,
+    batch: &[Barrier],
+) {
+    if batch.is_empty() {
+        return;
+    }
+    let mut images = Vec::new();
+    let mut buffers = Vec::new();
+    for b in batch {
+        match (resources.entries[b.resource.0], &decls[b.resource.0].kind) {
+            (Some(Entry::Image { image, .. }), ResourceKind::Image(desc)) => images.push(
+                vk::ImageMemoryBarrier2::default()
+                    .src_stage_mask(b.src_stage)
+                    .src_access_mask(b.src_access)
+                    .dst_stage_mask(b.dst_stage)
+                    .dst_access_mask(b.dst_access)
+                    .old_layout(b.old_layout)
+                    .new_layout(b.new_layout)
+                    .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .image(image)
+                    .subresource_range(subresource_range(desc.aspect())),
+            ),
+            (Some(Entry::Buffer(buffer)), _) => buffers.push(
+                vk::BufferMemoryBarrier2::default()
+                    .src_stage_mask(b.src_stage)
+                    .src_access_mask(b.src_access)
+                    .dst_stage_mask(b.dst_stage)
+                    .dst_access_mask(b.dst_access)
+                    .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .buffer(buffer)
+                    .size(vk::WHOLE_SIZE),
+            ),
+            _ => unreachable!("barriers are placed only on resources in use"),
+        }
+    }
+    let info = vk::DependencyInfo::default().image_memory_barriers(&images).buffer_memory_barriers(&buffers);
+    unsafe { ctx.device.cmd_pipeline_barrier2(cmd, &info) };
+}
+
+fn begin_rendering(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    pass: &super::PassDecl,
+    decls: &[super::ResourceDecl],
+    resources: &Resources,
+) -> Result<(), Error> {
+    let mut colors = Vec::new();
+    let mut depth = None;
+    let mut extent = None;
+    for at in &pass.attachments {
+        let desc: &ImageDesc = match &decls[at.resource.0].kind {
+            ResourceKind::Image(d) => d,
+            ResourceKind::Buffer { .. } => unreachable!("attachments are images"),
+        };
+        let access = pass.accesses.iter().find(|(r, _)| *r == at.resource).map(|(_, a)| *a).expect("declared");
+        let (load_op, clear) = match at.load {
+            Load::Clear(c) => (vk::AttachmentLoadOp::CLEAR, vk::ClearValue { color: vk::ClearColorValue { float32: c } }),
+            Load::ClearDepth(d) => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: d, stencil: 0 } },
+            ),
+            Load::Keep => (vk::AttachmentLoadOp::LOAD, vk::ClearValue::default()),
+            Load::DontCare => (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default()),
+        };
+        let store_op = if access.info().writes { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::NONE };
+        let info = vk::RenderingAttachmentInfo::default()
+            .image_view(resources.view(super::ImageHandle(at.resource)))
+            .image_layout(access.info().layout)
+            .load_op(load_op)
+            .store_op(store_op)
+            .clear_value(clear);
+        match extent {
+            None => extent = Some(desc.extent()),
+            Some(e) if e != desc.extent() => {
+                return Err(Error::Mismatch(format!("pass `{}`: attachments differ in size", pass.name)))
+            }
+            _ => {}
+        }
+        if aspect_of(desc.format).contains(vk::ImageAspectFlags::DEPTH) {
+            depth = Some(info);
+        } else {
+            colors.push(info);
+        }
+    }
+    let extent = extent.ok_or_else(|| Error::Mismatch(format!("raster pass `{}` has no attachments", pass.name)))?;
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colors);
+    if let Some(d) = depth.as_ref() {
+        rendering = rendering.depth_attachment(d);
+    }
+    unsafe {
+        ctx.device.cmd_begin_rendering(cmd, &rendering);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        ctx.device.cmd_set_viewport(cmd, 0, &[viewport]);
+        ctx.device.cmd_set_scissor(cmd, 0, &[area]);
+    }
+    Ok(())
+}

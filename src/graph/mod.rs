@@ -1,0 +1,272 @@
+//! The frame graph (DESIGN.md, "The frame graph").
+//!
+//! A frame is declared as passes, each saying what it reads and writes as an
+//! [`Access`] kind, and recording its commands in a closure. [`compile`]
+//! orders the passes by their dependencies, culls those that reach no output,
+//! reports a read of something nothing wrote, computes lifetimes, aliases
+//! transient memory whose lifetimes do not overlap, and derives every barrier
+//! and layout transition from the access table, one batch per pass boundary.
+//! [`execute`] creates the transients, records the passes with dynamic
+//! rendering, a debug label and a timestamp pair each, submits, and reports
+//! per-pass GPU and CPU times. [`dot`] writes the compiled graph for Graphviz.
+//!
+//! Oracles: the compiler's unit tests (no GPU) in `compile.rs`, and the GPU
+//! aliasing test in `tests/graph_gpu.rs`.
+
+pub mod access;
+pub mod compile;
+pub mod dot;
+pub mod execute;
+
+pub use access::{Access, AccessInfo};
+pub use compile::{compile, Barrier, CompileError, Compiled, MemoryNeeds};
+pub use execute::{PassTiming, Resources, Timings};
+
+use crate::vk::{Buffer, Image, ImageDesc};
+use ash::vk;
+
+/// Index of a resource in its graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ResourceId(pub usize);
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ImageHandle(pub ResourceId);
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BufferHandle(pub ResourceId);
+
+/// Anything a pass can declare an access to.
+pub trait Handle: Copy {
+    fn id(self) -> ResourceId;
+}
+impl Handle for ImageHandle {
+    fn id(self) -> ResourceId {
+        self.0
+    }
+}
+impl Handle for BufferHandle {
+    fn id(self) -> ResourceId {
+        self.0
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ResourceKind {
+    Image(ImageDesc),
+    Buffer { size: u64 },
+}
+
+/// The Vulkan handles of an imported resource.
+#[derive(Debug, Clone, Copy)]
+pub enum RawResource {
+    Image { image: vk::Image, view: vk::ImageView },
+    Buffer(vk::Buffer),
+}
+
+/// A persistent resource the graph does not own.
+#[derive(Debug, Clone)]
+pub struct Imported {
+    /// The access that last touched it before this graph (its layout and
+    /// that its contents are defined); `None`: undefined contents.
+    pub initial: Option<Access>,
+    /// The access it must be ready for after the graph, if any.
+    pub final_access: Option<Access>,
+    pub raw: RawResource,
+}
+
+#[derive(Debug, Clone)]
+pub struct ResourceDecl {
+    pub name: String,
+    pub kind: ResourceKind,
+    /// `None`: transient, created (and possibly aliased) by the graph.
+    pub imported: Option<Imported>,
+}
+
+impl ResourceDecl {
+    pub fn is_image(&self) -> bool {
+        matches!(self.kind, ResourceKind::Image(_))
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassKind {
+    /// Recorded inside `vkCmdBeginRendering` over its attachments.
+    Raster,
+    Compute,
+    Transfer,
+}
+
+/// What an attachment holds when a raster pass begins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Load {
+    Clear([f32; 4]),
+    ClearDepth(f32),
+    /// Keep the previous contents (a read of the previous version).
+    Keep,
+    DontCare,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attachment {
+    pub resource: ResourceId,
+    pub load: Load,
+}
+
+#[derive(Debug, Clone)]
+pub struct PassDecl {
+    pub name: String,
+    pub kind: PassKind,
+    pub accesses: Vec<(ResourceId, Access)>,
+    pub attachments: Vec<Attachment>,
+}
+
+impl PassDecl {
+    /// Whether the pass reads the version of `r` it sees (a read access,
+    /// or an attachment loaded with [`Load::Keep`]).
+    pub fn reads(&self, r: ResourceId) -> bool {
+        self.accesses.iter().any(|&(id, a)| id == r && a.info().reads)
+            || self.attachments.iter().any(|at| at.resource == r && at.load == Load::Keep)
+    }
+
+    pub fn writes(&self, r: ResourceId) -> bool {
+        self.accesses.iter().any(|&(id, a)| id == r && a.info().writes)
+    }
+}
+
+pub(crate) type Record<'a> = Box<dyn FnOnce(vk::CommandBuffer, &Resources) + 'a>;
+
+/// A frame under construction. `'a` is the lifetime of what the passes'
+/// closures borrow (pipelines, meshes, descriptor sets).
+#[derive(Default)]
+pub struct FrameGraph<'a> {
+    pub resources: Vec<ResourceDecl>,
+    pub passes: Vec<PassDecl>,
+    pub(crate) records: Vec<Option<Record<'a>>>,
+}
+
+impl<'a> FrameGraph<'a> {
+    pub fn new() -> Self {
+        FrameGraph { resources: Vec::new(), passes: Vec::new(), records: Vec::new() }
+    }
+
+    fn add_resource(&mut self, name: &str, kind: ResourceKind, imported: Option<Imported>) -> ResourceId {
+        self.resources.push(ResourceDecl { name: name.into(), kind, imported });
+        ResourceId(self.resources.len() - 1)
+    }
+
+    /// A transient image; its usage flags are derived from its accesses.
+    pub fn create_image(&mut self, name: &str, desc: ImageDesc) -> ImageHandle {
+        ImageHandle(self.add_resource(name, ResourceKind::Image(desc), None))
+    }
+
+    pub fn create_buffer(&mut self, name: &str, size: u64) -> BufferHandle {
+        BufferHandle(self.add_resource(name, ResourceKind::Buffer { size }, None))
+    }
+
+    pub fn import_image(
+        &mut self,
+        image: &Image,
+        initial: Option<Access>,
+        final_access: Option<Access>,
+    ) -> ImageHandle {
+        let raw = RawResource::Image { image: image.raw, view: image.view };
+        let imported = Imported { initial, final_access, raw };
+        ImageHandle(self.add_resource(&image.name, ResourceKind::Image(image.desc.clone()), Some(imported)))
+    }
+
+    pub fn import_buffer(
+        &mut self,
+        buffer: &Buffer,
+        initial: Option<Access>,
+        final_access: Option<Access>,
+    ) -> BufferHandle {
+        let imported = Imported { initial, final_access, raw: RawResource::Buffer(buffer.raw) };
+        BufferHandle(self.add_resource(&buffer.name, ResourceKind::Buffer { size: buffer.size }, Some(imported)))
+    }
+
+    /// Declare a pass. The closure declares its accesses on the builder and
+    /// sets its recording; whatever it returns (typically handles of what
+    /// it created) is returned.
+    pub fn add_pass<R>(&mut self, name: &str, declare: impl FnOnce(&mut PassBuilder<'_, 'a>) -> R) -> R {
+        self.passes.push(PassDecl {
+            name: name.into(),
+            kind: PassKind::Transfer,
+            accesses: Vec::new(),
+            attachments: Vec::new(),
+        });
+        self.records.push(None);
+        let index = self.passes.len() - 1;
+        let mut builder = PassBuilder { graph: self, index };
+        declare(&mut builder)
+    }
+}
+
+/// Declares one pass's accesses and recording.
+pub struct PassBuilder<'g, 'a> {
+    graph: &'g mut FrameGraph<'a>,
+    index: usize,
+}
+
+impl<'a> PassBuilder<'_, 'a> {
+    fn pass(&mut self) -> &mut PassDecl {
+        &mut self.graph.passes[self.index]
+    }
+
+    pub fn create_image(&mut self, name: &str, desc: ImageDesc) -> ImageHandle {
+        self.graph.create_image(name, desc)
+    }
+
+    pub fn create_buffer(&mut self, name: &str, size: u64) -> BufferHandle {
+        self.graph.create_buffer(name, size)
+    }
+
+    /// Declare a read. Panics if `access` is a writing kind: that is a bug
+    /// in the pass, not bad input.
+    pub fn read(&mut self, h: impl Handle, access: Access) {
+        assert!(!access.info().writes, "{access:?} writes; declare it with write()");
+        self.pass().accesses.push((h.id(), access));
+    }
+
+    /// Declare a write (or read-write).
+    pub fn write(&mut self, h: impl Handle, access: Access) {
+        assert!(access.info().writes, "{access:?} does not write; declare it with read()");
+        self.pass().accesses.push((h.id(), access));
+    }
+
+    /// A colour attachment of this raster pass, in declaration order.
+    pub fn color(&mut self, h: ImageHandle, load: Load) {
+        self.write(h, Access::ColorAttachment);
+        self.pass().attachments.push(Attachment { resource: h.id(), load });
+    }
+
+    /// The depth attachment, written.
+    pub fn depth(&mut self, h: ImageHandle, load: Load) {
+        self.write(h, Access::DepthStencilWrite);
+        self.pass().attachments.push(Attachment { resource: h.id(), load });
+    }
+
+    /// The depth attachment, tested only (read-only layout).
+    pub fn depth_read(&mut self, h: ImageHandle) {
+        self.read(h, Access::DepthStencilRead);
+        self.pass().attachments.push(Attachment { resource: h.id(), load: Load::Keep });
+    }
+
+    fn set(&mut self, kind: PassKind, record: impl FnOnce(vk::CommandBuffer, &Resources) + 'a) {
+        self.pass().kind = kind;
+        self.graph.records[self.index] = Some(Box::new(record));
+    }
+
+    /// Record inside dynamic rendering over the declared attachments, with
+    /// viewport and scissor set to the attachments' extent.
+    pub fn raster(&mut self, record: impl FnOnce(vk::CommandBuffer, &Resources) + 'a) {
+        self.set(PassKind::Raster, record);
+    }
+
+    pub fn compute(&mut self, record: impl FnOnce(vk::CommandBuffer, &Resources) + 'a) {
+        self.set(PassKind::Compute, record);
+    }
+
+    pub fn transfer(&mut self, record: impl FnOnce(vk::CommandBuffer, &Resources) + 'a) {
+        self.set(PassKind::Transfer, record);
+    }
+}
