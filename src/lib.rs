@@ -1,2 +1,4 @@
 pub mod vk;
 pub mod graph;
+pub mod scene;
+pub mod render;

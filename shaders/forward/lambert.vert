@@ -4,9 +4,8 @@ layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
-invariant gl_Position;
 void main() {
     v_world = position;
     v_normal = normal;
-    gl_Position = draw.view_proj * vec4(position, 1.0);
+    gl_Position = clip_position(position);
 }

@@ -38,6 +38,9 @@ pub enum Access {
     /// Read by the host after the frame (readback buffers): the final
     /// access of an imported buffer, never a pass's.
     HostRead,
+    /// Written by the host before the frame (uniforms filled through a
+    /// mapping): the initial access of an imported buffer, never a pass's.
+    HostWrite,
 }
 
 /// One row of the table.
@@ -53,7 +56,7 @@ pub struct AccessInfo {
 }
 
 impl Access {
-    pub const ALL: [Access; 15] = [
+    pub const ALL: [Access; 16] = [
         Access::ColorAttachment,
         Access::DepthStencilWrite,
         Access::DepthStencilRead,
@@ -69,6 +72,7 @@ impl Access {
         Access::TransferSrc,
         Access::TransferDst,
         Access::HostRead,
+        Access::HostWrite,
     ];
 
     /// The table.
@@ -201,6 +205,7 @@ impl Access {
                 B::TRANSFER_DST,
             ),
             Access::HostRead => (S::HOST, A::HOST_READ, L::GENERAL, true, false, U::empty(), B::empty()),
+            Access::HostWrite => (S::HOST, A::HOST_WRITE, L::GENERAL, false, true, U::empty(), B::empty()),
         };
         AccessInfo { stage, access, layout, reads, writes, image_usage, buffer_usage }
     }
@@ -218,7 +223,8 @@ mod tests {
             let write_bits = vk::AccessFlags2::COLOR_ATTACHMENT_WRITE
                 | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE
                 | vk::AccessFlags2::SHADER_STORAGE_WRITE
-                | vk::AccessFlags2::TRANSFER_WRITE;
+                | vk::AccessFlags2::TRANSFER_WRITE
+                | vk::AccessFlags2::HOST_WRITE;
             assert_eq!(i.writes, i.access.intersects(write_bits), "{a:?}");
         }
     }

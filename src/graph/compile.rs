@@ -103,7 +103,15 @@ fn is_image_only(a: Access) -> bool {
 }
 
 fn is_buffer_only(a: Access) -> bool {
-    matches!(a, Access::UniformRead | Access::VertexRead | Access::IndexRead | Access::IndirectRead | Access::HostRead)
+    matches!(
+        a,
+        Access::UniformRead
+            | Access::VertexRead
+            | Access::IndexRead
+            | Access::IndirectRead
+            | Access::HostRead
+            | Access::HostWrite
+    )
 }
 
 /// Dependencies: `deps[p]` holds the passes `p` must follow; `producers[p]`
@@ -125,12 +133,12 @@ fn check_accesses(resources: &[ResourceDecl], passes: &[PassDecl]) -> Result<(),
             if let Some(expected) = wrong {
                 return Err(CompileError::WrongKind { pass: p.name.clone(), resource: decl.name.clone(), access: a, expected });
             }
-            if a == Access::HostRead {
+            if matches!(a, Access::HostRead | Access::HostWrite) {
                 return Err(CompileError::WrongKind {
                     pass: p.name.clone(),
                     resource: decl.name.clone(),
                     access: a,
-                    expected: "a pass access (HostRead is only a final access)",
+                    expected: "a pass access (host accesses are only initial or final states)",
                 });
             }
         }

@@ -20,6 +20,7 @@ use std::time::Instant;
 
 /// The Vulkan handles of a graph's resources while its passes record.
 pub struct Resources {
+    device: ash::Device,
     entries: Vec<Option<Entry>>,
 }
 
@@ -30,6 +31,11 @@ enum Entry {
 }
 
 impl Resources {
+    /// The device, to record commands with.
+    pub fn device(&self) -> &ash::Device {
+        &self.device
+    }
+
     pub fn image(&self, h: super::ImageHandle) -> vk::Image {
         match self.entries[h.0 .0] {
             Some(Entry::Image { image, .. }) => image,
@@ -173,6 +179,7 @@ impl<'a> FrameGraph<'a> {
         let (compiled, objects) = self.compile_on(ctx)?;
         let transients = self.allocate(ctx, &compiled, objects)?;
         let resources = Resources {
+            device: ctx.device.clone(),
             entries: self
                 .resources
                 .iter()

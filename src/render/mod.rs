@@ -1,0 +1,154 @@
+//! GPU passes and the assembly of a frame's graph from settings.
+//!
+//! The default frame (DESIGN.md, render/): depth pre-pass → forward Lambert
+//! → tonemap → readback, all frame-graph passes. Oracle: the CPU ray caster
+//! in `reference/cornell.rs`, through the golden image and the EXR test in
+//! `tests/render.rs`.
+
+pub mod forward;
+pub mod output;
+pub mod readback;
+pub mod tonemap;
+
+use crate::graph::{FrameGraph, Timings};
+use crate::scene::Scene;
+use crate::vk::{self, Buffer, Context};
+use ash::vk as raw;
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// The HDR radiance target: linear RGB, 32-bit float.
+pub const HDR_FORMAT: raw::Format = raw::Format::R32G32B32A32_SFLOAT;
+/// The display target: sRGB-encoded by the tonemap shader itself, so the
+/// format is UNORM (no second encoding on store).
+pub const LDR_FORMAT: raw::Format = raw::Format::R8G8B8A8_UNORM;
+pub const DEPTH_FORMAT: raw::Format = raw::Format::D32_SFLOAT;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Vulkan(#[from] vk::Error),
+    #[error("scene `{scene}` has {count} point lights; the forward pass takes at most {max}")]
+    TooManyLights { scene: String, count: usize, max: usize },
+    #[error("cannot write {path}: {message}")]
+    Output { path: String, message: String },
+    #[error("{0}")]
+    Options(String),
+}
+
+/// What to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Multiplies radiance before the tonemapping operator.
+    pub exposure: f32,
+    /// Also read back the linear HDR radiance.
+    pub read_hdr: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions { width: 512, height: 512, exposure: DEFAULT_EXPOSURE, read_hdr: false }
+    }
+}
+
+/// The default exposure: puts the Cornell box's directly lit floor near the
+/// middle of the display range.
+pub const DEFAULT_EXPOSURE: f32 = 2.0;
+
+/// A rendered frame, read back.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    /// Display sRGB, RGBA8, rows top to bottom.
+    pub ldr: Vec<u8>,
+    /// Linear radiance, RGBA32F, when asked for.
+    pub hdr: Option<Vec<f32>>,
+    pub timings: Timings,
+}
+
+/// A scene on the GPU with the pipelines that draw it.
+pub struct Renderer {
+    ctx: Arc<Context>,
+    pub scene: Scene,
+    forward: forward::Forward,
+    tonemap: tonemap::Tonemap,
+}
+
+/// Where a frame's results go.
+pub struct Readbacks<'b> {
+    pub ldr: &'b Buffer,
+    pub hdr: Option<&'b Buffer>,
+}
+
+impl Renderer {
+    pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Renderer, Error> {
+        let forward = forward::Forward::new(ctx, &scene)?;
+        let tonemap = tonemap::Tonemap::new(ctx)?;
+        Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap })
+    }
+
+    fn check(options: &RenderOptions) -> Result<(), Error> {
+        const MAX: u32 = 16384;
+        if options.width == 0 || options.height == 0 || options.width > MAX || options.height > MAX {
+            return Err(Error::Options(format!(
+                "image size {}x{} is out of range: width and height must be 1..={MAX}",
+                options.width, options.height
+            )));
+        }
+        if !options.exposure.is_finite() || options.exposure <= 0.0 {
+            return Err(Error::Options(format!("exposure {} must be a positive number", options.exposure)));
+        }
+        Ok(())
+    }
+
+    /// Declare the frame's passes into `graph`.
+    pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, options: &RenderOptions, out: &Readbacks<'a>) {
+        let hdr = self.forward.declare(graph, &self.scene, options);
+        let ldr = self.tonemap.declare(graph, hdr, options);
+        readback::declare(graph, "readback display", ldr, out.ldr);
+        if let Some(buffer) = out.hdr {
+            readback::declare(graph, "readback radiance", hdr, buffer);
+        }
+    }
+
+    /// Readback buffers for a frame of this size.
+    pub fn readbacks(&self, options: &RenderOptions) -> Result<(Buffer, Option<Buffer>), Error> {
+        Self::check(options)?;
+        let pixels = options.width as u64 * options.height as u64;
+        let usage = raw::BufferUsageFlags::TRANSFER_DST;
+        let ldr = Buffer::new(&self.ctx, "display readback", pixels * 4, usage, MemoryLocation::GpuToCpu)?;
+        let hdr = options
+            .read_hdr
+            .then(|| Buffer::new(&self.ctx, "radiance readback", pixels * 16, usage, MemoryLocation::GpuToCpu))
+            .transpose()?;
+        Ok((ldr, hdr))
+    }
+
+    /// Render one frame and read it back.
+    pub fn render(&self, options: &RenderOptions) -> Result<Frame, Error> {
+        let (mut ldr, mut hdr) = self.readbacks(options)?;
+        let timings = {
+            let mut graph = FrameGraph::new();
+            self.declare(&mut graph, options, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
+            graph.execute(&self.ctx)?
+        };
+        let ldr = ldr.read()?;
+        let hdr = match hdr.as_mut() {
+            Some(b) => Some(f32s(&b.read()?)),
+            None => None,
+        };
+        Ok(Frame { width: options.width, height: options.height, ldr, hdr, timings })
+    }
+}
+
+fn f32s(bytes: &[u8]) -> Vec<f32> {
+    bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
+}
+
+/// Little-endian bytes of f32s and u32s, for push constants and uniforms.
+pub(crate) fn bytes_of_f32(values: &[f32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}

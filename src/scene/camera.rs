@@ -1,0 +1,251 @@
+//! Cameras and projections as the lecture builds them (sections 5, 7, 8):
+//! the OpenGL perspective matrix from l, r, b, t, n, f and the orthographic
+//! box, with their closed-form inverses; then the one correction to Vulkan's
+//! clip space, [`GL_TO_VULKAN`], applied in exactly one place,
+//! [`Camera::view_proj`].
+//!
+//! Oracle: the tests below (frustum corners land on the corners of Vulkan's
+//! clip volume; P·P⁻¹ = I), and the CPU ray caster in `reference/`, which
+//! builds its rays from the pinhole model without these matrices.
+
+use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
+
+/// The lecture's view volume: x in [l, r], y in [b, t] at distance n, from
+/// near n to far f (both positive, looking down -z in eye space).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frustum {
+    pub l: f64,
+    pub r: f64,
+    pub b: f64,
+    pub t: f64,
+    pub n: f64,
+    pub f: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    Perspective(Frustum),
+    Orthographic(Frustum),
+}
+
+/// OpenGL clip space (z in [-w, w], y up) to Vulkan's (z in [0, w], y down
+/// in the framebuffer): y' = -y, z' = (z + w) / 2. The only place the two
+/// conventions meet.
+pub const GL_TO_VULKAN: DMat4 = DMat4::from_cols_array(&[
+    1.0, 0.0, 0.0, 0.0, //
+    0.0, -1.0, 0.0, 0.0, //
+    0.0, 0.0, 0.5, 0.0, //
+    0.0, 0.0, 0.5, 1.0,
+]);
+
+/// Build a matrix from rows (the lecture writes matrices by rows; glam
+/// stores columns).
+fn rows(r: [[f64; 4]; 4]) -> DMat4 {
+    DMat4::from_cols_array_2d(&r).transpose()
+}
+
+impl Frustum {
+    /// The lecture's perspective matrix P (slide 21), OpenGL NDC.
+    pub fn perspective_gl(&self) -> DMat4 {
+        let Frustum { l, r, b, t, n, f } = *self;
+        rows([
+            [2.0 * n / (r - l), 0.0, (r + l) / (r - l), 0.0],
+            [0.0, 2.0 * n / (t - b), (t + b) / (t - b), 0.0],
+            [0.0, 0.0, (n + f) / (n - f), 2.0 * f * n / (n - f)],
+            [0.0, 0.0, -1.0, 0.0],
+        ])
+    }
+
+    /// P⁻¹ in closed form (slide 22).
+    pub fn perspective_gl_inverse(&self) -> DMat4 {
+        let Frustum { l, r, b, t, n, f } = *self;
+        rows([
+            [(r - l) / (2.0 * n), 0.0, 0.0, (r + l) / (2.0 * n)],
+            [0.0, (t - b) / (2.0 * n), 0.0, (t + b) / (2.0 * n)],
+            [0.0, 0.0, 0.0, -1.0],
+            [0.0, 0.0, (n - f) / (2.0 * f * n), (n + f) / (2.0 * f * n)],
+        ])
+    }
+
+    /// The orthographic matrix of the box from (l, b, -n) to (r, t, -f)
+    /// (slide 23), OpenGL NDC.
+    pub fn orthographic_gl(&self) -> DMat4 {
+        let Frustum { l, r, b, t, n, f } = *self;
+        rows([
+            [2.0 / (r - l), 0.0, 0.0, (l + r) / (l - r)],
+            [0.0, 2.0 / (t - b), 0.0, (b + t) / (b - t)],
+            [0.0, 0.0, 2.0 / (n - f), (n + f) / (n - f)],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    }
+
+    pub fn orthographic_gl_inverse(&self) -> DMat4 {
+        let Frustum { l, r, b, t, n, f } = *self;
+        rows([
+            [(r - l) / 2.0, 0.0, 0.0, (l + r) / 2.0],
+            [0.0, (t - b) / 2.0, 0.0, (b + t) / 2.0],
+            [0.0, 0.0, (n - f) / 2.0, -(n + f) / 2.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    }
+}
+
+impl Projection {
+    pub fn gl(&self) -> DMat4 {
+        match self {
+            Projection::Perspective(f) => f.perspective_gl(),
+            Projection::Orthographic(f) => f.orthographic_gl(),
+        }
+    }
+
+    pub fn gl_inverse(&self) -> DMat4 {
+        match self {
+            Projection::Perspective(f) => f.perspective_gl_inverse(),
+            Projection::Orthographic(f) => f.orthographic_gl_inverse(),
+        }
+    }
+
+    /// Eye space to Vulkan clip space.
+    pub fn vulkan(&self) -> DMat4 {
+        GL_TO_VULKAN * self.gl()
+    }
+}
+
+/// A pinhole camera: position, viewing direction, up, and the physical
+/// lens and film that give its frustum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub position: Vec3,
+    pub direction: Vec3,
+    pub up: Vec3,
+    /// Focal length and film size, in metres.
+    pub focal_length: f64,
+    pub film_width: f64,
+    pub film_height: f64,
+    pub near: f64,
+    pub far: f64,
+}
+
+impl Camera {
+    /// World to eye: an isometry putting the camera at the origin looking
+    /// down -z with `up` as +y.
+    pub fn view(&self) -> DMat4 {
+        DMat4::look_to_rh(self.position.as_dvec3(), self.direction.as_dvec3(), self.up.as_dvec3())
+    }
+
+    /// The frustum for a `width` x `height` image of square pixels: the
+    /// film's height sets t - b; r - l follows the image's aspect, so that
+    /// (r - l) : (t - b) = w : h (slide 24). A square film in a square image
+    /// is the film exactly.
+    pub fn frustum(&self, width: u32, height: u32) -> Frustum {
+        let t = self.near * self.film_height / (2.0 * self.focal_length);
+        let r = t * width as f64 / height as f64;
+        Frustum { l: -r, r, b: -t, t, n: self.near, f: self.far }
+    }
+
+    pub fn projection(&self, width: u32, height: u32) -> Projection {
+        Projection::Perspective(self.frustum(width, height))
+    }
+
+    /// World to Vulkan clip space, for shaders.
+    pub fn view_proj(&self, width: u32, height: u32) -> Mat4 {
+        (self.projection(width, height).vulkan() * self.view()).as_mat4()
+    }
+}
+
+/// Homogeneous divide.
+pub fn project(m: &DMat4, p: DVec3) -> DVec3 {
+    let h: DVec4 = *m * p.extend(1.0);
+    h.truncate() / h.w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FRUSTA: [Frustum; 3] = [
+        Frustum { l: -0.5, r: 0.5, b: -0.5, t: 0.5, n: 1.0, f: 10.0 },
+        Frustum { l: -0.2, r: 0.7, b: -0.1, t: 0.4, n: 0.3, f: 50.0 },
+        Frustum { l: -3.0, r: 1.0, b: -2.0, t: 2.5, n: 2.0, f: 4.0 },
+    ];
+
+    fn close(a: DVec3, b: DVec3) -> bool {
+        (a - b).abs().max_element() < 1e-9
+    }
+
+    fn identity_error(m: DMat4) -> f64 {
+        (m - DMat4::IDENTITY).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn perspective_frustum_corners_go_to_the_corners_of_vulkan_clip_space() {
+        for fr in FRUSTA {
+            let m = Projection::Perspective(fr).vulkan();
+            let k = fr.f / fr.n;
+            // Vulkan NDC: x right, y down, z in [0, 1].
+            let cases = [
+                (DVec3::new(fr.l, fr.b, -fr.n), DVec3::new(-1.0, 1.0, 0.0)),
+                (DVec3::new(fr.r, fr.t, -fr.n), DVec3::new(1.0, -1.0, 0.0)),
+                (DVec3::new(fr.l, fr.t, -fr.n), DVec3::new(-1.0, -1.0, 0.0)),
+                (DVec3::new(fr.r * k, fr.b * k, -fr.f), DVec3::new(1.0, 1.0, 1.0)),
+                (DVec3::new(fr.l * k, fr.t * k, -fr.f), DVec3::new(-1.0, -1.0, 1.0)),
+            ];
+            for (eye, ndc) in cases {
+                assert!(close(project(&m, eye), ndc), "{fr:?}: {eye} -> {} not {ndc}", project(&m, eye));
+            }
+            // And the lecture's own OpenGL test vectors (DIGEST section 7).
+            let gl = fr.perspective_gl();
+            assert!(close(project(&gl, DVec3::new(fr.l, fr.b, -fr.n)), DVec3::new(-1.0, -1.0, -1.0)));
+            assert!(close(project(&gl, DVec3::new(fr.r * k, fr.t * k, -fr.f)), DVec3::ONE));
+        }
+    }
+
+    #[test]
+    fn perspective_times_its_inverse_is_the_identity() {
+        for fr in FRUSTA {
+            assert!(identity_error(fr.perspective_gl() * fr.perspective_gl_inverse()) < 1e-12);
+            assert!(identity_error(fr.perspective_gl_inverse() * fr.perspective_gl()) < 1e-12);
+            // The closed form agrees with a numerical inverse.
+            let numeric = fr.perspective_gl().inverse();
+            let diff = (numeric - fr.perspective_gl_inverse()).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
+            assert!(diff < 1e-9);
+        }
+    }
+
+    #[test]
+    fn orthographic_box_corners_go_to_the_corners_of_vulkan_clip_space() {
+        for fr in FRUSTA {
+            let m = Projection::Orthographic(fr).vulkan();
+            let cases = [
+                (DVec3::new(fr.l, fr.b, -fr.n), DVec3::new(-1.0, 1.0, 0.0)),
+                (DVec3::new(fr.r, fr.t, -fr.f), DVec3::new(1.0, -1.0, 1.0)),
+                (DVec3::new(fr.l, fr.t, -fr.f), DVec3::new(-1.0, -1.0, 1.0)),
+                (DVec3::new(fr.r, fr.b, -fr.n), DVec3::new(1.0, 1.0, 0.0)),
+            ];
+            for (eye, ndc) in cases {
+                assert!(close(project(&m, eye), ndc), "{fr:?}: {eye} -> {}", project(&m, eye));
+            }
+            assert!(identity_error(fr.orthographic_gl() * fr.orthographic_gl_inverse()) < 1e-12);
+            assert!(identity_error(fr.orthographic_gl_inverse() * fr.orthographic_gl()) < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_image_aspect_sets_the_frustum_aspect() {
+        let cam = super::super::cornell::cornell_box().camera;
+        let f = cam.frustum(640, 320);
+        assert!(((f.r - f.l) / (f.t - f.b) - 2.0).abs() < 1e-12);
+        let sq = cam.frustum(512, 512);
+        // 25 mm film at 35 mm focal length: t / n = 12.5 / 35.
+        assert!((sq.t / sq.n - 12.5 / 35.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_view_matrix_puts_the_camera_at_the_origin_looking_down_minus_z() {
+        let cam = super::super::cornell::cornell_box().camera;
+        let v = cam.view();
+        assert!(close(project(&v, cam.position.as_dvec3()), DVec3::ZERO));
+        let ahead = cam.position.as_dvec3() + cam.direction.as_dvec3();
+        assert!(close(project(&v, ahead), DVec3::new(0.0, 0.0, -1.0)));
+    }
+}

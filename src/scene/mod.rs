@@ -1,0 +1,90 @@
+//! The scene model (lecture sections 2, 5, 7, 8): meshes, materials, point
+//! lights and the camera with its projections. Knows nothing of Vulkan.
+//!
+//! Units are metres, the world is right-handed with y up, and front faces are
+//! counter-clockwise seen from outside (DESIGN.md, Conventions).
+
+pub mod camera;
+pub mod cornell;
+
+pub use camera::{Camera, Frustum, Projection};
+use glam::Vec3;
+
+/// A triangle list: three consecutive vertices per triangle, counter-clockwise
+/// seen from the side the normals point to.
+#[derive(Debug, Clone, Default)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.positions.len() / 3
+    }
+
+    /// Append a planar quad `a b c d` (in order around it) as two triangles
+    /// with the flat normal, oriented so the normal points towards `toward`
+    /// (a point on its front side).
+    pub fn push_quad(&mut self, quad: [Vec3; 4], toward: Vec3) {
+        let [a, b, c, d] = quad;
+        let mut n = (c - a).cross(d - b).normalize();
+        let (b, d) = if n.dot(toward - a) < 0.0 {
+            n = -n;
+            (d, b)
+        } else {
+            (b, d)
+        };
+        self.positions.extend_from_slice(&[a, b, c, a, c, d]);
+        self.normals.extend_from_slice(&[n; 6]);
+    }
+}
+
+/// A Lambertian material with optional emission.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Reflectance, linear RGB in [0, 1].
+    pub albedo: Vec3,
+    /// Emitted radiance, linear RGB.
+    pub emission: Vec3,
+}
+
+#[derive(Debug, Clone)]
+pub struct Object {
+    pub name: String,
+    pub mesh: Mesh,
+    pub material: Material,
+}
+
+/// A point light. With `lobe_axis`, its intensity falls off as the cosine to
+/// that axis (one patch of a Lambertian area light); without, it is
+/// isotropic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLight {
+    pub position: Vec3,
+    /// Radiant intensity along the axis (W/sr), RGB.
+    pub intensity: Vec3,
+    pub lobe_axis: Option<Vec3>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub name: String,
+    pub objects: Vec<Object>,
+    pub lights: Vec<PointLight>,
+    /// Ambient radiance: every surface reflects albedo times this.
+    pub ambient: Vec3,
+    pub camera: Camera,
+}
+
+impl Scene {
+    /// A built-in scene by name.
+    pub fn builtin(name: &str) -> Option<Scene> {
+        match name {
+            "cornell" => Some(cornell::cornell_box()),
+            _ => None,
+        }
+    }
+
+    pub const BUILTIN: &'static [&'static str] = &["cornell"];
+}
