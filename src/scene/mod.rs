@@ -23,20 +23,19 @@ impl Mesh {
         self.positions.len() / 3
     }
 
-    /// Append a planar quad `a b c d` (in order around it) as two triangles
-    /// with the flat normal, oriented so the normal points towards `toward`
-    /// (a point on its front side).
+    /// Append a quad `a b c d` (in order around it) as the triangles
+    /// (a, b, c) and (a, c, d), oriented so they face `toward` (a point on
+    /// the quad's front side). Measured quads need not be planar, so each
+    /// triangle gets its own flat normal.
     pub fn push_quad(&mut self, quad: [Vec3; 4], toward: Vec3) {
         let [a, b, c, d] = quad;
-        let mut n = (c - a).cross(d - b).normalize();
-        let (b, d) = if n.dot(toward - a) < 0.0 {
-            n = -n;
-            (d, b)
-        } else {
-            (b, d)
-        };
-        self.positions.extend_from_slice(&[a, b, c, a, c, d]);
-        self.normals.extend_from_slice(&[n; 6]);
+        let facing = (c - a).cross(d - b).dot(toward - a) >= 0.0;
+        let (b, d) = if facing { (b, d) } else { (d, b) };
+        for t in [[a, b, c], [a, c, d]] {
+            let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
+            self.positions.extend_from_slice(&t);
+            self.normals.extend_from_slice(&[n; 3]);
+        }
     }
 }
 

@@ -198,8 +198,10 @@ pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
 pub struct Image {
     ctx: Arc<Context>,
     pub raw: vk::Image,
+    /// Null when the usage allows no view (a transfer-only image).
     pub view: vk::ImageView,
     pub desc: ImageDesc,
+    pub usage: vk::ImageUsageFlags,
     pub name: String,
     memory: Option<Memory>,
 }
@@ -229,17 +231,33 @@ impl Image {
             .initial_layout(vk::ImageLayout::UNDEFINED);
         let raw = unsafe { ctx.device.create_image(&info, None) }.map_err(Error::vk("vkCreateImage"))?;
         ctx.name(raw, name);
-        Ok(Image { ctx: ctx.clone(), raw, view: vk::ImageView::null(), desc: desc.clone(), name: name.into(), memory: None })
+        Ok(Image {
+            ctx: ctx.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            desc: desc.clone(),
+            usage,
+            name: name.into(),
+            memory: None,
+        })
     }
 
     pub fn requirements(&self) -> vk::MemoryRequirements {
         unsafe { self.ctx.device.get_image_memory_requirements(self.raw) }
     }
 
-    /// Bind to memory and create the image's view.
+    /// Bind to memory and create the image's view (when its usage allows one).
     pub fn bind(&mut self, memory: &Memory) -> Result<(), Error> {
         let (mem, offset) = memory.binding();
         unsafe { self.ctx.device.bind_image_memory(self.raw, mem, offset) }.map_err(Error::vk("vkBindImageMemory"))?;
+        let viewable = vk::ImageUsageFlags::SAMPLED
+            | vk::ImageUsageFlags::STORAGE
+            | vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+            | vk::ImageUsageFlags::INPUT_ATTACHMENT;
+        if !self.usage.intersects(viewable) {
+            return Ok(());
+        }
         let info = vk::ImageViewCreateInfo::default()
             .image(self.raw)
             .view_type(vk::ImageViewType::TYPE_2D)

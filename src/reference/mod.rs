@@ -1,0 +1,6 @@
+//! CPU oracles the tests trust. They share data with the renderer (the
+//! scene) but no code path: rays come from the pinhole model, not from the
+//! projection matrices; shading and colour are re-implemented in f64.
+
+pub mod color;
+pub mod raycast;

@@ -1,0 +1,78 @@
+//! The frame graph on the GPU: two transients whose lifetimes do not
+//! overlap share one memory block, and both still give the right result,
+//! with zero validation messages (synchronization validation included).
+
+mod common;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use umbra::graph::{Access, FrameGraph};
+use umbra::vk::{Buffer, ImageDesc};
+
+const W: u32 = 64;
+const H: u32 = 32;
+
+fn clear_then_copy<'a>(
+    graph: &mut FrameGraph<'a>,
+    name: &str,
+    color: [f32; 4],
+    out: umbra::graph::BufferHandle,
+) -> umbra::graph::ImageHandle {
+    let image = graph.add_pass(&format!("clear {name}"), |p| {
+        let image = p.create_image(name, ImageDesc::new(W, H, vk::Format::R8G8B8A8_UNORM));
+        p.write(image, Access::TransferDst);
+        p.transfer(move |cmd, res| unsafe {
+            let range = umbra::vk::memory::subresource_range(vk::ImageAspectFlags::COLOR);
+            res.device().cmd_clear_color_image(
+                cmd,
+                res.image(image),
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &vk::ClearColorValue { float32: color },
+                &[range],
+            );
+        });
+        image
+    });
+    graph.add_pass(&format!("copy {name}"), |p| {
+        p.read(image, Access::TransferSrc);
+        p.write(out, Access::TransferDst);
+        p.transfer(move |cmd, res| unsafe {
+            let region = vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1))
+                .image_extent(vk::Extent3D { width: W, height: H, depth: 1 });
+            res.device().cmd_copy_image_to_buffer(
+                cmd,
+                res.image(image),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                res.buffer(out),
+                &[region],
+            );
+        });
+    });
+    image
+}
+
+#[test]
+fn two_aliased_transients_give_the_right_results() {
+    common::with_gpu(|ctx| {
+        let size = (W * H * 4) as u64;
+        let new = |name| Buffer::new(ctx, name, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).unwrap();
+        let (mut first, mut second) = (new("first out"), new("second out"));
+        let timings = {
+            let mut graph = FrameGraph::new();
+            let out1 = graph.import_buffer(&first, None, Some(Access::HostRead));
+            let out2 = graph.import_buffer(&second, None, Some(Access::HostRead));
+            let a = clear_then_copy(&mut graph, "red", [1.0, 0.0, 0.0, 1.0], out1);
+            let b = clear_then_copy(&mut graph, "blue", [0.0, 0.0, 1.0, 1.0], out2);
+            let compiled = graph.compile_for(ctx).unwrap();
+            assert_eq!(compiled.slot_of[a.0 .0], compiled.slot_of[b.0 .0], "the two images should alias");
+            assert_eq!(compiled.slots.len(), 1);
+            graph.execute(ctx).unwrap()
+        };
+        assert_eq!((timings.memory_blocks, timings.transients), (1, 2));
+        let red = first.read().unwrap();
+        let blue = second.read().unwrap();
+        assert!(red.chunks(4).all(|p| p == [255, 0, 0, 255]), "first: {:?}", &red[..8]);
+        assert!(blue.chunks(4).all(|p| p == [0, 0, 255, 255]), "second: {:?}", &blue[..8]);
+    });
+}
