@@ -179,8 +179,9 @@ fn reflect(rel: &str, words: &[u32], stage: &str) -> Result<String, String> {
     if stage == "Vertex" {
         for arg in &entry.function.arguments {
             if let Some(naga::Binding::Location { location, .. }) = arg.binding {
-                let format = vertex_format(&module.types[arg.ty].inner)
-                    .ok_or_else(|| format!("shaders/{rel}: vertex input at location {location} has an unsupported type"))?;
+                let format = vertex_format(&module.types[arg.ty].inner).ok_or_else(|| {
+                    format!("shaders/{rel}: vertex input at location {location} has an unsupported type")
+                })?;
                 inputs.push((location, format, arg.name.clone().unwrap_or_default()));
             }
         }

@@ -38,7 +38,9 @@ fn clear_then_copy<'a>(
         p.write(out, Access::TransferDst);
         p.transfer(move |cmd, res| unsafe {
             let region = vk::BufferImageCopy::default()
-                .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1))
+                .image_subresource(
+                    vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
+                )
                 .image_extent(vk::Extent3D { width: W, height: H, depth: 1 });
             res.device().cmd_copy_image_to_buffer(
                 cmd,
@@ -56,7 +58,8 @@ fn clear_then_copy<'a>(
 fn two_aliased_transients_give_the_right_results() {
     common::with_gpu(|ctx| {
         let size = (W * H * 4) as u64;
-        let new = |name| Buffer::new(ctx, name, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).unwrap();
+        let new =
+            |name| Buffer::new(ctx, name, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).unwrap();
         let (mut first, mut second) = (new("first out"), new("second out"));
         let timings = {
             let mut graph = FrameGraph::new();

@@ -41,7 +41,10 @@ fn the_golden_image_is_the_cpu_reference() {
     let (w, h, golden) = common::read_png(&path);
     assert_eq!((w, h), (o.width, o.height));
     let max = golden.iter().zip(&reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
-    assert!(max <= 1, "tests/golden/cornell.png is not the reference's image (max difference {max} levels): rebless it");
+    assert!(
+        max <= 1,
+        "tests/golden/cornell.png is not the reference's image (max difference {max} levels): rebless it"
+    );
 }
 
 fn render(options: &RenderOptions) -> umbra::render::Frame {
@@ -93,7 +96,8 @@ fn hdr_radiance_matches_the_reference_away_from_silhouettes() {
     for y in 1..h - 1 {
         for x in 1..w - 1 {
             let i = y * w + x;
-            let same_neighbourhood = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
+            let same_neighbourhood =
+                [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
             if reference.object[i].is_none() || !same_neighbourhood {
                 continue;
             }

@@ -138,24 +138,12 @@ impl Access {
                 U::empty(),
                 B::UNIFORM_BUFFER,
             ),
-            Access::StorageReadCompute => (
-                S::COMPUTE_SHADER,
-                A::SHADER_STORAGE_READ,
-                L::GENERAL,
-                true,
-                false,
-                U::STORAGE,
-                B::STORAGE_BUFFER,
-            ),
-            Access::StorageWriteCompute => (
-                S::COMPUTE_SHADER,
-                A::SHADER_STORAGE_WRITE,
-                L::GENERAL,
-                false,
-                true,
-                U::STORAGE,
-                B::STORAGE_BUFFER,
-            ),
+            Access::StorageReadCompute => {
+                (S::COMPUTE_SHADER, A::SHADER_STORAGE_READ, L::GENERAL, true, false, U::STORAGE, B::STORAGE_BUFFER)
+            }
+            Access::StorageWriteCompute => {
+                (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE, L::GENERAL, false, true, U::STORAGE, B::STORAGE_BUFFER)
+            }
             Access::StorageReadWriteCompute => (
                 S::COMPUTE_SHADER,
                 A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
@@ -177,15 +165,9 @@ impl Access {
             Access::IndexRead => {
                 (S::INDEX_INPUT, A::INDEX_READ, L::UNDEFINED, true, false, U::empty(), B::INDEX_BUFFER)
             }
-            Access::IndirectRead => (
-                S::DRAW_INDIRECT,
-                A::INDIRECT_COMMAND_READ,
-                L::UNDEFINED,
-                true,
-                false,
-                U::empty(),
-                B::INDIRECT_BUFFER,
-            ),
+            Access::IndirectRead => {
+                (S::DRAW_INDIRECT, A::INDIRECT_COMMAND_READ, L::UNDEFINED, true, false, U::empty(), B::INDIRECT_BUFFER)
+            }
             Access::TransferSrc => (
                 S::ALL_TRANSFER,
                 A::TRANSFER_READ,

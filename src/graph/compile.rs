@@ -83,7 +83,9 @@ pub struct Compiled {
 pub enum CompileError {
     #[error("pass `{pass}` reads `{resource}`, which no pass writes and which was not imported with contents")]
     Hazard { pass: String, resource: String },
-    #[error("pass `{pass}` declares `{resource}` more than once; declare one access (a read-write kind if it does both)")]
+    #[error(
+        "pass `{pass}` declares `{resource}` more than once; declare one access (a read-write kind if it does both)"
+    )]
     DoubleAccess { pass: String, resource: String },
     #[error("pass `{pass}` uses {access:?} on `{resource}`, which is not {expected}")]
     WrongKind { pass: String, resource: String, access: Access, expected: &'static str },
@@ -129,9 +131,18 @@ fn check_accesses(resources: &[ResourceDecl], passes: &[PassDecl]) -> Result<(),
             if !seen.insert(r) {
                 return Err(CompileError::DoubleAccess { pass: p.name.clone(), resource: decl.name.clone() });
             }
-            let wrong = if decl.is_image() { is_buffer_only(a).then_some("a buffer") } else { is_image_only(a).then_some("an image") };
+            let wrong = if decl.is_image() {
+                is_buffer_only(a).then_some("a buffer")
+            } else {
+                is_image_only(a).then_some("an image")
+            };
             if let Some(expected) = wrong {
-                return Err(CompileError::WrongKind { pass: p.name.clone(), resource: decl.name.clone(), access: a, expected });
+                return Err(CompileError::WrongKind {
+                    pass: p.name.clone(),
+                    resource: decl.name.clone(),
+                    access: a,
+                    expected,
+                });
             }
             if matches!(a, Access::HostRead | Access::HostWrite) {
                 return Err(CompileError::WrongKind {
@@ -205,8 +216,7 @@ fn alive(resources: &[ResourceDecl], passes: &[PassDecl], e: &Edges) -> Vec<bool
 
 fn order(passes: &[PassDecl], e: &Edges, alive: &[bool]) -> Result<Vec<usize>, CompileError> {
     let n = passes.len();
-    let mut remaining: Vec<usize> =
-        (0..n).map(|p| e.deps[p].iter().filter(|&&d| alive[d]).count()).collect();
+    let mut remaining: Vec<usize> = (0..n).map(|p| e.deps[p].iter().filter(|&&d| alive[d]).count()).collect();
     let mut ready: BTreeSet<usize> = (0..n).filter(|&p| alive[p] && remaining[p] == 0).collect();
     let mut out = Vec::new();
     while let Some(p) = ready.pop_first() {
@@ -220,7 +230,8 @@ fn order(passes: &[PassDecl], e: &Edges, alive: &[bool]) -> Result<Vec<usize>, C
     }
     let expected = alive.iter().filter(|&&a| a).count();
     if out.len() != expected {
-        let stuck: Vec<_> = (0..n).filter(|&p| alive[p] && !out.contains(&p)).map(|p| passes[p].name.as_str()).collect();
+        let stuck: Vec<_> =
+            (0..n).filter(|&p| alive[p] && !out.contains(&p)).map(|p| passes[p].name.as_str()).collect();
         return Err(CompileError::Cycle(stuck.join(", ")));
     }
     Ok(out)
@@ -327,8 +338,7 @@ impl State {
             };
             return needed.then_some(b);
         }
-        let covered =
-            self.visible_stage.contains(info.stage) && self.visible_access.contains(info.access);
+        let covered = self.visible_stage.contains(info.stage) && self.visible_access.contains(info.access);
         let b = (self.write.is_some() && !covered).then(|| barrier(write_stage, write_access));
         if b.is_some() {
             self.visible_stage |= info.stage;
@@ -463,13 +473,20 @@ mod tests {
             ResourceId(self.resources.len() - 1)
         }
         fn buffer(&mut self, name: &str, size: u64) -> ResourceId {
-            self.resources.push(ResourceDecl { name: name.into(), kind: ResourceKind::Buffer { size }, imported: None });
+            self.resources.push(ResourceDecl {
+                name: name.into(),
+                kind: ResourceKind::Buffer { size },
+                imported: None,
+            });
             ResourceId(self.resources.len() - 1)
         }
         fn output_buffer(&mut self, name: &str) -> ResourceId {
             let r = self.buffer(name, 256);
-            self.resources[r.0].imported =
-                Some(Imported { initial: None, final_access: Some(Access::HostRead), raw: RawResource::Buffer(vk::Buffer::null()) });
+            self.resources[r.0].imported = Some(Imported {
+                initial: None,
+                final_access: Some(Access::HostRead),
+                raw: RawResource::Buffer(vk::Buffer::null()),
+            });
             r
         }
         fn output_image(&mut self, name: &str, initial: Option<Access>) -> ResourceId {

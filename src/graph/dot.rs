@@ -8,7 +8,12 @@ use super::{PassDecl, ResourceDecl};
 use std::fmt::Write;
 
 fn short<T: std::fmt::Debug>(flags: T) -> String {
-    format!("{flags:?}").replace(" | ", "|")
+    let s = format!("{flags:?}").replace(" | ", "|");
+    if s.is_empty() {
+        "NONE".into()
+    } else {
+        s
+    }
 }
 
 fn escape(s: &str) -> String {
@@ -32,7 +37,8 @@ pub fn to_dot(resources: &[ResourceDecl], passes: &[PassDecl], compiled: &Compil
         writeln!(out, "  p{p} [shape=box, style=bold, label=\"{}. {}\"];", pos + 1, escape(&passes[p].name)).unwrap();
     }
     for &p in &compiled.culled {
-        writeln!(out, "  p{p} [shape=box, style=dashed, color=gray, label=\"{} (culled)\"];", escape(&passes[p].name)).unwrap();
+        writeln!(out, "  p{p} [shape=box, style=dashed, color=gray, label=\"{} (culled)\"];", escape(&passes[p].name))
+            .unwrap();
     }
     for (i, r) in resources.iter().enumerate() {
         let mut label = escape(&r.name);
@@ -49,7 +55,11 @@ pub fn to_dot(resources: &[ResourceDecl], passes: &[PassDecl], compiled: &Compil
             if let Some(b) = pos.and_then(|pos| compiled.barriers[pos].iter().find(|b| b.resource == r)) {
                 label.push_str(&barrier_label(b));
             }
-            let (from, to) = if access.info().writes { (format!("p{p}"), format!("r{}", r.0)) } else { (format!("r{}", r.0), format!("p{p}")) };
+            let (from, to) = if access.info().writes {
+                (format!("p{p}"), format!("r{}", r.0))
+            } else {
+                (format!("r{}", r.0), format!("p{p}"))
+            };
             let style = if pos.is_none() { ", style=dashed, color=gray" } else { "" };
             writeln!(out, "  {from} -> {to} [label=\"{label}\"{style}];").unwrap();
         }

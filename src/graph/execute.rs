@@ -152,7 +152,12 @@ impl<'a> FrameGraph<'a> {
         self.compile_on(ctx).map(|(c, _)| c)
     }
 
-    fn allocate(&self, ctx: &Arc<Context>, compiled: &Compiled, mut objects: Vec<Option<Transient>>) -> Result<Transients, Error> {
+    fn allocate(
+        &self,
+        ctx: &Arc<Context>,
+        compiled: &Compiled,
+        mut objects: Vec<Option<Transient>>,
+    ) -> Result<Transients, Error> {
         let mut memory = Vec::with_capacity(compiled.slots.len());
         for (i, slot) in compiled.slots.iter().enumerate() {
             let names: Vec<&str> = slot.members.iter().map(|m| self.resources[m.0].name.as_str()).collect();
@@ -161,7 +166,13 @@ impl<'a> FrameGraph<'a> {
                 alignment: slot.needs.alignment,
                 memory_type_bits: slot.needs.type_bits,
             };
-            let m = Memory::new(ctx, &format!("transient slot {i}: {}", names.join(" + ")), req, MemoryLocation::GpuOnly, slot.linear)?;
+            let m = Memory::new(
+                ctx,
+                &format!("transient slot {i}: {}", names.join(" + ")),
+                req,
+                MemoryLocation::GpuOnly,
+                slot.linear,
+            )?;
             for r in &slot.members {
                 match objects[r.0].as_mut() {
                     Some(Transient::Image(img)) => img.bind(&m)?,
@@ -319,7 +330,9 @@ fn begin_rendering(
         };
         let access = pass.accesses.iter().find(|(r, _)| *r == at.resource).map(|(_, a)| *a).expect("declared");
         let (load_op, clear) = match at.load {
-            Load::Clear(c) => (vk::AttachmentLoadOp::CLEAR, vk::ClearValue { color: vk::ClearColorValue { float32: c } }),
+            Load::Clear(c) => {
+                (vk::AttachmentLoadOp::CLEAR, vk::ClearValue { color: vk::ClearColorValue { float32: c } })
+            }
             Load::ClearDepth(d) => (
                 vk::AttachmentLoadOp::CLEAR,
                 vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: d, stencil: 0 } },

@@ -117,7 +117,8 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let hit = trace(scene, o, d).filter(|h| h.t * d.dot(scene.camera.direction.as_dvec3().normalize()) < scene.camera.far);
+            let hit = trace(scene, o, d)
+                .filter(|h| h.t * d.dot(scene.camera.direction.as_dvec3().normalize()) < scene.camera.far);
             radiance.push(hit.map_or(DVec3::ZERO, |h| shade(scene, &h)));
             object.push(hit.map(|h| h.object));
         }
@@ -144,7 +145,12 @@ mod tests {
         let mut mesh = Mesh::default();
         let s = 10.0;
         mesh.push_quad(
-            [glam::Vec3::new(-s, 0.0, -s), glam::Vec3::new(s, 0.0, -s), glam::Vec3::new(s, 0.0, s), glam::Vec3::new(-s, 0.0, s)],
+            [
+                glam::Vec3::new(-s, 0.0, -s),
+                glam::Vec3::new(s, 0.0, -s),
+                glam::Vec3::new(s, 0.0, s),
+                glam::Vec3::new(-s, 0.0, s),
+            ],
             glam::Vec3::Y,
         );
         let mut scene = crate::scene::cornell::cornell_box();
@@ -154,7 +160,8 @@ mod tests {
             material: Material { albedo: glam::Vec3::splat(0.5), emission: glam::Vec3::ZERO },
         }];
         scene.ambient = glam::Vec3::ZERO;
-        scene.lights = vec![PointLight { position: glam::Vec3::new(0.0, 2.0, 0.0), intensity: glam::Vec3::ONE, lobe_axis: None }];
+        scene.lights =
+            vec![PointLight { position: glam::Vec3::new(0.0, 2.0, 0.0), intensity: glam::Vec3::ONE, lobe_axis: None }];
         let hit = trace(&scene, DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
         assert!((shade(&scene, &hit).x - 0.5 / PI / 4.0).abs() < 1e-12);

@@ -43,7 +43,11 @@ pub struct Forward {
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
 fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     if scene.lights.len() > MAX_POINT_LIGHTS {
-        return Err(Error::TooManyLights { scene: scene.name.clone(), count: scene.lights.len(), max: MAX_POINT_LIGHTS });
+        return Err(Error::TooManyLights {
+            scene: scene.name.clone(),
+            count: scene.lights.len(),
+            max: MAX_POINT_LIGHTS,
+        });
     }
     let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_POINT_LIGHTS * LIGHT_STRIDE) / 4];
     words[..3].copy_from_slice(&scene.ambient.to_array());
@@ -55,9 +59,18 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
             None => (glam::Vec3::ZERO, 0.0),
         };
         let light = [
-            l.position.x, l.position.y, l.position.z, 1.0, //
-            l.intensity.x, l.intensity.y, l.intensity.z, 0.0, //
-            axis.x, axis.y, axis.z, lobe,
+            l.position.x,
+            l.position.y,
+            l.position.z,
+            1.0, //
+            l.intensity.x,
+            l.intensity.y,
+            l.intensity.z,
+            0.0, //
+            axis.x,
+            axis.y,
+            axis.z,
+            lobe,
         ];
         let at = LIGHTS_HEADER + i * LIGHT_STRIDE;
         bytes[at..at + LIGHT_STRIDE].copy_from_slice(&bytes_of_f32(&light));
@@ -76,7 +89,12 @@ impl Forward {
         for o in &scene.objects {
             let count = o.mesh.positions.len() as u32;
             let m = o.material;
-            draws.push(Draw { first, count, albedo: m.albedo.extend(1.0).to_array(), emission: m.emission.extend(1.0).to_array() });
+            draws.push(Draw {
+                first,
+                count,
+                albedo: m.albedo.extend(1.0).to_array(),
+                emission: m.emission.extend(1.0).to_array(),
+            });
             first += count;
         }
         let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;

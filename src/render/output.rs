@@ -49,7 +49,8 @@ pub fn write(frame: &Frame, path: &Path) -> Result<(), Error> {
         )
         .map_err(|e| fail(path, e)),
         OutputKind::Exr => {
-            let hdr = frame.hdr.as_ref().ok_or_else(|| fail(path, "the frame was rendered without its HDR radiance"))?;
+            let hdr =
+                frame.hdr.as_ref().ok_or_else(|| fail(path, "the frame was rendered without its HDR radiance"))?;
             let w = frame.width as usize;
             exr::prelude::write_rgb_file(&tmp, w, frame.height as usize, |x, y| {
                 let i = 4 * (y * w + x);

@@ -207,7 +207,8 @@ mod tests {
             assert!(identity_error(fr.perspective_gl_inverse() * fr.perspective_gl()) < 1e-12);
             // The closed form agrees with a numerical inverse.
             let numeric = fr.perspective_gl().inverse();
-            let diff = (numeric - fr.perspective_gl_inverse()).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let diff =
+                (numeric - fr.perspective_gl_inverse()).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
             assert!(diff < 1e-9);
         }
     }

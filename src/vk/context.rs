@@ -28,10 +28,7 @@ pub struct ContextOptions {
 impl ContextOptions {
     /// Validation as the environment asks: on when `UMBRA_VALIDATION=1`.
     pub fn from_env() -> Self {
-        ContextOptions {
-            validation: std::env::var("UMBRA_VALIDATION").is_ok_and(|v| v == "1"),
-            device: None,
-        }
+        ContextOptions { validation: std::env::var("UMBRA_VALIDATION").is_ok_and(|v| v == "1"), device: None }
     }
 }
 
@@ -171,8 +168,8 @@ fn create_instance(
     }
     let mut layers = Vec::new();
     if validation {
-        let layer_props =
-            unsafe { entry.enumerate_instance_layer_properties() }.map_err(Error::vk("vkEnumerateInstanceLayerProperties"))?;
+        let layer_props = unsafe { entry.enumerate_instance_layer_properties() }
+            .map_err(Error::vk("vkEnumerateInstanceLayerProperties"))?;
         if !layer_props.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER)) {
             return Err(Error::NoValidationLayer);
         }
@@ -252,13 +249,12 @@ impl Context {
             })? as u32;
 
         let priorities = [1.0];
-        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let queue_info =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let mut f12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
         let mut f13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
-        let device_info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_info)
-            .push_next(&mut f12)
-            .push_next(&mut f13);
+        let device_info =
+            vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut f12).push_next(&mut f13);
         let device = unsafe { instance.create_device(physical, &device_info, None) }
             .map_err(|e| fail(Error::Vk { call: "vkCreateDevice", result: e }))?;
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
@@ -281,15 +277,16 @@ impl Context {
         };
         let mut type_info =
             vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
-        let timeline =
-            match unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut type_info), None) } {
-                Ok(s) => s,
-                Err(e) => {
-                    drop(allocator);
-                    unsafe { device.destroy_device(None) };
-                    return Err(fail(Error::Vk { call: "vkCreateSemaphore", result: e }));
-                }
-            };
+        let timeline = match unsafe {
+            device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut type_info), None)
+        } {
+            Ok(s) => s,
+            Err(e) => {
+                drop(allocator);
+                unsafe { device.destroy_device(None) };
+                return Err(fail(Error::Vk { call: "vkCreateSemaphore", result: e }));
+            }
+        };
 
         let ctx = Context {
             entry,
@@ -346,8 +343,7 @@ impl Context {
             .semaphore(self.timeline)
             .value(value)
             .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
-        let cmds: Vec<_> =
-            commands.iter().map(|&c| vk::CommandBufferSubmitInfo::default().command_buffer(c)).collect();
+        let cmds: Vec<_> = commands.iter().map(|&c| vk::CommandBufferSubmitInfo::default().command_buffer(c)).collect();
         let submit = vk::SubmitInfo2::default()
             .wait_semaphore_infos(&waits)
             .command_buffer_infos(&cmds)

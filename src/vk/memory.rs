@@ -83,7 +83,8 @@ impl Buffer {
 
     /// A buffer without memory; bind it with [`Buffer::bind`].
     pub fn unbound(ctx: &Arc<Context>, name: &str, size: u64, usage: vk::BufferUsageFlags) -> Result<Buffer, Error> {
-        let info = vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let info =
+            vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         let raw = unsafe { ctx.device.create_buffer(&info, None) }.map_err(Error::vk("vkCreateBuffer"))?;
         ctx.name(raw, name);
         Ok(Buffer { ctx: ctx.clone(), raw, size, name: name.to_string(), memory: None })
@@ -99,8 +100,19 @@ impl Buffer {
     }
 
     /// A device-local buffer filled from `data` through a staging buffer.
-    pub fn with_data(ctx: &Arc<Context>, name: &str, usage: vk::BufferUsageFlags, data: &[u8]) -> Result<Buffer, Error> {
-        let buffer = Buffer::new(ctx, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+    pub fn with_data(
+        ctx: &Arc<Context>,
+        name: &str,
+        usage: vk::BufferUsageFlags,
+        data: &[u8],
+    ) -> Result<Buffer, Error> {
+        let buffer = Buffer::new(
+            ctx,
+            name,
+            data.len() as u64,
+            usage | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
         let mut staging = Buffer::new(
             ctx,
             &format!("{name} (staging)"),
@@ -217,7 +229,12 @@ impl Image {
     }
 
     /// An image without memory or view; [`Image::bind`] gives it both.
-    pub fn unbound(ctx: &Arc<Context>, name: &str, desc: &ImageDesc, usage: vk::ImageUsageFlags) -> Result<Image, Error> {
+    pub fn unbound(
+        ctx: &Arc<Context>,
+        name: &str,
+        desc: &ImageDesc,
+        usage: vk::ImageUsageFlags,
+    ) -> Result<Image, Error> {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
@@ -263,7 +280,8 @@ impl Image {
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(self.desc.format)
             .subresource_range(subresource_range(self.desc.aspect()));
-        self.view = unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
+        self.view =
+            unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
         self.ctx.name(self.view, &format!("{} view", self.name));
         Ok(())
     }

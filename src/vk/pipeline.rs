@@ -102,7 +102,13 @@ impl PipelineLayout {
 
     /// Record push constants; `data` must be exactly the reflected size.
     pub fn push(&self, cmd: vk::CommandBuffer, data: &[u8]) {
-        assert_eq!(data.len() as u32, self.push_size, "push constants of {} must be {} bytes", self.name, self.push_size);
+        assert_eq!(
+            data.len() as u32,
+            self.push_size,
+            "push constants of {} must be {} bytes",
+            self.name,
+            self.push_size
+        );
         unsafe { self.ctx.device.cmd_push_constants(cmd, self.raw, self.push_stages, 0, data) };
     }
 }
@@ -186,7 +192,10 @@ impl Pipeline {
             .iter()
             .zip(&modules)
             .map(|(s, m)| {
-                vk::PipelineShaderStageCreateInfo::default().stage(s.reflection.stage.flags()).module(m.raw).name(c"main")
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(s.reflection.stage.flags())
+                    .module(m.raw)
+                    .name(c"main")
             })
             .collect();
         let inputs = desc.vertex.reflection.vertex_inputs;
@@ -201,12 +210,18 @@ impl Pipeline {
             .collect();
         let va: Vec<_> = inputs
             .iter()
-            .map(|i| vk::VertexInputAttributeDescription::default().location(i.location).binding(i.location).format(i.format.vk()))
+            .map(|i| {
+                vk::VertexInputAttributeDescription::default()
+                    .location(i.location)
+                    .binding(i.location)
+                    .format(i.format.vk())
+            })
             .collect();
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&vb)
             .vertex_attribute_descriptions(&va);
-        let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
@@ -255,8 +270,10 @@ impl Pipeline {
         }
         let layout = PipelineLayout::new(ctx, name, &[shader])?;
         let module = ShaderModule::new(ctx, shader)?;
-        let stage =
-            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module.raw)
+            .name(c"main");
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
         let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
@@ -270,7 +287,14 @@ impl Pipeline {
 
     pub fn bind_set(&self, cmd: vk::CommandBuffer, set: u32, descriptors: &DescriptorSet) {
         unsafe {
-            self.ctx.device.cmd_bind_descriptor_sets(cmd, self.bind_point, self.layout.raw, set, &[descriptors.raw], &[])
+            self.ctx.device.cmd_bind_descriptor_sets(
+                cmd,
+                self.bind_point,
+                self.layout.raw,
+                set,
+                &[descriptors.raw],
+                &[],
+            )
         };
     }
 }
@@ -310,7 +334,8 @@ impl DescriptorSet {
             .map(|b| vk::DescriptorPoolSize::default().ty(b.binding.kind.vk()).descriptor_count(b.binding.count))
             .collect();
         let info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
-        let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }.map_err(Error::vk("vkCreateDescriptorPool"))?;
+        let pool =
+            unsafe { ctx.device.create_descriptor_pool(&info, None) }.map_err(Error::vk("vkCreateDescriptorPool"))?;
         ctx.name(pool, name);
         let layouts = [set_layout];
         let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);

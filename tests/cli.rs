@@ -1,0 +1,119 @@
+//! The command line as a newcomer meets it: the default command, the EXR
+//! output, `umbra graph` through Graphviz, and bad input. Every run has
+//! `UMBRA_VALIDATION=1` and must end with a clean validation summary.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn workdir(name: &str) -> PathBuf {
+    let dir = common::output_dir().join(format!("cli-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn umbra(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(args)
+        .current_dir(dir)
+        .env("UMBRA_VALIDATION", "1")
+        .output()
+        .expect("umbra runs")
+}
+
+fn text(o: &Output) -> (String, String) {
+    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+fn assert_clean(o: &Output) {
+    let (out, err) = text(o);
+    assert!(o.status.success(), "umbra failed:\n{out}\n{err}");
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("validation:")).collect();
+    assert_eq!(lines, vec!["validation: 0 warnings, 0 errors"], "stderr:\n{err}");
+}
+
+#[test]
+fn the_default_command_writes_umbra_png_and_a_timing_table() {
+    let dir = workdir("default");
+    let o = umbra(&dir, &[]);
+    assert_clean(&o);
+    let (out, _) = text(&o);
+    assert!(out.contains("wrote umbra.png"), "{out}");
+    for pass in ["pass", "depth pre-pass", "forward lambert", "tonemap", "readback display", "total"] {
+        assert!(out.lines().any(|l| l.starts_with(pass)), "no `{pass}` row in:\n{out}");
+    }
+    let (w, h, _) = common::read_png(&dir.join("umbra.png"));
+    assert_eq!((w, h), (512, 512));
+}
+
+#[test]
+fn render_writes_a_linear_exr_of_the_asked_size() {
+    let dir = workdir("exr");
+    let o = umbra(&dir, &["render", "--out", "x.exr", "--size", "256x256"]);
+    assert_clean(&o);
+    let img = image::open(dir.join("x.exr")).expect("an EXR").to_rgba32f();
+    assert_eq!(img.dimensions(), (256, 256));
+    // Linear radiance, not tonemapped: the light quad's emission (17, 12, 4) is there.
+    let max_red = img.pixels().map(|p| p[0]).fold(0.0f32, f32::max);
+    assert!(max_red > 16.9 && max_red < 18.0, "brightest red {max_red}");
+}
+
+#[test]
+fn graph_writes_dot_that_graphviz_renders() {
+    let dir = workdir("graph");
+    let o = umbra(&dir, &["graph", "--dot", "g.dot"]);
+    assert_clean(&o);
+    let dot = std::fs::read_to_string(dir.join("g.dot")).unwrap();
+    for needle in ["depth pre-pass", "forward lambert", "tonemap", "DepthStencilRead", "SampledFragment", "barrier"] {
+        assert!(dot.contains(needle), "no `{needle}` in the DOT");
+    }
+    let svg = Command::new("dot")
+        .args(["-Tsvg", "g.dot", "-o", "g.svg"])
+        .current_dir(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("Graphviz `dot` is needed for this test ({e}): apt-get install graphviz"));
+    assert!(svg.status.success(), "dot rejected the file: {}", String::from_utf8_lossy(&svg.stderr));
+    assert!(std::fs::metadata(dir.join("g.svg")).unwrap().len() > 1000);
+}
+
+fn assert_refused(name: &str, args: &[&str], mentions: &[&str]) {
+    let dir = workdir(name);
+    let o = umbra(&dir, args);
+    let (out, err) = text(&o);
+    // 1: umbra's own error; 2: a usage error reported by the argument parser.
+    assert!(matches!(o.status.code(), Some(1 | 2)), "exit {:?}: {out}{err}", o.status.code());
+    for m in mentions {
+        assert!(err.contains(m), "the error should mention `{m}`:\n{err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert!(left.is_empty(), "bad input left files behind: {left:?}");
+}
+
+#[test]
+fn an_unknown_scene_is_refused_by_name() {
+    assert_refused("scene", &["render", "no-such-scene"], &["no-such-scene", "cornell"]);
+}
+
+#[test]
+fn a_malformed_size_is_refused() {
+    assert_refused("size", &["render", "--size", "512by512"], &["512by512", "WIDTHxHEIGHT"]);
+    assert_refused("size-zero", &["render", "--size", "0x64"], &["at least 1"]);
+}
+
+#[test]
+fn an_unknown_output_format_is_refused_before_rendering() {
+    assert_refused("format", &["render", "--out", "x.jpg"], &["x.jpg", ".png", ".exr"]);
+}
+
+#[test]
+fn an_unwritable_output_leaves_nothing_behind() {
+    let dir = workdir("unwritable");
+    let o = umbra(&dir, &["render", "--size", "16x16", "--out", "missing/dir/x.png"]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("missing/dir/x.png"), "{err}");
+    assert!(std::fs::read_dir(&dir).unwrap().next().is_none());
+}
