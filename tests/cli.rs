@@ -117,3 +117,29 @@ fn an_unwritable_output_leaves_nothing_behind() {
     assert!(err.contains("missing/dir/x.png"), "{err}");
     assert!(std::fs::read_dir(&dir).unwrap().next().is_none());
 }
+
+#[test]
+fn without_a_vulkan_driver_umbra_says_what_to_install() {
+    let dir = workdir("no-driver");
+    let o = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(["render", "--size", "16x16"])
+        .current_dir(&dir)
+        .env("VK_ICD_FILENAMES", dir.join("no-such-icd.json"))
+        .env("VK_DRIVER_FILES", dir.join("no-such-icd.json"))
+        .output()
+        .unwrap();
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("mesa-vulkan-drivers"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(std::fs::read_dir(&dir).unwrap().next().is_none());
+}
+
+#[test]
+fn device_chooses_by_name_and_refuses_an_unknown_one() {
+    let dir = workdir("device");
+    let o = umbra(&dir, &["render", "--size", "16x16", "--device", "LLVMPIPE"]);
+    assert_clean(&o);
+    assert!(text(&o).0.contains("llvmpipe"));
+    assert_refused("device-unknown", &["render", "--device", "no-such-gpu"], &["no-such-gpu", "llvmpipe"]);
+}

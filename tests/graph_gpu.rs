@@ -79,3 +79,63 @@ fn two_aliased_transients_give_the_right_results() {
         assert!(blue.chunks(4).all(|p| p == [0, 0, 255, 255]), "second: {:?}", &blue[..8]);
     });
 }
+
+#[test]
+fn an_imported_image_keeps_its_contents_and_layout_across_graphs() {
+    common::with_gpu(|ctx| {
+        let usage = vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
+        let persistent =
+            umbra::vk::Image::new(ctx, "persistent", &ImageDesc::new(W, H, vk::Format::R8G8B8A8_UNORM), usage).unwrap();
+        let size = (W * H * 4) as u64;
+        let mut out =
+            Buffer::new(ctx, "out", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).unwrap();
+        // Frame 1: clear it green; leave it ready to be copied from.
+        {
+            let mut graph = FrameGraph::new();
+            let img = graph.import_image(&persistent, None, Some(Access::TransferSrc));
+            graph.add_pass("clear persistent", |p| {
+                p.write(img, Access::TransferDst);
+                p.transfer(move |cmd, res| unsafe {
+                    let range = umbra::vk::memory::subresource_range(vk::ImageAspectFlags::COLOR);
+                    let green = vk::ClearColorValue { float32: [0.0, 1.0, 0.0, 1.0] };
+                    res.device().cmd_clear_color_image(
+                        cmd,
+                        res.image(img),
+                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                        &green,
+                        &[range],
+                    );
+                });
+            });
+            graph.execute(ctx).unwrap();
+        }
+        // Frame 2: only read it; nothing in this graph writes it.
+        {
+            let mut graph = FrameGraph::new();
+            let img = graph.import_image(&persistent, Some(Access::TransferSrc), None);
+            let target = graph.import_buffer(&out, None, Some(Access::HostRead));
+            graph.add_pass("copy persistent", |p| {
+                p.read(img, Access::TransferSrc);
+                p.write(target, Access::TransferDst);
+                p.transfer(move |cmd, res| unsafe {
+                    let region = vk::BufferImageCopy::default()
+                        .image_subresource(
+                            vk::ImageSubresourceLayers::default()
+                                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                                .layer_count(1),
+                        )
+                        .image_extent(vk::Extent3D { width: W, height: H, depth: 1 });
+                    res.device().cmd_copy_image_to_buffer(
+                        cmd,
+                        res.image(img),
+                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                        res.buffer(target),
+                        &[region],
+                    );
+                });
+            });
+            graph.execute(ctx).unwrap();
+        }
+        assert!(out.read().unwrap().chunks(4).all(|p| p == [0, 255, 0, 255]));
+    });
+}

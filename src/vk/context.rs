@@ -203,8 +203,9 @@ impl Context {
         let entry = load_entry()?;
         let counts = options.validation.then(|| Arc::new(ValidationCounts::default()));
         let instance = create_instance(&entry, options.validation, counts.as_ref())?;
-        // From here on, a failure must destroy the instance.
-        match Self::with_instance(entry, instance.clone(), options, counts) {
+        // From here on, a failure must destroy the instance, while the
+        // loader (`entry`) is still loaded.
+        match Self::with_instance(entry.clone(), instance.clone(), options, counts) {
             Ok(ctx) => Ok(ctx),
             Err((e, debug)) => {
                 unsafe {
@@ -370,8 +371,9 @@ fn choose_device(instance: &ash::Instance, wanted: Option<&str>) -> Result<(vk::
     }
     let mut candidates: Vec<_> = match wanted {
         Some(w) => {
-            let w = w.to_lowercase();
-            let found: Vec<_> = devices.iter().filter(|(_, i)| i.name.to_lowercase().contains(&w)).cloned().collect();
+            let lower = w.to_lowercase();
+            let found: Vec<_> =
+                devices.iter().filter(|(_, i)| i.name.to_lowercase().contains(&lower)).cloned().collect();
             if found.is_empty() {
                 let names: Vec<_> = devices.iter().map(|(_, i)| i.name.clone()).collect();
                 return Err(Error::Unsupported(format!(

@@ -263,24 +263,6 @@ impl Pipeline {
         Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS })
     }
 
-    /// A compute pipeline from one compute shader.
-    pub fn compute(ctx: &Arc<Context>, name: &str, shader: &Shader) -> Result<Pipeline, Error> {
-        if shader.reflection.stage != Stage::Compute {
-            return Err(Error::Mismatch(format!("{} is not a compute shader", shader.name)));
-        }
-        let layout = PipelineLayout::new(ctx, name, &[shader])?;
-        let module = ShaderModule::new(ctx, shader)?;
-        let stage = vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::COMPUTE)
-            .module(module.raw)
-            .name(c"main");
-        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
-        let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
-            .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
-        ctx.name(raw, name);
-        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE })
-    }
-
     pub fn bind(&self, cmd: vk::CommandBuffer) {
         unsafe { self.ctx.device.cmd_bind_pipeline(cmd, self.bind_point, self.raw) };
     }
