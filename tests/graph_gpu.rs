@@ -7,10 +7,17 @@ mod common;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use umbra::graph::{Access, FrameGraph};
+use umbra::vk::commands::copy_image_to_buffer;
 use umbra::vk::{Buffer, ImageDesc};
 
 const W: u32 = 64;
 const H: u32 = 32;
+
+fn clear(device: &ash::Device, cmd: vk::CommandBuffer, image: vk::Image, color: [f32; 4]) {
+    let range = umbra::vk::memory::subresource_range(vk::ImageAspectFlags::COLOR);
+    let value = vk::ClearColorValue { float32: color };
+    unsafe { device.cmd_clear_color_image(cmd, image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
+}
 
 fn clear_then_copy<'a>(
     graph: &mut FrameGraph<'a>,
@@ -21,34 +28,14 @@ fn clear_then_copy<'a>(
     let image = graph.add_pass(&format!("clear {name}"), |p| {
         let image = p.create_image(name, ImageDesc::new(W, H, vk::Format::R8G8B8A8_UNORM));
         p.write(image, Access::TransferDst);
-        p.transfer(move |cmd, res| unsafe {
-            let range = umbra::vk::memory::subresource_range(vk::ImageAspectFlags::COLOR);
-            res.device().cmd_clear_color_image(
-                cmd,
-                res.image(image),
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &vk::ClearColorValue { float32: color },
-                &[range],
-            );
-        });
+        p.transfer(move |cmd, res| clear(res.device(), cmd, res.image(image), color));
         image
     });
     graph.add_pass(&format!("copy {name}"), |p| {
         p.read(image, Access::TransferSrc);
         p.write(out, Access::TransferDst);
-        p.transfer(move |cmd, res| unsafe {
-            let region = vk::BufferImageCopy::default()
-                .image_subresource(
-                    vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
-                )
-                .image_extent(vk::Extent3D { width: W, height: H, depth: 1 });
-            res.device().cmd_copy_image_to_buffer(
-                cmd,
-                res.image(image),
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                res.buffer(out),
-                &[region],
-            );
+        p.transfer(move |cmd, res| {
+            copy_image_to_buffer(res.device(), cmd, res.image(image), res.extent(image), res.buffer(out))
         });
     });
     image
@@ -95,17 +82,7 @@ fn an_imported_image_keeps_its_contents_and_layout_across_graphs() {
             let img = graph.import_image(&persistent, None, Some(Access::TransferSrc));
             graph.add_pass("clear persistent", |p| {
                 p.write(img, Access::TransferDst);
-                p.transfer(move |cmd, res| unsafe {
-                    let range = umbra::vk::memory::subresource_range(vk::ImageAspectFlags::COLOR);
-                    let green = vk::ClearColorValue { float32: [0.0, 1.0, 0.0, 1.0] };
-                    res.device().cmd_clear_color_image(
-                        cmd,
-                        res.image(img),
-                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                        &green,
-                        &[range],
-                    );
-                });
+                p.transfer(move |cmd, res| clear(res.device(), cmd, res.image(img), [0.0, 1.0, 0.0, 1.0]));
             });
             graph.execute(ctx).unwrap();
         }
@@ -117,21 +94,8 @@ fn an_imported_image_keeps_its_contents_and_layout_across_graphs() {
             graph.add_pass("copy persistent", |p| {
                 p.read(img, Access::TransferSrc);
                 p.write(target, Access::TransferDst);
-                p.transfer(move |cmd, res| unsafe {
-                    let region = vk::BufferImageCopy::default()
-                        .image_subresource(
-                            vk::ImageSubresourceLayers::default()
-                                .aspect_mask(vk::ImageAspectFlags::COLOR)
-                                .layer_count(1),
-                        )
-                        .image_extent(vk::Extent3D { width: W, height: H, depth: 1 });
-                    res.device().cmd_copy_image_to_buffer(
-                        cmd,
-                        res.image(img),
-                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        res.buffer(target),
-                        &[region],
-                    );
+                p.transfer(move |cmd, res| {
+                    copy_image_to_buffer(res.device(), cmd, res.image(img), res.extent(img), res.buffer(target))
                 });
             });
             graph.execute(ctx).unwrap();

@@ -67,3 +67,20 @@ pub fn one_shot(ctx: &Arc<Context>, name: &str, f: impl FnOnce(vk::CommandBuffer
     f(commands.begin()?);
     commands.submit_and_wait()
 }
+
+/// Record the copy of a whole colour image (in TRANSFER_SRC_OPTIMAL) into a
+/// buffer, tightly packed, rows top to bottom.
+pub fn copy_image_to_buffer(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    extent: vk::Extent2D,
+    buffer: vk::Buffer,
+) {
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(
+            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
+        )
+        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    unsafe { device.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[region]) };
+}
