@@ -5,6 +5,7 @@
 //! Rooms talk downward: [`render`] uses [`graph`], [`scene`] and [`vk`];
 //! [`graph`] uses [`vk`]; [`scene`] and [`reference`] use neither.
 
+pub mod demo;
 pub mod graph;
 pub mod reference;
 pub mod render;

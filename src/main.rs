@@ -1,12 +1,14 @@
-//! The `umbra` command line: `render` (the default), `graph` and `info`.
+//! The `umbra` command line: `render` (the default), `view`, `graph` and `info`.
 
 use anyhow::{bail, Context as _, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::sync::Arc;
+use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
-use umbra::render::{output, Readbacks, RenderOptions, Renderer, DEFAULT_EXPOSURE};
+use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
 use umbra::scene::Scene;
+use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
 #[derive(Parser)]
@@ -20,6 +22,23 @@ struct Cli {
 enum Command {
     /// Render a scene to an image (the default command).
     Render(RenderArgs),
+    /// Open a window and render the scene live (keys: see the README).
+    View {
+        #[command(flatten)]
+        common: Common,
+        /// Exposure applied before tonemapping.
+        #[arg(long, default_value_t = DEFAULT_EXPOSURE)]
+        exposure: f32,
+        /// Swapchain present mode: fifo, mailbox or immediate (falls back to fifo).
+        #[arg(long, default_value = "fifo", value_parser = parse_present)]
+        present: PresentMode,
+        /// Exit after this many frames.
+        #[arg(long)]
+        frames: Option<u64>,
+        /// Press every setting key and resize the window while running (tests, soak runs).
+        #[arg(long)]
+        script: bool,
+    },
     /// Write the compiled frame graph of a scene as Graphviz DOT.
     Graph {
         #[command(flatten)]
@@ -43,6 +62,9 @@ struct Common {
     /// Use the first Vulkan device whose name contains this.
     #[arg(long)]
     device: Option<String>,
+    /// What to show: final (tonemapped radiance) or depth.
+    #[arg(long, default_value = "final", value_parser = parse_show)]
+    show: Show,
 }
 
 #[derive(Args, Clone)]
@@ -68,6 +90,22 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+fn parse_show(s: &str) -> Result<Show, String> {
+    Show::parse(s).ok_or_else(|| {
+        let names: Vec<_> = Show::ALL.iter().map(|v| v.name()).collect();
+        format!("`{s}` is not a view: use one of {}", names.join(", "))
+    })
+}
+
+fn parse_present(s: &str) -> Result<PresentMode, String> {
+    match s {
+        "fifo" => Ok(PresentMode::Fifo),
+        "mailbox" => Ok(PresentMode::Mailbox),
+        "immediate" => Ok(PresentMode::Immediate),
+        _ => Err(format!("`{s}` is not a present mode: use fifo, mailbox or immediate")),
+    }
+}
+
 fn load_scene(name: &str) -> Result<Scene> {
     match Scene::builtin(name) {
         Some(s) => Ok(s),
@@ -85,7 +123,13 @@ fn render(args: RenderArgs) -> Result<()> {
     let scene = load_scene(&args.common.scene)?;
     let ctx = context(&args.common.device)?;
     let (width, height) = args.common.size;
-    let options = RenderOptions { width, height, exposure: args.exposure, read_hdr: kind == output::OutputKind::Exr };
+    let options = RenderOptions {
+        width,
+        height,
+        exposure: args.exposure,
+        show: args.common.show,
+        read_hdr: kind == output::OutputKind::Exr,
+    };
     let renderer = Renderer::new(&ctx, scene)?;
     let frame = renderer.render(&options)?;
     output::write(&frame, &args.out)?;
@@ -102,7 +146,7 @@ fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
     let scene = load_scene(&common.scene)?;
     let ctx = context(&common.device)?;
     let (width, height) = common.size;
-    let options = RenderOptions { width, height, exposure: DEFAULT_EXPOSURE, read_hdr: false };
+    let options = RenderOptions { width, height, exposure: DEFAULT_EXPOSURE, show: common.show, read_hdr: false };
     let renderer = Renderer::new(&ctx, scene)?;
     let (ldr, _) = renderer.readbacks(&options)?;
     let mut g = FrameGraph::new();
@@ -111,6 +155,31 @@ fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
     let text = dot::to_dot(&g.resources, &g.passes, &compiled);
     std::fs::write(&dot_path, text).with_context(|| format!("cannot write {}", dot_path.display()))?;
     println!("wrote {} ({} passes, {} culled)", dot_path.display(), compiled.order.len(), compiled.culled.len());
+    Ok(())
+}
+
+fn view(common: Common, exposure: f32, present_mode: PresentMode, frames: Option<u64>, script: bool) -> Result<()> {
+    let scene = load_scene(&common.scene)?;
+    let (width, height) = common.size;
+    let render = RenderOptions { width, height, exposure, show: common.show, read_hdr: false };
+    Renderer::check(&render)?;
+    let options = ViewOptions {
+        render,
+        present_mode,
+        frames,
+        script,
+        device: common.device,
+        validation: ContextOptions::from_env().validation,
+    };
+    let report = demo::run(scene, options)?;
+    println!(
+        "frames: {}, swapchain (re)creations: {}, minimised frames skipped: {}",
+        report.frames, report.swapchain_recreations, report.skipped_minimised
+    );
+    println!("{}", report.frame_stats);
+    if let (Some(a), Some(b)) = (report.rss_start_kib, report.rss_end_kib) {
+        println!("resident memory: {a} KiB after the first frame, {b} KiB at exit");
+    }
     Ok(())
 }
 
@@ -135,11 +204,14 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => render(RenderArgs {
-            common: Common { scene: "cornell".into(), size: (512, 512), device: None },
+            common: Common { scene: "cornell".into(), size: (512, 512), device: None, show: Show::Final },
             out: PathBuf::from("umbra.png"),
             exposure: DEFAULT_EXPOSURE,
         }),
         Some(Command::Render(args)) => render(args),
+        Some(Command::View { common, exposure, present, frames, script }) => {
+            view(common, exposure, present, frames, script)
+        }
         Some(Command::Graph { common, dot }) => graph(common, dot),
         Some(Command::Info) => info(),
     };

@@ -41,6 +41,9 @@ pub enum Access {
     /// Written by the host before the frame (uniforms filled through a
     /// mapping): the initial access of an imported buffer, never a pass's.
     HostWrite,
+    /// Handed to the presentation engine: the final access of a swapchain
+    /// image, never a pass's.
+    Present,
 }
 
 /// One row of the table.
@@ -56,7 +59,7 @@ pub struct AccessInfo {
 }
 
 impl Access {
-    pub const ALL: [Access; 16] = [
+    pub const ALL: [Access; 17] = [
         Access::ColorAttachment,
         Access::DepthStencilWrite,
         Access::DepthStencilRead,
@@ -73,6 +76,7 @@ impl Access {
         Access::TransferDst,
         Access::HostRead,
         Access::HostWrite,
+        Access::Present,
     ];
 
     /// The table.
@@ -188,6 +192,9 @@ impl Access {
             ),
             Access::HostRead => (S::HOST, A::HOST_READ, L::GENERAL, true, false, U::empty(), B::empty()),
             Access::HostWrite => (S::HOST, A::HOST_WRITE, L::GENERAL, false, true, U::empty(), B::empty()),
+            // The present waits on a semaphore the submission signals after
+            // all its commands, so nothing later in the queue must wait.
+            Access::Present => (S::NONE, A::NONE, L::PRESENT_SRC_KHR, true, false, U::empty(), B::empty()),
         };
         AccessInfo { stage, access, layout, reads, writes, image_usage, buffer_usage }
     }

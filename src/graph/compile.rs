@@ -96,7 +96,8 @@ pub enum CompileError {
 fn is_image_only(a: Access) -> bool {
     matches!(
         a,
-        Access::ColorAttachment
+        Access::Present
+            | Access::ColorAttachment
             | Access::DepthStencilWrite
             | Access::DepthStencilRead
             | Access::SampledFragment
@@ -114,6 +115,11 @@ fn is_buffer_only(a: Access) -> bool {
             | Access::HostRead
             | Access::HostWrite
     )
+}
+
+/// Kinds that are only an imported resource's initial or final state.
+fn is_boundary_only(a: Access) -> bool {
+    matches!(a, Access::HostRead | Access::HostWrite | Access::Present)
 }
 
 /// Dependencies: `deps[p]` holds the passes `p` must follow; `producers[p]`
@@ -144,12 +150,12 @@ fn check_accesses(resources: &[ResourceDecl], passes: &[PassDecl]) -> Result<(),
                     expected,
                 });
             }
-            if matches!(a, Access::HostRead | Access::HostWrite) {
+            if is_boundary_only(a) {
                 return Err(CompileError::WrongKind {
                     pass: p.name.clone(),
                     resource: decl.name.clone(),
                     access: a,
-                    expected: "a pass access (host accesses are only initial or final states)",
+                    expected: "a pass access (host and present accesses are only initial or final states)",
                 });
             }
         }
@@ -393,7 +399,8 @@ pub fn compile(
                 (Some(imp), true) => imp.initial.map_or(vk::ImageLayout::UNDEFINED, |a| a.info().layout),
                 _ => vk::ImageLayout::UNDEFINED,
             };
-            State::fresh(layout)
+            let wait = d.imported.as_ref().map_or(vk::PipelineStageFlags2::NONE, |i| i.wait_stage);
+            State { read_stages: wait, ..State::fresh(layout) }
         })
         .collect();
     // Per slot: everything its last finished occupant did.
@@ -485,6 +492,7 @@ mod tests {
             self.resources[r.0].imported = Some(Imported {
                 initial: None,
                 final_access: Some(Access::HostRead),
+                wait_stage: S::NONE,
                 raw: RawResource::Buffer(vk::Buffer::null()),
             });
             r
@@ -494,6 +502,7 @@ mod tests {
             self.resources[r.0].imported = Some(Imported {
                 initial,
                 final_access: None,
+                wait_stage: S::NONE,
                 raw: RawResource::Image { image: vk::Image::null(), view: vk::ImageView::null() },
             });
             r
@@ -635,6 +644,27 @@ mod tests {
         let c = g.compile().unwrap();
         let b = c.barriers[0].iter().find(|b| b.resource == lightmap).unwrap();
         assert_eq!((b.old_layout, b.new_layout), (L::SHADER_READ_ONLY_OPTIMAL, L::TRANSFER_SRC_OPTIMAL));
+    }
+
+    #[test]
+    fn a_swapchain_image_waits_for_its_acquire_stage_and_ends_ready_to_present() {
+        let mut g = G::new();
+        let ldr = g.image("display");
+        let swap = g.output_image("swapchain", None);
+        {
+            let imp = g.resources[swap.0].imported.as_mut().unwrap();
+            imp.final_access = Some(Access::Present);
+            imp.wait_stage = S::ALL_COMMANDS;
+        }
+        g.pass("draw", &[(ldr, Access::TransferDst)]);
+        g.pass("blit", &[(ldr, Access::TransferSrc), (swap, Access::TransferDst)]);
+        let c = g.compile().unwrap();
+        let first = c.barriers[1].iter().find(|b| b.resource == swap).unwrap();
+        assert_eq!(first.src_stage, S::ALL_COMMANDS, "chains after the acquire semaphore's wait");
+        assert_eq!((first.old_layout, first.new_layout), (L::UNDEFINED, L::TRANSFER_DST_OPTIMAL));
+        let fin = only(&c.final_barriers);
+        assert_eq!((fin.old_layout, fin.new_layout), (L::TRANSFER_DST_OPTIMAL, L::PRESENT_SRC_KHR));
+        assert_eq!(fin.src_access, vk::AccessFlags2::TRANSFER_WRITE);
     }
 
     #[test]

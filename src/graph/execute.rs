@@ -9,10 +9,12 @@ use super::compile::{compile, Barrier, Compiled, MemoryNeeds};
 use super::{FrameGraph, Load, PassKind, RawResource, ResourceKind};
 use crate::vk::commands::Commands;
 use crate::vk::memory::{aspect_of, subresource_range};
+use crate::vk::pipeline::{DescriptorArena, DescriptorSet, PipelineLayout};
 use crate::vk::timestamps::Timestamps;
 use crate::vk::{Buffer, Context, Error, Image, ImageDesc, Memory};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
+use std::cell::RefCell;
 use std::ffi::CString;
 use std::fmt;
 use std::sync::Arc;
@@ -22,6 +24,7 @@ use std::time::Instant;
 pub struct Resources {
     device: ash::Device,
     entries: Vec<Option<Entry>>,
+    descriptors: RefCell<DescriptorArena>,
 }
 
 #[derive(Clone, Copy)]
@@ -34,6 +37,13 @@ impl Resources {
     /// The device, to record commands with.
     pub fn device(&self) -> &ash::Device {
         &self.device
+    }
+
+    /// A descriptor set for this frame only: it lives until the frame's
+    /// recording is dropped, after the GPU has finished with it, so a pass
+    /// never rewrites a set an earlier frame in flight still reads.
+    pub fn descriptor_set(&self, name: &str, layout: &PipelineLayout, set: u32) -> Result<DescriptorSet, Error> {
+        self.descriptors.borrow_mut().allocate(name, layout, set)
     }
 
     pub fn image(&self, h: super::ImageHandle) -> vk::Image {
@@ -186,11 +196,30 @@ impl<'a> FrameGraph<'a> {
     }
 
     /// Compile, record, submit and wait. Returns the per-pass timings.
-    pub fn execute(mut self, ctx: &Arc<Context>) -> Result<Timings, Error> {
+    pub fn execute(self, ctx: &Arc<Context>) -> Result<Timings, Error> {
+        let commands = Commands::new(ctx, "frame graph")?;
+        let cmd = commands.begin()?;
+        let mut timestamps = None;
+        let recording = self.record(ctx, cmd, &mut timestamps)?;
+        commands.submit_and_wait()?;
+        recording.timings(timestamps.as_ref().expect("record creates the pool"))
+    }
+
+    /// Compile and record into `cmd` (begun, not ended), with timestamps in
+    /// `timestamps`, replaced by a larger pool when it is too small. The
+    /// returned recording owns the transients: keep it until the GPU has
+    /// finished, then read its timings.
+    pub fn record(
+        mut self,
+        ctx: &Arc<Context>,
+        cmd: vk::CommandBuffer,
+        timestamps: &mut Option<Timestamps>,
+    ) -> Result<Recording, Error> {
         let (compiled, objects) = self.compile_on(ctx)?;
         let transients = self.allocate(ctx, &compiled, objects)?;
         let resources = Resources {
             device: ctx.device.clone(),
+            descriptors: RefCell::new(DescriptorArena::new(ctx)),
             entries: self
                 .resources
                 .iter()
@@ -215,9 +244,11 @@ impl<'a> FrameGraph<'a> {
                 .collect(),
         };
 
-        let commands = Commands::new(ctx, "frame graph")?;
-        let timestamps = Timestamps::new(ctx, "pass timestamps", 2 * compiled.order.len() as u32)?;
-        let cmd = commands.begin()?;
+        let queries = 2 * compiled.order.len() as u32;
+        if timestamps.as_ref().is_none_or(|t| t.count < queries) {
+            *timestamps = Some(Timestamps::new(ctx, "pass timestamps", queries)?);
+        }
+        let timestamps = timestamps.as_ref().expect("just made");
         timestamps.reset(cmd);
         let mut cpu_ms = Vec::with_capacity(compiled.order.len());
         for (pos, &p) in compiled.order.iter().enumerate() {
@@ -247,23 +278,43 @@ impl<'a> FrameGraph<'a> {
             cpu_ms.push(start.elapsed().as_secs_f64() * 1e3);
         }
         record_barriers(ctx, cmd, &self.resources, &resources, &compiled.final_barriers);
-        commands.submit_and_wait()?;
-        let ns = timestamps.read_ns(2 * compiled.order.len() as u32)?;
-        let passes = compiled
-            .order
+        Ok(Recording {
+            names: compiled.order.iter().map(|&p| self.passes[p].name.clone()).collect(),
+            cpu_ms,
+            memory_blocks: compiled.slots.len(),
+            transient_count: compiled.slots.iter().map(|s| s.members.len()).sum(),
+            _descriptors: resources.descriptors.into_inner(),
+            _transients: transients,
+        })
+    }
+}
+
+/// A recorded frame: owns its transients until dropped (after the GPU is
+/// done with them) and reads its timings back.
+pub struct Recording {
+    names: Vec<String>,
+    cpu_ms: Vec<f64>,
+    memory_blocks: usize,
+    transient_count: usize,
+    _descriptors: DescriptorArena,
+    _transients: Transients,
+}
+
+impl Recording {
+    /// The per-pass report; the submission must have completed.
+    pub fn timings(&self, timestamps: &Timestamps) -> Result<Timings, Error> {
+        let ns = timestamps.read_ns(2 * self.names.len() as u32)?;
+        let passes = self
+            .names
             .iter()
             .enumerate()
-            .map(|(pos, &p)| PassTiming {
-                name: self.passes[p].name.clone(),
+            .map(|(pos, name)| PassTiming {
+                name: name.clone(),
                 gpu_ms: (ns[2 * pos + 1] - ns[2 * pos]) / 1e6,
-                cpu_record_ms: cpu_ms[pos],
+                cpu_record_ms: self.cpu_ms[pos],
             })
             .collect();
-        Ok(Timings {
-            passes,
-            memory_blocks: compiled.slots.len(),
-            transients: compiled.slots.iter().map(|s| s.members.len()).sum(),
-        })
+        Ok(Timings { passes, memory_blocks: self.memory_blocks, transients: self.transient_count })
     }
 }
 

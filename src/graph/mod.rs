@@ -20,7 +20,7 @@ pub mod execute;
 
 pub use access::{Access, AccessInfo};
 pub use compile::{compile, Barrier, CompileError, Compiled, MemoryNeeds};
-pub use execute::{PassTiming, Resources, Timings};
+pub use execute::{PassTiming, Recording, Resources, Timings};
 
 use crate::vk::{Buffer, Image, ImageDesc};
 use ash::vk;
@@ -71,6 +71,10 @@ pub struct Imported {
     pub initial: Option<Access>,
     /// The access it must be ready for after the graph, if any.
     pub final_access: Option<Access>,
+    /// Stages its first use must wait for, beyond what the timeline
+    /// semaphore orders: the stage a swapchain image's acquire semaphore
+    /// is waited at, so the first layout transition chains after it.
+    pub wait_stage: vk::PipelineStageFlags2,
     pub raw: RawResource,
 }
 
@@ -170,8 +174,23 @@ impl<'a> FrameGraph<'a> {
         final_access: Option<Access>,
     ) -> ImageHandle {
         let raw = RawResource::Image { image: image.raw, view: image.view };
-        let imported = Imported { initial, final_access, raw };
+        let imported = Imported { initial, final_access, wait_stage: vk::PipelineStageFlags2::NONE, raw };
         ImageHandle(self.add_resource(&image.name, ResourceKind::Image(image.desc.clone()), Some(imported)))
+    }
+
+    /// A swapchain image: undefined contents, presented after the graph,
+    /// first used only after the acquire semaphore (waited at `wait_stage`).
+    pub fn import_swapchain_image(
+        &mut self,
+        name: &str,
+        desc: ImageDesc,
+        image: vk::Image,
+        view: vk::ImageView,
+        wait_stage: vk::PipelineStageFlags2,
+    ) -> ImageHandle {
+        let raw = RawResource::Image { image, view };
+        let imported = Imported { initial: None, final_access: Some(Access::Present), wait_stage, raw };
+        ImageHandle(self.add_resource(name, ResourceKind::Image(desc), Some(imported)))
     }
 
     pub fn import_buffer(
@@ -180,7 +199,8 @@ impl<'a> FrameGraph<'a> {
         initial: Option<Access>,
         final_access: Option<Access>,
     ) -> BufferHandle {
-        let imported = Imported { initial, final_access, raw: RawResource::Buffer(buffer.raw) };
+        let raw = RawResource::Buffer(buffer.raw);
+        let imported = Imported { initial, final_access, wait_stage: vk::PipelineStageFlags2::NONE, raw };
         BufferHandle(self.add_resource(&buffer.name, ResourceKind::Buffer { size: buffer.size }, Some(imported)))
     }
 

@@ -148,9 +148,8 @@ impl Forward {
         pipeline.layout.push(cmd, &bytes_of_f32(&data));
     }
 
-    /// Declare the depth pre-pass and the Lambert pass; returns the HDR
-    /// radiance image.
-    pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, scene: &Scene, options: &RenderOptions) -> ImageHandle {
+    /// Declare the depth pre-pass and the Lambert pass.
+    pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, scene: &Scene, options: &RenderOptions) -> ForwardImages {
         let (w, h) = (options.width, options.height);
         let view_proj = scene.camera.view_proj(w, h).to_cols_array();
         let positions = graph.import_buffer(&self.positions, Some(Access::TransferDst), None);
@@ -173,7 +172,7 @@ impl Forward {
             depth
         });
 
-        graph.add_pass("forward lambert", |p| {
+        let radiance = graph.add_pass("forward lambert", |p| {
             let hdr = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
             p.color(hdr, Load::Clear([0.0, 0.0, 0.0, 1.0]));
             p.depth_read(depth);
@@ -193,6 +192,15 @@ impl Forward {
                 }
             });
             hdr
-        })
+        });
+        ForwardImages { depth, radiance }
     }
+}
+
+/// What the forward passes produce.
+pub struct ForwardImages {
+    /// Depth of the pre-pass (DEPTH_FORMAT).
+    pub depth: ImageHandle,
+    /// Linear radiance (HDR_FORMAT).
+    pub radiance: ImageHandle,
 }

@@ -5,12 +5,15 @@
 //! in `reference/cornell.rs`, through the golden image and the EXR test in
 //! `tests/render.rs`.
 
+pub mod depth_view;
 pub mod forward;
+pub mod fullscreen;
 pub mod output;
+pub mod present;
 pub mod readback;
 pub mod tonemap;
 
-use crate::graph::{FrameGraph, Timings};
+use crate::graph::{FrameGraph, ImageHandle, Timings};
 use crate::scene::Scene;
 use crate::vk::{self, Buffer, Context};
 use ash::vk as raw;
@@ -36,21 +39,57 @@ pub enum Error {
     Options(String),
 }
 
-/// What to render.
+/// Which image the display shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Show {
+    /// The tonemapped radiance.
+    #[default]
+    Final,
+    /// The depth buffer of the depth pre-pass (the shading pass is then
+    /// culled: nothing reads its output).
+    Depth,
+}
+
+impl Show {
+    pub const ALL: [Show; 2] = [Show::Final, Show::Depth];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Show::Final => "final",
+            Show::Depth => "depth",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Show> {
+        Show::ALL.into_iter().find(|v| v.name() == s)
+    }
+}
+
+/// What to render: the settings the CLI and the viewer share.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RenderOptions {
     pub width: u32,
     pub height: u32,
     /// Multiplies radiance before the tonemapping operator.
     pub exposure: f32,
+    pub show: Show,
     /// Also read back the linear HDR radiance.
     pub read_hdr: bool,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions { width: 512, height: 512, exposure: DEFAULT_EXPOSURE, read_hdr: false }
+        RenderOptions { width: 512, height: 512, exposure: DEFAULT_EXPOSURE, show: Show::Final, read_hdr: false }
     }
+}
+
+/// The images a declared frame produces.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameImages {
+    /// Linear radiance (HDR_FORMAT).
+    pub radiance: ImageHandle,
+    /// What the display shows (LDR_FORMAT, sRGB-encoded).
+    pub display: ImageHandle,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -75,6 +114,7 @@ pub struct Renderer {
     pub scene: Scene,
     forward: forward::Forward,
     tonemap: tonemap::Tonemap,
+    depth_view: depth_view::DepthView,
 }
 
 /// Where a frame's results go.
@@ -87,10 +127,11 @@ impl Renderer {
     pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Renderer, Error> {
         let forward = forward::Forward::new(ctx, &scene)?;
         let tonemap = tonemap::Tonemap::new(ctx)?;
-        Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap })
+        let depth_view = depth_view::DepthView::new(ctx)?;
+        Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap, depth_view })
     }
 
-    fn check(options: &RenderOptions) -> Result<(), Error> {
+    pub fn check(options: &RenderOptions) -> Result<(), Error> {
         const MAX: u32 = 16384;
         if options.width == 0 || options.height == 0 || options.width > MAX || options.height > MAX {
             return Err(Error::Options(format!(
@@ -104,14 +145,20 @@ impl Renderer {
         Ok(())
     }
 
-    /// Declare the frame's passes into `graph`.
+    /// Declare the passes that make the frame's images into `graph`.
+    pub fn declare_frame<'a>(&'a self, graph: &mut FrameGraph<'a>, options: &RenderOptions) -> FrameImages {
+        let forward = self.forward.declare(graph, &self.scene, options);
+        let display = match options.show {
+            Show::Final => self.tonemap.declare(graph, forward.radiance, options),
+            Show::Depth => self.depth_view.declare(graph, forward.depth, &self.scene, options),
+        };
+        FrameImages { radiance: forward.radiance, display }
+    }
+
+    /// Declare a frame read back into `out`.
     pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, options: &RenderOptions, out: &Readbacks<'a>) {
-        let hdr = self.forward.declare(graph, &self.scene, options);
-        let ldr = self.tonemap.declare(graph, hdr, options);
-        readback::declare(graph, "readback display", ldr, out.ldr);
-        if let Some(buffer) = out.hdr {
-            readback::declare(graph, "readback radiance", hdr, buffer);
-        }
+        let images = self.declare_frame(graph, options);
+        declare_readbacks(graph, images, out);
     }
 
     /// Readback buffers for a frame of this size.
@@ -135,13 +182,30 @@ impl Renderer {
             self.declare(&mut graph, options, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
             graph.execute(&self.ctx)?
         };
-        let ldr = ldr.read()?;
-        let hdr = match hdr.as_mut() {
-            Some(b) => Some(f32s(&b.read()?)),
-            None => None,
-        };
-        Ok(Frame { width: options.width, height: options.height, ldr, hdr, timings })
+        read_frame(options, &mut ldr, hdr.as_mut(), timings)
     }
+}
+
+/// Declare the copies of a frame's images into `out`.
+pub fn declare_readbacks<'a>(graph: &mut FrameGraph<'a>, images: FrameImages, out: &Readbacks<'a>) {
+    readback::declare(graph, "readback display", images.display, out.ldr);
+    if let Some(buffer) = out.hdr {
+        readback::declare(graph, "readback radiance", images.radiance, buffer);
+    }
+}
+
+/// Read back a frame after its submission completed.
+pub fn read_frame(
+    options: &RenderOptions,
+    ldr: &mut Buffer,
+    hdr: Option<&mut Buffer>,
+    timings: Timings,
+) -> Result<Frame, Error> {
+    let hdr = match hdr {
+        Some(b) => Some(f32s(&b.read()?)),
+        None => None,
+    };
+    Ok(Frame { width: options.width, height: options.height, ldr: ldr.read()?, hdr, timings })
 }
 
 fn f32s(bytes: &[u8]) -> Vec<f32> {

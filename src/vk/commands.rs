@@ -45,9 +45,13 @@ impl Commands {
         Ok(self.buffer)
     }
 
+    pub fn end(&self) -> Result<(), Error> {
+        unsafe { self.ctx.device.end_command_buffer(self.buffer) }.map_err(Error::vk("vkEndCommandBuffer"))
+    }
+
     /// End recording, submit, and wait for completion.
     pub fn submit_and_wait(&self) -> Result<(), Error> {
-        unsafe { self.ctx.device.end_command_buffer(self.buffer) }.map_err(Error::vk("vkEndCommandBuffer"))?;
+        self.end()?;
         let value = self.ctx.submit(&[self.buffer])?;
         self.ctx.wait(value)
     }
@@ -83,4 +87,25 @@ pub fn copy_image_to_buffer(
         )
         .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
     unsafe { device.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[region]) };
+}
+
+/// A binary semaphore (swapchain acquire).
+pub struct Semaphore {
+    ctx: Arc<Context>,
+    pub raw: vk::Semaphore,
+}
+
+impl Semaphore {
+    pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Semaphore, Error> {
+        let raw = unsafe { ctx.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+            .map_err(Error::vk("vkCreateSemaphore"))?;
+        ctx.name(raw, name);
+        Ok(Semaphore { ctx: ctx.clone(), raw })
+    }
+}
+
+impl Drop for Semaphore {
+    fn drop(&mut self) {
+        unsafe { self.ctx.device.destroy_semaphore(self.raw, None) };
+    }
 }

@@ -9,12 +9,20 @@ use super::debug::{messenger_info, ValidationCounts};
 use super::Error;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
-use std::ffi::{CStr, CString};
+use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
+use std::ffi::{c_char, CStr, CString};
 use std::mem::ManuallyDrop;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// The raw handles of a window to present to.
+#[derive(Debug, Clone, Copy)]
+pub struct WindowHandles {
+    pub display: RawDisplayHandle,
+    pub window: RawWindowHandle,
+}
 
 /// How to create a context.
 #[derive(Debug, Clone, Default)]
@@ -23,12 +31,18 @@ pub struct ContextOptions {
     pub validation: bool,
     /// Pick the first device whose name contains this (case-insensitive).
     pub device: Option<String>,
+    /// Make a surface for this window, and require presentation to it.
+    pub window: Option<WindowHandles>,
 }
 
 impl ContextOptions {
     /// Validation as the environment asks: on when `UMBRA_VALIDATION=1`.
     pub fn from_env() -> Self {
-        ContextOptions { validation: std::env::var("UMBRA_VALIDATION").is_ok_and(|v| v == "1"), device: None }
+        ContextOptions {
+            validation: std::env::var("UMBRA_VALIDATION").is_ok_and(|v| v == "1"),
+            device: None,
+            window: None,
+        }
     }
 }
 
@@ -52,6 +66,9 @@ pub struct Context {
     debug_instance: Option<ash::ext::debug_utils::Instance>,
     messenger: vk::DebugUtilsMessengerEXT,
     pub(crate) debug_device: Option<ash::ext::debug_utils::Device>,
+    /// The window surface and its loader, when made for a window.
+    pub(crate) surface: Option<(ash::khr::surface::Instance, vk::SurfaceKHR)>,
+    pub(crate) swapchain_fn: Option<ash::khr::swapchain::Device>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     timeline: vk::Semaphore,
     last_submitted: AtomicU64,
@@ -117,7 +134,7 @@ fn load_entry() -> Result<ash::Entry, Error> {
 /// Every physical device the loader reports, for `umbra info`.
 pub fn list_devices() -> Result<Vec<DeviceInfo>, Error> {
     let entry = load_entry()?;
-    let instance = create_instance(&entry, false, None)?;
+    let instance = create_instance(&entry, false, None, &[])?;
     let result = enumerate(&instance).map(|v| v.into_iter().map(|(_, i)| i).collect());
     unsafe { instance.destroy_instance(None) };
     result
@@ -145,6 +162,7 @@ fn create_instance(
     entry: &ash::Entry,
     validation: bool,
     counts: Option<&Arc<ValidationCounts>>,
+    window_extensions: &[*const c_char],
 ) -> Result<ash::Instance, Error> {
     let version = unsafe { entry.try_enumerate_instance_version() }
         .map_err(Error::vk("vkEnumerateInstanceVersion"))?
@@ -162,7 +180,7 @@ fn create_instance(
     let available = unsafe { entry.enumerate_instance_extension_properties(None) }
         .map_err(Error::vk("vkEnumerateInstanceExtensionProperties"))?;
     let has = |name: &CStr| available.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
-    let mut extensions = Vec::new();
+    let mut extensions = window_extensions.to_vec();
     if has(ash::ext::debug_utils::NAME) {
         extensions.push(ash::ext::debug_utils::NAME.as_ptr());
     }
@@ -198,68 +216,85 @@ fn create_instance(
     })
 }
 
+/// What a half-built context must destroy if a later step fails.
+struct Partial {
+    _entry: ash::Entry,
+    instance: ash::Instance,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    surface: Option<(ash::khr::surface::Instance, vk::SurfaceKHR)>,
+    device: Option<ash::Device>,
+    /// Cleared once the context owns everything.
+    armed: bool,
+}
+
+impl Drop for Partial {
+    fn drop(&mut self) {
+        if !self.armed {
+            return;
+        }
+        unsafe {
+            if let Some(d) = self.device.take() {
+                d.destroy_device(None);
+            }
+            if let Some((loader, s)) = self.surface.take() {
+                loader.destroy_surface(s, None);
+            }
+            if let Some((loader, m)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(m, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+        // `entry` (the loader) is dropped after this, once the instance is gone.
+    }
+}
+
 impl Context {
     pub fn new(options: &ContextOptions) -> Result<Arc<Context>, Error> {
         let entry = load_entry()?;
         let counts = options.validation.then(|| Arc::new(ValidationCounts::default()));
-        let instance = create_instance(&entry, options.validation, counts.as_ref())?;
-        // From here on, a failure must destroy the instance, while the
-        // loader (`entry`) is still loaded.
-        match Self::with_instance(entry.clone(), instance.clone(), options, counts) {
-            Ok(ctx) => Ok(ctx),
-            Err((e, debug)) => {
-                unsafe {
-                    if let Some((d, m)) = debug {
-                        d.destroy_debug_utils_messenger(m, None);
-                    }
-                    instance.destroy_instance(None);
-                }
-                Err(e)
-            }
+        let window_extensions = match &options.window {
+            Some(w) => ash_window::enumerate_required_extensions(w.display)
+                .map_err(Error::vk("vkEnumerateInstanceExtensionProperties (surface)"))?
+                .to_vec(),
+            None => Vec::new(),
+        };
+        let instance = create_instance(&entry, options.validation, counts.as_ref(), &window_extensions)?;
+        let mut partial =
+            Partial { _entry: entry.clone(), instance, debug: None, surface: None, device: None, armed: true };
+        let instance = partial.instance.clone();
+        if let Some(c) = &counts {
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            let m = unsafe { loader.create_debug_utils_messenger(&messenger_info(c), None) }
+                .map_err(Error::vk("vkCreateDebugUtilsMessengerEXT"))?;
+            partial.debug = Some((loader, m));
         }
-    }
-
-    #[allow(clippy::type_complexity)]
-    fn with_instance(
-        entry: ash::Entry,
-        instance: ash::Instance,
-        options: &ContextOptions,
-        counts: Option<Arc<ValidationCounts>>,
-    ) -> Result<Arc<Context>, (Error, Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>)> {
-        let debug_instance = counts.as_ref().map(|_| ash::ext::debug_utils::Instance::new(&entry, &instance));
-        let mut messenger = vk::DebugUtilsMessengerEXT::null();
-        if let (Some(d), Some(c)) = (&debug_instance, &counts) {
-            messenger = unsafe { d.create_debug_utils_messenger(&messenger_info(c), None) }
-                .map_err(|e| (Error::Vk { call: "vkCreateDebugUtilsMessengerEXT", result: e }, None))?;
+        if let Some(w) = &options.window {
+            let loader = ash::khr::surface::Instance::new(&entry, &instance);
+            let surface = unsafe { ash_window::create_surface(&entry, &instance, w.display, w.window, None) }
+                .map_err(Error::vk("vkCreate*SurfaceKHR"))?;
+            partial.surface = Some((loader, surface));
         }
-        let cleanup = debug_instance.clone().map(|d| (d, messenger));
-        let fail = |e: Error| (e, cleanup.clone());
 
-        let (physical, info) = choose_device(&instance, options.device.as_deref()).map_err(fail)?;
-        let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
-        let queue_family = families
-            .iter()
-            .position(|f| {
-                f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
-            })
-            .ok_or_else(|| {
-                fail(Error::Unsupported(format!(
-                    "{} has no queue family with graphics, compute and timestamps",
-                    info.name
-                )))
-            })? as u32;
-
+        let (physical, info, queue_family) =
+            choose_device(&instance, options.device.as_deref(), partial.surface.as_ref())?;
         let priorities = [1.0];
         let queue_info =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let mut f12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
         let mut f13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
-        let device_info =
-            vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut f12).push_next(&mut f13);
-        let device = unsafe { instance.create_device(physical, &device_info, None) }
-            .map_err(|e| fail(Error::Vk { call: "vkCreateDevice", result: e }))?;
+        let extensions: Vec<*const c_char> =
+            if partial.surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { Vec::new() };
+        let device_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
+            .push_next(&mut f12)
+            .push_next(&mut f13);
+        let device =
+            unsafe { instance.create_device(physical, &device_info, None) }.map_err(Error::vk("vkCreateDevice"))?;
+        partial.device = Some(device.clone());
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let debug_device = debug_instance.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+        let debug_device = counts.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+        let swapchain_fn = partial.surface.as_ref().map(|_| ash::khr::swapchain::Device::new(&instance, &device));
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.clone(),
@@ -268,27 +303,22 @@ impl Context {
             debug_settings: Default::default(),
             buffer_device_address: false,
             allocation_sizes: Default::default(),
-        });
-        let allocator = match allocator {
-            Ok(a) => a,
-            Err(e) => {
-                unsafe { device.destroy_device(None) };
-                return Err(fail(Error::Alloc(e)));
-            }
-        };
+        })?;
         let mut type_info =
             vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
-        let timeline = match unsafe {
-            device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut type_info), None)
-        } {
-            Ok(s) => s,
-            Err(e) => {
-                drop(allocator);
-                unsafe { device.destroy_device(None) };
-                return Err(fail(Error::Vk { call: "vkCreateSemaphore", result: e }));
-            }
-        };
+        let timeline =
+            unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut type_info), None) }
+                .map_err(Error::vk("vkCreateSemaphore"))?;
 
+        // Everything is made: the context takes ownership from here.
+        partial.armed = false;
+        let debug = partial.debug.take();
+        let surface = partial.surface.take();
+        drop(partial);
+        let (debug_instance, messenger) = match debug {
+            Some((d, m)) => (Some(d), m),
+            None => (None, vk::DebugUtilsMessengerEXT::null()),
+        };
         let ctx = Context {
             entry,
             instance,
@@ -300,6 +330,8 @@ impl Context {
             debug_instance,
             messenger,
             debug_device,
+            surface,
+            swapchain_fn,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             timeline,
             last_submitted: AtomicU64::new(0),
@@ -333,17 +365,27 @@ impl Context {
     /// the timeline semaphore (so everything submitted earlier is complete
     /// and visible to it) and signals the next value, which it returns.
     pub fn submit(&self, commands: &[vk::CommandBuffer]) -> Result<u64, Error> {
-        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+        self.submit_with(commands, &[], &[])
+    }
+
+    /// [`Context::submit`], also waiting for binary semaphores (each at its
+    /// stage) and signalling others after all the commands.
+    pub fn submit_with(
+        &self,
+        commands: &[vk::CommandBuffer],
+        wait: &[(vk::Semaphore, vk::PipelineStageFlags2)],
+        signal: &[vk::Semaphore],
+    ) -> Result<u64, Error> {
+        let queue = self.queue();
         let previous = self.last_submitted.load(Ordering::SeqCst);
         let value = previous + 1;
-        let waits = [vk::SemaphoreSubmitInfo::default()
-            .semaphore(self.timeline)
-            .value(previous)
-            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
-        let signals = [vk::SemaphoreSubmitInfo::default()
-            .semaphore(self.timeline)
-            .value(value)
-            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+        let all = vk::PipelineStageFlags2::ALL_COMMANDS;
+        let mut waits =
+            vec![vk::SemaphoreSubmitInfo::default().semaphore(self.timeline).value(previous).stage_mask(all)];
+        waits.extend(wait.iter().map(|&(s, stage)| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(stage)));
+        let mut signals =
+            vec![vk::SemaphoreSubmitInfo::default().semaphore(self.timeline).value(value).stage_mask(all)];
+        signals.extend(signal.iter().map(|&s| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(all)));
         let cmds: Vec<_> = commands.iter().map(|&c| vk::CommandBufferSubmitInfo::default().command_buffer(c)).collect();
         let submit = vk::SubmitInfo2::default()
             .wait_semaphore_infos(&waits)
@@ -355,6 +397,11 @@ impl Context {
         Ok(value)
     }
 
+    /// The queue, locked for a submission or a present.
+    pub(crate) fn queue(&self) -> std::sync::MutexGuard<'_, vk::Queue> {
+        self.queue.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
     /// Block until the submission that returned `value` has completed.
     pub fn wait(&self, value: u64) -> Result<(), Error> {
         let semaphores = [self.timeline];
@@ -364,7 +411,35 @@ impl Context {
     }
 }
 
-fn choose_device(instance: &ash::Instance, wanted: Option<&str>) -> Result<(vk::PhysicalDevice, DeviceInfo), Error> {
+/// The queue family with graphics, compute, timestamps and (for a window)
+/// presentation to `surface`.
+fn queue_family(
+    instance: &ash::Instance,
+    pd: vk::PhysicalDevice,
+    surface: Option<&(ash::khr::surface::Instance, vk::SurfaceKHR)>,
+) -> Option<u32> {
+    let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+    (0..families.len() as u32).find(|&i| {
+        let f = &families[i as usize];
+        let presents = surface.is_none_or(|(loader, s)| unsafe {
+            loader.get_physical_device_surface_support(pd, i, *s).unwrap_or(false)
+        });
+        f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE)
+            && f.timestamp_valid_bits > 0
+            && presents
+    })
+}
+
+fn has_swapchain(instance: &ash::Instance, pd: vk::PhysicalDevice) -> bool {
+    let exts = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+    exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::swapchain::NAME))
+}
+
+fn choose_device(
+    instance: &ash::Instance,
+    wanted: Option<&str>,
+    surface: Option<&(ash::khr::surface::Instance, vk::SurfaceKHR)>,
+) -> Result<(vk::PhysicalDevice, DeviceInfo, u32), Error> {
     let devices = enumerate(instance)?;
     if devices.is_empty() {
         return Err(Error::NoDriver("the Vulkan loader found no device".into()));
@@ -397,7 +472,20 @@ fn choose_device(instance: &ash::Instance, wanted: Option<&str>) -> Result<(vk::
             reasons.push(format!("{}: lacks {}", info.name, missing.join(", ")));
             continue;
         }
-        return Ok((pd, info));
+        if surface.is_some() && !has_swapchain(instance, pd) {
+            reasons.push(format!("{}: lacks VK_KHR_swapchain", info.name));
+            continue;
+        }
+        let Some(family) = queue_family(instance, pd, surface) else {
+            let what = if surface.is_some() {
+                "graphics, compute, timestamps and presentation"
+            } else {
+                "graphics, compute and timestamps"
+            };
+            reasons.push(format!("{}: no queue family with {what}", info.name));
+            continue;
+        };
+        return Ok((pd, info, family));
     }
     Err(Error::Unsupported(format!("no usable Vulkan device: {}", reasons.join("; "))))
 }
@@ -409,6 +497,9 @@ impl Drop for Context {
             self.device.destroy_semaphore(self.timeline, None);
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
+            if let Some((loader, surface)) = &self.surface {
+                loader.destroy_surface(*surface, None);
+            }
             if let Some(d) = &self.debug_instance {
                 d.destroy_debug_utils_messenger(self.messenger, None);
             }

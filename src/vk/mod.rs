@@ -15,6 +15,7 @@ pub mod debug;
 pub mod memory;
 pub mod pipeline;
 pub mod reflect;
+pub mod swapchain;
 pub mod timestamps;
 
 pub use ash::vk as raw;

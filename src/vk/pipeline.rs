@@ -287,11 +287,13 @@ impl Drop for Pipeline {
     }
 }
 
-/// A descriptor set in a pool of its own, sized from the layout's reflected
-/// bindings for that set.
+/// A descriptor set, with the reflected bindings its writes are checked
+/// against. Made with [`DescriptorSet::new`] it owns a pool of its own (a
+/// set written once, like a scene's lights); made by a [`DescriptorArena`]
+/// it lives as long as the arena (per-frame sets).
 pub struct DescriptorSet {
     ctx: Arc<Context>,
-    pool: vk::DescriptorPool,
+    own_pool: Option<vk::DescriptorPool>,
     pub raw: vk::DescriptorSet,
     bindings: Vec<LayoutBinding>,
     name: String,
@@ -304,13 +306,28 @@ pub enum Descriptor {
     Sampler(vk::Sampler),
 }
 
+fn set_layout(layout: &PipelineLayout, set: u32) -> Result<(vk::DescriptorSetLayout, Vec<LayoutBinding>), Error> {
+    let bindings: Vec<LayoutBinding> = layout.bindings.values().filter(|b| b.binding.set == set).copied().collect();
+    let raw = *layout
+        .set_layouts
+        .get(set as usize)
+        .ok_or_else(|| Error::Mismatch(format!("{} has no descriptor set {set}", layout.name)))?;
+    Ok((raw, bindings))
+}
+
+fn allocate_from(
+    ctx: &Context,
+    pool: vk::DescriptorPool,
+    layout: vk::DescriptorSetLayout,
+) -> Result<vk::DescriptorSet, vk::Result> {
+    let layouts = [layout];
+    let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+    unsafe { ctx.device.allocate_descriptor_sets(&alloc) }.map(|s| s[0])
+}
+
 impl DescriptorSet {
     pub fn new(ctx: &Arc<Context>, name: &str, layout: &PipelineLayout, set: u32) -> Result<DescriptorSet, Error> {
-        let bindings: Vec<LayoutBinding> = layout.bindings.values().filter(|b| b.binding.set == set).copied().collect();
-        let set_layout = *layout
-            .set_layouts
-            .get(set as usize)
-            .ok_or_else(|| Error::Mismatch(format!("{} has no descriptor set {set}", layout.name)))?;
+        let (set_layout, bindings) = set_layout(layout, set)?;
         let sizes: Vec<_> = bindings
             .iter()
             .map(|b| vk::DescriptorPoolSize::default().ty(b.binding.kind.vk()).descriptor_count(b.binding.count))
@@ -319,17 +336,15 @@ impl DescriptorSet {
         let pool =
             unsafe { ctx.device.create_descriptor_pool(&info, None) }.map_err(Error::vk("vkCreateDescriptorPool"))?;
         ctx.name(pool, name);
-        let layouts = [set_layout];
-        let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
-        let raw = match unsafe { ctx.device.allocate_descriptor_sets(&alloc) } {
-            Ok(s) => s[0],
+        let raw = match allocate_from(ctx, pool, set_layout) {
+            Ok(s) => s,
             Err(e) => {
                 unsafe { ctx.device.destroy_descriptor_pool(pool, None) };
                 return Err(Error::vk("vkAllocateDescriptorSets")(e));
             }
         };
         ctx.name(raw, name);
-        Ok(DescriptorSet { ctx: ctx.clone(), pool, raw, bindings, name: name.into() })
+        Ok(DescriptorSet { ctx: ctx.clone(), own_pool: Some(pool), raw, bindings, name: name.into() })
     }
 
     /// Write one binding, checking it against the reflection.
@@ -377,7 +392,72 @@ impl DescriptorSet {
 
 impl Drop for DescriptorSet {
     fn drop(&mut self) {
-        unsafe { self.ctx.device.destroy_descriptor_pool(self.pool, None) };
+        if let Some(pool) = self.own_pool {
+            unsafe { self.ctx.device.destroy_descriptor_pool(pool, None) };
+        }
+    }
+}
+
+/// Descriptor sets for one frame, freed together when the arena drops
+/// (after the GPU has finished with the frame). Grows by whole pools.
+pub struct DescriptorArena {
+    ctx: Arc<Context>,
+    pools: Vec<vk::DescriptorPool>,
+}
+
+/// Sets and descriptors of each kind per pool.
+const ARENA_POOL_SETS: u32 = 64;
+
+impl DescriptorArena {
+    pub fn new(ctx: &Arc<Context>) -> DescriptorArena {
+        DescriptorArena { ctx: ctx.clone(), pools: Vec::new() }
+    }
+
+    fn grow(&mut self) -> Result<vk::DescriptorPool, Error> {
+        let kinds = [
+            DescriptorKind::UniformBuffer,
+            DescriptorKind::StorageBuffer,
+            DescriptorKind::SampledImage,
+            DescriptorKind::StorageImage,
+            DescriptorKind::Sampler,
+        ];
+        let sizes: Vec<_> = kinds
+            .iter()
+            .map(|k| vk::DescriptorPoolSize::default().ty(k.vk()).descriptor_count(4 * ARENA_POOL_SETS))
+            .collect();
+        let info = vk::DescriptorPoolCreateInfo::default().max_sets(ARENA_POOL_SETS).pool_sizes(&sizes);
+        let pool = unsafe { self.ctx.device.create_descriptor_pool(&info, None) }
+            .map_err(Error::vk("vkCreateDescriptorPool"))?;
+        self.ctx.name(pool, "frame descriptor arena");
+        self.pools.push(pool);
+        Ok(pool)
+    }
+
+    /// A set of `layout`'s set number `set`, valid until the arena drops.
+    pub fn allocate(&mut self, name: &str, layout: &PipelineLayout, set: u32) -> Result<DescriptorSet, Error> {
+        let (set_layout, bindings) = set_layout(layout, set)?;
+        let pool = match self.pools.last() {
+            Some(&p) => p,
+            None => self.grow()?,
+        };
+        let raw = match allocate_from(&self.ctx, pool, set_layout) {
+            Ok(s) => s,
+            Err(vk::Result::ERROR_OUT_OF_POOL_MEMORY | vk::Result::ERROR_FRAGMENTED_POOL) => {
+                let pool = self.grow()?;
+                allocate_from(&self.ctx, pool, set_layout).map_err(Error::vk("vkAllocateDescriptorSets"))?
+            }
+            Err(e) => return Err(Error::vk("vkAllocateDescriptorSets")(e)),
+        };
+        self.ctx.name(raw, name);
+        Ok(DescriptorSet { ctx: self.ctx.clone(), own_pool: None, raw, bindings, name: name.into() })
+    }
+}
+
+impl Drop for DescriptorArena {
+    fn drop(&mut self) {
+        for &p in &self.pools {
+            unsafe { self.ctx.device.destroy_descriptor_pool(p, None) };
+        }
     }
 }
 

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use umbra::vk::{Context, ContextOptions, ValidationCounts};
 
 pub fn gpu() -> Arc<Context> {
-    match Context::new(&ContextOptions { validation: true, device: None }) {
+    match Context::new(&ContextOptions { validation: true, ..Default::default() }) {
         Ok(ctx) => ctx,
         Err(e) => panic!(
             "no Vulkan device with validation for the GPU tests: {e}\n\

@@ -1,0 +1,475 @@
+//! The windowed viewer, `umbra view`: a winit window with a Vulkan
+//! swapchain, the same frame as `umbra render` (declared by the renderer
+//! from the same `RenderOptions`) plus a blit into the acquired swapchain
+//! image, with two frames in flight.
+//!
+//! Each frame slot has its command pool, timestamp pool, acquire semaphore
+//! and the recording that owns its transients; before a slot is reused, the
+//! viewer waits for that slot's timeline value, reads its timestamps and
+//! drops its transients. Submissions are chained on the timeline semaphore,
+//! so the CPU records frame N+1 while the GPU runs frame N. Resize,
+//! minimise (zero size: nothing is rendered), out-of-date and suboptimal
+//! swapchains recreate the swapchain.
+//!
+//! Oracle: `tests/view.rs` runs it under Xvfb with validation on, the script
+//! cycling every setting and resizing the window, and requires zero
+//! validation messages and a clean exit.
+
+pub mod controls;
+pub mod settings;
+pub mod stats;
+
+use crate::graph::{FrameGraph, Recording};
+use crate::render::{self, output, present, Readbacks, RenderOptions, Renderer};
+use crate::scene::Scene;
+use crate::vk::commands::{Commands, Semaphore};
+use crate::vk::context::WindowHandles;
+use crate::vk::swapchain::{Acquired, PresentMode, Swapchain};
+use crate::vk::timestamps::Timestamps;
+use crate::vk::{Context, ContextOptions, ImageDesc};
+use ash::vk;
+use controls::{Controls, Mode};
+use glam::Vec3;
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use settings::Action;
+use stats::Stats;
+use std::collections::HashSet;
+use std::sync::Arc;
+use std::time::Instant;
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+/// Frames the CPU may record ahead of the GPU.
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("cannot open a window: {0}. `umbra view` needs an X11 display (DISPLAY); without one, run it under `xvfb-run` (apt-get install xvfb)")]
+    NoDisplay(String),
+    #[error(transparent)]
+    Render(#[from] render::Error),
+    #[error(transparent)]
+    Vulkan(#[from] crate::vk::Error),
+}
+
+#[derive(Debug, Clone)]
+pub struct ViewOptions {
+    pub render: RenderOptions,
+    pub present_mode: PresentMode,
+    /// Exit after this many presented frames.
+    pub frames: Option<u64>,
+    /// Press every setting key and resize the window while running.
+    pub script: bool,
+    pub device: Option<String>,
+    pub validation: bool,
+}
+
+/// What a run did, printed at exit.
+#[derive(Debug, Default)]
+pub struct ViewReport {
+    pub frames: u64,
+    pub swapchain_recreations: u64,
+    pub skipped_minimised: u64,
+    pub rss_start_kib: Option<u64>,
+    pub rss_end_kib: Option<u64>,
+    pub frame_stats: String,
+}
+
+struct Slot {
+    commands: Commands,
+    timestamps: Option<Timestamps>,
+    acquire: Semaphore,
+    /// Timeline value of this slot's last submission.
+    submitted: u64,
+    recording: Option<Recording>,
+}
+
+/// Everything on the GPU; fields drop in order, the context last.
+struct Gpu {
+    slots: Vec<Slot>,
+    swapchain: Option<Swapchain>,
+    renderer: Renderer,
+    ctx: Arc<Context>,
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        // Frames in flight still use the slots' pools and semaphores.
+        let _ = unsafe { self.ctx.device.device_wait_idle() };
+    }
+}
+
+struct Running {
+    gpu: Gpu,
+    /// Dropped after the GPU objects, so the surface outlives no window.
+    window: Window,
+}
+
+struct App {
+    scene: Option<Scene>,
+    options: ViewOptions,
+    running: Option<Running>,
+    controls: Controls,
+    error: Option<Error>,
+    report: ViewReport,
+    stats: Stats,
+    frame: u64,
+    recreate: bool,
+    held: HashSet<KeyCode>,
+    buttons: HashSet<MouseButton>,
+    cursor: Option<(f64, f64)>,
+    last_frame: Option<Instant>,
+    last_title: Option<Instant>,
+    screenshot: bool,
+}
+
+fn scene_centre(scene: &Scene) -> Vec3 {
+    let points = scene.objects.iter().flat_map(|o| o.mesh.positions.iter().copied());
+    let (lo, hi) = points.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    (lo + hi) / 2.0
+}
+
+/// Run the viewer until the window closes or `frames` are presented.
+pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
+    let event_loop = EventLoop::new().map_err(|e| Error::NoDisplay(e.to_string()))?;
+    let controls = Controls::new(scene.camera, scene_centre(&scene));
+    let mut app = App {
+        scene: Some(scene),
+        options,
+        running: None,
+        controls,
+        error: None,
+        report: ViewReport::default(),
+        stats: Stats::default(),
+        frame: 0,
+        recreate: false,
+        held: HashSet::new(),
+        buttons: HashSet::new(),
+        cursor: None,
+        last_frame: None,
+        last_title: None,
+        screenshot: false,
+    };
+    event_loop.run_app(&mut app).map_err(|e| Error::NoDisplay(e.to_string()))?;
+    app.report.rss_end_kib = stats::resident_kib();
+    app.report.frame_stats = app.stats.summary();
+    // Tear down (and print the validation summary) before returning.
+    drop(app.running.take());
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(app.report),
+    }
+}
+
+impl App {
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
+        let (w, h) = (self.options.render.width, self.options.render.height);
+        let attributes = Window::default_attributes().with_title("umbra view").with_inner_size(PhysicalSize::new(w, h));
+        let window = event_loop.create_window(attributes).map_err(|e| Error::NoDisplay(e.to_string()))?;
+        let display = window.display_handle().map_err(|e| Error::NoDisplay(e.to_string()))?.as_raw();
+        let handle = window.window_handle().map_err(|e| Error::NoDisplay(e.to_string()))?.as_raw();
+        let ctx = Context::new(&ContextOptions {
+            validation: self.options.validation,
+            device: self.options.device.clone(),
+            window: Some(WindowHandles { display, window: handle }),
+        })?;
+        let renderer = Renderer::new(&ctx, self.scene.take().expect("started once"))?;
+        let slots = (0..FRAMES_IN_FLIGHT)
+            .map(|i| {
+                Ok(Slot {
+                    commands: Commands::new(&ctx, &format!("frame slot {i}"))?,
+                    timestamps: None,
+                    acquire: Semaphore::new(&ctx, &format!("acquire {i}"))?,
+                    submitted: 0,
+                    recording: None,
+                })
+            })
+            .collect::<Result<Vec<_>, crate::vk::Error>>()?;
+        println!(
+            "umbra view: {} on {} ({:?} present mode requested)",
+            renderer.scene.name, ctx.info.name, self.options.present_mode
+        );
+        self.running = Some(Running { gpu: Gpu { slots, swapchain: None, renderer, ctx }, window });
+        self.recreate = true;
+        Ok(())
+    }
+
+    fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
+        if let Some(line) = settings::apply(&mut self.options.render, action) {
+            println!("{line}");
+            return;
+        }
+        let Some(running) = self.running.as_ref() else { return };
+        match action {
+            Action::ToggleFly => {
+                self.controls.toggle_mode();
+                println!("setting: camera = {:?}", self.controls.mode);
+            }
+            Action::ResetCamera => {
+                self.controls.reset();
+                println!("setting: camera reset");
+            }
+            Action::PrintTimings => self.print_timings(),
+            Action::Screenshot => self.screenshot = true,
+            Action::Quit => event_loop.exit(),
+            Action::Drag(dx, dy) => self.controls.drag(dx, dy),
+            Action::Pan(dx, dy) => self.controls.pan(dx, dy),
+            Action::Zoom(steps) => self.controls.zoom(steps),
+            Action::Resize(w, h) => {
+                println!("script: resize to {w}x{h}");
+                let _ = running.window.request_inner_size(PhysicalSize::new(w, h));
+            }
+            Action::Minimise(on) => {
+                println!("script: {}", if on { "minimise" } else { "restore" });
+                running.window.set_minimized(on);
+            }
+            Action::CycleShow | Action::ExposureUp | Action::ExposureDown => {}
+        }
+    }
+
+    fn print_timings(&self) {
+        println!("pass averages over the last frames (GPU ms):");
+        for (name, ms) in self.stats.pass_means() {
+            println!("  {name:<20} {ms:>8.3}");
+        }
+        println!("  frame time {:.2} ms", self.stats.mean_frame_ms(60));
+    }
+
+    fn update_title(&mut self) {
+        let now = Instant::now();
+        if self.last_title.is_some_and(|t| now.duration_since(t).as_secs_f64() < 0.5) {
+            return;
+        }
+        self.last_title = Some(now);
+        let Some(running) = self.running.as_ref() else { return };
+        let passes: Vec<String> = self.stats.pass_means().iter().map(|(n, ms)| format!("{n} {ms:.1}")).collect();
+        let mode = match self.controls.mode {
+            Mode::Orbit => "orbit",
+            Mode::Fly => "fly",
+        };
+        running.window.set_title(&format!(
+            "umbra view | {} | exposure {:.2} | {mode} | {:.1} ms/frame | GPU ms: {}",
+            self.options.render.show.name(),
+            self.options.render.exposure,
+            self.stats.mean_frame_ms(30),
+            passes.join(", ")
+        ));
+    }
+
+    fn fly(&mut self, dt: f32) {
+        if self.controls.mode != Mode::Fly {
+            return;
+        }
+        let speed = 0.5 * dt;
+        let axis = |plus: KeyCode, minus: KeyCode| {
+            (self.held.contains(&plus) as i32 - self.held.contains(&minus) as i32) as f32 * speed
+        };
+        let (r, u, f) = (
+            axis(KeyCode::KeyD, KeyCode::KeyA),
+            axis(KeyCode::KeyE, KeyCode::KeyQ),
+            axis(KeyCode::KeyW, KeyCode::KeyS),
+        );
+        self.controls.fly(r, u, f);
+    }
+
+    /// Render and present one frame; returns false when nothing was drawn.
+    fn draw(&mut self) -> Result<bool, Error> {
+        let running = self.running.as_mut().expect("drawing after start");
+        let gpu = &mut running.gpu;
+        let size = running.window.inner_size();
+        let fallback = vk::Extent2D { width: size.width, height: size.height };
+        let extent = Swapchain::surface_extent(&gpu.ctx, fallback)?;
+        if extent.width == 0 || extent.height == 0 {
+            self.report.skipped_minimised += 1;
+            return Ok(false);
+        }
+        let stale = gpu.swapchain.as_ref().is_none_or(|s| s.extent != extent);
+        if self.recreate || stale {
+            let old = gpu.swapchain.take();
+            gpu.swapchain = Some(Swapchain::new(&gpu.ctx, extent, self.options.present_mode, old.as_ref())?);
+            drop(old);
+            self.recreate = false;
+            self.report.swapchain_recreations += 1;
+        }
+        let swapchain = gpu.swapchain.as_ref().expect("made above");
+
+        let slot = &mut gpu.slots[(self.frame % FRAMES_IN_FLIGHT as u64) as usize];
+        gpu.ctx.wait(slot.submitted)?;
+        if let Some(done) = slot.recording.take() {
+            self.stats.add_timings(done.timings(slot.timestamps.as_ref().expect("made when recording"))?);
+        }
+        let index = match swapchain.acquire(slot.acquire.raw)? {
+            Acquired::Image { index, suboptimal } => {
+                self.recreate |= suboptimal;
+                index
+            }
+            Acquired::OutOfDate => {
+                self.recreate = true;
+                return Ok(false);
+            }
+        };
+
+        let mut options = self.options.render;
+        options.width = extent.width;
+        options.height = extent.height;
+        options.read_hdr = self.screenshot;
+        gpu.renderer.scene.camera = self.controls.camera;
+        let shots = if self.screenshot { Some(gpu.renderer.readbacks(&options)?) } else { None };
+
+        let mut graph = FrameGraph::new();
+        let images = gpu.renderer.declare_frame(&mut graph, &options);
+        let target = graph.import_swapchain_image(
+            &format!("swapchain image {index}"),
+            ImageDesc::new(extent.width, extent.height, swapchain.format),
+            swapchain.images[index as usize],
+            swapchain.views[index as usize],
+            vk::PipelineStageFlags2::ALL_COMMANDS,
+        );
+        present::declare(&mut graph, images.display, target);
+        if let Some((ldr, hdr)) = &shots {
+            render::declare_readbacks(&mut graph, images, &Readbacks { ldr, hdr: hdr.as_ref() });
+        }
+        let cmd = slot.commands.begin()?;
+        let recording = graph.record(&gpu.ctx, cmd, &mut slot.timestamps)?;
+        slot.commands.end()?;
+        slot.submitted = gpu.ctx.submit_with(
+            &[cmd],
+            &[(slot.acquire.raw, vk::PipelineStageFlags2::ALL_COMMANDS)],
+            &[swapchain.render_finished[index as usize]],
+        )?;
+        slot.recording = Some(recording);
+        self.recreate |= swapchain.present(index)?;
+
+        if let Some((mut ldr, mut hdr)) = shots {
+            gpu.ctx.wait(slot.submitted)?;
+            let timings = Default::default();
+            let frame = render::read_frame(&options, &mut ldr, hdr.as_mut(), timings)?;
+            for ext in ["png", "exr"] {
+                let path = std::path::PathBuf::from(format!("umbra-view-{:05}.{ext}", self.frame));
+                output::write(&frame, &path)?;
+                println!("screenshot: wrote {}", path.display());
+            }
+            self.screenshot = false;
+        }
+        Ok(true)
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        if self.options.script {
+            for action in settings::scripted(self.frame) {
+                self.act(action, event_loop);
+            }
+        }
+        let now = Instant::now();
+        let dt = self.last_frame.map_or(0.0, |t| now.duration_since(t).as_secs_f64());
+        self.fly(dt as f32);
+        match self.draw() {
+            Ok(true) => {
+                if self.frame > 0 {
+                    self.stats.frame_ms.push(dt * 1e3);
+                }
+                self.last_frame = Some(now);
+                self.frame += 1;
+                self.report.frames = self.frame;
+                if self.frame == 1 {
+                    self.report.rss_start_kib = stats::resident_kib();
+                }
+                self.update_title();
+                if self.options.frames.is_some_and(|n| self.frame >= n) {
+                    event_loop.exit();
+                }
+            }
+            Ok(false) => {
+                // Minimised or out of date: count the frame for --frames so a
+                // run never waits forever on a window that stays minimised.
+                self.last_frame = Some(now);
+                if self.options.script {
+                    self.frame += 1;
+                    if self.options.frames.is_some_and(|n| self.frame >= n) {
+                        event_loop.exit();
+                    }
+                }
+            }
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.running.is_none() && self.error.is_none() {
+            if let Err(e) = self.start(event_loop) {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                self.recreate = true;
+                if self.options.script {
+                    println!("window: resized to {}x{}", size.width, size.height);
+                }
+            }
+            WindowEvent::KeyboardInput { event, .. } => {
+                let PhysicalKey::Code(code) = event.physical_key else { return };
+                match event.state {
+                    ElementState::Pressed => {
+                        self.held.insert(code);
+                        if !event.repeat {
+                            if let Some(a) = settings::action_for(code) {
+                                self.act(a, event_loop);
+                            }
+                        }
+                    }
+                    ElementState::Released => {
+                        self.held.remove(&code);
+                    }
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                match state {
+                    ElementState::Pressed => self.buttons.insert(button),
+                    ElementState::Released => self.buttons.remove(&button),
+                };
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                if let Some((x, y)) = self.cursor {
+                    let (dx, dy) = ((position.x - x) as f32, (position.y - y) as f32);
+                    if self.buttons.contains(&MouseButton::Left) {
+                        self.controls.drag(dx, dy);
+                    } else if self.buttons.contains(&MouseButton::Right) || self.buttons.contains(&MouseButton::Middle)
+                    {
+                        self.controls.pan(dx, dy);
+                    }
+                }
+                self.cursor = Some((position.x, position.y));
+            }
+            WindowEvent::MouseWheel { delta, .. } => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                self.controls.zoom(steps);
+            }
+            WindowEvent::RedrawRequested => self.redraw(event_loop),
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(r) = &self.running {
+            r.window.request_redraw();
+        }
+    }
+}

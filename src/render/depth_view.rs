@@ -1,0 +1,41 @@
+//! The depth view: the depth pre-pass's buffer shown as eye-space distance
+//! (shaders/post/depth_view.frag), the forward path's stand-in for showing a
+//! G-buffer attachment. Selected by `Show::Depth`; the graph then culls the
+//! shading pass, whose output nothing reads.
+
+use super::fullscreen::Fullscreen;
+use super::{bytes_of_f32, Error, RenderOptions};
+use crate::graph::{FrameGraph, ImageHandle};
+use crate::scene::Scene;
+use crate::vk::reflect::shaders;
+use crate::vk::Context;
+use std::sync::Arc;
+
+pub struct DepthView(Fullscreen);
+
+/// Eye-space depth range of the scene's vertices from the camera.
+fn depth_range(scene: &Scene) -> (f32, f32) {
+    let view = scene.camera.view().as_mat4();
+    let depths = scene.objects.iter().flat_map(|o| o.mesh.positions.iter()).map(|p| -view.transform_point3(*p).z);
+    let (lo, hi) = depths.fold((f32::MAX, f32::MIN), |(lo, hi), z| (lo.min(z), hi.max(z)));
+    let near = scene.camera.near as f32;
+    (lo.max(near), hi.max(lo.max(near) + 1e-3))
+}
+
+impl DepthView {
+    pub fn new(ctx: &Arc<Context>) -> Result<DepthView, Error> {
+        Ok(DepthView(Fullscreen::new(ctx, "depth view", &shaders::POST_DEPTH_VIEW_FRAG)?))
+    }
+
+    pub fn declare<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        depth: ImageHandle,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> ImageHandle {
+        let (nearest, farthest) = depth_range(scene);
+        let params = [scene.camera.near as f32, scene.camera.far as f32, nearest, farthest];
+        self.0.declare(graph, depth, options, bytes_of_f32(&params))
+    }
+}

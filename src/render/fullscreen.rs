@@ -1,0 +1,66 @@
+//! A fullscreen pass: one triangle (shaders/post/fullscreen.vert), a
+//! fragment shader that reads one input image (`texture2D` at binding 0, its
+//! `sampler` at binding 1) and push constants, written to a new LDR image.
+//! The tonemap and the depth view are this pass with their own shaders.
+
+use super::{Error, RenderOptions, LDR_FORMAT};
+use crate::graph::{Access, FrameGraph, ImageHandle, Load};
+use crate::vk::pipeline::{DepthState, Descriptor, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::reflect::{shaders, Shader};
+use crate::vk::{Context, ImageDesc};
+use ash::vk;
+use std::sync::Arc;
+
+pub struct Fullscreen {
+    name: &'static str,
+    pipeline: Pipeline,
+    sampler: Sampler,
+}
+
+impl Fullscreen {
+    pub fn new(ctx: &Arc<Context>, name: &'static str, fragment: &Shader) -> Result<Fullscreen, Error> {
+        let pipeline = Pipeline::graphics(
+            ctx,
+            name,
+            &GraphicsDesc {
+                vertex: &shaders::POST_FULLSCREEN_VERT,
+                fragment: Some(fragment),
+                color_formats: &[LDR_FORMAT],
+                depth_format: None,
+                depth: DepthState::NONE,
+                cull: vk::CullModeFlags::NONE,
+            },
+        )?;
+        let sampler = Sampler::nearest(ctx, &format!("{name} sampler"))?;
+        Ok(Fullscreen { name, pipeline, sampler })
+    }
+
+    /// Declare the pass reading `input`; returns the display image it writes.
+    pub fn declare<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        input: ImageHandle,
+        options: &RenderOptions,
+        push: Vec<u8>,
+    ) -> ImageHandle {
+        graph.add_pass(self.name, |p| {
+            let out = p.create_image("display", ImageDesc::new(options.width, options.height, LDR_FORMAT));
+            p.read(input, Access::SampledFragment);
+            p.color(out, Load::DontCare);
+            p.raster(move |cmd, res| {
+                // The input exists only now; a set per frame keeps frames in
+                // flight from sharing one. Failures here are bugs (bindings
+                // come from the reflection), not input errors.
+                let set = res.descriptor_set(self.name, &self.pipeline.layout, 0).expect("descriptor set");
+                let layout = Access::SampledFragment.info().layout;
+                set.write(0, Descriptor::Image(res.view(input), layout)).expect("binding 0 is the input image");
+                set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1 is its sampler");
+                self.pipeline.bind(cmd);
+                self.pipeline.bind_set(cmd, 0, &set);
+                self.pipeline.layout.push(cmd, &push);
+                unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
+            });
+            out
+        })
+    }
+}
