@@ -52,6 +52,13 @@ impl Drop for Xvfb {
     }
 }
 
+fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let dir = common::output_dir().join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 fn view(dir: &Path, x: &Xvfb, frames: u32) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra"))
         .args(["view", "--frames", &frames.to_string(), "--script", "--size", "320x240"])
@@ -74,9 +81,7 @@ fn check(o: &Output) -> String {
 #[test]
 fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_messages() {
     let x = Xvfb::start();
-    let dir = common::output_dir().join("view");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("view");
     let out = check(&view(&dir, &x, 300));
     for expected in [
         "setting: view = depth",
@@ -106,9 +111,7 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
 #[ignore = "soak: 10,000 frames, about two minutes"]
 fn soak_ten_thousand_frames_with_resizes() {
     let x = Xvfb::start();
-    let dir = common::output_dir().join("view-soak");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("view-soak");
     let out = check(&view(&dir, &x, 10_000));
     println!("{out}");
     let rss: Vec<u64> = out

@@ -46,25 +46,25 @@ impl Resources {
         self.descriptors.borrow_mut().allocate(name, layout, set)
     }
 
-    pub fn image(&self, h: super::ImageHandle) -> vk::Image {
+    /// (image, view, extent) of an image in use; a handle of a culled
+    /// pass's image, or of a buffer, is a bug in the pass.
+    fn image_entry(&self, h: super::ImageHandle) -> (vk::Image, vk::ImageView, vk::Extent2D) {
         match self.entries[h.0 .0] {
-            Some(Entry::Image { image, .. }) => image,
-            _ => panic!("image handle {:?} has no image (its pass was culled?)", h),
+            Some(Entry::Image { image, view, extent }) => (image, view, extent),
+            _ => panic!("image handle {h:?} has no image in this frame (was its pass culled?)"),
         }
+    }
+
+    pub fn image(&self, h: super::ImageHandle) -> vk::Image {
+        self.image_entry(h).0
     }
 
     pub fn view(&self, h: super::ImageHandle) -> vk::ImageView {
-        match self.entries[h.0 .0] {
-            Some(Entry::Image { view, .. }) => view,
-            _ => panic!("image handle {:?} has no view", h),
-        }
+        self.image_entry(h).1
     }
 
     pub fn extent(&self, h: super::ImageHandle) -> vk::Extent2D {
-        match self.entries[h.0 .0] {
-            Some(Entry::Image { extent, .. }) => extent,
-            _ => panic!("image handle {:?} has no extent", h),
-        }
+        self.image_entry(h).2
     }
 
     pub fn buffer(&self, h: super::BufferHandle) -> vk::Buffer {
