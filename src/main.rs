@@ -178,7 +178,8 @@ fn view(common: Common, exposure: f32, present_mode: PresentMode, frames: Option
     );
     println!("{}", report.frame_stats);
     if let (Some(a), Some(b)) = (report.rss_start_kib, report.rss_end_kib) {
-        println!("resident memory: {a} KiB after the first frame, {b} KiB at exit");
+        let half = report.rss_half_kib.map(|h| format!("{h} KiB half-way, ")).unwrap_or_default();
+        println!("resident memory: {a} KiB after the first frame, {half}{b} KiB at exit");
     }
     Ok(())
 }

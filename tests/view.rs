@@ -59,30 +59,46 @@ fn fresh_dir(name: &str) -> std::path::PathBuf {
     dir
 }
 
-fn view(dir: &Path, x: &Xvfb, frames: u32) -> Output {
+fn view(dir: &Path, x: &Xvfb, frames: u32, validation: bool) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra"))
+        // glibc: one arena, a fixed mmap threshold, so freed memory shows.
+        .env("MALLOC_ARENA_MAX", "1")
+        .env("MALLOC_MMAP_THRESHOLD_", "65536")
         .args(["view", "--frames", &frames.to_string(), "--script", "--size", "320x240"])
         .current_dir(dir)
         .env("DISPLAY", &x.display)
-        .env("UMBRA_VALIDATION", "1")
+        .env("UMBRA_VALIDATION", if validation { "1" } else { "0" })
         .output()
         .expect("umbra runs")
 }
 
-fn check(o: &Output) -> String {
+fn check(o: &Output, validation: bool) -> String {
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(o.status.success(), "umbra view failed:\n{out}\n{err}");
     let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("validation:")).collect();
-    assert_eq!(lines, vec!["validation: 0 warnings, 0 errors"], "stderr:\n{err}");
+    let expected = if validation { vec!["validation: 0 warnings, 0 errors"] } else { vec![] };
+    assert_eq!(lines, expected, "stderr:\n{err}");
     out
+}
+
+/// The "resident memory:" figures: after the first frame, half-way, at exit.
+fn resident(out: &str) -> (u64, u64, u64) {
+    let kib: Vec<u64> = out
+        .lines()
+        .find(|l| l.starts_with("resident memory:"))
+        .expect("an RSS line")
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    (kib[0], kib[1], kib[2])
 }
 
 #[test]
 fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_messages() {
     let x = Xvfb::start();
     let dir = fresh_dir("view");
-    let out = check(&view(&dir, &x, 300));
+    let out = check(&view(&dir, &x, 300, true), true);
     for expected in [
         "setting: view = depth",
         "setting: view = final",
@@ -108,21 +124,25 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
 }
 
 #[test]
-#[ignore = "soak: 10,000 frames, about two minutes"]
+#[ignore = "soak: twice 10,000 frames, one to two minutes"]
 fn soak_ten_thousand_frames_with_resizes() {
     let x = Xvfb::start();
     let dir = fresh_dir("view-soak");
-    let out = check(&view(&dir, &x, 10_000));
-    println!("{out}");
-    let rss: Vec<u64> = out
-        .lines()
-        .find(|l| l.starts_with("resident memory:"))
-        .expect("an RSS line")
-        .split_whitespace()
-        .filter_map(|w| w.parse().ok())
-        .collect();
-    let (start, end) = (rss[0], rss[1]);
-    println!("RSS {start} KiB -> {end} KiB");
-    // Flat: allow allocator and driver caches to settle, not growth per frame.
-    assert!(end < start + start / 5, "resident memory grew from {start} KiB to {end} KiB");
+    // With validation: not one message in 10,000 frames and ~580 swapchain
+    // recreations.
+    let out = check(&view(&dir, &x, 10_000, true), true);
+    let (start, half, end) = resident(&out);
+    let stats = out.lines().filter(|l| l.starts_with("frame")).collect::<Vec<_>>().join("\n");
+    println!(
+        "with validation:\n{stats}\nRSS {start} KiB after the first frame, {half} KiB at frame 5000, {end} KiB at exit"
+    );
+    // Without the layer (which keeps its own per-submission history), the
+    // second half may not grow by more than 1%. The runs fix glibc's arena
+    // count and mmap threshold (see `view`), so lavapipe's freed swapchain
+    // images are returned instead of fragmenting per-thread heaps.
+    let out = check(&view(&dir, &x, 10_000, false), false);
+    let (start, half, end) = resident(&out);
+    let stats = out.lines().filter(|l| l.starts_with("frame")).collect::<Vec<_>>().join("\n");
+    println!("without validation:\n{stats}\nRSS {start} KiB after the first frame, {half} KiB at frame 5000, {end} KiB at exit");
+    assert!(end < half + half / 100, "resident memory grew from {half} KiB to {end} KiB over the second half");
 }

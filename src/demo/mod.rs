@@ -75,6 +75,9 @@ pub struct ViewReport {
     pub swapchain_recreations: u64,
     pub skipped_minimised: u64,
     pub rss_start_kib: Option<u64>,
+    /// At half of `--frames`, when given: the second half shows growth
+    /// per frame without the warm-up.
+    pub rss_half_kib: Option<u64>,
     pub rss_end_kib: Option<u64>,
     pub frame_stats: String,
 }
@@ -377,6 +380,9 @@ impl App {
                 self.report.frames = self.frame;
                 if self.frame == 1 {
                     self.report.rss_start_kib = stats::resident_kib();
+                }
+                if self.options.frames.is_some_and(|n| self.frame == n / 2) {
+                    self.report.rss_half_kib = stats::resident_kib();
                 }
                 self.update_title();
                 if self.options.frames.is_some_and(|n| self.frame >= n) {
