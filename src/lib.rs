@@ -6,6 +6,7 @@
 //! [`graph`] uses [`vk`]; [`scene`] and [`reference`] use neither.
 
 pub mod demo;
+pub mod geom;
 pub mod graph;
 pub mod reference;
 pub mod render;

@@ -6,6 +6,8 @@
 
 pub mod camera;
 pub mod cornell;
+pub mod halfedge;
+pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
 use glam::Vec3;

@@ -1,0 +1,114 @@
+//! Bézier curves and tensor-product patches (lecture sections 22 and 26):
+//! evaluation by de Casteljau's algorithm and by the lecture's Horner scheme,
+//! and the partial derivatives of a patch from its difference nets.
+//!
+//! Oracle: the tests check de Casteljau against Horner and against the
+//! Bernstein sum, and the partials against central differences.
+
+use glam::DVec3;
+
+/// de Casteljau: repeated linear interpolation, O(n²).
+pub fn de_casteljau(points: &[DVec3], t: f64) -> DVec3 {
+    let mut p = points.to_vec();
+    for j in 1..p.len() {
+        for i in 0..p.len() - j {
+            p[i] = p[i] * (1.0 - t) + p[i + 1] * t;
+        }
+    }
+    p[0]
+}
+
+/// The lecture's Horner scheme in the Bernstein basis, O(n):
+/// p = s p + C(n, i) t^i p_i with s = 1 - t, binomials updated as
+/// C(n, i+1) = C(n, i) (n - i) / (i + 1).
+pub fn horner(points: &[DVec3], t: f64) -> DVec3 {
+    let n = points.len() - 1;
+    let s = 1.0 - t;
+    let mut p = points[0];
+    let mut d = t;
+    let mut b = n as f64;
+    for (i, q) in points.iter().enumerate().skip(1) {
+        p = p * s + *q * (b * d);
+        d *= t;
+        b = b * (n - i) as f64 / (i + 1) as f64;
+    }
+    p
+}
+
+/// Derivative control points: n (p_{i+1} - p_i).
+pub fn hodograph(points: &[DVec3]) -> Vec<DVec3> {
+    let n = (points.len() - 1) as f64;
+    points.windows(2).map(|w| (w[1] - w[0]) * n).collect()
+}
+
+/// A bicubic patch's 4x4 control net, `net[i][j]` with i along u.
+pub type Net = [[DVec3; 4]; 4];
+
+/// p(u, v) by curves: each row in v, then the results in u.
+pub fn patch_point(net: &Net, u: f64, v: f64, eval: fn(&[DVec3], f64) -> DVec3) -> DVec3 {
+    let rows: Vec<DVec3> = net.iter().map(|row| eval(row, v)).collect();
+    eval(&rows, u)
+}
+
+/// The partials (p_u, p_v) at (u, v), by de Casteljau on the difference nets.
+pub fn patch_partials(net: &Net, u: f64, v: f64) -> (DVec3, DVec3) {
+    let rows: Vec<DVec3> = net.iter().map(|row| de_casteljau(row, v)).collect();
+    let pu = de_casteljau(&hodograph(&rows), u);
+    let columns: Vec<DVec3> = (0..4).map(|j| de_casteljau(&[net[0][j], net[1][j], net[2][j], net[3][j]], u)).collect();
+    let pv = de_casteljau(&hodograph(&columns), v);
+    (pu, pv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bernstein(points: &[DVec3], t: f64) -> DVec3 {
+        let n = points.len() - 1;
+        let mut binom = 1.0;
+        let mut sum = DVec3::ZERO;
+        for (i, p) in points.iter().enumerate() {
+            sum += *p * binom * t.powi(i as i32) * (1.0 - t).powi((n - i) as i32);
+            binom = binom * (n - i) as f64 / (i + 1) as f64;
+        }
+        sum
+    }
+
+    fn curve() -> Vec<DVec3> {
+        vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 2.0, -1.0),
+            DVec3::new(3.0, -1.0, 0.5),
+            DVec3::new(4.0, 1.0, 2.0),
+            DVec3::new(5.5, 0.0, -0.5),
+        ]
+    }
+
+    #[test]
+    fn de_casteljau_horner_and_the_bernstein_sum_agree() {
+        let c = curve();
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            let a = de_casteljau(&c, t);
+            assert!((a - horner(&c, t)).length() < 1e-12, "t = {t}");
+            assert!((a - bernstein(&c, t)).length() < 1e-12, "t = {t}");
+        }
+        assert_eq!(de_casteljau(&c, 0.0), c[0]);
+        assert!((de_casteljau(&c, 1.0) - c[4]).length() < 1e-12);
+    }
+
+    #[test]
+    fn patch_partials_match_central_differences() {
+        let mut net = [[DVec3::ZERO; 4]; 4];
+        for (i, row) in net.iter_mut().enumerate() {
+            for (j, p) in row.iter_mut().enumerate() {
+                *p = DVec3::new(i as f64, j as f64, ((i * 3 + j * 5) % 7) as f64 * 0.3);
+            }
+        }
+        let (u, v, h) = (0.37, 0.61, 1e-6);
+        let (pu, pv) = patch_partials(&net, u, v);
+        let du = (patch_point(&net, u + h, v, de_casteljau) - patch_point(&net, u - h, v, de_casteljau)) / (2.0 * h);
+        let dv = (patch_point(&net, u, v + h, de_casteljau) - patch_point(&net, u, v - h, de_casteljau)) / (2.0 * h);
+        assert!((pu - du).length() < 1e-6 && (pv - dv).length() < 1e-6);
+    }
+}

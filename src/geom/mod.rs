@@ -1,0 +1,3 @@
+//! CPU geometry algorithms of the lecture, pure functions, no Vulkan.
+
+pub mod bezier;
