@@ -7,6 +7,7 @@
 pub mod camera;
 pub mod cornell;
 pub mod halfedge;
+pub mod primitives;
 pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
