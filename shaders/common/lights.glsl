@@ -1,31 +1,44 @@
-// Point lights for the forward pass: the uniform block the CPU fills from
-// src/render/lights.rs (field order and std140 layout must match there).
+// Lights for the forward pass: the uniform block the CPU fills in
+// src/render/forward.rs (field order and std140 layout must match there).
+// Point lights (isotropic, or a cosine lobe: one patch of an area light),
+// spot lights (smoothstep between the inner and outer cone) and directional
+// lights. The CPU oracle is src/reference/raycast.rs.
 #ifndef UMBRA_LIGHTS_GLSL
 #define UMBRA_LIGHTS_GLSL
 
-#define MAX_POINT_LIGHTS 64
+#define MAX_LIGHTS 64
+#define LIGHT_POINT 0u
+#define LIGHT_SPOT 1u
+#define LIGHT_DIRECTIONAL 2u
 const float PI = 3.14159265358979323846;
 
-struct PointLight {
-    vec4 position;  // world position (w unused)
-    vec4 intensity; // radiant intensity along the lobe axis, RGB (W/sr)
-    vec4 axis;      // xyz: lobe axis; w = 1: cosine lobe (a patch of an area light), 0: isotropic
+struct Light {
+    vec4 position;  // xyz: world position; w: kind (LIGHT_*)
+    vec4 intensity; // radiant intensity along the axis, RGB (W/sr); directional: irradiance (W/m^2)
+    vec4 axis;      // xyz: unit axis (spot and lobe: where it points; directional: the direction light travels)
+                    // w = 1: a point light's cosine lobe about the axis
+    vec4 cone;      // spot: x = cos(inner angle), y = cos(outer angle)
 };
 
 layout(set = 0, binding = 0) uniform Lights {
     vec4 ambient;   // ambient radiance, RGB
     uvec4 count;    // x: number of lights in use
-    PointLight light[MAX_POINT_LIGHTS];
+    Light light[MAX_LIGHTS];
 } lights;
 
 // Irradiance at `p` with normal `n` from light `i` (no visibility term).
-vec3 point_light_irradiance(uint i, vec3 p, vec3 n) {
-    PointLight L = lights.light[i];
+vec3 light_irradiance(uint i, vec3 p, vec3 n) {
+    Light L = lights.light[i];
+    uint kind = uint(L.position.w);
+    if (kind == LIGHT_DIRECTIONAL) {
+        return L.intensity.rgb * max(dot(n, -L.axis.xyz), 0.0);
+    }
     vec3 d = L.position.xyz - p;
     float r2 = dot(d, d);
     vec3 l = d * inversesqrt(r2);
     float cos_surface = max(dot(n, l), 0.0);
-    float lobe = mix(1.0, max(dot(-l, L.axis.xyz), 0.0), L.axis.w);
+    float along = dot(-l, L.axis.xyz);
+    float lobe = kind == LIGHT_SPOT ? smoothstep(L.cone.y, L.cone.x, along) : mix(1.0, max(along, 0.0), L.axis.w);
     return L.intensity.rgb * lobe * cos_surface / r2;
 }
 #endif

@@ -1,6 +1,6 @@
 #version 450
 // Forward Lambert (lecture section 41): L = Le + rho * La + sum_i rho/pi * E_i,
-// with E_i the irradiance of point light i. Oracle: src/reference/cornell.rs.
+// with E_i the irradiance of light i. Oracle: src/reference/raycast.rs.
 #include "draw.glsl"
 #include "lights.glsl"
 layout(location = 0) in vec3 v_world;
@@ -11,7 +11,7 @@ void main() {
     vec3 rho = draw.albedo.rgb;
     vec3 L = draw.emission.rgb + rho * lights.ambient.rgb;
     for (uint i = 0; i < lights.count.x; ++i) {
-        L += rho / PI * point_light_irradiance(i, v_world, n);
+        L += rho / PI * light_irradiance(i, v_world, n);
     }
     radiance = vec4(L, 1.0);
 }

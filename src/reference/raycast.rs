@@ -1,11 +1,12 @@
-//! A CPU ray caster: primary visibility by brute-force ray-triangle tests
-//! (Möller–Trumbore, lecture section 58) and direct Lambert shading in f64,
+//! A CPU ray caster: primary visibility by ray-triangle tests (Möller–
+//! Trumbore, lecture section 58) through a BVH (`bvh.rs`; `trace` here is
+//! the brute-force loop it is checked against) and direct Lambert shading in f64,
 //! the oracle of the forward pass. Rays come from the pinhole camera's
 //! physical film (focal length, film height, the image aspect), not from the
 //! projection matrices the GPU path uses. Back faces are not hit, as the
 //! renderer culls them.
 
-use crate::scene::{Camera, Scene};
+use crate::scene::{Camera, Light, LightKind, Scene};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -73,21 +74,40 @@ pub fn trace(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<Hit> {
     best
 }
 
+fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Irradiance at `p` with normal `n` from one light (no visibility term).
+pub fn irradiance(light: &Light, p: DVec3, n: DVec3) -> DVec3 {
+    let intensity = light.intensity.as_dvec3();
+    if let LightKind::Directional { direction } = light.kind {
+        return intensity * n.dot(-direction.as_dvec3().normalize()).max(0.0);
+    }
+    let d = light.position.as_dvec3() - p;
+    let r2 = d.length_squared();
+    let dir = d / r2.sqrt();
+    let cos_surface = n.dot(dir).max(0.0);
+    let lobe = match light.kind {
+        LightKind::Point { lobe_axis: None } => 1.0,
+        LightKind::Point { lobe_axis: Some(a) } => (-dir).dot(a.as_dvec3().normalize()).max(0.0),
+        LightKind::Spot { direction, inner, outer } => {
+            let along = (-dir).dot(direction.as_dvec3().normalize());
+            smoothstep((outer as f64).cos(), (inner as f64).cos(), along)
+        }
+        LightKind::Directional { .. } => unreachable!("handled above"),
+    };
+    intensity * lobe * cos_surface / r2
+}
+
 /// Outgoing radiance at a hit: L = Le + rho La + sum over lights of
-/// rho / pi * I * lobe * cos / r^2 (no shadows, as the forward pass).
+/// rho / pi * E (no shadows, as the forward pass).
 pub fn shade(scene: &Scene, hit: &Hit) -> DVec3 {
     let m = scene.objects[hit.object].material;
     let rho = m.albedo.as_dvec3();
-    let mut l = m.emission.as_dvec3() + rho * scene.ambient.as_dvec3();
-    for light in &scene.lights {
-        let d = light.position.as_dvec3() - hit.point;
-        let r2 = d.length_squared();
-        let dir = d / r2.sqrt();
-        let cos_surface = hit.normal.dot(dir).max(0.0);
-        let lobe = light.lobe_axis.map_or(1.0, |a| (-dir).dot(a.as_dvec3().normalize()).max(0.0));
-        l += rho / PI * light.intensity.as_dvec3() * lobe * cos_surface / r2;
-    }
-    l
+    let direct: DVec3 = scene.lights.iter().map(|l| irradiance(l, hit.point, hit.normal)).sum();
+    m.emission.as_dvec3() + rho * scene.ambient.as_dvec3() + rho / PI * direct
 }
 
 /// A rendered reference: per pixel, the radiance and the object seen.
@@ -111,14 +131,19 @@ impl ReferenceImage {
     }
 }
 
+/// Render through the BVH (`trace` is its brute-force oracle).
 pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
+    let bvh = super::bvh::Bvh::new(scene);
+    let forward = scene.camera.direction.as_dvec3().normalize();
     let mut radiance = Vec::with_capacity((width * height) as usize);
     let mut object = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let hit = trace(scene, o, d)
-                .filter(|h| h.t * d.dot(scene.camera.direction.as_dvec3().normalize()) < scene.camera.far);
+            let hit = bvh
+                .trace(o, d)
+                .filter(|h| h.t * d.dot(forward) < scene.camera.far)
+                .map(|h| Hit { t: h.t, object: h.object, point: o + d * h.t, normal: h.normal });
             radiance.push(hit.map_or(DVec3::ZERO, |h| shade(scene, &h)));
             object.push(hit.map(|h| h.object));
         }
@@ -141,7 +166,7 @@ mod tests {
 
     #[test]
     fn a_lambertian_surface_under_a_point_light_follows_the_inverse_square_law() {
-        use crate::scene::{Material, Mesh, Object, PointLight};
+        use crate::scene::{Material, Mesh, Object};
         let mut mesh = Mesh::default();
         let s = 10.0;
         mesh.push_quad(
@@ -161,7 +186,7 @@ mod tests {
         }];
         scene.ambient = glam::Vec3::ZERO;
         scene.lights =
-            vec![PointLight { position: glam::Vec3::new(0.0, 2.0, 0.0), intensity: glam::Vec3::ONE, lobe_axis: None }];
+            vec![Light { position: glam::Vec3::new(0.0, 2.0, 0.0), intensity: glam::Vec3::ONE, kind: LightKind::Point { lobe_axis: None } }];
         let hit = trace(&scene, DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
         assert!((shade(&scene, &hit).x - 0.5 / PI / 4.0).abs() < 1e-12);

@@ -8,7 +8,7 @@
 
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};
-use crate::scene::Scene;
+use crate::scene::{LightKind, Scene};
 use crate::vk::pipeline::{DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -16,10 +16,10 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
-/// Must match `MAX_POINT_LIGHTS` in shaders/common/lights.glsl.
-pub const MAX_POINT_LIGHTS: usize = 64;
-/// std140 size of one `PointLight` and of the block's header.
-const LIGHT_STRIDE: usize = 48;
+/// Must match `MAX_LIGHTS` in shaders/common/lights.glsl.
+pub const MAX_LIGHTS: usize = 64;
+/// std140 size of one `Light` and of the block's header.
+const LIGHT_STRIDE: usize = 64;
 const LIGHTS_HEADER: usize = 32;
 
 /// One object's vertex range and material.
@@ -42,35 +42,30 @@ pub struct Forward {
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
 fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
-    if scene.lights.len() > MAX_POINT_LIGHTS {
+    if scene.lights.len() > MAX_LIGHTS {
         return Err(Error::TooManyLights {
             scene: scene.name.clone(),
             count: scene.lights.len(),
-            max: MAX_POINT_LIGHTS,
+            max: MAX_LIGHTS,
         });
     }
-    let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_POINT_LIGHTS * LIGHT_STRIDE) / 4];
+    let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_LIGHTS * LIGHT_STRIDE) / 4];
     words[..3].copy_from_slice(&scene.ambient.to_array());
     let mut bytes = bytes_of_f32(&words);
     bytes[16..20].copy_from_slice(&(scene.lights.len() as u32).to_le_bytes());
     for (i, l) in scene.lights.iter().enumerate() {
-        let (axis, lobe) = match l.lobe_axis {
-            Some(a) => (a.normalize(), 1.0),
-            None => (glam::Vec3::ZERO, 0.0),
+        // Kinds as LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL in lights.glsl.
+        let (kind, axis, lobe, cone) = match l.kind {
+            LightKind::Point { lobe_axis: Some(a) } => (0.0, a.normalize(), 1.0, [0.0, 0.0]),
+            LightKind::Point { lobe_axis: None } => (0.0, glam::Vec3::ZERO, 0.0, [0.0, 0.0]),
+            LightKind::Spot { direction, inner, outer } => (1.0, direction.normalize(), 0.0, [inner.cos(), outer.cos()]),
+            LightKind::Directional { direction } => (2.0, direction.normalize(), 0.0, [0.0, 0.0]),
         };
         let light = [
-            l.position.x,
-            l.position.y,
-            l.position.z,
-            1.0, //
-            l.intensity.x,
-            l.intensity.y,
-            l.intensity.z,
-            0.0, //
-            axis.x,
-            axis.y,
-            axis.z,
-            lobe,
+            l.position.x, l.position.y, l.position.z, kind, //
+            l.intensity.x, l.intensity.y, l.intensity.z, 0.0, //
+            axis.x, axis.y, axis.z, lobe, //
+            cone[0], cone[1], 0.0, 0.0,
         ];
         let at = LIGHTS_HEADER + i * LIGHT_STRIDE;
         bytes[at..at + LIGHT_STRIDE].copy_from_slice(&bytes_of_f32(&light));

@@ -31,7 +31,7 @@ pub const DEPTH_FORMAT: raw::Format = raw::Format::D32_SFLOAT;
 pub enum Error {
     #[error(transparent)]
     Vulkan(#[from] vk::Error),
-    #[error("scene `{scene}` has {count} point lights; the forward pass takes at most {max}")]
+    #[error("scene `{scene}` has {count} lights; the forward pass takes at most {max}: remove some")]
     TooManyLights { scene: String, count: usize, max: usize },
     #[error("cannot write {path}: {message}")]
     Output { path: String, message: String },

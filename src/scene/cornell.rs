@@ -12,7 +12,7 @@
 //! (a Lambertian emitter of area A). Plus a small ambient radiance, since
 //! this forward pass has no indirect light.
 
-use super::{Camera, Material, Mesh, Object, PointLight, Scene};
+use super::{Camera, Light, LightKind, Material, Mesh, Object, Scene};
 use glam::Vec3;
 
 const MM: f32 = 0.001;
@@ -84,7 +84,7 @@ fn light_quad(drop: f32) -> [Vec3; 4] {
 }
 
 /// The light quad sampled as a grid of cosine-lobe point lights.
-fn light_samples() -> Vec<PointLight> {
+fn light_samples() -> Vec<Light> {
     let area = (LIGHT_X.1 - LIGHT_X.0) * (LIGHT_Z.1 - LIGHT_Z.0) * MM * MM;
     let n = LIGHT_GRID;
     let intensity = LIGHT_RADIANCE * area / (n * n) as f32;
@@ -93,7 +93,8 @@ fn light_samples() -> Vec<PointLight> {
         for j in 0..n {
             let x = LIGHT_X.0 + (LIGHT_X.1 - LIGHT_X.0) * (i as f32 + 0.5) / n as f32;
             let z = LIGHT_Z.0 + (LIGHT_Z.1 - LIGHT_Z.0) * (j as f32 + 0.5) / n as f32;
-            lights.push(PointLight { position: p(x, LIGHT_Y - 1.0, z), intensity, lobe_axis: Some(Vec3::NEG_Y) });
+            let kind = LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) };
+            lights.push(Light { position: p(x, LIGHT_Y - 1.0, z), intensity, kind });
         }
     }
     lights

@@ -58,22 +58,34 @@ pub struct Object {
     pub material: Material,
 }
 
-/// A point light. With `lobe_axis`, its intensity falls off as the cosine to
-/// that axis (one patch of a Lambertian area light); without, it is
-/// isotropic.
+/// How a light emits.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PointLight {
+pub enum LightKind {
+    /// From a point, isotropic, or with a cosine lobe about `lobe_axis`
+    /// (one patch of a Lambertian area light).
+    Point { lobe_axis: Option<Vec3> },
+    /// From a point along `direction`: full intensity inside the inner cone,
+    /// smoothly to none at the outer cone (half-angles, radians).
+    Spot { direction: Vec3, inner: f32, outer: f32 },
+    /// From infinitely far, travelling along `direction`.
+    Directional { direction: Vec3 },
+}
+
+/// A light. `intensity` is radiant intensity (W/sr, RGB) for point and spot
+/// lights, and irradiance normal to the light (W/m², RGB) for directional
+/// ones; `position` is unused by directional lights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
     pub position: Vec3,
-    /// Radiant intensity along the axis (W/sr), RGB.
     pub intensity: Vec3,
-    pub lobe_axis: Option<Vec3>,
+    pub kind: LightKind,
 }
 
 #[derive(Debug, Clone)]
 pub struct Scene {
     pub name: String,
     pub objects: Vec<Object>,
-    pub lights: Vec<PointLight>,
+    pub lights: Vec<Light>,
     /// Ambient radiance: every surface reflects albedo times this.
     pub ambient: Vec3,
     pub camera: Camera,

@@ -1,0 +1,164 @@
+//! A bounding-volume hierarchy over a scene's triangles (lecture section 62)
+//! for the CPU oracles: nearest front-facing hit along a ray, in f64.
+//! Built by splitting at the median centroid along the longest axis of the
+//! centroids' bounds; leaves hold at most four triangles.
+//!
+//! Oracle: the tests compare every query with the brute-force loop over all
+//! triangles.
+
+use super::raycast::intersect;
+use crate::scene::Scene;
+use glam::DVec3;
+
+#[derive(Debug, Clone, Copy)]
+struct Triangle {
+    v: [DVec3; 3],
+    object: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    lo: DVec3,
+    hi: DVec3,
+    /// Leaf: `count` triangles from `start`; inner: children at `start`
+    /// and `start + 1`.
+    start: usize,
+    count: usize,
+}
+
+pub struct Bvh {
+    nodes: Vec<Node>,
+    triangles: Vec<Triangle>,
+}
+
+/// A hit: distance, object, and the triangle's geometric normal.
+#[derive(Debug, Clone, Copy)]
+pub struct BvhHit {
+    pub t: f64,
+    pub object: usize,
+    pub normal: DVec3,
+}
+
+const LEAF: usize = 4;
+
+impl Bvh {
+    pub fn new(scene: &Scene) -> Bvh {
+        let mut triangles: Vec<Triangle> = scene
+            .objects
+            .iter()
+            .enumerate()
+            .flat_map(|(object, o)| {
+                o.mesh.positions.chunks_exact(3).map(move |t| Triangle {
+                    v: [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()],
+                    object,
+                })
+            })
+            .collect();
+        let mut nodes = vec![Node { lo: DVec3::ZERO, hi: DVec3::ZERO, start: 0, count: triangles.len() }];
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let Node { start, count, .. } = nodes[i];
+            let tris = &mut triangles[start..start + count];
+            let (lo, hi) = tris.iter().flat_map(|t| t.v).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
+            nodes[i].lo = lo;
+            nodes[i].hi = hi;
+            if count <= LEAF {
+                continue;
+            }
+            let centroid = |t: &Triangle| (t.v[0] + t.v[1] + t.v[2]) / 3.0;
+            let (clo, chi) = tris.iter().map(centroid).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), c| (lo.min(c), hi.max(c)));
+            let extent = chi - clo;
+            let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+            let mid = count / 2;
+            tris.select_nth_unstable_by(mid, |a, b| centroid(a)[axis].total_cmp(&centroid(b)[axis]));
+            let first = nodes.len();
+            nodes.push(Node { lo, hi, start, count: mid });
+            nodes.push(Node { lo, hi, start: start + mid, count: count - mid });
+            nodes[i] = Node { lo, hi, start: first, count: 0 };
+            stack.extend([first, first + 1]);
+        }
+        Bvh { nodes, triangles }
+    }
+
+    /// Whether the ray meets the box before `t_max` (slab test).
+    fn meets(node: &Node, origin: DVec3, inv: DVec3, t_max: f64) -> bool {
+        let t0 = (node.lo - origin) * inv;
+        let t1 = (node.hi - origin) * inv;
+        let near = t0.min(t1).max_element();
+        let far = t0.max(t1).min_element();
+        near <= far && far >= 0.0 && near <= t_max
+    }
+
+    /// The nearest front-facing hit.
+    pub fn trace(&self, origin: DVec3, dir: DVec3) -> Option<BvhHit> {
+        let inv = DVec3::ONE / dir;
+        let mut best: Option<BvhHit> = None;
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let node = &self.nodes[i];
+            if !Self::meets(node, origin, inv, best.map_or(f64::INFINITY, |b| b.t)) {
+                continue;
+            }
+            if node.count == 0 {
+                stack.extend([node.start, node.start + 1]);
+                continue;
+            }
+            for t in &self.triangles[node.start..node.start + node.count] {
+                if let Some(d) = intersect(origin, dir, t.v[0], t.v[1], t.v[2]) {
+                    if best.is_none_or(|b| d < b.t) {
+                        let normal = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize();
+                        best = Some(BvhHit { t: d, object: t.object, normal });
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::raycast::trace;
+    use crate::scene::{primitives, Material, Object};
+
+    #[test]
+    fn the_bvh_finds_the_same_nearest_hits_as_brute_force() {
+        let mut scene = crate::scene::cornell::cornell_box();
+        let mut teapot = crate::scene::teapot::teapot(4, 0.05);
+        for p in &mut teapot.positions {
+            *p += glam::Vec3::new(0.2, 0.33, 0.25);
+        }
+        let material = Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
+        scene.objects.push(Object { name: "teapot".into(), mesh: teapot, material });
+        let mut ball = primitives::sphere(0.05, 12);
+        for p in &mut ball.positions {
+            *p += glam::Vec3::new(0.4, 0.1, 0.15);
+        }
+        scene.objects.push(Object { name: "ball".into(), mesh: ball, material });
+        let bvh = Bvh::new(&scene);
+        let origin = scene.camera.position.as_dvec3();
+        let mut hits = vec![0; scene.objects.len()];
+        let targets = [DVec3::new(0.2, 0.36, 0.25) - origin, DVec3::new(0.4, 0.1, 0.15) - origin];
+        for k in 0..4000 {
+            // Half spread over the view, half around the teapot and the ball.
+            let a = k as f64 * 0.618034;
+            let jitter = DVec3::new((a * 7.0).sin(), (a * 3.0).cos(), (a * 5.0).sin());
+            let dir = if k % 2 == 0 { DVec3::new(jitter.x * 0.3, jitter.y * 0.3, 1.0) } else { targets[k / 2 % 2] + jitter * 0.1 };
+            let dir = dir.normalize();
+            let brute = trace(&scene, origin, dir);
+            let fast = bvh.trace(origin, dir);
+            match (brute, fast) {
+                (None, None) => {}
+                (Some(b), Some(f)) => {
+                    assert!((b.t - f.t).abs() < 1e-12 && b.object == f.object, "ray {k}");
+                    hits[b.object] += 1;
+                }
+                (b, f) => panic!("ray {k}: brute {:?}, bvh {:?}", b.map(|h| h.t), f.map(|h| h.t)),
+            }
+        }
+        let n = hits.len();
+        assert!(hits.iter().sum::<usize>() > 3000, "{hits:?}");
+        assert!(hits[n - 2] > 100 && hits[n - 1] > 10, "teapot and ball hits: {hits:?}");
+    }
+}
