@@ -26,9 +26,9 @@ enum Command {
     View {
         #[command(flatten)]
         common: Common,
-        /// Exposure applied before tonemapping.
-        #[arg(long, default_value_t = DEFAULT_EXPOSURE)]
-        exposure: f32,
+        /// Exposure applied before tonemapping [default: the scene file's, else 2].
+        #[arg(long)]
+        exposure: Option<f32>,
         /// Swapchain present mode: fifo, mailbox or immediate (falls back to fifo).
         #[arg(long, default_value = "fifo", value_parser = parse_present)]
         present: PresentMode,
@@ -53,12 +53,12 @@ enum Command {
 
 #[derive(Args, Clone)]
 struct Common {
-    /// Built-in scene name.
+    /// A built-in scene name or a scene file (.toml).
     #[arg(default_value = "cornell")]
     scene: String,
-    /// Image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "512x512", value_parser = parse_size)]
-    size: (u32, u32),
+    /// Image size, WIDTHxHEIGHT [default: the scene file's, else 512x512].
+    #[arg(long, value_parser = parse_size)]
+    size: Option<(u32, u32)>,
     /// Use the first Vulkan device whose name contains this.
     #[arg(long)]
     device: Option<String>,
@@ -74,9 +74,9 @@ struct RenderArgs {
     /// Output file: .png (tonemapped sRGB) or .exr (linear HDR radiance).
     #[arg(long, default_value = "umbra.png")]
     out: PathBuf,
-    /// Exposure applied before tonemapping (PNG only).
-    #[arg(long, default_value_t = DEFAULT_EXPOSURE)]
-    exposure: f32,
+    /// Exposure applied before tonemapping (PNG only) [default: the scene file's, else 2].
+    #[arg(long)]
+    exposure: Option<f32>,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -106,11 +106,32 @@ fn parse_present(s: &str) -> Result<PresentMode, String> {
     }
 }
 
-fn load_scene(name: &str) -> Result<Scene> {
-    match Scene::builtin(name) {
-        Some(s) => Ok(s),
-        None => bail!("unknown scene `{name}`: the built-in scenes are {}", Scene::BUILTIN.join(", ")),
-    }
+/// A loaded scene with the size and exposure to render it at: the command
+/// line's, else the scene file's, else the defaults.
+struct Loaded {
+    scene: Scene,
+    size: (u32, u32),
+    exposure: f32,
+}
+
+fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
+    let name = &common.scene;
+    let (scene, settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
+        umbra::scene::file::load(std::path::Path::new(name))?
+    } else {
+        match Scene::builtin(name) {
+            Some(s) => (s, Default::default()),
+            None => bail!(
+                "unknown scene `{name}`: give a scene file (.toml) or a built-in scene ({})",
+                Scene::BUILTIN.join(", ")
+            ),
+        }
+    };
+    Ok(Loaded {
+        scene,
+        size: common.size.or(settings.size).unwrap_or((512, 512)),
+        exposure: exposure.or(settings.exposure).unwrap_or(DEFAULT_EXPOSURE),
+    })
 }
 
 fn context(device: &Option<String>) -> Result<Arc<Context>> {
@@ -120,16 +141,10 @@ fn context(device: &Option<String>) -> Result<Arc<Context>> {
 
 fn render(args: RenderArgs) -> Result<()> {
     let kind = output::OutputKind::of(&args.out)?;
-    let scene = load_scene(&args.common.scene)?;
+    let Loaded { scene, size: (width, height), exposure } = load_scene(&args.common, args.exposure)?;
     let ctx = context(&args.common.device)?;
-    let (width, height) = args.common.size;
-    let options = RenderOptions {
-        width,
-        height,
-        exposure: args.exposure,
-        show: args.common.show,
-        read_hdr: kind == output::OutputKind::Exr,
-    };
+    let options =
+        RenderOptions { width, height, exposure, show: args.common.show, read_hdr: kind == output::OutputKind::Exr };
     let renderer = Renderer::new(&ctx, scene)?;
     let frame = renderer.render(&options)?;
     output::write(&frame, &args.out)?;
@@ -143,10 +158,9 @@ fn render(args: RenderArgs) -> Result<()> {
 }
 
 fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
-    let scene = load_scene(&common.scene)?;
+    let Loaded { scene, size: (width, height), exposure } = load_scene(&common, None)?;
     let ctx = context(&common.device)?;
-    let (width, height) = common.size;
-    let options = RenderOptions { width, height, exposure: DEFAULT_EXPOSURE, show: common.show, read_hdr: false };
+    let options = RenderOptions { width, height, exposure, show: common.show, read_hdr: false };
     let renderer = Renderer::new(&ctx, scene)?;
     let (ldr, _) = renderer.readbacks(&options)?;
     let mut g = FrameGraph::new();
@@ -158,9 +172,14 @@ fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
     Ok(())
 }
 
-fn view(common: Common, exposure: f32, present_mode: PresentMode, frames: Option<u64>, script: bool) -> Result<()> {
-    let scene = load_scene(&common.scene)?;
-    let (width, height) = common.size;
+fn view(
+    common: Common,
+    exposure: Option<f32>,
+    present_mode: PresentMode,
+    frames: Option<u64>,
+    script: bool,
+) -> Result<()> {
+    let Loaded { scene, size: (width, height), exposure } = load_scene(&common, exposure)?;
     let render = RenderOptions { width, height, exposure, show: common.show, read_hdr: false };
     Renderer::check(&render)?;
     let options = ViewOptions {
@@ -205,9 +224,9 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => render(RenderArgs {
-            common: Common { scene: "cornell".into(), size: (512, 512), device: None, show: Show::Final },
+            common: Common { scene: "cornell".into(), size: None, device: None, show: Show::Final },
             out: PathBuf::from("umbra.png"),
-            exposure: DEFAULT_EXPOSURE,
+            exposure: None,
         }),
         Some(Command::Render(args)) => render(args),
         Some(Command::View { common, exposure, present, frames, script }) => {

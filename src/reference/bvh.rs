@@ -6,13 +6,14 @@
 //! Oracle: the tests compare every query with the brute-force loop over all
 //! triangles.
 
-use super::raycast::intersect;
+use super::raycast::{intersect, shading_normal};
 use crate::scene::Scene;
 use glam::DVec3;
 
 #[derive(Debug, Clone, Copy)]
 struct Triangle {
     v: [DVec3; 3],
+    n: [DVec3; 3],
     object: usize,
 }
 
@@ -31,7 +32,7 @@ pub struct Bvh {
     triangles: Vec<Triangle>,
 }
 
-/// A hit: distance, object, and the triangle's geometric normal.
+/// A hit: distance, object, and the shading normal (interpolated).
 #[derive(Debug, Clone, Copy)]
 pub struct BvhHit {
     pub t: f64,
@@ -48,8 +49,9 @@ impl Bvh {
             .iter()
             .enumerate()
             .flat_map(|(object, o)| {
-                o.mesh.positions.chunks_exact(3).map(move |t| Triangle {
+                o.mesh.positions.chunks_exact(3).zip(o.mesh.normals.chunks_exact(3)).map(move |(t, n)| Triangle {
                     v: [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()],
+                    n: [n[0].as_dvec3(), n[1].as_dvec3(), n[2].as_dvec3()],
                     object,
                 })
             })
@@ -59,16 +61,24 @@ impl Bvh {
         while let Some(i) = stack.pop() {
             let Node { start, count, .. } = nodes[i];
             let tris = &mut triangles[start..start + count];
-            let (lo, hi) = tris.iter().flat_map(|t| t.v).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
+            let (lo, hi) =
+                tris.iter().flat_map(|t| t.v).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
             nodes[i].lo = lo;
             nodes[i].hi = hi;
             if count <= LEAF {
                 continue;
             }
             let centroid = |t: &Triangle| (t.v[0] + t.v[1] + t.v[2]) / 3.0;
-            let (clo, chi) = tris.iter().map(centroid).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), c| (lo.min(c), hi.max(c)));
+            let (clo, chi) =
+                tris.iter().map(centroid).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), c| (lo.min(c), hi.max(c)));
             let extent = chi - clo;
-            let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+            let axis = if extent.x >= extent.y && extent.x >= extent.z {
+                0
+            } else if extent.y >= extent.z {
+                1
+            } else {
+                2
+            };
             let mid = count / 2;
             tris.select_nth_unstable_by(mid, |a, b| centroid(a)[axis].total_cmp(&centroid(b)[axis]));
             let first = nodes.len();
@@ -104,10 +114,9 @@ impl Bvh {
                 continue;
             }
             for t in &self.triangles[node.start..node.start + node.count] {
-                if let Some(d) = intersect(origin, dir, t.v[0], t.v[1], t.v[2]) {
+                if let Some((d, u, v)) = intersect(origin, dir, t.v[0], t.v[1], t.v[2]) {
                     if best.is_none_or(|b| d < b.t) {
-                        let normal = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize();
-                        best = Some(BvhHit { t: d, object: t.object, normal });
+                        best = Some(BvhHit { t: d, object: t.object, normal: shading_normal(t.n, u, v) });
                     }
                 }
             }
@@ -144,7 +153,11 @@ mod tests {
             // Half spread over the view, half around the teapot and the ball.
             let a = k as f64 * 0.618034;
             let jitter = DVec3::new((a * 7.0).sin(), (a * 3.0).cos(), (a * 5.0).sin());
-            let dir = if k % 2 == 0 { DVec3::new(jitter.x * 0.3, jitter.y * 0.3, 1.0) } else { targets[k / 2 % 2] + jitter * 0.1 };
+            let dir = if k % 2 == 0 {
+                DVec3::new(jitter.x * 0.3, jitter.y * 0.3, 1.0)
+            } else {
+                targets[k / 2 % 2] + jitter * 0.1
+            };
             let dir = dir.normalize();
             let brute = trace(&scene, origin, dir);
             let fast = bvh.trace(origin, dir);
@@ -152,6 +165,7 @@ mod tests {
                 (None, None) => {}
                 (Some(b), Some(f)) => {
                     assert!((b.t - f.t).abs() < 1e-12 && b.object == f.object, "ray {k}");
+                    assert!((b.normal - f.normal).length() < 1e-12, "ray {k}");
                     hits[b.object] += 1;
                 }
                 (b, f) => panic!("ray {k}: brute {:?}, bvh {:?}", b.map(|h| h.t), f.map(|h| h.t)),

@@ -16,7 +16,7 @@ pub struct Hit {
     pub t: f64,
     pub object: usize,
     pub point: DVec3,
-    /// The triangle's geometric normal, from its vertices in f64.
+    /// The shading normal: the vertex normals interpolated at the hit.
     pub normal: DVec3,
 }
 
@@ -34,9 +34,10 @@ pub fn pinhole_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> 
     (camera.position.as_dvec3(), dir)
 }
 
-/// Möller–Trumbore: distance along the ray to triangle (a, b, c), front
-/// faces (counter-clockwise towards the ray's origin) only.
-pub fn intersect(origin: DVec3, dir: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<f64> {
+/// Möller–Trumbore: distance along the ray to triangle (a, b, c) and the
+/// barycentric weights (u, v) of b and c at the hit, for front faces
+/// (counter-clockwise towards the ray's origin) only.
+pub fn intersect(origin: DVec3, dir: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
     let e1 = b - a;
     let e2 = c - a;
     let p = dir.cross(e2);
@@ -55,17 +56,23 @@ pub fn intersect(origin: DVec3, dir: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Opt
         return None;
     }
     let t = e2.dot(q) / det;
-    (t > 0.0).then_some(t)
+    (t > 0.0).then_some((t, u, v))
+}
+
+/// The shading normal at barycentric (u, v): the vertex normals
+/// interpolated, as the rasteriser interpolates them, and normalised.
+pub fn shading_normal(normals: [DVec3; 3], u: f64, v: f64) -> DVec3 {
+    (normals[0] * (1.0 - u - v) + normals[1] * u + normals[2] * v).normalize()
 }
 
 pub fn trace(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<Hit> {
     let mut best: Option<Hit> = None;
     for (object, o) in scene.objects.iter().enumerate() {
-        for tri in o.mesh.positions.chunks_exact(3) {
+        for (tri, ns) in o.mesh.positions.chunks_exact(3).zip(o.mesh.normals.chunks_exact(3)) {
             let [a, b, c] = [tri[0].as_dvec3(), tri[1].as_dvec3(), tri[2].as_dvec3()];
-            if let Some(t) = intersect(origin, dir, a, b, c) {
+            if let Some((t, u, v)) = intersect(origin, dir, a, b, c) {
                 if best.is_none_or(|h| t < h.t) {
-                    let normal = (b - a).cross(c - a).normalize();
+                    let normal = shading_normal([ns[0].as_dvec3(), ns[1].as_dvec3(), ns[2].as_dvec3()], u, v);
                     best = Some(Hit { t, object, point: origin + dir * t, normal });
                 }
             }
@@ -140,10 +147,12 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let hit = bvh
-                .trace(o, d)
-                .filter(|h| h.t * d.dot(forward) < scene.camera.far)
-                .map(|h| Hit { t: h.t, object: h.object, point: o + d * h.t, normal: h.normal });
+            let hit = bvh.trace(o, d).filter(|h| h.t * d.dot(forward) < scene.camera.far).map(|h| Hit {
+                t: h.t,
+                object: h.object,
+                point: o + d * h.t,
+                normal: h.normal,
+            });
             radiance.push(hit.map_or(DVec3::ZERO, |h| shade(scene, &h)));
             object.push(hit.map(|h| h.object));
         }
@@ -158,7 +167,7 @@ mod tests {
     #[test]
     fn a_ray_hits_a_front_face_at_the_right_distance_and_misses_its_back() {
         let (a, b, c) = (DVec3::new(-1.0, -1.0, -5.0), DVec3::new(1.0, -1.0, -5.0), DVec3::new(0.0, 1.0, -5.0));
-        let t = intersect(DVec3::ZERO, DVec3::NEG_Z, a, b, c).unwrap();
+        let (t, _, _) = intersect(DVec3::ZERO, DVec3::NEG_Z, a, b, c).unwrap();
         assert!((t - 5.0).abs() < 1e-12);
         assert!(intersect(DVec3::ZERO, DVec3::NEG_Z, a, c, b).is_none(), "back face");
         assert!(intersect(DVec3::new(5.0, 0.0, 0.0), DVec3::NEG_Z, a, b, c).is_none(), "outside");
@@ -185,8 +194,11 @@ mod tests {
             material: Material { albedo: glam::Vec3::splat(0.5), emission: glam::Vec3::ZERO },
         }];
         scene.ambient = glam::Vec3::ZERO;
-        scene.lights =
-            vec![Light { position: glam::Vec3::new(0.0, 2.0, 0.0), intensity: glam::Vec3::ONE, kind: LightKind::Point { lobe_axis: None } }];
+        scene.lights = vec![Light {
+            position: glam::Vec3::new(0.0, 2.0, 0.0),
+            intensity: glam::Vec3::ONE,
+            kind: LightKind::Point { lobe_axis: None },
+        }];
         let hit = trace(&scene, DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
         assert!((shade(&scene, &hit).x - 0.5 / PI / 4.0).abs() < 1e-12);

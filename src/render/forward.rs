@@ -43,11 +43,7 @@ pub struct Forward {
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
 fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     if scene.lights.len() > MAX_LIGHTS {
-        return Err(Error::TooManyLights {
-            scene: scene.name.clone(),
-            count: scene.lights.len(),
-            max: MAX_LIGHTS,
-        });
+        return Err(Error::TooManyLights { scene: scene.name.clone(), count: scene.lights.len(), max: MAX_LIGHTS });
     }
     let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_LIGHTS * LIGHT_STRIDE) / 4];
     words[..3].copy_from_slice(&scene.ambient.to_array());
@@ -58,14 +54,28 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
         let (kind, axis, lobe, cone) = match l.kind {
             LightKind::Point { lobe_axis: Some(a) } => (0.0, a.normalize(), 1.0, [0.0, 0.0]),
             LightKind::Point { lobe_axis: None } => (0.0, glam::Vec3::ZERO, 0.0, [0.0, 0.0]),
-            LightKind::Spot { direction, inner, outer } => (1.0, direction.normalize(), 0.0, [inner.cos(), outer.cos()]),
+            LightKind::Spot { direction, inner, outer } => {
+                (1.0, direction.normalize(), 0.0, [inner.cos(), outer.cos()])
+            }
             LightKind::Directional { direction } => (2.0, direction.normalize(), 0.0, [0.0, 0.0]),
         };
         let light = [
-            l.position.x, l.position.y, l.position.z, kind, //
-            l.intensity.x, l.intensity.y, l.intensity.z, 0.0, //
-            axis.x, axis.y, axis.z, lobe, //
-            cone[0], cone[1], 0.0, 0.0,
+            l.position.x,
+            l.position.y,
+            l.position.z,
+            kind, //
+            l.intensity.x,
+            l.intensity.y,
+            l.intensity.z,
+            0.0, //
+            axis.x,
+            axis.y,
+            axis.z,
+            lobe, //
+            cone[0],
+            cone[1],
+            0.0,
+            0.0,
         ];
         let at = LIGHTS_HEADER + i * LIGHT_STRIDE;
         bytes[at..at + LIGHT_STRIDE].copy_from_slice(&bytes_of_f32(&light));

@@ -6,6 +6,7 @@
 
 pub mod camera;
 pub mod cornell;
+pub mod file;
 pub mod halfedge;
 pub mod primitives;
 pub mod teapot;

@@ -73,3 +73,77 @@ pub fn read_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
 pub fn write_png(path: &std::path::Path, width: u32, height: u32, rgba: &[u8]) {
     image::save_buffer(path, rgba, width, height, image::ExtendedColorType::Rgba8).unwrap();
 }
+
+/// Mean FLIP allowed between a GPU render and its reference. The two
+/// sample the same pixel centres, so they differ only where an edge passes
+/// within floating-point noise of a centre (rasterisation rules against the
+/// ray test) and by one 8-bit level where f32 and f64 round differently:
+/// measured 0.00001 (Cornell) and 0.00005 (teapot) on lavapipe; the tests
+/// print it. A 10% exposure error measures 0.088 on the Cornell box. The
+/// threshold sits between, about 100x from each.
+pub const FLIP_THRESHOLD: f32 = 0.001;
+
+/// The CPU reference's display image of `scene`; with `UMBRA_BLESS=1`
+/// it is also written as golden `name` (only ever from the reference).
+/// Fails unless the golden file is that image (to one 8-bit level).
+pub fn golden_is_reference(name: &str, scene: &umbra::scene::Scene, options: &umbra::render::RenderOptions) {
+    let reference =
+        umbra::reference::raycast::render(scene, options.width, options.height).display(options.exposure as f64);
+    let path = golden(name);
+    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
+        write_png(&path, options.width, options.height, &reference);
+    }
+    let (w, h, stored) = read_png(&path);
+    assert_eq!((w, h), (options.width, options.height), "{name}");
+    let max = stored.iter().zip(&reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(max <= 1, "tests/golden/{name} is not the reference's image (max difference {max} levels): rebless it");
+}
+
+/// Render `scene` on a validated context.
+pub fn render(scene: umbra::scene::Scene, options: &umbra::render::RenderOptions) -> umbra::render::Frame {
+    with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).unwrap().render(options).unwrap())
+}
+
+/// Mean FLIP of `frame` against golden `name`; on a mismatch writes the
+/// actual and the FLIP map under target/test-output/ and fails.
+pub fn assert_matches_golden(name: &str, frame: &umbra::render::Frame) -> f32 {
+    let (w, h, stored) = read_png(&golden(name));
+    assert_eq!((frame.width, frame.height), (w, h));
+    let mean = flip_mean(&stored, &frame.ldr, w, h, None);
+    println!("mean FLIP, GPU render vs golden {name}: {mean:.5} (threshold {FLIP_THRESHOLD})");
+    if mean >= FLIP_THRESHOLD {
+        let out = output_dir();
+        write_png(&out.join(format!("{name}.actual.png")), w, h, &frame.ldr);
+        flip_mean(&stored, &frame.ldr, w, h, Some(&out.join(format!("{name}.flip.png"))));
+        panic!("mean FLIP {mean} >= {FLIP_THRESHOLD}: see target/test-output/{name}.*.png");
+    }
+    mean
+}
+
+/// The worst relative error of the GPU's linear radiance against the CPU
+/// reference, over pixels whose four neighbours see the same object (away
+/// from silhouettes); also how many pixels that was.
+pub fn hdr_error(scene: &umbra::scene::Scene, options: &umbra::render::RenderOptions) -> (f64, usize) {
+    let options = umbra::render::RenderOptions { read_hdr: true, ..*options };
+    let frame = render(scene.clone(), &options);
+    let hdr = frame.hdr.unwrap();
+    let reference = umbra::reference::raycast::render(scene, options.width, options.height);
+    let (w, h) = (options.width as usize, options.height as usize);
+    let mut compared = 0;
+    let mut worst = 0.0f64;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            let same = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
+            if reference.object[i].is_none() || !same {
+                continue;
+            }
+            for c in 0..3 {
+                let cpu = reference.radiance[i][c];
+                worst = worst.max((hdr[4 * i + c] as f64 - cpu).abs() / cpu.max(1e-3));
+            }
+            compared += 1;
+        }
+    }
+    (worst, compared)
+}

@@ -1,0 +1,418 @@
+//! Scene files (TOML; the format is in docs/scene-files.md): built-in
+//! objects with transforms and materials, lights, the camera and render
+//! settings, optionally on top of a built-in scene (`builtin = "cornell"`).
+//!
+//! An unknown key, a wrong type or a bad value is an error naming the file,
+//! the line and the key or object, and what to write instead; nothing is
+//! rendered from a file that does not load.
+//!
+//! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
+//! the built-in one; a corpus of malformed files, each refused by name).
+
+use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Object, Scene};
+use glam::{EulerRot, Mat3, Mat4, Quat, Vec3};
+use serde::Deserialize;
+use std::path::Path;
+use toml::Spanned;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneFileError {
+    #[error("{path}: cannot read the scene file: {message}")]
+    Read { path: String, message: String },
+    #[error("{path}: {message}")]
+    Syntax { path: String, message: String },
+    #[error("{path}:{line}: {what}: {message}")]
+    Value { path: String, line: usize, what: String, message: String },
+}
+
+/// Render settings a scene file may give (the command line overrides them).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FileSettings {
+    pub size: Option<(u32, u32)>,
+    pub exposure: Option<f32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileSpec {
+    builtin: Option<Spanned<String>>,
+    ambient: Option<Spanned<[f32; 3]>>,
+    camera: Option<Spanned<CameraSpec>>,
+    render: Option<Spanned<RenderSpec>>,
+    #[serde(default)]
+    object: Vec<Spanned<ObjectSpec>>,
+    #[serde(default)]
+    light: Vec<Spanned<LightSpec>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraSpec {
+    position: [f32; 3],
+    look_at: Option<[f32; 3]>,
+    direction: Option<[f32; 3]>,
+    #[serde(default = "default_up")]
+    up: [f32; 3],
+    #[serde(default = "default_focal")]
+    focal_length_mm: f64,
+    #[serde(default = "default_film")]
+    film_height_mm: f64,
+    #[serde(default = "default_near")]
+    near: f64,
+    #[serde(default = "default_far")]
+    far: f64,
+}
+
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_focal() -> f64 {
+    35.0
+}
+fn default_film() -> f64 {
+    24.0
+}
+fn default_near() -> f64 {
+    0.01
+}
+fn default_far() -> f64 {
+    100.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RenderSpec {
+    size: Option<[u32; 2]>,
+    exposure: Option<f32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+enum Shape {
+    Box,
+    Sphere,
+    Cylinder,
+    Cone,
+    Torus,
+    Teapot,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectSpec {
+    name: Option<String>,
+    shape: Shape,
+    /// Box: full extents.
+    size: Option<[f32; 3]>,
+    radius: Option<f32>,
+    height: Option<f32>,
+    major_radius: Option<f32>,
+    minor_radius: Option<f32>,
+    segments: Option<u32>,
+    /// Teapot: quads per patch side.
+    density: Option<u32>,
+    #[serde(default)]
+    translate: [f32; 3],
+    #[serde(default)]
+    rotate_deg: [f32; 3],
+    #[serde(default = "unit_scale")]
+    scale: [f32; 3],
+    #[serde(default = "default_albedo")]
+    albedo: [f32; 3],
+    #[serde(default)]
+    emission: [f32; 3],
+}
+
+fn unit_scale() -> [f32; 3] {
+    [1.0; 3]
+}
+fn default_albedo() -> [f32; 3] {
+    [0.8; 3]
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+enum LightKindSpec {
+    Point,
+    Spot,
+    Directional,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightSpec {
+    kind: LightKindSpec,
+    position: Option<[f32; 3]>,
+    direction: Option<[f32; 3]>,
+    intensity: [f32; 3],
+    inner_deg: Option<f32>,
+    outer_deg: Option<f32>,
+}
+
+/// Reads spans as lines, and builds errors that name them.
+struct Source<'a> {
+    path: &'a str,
+    text: &'a str,
+}
+
+impl Source<'_> {
+    fn line(&self, offset: usize) -> usize {
+        self.text[..offset.min(self.text.len())].matches('\n').count() + 1
+    }
+
+    fn error<T>(&self, span: &Spanned<T>, what: impl Into<String>, message: impl Into<String>) -> SceneFileError {
+        SceneFileError::Value {
+            path: self.path.into(),
+            line: self.line(span.span().start),
+            what: what.into(),
+            message: message.into(),
+        }
+    }
+}
+
+fn finite(v: &[f32]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// Load a scene file.
+pub fn load(path: &Path) -> Result<(Scene, FileSettings), SceneFileError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SceneFileError::Read { path: shown.clone(), message: e.to_string() })?;
+    parse(&shown, &text)
+}
+
+/// Parse scene-file text; `path` names it in errors.
+pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileError> {
+    let spec: FileSpec = toml::from_str(text)
+        .map_err(|e| SceneFileError::Syntax { path: path.into(), message: e.to_string().trim_end().to_string() })?;
+    let src = Source { path, text };
+    let name = Path::new(path).file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+    let mut scene = match &spec.builtin {
+        None => Scene {
+            name,
+            objects: Vec::new(),
+            lights: Vec::new(),
+            ambient: Vec3::ZERO,
+            camera: cornell::cornell_box().camera,
+        },
+        Some(b) => match Scene::builtin(b.get_ref()) {
+            Some(s) => s,
+            None => {
+                let known = Scene::BUILTIN.join(", ");
+                return Err(src.error(
+                    b,
+                    "builtin",
+                    format!("unknown built-in scene {:?}: use one of {known}", b.get_ref()),
+                ));
+            }
+        },
+    };
+    if let Some(a) = &spec.ambient {
+        if !finite(a.get_ref()) || a.get_ref().iter().any(|&x| x < 0.0) {
+            return Err(src.error(a, "ambient", "must be three finite, non-negative numbers"));
+        }
+        scene.ambient = Vec3::from_array(*a.get_ref());
+    }
+    match (&spec.camera, &spec.builtin) {
+        (Some(c), _) => scene.camera = camera(&src, c)?,
+        (None, None) => {
+            return Err(SceneFileError::Syntax {
+                path: path.into(),
+                message: "no [camera]: add one with at least `position` and `look_at`".into(),
+            })
+        }
+        (None, Some(_)) => {}
+    }
+    for (i, o) in spec.object.iter().enumerate() {
+        scene.objects.push(object(&src, i, o)?);
+    }
+    for (i, l) in spec.light.iter().enumerate() {
+        scene.lights.push(light(&src, i, l)?);
+    }
+    let mut settings = FileSettings::default();
+    if let Some(r) = &spec.render {
+        let spec = r.get_ref();
+        if let Some([w, h]) = spec.size {
+            if w == 0 || h == 0 || w > 16384 || h > 16384 {
+                return Err(src.error(
+                    r,
+                    "render.size",
+                    format!("{w}x{h} is out of range: width and height must be 1..=16384"),
+                ));
+            }
+            settings.size = Some((w, h));
+        }
+        if let Some(e) = spec.exposure {
+            if !e.is_finite() || e <= 0.0 {
+                return Err(src.error(r, "render.exposure", format!("{e} must be a positive number")));
+            }
+            settings.exposure = Some(e);
+        }
+    }
+    if scene.objects.is_empty() {
+        return Err(SceneFileError::Syntax {
+            path: path.into(),
+            message: "the scene has no objects: add an [[object]]".into(),
+        });
+    }
+    Ok((scene, settings))
+}
+
+fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileError> {
+    let s = c.get_ref();
+    let position = Vec3::from_array(s.position);
+    let direction = match (s.look_at, s.direction) {
+        (Some(t), None) => Vec3::from_array(t) - position,
+        (None, Some(d)) => Vec3::from_array(d),
+        _ => return Err(src.error(c, "camera", "give exactly one of `look_at` and `direction`")),
+    };
+    let up = Vec3::from_array(s.up);
+    if !finite(&s.position) || !direction.is_finite() || direction.length() < 1e-9 {
+        return Err(src.error(c, "camera", "position and look_at/direction must be finite and distinct"));
+    }
+    if !up.is_finite() || direction.normalize().cross(up).length() < 1e-6 {
+        return Err(src.error(c, "camera.up", "must be finite and not parallel to the viewing direction"));
+    }
+    if !(s.focal_length_mm > 0.0 && s.film_height_mm > 0.0 && s.near > 0.0 && s.far > s.near && s.far.is_finite()) {
+        return Err(src.error(c, "camera", "needs focal_length_mm > 0, film_height_mm > 0 and 0 < near < far"));
+    }
+    Ok(Camera {
+        position,
+        direction: direction.normalize(),
+        up: up.normalize(),
+        focal_length: s.focal_length_mm / 1000.0,
+        film_width: s.film_height_mm / 1000.0,
+        film_height: s.film_height_mm / 1000.0,
+        near: s.near,
+        far: s.far,
+    })
+}
+
+fn positive(
+    src: &Source,
+    o: &Spanned<ObjectSpec>,
+    what: &str,
+    v: Option<f32>,
+    default: f32,
+) -> Result<f32, SceneFileError> {
+    let v = v.unwrap_or(default);
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(src.error(o, what.to_string(), format!("{v} must be a positive number")))
+    }
+}
+
+fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>) -> Result<Object, SceneFileError> {
+    let s = o.get_ref();
+    let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
+    let label = format!("object `{name}`");
+    let pos = |what: &str, v, d| positive(src, o, &format!("{label}: {what}"), v, d);
+    let segments = s.segments.unwrap_or(32);
+    if !(3..=1024).contains(&segments) {
+        return Err(src.error(o, format!("{label}: segments"), format!("{segments} is out of range 3..=1024")));
+    }
+    let mut mesh = match s.shape {
+        Shape::Box => {
+            let size = s.size.unwrap_or([1.0; 3]);
+            if !finite(&size) || size.iter().any(|&x| x <= 0.0) {
+                return Err(src.error(o, format!("{label}: size"), "must be three positive numbers"));
+            }
+            primitives::cuboid(Vec3::from_array(size) / 2.0)
+        }
+        Shape::Sphere => primitives::sphere(pos("radius", s.radius, 0.5)?, segments),
+        Shape::Cylinder => primitives::cylinder(pos("radius", s.radius, 0.5)?, pos("height", s.height, 1.0)?, segments),
+        Shape::Cone => primitives::cone(pos("radius", s.radius, 0.5)?, pos("height", s.height, 1.0)?, segments),
+        Shape::Torus => primitives::torus(
+            pos("major_radius", s.major_radius, 0.5)?,
+            pos("minor_radius", s.minor_radius, 0.15)?,
+            segments,
+        ),
+        Shape::Teapot => {
+            let density = s.density.unwrap_or(8);
+            if !(1..=64).contains(&density) {
+                return Err(src.error(o, format!("{label}: density"), format!("{density} is out of range 1..=64")));
+            }
+            teapot::teapot(density, 1.0)
+        }
+    };
+    let all = [s.translate, s.rotate_deg, s.scale, s.albedo, s.emission];
+    if !all.iter().all(|v| finite(v)) {
+        return Err(src.error(o, label, "translate, rotate_deg, scale, albedo and emission must be finite"));
+    }
+    if s.scale.contains(&0.0) {
+        return Err(src.error(o, format!("{label}: scale"), "no component may be zero"));
+    }
+    if s.albedo.iter().any(|&x| !(0.0..=1.0).contains(&x)) || s.emission.iter().any(|&x| x < 0.0) {
+        return Err(src.error(o, label, "albedo must lie in [0, 1] and emission must not be negative"));
+    }
+    let [rx, ry, rz] = s.rotate_deg.map(f32::to_radians);
+    let transform = Mat4::from_scale_rotation_translation(
+        Vec3::from_array(s.scale),
+        Quat::from_euler(EulerRot::ZYX, rz, ry, rx),
+        Vec3::from_array(s.translate),
+    );
+    transform_mesh(&mut mesh, transform);
+    let material = Material { albedo: Vec3::from_array(s.albedo), emission: Vec3::from_array(s.emission) };
+    Ok(Object { name, mesh, material })
+}
+
+/// Apply `m` to positions, and its inverse transpose to normals; a mirror
+/// (negative determinant) also reverses each triangle to stay
+/// counter-clockwise from outside.
+fn transform_mesh(mesh: &mut Mesh, m: Mat4) {
+    let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+    for p in &mut mesh.positions {
+        *p = m.transform_point3(*p);
+    }
+    for n in &mut mesh.normals {
+        *n = (normal_matrix * *n).normalize();
+    }
+    if m.determinant() < 0.0 {
+        for t in 0..mesh.triangle_count() {
+            mesh.positions.swap(3 * t + 1, 3 * t + 2);
+            mesh.normals.swap(3 * t + 1, 3 * t + 2);
+        }
+    }
+}
+
+fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
+    let s = l.get_ref();
+    let label = format!("light {}", index + 1);
+    if !finite(&s.intensity) || s.intensity.iter().any(|&x| x < 0.0) {
+        return Err(src.error(l, format!("{label}: intensity"), "must be three finite, non-negative numbers"));
+    }
+    let position = |need: bool| match s.position {
+        Some(p) if finite(&p) => Ok(Vec3::from_array(p)),
+        Some(_) => Err(src.error(l, format!("{label}: position"), "must be finite")),
+        None if need => Err(src.error(l, format!("{label}: position"), "is required for point and spot lights")),
+        None => Ok(Vec3::ZERO),
+    };
+    let direction = || match s.direction {
+        Some(d) if finite(&d) && Vec3::from_array(d).length() > 1e-9 => Ok(Vec3::from_array(d).normalize()),
+        _ => Err(src.error(
+            l,
+            format!("{label}: direction"),
+            "spot and directional lights need a finite, non-zero direction",
+        )),
+    };
+    let kind = match s.kind {
+        LightKindSpec::Point => LightKind::Point { lobe_axis: None },
+        LightKindSpec::Spot => {
+            let inner = s.inner_deg.unwrap_or(25.0);
+            let outer = s.outer_deg.unwrap_or(30.0);
+            if !(0.0 <= inner && inner < outer && outer < 90.0) {
+                return Err(src.error(
+                    l,
+                    format!("{label}: inner_deg, outer_deg"),
+                    "need 0 <= inner_deg < outer_deg < 90",
+                ));
+            }
+            LightKind::Spot { direction: direction()?, inner: inner.to_radians(), outer: outer.to_radians() }
+        }
+        LightKindSpec::Directional => LightKind::Directional { direction: direction()? },
+    };
+    let position = position(!matches!(s.kind, LightKindSpec::Directional))?;
+    Ok(Light { position, intensity: Vec3::from_array(s.intensity), kind })
+}

@@ -1,0 +1,105 @@
+//! Scene files: the Cornell box from `assets/cornell.toml` renders exactly
+//! as the built-in scene; `assets/teapot.toml` (primitives, the teapot,
+//! transforms, point, spot and directional lights) matches its CPU
+//! reference through the golden image and in linear radiance; and every
+//! file of the malformed corpus in tests/corpus/scenes/ is refused with an
+//! error naming the file (and, past syntax, the line and the key or
+//! object), by the library and by the command line, which writes nothing.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use umbra::render::RenderOptions;
+use umbra::scene::file;
+
+fn asset(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets").join(name)
+}
+
+fn options_of(settings: file::FileSettings) -> RenderOptions {
+    let (width, height) = settings.size.unwrap();
+    RenderOptions { width, height, exposure: settings.exposure.unwrap(), ..RenderOptions::default() }
+}
+
+#[test]
+fn the_cornell_file_renders_exactly_as_the_built_in_scene() {
+    let (scene, settings) = file::load(&asset("cornell.toml")).unwrap();
+    let options = options_of(settings);
+    assert_eq!(options, RenderOptions::default());
+    let from_file = common::render(scene, &options);
+    let builtin = common::render(umbra::scene::Scene::builtin("cornell").unwrap(), &options);
+    assert!(from_file.ldr == builtin.ldr, "the file's Cornell box differs from the built-in one");
+}
+
+#[test]
+fn the_teapot_golden_image_is_the_cpu_reference() {
+    let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();
+    common::golden_is_reference("teapot.png", &scene, &options_of(settings));
+}
+
+#[test]
+fn the_teapot_scene_matches_its_golden_image_under_flip() {
+    let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();
+    let frame = common::render(scene, &options_of(settings));
+    common::assert_matches_golden("teapot.png", &frame);
+}
+
+#[test]
+fn the_teapot_scene_radiance_matches_the_reference() {
+    let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();
+    let options = RenderOptions { width: 160, height: 120, ..options_of(settings) };
+    let (worst, compared) = common::hdr_error(&scene, &options);
+    println!("teapot radiance: {compared} interior pixels, worst relative error {worst:.2e}");
+    assert!(compared > 160 * 120 / 2, "too few pixels compared: {compared}");
+    // Interpolated normals in f32 against f64: measured 8.2e-5 on lavapipe.
+    assert!(worst < 5e-4, "worst relative error {worst}");
+}
+
+fn corpus() -> Vec<(PathBuf, String)> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/scenes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let expect = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")).expect("an # expect: line");
+            (p.clone(), expect.to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn every_malformed_scene_file_is_refused_by_name_without_a_panic() {
+    let cases = corpus();
+    assert!(cases.len() >= 20, "the corpus has {} files", cases.len());
+    for (path, expect) in &cases {
+        let shown = path.display().to_string();
+        let result = std::panic::catch_unwind(|| file::load(path));
+        let err = match result {
+            Ok(Err(e)) => e.to_string(),
+            Ok(Ok(_)) => panic!("{shown} loaded"),
+            Err(_) => panic!("{shown} panicked"),
+        };
+        assert!(err.starts_with(&shown), "the error does not name the file: {err}");
+        assert!(err.contains(expect.as_str()), "{shown}: expected `{expect}` in:\n{err}");
+    }
+}
+
+#[test]
+fn the_command_line_refuses_a_malformed_file_and_writes_nothing() {
+    let dir = common::output_dir().join("scene-file-refused");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (path, expect) in corpus().iter().take(8) {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["render", path.to_str().unwrap(), "--out", "x.png"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(expect.as_str()) && !err.contains("panicked"), "{err}");
+        assert!(!Path::new(&dir.join("x.png")).exists());
+    }
+}
