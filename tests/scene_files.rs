@@ -103,3 +103,19 @@ fn the_command_line_refuses_a_malformed_file_and_writes_nothing() {
         assert!(!Path::new(&dir.join("x.png")).exists());
     }
 }
+
+#[test]
+fn an_object_behind_the_camera_is_culled_and_counted() {
+    let (mut scene, settings) = file::load(&asset("teapot.toml")).unwrap();
+    let everything = scene.objects.len();
+    let behind = scene.camera.position - scene.camera.direction * 2.0;
+    let mut ball = umbra::scene::primitives::sphere(0.1, 12);
+    for p in &mut ball.positions {
+        *p += behind;
+    }
+    let material = umbra::scene::Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
+    scene.objects.push(umbra::scene::Object { name: "behind".into(), mesh: ball, material });
+    let options = RenderOptions { width: 64, height: 48, ..options_of(settings) };
+    let frame = common::render(scene, &options);
+    assert_eq!((frame.counts.drawn, frame.counts.culled), (everything, 1));
+}

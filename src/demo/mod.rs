@@ -349,8 +349,7 @@ impl App {
 
         if let Some((mut ldr, mut hdr)) = shots {
             gpu.ctx.wait(slot.submitted)?;
-            let timings = Default::default();
-            let frame = render::read_frame(&options, &mut ldr, hdr.as_mut(), timings)?;
+            let frame = render::read_frame(&options, &mut ldr, hdr.as_mut(), Default::default(), images.counts)?;
             for ext in ["png", "exr"] {
                 let path = std::path::PathBuf::from(format!("umbra-view-{:05}.{ext}", self.frame));
                 output::write(&frame, &path)?;

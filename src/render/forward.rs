@@ -1,4 +1,5 @@
-//! The forward path: a depth pre-pass, then Lambert shading (lecture section
+//! The forward path: objects outside the view frustum are culled (their
+//! world AABBs against the clip planes), then a depth pre-pass, then Lambert shading (lecture section
 //! 41) of every object from the scene's point lights plus ambient, testing
 //! depth LESS_OR_EQUAL against the pre-pass without writing it (both vertex
 //! shaders compute gl_Position by the same `clip_position()` of
@@ -8,6 +9,7 @@
 
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};
+use crate::scene::bounds::{Aabb, Frustum};
 use crate::scene::{LightKind, Scene};
 use crate::vk::pipeline::{DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
 use crate::vk::reflect::shaders;
@@ -22,12 +24,20 @@ pub const MAX_LIGHTS: usize = 64;
 const LIGHT_STRIDE: usize = 64;
 const LIGHTS_HEADER: usize = 32;
 
-/// One object's vertex range and material.
+/// One object's vertex range, material and world bounds.
 struct Draw {
     first: u32,
     count: u32,
     albedo: [f32; 4],
     emission: [f32; 4],
+    bounds: Aabb,
+}
+
+/// How many objects a frame drew and how many view-frustum culling skipped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DrawCounts {
+    pub drawn: usize,
+    pub culled: usize,
 }
 
 pub struct Forward {
@@ -99,6 +109,7 @@ impl Forward {
                 count,
                 albedo: m.albedo.extend(1.0).to_array(),
                 emission: m.emission.extend(1.0).to_array(),
+                bounds: Aabb::of(&o.mesh.positions),
             });
             first += count;
         }
@@ -156,7 +167,13 @@ impl Forward {
     /// Declare the depth pre-pass and the Lambert pass.
     pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, scene: &Scene, options: &RenderOptions) -> ForwardImages {
         let (w, h) = (options.width, options.height);
-        let view_proj = scene.camera.view_proj(w, h).to_cols_array();
+        let clip = scene.camera.view_proj(w, h);
+        let view_proj = clip.to_cols_array();
+        let frustum = Frustum::from_clip(clip);
+        let visible: Vec<usize> =
+            (0..self.draws.len()).filter(|&i| frustum.intersects(&self.draws[i].bounds)).collect();
+        let counts = DrawCounts { drawn: visible.len(), culled: self.draws.len() - visible.len() };
+        let visible_in_shading = visible.clone();
         let positions = graph.import_buffer(&self.positions, Some(Access::TransferDst), None);
         let normals = graph.import_buffer(&self.normals, Some(Access::TransferDst), None);
         let lights = graph.import_buffer(&self.lights, Some(Access::HostWrite), None);
@@ -169,7 +186,7 @@ impl Forward {
                 let device = res.device();
                 self.depth_pipeline.bind(cmd);
                 unsafe { device.cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(positions)], &[0]) };
-                for d in &self.draws {
+                for d in visible.iter().map(|&i| &self.draws[i]) {
                     self.push(&self.depth_pipeline, cmd, &view_proj, d);
                     unsafe { device.cmd_draw(cmd, d.count, 1, d.first, 0) };
                 }
@@ -191,14 +208,14 @@ impl Forward {
                 unsafe {
                     device.cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(positions), res.buffer(normals)], &[0, 0])
                 };
-                for d in &self.draws {
+                for d in visible_in_shading.iter().map(|&i| &self.draws[i]) {
                     self.push(&self.lambert_pipeline, cmd, &view_proj, d);
                     unsafe { device.cmd_draw(cmd, d.count, 1, d.first, 0) };
                 }
             });
             hdr
         });
-        ForwardImages { depth, radiance }
+        ForwardImages { depth, radiance, counts }
     }
 }
 
@@ -208,4 +225,5 @@ pub struct ForwardImages {
     pub depth: ImageHandle,
     /// Linear radiance (HDR_FORMAT).
     pub radiance: ImageHandle,
+    pub counts: DrawCounts,
 }

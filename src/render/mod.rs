@@ -90,6 +90,8 @@ pub struct FrameImages {
     pub radiance: ImageHandle,
     /// What the display shows (LDR_FORMAT, sRGB-encoded).
     pub display: ImageHandle,
+    /// Objects drawn and culled.
+    pub counts: forward::DrawCounts,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -106,6 +108,7 @@ pub struct Frame {
     /// Linear radiance, RGBA32F, when asked for.
     pub hdr: Option<Vec<f32>>,
     pub timings: Timings,
+    pub counts: forward::DrawCounts,
 }
 
 /// A scene on the GPU with the pipelines that draw it.
@@ -152,13 +155,19 @@ impl Renderer {
             Show::Final => self.tonemap.declare(graph, forward.radiance, options),
             Show::Depth => self.depth_view.declare(graph, forward.depth, &self.scene, options),
         };
-        FrameImages { radiance: forward.radiance, display }
+        FrameImages { radiance: forward.radiance, display, counts: forward.counts }
     }
 
     /// Declare a frame read back into `out`.
-    pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, options: &RenderOptions, out: &Readbacks<'a>) {
+    pub fn declare<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        options: &RenderOptions,
+        out: &Readbacks<'a>,
+    ) -> FrameImages {
         let images = self.declare_frame(graph, options);
         declare_readbacks(graph, images, out);
+        images
     }
 
     /// Readback buffers for a frame of this size.
@@ -177,12 +186,12 @@ impl Renderer {
     /// Render one frame and read it back.
     pub fn render(&self, options: &RenderOptions) -> Result<Frame, Error> {
         let (mut ldr, mut hdr) = self.readbacks(options)?;
-        let timings = {
+        let (timings, counts) = {
             let mut graph = FrameGraph::new();
-            self.declare(&mut graph, options, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
-            graph.execute(&self.ctx)?
+            let images = self.declare(&mut graph, options, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
+            (graph.execute(&self.ctx)?, images.counts)
         };
-        read_frame(options, &mut ldr, hdr.as_mut(), timings)
+        read_frame(options, &mut ldr, hdr.as_mut(), timings, counts)
     }
 }
 
@@ -200,12 +209,13 @@ pub fn read_frame(
     ldr: &mut Buffer,
     hdr: Option<&mut Buffer>,
     timings: Timings,
+    counts: forward::DrawCounts,
 ) -> Result<Frame, Error> {
     let hdr = match hdr {
         Some(b) => Some(f32s(&b.read()?)),
         None => None,
     };
-    Ok(Frame { width: options.width, height: options.height, ldr: ldr.read()?, hdr, timings })
+    Ok(Frame { width: options.width, height: options.height, ldr: ldr.read()?, hdr, timings, counts })
 }
 
 fn f32s(bytes: &[u8]) -> Vec<f32> {

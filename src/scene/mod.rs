@@ -4,6 +4,7 @@
 //! Units are metres, the world is right-handed with y up, and front faces are
 //! counter-clockwise seen from outside (DESIGN.md, Conventions).
 
+pub mod bounds;
 pub mod camera;
 pub mod cornell;
 pub mod file;
