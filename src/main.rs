@@ -1,6 +1,6 @@
 //! The `umbra` command line: `render` (the default), `view`, `graph` and `info`.
 
-use anyhow::{bail, Context as _, Result};
+use anyhow::{bail, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -168,7 +168,7 @@ fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
     renderer.declare(&mut g, &options, &Readbacks { ldr: &ldr, hdr: None });
     let compiled = g.compile_for(&ctx)?;
     let text = dot::to_dot(&g.resources, &g.passes, &compiled);
-    std::fs::write(&dot_path, text).with_context(|| format!("cannot write {}", dot_path.display()))?;
+    output::write_atomically(&dot_path, |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))?;
     println!("wrote {} ({} passes, {} culled)", dot_path.display(), compiled.order.len(), compiled.culled.len());
     Ok(())
 }

@@ -116,6 +116,14 @@ fn an_unwritable_output_leaves_nothing_behind() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("missing/dir/x.png"), "{err}");
     assert!(std::fs::read_dir(&dir).unwrap().next().is_none());
+    // The temporary file is written, then the rename into place fails.
+    std::fs::create_dir(dir.join("taken.png")).unwrap();
+    let o = umbra(&dir, &["render", "--size", "16x16", "--out", "taken.png"]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("taken.png"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("taken.png")], "a temporary file was left behind");
 }
 
 #[test]

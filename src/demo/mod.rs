@@ -46,6 +46,10 @@ use winit::window::{Window, WindowId};
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
+/// Where a frame waits for its swapchain image: only the blit into it
+/// needs the image, so the scene's passes may start before it is free.
+const ACQUIRE_WAIT_STAGE: vk::PipelineStageFlags2 = vk::PipelineStageFlags2::ALL_TRANSFER;
+
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     #[error("cannot open a window: {0}. `umbra view` needs an X11 display (DISPLAY); without one, run it under `xvfb-run` (apt-get install xvfb)")]
@@ -94,6 +98,10 @@ struct Slot {
 /// Everything on the GPU; fields drop in order, the context last.
 struct Gpu {
     slots: Vec<Slot>,
+    /// Replaced swapchains with the frame they were replaced at: destroyed
+    /// once frames presented from their successor have completed, as the
+    /// presentation engine may still wait on their semaphores.
+    retired: Vec<(u64, Swapchain)>,
     swapchain: Option<Swapchain>,
     renderer: Renderer,
     ctx: Arc<Context>,
@@ -196,7 +204,8 @@ impl App {
             "umbra view: {} on {} ({:?} present mode requested)",
             renderer.scene.name, ctx.info.name, self.options.present_mode
         );
-        self.running = Some(Running { gpu: Gpu { slots, swapchain: None, renderer, ctx }, window });
+        self.running =
+            Some(Running { gpu: Gpu { slots, retired: Vec::new(), swapchain: None, renderer, ctx }, window });
         self.recreate = true;
         Ok(())
     }
@@ -293,12 +302,20 @@ impl App {
         let stale = gpu.swapchain.as_ref().is_none_or(|s| s.extent != extent);
         if self.recreate || stale {
             let old = gpu.swapchain.take();
-            gpu.swapchain = Some(Swapchain::new(&gpu.ctx, extent, self.options.present_mode, old.as_ref())?);
-            drop(old);
+            let Some(new) = Swapchain::new(&gpu.ctx, fallback, self.options.present_mode, old.as_ref())? else {
+                gpu.swapchain = old;
+                self.report.skipped_minimised += 1;
+                return Ok(false);
+            };
+            gpu.swapchain = Some(new);
+            gpu.retired.extend(old.map(|o| (self.frame, o)));
             self.recreate = false;
             self.report.swapchain_recreations += 1;
         }
+        let frame = self.frame;
+        gpu.retired.retain(|(at, _)| frame < at + FRAMES_IN_FLIGHT as u64 + 1);
         let swapchain = gpu.swapchain.as_ref().expect("made above");
+        let extent = swapchain.extent;
 
         let slot = &mut gpu.slots[(self.frame % FRAMES_IN_FLIGHT as u64) as usize];
         gpu.ctx.wait(slot.submitted)?;
@@ -330,7 +347,7 @@ impl App {
             ImageDesc::new(extent.width, extent.height, swapchain.format),
             swapchain.images[index as usize],
             swapchain.views[index as usize],
-            vk::PipelineStageFlags2::ALL_COMMANDS,
+            ACQUIRE_WAIT_STAGE,
         );
         present::declare(&mut graph, images.display, target);
         if let Some((ldr, hdr)) = &shots {
@@ -341,7 +358,7 @@ impl App {
         slot.commands.end()?;
         slot.submitted = gpu.ctx.submit_with(
             &[cmd],
-            &[(slot.acquire.raw, vk::PipelineStageFlags2::ALL_COMMANDS)],
+            &[(slot.acquire.raw, ACQUIRE_WAIT_STAGE)],
             &[swapchain.render_finished[index as usize]],
         )?;
         slot.recording = Some(recording);

@@ -345,7 +345,9 @@ impl State {
             return needed.then_some(b);
         }
         let covered = self.visible_stage.contains(info.stage) && self.visible_access.contains(info.access);
-        let b = (self.write.is_some() && !covered).then(|| barrier(write_stage, write_access));
+        // Waiting on the earlier readers' stages too chains this barrier
+        // after a layout transition an earlier read made.
+        let b = (self.write.is_some() && !covered).then(|| barrier(write_stage | self.read_stages, write_access));
         if b.is_some() {
             self.visible_stage |= info.stage;
             self.visible_access |= info.access;
@@ -399,6 +401,8 @@ pub fn compile(
                 (Some(imp), true) => imp.initial.map_or(vk::ImageLayout::UNDEFINED, |a| a.info().layout),
                 _ => vk::ImageLayout::UNDEFINED,
             };
+            // An imported resource's first barrier waits for `wait_stage`,
+            // so that its layout transition chains after the semaphore wait.
             let wait = d.imported.as_ref().map_or(vk::PipelineStageFlags2::NONE, |i| i.wait_stage);
             State { read_stages: wait, ..State::fresh(layout) }
         })
@@ -502,7 +506,7 @@ mod tests {
             self.resources[r.0].imported = Some(Imported {
                 initial,
                 final_access: None,
-                wait_stage: S::NONE,
+                wait_stage: S::ALL_COMMANDS,
                 raw: RawResource::Image { image: vk::Image::null(), view: vk::ImageView::null() },
             });
             r
@@ -636,6 +640,22 @@ mod tests {
     }
 
     #[test]
+    fn a_read_after_another_reads_layout_transition_waits_for_that_read() {
+        let mut g = G::new();
+        let img = g.image("hdr");
+        let out = g.output_buffer("out");
+        let out2 = g.output_buffer("out2");
+        g.pass("draw", &[(img, Access::ColorAttachment)]);
+        g.pass("compute reads", &[(img, Access::SampledCompute), (out, Access::StorageWriteCompute)]);
+        g.pass("fragment reads", &[(img, Access::SampledFragment), (out2, Access::StorageWriteCompute)]);
+        let c = g.compile().unwrap();
+        let b = c.barriers[2].iter().find(|b| b.resource == img).unwrap();
+        assert_eq!(b.old_layout, b.new_layout, "same layout: no transition");
+        assert!(b.src_stage.contains(S::COMPUTE_SHADER), "chains after the transition to the compute read");
+        assert!(b.src_stage.contains(S::COLOR_ATTACHMENT_OUTPUT));
+    }
+
+    #[test]
     fn imported_images_start_in_their_initial_layout() {
         let mut g = G::new();
         let lightmap = g.output_image("lightmap", Some(Access::SampledFragment));
@@ -644,6 +664,7 @@ mod tests {
         let c = g.compile().unwrap();
         let b = c.barriers[0].iter().find(|b| b.resource == lightmap).unwrap();
         assert_eq!((b.old_layout, b.new_layout), (L::SHADER_READ_ONLY_OPTIMAL, L::TRANSFER_SRC_OPTIMAL));
+        assert_eq!(b.src_stage, S::ALL_COMMANDS, "the transition chains after the timeline semaphore's wait");
     }
 
     #[test]

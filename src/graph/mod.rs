@@ -71,9 +71,12 @@ pub struct Imported {
     pub initial: Option<Access>,
     /// The access it must be ready for after the graph, if any.
     pub final_access: Option<Access>,
-    /// Stages its first use must wait for, beyond what the timeline
-    /// semaphore orders: the stage a swapchain image's acquire semaphore
-    /// is waited at, so the first layout transition chains after it.
+    /// The stages at which this submission waits for whatever last used
+    /// the resource: the first barrier on it waits for them, so that a
+    /// layout transition chains after that semaphore wait (a barrier from
+    /// stage NONE would not). ALL_COMMANDS (the timeline semaphore's wait)
+    /// for persistent images; the acquire semaphore's stage for a swapchain
+    /// image; NONE for buffers, which need no transition.
     pub wait_stage: vk::PipelineStageFlags2,
     pub raw: RawResource,
 }
@@ -174,7 +177,8 @@ impl<'a> FrameGraph<'a> {
         final_access: Option<Access>,
     ) -> ImageHandle {
         let raw = RawResource::Image { image: image.raw, view: image.view };
-        let imported = Imported { initial, final_access, wait_stage: vk::PipelineStageFlags2::NONE, raw };
+        let wait_stage = vk::PipelineStageFlags2::ALL_COMMANDS;
+        let imported = Imported { initial, final_access, wait_stage, raw };
         ImageHandle(self.add_resource(&image.name, ResourceKind::Image(image.desc.clone()), Some(imported)))
     }
 

@@ -1,11 +1,12 @@
-//! The forward path: objects outside the view frustum are culled (their
-//! world AABBs against the clip planes), then a depth pre-pass, then Lambert shading (lecture section
-//! 41) of every object from the scene's point lights plus ambient, testing
-//! depth LESS_OR_EQUAL against the pre-pass without writing it (both vertex
+//! The forward path: objects whose world AABBs lie outside the view
+//! frustum are culled (and counted), then a depth pre-pass, then Lambert
+//! shading (lecture section 41) of every visible object from the scene's
+//! point, spot and directional lights plus ambient, testing depth
+//! LESS_OR_EQUAL against the pre-pass without writing it. Both vertex
 //! shaders compute gl_Position by the same `clip_position()` of
 //! shaders/common/draw.glsl; `invariant` would be the formal guarantee, but
 //! glslang puts it on a block member, which the validation layer's SPIR-V
-//! checker warns about). Shaders: `shaders/forward/`.
+//! checker warns about. Shaders: `shaders/forward/`.
 
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};

@@ -1,9 +1,10 @@
 //! GPU passes and the assembly of a frame's graph from settings.
 //!
 //! The default frame (DESIGN.md, render/): depth pre-pass → forward Lambert
-//! → tonemap → readback, all frame-graph passes. Oracle: the CPU ray caster
-//! in `reference/cornell.rs`, through the golden image and the EXR test in
-//! `tests/render.rs`.
+//! → tonemap (or the depth view) → readback or present blit, all
+//! frame-graph passes. Oracle: the CPU ray caster in `reference/raycast.rs`,
+//! through the golden images and the radiance tests in `tests/render.rs`
+//! and `tests/scene_files.rs`.
 
 pub mod depth_view;
 pub mod forward;

@@ -34,36 +34,42 @@ fn fail(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Output { path: path.display().to_string(), message: e.to_string() }
 }
 
+/// Write a file through `write_to` (given a temporary path beside `path`)
+/// and rename it into place; on any failure the temporary file is removed,
+/// so `path` is either complete or untouched.
+pub fn write_atomically(path: &Path, write_to: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), Error> {
+    let tmp = temporary(path);
+    let result = write_to(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    result.map_err(|message| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(path, message)
+    })
+}
+
 /// Write `frame` to `path` in the format its extension names.
 pub fn write(frame: &Frame, path: &Path) -> Result<(), Error> {
     let kind = OutputKind::of(path)?;
-    let tmp = temporary(path);
-    let result = match kind {
+    if kind == OutputKind::Exr && frame.hdr.is_none() {
+        return Err(fail(path, "the frame was rendered without its HDR radiance"));
+    }
+    write_atomically(path, |tmp| match kind {
         OutputKind::Png => image::save_buffer_with_format(
-            &tmp,
+            tmp,
             &frame.ldr,
             frame.width,
             frame.height,
             image::ExtendedColorType::Rgba8,
             image::ImageFormat::Png,
         )
-        .map_err(|e| fail(path, e)),
+        .map_err(|e| e.to_string()),
         OutputKind::Exr => {
-            let hdr =
-                frame.hdr.as_ref().ok_or_else(|| fail(path, "the frame was rendered without its HDR radiance"))?;
+            let hdr = frame.hdr.as_ref().expect("checked above");
             let w = frame.width as usize;
-            exr::prelude::write_rgb_file(&tmp, w, frame.height as usize, |x, y| {
+            exr::prelude::write_rgb_file(tmp, w, frame.height as usize, |x, y| {
                 let i = 4 * (y * w + x);
                 (hdr[i], hdr[i + 1], hdr[i + 2])
             })
-            .map_err(|e| fail(path, e))
+            .map_err(|e| e.to_string())
         }
-    };
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| fail(path, e)),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    })
 }

@@ -183,17 +183,6 @@ impl ImageDesc {
     pub fn aspect(&self) -> vk::ImageAspectFlags {
         aspect_of(self.format)
     }
-
-    /// Bytes per texel of the formats umbra reads back.
-    pub fn texel_size(&self) -> Option<u32> {
-        Some(match self.format {
-            vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB | vk::Format::R32_UINT | vk::Format::R32_SFLOAT => 4,
-            vk::Format::D32_SFLOAT => 4,
-            vk::Format::R16G16B16A16_SFLOAT => 8,
-            vk::Format::R32G32B32A32_SFLOAT => 16,
-            _ => return None,
-        })
-    }
 }
 
 pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {

@@ -8,6 +8,9 @@
 //! - [`pipeline`]: shader modules, descriptor-set and pipeline layouts built
 //!   from the build-time reflection, graphics pipelines, samplers
 //! - [`timestamps`]: timestamp query pools
+//! - [`swapchain`]: the window's swapchain, acquire and present
+//! - [`debug`]: the validation messenger and its counts
+//! - [`reflect`]: the shader reflection build.rs generates
 
 pub mod commands;
 pub mod context;

@@ -4,7 +4,10 @@
 //! Images are UNORM (B8G8R8A8 or R8G8B8A8): the tonemap pass writes values
 //! already sRGB-encoded, so an `_SRGB` format would encode twice.
 //! One render-finished semaphore per image, so a semaphore is never reused
-//! while the presentation engine may still wait on it.
+//! while the presentation engine may still wait on it. `vkDeviceWaitIdle`
+//! does not cover presentation, so a replaced swapchain is kept (by the
+//! viewer) until frames presented from its successor have completed,
+//! before it and its semaphores are destroyed.
 
 use super::{Context, Error};
 use ash::vk;
@@ -49,35 +52,49 @@ pub struct Swapchain {
 }
 
 impl Swapchain {
-    /// The surface's current extent, or `fallback` (the window's size) where
-    /// the surface leaves it to the swapchain; zero while minimised.
-    pub fn surface_extent(ctx: &Context, fallback: vk::Extent2D) -> Result<vk::Extent2D, Error> {
-        let (loader, surface) =
-            ctx.surface.as_ref().ok_or_else(|| Error::Mismatch("the context has no surface".into()))?;
-        let caps = unsafe { loader.get_physical_device_surface_capabilities(ctx.physical, *surface) }
-            .map_err(Error::vk("vkGetPhysicalDeviceSurfaceCapabilitiesKHR"))?;
-        Ok(if caps.current_extent.width != u32::MAX {
+    /// The extent a swapchain for the surface must have: its current
+    /// extent, or `fallback` (the window's size) where the surface leaves
+    /// it to the swapchain; zero while minimised.
+    fn extent_of(caps: &vk::SurfaceCapabilitiesKHR, fallback: vk::Extent2D) -> vk::Extent2D {
+        if caps.current_extent.width != u32::MAX {
             caps.current_extent
         } else {
             vk::Extent2D {
                 width: fallback.width.clamp(caps.min_image_extent.width, caps.max_image_extent.width),
                 height: fallback.height.clamp(caps.min_image_extent.height, caps.max_image_extent.height),
             }
-        })
+        }
     }
 
-    /// A swapchain of `extent` (non-zero), replacing `old` if given.
+    /// The surface's extent now (see `extent_of`).
+    pub fn surface_extent(ctx: &Context, fallback: vk::Extent2D) -> Result<vk::Extent2D, Error> {
+        let (loader, surface) =
+            ctx.surface.as_ref().ok_or_else(|| Error::Mismatch("the context has no surface".into()))?;
+        let caps = unsafe { loader.get_physical_device_surface_capabilities(ctx.physical, *surface) }
+            .map_err(Error::vk("vkGetPhysicalDeviceSurfaceCapabilitiesKHR"))?;
+        Ok(Self::extent_of(&caps, fallback))
+    }
+
+    /// A swapchain for the surface's extent at this moment (`fallback` is
+    /// the window's size, for surfaces that leave it to the swapchain),
+    /// replacing `old` if given; `None` while the surface has zero size.
     pub fn new(
         ctx: &Arc<Context>,
-        extent: vk::Extent2D,
+        fallback: vk::Extent2D,
         mode: PresentMode,
         old: Option<&Swapchain>,
-    ) -> Result<Swapchain, Error> {
+    ) -> Result<Option<Swapchain>, Error> {
         let (loader, surface) =
             ctx.surface.as_ref().ok_or_else(|| Error::Mismatch("the context has no surface".into()))?;
         let swapchain_fn = ctx.swapchain_fn.as_ref().expect("a context with a surface has the swapchain extension");
         let caps = unsafe { loader.get_physical_device_surface_capabilities(ctx.physical, *surface) }
             .map_err(Error::vk("vkGetPhysicalDeviceSurfaceCapabilitiesKHR"))?;
+        // The extent from the same query the swapchain is made against, so a
+        // resize in between cannot make them disagree.
+        let extent = Self::extent_of(&caps, fallback);
+        if extent.width == 0 || extent.height == 0 {
+            return Ok(None);
+        }
         let formats = unsafe { loader.get_physical_device_surface_formats(ctx.physical, *surface) }
             .map_err(Error::vk("vkGetPhysicalDeviceSurfaceFormatsKHR"))?;
         let format = [vk::Format::B8G8R8A8_UNORM, vk::Format::R8G8B8A8_UNORM]
@@ -138,7 +155,7 @@ impl Swapchain {
             ctx.name(sem, &format!("render finished {i}"));
             swapchain.render_finished.push(sem);
         }
-        Ok(swapchain)
+        Ok(Some(swapchain))
     }
 
     pub fn acquire(&self, signal: vk::Semaphore) -> Result<Acquired, Error> {
@@ -171,7 +188,7 @@ impl Swapchain {
 impl Drop for Swapchain {
     fn drop(&mut self) {
         unsafe {
-            // Presentation may still use the images and semaphores.
+            // Submissions that used the images and semaphores must be done.
             let _ = self.ctx.device.device_wait_idle();
             for &v in &self.views {
                 self.ctx.device.destroy_image_view(v, None);
