@@ -10,6 +10,8 @@
 //! `shaders/common/`. A GLSL or naga error fails the build with the file,
 //! line and the compiler's message.
 
+// Links Debian's static glslang and SPIRV-Tools into this build script.
+use glslang_static as _;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
