@@ -150,11 +150,7 @@ fn render(args: RenderArgs) -> Result<()> {
     output::write(&frame, &args.out)?;
     println!("wrote {} ({width}x{height}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
     println!("{}", frame.timings);
-    let c = frame.counts;
-    println!(
-        "objects: {} drawn in {} instanced draws per pass, {} culled (view frustum)",
-        c.drawn, c.draw_calls, c.culled
-    );
+    println!("objects: {} drawn, {} culled (view frustum)", frame.counts.drawn, frame.counts.culled);
     println!(
         "transient memory: {} blocks for {} transients (aliased where lifetimes do not overlap)",
         frame.timings.memory_blocks, frame.timings.transients

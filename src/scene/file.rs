@@ -10,10 +10,9 @@
 //! the built-in one; a corpus of malformed files, each refused by name).
 
 use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Object, Scene};
-use glam::{EulerRot, Mat4, Quat, Vec3};
+use glam::{EulerRot, Mat3, Mat4, Quat, Vec3};
 use serde::Deserialize;
 use std::path::Path;
-use std::sync::Arc;
 use toml::Spanned;
 
 #[derive(Debug, thiserror::Error)]
@@ -225,9 +224,8 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         }
         (None, Some(_)) => {}
     }
-    let mut cache = MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(object(&src, i, o, &mut cache)?);
+        scene.objects.push(object(&src, i, o)?);
     }
     for (i, l) in spec.light.iter().enumerate() {
         scene.lights.push(light(&src, i, l)?);
@@ -306,16 +304,7 @@ fn positive(
     }
 }
 
-/// Meshes made so far, by shape and parameters: objects with the same shape
-/// and parameters share one mesh (uploaded once, drawn instanced).
-type MeshCache = Vec<(String, Arc<Mesh>)>;
-
-fn object(
-    src: &Source,
-    index: usize,
-    o: &Spanned<ObjectSpec>,
-    cache: &mut MeshCache,
-) -> Result<Object, SceneFileError> {
+fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>) -> Result<Object, SceneFileError> {
     let s = o.get_ref();
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
     let label = format!("object `{name}`");
@@ -324,11 +313,7 @@ fn object(
     if !(3..=1024).contains(&segments) {
         return Err(src.error(o, format!("{label}: segments"), format!("{segments} is out of range 3..=1024")));
     }
-    let key = format!(
-        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?}",
-        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density
-    );
-    let made = match s.shape {
+    let mut mesh = match s.shape {
         Shape::Box => {
             let size = s.size.unwrap_or([1.0; 3]);
             if !finite(&size) || size.iter().any(|&x| x <= 0.0) {
@@ -368,20 +353,28 @@ fn object(
         Quat::from_euler(EulerRot::ZYX, rz, ry, rx),
         Vec3::from_array(s.translate),
     );
+    transform_mesh(&mut mesh, transform);
     let material = Material { albedo: Vec3::from_array(s.albedo), emission: Vec3::from_array(s.emission) };
-    if transform.determinant() < 0.0 {
-        // A mirror flips the winding: bake it into a mesh of its own.
-        return Ok(Object::new(&name, made.transformed(transform), material));
+    Ok(Object { name, mesh, material })
+}
+
+/// Apply `m` to positions, and its inverse transpose to normals; a mirror
+/// (negative determinant) also reverses each triangle to stay
+/// counter-clockwise from outside.
+fn transform_mesh(mesh: &mut Mesh, m: Mat4) {
+    let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+    for p in &mut mesh.positions {
+        *p = m.transform_point3(*p);
     }
-    let mesh = match cache.iter().find(|(k, _)| *k == key) {
-        Some((_, m)) => m.clone(),
-        None => {
-            let m = Arc::new(made);
-            cache.push((key, m.clone()));
-            m
+    for n in &mut mesh.normals {
+        *n = (normal_matrix * *n).normalize();
+    }
+    if m.determinant() < 0.0 {
+        for t in 0..mesh.triangle_count() {
+            mesh.positions.swap(3 * t + 1, 3 * t + 2);
+            mesh.normals.swap(3 * t + 1, 3 * t + 2);
         }
-    };
-    Ok(Object { name, mesh, transform, material })
+    }
 }
 
 fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
