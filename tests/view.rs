@@ -1,8 +1,9 @@
 //! `umbra view` under Xvfb on lavapipe, validation on: the scripted mode
 //! presses every setting key, drags, zooms, takes a screenshot and resizes
 //! the window (and minimises it) while it runs; it must exit 0 with zero
-//! validation messages. The 10,000-frame soak is `#[ignore]`d (about two
-//! minutes): `cargo test --release --test view -- --ignored --nocapture`.
+//! validation messages. Resident memory must stay flat over 1,000 frames;
+//! the 10,000-frame soak is `#[ignore]`d (one to two minutes):
+//! `cargo test --test view -- --ignored --nocapture`.
 
 mod common;
 
@@ -121,6 +122,18 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
     // The screenshot has the size the window had then (160x120 in the script).
     let (w, h, _) = common::read_png(&dir.join("umbra-view-00150.png"));
     assert_eq!((w, h), (160, 120));
+}
+
+#[test]
+fn resident_memory_stays_flat_over_a_thousand_frames() {
+    // The quick form of the soak below, in every `cargo test`: a per-frame
+    // leak (a driver recompiling each frame, say) shows within 500 frames.
+    let x = Xvfb::start();
+    let dir = fresh_dir("view-rss");
+    let out = check(&view(&dir, &x, 1000, false), false);
+    let (start, half, end) = resident(&out);
+    println!("RSS {start} KiB after the first frame, {half} KiB at frame 500, {end} KiB at frame 1000");
+    assert!(end < half + half / 100, "resident memory grew from {half} KiB to {end} KiB over the second half");
 }
 
 #[test]
