@@ -49,11 +49,20 @@ fn fresh_dir(name: &str) -> std::path::PathBuf {
 }
 
 fn view(dir: &Path, x: &Xvfb, frames: u32, validation: bool) -> Output {
+    view_with(dir, x, frames, validation, true)
+}
+
+fn view_with(dir: &Path, x: &Xvfb, frames: u32, validation: bool, script: bool) -> Output {
+    let frames = frames.to_string();
+    let mut args = vec!["view", "--frames", &frames, "--size", "320x240"];
+    if script {
+        args.push("--script");
+    }
     Command::new(env!("CARGO_BIN_EXE_umbra"))
         // glibc: one arena, a fixed mmap threshold, so freed memory shows.
         .env("MALLOC_ARENA_MAX", "1")
         .env("MALLOC_MMAP_THRESHOLD_", "65536")
-        .args(["view", "--frames", &frames.to_string(), "--script", "--size", "320x240"])
+        .args(&args)
         .current_dir(dir)
         .env("DISPLAY", &x.display)
         .env("UMBRA_VALIDATION", if validation { "1" } else { "0" })
@@ -116,9 +125,10 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
 fn resident_memory_stays_flat_over_a_thousand_frames() {
     // The quick form of the soak below, in every `cargo test`: a per-frame
     // leak (a driver recompiling each frame, say) shows within 500 frames.
+    // No script, so both samples are taken at the same window size.
     let x = Xvfb::start();
     let dir = fresh_dir("view-rss");
-    let out = check(&view(&dir, &x, 1000, false), false);
+    let out = check(&view_with(&dir, &x, 1000, false, false), false);
     let (start, half, end) = resident(&out);
     println!("RSS {start} KiB after the first frame, {half} KiB at frame 500, {end} KiB at frame 1000");
     assert!(end < half + half / 100, "resident memory grew from {half} KiB to {end} KiB over the second half");

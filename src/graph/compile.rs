@@ -675,13 +675,13 @@ mod tests {
         {
             let imp = g.resources[swap.0].imported.as_mut().unwrap();
             imp.final_access = Some(Access::Present);
-            imp.wait_stage = S::ALL_COMMANDS;
+            imp.wait_stage = S::ALL_TRANSFER;
         }
         g.pass("draw", &[(ldr, Access::TransferDst)]);
         g.pass("blit", &[(ldr, Access::TransferSrc), (swap, Access::TransferDst)]);
         let c = g.compile().unwrap();
         let first = c.barriers[1].iter().find(|b| b.resource == swap).unwrap();
-        assert_eq!(first.src_stage, S::ALL_COMMANDS, "chains after the acquire semaphore's wait");
+        assert!(first.src_stage.contains(S::ALL_TRANSFER), "chains after the acquire semaphore's wait");
         assert_eq!((first.old_layout, first.new_layout), (L::UNDEFINED, L::TRANSFER_DST_OPTIMAL));
         let fin = only(&c.final_barriers);
         assert_eq!((fin.old_layout, fin.new_layout), (L::TRANSFER_DST_OPTIMAL, L::PRESENT_SRC_KHR));

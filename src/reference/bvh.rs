@@ -90,12 +90,21 @@ impl Bvh {
         Bvh { nodes, triangles }
     }
 
-    /// Whether the ray meets the box before `t_max` (slab test).
-    fn meets(node: &Node, origin: DVec3, inv: DVec3, t_max: f64) -> bool {
-        let t0 = (node.lo - origin) * inv;
-        let t1 = (node.hi - origin) * inv;
-        let near = t0.min(t1).max_element();
-        let far = t0.max(t1).min_element();
+    /// Whether the ray meets the box before `t_max` (slab test). An axis the
+    /// ray runs parallel to constrains only the origin (0 × inf would be NaN).
+    fn meets(node: &Node, origin: DVec3, dir: DVec3, inv: DVec3, t_max: f64) -> bool {
+        let (mut near, mut far) = (f64::NEG_INFINITY, f64::INFINITY);
+        for k in 0..3 {
+            if dir[k] == 0.0 {
+                if origin[k] < node.lo[k] || origin[k] > node.hi[k] {
+                    return false;
+                }
+                continue;
+            }
+            let (a, b) = ((node.lo[k] - origin[k]) * inv[k], (node.hi[k] - origin[k]) * inv[k]);
+            near = near.max(a.min(b));
+            far = far.min(a.max(b));
+        }
         near <= far && far >= 0.0 && near <= t_max
     }
 
@@ -106,7 +115,7 @@ impl Bvh {
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let node = &self.nodes[i];
-            if !Self::meets(node, origin, inv, best.map_or(f64::INFINITY, |b| b.t)) {
+            if !Self::meets(node, origin, dir, inv, best.map_or(f64::INFINITY, |b| b.t)) {
                 continue;
             }
             if node.count == 0 {
@@ -174,5 +183,16 @@ mod tests {
         let n = hits.len();
         assert!(hits.iter().sum::<usize>() > 3000, "{hits:?}");
         assert!(hits[n - 2] > 100 && hits[n - 1] > 10, "teapot and ball hits: {hits:?}");
+    }
+
+    #[test]
+    fn an_axis_parallel_ray_through_a_box_face_still_hits() {
+        let mut scene = crate::scene::cornell::cornell_box();
+        let tri = vec![glam::Vec3::new(0.0, -1.0, 0.0), glam::Vec3::new(1.0, 0.0, 0.0), glam::Vec3::new(0.0, 1.0, 0.0)];
+        let mesh = crate::scene::Mesh { positions: tri, normals: vec![glam::Vec3::Z; 3] };
+        let material = Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
+        scene.objects = vec![Object { name: "tri".into(), mesh, material }];
+        let hit = Bvh::new(&scene).trace(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z);
+        assert!(hit.is_some_and(|h| (h.t - 3.0).abs() < 1e-12), "the origin lies on the box's x = 0 face");
     }
 }

@@ -19,8 +19,8 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
-/// Must match `MAX_LIGHTS` in shaders/common/lights.glsl.
-pub const MAX_LIGHTS: usize = 64;
+/// `MAX_LIGHTS` in shaders/common/lights.glsl.
+pub use crate::scene::MAX_LIGHTS;
 /// std140 size of one `Light` and of the block's header.
 const LIGHT_STRIDE: usize = 64;
 const LIGHTS_HEADER: usize = 32;

@@ -224,10 +224,15 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         }
         (None, Some(_)) => {}
     }
+    let mut budget = TRIANGLE_BUDGET;
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(object(&src, i, o)?);
+        scene.objects.push(object(&src, i, o, &mut budget)?);
     }
     for (i, l) in spec.light.iter().enumerate() {
+        if scene.lights.len() == crate::scene::MAX_LIGHTS {
+            let message = format!("a scene may have at most {} lights: remove some", crate::scene::MAX_LIGHTS);
+            return Err(src.error(l, format!("light {}", i + 1), message));
+        }
         scene.lights.push(light(&src, i, l)?);
     }
     let mut settings = FileSettings::default();
@@ -271,11 +276,16 @@ fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileErro
     if !finite(&s.position) || !direction.is_finite() || direction.length() < 1e-9 {
         return Err(src.error(c, "camera", "position and look_at/direction must be finite and distinct"));
     }
-    if !up.is_finite() || direction.normalize().cross(up).length() < 1e-6 {
-        return Err(src.error(c, "camera.up", "must be finite and not parallel to the viewing direction"));
+    if !up.is_finite() || up.length() < 1e-9 || direction.normalize().cross(up.normalize()).length() < 1e-6 {
+        return Err(src.error(c, "camera.up", "must be finite, non-zero and not parallel to the viewing direction"));
     }
-    if !(s.focal_length_mm > 0.0 && s.film_height_mm > 0.0 && s.near > 0.0 && s.far > s.near && s.far.is_finite()) {
-        return Err(src.error(c, "camera", "needs focal_length_mm > 0, film_height_mm > 0 and 0 < near < far"));
+    let sane = |x: f64| x.is_finite() && x > 0.0 && x < 1e6;
+    if !(sane(s.focal_length_mm) && sane(s.film_height_mm) && sane(s.near) && sane(s.far) && s.far > s.near) {
+        return Err(src.error(
+            c,
+            "camera",
+            "needs focal_length_mm and film_height_mm in (0, 1e6) and 0 < near < far < 1e6",
+        ));
     }
     Ok(Camera {
         position,
@@ -304,7 +314,23 @@ fn positive(
     }
 }
 
-fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>) -> Result<Object, SceneFileError> {
+/// The most triangles one scene file may make, over all its objects.
+pub const TRIANGLE_BUDGET: usize = 4_000_000;
+
+/// How many triangles an object's shape will make.
+fn triangle_estimate(s: &ObjectSpec, segments: u32) -> usize {
+    let n = segments as usize;
+    match s.shape {
+        Shape::Box => 12,
+        Shape::Sphere => n * (n / 2).max(2) * 2,
+        Shape::Cylinder => 4 * n,
+        Shape::Cone => 2 * n,
+        Shape::Torus => 2 * n * n,
+        Shape::Teapot => 64 * (s.density.unwrap_or(8) as usize).pow(2),
+    }
+}
+
+fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>, budget: &mut usize) -> Result<Object, SceneFileError> {
     let s = o.get_ref();
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
     let label = format!("object `{name}`");
@@ -313,6 +339,15 @@ fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>) -> Result<Object,
     if !(3..=1024).contains(&segments) {
         return Err(src.error(o, format!("{label}: segments"), format!("{segments} is out of range 3..=1024")));
     }
+    let triangles = triangle_estimate(s, segments);
+    if triangles > *budget {
+        return Err(src.error(
+            o,
+            label,
+            format!("the file's objects would make more than {TRIANGLE_BUDGET} triangles: lower segments or density, or use fewer objects"),
+        ));
+    }
+    *budget -= triangles;
     let mut mesh = match s.shape {
         Shape::Box => {
             let size = s.size.unwrap_or([1.0; 3]);
@@ -324,11 +359,14 @@ fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>) -> Result<Object,
         Shape::Sphere => primitives::sphere(pos("radius", s.radius, 0.5)?, segments),
         Shape::Cylinder => primitives::cylinder(pos("radius", s.radius, 0.5)?, pos("height", s.height, 1.0)?, segments),
         Shape::Cone => primitives::cone(pos("radius", s.radius, 0.5)?, pos("height", s.height, 1.0)?, segments),
-        Shape::Torus => primitives::torus(
-            pos("major_radius", s.major_radius, 0.5)?,
-            pos("minor_radius", s.minor_radius, 0.15)?,
-            segments,
-        ),
+        Shape::Torus => {
+            let (major, minor) =
+                (pos("major_radius", s.major_radius, 0.5)?, pos("minor_radius", s.minor_radius, 0.15)?);
+            if minor >= major {
+                return Err(src.error(o, format!("{label}: minor_radius"), "must be less than major_radius"));
+            }
+            primitives::torus(major, minor, segments)
+        }
         Shape::Teapot => {
             let density = s.density.unwrap_or(8);
             if !(1..=64).contains(&density) {
@@ -354,6 +392,14 @@ fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>) -> Result<Object,
         Vec3::from_array(s.translate),
     );
     transform_mesh(&mut mesh, transform);
+    let finite_mesh = mesh.positions.iter().chain(&mesh.normals).all(|v| v.is_finite());
+    if !finite_mesh {
+        return Err(src.error(
+            o,
+            label,
+            "its size and transform make non-finite geometry: use a moderate scale and translate",
+        ));
+    }
     let material = Material { albedo: Vec3::from_array(s.albedo), emission: Vec3::from_array(s.emission) };
     Ok(Object { name, mesh, material })
 }

@@ -65,7 +65,8 @@ fn weld(positions: &[Vec3], tolerance: f32) -> (Vec<Vec3>, Vec<u32>) {
         'search: for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    if let Some(ids) = grid.get(&(kx + dx, ky + dy, kz + dz)) {
+                    let cell = (kx.saturating_add(dx), ky.saturating_add(dy), kz.saturating_add(dz));
+                    if let Some(ids) = grid.get(&cell) {
                         if let Some(&i) =
                             ids.iter().find(|&&i| (welded[i as usize] - p).abs().max_element() <= tolerance)
                         {

@@ -83,6 +83,9 @@ pub struct Light {
     pub kind: LightKind,
 }
 
+/// The most lights the renderer takes (shaders/common/lights.glsl).
+pub const MAX_LIGHTS: usize = 64;
+
 #[derive(Debug, Clone)]
 pub struct Scene {
     pub name: String,

@@ -140,7 +140,10 @@ pub fn hdr_error(scene: &umbra::scene::Scene, options: &umbra::render::RenderOpt
             }
             for c in 0..3 {
                 let cpu = reference.radiance[i][c];
-                worst = worst.max((hdr[4 * i + c] as f64 - cpu).abs() / cpu.max(1e-3));
+                let gpu = hdr[4 * i + c] as f64;
+                // A NaN or infinite pixel is the worst error there is.
+                let e = if gpu.is_finite() { (gpu - cpu).abs() / cpu.max(1e-3) } else { f64::INFINITY };
+                worst = worst.max(e);
             }
             compared += 1;
         }

@@ -9,7 +9,12 @@ fn main() {
     println!("cargo:rerun-if-env-changed=SHADERC_LIB_DIR");
     let dir = std::env::var("SHADERC_LIB_DIR").unwrap_or_else(|_| {
         let arch = std::env::var("CARGO_CFG_TARGET_ARCH").unwrap_or_else(|_| "x86_64".into());
-        format!("/usr/lib/{arch}-linux-gnu")
+        let multiarch = match arch.as_str() {
+            "x86" => "i386-linux-gnu".to_string(),
+            "arm" => "arm-linux-gnueabihf".to_string(),
+            other => format!("{other}-linux-gnu"),
+        };
+        format!("/usr/lib/{multiarch}")
     });
     println!("cargo:rustc-link-search=native={dir}");
     let libs = [
