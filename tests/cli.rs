@@ -8,10 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn workdir(name: &str) -> PathBuf {
-    let dir = common::output_dir().join(format!("cli-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::fresh_dir(&format!("cli-{name}"))
 }
 
 fn umbra(dir: &Path, args: &[&str]) -> Output {

@@ -88,9 +88,7 @@ fn every_malformed_scene_file_is_refused_by_name_without_a_panic() {
 
 #[test]
 fn the_command_line_refuses_a_malformed_file_and_writes_nothing() {
-    let dir = common::output_dir().join("scene-file-refused");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("scene-file-refused");
     for (path, expect) in corpus().iter().take(8) {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_umbra"))
             .args(["render", path.to_str().unwrap(), "--out", "x.png"])

@@ -41,13 +41,6 @@ impl Drop for Xvfb {
     }
 }
 
-fn fresh_dir(name: &str) -> std::path::PathBuf {
-    let dir = common::output_dir().join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn view(dir: &Path, x: &Xvfb, frames: u32, validation: bool) -> Output {
     view_with(dir, x, frames, validation, true)
 }
@@ -95,7 +88,7 @@ fn resident(out: &str) -> (u64, u64, u64) {
 #[test]
 fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_messages() {
     let x = Xvfb::start();
-    let dir = fresh_dir("view");
+    let dir = common::fresh_dir("view");
     let out = check(&view(&dir, &x, 300, true), true);
     for expected in [
         "setting: view = depth",
@@ -127,7 +120,7 @@ fn resident_memory_stays_flat_over_a_thousand_frames() {
     // leak (a driver recompiling each frame, say) shows within 500 frames.
     // No script, so both samples are taken at the same window size.
     let x = Xvfb::start();
-    let dir = fresh_dir("view-rss");
+    let dir = common::fresh_dir("view-rss");
     let out = check(&view_with(&dir, &x, 1000, false, false), false);
     let (start, half, end) = resident(&out);
     println!("RSS {start} KiB after the first frame, {half} KiB at frame 500, {end} KiB at frame 1000");
@@ -138,7 +131,7 @@ fn resident_memory_stays_flat_over_a_thousand_frames() {
 #[ignore = "soak: twice 10,000 frames, one to two minutes"]
 fn soak_ten_thousand_frames_with_resizes() {
     let x = Xvfb::start();
-    let dir = fresh_dir("view-soak");
+    let dir = common::fresh_dir("view-soak");
     // With validation: not one message in 10,000 frames and ~580 swapchain
     // recreations.
     let out = check(&view(&dir, &x, 10_000, true), true);

@@ -193,13 +193,6 @@ impl HalfEdgeMesh {
         self.vertex_out.get(v as usize).copied().filter(|&h| h != u32::MAX)
     }
 
-    /// The face's unit normal (counter-clockwise front).
-    pub fn face_normal(&self, f: u32) -> Vec3 {
-        let h = 3 * f;
-        let [a, b, c] = [self.origin(h), self.origin(h + 1), self.origin(h + 2)].map(|v| self.positions[v as usize]);
-        (b - a).cross(c - a).normalize_or_zero()
-    }
-
     /// The half-edges leaving `v`, turning around it through twins; stops at
     /// a boundary (so on a boundary vertex only one side's fan is seen).
     pub fn outgoing_fan(&self, v: u32) -> Vec<u32> {

@@ -12,7 +12,7 @@
 //! on every patch, the winding against the normals, and the size.
 
 use super::Mesh;
-use crate::geom::bezier::{de_casteljau, horner, patch_partials, patch_point, Net};
+use crate::geom::bezier::{de_casteljau, patch_partials, patch_point, Net};
 use glam::{DVec3, Vec3};
 
 const DATA: &str = include_str!("../../assets/teapot.bpt");
@@ -96,14 +96,10 @@ pub fn teapot(density: u32, scale: f32) -> Mesh {
     mesh
 }
 
-/// Horner's evaluation of a patch, for comparison with de Casteljau.
-pub fn patch_point_horner(net: &Net, u: f64, v: f64) -> DVec3 {
-    patch_point(net, u, v, horner)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::bezier::horner;
 
     #[test]
     fn there_are_32_patches_of_the_published_size() {
@@ -122,7 +118,7 @@ mod tests {
             for a in 0..=8 {
                 for b in 0..=8 {
                     let (u, v) = (a as f64 / 8.0, b as f64 / 8.0);
-                    let d = patch_point(&net, u, v, de_casteljau) - patch_point_horner(&net, u, v);
+                    let d = patch_point(&net, u, v, de_casteljau) - patch_point(&net, u, v, horner);
                     worst = worst.max(d.length());
                 }
             }

@@ -44,6 +44,14 @@ pub fn output_dir() -> PathBuf {
     dir
 }
 
+/// An empty target/test-output/NAME/ for a test's files.
+pub fn fresh_dir(name: &str) -> PathBuf {
+    let dir = output_dir().join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 pub fn golden(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden").join(name)
 }
