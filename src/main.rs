@@ -150,7 +150,11 @@ fn render(args: RenderArgs) -> Result<()> {
     output::write(&frame, &args.out)?;
     println!("wrote {} ({width}x{height}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
     println!("{}", frame.timings);
-    println!("objects: {} drawn, {} culled (view frustum)", frame.counts.drawn, frame.counts.culled);
+    let c = frame.counts;
+    println!(
+        "objects: {} drawn in {} instanced draws per pass, {} culled (view frustum)",
+        c.drawn, c.draw_calls, c.culled
+    );
     println!(
         "transient memory: {} blocks for {} transients (aliased where lifetimes do not overlap)",
         frame.timings.memory_blocks, frame.timings.transients

@@ -112,8 +112,72 @@ fn an_object_behind_the_camera_is_culled_and_counted() {
         *p += behind;
     }
     let material = umbra::scene::Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
-    scene.objects.push(umbra::scene::Object { name: "behind".into(), mesh: ball, material });
+    scene.objects.push(umbra::scene::Object::new("behind", ball, material));
     let options = RenderOptions { width: 64, height: 48, ..options_of(settings) };
     let frame = common::render(scene, &options);
     assert_eq!((frame.counts.drawn, frame.counts.culled), (everything, 1));
+}
+
+/// Five spheres of one shape (one mesh, five instances at different places
+/// and scales) and a box.
+const INSTANCED: &str = r#"
+[camera]
+position = [0.0, 0.6, 2.0]
+look_at = [0.0, 0.2, 0.0]
+[render]
+size = [160, 120]
+exposure = 2.0
+[[light]]
+kind = "point"
+position = [0.5, 1.5, 1.0]
+intensity = [2.0, 2.0, 2.0]
+[[object]]
+shape = "box"
+size = [3.0, 0.1, 3.0]
+translate = [0.0, -0.05, 0.0]
+[[object]]
+shape = "sphere"
+radius = 0.15
+translate = [-0.6, 0.15, 0.0]
+albedo = [0.8, 0.2, 0.2]
+[[object]]
+shape = "sphere"
+radius = 0.15
+translate = [-0.3, 0.15, -0.3]
+scale = [1.0, 2.0, 1.0]
+[[object]]
+shape = "sphere"
+radius = 0.15
+translate = [0.0, 0.15, 0.0]
+rotate_deg = [30, 45, 0]
+albedo = [0.2, 0.8, 0.2]
+[[object]]
+shape = "sphere"
+radius = 0.15
+translate = [0.3, 0.15, -0.3]
+scale = [1.5, 1.5, 1.5]
+[[object]]
+shape = "sphere"
+radius = 0.15
+translate = [0.6, 0.15, 0.0]
+albedo = [0.2, 0.2, 0.8]
+"#;
+
+#[test]
+fn objects_of_one_shape_share_one_upload_and_one_instanced_draw() {
+    let (scene, settings) = file::parse("instanced.toml", INSTANCED).unwrap();
+    let options = options_of(settings);
+    let (meshes, frame) = common::with_gpu(|ctx| {
+        let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
+        (renderer.uploaded_meshes(), renderer.render(&options).unwrap())
+    });
+    let sphere_vertices = scene.objects[1].mesh.positions.len() as u64;
+    let box_vertices = scene.objects[0].mesh.positions.len() as u64;
+    assert_eq!(meshes, (2, 12 * (sphere_vertices + box_vertices)), "the sphere's vertices are uploaded once");
+    assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (6, 2), "one instanced draw per mesh");
+    // And each instance is where, and as big, as its transform says.
+    let (worst, compared) = common::hdr_error(&scene, &options);
+    println!("instanced radiance: {compared} interior pixels, worst relative error {worst:.2e}");
+    // Measured 1.1e-4 on lavapipe (f32 transforms and interpolation).
+    assert!(compared > 160 * 120 / 2 && worst < 5e-4, "worst relative error {worst} over {compared} pixels");
 }

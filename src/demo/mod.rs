@@ -139,7 +139,7 @@ struct App {
 }
 
 fn scene_centre(scene: &Scene) -> Vec3 {
-    let points = scene.objects.iter().flat_map(|o| o.mesh.positions.iter().copied());
+    let points = scene.objects.iter().flat_map(|o| o.world_positions());
     let (lo, hi) = points.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
     (lo + hi) / 2.0
 }

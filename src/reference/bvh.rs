@@ -49,11 +49,18 @@ impl Bvh {
             .iter()
             .enumerate()
             .flat_map(|(object, o)| {
-                o.mesh.positions.chunks_exact(3).zip(o.mesh.normals.chunks_exact(3)).map(move |(t, n)| Triangle {
-                    v: [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()],
-                    n: [n[0].as_dvec3(), n[1].as_dvec3(), n[2].as_dvec3()],
-                    object,
-                })
+                let world = o.world_mesh();
+                let triangles: Vec<Triangle> = world
+                    .positions
+                    .chunks_exact(3)
+                    .zip(world.normals.chunks_exact(3))
+                    .map(|(t, n)| Triangle {
+                        v: [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()],
+                        n: [n[0].as_dvec3(), n[1].as_dvec3(), n[2].as_dvec3()],
+                        object,
+                    })
+                    .collect();
+                triangles
             })
             .collect();
         let mut nodes = vec![Node { lo: DVec3::ZERO, hi: DVec3::ZERO, start: 0, count: triangles.len() }];
@@ -148,12 +155,12 @@ mod tests {
             *p += glam::Vec3::new(0.2, 0.33, 0.25);
         }
         let material = Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
-        scene.objects.push(Object { name: "teapot".into(), mesh: teapot, material });
+        scene.objects.push(Object::new("teapot", teapot, material));
         let mut ball = primitives::sphere(0.05, 12);
         for p in &mut ball.positions {
             *p += glam::Vec3::new(0.4, 0.1, 0.15);
         }
-        scene.objects.push(Object { name: "ball".into(), mesh: ball, material });
+        scene.objects.push(Object::new("ball", ball, material));
         let bvh = Bvh::new(&scene);
         let origin = scene.camera.position.as_dvec3();
         let mut hits = vec![0; scene.objects.len()];

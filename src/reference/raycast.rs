@@ -68,7 +68,8 @@ pub fn shading_normal(normals: [DVec3; 3], u: f64, v: f64) -> DVec3 {
 pub fn trace(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<Hit> {
     let mut best: Option<Hit> = None;
     for (object, o) in scene.objects.iter().enumerate() {
-        for (tri, ns) in o.mesh.positions.chunks_exact(3).zip(o.mesh.normals.chunks_exact(3)) {
+        let world = o.world_mesh();
+        for (tri, ns) in world.positions.chunks_exact(3).zip(world.normals.chunks_exact(3)) {
             let [a, b, c] = [tri[0].as_dvec3(), tri[1].as_dvec3(), tri[2].as_dvec3()];
             if let Some((t, u, v)) = intersect(origin, dir, a, b, c) {
                 if best.is_none_or(|h| t < h.t) {
@@ -188,11 +189,8 @@ mod tests {
             glam::Vec3::Y,
         );
         let mut scene = crate::scene::cornell::cornell_box();
-        scene.objects = vec![Object {
-            name: "plane".into(),
-            mesh,
-            material: Material { albedo: glam::Vec3::splat(0.5), emission: glam::Vec3::ZERO },
-        }];
+        let material = Material { albedo: glam::Vec3::splat(0.5), emission: glam::Vec3::ZERO };
+        scene.objects = vec![Object::new("plane", mesh, material)];
         scene.ambient = glam::Vec3::ZERO;
         scene.lights = vec![Light {
             position: glam::Vec3::new(0.0, 2.0, 0.0),

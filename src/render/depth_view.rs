@@ -16,7 +16,7 @@ pub struct DepthView(Fullscreen);
 /// Eye-space depth range of the scene's vertices from the camera.
 fn depth_range(scene: &Scene) -> (f32, f32) {
     let view = scene.camera.view().as_mat4();
-    let depths = scene.objects.iter().flat_map(|o| o.mesh.positions.iter()).map(|p| -view.transform_point3(*p).z);
+    let depths = scene.objects.iter().flat_map(|o| o.world_positions()).map(|p| -view.transform_point3(p).z);
     let (lo, hi) = depths.fold((f32::MAX, f32::MIN), |(lo, hi), z| (lo.min(z), hi.max(z)));
     let near = scene.camera.near as f32;
     (lo.max(near), hi.max(lo.max(near) + 1e-3))

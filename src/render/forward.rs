@@ -9,13 +9,14 @@
 //! checker warns about. Shaders: `shaders/forward/`.
 
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
-use crate::graph::{Access, FrameGraph, ImageHandle, Load};
+use crate::graph::{Access, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{Aabb, Frustum};
-use crate::scene::{LightKind, Scene};
+use crate::scene::{LightKind, Mesh, Object, Scene};
 use crate::vk::pipeline::{DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
+use glam::{Mat3, Mat4};
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -25,30 +26,51 @@ pub use crate::scene::MAX_LIGHTS;
 const LIGHT_STRIDE: usize = 64;
 const LIGHTS_HEADER: usize = 32;
 
-/// One object's vertex range, material and world bounds.
-struct Draw {
-    first: u32,
-    count: u32,
-    albedo: [f32; 4],
-    emission: [f32; 4],
-    bounds: Aabb,
+/// The descriptor set of the per-instance records (`Instances` in
+/// shaders/common/draw.glsl: model matrix, normal matrix as a mat4, albedo,
+/// emission; std430, 160 bytes each).
+const INSTANCE_SET: u32 = 1;
+
+/// One uploaded mesh: its vertex range, and its instances' range in the
+/// instance buffer (instances of a mesh are consecutive).
+struct MeshRange {
+    first_vertex: u32,
+    vertex_count: u32,
+    first_instance: u32,
+    instance_count: u32,
 }
 
-/// How many objects a frame drew and how many view-frustum culling skipped.
+/// One instanced draw.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    first_vertex: u32,
+    vertex_count: u32,
+    first_instance: u32,
+    instance_count: u32,
+}
+
+/// How many objects a frame drew, how many view-frustum culling skipped,
+/// and in how many draw calls per pass (one per run of visible instances
+/// of a mesh).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct DrawCounts {
     pub drawn: usize,
     pub culled: usize,
+    pub draw_calls: usize,
 }
 
 pub struct Forward {
     positions: Buffer,
     normals: Buffer,
+    instances: Buffer,
     lights: Buffer,
-    draws: Vec<Draw>,
+    meshes: Vec<MeshRange>,
+    /// World bounds per instance, in instance-buffer order.
+    bounds: Vec<Aabb>,
     depth_pipeline: Pipeline,
     lambert_pipeline: Pipeline,
     lights_set: DescriptorSet,
+    instance_set: DescriptorSet,
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
@@ -100,25 +122,37 @@ fn stream(values: impl Iterator<Item = glam::Vec3>) -> Vec<u8> {
 
 impl Forward {
     pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Forward, Error> {
-        let mut draws = Vec::new();
-        let mut first = 0;
+        // Each distinct mesh (by identity) once, its instances together.
+        let mut unique: Vec<(&Arc<Mesh>, Vec<&Object>)> = Vec::new();
         for o in &scene.objects {
-            let count = o.mesh.positions.len() as u32;
-            let m = o.material;
-            draws.push(Draw {
-                first,
-                count,
-                albedo: m.albedo.extend(1.0).to_array(),
-                emission: m.emission.extend(1.0).to_array(),
-                bounds: Aabb::of(&o.mesh.positions),
-            });
-            first += count;
+            match unique.iter_mut().find(|(m, _)| Arc::ptr_eq(m, &o.mesh)) {
+                Some((_, users)) => users.push(o),
+                None => unique.push((&o.mesh, vec![o])),
+            }
+        }
+        let (mut meshes, mut bounds, mut records) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut first_vertex, mut first_instance) = (0, 0);
+        for (mesh, users) in &unique {
+            let vertex_count = mesh.positions.len() as u32;
+            meshes.push(MeshRange { first_vertex, vertex_count, first_instance, instance_count: users.len() as u32 });
+            for o in users {
+                bounds.push(Aabb::of(&o.world_positions().collect::<Vec<_>>()));
+                let normal = Mat4::from_mat3(Mat3::from_mat4(o.transform).inverse().transpose());
+                records.extend_from_slice(&o.transform.to_cols_array());
+                records.extend_from_slice(&normal.to_cols_array());
+                records.extend_from_slice(&o.material.albedo.extend(1.0).to_array());
+                records.extend_from_slice(&o.material.emission.extend(1.0).to_array());
+            }
+            first_vertex += vertex_count;
+            first_instance += users.len() as u32;
         }
         let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
-        let positions = stream(scene.objects.iter().flat_map(|o| o.mesh.positions.iter().copied()));
-        let normals = stream(scene.objects.iter().flat_map(|o| o.mesh.normals.iter().copied()));
+        let positions = stream(unique.iter().flat_map(|(m, _)| m.positions.iter().copied()));
+        let normals = stream(unique.iter().flat_map(|(m, _)| m.normals.iter().copied()));
         let positions = Buffer::with_data(ctx, &format!("{} positions", scene.name), vertex_usage, &positions)?;
         let normals = Buffer::with_data(ctx, &format!("{} normals", scene.name), vertex_usage, &normals)?;
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let instances = Buffer::with_data(ctx, &format!("{} instances", scene.name), storage, &bytes_of_f32(&records))?;
         let block = lights_block(scene)?;
         let mut lights = Buffer::new(
             ctx,
@@ -155,14 +189,77 @@ impl Forward {
         )?;
         let lights_set = DescriptorSet::new(ctx, "forward lights", &lambert_pipeline.layout, 0)?;
         lights_set.write(0, Descriptor::Buffer(lights.raw))?;
-        Ok(Forward { positions, normals, lights, draws, depth_pipeline, lambert_pipeline, lights_set })
+        // Allocated from the shading pipeline's layout; the depth pipeline's
+        // set 1 is defined identically, so the set is bound to both.
+        let instance_set = DescriptorSet::new(ctx, "forward instances", &lambert_pipeline.layout, INSTANCE_SET)?;
+        instance_set.write(0, Descriptor::Buffer(instances.raw))?;
+        Ok(Forward {
+            positions,
+            normals,
+            instances,
+            lights,
+            meshes,
+            bounds,
+            depth_pipeline,
+            lambert_pipeline,
+            lights_set,
+            instance_set,
+        })
     }
 
-    fn push(&self, pipeline: &Pipeline, cmd: vk::CommandBuffer, view_proj: &[f32; 16], d: &Draw) {
-        let mut data = view_proj.to_vec();
-        data.extend_from_slice(&d.albedo);
-        data.extend_from_slice(&d.emission);
-        pipeline.layout.push(cmd, &bytes_of_f32(&data));
+    /// How many distinct meshes were uploaded (objects sharing a mesh share
+    /// its vertices) and the bytes of their positions.
+    pub fn uploaded(&self) -> (usize, u64) {
+        (self.meshes.len(), self.positions.size)
+    }
+
+    /// Runs of consecutive visible instances of each mesh, one draw each.
+    fn runs(&self, visible: &[bool]) -> Vec<Run> {
+        let mut runs = Vec::new();
+        for m in &self.meshes {
+            let mut i = m.first_instance;
+            let end = m.first_instance + m.instance_count;
+            while i < end {
+                if !visible[i as usize] {
+                    i += 1;
+                    continue;
+                }
+                let start = i;
+                while i < end && visible[i as usize] {
+                    i += 1;
+                }
+                runs.push(Run {
+                    first_vertex: m.first_vertex,
+                    vertex_count: m.vertex_count,
+                    first_instance: start,
+                    instance_count: i - start,
+                });
+            }
+        }
+        runs
+    }
+
+    /// Bind the instances and the pass's vertex streams, and draw the runs.
+    fn draw(
+        &self,
+        pipeline: &Pipeline,
+        cmd: vk::CommandBuffer,
+        res: &Resources,
+        streams: &[vk::Buffer],
+        view_proj: &[f32; 16],
+        runs: &[Run],
+    ) {
+        let device = res.device();
+        pipeline.bind(cmd);
+        pipeline.bind_set(cmd, INSTANCE_SET, &self.instance_set);
+        pipeline.layout.push(cmd, &bytes_of_f32(view_proj));
+        let offsets = vec![0; streams.len()];
+        unsafe {
+            device.cmd_bind_vertex_buffers(cmd, 0, streams, &offsets);
+            for r in runs {
+                device.cmd_draw(cmd, r.vertex_count, r.instance_count, r.first_vertex, r.first_instance);
+            }
+        }
     }
 
     /// Declare the depth pre-pass and the Lambert pass.
@@ -171,26 +268,23 @@ impl Forward {
         let clip = scene.camera.view_proj(w, h);
         let view_proj = clip.to_cols_array();
         let frustum = Frustum::from_clip(clip);
-        let visible: Vec<usize> =
-            (0..self.draws.len()).filter(|&i| frustum.intersects(&self.draws[i].bounds)).collect();
-        let counts = DrawCounts { drawn: visible.len(), culled: self.draws.len() - visible.len() };
-        let visible_in_shading = visible.clone();
+        let visible: Vec<bool> = self.bounds.iter().map(|b| frustum.intersects(b)).collect();
+        let runs = self.runs(&visible);
+        let drawn = visible.iter().filter(|&&v| v).count();
+        let counts = DrawCounts { drawn, culled: visible.len() - drawn, draw_calls: runs.len() };
+        let runs_in_shading = runs.clone();
         let positions = graph.import_buffer(&self.positions, Some(Access::TransferDst), None);
         let normals = graph.import_buffer(&self.normals, Some(Access::TransferDst), None);
+        let instances = graph.import_buffer(&self.instances, Some(Access::TransferDst), None);
         let lights = graph.import_buffer(&self.lights, Some(Access::HostWrite), None);
 
         let depth = graph.add_pass("depth pre-pass", |p| {
             let depth = p.create_image("depth", ImageDesc::new(w, h, DEPTH_FORMAT));
             p.depth(depth, Load::ClearDepth(1.0));
             p.read(positions, Access::VertexRead);
+            p.read(instances, Access::StorageReadVertex);
             p.raster(move |cmd, res| {
-                let device = res.device();
-                self.depth_pipeline.bind(cmd);
-                unsafe { device.cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(positions)], &[0]) };
-                for d in visible.iter().map(|&i| &self.draws[i]) {
-                    self.push(&self.depth_pipeline, cmd, &view_proj, d);
-                    unsafe { device.cmd_draw(cmd, d.count, 1, d.first, 0) };
-                }
+                self.draw(&self.depth_pipeline, cmd, res, &[res.buffer(positions)], &view_proj, &runs);
             });
             depth
         });
@@ -201,18 +295,13 @@ impl Forward {
             p.depth_read(depth);
             p.read(positions, Access::VertexRead);
             p.read(normals, Access::VertexRead);
+            p.read(instances, Access::StorageReadVertex);
             p.read(lights, Access::UniformRead);
             p.raster(move |cmd, res| {
-                let device = res.device();
+                let streams = [res.buffer(positions), res.buffer(normals)];
                 self.lambert_pipeline.bind(cmd);
                 self.lambert_pipeline.bind_set(cmd, 0, &self.lights_set);
-                unsafe {
-                    device.cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(positions), res.buffer(normals)], &[0, 0])
-                };
-                for d in visible_in_shading.iter().map(|&i| &self.draws[i]) {
-                    self.push(&self.lambert_pipeline, cmd, &view_proj, d);
-                    unsafe { device.cmd_draw(cmd, d.count, 1, d.first, 0) };
-                }
+                self.draw(&self.lambert_pipeline, cmd, res, &streams, &view_proj, &runs_in_shading);
             });
             hdr
         });

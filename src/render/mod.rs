@@ -135,6 +135,12 @@ impl Renderer {
         Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap, depth_view })
     }
 
+    /// Distinct meshes uploaded, and the bytes of their positions: objects
+    /// that share a mesh share its vertices.
+    pub fn uploaded_meshes(&self) -> (usize, u64) {
+        self.forward.uploaded()
+    }
+
     pub fn check(options: &RenderOptions) -> Result<(), Error> {
         const MAX: u32 = 16384;
         if options.width == 0 || options.height == 0 || options.width > MAX || options.height > MAX {

@@ -73,7 +73,7 @@ mod tests {
         assert!(!f.intersects(&around(cam.position + cam.direction * 10.0, 0.05)), "beyond the far plane");
         assert!(f.intersects(&around(cam.position, 0.5)), "straddling the eye");
         for o in cornell_box().objects {
-            assert!(f.intersects(&Aabb::of(&o.mesh.positions)), "{} is in view", o.name);
+            assert!(f.intersects(&Aabb::of(&o.world_positions().collect::<Vec<_>>())), "{} is in view", o.name);
         }
     }
 

@@ -74,7 +74,7 @@ fn object(name: &str, quads: &[[Vec3; 4]], toward: impl Fn(Vec3) -> Vec3, albedo
         let c = (q[0] + q[1] + q[2] + q[3]) / 4.0;
         mesh.push_quad(*q, toward(c));
     }
-    Object { name: name.into(), mesh, material: Material { albedo, emission } }
+    Object::new(name, mesh, Material { albedo, emission })
 }
 
 /// The light quad, `drop` millimetres below the ceiling.

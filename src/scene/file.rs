@@ -10,9 +10,10 @@
 //! the built-in one; a corpus of malformed files, each refused by name).
 
 use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Object, Scene};
-use glam::{EulerRot, Mat3, Mat4, Quat, Vec3};
+use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 use std::path::Path;
+use std::sync::Arc;
 use toml::Spanned;
 
 #[derive(Debug, thiserror::Error)]
@@ -225,8 +226,9 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         (None, Some(_)) => {}
     }
     let mut budget = TRIANGLE_BUDGET;
+    let mut cache = MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(object(&src, i, o, &mut budget)?);
+        scene.objects.push(object(&src, i, o, &mut budget, &mut cache)?);
     }
     for (i, l) in spec.light.iter().enumerate() {
         if scene.lights.len() == crate::scene::MAX_LIGHTS {
@@ -330,7 +332,17 @@ fn triangle_estimate(s: &ObjectSpec, segments: u32) -> usize {
     }
 }
 
-fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>, budget: &mut usize) -> Result<Object, SceneFileError> {
+/// Meshes made so far, by shape and parameters: objects with the same shape
+/// and parameters share one mesh (uploaded once, drawn instanced).
+type MeshCache = Vec<(String, Arc<Mesh>)>;
+
+fn object(
+    src: &Source,
+    index: usize,
+    o: &Spanned<ObjectSpec>,
+    budget: &mut usize,
+    cache: &mut MeshCache,
+) -> Result<Object, SceneFileError> {
     let s = o.get_ref();
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
     let label = format!("object `{name}`");
@@ -348,7 +360,11 @@ fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>, budget: &mut usiz
         ));
     }
     *budget -= triangles;
-    let mut mesh = match s.shape {
+    let key = format!(
+        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?}",
+        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density
+    );
+    let made = match s.shape {
         Shape::Box => {
             let size = s.size.unwrap_or([1.0; 3]);
             if !finite(&size) || size.iter().any(|&x| x <= 0.0) {
@@ -391,8 +407,7 @@ fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>, budget: &mut usiz
         Quat::from_euler(EulerRot::ZYX, rz, ry, rx),
         Vec3::from_array(s.translate),
     );
-    transform_mesh(&mut mesh, transform);
-    let finite_mesh = mesh.positions.iter().chain(&mesh.normals).all(|v| v.is_finite());
+    let finite_mesh = made.positions.iter().all(|p| transform.transform_point3(*p).is_finite());
     if !finite_mesh {
         return Err(src.error(
             o,
@@ -401,26 +416,19 @@ fn object(src: &Source, index: usize, o: &Spanned<ObjectSpec>, budget: &mut usiz
         ));
     }
     let material = Material { albedo: Vec3::from_array(s.albedo), emission: Vec3::from_array(s.emission) };
-    Ok(Object { name, mesh, material })
-}
-
-/// Apply `m` to positions, and its inverse transpose to normals; a mirror
-/// (negative determinant) also reverses each triangle to stay
-/// counter-clockwise from outside.
-fn transform_mesh(mesh: &mut Mesh, m: Mat4) {
-    let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
-    for p in &mut mesh.positions {
-        *p = m.transform_point3(*p);
+    if transform.determinant() < 0.0 {
+        // A mirror flips the winding: bake it into a mesh of its own.
+        return Ok(Object::new(&name, made.transformed(transform), material));
     }
-    for n in &mut mesh.normals {
-        *n = (normal_matrix * *n).normalize();
-    }
-    if m.determinant() < 0.0 {
-        for t in 0..mesh.triangle_count() {
-            mesh.positions.swap(3 * t + 1, 3 * t + 2);
-            mesh.normals.swap(3 * t + 1, 3 * t + 2);
+    let mesh = match cache.iter().find(|(k, _)| *k == key) {
+        Some((_, m)) => m.clone(),
+        None => {
+            let m = Arc::new(made);
+            cache.push((key, m.clone()));
+            m
         }
-    }
+    };
+    Ok(Object { name, mesh, transform, material })
 }
 
 fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {

@@ -13,7 +13,8 @@ pub mod primitives;
 pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
-use glam::Vec3;
+use glam::{Mat3, Mat4, Vec3};
+use std::sync::Arc;
 
 /// A triangle list: three consecutive vertices per triangle, counter-clockwise
 /// seen from the side the normals point to.
@@ -26,6 +27,24 @@ pub struct Mesh {
 impl Mesh {
     pub fn triangle_count(&self) -> usize {
         self.positions.len() / 3
+    }
+
+    /// The mesh under `m`: positions by `m`, normals by its inverse
+    /// transpose (renormalised); a mirror (negative determinant) also
+    /// reverses each triangle to stay counter-clockwise from outside.
+    pub fn transformed(&self, m: Mat4) -> Mesh {
+        let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+        let mut out = Mesh {
+            positions: self.positions.iter().map(|p| m.transform_point3(*p)).collect(),
+            normals: self.normals.iter().map(|n| (normal_matrix * *n).normalize()).collect(),
+        };
+        if m.determinant() < 0.0 {
+            for t in 0..out.triangle_count() {
+                out.positions.swap(3 * t + 1, 3 * t + 2);
+                out.normals.swap(3 * t + 1, 3 * t + 2);
+            }
+        }
+        out
     }
 
     /// Append a quad `a b c d` (in order around it) as the triangles
@@ -53,11 +72,37 @@ pub struct Material {
     pub emission: Vec3,
 }
 
+/// An instance of a mesh: objects holding the same `Arc<Mesh>` share it
+/// (the renderer uploads it once and draws them instanced). The transform
+/// maps the mesh to world space and has a positive determinant (scene
+/// files bake mirrors into a mesh of their own).
 #[derive(Debug, Clone)]
 pub struct Object {
     pub name: String,
-    pub mesh: Mesh,
+    pub mesh: Arc<Mesh>,
+    pub transform: Mat4,
     pub material: Material,
+}
+
+impl Object {
+    /// An object with a mesh of its own, already in world space.
+    pub fn new(name: &str, mesh: Mesh, material: Material) -> Object {
+        Object { name: name.into(), mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material }
+    }
+
+    /// The mesh in world space.
+    pub fn world_mesh(&self) -> Mesh {
+        if self.transform == Mat4::IDENTITY {
+            (*self.mesh).clone()
+        } else {
+            self.mesh.transformed(self.transform)
+        }
+    }
+
+    /// World-space vertex positions.
+    pub fn world_positions(&self) -> impl Iterator<Item = Vec3> + '_ {
+        self.mesh.positions.iter().map(|p| self.transform.transform_point3(*p))
+    }
 }
 
 /// How a light emits.
