@@ -111,7 +111,7 @@ fn an_object_behind_the_camera_is_culled_and_counted() {
     for p in &mut ball.positions {
         *p += behind;
     }
-    let material = umbra::scene::Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
+    let material = umbra::scene::Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
     scene.objects.push(umbra::scene::Object::new("behind", ball, material));
     let options = RenderOptions { width: 64, height: 48, ..options_of(settings) };
     let frame = common::render(scene, &options);
@@ -119,7 +119,7 @@ fn an_object_behind_the_camera_is_culled_and_counted() {
 }
 
 /// Five spheres of one shape (one mesh, five instances at different places
-/// and scales) and a box.
+/// and scales; two share the default albedo) and a box.
 const INSTANCED: &str = r#"
 [camera]
 position = [0.0, 0.6, 2.0]
@@ -169,12 +169,15 @@ fn objects_of_one_shape_share_one_upload_and_one_instanced_draw() {
     let options = options_of(settings);
     let (meshes, frame) = common::with_gpu(|ctx| {
         let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
-        (renderer.uploaded_meshes(), renderer.render(&options).unwrap())
+        let (meshes, bytes, _) = renderer.uploaded();
+        ((meshes, bytes), renderer.render(&options).unwrap())
     });
     let sphere_vertices = scene.objects[1].mesh.positions.len() as u64;
     let box_vertices = scene.objects[0].mesh.positions.len() as u64;
     assert_eq!(meshes, (2, 12 * (sphere_vertices + box_vertices)), "the sphere's vertices are uploaded once");
-    assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (6, 2), "one instanced draw per mesh");
+    // Instances of one mesh and one material are one draw: the box, the
+    // two spheres of the default albedo, and one per coloured sphere.
+    assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (6, 5), "one instanced draw per mesh and material");
     // And each instance is where, and as big, as its transform says.
     let (worst, compared) = common::hdr_error(&scene, &options);
     println!("instanced radiance: {compared} interior pixels, worst relative error {worst:.2e}");

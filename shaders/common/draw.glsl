@@ -1,21 +1,21 @@
 // What every forward geometry shader shares: the view-projection push
-// constant and the per-instance records (set 1, one per object, indexed by
-// gl_InstanceIndex; filled by src/render/forward.rs, std430).
+// constant and the per-instance records (set 1: a uniform block of up to
+// INSTANCES_PER_BLOCK instances, indexed by gl_InstanceIndex; filled by
+// src/render/instances.rs, std140).
 #ifndef UMBRA_DRAW_GLSL
 #define UMBRA_DRAW_GLSL
 layout(push_constant) uniform Draw {
     mat4 view_proj; // world -> Vulkan clip space (src/scene/camera.rs)
 } draw;
 
+#define INSTANCES_PER_BLOCK 128
 struct Instance {
-    mat4 model;    // object -> world
-    mat4 normal;   // inverse transpose of the model matrix's 3x3 (in a mat4)
-    vec4 albedo;   // Lambertian reflectance, linear RGB
-    vec4 emission; // emitted radiance, linear RGB
+    mat4 model;  // object -> world
+    mat4 normal; // inverse transpose of the model matrix's 3x3 (in a mat4)
 };
 
-layout(std430, set = 1, binding = 0) readonly buffer Instances {
-    Instance instance[];
+layout(std140, set = 1, binding = 0) uniform Instances {
+    Instance instance[INSTANCES_PER_BLOCK];
 } instances;
 
 // The one expression every geometry pass uses for gl_Position, so that a

@@ -1,18 +1,48 @@
 #version 450
-// Forward Lambert (lecture section 41): L = Le + rho * La + sum_i rho/pi * E_i,
-// with E_i the irradiance of light i. Oracle: src/reference/raycast.rs.
+// Forward Lambert (lecture section 41) with a glTF material:
+// L = Le + rho * La * ao + sum_i rho/pi * E_i, where rho = base colour *
+// (1 - metallic) and E_i is the irradiance of light i at the (normal-mapped)
+// shading normal. Double-sided materials shade back faces with the normal
+// flipped. Oracle: src/reference/raycast.rs.
 #include "lights.glsl"
+#include "material.glsl"
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
-layout(location = 2) flat in vec3 v_albedo;
-layout(location = 3) flat in vec3 v_emission;
+layout(location = 2) in vec2 v_uv;
+layout(location = 3) in vec4 v_tangent;
+layout(location = 4) in vec4 v_color;
 layout(location = 0) out vec4 radiance;
-void main() {
+
+// The normal-mapped normal of the front side; back faces of double-sided
+// materials (the only back faces drawn) take its negation.
+vec3 shading_normal() {
     vec3 n = normalize(v_normal);
-    vec3 rho = v_albedo;
-    vec3 L = v_emission + rho * lights.ambient.rgb;
+    vec3 t = v_tangent.xyz;
+    if (material.mode.y != 0u && dot(t, t) > 0.0) {
+        // The interpolated tangent made orthogonal to n; bitangent = w n x t.
+        t = normalize(t - n * dot(n, t));
+        vec3 b = cross(n, t) * v_tangent.w;
+        vec3 m = texture(sampler2D(normal_texture, normal_sampler), v_uv).xyz * 2.0 - 1.0;
+        m.xy *= material.params.z;
+        n = normalize(t * m.x + b * m.y + n * m.z);
+    }
+    return gl_FrontFacing ? n : -n;
+}
+
+void main() {
+    vec4 base = base_color(v_uv, v_color);
+    if (alpha_discarded(base.a)) {
+        discard;
+    }
+    vec2 mr = texture(sampler2D(metallic_roughness_texture, metallic_roughness_sampler), v_uv).bg;
+    float metallic = material.params.x * mr.x;
+    vec3 rho = base.rgb * (1.0 - metallic);
+    float ao = 1.0 + material.params.w * (texture(sampler2D(occlusion_texture, occlusion_sampler), v_uv).r - 1.0);
+    vec3 emitted = material.emission.rgb * texture(sampler2D(emissive_texture, emissive_sampler), v_uv).rgb;
+    vec3 n = shading_normal();
+    vec3 L = emitted + rho * lights.ambient.rgb * ao;
     for (uint i = 0; i < lights.count.x; ++i) {
         L += rho / PI * light_irradiance(i, v_world, n);
     }
-    radiance = vec4(L, 1.0);
+    radiance = vec4(L, material.mode.x == ALPHA_BLEND ? base.a : 1.0);
 }

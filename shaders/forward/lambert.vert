@@ -2,16 +2,23 @@
 #include "draw.glsl"
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
+layout(location = 2) in vec2 uv;
+layout(location = 3) in vec4 tangent;
+layout(location = 4) in vec4 color;
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
-layout(location = 2) flat out vec3 v_albedo;
-layout(location = 3) flat out vec3 v_emission;
+layout(location = 2) out vec2 v_uv;
+layout(location = 3) out vec4 v_tangent;
+layout(location = 4) out vec4 v_color;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
-    // Unit before interpolation, as the oracle interpolates unit vertex normals.
+    // Unit before interpolation, as the oracle interpolates unit vertex
+    // normals; tangents transform with the model matrix itself.
     v_normal = normalize(mat3(i.normal) * normal);
-    v_albedo = i.albedo.rgb;
-    v_emission = i.emission.rgb;
+    vec3 t = mat3(i.model) * tangent.xyz;
+    v_tangent = vec4(dot(t, t) > 0.0 ? normalize(t) : t, tangent.w);
+    v_uv = uv;
+    v_color = color;
     gl_Position = clip_position(position);
 }

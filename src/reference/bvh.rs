@@ -154,7 +154,7 @@ mod tests {
         for p in &mut teapot.positions {
             *p += glam::Vec3::new(0.2, 0.33, 0.25);
         }
-        let material = Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
+        let material = Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
         scene.objects.push(Object::new("teapot", teapot, material));
         let mut ball = primitives::sphere(0.05, 12);
         for p in &mut ball.positions {
@@ -196,9 +196,9 @@ mod tests {
     fn an_axis_parallel_ray_through_a_box_face_still_hits() {
         let mut scene = crate::scene::cornell::cornell_box();
         let tri = vec![glam::Vec3::new(0.0, -1.0, 0.0), glam::Vec3::new(1.0, 0.0, 0.0), glam::Vec3::new(0.0, 1.0, 0.0)];
-        let mesh = crate::scene::Mesh { positions: tri, normals: vec![glam::Vec3::Z; 3] };
-        let material = Material { albedo: glam::Vec3::ONE, emission: glam::Vec3::ZERO };
-        scene.objects = vec![Object { name: "tri".into(), mesh, material }];
+        let mesh = crate::scene::Mesh { positions: tri, normals: vec![glam::Vec3::Z; 3], ..Default::default() };
+        let material = Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
+        scene.objects = vec![Object::new("tri", mesh, material)];
         let hit = Bvh::new(&scene).trace(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z);
         assert!(hit.is_some_and(|h| (h.t - 3.0).abs() < 1e-12), "the origin lies on the box's x = 0 face");
     }

@@ -21,16 +21,22 @@ pub struct Hit {
 }
 
 /// The ray through the centre of pixel (x, y) (row 0 at the top): origin
-/// and unit direction.
+/// and unit direction (parallel rays for an orthographic camera).
 pub fn pinhole_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> (DVec3, DVec3) {
     let forward = camera.direction.as_dvec3().normalize();
     let right = forward.cross(camera.up.as_dvec3()).normalize();
     let up = right.cross(forward);
+    // Film coordinates in [-1, 1] across the image.
+    let sx = (x as f64 + 0.5) / width as f64 * 2.0 - 1.0;
+    let sy = 1.0 - (y as f64 + 0.5) / height as f64 * 2.0;
+    let aspect = width as f64 / height as f64;
+    if let Some(half_h) = camera.orthographic {
+        // Parallel rays from the view box's face through the camera plane.
+        let origin = camera.position.as_dvec3() + right * sx * half_h * aspect + up * sy * half_h;
+        return (origin, forward);
+    }
     let half_h = camera.film_height / 2.0;
-    let half_w = half_h * width as f64 / height as f64;
-    let u = ((x as f64 + 0.5) / width as f64 * 2.0 - 1.0) * half_w;
-    let v = (1.0 - (y as f64 + 0.5) / height as f64 * 2.0) * half_h;
-    let dir = (forward * camera.focal_length + right * u + up * v).normalize();
+    let dir = (forward * camera.focal_length + right * sx * half_h * aspect + up * sy * half_h).normalize();
     (camera.position.as_dvec3(), dir)
 }
 
@@ -189,7 +195,7 @@ mod tests {
             glam::Vec3::Y,
         );
         let mut scene = crate::scene::cornell::cornell_box();
-        let material = Material { albedo: glam::Vec3::splat(0.5), emission: glam::Vec3::ZERO };
+        let material = Material::lambert(glam::Vec3::splat(0.5), glam::Vec3::ZERO);
         scene.objects = vec![Object::new("plane", mesh, material)];
         scene.ambient = glam::Vec3::ZERO;
         scene.lights = vec![Light {

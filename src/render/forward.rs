@@ -1,22 +1,28 @@
-//! The forward path: objects whose world AABBs lie outside the view
-//! frustum are culled (and counted), then a depth pre-pass, then Lambert
-//! shading (lecture section 41) of every visible object from the scene's
-//! point, spot and directional lights plus ambient, testing depth
-//! LESS_OR_EQUAL against the pre-pass without writing it. Both vertex
-//! shaders compute gl_Position by the same `clip_position()` of
-//! shaders/common/draw.glsl; `invariant` would be the formal guarantee, but
-//! glslang puts it on a block member, which the validation layer's SPIR-V
-//! checker warns about. Shaders: `shaders/forward/`.
+//! The forward path (lecture section 41, Lambert; section 62, bounding
+//! volumes): instances whose world AABBs lie outside the view frustum are
+//! culled (and counted); a depth pre-pass draws the opaque and alpha-masked
+//! objects (masked ones through the same alpha test as shading); the
+//! shading pass tests LESS_OR_EQUAL against it without writing, draws the
+//! opaque and masked objects, then the blended ones back to front by the
+//! distance of their bounding spheres' centres. Back faces are culled
+//! except for double-sided materials.
+//!
+//! Every vertex shader computes gl_Position by the same `clip_position()`
+//! of shaders/common/draw.glsl; `invariant` would be the formal guarantee,
+//! but glslang puts it on a block member, which the validation layer's
+//! SPIR-V checker warns about. Shaders: `shaders/forward/`. Instancing:
+//! `instances.rs`; materials and textures: `materials.rs`.
 
+use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
+use super::materials::{intern, Materials};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
-use crate::graph::{Access, FrameGraph, ImageHandle, Load, Resources};
+use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{Aabb, Frustum};
-use crate::scene::{LightKind, Mesh, Object, Scene};
+use crate::scene::{AlphaMode, LightKind, Mesh, Scene};
 use crate::vk::pipeline::{DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
-use crate::vk::reflect::shaders;
+use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
-use glam::{Mat3, Mat4};
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -25,33 +31,13 @@ pub use crate::scene::MAX_LIGHTS;
 /// std140 size of one `Light` and of the block's header.
 const LIGHT_STRIDE: usize = 64;
 const LIGHTS_HEADER: usize = 32;
-
-/// The descriptor set of the per-instance records (`Instances` in
-/// shaders/common/draw.glsl: model matrix, normal matrix as a mat4, albedo,
-/// emission; std430, 160 bytes each).
+const LIGHTS_SET: u32 = 0;
 const INSTANCE_SET: u32 = 1;
+use super::materials::MATERIAL_SET;
 
-/// One uploaded mesh: its vertex range, and its instances' range in the
-/// instance buffer (instances of a mesh are consecutive).
-struct MeshRange {
-    first_vertex: u32,
-    vertex_count: u32,
-    first_instance: u32,
-    instance_count: u32,
-}
-
-/// One instanced draw.
-#[derive(Debug, Clone, Copy)]
-struct Run {
-    first_vertex: u32,
-    vertex_count: u32,
-    first_instance: u32,
-    instance_count: u32,
-}
-
-/// How many objects a frame drew, how many view-frustum culling skipped,
-/// and in how many draw calls per pass (one per run of visible instances
-/// of a mesh).
+/// How many instances a frame drew, how many view-frustum culling skipped,
+/// and in how many draw calls of the shading pass (one per run of visible
+/// instances of a batch).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct DrawCounts {
     pub drawn: usize,
@@ -59,18 +45,42 @@ pub struct DrawCounts {
     pub draw_calls: usize,
 }
 
+/// One uploaded mesh's vertex range.
+struct MeshRange {
+    first_vertex: u32,
+    vertex_count: u32,
+}
+
+/// The pipeline variants a batch draws with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Variant {
+    alpha: AlphaClass,
+    double_sided: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AlphaClass {
+    Opaque,
+    Mask,
+    Blend,
+}
+
+/// The vertex streams, one buffer each (binding = location in the shaders).
+const STREAMS: usize = 5;
+
 pub struct Forward {
-    positions: Buffer,
-    normals: Buffer,
-    instances: Buffer,
+    streams: Vec<Buffer>,
     lights: Buffer,
-    meshes: Vec<MeshRange>,
-    /// World bounds per instance, in instance-buffer order.
-    bounds: Vec<Aabb>,
-    depth_pipeline: Pipeline,
-    lambert_pipeline: Pipeline,
     lights_set: DescriptorSet,
-    instance_set: DescriptorSet,
+    blocks: Vec<(Buffer, DescriptorSet)>,
+    meshes: Vec<MeshRange>,
+    batches: Vec<Batch>,
+    variants: Vec<Variant>,
+    /// World bounds per instance slot.
+    bounds: Vec<Aabb>,
+    materials: Materials,
+    /// (variant, depth pipeline or None for blended, shading pipeline).
+    pipelines: Vec<(Variant, Option<Pipeline>, Pipeline)>,
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
@@ -116,43 +126,138 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     Ok(bytes)
 }
 
-fn stream(values: impl Iterator<Item = glam::Vec3>) -> Vec<u8> {
-    values.flat_map(|v| v.to_array()).flat_map(f32::to_le_bytes).collect()
+/// The five vertex streams of the given meshes, concatenated; absent
+/// attributes get UV (0, 0), a zero tangent (no normal mapping) and white.
+fn stream_bytes(meshes: &[&Arc<Mesh>]) -> [Vec<u8>; STREAMS] {
+    let mut out: [Vec<u8>; STREAMS] = Default::default();
+    let put = |v: &mut Vec<u8>, floats: &[f32]| v.extend(floats.iter().flat_map(|x| x.to_le_bytes()));
+    for m in meshes {
+        let n = m.positions.len();
+        for i in 0..n {
+            put(&mut out[0], &m.positions[i].to_array());
+            put(&mut out[1], &m.normals[i].to_array());
+            put(&mut out[2], &m.uvs.get(i).map_or([0.0; 2], |u| u.to_array()));
+            put(&mut out[3], &m.tangents.get(i).map_or([0.0; 4], |t| t.to_array()));
+            put(&mut out[4], &m.colors.get(i).map_or([1.0; 4], |c| c.to_array()));
+        }
+    }
+    out
+}
+
+fn variant_of(m: &crate::scene::Material) -> Variant {
+    let alpha = match m.alpha_mode {
+        AlphaMode::Opaque => AlphaClass::Opaque,
+        AlphaMode::Mask { .. } => AlphaClass::Mask,
+        AlphaMode::Blend => AlphaClass::Blend,
+    };
+    Variant { alpha, double_sided: m.double_sided }
+}
+
+fn pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeline), Error> {
+    let cull = if v.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
+    let sided = if v.double_sided { "double-sided" } else { "single-sided" };
+    let depth_shaders: Option<(&Shader, Option<&Shader>)> = match v.alpha {
+        AlphaClass::Opaque => Some((&shaders::FORWARD_DEPTH_VERT, None)),
+        AlphaClass::Mask => Some((&shaders::FORWARD_DEPTH_MASK_VERT, Some(&shaders::FORWARD_DEPTH_MASK_FRAG))),
+        AlphaClass::Blend => None,
+    };
+    let depth = depth_shaders
+        .map(|(vertex, fragment)| {
+            Pipeline::graphics(
+                ctx,
+                &format!("depth pre-pass {:?} {sided}", v.alpha),
+                &GraphicsDesc {
+                    vertex,
+                    fragment,
+                    color_formats: &[],
+                    depth_format: Some(DEPTH_FORMAT),
+                    depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
+                    cull,
+                    blend: false,
+                },
+            )
+        })
+        .transpose()?;
+    let shade = Pipeline::graphics(
+        ctx,
+        &format!("forward lambert {:?} {sided}", v.alpha),
+        &GraphicsDesc {
+            vertex: &shaders::FORWARD_LAMBERT_VERT,
+            fragment: Some(&shaders::FORWARD_LAMBERT_FRAG),
+            color_formats: &[HDR_FORMAT],
+            depth_format: Some(DEPTH_FORMAT),
+            depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
+            cull,
+            blend: v.alpha == AlphaClass::Blend,
+        },
+    )?;
+    Ok((depth, shade))
 }
 
 impl Forward {
     pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Forward, Error> {
-        // Each distinct mesh (by identity) once, its instances together.
-        let mut unique: Vec<(&Arc<Mesh>, Vec<&Object>)> = Vec::new();
-        for o in &scene.objects {
-            match unique.iter_mut().find(|(m, _)| Arc::ptr_eq(m, &o.mesh)) {
-                Some((_, users)) => users.push(o),
-                None => unique.push((&o.mesh, vec![o])),
-            }
+        // Each distinct mesh (by identity) once; batches of (mesh, material).
+        let mut unique: Vec<&Arc<Mesh>> = Vec::new();
+        let mut material_list = Vec::new();
+        let mut keyed: Vec<((usize, usize), usize)> = Vec::new(); // ((mesh, material), object)
+        for (i, o) in scene.objects.iter().enumerate() {
+            let mesh = match unique.iter().position(|m| Arc::ptr_eq(m, &o.mesh)) {
+                Some(m) => m,
+                None => {
+                    unique.push(&o.mesh);
+                    unique.len() - 1
+                }
+            };
+            keyed.push(((mesh, intern(&mut material_list, &o.material)), i));
         }
-        let (mut meshes, mut bounds, mut records) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut first_vertex, mut first_instance) = (0, 0);
-        for (mesh, users) in &unique {
-            let vertex_count = mesh.positions.len() as u32;
-            meshes.push(MeshRange { first_vertex, vertex_count, first_instance, instance_count: users.len() as u32 });
-            for o in users {
-                bounds.push(Aabb::of(&o.world_positions().collect::<Vec<_>>()));
-                let normal = Mat4::from_mat3(Mat3::from_mat4(o.transform).inverse().transpose());
-                records.extend_from_slice(&o.transform.to_cols_array());
-                records.extend_from_slice(&normal.to_cols_array());
-                records.extend_from_slice(&o.material.albedo.extend(1.0).to_array());
-                records.extend_from_slice(&o.material.emission.extend(1.0).to_array());
+        keyed.sort_by_key(|(k, _)| *k);
+        let mut batches: Vec<Batch> = Vec::new();
+        let mut transforms = Vec::new();
+        let mut bounds = Vec::new();
+        for ((mesh, material), object) in keyed {
+            let o = &scene.objects[object];
+            match batches.last_mut() {
+                Some(b) if (b.mesh, b.material) == (mesh, material) => b.count += 1,
+                _ => batches.push(Batch { mesh, material, first: transforms.len(), count: 1 }),
             }
+            transforms.push(o.transform);
+            bounds.push(Aabb::of(&o.world_positions().collect::<Vec<_>>()));
+        }
+        let mut meshes = Vec::new();
+        let mut first_vertex = 0;
+        for m in &unique {
+            let vertex_count = m.positions.len() as u32;
+            meshes.push(MeshRange { first_vertex, vertex_count });
             first_vertex += vertex_count;
-            first_instance += users.len() as u32;
         }
-        let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
-        let positions = stream(unique.iter().flat_map(|(m, _)| m.positions.iter().copied()));
-        let normals = stream(unique.iter().flat_map(|(m, _)| m.normals.iter().copied()));
-        let positions = Buffer::with_data(ctx, &format!("{} positions", scene.name), vertex_usage, &positions)?;
-        let normals = Buffer::with_data(ctx, &format!("{} normals", scene.name), vertex_usage, &normals)?;
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let instances = Buffer::with_data(ctx, &format!("{} instances", scene.name), storage, &bytes_of_f32(&records))?;
+        let names = ["positions", "normals", "uvs", "tangents", "colors"];
+        // An empty scene still binds valid (one-vertex) streams.
+        let streams = stream_bytes(&unique)
+            .into_iter()
+            .zip(names)
+            .map(|(mut bytes, n)| {
+                if bytes.is_empty() {
+                    bytes = vec![0; 16];
+                }
+                Buffer::with_data(ctx, &format!("{} {n}", scene.name), vk::BufferUsageFlags::VERTEX_BUFFER, &bytes)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+
+        let mut variants: Vec<Variant> = batches.iter().map(|b| variant_of(&material_list[b.material])).collect();
+        let mut distinct = variants.clone();
+        distinct.dedup();
+        distinct.sort_by_key(|v| (v.alpha as u8, v.double_sided));
+        distinct.dedup();
+        if distinct.is_empty() {
+            distinct.push(Variant { alpha: AlphaClass::Opaque, double_sided: false });
+            variants.clear();
+        }
+        let pipelines = distinct
+            .into_iter()
+            .map(|v| pipelines(ctx, v).map(|(d, s)| (v, d, s)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let layout = &pipelines[0].2.layout;
+
         let block = lights_block(scene)?;
         let mut lights = Buffer::new(
             ctx,
@@ -162,104 +267,56 @@ impl Forward {
             MemoryLocation::CpuToGpu,
         )?;
         lights.write(&block)?;
-
-        let depth_pipeline = Pipeline::graphics(
-            ctx,
-            "depth pre-pass",
-            &GraphicsDesc {
-                vertex: &shaders::FORWARD_DEPTH_VERT,
-                fragment: None,
-                color_formats: &[],
-                depth_format: Some(DEPTH_FORMAT),
-                depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
-                cull: vk::CullModeFlags::BACK,
-            },
-        )?;
-        let lambert_pipeline = Pipeline::graphics(
-            ctx,
-            "forward lambert",
-            &GraphicsDesc {
-                vertex: &shaders::FORWARD_LAMBERT_VERT,
-                fragment: Some(&shaders::FORWARD_LAMBERT_FRAG),
-                color_formats: &[HDR_FORMAT],
-                depth_format: Some(DEPTH_FORMAT),
-                depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
-                cull: vk::CullModeFlags::BACK,
-            },
-        )?;
-        let lights_set = DescriptorSet::new(ctx, "forward lights", &lambert_pipeline.layout, 0)?;
+        let lights_set = DescriptorSet::new(ctx, "forward lights", layout, LIGHTS_SET)?;
         lights_set.write(0, Descriptor::Buffer(lights.raw))?;
-        // Allocated from the shading pipeline's layout; the depth pipeline's
-        // set 1 is defined identically, so the set is bound to both.
-        let instance_set = DescriptorSet::new(ctx, "forward instances", &lambert_pipeline.layout, INSTANCE_SET)?;
-        instance_set.write(0, Descriptor::Buffer(instances.raw))?;
-        Ok(Forward {
-            positions,
-            normals,
-            instances,
-            lights,
-            meshes,
-            bounds,
-            depth_pipeline,
-            lambert_pipeline,
-            lights_set,
-            instance_set,
-        })
+        // Sets are allocated from one shading layout; every pipeline's sets
+        // 1 and 2 are defined identically, so they bind to all of them.
+        let mut blocks = Vec::new();
+        for (i, chunk) in transforms.chunks(INSTANCES_PER_BLOCK).enumerate() {
+            let name = format!("{} instances {i}", scene.name);
+            let records = bytes_of_f32(&block_records(chunk));
+            let buffer = Buffer::with_data(ctx, &name, vk::BufferUsageFlags::UNIFORM_BUFFER, &records)?;
+            let set = DescriptorSet::new(ctx, &name, layout, INSTANCE_SET)?;
+            set.write(0, Descriptor::Buffer(buffer.raw))?;
+            blocks.push((buffer, set));
+        }
+        let materials = Materials::new(ctx, scene, material_list, layout)?;
+        Ok(Forward { streams, lights, lights_set, blocks, meshes, batches, variants, bounds, materials, pipelines })
     }
 
     /// How many distinct meshes were uploaded (objects sharing a mesh share
-    /// its vertices) and the bytes of their positions.
-    pub fn uploaded(&self) -> (usize, u64) {
-        (self.meshes.len(), self.positions.size)
+    /// its vertices), the bytes of their positions, and the textures
+    /// uploaded (with the white default).
+    pub fn uploaded(&self) -> (usize, u64, usize) {
+        (self.meshes.len(), self.streams[0].size, self.materials.image_count())
     }
 
-    /// Runs of consecutive visible instances of each mesh, one draw each.
-    fn runs(&self, visible: &[bool]) -> Vec<Run> {
-        let mut runs = Vec::new();
-        for m in &self.meshes {
-            let mut i = m.first_instance;
-            let end = m.first_instance + m.instance_count;
-            while i < end {
-                if !visible[i as usize] {
-                    i += 1;
-                    continue;
-                }
-                let start = i;
-                while i < end && visible[i as usize] {
-                    i += 1;
-                }
-                runs.push(Run {
-                    first_vertex: m.first_vertex,
-                    vertex_count: m.vertex_count,
-                    first_instance: start,
-                    instance_count: i - start,
-                });
-            }
-        }
-        runs
+    fn pipeline(&self, v: Variant) -> &(Variant, Option<Pipeline>, Pipeline) {
+        self.pipelines.iter().find(|p| p.0 == v).expect("a pipeline for every variant in use")
     }
 
-    /// Bind the instances and the pass's vertex streams, and draw the runs.
-    fn draw(
-        &self,
-        pipeline: &Pipeline,
-        cmd: vk::CommandBuffer,
-        res: &Resources,
-        streams: &[vk::Buffer],
-        view_proj: &[f32; 16],
-        runs: &[Run],
-    ) {
+    /// Bind what a run needs and draw it; `depth` picks the pre-pass pipeline.
+    fn draw(&self, cmd: vk::CommandBuffer, res: &Resources, view_proj: &[f32; 16], r: &Run, depth: bool) {
+        let batch = &self.batches[r.batch];
+        let (_, depth_pipeline, shade) = self.pipeline(self.variants[r.batch]);
+        let pipeline = if depth { depth_pipeline.as_ref().expect("blended runs have no depth pass") } else { shade };
         let device = res.device();
         pipeline.bind(cmd);
-        pipeline.bind_set(cmd, INSTANCE_SET, &self.instance_set);
-        pipeline.layout.push(cmd, &bytes_of_f32(view_proj));
-        let offsets = vec![0; streams.len()];
-        unsafe {
-            device.cmd_bind_vertex_buffers(cmd, 0, streams, &offsets);
-            for r in runs {
-                device.cmd_draw(cmd, r.vertex_count, r.instance_count, r.first_vertex, r.first_instance);
-            }
+        if !depth {
+            pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
         }
+        pipeline.bind_set(cmd, INSTANCE_SET, &self.blocks[r.block].1);
+        if !depth || self.variants[r.batch].alpha == AlphaClass::Mask {
+            pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
+        }
+        pipeline.layout.push(cmd, &bytes_of_f32(view_proj));
+        let m = &self.meshes[batch.mesh];
+        unsafe { device.cmd_draw(cmd, m.vertex_count, r.count, m.first_vertex, r.first_in_block) };
+    }
+
+    fn bind_streams(&self, cmd: vk::CommandBuffer, res: &Resources, streams: &[BufferHandle]) {
+        let buffers: Vec<vk::Buffer> = streams.iter().map(|&s| res.buffer(s)).collect();
+        unsafe { res.device().cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0; STREAMS]) };
     }
 
     /// Declare the depth pre-pass and the Lambert pass.
@@ -269,22 +326,47 @@ impl Forward {
         let view_proj = clip.to_cols_array();
         let frustum = Frustum::from_clip(clip);
         let visible: Vec<bool> = self.bounds.iter().map(|b| frustum.intersects(b)).collect();
-        let runs = self.runs(&visible);
+        let all = runs(&self.batches, &visible);
+        let blended = |r: &Run| self.variants[r.batch].alpha == AlphaClass::Blend;
+        let depth_runs: Vec<Run> = all.iter().copied().filter(|r| !blended(r)).collect();
+        // Blended instances one by one, farthest first.
+        let eye = scene.camera.position;
+        let mut back_to_front: Vec<(f32, Run)> = Vec::new();
+        for r in all.iter().filter(|r| blended(r)) {
+            for i in 0..r.count {
+                let slot = r.block * INSTANCES_PER_BLOCK + (r.first_in_block + i) as usize;
+                let one = Run { first_in_block: r.first_in_block + i, count: 1, ..*r };
+                back_to_front.push((self.bounds[slot].centre().distance_squared(eye), one));
+            }
+        }
+        back_to_front.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut shading_runs = depth_runs.clone();
+        shading_runs.extend(back_to_front.into_iter().map(|(_, r)| r));
         let drawn = visible.iter().filter(|&&v| v).count();
-        let counts = DrawCounts { drawn, culled: visible.len() - drawn, draw_calls: runs.len() };
-        let runs_in_shading = runs.clone();
-        let positions = graph.import_buffer(&self.positions, Some(Access::TransferDst), None);
-        let normals = graph.import_buffer(&self.normals, Some(Access::TransferDst), None);
-        let instances = graph.import_buffer(&self.instances, Some(Access::TransferDst), None);
+        let counts = DrawCounts { drawn, culled: visible.len() - drawn, draw_calls: shading_runs.len() };
+
+        let streams: Vec<BufferHandle> =
+            self.streams.iter().map(|s| graph.import_buffer(s, Some(Access::TransferDst), None)).collect();
+        let blocks: Vec<BufferHandle> =
+            self.blocks.iter().map(|(b, _)| graph.import_buffer(b, Some(Access::TransferDst), None)).collect();
         let lights = graph.import_buffer(&self.lights, Some(Access::HostWrite), None);
+        let (depth_streams, shade_streams) = (streams.clone(), streams.clone());
+        let shade_blocks = blocks.clone();
 
         let depth = graph.add_pass("depth pre-pass", |p| {
             let depth = p.create_image("depth", ImageDesc::new(w, h, DEPTH_FORMAT));
             p.depth(depth, Load::ClearDepth(1.0));
-            p.read(positions, Access::VertexRead);
-            p.read(instances, Access::StorageReadVertex);
+            for &s in &depth_streams {
+                p.read(s, Access::VertexRead);
+            }
+            for &b in &blocks {
+                p.read(b, Access::UniformRead);
+            }
             p.raster(move |cmd, res| {
-                self.draw(&self.depth_pipeline, cmd, res, &[res.buffer(positions)], &view_proj, &runs);
+                self.bind_streams(cmd, res, &depth_streams);
+                for r in &depth_runs {
+                    self.draw(cmd, res, &view_proj, r, true);
+                }
             });
             depth
         });
@@ -293,15 +375,18 @@ impl Forward {
             let hdr = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
             p.color(hdr, Load::Clear([0.0, 0.0, 0.0, 1.0]));
             p.depth_read(depth);
-            p.read(positions, Access::VertexRead);
-            p.read(normals, Access::VertexRead);
-            p.read(instances, Access::StorageReadVertex);
+            for &s in &shade_streams {
+                p.read(s, Access::VertexRead);
+            }
+            for &b in &shade_blocks {
+                p.read(b, Access::UniformRead);
+            }
             p.read(lights, Access::UniformRead);
             p.raster(move |cmd, res| {
-                let streams = [res.buffer(positions), res.buffer(normals)];
-                self.lambert_pipeline.bind(cmd);
-                self.lambert_pipeline.bind_set(cmd, 0, &self.lights_set);
-                self.draw(&self.lambert_pipeline, cmd, res, &streams, &view_proj, &runs_in_shading);
+                self.bind_streams(cmd, res, &shade_streams);
+                for r in &shading_runs {
+                    self.draw(cmd, res, &view_proj, r, false);
+                }
             });
             hdr
         });

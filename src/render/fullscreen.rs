@@ -29,6 +29,7 @@ impl Fullscreen {
                 depth_format: None,
                 depth: DepthState::NONE,
                 cull: vk::CullModeFlags::NONE,
+                blend: false,
             },
         )?;
         let sampler = Sampler::nearest(ctx, &format!("{name} sampler"))?;

@@ -9,6 +9,8 @@
 pub mod depth_view;
 pub mod forward;
 pub mod fullscreen;
+pub mod instances;
+pub mod materials;
 pub mod output;
 pub mod present;
 pub mod readback;
@@ -135,9 +137,10 @@ impl Renderer {
         Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap, depth_view })
     }
 
-    /// Distinct meshes uploaded, and the bytes of their positions: objects
-    /// that share a mesh share its vertices.
-    pub fn uploaded_meshes(&self) -> (usize, u64) {
+    /// Distinct meshes uploaded, the bytes of their positions (objects
+    /// that share a mesh share its vertices), and the textures uploaded
+    /// (the 1×1 white default included).
+    pub fn uploaded(&self) -> (usize, u64, usize) {
         self.forward.uploaded()
     }
 

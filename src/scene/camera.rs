@@ -124,6 +124,9 @@ pub struct Camera {
     pub film_height: f64,
     pub near: f64,
     pub far: f64,
+    /// Orthographic instead, with this half-height of the view box (m);
+    /// its width follows the image's aspect.
+    pub orthographic: Option<f64>,
 }
 
 impl Camera {
@@ -144,7 +147,13 @@ impl Camera {
     }
 
     pub fn projection(&self, width: u32, height: u32) -> Projection {
-        Projection::Perspective(self.frustum(width, height))
+        match self.orthographic {
+            None => Projection::Perspective(self.frustum(width, height)),
+            Some(t) => {
+                let r = t * width as f64 / height as f64;
+                Projection::Orthographic(Frustum { l: -r, r, b: -t, t, n: self.near, f: self.far })
+            }
+        }
     }
 
     /// World to Vulkan clip space, for shaders.

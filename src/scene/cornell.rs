@@ -74,7 +74,7 @@ fn object(name: &str, quads: &[[Vec3; 4]], toward: impl Fn(Vec3) -> Vec3, albedo
         let c = (q[0] + q[1] + q[2] + q[3]) / 4.0;
         mesh.push_quad(*q, toward(c));
     }
-    Object::new(name, mesh, Material { albedo, emission })
+    Object::new(name, mesh, Material::lambert(albedo, emission))
 }
 
 /// The light quad, `drop` millimetres below the ceiling.
@@ -123,6 +123,7 @@ pub fn cornell_box() -> Scene {
         name: "cornell".into(),
         objects,
         lights: light_samples(),
+        textures: Vec::new(),
         ambient: AMBIENT,
         camera: Camera {
             position: p(278.0, 273.0, -800.0),
@@ -133,6 +134,7 @@ pub fn cornell_box() -> Scene {
             film_height: 0.025,
             near: 0.01,
             far: 3.0,
+            orthographic: None,
         },
     }
 }

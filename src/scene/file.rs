@@ -62,6 +62,8 @@ struct CameraSpec {
     near: f64,
     #[serde(default = "default_far")]
     far: f64,
+    /// Orthographic, with a view box this tall (m).
+    ortho_height: Option<f64>,
 }
 
 fn default_up() -> [f32; 3] {
@@ -194,6 +196,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             name,
             objects: Vec::new(),
             lights: Vec::new(),
+            textures: Vec::new(),
             ambient: Vec3::ZERO,
             camera: cornell::cornell_box().camera,
         },
@@ -282,6 +285,9 @@ fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileErro
         return Err(src.error(c, "camera.up", "must be finite, non-zero and not parallel to the viewing direction"));
     }
     let sane = |x: f64| x.is_finite() && x > 0.0 && x < 1e6;
+    if s.ortho_height.is_some_and(|h| !sane(h)) {
+        return Err(src.error(c, "camera: ortho_height", "must lie in (0, 1e6) metres"));
+    }
     if !(sane(s.focal_length_mm) && sane(s.film_height_mm) && sane(s.near) && sane(s.far) && s.far > s.near) {
         return Err(src.error(
             c,
@@ -298,6 +304,7 @@ fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileErro
         film_height: s.film_height_mm / 1000.0,
         near: s.near,
         far: s.far,
+        orthographic: s.ortho_height.map(|h| h / 2.0),
     })
 }
 
@@ -407,7 +414,9 @@ fn object(
         Quat::from_euler(EulerRot::ZYX, rz, ry, rx),
         Vec3::from_array(s.translate),
     );
-    let finite_mesh = made.positions.iter().all(|p| transform.transform_point3(*p).is_finite());
+    let normal_matrix = glam::Mat3::from_mat4(transform).inverse().transpose();
+    let finite_mesh =
+        normal_matrix.is_finite() && made.positions.iter().all(|p| transform.transform_point3(*p).is_finite());
     if !finite_mesh {
         return Err(src.error(
             o,
@@ -415,7 +424,7 @@ fn object(
             "its size and transform make non-finite geometry: use a moderate scale and translate",
         ));
     }
-    let material = Material { albedo: Vec3::from_array(s.albedo), emission: Vec3::from_array(s.emission) };
+    let material = Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission));
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
         return Ok(Object::new(&name, made.transformed(transform), material));

@@ -4,24 +4,34 @@
 //! Units are metres, the world is right-handed with y up, and front faces are
 //! counter-clockwise seen from outside (DESIGN.md, Conventions).
 
+pub mod attributes;
 pub mod bounds;
 pub mod camera;
 pub mod cornell;
 pub mod file;
+pub mod gltf;
 pub mod halfedge;
+pub mod material;
 pub mod primitives;
 pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
-use glam::{Mat3, Mat4, Vec3};
+pub use material::{AlphaMode, Material, Texture};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use std::sync::Arc;
 
 /// A triangle list: three consecutive vertices per triangle, counter-clockwise
-/// seen from the side the normals point to.
-#[derive(Debug, Clone, Default)]
+/// seen from the side the normals point to. `uvs`, `tangents` and `colors`
+/// are either empty (absent: the renderer uses (0, 0), no normal mapping
+/// and white) or one per vertex. A tangent's w is the bitangent's sign:
+/// bitangent = w · normal × tangent (glTF, MikkTSpace).
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
+    pub uvs: Vec<Vec2>,
+    pub tangents: Vec<Vec4>,
+    pub colors: Vec<Vec4>,
 }
 
 impl Mesh {
@@ -30,21 +40,42 @@ impl Mesh {
     }
 
     /// The mesh under `m`: positions by `m`, normals by its inverse
-    /// transpose (renormalised); a mirror (negative determinant) also
-    /// reverses each triangle to stay counter-clockwise from outside.
+    /// transpose and tangents by `m` (renormalised); a mirror (negative
+    /// determinant) also reverses each triangle to stay counter-clockwise
+    /// from outside, and flips the bitangent signs.
     pub fn transformed(&self, m: Mat4) -> Mesh {
         let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+        let linear = Mat3::from_mat4(m);
+        let mirror = m.determinant() < 0.0;
         let mut out = Mesh {
             positions: self.positions.iter().map(|p| m.transform_point3(*p)).collect(),
             normals: self.normals.iter().map(|n| (normal_matrix * *n).normalize()).collect(),
+            uvs: self.uvs.clone(),
+            tangents: self
+                .tangents
+                .iter()
+                .map(|t| (linear * t.truncate()).normalize().extend(if mirror { -t.w } else { t.w }))
+                .collect(),
+            colors: self.colors.clone(),
         };
-        if m.determinant() < 0.0 {
-            for t in 0..out.triangle_count() {
-                out.positions.swap(3 * t + 1, 3 * t + 2);
-                out.normals.swap(3 * t + 1, 3 * t + 2);
-            }
+        if mirror {
+            out.reverse_winding();
         }
         out
+    }
+
+    /// Swap the second and third vertex of every triangle.
+    fn reverse_winding(&mut self) {
+        fn swap<T>(v: &mut [T]) {
+            for t in v.chunks_exact_mut(3) {
+                t.swap(1, 2);
+            }
+        }
+        swap(&mut self.positions);
+        swap(&mut self.normals);
+        swap(&mut self.uvs);
+        swap(&mut self.tangents);
+        swap(&mut self.colors);
     }
 
     /// Append a quad `a b c d` (in order around it) as the triangles
@@ -61,15 +92,6 @@ impl Mesh {
             self.normals.extend_from_slice(&[n; 3]);
         }
     }
-}
-
-/// A Lambertian material with optional emission.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    /// Reflectance, linear RGB in [0, 1].
-    pub albedo: Vec3,
-    /// Emitted radiance, linear RGB.
-    pub emission: Vec3,
 }
 
 /// An instance of a mesh: objects holding the same `Arc<Mesh>` share it
@@ -136,6 +158,8 @@ pub struct Scene {
     pub name: String,
     pub objects: Vec<Object>,
     pub lights: Vec<Light>,
+    /// The textures materials refer to by index.
+    pub textures: Vec<Texture>,
     /// Ambient radiance: every surface reflects albedo times this.
     pub ambient: Vec3,
     pub camera: Camera,

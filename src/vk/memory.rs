@@ -169,11 +169,19 @@ pub struct ImageDesc {
     pub width: u32,
     pub height: u32,
     pub format: vk::Format,
+    /// Mip levels (1 for render targets).
+    pub mip_levels: u32,
 }
 
 impl ImageDesc {
     pub fn new(width: u32, height: u32, format: vk::Format) -> Self {
-        ImageDesc { width, height, format }
+        ImageDesc { width, height, format, mip_levels: 1 }
+    }
+
+    /// The full chain of mip levels down to 1×1.
+    pub fn with_full_mips(self) -> Self {
+        let mip_levels = 32 - self.width.max(self.height).max(1).leading_zeros();
+        ImageDesc { mip_levels, ..self }
     }
 
     pub fn extent(&self) -> vk::Extent2D {
@@ -228,7 +236,7 @@ impl Image {
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(desc.mip_levels)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -268,7 +276,7 @@ impl Image {
             .image(self.raw)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(self.desc.format)
-            .subresource_range(subresource_range(self.desc.aspect()));
+            .subresource_range(subresource_range(self.desc.aspect()).level_count(self.desc.mip_levels));
         self.view =
             unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
         self.ctx.name(self.view, &format!("{} view", self.name));

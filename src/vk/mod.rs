@@ -19,6 +19,7 @@ pub mod memory;
 pub mod pipeline;
 pub mod reflect;
 pub mod swapchain;
+pub mod texture;
 pub mod timestamps;
 
 pub use ash::vk as raw;

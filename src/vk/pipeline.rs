@@ -167,6 +167,8 @@ pub struct GraphicsDesc<'a> {
     pub depth_format: Option<vk::Format>,
     pub depth: DepthState,
     pub cull: vk::CullModeFlags,
+    /// Colour blending `src·α + dst·(1 − α)` (alpha: `src·α + dst·(1 − α)` too).
+    pub blend: bool,
 }
 
 pub struct Pipeline {
@@ -237,7 +239,17 @@ impl Pipeline {
         let attachments: Vec<_> = desc
             .color_formats
             .iter()
-            .map(|_| vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA))
+            .map(|_| {
+                vk::PipelineColorBlendAttachmentState::default()
+                    .color_write_mask(vk::ColorComponentFlags::RGBA)
+                    .blend_enable(desc.blend)
+                    .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+                    .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                    .color_blend_op(vk::BlendOp::ADD)
+                    .src_alpha_blend_factor(vk::BlendFactor::SRC_ALPHA)
+                    .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                    .alpha_blend_op(vk::BlendOp::ADD)
+            })
             .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
@@ -467,6 +479,13 @@ pub struct Sampler {
 }
 
 impl Sampler {
+    /// A sampler as `info` describes it.
+    pub fn new(ctx: &Arc<Context>, name: &str, info: &vk::SamplerCreateInfo) -> Result<Sampler, Error> {
+        let raw = unsafe { ctx.device.create_sampler(info, None) }.map_err(Error::vk("vkCreateSampler"))?;
+        ctx.name(raw, name);
+        Ok(Sampler { ctx: ctx.clone(), raw })
+    }
+
     /// Nearest-neighbour, clamp to edge.
     pub fn nearest(ctx: &Arc<Context>, name: &str) -> Result<Sampler, Error> {
         let info = vk::SamplerCreateInfo::default()
@@ -476,9 +495,7 @@ impl Sampler {
             .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .max_lod(0.0);
-        let raw = unsafe { ctx.device.create_sampler(&info, None) }.map_err(Error::vk("vkCreateSampler"))?;
-        ctx.name(raw, name);
-        Ok(Sampler { ctx: ctx.clone(), raw })
+        Sampler::new(ctx, name, &info)
     }
 }
 

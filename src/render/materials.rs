@@ -1,0 +1,157 @@
+//! A scene's materials on the GPU: each distinct material is one uniform
+//! block (`Material` in shaders/common/material.glsl, std140) and one
+//! descriptor set (set 2) with its five textures and their samplers.
+//! Textures are uploaded once per (texture, colour space), with mip chains
+//! when their sampler filters between levels; empty slots read a 1×1 white
+//! texture. Oracle: `reference/texture.rs` samples the same way on the CPU.
+
+use super::{bytes_of_f32, Error};
+use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
+use crate::scene::{AlphaMode, Material, Scene};
+use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout, Sampler};
+use crate::vk::texture::upload_texture;
+use crate::vk::{Buffer, Context, Image, ImageDesc};
+use ash::vk;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// The material descriptor set (`set = 2` in material.glsl).
+pub const MATERIAL_SET: u32 = 2;
+/// Bytes of the `Material` block.
+const BLOCK_SIZE: usize = 80;
+
+pub struct Materials {
+    /// The distinct materials, in first-use order; draws refer to them by index.
+    pub list: Vec<Material>,
+    pub sets: Vec<DescriptorSet>,
+    images: Vec<Image>,
+    /// Kept alive for the sets that refer to them.
+    _blocks: Vec<Buffer>,
+    _samplers: Vec<Sampler>,
+}
+
+/// The `Material` uniform block.
+fn block(m: &Material) -> Vec<u8> {
+    let mode = match m.alpha_mode {
+        AlphaMode::Opaque => 0u32,
+        AlphaMode::Mask { .. } => 1,
+        AlphaMode::Blend => 2,
+    };
+    let cutoff = match m.alpha_mode {
+        AlphaMode::Mask { cutoff } => cutoff,
+        _ => 0.0,
+    };
+    let normal_scale = m.normal_texture.map_or(1.0, |(_, s)| s);
+    let occlusion = m.occlusion_texture.map_or(0.0, |(_, s)| s);
+    let mut words = m.base_color().to_array().to_vec();
+    words.extend_from_slice(&m.emission.extend(0.0).to_array());
+    words.extend_from_slice(&[m.metallic, m.roughness, normal_scale, occlusion]);
+    let mut bytes = bytes_of_f32(&words);
+    for v in [mode, u32::from(m.normal_texture.is_some()), 0, 0] {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    bytes.extend_from_slice(&bytes_of_f32(&[cutoff, 0.0, 0.0, 0.0]));
+    debug_assert_eq!(bytes.len(), BLOCK_SIZE);
+    bytes
+}
+
+pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
+    let filter = |f: Filter| match f {
+        Filter::Nearest => vk::Filter::NEAREST,
+        Filter::Linear => vk::Filter::LINEAR,
+    };
+    let wrap = |w: Wrap| match w {
+        Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
+        Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
+        Wrap::ClampToEdge => vk::SamplerAddressMode::CLAMP_TO_EDGE,
+    };
+    let (mipmap_mode, max_lod) = match s.mipmap {
+        None => (vk::SamplerMipmapMode::NEAREST, 0.0),
+        Some(Filter::Nearest) => (vk::SamplerMipmapMode::NEAREST, vk::LOD_CLAMP_NONE),
+        Some(Filter::Linear) => (vk::SamplerMipmapMode::LINEAR, vk::LOD_CLAMP_NONE),
+    };
+    vk::SamplerCreateInfo::default()
+        .mag_filter(filter(s.mag))
+        .min_filter(filter(s.min))
+        .mipmap_mode(mipmap_mode)
+        .address_mode_u(wrap(s.wrap_u))
+        .address_mode_v(wrap(s.wrap_v))
+        .address_mode_w(vk::SamplerAddressMode::REPEAT)
+        .max_lod(max_lod)
+}
+
+/// Index of `m` in `list`, appending it when new.
+pub fn intern(list: &mut Vec<Material>, m: &Material) -> usize {
+    match list.iter().position(|x| x == m) {
+        Some(i) => i,
+        None => {
+            list.push(*m);
+            list.len() - 1
+        }
+    }
+}
+
+impl Materials {
+    /// Upload `list` (each distinct material once) with the textures of
+    /// `scene` they use; sets are allocated from `layout` (the shading
+    /// pipeline's).
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, list: Vec<Material>, layout: &PipelineLayout) -> Result<Self, Error> {
+        let mut images = vec![upload_texture(
+            ctx,
+            "white texture",
+            &ImageDesc::new(1, 1, vk::Format::R8G8B8A8_UNORM),
+            &[255; 4],
+        )?];
+        let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default()))?];
+        let mut image_of: HashMap<(usize, bool), usize> = HashMap::new();
+        let mut sampler_of: HashMap<usize, usize> = HashMap::new();
+        for m in &list {
+            for (t, srgb) in m.textures() {
+                let texture = scene.textures.get(t).ok_or_else(|| {
+                    Error::Options(format!("scene `{}`: a material refers to texture {t}, which is missing", scene.name))
+                })?;
+                if let std::collections::hash_map::Entry::Vacant(e) = image_of.entry((t, srgb)) {
+                    let format = if srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
+                    let mut desc = ImageDesc::new(texture.width, texture.height, format);
+                    if texture.sampler.mipmap.is_some() {
+                        desc = desc.with_full_mips();
+                    }
+                    images.push(upload_texture(ctx, &texture.name, &desc, &texture.rgba)?);
+                    e.insert(images.len() - 1);
+                }
+                if let std::collections::hash_map::Entry::Vacant(e) = sampler_of.entry(t) {
+                    samplers.push(Sampler::new(ctx, &format!("{} sampler", texture.name), &sampler_info(&texture.sampler))?);
+                    e.insert(samplers.len() - 1);
+                }
+            }
+        }
+        let (mut sets, mut blocks) = (Vec::new(), Vec::new());
+        for (i, m) in list.iter().enumerate() {
+            let name = format!("{} material {i}", scene.name);
+            let buffer = Buffer::with_data(ctx, &name, vk::BufferUsageFlags::UNIFORM_BUFFER, &block(m))?;
+            let set = DescriptorSet::new(ctx, &name, layout, MATERIAL_SET)?;
+            set.write(0, Descriptor::Buffer(buffer.raw))?;
+            let slots = [
+                m.base_color_texture.map(|t| (t, true)),
+                m.metallic_roughness_texture.map(|t| (t, false)),
+                m.normal_texture.map(|(t, _)| (t, false)),
+                m.occlusion_texture.map(|(t, _)| (t, false)),
+                m.emissive_texture.map(|t| (t, true)),
+            ];
+            for (slot, texture) in slots.into_iter().enumerate() {
+                let (image, sampler) = texture.map_or((0, 0), |(t, srgb)| (image_of[&(t, srgb)], sampler_of[&t]));
+                let layout = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
+                set.write(1 + slot as u32, Descriptor::Image(images[image].view, layout))?;
+                set.write(6 + slot as u32, Descriptor::Sampler(samplers[sampler].raw))?;
+            }
+            sets.push(set);
+            blocks.push(buffer);
+        }
+        Ok(Materials { list, sets, images, _blocks: blocks, _samplers: samplers })
+    }
+
+    /// How many textures were uploaded (the white default included).
+    pub fn image_count(&self) -> usize {
+        self.images.len()
+    }
+}

@@ -1,0 +1,628 @@
+//! glTF 2.0 (`.gltf` with external or base64 buffers, and `.glb`) into the
+//! scene model (lecture sections 2 and 5: scene representations, scene
+//! trees and DAGs), parsed and validated by the `gltf` crate.
+//!
+//! - Triangles, strips and fans (converted to lists); points and lines are
+//!   refused with an error naming the mesh and primitive.
+//! - Positions, normals (generated with a crease angle when absent:
+//!   `attributes::crease_normals`), tangents (MikkTSpace when absent and a
+//!   normal map needs them), TEXCOORD_0 and COLOR_0.
+//! - Metallic-roughness materials with their five textures and samplers,
+//!   alpha modes and double-sidedness (`material.rs`).
+//! - The node hierarchy (TRS or matrix) walked as a DAG from the scene's
+//!   roots: each primitive is one `Arc<Mesh>`, shared by every node that
+//!   uses its mesh (uploaded once, drawn instanced). A node on its own
+//!   path (a cycle) is an error; a mirroring transform gets a mesh of its
+//!   own with the winding reversed.
+//! - The first camera met (perspective or orthographic) and
+//!   KHR_lights_punctual point, spot and directional lights. Light units
+//!   are taken as radiometric (candela as W/sr, lux as W/m²); `range` is
+//!   ignored (lights fall off with the inverse square only).
+//!
+//! Every failure names the file and the object (buffer, image, accessor,
+//! mesh and primitive, node). Oracle: tests/gltf.rs (the project's own
+//! asset against its generator's numbers; a corpus of malformed files,
+//! each refused by name) and the fuzz target `gltf_bytes`.
+
+use super::attributes::{crease_normals, mikktspace_tangents};
+use super::material::{AlphaMode, Filter, Material, Sampler, Texture, Wrap};
+use super::{Camera, Light, LightKind, Mesh, Object};
+use base64::Engine;
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use gltf::mesh::Mode;
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {what}: {message}")]
+pub struct GltfError {
+    pub path: String,
+    pub what: String,
+    pub message: String,
+}
+
+/// Limits that keep a hostile file from exhausting memory.
+pub const MAX_TRIANGLES: usize = 4_000_000;
+pub const MAX_INSTANCES: usize = 100_000;
+pub const MAX_TEXTURE_SIDE: u32 = 8192;
+pub const MAX_NODE_DEPTH: usize = 256;
+
+/// Extensions a file may require.
+const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_materials_emissive_strength"];
+
+/// How missing attributes are made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadOptions {
+    /// Normals are generated smooth across edges whose faces meet at less
+    /// than this angle, and flat across sharper ones (0: flat, as the glTF
+    /// specification prescribes).
+    pub crease_deg: f32,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions { crease_deg: 30.0 }
+    }
+}
+
+/// What a glTF file holds, in world space of the file. Texture indices in
+/// the materials index `textures`.
+#[derive(Debug, Clone, Default)]
+pub struct GltfScene {
+    pub objects: Vec<Object>,
+    pub textures: Vec<Texture>,
+    pub lights: Vec<Light>,
+    pub camera: Option<Camera>,
+    /// Material names, by glTF material index, for overrides.
+    pub material_names: Vec<Option<String>>,
+    /// For each object, its glTF material index (None: the default material).
+    pub object_materials: Vec<Option<usize>>,
+}
+
+/// Load a `.gltf` or `.glb` file; external buffers and images are read
+/// relative to its folder.
+pub fn load(path: &Path, options: &LoadOptions) -> Result<GltfScene, GltfError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| GltfError {
+        path: name.clone(),
+        what: "the file".into(),
+        message: format!("cannot read it: {e}"),
+    })?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    parse(&name, &bytes, options, &|uri| std::fs::read(base.join(uri)).map_err(|e| e.to_string()))
+}
+
+/// Parse glTF or GLB bytes; `path` names the file in errors and `read`
+/// fetches an external URI (already percent-decoded, relative to the file).
+pub fn parse(
+    path: &str,
+    bytes: &[u8],
+    options: &LoadOptions,
+    read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+) -> Result<GltfScene, GltfError> {
+    let err = |what: &str, message: String| GltfError { path: path.into(), what: what.into(), message };
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err("the file", describe(&e)))?;
+    for ext in gltf.extensions_required() {
+        if !SUPPORTED_EXTENSIONS.contains(&ext) {
+            return Err(err(
+                "extensionsRequired",
+                format!("`{ext}` is not supported (umbra supports {})", SUPPORTED_EXTENSIONS.join(", ")),
+            ));
+        }
+    }
+    let loader = Loader { doc: &gltf.document, options, err: &err };
+    let buffers = loader.buffers(gltf.blob.as_deref(), read)?;
+    let textures = loader.textures(&buffers, read)?;
+    let materials: Vec<Material> = gltf.materials().map(|m| loader.material(&m)).collect::<Result<_, _>>()?;
+    let meshes = loader.meshes(&buffers, &materials)?;
+    let mut out = GltfScene {
+        textures,
+        material_names: gltf.materials().map(|m| m.name().map(String::from)).collect(),
+        ..Default::default()
+    };
+    loader.walk(&meshes, &materials, &mut out)?;
+    Ok(out)
+}
+
+fn describe(e: &gltf::Error) -> String {
+    match e {
+        gltf::Error::Validation(list) => {
+            let shown: Vec<String> = list.iter().take(4).map(|(p, e)| format!("{p}: {e}")).collect();
+            let more = if list.len() > 4 { format!(" (and {} more)", list.len() - 4) } else { String::new() };
+            format!("invalid glTF: {}{more}", shown.join("; "))
+        }
+        other => format!("not a valid glTF or GLB file: {other}"),
+    }
+}
+
+/// One primitive, ready to instance: its mesh and glTF material index.
+struct Primitive {
+    label: String,
+    mesh: Arc<Mesh>,
+    material: Option<usize>,
+}
+
+struct Loader<'a> {
+    doc: &'a gltf::Document,
+    options: &'a LoadOptions,
+    err: &'a dyn Fn(&str, String) -> GltfError,
+}
+
+fn label(kind: &str, index: usize, name: Option<&str>) -> String {
+    match name {
+        Some(n) => format!("{kind} {index} `{n}`"),
+        None => format!("{kind} {index}"),
+    }
+}
+
+/// The bytes of a `data:` URI (base64 only).
+fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
+    let rest = uri.strip_prefix("data:")?;
+    Some(match rest.split_once(";base64,") {
+        Some((_, data)) => base64::engine::general_purpose::STANDARD.decode(data).map_err(|e| format!("bad base64: {e}")),
+        None => Err("only base64 data URIs are supported".into()),
+    })
+}
+
+fn percent_decode(uri: &str) -> String {
+    let bytes = uri.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            if let (Some(h), Some(l)) = (hex(bytes[i + 1]), hex(bytes[i + 2])) {
+                out.push((h * 16 + l) as u8);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+impl Loader<'_> {
+    fn fetch(&self, what: &str, uri: &str, read: &dyn Fn(&str) -> Result<Vec<u8>, String>) -> Result<Vec<u8>, GltfError> {
+        match data_uri(uri) {
+            Some(data) => data.map_err(|m| (self.err)(what, m)),
+            None => {
+                let file = percent_decode(uri);
+                if Path::new(&file).is_absolute() || file.contains("://") {
+                    return Err((self.err)(what, format!("`{uri}` is not a relative path: put the file beside the glTF")));
+                }
+                read(&file).map_err(|m| (self.err)(what, format!("cannot read `{file}`: {m}")))
+            }
+        }
+    }
+
+    fn buffers(
+        &self,
+        blob: Option<&[u8]>,
+        read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+    ) -> Result<Vec<Vec<u8>>, GltfError> {
+        let mut out = Vec::new();
+        for b in self.doc.buffers() {
+            let what = label("buffer", b.index(), b.name());
+            let mut data = match b.source() {
+                gltf::buffer::Source::Bin => match blob {
+                    Some(blob) => blob.to_vec(),
+                    None => return Err((self.err)(&what, "refers to the GLB binary chunk, which is missing".into())),
+                },
+                gltf::buffer::Source::Uri(uri) => self.fetch(&what, uri, read)?,
+            };
+            if data.len() < b.length() {
+                return Err((self.err)(
+                    &what,
+                    format!("has {} bytes but declares byteLength {}: the file is truncated", data.len(), b.length()),
+                ));
+            }
+            data.truncate(b.length());
+            out.push(data);
+        }
+        Ok(out)
+    }
+
+    fn textures(
+        &self,
+        buffers: &[Vec<u8>],
+        read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+    ) -> Result<Vec<Texture>, GltfError> {
+        let mut decoded: HashMap<usize, (u32, u32, Arc<Vec<u8>>)> = HashMap::new();
+        let mut out = Vec::new();
+        for t in self.doc.textures() {
+            let image = t.source();
+            let what = label("image", image.index(), image.name());
+            if !decoded.contains_key(&image.index()) {
+                let bytes = match image.source() {
+                    gltf::image::Source::View { view, .. } => {
+                        let data = &buffers[view.buffer().index()];
+                        data.get(view.offset()..view.offset() + view.length())
+                            .ok_or_else(|| (self.err)(&what, "its buffer view lies outside its buffer".into()))?
+                            .to_vec()
+                    }
+                    gltf::image::Source::Uri { uri, .. } => self.fetch(&what, uri, read)?,
+                };
+                let img = image::load_from_memory(&bytes)
+                    .map_err(|e| (self.err)(&what, format!("cannot decode it: {e} (PNG and JPEG are supported)")))?;
+                if img.width() > MAX_TEXTURE_SIDE || img.height() > MAX_TEXTURE_SIDE {
+                    return Err((self.err)(
+                        &what,
+                        format!("is {}×{}; at most {MAX_TEXTURE_SIDE} per side", img.width(), img.height()),
+                    ));
+                }
+                let rgba = img.to_rgba8();
+                decoded.insert(image.index(), (rgba.width(), rgba.height(), Arc::new(rgba.into_raw())));
+            }
+            let (width, height, rgba) = &decoded[&image.index()];
+            out.push(Texture {
+                name: t.name().or(image.name()).map_or_else(|| format!("texture {}", t.index()), String::from),
+                width: *width,
+                height: *height,
+                rgba: rgba.to_vec(),
+                sampler: sampler(&t.sampler()),
+            });
+        }
+        Ok(out)
+    }
+
+    fn material(&self, m: &gltf::Material) -> Result<Material, GltfError> {
+        let what = label("material", m.index().unwrap_or(0), m.name());
+        let slot = |info: Option<(usize, u32)>, which: &str| -> Result<Option<usize>, GltfError> {
+            match info {
+                Some((_, set)) if set != 0 => Err((self.err)(
+                    &what,
+                    format!("its {which} texture reads TEXCOORD_{set}; umbra reads TEXCOORD_0 only"),
+                )),
+                Some((t, _)) => Ok(Some(t)),
+                None => Ok(None),
+            }
+        };
+        let pbr = m.pbr_metallic_roughness();
+        let info = |i: Option<gltf::texture::Info>| i.map(|i| (i.texture().index(), i.tex_coord()));
+        let base = pbr.base_color_factor();
+        let strength = m.emissive_strength().unwrap_or(1.0);
+        let normal = m.normal_texture();
+        let occlusion = m.occlusion_texture();
+        let material = Material {
+            albedo: Vec3::new(base[0], base[1], base[2]),
+            alpha: base[3],
+            emission: Vec3::from_array(m.emissive_factor()) * strength,
+            metallic: pbr.metallic_factor(),
+            roughness: pbr.roughness_factor(),
+            base_color_texture: slot(info(pbr.base_color_texture()), "base colour")?,
+            metallic_roughness_texture: slot(info(pbr.metallic_roughness_texture()), "metallic-roughness")?,
+            normal_texture: slot(normal.as_ref().map(|n| (n.texture().index(), n.tex_coord())), "normal")?
+                .map(|t| (t, normal.as_ref().map_or(1.0, |n| n.scale()))),
+            occlusion_texture: slot(occlusion.as_ref().map(|o| (o.texture().index(), o.tex_coord())), "occlusion")?
+                .map(|t| (t, occlusion.as_ref().map_or(1.0, |o| o.strength()))),
+            emissive_texture: slot(info(m.emissive_texture()), "emissive")?,
+            alpha_mode: match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+                gltf::material::AlphaMode::Mask => AlphaMode::Mask { cutoff: m.alpha_cutoff().unwrap_or(0.5) },
+                gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+            },
+            double_sided: m.double_sided(),
+        };
+        let numbers = [material.alpha, material.metallic, material.roughness];
+        if !material.albedo.is_finite() || !material.emission.is_finite() || !numbers.iter().all(|x| x.is_finite()) {
+            return Err((self.err)(&what, "has non-finite factors".into()));
+        }
+        Ok(material)
+    }
+
+    fn meshes(&self, buffers: &[Vec<u8>], materials: &[Material]) -> Result<Vec<Vec<Primitive>>, GltfError> {
+        let mut budget = MAX_TRIANGLES;
+        let mut out = Vec::new();
+        for mesh in self.doc.meshes() {
+            let mut prims = Vec::new();
+            for p in mesh.primitives() {
+                let what = format!("{} primitive {}", label("mesh", mesh.index(), mesh.name()), p.index());
+                let material = p.material().index();
+                let normal_mapped = material.is_some_and(|i| materials[i].normal_texture.is_some());
+                let m = self.primitive(&p, &what, buffers, normal_mapped, &mut budget)?;
+                prims.push(Primitive { label: what, mesh: Arc::new(m), material });
+            }
+            out.push(prims);
+        }
+        Ok(out)
+    }
+
+    fn primitive(
+        &self,
+        p: &gltf::Primitive,
+        what: &str,
+        buffers: &[Vec<u8>],
+        normal_mapped: bool,
+        budget: &mut usize,
+    ) -> Result<Mesh, GltfError> {
+        let e = |m: String| (self.err)(what, m);
+        let reader = p.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+        let count = p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count());
+        let positions: Vec<Vec3> = reader
+            .read_positions()
+            .ok_or_else(|| e("has no POSITION accessor, or its data lies outside its buffer".into()))?
+            .map(Vec3::from_array)
+            .collect();
+        if positions.len() != count {
+            return Err(e(format!("POSITION holds {} of its {count} vertices: its buffer is short", positions.len())));
+        }
+        if !positions.iter().all(|p| p.is_finite()) {
+            return Err(e("has non-finite positions".into()));
+        }
+        let attribute = |name: &str, got: Option<usize>| -> Result<(), GltfError> {
+            match got {
+                Some(n) if n != count => {
+                    Err(e(format!("{name} has {n} values for {count} vertices (a short buffer or a wrong count)")))
+                }
+                _ => Ok(()),
+            }
+        };
+        let normals: Option<Vec<Vec3>> = reader.read_normals().map(|i| i.map(Vec3::from_array).collect());
+        attribute("NORMAL", normals.as_ref().map(Vec::len))?;
+        let tangents: Option<Vec<Vec4>> = reader.read_tangents().map(|i| i.map(Vec4::from_array).collect());
+        attribute("TANGENT", tangents.as_ref().map(Vec::len))?;
+        let uvs: Option<Vec<Vec2>> = reader.read_tex_coords(0).map(|i| i.into_f32().map(Vec2::from_array).collect());
+        attribute("TEXCOORD_0", uvs.as_ref().map(Vec::len))?;
+        let colors: Option<Vec<Vec4>> =
+            reader.read_colors(0).map(|i| i.into_rgba_f32().map(Vec4::from_array).collect());
+        attribute("COLOR_0", colors.as_ref().map(Vec::len))?;
+        let finite = normals.iter().flatten().all(|v| v.is_finite())
+            && tangents.iter().flatten().all(|v| v.is_finite())
+            && uvs.iter().flatten().all(|v| v.is_finite())
+            && colors.iter().flatten().all(|v| v.is_finite());
+        if !finite {
+            return Err(e("has non-finite normals, tangents, UVs or colours".into()));
+        }
+        let indices: Vec<u32> = match reader.read_indices() {
+            Some(i) => {
+                let expected = p.indices().map_or(0, |a| a.count());
+                let indices: Vec<u32> = i.into_u32().collect();
+                if indices.len() != expected {
+                    return Err(e(format!("its indices hold {} of {expected} values: the buffer is short", indices.len())));
+                }
+                if let Some(bad) = indices.iter().find(|&&i| i as usize >= count) {
+                    return Err(e(format!("index {bad} is out of range: the primitive has {count} vertices")));
+                }
+                indices
+            }
+            None if p.indices().is_some() => return Err(e("its index data lies outside its buffer".into())),
+            None => (0..count as u32).collect(),
+        };
+        let corners = triangle_corners(p.mode(), &indices).ok_or_else(|| {
+            e(format!(
+                "mode {:?} is not supported: umbra draws triangles, triangle strips and fans; convert points and lines to triangles",
+                p.mode()
+            ))
+        })?;
+        let triangles = corners.len() / 3;
+        if triangles > *budget {
+            return Err(e(format!("the file has more than {MAX_TRIANGLES} triangles: simplify it")));
+        }
+        *budget -= triangles;
+        let pick = |c: &u32| *c as usize;
+        let mut mesh = Mesh {
+            positions: corners.iter().map(|c| positions[pick(c)]).collect(),
+            ..Default::default()
+        };
+        mesh.normals = match &normals {
+            Some(n) => corners.iter().map(|c| n[pick(c)].normalize_or(Vec3::Y)).collect(),
+            None => crease_normals(&mesh.positions, self.options.crease_deg),
+        };
+        if let Some(uv) = &uvs {
+            mesh.uvs = corners.iter().map(|c| uv[pick(c)]).collect();
+        }
+        if let Some(c) = &colors {
+            mesh.colors = corners.iter().map(|i| c[pick(i)]).collect();
+        }
+        mesh.tangents = match &tangents {
+            Some(t) => corners.iter().map(|c| t[pick(c)]).collect(),
+            None if normal_mapped => mikktspace_tangents(&mesh).unwrap_or_default(),
+            None => Vec::new(),
+        };
+        Ok(mesh)
+    }
+
+    /// Walk the scene's node DAG, instancing each mesh's primitives.
+    fn walk(&self, meshes: &[Vec<Primitive>], materials: &[Material], out: &mut GltfScene) -> Result<(), GltfError> {
+        let roots: Vec<gltf::Node> = match self.doc.default_scene().or_else(|| self.doc.scenes().next()) {
+            Some(s) => s.nodes().collect(),
+            None => {
+                let children: std::collections::HashSet<usize> =
+                    self.doc.nodes().flat_map(|n| n.children().map(|c| c.index())).collect();
+                self.doc.nodes().filter(|n| !children.contains(&n.index())).collect()
+            }
+        };
+        let mut path = Vec::new();
+        for root in roots {
+            self.node(&root, Mat4::IDENTITY, &mut path, meshes, materials, out)?;
+        }
+        Ok(())
+    }
+
+    fn node(
+        &self,
+        node: &gltf::Node,
+        parent: Mat4,
+        path: &mut Vec<usize>,
+        meshes: &[Vec<Primitive>],
+        materials: &[Material],
+        out: &mut GltfScene,
+    ) -> Result<(), GltfError> {
+        let what = label("node", node.index(), node.name());
+        if path.contains(&node.index()) {
+            return Err((self.err)(&what, "is its own ancestor: the node hierarchy has a cycle".into()));
+        }
+        if path.len() >= MAX_NODE_DEPTH {
+            return Err((self.err)(&what, format!("is nested deeper than {MAX_NODE_DEPTH} levels")));
+        }
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        let world = parent * local;
+        if !world.is_finite() {
+            return Err((self.err)(&what, "has a non-finite transform".into()));
+        }
+        if let Some(mesh) = node.mesh() {
+            let det = world.determinant();
+            let normal_matrix_finite = glam::Mat3::from_mat4(world).inverse().transpose().is_finite();
+            for prim in &meshes[mesh.index()] {
+                if out.objects.len() >= MAX_INSTANCES {
+                    return Err((self.err)(&what, format!("the file places more than {MAX_INSTANCES} mesh instances")));
+                }
+                if det.abs() < 1e-30 || !normal_matrix_finite {
+                    continue; // scaled to nothing: invisible
+                }
+                let material = prim.material.map_or_else(default_material, |i| materials[i]);
+                let name = format!("{} / {}", node.name().unwrap_or(&what), prim.label);
+                let object = if det < 0.0 {
+                    Object::new(&name, prim.mesh.transformed(world), material)
+                } else {
+                    Object { name, mesh: prim.mesh.clone(), transform: world, material }
+                };
+                out.objects.push(object);
+                out.object_materials.push(prim.material);
+            }
+        }
+        if let Some(camera) = node.camera() {
+            if out.camera.is_none() {
+                out.camera = Some(self.camera(&camera, world, &what)?);
+            }
+        }
+        if let Some(light) = node.light() {
+            out.lights.push(punctual(&light, world));
+        }
+        path.push(node.index());
+        for child in node.children() {
+            self.node(&child, world, path, meshes, materials, out)?;
+        }
+        path.pop();
+        Ok(())
+    }
+
+    fn camera(&self, c: &gltf::Camera, world: Mat4, what: &str) -> Result<Camera, GltfError> {
+        let position = world.transform_point3(Vec3::ZERO);
+        let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
+        let up = world.transform_vector3(Vec3::Y).normalize_or_zero();
+        if direction == Vec3::ZERO || up == Vec3::ZERO {
+            return Err((self.err)(what, "its camera's transform is degenerate".into()));
+        }
+        const FOCAL: f64 = 0.035;
+        let (film_height, near, far, orthographic) = match c.projection() {
+            gltf::camera::Projection::Perspective(p) => {
+                let near = p.znear() as f64;
+                let far = p.zfar().map_or(near * 1e4, |f| f as f64);
+                (2.0 * FOCAL * (p.yfov() as f64 / 2.0).tan(), near, far, None)
+            }
+            gltf::camera::Projection::Orthographic(o) => {
+                (0.024, o.znear() as f64, o.zfar() as f64, Some(o.ymag() as f64))
+            }
+        };
+        let ok = film_height.is_finite() && film_height > 0.0 && near > 0.0 && far > near && far.is_finite();
+        if !ok {
+            return Err((self.err)(what, "its camera needs 0 < znear < zfar and 0 < yfov < π".into()));
+        }
+        Ok(Camera {
+            position,
+            direction,
+            up,
+            focal_length: FOCAL,
+            film_width: film_height,
+            film_height,
+            near,
+            far,
+            orthographic,
+        })
+    }
+}
+
+/// glTF's default material: white, rough, dielectric, opaque, one-sided.
+fn default_material() -> Material {
+    Material::lambert(Vec3::ONE, Vec3::ZERO)
+}
+
+fn sampler(s: &gltf::texture::Sampler) -> Sampler {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+    };
+    let (min, mipmap) = match s.min_filter() {
+        None => (Filter::Linear, Some(Filter::Linear)),
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) => (Filter::Linear, Some(Filter::Linear)),
+    };
+    Sampler {
+        mag: match s.mag_filter() {
+            Some(MagFilter::Nearest) => Filter::Nearest,
+            _ => Filter::Linear,
+        },
+        min,
+        mipmap,
+        wrap_u: wrap(s.wrap_s()),
+        wrap_v: wrap(s.wrap_t()),
+    }
+}
+
+fn punctual(l: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
+    use gltf::khr_lights_punctual::Kind;
+    let intensity = Vec3::from_array(l.color()) * l.intensity();
+    let position = world.transform_point3(Vec3::ZERO);
+    let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
+    let kind = match l.kind() {
+        Kind::Point => LightKind::Point { lobe_axis: None },
+        Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            LightKind::Spot { direction, inner: inner_cone_angle, outer: outer_cone_angle }
+        }
+        Kind::Directional => LightKind::Directional { direction },
+    };
+    Light { position, intensity, kind }
+}
+
+/// Corner indices of a triangle list from a primitive's indices, or None
+/// for points and lines. Strips alternate winding so every triangle keeps
+/// the first one's orientation; fans pivot on the first vertex (the
+/// Vulkan and glTF orders).
+fn triangle_corners(mode: Mode, indices: &[u32]) -> Option<Vec<u32>> {
+    let n = indices.len();
+    match mode {
+        Mode::Triangles => Some(indices[..n / 3 * 3].to_vec()),
+        Mode::TriangleStrip => Some(
+            (0..n.saturating_sub(2))
+                .flat_map(|i| {
+                    let odd = i % 2;
+                    [indices[i], indices[i + 1 + odd], indices[i + 2 - odd]]
+                })
+                .collect(),
+        ),
+        Mode::TriangleFan => {
+            Some((1..n.saturating_sub(1)).flat_map(|i| [indices[0], indices[i], indices[i + 1]]).collect())
+        }
+        Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_and_fans_become_lists_with_one_orientation() {
+        assert_eq!(triangle_corners(Mode::TriangleStrip, &[0, 1, 2, 3]).unwrap(), vec![0, 1, 2, 1, 3, 2]);
+        assert_eq!(triangle_corners(Mode::TriangleFan, &[0, 1, 2, 3]).unwrap(), vec![0, 1, 2, 0, 2, 3]);
+        assert!(triangle_corners(Mode::Lines, &[0, 1]).is_none());
+        assert!(triangle_corners(Mode::TriangleStrip, &[0]).unwrap().is_empty());
+    }
+
+    #[test]
+    fn percent_escapes_in_uris_are_decoded() {
+        assert_eq!(percent_decode("my%20file.bin"), "my file.bin");
+        assert_eq!(percent_decode("100%"), "100%");
+        assert_eq!(percent_decode("%4"), "%4");
+    }
+}
