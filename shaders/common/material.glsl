@@ -1,19 +1,18 @@
 // A glTF metallic-roughness material as the forward pass reads it (set 2;
 // filled by src/render/materials.rs, std140): factors, and five textures
-// with their own samplers (a 1x1 white texture where a slot is empty).
+// with their own samplers (a 1x1 white texture where a slot is empty; a
+// flat (0.5, 0.5, 1) one for an absent normal map). No branch depends on a
+// material value alone: lavapipe (Mesa 22.3) recompiles, and leaks, a
+// shader whose uniform-only conditions it can inline, at every bind.
 // The CPU oracle of every expression here is src/reference/raycast.rs.
 #ifndef UMBRA_MATERIAL_GLSL
 #define UMBRA_MATERIAL_GLSL
-#define ALPHA_OPAQUE 0u
-#define ALPHA_MASK 1u
-#define ALPHA_BLEND 2u
 
 layout(std140, set = 2, binding = 0) uniform Material {
     vec4 base_color; // linear RGBA factor
     vec4 emission;   // rgb: emitted radiance factor
     vec4 params;     // x: metallic, y: roughness, z: normal scale, w: occlusion strength
-    uvec4 mode;      // x: ALPHA_*, y: has a normal map
-    vec4 cutoff;     // x: alpha cutoff (mask)
+    vec4 alpha;      // x: cutoff (0 unless masked), y: 1 if blended (alpha written), else 0
 } material;
 layout(set = 2, binding = 1) uniform texture2D base_color_texture;
 layout(set = 2, binding = 2) uniform texture2D metallic_roughness_texture;
@@ -31,8 +30,9 @@ vec4 base_color(vec2 uv, vec4 vertex_color) {
     return material.base_color * texture(sampler2D(base_color_texture, base_color_sampler), uv) * vertex_color;
 }
 
-// Whether a masked material discards this fragment.
+// Whether a masked material discards this fragment (the cutoff of other
+// materials is 0, which no alpha falls below).
 bool alpha_discarded(float alpha) {
-    return material.mode.x == ALPHA_MASK && alpha < material.cutoff.x;
+    return alpha < material.alpha.x;
 }
 #endif

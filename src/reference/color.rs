@@ -11,6 +11,16 @@ pub fn srgb_encode(x: f64) -> f64 {
     }
 }
 
+/// The inverse transfer function: an sRGB-encoded value in [0, 1] to
+/// linear, as Vulkan's `_SRGB` formats decode texels before filtering.
+pub fn srgb_decode(x: f64) -> f64 {
+    if x <= 0.04045 {
+        x / 12.92
+    } else {
+        ((x + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 pub fn reinhard(radiance: f64, exposure: f64) -> f64 {
     let x = (radiance * exposure).max(0.0);
     x / (1.0 + x)

@@ -56,6 +56,8 @@ struct MeshRange {
 struct Variant {
     alpha: AlphaClass,
     double_sided: bool,
+    /// Reads textures (forward/lambert_textured.frag).
+    textured: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -150,12 +152,17 @@ fn variant_of(m: &crate::scene::Material) -> Variant {
         AlphaMode::Mask { .. } => AlphaClass::Mask,
         AlphaMode::Blend => AlphaClass::Blend,
     };
-    Variant { alpha, double_sided: m.double_sided }
+    Variant { alpha, double_sided: m.double_sided, textured: m.textures().next().is_some() }
 }
 
 fn pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeline), Error> {
     let cull = if v.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
     let sided = if v.double_sided { "double-sided" } else { "single-sided" };
+    let (fragment, textured) = if v.textured {
+        (&shaders::FORWARD_LAMBERT_TEXTURED_FRAG, "textured")
+    } else {
+        (&shaders::FORWARD_LAMBERT_FRAG, "untextured")
+    };
     let depth_shaders: Option<(&Shader, Option<&Shader>)> = match v.alpha {
         AlphaClass::Opaque => Some((&shaders::FORWARD_DEPTH_VERT, None)),
         AlphaClass::Mask => Some((&shaders::FORWARD_DEPTH_MASK_VERT, Some(&shaders::FORWARD_DEPTH_MASK_FRAG))),
@@ -165,7 +172,7 @@ fn pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeli
         .map(|(vertex, fragment)| {
             Pipeline::graphics(
                 ctx,
-                &format!("depth pre-pass {:?} {sided}", v.alpha),
+                &format!("depth pre-pass {:?} {sided} {textured}", v.alpha),
                 &GraphicsDesc {
                     vertex,
                     fragment,
@@ -180,10 +187,10 @@ fn pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeli
         .transpose()?;
     let shade = Pipeline::graphics(
         ctx,
-        &format!("forward lambert {:?} {sided}", v.alpha),
+        &format!("forward lambert {:?} {sided} {textured}", v.alpha),
         &GraphicsDesc {
             vertex: &shaders::FORWARD_LAMBERT_VERT,
-            fragment: Some(&shaders::FORWARD_LAMBERT_FRAG),
+            fragment: Some(fragment),
             color_formats: &[HDR_FORMAT],
             depth_format: Some(DEPTH_FORMAT),
             depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
@@ -246,16 +253,14 @@ impl Forward {
         let mut variants: Vec<Variant> = batches.iter().map(|b| variant_of(&material_list[b.material])).collect();
         let mut distinct = variants.clone();
         distinct.dedup();
-        distinct.sort_by_key(|v| (v.alpha as u8, v.double_sided));
+        distinct.sort_by_key(|v| (v.alpha as u8, v.double_sided, v.textured));
         distinct.dedup();
         if distinct.is_empty() {
-            distinct.push(Variant { alpha: AlphaClass::Opaque, double_sided: false });
+            distinct.push(Variant { alpha: AlphaClass::Opaque, double_sided: false, textured: false });
             variants.clear();
         }
-        let pipelines = distinct
-            .into_iter()
-            .map(|v| pipelines(ctx, v).map(|(d, s)| (v, d, s)))
-            .collect::<Result<Vec<_>, _>>()?;
+        let pipelines =
+            distinct.into_iter().map(|v| pipelines(ctx, v).map(|(d, s)| (v, d, s))).collect::<Result<Vec<_>, _>>()?;
         let layout = &pipelines[0].2.layout;
 
         let block = lights_block(scene)?;
@@ -295,23 +300,37 @@ impl Forward {
         self.pipelines.iter().find(|p| p.0 == v).expect("a pipeline for every variant in use")
     }
 
-    /// Bind what a run needs and draw it; `depth` picks the pre-pass pipeline.
-    fn draw(&self, cmd: vk::CommandBuffer, res: &Resources, view_proj: &[f32; 16], r: &Run, depth: bool) {
-        let batch = &self.batches[r.batch];
-        let (_, depth_pipeline, shade) = self.pipeline(self.variants[r.batch]);
-        let pipeline = if depth { depth_pipeline.as_ref().expect("blended runs have no depth pass") } else { shade };
+    /// Draw `runs` in order, binding a pipeline or set only when it changes;
+    /// `depth` picks the pre-pass pipelines.
+    fn draw_runs(&self, cmd: vk::CommandBuffer, res: &Resources, view_proj: &[f32; 16], runs: &[Run], depth: bool) {
         let device = res.device();
-        pipeline.bind(cmd);
-        if !depth {
-            pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
+        let (mut bound_pipeline, mut bound_block, mut bound_material) = (None, None, None);
+        for r in runs {
+            let batch = &self.batches[r.batch];
+            let variant = self.variants[r.batch];
+            let (_, depth_pipeline, shade) = self.pipeline(variant);
+            let pipeline =
+                if depth { depth_pipeline.as_ref().expect("blended runs have no depth pass") } else { shade };
+            if bound_pipeline != Some(pipeline.raw) {
+                pipeline.bind(cmd);
+                if !depth {
+                    pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
+                }
+                pipeline.layout.push(cmd, &bytes_of_f32(view_proj));
+                (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
+            }
+            if bound_block != Some(r.block) {
+                pipeline.bind_set(cmd, INSTANCE_SET, &self.blocks[r.block].1);
+                bound_block = Some(r.block);
+            }
+            let needs_material = !depth || variant.alpha == AlphaClass::Mask;
+            if needs_material && bound_material != Some(batch.material) {
+                pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
+                bound_material = Some(batch.material);
+            }
+            let m = &self.meshes[batch.mesh];
+            unsafe { device.cmd_draw(cmd, m.vertex_count, r.count, m.first_vertex, r.first_in_block) };
         }
-        pipeline.bind_set(cmd, INSTANCE_SET, &self.blocks[r.block].1);
-        if !depth || self.variants[r.batch].alpha == AlphaClass::Mask {
-            pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
-        }
-        pipeline.layout.push(cmd, &bytes_of_f32(view_proj));
-        let m = &self.meshes[batch.mesh];
-        unsafe { device.cmd_draw(cmd, m.vertex_count, r.count, m.first_vertex, r.first_in_block) };
     }
 
     fn bind_streams(&self, cmd: vk::CommandBuffer, res: &Resources, streams: &[BufferHandle]) {
@@ -364,9 +383,7 @@ impl Forward {
             }
             p.raster(move |cmd, res| {
                 self.bind_streams(cmd, res, &depth_streams);
-                for r in &depth_runs {
-                    self.draw(cmd, res, &view_proj, r, true);
-                }
+                self.draw_runs(cmd, res, &view_proj, &depth_runs, true);
             });
             depth
         });
@@ -384,9 +401,7 @@ impl Forward {
             p.read(lights, Access::UniformRead);
             p.raster(move |cmd, res| {
                 self.bind_streams(cmd, res, &shade_streams);
-                for r in &shading_runs {
-                    self.draw(cmd, res, &view_proj, r, false);
-                }
+                self.draw_runs(cmd, res, &view_proj, &shading_runs, false);
             });
             hdr
         });

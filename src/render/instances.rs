@@ -85,12 +85,10 @@ mod tests {
 
     #[test]
     fn runs_skip_culled_instances_and_split_at_block_boundaries() {
-        let batches = [Batch { mesh: 0, material: 0, first: 0, count: 4 }, Batch {
-            mesh: 1,
-            material: 0,
-            first: 4,
-            count: INSTANCES_PER_BLOCK,
-        }];
+        let batches = [
+            Batch { mesh: 0, material: 0, first: 0, count: 4 },
+            Batch { mesh: 1, material: 0, first: 4, count: INSTANCES_PER_BLOCK },
+        ];
         let mut visible = vec![true; 4 + INSTANCES_PER_BLOCK];
         visible[1] = false;
         let r = runs(&batches, &visible);

@@ -17,8 +17,11 @@ use std::sync::Arc;
 
 /// The material descriptor set (`set = 2` in material.glsl).
 pub const MATERIAL_SET: u32 = 2;
+/// The default textures: images 0 and 1.
+const WHITE: usize = 0;
+const FLAT_NORMAL: usize = 1;
 /// Bytes of the `Material` block.
-const BLOCK_SIZE: usize = 80;
+const BLOCK_SIZE: usize = 64;
 
 pub struct Materials {
     /// The distinct materials, in first-use order; draws refer to them by index.
@@ -32,25 +35,18 @@ pub struct Materials {
 
 /// The `Material` uniform block.
 fn block(m: &Material) -> Vec<u8> {
-    let mode = match m.alpha_mode {
-        AlphaMode::Opaque => 0u32,
-        AlphaMode::Mask { .. } => 1,
-        AlphaMode::Blend => 2,
-    };
-    let cutoff = match m.alpha_mode {
-        AlphaMode::Mask { cutoff } => cutoff,
-        _ => 0.0,
+    let (cutoff, blended) = match m.alpha_mode {
+        AlphaMode::Opaque => (0.0, 0.0),
+        AlphaMode::Mask { cutoff } => (cutoff, 0.0),
+        AlphaMode::Blend => (0.0, 1.0),
     };
     let normal_scale = m.normal_texture.map_or(1.0, |(_, s)| s);
     let occlusion = m.occlusion_texture.map_or(0.0, |(_, s)| s);
     let mut words = m.base_color().to_array().to_vec();
     words.extend_from_slice(&m.emission.extend(0.0).to_array());
     words.extend_from_slice(&[m.metallic, m.roughness, normal_scale, occlusion]);
-    let mut bytes = bytes_of_f32(&words);
-    for v in [mode, u32::from(m.normal_texture.is_some()), 0, 0] {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    bytes.extend_from_slice(&bytes_of_f32(&[cutoff, 0.0, 0.0, 0.0]));
+    words.extend_from_slice(&[cutoff, blended, 0.0, 0.0]);
+    let bytes = bytes_of_f32(&words);
     debug_assert_eq!(bytes.len(), BLOCK_SIZE);
     bytes
 }
@@ -96,19 +92,21 @@ impl Materials {
     /// `scene` they use; sets are allocated from `layout` (the shading
     /// pipeline's).
     pub fn new(ctx: &Arc<Context>, scene: &Scene, list: Vec<Material>, layout: &PipelineLayout) -> Result<Self, Error> {
-        let mut images = vec![upload_texture(
-            ctx,
-            "white texture",
-            &ImageDesc::new(1, 1, vk::Format::R8G8B8A8_UNORM),
-            &[255; 4],
-        )?];
+        let one_texel = ImageDesc::new(1, 1, vk::Format::R8G8B8A8_UNORM);
+        let mut images = vec![
+            upload_texture(ctx, "white texture", &one_texel, &[255; 4])?,
+            upload_texture(ctx, "flat normal texture", &one_texel, &[128, 128, 255, 255])?,
+        ];
         let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default()))?];
         let mut image_of: HashMap<(usize, bool), usize> = HashMap::new();
         let mut sampler_of: HashMap<usize, usize> = HashMap::new();
         for m in &list {
             for (t, srgb) in m.textures() {
                 let texture = scene.textures.get(t).ok_or_else(|| {
-                    Error::Options(format!("scene `{}`: a material refers to texture {t}, which is missing", scene.name))
+                    Error::Options(format!(
+                        "scene `{}`: a material refers to texture {t}, which is missing",
+                        scene.name
+                    ))
                 })?;
                 if let std::collections::hash_map::Entry::Vacant(e) = image_of.entry((t, srgb)) {
                     let format = if srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
@@ -120,7 +118,11 @@ impl Materials {
                     e.insert(images.len() - 1);
                 }
                 if let std::collections::hash_map::Entry::Vacant(e) = sampler_of.entry(t) {
-                    samplers.push(Sampler::new(ctx, &format!("{} sampler", texture.name), &sampler_info(&texture.sampler))?);
+                    samplers.push(Sampler::new(
+                        ctx,
+                        &format!("{} sampler", texture.name),
+                        &sampler_info(&texture.sampler),
+                    )?);
                     e.insert(samplers.len() - 1);
                 }
             }
@@ -139,7 +141,8 @@ impl Materials {
                 m.emissive_texture.map(|t| (t, true)),
             ];
             for (slot, texture) in slots.into_iter().enumerate() {
-                let (image, sampler) = texture.map_or((0, 0), |(t, srgb)| (image_of[&(t, srgb)], sampler_of[&t]));
+                let default = if slot == 2 { FLAT_NORMAL } else { WHITE };
+                let (image, sampler) = texture.map_or((default, 0), |(t, srgb)| (image_of[&(t, srgb)], sampler_of[&t]));
                 let layout = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
                 set.write(1 + slot as u32, Descriptor::Image(images[image].view, layout))?;
                 set.write(6 + slot as u32, Descriptor::Sampler(samplers[sampler].raw))?;
@@ -150,7 +153,7 @@ impl Materials {
         Ok(Materials { list, sets, images, _blocks: blocks, _samplers: samplers })
     }
 
-    /// How many textures were uploaded (the white default included).
+    /// How many textures were uploaded (the two defaults included).
     pub fn image_count(&self) -> usize {
         self.images.len()
     }

@@ -17,10 +17,8 @@ use std::collections::HashMap;
 /// `crease_deg = 0` gives flat normals. Degenerate triangles get the
 /// normal of their neighbours, or +y when they have none.
 pub fn crease_normals(positions: &[Vec3], crease_deg: f32) -> Vec<Vec3> {
-    let faces: Vec<Vec3> = positions
-        .chunks_exact(3)
-        .map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero())
-        .collect();
+    let faces: Vec<Vec3> =
+        positions.chunks_exact(3).map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero()).collect();
     let angle_at = |c: usize| {
         let t = c / 3 * 3;
         let (p, a, b) = (positions[c], positions[t + (c + 1) % 3], positions[t + (c + 2) % 3]);

@@ -160,7 +160,9 @@ fn label(kind: &str, index: usize, name: Option<&str>) -> String {
 fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
     let rest = uri.strip_prefix("data:")?;
     Some(match rest.split_once(";base64,") {
-        Some((_, data)) => base64::engine::general_purpose::STANDARD.decode(data).map_err(|e| format!("bad base64: {e}")),
+        Some((_, data)) => {
+            base64::engine::general_purpose::STANDARD.decode(data).map_err(|e| format!("bad base64: {e}"))
+        }
         None => Err("only base64 data URIs are supported".into()),
     })
 }
@@ -185,13 +187,21 @@ fn percent_decode(uri: &str) -> String {
 }
 
 impl Loader<'_> {
-    fn fetch(&self, what: &str, uri: &str, read: &dyn Fn(&str) -> Result<Vec<u8>, String>) -> Result<Vec<u8>, GltfError> {
+    fn fetch(
+        &self,
+        what: &str,
+        uri: &str,
+        read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+    ) -> Result<Vec<u8>, GltfError> {
         match data_uri(uri) {
             Some(data) => data.map_err(|m| (self.err)(what, m)),
             None => {
                 let file = percent_decode(uri);
                 if Path::new(&file).is_absolute() || file.contains("://") {
-                    return Err((self.err)(what, format!("`{uri}` is not a relative path: put the file beside the glTF")));
+                    return Err((self.err)(
+                        what,
+                        format!("`{uri}` is not a relative path: put the file beside the glTF"),
+                    ));
                 }
                 read(&file).map_err(|m| (self.err)(what, format!("cannot read `{file}`: {m}")))
             }
@@ -381,7 +391,10 @@ impl Loader<'_> {
                 let expected = p.indices().map_or(0, |a| a.count());
                 let indices: Vec<u32> = i.into_u32().collect();
                 if indices.len() != expected {
-                    return Err(e(format!("its indices hold {} of {expected} values: the buffer is short", indices.len())));
+                    return Err(e(format!(
+                        "its indices hold {} of {expected} values: the buffer is short",
+                        indices.len()
+                    )));
                 }
                 if let Some(bad) = indices.iter().find(|&&i| i as usize >= count) {
                     return Err(e(format!("index {bad} is out of range: the primitive has {count} vertices")));
@@ -403,10 +416,7 @@ impl Loader<'_> {
         }
         *budget -= triangles;
         let pick = |c: &u32| *c as usize;
-        let mut mesh = Mesh {
-            positions: corners.iter().map(|c| positions[pick(c)]).collect(),
-            ..Default::default()
-        };
+        let mut mesh = Mesh { positions: corners.iter().map(|c| positions[pick(c)]).collect(), ..Default::default() };
         mesh.normals = match &normals {
             Some(n) => corners.iter().map(|c| n[pick(c)].normalize_or(Vec3::Y)).collect(),
             None => crease_normals(&mesh.positions, self.options.crease_deg),

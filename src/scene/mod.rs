@@ -16,8 +16,8 @@ pub mod primitives;
 pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
-pub use material::{AlphaMode, Material, Texture};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+pub use material::{AlphaMode, Material, Texture};
 use std::sync::Arc;
 
 /// A triangle list: three consecutive vertices per triangle, counter-clockwise

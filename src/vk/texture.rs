@@ -22,7 +22,9 @@ fn level_barrier(
     vk::ImageMemoryBarrier2::default()
         .image(image)
         .subresource_range(
-            subresource_range(vk::ImageAspectFlags::COLOR).base_mip_level(levels.start).level_count(levels.len() as u32),
+            subresource_range(vk::ImageAspectFlags::COLOR)
+                .base_mip_level(levels.start)
+                .level_count(levels.len() as u32),
         )
         .src_stage_mask(from.0)
         .src_access_mask(from.1)
@@ -49,8 +51,13 @@ pub fn upload_texture(ctx: &Arc<Context>, name: &str, desc: &ImageDesc, rgba: &[
         MemoryLocation::CpuToGpu,
     )?;
     staging.write(rgba)?;
-    let transfer_dst = (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE, vk::ImageLayout::TRANSFER_DST_OPTIMAL);
-    let transfer_src = (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_READ, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+    let transfer_dst = (
+        vk::PipelineStageFlags2::ALL_TRANSFER,
+        vk::AccessFlags2::TRANSFER_WRITE,
+        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+    );
+    let transfer_src =
+        (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_READ, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
     let sampled = (
         vk::PipelineStageFlags2::FRAGMENT_SHADER,
         vk::AccessFlags2::SHADER_SAMPLED_READ,
@@ -65,12 +72,16 @@ pub fn upload_texture(ctx: &Arc<Context>, name: &str, desc: &ImageDesc, rgba: &[
     one_shot(ctx, &format!("upload {name}"), |cmd| unsafe {
         barrier(cmd, &[level_barrier(image.raw, 0..levels, undefined, transfer_dst)]);
         let layers = vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1);
-        let copy = vk::BufferImageCopy::default()
-            .image_subresource(layers)
-            .image_extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 });
+        let copy = vk::BufferImageCopy::default().image_subresource(layers).image_extent(vk::Extent3D {
+            width: desc.width,
+            height: desc.height,
+            depth: 1,
+        });
         device.cmd_copy_buffer_to_image(cmd, staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[copy]);
-        let size = |level: u32| {
-            vk::Offset3D { x: (desc.width >> level).max(1) as i32, y: (desc.height >> level).max(1) as i32, z: 1 }
+        let size = |level: u32| vk::Offset3D {
+            x: (desc.width >> level).max(1) as i32,
+            y: (desc.height >> level).max(1) as i32,
+            z: 1,
         };
         for level in 1..levels {
             barrier(cmd, &[level_barrier(image.raw, level - 1..level, transfer_dst, transfer_src)]);

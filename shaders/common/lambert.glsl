@@ -1,0 +1,59 @@
+// Forward Lambert (lecture section 41) with a glTF material:
+// L = Le + rho * La * ao + sum_i rho/pi * E_i, where rho = base colour *
+// (1 - metallic) and E_i is the irradiance of light i at the (normal-mapped)
+// shading normal. Double-sided materials shade back faces with the normal
+// flipped. Oracle: src/reference/raycast.rs.
+//
+// Included by forward/lambert.frag (untextured materials: no texture reads,
+// the slots' default values instead) and forward/lambert_textured.frag
+// (TEXTURED defined): llvmpipe's five filtered reads cost more than the
+// rest of the shader.
+#include "lights.glsl"
+#include "material.glsl"
+#ifdef TEXTURED
+#define SAMPLE(slot, uv, untextured) texture(sampler2D(slot##_texture, slot##_sampler), uv)
+#else
+#define SAMPLE(slot, uv, untextured) (untextured)
+#endif
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) in vec2 v_uv;
+layout(location = 3) in vec4 v_tangent;
+layout(location = 4) in vec4 v_color;
+// The light count as a flat varying (forward/lambert.vert says why).
+layout(location = 5) flat in uint v_light_count;
+layout(location = 0) out vec4 radiance;
+
+// The normal-mapped normal of the front side; back faces of double-sided
+// materials (the only back faces drawn) take its negation.
+vec3 shading_normal() {
+    vec3 n = normalize(v_normal);
+    vec3 t = v_tangent.xyz;
+    if (dot(t, t) > 0.0) {
+        // The interpolated tangent made orthogonal to n; bitangent = w n x t.
+        t = normalize(t - n * dot(n, t));
+        vec3 b = cross(n, t) * v_tangent.w;
+        vec3 m = SAMPLE(normal, v_uv, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+        m.xy *= material.params.z;
+        n = normalize(t * m.x + b * m.y + n * m.z);
+    }
+    return gl_FrontFacing ? n : -n;
+}
+
+void main() {
+    vec4 base = material.base_color * SAMPLE(base_color, v_uv, vec4(1.0)) * v_color;
+    if (alpha_discarded(base.a)) {
+        discard;
+    }
+    vec2 mr = SAMPLE(metallic_roughness, v_uv, vec4(1.0)).bg;
+    float metallic = material.params.x * mr.x;
+    vec3 rho = base.rgb * (1.0 - metallic);
+    float ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
+    vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
+    vec3 n = shading_normal();
+    vec3 L = emitted + rho * lights.ambient.rgb * ao;
+    for (uint i = 0; i < v_light_count; ++i) {
+        L += rho / PI * light_irradiance(i, v_world, n);
+    }
+    radiance = vec4(L, mix(1.0, base.a, material.alpha.y));
+}
