@@ -6,16 +6,9 @@
 //! Oracle: the tests compare every query with the brute-force loop over all
 //! triangles.
 
-use super::raycast::{intersect, shading_normal};
+use super::raycast::{hit_triangle, world_triangles, Hit, WorldTriangle};
 use crate::scene::Scene;
 use glam::DVec3;
-
-#[derive(Debug, Clone, Copy)]
-struct Triangle {
-    v: [DVec3; 3],
-    n: [DVec3; 3],
-    object: usize,
-}
 
 #[derive(Debug, Clone, Copy)]
 struct Node {
@@ -29,40 +22,14 @@ struct Node {
 
 pub struct Bvh {
     nodes: Vec<Node>,
-    triangles: Vec<Triangle>,
-}
-
-/// A hit: distance, object, and the shading normal (interpolated).
-#[derive(Debug, Clone, Copy)]
-pub struct BvhHit {
-    pub t: f64,
-    pub object: usize,
-    pub normal: DVec3,
+    triangles: Vec<WorldTriangle>,
 }
 
 const LEAF: usize = 4;
 
 impl Bvh {
     pub fn new(scene: &Scene) -> Bvh {
-        let mut triangles: Vec<Triangle> = scene
-            .objects
-            .iter()
-            .enumerate()
-            .flat_map(|(object, o)| {
-                let world = o.world_mesh();
-                let triangles: Vec<Triangle> = world
-                    .positions
-                    .chunks_exact(3)
-                    .zip(world.normals.chunks_exact(3))
-                    .map(|(t, n)| Triangle {
-                        v: [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()],
-                        n: [n[0].as_dvec3(), n[1].as_dvec3(), n[2].as_dvec3()],
-                        object,
-                    })
-                    .collect();
-                triangles
-            })
-            .collect();
+        let mut triangles = world_triangles(scene);
         let mut nodes = vec![Node { lo: DVec3::ZERO, hi: DVec3::ZERO, start: 0, count: triangles.len() }];
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
@@ -75,7 +42,7 @@ impl Bvh {
             if count <= LEAF {
                 continue;
             }
-            let centroid = |t: &Triangle| (t.v[0] + t.v[1] + t.v[2]) / 3.0;
+            let centroid = |t: &WorldTriangle| (t.v[0] + t.v[1] + t.v[2]) / 3.0;
             let (clo, chi) =
                 tris.iter().map(centroid).fold((DVec3::MAX, DVec3::MIN), |(lo, hi), c| (lo.min(c), hi.max(c)));
             let extent = chi - clo;
@@ -115,29 +82,43 @@ impl Bvh {
         near <= far && far >= 0.0 && near <= t_max
     }
 
-    /// The nearest front-facing hit.
-    pub fn trace(&self, origin: DVec3, dir: DVec3) -> Option<BvhHit> {
+    /// Visit the triangles of every leaf whose box the ray meets before
+    /// `t_max()` (read at each node, so a nearest-hit search prunes).
+    fn visit(&self, origin: DVec3, dir: DVec3, t_max: &dyn Fn() -> f64, mut f: impl FnMut(&WorldTriangle)) {
         let inv = DVec3::ONE / dir;
-        let mut best: Option<BvhHit> = None;
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let node = &self.nodes[i];
-            if !Self::meets(node, origin, dir, inv, best.map_or(f64::INFINITY, |b| b.t)) {
+            if !Self::meets(node, origin, dir, inv, t_max()) {
                 continue;
             }
             if node.count == 0 {
                 stack.extend([node.start, node.start + 1]);
                 continue;
             }
-            for t in &self.triangles[node.start..node.start + node.count] {
-                if let Some((d, u, v)) = intersect(origin, dir, t.v[0], t.v[1], t.v[2]) {
-                    if best.is_none_or(|b| d < b.t) {
-                        best = Some(BvhHit { t: d, object: t.object, normal: shading_normal(t.n, u, v) });
-                    }
+            self.triangles[node.start..node.start + node.count].iter().for_each(&mut f);
+        }
+    }
+
+    /// The nearest hit that `accept` takes.
+    pub fn trace(&self, origin: DVec3, dir: DVec3, accept: &dyn Fn(&Hit) -> bool) -> Option<Hit> {
+        let best: std::cell::Cell<Option<Hit>> = std::cell::Cell::new(None);
+        let bound = || best.get().map_or(f64::INFINITY, |b| b.t);
+        self.visit(origin, dir, &bound, |t| {
+            if let Some(h) = hit_triangle(origin, dir, t) {
+                if h.t < bound() && accept(&h) {
+                    best.set(Some(h));
                 }
             }
-        }
-        best
+        });
+        best.get()
+    }
+
+    /// Every hit along the ray, in no order.
+    pub fn all_hits(&self, origin: DVec3, dir: DVec3) -> Vec<Hit> {
+        let mut out = Vec::new();
+        self.visit(origin, dir, &|| f64::INFINITY, |t| out.extend(hit_triangle(origin, dir, t)));
+        out
     }
 }
 
@@ -175,13 +156,13 @@ mod tests {
                 targets[k / 2 % 2] + jitter * 0.1
             };
             let dir = dir.normalize();
-            let brute = trace(&scene, origin, dir);
-            let fast = bvh.trace(origin, dir);
+            let brute = trace(&scene, origin, dir, &|_| true);
+            let fast = bvh.trace(origin, dir, &|_| true);
             match (brute, fast) {
                 (None, None) => {}
                 (Some(b), Some(f)) => {
                     assert!((b.t - f.t).abs() < 1e-12 && b.object == f.object, "ray {k}");
-                    assert!((b.normal - f.normal).length() < 1e-12, "ray {k}");
+                    assert!((b.normal() - f.normal()).length() < 1e-12, "ray {k}");
                     hits[b.object] += 1;
                 }
                 (b, f) => panic!("ray {k}: brute {:?}, bvh {:?}", b.map(|h| h.t), f.map(|h| h.t)),
@@ -199,7 +180,7 @@ mod tests {
         let mesh = crate::scene::Mesh { positions: tri, normals: vec![glam::Vec3::Z; 3], ..Default::default() };
         let material = Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
         scene.objects = vec![Object::new("tri", mesh, material)];
-        let hit = Bvh::new(&scene).trace(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z);
+        let hit = Bvh::new(&scene).trace(DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, &|_| true);
         assert!(hit.is_some_and(|h| (h.t - 3.0).abs() < 1e-12), "the origin lies on the box's x = 0 face");
     }
 }

@@ -5,3 +5,4 @@
 pub mod bvh;
 pub mod color;
 pub mod raycast;
+pub mod texture;

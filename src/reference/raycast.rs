@@ -1,23 +1,94 @@
 //! A CPU ray caster: primary visibility by ray-triangle tests (Möller–
 //! Trumbore, lecture section 58) through a BVH (`bvh.rs`; `trace` here is
 //! the brute-force loop it is checked against) and direct Lambert shading in f64,
-//! the oracle of the forward pass. Rays come from the pinhole camera's
+//! the oracle of the forward pass, materials, textures (`texture.rs`),
+//! alpha masks and blending included. Rays come from the pinhole camera's
 //! physical film (focal length, film height, the image aspect), not from the
-//! projection matrices the GPU path uses. Back faces are not hit, as the
-//! renderer culls them.
+//! projection matrices the GPU path uses. Back faces are hit only for
+//! double-sided materials, as the renderer culls them otherwise.
 
-use crate::scene::{Camera, Light, LightKind, Scene};
-use glam::DVec3;
+use crate::scene::{AlphaMode, Camera, Light, LightKind, Scene};
+use glam::{DVec2, DVec3, DVec4};
 use std::f64::consts::PI;
 
-/// The nearest front-facing hit along a ray.
+/// A world-space triangle with its interpolated attributes, as the vertex
+/// shader hands them to the rasteriser: unit normals (inverse-transpose
+/// transformed), tangents transformed by the model matrix, UVs, colours.
+#[derive(Debug, Clone, Copy)]
+pub struct WorldTriangle {
+    pub v: [DVec3; 3],
+    pub n: [DVec3; 3],
+    pub uv: [DVec2; 3],
+    pub tangent: [DVec4; 3],
+    pub color: [DVec4; 3],
+    pub object: usize,
+    pub double_sided: bool,
+}
+
+/// Every object's triangles in world space.
+pub fn world_triangles(scene: &Scene) -> Vec<WorldTriangle> {
+    let mut out = Vec::new();
+    for (object, o) in scene.objects.iter().enumerate() {
+        let world = o.world_mesh();
+        for t in 0..world.triangle_count() {
+            let at = |k: usize| 3 * t + k;
+            out.push(WorldTriangle {
+                v: [0, 1, 2].map(|k| world.positions[at(k)].as_dvec3()),
+                n: [0, 1, 2].map(|k| world.normals[at(k)].as_dvec3()),
+                uv: [0, 1, 2].map(|k| world.uvs.get(at(k)).map_or(DVec2::ZERO, |u| u.as_dvec2())),
+                tangent: [0, 1, 2].map(|k| world.tangents.get(at(k)).map_or(DVec4::ZERO, |t| t.as_dvec4())),
+                color: [0, 1, 2].map(|k| world.colors.get(at(k)).map_or(DVec4::ONE, |c| c.as_dvec4())),
+                object,
+                double_sided: o.material.double_sided,
+            });
+        }
+    }
+    out
+}
+
+/// A hit: distance, the triangle, barycentric weights (u, v) of its second
+/// and third vertex, and whether its front face was hit.
 #[derive(Debug, Clone, Copy)]
 pub struct Hit {
     pub t: f64,
     pub object: usize,
-    pub point: DVec3,
-    /// The shading normal: the vertex normals interpolated at the hit.
-    pub normal: DVec3,
+    pub triangle: WorldTriangle,
+    pub u: f64,
+    pub v: f64,
+    pub front: bool,
+}
+
+impl Hit {
+    fn lerp<T: std::ops::Mul<f64, Output = T> + std::ops::Add<Output = T> + Copy>(&self, a: [T; 3]) -> T {
+        a[0] * (1.0 - self.u - self.v) + a[1] * self.u + a[2] * self.v
+    }
+
+    pub fn uv(&self) -> DVec2 {
+        self.lerp(self.triangle.uv)
+    }
+
+    pub fn color(&self) -> DVec4 {
+        self.lerp(self.triangle.color)
+    }
+
+    /// The shading normal before normal mapping: the vertex normals
+    /// interpolated and normalised, toward the side that was hit.
+    pub fn normal(&self) -> DVec3 {
+        let n = shading_normal(self.triangle.n, self.u, self.v);
+        if self.front {
+            n
+        } else {
+            -n
+        }
+    }
+}
+
+/// Möller–Trumbore against one triangle; back faces only when two-sided.
+pub fn hit_triangle(origin: DVec3, dir: DVec3, tri: &WorldTriangle) -> Option<Hit> {
+    let [a, b, c] = tri.v;
+    let front = intersect(origin, dir, a, b, c).map(|(t, u, v)| (t, u, v, true));
+    let back = || tri.double_sided.then(|| intersect(origin, dir, a, c, b).map(|(t, v, u)| (t, u, v, false))).flatten();
+    front.or_else(back).map(|(t, u, v, front)| Hit { t, object: tri.object, triangle: *tri, u, v, front })
 }
 
 /// The ray through the centre of pixel (x, y) (row 0 at the top): origin
@@ -71,21 +142,14 @@ pub fn shading_normal(normals: [DVec3; 3], u: f64, v: f64) -> DVec3 {
     (normals[0] * (1.0 - u - v) + normals[1] * u + normals[2] * v).normalize()
 }
 
-pub fn trace(scene: &Scene, origin: DVec3, dir: DVec3) -> Option<Hit> {
-    let mut best: Option<Hit> = None;
-    for (object, o) in scene.objects.iter().enumerate() {
-        let world = o.world_mesh();
-        for (tri, ns) in world.positions.chunks_exact(3).zip(world.normals.chunks_exact(3)) {
-            let [a, b, c] = [tri[0].as_dvec3(), tri[1].as_dvec3(), tri[2].as_dvec3()];
-            if let Some((t, u, v)) = intersect(origin, dir, a, b, c) {
-                if best.is_none_or(|h| t < h.t) {
-                    let normal = shading_normal([ns[0].as_dvec3(), ns[1].as_dvec3(), ns[2].as_dvec3()], u, v);
-                    best = Some(Hit { t, object, point: origin + dir * t, normal });
-                }
-            }
-        }
-    }
-    best
+/// The nearest hit that `accept` takes, over every triangle (the BVH's
+/// oracle).
+pub fn trace(scene: &Scene, origin: DVec3, dir: DVec3, accept: &dyn Fn(&Hit) -> bool) -> Option<Hit> {
+    world_triangles(scene)
+        .iter()
+        .filter_map(|t| hit_triangle(origin, dir, t))
+        .filter(|h| accept(h))
+        .min_by(|a, b| a.t.total_cmp(&b.t))
 }
 
 fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
@@ -115,13 +179,65 @@ pub fn irradiance(light: &Light, p: DVec3, n: DVec3) -> DVec3 {
     intensity * lobe * cos_surface / r2
 }
 
-/// Outgoing radiance at a hit: L = Le + rho La + sum over lights of
-/// rho / pi * E (no shadows, as the forward pass).
-pub fn shade(scene: &Scene, hit: &Hit) -> DVec3 {
-    let m = scene.objects[hit.object].material;
-    let rho = m.albedo.as_dvec3();
-    let direct: DVec3 = scene.lights.iter().map(|l| irradiance(l, hit.point, hit.normal)).sum();
-    m.emission.as_dvec3() + rho * scene.ambient.as_dvec3() + rho / PI * direct
+fn slot(scene: &Scene, texture: Option<usize>, uv: DVec2, srgb: bool) -> DVec4 {
+    texture.map_or(DVec4::ONE, |t| super::texture::sample(&scene.textures[t], uv, srgb))
+}
+
+/// Base colour × texture × vertex colour at a hit, linear RGBA.
+pub fn base_color(scene: &Scene, hit: &Hit) -> DVec4 {
+    let m = &scene.objects[hit.object].material;
+    m.base_color().as_dvec4() * slot(scene, m.base_color_texture, hit.uv(), true) * hit.color()
+}
+
+/// Whether the rasteriser keeps this hit: masked materials drop alpha
+/// below their cutoff.
+pub fn kept(scene: &Scene, hit: &Hit) -> bool {
+    match scene.objects[hit.object].material.alpha_mode {
+        AlphaMode::Mask { cutoff } => base_color(scene, hit).w >= cutoff as f64,
+        _ => true,
+    }
+}
+
+/// The normal-mapped shading normal (as shaders/common/lambert.glsl).
+pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
+    let m = &scene.objects[hit.object].material;
+    let n = shading_normal(hit.triangle.n, hit.u, hit.v);
+    let tangent = hit.lerp(hit.triangle.tangent);
+    let mut mapped = n;
+    if let Some((texture, scale)) = m.normal_texture {
+        let t = tangent.truncate();
+        if t.length_squared() > 0.0 {
+            let t = (t - n * n.dot(t)).normalize();
+            let b = n.cross(t) * tangent.w;
+            let s = super::texture::sample(&scene.textures[texture], hit.uv(), false).truncate() * 2.0 - 1.0;
+            mapped = (t * s.x * scale as f64 + b * s.y * scale as f64 + n * s.z).normalize();
+        }
+    }
+    if hit.front {
+        mapped
+    } else {
+        -mapped
+    }
+}
+
+/// Outgoing radiance at a hit: L = Le + rho La ao + sum over lights of
+/// rho / pi * E (no shadows, as the forward pass), with rho the base
+/// colour times (1 - metallic), and its alpha.
+pub fn shade(scene: &Scene, hit: &Hit) -> (DVec3, f64) {
+    let m = &scene.objects[hit.object].material;
+    let uv = hit.uv();
+    let base = base_color(scene, hit);
+    let metallic = m.metallic as f64 * slot(scene, m.metallic_roughness_texture, uv, false).z;
+    let rho = base.truncate() * (1.0 - metallic);
+    let ao = m.occlusion_texture.map_or(1.0, |(t, strength)| {
+        1.0 + strength as f64 * (super::texture::sample(&scene.textures[t], uv, false).x - 1.0)
+    });
+    let emission = m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate();
+    let n = mapped_normal(scene, hit);
+    let point = hit.lerp(hit.triangle.v);
+    let direct: DVec3 = scene.lights.iter().map(|l| irradiance(l, point, n)).sum();
+    let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
+    (emission + rho * scene.ambient.as_dvec3() * ao + rho / PI * direct, alpha)
 }
 
 /// A rendered reference: per pixel, the radiance and the object seen.
@@ -145,26 +261,41 @@ impl ReferenceImage {
     }
 }
 
+/// Radiance along one ray: the nearest kept opaque or masked surface,
+/// with the blended surfaces in front of it composited over it back to
+/// front (`src·α + dst·(1 − α)`, as the blend pass).
+fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, far: f64) -> (DVec3, Option<usize>) {
+    let blended = |h: &Hit| scene.objects[h.object].material.alpha_mode == AlphaMode::Blend;
+    let forward = scene.camera.direction.as_dvec3().normalize();
+    let within = |h: &Hit| h.t * d.dot(forward) < far;
+    let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h)).filter(within);
+    let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h).0);
+    let mut seen = opaque.map(|h| h.object);
+    let t_max = opaque.map_or(f64::INFINITY, |h| h.t);
+    let mut layers: Vec<Hit> = bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h)).collect();
+    layers.sort_by(|a, b| b.t.total_cmp(&a.t));
+    for h in layers {
+        let (c, a) = shade(scene, &h);
+        l = c * a + l * (1.0 - a);
+        seen = Some(h.object);
+    }
+    (l, seen)
+}
+
 /// Render through the BVH (`trace` is its brute-force oracle).
 pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     let bvh = super::bvh::Bvh::new(scene);
-    let forward = scene.camera.direction.as_dvec3().normalize();
-    let mut radiance = Vec::with_capacity((width * height) as usize);
+    let mut radiance_out = Vec::with_capacity((width * height) as usize);
     let mut object = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let hit = bvh.trace(o, d).filter(|h| h.t * d.dot(forward) < scene.camera.far).map(|h| Hit {
-                t: h.t,
-                object: h.object,
-                point: o + d * h.t,
-                normal: h.normal,
-            });
-            radiance.push(hit.map_or(DVec3::ZERO, |h| shade(scene, &h)));
-            object.push(hit.map(|h| h.object));
+            let (l, seen) = radiance(scene, &bvh, o, d, scene.camera.far);
+            radiance_out.push(l);
+            object.push(seen);
         }
     }
-    ReferenceImage { width, height, radiance, object }
+    ReferenceImage { width, height, radiance: radiance_out, object }
 }
 
 #[cfg(test)]
@@ -203,8 +334,8 @@ mod tests {
             intensity: glam::Vec3::ONE,
             kind: LightKind::Point { lobe_axis: None },
         }];
-        let hit = trace(&scene, DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y).unwrap();
+        let hit = trace(&scene, DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
-        assert!((shade(&scene, &hit).x - 0.5 / PI / 4.0).abs() < 1e-12);
+        assert!((shade(&scene, &hit).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
     }
 }
