@@ -44,6 +44,39 @@ struct FileSpec {
     object: Vec<Spanned<ObjectSpec>>,
     #[serde(default)]
     light: Vec<Spanned<LightSpec>>,
+    #[serde(default)]
+    gltf: Vec<Spanned<GltfSpec>>,
+}
+
+/// A glTF file placed in the scene, with overrides of its materials.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GltfSpec {
+    /// Relative to the scene file.
+    path: String,
+    #[serde(default)]
+    translate: [f32; 3],
+    #[serde(default)]
+    rotate_deg: [f32; 3],
+    #[serde(default = "unit_scale")]
+    scale: [f32; 3],
+    /// Crease angle for generated normals.
+    crease_deg: Option<f32>,
+    #[serde(default)]
+    material: Vec<Spanned<MaterialOverride>>,
+}
+
+/// Replaces factors of the glTF material called `name`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialOverride {
+    name: String,
+    albedo: Option<[f32; 3]>,
+    alpha: Option<f32>,
+    emission: Option<[f32; 3]>,
+    metallic: Option<f32>,
+    roughness: Option<f32>,
+    double_sided: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -218,12 +251,19 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         }
         scene.ambient = Vec3::from_array(*a.get_ref());
     }
+    let mut gltf_camera = None;
+    for g in &spec.gltf {
+        let base = Path::new(path).parent().unwrap_or(Path::new(""));
+        gltf_camera = gltf_camera.or(place_gltf(&src, base, g, &mut scene)?);
+    }
     match (&spec.camera, &spec.builtin) {
         (Some(c), _) => scene.camera = camera(&src, c)?,
+        (None, None) if gltf_camera.is_some() => scene.camera = gltf_camera.expect("checked"),
         (None, None) => {
             return Err(SceneFileError::Syntax {
                 path: path.into(),
-                message: "no [camera]: add one with at least `position` and `look_at`".into(),
+                message: "no [camera] (and no camera in its glTF files): add one with at least `position` and `look_at`"
+                    .into(),
             })
         }
         (None, Some(_)) => {}
@@ -408,12 +448,7 @@ fn object(
     if s.albedo.iter().any(|&x| !(0.0..=1.0).contains(&x)) || s.emission.iter().any(|&x| x < 0.0) {
         return Err(src.error(o, label, "albedo must lie in [0, 1] and emission must not be negative"));
     }
-    let [rx, ry, rz] = s.rotate_deg.map(f32::to_radians);
-    let transform = Mat4::from_scale_rotation_translation(
-        Vec3::from_array(s.scale),
-        Quat::from_euler(EulerRot::ZYX, rz, ry, rx),
-        Vec3::from_array(s.translate),
-    );
+    let transform = transform_of(s.translate, s.rotate_deg, s.scale);
     let normal_matrix = glam::Mat3::from_mat4(transform).inverse().transpose();
     let finite_mesh =
         normal_matrix.is_finite() && made.positions.iter().all(|p| transform.transform_point3(*p).is_finite());
@@ -438,6 +473,106 @@ fn object(
         }
     };
     Ok(Object { name, mesh, transform, material })
+}
+
+fn transform_of(translate: [f32; 3], rotate_deg: [f32; 3], scale: [f32; 3]) -> Mat4 {
+    let [rx, ry, rz] = rotate_deg.map(f32::to_radians);
+    Mat4::from_scale_rotation_translation(
+        Vec3::from_array(scale),
+        Quat::from_euler(EulerRot::ZYX, rz, ry, rx),
+        Vec3::from_array(translate),
+    )
+}
+
+/// Load a glTF file into `scene` under its transform, with its material
+/// overrides; returns its camera (placed too), if it has one.
+fn place_gltf(
+    src: &Source,
+    base: &Path,
+    g: &Spanned<GltfSpec>,
+    scene: &mut Scene,
+) -> Result<Option<Camera>, SceneFileError> {
+    let s = g.get_ref();
+    let label = format!("gltf `{}`", s.path);
+    if !(finite(&s.translate) && finite(&s.rotate_deg) && finite(&s.scale)) || s.scale.iter().any(|&x| x <= 0.0) {
+        return Err(src.error(g, label, "translate, rotate_deg and scale must be finite, and scale positive"));
+    }
+    let crease_deg = s.crease_deg.unwrap_or(super::gltf::LoadOptions::default().crease_deg);
+    if !(0.0..=180.0).contains(&crease_deg) {
+        return Err(src.error(g, format!("{label}: crease_deg"), "must lie in [0, 180] degrees"));
+    }
+    let loaded = super::gltf::load(&base.join(&s.path), &super::gltf::LoadOptions { crease_deg })
+        .map_err(|e| src.error(g, label.clone(), e.to_string()))?;
+    for o in &s.material {
+        let m = o.get_ref();
+        if !loaded.material_names.iter().any(|n| n.as_deref() == Some(m.name.as_str())) {
+            let names: Vec<&str> = loaded.material_names.iter().flatten().map(String::as_str).collect();
+            return Err(src.error(
+                o,
+                format!("{label}: material `{}`", m.name),
+                format!("the file has no such material (it has: {})", names.join(", ")),
+            ));
+        }
+        let unit = |v: Option<f32>| v.is_none_or(|x| (0.0..=1.0).contains(&x));
+        let colour_ok = m.albedo.is_none_or(|a| a.iter().all(|&x| (0.0..=1.0).contains(&x)));
+        let emission_ok = m.emission.is_none_or(|e| finite(&e) && e.iter().all(|&x| x >= 0.0));
+        if !(colour_ok && emission_ok && unit(m.alpha) && unit(m.metallic) && unit(m.roughness)) {
+            return Err(src.error(
+                o,
+                format!("{label}: material `{}`", m.name),
+                "albedo, alpha, metallic and roughness must lie in [0, 1] and emission must not be negative",
+            ));
+        }
+    }
+    let transform = transform_of(s.translate, s.rotate_deg, s.scale);
+    let offset = scene.textures.len();
+    scene.textures.extend(loaded.textures);
+    for (mut object, material) in loaded.objects.into_iter().zip(loaded.object_materials) {
+        let m = &mut object.material;
+        for t in [&mut m.base_color_texture, &mut m.metallic_roughness_texture, &mut m.emissive_texture] {
+            *t = t.map(|i| i + offset);
+        }
+        for t in [&mut m.normal_texture, &mut m.occlusion_texture] {
+            *t = t.map(|(i, k)| (i + offset, k));
+        }
+        let name = material.and_then(|i| loaded.material_names[i].as_deref());
+        for o in s.material.iter().map(Spanned::get_ref).filter(|o| Some(o.name.as_str()) == name) {
+            m.albedo = o.albedo.map_or(m.albedo, Vec3::from_array);
+            m.emission = o.emission.map_or(m.emission, Vec3::from_array);
+            m.alpha = o.alpha.unwrap_or(m.alpha);
+            m.metallic = o.metallic.unwrap_or(m.metallic);
+            m.roughness = o.roughness.unwrap_or(m.roughness);
+            m.double_sided = o.double_sided.unwrap_or(m.double_sided);
+        }
+        object.transform = transform * object.transform;
+        scene.objects.push(object);
+    }
+    if scene.objects.len() > super::gltf::MAX_INSTANCES {
+        return Err(src.error(g, label, format!("the scene would have more than {} objects", super::gltf::MAX_INSTANCES)));
+    }
+    for mut l in loaded.lights {
+        if scene.lights.len() == crate::scene::MAX_LIGHTS {
+            let message = format!("a scene may have at most {} lights: remove some", crate::scene::MAX_LIGHTS);
+            return Err(src.error(g, label, message));
+        }
+        l.position = transform.transform_point3(l.position);
+        l.kind = match l.kind {
+            LightKind::Spot { direction, inner, outer } => {
+                LightKind::Spot { direction: transform.transform_vector3(direction).normalize(), inner, outer }
+            }
+            LightKind::Directional { direction } => {
+                LightKind::Directional { direction: transform.transform_vector3(direction).normalize() }
+            }
+            point => point,
+        };
+        scene.lights.push(l);
+    }
+    Ok(loaded.camera.map(|mut c| {
+        c.position = transform.transform_point3(c.position);
+        c.direction = transform.transform_vector3(c.direction).normalize();
+        c.up = transform.transform_vector3(c.up).normalize();
+        c
+    }))
 }
 
 fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
