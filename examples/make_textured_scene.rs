@@ -1,7 +1,7 @@
 //! Writes assets/textured/: a small glTF 2.0 scene made by the project
 //! itself, to exercise the loader and the renderer: a hierarchy (three
 //! instances of one crate mesh under a rotated parent), textures with two
-//! samplers (nearest + repeat on the ground, trilinear + clamp on the
+//! samplers (bilinear with repeat and mirrored repeat on the ground, trilinear + clamp on the
 //! crates), a normal map without tangents (MikkTSpace fills them in), a
 //! blended pane, a camera and a KHR_lights_punctual point light.
 //!
@@ -86,7 +86,7 @@ fn main() {
     let mut accessors = String::new();
     let mut view_count = 0;
     let mut push = |bin: &mut Vec<u8>, bytes: Vec<u8>, target: u32| {
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         let _ = write!(
@@ -162,7 +162,7 @@ fn main() {
   ],
   "textures": [{{"sampler": 0, "source": 0}}, {{"sampler": 1, "source": 1}}, {{"sampler": 1, "source": 2}}],
   "samplers": [
-    {{"magFilter": 9728, "minFilter": 9728, "wrapS": 10497, "wrapT": 10497}},
+    {{"magFilter": 9729, "minFilter": 9729, "wrapS": 10497, "wrapT": 33648}},
     {{"magFilter": 9729, "minFilter": 9987, "wrapS": 33071, "wrapT": 33071}}
   ],
   "images": [{{"uri": "checker.png"}}, {{"uri": "planks.png"}}, {{"uri": "bumps.png"}}],
@@ -179,7 +179,7 @@ fn main() {
     let write = |name: &str, bytes: &[u8]| std::fs::write(out.join(name), bytes).expect("write");
     write("scene.gltf", json.as_bytes());
     write("scene.bin", &bin);
-    // An 8x8 checker (nearest, repeated 4 times over the ground).
+    // An 8x8 checker (bilinear, repeated 4 times over the ground).
     write("checker.png", &png(8, 8, |x, y| if (x + y) % 2 == 0 { [230, 225, 210, 255] } else { [60, 70, 90, 255] }));
     // Planks: 4x4 texels of warm stripes, linearly filtered.
     let planks = [[186, 122, 60, 255], [150, 96, 48, 255], [205, 150, 84, 255], [120, 78, 40, 255]];

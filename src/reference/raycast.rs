@@ -272,7 +272,8 @@ fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, far: f64) 
     let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h).0);
     let mut seen = opaque.map(|h| h.object);
     let t_max = opaque.map_or(f64::INFINITY, |h| h.t);
-    let mut layers: Vec<Hit> = bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h)).collect();
+    let mut layers: Vec<Hit> =
+        bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h)).collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
         let (c, a) = shade(scene, &h);

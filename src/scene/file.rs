@@ -262,8 +262,9 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         (None, None) => {
             return Err(SceneFileError::Syntax {
                 path: path.into(),
-                message: "no [camera] (and no camera in its glTF files): add one with at least `position` and `look_at`"
-                    .into(),
+                message:
+                    "no [camera] (and no camera in its glTF files): add one with at least `position` and `look_at`"
+                        .into(),
             })
         }
         (None, Some(_)) => {}
@@ -548,7 +549,11 @@ fn place_gltf(
         scene.objects.push(object);
     }
     if scene.objects.len() > super::gltf::MAX_INSTANCES {
-        return Err(src.error(g, label, format!("the scene would have more than {} objects", super::gltf::MAX_INSTANCES)));
+        return Err(src.error(
+            g,
+            label,
+            format!("the scene would have more than {} objects", super::gltf::MAX_INSTANCES),
+        ));
     }
     for mut l in loaded.lights {
         if scene.lights.len() == crate::scene::MAX_LIGHTS {

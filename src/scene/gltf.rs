@@ -19,7 +19,8 @@
 //!   are taken as radiometric (candela as W/sr, lux as W/m²); `range` is
 //!   ignored (lights fall off with the inverse square only).
 //!
-//! Every failure names the file and the object (buffer, image, accessor,
+//! A file that requires an extension other than these two is refused by
+//! the `gltf` crate's validation. Every failure names the file and the object (buffer, image, accessor,
 //! mesh and primitive, node). Oracle: tests/gltf.rs (the project's own
 //! asset against its generator's numbers; a corpus of malformed files,
 //! each refused by name) and the fuzz target `gltf_bytes`.
@@ -47,9 +48,6 @@ pub const MAX_TRIANGLES: usize = 4_000_000;
 pub const MAX_INSTANCES: usize = 100_000;
 pub const MAX_TEXTURE_SIDE: u32 = 8192;
 pub const MAX_NODE_DEPTH: usize = 256;
-
-/// Extensions a file may require.
-const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_materials_emissive_strength"];
 
 /// How missing attributes are made.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,15 +100,12 @@ pub fn parse(
     read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
 ) -> Result<GltfScene, GltfError> {
     let err = |what: &str, message: String| GltfError { path: path.into(), what: what.into(), message };
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err("the file", describe(&e)))?;
-    for ext in gltf.extensions_required() {
-        if !SUPPORTED_EXTENSIONS.contains(&ext) {
-            return Err(err(
-                "extensionsRequired",
-                format!("`{ext}` is not supported (umbra supports {})", SUPPORTED_EXTENSIONS.join(", ")),
-            ));
-        }
-    }
+    // gltf-json 1.4's validator indexes some arrays unchecked (an accessor
+    // index out of range in a mesh's attributes panics): caught, it is one
+    // more kind of invalid file.
+    let parsed = std::panic::catch_unwind(|| gltf::Gltf::from_slice(bytes))
+        .map_err(|_| err("the file", "invalid glTF: an index refers to an object that does not exist".into()))?;
+    let gltf = parsed.map_err(|e| err("the file", describe(&e)))?;
     let loader = Loader { doc: &gltf.document, options, err: &err };
     let buffers = loader.buffers(gltf.blob.as_deref(), read)?;
     let textures = loader.textures(&buffers, read)?;
@@ -245,6 +240,7 @@ impl Loader<'_> {
         for t in self.doc.textures() {
             let image = t.source();
             let what = label("image", image.index(), image.name());
+            #[allow(clippy::map_entry)] // the insertion is fallible (`?` inside)
             if !decoded.contains_key(&image.index()) {
                 let bytes = match image.source() {
                     gltf::image::Source::View { view, .. } => {

@@ -1,0 +1,137 @@
+//! glTF 2.0 (issue: scenes): the project's own textured scene loads as its
+//! generator wrote it, draws a mesh used by three nodes from one upload in
+//! one instanced draw, and matches its golden image (rendered by the CPU
+//! reference, textures sampled in f64) under FLIP; a corpus of malformed
+//! glTF and GLB files is refused, each by name, without a panic.
+
+mod common;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use umbra::render::RenderOptions;
+use umbra::scene::{file, gltf};
+
+fn assets() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets")
+}
+
+fn textured() -> (umbra::scene::Scene, RenderOptions) {
+    let (scene, settings) = file::load(&assets().join("textured.toml")).unwrap();
+    let (width, height) = settings.size.unwrap();
+    (scene, RenderOptions { width, height, exposure: settings.exposure.unwrap(), ..RenderOptions::default() })
+}
+
+#[test]
+fn the_committed_textured_scene_is_what_its_generator_writes() {
+    // `cargo test` builds the examples beside the test binaries.
+    let exe = std::env::current_exe().unwrap();
+    let generator = exe.parent().unwrap().parent().unwrap().join("examples").join("make_textured_scene");
+    let dir = common::fresh_dir("textured-scene");
+    let status = std::process::Command::new(&generator).arg(&dir).status().expect("run the generator");
+    assert!(status.success());
+    for name in ["scene.gltf", "scene.bin", "checker.png", "planks.png", "bumps.png"] {
+        let made = std::fs::read(dir.join(name)).unwrap();
+        let committed = std::fs::read(assets().join("textured").join(name)).unwrap();
+        assert!(made == committed, "assets/textured/{name} differs: run `cargo run --example make_textured_scene`");
+    }
+}
+
+#[test]
+fn the_loader_builds_the_hierarchy_materials_samplers_camera_and_light() {
+    let loaded = gltf::load(&assets().join("textured/scene.gltf"), &gltf::LoadOptions::default()).unwrap();
+    let names: Vec<&str> = loaded.objects.iter().map(|o| o.name.split(" / ").next().unwrap()).collect();
+    assert_eq!(names, ["ground", "crate a", "crate b", "crate c", "glass"]);
+    let crates = &loaded.objects[1..4];
+    assert!(crates.iter().all(|o| Arc::ptr_eq(&o.mesh, &crates[0].mesh)), "one mesh, three nodes");
+    // crate a: the parent's 20° turn about y, then its own translation.
+    let a = crates[0].transform.transform_point3(glam::Vec3::ZERO);
+    let turned = glam::Quat::from_rotation_y(20f32.to_radians()) * glam::Vec3::new(-0.7, 0.25, 0.0);
+    assert!(a.distance(turned) < 1e-5, "{a} vs {turned}");
+    // The normal map had no tangents: MikkTSpace made unit ones, orthogonal to the normals.
+    let mesh = &crates[0].mesh;
+    assert_eq!(mesh.tangents.len(), mesh.positions.len());
+    for (t, n) in mesh.tangents.iter().zip(&mesh.normals) {
+        assert!((t.truncate().length() - 1.0).abs() < 1e-4 && t.truncate().dot(*n).abs() < 1e-4);
+    }
+    use umbra::scene::material::{Filter, Wrap};
+    assert_eq!(loaded.textures.len(), 3);
+    let g = loaded.textures[0].sampler;
+    assert_eq!((g.mag, g.mipmap, g.wrap_u, g.wrap_v), (Filter::Linear, None, Wrap::Repeat, Wrap::MirroredRepeat));
+    let s = loaded.textures[1].sampler;
+    assert_eq!((s.mag, s.mipmap, s.wrap_v), (Filter::Linear, Some(Filter::Linear), Wrap::ClampToEdge));
+    assert_eq!(loaded.objects[4].material.alpha_mode, umbra::scene::AlphaMode::Blend);
+    assert_eq!(loaded.lights.len(), 1);
+    let camera = loaded.camera.unwrap();
+    assert!(camera.position.distance(glam::Vec3::new(0.0, 1.6, 4.0)) < 1e-6);
+    assert!(camera.direction.dot(glam::Vec3::new(0.0, -20f32.to_radians().sin(), -20f32.to_radians().cos())) > 0.99999);
+}
+
+#[test]
+fn a_mesh_used_by_three_nodes_is_uploaded_once_and_drawn_in_one_instanced_call() {
+    let (scene, options) = textured();
+    let (uploaded, frame) = common::with_gpu(|ctx| {
+        let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
+        (renderer.uploaded(), renderer.render(&options).unwrap())
+    });
+    let vertices: u64 = [0, 1, 4].iter().map(|&i| scene.objects[i].mesh.positions.len() as u64).sum();
+    assert_eq!((uploaded.0, uploaded.1), (3, 12 * vertices), "ground, crate and pane, each once");
+    assert_eq!(uploaded.2, 2 + 3, "the two defaults and the file's three textures");
+    assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (5, 3), "the crates are one draw");
+}
+
+#[test]
+fn the_textured_golden_image_is_the_cpu_reference() {
+    let (scene, options) = textured();
+    common::golden_is_reference("textured.png", &scene, &options);
+}
+
+#[test]
+fn the_textured_scene_matches_its_golden_image_under_flip() {
+    let (scene, options) = textured();
+    let frame = common::render(scene, &options);
+    let (w, h, stored) = common::read_png(&common::golden("textured.png"));
+    assert_eq!((w, h), (frame.width, frame.height));
+    let mean = common::flip_mean(&stored, &frame.ldr, w, h, None);
+    let off =
+        stored.chunks(4).zip(frame.ldr.chunks(4)).filter(|(a, b)| (0..3).any(|k| a[k].abs_diff(b[k]) > 1)).count();
+    println!("textured golden: mean FLIP {mean:.5}, {off} of {} pixels more than one level off", w * h);
+    // Measured: 0.00268 and 1 pixel. The project-wide FLIP threshold (0.001)
+    // is met by untextured scenes; across this scene's bilinear textures the
+    // GPU is one 8-bit level from the f64 reference over wide areas (the
+    // filtering arithmetic of llvmpipe), which FLIP weighs at ~0.003. Real
+    // errors exceed both bounds by far (a 10% exposure error: FLIP 0.09).
+    assert!(
+        mean < 0.004 && off <= (w * h / 1000) as usize,
+        "mean FLIP {mean}, {off} pixels off by more than one level"
+    );
+}
+
+fn corpus() -> Vec<(PathBuf, String)> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/gltf");
+    let manifest = std::fs::read_to_string(dir.join("expect.txt")).unwrap();
+    manifest
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| {
+            let (name, expect) = l.split_once('\t').expect("name<TAB>expected");
+            (dir.join(name), expect.to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn every_malformed_gltf_is_refused_by_name_without_a_panic() {
+    let cases = corpus();
+    assert!(cases.len() >= 20, "the corpus has {} files", cases.len());
+    for (path, expect) in &cases {
+        let shown = path.display().to_string();
+        let result = std::panic::catch_unwind(|| gltf::load(path, &gltf::LoadOptions::default()));
+        let err = match result {
+            Ok(Err(e)) => e.to_string(),
+            Ok(Ok(_)) => panic!("{shown} loaded"),
+            Err(_) => panic!("{shown} panicked"),
+        };
+        assert!(err.starts_with(&shown), "the error does not name the file: {err}");
+        assert!(err.contains(expect.as_str()), "{shown}: expected `{expect}` in:\n{err}");
+    }
+}
