@@ -89,21 +89,7 @@ fn the_textured_golden_image_is_the_cpu_reference() {
 fn the_textured_scene_matches_its_golden_image_under_flip() {
     let (scene, options) = textured();
     let frame = common::render(scene, &options);
-    let (w, h, stored) = common::read_png(&common::golden("textured.png"));
-    assert_eq!((w, h), (frame.width, frame.height));
-    let mean = common::flip_mean(&stored, &frame.ldr, w, h, None);
-    let off =
-        stored.chunks(4).zip(frame.ldr.chunks(4)).filter(|(a, b)| (0..3).any(|k| a[k].abs_diff(b[k]) > 1)).count();
-    println!("textured golden: mean FLIP {mean:.5}, {off} of {} pixels more than one level off", w * h);
-    // Measured: 0.00268 and 1 pixel. The project-wide FLIP threshold (0.001)
-    // is met by untextured scenes; across this scene's bilinear textures the
-    // GPU is one 8-bit level from the f64 reference over wide areas (the
-    // filtering arithmetic of llvmpipe), which FLIP weighs at ~0.003. Real
-    // errors exceed both bounds by far (a 10% exposure error: FLIP 0.09).
-    assert!(
-        mean < 0.004 && off <= (w * h / 1000) as usize,
-        "mean FLIP {mean}, {off} pixels off by more than one level"
-    );
+    common::assert_matches_golden("textured.png", &frame);
 }
 
 fn corpus() -> Vec<(PathBuf, String)> {

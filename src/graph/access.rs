@@ -19,8 +19,6 @@ pub enum Access {
     SampledCompute,
     /// Uniform buffer read in vertex, fragment or compute shaders.
     UniformRead,
-    /// Storage buffer read in a fragment shader.
-    StorageReadFragment,
     /// Storage buffer or image read in a compute shader.
     StorageReadCompute,
     /// Storage buffer or image written (not read) in a compute shader.
@@ -61,14 +59,13 @@ pub struct AccessInfo {
 }
 
 impl Access {
-    pub const ALL: [Access; 18] = [
+    pub const ALL: [Access; 17] = [
         Access::ColorAttachment,
         Access::DepthStencilWrite,
         Access::DepthStencilRead,
         Access::SampledFragment,
         Access::SampledCompute,
         Access::UniformRead,
-        Access::StorageReadFragment,
         Access::StorageReadCompute,
         Access::StorageWriteCompute,
         Access::StorageReadWriteCompute,
@@ -145,9 +142,6 @@ impl Access {
                 U::empty(),
                 B::UNIFORM_BUFFER,
             ),
-            Access::StorageReadFragment => {
-                (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ, L::GENERAL, true, false, U::STORAGE, B::STORAGE_BUFFER)
-            }
             Access::StorageReadCompute => {
                 (S::COMPUTE_SHADER, A::SHADER_STORAGE_READ, L::GENERAL, true, false, U::STORAGE, B::STORAGE_BUFFER)
             }

@@ -1,16 +1,17 @@
 //! A scene's materials on the GPU: each distinct material is one uniform
 //! block (`Material` in shaders/common/material.glsl, std140) and one
 //! descriptor set (set 2) with its five textures and their samplers.
-//! Textures are uploaded once per (texture, colour space), with mip chains
-//! when their sampler filters between levels; empty slots read a 1×1 white
-//! texture. Oracle: `reference/texture.rs` samples the same way on the CPU.
+//! Textures are uploaded once per (texture, colour space) as linear float
+//! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, with
+//! mip chains when their sampler filters between levels; empty slots read a
+//! 1×1 white texture (a flat normal for normal maps). Oracle: `reference/texture.rs` samples the same way on the CPU.
 
 use super::{bytes_of_f32, Error};
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
-use crate::scene::{AlphaMode, Material, Scene};
+use crate::scene::{AlphaMode, Material, Scene, Texture};
 use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout, Sampler};
 use crate::vk::texture::upload_texture;
-use crate::vk::{Buffer, Context, Image, ImageDesc};
+use crate::vk::{Buffer, Context, Image};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -76,6 +77,27 @@ pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
         .max_lod(max_lod)
 }
 
+/// sRGB-encoded 8-bit colour to linear (the exact inverse transfer
+/// function, as an `_SRGB` format decodes texels before filtering).
+fn srgb_to_linear(code: u8) -> f32 {
+    let x = code as f64 / 255.0;
+    let linear = if x <= 0.04045 { x / 12.92 } else { ((x + 0.055) / 1.055).powf(2.4) };
+    linear as f32
+}
+
+/// A texture's texels as linear RGBA: colour slots decoded from sRGB,
+/// data slots (and alpha) as the 8-bit values over 255.
+fn linear_texels(texture: &Texture, srgb: bool) -> Vec<[f32; 4]> {
+    texture
+        .rgba
+        .chunks_exact(4)
+        .map(|p| {
+            let colour = |c: u8| if srgb { srgb_to_linear(c) } else { c as f32 / 255.0 };
+            [colour(p[0]), colour(p[1]), colour(p[2]), p[3] as f32 / 255.0]
+        })
+        .collect()
+}
+
 /// Index of `m` in `list`, appending it when new.
 pub fn intern(list: &mut Vec<Material>, m: &Material) -> usize {
     match list.iter().position(|x| x == m) {
@@ -92,10 +114,11 @@ impl Materials {
     /// `scene` they use; sets are allocated from `layout` (the shading
     /// pipeline's).
     pub fn new(ctx: &Arc<Context>, scene: &Scene, list: Vec<Material>, layout: &PipelineLayout) -> Result<Self, Error> {
-        let one_texel = ImageDesc::new(1, 1, vk::Format::R8G8B8A8_UNORM);
+        // (0.5, 0.5, 1) decodes to exactly (0, 0, 1): the normal unchanged.
+        let flat_normal = [0.5, 0.5, 1.0, 1.0];
         let mut images = vec![
-            upload_texture(ctx, "white texture", &one_texel, &[255; 4])?,
-            upload_texture(ctx, "flat normal texture", &one_texel, &[128, 128, 255, 255])?,
+            upload_texture(ctx, "white texture", 1, 1, false, &[[1.0; 4]])?,
+            upload_texture(ctx, "flat normal texture", 1, 1, false, &[flat_normal])?,
         ];
         let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default()))?];
         let mut image_of: HashMap<(usize, bool), usize> = HashMap::new();
@@ -109,12 +132,8 @@ impl Materials {
                     ))
                 })?;
                 if let std::collections::hash_map::Entry::Vacant(e) = image_of.entry((t, srgb)) {
-                    let format = if srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
-                    let mut desc = ImageDesc::new(texture.width, texture.height, format);
-                    if texture.sampler.mipmap.is_some() {
-                        desc = desc.with_full_mips();
-                    }
-                    images.push(upload_texture(ctx, &texture.name, &desc, &texture.rgba)?);
+                    let (w, h, mips) = (texture.width, texture.height, texture.sampler.mipmap.is_some());
+                    images.push(upload_texture(ctx, &texture.name, w, h, mips, &linear_texels(texture, srgb))?);
                     e.insert(images.len() - 1);
                 }
                 if let std::collections::hash_map::Entry::Vacant(e) = sampler_of.entry(t) {

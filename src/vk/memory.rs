@@ -99,6 +99,19 @@ impl Buffer {
         unsafe { self.ctx.device.bind_buffer_memory(self.raw, mem, offset) }.map_err(Error::vk("vkBindBufferMemory"))
     }
 
+    /// A host-visible transfer source holding `data`, for uploading `name`.
+    pub fn staging(ctx: &Arc<Context>, name: &str, data: &[u8]) -> Result<Buffer, Error> {
+        let mut staging = Buffer::new(
+            ctx,
+            &format!("{name} (staging)"),
+            data.len() as u64,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
+        staging.write(data)?;
+        Ok(staging)
+    }
+
     /// A device-local buffer filled from `data` through a staging buffer.
     pub fn with_data(
         ctx: &Arc<Context>,
@@ -113,14 +126,7 @@ impl Buffer {
             usage | vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuOnly,
         )?;
-        let mut staging = Buffer::new(
-            ctx,
-            &format!("{name} (staging)"),
-            data.len() as u64,
-            vk::BufferUsageFlags::TRANSFER_SRC,
-            MemoryLocation::CpuToGpu,
-        )?;
-        staging.write(data)?;
+        let staging = Buffer::staging(ctx, name, data)?;
         one_shot(ctx, &format!("upload {name}"), |cmd| unsafe {
             let region = [vk::BufferCopy::default().size(data.len() as u64)];
             ctx.device.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &region);

@@ -312,7 +312,6 @@ pub struct DescriptorSet {
 }
 
 /// A resource to write into a descriptor binding.
-#[derive(Debug, Clone, Copy)]
 pub enum Descriptor {
     Buffer(vk::Buffer),
     Image(vk::ImageView, vk::ImageLayout),

@@ -1,7 +1,14 @@
-//! Sampled textures: an RGBA8 image uploaded through a staging buffer, its
-//! mip chain made by successive linear blits (each level the box-filtered
-//! half of the one above; for sRGB formats the blit filters in linear
-//! space), left in SHADER_READ_ONLY_OPTIMAL for fragment shaders. Textures
+//! Sampled textures: linear RGBA texels in 32-bit float (16-bit where the
+//! device cannot filter 32-bit floats) uploaded through a staging buffer,
+//! the mip chain made by successive linear blits (each level the
+//! box-filtered half of the one above), left in SHADER_READ_ONLY_OPTIMAL
+//! for fragment shaders.
+//!
+//! Float rather than 8-bit formats: llvmpipe filters 8-bit texels in 8-bit
+//! arithmetic, 1e-3 to 2e-2 from the exact bilinear result (the CPU
+//! reference) on the textured asset, and its float path was also 19×
+//! faster there. Colour textures are sRGB-decoded by the caller before
+//! upload, which is where an `_SRGB` format would decode them. Textures
 //! never change after upload, so they stay outside the frame graph; the
 //! timeline semaphore orders the upload before every later submission.
 
@@ -9,7 +16,6 @@ use super::commands::one_shot;
 use super::memory::subresource_range;
 use super::{Buffer, Context, Error, Image, ImageDesc};
 use ash::vk;
-use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
 /// A barrier on mip levels `levels` of a colour image.
@@ -34,23 +40,48 @@ fn level_barrier(
         .new_layout(to.2)
 }
 
-/// Upload `rgba` (tightly packed RGBA8, rows top to bottom) into a new
-/// sampled image of `desc` (an RGBA8 format), generating its mip levels.
-pub fn upload_texture(ctx: &Arc<Context>, name: &str, desc: &ImageDesc, rgba: &[u8]) -> Result<Image, Error> {
-    let expected = desc.width as usize * desc.height as usize * 4;
-    if rgba.len() != expected {
-        return Err(Error::Mismatch(format!("texture {name}: {} bytes for {expected}", rgba.len())));
+/// The texture format: RGBA32F where the device filters it linearly
+/// (Vulkan does not require that), else RGBA16F (which it requires).
+fn texture_format(ctx: &Context) -> vk::Format {
+    let props =
+        unsafe { ctx.instance.get_physical_device_format_properties(ctx.physical, vk::Format::R32G32B32A32_SFLOAT) };
+    let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
+        | vk::FormatFeatureFlags::BLIT_SRC
+        | vk::FormatFeatureFlags::BLIT_DST;
+    if props.optimal_tiling_features.contains(needed) {
+        vk::Format::R32G32B32A32_SFLOAT
+    } else {
+        vk::Format::R16G16B16A16_SFLOAT
     }
+}
+
+/// Upload `texels` (linear RGBA, rows top to bottom) as a new `width` ×
+/// `height` sampled image, with its full mip chain when `mipmaps`.
+pub fn upload_texture(
+    ctx: &Arc<Context>,
+    name: &str,
+    width: u32,
+    height: u32,
+    mipmaps: bool,
+    texels: &[[f32; 4]],
+) -> Result<Image, Error> {
+    let expected = width as usize * height as usize;
+    if texels.len() != expected {
+        return Err(Error::Mismatch(format!("texture {name}: {} texels for {expected}", texels.len())));
+    }
+    let format = texture_format(ctx);
+    let bytes: Vec<u8> = match format {
+        vk::Format::R32G32B32A32_SFLOAT => texels.iter().flatten().flat_map(|x| x.to_le_bytes()).collect(),
+        _ => texels.iter().flatten().flat_map(|&x| half::f16::from_f32(x).to_le_bytes()).collect(),
+    };
+    let mut desc = ImageDesc::new(width, height, format);
+    if mipmaps {
+        desc = desc.with_full_mips();
+    }
+    let desc = &desc;
     let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
     let image = Image::new(ctx, name, desc, usage)?;
-    let mut staging = Buffer::new(
-        ctx,
-        &format!("{name} (staging)"),
-        rgba.len() as u64,
-        vk::BufferUsageFlags::TRANSFER_SRC,
-        MemoryLocation::CpuToGpu,
-    )?;
-    staging.write(rgba)?;
+    let staging = Buffer::staging(ctx, name, &bytes)?;
     let transfer_dst = (
         vk::PipelineStageFlags2::ALL_TRANSFER,
         vk::AccessFlags2::TRANSFER_WRITE,
