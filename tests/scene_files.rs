@@ -71,19 +71,7 @@ fn corpus() -> Vec<(PathBuf, String)> {
 
 #[test]
 fn every_malformed_scene_file_is_refused_by_name_without_a_panic() {
-    let cases = corpus();
-    assert!(cases.len() >= 20, "the corpus has {} files", cases.len());
-    for (path, expect) in &cases {
-        let shown = path.display().to_string();
-        let result = std::panic::catch_unwind(|| file::load(path));
-        let err = match result {
-            Ok(Err(e)) => e.to_string(),
-            Ok(Ok(_)) => panic!("{shown} loaded"),
-            Err(_) => panic!("{shown} panicked"),
-        };
-        assert!(err.starts_with(&shown), "the error does not name the file: {err}");
-        assert!(err.contains(expect.as_str()), "{shown}: expected `{expect}` in:\n{err}");
-    }
+    common::assert_refused_by_name(&corpus(), file::load);
 }
 
 #[test]

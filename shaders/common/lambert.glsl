@@ -10,11 +10,6 @@
 // rest of the shader.
 #include "lights.glsl"
 #include "material.glsl"
-#ifdef TEXTURED
-#define SAMPLE(slot, uv, untextured) texture(sampler2D(slot##_texture, slot##_sampler), uv)
-#else
-#define SAMPLE(slot, uv, untextured) (untextured)
-#endif
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
@@ -41,7 +36,7 @@ vec3 shading_normal() {
 }
 
 void main() {
-    vec4 base = material.base_color * SAMPLE(base_color, v_uv, vec4(1.0)) * v_color;
+    vec4 base = base_color(v_uv, v_color);
     if (alpha_discarded(base.a)) {
         discard;
     }

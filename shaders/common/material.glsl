@@ -25,9 +25,17 @@ layout(set = 2, binding = 8) uniform sampler normal_sampler;
 layout(set = 2, binding = 9) uniform sampler occlusion_sampler;
 layout(set = 2, binding = 10) uniform sampler emissive_sampler;
 
+// A texture slot at uv; where TEXTURED is not defined (untextured
+// materials), the value an empty slot's default texture holds instead.
+#ifdef TEXTURED
+#define SAMPLE(slot, uv, untextured) texture(sampler2D(slot##_texture, slot##_sampler), uv)
+#else
+#define SAMPLE(slot, uv, untextured) (untextured)
+#endif
+
 // Base colour times texture times vertex colour, RGBA.
 vec4 base_color(vec2 uv, vec4 vertex_color) {
-    return material.base_color * texture(sampler2D(base_color_texture, base_color_sampler), uv) * vertex_color;
+    return material.base_color * SAMPLE(base_color, uv, vec4(1.0)) * vertex_color;
 }
 
 // Whether a masked material discards this fragment (the cutoff of other

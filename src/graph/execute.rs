@@ -344,7 +344,7 @@ fn record_barriers(
                     .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                     .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                     .image(image)
-                    .subresource_range(subresource_range(desc.aspect())),
+                    .subresource_range(subresource_range(desc.aspect()).level_count(desc.mip_levels)),
             ),
             (Some(Entry::Buffer(buffer)), _) => buffers.push(
                 vk::BufferMemoryBarrier2::default()

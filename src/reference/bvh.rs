@@ -143,6 +143,7 @@ mod tests {
         }
         scene.objects.push(Object::new("ball", ball, material));
         let bvh = Bvh::new(&scene);
+        let triangles = world_triangles(&scene);
         let origin = scene.camera.position.as_dvec3();
         let mut hits = vec![0; scene.objects.len()];
         let targets = [DVec3::new(0.2, 0.36, 0.25) - origin, DVec3::new(0.4, 0.1, 0.15) - origin];
@@ -156,7 +157,7 @@ mod tests {
                 targets[k / 2 % 2] + jitter * 0.1
             };
             let dir = dir.normalize();
-            let brute = trace(&scene, origin, dir, &|_| true);
+            let brute = trace(&triangles, origin, dir, &|_| true);
             let fast = bvh.trace(origin, dir, &|_| true);
             match (brute, fast) {
                 (None, None) => {}

@@ -142,10 +142,10 @@ pub fn shading_normal(normals: [DVec3; 3], u: f64, v: f64) -> DVec3 {
     (normals[0] * (1.0 - u - v) + normals[1] * u + normals[2] * v).normalize()
 }
 
-/// The nearest hit that `accept` takes, over every triangle (the BVH's
-/// oracle).
-pub fn trace(scene: &Scene, origin: DVec3, dir: DVec3, accept: &dyn Fn(&Hit) -> bool) -> Option<Hit> {
-    world_triangles(scene)
+/// The nearest hit that `accept` takes, over every one of `triangles`
+/// (from [`world_triangles`]; the BVH's oracle).
+pub fn trace(triangles: &[WorldTriangle], origin: DVec3, dir: DVec3, accept: &dyn Fn(&Hit) -> bool) -> Option<Hit> {
+    triangles
         .iter()
         .filter_map(|t| hit_triangle(origin, dir, t))
         .filter(|h| accept(h))
@@ -263,14 +263,18 @@ impl ReferenceImage {
 
 /// Radiance along one ray: the nearest kept opaque or masked surface,
 /// with the blended surfaces in front of it composited over it back to
-/// front (`src·α + dst·(1 − α)`, as the blend pass).
-fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, far: f64) -> (DVec3, Option<usize>) {
+/// front (`src·α + dst·(1 − α)`, as the blend pass); `any_blended` says
+/// whether the scene has blended surfaces to look for at all.
+fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, any_blended: bool) -> (DVec3, Option<usize>) {
     let blended = |h: &Hit| scene.objects[h.object].material.alpha_mode == AlphaMode::Blend;
     let forward = scene.camera.direction.as_dvec3().normalize();
-    let within = |h: &Hit| h.t * d.dot(forward) < far;
+    let within = |h: &Hit| h.t * d.dot(forward) < scene.camera.far;
     let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h)).filter(within);
     let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h).0);
     let mut seen = opaque.map(|h| h.object);
+    if !any_blended {
+        return (l, seen);
+    }
     let t_max = opaque.map_or(f64::INFINITY, |h| h.t);
     let mut layers: Vec<Hit> =
         bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h)).collect();
@@ -286,12 +290,13 @@ fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, far: f64) 
 /// Render through the BVH (`trace` is its brute-force oracle).
 pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     let bvh = super::bvh::Bvh::new(scene);
+    let any_blended = scene.objects.iter().any(|o| o.material.alpha_mode == AlphaMode::Blend);
     let mut radiance_out = Vec::with_capacity((width * height) as usize);
     let mut object = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let (l, seen) = radiance(scene, &bvh, o, d, scene.camera.far);
+            let (l, seen) = radiance(scene, &bvh, o, d, any_blended);
             radiance_out.push(l);
             object.push(seen);
         }
@@ -335,7 +340,7 @@ mod tests {
             intensity: glam::Vec3::ONE,
             kind: LightKind::Point { lobe_axis: None },
         }];
-        let hit = trace(&scene, DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
+        let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
         assert!((shade(&scene, &hit).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
     }

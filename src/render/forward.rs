@@ -14,7 +14,7 @@
 //! `instances.rs`; materials and textures: `materials.rs`.
 
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
-use super::materials::{intern, Materials};
+use super::materials::{Interned, Materials};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{Aabb, Frustum};
@@ -24,6 +24,7 @@ use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 /// `MAX_LIGHTS` in shaders/common/lights.glsl.
@@ -77,7 +78,6 @@ pub struct Forward {
     blocks: Vec<(Buffer, DescriptorSet)>,
     meshes: Vec<MeshRange>,
     batches: Vec<Batch>,
-    variants: Vec<Variant>,
     /// World bounds per instance slot.
     bounds: Vec<Aabb>,
     materials: Materials,
@@ -155,7 +155,7 @@ fn variant_of(m: &crate::scene::Material) -> Variant {
     Variant { alpha, double_sided: m.double_sided, textured: m.textures().next().is_some() }
 }
 
-fn pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeline), Error> {
+fn variant_pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeline), Error> {
     let cull = if v.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
     let sided = if v.double_sided { "double-sided" } else { "single-sided" };
     let (fragment, textured) = if v.textured {
@@ -205,18 +205,17 @@ impl Forward {
     pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Forward, Error> {
         // Each distinct mesh (by identity) once; batches of (mesh, material).
         let mut unique: Vec<&Arc<Mesh>> = Vec::new();
-        let mut material_list = Vec::new();
+        let mut mesh_index: HashMap<*const Mesh, usize> = HashMap::new();
+        let mut interned = Interned::default();
         let mut keyed: Vec<((usize, usize), usize)> = Vec::new(); // ((mesh, material), object)
         for (i, o) in scene.objects.iter().enumerate() {
-            let mesh = match unique.iter().position(|m| Arc::ptr_eq(m, &o.mesh)) {
-                Some(m) => m,
-                None => {
-                    unique.push(&o.mesh);
-                    unique.len() - 1
-                }
-            };
-            keyed.push(((mesh, intern(&mut material_list, &o.material)), i));
+            let mesh = *mesh_index.entry(Arc::as_ptr(&o.mesh)).or_insert_with(|| {
+                unique.push(&o.mesh);
+                unique.len() - 1
+            });
+            keyed.push(((mesh, interned.index(&o.material)), i));
         }
+        let material_list = interned.list;
         keyed.sort_by_key(|(k, _)| *k);
         let mut batches: Vec<Batch> = Vec::new();
         let mut transforms = Vec::new();
@@ -251,16 +250,16 @@ impl Forward {
             .collect::<Result<Vec<_>, _>>()?;
 
         let mut variants: Vec<Variant> = batches.iter().map(|b| variant_of(&material_list[b.material])).collect();
-        let mut distinct = variants.clone();
-        distinct.dedup();
-        distinct.sort_by_key(|v| (v.alpha as u8, v.double_sided, v.textured));
-        distinct.dedup();
-        if distinct.is_empty() {
-            distinct.push(Variant { alpha: AlphaClass::Opaque, double_sided: false, textured: false });
-            variants.clear();
+        variants.sort_by_key(|v| (v.alpha as u8, v.double_sided, v.textured));
+        variants.dedup();
+        if variants.is_empty() {
+            // An empty scene still needs a layout for its sets.
+            variants.push(Variant { alpha: AlphaClass::Opaque, double_sided: false, textured: false });
         }
-        let pipelines =
-            distinct.into_iter().map(|v| pipelines(ctx, v).map(|(d, s)| (v, d, s))).collect::<Result<Vec<_>, _>>()?;
+        let pipelines = variants
+            .into_iter()
+            .map(|v| variant_pipelines(ctx, v).map(|(d, s)| (v, d, s)))
+            .collect::<Result<Vec<_>, _>>()?;
         let layout = &pipelines[0].2.layout;
 
         let block = lights_block(scene)?;
@@ -286,14 +285,19 @@ impl Forward {
             blocks.push((buffer, set));
         }
         let materials = Materials::new(ctx, scene, material_list, layout)?;
-        Ok(Forward { streams, lights, lights_set, blocks, meshes, batches, variants, bounds, materials, pipelines })
+        Ok(Forward { streams, lights, lights_set, blocks, meshes, batches, bounds, materials, pipelines })
     }
 
     /// How many distinct meshes were uploaded (objects sharing a mesh share
     /// its vertices), the bytes of their positions, and the textures
     /// uploaded (with the white default).
     pub fn uploaded(&self) -> (usize, u64, usize) {
-        (self.meshes.len(), self.streams[0].size, self.materials.image_count())
+        (self.meshes.len(), self.streams[0].size, self.materials.images.len())
+    }
+
+    /// The pipelines a batch draws with.
+    fn variant(&self, batch: &Batch) -> Variant {
+        variant_of(&self.materials.list[batch.material])
     }
 
     fn pipeline(&self, v: Variant) -> &(Variant, Option<Pipeline>, Pipeline) {
@@ -307,7 +311,7 @@ impl Forward {
         let (mut bound_pipeline, mut bound_block, mut bound_material) = (None, None, None);
         for r in runs {
             let batch = &self.batches[r.batch];
-            let variant = self.variants[r.batch];
+            let variant = self.variant(batch);
             let (_, depth_pipeline, shade) = self.pipeline(variant);
             let pipeline =
                 if depth { depth_pipeline.as_ref().expect("blended runs have no depth pass") } else { shade };
@@ -346,7 +350,7 @@ impl Forward {
         let frustum = Frustum::from_clip(clip);
         let visible: Vec<bool> = self.bounds.iter().map(|b| frustum.intersects(b)).collect();
         let all = runs(&self.batches, &visible);
-        let blended = |r: &Run| self.variants[r.batch].alpha == AlphaClass::Blend;
+        let blended = |r: &Run| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Blend;
         let depth_runs: Vec<Run> = all.iter().copied().filter(|r| !blended(r)).collect();
         // Blended instances one by one, farthest first.
         let eye = scene.camera.position;
@@ -369,8 +373,24 @@ impl Forward {
         let blocks: Vec<BufferHandle> =
             self.blocks.iter().map(|(b, _)| graph.import_buffer(b, Some(Access::TransferDst), None)).collect();
         let lights = graph.import_buffer(&self.lights, Some(Access::HostWrite), None);
+        // Material blocks and textures: uploaded once, the textures left
+        // sampled-ready by their upload (vk/texture.rs).
+        let material_blocks: Vec<BufferHandle> =
+            (self.materials.blocks.iter()).map(|b| graph.import_buffer(b, Some(Access::TransferDst), None)).collect();
+        let textures: Vec<ImageHandle> = (self.materials.images.iter())
+            .map(|i| graph.import_image(i, Some(Access::SampledFragment), None))
+            .collect();
+        let masked = depth_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let (depth_streams, shade_streams) = (streams.clone(), streams.clone());
         let shade_blocks = blocks.clone();
+        let material_reads = |p: &mut crate::graph::PassBuilder<'_, 'a>| {
+            for &b in &material_blocks {
+                p.read(b, Access::UniformRead);
+            }
+            for &t in &textures {
+                p.read(t, Access::SampledFragment);
+            }
+        };
 
         let depth = graph.add_pass("depth pre-pass", |p| {
             let depth = p.create_image("depth", ImageDesc::new(w, h, DEPTH_FORMAT));
@@ -380,6 +400,9 @@ impl Forward {
             }
             for &b in &blocks {
                 p.read(b, Access::UniformRead);
+            }
+            if masked {
+                material_reads(p);
             }
             p.raster(move |cmd, res| {
                 self.bind_streams(cmd, res, &depth_streams);
@@ -399,6 +422,7 @@ impl Forward {
                 p.read(b, Access::UniformRead);
             }
             p.read(lights, Access::UniformRead);
+            material_reads(p);
             p.raster(move |cmd, res| {
                 self.bind_streams(cmd, res, &shade_streams);
                 self.draw_runs(cmd, res, &view_proj, &shading_runs, false);

@@ -28,9 +28,11 @@ pub struct Materials {
     /// The distinct materials, in first-use order; draws refer to them by index.
     pub list: Vec<Material>,
     pub sets: Vec<DescriptorSet>,
-    images: Vec<Image>,
+    /// The textures (sampled, in SHADER_READ_ONLY_OPTIMAL after upload)
+    /// and uniform blocks the sets refer to, for the passes to declare.
+    pub images: Vec<Image>,
+    pub blocks: Vec<Buffer>,
     /// Kept alive for the sets that refer to them.
-    _blocks: Vec<Buffer>,
     _samplers: Vec<Sampler>,
 }
 
@@ -98,14 +100,24 @@ fn linear_texels(texture: &Texture, srgb: bool) -> Vec<[f32; 4]> {
         .collect()
 }
 
-/// Index of `m` in `list`, appending it when new.
-pub fn intern(list: &mut Vec<Material>, m: &Material) -> usize {
-    match list.iter().position(|x| x == m) {
-        Some(i) => i,
-        None => {
-            list.push(*m);
-            list.len() - 1
+/// Distinct materials in first-use order, found by value in O(1): the key
+/// is the material's `Debug` text, which prints every float exactly
+/// (shortest round-trip form), so equal keys are equal materials.
+#[derive(Default)]
+pub struct Interned {
+    pub list: Vec<Material>,
+    index: HashMap<String, usize>,
+}
+
+impl Interned {
+    /// The index of `m`, appending it when new.
+    pub fn index(&mut self, m: &Material) -> usize {
+        let next = self.list.len();
+        let i = *self.index.entry(format!("{m:?}")).or_insert(next);
+        if i == next {
+            self.list.push(*m);
         }
+        i
     }
 }
 
@@ -169,11 +181,21 @@ impl Materials {
             sets.push(set);
             blocks.push(buffer);
         }
-        Ok(Materials { list, sets, images, _blocks: blocks, _samplers: samplers })
+        Ok(Materials { list, sets, images, blocks, _samplers: samplers })
     }
+}
 
-    /// How many textures were uploaded (the two defaults included).
-    pub fn image_count(&self) -> usize {
-        self.images.len()
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn equal_materials_intern_to_one_index_and_different_ones_do_not() {
+        let mut interned = Interned::default();
+        let red = Material::lambert(Vec3::new(0.8, 0.1, 0.1), Vec3::ZERO);
+        let redder = Material::lambert(Vec3::new(0.8 + 1e-7, 0.1, 0.1), Vec3::ZERO);
+        assert_eq!([interned.index(&red), interned.index(&redder), interned.index(&red)], [0, 1, 0]);
+        assert_eq!(interned.list, [red, redder]);
     }
 }

@@ -19,11 +19,14 @@ use std::collections::HashMap;
 pub fn crease_normals(positions: &[Vec3], crease_deg: f32) -> Vec<Vec3> {
     let faces: Vec<Vec3> =
         positions.chunks_exact(3).map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero()).collect();
-    let angle_at = |c: usize| {
-        let t = c / 3 * 3;
-        let (p, a, b) = (positions[c], positions[t + (c + 1) % 3], positions[t + (c + 2) % 3]);
-        (a - p).angle_between(b - p)
-    };
+    // Each corner's angle, once (degenerate corners weigh nothing).
+    let angles: Vec<f32> = (0..positions.len())
+        .map(|c| {
+            let t = c / 3 * 3;
+            let (p, a, b) = (positions[c], positions[t + (c + 1) % 3], positions[t + (c + 2) % 3]);
+            nan_to_zero((a - p).angle_between(b - p))
+        })
+        .collect();
     let mut corners_at: HashMap<[u32; 3], Vec<usize>> = HashMap::new();
     for (c, p) in positions.iter().enumerate() {
         corners_at.entry(p.to_array().map(f32::to_bits)).or_default().push(c);
@@ -36,7 +39,7 @@ pub fn crease_normals(positions: &[Vec3], crease_deg: f32) -> Vec<Vec3> {
             let sum: Vec3 = shared
                 .iter()
                 .filter(|&&o| o / 3 == c / 3 || (own != Vec3::ZERO && faces[o / 3].dot(own) >= cos_crease - 1e-6))
-                .map(|&o| faces[o / 3] * nan_to_zero(angle_at(o)))
+                .map(|&o| faces[o / 3] * angles[o])
                 .sum();
             let n = sum.normalize_or_zero();
             if n != Vec3::ZERO {

@@ -31,7 +31,7 @@ use super::{Camera, Light, LightKind, Mesh, Object};
 use base64::Engine;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
-use std::collections::HashMap;
+use std::collections::hash_map::{Entry, HashMap};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -235,43 +235,51 @@ impl Loader<'_> {
         buffers: &[Vec<u8>],
         read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
     ) -> Result<Vec<Texture>, GltfError> {
-        let mut decoded: HashMap<usize, (u32, u32, Arc<Vec<u8>>)> = HashMap::new();
+        let mut decoded: HashMap<usize, image::RgbaImage> = HashMap::new();
         let mut out = Vec::new();
         for t in self.doc.textures() {
             let image = t.source();
-            let what = label("image", image.index(), image.name());
-            #[allow(clippy::map_entry)] // the insertion is fallible (`?` inside)
-            if !decoded.contains_key(&image.index()) {
-                let bytes = match image.source() {
-                    gltf::image::Source::View { view, .. } => {
-                        let data = &buffers[view.buffer().index()];
-                        data.get(view.offset()..view.offset() + view.length())
-                            .ok_or_else(|| (self.err)(&what, "its buffer view lies outside its buffer".into()))?
-                            .to_vec()
-                    }
-                    gltf::image::Source::Uri { uri, .. } => self.fetch(&what, uri, read)?,
-                };
-                let img = image::load_from_memory(&bytes)
-                    .map_err(|e| (self.err)(&what, format!("cannot decode it: {e} (PNG and JPEG are supported)")))?;
-                if img.width() > MAX_TEXTURE_SIDE || img.height() > MAX_TEXTURE_SIDE {
-                    return Err((self.err)(
-                        &what,
-                        format!("is {}×{}; at most {MAX_TEXTURE_SIDE} per side", img.width(), img.height()),
-                    ));
-                }
-                let rgba = img.to_rgba8();
-                decoded.insert(image.index(), (rgba.width(), rgba.height(), Arc::new(rgba.into_raw())));
-            }
-            let (width, height, rgba) = &decoded[&image.index()];
+            let img = match decoded.entry(image.index()) {
+                Entry::Occupied(e) => e.into_mut(),
+                Entry::Vacant(e) => e.insert(self.decode(&image, buffers, read)?),
+            };
             out.push(Texture {
                 name: t.name().or(image.name()).map_or_else(|| format!("texture {}", t.index()), String::from),
-                width: *width,
-                height: *height,
-                rgba: rgba.to_vec(),
+                width: img.width(),
+                height: img.height(),
+                rgba: img.as_raw().clone(),
                 sampler: sampler(&t.sampler()),
             });
         }
         Ok(out)
+    }
+
+    /// An image's pixels, from its buffer view or URI.
+    fn decode(
+        &self,
+        image: &gltf::Image,
+        buffers: &[Vec<u8>],
+        read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+    ) -> Result<image::RgbaImage, GltfError> {
+        let what = label("image", image.index(), image.name());
+        let bytes = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let data = &buffers[view.buffer().index()];
+                data.get(view.offset()..view.offset() + view.length())
+                    .ok_or_else(|| (self.err)(&what, "its buffer view lies outside its buffer".into()))?
+                    .to_vec()
+            }
+            gltf::image::Source::Uri { uri, .. } => self.fetch(&what, uri, read)?,
+        };
+        let img = image::load_from_memory(&bytes)
+            .map_err(|e| (self.err)(&what, format!("cannot decode it: {e} (PNG and JPEG are supported)")))?;
+        if img.width() > MAX_TEXTURE_SIDE || img.height() > MAX_TEXTURE_SIDE {
+            return Err((self.err)(
+                &what,
+                format!("is {}×{}; at most {MAX_TEXTURE_SIDE} per side", img.width(), img.height()),
+            ));
+        }
+        Ok(img.to_rgba8())
     }
 
     fn material(&self, m: &gltf::Material) -> Result<Material, GltfError> {

@@ -158,3 +158,23 @@ pub fn hdr_error(scene: &umbra::scene::Scene, options: &umbra::render::RenderOpt
     }
     (worst, compared)
 }
+
+/// Replay a corpus of malformed inputs (path, a substring its error must
+/// contain): each must be refused, without a panic, by an error that
+/// starts with its path.
+pub fn assert_refused_by_name<T, E: std::fmt::Display>(
+    cases: &[(PathBuf, String)],
+    load: impl Fn(&std::path::Path) -> Result<T, E> + std::panic::RefUnwindSafe,
+) {
+    assert!(cases.len() >= 20, "the corpus has {} files", cases.len());
+    for (path, expect) in cases {
+        let shown = path.display().to_string();
+        let err = match std::panic::catch_unwind(|| load(path).map(|_| ())) {
+            Ok(Err(e)) => e.to_string(),
+            Ok(Ok(())) => panic!("{shown} loaded"),
+            Err(_) => panic!("{shown} panicked"),
+        };
+        assert!(err.starts_with(&shown), "the error does not name the file: {err}");
+        assert!(err.contains(expect.as_str()), "{shown}: expected `{expect}` in:\n{err}");
+    }
+}
