@@ -3,7 +3,8 @@
 //! instances of one crate mesh under a rotated parent), textures with two
 //! samplers (bilinear with repeat and mirrored repeat on the ground, trilinear + clamp on the
 //! crates), a normal map without tangents (MikkTSpace fills them in), a
-//! blended pane, a camera and a KHR_lights_punctual point light.
+//! blended pane, a double-sided alpha-masked fence (sharing the pane's
+//! accessors), a camera and a KHR_lights_punctual point light.
 //!
 //! `cargo run --example make_textured_scene [OUT_DIR]` (default
 //! assets/textured). tests/gltf.rs regenerates it and checks the committed
@@ -138,7 +139,7 @@ fn main() {
   "extensionsUsed": ["KHR_lights_punctual"],
   "extensions": {{"KHR_lights_punctual": {{"lights": [{{"name": "lamp", "type": "point", "color": [1.0, 0.95, 0.85], "intensity": 6.0}}]}}}},
   "scene": 0,
-  "scenes": [{{"name": "textured", "nodes": [0, 1, 5, 6, 7]}}],
+  "scenes": [{{"name": "textured", "nodes": [0, 1, 5, 6, 7, 8]}}],
   "nodes": [
     {{"name": "ground", "mesh": 0}},
     {{"name": "crates", "rotation": [0.0, 0.17364818, 0.0, 0.98480775], "children": [2, 3, 4]}},
@@ -147,25 +148,28 @@ fn main() {
     {{"name": "crate c", "mesh": 1, "translation": [-0.7, 0.7, 0.0], "rotation": [0.0, 0.38268343, 0.0, 0.9238795], "scale": [0.8, 0.8, 0.8]}},
     {{"name": "glass", "mesh": 2, "translation": [0.2, 0.0, 1.0]}},
     {{"name": "camera", "camera": 0, "translation": [0.0, 1.6, 4.0], "rotation": [-0.17364818, 0.0, 0.0, 0.98480775]}},
-    {{"name": "lamp", "translation": [1.5, 3.0, 2.0], "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}}
+    {{"name": "lamp", "translation": [1.5, 3.0, 2.0], "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+    {{"name": "fence", "mesh": 3, "translation": [1.4, 0.0, -0.4], "rotation": [0.0, -0.25881905, 0.0, 0.9659258]}}
   ],
   "cameras": [{{"type": "perspective", "perspective": {{"yfov": 0.7, "znear": 0.05, "zfar": 50.0}}}}],
   "meshes": [
     {{"name": "ground", "primitives": [{}]}},
     {{"name": "crate", "primitives": [{}]}},
-    {{"name": "pane", "primitives": [{}]}}
+    {{"name": "pane", "primitives": [{}]}},
+    {{"name": "fence", "primitives": [{}]}}
   ],
   "materials": [
     {{"name": "checker", "pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}, "metallicFactor": 0.0}}}},
     {{"name": "crate", "pbrMetallicRoughness": {{"baseColorTexture": {{"index": 1}}, "metallicFactor": 0.0, "roughnessFactor": 0.8}}, "normalTexture": {{"index": 2, "scale": 1.0}}}},
-    {{"name": "glass", "pbrMetallicRoughness": {{"baseColorFactor": [0.3, 0.6, 1.0, 0.4], "metallicFactor": 0.0}}, "alphaMode": "BLEND"}}
+    {{"name": "glass", "pbrMetallicRoughness": {{"baseColorFactor": [0.3, 0.6, 1.0, 0.4], "metallicFactor": 0.0}}, "alphaMode": "BLEND"}},
+    {{"name": "fence", "pbrMetallicRoughness": {{"baseColorTexture": {{"index": 3}}, "metallicFactor": 0.0}}, "alphaMode": "MASK", "alphaCutoff": 0.5, "doubleSided": true}}
   ],
-  "textures": [{{"sampler": 0, "source": 0}}, {{"sampler": 1, "source": 1}}, {{"sampler": 1, "source": 2}}],
+  "textures": [{{"sampler": 0, "source": 0}}, {{"sampler": 1, "source": 1}}, {{"sampler": 1, "source": 2}}, {{"sampler": 1, "source": 3}}],
   "samplers": [
     {{"magFilter": 9729, "minFilter": 9729, "wrapS": 10497, "wrapT": 33648}},
     {{"magFilter": 9729, "minFilter": 9987, "wrapS": 33071, "wrapT": 33071}}
   ],
-  "images": [{{"uri": "checker.png"}}, {{"uri": "planks.png"}}, {{"uri": "bumps.png"}}],
+  "images": [{{"uri": "checker.png"}}, {{"uri": "planks.png"}}, {{"uri": "bumps.png"}}, {{"uri": "fence.png"}}],
   "buffers": [{{"uri": "scene.bin", "byteLength": {}}}],
   "bufferViews": [{views}],
   "accessors": [{accessors}]
@@ -174,6 +178,7 @@ fn main() {
         prim(meshes_attrs[0], 0),
         prim(meshes_attrs[1], 1),
         prim(meshes_attrs[2], 2),
+        prim(meshes_attrs[2], 3),
         bin.len()
     );
     let write = |name: &str, bytes: &[u8]| std::fs::write(out.join(name), bytes).expect("write");
@@ -194,5 +199,7 @@ fn main() {
             _ => [60, 128, 230, 255],
         }),
     );
+    // Fence: opaque slats and transparent gaps, for the alpha mask.
+    write("fence.png", &png(4, 4, |x, _| if x % 2 == 0 { [170, 190, 150, 255] } else { [170, 190, 150, 0] }));
     println!("wrote {}", out.display());
 }

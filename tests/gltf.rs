@@ -29,7 +29,7 @@ fn the_committed_textured_scene_is_what_its_generator_writes() {
     let dir = common::fresh_dir("textured-scene");
     let status = std::process::Command::new(&generator).arg(&dir).status().expect("run the generator");
     assert!(status.success());
-    for name in ["scene.gltf", "scene.bin", "checker.png", "planks.png", "bumps.png"] {
+    for name in ["scene.gltf", "scene.bin", "checker.png", "planks.png", "bumps.png", "fence.png"] {
         let made = std::fs::read(dir.join(name)).unwrap();
         let committed = std::fs::read(assets().join("textured").join(name)).unwrap();
         assert!(made == committed, "assets/textured/{name} differs: run `cargo run --example make_textured_scene`");
@@ -40,7 +40,7 @@ fn the_committed_textured_scene_is_what_its_generator_writes() {
 fn the_loader_builds_the_hierarchy_materials_samplers_camera_and_light() {
     let loaded = gltf::load(&assets().join("textured/scene.gltf"), &gltf::LoadOptions::default()).unwrap();
     let names: Vec<&str> = loaded.objects.iter().map(|o| o.name.split(" / ").next().unwrap()).collect();
-    assert_eq!(names, ["ground", "crate a", "crate b", "crate c", "glass"]);
+    assert_eq!(names, ["ground", "crate a", "crate b", "crate c", "glass", "fence"]);
     let crates = &loaded.objects[1..4];
     assert!(crates.iter().all(|o| Arc::ptr_eq(&o.mesh, &crates[0].mesh)), "one mesh, three nodes");
     // crate a: the parent's 20° turn about y, then its own translation.
@@ -54,12 +54,14 @@ fn the_loader_builds_the_hierarchy_materials_samplers_camera_and_light() {
         assert!((t.truncate().length() - 1.0).abs() < 1e-4 && t.truncate().dot(*n).abs() < 1e-4);
     }
     use umbra::scene::material::{Filter, Wrap};
-    assert_eq!(loaded.textures.len(), 3);
+    assert_eq!(loaded.textures.len(), 4);
     let g = loaded.textures[0].sampler;
     assert_eq!((g.mag, g.mipmap, g.wrap_u, g.wrap_v), (Filter::Linear, None, Wrap::Repeat, Wrap::MirroredRepeat));
     let s = loaded.textures[1].sampler;
     assert_eq!((s.mag, s.mipmap, s.wrap_v), (Filter::Linear, Some(Filter::Linear), Wrap::ClampToEdge));
     assert_eq!(loaded.objects[4].material.alpha_mode, umbra::scene::AlphaMode::Blend);
+    let fence = &loaded.objects[5].material;
+    assert_eq!((fence.alpha_mode, fence.double_sided), (umbra::scene::AlphaMode::Mask { cutoff: 0.5 }, true));
     assert_eq!(loaded.lights.len(), 1);
     let camera = loaded.camera.unwrap();
     assert!(camera.position.distance(glam::Vec3::new(0.0, 1.6, 4.0)) < 1e-6);
@@ -73,10 +75,10 @@ fn a_mesh_used_by_three_nodes_is_uploaded_once_and_drawn_in_one_instanced_call()
         let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
         (renderer.uploaded(), renderer.render(&options).unwrap())
     });
-    let vertices: u64 = [0, 1, 4].iter().map(|&i| scene.objects[i].mesh.positions.len() as u64).sum();
-    assert_eq!((uploaded.0, uploaded.1), (3, 12 * vertices), "ground, crate and pane, each once");
-    assert_eq!(uploaded.2, 2 + 3, "the two defaults and the file's three textures");
-    assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (5, 3), "the crates are one draw");
+    let vertices: u64 = [0, 1, 4, 5].iter().map(|&i| scene.objects[i].mesh.positions.len() as u64).sum();
+    assert_eq!((uploaded.0, uploaded.1), (4, 12 * vertices), "ground, crate, pane and fence, each once");
+    assert_eq!(uploaded.2, 2 + 4, "the two defaults and the file's four textures");
+    assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (6, 4), "the crates are one draw");
 }
 
 #[test]
