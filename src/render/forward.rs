@@ -290,7 +290,7 @@ impl Forward {
 
     /// How many distinct meshes were uploaded (objects sharing a mesh share
     /// its vertices), the bytes of their positions, and the textures
-    /// uploaded (with the white default).
+    /// uploaded (with the two 1×1 defaults).
     pub fn uploaded(&self) -> (usize, u64, usize) {
         (self.meshes.len(), self.streams[0].size, self.materials.images.len())
     }

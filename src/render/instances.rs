@@ -6,9 +6,11 @@
 //! once. A frame draws runs: the consecutive visible instances of a batch
 //! within one block, one instanced draw each.
 //!
-//! A uniform block rather than a storage buffer: on lavapipe (Mesa 22.3)
-//! reading a storage buffer in the shading pass's vertex shader grew the
-//! process by about 390 KB a frame. Oracle: the tests below, and
+//! Uniform blocks of 16 KiB, the range every Vulkan device allows. (The
+//! storage buffer an earlier version used was blamed for a leak on
+//! lavapipe 22.3; the leak was the driver re-inlining uniform-only branches
+//! of the fragment shader at every bind: shaders/common/material.glsl.)
+//! Oracle: the tests below, and
 //! tests/gltf.rs (a mesh used by N nodes is uploaded once and drawn in one
 //! call).
 

@@ -139,7 +139,7 @@ impl Renderer {
 
     /// Distinct meshes uploaded, the bytes of their positions (objects
     /// that share a mesh share its vertices), and the textures uploaded
-    /// (the 1×1 white default included).
+    /// (the two 1×1 defaults included).
     pub fn uploaded(&self) -> (usize, u64, usize) {
         self.forward.uploaded()
     }
