@@ -152,8 +152,8 @@ fn render(args: RenderArgs) -> Result<()> {
     println!("{}", frame.timings);
     let c = frame.counts;
     println!(
-        "objects: {} drawn in {} instanced draws per pass, {} culled (view frustum)",
-        c.drawn, c.draw_calls, c.culled
+        "objects: {} drawn in {} instanced draws per pass, {} culled (view frustum: {} subtrees culled whole, {} bounds tested)",
+        c.drawn, c.draw_calls, c.culled, c.culled_subtrees, c.bound_tests
     );
     println!(
         "transient memory: {} blocks for {} transients (aliased where lifetimes do not overlap)",

@@ -62,6 +62,14 @@ fn the_loader_builds_the_hierarchy_materials_samplers_camera_and_light() {
     assert_eq!(loaded.objects[4].material.alpha_mode, umbra::scene::AlphaMode::Blend);
     let fence = &loaded.objects[5].material;
     assert_eq!((fence.alpha_mode, fence.double_sided), (umbra::scene::AlphaMode::Mask { cutoff: 0.5 }, true));
+    let tree: Vec<(&str, usize, std::ops::Range<usize>)> =
+        loaded.nodes.iter().map(|n| (n.name.as_str(), n.subtree_end, n.objects.clone())).collect();
+    #[rustfmt::skip]
+    assert_eq!(tree, [
+        ("ground", 1, 0..1),
+        ("crates", 5, 1..4), ("crate a", 3, 1..2), ("crate b", 4, 2..3), ("crate c", 5, 3..4),
+        ("glass", 6, 4..5), ("camera", 7, 5..5), ("lamp", 8, 5..5), ("fence", 9, 5..6),
+    ], "the node tree, depth first, with each subtree's objects");
     assert_eq!(loaded.lights.len(), 1);
     let camera = loaded.camera.unwrap();
     assert!(camera.position.distance(glam::Vec3::new(0.0, 1.6, 4.0)) < 1e-6);
@@ -79,6 +87,25 @@ fn a_mesh_used_by_three_nodes_is_uploaded_once_and_drawn_in_one_instanced_call()
     assert_eq!((uploaded.0, uploaded.1), (4, 12 * vertices), "ground, crate, pane and fence, each once");
     assert_eq!(uploaded.2, 2 + 4, "the two defaults and the file's four textures");
     assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (6, 4), "the crates are one draw");
+}
+
+#[test]
+fn a_subtree_behind_the_camera_is_culled_by_one_test_of_its_root() {
+    let (mut scene, options) = textured();
+    // The placed file is node 0; its "crates" node is node 2.
+    assert_eq!((scene.nodes[0].name.as_str(), scene.nodes[2].name.as_str()), ("gltf `textured/scene.gltf`", "crates"));
+    // Stand between the crates and the glass, looking at the glass.
+    scene.camera.position = glam::Vec3::new(0.2, 0.4, 0.6);
+    scene.camera.direction = glam::Vec3::Z;
+    let frame = common::with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).unwrap().render(&options).unwrap());
+    let c = frame.counts;
+    assert_eq!((c.drawn, c.culled), (2, 4), "the glass and the ground in view; the crates and the fence not");
+    assert_eq!(c.culled_subtrees, 2, "the crates as one subtree, and the fence");
+    // The file's node, the ground and the glass straddle the view volume;
+    // the crates and the fence are each culled by one test; then the
+    // ground's and the glass's objects: 7 tests, where testing every node
+    // with objects and every object would be 7 + 6.
+    assert_eq!(c.bound_tests, 7);
 }
 
 #[test]

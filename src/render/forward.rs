@@ -1,6 +1,7 @@
-//! The forward path (lecture section 41, Lambert; section 62, bounding
-//! volumes): instances whose world AABBs lie outside the view frustum are
-//! culled (and counted); a depth pre-pass draws the opaque and alpha-masked
+//! The forward path (lecture section 41, Lambert; sections 35 and 62,
+//! bounding volumes over the scene hierarchy): instances outside the view
+//! frustum are culled, whole subtrees at a time (`scene::bounds::cull`),
+//! and counted; a depth pre-pass draws the opaque and alpha-masked
 //! objects (masked ones through the same alpha test as shading); the
 //! shading pass tests LESS_OR_EQUAL against it without writing, draws the
 //! opaque and masked objects, then the blended ones back to front by the
@@ -17,7 +18,7 @@ use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
 use super::materials::{Interned, Materials};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
-use crate::scene::bounds::{Aabb, Frustum};
+use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{AlphaMode, LightKind, Mesh, Scene};
 use crate::vk::pipeline::{DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
 use crate::vk::reflect::{shaders, Shader};
@@ -43,6 +44,10 @@ use super::materials::MATERIAL_SET;
 pub struct DrawCounts {
     pub drawn: usize,
     pub culled: usize,
+    /// Scene-tree nodes whose whole subtree one test culled.
+    pub culled_subtrees: usize,
+    /// Bounds tested (nodes and objects) to decide it.
+    pub bound_tests: usize,
     pub draw_calls: usize,
 }
 
@@ -78,8 +83,11 @@ pub struct Forward {
     blocks: Vec<(Buffer, DescriptorSet)>,
     meshes: Vec<MeshRange>,
     batches: Vec<Batch>,
-    /// World bounds per instance slot.
-    bounds: Vec<Aabb>,
+    /// World bounds per object and per node of the scene tree.
+    object_bounds: Vec<Bounds>,
+    node_bounds: Vec<Option<Bounds>>,
+    /// The object in each instance slot.
+    slot_objects: Vec<usize>,
     materials: Materials,
     /// (variant, depth pipeline or None for blended, shading pipeline).
     pipelines: Vec<(Variant, Option<Pipeline>, Pipeline)>,
@@ -219,7 +227,7 @@ impl Forward {
         keyed.sort_by_key(|(k, _)| *k);
         let mut batches: Vec<Batch> = Vec::new();
         let mut transforms = Vec::new();
-        let mut bounds = Vec::new();
+        let mut slot_objects = Vec::new();
         for ((mesh, material), object) in keyed {
             let o = &scene.objects[object];
             match batches.last_mut() {
@@ -227,7 +235,7 @@ impl Forward {
                 _ => batches.push(Batch { mesh, material, first: transforms.len(), count: 1 }),
             }
             transforms.push(o.transform);
-            bounds.push(Aabb::of(&o.world_positions().collect::<Vec<_>>()));
+            slot_objects.push(object);
         }
         let mut meshes = Vec::new();
         let mut first_vertex = 0;
@@ -285,7 +293,22 @@ impl Forward {
             blocks.push((buffer, set));
         }
         let materials = Materials::new(ctx, scene, material_list, layout)?;
-        Ok(Forward { streams, lights, lights_set, blocks, meshes, batches, bounds, materials, pipelines })
+        let object_bounds: Vec<Bounds> =
+            scene.objects.iter().map(|o| Bounds::of(&o.world_positions().collect::<Vec<_>>())).collect();
+        let node_bounds = node_bounds(&scene.nodes, &object_bounds);
+        Ok(Forward {
+            streams,
+            lights,
+            lights_set,
+            blocks,
+            meshes,
+            batches,
+            object_bounds,
+            node_bounds,
+            slot_objects,
+            materials,
+            pipelines,
+        })
     }
 
     /// How many distinct meshes were uploaded (objects sharing a mesh share
@@ -348,7 +371,8 @@ impl Forward {
         let clip = scene.camera.view_proj(w, h);
         let view_proj = clip.to_cols_array();
         let frustum = Frustum::from_clip(clip);
-        let visible: Vec<bool> = self.bounds.iter().map(|b| frustum.intersects(b)).collect();
+        let culling = cull(&frustum, &scene.nodes, &self.node_bounds, &self.object_bounds);
+        let visible: Vec<bool> = self.slot_objects.iter().map(|&o| culling.visible[o]).collect();
         let all = runs(&self.batches, &visible);
         let blended = |r: &Run| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Blend;
         let depth_runs: Vec<Run> = all.iter().copied().filter(|r| !blended(r)).collect();
@@ -359,14 +383,21 @@ impl Forward {
             for i in 0..r.count {
                 let slot = r.block * INSTANCES_PER_BLOCK + (r.first_in_block + i) as usize;
                 let one = Run { first_in_block: r.first_in_block + i, count: 1, ..*r };
-                back_to_front.push((self.bounds[slot].centre().distance_squared(eye), one));
+                let centre = self.object_bounds[self.slot_objects[slot]].centre;
+                back_to_front.push((centre.distance_squared(eye), one));
             }
         }
         back_to_front.sort_by(|a, b| b.0.total_cmp(&a.0));
         let mut shading_runs = depth_runs.clone();
         shading_runs.extend(back_to_front.into_iter().map(|(_, r)| r));
         let drawn = visible.iter().filter(|&&v| v).count();
-        let counts = DrawCounts { drawn, culled: visible.len() - drawn, draw_calls: shading_runs.len() };
+        let counts = DrawCounts {
+            drawn,
+            culled: visible.len() - drawn,
+            culled_subtrees: culling.culled_subtrees,
+            bound_tests: culling.tests,
+            draw_calls: shading_runs.len(),
+        };
 
         let streams: Vec<BufferHandle> =
             self.streams.iter().map(|s| graph.import_buffer(s, Some(Access::TransferDst), None)).collect();

@@ -122,6 +122,7 @@ pub fn cornell_box() -> Scene {
     Scene {
         name: "cornell".into(),
         objects,
+        nodes: Vec::new(),
         lights: light_samples(),
         textures: Vec::new(),
         ambient: AMBIENT,

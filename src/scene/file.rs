@@ -9,7 +9,7 @@
 //! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
 //! the built-in one; a corpus of malformed files, each refused by name).
 
-use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Object, Scene};
+use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, Scene};
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 use std::path::Path;
@@ -228,6 +228,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         None => Scene {
             name,
             objects: Vec::new(),
+            nodes: Vec::new(),
             lights: Vec::new(),
             textures: Vec::new(),
             ambient: Vec3::ZERO,
@@ -526,6 +527,19 @@ fn place_gltf(
         }
     }
     let transform = transform_of(s.translate, s.rotate_deg, s.scale);
+    // The placed file is one node over its own tree.
+    let (node_offset, object_offset) = (scene.nodes.len() + 1, scene.objects.len());
+    let end = object_offset + loaded.objects.len();
+    scene.nodes.push(Node {
+        name: label.clone(),
+        subtree_end: node_offset + loaded.nodes.len(),
+        objects: object_offset..end,
+    });
+    scene.nodes.extend(loaded.nodes.into_iter().map(|n| Node {
+        subtree_end: n.subtree_end + node_offset,
+        objects: n.objects.start + object_offset..n.objects.end + object_offset,
+        ..n
+    }));
     let offset = scene.textures.len();
     scene.textures.extend(loaded.textures);
     for (mut object, material) in loaded.objects.into_iter().zip(loaded.object_materials) {

@@ -27,9 +27,10 @@
 
 use super::attributes::{crease_normals, mikktspace_tangents};
 use super::material::{AlphaMode, Filter, Material, Sampler, Texture, Wrap};
-use super::{Camera, Light, LightKind, Mesh, Object};
+use super::{Camera, Light, LightKind, Mesh, Node, Object};
 use base64::Engine;
 use glam::{Mat4, Vec2, Vec3, Vec4};
+use gltf::accessor::{DataType as T, Dimensions as D};
 use gltf::mesh::Mode;
 use std::collections::hash_map::{Entry, HashMap};
 use std::path::Path;
@@ -69,6 +70,8 @@ impl Default for LoadOptions {
 #[derive(Debug, Clone, Default)]
 pub struct GltfScene {
     pub objects: Vec<Object>,
+    /// The node tree as walked (see [`Node`]), over `objects`.
+    pub nodes: Vec<Node>,
     pub textures: Vec<Texture>,
     pub lights: Vec<Light>,
     pub camera: Option<Camera>,
@@ -100,12 +103,9 @@ pub fn parse(
     read: &dyn Fn(&str) -> Result<Vec<u8>, String>,
 ) -> Result<GltfScene, GltfError> {
     let err = |what: &str, message: String| GltfError { path: path.into(), what: what.into(), message };
-    // gltf-json 1.4's validator indexes some arrays unchecked (an accessor
-    // index out of range in a mesh's attributes panics): caught, it is one
-    // more kind of invalid file.
-    let parsed = std::panic::catch_unwind(|| gltf::Gltf::from_slice(bytes))
-        .map_err(|_| err("the file", "invalid glTF: an index refers to an object that does not exist".into()))?;
-    let gltf = parsed.map_err(|e| err("the file", describe(&e)))?;
+    glb_header_length(bytes).map_err(|m| err("the GLB header", m))?;
+    let gltf = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| err("the file", describe(&e)))?;
+    validate(gltf.document.as_json()).map_err(|(what, message)| err(&what, message))?;
     let loader = Loader { doc: &gltf.document, options, err: &err };
     let buffers = loader.buffers(gltf.blob.as_deref(), read)?;
     let textures = loader.textures(&buffers, read)?;
@@ -118,6 +118,49 @@ pub fn parse(
     };
     loader.walk(&meshes, &materials, &mut out)?;
     Ok(out)
+}
+
+/// The one GLB header check gltf 1.4 does not make before using it: a
+/// declared total length below the 12-byte header itself (its subtraction
+/// overflows: a panic in debug builds).
+fn glb_header_length(bytes: &[u8]) -> Result<(), String> {
+    let Some(length) = bytes.strip_prefix(b"glTF").and_then(|b| b.get(4..8)) else { return Ok(()) };
+    let length = u32::from_le_bytes(length.try_into().expect("four bytes"));
+    if length < 12 {
+        return Err(format!("declares a total length of {length} bytes, less than the 12-byte header itself"));
+    }
+    Ok(())
+}
+
+/// The glTF validator, after the one check it assumes: gltf-json 1.4
+/// indexes the accessors by each primitive's POSITION unchecked (an index
+/// out of range would panic inside it, and under a fuzzer's abort-on-panic
+/// hook no `catch_unwind` helps).
+fn validate(root: &gltf::json::Root) -> Result<(), (String, String)> {
+    use gltf::json::mesh::Semantic;
+    use gltf::json::validation::{Checked, Validate};
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            if let Some(index) = prim.attributes.get(&Checked::Valid(Semantic::Positions)) {
+                if index.value() >= root.accessors.len() {
+                    let what = format!("{} primitive {p}", label("mesh", m, mesh.name.as_deref()));
+                    let message = format!(
+                        "invalid glTF: its POSITION is accessor {}, but the file has {} accessors",
+                        index.value(),
+                        root.accessors.len()
+                    );
+                    return Err((what, message));
+                }
+            }
+        }
+    }
+    let mut errors = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |path, error| errors.push((path(), error)));
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(("the file".into(), describe(&gltf::Error::Validation(errors))))
+    }
 }
 
 fn describe(e: &gltf::Error) -> String {
@@ -353,6 +396,22 @@ impl Loader<'_> {
         budget: &mut usize,
     ) -> Result<Mesh, GltfError> {
         let e = |m: String| (self.err)(what, m);
+        for (name, accessor, kinds) in [
+            ("POSITION", p.get(&gltf::Semantic::Positions), &[(D::Vec3, T::F32)][..]),
+            ("NORMAL", p.get(&gltf::Semantic::Normals), &[(D::Vec3, T::F32)]),
+            ("TANGENT", p.get(&gltf::Semantic::Tangents), &[(D::Vec4, T::F32)]),
+            (
+                "TEXCOORD_0",
+                p.get(&gltf::Semantic::TexCoords(0)),
+                &[(D::Vec2, T::F32), (D::Vec2, T::U8), (D::Vec2, T::U16)],
+            ),
+            ("COLOR_0", p.get(&gltf::Semantic::Colors(0)), &COLOR_KINDS),
+            ("its indices", p.indices(), &[(D::Scalar, T::U8), (D::Scalar, T::U16), (D::Scalar, T::U32)]),
+        ] {
+            if let Some(a) = accessor {
+                readable(&a, kinds).map_err(|m| e(format!("{name}: {m}")))?;
+            }
+        }
         let reader = p.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
         let count = p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count());
         let positions: Vec<Vec3> = reader
@@ -472,6 +531,9 @@ impl Loader<'_> {
         if path.len() >= MAX_NODE_DEPTH {
             return Err((self.err)(&what, format!("is nested deeper than {MAX_NODE_DEPTH} levels")));
         }
+        let me = out.nodes.len();
+        let first_object = out.objects.len();
+        out.nodes.push(Node { name: node.name().unwrap_or(&what).into(), subtree_end: 0, objects: 0..0 });
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
         let world = parent * local;
         if !world.is_finite() {
@@ -511,6 +573,8 @@ impl Loader<'_> {
             self.node(&child, world, path, meshes, materials, out)?;
         }
         path.pop();
+        out.nodes[me].subtree_end = out.nodes.len();
+        out.nodes[me].objects = first_object..out.objects.len();
         Ok(())
     }
 
@@ -551,6 +615,51 @@ impl Loader<'_> {
 }
 
 /// glTF's default material: white, rough, dielectric, opaque, one-sided.
+type AccessorKind = (gltf::accessor::Dimensions, gltf::accessor::DataType);
+
+const COLOR_KINDS: [AccessorKind; 6] =
+    [(D::Vec3, T::F32), (D::Vec3, T::U8), (D::Vec3, T::U16), (D::Vec4, T::F32), (D::Vec4, T::U8), (D::Vec4, T::U16)];
+
+/// What gltf 1.4's readers assume of an accessor and do not check (they
+/// assert, or compute its byte span unchecked, which overflows on hostile
+/// counts and offsets): a type they read, at least one element, a stride
+/// no smaller than an element, and a byte span that fits in `usize`; the
+/// same for a sparse accessor's indices and values. Whether the span lies
+/// inside its buffer the readers check themselves (and `primitive` reports).
+fn readable(a: &gltf::Accessor, kinds: &[AccessorKind]) -> Result<(), String> {
+    let what = label("accessor", a.index(), a.name());
+    if !kinds.contains(&(a.dimensions(), a.data_type())) {
+        let kind = |(d, t): &AccessorKind| format!("{d:?} of {t:?}");
+        let allowed: Vec<String> = kinds.iter().map(kind).collect();
+        return Err(format!(
+            "{what} holds {}; it must hold {}",
+            kind(&(a.dimensions(), a.data_type())),
+            allowed.join(" or ")
+        ));
+    }
+    let span = |view: Option<gltf::buffer::View>, offset: usize, count: usize, size: usize| -> Result<(), String> {
+        if count == 0 || count > 3 * MAX_TRIANGLES {
+            return Err(format!("{what} has count {count}; it must be 1..={}", 3 * MAX_TRIANGLES));
+        }
+        let Some(view) = view else { return Ok(()) };
+        let stride = view.stride().unwrap_or(size);
+        if stride < size {
+            return Err(format!("{what}: its buffer view's byteStride {stride} is less than its {size}-byte elements"));
+        }
+        let end = stride.checked_mul(count - 1).and_then(|b| b.checked_add(size)).and_then(|b| b.checked_add(offset));
+        match (end, view.offset().checked_add(view.length())) {
+            (Some(_), Some(_)) => Ok(()),
+            _ => Err(format!("{what}: its byte offsets and lengths overflow")),
+        }
+    };
+    span(a.view(), a.offset(), a.count(), a.size())?;
+    if let Some(s) = a.sparse() {
+        span(Some(s.indices().view()), s.indices().offset(), s.count(), s.indices().index_type().size())?;
+        span(Some(s.values().view()), s.values().offset(), s.count(), a.size())?;
+    }
+    Ok(())
+}
+
 fn default_material() -> Material {
     Material::lambert(Vec3::ONE, Vec3::ZERO)
 }

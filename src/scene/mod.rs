@@ -127,6 +127,21 @@ impl Object {
     }
 }
 
+/// A node of the scene tree (lecture section 34: scene trees and DAGs): a
+/// glTF node, or a glTF file placed by a scene file, as the walk met it (a
+/// node reached along two paths is two entries). Nodes are in depth-first
+/// order, so a node's descendants are the entries up to `subtree_end`, and
+/// the objects its subtree places are one contiguous range. Objects outside
+/// every node (built-in objects) are roots of their own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    pub name: String,
+    /// One past the last descendant's index in `Scene::nodes`.
+    pub subtree_end: usize,
+    /// The objects of the whole subtree, as indices into `Scene::objects`.
+    pub objects: std::ops::Range<usize>,
+}
+
 /// How a light emits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LightKind {
@@ -157,6 +172,8 @@ pub const MAX_LIGHTS: usize = 64;
 pub struct Scene {
     pub name: String,
     pub objects: Vec<Object>,
+    /// The scene tree over `objects`, for culling whole subtrees.
+    pub nodes: Vec<Node>,
     pub lights: Vec<Light>,
     /// The textures materials refer to by index.
     pub textures: Vec<Texture>,
