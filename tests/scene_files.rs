@@ -31,6 +31,26 @@ fn the_cornell_file_renders_exactly_as_the_built_in_scene() {
     assert!(from_file.ldr == builtin.ldr, "the file's Cornell box differs from the built-in one");
 }
 
+/// The lecture's view volumes given outright: an off-centre frustum whose
+/// window is wider than the image (non-square pixels, as OpenGL draws
+/// them) and an orthographic box, each against the CPU reference, whose
+/// rays come from the window's l, r, b, t, not from the matrices.
+#[test]
+fn explicit_view_volumes_match_the_cpu_reference() {
+    for (label, volume) in [
+        ("off-centre frustum", "frustum = [-0.002, 0.006, -0.0035, 0.0025, 0.01, 3.0]"),
+        ("orthographic box", "ortho_box = [-0.2, 0.35, -0.25, 0.2, 0.01, 3.0]"),
+    ] {
+        let text = format!(
+            "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\ndirection = [0, 0, 1]\n{volume}\n"
+        );
+        let (scene, _) = file::parse("volume.toml", &text).unwrap();
+        assert!(scene.camera.window.is_some());
+        let options = RenderOptions { width: 160, height: 96, ..RenderOptions::default() };
+        common::assert_matches_reference(&scene, &options, label);
+    }
+}
+
 #[test]
 fn the_teapot_golden_image_is_the_cpu_reference() {
     let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();

@@ -7,7 +7,7 @@
 //! projection matrices the GPU path uses. Back faces are hit only for
 //! double-sided materials, as the renderer culls them otherwise.
 
-use crate::scene::{AlphaMode, Camera, Light, LightKind, Scene};
+use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene};
 use glam::{DVec2, DVec3, DVec4};
 use std::f64::consts::PI;
 
@@ -92,23 +92,25 @@ pub fn hit_triangle(origin: DVec3, dir: DVec3, tri: &WorldTriangle) -> Option<Hi
 }
 
 /// The ray through the centre of pixel (x, y) (row 0 at the top): origin
-/// and unit direction (parallel rays for an orthographic camera).
+/// and unit direction. The pixel's centre is placed on the view volume's
+/// window [l, r] x [b, t] (on the near plane: the ray from the eye through
+/// it; for an orthographic camera, the parallel ray through it from the
+/// camera's plane), from the frustum's numbers, not from the matrices.
 pub fn pinhole_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> (DVec3, DVec3) {
     let forward = camera.direction.as_dvec3().normalize();
     let right = forward.cross(camera.up.as_dvec3()).normalize();
     let up = right.cross(forward);
-    // Film coordinates in [-1, 1] across the image.
-    let sx = (x as f64 + 0.5) / width as f64 * 2.0 - 1.0;
-    let sy = 1.0 - (y as f64 + 0.5) / height as f64 * 2.0;
-    let aspect = width as f64 / height as f64;
-    if let Some(half_h) = camera.orthographic {
-        // Parallel rays from the view box's face through the camera plane.
-        let origin = camera.position.as_dvec3() + right * sx * half_h * aspect + up * sy * half_h;
-        return (origin, forward);
+    let (f, parallel) = match camera.projection(width, height) {
+        Projection::Perspective(f) => (f, false),
+        Projection::Orthographic(f) => (f, true),
+    };
+    let across = f.l + (f.r - f.l) * (x as f64 + 0.5) / width as f64;
+    let down = f.t - (f.t - f.b) * (y as f64 + 0.5) / height as f64;
+    let on_window = right * across + up * down;
+    if parallel {
+        return (camera.position.as_dvec3() + on_window, forward);
     }
-    let half_h = camera.film_height / 2.0;
-    let dir = (forward * camera.focal_length + right * sx * half_h * aspect + up * sy * half_h).normalize();
-    (camera.position.as_dvec3(), dir)
+    (camera.position.as_dvec3(), (forward * f.n + on_window).normalize())
 }
 
 /// Möller–Trumbore: distance along the ray to triangle (a, b, c) and the

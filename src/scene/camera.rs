@@ -127,6 +127,13 @@ pub struct Camera {
     /// Orthographic instead, with this half-height of the view box (m);
     /// its width follows the image's aspect.
     pub orthographic: Option<f64>,
+    /// The lecture's l, r, b, t given outright, with n = `near` and
+    /// f = `far`: the window on the near plane (perspective) or the view
+    /// box's sides (orthographic). The view volume is then exactly this, as
+    /// in OpenGL, whatever the image's size: its pixels are square only
+    /// where (r - l) : (t - b) = w : h. None: from the lens and film (or
+    /// `orthographic`) and the image's aspect.
+    pub window: Option<[f64; 4]>,
 }
 
 impl Camera {
@@ -147,12 +154,18 @@ impl Camera {
     }
 
     pub fn projection(&self, width: u32, height: u32) -> Projection {
-        match self.orthographic {
-            None => Projection::Perspective(self.frustum(width, height)),
-            Some(t) => {
+        let (n, f) = (self.near, self.far);
+        let volume = match (self.window, self.orthographic) {
+            (Some([l, r, b, t]), _) => Frustum { l, r, b, t, n, f },
+            (None, None) => self.frustum(width, height),
+            (None, Some(t)) => {
                 let r = t * width as f64 / height as f64;
-                Projection::Orthographic(Frustum { l: -r, r, b: -t, t, n: self.near, f: self.far })
+                Frustum { l: -r, r, b: -t, t, n, f }
             }
+        };
+        match self.orthographic {
+            None => Projection::Perspective(volume),
+            Some(_) => Projection::Orthographic(volume),
         }
     }
 
@@ -220,6 +233,18 @@ mod tests {
                 (numeric - fr.perspective_gl_inverse()).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
             assert!(diff < 1e-9);
         }
+    }
+
+    #[test]
+    fn a_window_given_outright_is_the_view_volume_whatever_the_image() {
+        let lens = crate::scene::cornell::cornell_box().camera;
+        let Projection::Perspective(f) = lens.projection(300, 200) else { panic!("perspective") };
+        let given = Camera { window: Some([f.l, f.r, f.b, f.t]), ..lens };
+        assert_eq!(given.projection(300, 200), lens.projection(300, 200), "the lens's own window");
+        assert_eq!(given.projection(64, 640), lens.projection(300, 200), "not refitted to the image");
+        let boxed = Camera { orthographic: Some(0.5), window: Some([-1.0, 3.0, -0.5, 0.5]), ..lens };
+        let expected = Frustum { l: -1.0, r: 3.0, b: -0.5, t: 0.5, n: lens.near, f: lens.far };
+        assert_eq!(boxed.projection(10, 10), Projection::Orthographic(expected));
     }
 
     #[test]

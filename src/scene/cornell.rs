@@ -136,6 +136,7 @@ pub fn cornell_box() -> Scene {
             near: 0.01,
             far: 3.0,
             orthographic: None,
+            window: None,
         },
     }
 }

@@ -87,32 +87,20 @@ struct CameraSpec {
     direction: Option<[f32; 3]>,
     #[serde(default = "default_up")]
     up: [f32; 3],
-    #[serde(default = "default_focal")]
-    focal_length_mm: f64,
-    #[serde(default = "default_film")]
-    film_height_mm: f64,
-    #[serde(default = "default_near")]
-    near: f64,
-    #[serde(default = "default_far")]
-    far: f64,
+    focal_length_mm: Option<f64>,
+    film_height_mm: Option<f64>,
+    near: Option<f64>,
+    far: Option<f64>,
     /// Orthographic, with a view box this tall (m).
     ortho_height: Option<f64>,
+    /// The lecture's perspective view volume [l, r, b, t, n, f].
+    frustum: Option<[f64; 6]>,
+    /// The lecture's orthographic view box [l, r, b, t, n, f].
+    ortho_box: Option<[f64; 6]>,
 }
 
 fn default_up() -> [f32; 3] {
     [0.0, 1.0, 0.0]
-}
-fn default_focal() -> f64 {
-    35.0
-}
-fn default_film() -> f64 {
-    24.0
-}
-fn default_near() -> f64 {
-    0.01
-}
-fn default_far() -> f64 {
-    100.0
 }
 
 #[derive(Debug, Deserialize)]
@@ -327,27 +315,55 @@ fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileErro
         return Err(src.error(c, "camera.up", "must be finite, non-zero and not parallel to the viewing direction"));
     }
     let sane = |x: f64| x.is_finite() && x > 0.0 && x < 1e6;
+    let lens = [s.focal_length_mm, s.film_height_mm, s.near, s.far, s.ortho_height];
+    let given = [s.frustum, s.ortho_box];
+    let volume = match given {
+        [Some(v), None] | [None, Some(v)] if lens.iter().all(Option::is_none) => Some(v),
+        [None, None] => None,
+        _ => {
+            return Err(src.error(
+                c,
+                "camera",
+                "give the view volume one way: `frustum` or `ortho_box` (each [l, r, b, t, n, f]) alone, \
+                 or the lens keys (focal_length_mm, film_height_mm, near, far, ortho_height)",
+            ))
+        }
+    };
+    let mut camera = Camera {
+        position,
+        direction: direction.normalize(),
+        up: up.normalize(),
+        focal_length: s.focal_length_mm.unwrap_or(35.0) / 1000.0,
+        film_width: s.film_height_mm.unwrap_or(24.0) / 1000.0,
+        film_height: s.film_height_mm.unwrap_or(24.0) / 1000.0,
+        near: s.near.unwrap_or(0.01),
+        far: s.far.unwrap_or(100.0),
+        orthographic: s.ortho_height.map(|h| h / 2.0),
+        window: None,
+    };
+    if let Some([l, r, b, t, n, f]) = volume {
+        let key = if s.frustum.is_some() { "camera.frustum" } else { "camera.ortho_box" };
+        let finite = [l, r, b, t].iter().all(|x| x.is_finite() && x.abs() < 1e6);
+        if !(finite && l < r && b < t && sane(n) && sane(f) && n < f) {
+            return Err(src.error(c, key, "[l, r, b, t, n, f] needs l < r, b < t and 0 < n < f < 1e6, all finite"));
+        }
+        camera.window = Some([l, r, b, t]);
+        (camera.near, camera.far) = (n, f);
+        camera.orthographic = s.ortho_box.map(|_| (t - b) / 2.0);
+        return Ok(camera);
+    }
     if s.ortho_height.is_some_and(|h| !sane(h)) {
         return Err(src.error(c, "camera: ortho_height", "must lie in (0, 1e6) metres"));
     }
-    if !(sane(s.focal_length_mm) && sane(s.film_height_mm) && sane(s.near) && sane(s.far) && s.far > s.near) {
+    let millimetres = [s.focal_length_mm, s.film_height_mm].map(|x| x.unwrap_or(1.0));
+    if !(millimetres.into_iter().all(sane) && sane(camera.near) && sane(camera.far)) || camera.far <= camera.near {
         return Err(src.error(
             c,
             "camera",
             "needs focal_length_mm and film_height_mm in (0, 1e6) and 0 < near < far < 1e6",
         ));
     }
-    Ok(Camera {
-        position,
-        direction: direction.normalize(),
-        up: up.normalize(),
-        focal_length: s.focal_length_mm / 1000.0,
-        film_width: s.film_height_mm / 1000.0,
-        film_height: s.film_height_mm / 1000.0,
-        near: s.near,
-        far: s.far,
-        orthographic: s.ortho_height.map(|h| h / 2.0),
-    })
+    Ok(camera)
 }
 
 fn positive(

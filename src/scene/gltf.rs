@@ -132,10 +132,11 @@ fn glb_header_length(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
-/// The glTF validator, after the one check it assumes: gltf-json 1.4
-/// indexes the accessors by each primitive's POSITION unchecked (an index
-/// out of range would panic inside it, and under a fuzzer's abort-on-panic
-/// hook no `catch_unwind` helps).
+/// The glTF validator, after the checks that gltf 1.4 assumes and does not
+/// make (a panic inside it, and under a fuzzer's abort-on-panic hook no
+/// `catch_unwind` helps): the validator indexes the accessors by each
+/// primitive's POSITION unchecked, and an image's source unwraps its
+/// mimeType or uri.
 fn validate(root: &gltf::json::Root) -> Result<(), (String, String)> {
     use gltf::json::mesh::Semantic;
     use gltf::json::validation::{Checked, Validate};
@@ -152,6 +153,18 @@ fn validate(root: &gltf::json::Root) -> Result<(), (String, String)> {
                     return Err((what, message));
                 }
             }
+        }
+    }
+    for (i, image) in root.images.iter().enumerate() {
+        // gltf 1.4's `Image::source` unwraps both (the specification
+        // requires them; its validator does not check).
+        let missing = match (&image.buffer_view, &image.mime_type, &image.uri) {
+            (Some(_), None, _) => Some("has a bufferView but no mimeType: add \"mimeType\": \"image/png\" (or jpeg)"),
+            (None, _, None) => Some("has neither a uri nor a bufferView"),
+            _ => None,
+        };
+        if let Some(m) = missing {
+            return Err((label("image", i, image.name.as_deref()), format!("invalid glTF: {m}")));
         }
     }
     let mut errors = Vec::new();
@@ -308,7 +321,9 @@ impl Loader<'_> {
         let bytes = match image.source() {
             gltf::image::Source::View { view, .. } => {
                 let data = &buffers[view.buffer().index()];
-                data.get(view.offset()..view.offset() + view.length())
+                view.offset()
+                    .checked_add(view.length())
+                    .and_then(|end| data.get(view.offset()..end))
                     .ok_or_else(|| (self.err)(&what, "its buffer view lies outside its buffer".into()))?
                     .to_vec()
             }
@@ -610,6 +625,7 @@ impl Loader<'_> {
             near,
             far,
             orthographic,
+            window: None,
         })
     }
 }

@@ -128,6 +128,23 @@ pub fn assert_matches_golden(name: &str, frame: &umbra::render::Frame) -> f32 {
     mean
 }
 
+/// Mean FLIP of the GPU's render of `scene` against the CPU reference's,
+/// rendered here (for views no golden image is kept for); fails at the
+/// golden threshold.
+pub fn assert_matches_reference(
+    scene: &umbra::scene::Scene,
+    options: &umbra::render::RenderOptions,
+    label: &str,
+) -> f32 {
+    let reference =
+        umbra::reference::raycast::render(scene, options.width, options.height).display(options.exposure as f64);
+    let frame = render(scene.clone(), options);
+    let mean = flip_mean(&reference, &frame.ldr, options.width, options.height, None);
+    println!("mean FLIP, GPU render vs CPU reference, {label}: {mean:.5} (threshold {FLIP_THRESHOLD})");
+    assert!(mean < FLIP_THRESHOLD, "{label}: mean FLIP {mean} >= {FLIP_THRESHOLD}");
+    mean
+}
+
 /// The worst relative error of the GPU's linear radiance against the CPU
 /// reference, over pixels whose four neighbours see the same object (away
 /// from silhouettes); also how many pixels that was.
