@@ -29,7 +29,7 @@ pub struct Resources {
 
 #[derive(Clone, Copy)]
 enum Entry {
-    Image { image: vk::Image, view: vk::ImageView, extent: vk::Extent2D },
+    Image { image: vk::Image, view: vk::ImageView, sampled_view: vk::ImageView, extent: vk::Extent2D },
     Buffer(vk::Buffer),
 }
 
@@ -48,9 +48,9 @@ impl Resources {
 
     /// (image, view, extent) of an image in use; a handle of a culled
     /// pass's image, or of a buffer, is a bug in the pass.
-    fn image_entry(&self, h: super::ImageHandle) -> (vk::Image, vk::ImageView, vk::Extent2D) {
+    fn image_entry(&self, h: super::ImageHandle) -> (vk::Image, vk::ImageView, vk::ImageView, vk::Extent2D) {
         match self.entries[h.0 .0] {
-            Some(Entry::Image { image, view, extent }) => (image, view, extent),
+            Some(Entry::Image { image, view, sampled_view, extent }) => (image, view, sampled_view, extent),
             _ => panic!("image handle {h:?} has no image in this frame (was its pass culled?)"),
         }
     }
@@ -59,12 +59,18 @@ impl Resources {
         self.image_entry(h).0
     }
 
+    /// The view attachments use (every aspect).
     pub fn view(&self, h: super::ImageHandle) -> vk::ImageView {
         self.image_entry(h).1
     }
 
-    pub fn extent(&self, h: super::ImageHandle) -> vk::Extent2D {
+    /// The view shaders sample (a depth-stencil image's depth alone).
+    pub fn sampled_view(&self, h: super::ImageHandle) -> vk::ImageView {
         self.image_entry(h).2
+    }
+
+    pub fn extent(&self, h: super::ImageHandle) -> vk::Extent2D {
+        self.image_entry(h).3
     }
 
     pub fn buffer(&self, h: super::BufferHandle) -> vk::Buffer {
@@ -231,12 +237,17 @@ impl<'a> FrameGraph<'a> {
                                 ResourceKind::Image(d) => d.extent(),
                                 ResourceKind::Buffer { .. } => vk::Extent2D::default(),
                             };
-                            Entry::Image { image, view, extent }
+                            Entry::Image { image, view, sampled_view: view, extent }
                         }
                         RawResource::Buffer(b) => Entry::Buffer(b),
                     }),
                     (None, Some(Transient::Image(i))) => {
-                        Some(Entry::Image { image: i.raw, view: i.view, extent: i.desc.extent() })
+                        Some(Entry::Image {
+                            image: i.raw,
+                            view: i.view,
+                            sampled_view: i.sampled_view,
+                            extent: i.desc.extent(),
+                        })
                     }
                     (None, Some(Transient::Buffer(b))) => Some(Entry::Buffer(b.raw)),
                     (None, None) => None,
@@ -405,8 +416,9 @@ fn begin_rendering(
             }
             _ => {}
         }
-        if aspect_of(desc.format).contains(vk::ImageAspectFlags::DEPTH) {
-            depth = Some(info);
+        let aspect = aspect_of(desc.format);
+        if aspect.contains(vk::ImageAspectFlags::DEPTH) {
+            depth = Some((info, aspect.contains(vk::ImageAspectFlags::STENCIL)));
         } else {
             colors.push(info);
         }
@@ -414,8 +426,12 @@ fn begin_rendering(
     let extent = extent.ok_or_else(|| Error::Mismatch(format!("raster pass `{}` has no attachments", pass.name)))?;
     let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
     let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colors);
-    if let Some(d) = depth.as_ref() {
+    if let Some((d, has_stencil)) = depth.as_ref() {
         rendering = rendering.depth_attachment(d);
+        if *has_stencil {
+            // The same image and view, loaded and stored alike.
+            rendering = rendering.stencil_attachment(d);
+        }
     }
     unsafe {
         ctx.device.cmd_begin_rendering(cmd, &rendering);

@@ -20,7 +20,7 @@ use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{AlphaMode, LightKind, Mesh, Scene};
-use crate::vk::pipeline::{DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
+use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -188,7 +188,8 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>
                     depth_format: Some(DEPTH_FORMAT),
                     depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
                     cull,
-                    blend: false,
+                    blend: Blend::Off,
+                    stencil: None,
                 },
             )
         })
@@ -203,7 +204,8 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>
             depth_format: Some(DEPTH_FORMAT),
             depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
             cull,
-            blend: v.alpha == AlphaClass::Blend,
+            blend: if v.alpha == AlphaClass::Blend { Blend::Alpha } else { Blend::Off },
+            stencil: None,
         },
     )?;
     Ok((depth, shade))

@@ -5,7 +5,7 @@
 
 use super::{Error, RenderOptions, LDR_FORMAT};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};
-use crate::vk::pipeline::{DepthState, Descriptor, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Context, ImageDesc};
 use ash::vk;
@@ -29,7 +29,8 @@ impl Fullscreen {
                 depth_format: None,
                 depth: DepthState::NONE,
                 cull: vk::CullModeFlags::NONE,
-                blend: false,
+                blend: Blend::Off,
+                stencil: None,
             },
         )?;
         let sampler = Sampler::nearest(ctx, &format!("{name} sampler"))?;
@@ -54,7 +55,7 @@ impl Fullscreen {
                 // come from the reflection), not input errors.
                 let set = res.descriptor_set(self.name, &self.pipeline.layout, 0).expect("descriptor set");
                 let layout = Access::SampledFragment.info().layout;
-                set.write(0, Descriptor::Image(res.view(input), layout)).expect("binding 0 is the input image");
+                set.write(0, Descriptor::Image(res.sampled_view(input), layout)).expect("binding 0 is the input image");
                 set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1 is its sampler");
                 self.pipeline.bind(cmd);
                 self.pipeline.bind_set(cmd, 0, &set);

@@ -12,7 +12,7 @@
 //! (a Lambertian emitter of area A). Plus a small ambient radiance, since
 //! this forward pass has no indirect light.
 
-use super::{Camera, Light, LightKind, Material, Mesh, Object, Scene};
+use super::{Camera, Light, LightKind, Material, Mesh, Object, Scene, Shadows};
 use glam::Vec3;
 
 const MM: f32 = 0.001;
@@ -110,15 +110,24 @@ pub fn cornell_box() -> Scene {
         ("right wall (green)", RIGHT_GREEN, GREEN),
         ("left wall (red)", LEFT_RED, RED),
     ];
-    let mut objects: Vec<Object> =
-        walls.iter().map(|(name, q, albedo)| object(name, &[quad(*q)], inward, *albedo, Vec3::ZERO)).collect();
+    // The walls and the light quad cast no shadows: every point of the room
+    // lies on the lit side of each of their planes.
+    let not_casting = |o: Object| Object { casts_shadows: false, ..o };
+    let mut objects: Vec<Object> = walls
+        .iter()
+        .map(|(name, q, albedo)| not_casting(object(name, &[quad(*q)], inward, *albedo, Vec3::ZERO)))
+        .collect();
     for (name, faces) in [("short block", SHORT_BLOCK), ("tall block", TALL_BLOCK)] {
-        let quads: Vec<[Vec3; 4]> = faces.iter().map(|q| quad(*q)).collect();
+        let mut quads: Vec<[Vec3; 4]> = faces.iter().map(|q| quad(*q)).collect();
+        // The published data has no bottoms; one on the floor (facing it,
+        // so never seen) closes each block, as shadow volumes need.
+        let base: Vec<Vec3> = quads[1..].iter().map(|q| q[0]).collect();
+        quads.push([base[0], base[1], base[2], base[3]]);
         let c = centroid(&quads);
         objects.push(object(name, &quads, move |face| face + (face - c), WHITE, Vec3::ZERO));
     }
     let below = p(278.0, 0.0, 279.5);
-    objects.push(object("light", &[light_quad(0.1)], move |_| below, LIGHT_ALBEDO, LIGHT_RADIANCE));
+    objects.push(not_casting(object("light", &[light_quad(0.1)], move |_| below, LIGHT_ALBEDO, LIGHT_RADIANCE)));
     Scene {
         name: "cornell".into(),
         objects,
@@ -126,6 +135,7 @@ pub fn cornell_box() -> Scene {
         lights: light_samples(),
         textures: Vec::new(),
         ambient: AMBIENT,
+        shadows: Shadows::None,
         camera: Camera {
             position: p(278.0, 273.0, -800.0),
             direction: Vec3::Z,

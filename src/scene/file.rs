@@ -9,7 +9,7 @@
 //! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
 //! the built-in one; a corpus of malformed files, each refused by name).
 
-use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, Scene};
+use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, Scene, Shadows};
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 use std::path::Path;
@@ -108,6 +108,7 @@ fn default_up() -> [f32; 3] {
 struct RenderSpec {
     size: Option<[u32; 2]>,
     exposure: Option<f32>,
+    shadows: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -145,6 +146,12 @@ struct ObjectSpec {
     albedo: [f32; 3],
     #[serde(default)]
     emission: [f32; 3],
+    #[serde(default = "yes")]
+    casts_shadows: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn unit_scale() -> [f32; 3] {
@@ -221,6 +228,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             textures: Vec::new(),
             ambient: Vec3::ZERO,
             camera: cornell::cornell_box().camera,
+            shadows: Shadows::None,
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
@@ -288,6 +296,12 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
                 return Err(src.error(r, "render.exposure", format!("{e} must be a positive number")));
             }
             settings.exposure = Some(e);
+        }
+        if let Some(name) = &spec.shadows {
+            scene.shadows = Shadows::parse(name).ok_or_else(|| {
+                let known: Vec<&str> = Shadows::ALL.iter().map(|s| s.name()).collect();
+                src.error(r, "render.shadows", format!("`{name}` is not one of: {}", known.join(", ")))
+            })?;
         }
     }
     if scene.objects.is_empty() {
@@ -480,7 +494,7 @@ fn object(
     let material = Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission));
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
-        return Ok(Object::new(&name, made.transformed(transform), material));
+        return Ok(Object { casts_shadows: s.casts_shadows, ..Object::new(&name, made.transformed(transform), material) });
     }
     let mesh = match cache.iter().find(|(k, _)| *k == key) {
         Some((_, m)) => m.clone(),
@@ -490,7 +504,7 @@ fn object(
             m
         }
     };
-    Ok(Object { name, mesh, transform, material })
+    Ok(Object { name, mesh, transform, material, casts_shadows: s.casts_shadows })
 }
 
 fn transform_of(translate: [f32; 3], rotate_deg: [f32; 3], scale: [f32; 3]) -> Mat4 {

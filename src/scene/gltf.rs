@@ -569,7 +569,7 @@ impl Loader<'_> {
                 let object = if det < 0.0 {
                     Object::new(&name, prim.mesh.transformed(world), material)
                 } else {
-                    Object { name, mesh: prim.mesh.clone(), transform: world, material }
+                    Object { name, mesh: prim.mesh.clone(), transform: world, material, casts_shadows: true }
                 };
                 out.objects.push(object);
                 out.object_materials.push(prim.material);

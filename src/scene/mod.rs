@@ -104,12 +104,15 @@ pub struct Object {
     pub mesh: Arc<Mesh>,
     pub transform: Mat4,
     pub material: Material,
+    /// Whether it occludes lights (for shadow volumes a caster must be a
+    /// closed 2-manifold).
+    pub casts_shadows: bool,
 }
 
 impl Object {
     /// An object with a mesh of its own, already in world space.
     pub fn new(name: &str, mesh: Mesh, material: Material) -> Object {
-        Object { name: name.into(), mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material }
+        Object { name: name.into(), mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material, casts_shadows: true }
     }
 
     /// The mesh in world space.
@@ -165,6 +168,36 @@ pub struct Light {
     pub kind: LightKind,
 }
 
+/// How lights cast shadows (scene files' `[render] shadows`, the command
+/// line's `--shadows`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Shadows {
+    /// Every light reaches every surface facing it.
+    #[default]
+    None,
+    /// Stencil shadow volumes, depth fail (Carmack's reverse).
+    Volumes,
+    /// Stencil shadow volumes counted depth pass: wrong where the camera
+    /// stands inside a volume; kept for the lecture's comparison.
+    VolumesDepthPass,
+}
+
+impl Shadows {
+    pub const ALL: [Shadows; 3] = [Shadows::None, Shadows::Volumes, Shadows::VolumesDepthPass];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shadows::None => "none",
+            Shadows::Volumes => "volumes",
+            Shadows::VolumesDepthPass => "volumes-depth-pass",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Shadows> {
+        Shadows::ALL.into_iter().find(|v| v.name() == s)
+    }
+}
+
 /// The most lights the renderer takes (shaders/common/lights.glsl).
 pub const MAX_LIGHTS: usize = 64;
 
@@ -180,6 +213,7 @@ pub struct Scene {
     /// Ambient radiance: every surface reflects albedo times this.
     pub ambient: Vec3,
     pub camera: Camera,
+    pub shadows: Shadows,
 }
 
 impl Scene {

@@ -215,6 +215,9 @@ pub struct Image {
     pub raw: vk::Image,
     /// Null when the usage allows no view (a transfer-only image).
     pub view: vk::ImageView,
+    /// The view shaders sample: `view`, except for a sampled depth-stencil
+    /// image, whose sampled view may hold only one aspect (its depth).
+    pub sampled_view: vk::ImageView,
     pub desc: ImageDesc,
     pub usage: vk::ImageUsageFlags,
     pub name: String,
@@ -255,6 +258,7 @@ impl Image {
             ctx: ctx.clone(),
             raw,
             view: vk::ImageView::null(),
+            sampled_view: vk::ImageView::null(),
             desc: desc.clone(),
             usage,
             name: name.into(),
@@ -278,14 +282,23 @@ impl Image {
         if !self.usage.intersects(viewable) {
             return Ok(());
         }
-        let info = vk::ImageViewCreateInfo::default()
-            .image(self.raw)
-            .view_type(vk::ImageViewType::TYPE_2D)
-            .format(self.desc.format)
-            .subresource_range(subresource_range(self.desc.aspect()).level_count(self.desc.mip_levels));
-        self.view =
-            unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
-        self.ctx.name(self.view, &format!("{} view", self.name));
+        let view = |aspect: vk::ImageAspectFlags, name: String| -> Result<vk::ImageView, Error> {
+            let info = vk::ImageViewCreateInfo::default()
+                .image(self.raw)
+                .view_type(vk::ImageViewType::TYPE_2D)
+                .format(self.desc.format)
+                .subresource_range(subresource_range(aspect).level_count(self.desc.mip_levels));
+            let v = unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
+            self.ctx.name(v, &name);
+            Ok(v)
+        };
+        self.view = view(self.desc.aspect(), format!("{} view", self.name))?;
+        let depth_stencil = vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL;
+        self.sampled_view = if self.desc.aspect() == depth_stencil && self.usage.contains(vk::ImageUsageFlags::SAMPLED) {
+            view(vk::ImageAspectFlags::DEPTH, format!("{} depth view", self.name))?
+        } else {
+            self.view
+        };
         Ok(())
     }
 }
@@ -297,6 +310,9 @@ pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRa
 impl Drop for Image {
     fn drop(&mut self) {
         unsafe {
+            if self.sampled_view != self.view {
+                self.ctx.device.destroy_image_view(self.sampled_view, None);
+            }
             if self.view != vk::ImageView::null() {
                 self.ctx.device.destroy_image_view(self.view, None);
             }

@@ -158,6 +158,46 @@ impl DepthState {
     pub const NONE: DepthState = DepthState { test: false, write: false, compare: vk::CompareOp::ALWAYS };
 }
 
+/// How a pipeline's colour output meets what the attachment holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Blend {
+    /// Replace it.
+    Off,
+    /// `src·α + dst·(1 − α)` (alpha likewise).
+    Alpha,
+    /// `src + dst`: accumulation, one light at a time.
+    Add,
+}
+
+/// Two-sided stencil state, the reference value 0, all bits compared and
+/// written.
+#[derive(Debug, Clone, Copy)]
+pub struct StencilState {
+    pub front: vk::StencilOpState,
+    pub back: vk::StencilOpState,
+}
+
+impl StencilState {
+    /// The same ops on both faces.
+    pub fn both(compare: vk::CompareOp, pass: vk::StencilOp, depth_fail: vk::StencilOp) -> StencilState {
+        let face = stencil_face(compare, pass, depth_fail);
+        StencilState { front: face, back: face }
+    }
+}
+
+/// One face's stencil ops: fail (of the stencil test) keeps; reference 0.
+pub fn stencil_face(compare: vk::CompareOp, pass: vk::StencilOp, depth_fail: vk::StencilOp) -> vk::StencilOpState {
+    vk::StencilOpState {
+        fail_op: vk::StencilOp::KEEP,
+        pass_op: pass,
+        depth_fail_op: depth_fail,
+        compare_op: compare,
+        compare_mask: 0xff,
+        write_mask: 0xff,
+        reference: 0,
+    }
+}
+
 /// Fixed-function state of a graphics pipeline for dynamic rendering.
 #[derive(Debug, Clone)]
 pub struct GraphicsDesc<'a> {
@@ -167,8 +207,10 @@ pub struct GraphicsDesc<'a> {
     pub depth_format: Option<vk::Format>,
     pub depth: DepthState,
     pub cull: vk::CullModeFlags,
-    /// Colour blending `src·α + dst·(1 − α)` (alpha: `src·α + dst·(1 − α)` too).
-    pub blend: bool,
+    pub blend: Blend,
+    /// None: the stencil test is off. A depth format with a stencil aspect
+    /// is also the pipeline's stencil attachment format.
+    pub stencil: Option<StencilState>,
 }
 
 pub struct Pipeline {
@@ -232,31 +274,41 @@ impl Pipeline {
             .line_width(1.0);
         let multisample =
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
-        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        let mut depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth.test)
             .depth_write_enable(desc.depth.write)
             .depth_compare_op(desc.depth.compare);
+        if let Some(st) = desc.stencil {
+            depth = depth.stencil_test_enable(true).front(st.front).back(st.back);
+        }
+        let (src, dst) = match desc.blend {
+            Blend::Off | Blend::Alpha => (vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA),
+            Blend::Add => (vk::BlendFactor::ONE, vk::BlendFactor::ONE),
+        };
         let attachments: Vec<_> = desc
             .color_formats
             .iter()
             .map(|_| {
                 vk::PipelineColorBlendAttachmentState::default()
                     .color_write_mask(vk::ColorComponentFlags::RGBA)
-                    .blend_enable(desc.blend)
-                    .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
-                    .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                    .blend_enable(desc.blend != Blend::Off)
+                    .src_color_blend_factor(src)
+                    .dst_color_blend_factor(dst)
                     .color_blend_op(vk::BlendOp::ADD)
-                    .src_alpha_blend_factor(vk::BlendFactor::SRC_ALPHA)
-                    .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                    .src_alpha_blend_factor(src)
+                    .dst_alpha_blend_factor(dst)
                     .alpha_blend_op(vk::BlendOp::ADD)
             })
             .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let depth_format = desc.depth_format.unwrap_or(vk::Format::UNDEFINED);
+        let has_stencil = super::memory::aspect_of(depth_format).contains(vk::ImageAspectFlags::STENCIL);
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
             .color_attachment_formats(desc.color_formats)
-            .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
+            .depth_attachment_format(depth_format)
+            .stencil_attachment_format(if has_stencil { depth_format } else { vk::Format::UNDEFINED });
         let info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)
@@ -273,6 +325,24 @@ impl Pipeline {
             .map_err(|(_, e)| Error::vk("vkCreateGraphicsPipelines")(e))?[0];
         ctx.name(raw, name);
         Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS })
+    }
+
+    /// A compute pipeline.
+    pub fn compute(ctx: &Arc<Context>, name: &str, shader: &Shader) -> Result<Pipeline, Error> {
+        if shader.reflection.stage != Stage::Compute {
+            return Err(Error::Mismatch(format!("{} is not a compute shader", shader.name)));
+        }
+        let layout = PipelineLayout::new(ctx, name, &[shader])?;
+        let module = ShaderModule::new(ctx, shader)?;
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module.raw)
+            .name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
+        let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
+        ctx.name(raw, name);
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE })
     }
 
     pub fn bind(&self, cmd: vk::CommandBuffer) {

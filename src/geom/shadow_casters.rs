@@ -1,0 +1,158 @@
+//! Shadow-volume casters (lecture section 40, on the half-edge B-rep of
+//! section 33): each casting object's world triangles welded into a
+//! half-edge mesh, refused unless it is a closed 2-manifold, and flattened
+//! into what the extrusion compute shader reads: three corners per
+//! triangle and, per edge, the triangle across it.
+//!
+//! Oracle: the tests (a closed box has every neighbour, and its silhouette
+//! from a light is the ring of edges between faces toward and away from the
+//! light; an open box and a fin are refused by name with their edge
+//! counts). The GPU's volumes are checked against the ray-cast oracle in
+//! tests/shadows.rs.
+
+use crate::scene::halfedge::HalfEdgeMesh;
+use crate::scene::Scene;
+use glam::Vec3;
+
+/// Welding tolerance for casters (metres): corners closer than this are one
+/// vertex, so that a mesh written with split vertices is still closed.
+pub const WELD_TOLERANCE: f32 = 1e-5;
+
+/// The casters of a scene, flattened.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Casters {
+    /// Three welded world-space corners per triangle, counter-clockwise
+    /// from outside.
+    pub corners: Vec<Vec3>,
+    /// Per triangle, the triangle across each edge (corner k to k + 1).
+    pub across: Vec<[u32; 3]>,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "scene `{scene}`: object `{object}` cannot cast shadow volumes: it is not a closed 2-manifold \
+     ({open} open edges{first_open}, {non_manifold} non-manifold edges); close the mesh, \
+     or set `casts_shadows = false` on it"
+)]
+pub struct NotClosed {
+    pub scene: String,
+    pub object: String,
+    pub open: usize,
+    pub non_manifold: usize,
+    /// The first open edge's end points, where there is one.
+    pub first_open: String,
+}
+
+impl Casters {
+    pub fn triangle_count(&self) -> usize {
+        self.across.len()
+    }
+
+    /// The casting objects of `scene`, each checked closed.
+    pub fn of(scene: &Scene) -> Result<Casters, NotClosed> {
+        let mut out = Casters::default();
+        for o in scene.objects.iter().filter(|o| o.casts_shadows) {
+            let world: Vec<Vec3> = o.world_positions().collect();
+            let mesh = HalfEdgeMesh::from_triangles(&world, WELD_TOLERANCE);
+            if !mesh.is_closed_manifold() {
+                let first_open =
+                    mesh.open_edges.first().map_or(String::new(), |e| format!(", the first from {} to {}", e.from, e.to));
+                return Err(NotClosed {
+                    scene: scene.name.clone(),
+                    object: o.name.clone(),
+                    open: mesh.open_edges.len(),
+                    non_manifold: mesh.non_manifold_edges.len(),
+                    first_open,
+                });
+            }
+            out.append(&mesh);
+        }
+        Ok(out)
+    }
+
+    fn append(&mut self, mesh: &HalfEdgeMesh) {
+        let first = self.across.len() as u32;
+        for f in 0..mesh.face_count() as u32 {
+            let h = 3 * f;
+            self.corners.extend((h..h + 3).map(|e| mesh.positions[mesh.origin(e) as usize]));
+            let across = |e: u32| first + mesh.face(mesh.twin(e).expect("closed: every half-edge has a twin"));
+            self.across.push([across(h), across(h + 1), across(h + 2)]);
+        }
+    }
+
+    fn triangle(&self, t: usize) -> [Vec3; 3] {
+        [self.corners[3 * t], self.corners[3 * t + 1], self.corners[3 * t + 2]]
+    }
+
+    /// Whether triangle `t` faces a light at homogeneous `light` (w = 1: a
+    /// point; w = 0: the direction toward a directional light), as the
+    /// extrusion shader decides it.
+    pub fn faces(&self, t: usize, light: glam::Vec4) -> bool {
+        let [a, b, c] = self.triangle(t);
+        (b - a).cross(c - a).dot(light.truncate() - a * light.w) > 0.0
+    }
+
+    /// The silhouette from `light`: the edges (triangle, edge index) of
+    /// triangles facing away whose neighbour across faces the light. The
+    /// CPU statement of the shader's rule, for tests and counts.
+    pub fn silhouette(&self, light: glam::Vec4) -> Vec<(usize, usize)> {
+        (0..self.triangle_count())
+            .filter(|&t| !self.faces(t, light))
+            .flat_map(|t| (0..3).map(move |k| (t, k)))
+            .filter(|&(t, k)| self.faces(self.across[t][k] as usize, light))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{cornell, primitives, Material, Object};
+    use glam::Vec4;
+
+    fn scene_of(objects: Vec<Object>) -> Scene {
+        Scene { name: "test".into(), objects, ..cornell::cornell_box() }
+    }
+
+    #[test]
+    fn a_closed_box_has_every_neighbour_and_a_ring_for_its_silhouette() {
+        let boxed = Object::new("box", primitives::cuboid(Vec3::ONE), Material::lambert(Vec3::ONE, Vec3::ZERO));
+        let c = Casters::of(&scene_of(vec![boxed])).unwrap();
+        assert_eq!(c.triangle_count(), 12);
+        for t in 0..12 {
+            for k in 0..3 {
+                let n = c.across[t][k] as usize;
+                assert!(c.across[n].contains(&(t as u32)), "neighbours are mutual");
+            }
+        }
+        // From straight above: the top faces the light, the bottom and the
+        // sides face away; the silhouette is the top's four edges.
+        let above = Vec4::new(0.0, 10.0, 0.0, 1.0);
+        let ring = c.silhouette(above);
+        assert_eq!(ring.len(), 4);
+        for (t, k) in ring {
+            let [a, b] = [c.corners[3 * t + k], c.corners[3 * t + (k + 1) % 3]];
+            assert!(a.y == 1.0 && b.y == 1.0, "a top edge: {a} {b}");
+        }
+        // From a corner direction: three faces toward, three away, six edges.
+        assert_eq!(c.silhouette(Vec4::new(1.0, 2.0, 3.0, 0.0)).len(), 6);
+    }
+
+    #[test]
+    fn the_cornell_boxes_blocks_are_closed_and_its_walls_cast_nothing() {
+        let c = Casters::of(&cornell::cornell_box()).unwrap();
+        assert_eq!(c.triangle_count(), 2 * 12, "two blocks of six quads");
+    }
+
+    #[test]
+    fn an_open_mesh_is_refused_by_name() {
+        let mut open = primitives::cuboid(Vec3::ONE);
+        open.positions.truncate(30); // drop the last face: four open edges
+        open.normals.truncate(30);
+        let o = Object::new("lidless", open, Material::lambert(Vec3::ONE, Vec3::ZERO));
+        let e = Casters::of(&scene_of(vec![o])).unwrap_err();
+        assert_eq!((e.object.as_str(), e.open, e.non_manifold), ("lidless", 4, 0));
+        assert!(e.to_string().contains("object `lidless` cannot cast shadow volumes"), "{e}");
+        assert!(e.to_string().contains("set `casts_shadows = false`"), "{e}");
+    }
+}
