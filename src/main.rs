@@ -7,7 +7,7 @@ use std::sync::Arc;
 use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
 use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
-use umbra::scene::Scene;
+use umbra::scene::{Scene, Shadows};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -65,6 +65,10 @@ struct Common {
     /// What to show: final (tonemapped radiance) or depth.
     #[arg(long, default_value = "final", value_parser = parse_show)]
     show: Show,
+    /// Shadows: none, volumes (stencil, depth fail) or volumes-depth-pass
+    /// [default: the scene file's, else none].
+    #[arg(long, value_parser = parse_shadows)]
+    shadows: Option<Shadows>,
 }
 
 #[derive(Args, Clone)]
@@ -114,9 +118,16 @@ struct Loaded {
     exposure: f32,
 }
 
+fn parse_shadows(s: &str) -> Result<Shadows, String> {
+    Shadows::parse(s).ok_or_else(|| {
+        let names: Vec<_> = Shadows::ALL.iter().map(|v| v.name()).collect();
+        format!("`{s}` is not a shadow technique: use one of {}", names.join(", "))
+    })
+}
+
 fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
     let name = &common.scene;
-    let (scene, settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
+    let (mut scene, settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
         umbra::scene::file::load(std::path::Path::new(name))?
     } else {
         match Scene::builtin(name) {
@@ -127,6 +138,7 @@ fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
             ),
         }
     };
+    scene.shadows = common.shadows.unwrap_or(scene.shadows);
     Ok(Loaded {
         scene,
         size: common.size.or(settings.size).unwrap_or((512, 512)),
@@ -229,7 +241,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => render(RenderArgs {
-            common: Common { scene: "cornell".into(), size: None, device: None, show: Show::Final },
+            common: Common { scene: "cornell".into(), size: None, device: None, show: Show::Final, shadows: None },
             out: PathBuf::from("umbra.png"),
             exposure: None,
         }),

@@ -6,6 +6,9 @@
 #define UMBRA_DRAW_GLSL
 layout(push_constant) uniform Draw {
     mat4 view_proj; // world -> Vulkan clip space (src/scene/camera.rs)
+    // The shading passes' share of the light (src/render/forward.rs):
+    // x: the first light, y: how many, z: 1 to add emission and ambient.
+    uvec4 lighting;
 } draw;
 
 #define INSTANCES_PER_BLOCK 128

@@ -1,7 +1,8 @@
 // Forward Lambert (lecture section 41) with a glTF material:
 // L = Le + rho * La * ao + sum_i rho/pi * E_i, where rho = base colour *
 // (1 - metallic) and E_i is the irradiance of light i at the (normal-mapped)
-// shading normal. Double-sided materials shade back faces with the normal
+// shading normal. A pass adds the lights of its range (all of them; or, with
+// shadow volumes, none in the base pass and one per lit pass). Double-sided materials shade back faces with the normal
 // flipped. Oracle: src/reference/raycast.rs.
 //
 // Included by forward/lambert.frag (untextured materials: no texture reads,
@@ -15,8 +16,9 @@ layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
 layout(location = 3) in vec4 v_tangent;
 layout(location = 4) in vec4 v_color;
-// The light count as a flat varying (forward/lambert.vert says why).
-layout(location = 5) flat in uint v_light_count;
+// The pass's lights as flat varyings (forward/lambert.vert says why): the
+// first, how many, and whether to add emission and ambient.
+layout(location = 5) flat in uvec3 v_lighting;
 layout(location = 0) out vec4 radiance;
 
 // The normal-mapped normal of the front side; back faces of double-sided
@@ -46,8 +48,8 @@ void main() {
     float ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
     vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
     vec3 n = shading_normal();
-    vec3 L = emitted + rho * lights.ambient.rgb * ao;
-    for (uint i = 0; i < v_light_count; ++i) {
+    vec3 L = float(v_lighting.z) * (emitted + rho * lights.ambient.rgb * ao);
+    for (uint i = v_lighting.x; i < v_lighting.x + v_lighting.y; ++i) {
         L += rho / PI * light_irradiance(i, v_world, n);
     }
     radiance = vec4(L, mix(1.0, base.a, material.alpha.y));

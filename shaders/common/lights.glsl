@@ -22,8 +22,7 @@ struct Light {
 
 layout(set = 0, binding = 0) uniform Lights {
     vec4 ambient;   // ambient radiance, RGB
-    uvec4 count;    // x: number of lights in use
-    Light light[MAX_LIGHTS];
+    Light light[MAX_LIGHTS]; // a pass's range of them: draw.lighting (draw.glsl)
 } lights;
 
 // Irradiance at `p` with normal `n` from light `i` (no visibility term).

@@ -1,6 +1,5 @@
 #version 450
 #include "draw.glsl"
-#include "lights.glsl"
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec2 uv;
@@ -11,10 +10,10 @@ layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec2 v_uv;
 layout(location = 3) out vec4 v_tangent;
 layout(location = 4) out vec4 v_color;
-// The light count reaches the fragment shader as a flat varying, not as a
-// uniform: lavapipe (Mesa 22.3) inlines a uniform loop bound and then
+// The pass's lights reach the fragment shader as flat varyings, not as
+// uniforms: lavapipe (Mesa 22.3) inlines a uniform loop bound and then
 // recompiles, and leaks, the shader at every bind.
-layout(location = 5) flat out uint v_light_count;
+layout(location = 5) flat out uvec3 v_lighting;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -25,6 +24,6 @@ void main() {
     v_tangent = vec4(dot(t, t) > 0.0 ? normalize(t) : t, tangent.w);
     v_uv = uv;
     v_color = color;
-    v_light_count = lights.count.x;
+    v_lighting = draw.lighting.xyz;
     gl_Position = clip_position(position);
 }

@@ -55,8 +55,10 @@ impl Casters {
             let world: Vec<Vec3> = o.world_positions().collect();
             let mesh = HalfEdgeMesh::from_triangles(&world, WELD_TOLERANCE);
             if !mesh.is_closed_manifold() {
-                let first_open =
-                    mesh.open_edges.first().map_or(String::new(), |e| format!(", the first from {} to {}", e.from, e.to));
+                let first_open = mesh
+                    .open_edges
+                    .first()
+                    .map_or(String::new(), |e| format!(", the first from {} to {}", e.from, e.to));
                 return Err(NotClosed {
                     scene: scene.name.clone(),
                     object: o.name.clone(),

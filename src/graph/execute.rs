@@ -241,14 +241,12 @@ impl<'a> FrameGraph<'a> {
                         }
                         RawResource::Buffer(b) => Entry::Buffer(b),
                     }),
-                    (None, Some(Transient::Image(i))) => {
-                        Some(Entry::Image {
-                            image: i.raw,
-                            view: i.view,
-                            sampled_view: i.sampled_view,
-                            extent: i.desc.extent(),
-                        })
-                    }
+                    (None, Some(Transient::Image(i))) => Some(Entry::Image {
+                        image: i.raw,
+                        view: i.view,
+                        sampled_view: i.sampled_view,
+                        extent: i.desc.extent(),
+                    }),
                     (None, Some(Transient::Buffer(b))) => Some(Entry::Buffer(b.raw)),
                     (None, None) => None,
                 })

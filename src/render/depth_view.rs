@@ -6,7 +6,7 @@
 use super::fullscreen::Fullscreen;
 use super::{bytes_of_f32, Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
-use crate::scene::Scene;
+use crate::scene::{Scene, Shadows};
 use crate::vk::reflect::shaders;
 use crate::vk::Context;
 use std::sync::Arc;
@@ -35,7 +35,10 @@ impl DepthView {
         options: &RenderOptions,
     ) -> ImageHandle {
         let (nearest, farthest) = depth_range(scene);
-        let params = [scene.camera.near as f32, scene.camera.far as f32, nearest, farthest];
+        // Shadow volumes put the far plane at infinity; a far plane this far
+        // gives the same eye depths to f32 precision.
+        let far = if scene.shadows == Shadows::None { scene.camera.far as f32 } else { 1e30 };
+        let params = [scene.camera.near as f32, far, nearest, farthest];
         self.0.declare(graph, depth, options, bytes_of_f32(&params))
     }
 }

@@ -16,11 +16,12 @@
 
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
 use super::materials::{Interned, Materials};
+use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{AlphaMode, LightKind, Mesh, Scene};
-use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline};
+use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -32,7 +33,7 @@ use std::sync::Arc;
 pub use crate::scene::MAX_LIGHTS;
 /// std140 size of one `Light` and of the block's header.
 const LIGHT_STRIDE: usize = 64;
-const LIGHTS_HEADER: usize = 32;
+const LIGHTS_HEADER: usize = 16;
 const LIGHTS_SET: u32 = 0;
 const INSTANCE_SET: u32 = 1;
 use super::materials::MATERIAL_SET;
@@ -89,8 +90,38 @@ pub struct Forward {
     /// The object in each instance slot.
     slot_objects: Vec<usize>,
     materials: Materials,
-    /// (variant, depth pipeline or None for blended, shading pipeline).
-    pipelines: Vec<(Variant, Option<Pipeline>, Pipeline)>,
+    pipelines: Vec<VariantPipelines>,
+    /// Stencil shadow volumes, when the scene asks for them.
+    volumes: Option<ShadowVolumes>,
+}
+
+/// A variant's pipelines.
+struct VariantPipelines {
+    variant: Variant,
+    /// The depth pre-pass (none for blended materials).
+    depth: Option<Pipeline>,
+    /// Shading: every light of the pass's range.
+    shade: Pipeline,
+    /// With shadow volumes: one light added where the stencil count is
+    /// zero (none for blended materials).
+    lit: Option<Pipeline>,
+}
+
+/// Which of a variant's pipelines a pass draws with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    Depth,
+    Shade,
+    Lit,
+}
+
+/// The `lighting` push constant of shaders/common/draw.glsl after the
+/// view-projection matrix: lights `first..first + count`, and whether to
+/// add emission and ambient.
+fn push_constants(view_proj: &[f32; 16], first: usize, count: usize, base: bool) -> Vec<u8> {
+    let mut bytes = bytes_of_f32(view_proj);
+    bytes.extend([first as u32, count as u32, u32::from(base), 0].iter().flat_map(|x| x.to_le_bytes()));
+    bytes
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
@@ -101,7 +132,6 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_LIGHTS * LIGHT_STRIDE) / 4];
     words[..3].copy_from_slice(&scene.ambient.to_array());
     let mut bytes = bytes_of_f32(&words);
-    bytes[16..20].copy_from_slice(&(scene.lights.len() as u32).to_le_bytes());
     for (i, l) in scene.lights.iter().enumerate() {
         // Kinds as LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL in lights.glsl.
         let (kind, axis, lobe, cone) = match l.kind {
@@ -163,7 +193,12 @@ fn variant_of(m: &crate::scene::Material) -> Variant {
     Variant { alpha, double_sided: m.double_sided, textured: m.textures().next().is_some() }
 }
 
-fn variant_pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>, Pipeline), Error> {
+fn variant_pipelines(
+    ctx: &Arc<Context>,
+    v: Variant,
+    depth_format: vk::Format,
+    lit: bool,
+) -> Result<VariantPipelines, Error> {
     let cull = if v.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
     let sided = if v.double_sided { "double-sided" } else { "single-sided" };
     let (fragment, textured) = if v.textured {
@@ -185,7 +220,7 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>
                     vertex,
                     fragment,
                     color_formats: &[],
-                    depth_format: Some(DEPTH_FORMAT),
+                    depth_format: Some(depth_format),
                     depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
                     cull,
                     blend: Blend::Off,
@@ -194,21 +229,27 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant) -> Result<(Option<Pipeline>
             )
         })
         .transpose()?;
-    let shade = Pipeline::graphics(
-        ctx,
-        &format!("forward lambert {:?} {sided} {textured}", v.alpha),
-        &GraphicsDesc {
-            vertex: &shaders::FORWARD_LAMBERT_VERT,
-            fragment: Some(fragment),
-            color_formats: &[HDR_FORMAT],
-            depth_format: Some(DEPTH_FORMAT),
-            depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
-            cull,
-            blend: if v.alpha == AlphaClass::Blend { Blend::Alpha } else { Blend::Off },
-            stencil: None,
-        },
-    )?;
-    Ok((depth, shade))
+    let shading = |name: &str, blend: Blend, stencil: Option<StencilState>| {
+        Pipeline::graphics(
+            ctx,
+            &format!("{name} {:?} {sided} {textured}", v.alpha),
+            &GraphicsDesc {
+                vertex: &shaders::FORWARD_LAMBERT_VERT,
+                fragment: Some(fragment),
+                color_formats: &[HDR_FORMAT],
+                depth_format: Some(depth_format),
+                depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
+                cull,
+                blend,
+                stencil,
+            },
+        )
+    };
+    let blended = v.alpha == AlphaClass::Blend;
+    let shade = shading("forward lambert", if blended { Blend::Alpha } else { Blend::Off }, None)?;
+    let unshadowed = StencilState::both(vk::CompareOp::EQUAL, vk::StencilOp::KEEP, vk::StencilOp::KEEP);
+    let lit = (lit && !blended).then(|| shading("forward lit light", Blend::Add, Some(unshadowed))).transpose()?;
+    Ok(VariantPipelines { variant: v, depth, shade, lit })
 }
 
 impl Forward {
@@ -266,11 +307,13 @@ impl Forward {
             // An empty scene still needs a layout for its sets.
             variants.push(Variant { alpha: AlphaClass::Opaque, double_sided: false, textured: false });
         }
+        let volumes = ShadowVolumes::new(ctx, scene)?;
+        let depth_format = if volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
         let pipelines = variants
             .into_iter()
-            .map(|v| variant_pipelines(ctx, v).map(|(d, s)| (v, d, s)))
+            .map(|v| variant_pipelines(ctx, v, depth_format, volumes.is_some()))
             .collect::<Result<Vec<_>, _>>()?;
-        let layout = &pipelines[0].2.layout;
+        let layout = &pipelines[0].shade.layout;
 
         let block = lights_block(scene)?;
         let mut lights = Buffer::new(
@@ -310,6 +353,7 @@ impl Forward {
             slot_objects,
             materials,
             pipelines,
+            volumes,
         })
     }
 
@@ -325,34 +369,37 @@ impl Forward {
         variant_of(&self.materials.list[batch.material])
     }
 
-    fn pipeline(&self, v: Variant) -> &(Variant, Option<Pipeline>, Pipeline) {
-        self.pipelines.iter().find(|p| p.0 == v).expect("a pipeline for every variant in use")
+    fn pipelines(&self, v: Variant) -> &VariantPipelines {
+        self.pipelines.iter().find(|p| p.variant == v).expect("pipelines for every variant in use")
     }
 
-    /// Draw `runs` in order, binding a pipeline or set only when it changes;
-    /// `depth` picks the pre-pass pipelines.
-    fn draw_runs(&self, cmd: vk::CommandBuffer, res: &Resources, view_proj: &[f32; 16], runs: &[Run], depth: bool) {
+    /// Draw `runs` in order with `stage`'s pipelines, binding a pipeline or
+    /// set only when it changes.
+    fn draw_runs(&self, cmd: vk::CommandBuffer, res: &Resources, push: &[u8], runs: &[Run], stage: Stage) {
         let device = res.device();
         let (mut bound_pipeline, mut bound_block, mut bound_material) = (None, None, None);
         for r in runs {
             let batch = &self.batches[r.batch];
             let variant = self.variant(batch);
-            let (_, depth_pipeline, shade) = self.pipeline(variant);
-            let pipeline =
-                if depth { depth_pipeline.as_ref().expect("blended runs have no depth pass") } else { shade };
+            let p = self.pipelines(variant);
+            let pipeline = match stage {
+                Stage::Depth => p.depth.as_ref().expect("blended runs have no depth pass"),
+                Stage::Shade => &p.shade,
+                Stage::Lit => p.lit.as_ref().expect("lit passes draw no blended runs"),
+            };
             if bound_pipeline != Some(pipeline.raw) {
                 pipeline.bind(cmd);
-                if !depth {
+                if stage != Stage::Depth {
                     pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
                 }
-                pipeline.layout.push(cmd, &bytes_of_f32(view_proj));
+                pipeline.layout.push(cmd, push);
                 (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
             }
             if bound_block != Some(r.block) {
                 pipeline.bind_set(cmd, INSTANCE_SET, &self.blocks[r.block].1);
                 bound_block = Some(r.block);
             }
-            let needs_material = !depth || variant.alpha == AlphaClass::Mask;
+            let needs_material = stage != Stage::Depth || variant.alpha == AlphaClass::Mask;
             if needs_material && bound_material != Some(batch.material) {
                 pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
                 bound_material = Some(batch.material);
@@ -367,17 +414,26 @@ impl Forward {
         unsafe { res.device().cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0; STREAMS]) };
     }
 
-    /// Declare the depth pre-pass and the Lambert pass.
+    /// Declare the depth pre-pass and the shading passes: one Lambert pass
+    /// with every light; or, with shadow volumes, the ambient and emission,
+    /// then per light its volume's counting pass and the light where the
+    /// count is zero, then the blended objects with every light (they take
+    /// no shadows).
     pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, scene: &Scene, options: &RenderOptions) -> ForwardImages {
         let (w, h) = (options.width, options.height);
-        let clip = scene.camera.view_proj(w, h);
+        let clip = match self.volumes {
+            Some(_) => {
+                scene.camera.view_proj_infinite_far(w, h).expect("ShadowVolumes::new refuses orthographic cameras")
+            }
+            None => scene.camera.view_proj(w, h),
+        };
         let view_proj = clip.to_cols_array();
         let frustum = Frustum::from_clip(clip);
         let culling = cull(&frustum, &scene.nodes, &self.node_bounds, &self.object_bounds);
         let visible: Vec<bool> = self.slot_objects.iter().map(|&o| culling.visible[o]).collect();
         let all = runs(&self.batches, &visible);
         let blended = |r: &Run| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Blend;
-        let depth_runs: Vec<Run> = all.iter().copied().filter(|r| !blended(r)).collect();
+        let opaque_runs: Vec<Run> = all.iter().copied().filter(|r| !blended(r)).collect();
         // Blended instances one by one, farthest first.
         let eye = scene.camera.position;
         let mut back_to_front: Vec<(f32, Run)> = Vec::new();
@@ -390,85 +446,162 @@ impl Forward {
             }
         }
         back_to_front.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut shading_runs = depth_runs.clone();
-        shading_runs.extend(back_to_front.into_iter().map(|(_, r)| r));
+        let blended_runs: Vec<Run> = back_to_front.into_iter().map(|(_, r)| r).collect();
         let drawn = visible.iter().filter(|&&v| v).count();
         let counts = DrawCounts {
             drawn,
             culled: visible.len() - drawn,
             culled_subtrees: culling.culled_subtrees,
             bound_tests: culling.tests,
-            draw_calls: shading_runs.len(),
+            draw_calls: opaque_runs.len() + blended_runs.len(),
         };
+        let inputs = self.import_inputs(graph);
+        let masked = opaque_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
+        let depth_format = if self.volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
+        let every_light = push_constants(&view_proj, 0, scene.lights.len(), true);
 
-        let streams: Vec<BufferHandle> =
-            self.streams.iter().map(|s| graph.import_buffer(s, Some(Access::TransferDst), None)).collect();
-        let blocks: Vec<BufferHandle> =
-            self.blocks.iter().map(|(b, _)| graph.import_buffer(b, Some(Access::TransferDst), None)).collect();
-        let lights = graph.import_buffer(&self.lights, Some(Access::HostWrite), None);
-        // Material blocks and textures: uploaded once, the textures left
-        // sampled-ready by their upload (vk/texture.rs).
-        let material_blocks: Vec<BufferHandle> =
-            (self.materials.blocks.iter()).map(|b| graph.import_buffer(b, Some(Access::TransferDst), None)).collect();
-        let textures: Vec<ImageHandle> = (self.materials.images.iter())
-            .map(|i| graph.import_image(i, Some(Access::SampledFragment), None))
-            .collect();
-        let masked = depth_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
-        let (depth_streams, shade_streams) = (streams.clone(), streams.clone());
-        let shade_blocks = blocks.clone();
-        let material_reads = |p: &mut crate::graph::PassBuilder<'_, 'a>| {
-            for &b in &material_blocks {
-                p.read(b, Access::UniformRead);
-            }
-            for &t in &textures {
-                p.read(t, Access::SampledFragment);
-            }
-        };
-
+        let depth_inputs = inputs.clone();
+        let depth_runs = opaque_runs.clone();
         let depth = graph.add_pass("depth pre-pass", |p| {
-            let depth = p.create_image("depth", ImageDesc::new(w, h, DEPTH_FORMAT));
+            let depth = p.create_image("depth", ImageDesc::new(w, h, depth_format));
             p.depth(depth, Load::ClearDepth(1.0));
-            for &s in &depth_streams {
-                p.read(s, Access::VertexRead);
-            }
-            for &b in &blocks {
-                p.read(b, Access::UniformRead);
-            }
-            if masked {
-                material_reads(p);
-            }
+            depth_inputs.declare(p, false, masked);
             p.raster(move |cmd, res| {
-                self.bind_streams(cmd, res, &depth_streams);
-                self.draw_runs(cmd, res, &view_proj, &depth_runs, true);
+                self.bind_streams(cmd, res, &depth_inputs.streams);
+                self.draw_runs(cmd, res, &every_light, &depth_runs, Stage::Depth);
             });
             depth
         });
+        let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+        let clear = Load::Clear([0.0, 0.0, 0.0, 1.0]);
+        let Some(volumes) = &self.volumes else {
+            let mut shading_runs = opaque_runs;
+            shading_runs.extend(blended_runs);
+            let push = push_constants(&view_proj, 0, scene.lights.len(), true);
+            self.shading_pass(
+                graph,
+                "forward lambert",
+                (radiance, clear, depth),
+                &inputs,
+                shading_runs,
+                Stage::Shade,
+                push,
+            );
+            return ForwardImages { depth, radiance, counts };
+        };
+        let base = push_constants(&view_proj, 0, 0, true);
+        let base_runs = opaque_runs.clone();
+        self.shading_pass(
+            graph,
+            "forward ambient and emission",
+            (radiance, clear, depth),
+            &inputs,
+            base_runs,
+            Stage::Shade,
+            base,
+        );
+        for (i, volume) in volumes.declare_extrusion(graph).into_iter().enumerate() {
+            volumes.declare_count(graph, i, volume, depth, view_proj);
+            let one = push_constants(&view_proj, i, 1, false);
+            let target = (radiance, Load::Keep, depth);
+            self.shading_pass(graph, &format!("light {i}: lit"), target, &inputs, opaque_runs.clone(), Stage::Lit, one);
+        }
+        if !blended_runs.is_empty() {
+            let push = push_constants(&view_proj, 0, scene.lights.len(), true);
+            self.shading_pass(
+                graph,
+                "forward blended",
+                (radiance, Load::Keep, depth),
+                &inputs,
+                blended_runs,
+                Stage::Shade,
+                push,
+            );
+        }
+        ForwardImages { depth, radiance, counts }
+    }
 
-        let radiance = graph.add_pass("forward lambert", |p| {
-            let hdr = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
-            p.color(hdr, Load::Clear([0.0, 0.0, 0.0, 1.0]));
+    /// The scene's buffers and textures, imported into `graph`.
+    fn import_inputs(&self, graph: &mut FrameGraph<'_>) -> Inputs {
+        let uploaded = |graph: &mut FrameGraph<'_>, b: &Buffer| graph.import_buffer(b, Some(Access::TransferDst), None);
+        Inputs {
+            streams: self.streams.iter().map(|s| uploaded(graph, s)).collect(),
+            blocks: self.blocks.iter().map(|(b, _)| uploaded(graph, b)).collect(),
+            lights: graph.import_buffer(&self.lights, Some(Access::HostWrite), None),
+            material_blocks: self.materials.blocks.iter().map(|b| uploaded(graph, b)).collect(),
+            // Left sampled-ready by their upload (vk/texture.rs).
+            textures: (self.materials.images.iter())
+                .map(|i| graph.import_image(i, Some(Access::SampledFragment), None))
+                .collect(),
+        }
+    }
+
+    /// A pass drawing `runs` with `stage`'s pipelines into `target`'s
+    /// (radiance, how it loads, depth tested but not written).
+    #[allow(clippy::too_many_arguments)]
+    fn shading_pass<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        name: &str,
+        target: (ImageHandle, Load, ImageHandle),
+        inputs: &Inputs,
+        runs: Vec<Run>,
+        stage: Stage,
+        push: Vec<u8>,
+    ) {
+        let (radiance, load, depth) = target;
+        let inputs = inputs.clone();
+        graph.add_pass(name, |p| {
+            p.color(radiance, load);
             p.depth_read(depth);
-            for &s in &shade_streams {
-                p.read(s, Access::VertexRead);
-            }
-            for &b in &shade_blocks {
+            inputs.declare(p, true, true);
+            p.raster(move |cmd, res| {
+                self.bind_streams(cmd, res, &inputs.streams);
+                self.draw_runs(cmd, res, &push, &runs, stage);
+            });
+        });
+    }
+}
+
+/// What the forward passes read, as the frame's graph holds it.
+#[derive(Clone)]
+struct Inputs {
+    streams: Vec<BufferHandle>,
+    blocks: Vec<BufferHandle>,
+    lights: BufferHandle,
+    material_blocks: Vec<BufferHandle>,
+    textures: Vec<ImageHandle>,
+}
+
+impl Inputs {
+    /// Declare the reads of a pass: always the vertex streams and instance
+    /// blocks; the lights when it shades; the materials when it shades or
+    /// tests alpha masks.
+    fn declare(&self, p: &mut crate::graph::PassBuilder<'_, '_>, shades: bool, materials: bool) {
+        for &s in &self.streams {
+            p.read(s, Access::VertexRead);
+        }
+        for &b in &self.blocks {
+            p.read(b, Access::UniformRead);
+        }
+        if shades {
+            p.read(self.lights, Access::UniformRead);
+        }
+        if materials {
+            for &b in &self.material_blocks {
                 p.read(b, Access::UniformRead);
             }
-            p.read(lights, Access::UniformRead);
-            material_reads(p);
-            p.raster(move |cmd, res| {
-                self.bind_streams(cmd, res, &shade_streams);
-                self.draw_runs(cmd, res, &view_proj, &shading_runs, false);
-            });
-            hdr
-        });
-        ForwardImages { depth, radiance, counts }
+            for &t in &self.textures {
+                p.read(t, Access::SampledFragment);
+            }
+        }
     }
 }
 
 /// What the forward passes produce.
 pub struct ForwardImages {
-    /// Depth of the pre-pass (DEPTH_FORMAT).
+    /// Depth of the pre-pass (DEPTH_FORMAT; DEPTH_STENCIL_FORMAT with
+    /// shadow volumes).
     pub depth: ImageHandle,
     /// Linear radiance (HDR_FORMAT).
     pub radiance: ImageHandle,

@@ -14,6 +14,7 @@ pub mod materials;
 pub mod output;
 pub mod present;
 pub mod readback;
+pub mod shadow_volumes;
 pub mod tonemap;
 
 use crate::graph::{FrameGraph, ImageHandle, Timings};
@@ -40,6 +41,8 @@ pub enum Error {
     Output { path: String, message: String },
     #[error("{0}")]
     Options(String),
+    #[error(transparent)]
+    NotClosed(#[from] crate::geom::shadow_casters::NotClosed),
 }
 
 /// Which image the display shows.

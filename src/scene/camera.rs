@@ -38,6 +38,10 @@ pub const GL_TO_VULKAN: DMat4 = DMat4::from_cols_array(&[
     0.0, 0.0, 0.5, 1.0,
 ]);
 
+/// How far short of NDC z = 1 the infinite projection puts infinity: a
+/// Vulkan depth of 1 − ε/2 = 1 − 5e-7, eight f32 steps below 1.0.
+pub const INFINITE_FAR_EPSILON: f64 = 1e-6;
+
 /// Build a matrix from rows (the lecture writes matrices by rows; glam
 /// stores columns).
 fn rows(r: [[f64; 4]; 4]) -> DMat4 {
@@ -64,6 +68,20 @@ impl Frustum {
             [0.0, (t - b) / (2.0 * n), 0.0, (t + b) / (2.0 * n)],
             [0.0, 0.0, 0.0, -1.0],
             [0.0, 0.0, (n - f) / (2.0 * f * n), (n + f) / (2.0 * f * n)],
+        ])
+    }
+
+    /// P with the far plane at infinity (f → ∞), OpenGL NDC, as shadow
+    /// volumes need: points at infinity (w = 0) project inside the volume.
+    /// The ε of Everitt and Kilgard keeps them at NDC z = 1 − ε, short of
+    /// the far clip plane that f32 rounding would otherwise straddle.
+    pub fn perspective_gl_infinite(&self) -> DMat4 {
+        let Frustum { l, r, b, t, n, .. } = *self;
+        rows([
+            [2.0 * n / (r - l), 0.0, (r + l) / (r - l), 0.0],
+            [0.0, 2.0 * n / (t - b), (t + b) / (t - b), 0.0],
+            [0.0, 0.0, INFINITE_FAR_EPSILON - 1.0, (INFINITE_FAR_EPSILON - 2.0) * n],
+            [0.0, 0.0, -1.0, 0.0],
         ])
     }
 
@@ -173,6 +191,15 @@ impl Camera {
     pub fn view_proj(&self, width: u32, height: u32) -> Mat4 {
         (self.projection(width, height).vulkan() * self.view()).as_mat4()
     }
+
+    /// The same with the far plane at infinity (shadow volumes); None for
+    /// an orthographic camera, which has no such form.
+    pub fn view_proj_infinite_far(&self, width: u32, height: u32) -> Option<Mat4> {
+        match self.projection(width, height) {
+            Projection::Perspective(f) => Some((GL_TO_VULKAN * f.perspective_gl_infinite() * self.view()).as_mat4()),
+            Projection::Orthographic(_) => None,
+        }
+    }
 }
 
 /// Homogeneous divide.
@@ -232,6 +259,24 @@ mod tests {
             let diff =
                 (numeric - fr.perspective_gl_inverse()).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
             assert!(diff < 1e-9);
+        }
+    }
+
+    #[test]
+    fn the_infinite_far_plane_keeps_the_near_plane_and_puts_infinity_just_inside() {
+        for fr in FRUSTA {
+            let m = GL_TO_VULKAN * fr.perspective_gl_infinite();
+            assert!(close(project(&m, DVec3::new(fr.l, fr.b, -fr.n)), DVec3::new(-1.0, 1.0, 0.0)));
+            assert!(close(project(&m, DVec3::new(fr.r, fr.t, -fr.n)), DVec3::new(1.0, -1.0, 0.0)));
+            // A direction (w = 0) along the view axis, and one toward a corner.
+            for d in [DVec3::new(0.0, 0.0, -1.0), DVec3::new(fr.r, fr.b, -fr.n)] {
+                let h = m * d.extend(0.0);
+                let depth = (h.z / h.w) as f32;
+                assert!(depth < 1.0 && depth > 0.999_999, "infinity at depth {depth}");
+            }
+            // Depth grows with distance and stays below 1 however far.
+            let depth = |z: f64| project(&m, DVec3::new(0.0, 0.0, -z)).z;
+            assert!(depth(fr.n * 2.0) < depth(fr.n * 1e3) && depth(fr.n * 1e9) < 1.0);
         }
     }
 

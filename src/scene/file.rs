@@ -494,7 +494,10 @@ fn object(
     let material = Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission));
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
-        return Ok(Object { casts_shadows: s.casts_shadows, ..Object::new(&name, made.transformed(transform), material) });
+        return Ok(Object {
+            casts_shadows: s.casts_shadows,
+            ..Object::new(&name, made.transformed(transform), material)
+        });
     }
     let mesh = match cache.iter().find(|(k, _)| *k == key) {
         Some((_, m)) => m.clone(),

@@ -288,13 +288,15 @@ impl Image {
                 .view_type(vk::ImageViewType::TYPE_2D)
                 .format(self.desc.format)
                 .subresource_range(subresource_range(aspect).level_count(self.desc.mip_levels));
-            let v = unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
+            let v =
+                unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
             self.ctx.name(v, &name);
             Ok(v)
         };
         self.view = view(self.desc.aspect(), format!("{} view", self.name))?;
         let depth_stencil = vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL;
-        self.sampled_view = if self.desc.aspect() == depth_stencil && self.usage.contains(vk::ImageUsageFlags::SAMPLED) {
+        self.sampled_view = if self.desc.aspect() == depth_stencil && self.usage.contains(vk::ImageUsageFlags::SAMPLED)
+        {
             view(vk::ImageAspectFlags::DEPTH, format!("{} depth view", self.name))?
         } else {
             self.view

@@ -1,0 +1,217 @@
+//! Stencil shadow volumes (lecture section 40) in the forward path. After
+//! the depth pre-pass and an ambient-and-emission pass, each light has:
+//!
+//! 1. its volume extruded on the GPU from the casters' half-edge adjacency
+//!    (`geom/shadow_casters.rs`, `shaders/shadows/extrude.comp`): silhouette
+//!    quads swept to infinity (w = 0) and the two caps, into a buffer drawn
+//!    indirectly (one compute pass extrudes every light's volume);
+//! 2. a counting pass (`shaders/shadows/volume.vert`): the stencil cleared,
+//!    the volume drawn with depth writes, colour and culling off and
+//!    two-sided stencil, counting depth fail (Carmack's reverse: back faces
+//!    behind the depth +1, front faces −1, so the camera may stand inside a
+//!    volume) or depth pass (front +1, back −1 in front of the depth: the
+//!    lecture's first form, wrong once the camera is inside);
+//! 3. the light added where the count is zero (`forward.rs`, additive).
+//!
+//! The frame's projection then has its far plane at infinity
+//! (`Frustum::perspective_gl_infinite`), so that the far caps are never
+//! clipped. Oracle: tests/shadows.rs, against the ray-cast shadow test of
+//! `reference/shadow.rs`.
+
+use super::Error;
+use crate::geom::shadow_casters::Casters;
+use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
+use crate::scene::{LightKind, Scene, Shadows};
+use crate::vk::pipeline::{stencil_face, Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, StencilState};
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context};
+use ash::vk;
+use glam::Vec4;
+use std::sync::Arc;
+
+/// Depth and stencil, for the frames that count volumes.
+pub const DEPTH_STENCIL_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
+
+/// The most vertices one caster triangle gives (shaders/shadows/extrude.comp):
+/// two caps and three silhouette quads.
+const VERTICES_PER_TRIANGLE: u64 = 24;
+/// VkDrawIndirectCommand.
+const INDIRECT_BYTES: u64 = 16;
+const GROUP_SIZE: u32 = 64;
+
+pub struct ShadowVolumes {
+    corners: Buffer,
+    across: Buffer,
+    triangles: u32,
+    /// Per light: homogeneous position (w = 1) or direction toward it (w = 0).
+    lights: Vec<Vec4>,
+    extrude: Pipeline,
+    count: Pipeline,
+}
+
+/// One light's volume, as the frame's graph holds it.
+#[derive(Debug, Clone, Copy)]
+pub struct Volume {
+    indirect: BufferHandle,
+    vertices: BufferHandle,
+}
+
+/// The two-sided stencil ops of a counting method.
+fn counting(shadows: Shadows) -> StencilState {
+    const DEC: vk::StencilOp = vk::StencilOp::DECREMENT_AND_WRAP;
+    const INC: vk::StencilOp = vk::StencilOp::INCREMENT_AND_WRAP;
+    const KEEP: vk::StencilOp = vk::StencilOp::KEEP;
+    let face = |pass, depth_fail| stencil_face(vk::CompareOp::ALWAYS, pass, depth_fail);
+    match shadows {
+        Shadows::VolumesDepthPass => StencilState { front: face(INC, KEEP), back: face(DEC, KEEP) },
+        _ => StencilState { front: face(KEEP, DEC), back: face(KEEP, INC) },
+    }
+}
+
+impl ShadowVolumes {
+    /// None when the scene asks for no shadow volumes.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Option<ShadowVolumes>, Error> {
+        if scene.shadows == Shadows::None {
+            return Ok(None);
+        }
+        if scene.camera.orthographic.is_some() {
+            return Err(Error::Options(format!(
+                "scene `{}`: shadow volumes need a perspective camera (their far caps lie at infinity); \
+                 use a perspective camera or --shadows none",
+                scene.name
+            )));
+        }
+        let casters = Casters::of(scene)?;
+        let corners: Vec<f32> = casters.corners.iter().flat_map(|c| c.extend(1.0).to_array()).collect();
+        let across: Vec<u32> = casters.across.iter().flat_map(|a| [a[0], a[1], a[2], 0]).collect();
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        // An empty buffer cannot be bound: a scene without casters gets one
+        // unused element.
+        let at_least = |mut bytes: Vec<u8>| {
+            bytes.resize(bytes.len().max(16), 0);
+            bytes
+        };
+        let corners =
+            Buffer::with_data(ctx, "shadow casters: corners", storage, &at_least(super::bytes_of_f32(&corners)))?;
+        let across_bytes: Vec<u8> = across.iter().flat_map(|x| x.to_le_bytes()).collect();
+        let across = Buffer::with_data(ctx, "shadow casters: across", storage, &at_least(across_bytes))?;
+        let lights = scene
+            .lights
+            .iter()
+            .map(|l| match l.kind {
+                LightKind::Directional { direction } => (-direction.normalize()).extend(0.0),
+                _ => l.position.extend(1.0),
+            })
+            .collect();
+        let extrude = Pipeline::compute(ctx, "shadow volume extrusion", &shaders::SHADOWS_EXTRUDE_COMP)?;
+        let count = Pipeline::graphics(
+            ctx,
+            &format!("shadow volume counting ({})", scene.shadows.name()),
+            &GraphicsDesc {
+                vertex: &shaders::SHADOWS_VOLUME_VERT,
+                fragment: None,
+                color_formats: &[],
+                depth_format: Some(DEPTH_STENCIL_FORMAT),
+                depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS },
+                cull: vk::CullModeFlags::NONE,
+                blend: Blend::Off,
+                stencil: Some(counting(scene.shadows)),
+            },
+        )?;
+        Ok(Some(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count }))
+    }
+
+    /// Declare the extrusion of every light's volume (a transfer pass
+    /// setting the indirect draws to (0, 1, 0, 0), then one compute pass).
+    pub fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>) -> Vec<Volume> {
+        let capacity = (VERTICES_PER_TRIANGLE * self.triangles as u64).max(1) * 16;
+        let corners = graph.import_buffer(&self.corners, Some(Access::TransferDst), None);
+        let across = graph.import_buffer(&self.across, Some(Access::TransferDst), None);
+        let volumes: Vec<Volume> = (0..self.lights.len())
+            .map(|i| Volume {
+                indirect: graph.create_buffer(&format!("light {i} volume draw"), INDIRECT_BYTES),
+                vertices: graph.create_buffer(&format!("light {i} volume"), capacity),
+            })
+            .collect();
+        let reset = volumes.clone();
+        graph.add_pass("shadow volumes: reset draws", |p| {
+            for v in &reset {
+                p.write(v.indirect, Access::TransferDst);
+            }
+            p.transfer(move |cmd, res| {
+                let empty: Vec<u8> = [0u32, 1, 0, 0].iter().flat_map(|x| x.to_le_bytes()).collect();
+                for v in &reset {
+                    unsafe { res.device().cmd_update_buffer(cmd, res.buffer(v.indirect), 0, &empty) };
+                }
+            });
+        });
+        let extruded = volumes.clone();
+        graph.add_pass("shadow volumes: extrude", |p| {
+            p.read(corners, Access::StorageReadCompute);
+            p.read(across, Access::StorageReadCompute);
+            for v in &extruded {
+                p.write(v.indirect, Access::StorageReadWriteCompute);
+                p.write(v.vertices, Access::StorageWriteCompute);
+            }
+            p.compute(move |cmd, res| {
+                self.extrude.bind(cmd);
+                for (v, light) in extruded.iter().zip(&self.lights) {
+                    // Per frame: the volume buffers exist only now. Failures
+                    // are bugs (the bindings come from the reflection).
+                    let set = res.descriptor_set("shadow volume extrusion", &self.extrude.layout, 0).expect("set");
+                    let buffers =
+                        [res.buffer(corners), res.buffer(across), res.buffer(v.indirect), res.buffer(v.vertices)];
+                    for (binding, b) in buffers.into_iter().enumerate() {
+                        set.write(binding as u32, Descriptor::Buffer(b)).expect("a storage buffer binding");
+                    }
+                    self.extrude.bind_set(cmd, 0, &set);
+                    let mut push = super::bytes_of_f32(&light.to_array());
+                    push.extend([self.triangles, 0, 0, 0].iter().flat_map(|x| x.to_le_bytes()));
+                    self.extrude.layout.push(cmd, &push);
+                    unsafe { res.device().cmd_dispatch(cmd, self.triangles.div_ceil(GROUP_SIZE), 1, 1) };
+                }
+            });
+        });
+        volumes
+    }
+
+    /// Declare light `light`'s counting pass into `depth`'s stencil, with
+    /// `view_proj` the frame's infinite-far world-to-clip matrix.
+    pub fn declare_count<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        light: usize,
+        volume: Volume,
+        depth: ImageHandle,
+        view_proj: [f32; 16],
+    ) {
+        graph.add_pass(&format!("light {light}: count shadow volume"), |p| {
+            p.depth(depth, Load::Keep);
+            p.read(volume.indirect, Access::IndirectRead);
+            p.read(volume.vertices, Access::VertexRead);
+            p.raster(move |cmd, res| {
+                let device = res.device();
+                let extent = res.extent(depth);
+                let clear = vk::ClearAttachment {
+                    aspect_mask: vk::ImageAspectFlags::STENCIL,
+                    color_attachment: 0,
+                    clear_value: vk::ClearValue {
+                        depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 },
+                    },
+                };
+                let rect = vk::ClearRect {
+                    rect: vk::Rect2D { offset: vk::Offset2D::default(), extent },
+                    base_array_layer: 0,
+                    layer_count: 1,
+                };
+                self.count.bind(cmd);
+                self.count.layout.push(cmd, &super::bytes_of_f32(&view_proj));
+                unsafe {
+                    device.cmd_clear_attachments(cmd, &[clear], &[rect]);
+                    device.cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(volume.vertices)], &[0]);
+                    device.cmd_draw_indirect(cmd, res.buffer(volume.indirect), 0, 1, INDIRECT_BYTES as u32);
+                }
+            });
+        });
+    }
+}
