@@ -8,6 +8,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use umbra::graph::{Access, FrameGraph};
 use umbra::vk::commands::copy_image_to_buffer;
+const COLOR: ash::vk::ImageAspectFlags = ash::vk::ImageAspectFlags::COLOR;
 use umbra::vk::{Buffer, ImageDesc};
 
 const W: u32 = 64;
@@ -35,7 +36,7 @@ fn clear_then_copy<'a>(
         p.read(image, Access::TransferSrc);
         p.write(out, Access::TransferDst);
         p.transfer(move |cmd, res| {
-            copy_image_to_buffer(res.device(), cmd, res.image(image), res.extent(image), res.buffer(out))
+            copy_image_to_buffer(res.device(), cmd, res.image(image), COLOR, res.extent(image), res.buffer(out))
         });
     });
     image
@@ -95,7 +96,7 @@ fn an_imported_image_keeps_its_contents_and_layout_across_graphs() {
                 p.read(img, Access::TransferSrc);
                 p.write(target, Access::TransferDst);
                 p.transfer(move |cmd, res| {
-                    copy_image_to_buffer(res.device(), cmd, res.image(img), res.extent(img), res.buffer(target))
+                    copy_image_to_buffer(res.device(), cmd, res.image(img), COLOR, res.extent(img), res.buffer(target))
                 });
             });
             graph.execute(ctx).unwrap();

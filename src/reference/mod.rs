@@ -5,4 +5,5 @@
 pub mod bvh;
 pub mod color;
 pub mod raycast;
+pub mod shadow;
 pub mod texture;

@@ -96,6 +96,8 @@ pub struct FrameImages {
     pub radiance: ImageHandle,
     /// What the display shows (LDR_FORMAT, sRGB-encoded).
     pub display: ImageHandle,
+    /// The depth pre-pass's buffer (with shadow volumes, their stencil).
+    pub depth: ImageHandle,
     /// Objects drawn and culled.
     pub counts: forward::DrawCounts,
 }
@@ -168,7 +170,7 @@ impl Renderer {
             Show::Final => self.tonemap.declare(graph, forward.radiance, options),
             Show::Depth => self.depth_view.declare(graph, forward.depth, &self.scene, options),
         };
-        FrameImages { radiance: forward.radiance, display, counts: forward.counts }
+        FrameImages { radiance: forward.radiance, display, depth: forward.depth, counts: forward.counts }
     }
 
     /// Declare a frame read back into `out`.
@@ -198,10 +200,29 @@ impl Renderer {
 
     /// Render one frame and read it back.
     pub fn render(&self, options: &RenderOptions) -> Result<Frame, Error> {
+        self.render_reading_depth(options, None)
+    }
+
+    /// Render one frame and read it back with its depth buffer (Vulkan
+    /// depth per pixel, rows top to bottom): what the shadow oracle
+    /// reconstructs the points seen from.
+    pub fn render_with_depth(&self, options: &RenderOptions) -> Result<(Frame, Vec<f32>), Error> {
+        let pixels = options.width as u64 * options.height as u64;
+        let usage = raw::BufferUsageFlags::TRANSFER_DST;
+        let mut depth = Buffer::new(&self.ctx, "depth readback", pixels * 4, usage, MemoryLocation::GpuToCpu)?;
+        let frame = self.render_reading_depth(options, Some(&depth))?;
+        Ok((frame, f32s(&depth.read()?)))
+    }
+
+    fn render_reading_depth(&self, options: &RenderOptions, depth: Option<&Buffer>) -> Result<Frame, Error> {
         let (mut ldr, mut hdr) = self.readbacks(options)?;
         let (timings, counts) = {
             let mut graph = FrameGraph::new();
             let images = self.declare(&mut graph, options, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
+            if let Some(buffer) = depth {
+                let aspect = raw::ImageAspectFlags::DEPTH;
+                readback::declare(&mut graph, "readback depth", images.depth, aspect, buffer);
+            }
             (graph.execute(&self.ctx)?, images.counts)
         };
         read_frame(options, &mut ldr, hdr.as_mut(), timings, counts)
@@ -210,9 +231,10 @@ impl Renderer {
 
 /// Declare the copies of a frame's images into `out`.
 pub fn declare_readbacks<'a>(graph: &mut FrameGraph<'a>, images: FrameImages, out: &Readbacks<'a>) {
-    readback::declare(graph, "readback display", images.display, out.ldr);
+    let colour = raw::ImageAspectFlags::COLOR;
+    readback::declare(graph, "readback display", images.display, colour, out.ldr);
     if let Some(buffer) = out.hdr {
-        readback::declare(graph, "readback radiance", images.radiance, buffer);
+        readback::declare(graph, "readback radiance", images.radiance, colour, buffer);
     }
 }
 

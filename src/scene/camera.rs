@@ -195,8 +195,13 @@ impl Camera {
     /// The same with the far plane at infinity (shadow volumes); None for
     /// an orthographic camera, which has no such form.
     pub fn view_proj_infinite_far(&self, width: u32, height: u32) -> Option<Mat4> {
+        self.view_proj_infinite_far_f64(width, height).map(|m| m.as_mat4())
+    }
+
+    /// In f64, for oracles that invert it.
+    pub fn view_proj_infinite_far_f64(&self, width: u32, height: u32) -> Option<DMat4> {
         match self.projection(width, height) {
-            Projection::Perspective(f) => Some((GL_TO_VULKAN * f.perspective_gl_infinite() * self.view()).as_mat4()),
+            Projection::Perspective(f) => Some(GL_TO_VULKAN * f.perspective_gl_infinite() * self.view()),
             Projection::Orthographic(_) => None,
         }
     }

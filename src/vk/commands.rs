@@ -78,13 +78,12 @@ pub fn copy_image_to_buffer(
     device: &ash::Device,
     cmd: vk::CommandBuffer,
     image: vk::Image,
+    aspect: vk::ImageAspectFlags,
     extent: vk::Extent2D,
     buffer: vk::Buffer,
 ) {
     let region = vk::BufferImageCopy::default()
-        .image_subresource(
-            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
-        )
+        .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(aspect).layer_count(1))
         .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
     unsafe { device.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[region]) };
 }

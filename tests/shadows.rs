@@ -1,0 +1,206 @@
+//! Shadows (issue: shadows) against the exact ray-cast oracle of
+//! `reference/shadow.rs`: per covered pixel, the point the GPU saw (from its
+//! depth buffer) is lit or shadowed by a shadow ray through a BVH, and the
+//! GPU's answer is read from its radiance: the light's share of a pixel is
+//! (radiance with the light unshadowed) − (radiance without lights), and
+//! the GPU shadowed the pixel if its shadowed render kept less than half
+//! of that share. Pixels where the light adds (almost) nothing cannot show
+//! a shadow and are counted apart. Every test prints what it measured.
+
+mod common;
+
+use glam::{DVec3, Vec3};
+use umbra::reference::shadow::{lit, occluders, points_from_depth};
+use umbra::render::{RenderOptions, Renderer};
+use umbra::scene::{Light, LightKind, Scene, Shadows};
+
+/// The Cornell box lit by one point light at the centre of its light quad,
+/// 1 mm below it, emitting downward as the quad does.
+fn cornell_point_light() -> Scene {
+    let mut scene = Scene::builtin("cornell").unwrap();
+    let quad = scene.objects.iter().find(|o| o.name == "light").unwrap();
+    let corners: Vec<Vec3> = quad.world_positions().collect();
+    let centre = corners.iter().sum::<Vec3>() / corners.len() as f32;
+    let intensity = scene.lights.iter().map(|l| l.intensity).sum();
+    let kind = LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) };
+    scene.lights = vec![Light { position: centre - Vec3::Y * 0.001, intensity, kind }];
+    scene
+}
+
+/// What the comparison found.
+#[derive(Debug)]
+struct Agreement {
+    covered: usize,
+    /// Pixels where the light adds less than 1/1000 of its largest share.
+    unobservable: usize,
+    compared: usize,
+    /// Of those, the pixels the oracle finds in shadow.
+    shadowed: usize,
+    agreed: usize,
+}
+
+impl Agreement {
+    fn fraction(&self) -> f64 {
+        self.agreed as f64 / self.compared as f64
+    }
+
+    fn print(&self, label: &str) {
+        println!(
+            "{label}: {} of {} compared pixels ({} in shadow) agree with the oracle ({:.3}%); \
+             {} covered, {} where the light adds nothing",
+            self.agreed,
+            self.compared,
+            self.shadowed,
+            100.0 * self.fraction(),
+            self.covered,
+            self.unobservable
+        );
+    }
+
+    /// Both lit and shadowed pixels were compared, so that neither "all
+    /// lit" nor "all shadowed" could pass.
+    fn assert_mixed(&self) {
+        assert!(self.shadowed > self.compared / 100 && self.shadowed < self.compared * 99 / 100, "{self:?}");
+    }
+}
+
+fn luminance(hdr: &[f32], i: usize) -> f64 {
+    (0.2126 * hdr[4 * i] + 0.7152 * hdr[4 * i + 1] + 0.0722 * hdr[4 * i + 2]) as f64
+}
+
+/// The GPU's shadows of `scene`'s one light by `shadows` against the oracle.
+fn agreement(scene: &Scene, shadows: Shadows, width: u32, height: u32) -> Agreement {
+    assert_eq!(scene.lights.len(), 1);
+    let options = RenderOptions { width, height, read_hdr: true, ..RenderOptions::default() };
+    let unshadowed = Scene { shadows: Shadows::None, ..scene.clone() };
+    let unlit = Scene { lights: Vec::new(), ..unshadowed.clone() };
+    let shadowed = Scene { shadows, ..scene.clone() };
+    let ([with_light, without_light, with_shadows], depth) = common::with_gpu(|ctx| {
+        let frame = |s: &Scene| Renderer::new(ctx, s.clone()).unwrap().render(&options).unwrap().hdr.unwrap();
+        let (shadowed_frame, depth) =
+            Renderer::new(ctx, shadowed.clone()).unwrap().render_with_depth(&options).unwrap();
+        ([frame(&unshadowed), frame(&unlit), shadowed_frame.hdr.unwrap()], depth)
+    });
+    let view_proj = scene.camera.view_proj_infinite_far_f64(width, height).unwrap();
+    let points = points_from_depth(&depth, width, height, view_proj);
+    let bvh = occluders(scene);
+    let eye = scene.camera.position.as_dvec3();
+    let share = |i: usize| luminance(&with_light, i) - luminance(&without_light, i);
+    let largest = (0..points.len()).map(share).fold(0.0, f64::max);
+    assert!(largest > 0.0, "the light reaches nothing in view");
+    let mut a = Agreement { covered: 0, unobservable: 0, compared: 0, shadowed: 0, agreed: 0 };
+    for (i, p) in points.iter().enumerate() {
+        let Some(p) = p else { continue };
+        a.covered += 1;
+        if share(i) <= 1e-3 * largest {
+            a.unobservable += 1;
+            continue;
+        }
+        let gpu_lit = luminance(&with_shadows, i) - luminance(&without_light, i) > 0.5 * share(i);
+        let oracle_lit = lit(&bvh, &scene.lights[0], *p, eye);
+        a.compared += 1;
+        a.shadowed += usize::from(!oracle_lit);
+        a.agreed += usize::from(gpu_lit == oracle_lit);
+    }
+    a
+}
+
+#[test]
+fn cornell_shadow_volumes_agree_with_the_oracle() {
+    let scene = cornell_point_light();
+    for shadows in [Shadows::Volumes, Shadows::VolumesDepthPass] {
+        let a = agreement(&scene, shadows, 256, 256);
+        a.print(&format!("Cornell box, point light, {}", shadows.name()));
+        assert!(a.compared > a.covered / 2, "too few pixels compared: {a:?}");
+        a.assert_mixed();
+        assert!(a.fraction() >= 0.999, "{a:?}");
+    }
+}
+
+/// The Cornell camera moved into the tall block's shadow, low behind it,
+/// looking past it to the front of the room (the floor beside it, the red
+/// wall, the block's lit side).
+fn camera_in_shadow() -> Scene {
+    let mut scene = cornell_point_light();
+    scene.camera.position = Vec3::new(0.50, 0.10, 0.48);
+    scene.camera.direction = Vec3::new(-0.4, -0.3, -1.0).normalize();
+    scene
+}
+
+fn in_shadow(scene: &Scene, p: Vec3) -> bool {
+    !lit(&occluders(scene), &scene.lights[0], p.as_dvec3(), p.as_dvec3() + DVec3::X)
+}
+
+#[test]
+fn with_the_camera_inside_a_volume_depth_fail_is_right_and_depth_pass_is_not() {
+    let scene = camera_in_shadow();
+    assert!(in_shadow(&scene, scene.camera.position), "the camera stands in the tall block's shadow");
+    let fail = agreement(&scene, Shadows::Volumes, 192, 192);
+    fail.print("camera inside a volume, depth fail");
+    fail.assert_mixed();
+    assert!(fail.fraction() >= 0.999, "{fail:?}");
+    let pass = agreement(&scene, Shadows::VolumesDepthPass, 192, 192);
+    pass.print("camera inside a volume, depth pass");
+    // Depth pass counts from the eye, which starts at 1 here: it inverts
+    // the shadows of the volume it stands in.
+    assert!(pass.fraction() < 0.9, "{pass:?}");
+}
+
+#[test]
+fn a_volume_crossing_the_near_plane_is_still_right_with_depth_fail() {
+    // Slide the camera from inside the shadow toward outside until it
+    // stands on the volume's boundary, looking away from the light along
+    // it: the near plane then straddles a side face, and half the view
+    // lies in the shadow.
+    let inside = camera_in_shadow();
+    let light = inside.lights[0].position;
+    let outside = Vec3::new(0.50, 0.10, 0.20);
+    assert!(in_shadow(&inside, inside.camera.position) && !in_shadow(&inside, outside));
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    for _ in 0..40 {
+        let mid = (lo + hi) / 2.0;
+        if in_shadow(&inside, inside.camera.position.lerp(outside, mid)) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let mut scene = inside.clone();
+    scene.camera.position = inside.camera.position.lerp(outside, (lo + hi) / 2.0);
+    scene.camera.direction = (scene.camera.position - light).normalize();
+    scene.camera.up = Vec3::Z;
+    let (w, h) = (192, 192);
+    let corners = near_plane_corners(&scene, w, h);
+    let shadowed = corners.iter().filter(|&&c| in_shadow(&scene, c)).count();
+    assert!(shadowed > 0 && shadowed < 4, "{shadowed} of the near plane's corners in shadow");
+    println!("near plane: {shadowed} of its 4 corners inside the volume");
+    let a = agreement(&scene, Shadows::Volumes, w, h);
+    a.print("volume crossing the near plane, depth fail");
+    a.assert_mixed();
+    assert!(a.fraction() >= 0.999, "{a:?}");
+    let pass = agreement(&scene, Shadows::VolumesDepthPass, w, h);
+    pass.print("volume crossing the near plane, depth pass");
+    assert!(pass.fraction() < 0.99, "depth pass should break where the near plane cuts the volume: {pass:?}");
+}
+
+fn near_plane_corners(scene: &Scene, width: u32, height: u32) -> Vec<Vec3> {
+    let inverse = scene.camera.view_proj_infinite_far_f64(width, height).unwrap().inverse();
+    [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| {
+            let h = inverse * glam::DVec4::new(x, y, 0.0, 1.0);
+            (h.truncate() / h.w).as_vec3()
+        })
+        .collect()
+}
+
+#[test]
+fn an_open_caster_is_refused_by_name() {
+    let mut scene = cornell_point_light();
+    scene.shadows = Shadows::Volumes;
+    scene.objects.iter_mut().find(|o| o.name == "left wall (red)").unwrap().casts_shadows = true;
+    let err = common::with_gpu(|ctx| Renderer::new(ctx, scene).err().expect("refused").to_string());
+    println!("{err}");
+    assert!(err.contains("object `left wall (red)` cannot cast shadow volumes"), "{err}");
+    assert!(err.contains("4 open edges"), "{err}");
+}
