@@ -12,7 +12,7 @@ mod common;
 use glam::{DVec3, Vec3};
 use umbra::reference::shadow::{lit, occluders, points_from_depth};
 use umbra::render::{RenderOptions, Renderer};
-use umbra::scene::{Light, LightKind, Scene, Shadows};
+use umbra::scene::{Light, LightKind, OpenCasters, Scene, Shadows};
 
 /// The Cornell box lit by one point light at the centre of its light quad,
 /// 1 mm below it, emitting downward as the quad does.
@@ -192,6 +192,24 @@ fn near_plane_corners(scene: &Scene, width: u32, height: u32) -> Vec<Vec3> {
             (h.truncate() / h.w).as_vec3()
         })
         .collect()
+}
+
+/// assets/teapot.toml lit by its point light alone; the teapot (open at its
+/// rim, spout and handle) cast face by face.
+fn teapot_point_light() -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
+    let (mut scene, _) = umbra::scene::file::load(&path).unwrap();
+    scene.lights.retain(|l| matches!(l.kind, LightKind::Point { .. }));
+    scene.open_casters = OpenCasters::Faces;
+    scene
+}
+
+#[test]
+fn teapot_shadow_volumes_agree_with_the_oracle() {
+    let a = agreement(&teapot_point_light(), Shadows::Volumes, 256, 192);
+    a.print("teapot, point light, depth fail, open teapot cast face by face");
+    a.assert_mixed();
+    assert!(a.fraction() >= 0.999, "{a:?}");
 }
 
 #[test]

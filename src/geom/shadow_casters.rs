@@ -2,7 +2,8 @@
 //! section 33): each casting object's world triangles welded into a
 //! half-edge mesh, refused unless it is a closed 2-manifold, and flattened
 //! into what the extrusion compute shader reads: three corners per
-//! triangle and, per edge, the triangle across it.
+//! triangle and, per edge, the triangle across it. An open mesh may instead
+//! be cast face by face (the lecture's elementary volumes).
 //!
 //! Oracle: the tests (a closed box has every neighbour, and its silhouette
 //! from a light is the ring of edges between faces toward and away from the
@@ -11,12 +12,16 @@
 //! tests/shadows.rs.
 
 use crate::scene::halfedge::HalfEdgeMesh;
-use crate::scene::Scene;
+use crate::scene::{OpenCasters, Scene};
 use glam::Vec3;
 
 /// Welding tolerance for casters (metres): corners closer than this are one
 /// vertex, so that a mesh written with split vertices is still closed.
 pub const WELD_TOLERANCE: f32 = 1e-5;
+
+/// `across` of a triangle of an open mesh cast face by face
+/// ([`OpenCasters::Faces`]): it has no neighbours.
+pub const OPEN: u32 = u32::MAX;
 
 /// The casters of a scene, flattened.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -24,7 +29,8 @@ pub struct Casters {
     /// Three welded world-space corners per triangle, counter-clockwise
     /// from outside.
     pub corners: Vec<Vec3>,
-    /// Per triangle, the triangle across each edge (corner k to k + 1).
+    /// Per triangle, the triangle across each edge (corner k to k + 1);
+    /// [`OPEN`] for a triangle of an open mesh cast face by face.
     pub across: Vec<[u32; 3]>,
 }
 
@@ -32,7 +38,7 @@ pub struct Casters {
 #[error(
     "scene `{scene}`: object `{object}` cannot cast shadow volumes: it is not a closed 2-manifold \
      ({open} open edges{first_open}, {non_manifold} non-manifold edges); close the mesh, \
-     or set `casts_shadows = false` on it"
+     set `casts_shadows = false` on it, or cast open meshes face by face (`[render] open_casters = \"faces\"`)"
 )]
 pub struct NotClosed {
     pub scene: String,
@@ -54,6 +60,11 @@ impl Casters {
         for o in scene.objects.iter().filter(|o| o.casts_shadows) {
             let world: Vec<Vec3> = o.world_positions().collect();
             let mesh = HalfEdgeMesh::from_triangles(&world, WELD_TOLERANCE);
+            if !mesh.is_closed_manifold() && scene.open_casters == OpenCasters::Faces {
+                out.corners.extend(&world);
+                out.across.extend(std::iter::repeat_n([OPEN; 3], world.len() / 3));
+                continue;
+            }
             if !mesh.is_closed_manifold() {
                 let first_open = mesh
                     .open_edges
@@ -99,7 +110,7 @@ impl Casters {
     /// CPU statement of the shader's rule, for tests and counts.
     pub fn silhouette(&self, light: glam::Vec4) -> Vec<(usize, usize)> {
         (0..self.triangle_count())
-            .filter(|&t| !self.faces(t, light))
+            .filter(|&t| self.across[t][0] != OPEN && !self.faces(t, light))
             .flat_map(|t| (0..3).map(move |k| (t, k)))
             .filter(|&(t, k)| self.faces(self.across[t][k] as usize, light))
             .collect()
@@ -156,5 +167,17 @@ mod tests {
         assert_eq!((e.object.as_str(), e.open, e.non_manifold), ("lidless", 4, 0));
         assert!(e.to_string().contains("object `lidless` cannot cast shadow volumes"), "{e}");
         assert!(e.to_string().contains("set `casts_shadows = false`"), "{e}");
+    }
+
+    #[test]
+    fn an_open_mesh_may_be_cast_face_by_face() {
+        let teapot =
+            Object::new("teapot", crate::scene::teapot::teapot(4, 1.0), Material::lambert(Vec3::ONE, Vec3::ZERO));
+        let faces = teapot.mesh.positions.len() / 3;
+        let scene = Scene { open_casters: OpenCasters::Faces, ..scene_of(vec![teapot]) };
+        let c = Casters::of(&scene).unwrap();
+        assert_eq!(c.triangle_count(), faces);
+        assert!(c.across.iter().all(|a| *a == [OPEN; 3]));
+        assert!(c.silhouette(Vec4::new(0.0, 10.0, 0.0, 1.0)).is_empty(), "no silhouette: every face is its own volume");
     }
 }

@@ -500,7 +500,9 @@ impl Forward {
             Stage::Shade,
             base,
         );
-        for (i, volume) in volumes.declare_extrusion(graph).into_iter().enumerate() {
+        for (i, volume) in
+            volumes.declare_extrusion(graph, scene.camera.position, scene.camera.near as f32).into_iter().enumerate()
+        {
             volumes.declare_count(graph, i, volume, depth, view_proj);
             let one = push_constants(&view_proj, i, 1, false);
             let target = (radiance, Load::Keep, depth);

@@ -121,9 +121,10 @@ impl ShadowVolumes {
         Ok(Some(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count }))
     }
 
-    /// Declare the extrusion of every light's volume (a transfer pass
-    /// setting the indirect draws to (0, 1, 0, 0), then one compute pass).
-    pub fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>) -> Vec<Volume> {
+    /// Declare the extrusion of every light's volume seen from `eye` with
+    /// its `near` plane distance (a transfer pass setting the indirect draws to (0, 1, 0, 0), then one
+    /// compute pass).
+    pub fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>, eye: glam::Vec3, near: f32) -> Vec<Volume> {
         let capacity = (VERTICES_PER_TRIANGLE * self.triangles as u64).max(1) * 16;
         let corners = graph.import_buffer(&self.corners, Some(Access::TransferDst), None);
         let across = graph.import_buffer(&self.across, Some(Access::TransferDst), None);
@@ -166,6 +167,7 @@ impl ShadowVolumes {
                     }
                     self.extrude.bind_set(cmd, 0, &set);
                     let mut push = super::bytes_of_f32(&light.to_array());
+                    push.extend(super::bytes_of_f32(&eye.extend(near).to_array()));
                     push.extend([self.triangles, 0, 0, 0].iter().flat_map(|x| x.to_le_bytes()));
                     self.extrude.layout.push(cmd, &push);
                     unsafe { res.device().cmd_dispatch(cmd, self.triangles.div_ceil(GROUP_SIZE), 1, 1) };

@@ -9,7 +9,9 @@
 //! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
 //! the built-in one; a corpus of malformed files, each refused by name).
 
-use super::{cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, Scene, Shadows};
+use super::{
+    cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, OpenCasters, Scene, Shadows,
+};
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 use std::path::Path;
@@ -109,6 +111,7 @@ struct RenderSpec {
     size: Option<[u32; 2]>,
     exposure: Option<f32>,
     shadows: Option<String>,
+    open_casters: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -229,6 +232,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             ambient: Vec3::ZERO,
             camera: cornell::cornell_box().camera,
             shadows: Shadows::None,
+            open_casters: OpenCasters::Refuse,
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
@@ -303,6 +307,13 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
                 src.error(r, "render.shadows", format!("`{name}` is not one of: {}", known.join(", ")))
             })?;
         }
+        scene.open_casters = match spec.open_casters.as_deref() {
+            None | Some("refuse") => OpenCasters::Refuse,
+            Some("faces") => OpenCasters::Faces,
+            Some(other) => {
+                return Err(src.error(r, "render.open_casters", format!("`{other}` is not one of: refuse, faces")))
+            }
+        };
     }
     if scene.objects.is_empty() {
         return Err(SceneFileError::Syntax {

@@ -198,6 +198,19 @@ impl Shadows {
     }
 }
 
+/// What shadow volumes do with a casting mesh that is not a closed
+/// 2-manifold (scene files' `[render] open_casters`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OpenCasters {
+    /// Refuse it, naming it and its open and non-manifold edges.
+    #[default]
+    Refuse,
+    /// Give each of its faces the lecture's elementary volume (the face,
+    /// a quad per edge, a far cap): right for any set of faces, at three
+    /// quads a face instead of one per silhouette edge.
+    Faces,
+}
+
 /// The most lights the renderer takes (shaders/common/lights.glsl).
 pub const MAX_LIGHTS: usize = 64;
 
@@ -214,6 +227,7 @@ pub struct Scene {
     pub ambient: Vec3,
     pub camera: Camera,
     pub shadows: Shadows,
+    pub open_casters: OpenCasters,
 }
 
 impl Scene {
