@@ -148,3 +148,12 @@ fn device_chooses_by_name_and_refuses_an_unknown_one() {
     assert!(text(&o).0.contains("llvmpipe"));
     assert_refused("device-unknown", &["render", "--device", "no-such-gpu"], &["no-such-gpu", "llvmpipe"]);
 }
+
+#[test]
+fn shadow_volumes_refuse_the_open_teapot_by_name() {
+    // The Utah teapot is open at its rim, spout and handle.
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
+    let args = ["render", scene.to_str().unwrap(), "--shadows", "volumes", "--size", "32x24"];
+    assert_refused("open-caster", &args, &["object `teapot` cannot cast shadow volumes", "open edges", "open_casters"]);
+    assert_refused("bad-shadows", &["render", "--shadows", "maps"], &["`maps` is not a shadow technique", "volumes"]);
+}

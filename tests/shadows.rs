@@ -222,3 +222,24 @@ fn an_open_caster_is_refused_by_name() {
     assert!(err.contains("object `left wall (red)` cannot cast shadow volumes"), "{err}");
     assert!(err.contains("4 open edges"), "{err}");
 }
+
+fn teapot_shadows() -> (Scene, RenderOptions) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot-shadows.toml");
+    let (scene, settings) = umbra::scene::file::load(&path).unwrap();
+    let (width, height) = settings.size.unwrap();
+    (scene, RenderOptions { width, height, exposure: settings.exposure.unwrap(), ..RenderOptions::default() })
+}
+
+#[test]
+fn the_shadowed_teapot_golden_image_is_the_cpu_reference() {
+    let (scene, options) = teapot_shadows();
+    common::golden_is_reference("teapot-shadows.png", &scene, &options);
+}
+
+/// Point, spot and directional lights, each with its volumes, against the
+/// reference's shadow rays.
+#[test]
+fn the_shadowed_teapot_matches_its_golden_image_under_flip() {
+    let (scene, options) = teapot_shadows();
+    common::assert_matches_golden("teapot-shadows.png", &common::render(scene, &options));
+}

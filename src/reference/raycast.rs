@@ -7,7 +7,7 @@
 //! projection matrices the GPU path uses. Back faces are hit only for
 //! double-sided materials, as the renderer culls them otherwise.
 
-use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene};
+use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Shadows};
 use glam::{DVec2, DVec3, DVec4};
 use std::f64::consts::PI;
 
@@ -222,10 +222,10 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
     }
 }
 
-/// Outgoing radiance at a hit: L = Le + rho La ao + sum over lights of
-/// rho / pi * E (no shadows, as the forward pass), with rho the base
+/// Outgoing radiance at a hit: L = Le + rho La ao + sum over the lights
+/// that reach the point (`reaches`) of rho / pi * E, with rho the base
 /// colour times (1 - metallic), and its alpha.
-pub fn shade(scene: &Scene, hit: &Hit) -> (DVec3, f64) {
+pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
     let base = base_color(scene, hit);
@@ -237,7 +237,7 @@ pub fn shade(scene: &Scene, hit: &Hit) -> (DVec3, f64) {
     let emission = m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate();
     let n = mapped_normal(scene, hit);
     let point = hit.lerp(hit.triangle.v);
-    let direct: DVec3 = scene.lights.iter().map(|l| irradiance(l, point, n)).sum();
+    let direct: DVec3 = scene.lights.iter().filter(|l| reaches(l, point)).map(|l| irradiance(l, point, n)).sum();
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
     (emission + rho * scene.ambient.as_dvec3() * ao + rho / PI * direct, alpha)
 }
@@ -263,16 +263,23 @@ impl ReferenceImage {
     }
 }
 
-/// Radiance along one ray: the nearest kept opaque or masked surface,
-/// with the blended surfaces in front of it composited over it back to
-/// front (`src·α + dst·(1 − α)`, as the blend pass); `any_blended` says
-/// whether the scene has blended surfaces to look for at all.
-fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, any_blended: bool) -> (DVec3, Option<usize>) {
+/// Radiance along one ray: the nearest kept opaque or masked surface, lit
+/// by the lights that reach it, with the blended surfaces in front of it
+/// (lit by every light: they take no shadows, as on the GPU) composited
+/// over it back to front (`src·α + dst·(1 − α)`, as the blend pass);
+/// `any_blended` says whether the scene has blended surfaces at all.
+fn radiance(
+    scene: &Scene,
+    bvh: &super::bvh::Bvh,
+    (o, d): (DVec3, DVec3),
+    reaches: &dyn Fn(&Light, DVec3) -> bool,
+    any_blended: bool,
+) -> (DVec3, Option<usize>) {
     let blended = |h: &Hit| scene.objects[h.object].material.alpha_mode == AlphaMode::Blend;
     let forward = scene.camera.direction.as_dvec3().normalize();
     let within = |h: &Hit| h.t * d.dot(forward) < scene.camera.far;
     let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h)).filter(within);
-    let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h).0);
+    let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h, reaches).0);
     let mut seen = opaque.map(|h| h.object);
     if !any_blended {
         return (l, seen);
@@ -282,23 +289,28 @@ fn radiance(scene: &Scene, bvh: &super::bvh::Bvh, o: DVec3, d: DVec3, any_blende
         bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h)).collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
-        let (c, a) = shade(scene, &h);
+        let (c, a) = shade(scene, &h, &|_, _| true);
         l = c * a + l * (1.0 - a);
         seen = Some(h.object);
     }
     (l, seen)
 }
 
-/// Render through the BVH (`trace` is its brute-force oracle).
+/// Render through the BVH (`trace` is its brute-force oracle); when the
+/// scene asks for shadows, a shadow ray per light decides which reach each
+/// point (`reference/shadow.rs`), whatever technique the GPU uses.
 pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     let bvh = super::bvh::Bvh::new(scene);
+    let occluders = (scene.shadows != Shadows::None).then(|| super::shadow::occluders(scene));
+    let eye = scene.camera.position.as_dvec3();
+    let reaches = |l: &Light, p: DVec3| occluders.as_ref().is_none_or(|o| super::shadow::lit(o, l, p, eye));
     let any_blended = scene.objects.iter().any(|o| o.material.alpha_mode == AlphaMode::Blend);
     let mut radiance_out = Vec::with_capacity((width * height) as usize);
     let mut object = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let (l, seen) = radiance(scene, &bvh, o, d, any_blended);
+            let (l, seen) = radiance(scene, &bvh, (o, d), &reaches, any_blended);
             radiance_out.push(l);
             object.push(seen);
         }
@@ -344,6 +356,6 @@ mod tests {
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
-        assert!((shade(&scene, &hit).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
+        assert!((shade(&scene, &hit, &|_, _| true).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
     }
 }

@@ -1,8 +1,10 @@
 //! The shadow oracle (lecture section 40's question, answered exactly by
 //! ray casting): for each pixel, the point the GPU saw there, rebuilt from
 //! its depth buffer through the inverse of the frame's projection, and a
-//! shadow ray from it to a light through a BVH of every triangle in the
-//! scene, each an occluder from both sides. Lit when nothing lies between.
+//! shadow ray from it to a light through a BVH of the casting objects'
+//! triangles, each an occluder from both sides. Lit when nothing lies
+//! between. The CPU reference renderer uses the same test for the points
+//! its own rays find.
 //!
 //! It shares the scene and the lecture's projection matrix (checked by its
 //! own tests in scene/camera.rs) with the renderer, and nothing else: no
@@ -18,14 +20,15 @@ use glam::{DMat4, DVec3, DVec4};
 /// scenes), and must not shadow itself.
 pub const RAY_START: f64 = 1e-3;
 
-/// The scene's triangles as occluders: every face blocks light from both
-/// sides, whatever its material.
+/// The triangles of the objects that cast shadows, as occluders: every
+/// face blocks light from both sides, whatever its material.
 pub fn occluders(scene: &Scene) -> Bvh {
-    let mut two_sided = scene.clone();
-    for o in &mut two_sided.objects {
+    let mut casters = scene.clone();
+    casters.objects.retain(|o| o.casts_shadows);
+    for o in &mut casters.objects {
         o.material.double_sided = true;
     }
-    Bvh::new(&two_sided)
+    Bvh::new(&casters)
 }
 
 /// The world points seen in each pixel (rows top to bottom; None where
