@@ -1,0 +1,104 @@
+//! Shadow volumes on lavapipe: per-pass GPU times against the number of
+//! lights (1, 2, 4, 8) and the caster's triangle count (three densities),
+//! for both kinds of caster: a closed sphere (silhouette volumes) and the
+//! open Utah teapot (one elementary volume per face). Each row's frame time
+//! is also given as a ratio to the same scene without shadows, measured in
+//! the same run (these machines are shared and noisy).
+//!
+//! Run: `cargo bench --bench shadows` (a table on stdout; several minutes
+//! on two cores). Shadow maps are not built yet, so there is no column for
+//! them.
+
+use glam::Vec3;
+use umbra::render::{RenderOptions, Renderer};
+use umbra::scene::{primitives, teapot, Light, LightKind, Material, Object, OpenCasters, Scene, Shadows};
+use umbra::vk::{Context, ContextOptions};
+
+const FRAMES: usize = 3;
+
+fn scene(caster: Object, lights: usize, shadows: Shadows) -> Scene {
+    let mut s = Scene::builtin("cornell").unwrap();
+    s.name = format!("bench {}", caster.name);
+    let floor = Object::new(
+        "floor",
+        primitives::cuboid(Vec3::new(1.0, 0.01, 1.0)).transformed(glam::Mat4::from_translation(Vec3::NEG_Y * 0.01)),
+        Material::lambert(Vec3::splat(0.6), Vec3::ZERO),
+    );
+    s.objects = vec![floor, caster];
+    s.nodes.clear();
+    s.lights = (0..lights)
+        .map(|i| {
+            let a = i as f32 / lights as f32 * std::f32::consts::TAU;
+            Light {
+                position: Vec3::new(0.5 * a.cos(), 0.8, 0.5 * a.sin()),
+                intensity: Vec3::splat(0.6 / lights as f32),
+                kind: LightKind::Point { lobe_axis: None },
+            }
+        })
+        .collect();
+    s.camera.position = Vec3::new(0.0, 0.55, 1.25);
+    s.camera.direction = (Vec3::new(0.0, 0.14, 0.0) - s.camera.position).normalize();
+    s.camera.near = 0.01;
+    s.camera.far = 100.0;
+    s.shadows = shadows;
+    s.open_casters = OpenCasters::Faces;
+    s.ambient = Vec3::splat(0.03);
+    s
+}
+
+/// Median per-frame GPU milliseconds of: extrusion, counting, lit passes,
+/// the whole frame.
+fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions) -> [f64; 4] {
+    let renderer = Renderer::new(ctx, scene).expect("renderer");
+    renderer.render(options).expect("warm-up frame");
+    let mut samples: Vec<[f64; 4]> = (0..FRAMES)
+        .map(|_| {
+            let t = renderer.render(options).expect("frame").timings;
+            let sum = |f: &dyn Fn(&str) -> bool| t.passes.iter().filter(|p| f(&p.name)).map(|p| p.gpu_ms).sum();
+            [
+                sum(&|n| n.contains("extrude")),
+                sum(&|n| n.contains("count shadow volume")),
+                sum(&|n| n.ends_with(": lit")),
+                sum(&|_| true),
+            ]
+        })
+        .collect();
+    samples.sort_by(|a, b| a[3].total_cmp(&b[3]));
+    samples[FRAMES / 2]
+}
+
+fn main() {
+    let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
+    let options = RenderOptions { width: 320, height: 240, ..RenderOptions::default() };
+    println!(
+        "shadow volumes on {}, {}x{}, median of {FRAMES} frames, GPU ms",
+        ctx.info.name, options.width, options.height
+    );
+    println!(
+        "{:<28} {:>9} {:>6} {:>9} {:>9} {:>9} {:>9} {:>11} {:>7}",
+        "caster", "triangles", "lights", "extrude", "count", "lit", "frame", "no shadows", "ratio"
+    );
+    let white = Material::lambert(Vec3::new(0.75, 0.35, 0.2), Vec3::ZERO);
+    let casters: Vec<(String, Object)> = [24, 48, 96]
+        .iter()
+        .map(|&n| {
+            let sphere = primitives::sphere(0.12, n).transformed(glam::Mat4::from_translation(Vec3::Y * 0.12));
+            (format!("sphere, silhouettes ({n})"), Object::new("sphere", sphere, white))
+        })
+        .chain([4, 8, 12].iter().map(|&d| {
+            let pot = teapot::teapot(d, 1.0).transformed(glam::Mat4::from_scale(Vec3::splat(0.1)));
+            (format!("teapot, faces (density {d})"), Object::new("teapot", pot, white))
+        }))
+        .collect();
+    for (label, caster) in casters {
+        let triangles = caster.mesh.positions.len() / 3;
+        for lights in [1, 2, 4, 8] {
+            let [extrude, count, lit, frame] = measure(&ctx, scene(caster.clone(), lights, Shadows::Volumes), &options);
+            let base = measure(&ctx, scene(caster.clone(), lights, Shadows::None), &options)[3];
+            println!(
+                "{label:<28} {triangles:>9} {lights:>6} {extrude:>9.2} {count:>9.2} {lit:>9.2} {frame:>9.2} {base:>11.2} {:>7.2}",
+                frame / base
+            );
+        }
+    }
+}
