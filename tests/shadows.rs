@@ -33,10 +33,14 @@ struct Agreement {
     covered: usize,
     /// Pixels where the light adds less than 1/1000 of its largest share.
     unobservable: usize,
+    /// Pixels left out near the edges of shadows (shadow maps only).
+    near_edges: usize,
     compared: usize,
     /// Of those, the pixels the oracle finds in shadow.
     shadowed: usize,
     agreed: usize,
+    /// Agreed pixels the oracle finds in shadow.
+    agreed_in_shadow: usize,
 }
 
 impl Agreement {
@@ -44,23 +48,32 @@ impl Agreement {
         self.agreed as f64 / self.compared as f64
     }
 
+    /// The agreement over the pixels the oracle finds in shadow: a render
+    /// with no shadows at all scores 0 here.
+    fn fraction_in_shadow(&self) -> f64 {
+        self.agreed_in_shadow as f64 / self.shadowed as f64
+    }
+
     fn print(&self, label: &str) {
         println!(
-            "{label}: {} of {} compared pixels ({} in shadow) agree with the oracle ({:.3}%); \
-             {} covered, {} where the light adds nothing",
+            "{label}: {} of {} compared pixels agree with the oracle ({:.3}%), {} of the {} in shadow ({:.3}%); \
+             {} covered, {} where the light adds nothing, {} near shadow edges",
             self.agreed,
             self.compared,
-            self.shadowed,
             100.0 * self.fraction(),
+            self.agreed_in_shadow,
+            self.shadowed,
+            100.0 * self.fraction_in_shadow(),
             self.covered,
-            self.unobservable
+            self.unobservable,
+            self.near_edges
         );
     }
 
-    /// Both lit and shadowed pixels were compared, so that neither "all
-    /// lit" nor "all shadowed" could pass.
+    /// At least 100 lit and 100 shadowed pixels were compared, so that
+    /// neither "all lit" nor "all shadowed" could pass.
     fn assert_mixed(&self) {
-        assert!(self.shadowed > self.compared / 100 && self.shadowed < self.compared * 99 / 100, "{self:?}");
+        assert!(self.shadowed >= 100 && self.compared - self.shadowed >= 100, "{self:?}");
     }
 }
 
@@ -68,8 +81,10 @@ fn luminance(hdr: &[f32], i: usize) -> f64 {
     (0.2126 * hdr[4 * i] + 0.7152 * hdr[4 * i + 1] + 0.0722 * hdr[4 * i + 2]) as f64
 }
 
-/// The GPU's shadows of `scene`'s one light by `shadows` against the oracle.
-fn agreement(scene: &Scene, shadows: Shadows, width: u32, height: u32) -> Agreement {
+/// The GPU's shadows of `scene`'s one light by `shadows` against the
+/// oracle, leaving out the pixels within `band` pixels of an edge of the
+/// oracle's shadows.
+fn agreement(scene: &Scene, shadows: Shadows, (width, height): (u32, u32), band: usize) -> Agreement {
     assert_eq!(scene.lights.len(), 1);
     let options = RenderOptions { width, height, read_hdr: true, ..RenderOptions::default() };
     let unshadowed = Scene { shadows: Shadows::None, ..scene.clone() };
@@ -81,35 +96,81 @@ fn agreement(scene: &Scene, shadows: Shadows, width: u32, height: u32) -> Agreem
             Renderer::new(ctx, shadowed.clone()).unwrap().render_with_depth(&options).unwrap();
         ([frame(&unshadowed), frame(&unlit), shadowed_frame.hdr.unwrap()], depth)
     });
-    let view_proj = scene.camera.view_proj_infinite_far_f64(width, height).unwrap();
+    // The projection the shadowed frame drew with (volumes put the far plane at infinity).
+    let view_proj = match shadows.volumes() {
+        true => scene.camera.view_proj_infinite_far_f64(width, height).unwrap(),
+        false => scene.camera.projection(width, height).vulkan() * scene.camera.view(),
+    };
     let points = points_from_depth(&depth, width, height, view_proj);
     let bvh = occluders(scene);
     let eye = scene.camera.position.as_dvec3();
+    let oracle: Vec<Option<bool>> = points.iter().map(|p| p.map(|p| lit(&bvh, &scene.lights[0], p, eye))).collect();
+    let near_edge = edge_band(&oracle, width as usize, band);
     let share = |i: usize| luminance(&with_light, i) - luminance(&without_light, i);
     let largest = (0..points.len()).map(share).fold(0.0, f64::max);
     assert!(largest > 0.0, "the light reaches nothing in view");
-    let mut a = Agreement { covered: 0, unobservable: 0, compared: 0, shadowed: 0, agreed: 0 };
-    for (i, p) in points.iter().enumerate() {
-        let Some(p) = p else { continue };
+    let mut a = Agreement {
+        covered: 0,
+        unobservable: 0,
+        near_edges: 0,
+        compared: 0,
+        shadowed: 0,
+        agreed: 0,
+        agreed_in_shadow: 0,
+    };
+    for (i, o) in oracle.iter().enumerate() {
+        let Some(oracle_lit) = *o else { continue };
         a.covered += 1;
         if share(i) <= 1e-3 * largest {
             a.unobservable += 1;
             continue;
         }
+        if near_edge[i] {
+            a.near_edges += 1;
+            continue;
+        }
         let gpu_lit = luminance(&with_shadows, i) - luminance(&without_light, i) > 0.5 * share(i);
-        let oracle_lit = lit(&bvh, &scene.lights[0], *p, eye);
         a.compared += 1;
         a.shadowed += usize::from(!oracle_lit);
         a.agreed += usize::from(gpu_lit == oracle_lit);
+        a.agreed_in_shadow += usize::from(!gpu_lit && !oracle_lit);
     }
     a
+}
+
+/// The pixels within `band` pixels (in x and y) of one whose lit-or-not
+/// differs from a neighbour's.
+fn edge_band(lit: &[Option<bool>], width: usize, band: usize) -> Vec<bool> {
+    let height = lit.len() / width;
+    let mut out = vec![false; lit.len()];
+    if band == 0 {
+        return out;
+    }
+    let edge = |x: usize, y: usize| {
+        let here = lit[y * width + x];
+        let differs =
+            |nx: usize, ny: usize| here.is_some() && lit[ny * width + nx].is_some() && lit[ny * width + nx] != here;
+        (x + 1 < width && differs(x + 1, y)) || (y + 1 < height && differs(x, y + 1))
+    };
+    for y in 0..height {
+        for x in 0..width {
+            if edge(x, y) {
+                for by in y.saturating_sub(band)..(y + band + 2).min(height) {
+                    for bx in x.saturating_sub(band)..(x + band + 2).min(width) {
+                        out[by * width + bx] = true;
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 #[test]
 fn cornell_shadow_volumes_agree_with_the_oracle() {
     let scene = cornell_point_light();
     for shadows in [Shadows::Volumes, Shadows::VolumesDepthPass] {
-        let a = agreement(&scene, shadows, 256, 256);
+        let a = agreement(&scene, shadows, (256, 256), 0);
         a.print(&format!("Cornell box, point light, {}", shadows.name()));
         assert!(a.compared > a.covered / 2, "too few pixels compared: {a:?}");
         a.assert_mixed();
@@ -135,11 +196,11 @@ fn in_shadow(scene: &Scene, p: Vec3) -> bool {
 fn with_the_camera_inside_a_volume_depth_fail_is_right_and_depth_pass_is_not() {
     let scene = camera_in_shadow();
     assert!(in_shadow(&scene, scene.camera.position), "the camera stands in the tall block's shadow");
-    let fail = agreement(&scene, Shadows::Volumes, 192, 192);
+    let fail = agreement(&scene, Shadows::Volumes, (192, 192), 0);
     fail.print("camera inside a volume, depth fail");
     fail.assert_mixed();
     assert!(fail.fraction() >= 0.999, "{fail:?}");
-    let pass = agreement(&scene, Shadows::VolumesDepthPass, 192, 192);
+    let pass = agreement(&scene, Shadows::VolumesDepthPass, (192, 192), 0);
     pass.print("camera inside a volume, depth pass");
     // Depth pass counts from the eye, which starts at 1 here: it inverts
     // the shadows of the volume it stands in.
@@ -174,11 +235,11 @@ fn a_volume_crossing_the_near_plane_is_still_right_with_depth_fail() {
     let shadowed = corners.iter().filter(|&&c| in_shadow(&scene, c)).count();
     assert!(shadowed > 0 && shadowed < 4, "{shadowed} of the near plane's corners in shadow");
     println!("near plane: {shadowed} of its 4 corners inside the volume");
-    let a = agreement(&scene, Shadows::Volumes, w, h);
+    let a = agreement(&scene, Shadows::Volumes, (w, h), 0);
     a.print("volume crossing the near plane, depth fail");
     a.assert_mixed();
     assert!(a.fraction() >= 0.999, "{a:?}");
-    let pass = agreement(&scene, Shadows::VolumesDepthPass, w, h);
+    let pass = agreement(&scene, Shadows::VolumesDepthPass, (w, h), 0);
     pass.print("volume crossing the near plane, depth pass");
     assert!(pass.fraction() < 0.99, "depth pass should break where the near plane cuts the volume: {pass:?}");
 }
@@ -206,10 +267,45 @@ fn teapot_point_light() -> Scene {
 
 #[test]
 fn teapot_shadow_volumes_agree_with_the_oracle() {
-    let a = agreement(&teapot_point_light(), Shadows::Volumes, 256, 192);
+    let a = agreement(&teapot_point_light(), Shadows::Volumes, (256, 192), 0);
     a.print("teapot, point light, depth fail, open teapot cast face by face");
     a.assert_mixed();
     assert!(a.fraction() >= 0.999, "{a:?}");
+}
+
+/// assets/teapot.toml lit by its light of `kind` alone.
+fn teapot_light(kind: &str) -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
+    let (mut scene, _) = umbra::scene::file::load(&path).unwrap();
+    scene.lights.retain(|l| {
+        let k = match l.kind {
+            LightKind::Point { .. } => "point",
+            LightKind::Spot { .. } => "spot",
+            LightKind::Directional { .. } => "directional",
+        };
+        k == kind
+    });
+    scene
+}
+
+/// Shadow maps blur and shift a shadow's edge by a texel or so (the map's
+/// sampling, the bias, the filter): they are checked outside a band of two
+/// pixels around the oracle's edges, on the Cornell box's point light (a
+/// cube map) and the teapot scene's point, spot and directional lights.
+#[test]
+fn shadow_maps_agree_with_the_oracle_away_from_shadow_edges() {
+    let cases = [
+        ("Cornell box, point light (cube)", cornell_point_light(), (256, 256)),
+        ("teapot, point light (cube)", teapot_light("point"), (256, 192)),
+        ("teapot, spot light", teapot_light("spot"), (256, 192)),
+        ("teapot, directional light (cascades)", teapot_light("directional"), (256, 192)),
+    ];
+    for (label, scene, size) in cases {
+        let a = agreement(&scene, Shadows::Maps, size, 2);
+        a.print(&format!("{label}, shadow maps"));
+        a.assert_mixed();
+        assert!(a.fraction() >= 0.99 && a.fraction_in_shadow() >= 0.99, "{label}: {a:?}");
+    }
 }
 
 #[test]

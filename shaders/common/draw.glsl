@@ -7,7 +7,8 @@
 layout(push_constant) uniform Draw {
     mat4 view_proj; // world -> Vulkan clip space (src/scene/camera.rs)
     // The shading passes' share of the light (src/render/forward.rs):
-    // x: the first light, y: how many, z: 1 to add emission and ambient.
+    // x: the first light, y: how many, z: 1 to add emission and ambient,
+    // w: the shadow maps' filter radius.
     uvec4 lighting;
 } draw;
 

@@ -8,17 +8,25 @@
 // Included by forward/lambert.frag (untextured materials: no texture reads,
 // the slots' default values instead) and forward/lambert_textured.frag
 // (TEXTURED defined): llvmpipe's five filtered reads cost more than the
-// rest of the shader.
+// rest of the shader; and by their *_shadowed twins (SHADOW_MAPS defined),
+// which weigh each light by its shadow maps' lit fraction.
 #include "lights.glsl"
 #include "material.glsl"
+#ifdef SHADOW_MAPS
+#include "shadow_maps.glsl"
+#define SHADOWED(i, p) shadow_visibility(i, p, v_lighting.w)
+#else
+#define SHADOWED(i, p) 1.0
+#endif
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
 layout(location = 3) in vec4 v_tangent;
 layout(location = 4) in vec4 v_color;
 // The pass's lights as flat varyings (forward/lambert.vert says why): the
-// first, how many, and whether to add emission and ambient.
-layout(location = 5) flat in uvec3 v_lighting;
+// first, how many, whether to add emission and ambient, and the shadow
+// maps' filter radius.
+layout(location = 5) flat in uvec4 v_lighting;
 layout(location = 0) out vec4 radiance;
 
 // The normal-mapped normal of the front side; back faces of double-sided
@@ -50,7 +58,7 @@ void main() {
     vec3 n = shading_normal();
     vec3 L = float(v_lighting.z) * (emitted + rho * lights.ambient.rgb * ao);
     for (uint i = v_lighting.x; i < v_lighting.x + v_lighting.y; ++i) {
-        L += rho / PI * light_irradiance(i, v_world, n);
+        L += rho / PI * light_irradiance(i, v_world, n) * SHADOWED(i, v_world);
     }
     radiance = vec4(L, mix(1.0, base.a, material.alpha.y));
 }

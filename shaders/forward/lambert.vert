@@ -13,7 +13,7 @@ layout(location = 4) out vec4 v_color;
 // The pass's lights reach the fragment shader as flat varyings, not as
 // uniforms: lavapipe (Mesa 22.3) inlines a uniform loop bound and then
 // recompiles, and leaks, the shader at every bind.
-layout(location = 5) flat out uvec3 v_lighting;
+layout(location = 5) flat out uvec4 v_lighting;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -24,6 +24,6 @@ void main() {
     v_tangent = vec4(dot(t, t) > 0.0 ? normalize(t) : t, tangent.w);
     v_uv = uv;
     v_color = color;
-    v_lighting = draw.lighting.xyz;
+    v_lighting = draw.lighting;
     gl_Position = clip_position(position);
 }

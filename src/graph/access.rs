@@ -21,6 +21,8 @@ pub enum Access {
     UniformRead,
     /// Storage buffer or image read in a compute shader.
     StorageReadCompute,
+    /// Storage buffer read in a fragment shader.
+    StorageReadFragment,
     /// Storage buffer or image written (not read) in a compute shader.
     StorageWriteCompute,
     /// Storage buffer or image read and written in a compute shader.
@@ -59,7 +61,7 @@ pub struct AccessInfo {
 }
 
 impl Access {
-    pub const ALL: [Access; 17] = [
+    pub const ALL: [Access; 18] = [
         Access::ColorAttachment,
         Access::DepthStencilWrite,
         Access::DepthStencilRead,
@@ -67,6 +69,7 @@ impl Access {
         Access::SampledCompute,
         Access::UniformRead,
         Access::StorageReadCompute,
+        Access::StorageReadFragment,
         Access::StorageWriteCompute,
         Access::StorageReadWriteCompute,
         Access::VertexRead,
@@ -144,6 +147,9 @@ impl Access {
             ),
             Access::StorageReadCompute => {
                 (S::COMPUTE_SHADER, A::SHADER_STORAGE_READ, L::GENERAL, true, false, U::STORAGE, B::STORAGE_BUFFER)
+            }
+            Access::StorageReadFragment => {
+                (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ, L::GENERAL, true, false, U::STORAGE, B::STORAGE_BUFFER)
             }
             Access::StorageWriteCompute => {
                 (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE, L::GENERAL, false, true, U::STORAGE, B::STORAGE_BUFFER)

@@ -6,7 +6,7 @@
 use super::fullscreen::Fullscreen;
 use super::{bytes_of_f32, Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
-use crate::scene::{Scene, Shadows};
+use crate::scene::Scene;
 use crate::vk::reflect::shaders;
 use crate::vk::Context;
 use std::sync::Arc;
@@ -37,7 +37,7 @@ impl DepthView {
         let (nearest, farthest) = depth_range(scene);
         // Shadow volumes put the far plane at infinity; a far plane this far
         // gives the same eye depths to f32 precision.
-        let far = if scene.shadows == Shadows::None { scene.camera.far as f32 } else { 1e30 };
+        let far = if scene.shadows.volumes() { 1e30 } else { scene.camera.far as f32 };
         let params = [scene.camera.near as f32, far, nearest, farthest];
         self.0.declare(graph, depth, options, bytes_of_f32(&params))
     }

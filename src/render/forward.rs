@@ -16,6 +16,7 @@
 
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
 use super::materials::{Interned, Materials};
+use super::shadow_maps::{ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
 use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
@@ -93,6 +94,8 @@ pub struct Forward {
     pipelines: Vec<VariantPipelines>,
     /// Stencil shadow volumes, when the scene asks for them.
     volumes: Option<ShadowVolumes>,
+    /// Shadow maps, when the scene asks for them.
+    maps: Option<ShadowMaps>,
 }
 
 /// A variant's pipelines.
@@ -100,6 +103,8 @@ struct VariantPipelines {
     variant: Variant,
     /// The depth pre-pass (none for blended materials).
     depth: Option<Pipeline>,
+    /// With shadow maps: drawing a caster into them (none for blended).
+    map: Option<Pipeline>,
     /// Shading: every light of the pass's range.
     shade: Pipeline,
     /// With shadow volumes: one light added where the stencil count is
@@ -111,17 +116,25 @@ struct VariantPipelines {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Stage {
     Depth,
+    Map,
     Shade,
     Lit,
 }
 
 /// The `lighting` push constant of shaders/common/draw.glsl after the
-/// view-projection matrix: lights `first..first + count`, and whether to
-/// add emission and ambient.
-fn push_constants(view_proj: &[f32; 16], first: usize, count: usize, base: bool) -> Vec<u8> {
+/// view-projection matrix: lights `first..first + count`, whether to add
+/// emission and ambient, and the shadow maps' filter radius.
+fn push_constants(view_proj: &[f32; 16], (first, count): (usize, usize), base: bool, pcf_radius: u32) -> Vec<u8> {
     let mut bytes = bytes_of_f32(view_proj);
-    bytes.extend([first as u32, count as u32, u32::from(base), 0].iter().flat_map(|x| x.to_le_bytes()));
+    bytes.extend([first as u32, count as u32, u32::from(base), pcf_radius].iter().flat_map(|x| x.to_le_bytes()));
     bytes
+}
+
+/// A frame's shadow maps, as its graph holds them.
+#[derive(Debug, Clone, Copy)]
+struct MapInputs {
+    atlas: ImageHandle,
+    data: BufferHandle,
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
@@ -193,42 +206,59 @@ fn variant_of(m: &crate::scene::Material) -> Variant {
     Variant { alpha, double_sided: m.double_sided, textured: m.textures().next().is_some() }
 }
 
-fn variant_pipelines(
-    ctx: &Arc<Context>,
-    v: Variant,
+/// What the frame's shadow technique asks of the variants' pipelines.
+#[derive(Debug, Clone, Copy)]
+struct Needs {
     depth_format: vk::Format,
+    /// Shadow volumes: a pipeline adding one light where the stencil is 0.
     lit: bool,
-) -> Result<VariantPipelines, Error> {
+    /// Shadow maps: their depth bias (constant, slope); shading reads them.
+    maps: Option<(f32, f32)>,
+}
+
+fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<VariantPipelines, Error> {
     let cull = if v.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
     let sided = if v.double_sided { "double-sided" } else { "single-sided" };
-    let (fragment, textured) = if v.textured {
-        (&shaders::FORWARD_LAMBERT_TEXTURED_FRAG, "textured")
-    } else {
-        (&shaders::FORWARD_LAMBERT_FRAG, "untextured")
+    let blended = v.alpha == AlphaClass::Blend;
+    let shadowed = needs.maps.is_some() && !blended;
+    let (fragment, textured) = match (v.textured, shadowed) {
+        (false, false) => (&shaders::FORWARD_LAMBERT_FRAG, "untextured"),
+        (true, false) => (&shaders::FORWARD_LAMBERT_TEXTURED_FRAG, "textured"),
+        (false, true) => (&shaders::FORWARD_LAMBERT_SHADOWED_FRAG, "untextured shadowed"),
+        (true, true) => (&shaders::FORWARD_LAMBERT_TEXTURED_SHADOWED_FRAG, "textured shadowed"),
     };
     let depth_shaders: Option<(&Shader, Option<&Shader>)> = match v.alpha {
         AlphaClass::Opaque => Some((&shaders::FORWARD_DEPTH_VERT, None)),
         AlphaClass::Mask => Some((&shaders::FORWARD_DEPTH_MASK_VERT, Some(&shaders::FORWARD_DEPTH_MASK_FRAG))),
         AlphaClass::Blend => None,
     };
-    let depth = depth_shaders
-        .map(|(vertex, fragment)| {
-            Pipeline::graphics(
-                ctx,
-                &format!("depth pre-pass {:?} {sided} {textured}", v.alpha),
-                &GraphicsDesc {
-                    vertex,
-                    fragment,
-                    color_formats: &[],
-                    depth_format: Some(depth_format),
-                    depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
-                    cull,
-                    blend: Blend::Off,
-                    stencil: None,
-                },
-            )
-        })
-        .transpose()?;
+    let depth_only = |name: &str, format: vk::Format, cull: vk::CullModeFlags, depth_bias: Option<(f32, f32)>| {
+        depth_shaders
+            .map(|(vertex, fragment)| {
+                Pipeline::graphics(
+                    ctx,
+                    &format!("{name} {:?} {sided} {textured}", v.alpha),
+                    &GraphicsDesc {
+                        vertex,
+                        fragment,
+                        color_formats: &[],
+                        depth_format: Some(format),
+                        depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
+                        cull,
+                        blend: Blend::Off,
+                        stencil: None,
+                        depth_bias,
+                    },
+                )
+            })
+            .transpose()
+    };
+    let depth = depth_only("depth pre-pass", needs.depth_format, cull, None)?;
+    // Every face occludes, whichever way it faces the light (as in the oracle).
+    let map = match needs.maps {
+        Some(bias) => depth_only("shadow map", SHADOW_MAP_FORMAT, vk::CullModeFlags::NONE, Some(bias))?,
+        None => None,
+    };
     let shading = |name: &str, blend: Blend, stencil: Option<StencilState>| {
         Pipeline::graphics(
             ctx,
@@ -237,19 +267,20 @@ fn variant_pipelines(
                 vertex: &shaders::FORWARD_LAMBERT_VERT,
                 fragment: Some(fragment),
                 color_formats: &[HDR_FORMAT],
-                depth_format: Some(depth_format),
+                depth_format: Some(needs.depth_format),
                 depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS_OR_EQUAL },
                 cull,
                 blend,
                 stencil,
+                depth_bias: None,
             },
         )
     };
-    let blended = v.alpha == AlphaClass::Blend;
     let shade = shading("forward lambert", if blended { Blend::Alpha } else { Blend::Off }, None)?;
     let unshadowed = StencilState::both(vk::CompareOp::EQUAL, vk::StencilOp::KEEP, vk::StencilOp::KEEP);
-    let lit = (lit && !blended).then(|| shading("forward lit light", Blend::Add, Some(unshadowed))).transpose()?;
-    Ok(VariantPipelines { variant: v, depth, shade, lit })
+    let lit =
+        (needs.lit && !blended).then(|| shading("forward lit light", Blend::Add, Some(unshadowed))).transpose()?;
+    Ok(VariantPipelines { variant: v, depth, map, shade, lit })
 }
 
 impl Forward {
@@ -308,11 +339,15 @@ impl Forward {
             variants.push(Variant { alpha: AlphaClass::Opaque, double_sided: false, textured: false });
         }
         let volumes = ShadowVolumes::new(ctx, scene)?;
-        let depth_format = if volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
-        let pipelines = variants
-            .into_iter()
-            .map(|v| variant_pipelines(ctx, v, depth_format, volumes.is_some()))
-            .collect::<Result<Vec<_>, _>>()?;
+        let maps = ShadowMaps::new(ctx, scene)?;
+        let m = scene.shadow_maps;
+        let needs = Needs {
+            depth_format: if volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT },
+            lit: volumes.is_some(),
+            maps: maps.as_ref().map(|_| (m.bias_constant, m.bias_slope)),
+        };
+        let pipelines =
+            variants.into_iter().map(|v| variant_pipelines(ctx, v, needs)).collect::<Result<Vec<_>, _>>()?;
         let layout = &pipelines[0].shade.layout;
 
         let block = lights_block(scene)?;
@@ -354,6 +389,7 @@ impl Forward {
             materials,
             pipelines,
             volumes,
+            maps,
         })
     }
 
@@ -375,7 +411,16 @@ impl Forward {
 
     /// Draw `runs` in order with `stage`'s pipelines, binding a pipeline or
     /// set only when it changes.
-    fn draw_runs(&self, cmd: vk::CommandBuffer, res: &Resources, push: &[u8], runs: &[Run], stage: Stage) {
+    /// `maps_set`: the frame's shadow-map set, bound to the pipelines that
+    /// read it.
+    fn draw_runs(
+        &self,
+        cmd: vk::CommandBuffer,
+        res: &Resources,
+        push: &[u8],
+        (runs, stage): (&[Run], Stage),
+        maps_set: Option<&DescriptorSet>,
+    ) {
         let device = res.device();
         let (mut bound_pipeline, mut bound_block, mut bound_material) = (None, None, None);
         for r in runs {
@@ -384,13 +429,17 @@ impl Forward {
             let p = self.pipelines(variant);
             let pipeline = match stage {
                 Stage::Depth => p.depth.as_ref().expect("blended runs have no depth pass"),
+                Stage::Map => p.map.as_ref().expect("only shadow-map frames draw maps, with no blended runs"),
                 Stage::Shade => &p.shade,
                 Stage::Lit => p.lit.as_ref().expect("lit passes draw no blended runs"),
             };
             if bound_pipeline != Some(pipeline.raw) {
                 pipeline.bind(cmd);
-                if stage != Stage::Depth {
+                if !matches!(stage, Stage::Depth | Stage::Map) {
                     pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
+                }
+                if let Some(set) = maps_set.filter(|_| pipeline.layout.set_layouts.len() > SHADOW_SET as usize) {
+                    pipeline.bind_set(cmd, SHADOW_SET, set);
                 }
                 pipeline.layout.push(cmd, push);
                 (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
@@ -399,7 +448,7 @@ impl Forward {
                 pipeline.bind_set(cmd, INSTANCE_SET, &self.blocks[r.block].1);
                 bound_block = Some(r.block);
             }
-            let needs_material = stage != Stage::Depth || variant.alpha == AlphaClass::Mask;
+            let needs_material = !matches!(stage, Stage::Depth | Stage::Map) || variant.alpha == AlphaClass::Mask;
             if needs_material && bound_material != Some(batch.material) {
                 pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
                 bound_material = Some(batch.material);
@@ -458,67 +507,55 @@ impl Forward {
         let inputs = self.import_inputs(graph);
         let masked = opaque_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let depth_format = if self.volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
-        let every_light = push_constants(&view_proj, 0, scene.lights.len(), true);
+        let radius = (scene.shadow_maps.pcf.max(1) - 1) / 2;
+        let push = |lights: (usize, usize), base: bool| push_constants(&view_proj, lights, base, radius);
+        let every_light = push((0, scene.lights.len()), true);
 
         let depth_inputs = inputs.clone();
         let depth_runs = opaque_runs.clone();
+        let depth_push = every_light.clone();
         let depth = graph.add_pass("depth pre-pass", |p| {
             let depth = p.create_image("depth", ImageDesc::new(w, h, depth_format));
             p.depth(depth, Load::ClearDepth(1.0));
             depth_inputs.declare(p, false, masked);
             p.raster(move |cmd, res| {
                 self.bind_streams(cmd, res, &depth_inputs.streams);
-                self.draw_runs(cmd, res, &every_light, &depth_runs, Stage::Depth);
+                self.draw_runs(cmd, res, &depth_push, (&depth_runs, Stage::Depth), None);
             });
             depth
         });
+        let maps = self.maps.as_ref().map(|m| self.declare_maps(graph, m, scene, options, &inputs));
         let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
         let clear = Load::Clear([0.0, 0.0, 0.0, 1.0]);
         let Some(volumes) = &self.volumes else {
             let mut shading_runs = opaque_runs;
             shading_runs.extend(blended_runs);
-            let push = push_constants(&view_proj, 0, scene.lights.len(), true);
+            let target = (radiance, clear, depth);
             self.shading_pass(
                 graph,
                 "forward lambert",
-                (radiance, clear, depth),
+                target,
                 &inputs,
-                shading_runs,
-                Stage::Shade,
-                push,
+                (shading_runs, Stage::Shade),
+                every_light,
+                maps,
             );
             return ForwardImages { depth, radiance, counts };
         };
-        let base = push_constants(&view_proj, 0, 0, true);
-        let base_runs = opaque_runs.clone();
-        self.shading_pass(
-            graph,
-            "forward ambient and emission",
-            (radiance, clear, depth),
-            &inputs,
-            base_runs,
-            Stage::Shade,
-            base,
-        );
-        for (i, volume) in
-            volumes.declare_extrusion(graph, scene.camera.position, scene.camera.near as f32).into_iter().enumerate()
-        {
+        let target = (radiance, clear, depth);
+        let base = (opaque_runs.clone(), Stage::Shade);
+        self.shading_pass(graph, "forward ambient and emission", target, &inputs, base, push((0, 0), true), None);
+        let (eye, near) = (scene.camera.position, scene.camera.near as f32);
+        for (i, volume) in volumes.declare_extrusion(graph, eye, near).into_iter().enumerate() {
             volumes.declare_count(graph, i, volume, depth, view_proj);
-            let one = push_constants(&view_proj, i, 1, false);
             let target = (radiance, Load::Keep, depth);
-            self.shading_pass(graph, &format!("light {i}: lit"), target, &inputs, opaque_runs.clone(), Stage::Lit, one);
+            let lit = (opaque_runs.clone(), Stage::Lit);
+            self.shading_pass(graph, &format!("light {i}: lit"), target, &inputs, lit, push((i, 1), false), None);
         }
         if !blended_runs.is_empty() {
-            let push = push_constants(&view_proj, 0, scene.lights.len(), true);
-            self.shading_pass(
-                graph,
-                "forward blended",
-                (radiance, Load::Keep, depth),
-                &inputs,
-                blended_runs,
-                Stage::Shade,
-                push,
-            );
+            let target = (radiance, Load::Keep, depth);
+            let blended = (blended_runs, Stage::Shade);
+            self.shading_pass(graph, "forward blended", target, &inputs, blended, every_light, None);
         }
         ForwardImages { depth, radiance, counts }
     }
@@ -539,7 +576,8 @@ impl Forward {
     }
 
     /// A pass drawing `runs` with `stage`'s pipelines into `target`'s
-    /// (radiance, how it loads, depth tested but not written).
+    /// (radiance, how it loads, depth tested but not written), reading the
+    /// frame's shadow maps where it has them.
     #[allow(clippy::too_many_arguments)]
     fn shading_pass<'a>(
         &'a self,
@@ -547,9 +585,9 @@ impl Forward {
         name: &str,
         target: (ImageHandle, Load, ImageHandle),
         inputs: &Inputs,
-        runs: Vec<Run>,
-        stage: Stage,
+        (runs, stage): (Vec<Run>, Stage),
         push: Vec<u8>,
+        maps: Option<MapInputs>,
     ) {
         let (radiance, load, depth) = target;
         let inputs = inputs.clone();
@@ -557,11 +595,82 @@ impl Forward {
             p.color(radiance, load);
             p.depth_read(depth);
             inputs.declare(p, true, true);
+            if let Some(m) = maps {
+                p.read(m.atlas, Access::SampledFragment);
+                p.read(m.data, Access::StorageReadFragment);
+            }
             p.raster(move |cmd, res| {
+                let set = maps.map(|m| self.maps_set(res, m));
                 self.bind_streams(cmd, res, &inputs.streams);
-                self.draw_runs(cmd, res, &push, &runs, stage);
+                self.draw_runs(cmd, res, &push, (&runs, stage), set.as_ref());
             });
         });
+    }
+
+    /// The frame's shadow-map descriptor set. Failures are bugs (the
+    /// bindings come from the reflection).
+    fn maps_set(&self, res: &Resources, m: MapInputs) -> DescriptorSet {
+        let maps = self.maps.as_ref().expect("map inputs come with shadow maps");
+        let layout = &(self.pipelines.iter().map(|p| &p.shade.layout))
+            .find(|l| l.set_layouts.len() > SHADOW_SET as usize)
+            .expect("a shading pipeline reads the shadow maps");
+        let set = res.descriptor_set("shadow maps", layout, SHADOW_SET).expect("shadow map set");
+        let sampled = Access::SampledFragment.info().layout;
+        set.write(0, Descriptor::Buffer(res.buffer(m.data))).expect("binding 0: the views");
+        set.write(1, Descriptor::Image(res.sampled_view(m.atlas), sampled)).expect("binding 1: the atlas");
+        set.write(2, Descriptor::Sampler(maps.sampler.raw)).expect("binding 2: the comparison sampler");
+        set
+    }
+
+    /// Declare the frame's shadow maps: the views for the shaders, and one
+    /// pass drawing every casting instance into each map's tile of the
+    /// atlas (no view-frustum culling: casters out of view still shadow).
+    fn declare_maps<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        maps: &ShadowMaps,
+        scene: &Scene,
+        options: &RenderOptions,
+        inputs: &Inputs,
+    ) -> MapInputs {
+        let atlas = maps.atlas(scene, options.width, options.height);
+        let data = ShadowMaps::declare_data(graph, ShadowMaps::data(scene, &atlas));
+        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| scene.objects[o].casts_shadows).collect();
+        let opaque = |r: &Run| self.variant(&self.batches[r.batch]).alpha != AlphaClass::Blend;
+        let casters: Vec<Run> = runs(&self.batches, &casting).into_iter().filter(opaque).collect();
+        let masked = casters.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
+        let tiles: Vec<(Vec<u8>, [u32; 3])> = (atlas.tiles.iter())
+            .map(|(view, tile)| (push_constants(&view.as_mat4().to_cols_array(), (0, 0), false, 0), *tile))
+            .collect();
+        let inputs = inputs.clone();
+        let image = graph.add_pass("shadow maps", |p| {
+            let image = p.create_image("shadow atlas", ImageDesc::new(atlas.width, atlas.height, SHADOW_MAP_FORMAT));
+            p.depth(image, Load::ClearDepth(1.0));
+            inputs.declare(p, false, masked);
+            p.raster(move |cmd, res| {
+                self.bind_streams(cmd, res, &inputs.streams);
+                for (push, [x, y, side]) in &tiles {
+                    let (x, y, side) = (*x, *y, *side);
+                    let viewport = vk::Viewport {
+                        x: x as f32,
+                        y: y as f32,
+                        width: side as f32,
+                        height: side as f32,
+                        min_depth: 0.0,
+                        max_depth: 1.0,
+                    };
+                    let extent = vk::Extent2D { width: side, height: side };
+                    let scissor = vk::Rect2D { offset: vk::Offset2D { x: x as i32, y: y as i32 }, extent };
+                    unsafe {
+                        res.device().cmd_set_viewport(cmd, 0, &[viewport]);
+                        res.device().cmd_set_scissor(cmd, 0, &[scissor]);
+                    }
+                    self.draw_runs(cmd, res, push, (&casters, Stage::Map), None);
+                }
+            });
+            image
+        });
+        MapInputs { atlas: image, data }
     }
 }
 

@@ -31,6 +31,7 @@ impl Fullscreen {
                 cull: vk::CullModeFlags::NONE,
                 blend: Blend::Off,
                 stencil: None,
+                depth_bias: None,
             },
         )?;
         let sampler = Sampler::nearest(ctx, &format!("{name} sampler"))?;

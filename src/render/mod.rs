@@ -14,6 +14,7 @@ pub mod materials;
 pub mod output;
 pub mod present;
 pub mod readback;
+pub mod shadow_maps;
 pub mod shadow_volumes;
 pub mod tonemap;
 

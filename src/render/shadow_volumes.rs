@@ -71,7 +71,7 @@ fn counting(shadows: Shadows) -> StencilState {
 impl ShadowVolumes {
     /// None when the scene asks for no shadow volumes.
     pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Option<ShadowVolumes>, Error> {
-        if scene.shadows == Shadows::None {
+        if !scene.shadows.volumes() {
             return Ok(None);
         }
         if scene.camera.orthographic.is_some() {
@@ -116,6 +116,7 @@ impl ShadowVolumes {
                 cull: vk::CullModeFlags::NONE,
                 blend: Blend::Off,
                 stencil: Some(counting(scene.shadows)),
+                depth_bias: None,
             },
         )?;
         Ok(Some(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count }))

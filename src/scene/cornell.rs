@@ -12,7 +12,7 @@
 //! (a Lambertian emitter of area A). Plus a small ambient radiance, since
 //! this forward pass has no indirect light.
 
-use super::{Camera, Light, LightKind, Material, Mesh, Object, OpenCasters, Scene, Shadows};
+use super::{Camera, Light, LightKind, Material, Mesh, Object, OpenCasters, Scene, ShadowMapSettings, Shadows};
 use glam::Vec3;
 
 const MM: f32 = 0.001;
@@ -137,6 +137,7 @@ pub fn cornell_box() -> Scene {
         ambient: AMBIENT,
         shadows: Shadows::None,
         open_casters: OpenCasters::Refuse,
+        shadow_maps: ShadowMapSettings::default(),
         camera: Camera {
             position: p(278.0, 273.0, -800.0),
             direction: Vec3::Z,

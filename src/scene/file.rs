@@ -10,7 +10,8 @@
 //! the built-in one; a corpus of malformed files, each refused by name).
 
 use super::{
-    cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, OpenCasters, Scene, Shadows,
+    cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, OpenCasters, Scene,
+    ShadowMapSettings, Shadows,
 };
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
@@ -233,6 +234,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             camera: cornell::cornell_box().camera,
             shadows: Shadows::None,
             open_casters: OpenCasters::Refuse,
+            shadow_maps: ShadowMapSettings::default(),
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,

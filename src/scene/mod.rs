@@ -11,6 +11,7 @@ pub mod cornell;
 pub mod file;
 pub mod gltf;
 pub mod halfedge;
+pub mod light_views;
 pub mod material;
 pub mod primitives;
 pub mod teapot;
@@ -180,21 +181,52 @@ pub enum Shadows {
     /// Stencil shadow volumes counted depth pass: wrong where the camera
     /// stands inside a volume; kept for the lecture's comparison.
     VolumesDepthPass,
+    /// Shadow maps: a depth image rendered from each light, compared.
+    Maps,
 }
 
 impl Shadows {
-    pub const ALL: [Shadows; 3] = [Shadows::None, Shadows::Volumes, Shadows::VolumesDepthPass];
+    pub const ALL: [Shadows; 4] = [Shadows::None, Shadows::Volumes, Shadows::VolumesDepthPass, Shadows::Maps];
 
     pub fn name(self) -> &'static str {
         match self {
             Shadows::None => "none",
             Shadows::Volumes => "volumes",
             Shadows::VolumesDepthPass => "volumes-depth-pass",
+            Shadows::Maps => "maps",
         }
     }
 
     pub fn parse(s: &str) -> Option<Shadows> {
         Shadows::ALL.into_iter().find(|v| v.name() == s)
+    }
+
+    pub fn volumes(self) -> bool {
+        matches!(self, Shadows::Volumes | Shadows::VolumesDepthPass)
+    }
+}
+
+/// How shadow maps are made (scene files' `[render.shadow_maps]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadowMapSettings {
+    /// Texels per side of one map (a spot light's, a cube face's, a
+    /// cascade's).
+    pub size: u32,
+    /// Depth bias of the maps' rasterisation: constant (in the depth
+    /// format's smallest steps) and slope-scaled (times the depth slope).
+    pub bias_constant: f32,
+    pub bias_slope: f32,
+    /// Percentage-closer filtering over pcf × pcf texels (odd).
+    pub pcf: u32,
+    /// Cascades of a directional light, and the split scheme's λ: split i
+    /// of k lies at λ n (f/n)^(i/k) + (1 − λ) (n + (f − n) i/k).
+    pub cascades: u32,
+    pub cascade_lambda: f32,
+}
+
+impl Default for ShadowMapSettings {
+    fn default() -> Self {
+        ShadowMapSettings { size: 1024, bias_constant: 2.0, bias_slope: 2.0, pcf: 3, cascades: 3, cascade_lambda: 0.75 }
     }
 }
 
@@ -228,6 +260,7 @@ pub struct Scene {
     pub camera: Camera,
     pub shadows: Shadows,
     pub open_casters: OpenCasters,
+    pub shadow_maps: ShadowMapSettings,
 }
 
 impl Scene {

@@ -211,6 +211,8 @@ pub struct GraphicsDesc<'a> {
     /// None: the stencil test is off. A depth format with a stencil aspect
     /// is also the pipeline's stencil attachment format.
     pub stencil: Option<StencilState>,
+    /// Depth bias (constant factor, slope factor), for shadow maps.
+    pub depth_bias: Option<(f32, f32)>,
 }
 
 pub struct Pipeline {
@@ -272,6 +274,12 @@ impl Pipeline {
             .cull_mode(desc.cull)
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .line_width(1.0);
+        let raster = match desc.depth_bias {
+            Some((constant, slope)) => {
+                raster.depth_bias_enable(true).depth_bias_constant_factor(constant).depth_bias_slope_factor(slope)
+            }
+            None => raster,
+        };
         let multisample =
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let mut depth = vk::PipelineDepthStencilStateCreateInfo::default()

@@ -1,0 +1,138 @@
+//! Shadow maps (lecture section 40, the depth-buffer shadow algorithm) in
+//! the forward path: each frame, every light's maps (a spot light's one, a
+//! point light's six cube faces, a directional light's cascades; views
+//! from `scene/light_views.rs`) are tiles of one depth atlas, rendered by
+//! one frame-graph pass from the casting objects with slope-scaled depth
+//! bias and no culling; a transfer pass writes the views and tiles for the
+//! shaders (`shaders/common/shadow_maps.glsl`), and the shading pass weighs
+//! each light by the lit fraction of its PCF taps.
+//!
+//! Oracle: tests/shadows.rs, against `reference/shadow.rs`, outside a band
+//! of two pixels around the shadows' edges (where a map's texels, the bias
+//! and the filter blur them by design).
+
+use super::Error;
+use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::scene::bounds::Aabb;
+use crate::scene::light_views::{light_views, LightViews};
+use crate::scene::{Scene, Shadows};
+use crate::vk::pipeline::Sampler;
+use crate::vk::Context;
+use ash::vk;
+use glam::DMat4;
+use std::sync::Arc;
+
+pub const SHADOW_MAP_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The descriptor set of shaders/common/shadow_maps.glsl.
+pub const SHADOW_SET: u32 = 3;
+/// The atlas's largest side: the tiles shrink to fit many lights.
+const MAX_ATLAS: u32 = 4096;
+/// std430 sizes in shaders/common/shadow_maps.glsl.
+const HEADER_BYTES: usize = 48;
+const LIGHT_BYTES: usize = 32 + 6 * 80;
+
+pub struct ShadowMaps {
+    pub sampler: Sampler,
+    /// The whole scene's bounds: every map's depth range holds them.
+    bounds: Aabb,
+}
+
+/// One frame's maps.
+pub struct Atlas {
+    pub width: u32,
+    pub height: u32,
+    /// Per light, its views.
+    pub lights: Vec<LightViews>,
+    /// Every map: its view and its tile (x, y, side) in texels, light by
+    /// light in order.
+    pub tiles: Vec<(DMat4, [u32; 3])>,
+}
+
+impl ShadowMaps {
+    /// None unless the scene asks for shadow maps.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Option<ShadowMaps>, Error> {
+        if scene.shadows != Shadows::Maps {
+            return Ok(None);
+        }
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .compare_enable(true)
+            .compare_op(vk::CompareOp::LESS_OR_EQUAL)
+            .max_lod(0.0);
+        let sampler = Sampler::new(ctx, "shadow map comparison sampler", &info)?;
+        let points: Vec<glam::Vec3> = scene.objects.iter().flat_map(|o| o.world_positions()).collect();
+        let bounds =
+            if points.is_empty() { Aabb { lo: glam::Vec3::ZERO, hi: glam::Vec3::ONE } } else { Aabb::of(&points) };
+        Ok(Some(ShadowMaps { sampler, bounds }))
+    }
+
+    /// The frame's views and their tiles.
+    pub fn atlas(&self, scene: &Scene, width: u32, height: u32) -> Atlas {
+        let s = scene.shadow_maps;
+        let lights: Vec<LightViews> = scene
+            .lights
+            .iter()
+            .map(|l| {
+                light_views(l, &scene.camera, (width, height), &self.bounds, (s.cascades, s.cascade_lambda as f64))
+            })
+            .collect();
+        let count = lights.iter().map(|l| l.views().len()).sum::<usize>().max(1) as u32;
+        let columns = (count as f64).sqrt().ceil() as u32;
+        let rows = count.div_ceil(columns);
+        let side = s.size.min(MAX_ATLAS / columns.max(rows));
+        let views = lights.iter().flat_map(|l| l.views().iter().copied());
+        let tiles =
+            views.enumerate().map(|(i, v)| (v, [i as u32 % columns * side, i as u32 / columns * side, side])).collect();
+        Atlas { width: columns * side, height: rows * side, lights, tiles }
+    }
+
+    /// The bytes of the shaders' `ShadowData` for `atlas`.
+    pub fn data(scene: &Scene, atlas: &Atlas) -> Vec<u8> {
+        let mut words: Vec<f32> = Vec::with_capacity((HEADER_BYTES + atlas.lights.len() * LIGHT_BYTES) / 4);
+        let camera = &scene.camera;
+        words.extend(camera.position.extend(1.0).to_array());
+        words.extend(camera.direction.normalize().extend(0.0).to_array());
+        words.extend([1.0 / atlas.width as f32, 1.0 / atlas.height as f32, 0.0, 0.0]);
+        let mut tiles = atlas.tiles.iter();
+        for views in &atlas.lights {
+            let (kind, ends) = match views {
+                LightViews::Spot(_) => (0.0, Vec::new()),
+                LightViews::Cube(_) => (1.0, Vec::new()),
+                LightViews::Cascades { ends, .. } => (2.0, ends.clone()),
+            };
+            let n = views.views().len();
+            words.extend([n as f32, kind, 0.0, 0.0]);
+            let mut e = [f32::MAX; 4];
+            for (slot, end) in e.iter_mut().zip(&ends) {
+                *slot = *end as f32;
+            }
+            words.extend(e);
+            for k in 0..6 {
+                match (k < n).then(|| tiles.next()).flatten() {
+                    Some((view, [x, y, side])) => {
+                        words.extend(view.as_mat4().to_cols_array());
+                        let (w, h) = (atlas.width as f32, atlas.height as f32);
+                        words.extend([*x as f32 / w, *y as f32 / h, *side as f32 / w, *side as f32 / h]);
+                    }
+                    None => words.extend([0.0; 20]),
+                }
+            }
+        }
+        super::bytes_of_f32(&words)
+    }
+
+    /// Declare the transfer pass writing `data` into a buffer for the
+    /// frame; returns the buffer.
+    pub fn declare_data(graph: &mut FrameGraph<'_>, data: Vec<u8>) -> BufferHandle {
+        graph.add_pass("shadow maps: views", move |p| {
+            let buffer = p.create_buffer("shadow map views", data.len() as u64);
+            p.write(buffer, Access::TransferDst);
+            p.transfer(move |cmd, res| unsafe { res.device().cmd_update_buffer(cmd, res.buffer(buffer), 0, &data) });
+            buffer
+        })
+    }
+}
