@@ -23,7 +23,7 @@ pub enum LightViews {
     /// A spot light: one perspective map.
     Spot(LightView),
     /// A point light: +x, −x, +y, −y, +z, −z.
-    Cube([LightView; 6]),
+    Cube(Box<[LightView; 6]>),
     /// A directional light: one map per cascade, and the view depth at
     /// which each cascade ends.
     Cascades { views: Vec<LightView>, ends: Vec<f64> },
@@ -33,7 +33,7 @@ impl LightViews {
     pub fn views(&self) -> &[LightView] {
         match self {
             LightViews::Spot(v) => std::slice::from_ref(v),
-            LightViews::Cube(v) => v,
+            LightViews::Cube(v) => v.as_slice(),
             LightViews::Cascades { views, .. } => views,
         }
     }
@@ -96,7 +96,7 @@ pub fn light_views(
         }
         LightKind::Point { .. } => {
             let axes = [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z];
-            LightViews::Cube(axes.map(|a| perspective(at, a, std::f64::consts::FRAC_PI_4, bounds)))
+            LightViews::Cube(Box::new(axes.map(|a| perspective(at, a, std::f64::consts::FRAC_PI_4, bounds))))
         }
         LightKind::Directional { direction } => {
             directional(direction.as_dvec3(), camera, (width, height), bounds, (cascades, lambda))
