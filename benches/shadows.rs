@@ -1,13 +1,12 @@
-//! Shadow volumes on lavapipe: per-pass GPU times against the number of
-//! lights (1, 2, 4, 8) and the caster's triangle count (three densities),
-//! for both kinds of caster: a closed sphere (silhouette volumes) and the
-//! open Utah teapot (one elementary volume per face). Each row's frame time
-//! is also given as a ratio to the same scene without shadows, measured in
-//! the same run (these machines are shared and noisy).
+//! Shadow volumes and shadow maps on lavapipe: per-pass GPU times against
+//! the number of point lights (1, 2, 4, 8) and the caster's triangle count
+//! (three densities), for two casters: a closed sphere (silhouette volumes)
+//! and the open Utah teapot (one elementary volume per face). Each frame
+//! time is also given as a ratio to the same scene without shadows,
+//! measured in the same run (these machines are shared and noisy).
 //!
 //! Run: `cargo bench --bench shadows` (a table on stdout; several minutes
-//! on two cores). Shadow maps are not built yet, so there is no column for
-//! them.
+//! on two cores).
 
 use glam::Vec3;
 use umbra::render::{RenderOptions, Renderer};
@@ -46,12 +45,12 @@ fn scene(caster: Object, lights: usize, shadows: Shadows) -> Scene {
     s
 }
 
-/// Median per-frame GPU milliseconds of: extrusion, counting, lit passes,
-/// the whole frame.
-fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions) -> [f64; 4] {
+/// Median per-frame GPU milliseconds of: volume extrusion, volume
+/// counting, lit passes, the shadow-map pass, the whole frame.
+fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions) -> [f64; 5] {
     let renderer = Renderer::new(ctx, scene).expect("renderer");
     renderer.render(options).expect("warm-up frame");
-    let mut samples: Vec<[f64; 4]> = (0..FRAMES)
+    let mut samples: Vec<[f64; 5]> = (0..FRAMES)
         .map(|_| {
             let t = renderer.render(options).expect("frame").timings;
             let sum = |f: &dyn Fn(&str) -> bool| t.passes.iter().filter(|p| f(&p.name)).map(|p| p.gpu_ms).sum();
@@ -59,24 +58,22 @@ fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions)
                 sum(&|n| n.contains("extrude")),
                 sum(&|n| n.contains("count shadow volume")),
                 sum(&|n| n.ends_with(": lit")),
+                sum(&|n| n == "shadow maps"),
                 sum(&|_| true),
             ]
         })
         .collect();
-    samples.sort_by(|a, b| a[3].total_cmp(&b[3]));
+    samples.sort_by(|a, b| a[4].total_cmp(&b[4]));
     samples[FRAMES / 2]
 }
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
     let options = RenderOptions { width: 320, height: 240, ..RenderOptions::default() };
+    println!("shadows on {}, {}x{}, median of {FRAMES} frames, GPU ms", ctx.info.name, options.width, options.height);
     println!(
-        "shadow volumes on {}, {}x{}, median of {FRAMES} frames, GPU ms",
-        ctx.info.name, options.width, options.height
-    );
-    println!(
-        "{:<28} {:>9} {:>6} {:>9} {:>9} {:>9} {:>9} {:>11} {:>7}",
-        "caster", "triangles", "lights", "extrude", "count", "lit", "frame", "no shadows", "ratio"
+        "{:<28} {:>9} {:>6} | {:>8} {:>8} {:>8} {:>8} {:>6} | {:>8} {:>8} {:>6} | {:>8}",
+        "caster", "triangles", "lights", "extrude", "count", "lit", "frame", "ratio", "maps", "frame", "ratio", "none"
     );
     let white = Material::lambert(Vec3::new(0.75, 0.35, 0.2), Vec3::ZERO);
     let casters: Vec<(String, Object)> = [24, 48, 96]
@@ -93,11 +90,15 @@ fn main() {
     for (label, caster) in casters {
         let triangles = caster.mesh.positions.len() / 3;
         for lights in [1, 2, 4, 8] {
-            let [extrude, count, lit, frame] = measure(&ctx, scene(caster.clone(), lights, Shadows::Volumes), &options);
-            let base = measure(&ctx, scene(caster.clone(), lights, Shadows::None), &options)[3];
+            let [extrude, count, lit, _, volumes] =
+                measure(&ctx, scene(caster.clone(), lights, Shadows::Volumes), &options);
+            let [_, _, _, map_pass, maps] = measure(&ctx, scene(caster.clone(), lights, Shadows::Maps), &options);
+            let none = measure(&ctx, scene(caster.clone(), lights, Shadows::None), &options)[4];
             println!(
-                "{label:<28} {triangles:>9} {lights:>6} {extrude:>9.2} {count:>9.2} {lit:>9.2} {frame:>9.2} {base:>11.2} {:>7.2}",
-                frame / base
+                "{label:<28} {triangles:>9} {lights:>6} | {extrude:>8.2} {count:>8.2} {lit:>8.2} {volumes:>8.2} {:>6.2} | \
+                 {map_pass:>8.2} {maps:>8.2} {:>6.2} | {none:>8.2}",
+                volumes / none,
+                maps / none
             );
         }
     }

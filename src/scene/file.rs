@@ -113,6 +113,17 @@ struct RenderSpec {
     exposure: Option<f32>,
     shadows: Option<String>,
     open_casters: Option<String>,
+    shadow_maps: Option<Spanned<ShadowMapSpec>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShadowMapSpec {
+    size: Option<u32>,
+    bias: Option<[f32; 2]>,
+    pcf: Option<u32>,
+    cascades: Option<u32>,
+    cascade_lambda: Option<f32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -203,6 +214,36 @@ impl Source<'_> {
             message: message.into(),
         }
     }
+}
+
+fn shadow_maps(src: &Source, m: &Spanned<ShadowMapSpec>) -> Result<ShadowMapSettings, SceneFileError> {
+    let s = m.get_ref();
+    let d = ShadowMapSettings::default();
+    let out = ShadowMapSettings {
+        size: s.size.unwrap_or(d.size),
+        bias_constant: s.bias.map_or(d.bias_constant, |b| b[0]),
+        bias_slope: s.bias.map_or(d.bias_slope, |b| b[1]),
+        pcf: s.pcf.unwrap_or(d.pcf),
+        cascades: s.cascades.unwrap_or(d.cascades),
+        cascade_lambda: s.cascade_lambda.unwrap_or(d.cascade_lambda),
+    };
+    let key = |k: &str| format!("render.shadow_maps.{k}");
+    if !(16..=4096).contains(&out.size) {
+        return Err(src.error(m, key("size"), format!("{} is out of range 16..=4096 texels", out.size)));
+    }
+    if !(finite(&[out.bias_constant, out.bias_slope]) && out.bias_constant >= 0.0 && out.bias_slope >= 0.0) {
+        return Err(src.error(m, key("bias"), "[constant, slope] must be finite and not negative"));
+    }
+    if out.pcf.is_multiple_of(2) || out.pcf > 9 {
+        return Err(src.error(m, key("pcf"), format!("{} must be odd, 1 to 9 (taps per side)", out.pcf)));
+    }
+    if !(1..=4).contains(&out.cascades) {
+        return Err(src.error(m, key("cascades"), format!("{} is out of range 1..=4", out.cascades)));
+    }
+    if !(0.0..=1.0).contains(&out.cascade_lambda) {
+        return Err(src.error(m, key("cascade_lambda"), "must lie in [0, 1]"));
+    }
+    Ok(out)
 }
 
 fn finite(v: &[f32]) -> bool {
@@ -316,6 +357,9 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
                 return Err(src.error(r, "render.open_casters", format!("`{other}` is not one of: refuse, faces")))
             }
         };
+        if let Some(m) = &spec.shadow_maps {
+            scene.shadow_maps = shadow_maps(&src, m)?;
+        }
     }
     if scene.objects.is_empty() {
         return Err(SceneFileError::Syntax {
