@@ -9,16 +9,14 @@ mod common;
 use std::path::PathBuf;
 use std::sync::Arc;
 use umbra::render::RenderOptions;
-use umbra::scene::{file, gltf};
+use umbra::scene::gltf;
 
 fn assets() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets")
 }
 
 fn textured() -> (umbra::scene::Scene, RenderOptions) {
-    let (scene, settings) = file::load(&assets().join("textured.toml")).unwrap();
-    let (width, height) = settings.size.unwrap();
-    (scene, RenderOptions { width, height, exposure: settings.exposure.unwrap(), ..RenderOptions::default() })
+    common::asset("textured.toml")
 }
 
 #[test]

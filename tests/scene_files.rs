@@ -12,19 +12,9 @@ use std::path::{Path, PathBuf};
 use umbra::render::RenderOptions;
 use umbra::scene::file;
 
-fn asset(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets").join(name)
-}
-
-fn options_of(settings: file::FileSettings) -> RenderOptions {
-    let (width, height) = settings.size.unwrap();
-    RenderOptions { width, height, exposure: settings.exposure.unwrap(), ..RenderOptions::default() }
-}
-
 #[test]
 fn the_cornell_file_renders_exactly_as_the_built_in_scene() {
-    let (scene, settings) = file::load(&asset("cornell.toml")).unwrap();
-    let options = options_of(settings);
+    let (scene, options) = common::asset("cornell.toml");
     assert_eq!(options, RenderOptions::default());
     let from_file = common::render(scene, &options);
     let builtin = common::render(umbra::scene::Scene::builtin("cornell").unwrap(), &options);
@@ -53,21 +43,21 @@ fn explicit_view_volumes_match_the_cpu_reference() {
 
 #[test]
 fn the_teapot_golden_image_is_the_cpu_reference() {
-    let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();
-    common::golden_is_reference("teapot.png", &scene, &options_of(settings));
+    let (scene, options) = common::asset("teapot.toml");
+    common::golden_is_reference("teapot.png", &scene, &options);
 }
 
 #[test]
 fn the_teapot_scene_matches_its_golden_image_under_flip() {
-    let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();
-    let frame = common::render(scene, &options_of(settings));
+    let (scene, options) = common::asset("teapot.toml");
+    let frame = common::render(scene, &options);
     common::assert_matches_golden("teapot.png", &frame);
 }
 
 #[test]
 fn the_teapot_scene_radiance_matches_the_reference() {
-    let (scene, settings) = file::load(&asset("teapot.toml")).unwrap();
-    let options = RenderOptions { width: 160, height: 120, ..options_of(settings) };
+    let (scene, file_options) = common::asset("teapot.toml");
+    let options = RenderOptions { width: 160, height: 120, ..file_options };
     let (worst, compared) = common::hdr_error(&scene, &options);
     println!("teapot radiance: {compared} interior pixels, worst relative error {worst:.2e}");
     assert!(compared > 160 * 120 / 2, "too few pixels compared: {compared}");
@@ -112,7 +102,7 @@ fn the_command_line_refuses_a_malformed_file_and_writes_nothing() {
 
 #[test]
 fn an_object_behind_the_camera_is_culled_and_counted() {
-    let (mut scene, settings) = file::load(&asset("teapot.toml")).unwrap();
+    let (mut scene, file_options) = common::asset("teapot.toml");
     let everything = scene.objects.len();
     let behind = scene.camera.position - scene.camera.direction * 2.0;
     let mut ball = umbra::scene::primitives::sphere(0.1, 12);
@@ -121,7 +111,7 @@ fn an_object_behind_the_camera_is_culled_and_counted() {
     }
     let material = umbra::scene::Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
     scene.objects.push(umbra::scene::Object::new("behind", ball, material));
-    let options = RenderOptions { width: 64, height: 48, ..options_of(settings) };
+    let options = RenderOptions { width: 64, height: 48, ..file_options };
     let frame = common::render(scene, &options);
     assert_eq!((frame.counts.drawn, frame.counts.culled), (everything, 1));
 }
@@ -174,7 +164,7 @@ albedo = [0.2, 0.2, 0.8]
 #[test]
 fn objects_of_one_shape_share_one_upload_and_one_instanced_draw() {
     let (scene, settings) = file::parse("instanced.toml", INSTANCED).unwrap();
-    let options = options_of(settings);
+    let options = common::options_of(settings);
     let (meshes, frame) = common::with_gpu(|ctx| {
         let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
         let (meshes, bytes, _) = renderer.uploaded();

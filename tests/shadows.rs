@@ -258,11 +258,7 @@ fn near_plane_corners(scene: &Scene, width: u32, height: u32) -> Vec<Vec3> {
 /// assets/teapot.toml lit by its point light alone; the teapot (open at its
 /// rim, spout and handle) cast face by face.
 fn teapot_point_light() -> Scene {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
-    let (mut scene, _) = umbra::scene::file::load(&path).unwrap();
-    scene.lights.retain(|l| matches!(l.kind, LightKind::Point { .. }));
-    scene.open_casters = OpenCasters::Faces;
-    scene
+    Scene { open_casters: OpenCasters::Faces, ..teapot_light("point") }
 }
 
 #[test]
@@ -275,8 +271,7 @@ fn teapot_shadow_volumes_agree_with_the_oracle() {
 
 /// assets/teapot.toml lit by its light of `kind` alone.
 fn teapot_light(kind: &str) -> Scene {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
-    let (mut scene, _) = umbra::scene::file::load(&path).unwrap();
+    let (mut scene, _) = common::asset("teapot.toml");
     scene.lights.retain(|l| {
         let k = match l.kind {
             LightKind::Point { .. } => "point",
@@ -319,16 +314,9 @@ fn an_open_caster_is_refused_by_name() {
     assert!(err.contains("4 open edges"), "{err}");
 }
 
-fn teapot_shadows() -> (Scene, RenderOptions) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot-shadows.toml");
-    let (scene, settings) = umbra::scene::file::load(&path).unwrap();
-    let (width, height) = settings.size.unwrap();
-    (scene, RenderOptions { width, height, exposure: settings.exposure.unwrap(), ..RenderOptions::default() })
-}
-
 #[test]
 fn the_shadowed_teapot_golden_image_is_the_cpu_reference() {
-    let (scene, options) = teapot_shadows();
+    let (scene, options) = common::asset("teapot-shadows.toml");
     common::golden_is_reference("teapot-shadows.png", &scene, &options);
 }
 
@@ -336,6 +324,6 @@ fn the_shadowed_teapot_golden_image_is_the_cpu_reference() {
 /// reference's shadow rays.
 #[test]
 fn the_shadowed_teapot_matches_its_golden_image_under_flip() {
-    let (scene, options) = teapot_shadows();
+    let (scene, options) = common::asset("teapot-shadows.toml");
     common::assert_matches_golden("teapot-shadows.png", &common::render(scene, &options));
 }

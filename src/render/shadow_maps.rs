@@ -54,15 +54,7 @@ impl ShadowMaps {
         if scene.shadows != Shadows::Maps {
             return Ok(None);
         }
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .compare_enable(true)
-            .compare_op(vk::CompareOp::LESS_OR_EQUAL)
-            .max_lod(0.0);
+        let info = Sampler::nearest_info().compare_enable(true).compare_op(vk::CompareOp::LESS_OR_EQUAL);
         let sampler = Sampler::new(ctx, "shadow map comparison sampler", &info)?;
         let points: Vec<glam::Vec3> = scene.objects.iter().flat_map(|o| o.world_positions()).collect();
         let bounds =

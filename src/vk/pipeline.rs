@@ -566,14 +566,18 @@ impl Sampler {
 
     /// Nearest-neighbour, clamp to edge.
     pub fn nearest(ctx: &Arc<Context>, name: &str) -> Result<Sampler, Error> {
-        let info = vk::SamplerCreateInfo::default()
+        Sampler::new(ctx, name, &Sampler::nearest_info())
+    }
+
+    /// What [`Sampler::nearest`] makes, to build on.
+    pub fn nearest_info() -> vk::SamplerCreateInfo<'static> {
+        vk::SamplerCreateInfo::default()
             .mag_filter(vk::Filter::NEAREST)
             .min_filter(vk::Filter::NEAREST)
             .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
-        Sampler::new(ctx, name, &info)
+            .max_lod(0.0)
     }
 }
 

@@ -107,6 +107,21 @@ pub fn golden_is_reference(name: &str, scene: &umbra::scene::Scene, options: &um
     assert!(max <= 1, "tests/golden/{name} is not the reference's image (max difference {max} levels): rebless it");
 }
 
+/// The render options a scene file gives (its size and exposure must be
+/// set).
+pub fn options_of(settings: umbra::scene::file::FileSettings) -> umbra::render::RenderOptions {
+    let (width, height) = settings.size.expect("the file sets its size");
+    let exposure = settings.exposure.expect("the file sets its exposure");
+    umbra::render::RenderOptions { width, height, exposure, ..Default::default() }
+}
+
+/// `assets/NAME` loaded, with the render options it gives.
+pub fn asset(name: &str) -> (umbra::scene::Scene, umbra::render::RenderOptions) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets").join(name);
+    let (scene, settings) = umbra::scene::file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    (scene, options_of(settings))
+}
+
 /// Render `scene` on a validated context.
 pub fn render(scene: umbra::scene::Scene, options: &umbra::render::RenderOptions) -> umbra::render::Frame {
     with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).unwrap().render(options).unwrap())
