@@ -155,5 +155,9 @@ fn shadow_volumes_refuse_the_open_teapot_by_name() {
     let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
     let args = ["render", scene.to_str().unwrap(), "--shadows", "volumes", "--size", "32x24"];
     assert_refused("open-caster", &args, &["object `teapot` cannot cast shadow volumes", "open edges", "open_casters"]);
-    assert_refused("bad-shadows", &["render", "--shadows", "maps"], &["`maps` is not a shadow technique", "volumes"]);
+    assert_refused(
+        "bad-shadows",
+        &["render", "--shadows", "stencil"],
+        &["`stencil` is not a shadow technique", "maps"],
+    );
 }
