@@ -32,6 +32,7 @@ fn scene(caster: Object, lights: usize, shadows: Shadows) -> Scene {
                 position: Vec3::new(0.5 * a.cos(), 0.8, 0.5 * a.sin()),
                 intensity: Vec3::splat(0.6 / lights as f32),
                 kind: LightKind::Point { lobe_axis: None },
+                casts_shadows: true,
             }
         })
         .collect();

@@ -23,7 +23,7 @@ fn cornell_point_light() -> Scene {
     let centre = corners.iter().sum::<Vec3>() / corners.len() as f32;
     let intensity = scene.lights.iter().map(|l| l.intensity).sum();
     let kind = LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) };
-    scene.lights = vec![Light { position: centre - Vec3::Y * 0.001, intensity, kind }];
+    scene.lights = vec![Light { position: centre - Vec3::Y * 0.001, intensity, kind, casts_shadows: true }];
     scene
 }
 
@@ -326,4 +326,24 @@ fn the_shadowed_teapot_golden_image_is_the_cpu_reference() {
 fn the_shadowed_teapot_matches_its_golden_image_under_flip() {
     let (scene, options) = common::asset("teapot-shadows.toml");
     common::assert_matches_golden("teapot-shadows.png", &common::render(scene, &options));
+}
+
+/// A light with `casts_shadows = false` lights every surface facing it,
+/// whichever technique shadows the others.
+#[test]
+fn a_light_that_casts_no_shadows_reaches_everything() {
+    let mut scene = cornell_point_light();
+    scene.lights[0].casts_shadows = false;
+    let options = RenderOptions { width: 128, height: 128, read_hdr: true, ..RenderOptions::default() };
+    let hdr = |shadows: Shadows| {
+        let s = Scene { shadows, ..scene.clone() };
+        common::render(s, &options).hdr.unwrap()
+    };
+    let none = hdr(Shadows::None);
+    for shadows in [Shadows::Volumes, Shadows::Maps] {
+        let with = hdr(shadows);
+        let worst = none.iter().zip(&with).map(|(a, b)| (a - b).abs() / a.abs().max(1e-3)).fold(0.0, f32::max);
+        println!("{}: worst relative difference from no shadows {worst:.1e}", shadows.name());
+        assert!(worst < 1e-5, "{}: {worst}", shadows.name());
+    }
 }

@@ -303,7 +303,8 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     let bvh = super::bvh::Bvh::new(scene);
     let occluders = (scene.shadows != Shadows::None).then(|| super::shadow::occluders(scene));
     let eye = scene.camera.position.as_dvec3();
-    let reaches = |l: &Light, p: DVec3| occluders.as_ref().is_none_or(|o| super::shadow::lit(o, l, p, eye));
+    let reaches =
+        |l: &Light, p: DVec3| !l.casts_shadows || occluders.as_ref().is_none_or(|o| super::shadow::lit(o, l, p, eye));
     let any_blended = scene.objects.iter().any(|o| o.material.alpha_mode == AlphaMode::Blend);
     let mut radiance_out = Vec::with_capacity((width * height) as usize);
     let mut object = Vec::with_capacity((width * height) as usize);
@@ -353,6 +354,7 @@ mod tests {
             position: glam::Vec3::new(0.0, 2.0, 0.0),
             intensity: glam::Vec3::ONE,
             kind: LightKind::Point { lobe_axis: None },
+            casts_shadows: true,
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.

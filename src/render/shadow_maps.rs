@@ -41,8 +41,8 @@ pub struct ShadowMaps {
 pub struct Atlas {
     pub width: u32,
     pub height: u32,
-    /// Per light, its views.
-    pub lights: Vec<LightViews>,
+    /// Per light, its views (None for a light that casts no shadows).
+    pub lights: Vec<Option<LightViews>>,
     /// Every map: its view and its tile (x, y, side) in texels, light by
     /// light in order.
     pub tiles: Vec<(DMat4, [u32; 3])>,
@@ -65,18 +65,19 @@ impl ShadowMaps {
     /// The frame's views and their tiles.
     pub fn atlas(&self, scene: &Scene, width: u32, height: u32) -> Atlas {
         let s = scene.shadow_maps;
-        let lights: Vec<LightViews> = scene
+        let lights: Vec<Option<LightViews>> = scene
             .lights
             .iter()
             .map(|l| {
-                light_views(l, &scene.camera, (width, height), &self.bounds, (s.cascades, s.cascade_lambda as f64))
+                let settings = (s.cascades, s.cascade_lambda as f64);
+                l.casts_shadows.then(|| light_views(l, &scene.camera, (width, height), &self.bounds, settings))
             })
             .collect();
-        let count = lights.iter().map(|l| l.views().len()).sum::<usize>().max(1) as u32;
+        let count = lights.iter().flatten().map(|l| l.views().len()).sum::<usize>().max(1) as u32;
         let columns = (count as f64).sqrt().ceil() as u32;
         let rows = count.div_ceil(columns);
         let side = s.size.min(MAX_ATLAS / columns.max(rows));
-        let views = lights.iter().flat_map(|l| l.views().iter().copied());
+        let views = lights.iter().flatten().flat_map(|l| l.views().iter().copied());
         let tiles =
             views.enumerate().map(|(i, v)| (v, [i as u32 % columns * side, i as u32 / columns * side, side])).collect();
         Atlas { width: columns * side, height: rows * side, lights, tiles }
@@ -92,11 +93,11 @@ impl ShadowMaps {
         let mut tiles = atlas.tiles.iter();
         for views in &atlas.lights {
             let (kind, ends) = match views {
-                LightViews::Spot(_) => (0.0, Vec::new()),
-                LightViews::Cube(_) => (1.0, Vec::new()),
-                LightViews::Cascades { ends, .. } => (2.0, ends.clone()),
+                None | Some(LightViews::Spot(_)) => (0.0, Vec::new()),
+                Some(LightViews::Cube(_)) => (1.0, Vec::new()),
+                Some(LightViews::Cascades { ends, .. }) => (2.0, ends.clone()),
             };
-            let n = views.views().len();
+            let n = views.as_ref().map_or(0, |v| v.views().len());
             words.extend([n as f32, kind, 0.0, 0.0]);
             let mut e = [f32::MAX; 4];
             for (slot, end) in e.iter_mut().zip(&ends) {

@@ -43,8 +43,10 @@ pub struct ShadowVolumes {
     corners: Buffer,
     across: Buffer,
     triangles: u32,
-    /// Per light: homogeneous position (w = 1) or direction toward it (w = 0).
-    lights: Vec<Vec4>,
+    /// Per light: homogeneous position (w = 1) or direction toward it (w = 0),
+    /// and whether it casts shadows (one that does not gets an empty
+    /// volume: its count stays zero everywhere).
+    lights: Vec<(Vec4, bool)>,
     extrude: Pipeline,
     count: Pipeline,
 }
@@ -98,9 +100,12 @@ impl ShadowVolumes {
         let lights = scene
             .lights
             .iter()
-            .map(|l| match l.kind {
-                LightKind::Directional { direction } => (-direction.normalize()).extend(0.0),
-                _ => l.position.extend(1.0),
+            .map(|l| {
+                let at = match l.kind {
+                    LightKind::Directional { direction } => (-direction.normalize()).extend(0.0),
+                    _ => l.position.extend(1.0),
+                };
+                (at, l.casts_shadows)
             })
             .collect();
         let extrude = Pipeline::compute(ctx, "shadow volume extrusion", &shaders::SHADOWS_EXTRUDE_COMP)?;
@@ -157,7 +162,7 @@ impl ShadowVolumes {
             }
             p.compute(move |cmd, res| {
                 self.extrude.bind(cmd);
-                for (v, light) in extruded.iter().zip(&self.lights) {
+                for (v, (light, casts)) in extruded.iter().zip(&self.lights) {
                     // Per frame: the volume buffers exist only now. Failures
                     // are bugs (the bindings come from the reflection).
                     let set = res.descriptor_set("shadow volume extrusion", &self.extrude.layout, 0).expect("set");
@@ -169,9 +174,10 @@ impl ShadowVolumes {
                     self.extrude.bind_set(cmd, 0, &set);
                     let mut push = super::bytes_of_f32(&light.to_array());
                     push.extend(super::bytes_of_f32(&eye.extend(near).to_array()));
-                    push.extend([self.triangles, 0, 0, 0].iter().flat_map(|x| x.to_le_bytes()));
+                    let triangles = if *casts { self.triangles } else { 0 };
+                    push.extend([triangles, 0, 0, 0].iter().flat_map(|x| x.to_le_bytes()));
                     self.extrude.layout.push(cmd, &push);
-                    unsafe { res.device().cmd_dispatch(cmd, self.triangles.div_ceil(GROUP_SIZE), 1, 1) };
+                    unsafe { res.device().cmd_dispatch(cmd, triangles.div_ceil(GROUP_SIZE), 1, 1) };
                 }
             });
         });

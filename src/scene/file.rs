@@ -193,6 +193,8 @@ struct LightSpec {
     intensity: [f32; 3],
     inner_deg: Option<f32>,
     outer_deg: Option<f32>,
+    #[serde(default = "yes")]
+    casts_shadows: bool,
 }
 
 /// Reads spans as lines, and builds errors that name them.
@@ -721,5 +723,5 @@ fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, Sc
         LightKindSpec::Directional => LightKind::Directional { direction: direction()? },
     };
     let position = position(!matches!(s.kind, LightKindSpec::Directional))?;
-    Ok(Light { position, intensity: Vec3::from_array(s.intensity), kind })
+    Ok(Light { position, intensity: Vec3::from_array(s.intensity), kind, casts_shadows: s.casts_shadows })
 }

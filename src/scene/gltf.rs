@@ -720,7 +720,7 @@ fn punctual(l: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
         }
         Kind::Directional => LightKind::Directional { direction },
     };
-    Light { position, intensity, kind }
+    Light { position, intensity, kind, casts_shadows: true }
 }
 
 /// Corner indices of a triangle list from a primitive's indices, or None

@@ -167,6 +167,8 @@ pub struct Light {
     pub position: Vec3,
     pub intensity: Vec3,
     pub kind: LightKind,
+    /// Whether objects shadow it (when the scene has shadows at all).
+    pub casts_shadows: bool,
 }
 
 /// How lights cast shadows (scene files' `[render] shadows`, the command

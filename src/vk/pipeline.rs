@@ -165,7 +165,8 @@ pub enum Blend {
     Off,
     /// `src·α + dst·(1 − α)` (alpha likewise).
     Alpha,
-    /// `src + dst`: accumulation, one light at a time.
+    /// `src + dst` in colour, the alpha kept: accumulation, one light at a
+    /// time.
     Add,
 }
 
@@ -289,9 +290,13 @@ impl Pipeline {
         if let Some(st) = desc.stencil {
             depth = depth.stencil_test_enable(true).front(st.front).back(st.back);
         }
-        let (src, dst) = match desc.blend {
-            Blend::Off | Blend::Alpha => (vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA),
-            Blend::Add => (vk::BlendFactor::ONE, vk::BlendFactor::ONE),
+        // Accumulation adds colour and keeps the alpha already there.
+        let ((src, dst), (src_alpha, dst_alpha)) = match desc.blend {
+            Blend::Off | Blend::Alpha => {
+                let over = (vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA);
+                (over, over)
+            }
+            Blend::Add => ((vk::BlendFactor::ONE, vk::BlendFactor::ONE), (vk::BlendFactor::ZERO, vk::BlendFactor::ONE)),
         };
         let attachments: Vec<_> = desc
             .color_formats
@@ -303,8 +308,8 @@ impl Pipeline {
                     .src_color_blend_factor(src)
                     .dst_color_blend_factor(dst)
                     .color_blend_op(vk::BlendOp::ADD)
-                    .src_alpha_blend_factor(src)
-                    .dst_alpha_blend_factor(dst)
+                    .src_alpha_blend_factor(src_alpha)
+                    .dst_alpha_blend_factor(dst_alpha)
                     .alpha_blend_op(vk::BlendOp::ADD)
             })
             .collect();
