@@ -69,6 +69,10 @@ struct Common {
     /// [default: the scene file's, else none].
     #[arg(long, value_parser = parse_shadows)]
     shadows: Option<Shadows>,
+    /// A user clip plane a,b,c,d: keeps a x + b y + c z + d >= 0 (world
+    /// space, repeatable, at most 8) [default: the scene file's].
+    #[arg(long = "clip", value_parser = parse_plane)]
+    clip: Vec<[f32; 4]>,
 }
 
 #[derive(Args, Clone)]
@@ -118,6 +122,15 @@ struct Loaded {
     exposure: f32,
 }
 
+fn parse_plane(s: &str) -> Result<[f32; 4], String> {
+    let numbers: Vec<f32> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("`{s}` is not a plane a,b,c,d: {e}"))?;
+    numbers.try_into().map_err(|_| format!("`{s}` is not a plane: give four numbers a,b,c,d"))
+}
+
 fn parse_shadows(s: &str) -> Result<Shadows, String> {
     Shadows::parse(s).ok_or_else(|| {
         let names: Vec<_> = Shadows::ALL.iter().map(|v| v.name()).collect();
@@ -139,6 +152,9 @@ fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
         }
     };
     scene.shadows = common.shadows.unwrap_or(scene.shadows);
+    if !common.clip.is_empty() {
+        scene.clip_planes = umbra::scene::clip_planes(&common.clip).map_err(|m| anyhow::anyhow!("--clip: {m}"))?;
+    }
     Ok(Loaded {
         scene,
         size: common.size.or(settings.size).unwrap_or((512, 512)),
@@ -241,7 +257,14 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => render(RenderArgs {
-            common: Common { scene: "cornell".into(), size: None, device: None, show: Show::Final, shadows: None },
+            common: Common {
+                scene: "cornell".into(),
+                size: None,
+                device: None,
+                show: Show::Final,
+                shadows: None,
+                clip: Vec::new(),
+            },
             out: PathBuf::from("umbra.png"),
             exposure: None,
         }),

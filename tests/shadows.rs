@@ -283,10 +283,17 @@ fn teapot_light(kind: &str) -> Scene {
     scene
 }
 
+/// `scene` cut by the plane y = 0.15: the maps' pass cuts the casters as
+/// the oracle's occluders are cut.
+fn cut(scene: Scene) -> Scene {
+    Scene { clip_planes: vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)], ..scene }
+}
+
 /// Shadow maps blur and shift a shadow's edge by a texel or so (the map's
 /// sampling, the bias, the filter): they are checked outside a band of two
 /// pixels around the oracle's edges, on the Cornell box's point light (a
-/// cube map) and the teapot scene's point, spot and directional lights.
+/// cube map), the teapot scene's point, spot and directional lights, and
+/// the teapot cut by a clip plane.
 #[test]
 fn shadow_maps_agree_with_the_oracle_away_from_shadow_edges() {
     let cases = [
@@ -294,6 +301,7 @@ fn shadow_maps_agree_with_the_oracle_away_from_shadow_edges() {
         ("teapot, point light (cube)", teapot_light("point"), (256, 192)),
         ("teapot, spot light", teapot_light("spot"), (256, 192)),
         ("teapot, directional light (cascades)", teapot_light("directional"), (256, 192)),
+        ("teapot cut at y = 0.15, point light (cube)", cut(teapot_light("point")), (256, 192)),
     ];
     for (label, scene, size) in cases {
         let a = agreement(&scene, Shadows::Maps, size, 2);

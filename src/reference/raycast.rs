@@ -192,12 +192,14 @@ pub fn base_color(scene: &Scene, hit: &Hit) -> DVec4 {
 }
 
 /// Whether the rasteriser keeps this hit: masked materials drop alpha
-/// below their cutoff.
+/// below their cutoff, and the scene's clip planes cut what lies on their
+/// negative side.
 pub fn kept(scene: &Scene, hit: &Hit) -> bool {
-    match scene.objects[hit.object].material.alpha_mode {
+    let masked_in = match scene.objects[hit.object].material.alpha_mode {
         AlphaMode::Mask { cutoff } => base_color(scene, hit).w >= cutoff as f64,
         _ => true,
-    }
+    };
+    masked_in && crate::scene::unclipped(&scene.clip_planes, hit.lerp(hit.triangle.v))
 }
 
 /// The normal-mapped shading normal (as shaders/common/lambert.glsl).
@@ -286,7 +288,7 @@ fn radiance(
     }
     let t_max = opaque.map_or(f64::INFINITY, |h| h.t);
     let mut layers: Vec<Hit> =
-        bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h)).collect();
+        bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h) && kept(scene, h)).collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
         let (c, a) = shade(scene, &h, &|_, _| true);

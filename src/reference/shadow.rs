@@ -11,6 +11,7 @@
 //! silhouettes, no volumes, no stencil.
 
 use super::bvh::Bvh;
+use super::raycast::kept;
 use crate::scene::{Light, LightKind, Scene};
 use glam::{DMat4, DVec3, DVec4};
 
@@ -20,15 +21,21 @@ use glam::{DMat4, DVec3, DVec4};
 /// scenes), and must not shadow itself.
 pub const RAY_START: f64 = 1e-3;
 
-/// The triangles of the objects that cast shadows, as occluders: every
-/// face blocks light from both sides, whatever its material.
-pub fn occluders(scene: &Scene) -> Bvh {
+/// The objects that cast shadows, as occluders: every face blocks light
+/// from both sides, but not where its alpha mask or a clip plane removes it.
+pub struct Occluders {
+    scene: Scene,
+    bvh: Bvh,
+}
+
+pub fn occluders(scene: &Scene) -> Occluders {
     let mut casters = scene.clone();
     casters.objects.retain(|o| o.casts_shadows);
     for o in &mut casters.objects {
         o.material.double_sided = true;
     }
-    Bvh::new(&casters)
+    let bvh = Bvh::new(&casters);
+    Occluders { scene: casters, bvh }
 }
 
 /// The world points seen in each pixel (rows top to bottom; None where
@@ -53,7 +60,7 @@ pub fn points_from_depth(depth: &[f32], width: u32, height: u32, view_proj: DMat
 }
 
 /// Whether `light` reaches `point` (seen from `eye`) unblocked.
-pub fn lit(occluders: &Bvh, light: &Light, point: DVec3, eye: DVec3) -> bool {
+pub fn lit(occluders: &Occluders, light: &Light, point: DVec3, eye: DVec3) -> bool {
     let (to_light, distance) = match light.kind {
         LightKind::Directional { direction } => (-direction.as_dvec3().normalize(), f64::INFINITY),
         _ => {
@@ -63,7 +70,8 @@ pub fn lit(occluders: &Bvh, light: &Light, point: DVec3, eye: DVec3) -> bool {
     };
     let start = RAY_START * point.distance(eye);
     let origin = point + to_light * start;
-    occluders.trace(origin, to_light, &|h| h.t < distance - start).is_none()
+    let blocks = |h: &super::raycast::Hit| h.t < distance - start && kept(&occluders.scene, h);
+    occluders.bvh.trace(origin, to_light, &blocks).is_none()
 }
 
 #[cfg(test)]

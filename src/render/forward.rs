@@ -21,7 +21,7 @@ use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
-use crate::scene::{AlphaMode, LightKind, Mesh, Scene};
+use crate::scene::{AlphaMode, LightKind, Mesh, Scene, MAX_CLIP_PLANES};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -83,6 +83,8 @@ pub struct Forward {
     lights: Buffer,
     lights_set: DescriptorSet,
     blocks: Vec<(Buffer, DescriptorSet)>,
+    /// The user clip planes' uniform block, bound with every instance block.
+    clip: Buffer,
     meshes: Vec<MeshRange>,
     batches: Vec<Batch>,
     /// World bounds per object and per node of the scene tree.
@@ -363,6 +365,17 @@ impl Forward {
         lights_set.write(0, Descriptor::Buffer(lights.raw))?;
         // Sets are allocated from one shading layout; every pipeline's sets
         // 1 and 2 are defined identically, so they bind to all of them.
+        if scene.clip_planes.len() > MAX_CLIP_PLANES {
+            return Err(Error::Options(format!(
+                "scene `{}` has {} clip planes; at most {MAX_CLIP_PLANES}",
+                scene.name,
+                scene.clip_planes.len()
+            )));
+        }
+        let mut planes = [glam::Vec4::W; MAX_CLIP_PLANES];
+        planes[..scene.clip_planes.len()].copy_from_slice(&scene.clip_planes);
+        let clip_bytes = bytes_of_f32(&planes.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>());
+        let clip = Buffer::with_data(ctx, "clip planes", vk::BufferUsageFlags::UNIFORM_BUFFER, &clip_bytes)?;
         let mut blocks = Vec::new();
         for (i, chunk) in transforms.chunks(INSTANCES_PER_BLOCK).enumerate() {
             let name = format!("{} instances {i}", scene.name);
@@ -370,6 +383,7 @@ impl Forward {
             let buffer = Buffer::with_data(ctx, &name, vk::BufferUsageFlags::UNIFORM_BUFFER, &records)?;
             let set = DescriptorSet::new(ctx, &name, layout, INSTANCE_SET)?;
             set.write(0, Descriptor::Buffer(buffer.raw))?;
+            set.write(1, Descriptor::Buffer(clip.raw))?;
             blocks.push((buffer, set));
         }
         let materials = Materials::new(ctx, scene, material_list, layout)?;
@@ -381,6 +395,7 @@ impl Forward {
             lights,
             lights_set,
             blocks,
+            clip,
             meshes,
             batches,
             object_bounds,
@@ -565,7 +580,8 @@ impl Forward {
         let uploaded = |graph: &mut FrameGraph<'_>, b: &Buffer| graph.import_buffer(b, Some(Access::TransferDst), None);
         Inputs {
             streams: self.streams.iter().map(|s| uploaded(graph, s)).collect(),
-            blocks: self.blocks.iter().map(|(b, _)| uploaded(graph, b)).collect(),
+            // The instance blocks and the clip planes bound with them.
+            blocks: self.blocks.iter().map(|(b, _)| b).chain([&self.clip]).map(|b| uploaded(graph, b)).collect(),
             lights: graph.import_buffer(&self.lights, Some(Access::HostWrite), None),
             material_blocks: self.materials.blocks.iter().map(|b| uploaded(graph, b)).collect(),
             // Left sampled-ready by their upload (vk/texture.rs).

@@ -83,6 +83,13 @@ impl ShadowVolumes {
                 scene.name
             )));
         }
+        if !scene.clip_planes.is_empty() {
+            return Err(Error::Options(format!(
+                "scene `{}`: shadow volumes do not take clip planes (a cut caster would still cast its whole \
+                 volume); use --shadows maps, which draws the cut casters",
+                scene.name
+            )));
+        }
         let casters = Casters::of(scene)?;
         let corners: Vec<f32> = casters.corners.iter().flat_map(|c| c.extend(1.0).to_array()).collect();
         let across: Vec<u32> = casters.across.iter().flat_map(|a| [a[0], a[1], a[2], 0]).collect();

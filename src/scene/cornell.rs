@@ -138,6 +138,7 @@ pub fn cornell_box() -> Scene {
         shadows: Shadows::None,
         open_casters: OpenCasters::Refuse,
         shadow_maps: ShadowMapSettings::default(),
+        clip_planes: Vec::new(),
         camera: Camera {
             position: p(278.0, 273.0, -800.0),
             direction: Vec3::Z,

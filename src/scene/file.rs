@@ -114,6 +114,8 @@ struct RenderSpec {
     shadows: Option<String>,
     open_casters: Option<String>,
     shadow_maps: Option<Spanned<ShadowMapSpec>>,
+    /// User clip planes [a, b, c, d]: kept where a x + b y + c z + d >= 0.
+    clip: Option<Vec<[f32; 4]>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -278,6 +280,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             shadows: Shadows::None,
             open_casters: OpenCasters::Refuse,
             shadow_maps: ShadowMapSettings::default(),
+            clip_planes: Vec::new(),
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
@@ -361,6 +364,9 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         };
         if let Some(m) = &spec.shadow_maps {
             scene.shadow_maps = shadow_maps(&src, m)?;
+        }
+        if let Some(planes) = &spec.clip {
+            scene.clip_planes = crate::scene::clip_planes(planes).map_err(|m| src.error(r, "render.clip", m))?;
         }
     }
     if scene.objects.is_empty() {

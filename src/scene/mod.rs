@@ -263,6 +263,37 @@ pub struct Scene {
     pub shadows: Shadows,
     pub open_casters: OpenCasters,
     pub shadow_maps: ShadowMapSettings,
+    /// User clip planes (a, b, c, d), world space: a point p is kept where
+    /// a p.x + b p.y + c p.z + d >= 0 (lecture section 21). At most
+    /// MAX_CLIP_PLANES.
+    pub clip_planes: Vec<Vec4>,
+}
+
+/// User clip planes a scene may have (every device umbra runs on has them).
+pub const MAX_CLIP_PLANES: usize = 8;
+
+/// Checked clip planes: finite, with a non-zero normal, at most
+/// MAX_CLIP_PLANES; the error says which and why.
+pub fn clip_planes(planes: &[[f32; 4]]) -> Result<Vec<Vec4>, String> {
+    if planes.len() > MAX_CLIP_PLANES {
+        return Err(format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
+    }
+    planes
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let plane = Vec4::from_array(*p);
+            if !plane.is_finite() || plane.truncate().length() < 1e-9 {
+                return Err(format!("plane {} {p:?} needs finite numbers and a non-zero normal (a, b, c)", i + 1));
+            }
+            Ok(plane)
+        })
+        .collect()
+}
+
+/// Whether `p` is kept by every one of `planes`.
+pub fn unclipped(planes: &[Vec4], p: glam::DVec3) -> bool {
+    planes.iter().all(|c| c.as_dvec4().dot(p.extend(1.0)) >= 0.0)
 }
 
 impl Scene {

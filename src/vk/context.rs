@@ -75,12 +75,18 @@ pub struct Context {
     validation: Option<Arc<ValidationCounts>>,
 }
 
-/// The three Vulkan 1.3 features umbra cannot run without.
+/// The features umbra cannot run without: three of Vulkan 1.3, and user
+/// clip distances (at least MAX_CLIP_PLANES of them), which every geometry
+/// pass writes.
 struct RequiredFeatures {
     dynamic_rendering: bool,
     synchronization2: bool,
     timeline_semaphore: bool,
+    clip_distances: bool,
 }
+
+/// User clip planes a scene may have (shaders/common/draw.glsl).
+pub const MAX_CLIP_PLANES: u32 = 8;
 
 impl RequiredFeatures {
     fn query(instance: &ash::Instance, pd: vk::PhysicalDevice) -> Self {
@@ -90,10 +96,13 @@ impl RequiredFeatures {
             let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f12).push_next(&mut f13);
             unsafe { instance.get_physical_device_features2(pd, &mut f2) };
         }
+        let core = unsafe { instance.get_physical_device_features(pd) };
+        let limits = unsafe { instance.get_physical_device_properties(pd) }.limits;
         RequiredFeatures {
             dynamic_rendering: f13.dynamic_rendering == vk::TRUE,
             synchronization2: f13.synchronization2 == vk::TRUE,
             timeline_semaphore: f12.timeline_semaphore == vk::TRUE,
+            clip_distances: core.shader_clip_distance == vk::TRUE && limits.max_clip_distances >= MAX_CLIP_PLANES,
         }
     }
 
@@ -107,6 +116,9 @@ impl RequiredFeatures {
         }
         if !self.timeline_semaphore {
             m.push("timelineSemaphore");
+        }
+        if !self.clip_distances {
+            m.push("shaderClipDistance (with maxClipDistances >= 8)");
         }
         m
     }
@@ -284,8 +296,10 @@ impl Context {
         let mut f13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
         let extensions: Vec<*const c_char> =
             if partial.surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { Vec::new() };
+        let core = vk::PhysicalDeviceFeatures::default().shader_clip_distance(true);
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
+            .enabled_features(&core)
             .enabled_extension_names(&extensions)
             .push_next(&mut f12)
             .push_next(&mut f13);
