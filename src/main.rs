@@ -7,6 +7,7 @@ use std::sync::Arc;
 use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
 use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
+use umbra::scene::stereo::{Stereo, StereoOutput};
 use umbra::scene::{Scene, Shadows};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
@@ -85,6 +86,14 @@ struct RenderArgs {
     /// Exposure applied before tonemapping (PNG only) [default: the scene file's, else 2].
     #[arg(long)]
     exposure: Option<f32>,
+    /// Render a stereo pair (the scene file's [camera.stereo], else a 24"
+    /// monitor at 60 cm) as anaglyph or side-by-side.
+    #[arg(long, value_parser = parse_stereo)]
+    stereo: Option<StereoOutput>,
+}
+
+fn parse_stereo(s: &str) -> Result<StereoOutput, String> {
+    StereoOutput::parse(s).ok_or_else(|| format!("`{s}` is not a stereo output: use anaglyph or side-by-side"))
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -169,14 +178,25 @@ fn context(device: &Option<String>) -> Result<Arc<Context>> {
 
 fn render(args: RenderArgs) -> Result<()> {
     let kind = output::OutputKind::of(&args.out)?;
-    let Loaded { scene, size: (width, height), exposure } = load_scene(&args.common, args.exposure)?;
+    let Loaded { mut scene, size: (width, height), exposure } = load_scene(&args.common, args.exposure)?;
+    if let Some(output) = args.stereo {
+        let rig = scene.stereo.map_or_else(Default::default, |s| s.rig);
+        scene.stereo = Some(Stereo { rig, output });
+    }
+    if scene.stereo.is_some() && scene.camera.orthographic.is_some() {
+        bail!("a stereo pair is two perspective views: the scene's camera is orthographic");
+    }
     let ctx = context(&args.common.device)?;
     let options =
         RenderOptions { width, height, exposure, show: args.common.show, read_hdr: kind == output::OutputKind::Exr };
-    let renderer = Renderer::new(&ctx, scene)?;
-    let frame = renderer.render(&options)?;
+    let mut renderer = Renderer::new(&ctx, scene)?;
+    let frame = match renderer.scene.stereo {
+        Some(stereo) => umbra::render::stereo::render(&mut renderer, &options, &stereo)?,
+        None => renderer.render(&options)?,
+    };
     output::write(&frame, &args.out)?;
-    println!("wrote {} ({width}x{height}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
+    let (w, h) = (frame.width, frame.height);
+    println!("wrote {} ({w}x{h}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
     println!("{}", frame.timings);
     let c = frame.counts;
     println!(
@@ -267,6 +287,7 @@ fn main() {
             },
             out: PathBuf::from("umbra.png"),
             exposure: None,
+            stereo: None,
         }),
         Some(Command::Render(args)) => render(args),
         Some(Command::View { common, exposure, present, frames, script }) => {

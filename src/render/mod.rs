@@ -16,6 +16,7 @@ pub mod present;
 pub mod readback;
 pub mod shadow_maps;
 pub mod shadow_volumes;
+pub mod stereo;
 pub mod tonemap;
 
 use crate::graph::{FrameGraph, ImageHandle, Timings};

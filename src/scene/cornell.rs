@@ -139,6 +139,7 @@ pub fn cornell_box() -> Scene {
         open_casters: OpenCasters::Refuse,
         shadow_maps: ShadowMapSettings::default(),
         clip_planes: Vec::new(),
+        stereo: None,
         camera: Camera {
             position: p(278.0, 273.0, -800.0),
             direction: Vec3::Z,

@@ -9,6 +9,7 @@
 //! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
 //! the built-in one; a corpus of malformed files, each refused by name).
 
+use super::stereo::{Stereo, StereoOutput, StereoRig};
 use super::{
     cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, OpenCasters, Scene,
     ShadowMapSettings, Shadows,
@@ -100,6 +101,18 @@ struct CameraSpec {
     frustum: Option<[f64; 6]>,
     /// The lecture's orthographic view box [l, r, b, t, n, f].
     ortho_box: Option<[f64; 6]>,
+    stereo: Option<StereoSpec>,
+}
+
+/// A stereo pair from physical viewing parameters (millimetres).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StereoSpec {
+    eye_separation_mm: Option<f64>,
+    screen_distance_mm: Option<f64>,
+    screen_width_mm: Option<f64>,
+    screen_height_mm: Option<f64>,
+    output: Option<String>,
 }
 
 fn default_up() -> [f32; 3] {
@@ -220,6 +233,39 @@ impl Source<'_> {
     }
 }
 
+fn stereo(src: &Source, c: &Spanned<CameraSpec>, s: &StereoSpec) -> Result<Stereo, SceneFileError> {
+    let d = StereoRig::default();
+    let metres = |mm: Option<f64>, default: f64| mm.map_or(default, |x| x / 1000.0);
+    let rig = StereoRig {
+        eye_separation: metres(s.eye_separation_mm, d.eye_separation),
+        screen_distance: metres(s.screen_distance_mm, d.screen_distance),
+        screen_width: metres(s.screen_width_mm, d.screen_width),
+        screen_height: metres(s.screen_height_mm, d.screen_height),
+    };
+    let all = [rig.eye_separation, rig.screen_distance, rig.screen_width, rig.screen_height];
+    if !all.iter().all(|x| x.is_finite() && *x > 0.0 && *x < 1e3) {
+        return Err(src.error(
+            c,
+            "camera.stereo",
+            "the eye separation and the screen's distance, width and height must lie in (0, 1e6) mm",
+        ));
+    }
+    if c.get_ref().ortho_height.is_some() || c.get_ref().ortho_box.is_some() {
+        return Err(src.error(
+            c,
+            "camera.stereo",
+            "a stereo pair is two perspective views: remove ortho_height or ortho_box",
+        ));
+    }
+    let output = match s.output.as_deref() {
+        None => StereoOutput::Anaglyph,
+        Some(name) => StereoOutput::parse(name).ok_or_else(|| {
+            src.error(c, "camera.stereo.output", format!("`{name}` is not one of: anaglyph, side-by-side"))
+        })?,
+    };
+    Ok(Stereo { rig, output })
+}
+
 fn shadow_maps(src: &Source, m: &Spanned<ShadowMapSpec>) -> Result<ShadowMapSettings, SceneFileError> {
     let s = m.get_ref();
     let d = ShadowMapSettings::default();
@@ -281,6 +327,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             open_casters: OpenCasters::Refuse,
             shadow_maps: ShadowMapSettings::default(),
             clip_planes: Vec::new(),
+            stereo: None,
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
@@ -306,7 +353,10 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         gltf_camera = gltf_camera.or(place_gltf(&src, base, g, &mut scene)?);
     }
     match (&spec.camera, &spec.builtin) {
-        (Some(c), _) => scene.camera = camera(&src, c)?,
+        (Some(c), _) => {
+            scene.camera = camera(&src, c)?;
+            scene.stereo = c.get_ref().stereo.as_ref().map(|s| stereo(&src, c, s)).transpose()?;
+        }
         (None, None) if gltf_camera.is_some() => scene.camera = gltf_camera.expect("checked"),
         (None, None) => {
             return Err(SceneFileError::Syntax {

@@ -14,6 +14,7 @@ pub mod halfedge;
 pub mod light_views;
 pub mod material;
 pub mod primitives;
+pub mod stereo;
 pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
@@ -267,6 +268,8 @@ pub struct Scene {
     /// a p.x + b p.y + c p.z + d >= 0 (lecture section 21). At most
     /// MAX_CLIP_PLANES.
     pub clip_planes: Vec<Vec4>,
+    /// A stereo pair around `camera` instead of its one view.
+    pub stereo: Option<stereo::Stereo>,
 }
 
 /// User clip planes a scene may have (every device umbra runs on has them).
