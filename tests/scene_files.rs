@@ -41,6 +41,21 @@ fn explicit_view_volumes_match_the_cpu_reference() {
     }
 }
 
+/// The lecture's parallel views (section 4) against the CPU reference,
+/// whose oblique rays keep x + k d cos β fixed as the depth d grows.
+#[test]
+fn isometric_dimetric_cavalier_and_cabinet_views_match_the_cpu_reference() {
+    for view in ["isometric", "dimetric", "cavalier", "cabinet"] {
+        let text = format!(
+            "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\nlook_at = [0.278, 0.273, 0.28]\n\
+             ortho_height = 0.9\nnear = 0.01\nfar = 5.0\naxonometric = \"{view}\"\n"
+        );
+        let (scene, _) = file::parse("parallel.toml", &text).unwrap();
+        let options = RenderOptions { width: 128, height: 128, ..RenderOptions::default() };
+        common::assert_matches_reference(&scene, &options, view);
+    }
+}
+
 #[test]
 fn the_teapot_golden_image_is_the_cpu_reference() {
     let (scene, options) = common::asset("teapot.toml");

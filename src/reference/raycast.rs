@@ -95,22 +95,28 @@ pub fn hit_triangle(origin: DVec3, dir: DVec3, tri: &WorldTriangle) -> Option<Hi
 /// and unit direction. The pixel's centre is placed on the view volume's
 /// window [l, r] x [b, t] (on the near plane: the ray from the eye through
 /// it; for an orthographic camera, the parallel ray through it from the
-/// camera's plane), from the frustum's numbers, not from the matrices.
+/// camera's plane; for an oblique one, the ray that keeps its image fixed
+/// as depth d grows: x + k d cos β constant), from the frustum's and the
+/// shear's numbers, not from the matrices.
 pub fn pinhole_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> (DVec3, DVec3) {
     let forward = camera.direction.as_dvec3().normalize();
     let right = forward.cross(camera.up.as_dvec3()).normalize();
     let up = right.cross(forward);
-    let (f, parallel) = match camera.projection(width, height) {
-        Projection::Perspective(f) => (f, false),
-        Projection::Orthographic(f) => (f, true),
-    };
+    let projection = camera.projection(width, height);
+    let f = projection.volume();
     let across = f.l + (f.r - f.l) * (x as f64 + 0.5) / width as f64;
     let down = f.t - (f.t - f.b) * (y as f64 + 0.5) / height as f64;
     let on_window = right * across + up * down;
-    if parallel {
-        return (camera.position.as_dvec3() + on_window, forward);
+    // A parallel ray through the window's point at depth `anchor`.
+    let parallel = |[sx, sy]: [f64; 2], anchor: f64| {
+        let origin = camera.position.as_dvec3() + on_window + (right * sx + up * sy) * anchor;
+        (origin, (forward - right * sx - up * sy).normalize())
+    };
+    match projection {
+        Projection::Perspective(_) => (camera.position.as_dvec3(), (forward * f.n + on_window).normalize()),
+        Projection::Orthographic(_) => parallel([0.0, 0.0], 0.0),
+        Projection::Oblique { shear, anchor, .. } => parallel(shear, anchor),
     }
-    (camera.position.as_dvec3(), (forward * f.n + on_window).normalize())
 }
 
 /// Möller–Trumbore: distance along the ray to triangle (a, b, c) and the

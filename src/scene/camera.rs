@@ -26,6 +26,21 @@ pub struct Frustum {
 pub enum Projection {
     Perspective(Frustum),
     Orthographic(Frustum),
+    /// Oblique parallel projection (lecture section 4): the shear
+    /// (x, y, z) -> (x + k (d - a) cos β, y + k (d - a) sin β, z), d = -z
+    /// the depth and a the depth left undistorted (`anchor`), then the
+    /// orthographic box. `shear` is (k cos β, k sin β).
+    Oblique {
+        volume: Frustum,
+        shear: [f64; 2],
+        anchor: f64,
+    },
+}
+
+/// The oblique shear of eye space (its inverse with `sign` = -1).
+fn shear_matrix([sx, sy]: [f64; 2], anchor: f64, sign: f64) -> DMat4 {
+    let (sx, sy) = (sign * sx, sign * sy);
+    rows([[1.0, 0.0, -sx, -sx * anchor], [0.0, 1.0, -sy, -sy * anchor], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
 }
 
 /// OpenGL clip space (z in [-w, w], y up) to Vulkan's (z in [0, w], y down
@@ -113,6 +128,9 @@ impl Projection {
         match self {
             Projection::Perspective(f) => f.perspective_gl(),
             Projection::Orthographic(f) => f.orthographic_gl(),
+            Projection::Oblique { volume, shear, anchor } => {
+                volume.orthographic_gl() * shear_matrix(*shear, *anchor, 1.0)
+            }
         }
     }
 
@@ -120,7 +138,30 @@ impl Projection {
         match self {
             Projection::Perspective(f) => f.perspective_gl_inverse(),
             Projection::Orthographic(f) => f.orthographic_gl_inverse(),
+            Projection::Oblique { volume, shear, anchor } => {
+                shear_matrix(*shear, *anchor, -1.0) * volume.orthographic_gl_inverse()
+            }
         }
+    }
+
+    /// The view volume's l, r, b, t, n, f.
+    pub fn volume(&self) -> Frustum {
+        match *self {
+            Projection::Perspective(f) | Projection::Orthographic(f) | Projection::Oblique { volume: f, .. } => f,
+        }
+    }
+
+    /// The eye-space corners (l, b), (r, b), (l, t), (r, t) of the view
+    /// volume's cross-section at depth `d`.
+    pub fn section(&self, d: f64) -> [DVec3; 4] {
+        let f = self.volume();
+        let (k, [sx, sy], a) = match *self {
+            Projection::Perspective(_) => (d / f.n, [0.0, 0.0], 0.0),
+            Projection::Orthographic(_) => (1.0, [0.0, 0.0], 0.0),
+            Projection::Oblique { shear, anchor, .. } => (1.0, shear, anchor),
+        };
+        [(f.l, f.b), (f.r, f.b), (f.l, f.t), (f.r, f.t)]
+            .map(|(x, y)| DVec3::new(x * k - sx * (d - a), y * k - sy * (d - a), -d))
     }
 
     /// Eye space to Vulkan clip space.
@@ -152,6 +193,11 @@ pub struct Camera {
     /// where (r - l) : (t - b) = w : h. None: from the lens and film (or
     /// `orthographic`) and the image's aspect.
     pub window: Option<[f64; 4]>,
+    /// With `orthographic`: an oblique projection instead, its receding
+    /// axis (the viewing direction) drawn at length k per unit and angle β
+    /// (radians) from the image's x axis, undistorted at depth a: (k, β, a).
+    /// Cavalier is (1, 45°, a), cabinet (1/2, 45°, a).
+    pub oblique: Option<[f64; 3]>,
 }
 
 impl Camera {
@@ -181,9 +227,12 @@ impl Camera {
                 Frustum { l: -r, r, b: -t, t, n, f }
             }
         };
-        match self.orthographic {
-            None => Projection::Perspective(volume),
-            Some(_) => Projection::Orthographic(volume),
+        match (self.orthographic, self.oblique) {
+            (None, _) => Projection::Perspective(volume),
+            (Some(_), None) => Projection::Orthographic(volume),
+            (Some(_), Some([k, beta, anchor])) => {
+                Projection::Oblique { volume, shear: [k * beta.cos(), k * beta.sin()], anchor }
+            }
         }
     }
 
@@ -202,7 +251,7 @@ impl Camera {
     pub fn view_proj_infinite_far_f64(&self, width: u32, height: u32) -> Option<DMat4> {
         match self.projection(width, height) {
             Projection::Perspective(f) => Some(GL_TO_VULKAN * f.perspective_gl_infinite() * self.view()),
-            Projection::Orthographic(_) => None,
+            Projection::Orthographic(_) | Projection::Oblique { .. } => None,
         }
     }
 }
@@ -264,6 +313,31 @@ mod tests {
             let diff =
                 (numeric - fr.perspective_gl_inverse()).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
             assert!(diff < 1e-9);
+        }
+    }
+
+    #[test]
+    fn an_oblique_projection_draws_the_receding_axis_at_k_and_beta() {
+        let volume = Frustum { l: -2.0, r: 2.0, b: -1.0, t: 1.0, n: 0.5, f: 10.0 };
+        for (k, beta) in [(1.0f64, 45f64.to_radians()), (0.5, 63.4f64.to_radians())] {
+            let p = Projection::Oblique { volume, shear: [k * beta.cos(), k * beta.sin()], anchor: 1.5 };
+            let m = p.gl();
+            // The anchor's depth is drawn as orthographic would.
+            let ortho = Projection::Orthographic(volume).gl();
+            let at = DVec3::new(0.3, 0.2, -1.5);
+            assert!((project(&m, at) - project(&ortho, at)).length() < 1e-12);
+            // One unit deeper moves the image by k at angle beta (NDC back to eye units).
+            let a = project(&m, DVec3::new(0.3, 0.2, -1.0));
+            let b = project(&m, DVec3::new(0.3, 0.2, -2.0));
+            let moved =
+                DVec3::new((b.x - a.x) * (volume.r - volume.l) / 2.0, (b.y - a.y) * (volume.t - volume.b) / 2.0, 0.0);
+            assert!((moved.length() - k).abs() < 1e-12 && (moved.y.atan2(moved.x) - beta).abs() < 1e-12, "{moved}");
+            assert!(identity_error(p.gl() * p.gl_inverse()) < 1e-12 && identity_error(p.gl_inverse() * p.gl()) < 1e-12);
+            // The section at depth d is what lands on the window's corners.
+            for (corner, ndc) in p.section(3.0).iter().zip([(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]) {
+                let q = project(&m, *corner);
+                assert!((q.x - ndc.0).abs() < 1e-12 && (q.y - ndc.1).abs() < 1e-12);
+            }
         }
     }
 

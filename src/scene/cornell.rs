@@ -151,6 +151,7 @@ pub fn cornell_box() -> Scene {
             far: 3.0,
             orthographic: None,
             window: None,
+            oblique: None,
         },
     }
 }

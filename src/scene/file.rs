@@ -102,6 +102,10 @@ struct CameraSpec {
     /// The lecture's orthographic view box [l, r, b, t, n, f].
     ortho_box: Option<[f64; 6]>,
     stereo: Option<StereoSpec>,
+    /// A named parallel view: isometric, dimetric, cavalier or cabinet.
+    axonometric: Option<String>,
+    /// An oblique view [k, beta_deg] (with ortho_height or ortho_box).
+    oblique: Option<[f64; 2]>,
 }
 
 /// A stereo pair from physical viewing parameters (millimetres).
@@ -428,7 +432,65 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
     Ok((scene, settings))
 }
 
+/// The camera with its named parallel view, if any (lecture section 4):
+/// isometric and dimetric look along fixed directions at `look_at` (from
+/// the given distance); cavalier and cabinet are oblique projections along
+/// the viewing direction, its receding axis at 45° and full or half length.
 fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileError> {
+    let s = c.get_ref();
+    let mut camera = camera_lens(src, c)?;
+    let parallel = camera.orthographic.is_some();
+    // Oblique views leave the plane through look_at undistorted.
+    let anchor = s.look_at.map_or(0.0, |t| camera.position.distance(Vec3::from_array(t)) as f64);
+    let needs_parallel =
+        || src.error(c, "camera", "axonometric and oblique views are parallel: give ortho_height or ortho_box");
+    if let Some(name) = &s.axonometric {
+        if !parallel {
+            return Err(needs_parallel());
+        }
+        let direction = match name.as_str() {
+            // All three axes foreshortened alike, by sqrt(2/3).
+            "isometric" => Some(Vec3::splat(-1.0)),
+            // x and y by sqrt(8/9), the depth axis z by half that (DIN 5).
+            "dimetric" => Some(-Vec3::new(1.0, 1.0, 7f32.sqrt())),
+            "cavalier" | "cabinet" => None,
+            other => {
+                return Err(src.error(
+                    c,
+                    "camera.axonometric",
+                    format!("`{other}` is not one of: isometric, dimetric, cavalier, cabinet"),
+                ))
+            }
+        };
+        match direction {
+            Some(d) => {
+                let Some(target) = s.look_at.map(Vec3::from_array) else {
+                    return Err(src.error(c, "camera.axonometric", "isometric and dimetric views need look_at"));
+                };
+                let distance = camera.position.distance(target);
+                camera.direction = d.normalize();
+                camera.position = target - camera.direction * distance;
+                camera.up = Vec3::Y;
+            }
+            None => {
+                let k = if name == "cavalier" { 1.0 } else { 0.5 };
+                camera.oblique = Some([k, std::f64::consts::FRAC_PI_4, anchor]);
+            }
+        }
+    }
+    if let Some([k, beta_deg]) = s.oblique {
+        if !parallel || s.axonometric.is_some() {
+            return Err(src.error(c, "camera.oblique", "needs ortho_height or ortho_box, and no axonometric"));
+        }
+        if !(k.is_finite() && k > 0.0 && k <= 2.0 && beta_deg.is_finite()) {
+            return Err(src.error(c, "camera.oblique", "[k, beta_deg] needs 0 < k <= 2 and a finite angle"));
+        }
+        camera.oblique = Some([k, beta_deg.to_radians(), anchor]);
+    }
+    Ok(camera)
+}
+
+fn camera_lens(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileError> {
     let s = c.get_ref();
     let position = Vec3::from_array(s.position);
     let direction = match (s.look_at, s.direction) {
@@ -469,6 +531,7 @@ fn camera(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFileErro
         far: s.far.unwrap_or(100.0),
         orthographic: s.ortho_height.map(|h| h / 2.0),
         window: None,
+        oblique: None,
     };
     if let Some([l, r, b, t, n, f]) = volume {
         let key = if s.frustum.is_some() { "camera.frustum" } else { "camera.ortho_box" };
@@ -780,4 +843,30 @@ fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, Sc
     };
     let position = position(!matches!(s.kind, LightKindSpec::Directional))?;
     Ok(Light { position, intensity: Vec3::from_array(s.intensity), kind, casts_shadows: s.casts_shadows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse;
+    use glam::Vec3;
+
+    /// How long the world's unit axes look in the view's image plane.
+    fn foreshortening(view: &str) -> [f32; 3] {
+        let text = format!(
+            "[camera]\nposition = [3, 3, 3]\nlook_at = [0, 0, 0]\northo_height = 2\naxonometric = \"{view}\"\n\
+             [[object]]\nshape = \"sphere\"\n"
+        );
+        let (scene, _) = parse("axonometric.toml", &text).unwrap();
+        let v = scene.camera.view().as_mat4();
+        [Vec3::X, Vec3::Y, Vec3::Z].map(|a| v.transform_vector3(a).truncate().length())
+    }
+
+    #[test]
+    fn isometric_foreshortens_all_three_axes_alike_and_dimetric_halves_the_depth_axis() {
+        let [x, y, z] = foreshortening("isometric");
+        let iso = (2.0f32 / 3.0).sqrt();
+        assert!((x - iso).abs() < 1e-6 && (y - iso).abs() < 1e-6 && (z - iso).abs() < 1e-6, "{x} {y} {z}");
+        let [x, y, z] = foreshortening("dimetric");
+        assert!((x - y).abs() < 1e-6 && (z - x / 2.0).abs() < 1e-6, "{x} {y} {z}");
+    }
 }

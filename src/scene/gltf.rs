@@ -626,6 +626,7 @@ impl Loader<'_> {
             far,
             orthographic,
             window: None,
+            oblique: None,
         })
     }
 }

@@ -120,7 +120,7 @@ fn directional(
     let near = camera.near;
     let far = deepest.clamp(near * 1.001, camera.far.max(near * 1.001));
     let ends = cascade_ends(near, far, count, lambda);
-    let frustum = camera.frustum(width, height);
+    let projection = camera.projection(width, height);
     let to_world = view.inverse();
     // Depth in light space: every caster, wherever it stands.
     let depths: Vec<f64> = scene.iter().map(|c| -light_view.transform_point3(*c).z).collect();
@@ -133,13 +133,7 @@ fn directional(
             // The slice's eight corners, in light space.
             let slice: Vec<DVec3> = [start, end]
                 .iter()
-                .flat_map(|&d| {
-                    let k = d / frustum.n;
-                    [(frustum.l, frustum.b), (frustum.r, frustum.b), (frustum.l, frustum.t), (frustum.r, frustum.t)]
-                        .map(|(x, y)| {
-                            light_view.transform_point3(to_world.transform_point3(DVec3::new(x * k, y * k, -d)))
-                        })
-                })
+                .flat_map(|&d| projection.section(d).map(|c| light_view.transform_point3(to_world.transform_point3(c))))
                 .collect();
             start = end;
             let (lo, hi) = slice.iter().fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
