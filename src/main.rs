@@ -66,13 +66,13 @@ struct Common {
     /// What to show: final (tonemapped radiance) or depth.
     #[arg(long, default_value = "final", value_parser = parse_show)]
     show: Show,
-    /// Shadows: none, volumes (stencil, depth fail) or volumes-depth-pass
-    /// [default: the scene file's, else none].
+    /// Shadows: none, volumes (stencil, depth fail), volumes-depth-pass or
+    /// maps [default: the scene file's, else none].
     #[arg(long, value_parser = parse_shadows)]
     shadows: Option<Shadows>,
     /// A user clip plane a,b,c,d: keeps a x + b y + c z + d >= 0 (world
     /// space, repeatable, at most 8) [default: the scene file's].
-    #[arg(long = "clip", value_parser = parse_plane)]
+    #[arg(long = "clip", value_parser = parse_plane, allow_hyphen_values = true)]
     clip: Vec<[f32; 4]>,
 }
 

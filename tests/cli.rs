@@ -161,3 +161,15 @@ fn shadow_volumes_refuse_the_open_teapot_by_name() {
         &["`stencil` is not a shadow technique", "maps"],
     );
 }
+
+#[test]
+fn clip_planes_may_start_with_a_minus_sign() {
+    let dir = workdir("clip");
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");
+    let o = umbra(
+        &dir,
+        &["render", scene.to_str().unwrap(), "--clip", "-1,0,0,0.2", "--clip", "0,-1,0,0.15", "--size", "32x24"],
+    );
+    assert_clean(&o);
+    assert!(dir.join("umbra.png").exists());
+}

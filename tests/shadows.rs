@@ -311,6 +311,44 @@ fn shadow_maps_agree_with_the_oracle_away_from_shadow_edges() {
     }
 }
 
+/// A coarse sphere (10 segments) with smooth normals, lit from the side:
+/// its terminator runs across facets that face away from the light but
+/// whose interpolated normals still catch it. Those facets shadow
+/// themselves (the oracle's ray goes into the solid), and so must the
+/// volumes, whose dark caps sit just behind them as the eye sees them.
+#[test]
+fn a_coarse_smooth_sphere_shadows_its_own_dark_facets() {
+    let text = "[camera]\nposition = [0, 0.3, 2.2]\nlook_at = [0, 0.3, 0]\n\
+                [[object]]\nname = \"floor\"\nshape = \"box\"\nsize = [3, 0.02, 3]\ntranslate = [0, -0.01, 0]\n\
+                [[object]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.3\nsegments = 10\ntranslate = [0, 0.3, 0]\n\
+                [[light]]\nkind = \"directional\"\ndirection = [-1, -0.3, -0.2]\nintensity = [1, 1, 1]\n";
+    let (scene, _) = umbra::scene::file::parse("coarse.toml", text).unwrap();
+    let a = agreement(&scene, Shadows::Volumes, (192, 144), 0);
+    a.print("coarse smooth sphere, directional light, volumes");
+    a.assert_mixed();
+    assert!(a.fraction() >= 0.999 && a.fraction_in_shadow() >= 0.999, "{a:?}");
+}
+
+/// With the far plane at infinity, shadow-volume frames still cut at the
+/// camera's far distance (a clip distance does it), as the other frames do.
+#[test]
+fn shadow_volume_frames_keep_the_far_plane() {
+    let text = "[camera]\nposition = [0, 0, 0]\ndirection = [0, 0, -1]\nfar = 2.0\n\
+                [[object]]\nshape = \"sphere\"\nradius = 0.3\ntranslate = [0, 0, -3]\n\
+                [[object]]\nshape = \"box\"\ntranslate = [0, 0, -1.5]\nsize = [0.1, 0.1, 0.1]\n\
+                [[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nintensity = [1, 1, 1]\n";
+    let (scene, _) = umbra::scene::file::parse("far.toml", text).unwrap();
+    let options = RenderOptions { width: 64, height: 64, ..RenderOptions::default() };
+    let covered = |shadows: Shadows| {
+        let s = Scene { shadows, ..scene.clone() };
+        let (_, depth) = common::with_gpu(|ctx| Renderer::new(ctx, s).unwrap().render_with_depth(&options).unwrap());
+        depth.iter().filter(|&&d| d < 1.0).count()
+    };
+    let (none, volumes) = (covered(Shadows::None), covered(Shadows::Volumes));
+    println!("covered pixels: {none} without shadows, {volumes} with volumes");
+    assert!(none > 0 && none == volumes, "the box within far is drawn, the sphere past it is not, in both");
+}
+
 #[test]
 fn an_open_caster_is_refused_by_name() {
     let mut scene = cornell_point_light();

@@ -10,6 +10,9 @@ layout(push_constant) uniform Draw {
     // x: the first light, y: how many, z: 1 to add emission and ambient,
     // w: the shadow maps' filter radius.
     uvec4 lighting;
+    // x: the farthest eye depth drawn, for projections whose far plane is
+    // at infinity (shadow volumes); otherwise past the far plane.
+    vec4 depth_limit;
 } draw;
 
 #define INSTANCES_PER_BLOCK 128
@@ -36,9 +39,12 @@ out float gl_ClipDistance[MAX_CLIP_PLANES];
 // the clip distances, so that every pass cuts the same.
 vec4 clip_position(vec3 object_position) {
     vec4 world = instances.instance[gl_InstanceIndex].model * vec4(object_position, 1.0);
+    vec4 position = draw.view_proj * world;
     for (int i = 0; i < MAX_CLIP_PLANES; ++i) {
         gl_ClipDistance[i] = dot(clip.plane[i], world);
     }
-    return draw.view_proj * world;
+    // Eye depth is clip w for every perspective projection.
+    gl_ClipDistance[0] = min(gl_ClipDistance[0], draw.depth_limit.x - position.w);
+    return position;
 }
 #endif

@@ -4,8 +4,8 @@
 // also states the rule on the CPU for its tests). A triangle facing away
 // from the light gives its part of the volume's caps: the near cap (the
 // triangle itself, reversed so that the volume's outward side faces the
-// light, and pulled a hair toward the light so that the dark side's own
-// surface lies inside the volume) and the far cap (the triangle projected
+// light, and moved just behind its face as the eye sees it (`behind`) so
+// that the dark side's own surface lies inside the volume) and the far cap (the triangle projected
 // from the light to infinity: w = 0). Each of its edges whose neighbour
 // faces the light is a silhouette edge and gives the quad swept from it to
 // infinity. Every face is oriented outward from the volume, so that the
@@ -44,12 +44,10 @@ layout(push_constant) uniform Extrude {
 // How far the caps move along the ray from the eye, in steps of the depth
 // buffer. Under the infinite-far projection a depth d = 1 - n / z just
 // below 1 holds z to 2^-24 z^2 / n, so a step grows with the square of
-// the distance. Moving along the eye's rays leaves every vertex on its
-// pixel, so a cap covers exactly its face's pixels and only depth decides
-// which of the two lies in front. Measured on the teapot scene
-// (tests/shadows.rs; disagreeing pixels of 29701): 2 steps 199 (faces
-// fight their caps), 4 steps 17, 8 steps 20, 16 steps 30 (shadow edges
-// move); 8 keeps twice the margin from the fighting.
+// the distance. Measured (tests/shadows.rs; disagreeing pixels): the
+// teapot scene's 29701 pixels, 200 at 2 steps (faces fight their caps),
+// 11 at 4, 9 at 8 and at 16; the coarse sphere's 11668, 5 at 2 and 4 at
+// 4, 8 and 16. 8 keeps a margin from the fighting.
 const float PUSH = 8.0;
 const float DEPTH_STEP = 5.9604645e-8;
 
@@ -58,11 +56,20 @@ vec3 away(vec3 p) {
     return p * extrude.light.w - extrude.light.xyz;
 }
 
-// p moved toward the eye by `steps` depth-buffer steps (negative: away).
-vec4 near(vec3 p, float steps) {
+// A cap's corner p moved PUSH depth-buffer steps away from the eye along
+// its ray: the corner stays on its pixel, and depth alone puts the cap just
+// behind its face. Only caps move: a silhouette quad keeps its edge where
+// the face has it (the same line on screen as the cap's, so no pixel falls
+// between them), for a quad moved back too would pass behind the points of
+// a face the light grazes, whose wedge of shadow is thinner than the push.
+vec4 behind(vec3 p) {
     vec3 to_eye = extrude.eye.xyz - p;
     float z = length(to_eye);
-    return vec4(p + to_eye * (steps * DEPTH_STEP * z / extrude.eye.w), 1.0);
+    return vec4(p - to_eye * (PUSH * DEPTH_STEP * z / extrude.eye.w), 1.0);
+}
+
+vec4 on_face(vec3 p) {
+    return vec4(p, 1.0);
 }
 
 vec4 far(vec3 p) {
@@ -78,33 +85,29 @@ bool faces_light(uint t) {
 
 // A triangle of an open mesh: the lecture's elementary volume of the face
 // alone, whichever way it faces. Oriented toward the light, it is the near
-// cap, a quad swept from each edge, and the far cap. The cap moves a hair
-// along the eye's rays: away from the eye when the face's front faces the
-// light (so that its lit surface lies outside its own volume), toward the
-// eye when it faces away (its surface is then in its own shadow, as on a
-// closed mesh's dark side).
+// cap, a quad swept from each edge, and the far cap. With the cap just
+// behind the face (`behind`), a face seen from the light's side lies in
+// front of its own volume (lit), and one seen from its dark side inside it
+// (in its own shadow, as on a closed mesh's dark side).
 void elementary_volume(uint t) {
     vec3 v[3] = vec3[3](corner[3 * t].xyz, corner[3 * t + 1].xyz, corner[3 * t + 2].xyz);
-    bool lit_side = faces_light(t);
-    if (!lit_side) {
+    if (!faces_light(t)) {
         v = vec3[3](v[0], v[2], v[1]);
     }
-    float push = lit_side ? -PUSH : PUSH;
-    vec4 cap[3] = vec4[3](near(v[0], push), near(v[1], push), near(v[2], push));
     uint at = atomicAdd(indirect.vertex_count, 24u);
-    vertex[at] = cap[0];
-    vertex[at + 1u] = cap[1];
-    vertex[at + 2u] = cap[2];
+    vertex[at] = behind(v[0]);
+    vertex[at + 1u] = behind(v[1]);
+    vertex[at + 2u] = behind(v[2]);
     vertex[at + 3u] = far(v[2]);
     vertex[at + 4u] = far(v[1]);
     vertex[at + 5u] = far(v[0]);
     at += 6u;
     for (uint k = 0u; k < 3u; ++k) {
         uint l = (k + 1u) % 3u;
-        vertex[at] = cap[l];
-        vertex[at + 1u] = cap[k];
+        vertex[at] = on_face(v[l]);
+        vertex[at + 1u] = on_face(v[k]);
         vertex[at + 2u] = far(v[k]);
-        vertex[at + 3u] = cap[l];
+        vertex[at + 3u] = on_face(v[l]);
         vertex[at + 4u] = far(v[k]);
         vertex[at + 5u] = far(v[l]);
         at += 6u;
@@ -131,9 +134,9 @@ void main() {
         edges += uint(silhouette[k]);
     }
     uint at = atomicAdd(indirect.vertex_count, 6u + 6u * edges);
-    vertex[at] = near(v[0], PUSH);
-    vertex[at + 1u] = near(v[2], PUSH);
-    vertex[at + 2u] = near(v[1], PUSH);
+    vertex[at] = behind(v[0]);
+    vertex[at + 1u] = behind(v[2]);
+    vertex[at + 2u] = behind(v[1]);
     vertex[at + 3u] = far(v[0]);
     vertex[at + 4u] = far(v[1]);
     vertex[at + 5u] = far(v[2]);
@@ -142,10 +145,10 @@ void main() {
         if (silhouette[k]) {
             vec3 p = v[k];
             vec3 q = v[(k + 1u) % 3u];
-            vertex[at] = near(p, PUSH);
-            vertex[at + 1u] = near(q, PUSH);
+            vertex[at] = on_face(p);
+            vertex[at + 1u] = on_face(q);
             vertex[at + 2u] = far(q);
-            vertex[at + 3u] = near(p, PUSH);
+            vertex[at + 3u] = on_face(p);
             vertex[at + 4u] = far(q);
             vertex[at + 5u] = far(p);
             at += 6u;

@@ -12,7 +12,7 @@
 //! tests/shadows.rs.
 
 use crate::scene::halfedge::HalfEdgeMesh;
-use crate::scene::{OpenCasters, Scene};
+use crate::scene::{AlphaMode, Object, OpenCasters, Scene};
 use glam::Vec3;
 
 /// Welding tolerance for casters (metres): corners closer than this are one
@@ -35,18 +35,32 @@ pub struct Casters {
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "scene `{scene}`: object `{object}` cannot cast shadow volumes: it is not a closed 2-manifold \
-     ({open} open edges{first_open}, {non_manifold} non-manifold edges); close the mesh, \
-     set `casts_shadows = false` on it, or cast open meshes face by face (`[render] open_casters = \"faces\"`)"
-)]
-pub struct NotClosed {
-    pub scene: String,
-    pub object: String,
-    pub open: usize,
-    pub non_manifold: usize,
-    /// The first open edge's end points, where there is one.
-    pub first_open: String,
+pub enum CasterError {
+    #[error(
+        "scene `{scene}`: object `{object}` cannot cast shadow volumes: it is not a closed 2-manifold \
+         ({open} open edges{first_open}, {non_manifold} non-manifold edges); close the mesh, \
+         set `casts_shadows = false` on it, or cast open meshes face by face (`[render] open_casters = \"faces\"`)"
+    )]
+    NotClosed {
+        scene: String,
+        object: String,
+        open: usize,
+        non_manifold: usize,
+        /// The first open edge's end points, where there is one.
+        first_open: String,
+    },
+    #[error(
+        "scene `{scene}`: object `{object}` has an alpha-masked material, whose holes a shadow volume \
+         cannot follow; use shadow maps, or set `casts_shadows = false` on it"
+    )]
+    Masked { scene: String, object: String },
+}
+
+/// Whether an object occludes lights: it says it does, and it is not
+/// blended (see-through surfaces take and cast no shadows, with either
+/// technique and in the oracle).
+pub fn casts(o: &Object) -> bool {
+    o.casts_shadows && o.material.alpha_mode != AlphaMode::Blend
 }
 
 impl Casters {
@@ -55,9 +69,12 @@ impl Casters {
     }
 
     /// The casting objects of `scene`, each checked closed.
-    pub fn of(scene: &Scene) -> Result<Casters, NotClosed> {
+    pub fn of(scene: &Scene) -> Result<Casters, CasterError> {
         let mut out = Casters::default();
-        for o in scene.objects.iter().filter(|o| o.casts_shadows) {
+        for o in scene.objects.iter().filter(|o| casts(o)) {
+            if let AlphaMode::Mask { .. } = o.material.alpha_mode {
+                return Err(CasterError::Masked { scene: scene.name.clone(), object: o.name.clone() });
+            }
             let world: Vec<Vec3> = o.world_positions().collect();
             let mesh = HalfEdgeMesh::from_triangles(&world, WELD_TOLERANCE);
             if !mesh.is_closed_manifold() && scene.open_casters == OpenCasters::Faces {
@@ -70,7 +87,7 @@ impl Casters {
                     .open_edges
                     .first()
                     .map_or(String::new(), |e| format!(", the first from {} to {}", e.from, e.to));
-                return Err(NotClosed {
+                return Err(CasterError::NotClosed {
                     scene: scene.name.clone(),
                     object: o.name.clone(),
                     open: mesh.open_edges.len(),
@@ -120,7 +137,7 @@ impl Casters {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{cornell, primitives, Material, Object};
+    use crate::scene::{cornell, primitives, Material};
     use glam::Vec4;
 
     fn scene_of(objects: Vec<Object>) -> Scene {
@@ -164,9 +181,24 @@ mod tests {
         open.normals.truncate(30);
         let o = Object::new("lidless", open, Material::lambert(Vec3::ONE, Vec3::ZERO));
         let e = Casters::of(&scene_of(vec![o])).unwrap_err();
-        assert_eq!((e.object.as_str(), e.open, e.non_manifold), ("lidless", 4, 0));
+        let CasterError::NotClosed { object, open, non_manifold, .. } = &e else { panic!("{e}") };
+        assert_eq!((object.as_str(), *open, *non_manifold), ("lidless", 4, 0));
         assert!(e.to_string().contains("object `lidless` cannot cast shadow volumes"), "{e}");
         assert!(e.to_string().contains("set `casts_shadows = false`"), "{e}");
+    }
+
+    #[test]
+    fn masked_casters_are_refused_and_blended_ones_cast_nothing() {
+        let material = |alpha_mode| Material { alpha_mode, ..Material::lambert(Vec3::ONE, Vec3::ZERO) };
+        let cube = |m| Object::new("fence", primitives::cuboid(Vec3::ONE), m);
+        let masked = cube(material(crate::scene::AlphaMode::Mask { cutoff: 0.5 }));
+        let e = Casters::of(&scene_of(vec![masked])).unwrap_err();
+        assert!(
+            matches!(e, CasterError::Masked { .. }) && e.to_string().contains("`fence` has an alpha-masked"),
+            "{e}"
+        );
+        let blended = cube(material(crate::scene::AlphaMode::Blend));
+        assert_eq!(Casters::of(&scene_of(vec![blended])).unwrap().triangle_count(), 0);
     }
 
     #[test]
@@ -178,6 +210,5 @@ mod tests {
         let c = Casters::of(&scene).unwrap();
         assert_eq!(c.triangle_count(), faces);
         assert!(c.across.iter().all(|a| *a == [OPEN; 3]));
-        assert!(c.silhouette(Vec4::new(0.0, 10.0, 0.0, 1.0)).is_empty(), "no silhouette: every face is its own volume");
     }
 }

@@ -21,8 +21,9 @@ use glam::{DMat4, DVec3, DVec4};
 /// scenes), and must not shadow itself.
 pub const RAY_START: f64 = 1e-3;
 
-/// The objects that cast shadows, as occluders: every face blocks light
-/// from both sides, but not where its alpha mask or a clip plane removes it.
+/// The objects that cast shadows (`geom::shadow_casters::casts`: not the
+/// blended ones), as occluders: every face blocks light from both sides,
+/// but not where its alpha mask or a clip plane removes it.
 pub struct Occluders {
     scene: Scene,
     bvh: Bvh,
@@ -30,7 +31,7 @@ pub struct Occluders {
 
 pub fn occluders(scene: &Scene) -> Occluders {
     let mut casters = scene.clone();
-    casters.objects.retain(|o| o.casts_shadows);
+    casters.objects.retain(crate::geom::shadow_casters::casts);
     for o in &mut casters.objects {
         o.material.double_sided = true;
     }

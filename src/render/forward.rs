@@ -19,6 +19,7 @@ use super::materials::{Interned, Materials};
 use super::shadow_maps::{ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
 use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
+use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{AlphaMode, LightKind, Mesh, Scene, MAX_CLIP_PLANES};
@@ -123,12 +124,20 @@ enum Stage {
     Lit,
 }
 
-/// The `lighting` push constant of shaders/common/draw.glsl after the
-/// view-projection matrix: lights `first..first + count`, whether to add
-/// emission and ambient, and the shadow maps' filter radius.
-fn push_constants(view_proj: &[f32; 16], (first, count): (usize, usize), base: bool, pcf_radius: u32) -> Vec<u8> {
+/// The push constants of shaders/common/draw.glsl: the view-projection
+/// matrix; lights `first..first + count`, whether to add emission and
+/// ambient, and the shadow maps' filter radius; the farthest eye depth
+/// drawn.
+fn push_constants(
+    view_proj: &[f32; 16],
+    (first, count): (usize, usize),
+    base: bool,
+    pcf_radius: u32,
+    depth_limit: f32,
+) -> Vec<u8> {
     let mut bytes = bytes_of_f32(view_proj);
     bytes.extend([first as u32, count as u32, u32::from(base), pcf_radius].iter().flat_map(|x| x.to_le_bytes()));
+    bytes.extend(bytes_of_f32(&[depth_limit, 0.0, 0.0, 0.0]));
     bytes
 }
 
@@ -485,14 +494,19 @@ impl Forward {
     /// no shadows).
     pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, scene: &Scene, options: &RenderOptions) -> ForwardImages {
         let (w, h) = (options.width, options.height);
-        let clip = match self.volumes {
-            Some(_) => {
-                scene.camera.view_proj_infinite_far(w, h).expect("ShadowVolumes::new refuses orthographic cameras")
-            }
-            None => scene.camera.view_proj(w, h),
+        // Shadow volumes draw with the far plane at infinity, and cut at the
+        // camera's far distance by a clip distance instead; culling takes
+        // the finite volume.
+        let finite = scene.camera.view_proj(w, h);
+        let (clip, depth_limit) = match self.volumes {
+            Some(_) => (
+                scene.camera.view_proj_infinite_far(w, h).expect("ShadowVolumes::new refuses orthographic cameras"),
+                scene.camera.far as f32,
+            ),
+            None => (finite, f32::MAX),
         };
         let view_proj = clip.to_cols_array();
-        let frustum = Frustum::from_clip(clip);
+        let frustum = Frustum::from_clip(finite);
         let culling = cull(&frustum, &scene.nodes, &self.node_bounds, &self.object_bounds);
         let visible: Vec<bool> = self.slot_objects.iter().map(|&o| culling.visible[o]).collect();
         let all = runs(&self.batches, &visible);
@@ -523,7 +537,7 @@ impl Forward {
         let masked = opaque_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let depth_format = if self.volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
         let radius = (scene.shadow_maps.pcf.max(1) - 1) / 2;
-        let push = |lights: (usize, usize), base: bool| push_constants(&view_proj, lights, base, radius);
+        let push = |lights: (usize, usize), base: bool| push_constants(&view_proj, lights, base, radius, depth_limit);
         let every_light = push((0, scene.lights.len()), true);
 
         let depth_inputs = inputs.clone();
@@ -651,12 +665,11 @@ impl Forward {
     ) -> MapInputs {
         let atlas = maps.atlas(scene, options.width, options.height);
         let data = ShadowMaps::declare_data(graph, ShadowMaps::data(scene, &atlas));
-        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| scene.objects[o].casts_shadows).collect();
-        let opaque = |r: &Run| self.variant(&self.batches[r.batch]).alpha != AlphaClass::Blend;
-        let casters: Vec<Run> = runs(&self.batches, &casting).into_iter().filter(opaque).collect();
+        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| casts(&scene.objects[o])).collect();
+        let casters = runs(&self.batches, &casting);
         let masked = casters.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let tiles: Vec<(Vec<u8>, [u32; 3])> = (atlas.tiles.iter())
-            .map(|(view, tile)| (push_constants(&view.as_mat4().to_cols_array(), (0, 0), false, 0), *tile))
+            .map(|(view, tile)| (push_constants(&view.as_mat4().to_cols_array(), (0, 0), false, 0, f32::MAX), *tile))
             .collect();
         let inputs = inputs.clone();
         let image = graph.add_pass("shadow maps", |p| {

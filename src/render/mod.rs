@@ -44,7 +44,7 @@ pub enum Error {
     #[error("{0}")]
     Options(String),
     #[error(transparent)]
-    NotClosed(#[from] crate::geom::shadow_casters::NotClosed),
+    Casters(#[from] crate::geom::shadow_casters::CasterError),
 }
 
 /// Which image the display shows.

@@ -6,8 +6,8 @@
 //!    quads swept to infinity (w = 0) and the two caps, into a buffer drawn
 //!    indirectly (one compute pass extrudes every light's volume);
 //! 2. a counting pass (`shaders/shadows/volume.vert`): the stencil cleared,
-//!    the volume drawn with depth writes, colour and culling off and
-//!    two-sided stencil, counting depth fail (Carmack's reverse: back faces
+//!    the volume drawn with the depth test on but no depth writes, no
+//!    colour, no culling and two-sided stencil, counting depth fail (Carmack's reverse: back faces
 //!    behind the depth +1, front faces −1, so the camera may stand inside a
 //!    volume) or depth pass (front +1, back −1 in front of the depth: the
 //!    lecture's first form, wrong once the camera is inside);
@@ -91,6 +91,17 @@ impl ShadowVolumes {
             )));
         }
         let casters = Casters::of(scene)?;
+        let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
+        let triangles = casters.triangle_count() as u64;
+        let bytes = VERTICES_PER_TRIANGLE * 16 * triangles;
+        let groups = triangles.div_ceil(GROUP_SIZE as u64);
+        if bytes > limits.max_storage_buffer_range as u64 || groups > limits.max_compute_work_group_count[0] as u64 {
+            return Err(Error::Options(format!(
+                "scene `{}`: {triangles} caster triangles are more than this device's shadow-volume buffers hold \
+                 ({} bytes a light, at most {}); use --shadows maps, or fewer casters",
+                scene.name, bytes, limits.max_storage_buffer_range
+            )));
+        }
         let corners: Vec<f32> = casters.corners.iter().flat_map(|c| c.extend(1.0).to_array()).collect();
         let across: Vec<u32> = casters.across.iter().flat_map(|a| [a[0], a[1], a[2], 0]).collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -134,17 +145,23 @@ impl ShadowVolumes {
         Ok(Some(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count }))
     }
 
+    /// The bytes of one light's volume: at most 24 vertices a triangle.
+    fn capacity(&self) -> u64 {
+        (VERTICES_PER_TRIANGLE * self.triangles as u64).max(1) * 16
+    }
+
     /// Declare the extrusion of every light's volume seen from `eye` with
     /// its `near` plane distance (a transfer pass setting the indirect draws to (0, 1, 0, 0), then one
     /// compute pass).
     pub fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>, eye: glam::Vec3, near: f32) -> Vec<Volume> {
-        let capacity = (VERTICES_PER_TRIANGLE * self.triangles as u64).max(1) * 16;
+        let capacity = self.capacity();
         let corners = graph.import_buffer(&self.corners, Some(Access::TransferDst), None);
         let across = graph.import_buffer(&self.across, Some(Access::TransferDst), None);
-        let volumes: Vec<Volume> = (0..self.lights.len())
-            .map(|i| Volume {
+        // A light that casts no shadows gets an empty volume.
+        let volumes: Vec<Volume> = (self.lights.iter().enumerate())
+            .map(|(i, (_, casts))| Volume {
                 indirect: graph.create_buffer(&format!("light {i} volume draw"), INDIRECT_BYTES),
-                vertices: graph.create_buffer(&format!("light {i} volume"), capacity),
+                vertices: graph.create_buffer(&format!("light {i} volume"), if *casts { capacity } else { 16 }),
             })
             .collect();
         let reset = volumes.clone();

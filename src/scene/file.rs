@@ -254,11 +254,15 @@ fn stereo(src: &Source, c: &Spanned<CameraSpec>, s: &StereoSpec) -> Result<Stere
             "the eye separation and the screen's distance, width and height must lie in (0, 1e6) mm",
         ));
     }
-    if c.get_ref().ortho_height.is_some() || c.get_ref().ortho_box.is_some() {
+    let camera = c.get_ref();
+    if camera.ortho_height.is_some() || camera.ortho_box.is_some() || camera.axonometric.is_some() {
+        return Err(src.error(c, "camera.stereo", "a stereo pair is two perspective views: remove the parallel view"));
+    }
+    if camera.frustum.is_some() {
         return Err(src.error(
             c,
             "camera.stereo",
-            "a stereo pair is two perspective views: remove ortho_height or ortho_box",
+            "a stereo pair makes its own frusta from the screen: remove `frustum` (keep near and far as n, f)",
         ));
     }
     let output = match s.output.as_deref() {

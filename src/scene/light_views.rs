@@ -14,6 +14,10 @@ use super::camera::{Frustum, GL_TO_VULKAN};
 use super::{Camera, Light, LightKind};
 use glam::{DMat4, DVec3};
 
+/// The widest half-angle one spot light's map covers (80°): a perspective
+/// map's texels stretch without bound toward 90°.
+pub const MAX_SPOT_HALF_ANGLE: f64 = 80.0 * std::f64::consts::PI / 180.0;
+
 /// One map's world-to-Vulkan-clip matrix.
 pub type LightView = DMat4;
 
@@ -90,11 +94,12 @@ pub fn light_views(
 ) -> LightViews {
     let at = light.position.as_dvec3();
     match light.kind {
-        LightKind::Spot { direction, outer, .. } => {
-            // A little past the cone, so the filter's taps stay inside.
-            LightViews::Spot(perspective(at, direction.as_dvec3(), (outer as f64 * 1.05).min(1.5), bounds))
+        // A little past the cone, so the filter's taps stay inside; a cone
+        // too wide for one perspective map gets a cube, as a point light.
+        LightKind::Spot { direction, outer, .. } if (outer as f64) * 1.05 <= MAX_SPOT_HALF_ANGLE => {
+            LightViews::Spot(perspective(at, direction.as_dvec3(), outer as f64 * 1.05, bounds))
         }
-        LightKind::Point { .. } => {
+        LightKind::Spot { .. } | LightKind::Point { .. } => {
             let axes = [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z];
             LightViews::Cube(Box::new(axes.map(|a| perspective(at, a, std::f64::consts::FRAC_PI_4, bounds))))
         }
@@ -179,7 +184,17 @@ mod tests {
             let t = i as f64 * 0.618;
             let d = DVec3::new(t.sin() * (3.0 * t).cos(), (2.0 * t).cos(), t.cos() * (5.0 * t).sin()).normalize();
             let p = light.position.as_dvec3() + d * 0.1;
-            assert!(faces.iter().any(|f| inside(f, p)), "direction {d} is on no face");
+            // The face shaders/common/shadow_maps.glsl picks: 2 axis + (negative).
+            let a = d.abs();
+            let axis = if a.x >= a.y && a.x >= a.z {
+                0
+            } else if a.y >= a.z {
+                1
+            } else {
+                2
+            };
+            let face = 2 * axis + usize::from(d[axis] < 0.0);
+            assert!(inside(&faces[face], p), "direction {d} is not on face {face}");
         }
     }
 
@@ -197,6 +212,14 @@ mod tests {
             let d = (axis * f64::cos(angle) + side * f64::sin(angle)).normalize();
             assert!(inside(&view, light.position.as_dvec3() + d * 0.3), "{angle} rad off the axis");
         }
+    }
+
+    #[test]
+    fn a_spot_light_too_wide_for_one_map_gets_a_cube() {
+        let kind = LightKind::Spot { direction: Vec3::NEG_Y, inner: 1.3, outer: 1.5 };
+        let light = Light { position: Vec3::new(0.278, 0.5, 0.28), intensity: Vec3::ONE, kind, casts_shadows: true };
+        let views = light_views(&light, &cornell_box().camera, (64, 64), &room(), (3, 0.75));
+        assert!(matches!(views, LightViews::Cube(_)), "an 86° cone");
     }
 
     #[test]
