@@ -1,6 +1,9 @@
-//! The colour pipeline in f64 (lecture section 65): the same exposure and
+//! The colour pipeline in f64 (lecture section 65): the whole-image
+//! desaturation that brings out-of-gamut colours in, the same exposure and
 //! Reinhard operator as shaders/common/color.glsl, and the exact sRGB
 //! transfer function, 12.92 x below 0.0031308, else 1.055 x^(1/2.4) - 0.055.
+
+use glam::DVec3;
 
 pub fn srgb_encode(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
@@ -19,6 +22,32 @@ pub fn srgb_decode(x: f64) -> f64 {
     } else {
         ((x + 0.055) / 1.055).powf(2.4)
     }
+}
+
+/// Relative luminance Y of linear sRGB (the XYZ matrix's middle row
+/// inverted: the Y of the sRGB primaries).
+pub fn luminance(c: DVec3) -> f64 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}
+
+/// The lecture's desaturation of a whole image (section 65): the largest
+/// s <= 1 such that Y + s (c - Y) has no negative channel in any pixel.
+/// Pixels of non-positive luminance cannot be helped and are left to the
+/// clip.
+pub fn desaturation_factor(image: &[DVec3]) -> f64 {
+    image
+        .iter()
+        .filter(|c| luminance(**c) > 0.0)
+        .flat_map(|c| {
+            let y = luminance(*c);
+            c.to_array().into_iter().filter(|&x| x < 0.0).map(move |x| y / (y - x))
+        })
+        .fold(1.0, f64::min)
+}
+
+pub fn desaturate(c: DVec3, s: f64) -> DVec3 {
+    let y = luminance(c);
+    DVec3::splat(y) + (c - DVec3::splat(y)) * s
 }
 
 pub fn reinhard(radiance: f64, exposure: f64) -> f64 {

@@ -256,14 +256,22 @@ pub struct ReferenceImage {
     pub height: u32,
     pub radiance: Vec<DVec3>,
     pub object: Vec<Option<usize>>,
+    /// How the display brings out-of-gamut colours in (the scene's).
+    pub gamut: crate::scene::color::Gamut,
 }
 
 impl ReferenceImage {
-    /// Display sRGB, RGBA8, as the tonemap pass writes it.
+    /// Display sRGB, RGBA8, as the tonemap pass writes it (after the
+    /// desaturation, when the scene asks for it; negative channels clip).
     pub fn display(&self, exposure: f64) -> Vec<u8> {
+        let s = match self.gamut {
+            crate::scene::color::Gamut::Clip => 1.0,
+            crate::scene::color::Gamut::Desaturate => super::color::desaturation_factor(&self.radiance),
+        };
         self.radiance
             .iter()
             .flat_map(|l| {
+                let l = if s < 1.0 { super::color::desaturate(*l, s) } else { *l };
                 let c = |x: f64| super::color::display_u8(x, exposure);
                 [c(l.x), c(l.y), c(l.z), 255]
             })
@@ -324,7 +332,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
             object.push(seen);
         }
     }
-    ReferenceImage { width, height, radiance: radiance_out, object }
+    ReferenceImage { width, height, radiance: radiance_out, object, gamut: scene.gamut }
 }
 
 #[cfg(test)]

@@ -39,6 +39,6 @@ impl DepthView {
         // gives the same eye depths to f32 precision.
         let far = if scene.shadows.volumes() { 1e30 } else { scene.camera.far as f32 };
         let params = [scene.camera.near as f32, far, nearest, farthest];
-        self.0.declare(graph, depth, options, bytes_of_f32(&params))
+        self.0.declare(graph, (depth, None), options, bytes_of_f32(&params))
     }
 }

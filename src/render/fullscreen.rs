@@ -1,10 +1,11 @@
 //! A fullscreen pass: one triangle (shaders/post/fullscreen.vert), a
 //! fragment shader that reads one input image (`texture2D` at binding 0, its
-//! `sampler` at binding 1) and push constants, written to a new LDR image.
+//! `sampler` at binding 1), optionally a storage buffer (binding 2), and
+//! push constants, written to a new LDR image.
 //! The tonemap and the depth view are this pass with their own shaders.
 
 use super::{Error, RenderOptions, LDR_FORMAT};
-use crate::graph::{Access, FrameGraph, ImageHandle, Load};
+use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Context, ImageDesc};
@@ -38,17 +39,21 @@ impl Fullscreen {
         Ok(Fullscreen { name, pipeline, sampler })
     }
 
-    /// Declare the pass reading `input`; returns the display image it writes.
+    /// Declare the pass reading `input` (and `buffer` at binding 2, for
+    /// shaders that read one); returns the display image it writes.
     pub fn declare<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
-        input: ImageHandle,
+        (input, buffer): (ImageHandle, Option<BufferHandle>),
         options: &RenderOptions,
         push: Vec<u8>,
     ) -> ImageHandle {
         graph.add_pass(self.name, |p| {
             let out = p.create_image("display", ImageDesc::new(options.width, options.height, LDR_FORMAT));
             p.read(input, Access::SampledFragment);
+            if let Some(b) = buffer {
+                p.read(b, Access::StorageReadFragment);
+            }
             p.color(out, Load::DontCare);
             p.raster(move |cmd, res| {
                 // The input exists only now; a set per frame keeps frames in
@@ -58,6 +63,9 @@ impl Fullscreen {
                 let layout = Access::SampledFragment.info().layout;
                 set.write(0, Descriptor::Image(res.sampled_view(input), layout)).expect("binding 0 is the input image");
                 set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1 is its sampler");
+                if let Some(b) = buffer {
+                    set.write(2, Descriptor::Buffer(res.buffer(b))).expect("binding 2 is the buffer");
+                }
                 self.pipeline.bind(cmd);
                 self.pipeline.bind_set(cmd, 0, &set);
                 self.pipeline.layout.push(cmd, &push);

@@ -169,7 +169,7 @@ impl Renderer {
     pub fn declare_frame<'a>(&'a self, graph: &mut FrameGraph<'a>, options: &RenderOptions) -> FrameImages {
         let forward = self.forward.declare(graph, &self.scene, options);
         let display = match options.show {
-            Show::Final => self.tonemap.declare(graph, forward.radiance, options),
+            Show::Final => self.tonemap.declare(graph, forward.radiance, options, self.scene.gamut),
             Show::Depth => self.depth_view.declare(graph, forward.depth, &self.scene, options),
         };
         FrameImages { radiance: forward.radiance, display, depth: forward.depth, counts: forward.counts }

@@ -131,6 +131,8 @@ struct RenderSpec {
     shadows: Option<String>,
     open_casters: Option<String>,
     shadow_maps: Option<Spanned<ShadowMapSpec>>,
+    /// clip or desaturate: how colours outside the sRGB gamut are shown.
+    gamut: Option<String>,
     /// User clip planes [a, b, c, d]: kept where a x + b y + c z + d >= 0.
     clip: Option<Vec<[f32; 4]>>,
 }
@@ -209,7 +211,10 @@ struct LightSpec {
     kind: LightKindSpec,
     position: Option<[f32; 3]>,
     direction: Option<[f32; 3]>,
-    intensity: [f32; 3],
+    intensity: Option<[f32; 3]>,
+    /// The intensity as CIE XYZ instead (converted to linear sRGB; a
+    /// colour outside its gamut keeps a negative channel).
+    intensity_xyz: Option<[f32; 3]>,
     inner_deg: Option<f32>,
     outer_deg: Option<f32>,
     #[serde(default = "yes")]
@@ -336,6 +341,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             shadow_maps: ShadowMapSettings::default(),
             clip_planes: Vec::new(),
             stereo: None,
+            gamut: Default::default(),
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
@@ -420,6 +426,10 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
                 return Err(src.error(r, "render.open_casters", format!("`{other}` is not one of: refuse, faces")))
             }
         };
+        if let Some(name) = &spec.gamut {
+            scene.gamut = crate::scene::color::Gamut::parse(name)
+                .ok_or_else(|| src.error(r, "render.gamut", format!("`{name}` is not one of: clip, desaturate")))?;
+        }
         if let Some(m) = &spec.shadow_maps {
             scene.shadow_maps = shadow_maps(&src, m)?;
         }
@@ -812,9 +822,22 @@ fn place_gltf(
 fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
     let s = l.get_ref();
     let label = format!("light {}", index + 1);
-    if !finite(&s.intensity) || s.intensity.iter().any(|&x| x < 0.0) {
-        return Err(src.error(l, format!("{label}: intensity"), "must be three finite, non-negative numbers"));
-    }
+    let intensity = match (s.intensity, s.intensity_xyz) {
+        (Some(rgb), None) if finite(&rgb) && rgb.iter().all(|&x| x >= 0.0) => Vec3::from_array(rgb),
+        (None, Some(xyz)) if finite(&xyz) && xyz.iter().all(|&x| x >= 0.0) => {
+            crate::scene::color::xyz_to_linear_srgb(Vec3::from_array(xyz))
+        }
+        (Some(_), None) | (None, Some(_)) => {
+            return Err(src.error(l, format!("{label}: intensity"), "must be three finite, non-negative numbers"))
+        }
+        _ => {
+            return Err(src.error(
+                l,
+                format!("{label}: intensity"),
+                "give exactly one of intensity (linear sRGB) and intensity_xyz",
+            ))
+        }
+    };
     let position = |need: bool| match s.position {
         Some(p) if finite(&p) => Ok(Vec3::from_array(p)),
         Some(_) => Err(src.error(l, format!("{label}: position"), "must be finite")),
@@ -846,7 +869,7 @@ fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, Sc
         LightKindSpec::Directional => LightKind::Directional { direction: direction()? },
     };
     let position = position(!matches!(s.kind, LightKindSpec::Directional))?;
-    Ok(Light { position, intensity: Vec3::from_array(s.intensity), kind, casts_shadows: s.casts_shadows })
+    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows })
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 pub mod attributes;
 pub mod bounds;
 pub mod camera;
+pub mod color;
 pub mod cornell;
 pub mod file;
 pub mod gltf;
@@ -270,6 +271,8 @@ pub struct Scene {
     pub clip_planes: Vec<Vec4>,
     /// A stereo pair around `camera` instead of its one view.
     pub stereo: Option<stereo::Stereo>,
+    /// How the display brings colours outside the sRGB gamut into it.
+    pub gamut: color::Gamut,
 }
 
 /// User clip planes a scene may have (every device umbra runs on has them).
