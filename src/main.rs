@@ -8,7 +8,7 @@ use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
 use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
 use umbra::scene::stereo::{Stereo, StereoOutput};
-use umbra::scene::{Scene, Shadows};
+use umbra::scene::{Scene, Shading, Shadows};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -74,6 +74,13 @@ struct Common {
     /// space, repeatable, at most 8) [default: the scene file's].
     #[arg(long = "clip", value_parser = parse_plane, allow_hyphen_values = true)]
     clip: Vec<[f32; 4]>,
+    /// Shading method: phong, gouraud or flat [default: the scene file's, else phong].
+    #[arg(long, value_parser = parse_shading)]
+    shading: Option<Shading>,
+}
+
+fn parse_shading(s: &str) -> Result<Shading, String> {
+    Shading::parse(s).ok_or_else(|| format!("`{s}` is not a shading method: use phong, gouraud or flat"))
 }
 
 #[derive(Args, Clone)]
@@ -161,6 +168,7 @@ fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
         }
     };
     scene.shadows = common.shadows.unwrap_or(scene.shadows);
+    scene.shading = common.shading.unwrap_or(scene.shading);
     if !common.clip.is_empty() {
         scene.clip_planes = umbra::scene::clip_planes(&common.clip).map_err(|m| anyhow::anyhow!("--clip: {m}"))?;
     }
@@ -284,6 +292,7 @@ fn main() {
                 show: Show::Final,
                 shadows: None,
                 clip: Vec::new(),
+                shading: None,
             },
             out: PathBuf::from("umbra.png"),
             exposure: None,

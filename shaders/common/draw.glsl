@@ -12,7 +12,8 @@ layout(push_constant) uniform Draw {
     uvec4 lighting;
     // x: the farthest eye depth drawn, for projections whose far plane is
     // at infinity (shadow volumes); otherwise past the far plane.
-    vec4 depth_limit;
+    // y: the shading method (SHADING_* in forward/lambert.vert).
+    vec4 frame;
 } draw;
 
 #define INSTANCES_PER_BLOCK 128
@@ -44,7 +45,7 @@ vec4 clip_position(vec3 object_position) {
         gl_ClipDistance[i] = dot(clip.plane[i], world);
     }
     // Eye depth is clip w for every perspective projection.
-    gl_ClipDistance[0] = min(gl_ClipDistance[0], draw.depth_limit.x - position.w);
+    gl_ClipDistance[0] = min(gl_ClipDistance[0], draw.frame.x - position.w);
     return position;
 }
 #endif

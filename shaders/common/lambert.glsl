@@ -27,7 +27,13 @@ layout(location = 4) in vec4 v_color;
 // first, how many, whether to add emission and ambient, and the shadow
 // maps' filter radius.
 layout(location = 5) flat in uvec4 v_lighting;
+// The shading method and, for Gouraud, the vertices' irradiance
+// (forward/lambert.vert).
+layout(location = 6) flat in uint v_shading;
+layout(location = 7) in vec3 v_irradiance;
 layout(location = 0) out vec4 radiance;
+#define SHADING_GOURAUD 1u
+#define SHADING_FLAT 2u
 
 // The normal-mapped normal of the front side; back faces of double-sided
 // materials (the only back faces drawn) take its negation.
@@ -46,6 +52,9 @@ vec3 shading_normal() {
 }
 
 void main() {
+    // The face's own normal, toward the viewer (screen x right, y down),
+    // taken before any discard while every pixel of the quad still runs.
+    vec3 face = normalize(cross(dFdy(v_world), dFdx(v_world)));
     vec4 base = base_color(v_uv, v_color);
     if (alpha_discarded(base.a)) {
         discard;
@@ -55,9 +64,12 @@ void main() {
     vec3 rho = base.rgb * (1.0 - metallic);
     float ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
     vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
-    vec3 n = shading_normal();
+    vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
     vec3 L = float(v_lighting.z) * (emitted + rho * lights.ambient.rgb * ao);
-    for (uint i = v_lighting.x; i < v_lighting.x + v_lighting.y; ++i) {
+    // Gouraud: the irradiance the vertices found; otherwise per pixel.
+    L += rho / PI * v_irradiance;
+    uint per_pixel = v_shading == SHADING_GOURAUD ? 0u : v_lighting.y;
+    for (uint i = v_lighting.x; i < v_lighting.x + per_pixel; ++i) {
         L += rho / PI * light_irradiance(i, v_world, n) * SHADOWED(i, v_world);
     }
     radiance = vec4(L, mix(1.0, base.a, material.alpha.y));

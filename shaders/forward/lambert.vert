@@ -1,5 +1,6 @@
 #version 450
 #include "draw.glsl"
+#include "lights.glsl"
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec2 uv;
@@ -14,6 +15,15 @@ layout(location = 4) out vec4 v_color;
 // uniforms: lavapipe (Mesa 22.3) inlines a uniform loop bound and then
 // recompiles, and leaks, the shader at every bind.
 layout(location = 5) flat out uvec4 v_lighting;
+// The shading method (lecture section 55), as a flat varying for the same
+// reason: Phong (normals interpolated, lit per pixel), Gouraud (lit per
+// vertex, the irradiance interpolated) or flat (the face's own normal).
+#define SHADING_PHONG 0u
+#define SHADING_GOURAUD 1u
+#define SHADING_FLAT 2u
+layout(location = 6) flat out uint v_shading;
+// Gouraud: the pass's lights' irradiance at the vertex (zero otherwise).
+layout(location = 7) out vec3 v_irradiance;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -25,5 +35,17 @@ void main() {
     v_uv = uv;
     v_color = color;
     v_lighting = draw.lighting;
+    v_shading = uint(draw.frame.y);
+    // Gouraud: the pass's lights at the vertex (no lights otherwise). The
+    // bound comes from push constants: lavapipe 22.3 inlines (and leaks on)
+    // uniform-bounded loops in fragment shaders, not here (measured: the
+    // viewer's RSS stays flat over 120 frames of Gouraud).
+    vec3 e = vec3(0.0);
+    uint first = draw.lighting.x;
+    uint last = first + draw.lighting.y * uint(draw.frame.y == 1.0);
+    for (uint l = first; l < last; ++l) {
+        e += light_irradiance(l, v_world, v_normal);
+    }
+    v_irradiance = e;
     gl_Position = clip_position(position);
 }

@@ -7,7 +7,7 @@
 //! projection matrices the GPU path uses. Back faces are hit only for
 //! double-sided materials, as the renderer culls them otherwise.
 
-use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Shadows};
+use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Shading, Shadows};
 use glam::{DVec2, DVec3, DVec4};
 use std::f64::consts::PI;
 
@@ -232,7 +232,9 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 
 /// Outgoing radiance at a hit: L = Le + rho La ao + sum over the lights
 /// that reach the point (`reaches`) of rho / pi * E, with rho the base
-/// colour times (1 - metallic), and its alpha.
+/// colour times (1 - metallic), and its alpha. E is taken per pixel at the
+/// interpolated (normal-mapped) normal, or at the face's own normal (flat
+/// shading), or at the vertices and interpolated (Gouraud).
 pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
@@ -243,9 +245,33 @@ pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) 
         1.0 + strength as f64 * (super::texture::sample(&scene.textures[t], uv, false).x - 1.0)
     });
     let emission = m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate();
-    let n = mapped_normal(scene, hit);
     let point = hit.lerp(hit.triangle.v);
-    let direct: DVec3 = scene.lights.iter().filter(|l| reaches(l, point)).map(|l| irradiance(l, point, n)).sum();
+    let tri = &hit.triangle;
+    let direct: DVec3 = match scene.shading {
+        // Lit at the vertices (their unit normals, every light of the
+        // scene: Gouraud takes no shadows), then interpolated.
+        Shading::Gouraud => {
+            let at_vertex = |k: usize| -> DVec3 {
+                scene.lights.iter().map(|l| irradiance(l, tri.v[k], tri.n[k].normalize())).sum()
+            };
+            hit.lerp([at_vertex(0), at_vertex(1), at_vertex(2)])
+        }
+        shading => {
+            let n = match shading {
+                // The face's own normal, on the side the ray sees.
+                Shading::Flat => {
+                    let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
+                    if hit.front {
+                        face
+                    } else {
+                        -face
+                    }
+                }
+                _ => mapped_normal(scene, hit),
+            };
+            scene.lights.iter().filter(|l| reaches(l, point)).map(|l| irradiance(l, point, n)).sum()
+        }
+    };
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
     (emission + rho * scene.ambient.as_dvec3() * ao + rho / PI * direct, alpha)
 }

@@ -22,7 +22,7 @@ use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
-use crate::scene::{AlphaMode, LightKind, Mesh, Scene, MAX_CLIP_PLANES};
+use crate::scene::{AlphaMode, LightKind, Mesh, Scene, Shading, MAX_CLIP_PLANES};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -127,17 +127,23 @@ enum Stage {
 /// The push constants of shaders/common/draw.glsl: the view-projection
 /// matrix; lights `first..first + count`, whether to add emission and
 /// ambient, and the shadow maps' filter radius; the farthest eye depth
-/// drawn.
+/// drawn and the shading method.
 fn push_constants(
     view_proj: &[f32; 16],
     (first, count): (usize, usize),
     base: bool,
     pcf_radius: u32,
-    depth_limit: f32,
+    (depth_limit, shading): (f32, Shading),
 ) -> Vec<u8> {
     let mut bytes = bytes_of_f32(view_proj);
     bytes.extend([first as u32, count as u32, u32::from(base), pcf_radius].iter().flat_map(|x| x.to_le_bytes()));
-    bytes.extend(bytes_of_f32(&[depth_limit, 0.0, 0.0, 0.0]));
+    // SHADING_* in shaders/forward/lambert.vert.
+    let method = match shading {
+        Shading::Phong => 0.0,
+        Shading::Gouraud => 1.0,
+        Shading::Flat => 2.0,
+    };
+    bytes.extend(bytes_of_f32(&[depth_limit, method, 0.0, 0.0]));
     bytes
 }
 
@@ -349,6 +355,13 @@ impl Forward {
             // An empty scene still needs a layout for its sets.
             variants.push(Variant { alpha: AlphaClass::Opaque, double_sided: false, textured: false });
         }
+        if scene.shading == Shading::Gouraud && scene.shadows != crate::scene::Shadows::None {
+            return Err(Error::Options(format!(
+                "scene `{}`: Gouraud shading lights the vertices, and shadows fall inside triangles: \
+                 use phong or flat shading with shadows",
+                scene.name
+            )));
+        }
         let volumes = ShadowVolumes::new(ctx, scene)?;
         let maps = ShadowMaps::new(ctx, scene)?;
         let m = scene.shadow_maps;
@@ -537,7 +550,8 @@ impl Forward {
         let masked = opaque_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let depth_format = if self.volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
         let radius = (scene.shadow_maps.pcf.max(1) - 1) / 2;
-        let push = |lights: (usize, usize), base: bool| push_constants(&view_proj, lights, base, radius, depth_limit);
+        let frame = (depth_limit, scene.shading);
+        let push = |lights: (usize, usize), base: bool| push_constants(&view_proj, lights, base, radius, frame);
         let every_light = push((0, scene.lights.len()), true);
 
         let depth_inputs = inputs.clone();
@@ -669,7 +683,9 @@ impl Forward {
         let casters = runs(&self.batches, &casting);
         let masked = casters.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let tiles: Vec<(Vec<u8>, [u32; 3])> = (atlas.tiles.iter())
-            .map(|(view, tile)| (push_constants(&view.as_mat4().to_cols_array(), (0, 0), false, 0, f32::MAX), *tile))
+            .map(|(view, tile)| {
+                (push_constants(&view.as_mat4().to_cols_array(), (0, 0), false, 0, (f32::MAX, Shading::Phong)), *tile)
+            })
             .collect();
         let inputs = inputs.clone();
         let image = graph.add_pass("shadow maps", |p| {

@@ -141,6 +141,7 @@ pub fn cornell_box() -> Scene {
         clip_planes: Vec::new(),
         stereo: None,
         gamut: Default::default(),
+        shading: Default::default(),
         camera: Camera {
             position: p(278.0, 273.0, -800.0),
             direction: Vec3::Z,

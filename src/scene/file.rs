@@ -133,6 +133,8 @@ struct RenderSpec {
     shadow_maps: Option<Spanned<ShadowMapSpec>>,
     /// clip or desaturate: how colours outside the sRGB gamut are shown.
     gamut: Option<String>,
+    /// phong, gouraud or flat.
+    shading: Option<String>,
     /// User clip planes [a, b, c, d]: kept where a x + b y + c z + d >= 0.
     clip: Option<Vec<[f32; 4]>>,
 }
@@ -342,6 +344,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             clip_planes: Vec::new(),
             stereo: None,
             gamut: Default::default(),
+            shading: Default::default(),
         },
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
@@ -426,6 +429,11 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
                 return Err(src.error(r, "render.open_casters", format!("`{other}` is not one of: refuse, faces")))
             }
         };
+        if let Some(name) = &spec.shading {
+            scene.shading = crate::scene::Shading::parse(name).ok_or_else(|| {
+                src.error(r, "render.shading", format!("`{name}` is not one of: phong, gouraud, flat"))
+            })?;
+        }
         if let Some(name) = &spec.gamut {
             scene.gamut = crate::scene::color::Gamut::parse(name)
                 .ok_or_else(|| src.error(r, "render.gamut", format!("`{name}` is not one of: clip, desaturate")))?;

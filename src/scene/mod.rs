@@ -210,6 +210,36 @@ impl Shadows {
     }
 }
 
+/// How a surface's normal and lighting vary across a triangle (lecture
+/// section 55; scene files' `[render] shading`, the command line's
+/// `--shading`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Shading {
+    /// Vertex normals interpolated, lit per pixel.
+    #[default]
+    Phong,
+    /// Lit at the vertices, the irradiance interpolated (Mach bands show).
+    Gouraud,
+    /// The face's own normal, lit per pixel: facets show.
+    Flat,
+}
+
+impl Shading {
+    pub const ALL: [Shading; 3] = [Shading::Phong, Shading::Gouraud, Shading::Flat];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Phong => "phong",
+            Shading::Gouraud => "gouraud",
+            Shading::Flat => "flat",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Shading> {
+        Shading::ALL.into_iter().find(|v| v.name() == s)
+    }
+}
+
 /// How shadow maps are made (scene files' `[render.shadow_maps]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowMapSettings {
@@ -273,6 +303,7 @@ pub struct Scene {
     pub stereo: Option<stereo::Stereo>,
     /// How the display brings colours outside the sRGB gamut into it.
     pub gamut: color::Gamut,
+    pub shading: Shading,
 }
 
 /// User clip planes a scene may have (every device umbra runs on has them).
