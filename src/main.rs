@@ -194,6 +194,9 @@ fn render(args: RenderArgs) -> Result<()> {
     if scene.stereo.is_some() && scene.camera.orthographic.is_some() {
         bail!("a stereo pair is two perspective views: the scene's camera is orthographic");
     }
+    if scene.stereo.is_some() && scene.gamut == umbra::scene::color::Gamut::Desaturate {
+        bail!("a stereo pair is rendered one view at a time, and the lecture's desaturation takes one factor for the whole picture: use gamut = \"clip\" with stereo");
+    }
     let ctx = context(&args.common.device)?;
     let options =
         RenderOptions { width, height, exposure, show: args.common.show, read_hdr: kind == output::OutputKind::Exr };

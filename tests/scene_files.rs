@@ -197,3 +197,19 @@ fn objects_of_one_shape_share_one_upload_and_one_instanced_draw() {
     // Measured 1.1e-4 on lavapipe (f32 transforms and interpolation).
     assert!(compared > 160 * 120 / 2 && worst < 5e-4, "worst relative error {worst} over {compared} pixels");
 }
+
+/// What lies nearer than the near plane is clipped away, on the GPU and in
+/// the reference alike, and what is behind it shows.
+#[test]
+fn the_near_plane_cuts_in_the_reference_as_on_the_gpu() {
+    let text = "[camera]\nposition = [0, 0, 0]\ndirection = [0, 0, -1]\northo_box = [-1, 1, -1, 1, 2, 10]\n\
+                [[object]]\nname = \"before near\"\nshape = \"box\"\nsize = [1, 1, 0.2]\ntranslate = [0, 0, -1]\nalbedo = [0.9, 0.1, 0.1]\n\
+                [[object]]\nname = \"beyond\"\nshape = \"box\"\nsize = [1.5, 1.5, 0.2]\ntranslate = [0, 0, -5]\nalbedo = [0.1, 0.9, 0.1]\n\
+                [[light]]\nkind = \"directional\"\ndirection = [0, 0, -1]\nintensity = [1, 1, 1]\n";
+    let (scene, _) = file::parse("near.toml", text).unwrap();
+    let options = RenderOptions { width: 64, height: 64, ..RenderOptions::default() };
+    let reference = umbra::reference::raycast::render(&scene, 64, 64);
+    let seen = reference.object[32 * 64 + 32].map(|o| scene.objects[o].name.as_str());
+    assert_eq!(seen, Some("beyond"), "the box before the near plane is clipped");
+    common::assert_matches_reference(&scene, &options, "near plane");
+}

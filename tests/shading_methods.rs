@@ -47,3 +47,37 @@ fn the_three_methods_differ_and_gouraud_refuses_shadows() {
     let err = common::with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).err().expect("refused").to_string());
     assert!(err.contains("Gouraud shading lights the vertices"), "{err}");
 }
+
+/// A double-sided quad seen from behind, lit from behind: each method
+/// lights the side it shows (Gouraud from the vertices' flipped normals).
+#[test]
+fn every_method_lights_the_back_of_a_double_sided_face_from_its_own_side() {
+    use glam::Vec3;
+    use umbra::scene::{Light, LightKind, Material, Mesh, Object};
+    let mut quad = Mesh::default();
+    let corners =
+        [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+    quad.push_quad(corners, Vec3::new(0.0, 0.0, 1.0));
+    let material = Material { double_sided: true, ..Material::lambert(Vec3::splat(0.8), Vec3::ZERO) };
+    let mut scene = Scene::builtin("cornell").unwrap();
+    scene.objects = vec![Object::new("two-sided quad", quad, material)];
+    scene.nodes.clear();
+    scene.lights = vec![Light {
+        position: Vec3::new(0.3, 0.2, -1.5),
+        intensity: Vec3::ONE,
+        kind: LightKind::Point { lobe_axis: None },
+        casts_shadows: true,
+    }];
+    scene.ambient = Vec3::ZERO;
+    scene.camera.position = Vec3::new(0.0, 0.0, -3.0);
+    scene.camera.direction = Vec3::Z;
+    scene.camera.far = 10.0;
+    let options = RenderOptions { width: 64, height: 64, ..RenderOptions::default() };
+    for shading in Shading::ALL {
+        let s = Scene { shading, ..scene.clone() };
+        common::assert_matches_reference(&s, &options, shading.name());
+        let centre = 4 * (32 * 64 + 32);
+        let frame = common::render(s, &options);
+        assert!(frame.ldr[centre] > 50, "{}: the back is dark ({})", shading.name(), frame.ldr[centre]);
+    }
+}

@@ -31,6 +31,7 @@ layout(location = 5) flat in uvec4 v_lighting;
 // (forward/lambert.vert).
 layout(location = 6) flat in uint v_shading;
 layout(location = 7) in vec3 v_irradiance;
+layout(location = 8) in vec3 v_irradiance_back;
 layout(location = 0) out vec4 radiance;
 #define SHADING_GOURAUD 1u
 #define SHADING_FLAT 2u
@@ -67,7 +68,7 @@ void main() {
     vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
     vec3 L = float(v_lighting.z) * (emitted + rho * lights.ambient.rgb * ao);
     // Gouraud: the irradiance the vertices found; otherwise per pixel.
-    L += rho / PI * v_irradiance;
+    L += rho / PI * (gl_FrontFacing ? v_irradiance : v_irradiance_back);
     uint per_pixel = v_shading == SHADING_GOURAUD ? 0u : v_lighting.y;
     for (uint i = v_lighting.x; i < v_lighting.x + per_pixel; ++i) {
         L += rho / PI * light_irradiance(i, v_world, n) * SHADOWED(i, v_world);

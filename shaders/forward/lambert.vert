@@ -22,8 +22,10 @@ layout(location = 5) flat out uvec4 v_lighting;
 #define SHADING_GOURAUD 1u
 #define SHADING_FLAT 2u
 layout(location = 6) flat out uint v_shading;
-// Gouraud: the pass's lights' irradiance at the vertex (zero otherwise).
+// Gouraud: the pass's lights' irradiance at the vertex, on the front side
+// and on the back (for double-sided materials' back faces); zero otherwise.
 layout(location = 7) out vec3 v_irradiance;
+layout(location = 8) out vec3 v_irradiance_back;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -40,12 +42,15 @@ void main() {
     // bound comes from push constants: lavapipe 22.3 inlines (and leaks on)
     // uniform-bounded loops in fragment shaders, not here (measured: the
     // viewer's RSS stays flat over 120 frames of Gouraud).
-    vec3 e = vec3(0.0);
+    vec3 front = vec3(0.0);
+    vec3 back = vec3(0.0);
     uint first = draw.lighting.x;
     uint last = first + draw.lighting.y * uint(draw.frame.y == 1.0);
     for (uint l = first; l < last; ++l) {
-        e += light_irradiance(l, v_world, v_normal);
+        front += light_irradiance(l, v_world, v_normal);
+        back += light_irradiance(l, v_world, -v_normal);
     }
-    v_irradiance = e;
+    v_irradiance = front;
+    v_irradiance_back = back;
     gl_Position = clip_position(position);
 }

@@ -10,6 +10,7 @@ layout(push_constant) uniform DepthView {
     float f;        // projection far
     float nearest;  // eye depth shown white
     float farthest; // eye depth shown dark grey
+    float parallel; // 1 for orthographic and oblique views (linear depth), else 0
 } params;
 layout(location = 0) out vec4 display;
 void main() {
@@ -18,7 +19,11 @@ void main() {
         display = vec4(0.0, 0.0, 0.0, 1.0);
         return;
     }
-    float z = params.n * params.f / (params.f - d * (params.f - params.n));
+    // Both inverses, weighed by the projection's kind (no branch on a push
+    // constant: lavapipe 22.3 leaks on those).
+    float perspective = params.n * params.f / (params.f - d * (params.f - params.n));
+    float linear = params.n + d * (params.f - params.n);
+    float z = mix(perspective, linear, params.parallel);
     float t = clamp((z - params.nearest) / (params.farthest - params.nearest), 0.0, 1.0);
     display = vec4(vec3(1.0 - 0.85 * t), 1.0);
 }

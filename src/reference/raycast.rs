@@ -234,7 +234,8 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// that reach the point (`reaches`) of rho / pi * E, with rho the base
 /// colour times (1 - metallic), and its alpha. E is taken per pixel at the
 /// interpolated (normal-mapped) normal, or at the face's own normal (flat
-/// shading), or at the vertices and interpolated (Gouraud).
+/// shading), or at the vertices and interpolated (Gouraud); the last two
+/// use no normal maps.
 pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
@@ -251,8 +252,10 @@ pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) 
         // Lit at the vertices (their unit normals, every light of the
         // scene: Gouraud takes no shadows), then interpolated.
         Shading::Gouraud => {
+            // A back face (double-sided) is lit on its own side.
+            let side = if hit.front { 1.0 } else { -1.0 };
             let at_vertex = |k: usize| -> DVec3 {
-                scene.lights.iter().map(|l| irradiance(l, tri.v[k], tri.n[k].normalize())).sum()
+                scene.lights.iter().map(|l| irradiance(l, tri.v[k], tri.n[k].normalize() * side)).sum()
             };
             hit.lerp([at_vertex(0), at_vertex(1), at_vertex(2)])
         }
@@ -319,8 +322,10 @@ fn radiance(
 ) -> (DVec3, Option<usize>) {
     let blended = |h: &Hit| scene.objects[h.object].material.alpha_mode == AlphaMode::Blend;
     let forward = scene.camera.direction.as_dvec3().normalize();
-    let within = |h: &Hit| h.t * d.dot(forward) < scene.camera.far;
-    let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h)).filter(within);
+    // Between the near and far planes, as the rasteriser clips (a hit in
+    // front of the near plane is passed over, not in the way).
+    let within = |h: &Hit| (scene.camera.near..scene.camera.far).contains(&(h.t * d.dot(forward)));
+    let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h) && within(h));
     let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h, reaches).0);
     let mut seen = opaque.map(|h| h.object);
     if !any_blended {

@@ -38,7 +38,9 @@ impl DepthView {
         // Shadow volumes put the far plane at infinity; a far plane this far
         // gives the same eye depths to f32 precision.
         let far = if scene.shadows.volumes() { 1e30 } else { scene.camera.far as f32 };
-        let params = [scene.camera.near as f32, far, nearest, farthest];
+        // Parallel projections store depth linearly (1: weigh that inverse in).
+        let parallel = if scene.camera.orthographic.is_some() { 1.0 } else { 0.0 };
+        let params = [scene.camera.near as f32, far, nearest, farthest, parallel];
         self.0.declare(graph, (depth, None), options, bytes_of_f32(&params))
     }
 }

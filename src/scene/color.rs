@@ -1,5 +1,5 @@
 //! Colorimetry (lecture sections 64-65): CIE XYZ to linear sRGB by the
-//! lecture's matrix, for lights and emission given in XYZ. A colour
+//! lecture's matrix, for lights given in XYZ (`intensity_xyz`). A colour
 //! outside the sRGB triangle comes out with a negative channel; the
 //! display pass then clips it or desaturates the whole image toward the
 //! white point (`Gamut`), as the lecture advises.
