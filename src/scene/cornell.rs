@@ -12,7 +12,7 @@
 //! (a Lambertian emitter of area A). Plus a small ambient radiance, since
 //! this forward pass has no indirect light.
 
-use super::{Camera, Light, LightKind, Material, Mesh, Object, OpenCasters, Scene, ShadowMapSettings, Shadows};
+use super::{Camera, Light, LightKind, Material, Mesh, Object, Scene};
 use glam::Vec3;
 
 const MM: f32 = 0.001;
@@ -128,34 +128,20 @@ pub fn cornell_box() -> Scene {
     }
     let below = p(278.0, 0.0, 279.5);
     objects.push(not_casting(object("light", &[light_quad(0.1)], move |_| below, LIGHT_ALBEDO, LIGHT_RADIANCE)));
-    Scene {
-        name: "cornell".into(),
-        objects,
-        nodes: Vec::new(),
-        lights: light_samples(),
-        textures: Vec::new(),
-        ambient: AMBIENT,
-        shadows: Shadows::None,
-        open_casters: OpenCasters::Refuse,
-        shadow_maps: ShadowMapSettings::default(),
-        clip_planes: Vec::new(),
-        stereo: None,
-        gamut: Default::default(),
-        shading: Default::default(),
-        camera: Camera {
-            position: p(278.0, 273.0, -800.0),
-            direction: Vec3::Z,
-            up: Vec3::Y,
-            focal_length: 0.035,
-            film_width: 0.025,
-            film_height: 0.025,
-            near: 0.01,
-            far: 3.0,
-            orthographic: None,
-            window: None,
-            oblique: None,
-        },
-    }
+    let camera = Camera {
+        position: p(278.0, 273.0, -800.0),
+        direction: Vec3::Z,
+        up: Vec3::Y,
+        focal_length: 0.035,
+        film_width: 0.025,
+        film_height: 0.025,
+        near: 0.01,
+        far: 3.0,
+        orthographic: None,
+        window: None,
+        oblique: None,
+    };
+    Scene { objects, lights: light_samples(), ambient: AMBIENT, ..Scene::empty("cornell", camera) }
 }
 
 #[cfg(test)]

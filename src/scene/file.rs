@@ -330,22 +330,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
     let src = Source { path, text };
     let name = Path::new(path).file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
     let mut scene = match &spec.builtin {
-        None => Scene {
-            name,
-            objects: Vec::new(),
-            nodes: Vec::new(),
-            lights: Vec::new(),
-            textures: Vec::new(),
-            ambient: Vec3::ZERO,
-            camera: cornell::cornell_box().camera,
-            shadows: Shadows::None,
-            open_casters: OpenCasters::Refuse,
-            shadow_maps: ShadowMapSettings::default(),
-            clip_planes: Vec::new(),
-            stereo: None,
-            gamut: Default::default(),
-            shading: Default::default(),
-        },
+        None => Scene::empty(&name, cornell::cornell_box().camera),
         Some(b) => match Scene::builtin(b.get_ref()) {
             Some(s) => s,
             None => {

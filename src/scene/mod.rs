@@ -334,6 +334,28 @@ pub fn unclipped(planes: &[Vec4], p: glam::DVec3) -> bool {
 }
 
 impl Scene {
+    /// A scene with nothing in it yet, seen by `camera`, with the default
+    /// render settings (no shadows, Phong shading, no clip planes, gamut
+    /// clipped, a single view).
+    pub fn empty(name: &str, camera: Camera) -> Scene {
+        Scene {
+            name: name.into(),
+            objects: Vec::new(),
+            nodes: Vec::new(),
+            lights: Vec::new(),
+            textures: Vec::new(),
+            ambient: Vec3::ZERO,
+            camera,
+            shadows: Shadows::None,
+            open_casters: OpenCasters::Refuse,
+            shadow_maps: ShadowMapSettings::default(),
+            clip_planes: Vec::new(),
+            stereo: None,
+            gamut: color::Gamut::Clip,
+            shading: Shading::Phong,
+        }
+    }
+
     /// A built-in scene by name.
     pub fn builtin(name: &str) -> Option<Scene> {
         match name {
