@@ -78,7 +78,7 @@ impl Agreement {
 }
 
 fn luminance(hdr: &[f32], i: usize) -> f64 {
-    (0.2126 * hdr[4 * i] + 0.7152 * hdr[4 * i + 1] + 0.0722 * hdr[4 * i + 2]) as f64
+    umbra::reference::color::luminance(glam::Vec3::from_slice(&hdr[4 * i..4 * i + 3]).as_dvec3())
 }
 
 /// The GPU's shadows of `scene`'s one light by `shadows` against the
@@ -188,14 +188,17 @@ fn camera_in_shadow() -> Scene {
     scene
 }
 
-fn in_shadow(scene: &Scene, p: Vec3) -> bool {
-    !lit(&occluders(scene), &scene.lights[0], p.as_dvec3(), p.as_dvec3() + DVec3::X)
+/// Whether `p` is in the shadow of `scene`'s one light (the occluders
+/// built once, for tests that ask often).
+fn shadow_test(scene: &Scene) -> impl Fn(Vec3) -> bool {
+    let (occ, light) = (occluders(scene), scene.lights[0]);
+    move |p| !lit(&occ, &light, p.as_dvec3(), p.as_dvec3() + DVec3::X)
 }
 
 #[test]
 fn with_the_camera_inside_a_volume_depth_fail_is_right_and_depth_pass_is_not() {
     let scene = camera_in_shadow();
-    assert!(in_shadow(&scene, scene.camera.position), "the camera stands in the tall block's shadow");
+    assert!(shadow_test(&scene)(scene.camera.position), "the camera stands in the tall block's shadow");
     let fail = agreement(&scene, Shadows::Volumes, (192, 192), 0);
     fail.print("camera inside a volume, depth fail");
     fail.assert_mixed();
@@ -216,11 +219,12 @@ fn a_volume_crossing_the_near_plane_is_still_right_with_depth_fail() {
     let inside = camera_in_shadow();
     let light = inside.lights[0].position;
     let outside = Vec3::new(0.50, 0.10, 0.20);
-    assert!(in_shadow(&inside, inside.camera.position) && !in_shadow(&inside, outside));
+    let in_shadow = shadow_test(&inside);
+    assert!(in_shadow(inside.camera.position) && !in_shadow(outside));
     let (mut lo, mut hi) = (0.0f32, 1.0f32);
     for _ in 0..40 {
         let mid = (lo + hi) / 2.0;
-        if in_shadow(&inside, inside.camera.position.lerp(outside, mid)) {
+        if in_shadow(inside.camera.position.lerp(outside, mid)) {
             lo = mid;
         } else {
             hi = mid;
@@ -232,7 +236,7 @@ fn a_volume_crossing_the_near_plane_is_still_right_with_depth_fail() {
     scene.camera.up = Vec3::Z;
     let (w, h) = (192, 192);
     let corners = near_plane_corners(&scene, w, h);
-    let shadowed = corners.iter().filter(|&&c| in_shadow(&scene, c)).count();
+    let shadowed = corners.iter().filter(|&&c| in_shadow(c)).count();
     assert!(shadowed > 0 && shadowed < 4, "{shadowed} of the near plane's corners in shadow");
     println!("near plane: {shadowed} of its 4 corners inside the volume");
     let a = agreement(&scene, Shadows::Volumes, (w, h), 0);

@@ -32,8 +32,8 @@ layout(set = 3, binding = 1) uniform texture2D shadow_atlas;
 layout(set = 3, binding = 2) uniform samplerShadow shadow_sampler;
 
 uint shadow_tile(uint i, vec3 p) {
-    LightShadow s = shadow_data.light[i];
-    uint kind = uint(s.info.y);
+    vec4 info = shadow_data.light[i].info;
+    uint kind = uint(info.y);
     if (kind == 1u) {
         vec3 d = p - lights.light[i].position.xyz;
         vec3 a = abs(d);
@@ -43,8 +43,9 @@ uint shadow_tile(uint i, vec3 p) {
     if (kind == 2u) {
         float depth = dot(p - shadow_data.eye.xyz, shadow_data.forward.xyz);
         uint c = 0u;
-        for (uint k = 0u; k + 1u < uint(s.info.x); ++k) {
-            c += uint(depth > s.ends[k]);
+        vec4 ends = shadow_data.light[i].ends;
+        for (uint k = 0u; k + 1u < uint(info.x); ++k) {
+            c += uint(depth > ends[k]);
         }
         return c;
     }

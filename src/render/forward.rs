@@ -363,7 +363,9 @@ impl Forward {
             )));
         }
         let volumes = ShadowVolumes::new(ctx, scene)?;
-        let maps = ShadowMaps::new(ctx, scene)?;
+        let object_bounds: Vec<Bounds> =
+            scene.objects.iter().map(|o| Bounds::of(&o.world_positions().collect::<Vec<_>>())).collect();
+        let maps = ShadowMaps::new(ctx, scene, Bounds::union(&object_bounds).map(|b| b.aabb))?;
         let m = scene.shadow_maps;
         let needs = Needs {
             depth_format: if volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT },
@@ -409,8 +411,6 @@ impl Forward {
             blocks.push((buffer, set));
         }
         let materials = Materials::new(ctx, scene, material_list, layout)?;
-        let object_bounds: Vec<Bounds> =
-            scene.objects.iter().map(|o| Bounds::of(&o.world_positions().collect::<Vec<_>>())).collect();
         let node_bounds = node_bounds(&scene.nodes, &object_bounds);
         Ok(Forward {
             streams,

@@ -49,16 +49,15 @@ pub struct Atlas {
 }
 
 impl ShadowMaps {
-    /// None unless the scene asks for shadow maps.
-    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Option<ShadowMaps>, Error> {
+    /// None unless the scene asks for shadow maps; `bounds` are the whole
+    /// scene's (None for an empty one).
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, bounds: Option<Aabb>) -> Result<Option<ShadowMaps>, Error> {
         if scene.shadows != Shadows::Maps {
             return Ok(None);
         }
         let info = Sampler::nearest_info().compare_enable(true).compare_op(vk::CompareOp::LESS_OR_EQUAL);
         let sampler = Sampler::new(ctx, "shadow map comparison sampler", &info)?;
-        let points: Vec<glam::Vec3> = scene.objects.iter().flat_map(|o| o.world_positions()).collect();
-        let bounds =
-            if points.is_empty() { Aabb { lo: glam::Vec3::ZERO, hi: glam::Vec3::ONE } } else { Aabb::of(&points) };
+        let bounds = bounds.unwrap_or(Aabb { lo: glam::Vec3::ZERO, hi: glam::Vec3::ONE });
         Ok(Some(ShadowMaps { sampler, bounds }))
     }
 

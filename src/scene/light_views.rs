@@ -242,6 +242,7 @@ mod tests {
         assert_eq!(views.len(), 3);
         // Points of the room seen by the camera lie in the cascade of their view depth.
         let view = camera.view();
+        let mut checked = 0;
         for i in 0..300 {
             let t = i as f64 * 0.377;
             let p = DVec3::new(0.278 + 0.27 * t.sin(), 0.27 + 0.27 * (2.0 * t).cos(), 0.28 + 0.27 * (3.0 * t).sin());
@@ -250,8 +251,10 @@ mod tests {
             let seen = project(&camera.projection(64, 64).vulkan(), view.transform_point3(p));
             if seen.x.abs() <= 1.0 && seen.y.abs() <= 1.0 {
                 assert!(inside(&views[c], p), "{p} at depth {depth} is outside cascade {c}");
+                checked += 1;
             }
         }
+        assert!(checked > 200, "only {checked} of the points were in view");
         // Every corner of the scene is in every cascade's depth range.
         for v in &views {
             for c in corners(&room()) {
