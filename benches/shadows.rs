@@ -33,6 +33,7 @@ fn scene(caster: Object, lights: usize, shadows: Shadows) -> Scene {
                 intensity: Vec3::splat(0.6 / lights as f32),
                 kind: LightKind::Point { lobe_axis: None },
                 casts_shadows: true,
+                attenuation: umbra::scene::INVERSE_SQUARE,
             }
         })
         .collect();

@@ -23,7 +23,13 @@ fn cornell_point_light() -> Scene {
     let centre = corners.iter().sum::<Vec3>() / corners.len() as f32;
     let intensity = scene.lights.iter().map(|l| l.intensity).sum();
     let kind = LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) };
-    scene.lights = vec![Light { position: centre - Vec3::Y * 0.001, intensity, kind, casts_shadows: true }];
+    scene.lights = vec![Light {
+        position: centre - Vec3::Y * 0.001,
+        intensity,
+        kind,
+        casts_shadows: true,
+        attenuation: umbra::scene::INVERSE_SQUARE,
+    }];
     scene
 }
 

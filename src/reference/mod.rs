@@ -2,6 +2,7 @@
 //! scene) but no code path: rays come from the pinhole model, not from the
 //! projection matrices; shading and colour are re-implemented in f64.
 
+pub mod brdf;
 pub mod bvh;
 pub mod color;
 pub mod raycast;

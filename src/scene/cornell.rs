@@ -94,7 +94,13 @@ fn light_samples() -> Vec<Light> {
             let x = LIGHT_X.0 + (LIGHT_X.1 - LIGHT_X.0) * (i as f32 + 0.5) / n as f32;
             let z = LIGHT_Z.0 + (LIGHT_Z.1 - LIGHT_Z.0) * (j as f32 + 0.5) / n as f32;
             let kind = LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) };
-            lights.push(Light { position: p(x, LIGHT_Y - 1.0, z), intensity, kind, casts_shadows: true });
+            lights.push(Light {
+                position: p(x, LIGHT_Y - 1.0, z),
+                intensity,
+                kind,
+                casts_shadows: true,
+                attenuation: crate::scene::INVERSE_SQUARE,
+            });
         }
     }
     lights

@@ -862,7 +862,7 @@ fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, Sc
         LightKindSpec::Directional => LightKind::Directional { direction: direction()? },
     };
     let position = position(!matches!(s.kind, LightKindSpec::Directional))?;
-    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows })
+    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows, attenuation: crate::scene::INVERSE_SQUARE })
 }
 
 #[cfg(test)]

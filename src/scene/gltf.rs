@@ -377,6 +377,7 @@ impl Loader<'_> {
                 gltf::material::AlphaMode::Blend => AlphaMode::Blend,
             },
             double_sided: m.double_sided(),
+            lighting: Default::default(),
         };
         let numbers = [material.alpha, material.metallic, material.roughness];
         if !material.albedo.is_finite() || !material.emission.is_finite() || !numbers.iter().all(|x| x.is_finite()) {
@@ -721,7 +722,7 @@ fn punctual(l: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
         }
         Kind::Directional => LightKind::Directional { direction },
     };
-    Light { position, intensity, kind, casts_shadows: true }
+    Light { position, intensity, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE }
 }
 
 /// Corner indices of a triangle list from a primitive's indices, or None

@@ -202,7 +202,13 @@ mod tests {
     fn a_spot_lights_map_holds_its_cone() {
         let direction = Vec3::new(0.2, -1.0, 0.1).normalize();
         let kind = LightKind::Spot { direction, inner: 0.3, outer: 0.5 };
-        let light = Light { position: Vec3::new(0.278, 0.5, 0.28), intensity: Vec3::ONE, kind, casts_shadows: true };
+        let light = Light {
+            position: Vec3::new(0.278, 0.5, 0.28),
+            intensity: Vec3::ONE,
+            kind,
+            casts_shadows: true,
+            attenuation: crate::scene::INVERSE_SQUARE,
+        };
         let LightViews::Spot(view) = light_views(&light, &cornell_box().camera, (64, 64), &room(), (3, 0.75)) else {
             panic!("one map")
         };
@@ -217,7 +223,13 @@ mod tests {
     #[test]
     fn a_spot_light_too_wide_for_one_map_gets_a_cube() {
         let kind = LightKind::Spot { direction: Vec3::NEG_Y, inner: 1.3, outer: 1.5 };
-        let light = Light { position: Vec3::new(0.278, 0.5, 0.28), intensity: Vec3::ONE, kind, casts_shadows: true };
+        let light = Light {
+            position: Vec3::new(0.278, 0.5, 0.28),
+            intensity: Vec3::ONE,
+            kind,
+            casts_shadows: true,
+            attenuation: crate::scene::INVERSE_SQUARE,
+        };
         let views = light_views(&light, &cornell_box().camera, (64, 64), &room(), (3, 0.75));
         assert!(matches!(views, LightViews::Cube(_)), "an 86° cone");
     }
@@ -236,7 +248,13 @@ mod tests {
     fn each_cascade_holds_its_slice_of_the_view_and_every_caster() {
         let camera = cornell_box().camera;
         let kind = LightKind::Directional { direction: Vec3::new(-0.3, -1.0, -0.4) };
-        let light = Light { position: Vec3::ZERO, intensity: Vec3::ONE, kind, casts_shadows: true };
+        let light = Light {
+            position: Vec3::ZERO,
+            intensity: Vec3::ONE,
+            kind,
+            casts_shadows: true,
+            attenuation: crate::scene::INVERSE_SQUARE,
+        };
         let views = light_views(&light, &camera, (64, 64), &room(), (3, 0.75));
         let LightViews::Cascades { views, ends } = views else { panic!("cascades") };
         assert_eq!(views.len(), 3);

@@ -100,6 +100,9 @@ pub struct Material {
     /// Back faces drawn too, shaded with the normal flipped toward the
     /// viewer; otherwise back faces are culled.
     pub double_sided: bool,
+    /// The lighting model and its parameters (the deferred and forward
+    /// paths' BRDF).
+    pub lighting: crate::scene::lighting::Lighting,
 }
 
 impl Material {
@@ -118,6 +121,7 @@ impl Material {
             emissive_texture: None,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
+            lighting: Default::default(),
         }
     }
 

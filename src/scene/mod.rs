@@ -13,6 +13,7 @@ pub mod file;
 pub mod gltf;
 pub mod halfedge;
 pub mod light_views;
+pub mod lighting;
 pub mod material;
 pub mod primitives;
 pub mod stereo;
@@ -171,6 +172,65 @@ pub struct Light {
     pub kind: LightKind,
     /// Whether objects shadow it (when the scene has shadows at all).
     pub casts_shadows: bool,
+    /// The lecture's distance attenuation (a, b, c): point and spot lights
+    /// give intensity / (a d² + b d + c) at distance d (section 41).
+    /// INVERSE_SQUARE is the physical law; directional lights ignore it.
+    pub attenuation: Vec3,
+}
+
+/// Attenuation (1, 0, 0): the inverse-square law.
+pub const INVERSE_SQUARE: Vec3 = Vec3::new(1.0, 0.0, 0.0);
+
+/// Which path shades the opaque objects (`[render] path`, `--path`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RenderPath {
+    /// Each object shaded as it is drawn (blended objects always are).
+    #[default]
+    Forward,
+    /// A G-buffer pass, then one lighting pass over its pixels (lecture
+    /// section 52).
+    Deferred,
+}
+
+impl RenderPath {
+    pub const ALL: [RenderPath; 2] = [RenderPath::Forward, RenderPath::Deferred];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            RenderPath::Forward => "forward",
+            RenderPath::Deferred => "deferred",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<RenderPath> {
+        RenderPath::ALL.into_iter().find(|v| v.name() == s)
+    }
+}
+
+/// Where the deferred lighting pass takes each pixel's world position from
+/// (`[render] position`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PositionSource {
+    /// Reconstructed from the depth buffer through (PV)⁻¹ (section 52).
+    #[default]
+    Depth,
+    /// Written by the G-buffer pass into an RGBA32F attachment of its own.
+    Stored,
+}
+
+impl PositionSource {
+    pub const ALL: [PositionSource; 2] = [PositionSource::Depth, PositionSource::Stored];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PositionSource::Depth => "depth",
+            PositionSource::Stored => "stored",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<PositionSource> {
+        PositionSource::ALL.into_iter().find(|v| v.name() == s)
+    }
 }
 
 /// How lights cast shadows (scene files' `[render] shadows`, the command
@@ -304,6 +364,12 @@ pub struct Scene {
     /// How the display brings colours outside the sRGB gamut into it.
     pub gamut: color::Gamut,
     pub shading: Shading,
+    /// Sky and ground radiance for materials with the hemispherical model
+    /// (they reflect `ambient` from both when it is absent).
+    pub hemisphere: Option<lighting::Hemisphere>,
+    pub path: RenderPath,
+    /// The deferred path's source of world positions.
+    pub position: PositionSource,
 }
 
 /// User clip planes a scene may have (every device umbra runs on has them).
@@ -353,7 +419,23 @@ impl Scene {
             stereo: None,
             gamut: color::Gamut::Clip,
             shading: Shading::Phong,
+            hemisphere: None,
+            path: RenderPath::Forward,
+            position: PositionSource::Depth,
         }
+    }
+
+    /// Every material shaded by `model` instead of its own (the scene-wide
+    /// override: `[render] lighting`, `--lighting`).
+    pub fn override_lighting(&mut self, model: lighting::Model) {
+        for o in &mut self.objects {
+            o.material.lighting.model = model;
+        }
+    }
+
+    /// The hemisphere hemispherical materials reflect.
+    pub fn sky_and_ground(&self) -> lighting::Hemisphere {
+        self.hemisphere.unwrap_or(lighting::Hemisphere { sky: self.ambient, ground: self.ambient, zenith: Vec3::Y })
     }
 
     /// A built-in scene by name.
