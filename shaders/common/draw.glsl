@@ -4,17 +4,7 @@
 // src/render/instances.rs, std140).
 #ifndef UMBRA_DRAW_GLSL
 #define UMBRA_DRAW_GLSL
-layout(push_constant) uniform Draw {
-    mat4 view_proj; // world -> Vulkan clip space (src/scene/camera.rs)
-    // The shading passes' share of the light (src/render/forward.rs):
-    // x: the first light, y: how many, z: 1 to add emission and ambient,
-    // w: the shadow maps' filter radius.
-    uvec4 lighting;
-    // x: the farthest eye depth drawn, for projections whose far plane is
-    // at infinity (shadow volumes); otherwise past the far plane.
-    // y: the shading method (SHADING_* in forward/lambert.vert).
-    vec4 frame;
-} draw;
+#include "draw_constants.glsl"
 
 #define INSTANCES_PER_BLOCK 128
 struct Instance {

@@ -10,6 +10,7 @@
 // (TEXTURED defined): llvmpipe's five filtered reads cost more than the
 // rest of the shader; and by their *_shadowed twins (SHADOW_MAPS defined),
 // which weigh each light by its shadow maps' lit fraction.
+#include "draw_constants.glsl"
 #include "lights.glsl"
 #include "material.glsl"
 #ifdef SHADOW_MAPS
@@ -32,6 +33,7 @@ layout(location = 5) flat in uvec4 v_lighting;
 layout(location = 6) flat in uint v_shading;
 layout(location = 7) in vec3 v_irradiance;
 layout(location = 8) in vec3 v_irradiance_back;
+layout(location = 9) flat in uint v_model;
 layout(location = 0) out vec4 radiance;
 #define SHADING_GOURAUD 1u
 #define SHADING_FLAT 2u
@@ -60,18 +62,20 @@ void main() {
     if (alpha_discarded(base.a)) {
         discard;
     }
-    vec2 mr = SAMPLE(metallic_roughness, v_uv, vec4(1.0)).bg;
-    float metallic = material.params.x * mr.x;
-    vec3 rho = base.rgb * (1.0 - metallic);
     float ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
     vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
     vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
-    vec3 L = float(v_lighting.z) * (emitted + rho * lights.ambient.rgb * ao);
-    // Gouraud: the irradiance the vertices found; otherwise per pixel.
-    L += rho / PI * (gl_FrontFacing ? v_irradiance : v_irradiance_back);
+    Surface s = material_surface(v_uv, base, n, v_tangent.xyz, v_model);
+    vec3 v = toward_viewer(draw.eye, v_world);
+    vec3 ambient = ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, ao);
+    vec3 L = float(v_lighting.z) * (emitted + ambient);
+    // Gouraud (Lambertian materials only): the irradiance the vertices
+    // found; otherwise the BRDF per pixel.
+    L += diffuse_color(s) / PI * (gl_FrontFacing ? v_irradiance : v_irradiance_back);
     uint per_pixel = v_shading == SHADING_GOURAUD ? 0u : v_lighting.y;
     for (uint i = v_lighting.x; i < v_lighting.x + per_pixel; ++i) {
-        L += rho / PI * light_irradiance(i, v_world, n) * SHADOWED(i, v_world);
+        vec3 l = light_direction(i, v_world);
+        L += brdf(s, l, v) * light_irradiance(i, v_world, n) * SHADOWED(i, v_world);
     }
     radiance = vec4(L, mix(1.0, base.a, material.alpha.y));
 }

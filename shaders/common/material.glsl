@@ -7,12 +7,16 @@
 // The CPU oracle of every expression here is src/reference/raycast.rs.
 #ifndef UMBRA_MATERIAL_GLSL
 #define UMBRA_MATERIAL_GLSL
+#include "brdf.glsl"
 
 layout(std140, set = 2, binding = 0) uniform Material {
     vec4 base_color; // linear RGBA factor
     vec4 emission;   // rgb: emitted radiance factor
     vec4 params;     // x: metallic, y: roughness, z: normal scale, w: occlusion strength
     vec4 alpha;      // x: cutoff (0 unless masked), y: 1 if blended (alpha written), else 0
+    // The lighting model (common/brdf.glsl, src/scene/lighting.rs):
+    vec4 lobe;       // x: specular k_s, y: exponent m, z: anisotropy a, w: scratch angle (radians)
+    vec4 optics;     // x: index of refraction, y: the model code
 } material;
 layout(set = 2, binding = 1) uniform texture2D base_color_texture;
 layout(set = 2, binding = 2) uniform texture2D metallic_roughness_texture;
@@ -36,6 +40,28 @@ layout(set = 2, binding = 10) uniform sampler emissive_sampler;
 // Base colour times texture times vertex colour, RGBA.
 vec4 base_color(vec2 uv, vec4 vertex_color) {
     return material.base_color * SAMPLE(base_color, uv, vec4(1.0)) * vertex_color;
+}
+
+// The surface the lighting models read at a point with shading normal n
+// (toward the viewer) and tangent t (zero for none). `code` is the model
+// code (material.optics.y), passed in from a varying or an image: a
+// branch on the uniform itself would be inlined (the note above).
+Surface material_surface(vec2 uv, vec4 base, vec3 n, vec3 t, uint code) {
+    vec2 mr = SAMPLE(metallic_roughness, uv, vec4(1.0)).bg;
+    Surface s;
+    s.n = n;
+    s.t = scratch_direction(n, t, material.lobe.w);
+    s.base = base.rgb;
+    s.code = code;
+    s.metallic = material.params.x * mr.x;
+    float roughness = material.params.y * mr.y;
+    uint model = s.code & 7u;
+    s.shape = (model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG)
+        ? material.lobe.y : roughness;
+    s.specular = material.lobe.x;
+    s.anisotropy = material.lobe.z;
+    s.ior = material.optics.x;
+    return s;
 }
 
 // Whether a masked material discards this fragment (the cutoff of other

@@ -26,6 +26,8 @@ layout(location = 6) flat out uint v_shading;
 // and on the back (for double-sided materials' back faces); zero otherwise.
 layout(location = 7) out vec3 v_irradiance;
 layout(location = 8) out vec3 v_irradiance_back;
+// The material's lighting model code (common/brdf.glsl), per draw.
+layout(location = 9) flat out uint v_model;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -38,6 +40,7 @@ void main() {
     v_color = color;
     v_lighting = draw.lighting;
     v_shading = uint(draw.frame.y);
+    v_model = uint(draw.frame.z);
     // Gouraud: the pass's lights at the vertex (no lights otherwise). The
     // bound comes from push constants: lavapipe 22.3 inlines (and leaks on)
     // uniform-bounded loops in fragment shaders, not here (measured: the

@@ -56,6 +56,8 @@ pub struct Hit {
     pub u: f64,
     pub v: f64,
     pub front: bool,
+    /// The unit direction of the ray that found it.
+    pub dir: DVec3,
 }
 
 impl Hit {
@@ -88,7 +90,7 @@ pub fn hit_triangle(origin: DVec3, dir: DVec3, tri: &WorldTriangle) -> Option<Hi
     let [a, b, c] = tri.v;
     let front = intersect(origin, dir, a, b, c).map(|(t, u, v)| (t, u, v, true));
     let back = || tri.double_sided.then(|| intersect(origin, dir, a, c, b).map(|(t, v, u)| (t, u, v, false))).flatten();
-    front.or_else(back).map(|(t, u, v, front)| Hit { t, object: tri.object, triangle: *tri, u, v, front })
+    front.or_else(back).map(|(t, u, v, front)| Hit { t, object: tri.object, triangle: *tri, u, v, front, dir })
 }
 
 /// The ray through the centre of pixel (x, y) (row 0 at the top): origin
@@ -184,7 +186,8 @@ pub fn irradiance(light: &Light, p: DVec3, n: DVec3) -> DVec3 {
         }
         LightKind::Directional { .. } => unreachable!("handled above"),
     };
-    intensity * lobe * cos_surface / r2
+    let a = light.attenuation.as_dvec3();
+    intensity * lobe * cos_surface / (a.x * r2 + a.y * r2.sqrt() + a.z)
 }
 
 fn slot(scene: &Scene, texture: Option<usize>, uv: DVec2, srgb: bool) -> DVec4 {
@@ -230,24 +233,39 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
     }
 }
 
-/// Outgoing radiance at a hit: L = Le + rho La ao + sum over the lights
-/// that reach the point (`reaches`) of rho / pi * E, with rho the base
-/// colour times (1 - metallic), and its alpha. E is taken per pixel at the
-/// interpolated (normal-mapped) normal, or at the face's own normal (flat
-/// shading), or at the vertices and interpolated (Gouraud); the last two
-/// use no normal maps.
+/// Outgoing radiance at a hit: L = Le + ambient + the sum over the lights
+/// that reach the point (`reaches`) of ρ(l, v) E, with ρ the material's
+/// lighting model (`reference/brdf.rs`), v back along the ray, and the
+/// ambient term c_d La ao (hemispherical: from the sky and the ground),
+/// c_d = base colour × (1 − metallic); and its alpha. E is taken per pixel
+/// at the interpolated (normal-mapped) normal, or at the face's own normal
+/// (flat shading), or at the vertices and interpolated (Gouraud, which only
+/// Lambertian materials take); the last two use no normal maps.
 pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
     let base = base_color(scene, hit);
-    let metallic = m.metallic as f64 * slot(scene, m.metallic_roughness_texture, uv, false).z;
-    let rho = base.truncate() * (1.0 - metallic);
+    let metal_rough = slot(scene, m.metallic_roughness_texture, uv, false);
     let ao = m.occlusion_texture.map_or(1.0, |(t, strength)| {
         1.0 + strength as f64 * (super::texture::sample(&scene.textures[t], uv, false).x - 1.0)
     });
     let emission = m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate();
     let point = hit.lerp(hit.triangle.v);
     let tri = &hit.triangle;
+    let n = match scene.shading {
+        // The face's own normal, on the side the ray sees.
+        Shading::Flat => {
+            let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
+            if hit.front {
+                face
+            } else {
+                -face
+            }
+        }
+        _ => mapped_normal(scene, hit),
+    };
+    let surface = surface(m, base.truncate(), metal_rough, n, hit.lerp(tri.tangent).truncate());
+    let v = -hit.dir;
     let direct: DVec3 = match scene.shading {
         // Lit at the vertices (their unit normals, every light of the
         // scene: Gouraud takes no shadows), then interpolated.
@@ -257,26 +275,52 @@ pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) 
             let at_vertex = |k: usize| -> DVec3 {
                 scene.lights.iter().map(|l| irradiance(l, tri.v[k], tri.n[k].normalize() * side)).sum()
             };
-            hit.lerp([at_vertex(0), at_vertex(1), at_vertex(2)])
+            surface.diffuse_color() / PI * hit.lerp([at_vertex(0), at_vertex(1), at_vertex(2)])
         }
-        shading => {
-            let n = match shading {
-                // The face's own normal, on the side the ray sees.
-                Shading::Flat => {
-                    let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
-                    if hit.front {
-                        face
-                    } else {
-                        -face
-                    }
-                }
-                _ => mapped_normal(scene, hit),
-            };
-            scene.lights.iter().filter(|l| reaches(l, point)).map(|l| irradiance(l, point, n)).sum()
-        }
+        _ => (scene.lights.iter())
+            .filter(|l| reaches(l, point))
+            .map(|l| super::brdf::brdf(&surface, toward(l, point), v) * irradiance(l, point, n))
+            .sum(),
     };
+    let ambient = super::brdf::ambient(&surface, v, scene.ambient.as_dvec3(), &scene.sky_and_ground(), ao);
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
-    (emission + rho * scene.ambient.as_dvec3() * ao + rho / PI * direct, alpha)
+    (emission + ambient + direct, alpha)
+}
+
+/// The unit direction from `p` toward a light.
+pub fn toward(light: &Light, p: DVec3) -> DVec3 {
+    match light.kind {
+        LightKind::Directional { direction } => -direction.as_dvec3().normalize(),
+        _ => (light.position.as_dvec3() - p).normalize(),
+    }
+}
+
+/// The lighting models' view of a material at a point: base colour, the
+/// metallic-roughness texel (blue: metallic, green: roughness), shading
+/// normal n and the interpolated tangent (zero for none).
+pub fn surface(
+    m: &crate::scene::Material,
+    base: DVec3,
+    metal_rough: DVec4,
+    n: DVec3,
+    tangent: DVec3,
+) -> super::brdf::Surface {
+    let l = &m.lighting;
+    let roughness = m.roughness as f64 * metal_rough.y;
+    super::brdf::Surface {
+        n,
+        t: super::brdf::scratch_direction(n, (tangent.length_squared() > 0.0).then_some(tangent), l.anisotropy_angle as f64),
+        base,
+        metallic: m.metallic as f64 * metal_rough.z,
+        model: l.model,
+        distribution: l.distribution,
+        fresnel: l.fresnel,
+        specular: l.specular as f64,
+        exponent: l.exponent as f64,
+        roughness,
+        anisotropy: l.anisotropy as f64,
+        ior: l.ior as f64,
+    }
 }
 
 /// A rendered reference: per pixel, the radiance and the object seen.

@@ -22,7 +22,7 @@ use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
-use crate::scene::{AlphaMode, LightKind, Mesh, Scene, Shading, MAX_CLIP_PLANES};
+use crate::scene::{AlphaMode, Camera, LightKind, Mesh, Scene, Shading, MAX_CLIP_PLANES};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -34,8 +34,8 @@ use std::sync::Arc;
 /// `MAX_LIGHTS` in shaders/common/lights.glsl.
 pub use crate::scene::MAX_LIGHTS;
 /// std140 size of one `Light` and of the block's header.
-const LIGHT_STRIDE: usize = 64;
-const LIGHTS_HEADER: usize = 16;
+const LIGHT_STRIDE: usize = 80;
+const LIGHTS_HEADER: usize = 64;
 const LIGHTS_SET: u32 = 0;
 const INSTANCE_SET: u32 = 1;
 use super::materials::MATERIAL_SET;
@@ -124,27 +124,50 @@ enum Stage {
     Lit,
 }
 
-/// The push constants of shaders/common/draw.glsl: the view-projection
-/// matrix; lights `first..first + count`, whether to add emission and
-/// ambient, and the shadow maps' filter radius; the farthest eye depth
-/// drawn and the shading method.
-fn push_constants(
-    view_proj: &[f32; 16],
-    (first, count): (usize, usize),
-    base: bool,
-    pcf_radius: u32,
-    (depth_limit, shading): (f32, Shading),
-) -> Vec<u8> {
-    let mut bytes = bytes_of_f32(view_proj);
-    bytes.extend([first as u32, count as u32, u32::from(base), pcf_radius].iter().flat_map(|x| x.to_le_bytes()));
-    // SHADING_* in shaders/forward/lambert.vert.
-    let method = match shading {
-        Shading::Phong => 0.0,
-        Shading::Gouraud => 1.0,
-        Shading::Flat => 2.0,
-    };
-    bytes.extend(bytes_of_f32(&[depth_limit, method, 0.0, 0.0]));
+/// The push constants of shaders/common/draw.glsl.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct DrawConstants {
+    pub view_proj: glam::Mat4,
+    /// The centre of projection, homogeneous (`Camera::centre_of_projection`).
+    pub eye: glam::Vec4,
+    /// The pass's lights: `first..first + count`.
+    pub lights: (usize, usize),
+    /// Whether to add emission and ambient.
+    pub base: bool,
+    /// The shadow maps' filter radius.
+    pub pcf_radius: u32,
+    /// The farthest eye depth drawn.
+    pub depth_limit: f32,
+    pub shading: Shading,
+}
+
+/// Where `frame.z`, the model code, lies in the bytes.
+const MODEL_CODE_OFFSET: usize = 64 + 16 + 8;
+
+/// `push` with the model code of the batch's material.
+fn with_model_code(push: &[u8], code: u32) -> Vec<u8> {
+    let mut bytes = push.to_vec();
+    bytes[MODEL_CODE_OFFSET..MODEL_CODE_OFFSET + 4].copy_from_slice(&(code as f32).to_le_bytes());
     bytes
+}
+
+impl DrawConstants {
+    pub fn bytes(&self) -> Vec<u8> {
+        let mut bytes = bytes_of_f32(&self.view_proj.to_cols_array());
+        let (first, count) = self.lights;
+        let words = [first as u32, count as u32, u32::from(self.base), self.pcf_radius];
+        bytes.extend(words.iter().flat_map(|x| x.to_le_bytes()));
+        // SHADING_* in shaders/forward/lambert.vert.
+        let method = match self.shading {
+            Shading::Phong => 0.0,
+            Shading::Gouraud => 1.0,
+            Shading::Flat => 2.0,
+        };
+        // z: the model code, patched per batch (`with_model_code`).
+        bytes.extend(bytes_of_f32(&[self.depth_limit, method, 0.0, 0.0]));
+        bytes.extend(bytes_of_f32(&self.eye.to_array()));
+        bytes
+    }
 }
 
 /// A frame's shadow maps, as its graph holds them.
@@ -160,7 +183,10 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
         return Err(Error::TooManyLights { scene: scene.name.clone(), count: scene.lights.len(), max: MAX_LIGHTS });
     }
     let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_LIGHTS * LIGHT_STRIDE) / 4];
-    words[..3].copy_from_slice(&scene.ambient.to_array());
+    let hemisphere = scene.sky_and_ground();
+    for (i, v) in [scene.ambient, hemisphere.sky, hemisphere.ground, hemisphere.zenith].iter().enumerate() {
+        words[4 * i..4 * i + 3].copy_from_slice(&v.to_array());
+    }
     let mut bytes = bytes_of_f32(&words);
     for (i, l) in scene.lights.iter().enumerate() {
         // Kinds as LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL in lights.glsl.
@@ -188,6 +214,10 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
             cone[0],
             cone[1],
             0.0,
+            0.0, //
+            l.attenuation.x,
+            l.attenuation.y,
+            l.attenuation.z,
             0.0,
         ];
         let at = LIGHTS_HEADER + i * LIGHT_STRIDE;
@@ -325,7 +355,7 @@ impl Forward {
                 Some(b) if (b.mesh, b.material) == (mesh, material) => b.count += 1,
                 _ => batches.push(Batch { mesh, material, first: transforms.len(), count: 1 }),
             }
-            transforms.push(o.transform);
+            transforms.push((o.transform, object));
             slot_objects.push(object);
         }
         let mut meshes = Vec::new();
@@ -361,6 +391,19 @@ impl Forward {
                  use phong or flat shading with shadows",
                 scene.name
             )));
+        }
+        if scene.shading == Shading::Gouraud {
+            use crate::scene::lighting::Model;
+            let glossy = scene.objects.iter().find(|o| !matches!(o.material.lighting.model, Model::Lambert | Model::Hemispherical));
+            if let Some(o) = glossy {
+                return Err(Error::Options(format!(
+                    "scene `{}`: object `{}` uses the {} model, and Gouraud shading interpolates irradiance, which \
+                     only a Lambertian material can use: use phong or flat shading, or the lambert model",
+                    scene.name,
+                    o.name,
+                    o.material.lighting.model.name()
+                )));
+            }
         }
         let volumes = ShadowVolumes::new(ctx, scene)?;
         let object_bounds: Vec<Bounds> =
@@ -478,7 +521,6 @@ impl Forward {
                 if let Some(set) = maps_set.filter(|_| pipeline.layout.set_layouts.len() > SHADOW_SET as usize) {
                     pipeline.bind_set(cmd, SHADOW_SET, set);
                 }
-                pipeline.layout.push(cmd, push);
                 (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
             }
             if bound_block != Some(r.block) {
@@ -486,8 +528,12 @@ impl Forward {
                 bound_block = Some(r.block);
             }
             let needs_material = !matches!(stage, Stage::Depth | Stage::Map) || variant.alpha == AlphaClass::Mask;
-            if needs_material && bound_material != Some(batch.material) {
-                pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
+            if bound_material != Some(batch.material) {
+                if needs_material {
+                    pipeline.bind_set(cmd, MATERIAL_SET, &self.materials.sets[batch.material]);
+                }
+                let code = self.materials.list[batch.material].lighting.code();
+                pipeline.layout.push(cmd, &with_model_code(push, code));
                 bound_material = Some(batch.material);
             }
             let m = &self.meshes[batch.mesh];
@@ -549,9 +595,16 @@ impl Forward {
         let inputs = self.import_inputs(graph);
         let masked = opaque_runs.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let depth_format = if self.volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT };
-        let radius = (scene.shadow_maps.pcf.max(1) - 1) / 2;
-        let frame = (depth_limit, scene.shading);
-        let push = |lights: (usize, usize), base: bool| push_constants(&view_proj, lights, base, radius, frame);
+        let constants = DrawConstants {
+            view_proj: clip,
+            eye: Camera::centre_of_projection(finite.as_dmat4(), scene.camera.direction.as_dvec3()).as_vec4(),
+            lights: (0, 0),
+            base: false,
+            pcf_radius: (scene.shadow_maps.pcf.max(1) - 1) / 2,
+            depth_limit,
+            shading: scene.shading,
+        };
+        let push = |lights: (usize, usize), base: bool| DrawConstants { lights, base, ..constants }.bytes();
         let every_light = push((0, scene.lights.len()), true);
 
         let depth_inputs = inputs.clone();
@@ -684,7 +737,16 @@ impl Forward {
         let masked = casters.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let tiles: Vec<(Vec<u8>, [u32; 3])> = (atlas.tiles.iter())
             .map(|(view, tile)| {
-                (push_constants(&view.as_mat4().to_cols_array(), (0, 0), false, 0, (f32::MAX, Shading::Phong)), *tile)
+                let constants = DrawConstants {
+                    view_proj: view.as_mat4(),
+                    eye: glam::Vec4::ZERO,
+                    lights: (0, 0),
+                    base: false,
+                    pcf_radius: 0,
+                    depth_limit: f32::MAX,
+                    shading: Shading::Phong,
+                };
+                (constants.bytes(), *tile)
             })
             .collect();
         let inputs = inputs.clone();

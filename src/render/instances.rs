@@ -41,13 +41,17 @@ pub struct Run {
     pub count: u32,
 }
 
-/// The records of one block's worth of transforms, zero-padded to a full
-/// block (the shader declares a fixed-size array).
-pub fn block_records(transforms: &[Mat4]) -> Vec<f32> {
+/// The records of one block's worth of (transform, object index),
+/// zero-padded to a full block (the shader declares a fixed-size array).
+/// The normal matrix's unused fourth column carries the object index (x),
+/// which the G-buffer writes as the id.
+pub fn block_records(instances: &[(Mat4, usize)]) -> Vec<f32> {
     let mut out = Vec::with_capacity(INSTANCES_PER_BLOCK * RECORD_FLOATS);
-    for m in transforms {
+    for &(m, object) in instances {
+        let mut normal = Mat4::from_mat3(Mat3::from_mat4(m).inverse().transpose());
+        normal.w_axis.x = object as f32;
         out.extend_from_slice(&m.to_cols_array());
-        out.extend_from_slice(&Mat4::from_mat3(Mat3::from_mat4(*m).inverse().transpose()).to_cols_array());
+        out.extend_from_slice(&normal.to_cols_array());
     }
     out.resize(INSTANCES_PER_BLOCK * RECORD_FLOATS, 0.0);
     out
@@ -105,10 +109,11 @@ mod tests {
     #[test]
     fn records_hold_the_model_and_normal_matrices_padded_to_a_block() {
         let m = Mat4::from_scale(glam::Vec3::new(2.0, 1.0, 1.0));
-        let r = block_records(&[m]);
+        let r = block_records(&[(m, 9)]);
         assert_eq!(r.len(), INSTANCES_PER_BLOCK * RECORD_FLOATS);
         assert_eq!(r[0], 2.0);
         assert_eq!(r[16], 0.5, "normal matrix: inverse transpose");
+        assert_eq!(r[28], 9.0, "the object index in the normal matrix's fourth column");
         assert!(r[RECORD_FLOATS..].iter().all(|&x| x == 0.0));
     }
 }

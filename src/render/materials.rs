@@ -22,7 +22,7 @@ pub const MATERIAL_SET: u32 = 2;
 const WHITE: usize = 0;
 const FLAT_NORMAL: usize = 1;
 /// Bytes of the `Material` block.
-const BLOCK_SIZE: usize = 64;
+const BLOCK_SIZE: usize = 96;
 
 pub struct Materials {
     /// The distinct materials, in first-use order; draws refer to them by index.
@@ -49,6 +49,9 @@ fn block(m: &Material) -> Vec<u8> {
     words.extend_from_slice(&m.emission.extend(0.0).to_array());
     words.extend_from_slice(&[m.metallic, m.roughness, normal_scale, occlusion]);
     words.extend_from_slice(&[cutoff, blended, 0.0, 0.0]);
+    let l = &m.lighting;
+    words.extend_from_slice(&[l.specular, l.exponent, l.anisotropy, l.anisotropy_angle]);
+    words.extend_from_slice(&[l.ior, l.code() as f32, 0.0, 0.0]);
     let bytes = bytes_of_f32(&words);
     debug_assert_eq!(bytes.len(), BLOCK_SIZE);
     bytes

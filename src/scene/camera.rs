@@ -238,7 +238,36 @@ impl Camera {
 
     /// World to Vulkan clip space, for shaders.
     pub fn view_proj(&self, width: u32, height: u32) -> Mat4 {
-        (self.projection(width, height).vulkan() * self.view()).as_mat4()
+        self.view_proj_f64(width, height).as_mat4()
+    }
+
+    pub fn view_proj_f64(&self, width: u32, height: u32) -> DMat4 {
+        self.projection(width, height).vulkan() * self.view()
+    }
+
+    /// The centre of projection of a world-to-clip matrix, homogeneous:
+    /// the point every pixel's ray passes through, (eye, 1) for a
+    /// perspective and (toward the viewer, 0) for a parallel projection,
+    /// oblique ones included. It is the null vector of the matrix's x, y
+    /// and w rows (the points that map to clip (0, 0, ·, 0)); `forward`,
+    /// where the camera looks, picks the parallel case's sign.
+    pub fn centre_of_projection(view_proj: DMat4, forward: glam::DVec3) -> glam::DVec4 {
+        let rows = [view_proj.row(0), view_proj.row(1), view_proj.row(3)];
+        // The generalised cross product: E_i = (-1)^i det(rows without column i).
+        let minor = |skip: usize| {
+            let cols: Vec<glam::DVec3> = (0..4)
+                .filter(|&c| c != skip)
+                .map(|c| glam::DVec3::new(rows[0][c], rows[1][c], rows[2][c]))
+                .collect();
+            glam::DMat3::from_cols(cols[0], cols[1], cols[2]).determinant()
+        };
+        let e = glam::DVec4::new(minor(0), -minor(1), minor(2), -minor(3));
+        if e.w.abs() > 1e-9 * e.truncate().length() {
+            e / e.w
+        } else {
+            let d = e.truncate().normalize();
+            (if d.dot(forward) > 0.0 { -d } else { d }).extend(0.0)
+        }
     }
 
     /// The same with the far plane at infinity (shadow volumes); None for
@@ -265,6 +294,26 @@ pub fn project(m: &DMat4, p: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_centre_of_projection_is_the_eye_or_the_direction_rays_come_from() {
+        let mut camera = crate::scene::cornell::cornell_box().camera;
+        let forward = camera.direction.as_dvec3();
+        let e = Camera::centre_of_projection(camera.view_proj_f64(64, 48), forward);
+        assert!(close(e.truncate(), camera.position.as_dvec3()) && e.w == 1.0, "{e}");
+        camera.orthographic = Some(0.3);
+        let e = Camera::centre_of_projection(camera.view_proj_f64(64, 48), forward);
+        assert!(close(e.truncate(), -forward.normalize()) && e.w == 0.0, "{e}");
+        // Oblique: the rays run along the sheared direction, and points on
+        // one of them share a pixel.
+        camera.oblique = Some([0.5, 45.0, 1.0]);
+        let m = camera.view_proj_f64(64, 48);
+        let e = Camera::centre_of_projection(m, forward);
+        let p = DVec3::new(0.2, 0.3, 0.1);
+        let (a, b) = (m * p.extend(1.0), m * (p + e.truncate() * 0.7).extend(1.0));
+        assert!((a.x / a.w - b.x / b.w).abs() < 1e-9 && (a.y / a.w - b.y / b.w).abs() < 1e-9);
+        assert!(e.truncate().dot(forward) < 0.0);
+    }
 
     const FRUSTA: [Frustum; 3] = [
         Frustum { l: -0.5, r: 0.5, b: -0.5, t: 0.5, n: 1.0, f: 10.0 },
