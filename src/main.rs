@@ -6,9 +6,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
+use umbra::render::aov::Aov;
 use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
+use umbra::scene::lighting::Model;
 use umbra::scene::stereo::{Stereo, StereoOutput};
-use umbra::scene::{Scene, Shading, Shadows};
+use umbra::scene::{PositionSource, RenderPath, Scene, Shading, Shadows};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -77,6 +79,31 @@ struct Common {
     /// Shading method: phong, gouraud or flat [default: the scene file's, else phong].
     #[arg(long, value_parser = parse_shading)]
     shading: Option<Shading>,
+    /// Rendering path: forward or deferred (a G-buffer, then one lighting
+    /// pass) [default: the scene file's, else forward].
+    #[arg(long, value_parser = parse_path)]
+    path: Option<RenderPath>,
+    /// The deferred path's world positions: depth (reconstructed) or stored
+    /// [default: the scene file's, else depth].
+    #[arg(long, value_parser = parse_position)]
+    position: Option<PositionSource>,
+    /// One lighting model for every material: lambert, phong, blinn-phong,
+    /// anisotropic-blinn-phong, hemispherical, cook-torrance or oren-nayar
+    /// [default: each material's own].
+    #[arg(long, value_parser = parse_model)]
+    lighting: Option<Model>,
+}
+
+fn parse_path(s: &str) -> Result<RenderPath, String> {
+    RenderPath::parse(s).ok_or_else(|| format!("`{s}` is not a rendering path: use forward or deferred"))
+}
+
+fn parse_position(s: &str) -> Result<PositionSource, String> {
+    PositionSource::parse(s).ok_or_else(|| format!("`{s}` is not a position source: use depth or stored"))
+}
+
+fn parse_model(s: &str) -> Result<Model, String> {
+    Model::parse(s).ok_or_else(|| format!("`{s}` is not a lighting model: use one of {}", Model::names()))
 }
 
 fn parse_shading(s: &str) -> Result<Shading, String> {
@@ -97,6 +124,19 @@ struct RenderArgs {
     /// monitor at 60 cm) as anaglyph or side-by-side.
     #[arg(long, value_parser = parse_stereo)]
     stereo: Option<StereoOutput>,
+    /// Also write G-buffer attachments as EXRs beside the output
+    /// (OUT.NAME.exr): some of albedo, normal, material, emissive, model,
+    /// id, depth, position, comma-separated. Renders through the deferred path.
+    #[arg(long, value_parser = parse_aovs)]
+    aov: Option<AovList>,
+}
+
+/// The `--aov` list.
+#[derive(Clone)]
+struct AovList(Vec<Aov>);
+
+fn parse_aovs(s: &str) -> Result<AovList, String> {
+    Aov::parse_list(s).map(AovList)
 }
 
 fn parse_stereo(s: &str) -> Result<StereoOutput, String> {
@@ -169,6 +209,11 @@ fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
     };
     scene.shadows = common.shadows.unwrap_or(scene.shadows);
     scene.shading = common.shading.unwrap_or(scene.shading);
+    scene.path = common.path.unwrap_or(scene.path);
+    scene.position = common.position.unwrap_or(scene.position);
+    if let Some(model) = common.lighting {
+        scene.override_lighting(model);
+    }
     if !common.clip.is_empty() {
         scene.clip_planes = umbra::scene::clip_planes(&common.clip).map_err(|m| anyhow::anyhow!("--clip: {m}"))?;
     }
@@ -197,15 +242,28 @@ fn render(args: RenderArgs) -> Result<()> {
     if scene.stereo.is_some() && scene.gamut == umbra::scene::color::Gamut::Desaturate {
         bail!("a stereo pair is rendered one view at a time, and the lecture's desaturation takes one factor for the whole picture: use gamut = \"clip\" with stereo");
     }
+    let aovs = args.aov.map(|a| a.0).unwrap_or_default();
+    if !aovs.is_empty() {
+        if scene.stereo.is_some() {
+            bail!("--aov writes one view's G-buffer: render the stereo pair without it");
+        }
+        scene.path = RenderPath::Deferred;
+    }
     let ctx = context(&args.common.device)?;
     let options =
         RenderOptions { width, height, exposure, show: args.common.show, read_hdr: kind == output::OutputKind::Exr };
     let mut renderer = Renderer::new(&ctx, scene)?;
-    let frame = match renderer.scene.stereo {
-        Some(stereo) => umbra::render::stereo::render(&mut renderer, &options, &stereo)?,
-        None => renderer.render(&options)?,
+    let (frame, aov_images) = match renderer.scene.stereo {
+        Some(stereo) => (umbra::render::stereo::render(&mut renderer, &options, &stereo)?, Vec::new()),
+        None if aovs.is_empty() => (renderer.render(&options)?, Vec::new()),
+        None => renderer.render_with_aovs(&options, &aovs)?,
     };
     output::write(&frame, &args.out)?;
+    for image in &aov_images {
+        let path = output::aov_path(&args.out, image.aov);
+        output::write_aov(image, &path)?;
+        println!("wrote {}", path.display());
+    }
     let (w, h) = (frame.width, frame.height);
     println!("wrote {} ({w}x{h}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
     println!("{}", frame.timings);
@@ -296,10 +354,14 @@ fn main() {
                 shadows: None,
                 clip: Vec::new(),
                 shading: None,
+                path: None,
+                position: None,
+                lighting: None,
             },
             out: PathBuf::from("umbra.png"),
             exposure: None,
             stereo: None,
+            aov: None,
         }),
         Some(Command::Render(args)) => render(args),
         Some(Command::View { common, exposure, present, frames, script }) => {

@@ -19,40 +19,8 @@
 #else
 #define SHADOWED(i, p) 1.0
 #endif
-layout(location = 0) in vec3 v_world;
-layout(location = 1) in vec3 v_normal;
-layout(location = 2) in vec2 v_uv;
-layout(location = 3) in vec4 v_tangent;
-layout(location = 4) in vec4 v_color;
-// The pass's lights as flat varyings (forward/lambert.vert says why): the
-// first, how many, whether to add emission and ambient, and the shadow
-// maps' filter radius.
-layout(location = 5) flat in uvec4 v_lighting;
-// The shading method and, for Gouraud, the vertices' irradiance
-// (forward/lambert.vert).
-layout(location = 6) flat in uint v_shading;
-layout(location = 7) in vec3 v_irradiance;
-layout(location = 8) in vec3 v_irradiance_back;
-layout(location = 9) flat in uint v_model;
+#include "varyings.glsl"
 layout(location = 0) out vec4 radiance;
-#define SHADING_GOURAUD 1u
-#define SHADING_FLAT 2u
-
-// The normal-mapped normal of the front side; back faces of double-sided
-// materials (the only back faces drawn) take its negation.
-vec3 shading_normal() {
-    vec3 n = normalize(v_normal);
-    vec3 t = v_tangent.xyz;
-    if (dot(t, t) > 0.0) {
-        // The interpolated tangent made orthogonal to n; bitangent = w n x t.
-        t = normalize(t - n * dot(n, t));
-        vec3 b = cross(n, t) * v_tangent.w;
-        vec3 m = SAMPLE(normal, v_uv, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
-        m.xy *= material.params.z;
-        n = normalize(t * m.x + b * m.y + n * m.z);
-    }
-    return gl_FrontFacing ? n : -n;
-}
 
 void main() {
     // The face's own normal, toward the viewer (screen x right, y down),

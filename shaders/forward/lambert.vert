@@ -28,6 +28,9 @@ layout(location = 7) out vec3 v_irradiance;
 layout(location = 8) out vec3 v_irradiance_back;
 // The material's lighting model code (common/brdf.glsl), per draw.
 layout(location = 9) flat out uint v_model;
+// The object's index + 1 (the instance record carries it), for the
+// G-buffer's id; 0 is the background.
+layout(location = 10) flat out uint v_object;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -41,6 +44,7 @@ void main() {
     v_lighting = draw.lighting;
     v_shading = uint(draw.frame.y);
     v_model = uint(draw.frame.z);
+    v_object = uint(i.normal[3].x) + 1u;
     // Gouraud: the pass's lights at the vertex (no lights otherwise). The
     // bound comes from push constants: lavapipe 22.3 inlines (and leaks on)
     // uniform-bounded loops in fragment shaders, not here (measured: the

@@ -351,7 +351,7 @@ impl App {
         );
         present::declare(&mut graph, images.display, target);
         if let Some((ldr, hdr)) = &shots {
-            render::declare_readbacks(&mut graph, images, &Readbacks { ldr, hdr: hdr.as_ref() });
+            render::declare_readbacks(&mut graph, &images, &Readbacks { ldr, hdr: hdr.as_ref() });
         }
         let cmd = slot.commands.begin()?;
         let recording = graph.record(&gpu.ctx, cmd, &mut slot.timestamps)?;

@@ -309,7 +309,11 @@ pub fn surface(
     let roughness = m.roughness as f64 * metal_rough.y;
     super::brdf::Surface {
         n,
-        t: super::brdf::scratch_direction(n, (tangent.length_squared() > 0.0).then_some(tangent), l.anisotropy_angle as f64),
+        t: super::brdf::scratch_direction(
+            n,
+            (tangent.length_squared() > 0.0).then_some(tangent),
+            l.anisotropy_angle as f64,
+        ),
         base,
         metallic: m.metallic as f64 * metal_rough.z,
         model: l.model,

@@ -14,15 +14,16 @@
 //! SPIR-V checker warns about. Shaders: `shaders/forward/`. Instancing:
 //! `instances.rs`; materials and textures: `materials.rs`.
 
+use super::deferred::{DeferredLighting, GBuffer, LightingParams};
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
 use super::materials::{Interned, Materials};
-use super::shadow_maps::{ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
+use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
 use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
 use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
-use crate::scene::{AlphaMode, Camera, LightKind, Mesh, Scene, Shading, MAX_CLIP_PLANES};
+use crate::scene::{AlphaMode, Camera, LightKind, Mesh, RenderPath, Scene, Shading, MAX_CLIP_PLANES};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -99,6 +100,8 @@ pub struct Forward {
     volumes: Option<ShadowVolumes>,
     /// Shadow maps, when the scene asks for them.
     maps: Option<ShadowMaps>,
+    /// The deferred path's lighting pass, when the scene takes that path.
+    deferred: Option<DeferredLighting>,
 }
 
 /// A variant's pipelines.
@@ -113,6 +116,8 @@ struct VariantPipelines {
     /// With shadow volumes: one light added where the stencil count is
     /// zero (none for blended materials).
     lit: Option<Pipeline>,
+    /// The deferred path's G-buffer pass (none for blended materials).
+    gbuffer: Option<Pipeline>,
 }
 
 /// Which of a variant's pipelines a pass draws with.
@@ -122,6 +127,7 @@ enum Stage {
     Map,
     Shade,
     Lit,
+    GBuffer,
 }
 
 /// The push constants of shaders/common/draw.glsl.
@@ -168,13 +174,6 @@ impl DrawConstants {
         bytes.extend(bytes_of_f32(&self.eye.to_array()));
         bytes
     }
-}
-
-/// A frame's shadow maps, as its graph holds them.
-#[derive(Debug, Clone, Copy)]
-struct MapInputs {
-    atlas: ImageHandle,
-    data: BufferHandle,
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
@@ -261,6 +260,8 @@ struct Needs {
     lit: bool,
     /// Shadow maps: their depth bias (constant, slope); shading reads them.
     maps: Option<(f32, f32)>,
+    /// The deferred path: the G-buffer pass, with the position stored or not.
+    gbuffer: Option<crate::scene::PositionSource>,
 }
 
 fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<VariantPipelines, Error> {
@@ -327,7 +328,36 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
     let unshadowed = StencilState::both(vk::CompareOp::EQUAL, vk::StencilOp::KEEP, vk::StencilOp::KEEP);
     let lit =
         (needs.lit && !blended).then(|| shading("forward lit light", Blend::Add, Some(unshadowed))).transpose()?;
-    Ok(VariantPipelines { variant: v, depth, map, shade, lit })
+    let gbuffer = match needs.gbuffer.filter(|_| !blended) {
+        Some(position) => {
+            use crate::scene::PositionSource::{Depth, Stored};
+            let fragment = match (v.textured, position) {
+                (false, Depth) => &shaders::DEFERRED_GBUFFER_FRAG,
+                (true, Depth) => &shaders::DEFERRED_GBUFFER_TEXTURED_FRAG,
+                (false, Stored) => &shaders::DEFERRED_GBUFFER_STORED_FRAG,
+                (true, Stored) => &shaders::DEFERRED_GBUFFER_TEXTURED_STORED_FRAG,
+            };
+            let formats = super::deferred::color_formats(position);
+            let pipeline = Pipeline::graphics(
+                ctx,
+                &format!("g-buffer {:?} {sided} {textured}", v.alpha),
+                &GraphicsDesc {
+                    vertex: &shaders::FORWARD_LAMBERT_VERT,
+                    fragment: Some(fragment),
+                    color_formats: &formats,
+                    depth_format: Some(needs.depth_format),
+                    depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
+                    cull,
+                    blend: Blend::Off,
+                    stencil: None,
+                    depth_bias: None,
+                },
+            )?;
+            Some(pipeline)
+        }
+        None => None,
+    };
+    Ok(VariantPipelines { variant: v, depth, map, shade, lit, gbuffer })
 }
 
 impl Forward {
@@ -392,9 +422,26 @@ impl Forward {
                 scene.name
             )));
         }
+        if scene.path == RenderPath::Deferred && scene.shadows.volumes() {
+            return Err(Error::Options(format!(
+                "scene `{}`: the deferred path takes shadow maps, not shadow volumes: use shadows = \"maps\", or \
+                 path = \"forward\" for volumes",
+                scene.name
+            )));
+        }
+        if scene.path == RenderPath::Deferred && scene.shading == Shading::Gouraud {
+            return Err(Error::Options(format!(
+                "scene `{}`: Gouraud shading lights the vertices, and the deferred path lights pixels: use phong or \
+                 flat shading, or path = \"forward\"",
+                scene.name
+            )));
+        }
         if scene.shading == Shading::Gouraud {
             use crate::scene::lighting::Model;
-            let glossy = scene.objects.iter().find(|o| !matches!(o.material.lighting.model, Model::Lambert | Model::Hemispherical));
+            let glossy = scene
+                .objects
+                .iter()
+                .find(|o| !matches!(o.material.lighting.model, Model::Lambert | Model::Hemispherical));
             if let Some(o) = glossy {
                 return Err(Error::Options(format!(
                     "scene `{}`: object `{}` uses the {} model, and Gouraud shading interpolates irradiance, which \
@@ -410,10 +457,12 @@ impl Forward {
             scene.objects.iter().map(|o| Bounds::of(&o.world_positions().collect::<Vec<_>>())).collect();
         let maps = ShadowMaps::new(ctx, scene, Bounds::union(&object_bounds).map(|b| b.aabb))?;
         let m = scene.shadow_maps;
+        let deferred = scene.path == RenderPath::Deferred;
         let needs = Needs {
             depth_format: if volumes.is_some() { DEPTH_STENCIL_FORMAT } else { DEPTH_FORMAT },
             lit: volumes.is_some(),
             maps: maps.as_ref().map(|_| (m.bias_constant, m.bias_slope)),
+            gbuffer: deferred.then_some(scene.position),
         };
         let pipelines =
             variants.into_iter().map(|v| variant_pipelines(ctx, v, needs)).collect::<Result<Vec<_>, _>>()?;
@@ -428,6 +477,7 @@ impl Forward {
             MemoryLocation::CpuToGpu,
         )?;
         lights.write(&block)?;
+        let deferred = deferred.then(|| DeferredLighting::new(ctx, scene, &lights)).transpose()?;
         let lights_set = DescriptorSet::new(ctx, "forward lights", layout, LIGHTS_SET)?;
         lights_set.write(0, Descriptor::Buffer(lights.raw))?;
         // Sets are allocated from one shading layout; every pipeline's sets
@@ -470,6 +520,7 @@ impl Forward {
             pipelines,
             volumes,
             maps,
+            deferred,
         })
     }
 
@@ -512,6 +563,7 @@ impl Forward {
                 Stage::Map => p.map.as_ref().expect("only shadow-map frames draw maps, with no blended runs"),
                 Stage::Shade => &p.shade,
                 Stage::Lit => p.lit.as_ref().expect("lit passes draw no blended runs"),
+                Stage::GBuffer => p.gbuffer.as_ref().expect("the g-buffer pass draws no blended runs"),
             };
             if bound_pipeline != Some(pipeline.raw) {
                 pipeline.bind(cmd);
@@ -607,6 +659,11 @@ impl Forward {
         let push = |lights: (usize, usize), base: bool| DrawConstants { lights, base, ..constants }.bytes();
         let every_light = push((0, scene.lights.len()), true);
 
+        if let Some(lighting) = &self.deferred {
+            let runs = (opaque_runs, blended_runs);
+            let (gbuffer, radiance) = self.declare_deferred(graph, lighting, scene, options, &inputs, runs, constants);
+            return ForwardImages { depth: gbuffer.depth, radiance, counts, gbuffer: Some(gbuffer) };
+        }
         let depth_inputs = inputs.clone();
         let depth_runs = opaque_runs.clone();
         let depth_push = every_light.clone();
@@ -636,7 +693,7 @@ impl Forward {
                 every_light,
                 maps,
             );
-            return ForwardImages { depth, radiance, counts };
+            return ForwardImages { depth, radiance, counts, gbuffer: None };
         };
         let target = (radiance, clear, depth);
         let base = (opaque_runs.clone(), Stage::Shade);
@@ -653,7 +710,51 @@ impl Forward {
             let blended = (blended_runs, Stage::Shade);
             self.shading_pass(graph, "forward blended", target, &inputs, blended, every_light, None);
         }
-        ForwardImages { depth, radiance, counts }
+        ForwardImages { depth, radiance, counts, gbuffer: None }
+    }
+
+    /// The deferred path: the G-buffer pass over the opaque and masked
+    /// runs, the shadow maps if any, the lighting pass, then the blended
+    /// runs forward on top.
+    #[allow(clippy::too_many_arguments)]
+    fn declare_deferred<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        lighting: &'a DeferredLighting,
+        scene: &Scene,
+        options: &RenderOptions,
+        inputs: &Inputs,
+        (opaque_runs, blended_runs): (Vec<Run>, Vec<Run>),
+        constants: DrawConstants,
+    ) -> (GBuffer, ImageHandle) {
+        let every_light = DrawConstants { lights: (0, scene.lights.len()), base: true, ..constants }.bytes();
+        let g_inputs = inputs.clone();
+        let g_push = every_light.clone();
+        let size = (options.width, options.height);
+        let gbuffer = graph.add_pass("g-buffer", |p| {
+            let g = GBuffer::create(p, size, scene.position);
+            g_inputs.declare(p, true, true);
+            p.raster(move |cmd, res| {
+                self.bind_streams(cmd, res, &g_inputs.streams);
+                self.draw_runs(cmd, res, &g_push, (&opaque_runs, Stage::GBuffer), None);
+            });
+            g
+        });
+        let maps = self.maps.as_ref().map(|m| (m, self.declare_maps(graph, m, scene, options, inputs)));
+        let params = LightingParams {
+            clip_to_world: constants.view_proj.inverse(),
+            eye: constants.eye,
+            extent: size,
+            light_count: scene.lights.len(),
+            pcf_radius: constants.pcf_radius,
+        };
+        let radiance = lighting.declare(graph, &gbuffer, inputs.lights, maps, params);
+        if !blended_runs.is_empty() {
+            let target = (radiance, Load::Keep, gbuffer.depth);
+            let blended = (blended_runs, Stage::Shade);
+            self.shading_pass(graph, "forward blended", target, inputs, blended, every_light, None);
+        }
+        (gbuffer, radiance)
     }
 
     /// The scene's buffers and textures, imported into `graph`.
@@ -704,19 +805,13 @@ impl Forward {
         });
     }
 
-    /// The frame's shadow-map descriptor set. Failures are bugs (the
-    /// bindings come from the reflection).
+    /// The frame's shadow-map descriptor set, from a shading layout.
     fn maps_set(&self, res: &Resources, m: MapInputs) -> DescriptorSet {
         let maps = self.maps.as_ref().expect("map inputs come with shadow maps");
         let layout = &(self.pipelines.iter().map(|p| &p.shade.layout))
             .find(|l| l.set_layouts.len() > SHADOW_SET as usize)
             .expect("a shading pipeline reads the shadow maps");
-        let set = res.descriptor_set("shadow maps", layout, SHADOW_SET).expect("shadow map set");
-        let sampled = Access::SampledFragment.info().layout;
-        set.write(0, Descriptor::Buffer(res.buffer(m.data))).expect("binding 0: the views");
-        set.write(1, Descriptor::Image(res.sampled_view(m.atlas), sampled)).expect("binding 1: the atlas");
-        set.write(2, Descriptor::Sampler(maps.sampler.raw)).expect("binding 2: the comparison sampler");
-        set
+        maps.descriptor_set(res, layout, m)
     }
 
     /// Declare the frame's shadow maps: the views for the shaders, and one
@@ -824,4 +919,6 @@ pub struct ForwardImages {
     /// Linear radiance (HDR_FORMAT).
     pub radiance: ImageHandle,
     pub counts: DrawCounts,
+    /// The deferred path's G-buffer.
+    pub gbuffer: Option<GBuffer>,
 }

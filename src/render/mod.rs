@@ -6,6 +6,8 @@
 //! through the golden images and the radiance tests in `tests/render.rs`
 //! and `tests/scene_files.rs`.
 
+pub mod aov;
+pub mod deferred;
 pub mod depth_view;
 pub mod forward;
 pub mod fullscreen;
@@ -92,7 +94,7 @@ impl Default for RenderOptions {
 }
 
 /// The images a declared frame produces.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct FrameImages {
     /// Linear radiance (HDR_FORMAT).
     pub radiance: ImageHandle,
@@ -102,6 +104,8 @@ pub struct FrameImages {
     pub depth: ImageHandle,
     /// Objects drawn and culled.
     pub counts: forward::DrawCounts,
+    /// The deferred path's G-buffer.
+    pub gbuffer: Option<deferred::GBuffer>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -172,7 +176,13 @@ impl Renderer {
             Show::Final => self.tonemap.declare(graph, forward.radiance, options, self.scene.gamut),
             Show::Depth => self.depth_view.declare(graph, forward.depth, &self.scene, options),
         };
-        FrameImages { radiance: forward.radiance, display, depth: forward.depth, counts: forward.counts }
+        FrameImages {
+            radiance: forward.radiance,
+            display,
+            depth: forward.depth,
+            counts: forward.counts,
+            gbuffer: forward.gbuffer,
+        }
     }
 
     /// Declare a frame read back into `out`.
@@ -183,7 +193,7 @@ impl Renderer {
         out: &Readbacks<'a>,
     ) -> FrameImages {
         let images = self.declare_frame(graph, options);
-        declare_readbacks(graph, images, out);
+        declare_readbacks(graph, &images, out);
         images
     }
 
@@ -202,7 +212,7 @@ impl Renderer {
 
     /// Render one frame and read it back.
     pub fn render(&self, options: &RenderOptions) -> Result<Frame, Error> {
-        self.render_reading_depth(options, None)
+        Ok(self.render_reading(options, &|_| Vec::new())?.0)
     }
 
     /// Render one frame and read it back with its depth buffer (Vulkan
@@ -210,29 +220,71 @@ impl Renderer {
     /// reconstructs the points seen from.
     pub fn render_with_depth(&self, options: &RenderOptions) -> Result<(Frame, Vec<f32>), Error> {
         let pixels = options.width as u64 * options.height as u64;
-        let usage = raw::BufferUsageFlags::TRANSFER_DST;
-        let mut depth = Buffer::new(&self.ctx, "depth readback", pixels * 4, usage, MemoryLocation::GpuToCpu)?;
-        let frame = self.render_reading_depth(options, Some(&depth))?;
-        Ok((frame, f32s(&depth.read()?)))
+        let aspect = raw::ImageAspectFlags::DEPTH;
+        let (frame, mut bytes) = self.render_reading(options, &|images| vec![(images.depth, aspect, pixels * 4)])?;
+        Ok((frame, f32s(&bytes.remove(0))))
     }
 
-    fn render_reading_depth(&self, options: &RenderOptions, depth: Option<&Buffer>) -> Result<Frame, Error> {
+    /// Render one frame through the deferred path and read back the
+    /// G-buffer's `aovs`, decoded (`aov.rs`).
+    pub fn render_with_aovs(
+        &self,
+        options: &RenderOptions,
+        aovs: &[aov::Aov],
+    ) -> Result<(Frame, Vec<aov::AovImage>), Error> {
+        if self.scene.path != crate::scene::RenderPath::Deferred {
+            return Err(Error::Options(format!(
+                "scene `{}`: AOVs are the deferred path's G-buffer: render with path = \"deferred\"",
+                self.scene.name
+            )));
+        }
+        let pixels = options.width as u64 * options.height as u64;
+        let sources = |images: &FrameImages| {
+            let g = images.gbuffer.as_ref().expect("the deferred path declares a g-buffer");
+            aovs.iter().map(|&a| aov::readback_source(a, g, pixels)).collect()
+        };
+        let (frame, bytes) = self.render_reading(options, &sources)?;
+        let view_proj = self.scene.camera.view_proj_f64(options.width, options.height);
+        let stored = self.scene.position == crate::scene::PositionSource::Stored;
+        let size = (options.width, options.height);
+        let images = (aovs.iter().zip(&bytes))
+            .map(|(&a, b)| aov::decode(a, b, size, stored, view_proj))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((frame, images))
+    }
+
+    /// Render one frame and read it back, with copies of the images
+    /// `extra` picks (image, aspect, bytes) into buffers of their own.
+    #[allow(clippy::type_complexity)]
+    fn render_reading(
+        &self,
+        options: &RenderOptions,
+        extra: &dyn Fn(&FrameImages) -> Vec<(ImageHandle, raw::ImageAspectFlags, u64)>,
+    ) -> Result<(Frame, Vec<Vec<u8>>), Error> {
         let (mut ldr, mut hdr) = self.readbacks(options)?;
+        let mut buffers = Vec::new();
         let (timings, counts) = {
             let mut graph = FrameGraph::new();
-            let images = self.declare(&mut graph, options, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
-            if let Some(buffer) = depth {
-                let aspect = raw::ImageAspectFlags::DEPTH;
-                readback::declare(&mut graph, "readback depth", images.depth, aspect, buffer);
+            let images = self.declare_frame(&mut graph, options);
+            let copies = extra(&images);
+            let usage = raw::BufferUsageFlags::TRANSFER_DST;
+            for (i, &(_, _, bytes)) in copies.iter().enumerate() {
+                buffers.push(Buffer::new(&self.ctx, &format!("readback {i}"), bytes, usage, MemoryLocation::GpuToCpu)?);
+            }
+            declare_readbacks(&mut graph, &images, &Readbacks { ldr: &ldr, hdr: hdr.as_ref() });
+            for ((image, aspect, _), buffer) in copies.into_iter().zip(&buffers) {
+                let name = format!("readback {}", graph.resources[image.0 .0].name);
+                readback::declare(&mut graph, &name, image, aspect, buffer);
             }
             (graph.execute(&self.ctx)?, images.counts)
         };
-        read_frame(options, &mut ldr, hdr.as_mut(), timings, counts)
+        let bytes = buffers.iter_mut().map(|b| b.read()).collect::<Result<Vec<_>, _>>()?;
+        Ok((read_frame(options, &mut ldr, hdr.as_mut(), timings, counts)?, bytes))
     }
 }
 
 /// Declare the copies of a frame's images into `out`.
-pub fn declare_readbacks<'a>(graph: &mut FrameGraph<'a>, images: FrameImages, out: &Readbacks<'a>) {
+pub fn declare_readbacks<'a>(graph: &mut FrameGraph<'a>, images: &FrameImages, out: &Readbacks<'a>) {
     let colour = raw::ImageAspectFlags::COLOR;
     readback::declare(graph, "readback display", images.display, colour, out.ldr);
     if let Some(buffer) = out.hdr {

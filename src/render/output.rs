@@ -73,3 +73,22 @@ pub fn write(frame: &Frame, path: &Path) -> Result<(), Error> {
         }
     })
 }
+
+/// Where AOV `aov` of an image written to `out` goes: `OUT_STEM.NAME.exr`
+/// beside it.
+pub fn aov_path(out: &Path, aov: super::aov::Aov) -> PathBuf {
+    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    out.with_file_name(format!("{stem}.{}.exr", aov.name()))
+}
+
+/// Write an AOV as an RGBA f32 EXR.
+pub fn write_aov(image: &super::aov::AovImage, path: &Path) -> Result<(), Error> {
+    let w = image.width as usize;
+    write_atomically(path, |tmp| {
+        exr::prelude::write_rgba_file(tmp, w, image.height as usize, |x, y| {
+            let i = 4 * (y * w + x);
+            (image.rgba[i], image.rgba[i + 1], image.rgba[i + 2], image.rgba[i + 3])
+        })
+        .map_err(|e| e.to_string())
+    })
+}

@@ -12,11 +12,12 @@
 //! and the filter blur them by design).
 
 use super::Error;
-use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Resources};
 use crate::scene::bounds::Aabb;
 use crate::scene::light_views::{light_views, LightViews};
 use crate::scene::{Scene, Shadows};
 use crate::vk::pipeline::Sampler;
+use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout};
 use crate::vk::Context;
 use ash::vk;
 use glam::DMat4;
@@ -30,6 +31,13 @@ const MAX_ATLAS: u32 = 4096;
 /// std430 sizes in shaders/common/shadow_maps.glsl.
 const HEADER_BYTES: usize = 48;
 const LIGHT_BYTES: usize = 32 + 6 * 80;
+
+/// A frame's shadow maps, as its graph holds them.
+#[derive(Debug, Clone, Copy)]
+pub struct MapInputs {
+    pub atlas: ImageHandle,
+    pub data: BufferHandle,
+}
 
 pub struct ShadowMaps {
     pub sampler: Sampler,
@@ -62,6 +70,18 @@ impl ShadowMaps {
     }
 
     /// The frame's views and their tiles.
+    /// The frame's set SHADOW_SET for a pipeline of `layout` (one that
+    /// includes shaders/common/shadow_maps.glsl). Failures are bugs (the
+    /// bindings come from the reflection).
+    pub fn descriptor_set(&self, res: &Resources, layout: &PipelineLayout, m: MapInputs) -> DescriptorSet {
+        let set = res.descriptor_set("shadow maps", layout, SHADOW_SET).expect("shadow map set");
+        let sampled = Access::SampledFragment.info().layout;
+        set.write(0, Descriptor::Buffer(res.buffer(m.data))).expect("binding 0: the views");
+        set.write(1, Descriptor::Image(res.sampled_view(m.atlas), sampled)).expect("binding 1: the atlas");
+        set.write(2, Descriptor::Sampler(self.sampler.raw)).expect("binding 2: the comparison sampler");
+        set
+    }
+
     pub fn atlas(&self, scene: &Scene, width: u32, height: u32) -> Atlas {
         let s = scene.shadow_maps;
         let lights: Vec<Option<LightViews>> = scene

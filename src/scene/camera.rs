@@ -255,10 +255,8 @@ impl Camera {
         let rows = [view_proj.row(0), view_proj.row(1), view_proj.row(3)];
         // The generalised cross product: E_i = (-1)^i det(rows without column i).
         let minor = |skip: usize| {
-            let cols: Vec<glam::DVec3> = (0..4)
-                .filter(|&c| c != skip)
-                .map(|c| glam::DVec3::new(rows[0][c], rows[1][c], rows[2][c]))
-                .collect();
+            let cols: Vec<glam::DVec3> =
+                (0..4).filter(|&c| c != skip).map(|c| glam::DVec3::new(rows[0][c], rows[1][c], rows[2][c])).collect();
             glam::DMat3::from_cols(cols[0], cols[1], cols[2]).determinant()
         };
         let e = glam::DVec4::new(minor(0), -minor(1), minor(2), -minor(3));

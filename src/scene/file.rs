@@ -9,6 +9,7 @@
 //! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
 //! the built-in one; a corpus of malformed files, each refused by name).
 
+use super::lighting::Lighting;
 use super::stereo::{Stereo, StereoOutput, StereoRig};
 use super::{
     cornell, primitives, teapot, Camera, Light, LightKind, Material, Mesh, Node, Object, OpenCasters, Scene,
@@ -42,6 +43,8 @@ pub struct FileSettings {
 struct FileSpec {
     builtin: Option<Spanned<String>>,
     ambient: Option<Spanned<[f32; 3]>>,
+    /// Sky and ground for hemispherical materials.
+    hemisphere: Option<Spanned<HemisphereSpec>>,
     camera: Option<Spanned<CameraSpec>>,
     render: Option<Spanned<RenderSpec>>,
     #[serde(default)]
@@ -70,6 +73,30 @@ struct GltfSpec {
     material: Vec<Spanned<MaterialOverride>>,
 }
 
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HemisphereSpec {
+    sky: [f32; 3],
+    ground: [f32; 3],
+    zenith: Option<[f32; 3]>,
+}
+
+/// A material's lighting model and its parameters (`scene/lighting.rs`).
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct LightingSpec {
+    model: Option<String>,
+    /// beckmann or ggx (Cook–Torrance).
+    distribution: Option<String>,
+    /// exact or schlick (Cook–Torrance).
+    fresnel: Option<String>,
+    specular: Option<f32>,
+    exponent: Option<f32>,
+    anisotropy: Option<f32>,
+    anisotropy_deg: Option<f32>,
+    ior: Option<f32>,
+}
+
 /// Replaces factors of the glTF material called `name`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -81,6 +108,7 @@ struct MaterialOverride {
     metallic: Option<f32>,
     roughness: Option<f32>,
     double_sided: Option<bool>,
+    lighting: Option<LightingSpec>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -137,6 +165,12 @@ struct RenderSpec {
     shading: Option<String>,
     /// User clip planes [a, b, c, d]: kept where a x + b y + c z + d >= 0.
     clip: Option<Vec<[f32; 4]>>,
+    /// forward or deferred.
+    path: Option<String>,
+    /// depth or stored: the deferred path's world positions.
+    position: Option<String>,
+    /// A lighting model for every material (overriding theirs).
+    lighting: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -184,8 +218,17 @@ struct ObjectSpec {
     albedo: [f32; 3],
     #[serde(default)]
     emission: [f32; 3],
+    #[serde(default)]
+    metallic: f32,
+    #[serde(default = "one")]
+    roughness: f32,
+    lighting: Option<LightingSpec>,
     #[serde(default = "yes")]
     casts_shadows: bool,
+}
+
+fn one() -> f32 {
+    1.0
 }
 
 fn yes() -> bool {
@@ -221,6 +264,8 @@ struct LightSpec {
     outer_deg: Option<f32>,
     #[serde(default = "yes")]
     casts_shadows: bool,
+    /// [a, b, c]: intensity / (a d² + b d + c); [1, 0, 0] by default.
+    attenuation: Option<[f32; 3]>,
 }
 
 /// Reads spans as lines, and builds errors that name them.
@@ -349,6 +394,25 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         }
         scene.ambient = Vec3::from_array(*a.get_ref());
     }
+    if let Some(h) = &spec.hemisphere {
+        let HemisphereSpec { sky, ground, zenith } = h.get_ref();
+        let zenith = zenith.unwrap_or([0.0, 1.0, 0.0]);
+        let ok = [sky, ground].iter().all(|c| finite(&c[..]) && c.iter().all(|&x| x >= 0.0))
+            && finite(&zenith)
+            && Vec3::from_array(zenith).length() > 1e-9;
+        if !ok {
+            return Err(src.error(
+                h,
+                "hemisphere",
+                "sky and ground must be finite and non-negative, zenith finite and non-zero",
+            ));
+        }
+        scene.hemisphere = Some(crate::scene::lighting::Hemisphere {
+            sky: Vec3::from_array(*sky),
+            ground: Vec3::from_array(*ground),
+            zenith: Vec3::from_array(zenith).normalize(),
+        });
+    }
     let mut gltf_camera = None;
     for g in &spec.gltf {
         let base = Path::new(path).parent().unwrap_or(Path::new(""));
@@ -383,6 +447,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         scene.lights.push(light(&src, i, l)?);
     }
     let mut settings = FileSettings::default();
+    let mut lighting_override = None;
     if let Some(r) = &spec.render {
         let spec = r.get_ref();
         if let Some([w, h]) = spec.size {
@@ -426,6 +491,21 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
         if let Some(m) = &spec.shadow_maps {
             scene.shadow_maps = shadow_maps(&src, m)?;
         }
+        if let Some(name) = &spec.path {
+            scene.path = crate::scene::RenderPath::parse(name)
+                .ok_or_else(|| src.error(r, "render.path", format!("`{name}` is not one of: forward, deferred")))?;
+        }
+        if let Some(name) = &spec.position {
+            scene.position = crate::scene::PositionSource::parse(name)
+                .ok_or_else(|| src.error(r, "render.position", format!("`{name}` is not one of: depth, stored")))?;
+        }
+        if let Some(name) = &spec.lighting {
+            use crate::scene::lighting::Model;
+            let model = Model::parse(name).ok_or_else(|| {
+                src.error(r, "render.lighting", format!("`{name}` is not one of: {}", Model::names()))
+            })?;
+            lighting_override = Some(model);
+        }
         if let Some(planes) = &spec.clip {
             scene.clip_planes = crate::scene::clip_planes(planes).map_err(|m| src.error(r, "render.clip", m))?;
         }
@@ -435,6 +515,9 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, FileSettings), SceneFileE
             path: path.into(),
             message: "the scene has no objects: add an [[object]]".into(),
         });
+    }
+    if let Some(model) = lighting_override {
+        scene.override_lighting(model);
     }
     Ok((scene, settings))
 }
@@ -676,7 +759,16 @@ fn object(
             "its size and transform make non-finite geometry: use a moderate scale and translate",
         ));
     }
-    let material = Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission));
+    if !(0.0..=1.0).contains(&s.metallic) || !(0.0..=1.0).contains(&s.roughness) {
+        return Err(src.error(o, label, "metallic and roughness must lie in [0, 1]"));
+    }
+    let lighting = lighting(src, o, &label, s.lighting.as_ref(), Default::default())?;
+    let material = Material {
+        metallic: s.metallic,
+        roughness: s.roughness,
+        lighting,
+        ..Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission))
+    };
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
         return Ok(Object {
@@ -693,6 +785,43 @@ fn object(
         }
     };
     Ok(Object { name, mesh, transform, material, casts_shadows: s.casts_shadows })
+}
+
+/// `base` with the parameters `spec` gives, checked; errors name `label`.
+fn lighting<T>(
+    src: &Source,
+    span: &Spanned<T>,
+    label: &str,
+    spec: Option<&LightingSpec>,
+    base: Lighting,
+) -> Result<Lighting, SceneFileError> {
+    use crate::scene::lighting::{Distribution, Fresnel, Model};
+    let Some(s) = spec else { return Ok(base) };
+    let err = |what: &str, message: String| src.error(span, format!("{label}: lighting.{what}"), message);
+    let mut l = base;
+    if let Some(name) = &s.model {
+        l.model =
+            Model::parse(name).ok_or_else(|| err("model", format!("`{name}` is not one of: {}", Model::names())))?;
+    }
+    l.distribution = match s.distribution.as_deref() {
+        None => l.distribution,
+        Some("beckmann") => Distribution::Beckmann,
+        Some("ggx") => Distribution::TrowbridgeReitz,
+        Some(other) => return Err(err("distribution", format!("`{other}` is not one of: beckmann, ggx"))),
+    };
+    l.fresnel = match s.fresnel.as_deref() {
+        None => l.fresnel,
+        Some("exact") => Fresnel::Exact,
+        Some("schlick") => Fresnel::Schlick,
+        Some(other) => return Err(err("fresnel", format!("`{other}` is not one of: exact, schlick"))),
+    };
+    l.specular = s.specular.unwrap_or(l.specular);
+    l.exponent = s.exponent.unwrap_or(l.exponent);
+    l.anisotropy = s.anisotropy.unwrap_or(l.anisotropy);
+    l.anisotropy_angle = s.anisotropy_deg.map_or(l.anisotropy_angle, f32::to_radians);
+    l.ior = s.ior.unwrap_or(l.ior);
+    l.check().map_err(|m| src.error(span, format!("{label}: lighting"), m))?;
+    Ok(l)
 }
 
 fn transform_of(translate: [f32; 3], rotate_deg: [f32; 3], scale: [f32; 3]) -> Mat4 {
@@ -769,12 +898,14 @@ fn place_gltf(
             *t = t.map(|(i, k)| (i + offset, k));
         }
         let name = material.and_then(|i| loaded.material_names[i].as_deref());
-        for o in s.material.iter().map(Spanned::get_ref).filter(|o| Some(o.name.as_str()) == name) {
+        for ov in s.material.iter().filter(|o| Some(o.get_ref().name.as_str()) == name) {
+            let o = ov.get_ref();
             m.albedo = o.albedo.map_or(m.albedo, Vec3::from_array);
             m.emission = o.emission.map_or(m.emission, Vec3::from_array);
             m.alpha = o.alpha.unwrap_or(m.alpha);
             m.metallic = o.metallic.unwrap_or(m.metallic);
             m.roughness = o.roughness.unwrap_or(m.roughness);
+            m.lighting = lighting(src, ov, &format!("material `{}`", o.name), o.lighting.as_ref(), m.lighting)?;
             m.double_sided = o.double_sided.unwrap_or(m.double_sided);
         }
         object.transform = transform * object.transform;
@@ -862,7 +993,20 @@ fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, Sc
         LightKindSpec::Directional => LightKind::Directional { direction: direction()? },
     };
     let position = position(!matches!(s.kind, LightKindSpec::Directional))?;
-    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows, attenuation: crate::scene::INVERSE_SQUARE })
+    let attenuation = match s.attenuation {
+        None => crate::scene::INVERSE_SQUARE,
+        Some(a @ [qa, qb, qc]) if finite(&a) && qa >= 0.0 && qb >= 0.0 && qc >= 0.0 && qa + qb + qc > 0.0 => {
+            Vec3::from_array(a)
+        }
+        Some(_) => {
+            return Err(src.error(
+                l,
+                format!("{label}: attenuation"),
+                "[a, b, c] must be finite and non-negative, not all zero (intensity / (a d² + b d + c))",
+            ))
+        }
+    };
+    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows, attenuation })
 }
 
 #[cfg(test)]

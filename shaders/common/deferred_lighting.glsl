@@ -1,0 +1,76 @@
+// The deferred lighting pass (lecture section 52): for each pixel the
+// G-buffer holds a surface (common/gbuffer.glsl), its radiance is emission
+// + ambient + the sum over the lights of brdf * irradiance (shadowed by
+// the shadow maps with SHADOW_MAPS), with the lighting models of
+// common/brdf.glsl. The world position is the stored one
+// (STORED_POSITION) or reconstructed from depth: pixel centre -> Vulkan
+// NDC (x, y, depth), then (PV)^-1 and the division by w (DIGEST section 6;
+// Vulkan's z is the depth itself, no 2z - 1). A fullscreen fragment pass
+// rather than compute: it writes the radiance attachment the forward
+// blended pass then draws into, with no copy. Oracle: the CPU evaluation
+// of the same G-buffer in tests/deferred.rs.
+#include "lighting_constants.glsl"
+#include "brdf.glsl"
+#include "octahedral.glsl"
+#ifdef SHADOW_MAPS
+#include "shadow_maps.glsl"
+#define SHADOWED(i, p) shadow_visibility(i, p, v_lighting.w)
+#else
+#define SHADOWED(i, p) 1.0
+#endif
+layout(set = 1, binding = 0) uniform texture2D g_albedo;
+layout(set = 1, binding = 1) uniform texture2D g_normal;
+layout(set = 1, binding = 2) uniform texture2D g_material;
+layout(set = 1, binding = 3) uniform texture2D g_emissive;
+layout(set = 1, binding = 4) uniform utexture2D g_model;
+layout(set = 1, binding = 5) uniform utexture2D g_id;
+layout(set = 1, binding = 6) uniform texture2D g_depth;
+layout(set = 1, binding = 7) uniform sampler g_sampler;
+#ifdef STORED_POSITION
+layout(set = 1, binding = 8) uniform texture2D g_position;
+#endif
+layout(location = 0) flat in uvec4 v_lighting;
+layout(location = 0) out vec4 radiance;
+
+#define FETCH(image, at) texelFetch(sampler2D(image, g_sampler), at, 0)
+
+vec3 world_position(ivec2 at) {
+#ifdef STORED_POSITION
+    return FETCH(g_position, at).xyz;
+#else
+    vec2 ndc = (vec2(at) + 0.5) / params.extent.xy * 2.0 - 1.0;
+    vec4 p = params.clip_to_world * vec4(ndc, FETCH(g_depth, at).r, 1.0);
+    return p.xyz / p.w;
+#endif
+}
+
+void main() {
+    ivec2 at = ivec2(gl_FragCoord.xy);
+    if (texelFetch(usampler2D(g_id, g_sampler), at, 0).r == 0u) {
+        radiance = vec4(0.0, 0.0, 0.0, 1.0);
+        return;
+    }
+    vec4 albedo = FETCH(g_albedo, at);
+    vec4 nt = FETCH(g_normal, at);
+    vec4 m = FETCH(g_material, at);
+    vec4 emissive = FETCH(g_emissive, at);
+    Surface s;
+    s.n = oct_decode(nt.xy);
+    vec3 t = oct_decode(nt.zw);
+    s.t = normalize(t - s.n * dot(s.n, t));
+    s.base = albedo.rgb;
+    s.code = texelFetch(usampler2D(g_model, g_sampler), at, 0).r;
+    s.shape = m.x;
+    s.metallic = m.y;
+    s.specular = m.z;
+    s.anisotropy = m.w;
+    s.ior = emissive.a;
+    vec3 p = world_position(at);
+    vec3 v = normalize(params.eye.xyz - p * params.eye.w);
+    vec3 L = emissive.rgb + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb,
+                                              lights.zenith.xyz, albedo.a);
+    for (uint i = v_lighting.x; i < v_lighting.x + v_lighting.y; ++i) {
+        L += brdf(s, light_direction(i, p), v) * light_irradiance(i, p, s.n) * SHADOWED(i, p);
+    }
+    radiance = vec4(L, 1.0);
+}

@@ -1,0 +1,177 @@
+//! Arbitrary output variables: the deferred path's G-buffer attachments,
+//! its depth and the world position, read back and decoded to linear RGBA
+//! f32 per pixel (`umbra render --aov albedo,normal,...` writes each as an
+//! EXR beside the output; `render/output.rs`).
+//!
+//! Decoding: albedo from sRGB to linear (A: ambient occlusion); the normal
+//! and the scratch direction from their octahedral SNORM pairs to x, y, z
+//! (`geom/octahedral.rs`; A: 1);
+//! material and emissive as stored (`render/deferred.rs` lists their
+//! channels); model code and id as numbers in R; depth in R, G and B; the
+//! position stored, or reconstructed from depth in f64 through (PV)⁻¹ when
+//! the G-buffer holds none (the background: 0).
+
+use super::deferred::GBuffer;
+use super::Error;
+use crate::graph::ImageHandle;
+use ash::vk;
+use glam::{DMat4, DVec4};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aov {
+    Albedo,
+    Normal,
+    /// The scratch direction of the anisotropic models (x, y, z).
+    Scratch,
+    Material,
+    Emissive,
+    Model,
+    Id,
+    Depth,
+    Position,
+}
+
+impl Aov {
+    pub const ALL: [Aov; 9] = [
+        Aov::Albedo,
+        Aov::Normal,
+        Aov::Scratch,
+        Aov::Material,
+        Aov::Emissive,
+        Aov::Model,
+        Aov::Id,
+        Aov::Depth,
+        Aov::Position,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Aov::Albedo => "albedo",
+            Aov::Normal => "normal",
+            Aov::Scratch => "scratch",
+            Aov::Material => "material",
+            Aov::Emissive => "emissive",
+            Aov::Model => "model",
+            Aov::Id => "id",
+            Aov::Depth => "depth",
+            Aov::Position => "position",
+        }
+    }
+
+    /// A comma-separated list, e.g. `albedo,normal,depth`.
+    pub fn parse_list(s: &str) -> Result<Vec<Aov>, String> {
+        let names = || Aov::ALL.map(Aov::name).join(", ");
+        let mut out = Vec::new();
+        for name in s.split(',').map(str::trim) {
+            let aov = (Aov::ALL.into_iter().find(|a| a.name() == name))
+                .ok_or_else(|| format!("`{name}` is not an AOV: use some of {}", names()))?;
+            if !out.contains(&aov) {
+                out.push(aov);
+            }
+        }
+        Ok(out)
+    }
+
+    /// The image this AOV reads, its aspect and bytes per pixel.
+    fn source(self, g: &GBuffer) -> (ImageHandle, vk::ImageAspectFlags, u64) {
+        let colour = vk::ImageAspectFlags::COLOR;
+        let depth = (g.depth, vk::ImageAspectFlags::DEPTH, 4);
+        match self {
+            Aov::Albedo => (g.colors[0], colour, 4),
+            Aov::Normal | Aov::Scratch => (g.colors[1], colour, 8),
+            Aov::Material => (g.colors[2], colour, 8),
+            Aov::Emissive => (g.colors[3], colour, 8),
+            Aov::Model => (g.colors[4], colour, 1),
+            Aov::Id => (g.colors[5], colour, 4),
+            Aov::Depth => depth,
+            Aov::Position => g.position.map_or(depth, |p| (p, colour, 16)),
+        }
+    }
+}
+
+/// A decoded AOV: RGBA f32 per pixel, rows top to bottom.
+#[derive(Debug, Clone)]
+pub struct AovImage {
+    pub aov: Aov,
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<f32>,
+}
+
+/// What a frame's AOV readback copies: the image, its aspect, and the
+/// buffer size for `pixels` pixels.
+pub fn readback_source(aov: Aov, g: &GBuffer, pixels: u64) -> (ImageHandle, vk::ImageAspectFlags, u64) {
+    let (image, aspect, bytes) = aov.source(g);
+    (image, aspect, bytes * pixels)
+}
+
+/// Decode the bytes an AOV's readback holds. `stored_position`: whether
+/// the G-buffer stored it (else `bytes` is depth); `view_proj` is the
+/// frame's world-to-clip matrix.
+pub fn decode(
+    aov: Aov,
+    bytes: &[u8],
+    (width, height): (u32, u32),
+    stored_position: bool,
+    view_proj: DMat4,
+) -> Result<AovImage, Error> {
+    let f32s = || bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]));
+    let halves = || bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32());
+    let rgba: Vec<f32> = match aov {
+        Aov::Albedo => bytes
+            .chunks_exact(4)
+            .flat_map(|p| {
+                let c = super::materials::srgb_to_linear;
+                [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 255.0]
+            })
+            .collect(),
+        Aov::Normal | Aov::Scratch => {
+            let at = if aov == Aov::Normal { 0 } else { 4 };
+            bytes
+                .chunks_exact(8)
+                .flat_map(|p| {
+                    let n = crate::geom::octahedral::decode_snorm16(
+                        i16::from_le_bytes([p[at], p[at + 1]]),
+                        i16::from_le_bytes([p[at + 2], p[at + 3]]),
+                    );
+                    [n.x as f32, n.y as f32, n.z as f32, 1.0]
+                })
+                .collect()
+        }
+        Aov::Material | Aov::Emissive => halves().collect(),
+        Aov::Model => bytes.iter().flat_map(|&c| [c as f32, 0.0, 0.0, 1.0]).collect(),
+        Aov::Id => bytes
+            .chunks_exact(4)
+            .flat_map(|c| [u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f32, 0.0, 0.0, 1.0])
+            .collect(),
+        Aov::Depth => f32s().flat_map(|d| [d, d, d, 1.0]).collect(),
+        Aov::Position if stored_position => f32s().collect(),
+        Aov::Position => {
+            let clip_to_world = view_proj.inverse();
+            f32s()
+                .enumerate()
+                .flat_map(|(i, d)| {
+                    let (x, y) = ((i as u32 % width) as f64, (i as u32 / width) as f64);
+                    if d >= 1.0 {
+                        return [0.0; 4];
+                    }
+                    let p = reconstruct(clip_to_world, (width, height), (x, y), d as f64);
+                    [p.x as f32, p.y as f32, p.z as f32, 1.0]
+                })
+                .collect()
+        }
+    };
+    if rgba.len() != (width * height * 4) as usize {
+        return Err(Error::Options(format!("the {} readback has {} values", aov.name(), rgba.len())));
+    }
+    Ok(AovImage { aov, width, height, rgba })
+}
+
+/// The world point at pixel (x, y) (column, row from the top) of depth d:
+/// the pixel's centre to Vulkan NDC, then (PV)⁻¹ and the division by w
+/// (lecture section 52; Vulkan's z is the depth itself).
+pub fn reconstruct(clip_to_world: DMat4, (width, height): (u32, u32), (x, y): (f64, f64), d: f64) -> glam::DVec3 {
+    let ndc = DVec4::new((x + 0.5) / width as f64 * 2.0 - 1.0, (y + 0.5) / height as f64 * 2.0 - 1.0, d, 1.0);
+    let p = clip_to_world * ndc;
+    p.truncate() / p.w
+}

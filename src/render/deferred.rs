@@ -1,0 +1,207 @@
+//! Deferred shading (lecture section 52): a G-buffer pass stores, per
+//! pixel, what the lighting models need of the nearest opaque surface;
+//! one fullscreen lighting pass then shades every pixel once, for every
+//! light. Blended materials are drawn forward on top, against the
+//! G-buffer's depth (render/forward.rs declares both geometry passes).
+//!
+//! The attachments (shaders/common/gbuffer.glsl writes them):
+//!
+//! | # | name | format | holds |
+//! | --- | --- | --- | --- |
+//! | 0 | albedo | RGBA8 sRGB | base colour; ambient occlusion |
+//! | 1 | normal | RGBA16 SNORM | shading normal, scratch direction (octahedral, `geom/octahedral.rs`) |
+//! | 2 | material | RGBA16F | exponent or roughness, metallic, specular k_s, anisotropy a |
+//! | 3 | emissive | RGBA16F | emitted radiance; index of refraction |
+//! | 4 | model | R8 UINT | lighting model code (`scene/lighting.rs`) |
+//! | 5 | id | R32 UINT | object index + 1, 0 for the background |
+//! | 6 | position | RGBA32F | world position (`[render] position = "stored"` only) |
+//!
+//! plus the D32 depth buffer. The world position is reconstructed from depth
+//! by default: `tests/deferred.rs` measures it against the stored one, and
+//! the closing note of issue 4 gives the figures.
+//!
+//! The lighting pass is a fullscreen fragment pass rather than compute: it
+//! writes the radiance attachment that the blended forward pass then draws
+//! into, with no copy, and reads the G-buffer with texelFetch (one texel per
+//! pixel, no filtering). Shaders: shaders/deferred/, common/deferred_lighting.glsl.
+//! Oracle: tests/deferred.rs evaluates the read-back G-buffer with
+//! `reference/brdf.rs` in f64, and compares the whole path with the CPU ray
+//! caster's image.
+
+use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_SET};
+use super::{bytes_of_f32, Error, HDR_FORMAT};
+use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
+use crate::scene::{PositionSource, Scene, Shadows};
+use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context, ImageDesc};
+use ash::vk;
+use std::sync::Arc;
+
+/// The colour attachments in order, with their names (also the AOV names).
+pub const ATTACHMENTS: [(&str, vk::Format); 6] = [
+    ("albedo", vk::Format::R8G8B8A8_SRGB),
+    ("normal", vk::Format::R16G16B16A16_SNORM),
+    ("material", vk::Format::R16G16B16A16_SFLOAT),
+    ("emissive", vk::Format::R16G16B16A16_SFLOAT),
+    ("model", vk::Format::R8_UINT),
+    ("id", vk::Format::R32_UINT),
+];
+pub const POSITION_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+const LIGHTS_SET: u32 = 0;
+const GBUFFER_SET: u32 = 1;
+
+/// The G-buffer's colour formats for a scene's position source.
+pub fn color_formats(position: PositionSource) -> Vec<vk::Format> {
+    let mut formats: Vec<vk::Format> = ATTACHMENTS.iter().map(|(_, f)| *f).collect();
+    if position == PositionSource::Stored {
+        formats.push(POSITION_FORMAT);
+    }
+    formats
+}
+
+/// A frame's G-buffer, as its graph holds it: the colour attachments in
+/// `ATTACHMENTS` order, the stored position if any, and the depth.
+#[derive(Debug, Clone)]
+pub struct GBuffer {
+    pub colors: Vec<ImageHandle>,
+    pub position: Option<ImageHandle>,
+    pub depth: ImageHandle,
+}
+
+impl GBuffer {
+    /// Create the images as the attachments of pass `p`, cleared (id 0:
+    /// the background).
+    pub fn create(p: &mut PassBuilder<'_, '_>, (w, h): (u32, u32), position: PositionSource) -> GBuffer {
+        let mut colors = Vec::new();
+        for (name, format) in ATTACHMENTS {
+            let image = p.create_image(&format!("g-buffer {name}"), ImageDesc::new(w, h, format));
+            p.color(image, Load::Clear([0.0; 4]));
+            colors.push(image);
+        }
+        let position = (position == PositionSource::Stored).then(|| {
+            let image = p.create_image("g-buffer position", ImageDesc::new(w, h, POSITION_FORMAT));
+            p.color(image, Load::Clear([0.0; 4]));
+            image
+        });
+        let depth = p.create_image("g-buffer depth", ImageDesc::new(w, h, super::DEPTH_FORMAT));
+        p.depth(depth, Load::ClearDepth(1.0));
+        GBuffer { colors, position, depth }
+    }
+
+    /// Every image a reader samples, in binding order (the position last).
+    fn sampled(&self) -> Vec<ImageHandle> {
+        let mut all = self.colors.clone();
+        all.push(self.depth);
+        all.extend(self.position);
+        all
+    }
+}
+
+/// The lighting pass's push constants (shaders/common/lighting_constants.glsl).
+#[derive(Debug, Clone, Copy)]
+pub struct LightingParams {
+    /// (PV)⁻¹: Vulkan clip space to world.
+    pub clip_to_world: glam::Mat4,
+    /// The centre of projection, homogeneous.
+    pub eye: glam::Vec4,
+    pub extent: (u32, u32),
+    pub light_count: usize,
+    pub pcf_radius: u32,
+}
+
+impl LightingParams {
+    fn bytes(&self) -> Vec<u8> {
+        let mut bytes = bytes_of_f32(&self.clip_to_world.to_cols_array());
+        bytes.extend(bytes_of_f32(&self.eye.to_array()));
+        bytes.extend(bytes_of_f32(&[self.extent.0 as f32, self.extent.1 as f32, 0.0, 0.0]));
+        let words = [0, self.light_count as u32, 0, self.pcf_radius];
+        bytes.extend(words.iter().flat_map(|x| x.to_le_bytes()));
+        bytes
+    }
+}
+
+/// The lighting pass's pipeline and what it binds.
+pub struct DeferredLighting {
+    pipeline: Pipeline,
+    sampler: Sampler,
+    lights_set: DescriptorSet,
+}
+
+impl DeferredLighting {
+    /// The pass for `scene` (its position source and shadows pick the
+    /// shader), reading the lights from `lights` (the forward pass's block).
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, lights: &Buffer) -> Result<DeferredLighting, Error> {
+        let shadowed = scene.shadows == Shadows::Maps;
+        let fragment = match (scene.position, shadowed) {
+            (PositionSource::Depth, false) => &shaders::DEFERRED_LIGHTING_FRAG,
+            (PositionSource::Stored, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
+            (PositionSource::Depth, true) => &shaders::DEFERRED_LIGHTING_SHADOWED_FRAG,
+            (PositionSource::Stored, true) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_FRAG,
+        };
+        let pipeline = Pipeline::graphics(
+            ctx,
+            "deferred lighting",
+            &GraphicsDesc {
+                vertex: &shaders::DEFERRED_LIGHTING_VERT,
+                fragment: Some(fragment),
+                color_formats: &[HDR_FORMAT],
+                depth_format: None,
+                depth: DepthState::NONE,
+                cull: vk::CullModeFlags::NONE,
+                blend: Blend::Off,
+                stencil: None,
+                depth_bias: None,
+            },
+        )?;
+        let lights_set = DescriptorSet::new(ctx, "deferred lights", &pipeline.layout, LIGHTS_SET)?;
+        lights_set.write(0, Descriptor::Buffer(lights.raw))?;
+        let sampler = Sampler::nearest(ctx, "g-buffer sampler")?;
+        Ok(DeferredLighting { pipeline, sampler, lights_set })
+    }
+
+    /// Declare the lighting pass over `g`; returns the radiance it writes.
+    pub fn declare<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        g: &GBuffer,
+        lights: BufferHandle,
+        maps: Option<(&'a ShadowMaps, MapInputs)>,
+        params: LightingParams,
+    ) -> ImageHandle {
+        let (w, h) = params.extent;
+        let sampled = g.sampled();
+        let push = params.bytes();
+        graph.add_pass("deferred lighting", |p| {
+            let radiance = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+            p.color(radiance, Load::DontCare);
+            for &image in &sampled {
+                p.read(image, Access::SampledFragment);
+            }
+            p.read(lights, Access::UniformRead);
+            if let Some((_, m)) = maps {
+                p.read(m.atlas, Access::SampledFragment);
+                p.read(m.data, Access::StorageReadFragment);
+            }
+            p.raster(move |cmd, res| {
+                // Failures here are bugs: the bindings come from reflection.
+                let set = res.descriptor_set("g-buffer", &self.pipeline.layout, GBUFFER_SET).expect("g-buffer set");
+                let layout = Access::SampledFragment.info().layout;
+                let bindings = [0, 1, 2, 3, 4, 5, 6].into_iter().chain(sampled.get(7).map(|_| 8));
+                for (binding, &image) in bindings.zip(&sampled) {
+                    set.write(binding, Descriptor::Image(res.sampled_view(image), layout)).expect("a g-buffer image");
+                }
+                set.write(7, Descriptor::Sampler(self.sampler.raw)).expect("binding 7: the sampler");
+                self.pipeline.bind(cmd);
+                self.pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
+                self.pipeline.bind_set(cmd, GBUFFER_SET, &set);
+                if let Some((shadow_maps, m)) = maps {
+                    self.pipeline.bind_set(cmd, SHADOW_SET, &shadow_maps.descriptor_set(res, &self.pipeline.layout, m));
+                }
+                self.pipeline.layout.push(cmd, &push);
+                unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
+            });
+            radiance
+        })
+    }
+}
