@@ -1,7 +1,7 @@
 // The G-buffer pass (lecture section 52): what the lighting models need
 // of each pixel's nearest surface, in six attachments (src/render/
 // deferred.rs lists their formats and the lighting pass that reads them):
-//   0 albedo   RGBA8 sRGB: base colour, ambient occlusion
+//   0 albedo   RGBA16 UNORM: base colour (linear), ambient occlusion
 //   1 normal   RGBA16 SNORM: shading normal, scratch direction (octahedral)
 //   2 material RGBA16F: exponent or roughness, metallic, specular k_s, anisotropy a
 //   3 emissive RGBA16F: emitted radiance, index of refraction

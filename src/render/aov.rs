@@ -3,7 +3,7 @@
 //! f32 per pixel (`umbra render --aov albedo,normal,...` writes each as an
 //! EXR beside the output; `render/output.rs`).
 //!
-//! Decoding: albedo from sRGB to linear (A: ambient occlusion); the normal
+//! Decoding: albedo as stored, linear (A: ambient occlusion); the normal
 //! and the scratch direction from their octahedral SNORM pairs to x, y, z
 //! (`geom/octahedral.rs`; A: 1);
 //! material and emissive as stored (`render/deferred.rs` lists their
@@ -77,7 +77,7 @@ impl Aov {
         let colour = vk::ImageAspectFlags::COLOR;
         let depth = (g.depth, vk::ImageAspectFlags::DEPTH, 4);
         match self {
-            Aov::Albedo => (g.colors[0], colour, 4),
+            Aov::Albedo => (g.colors[0], colour, 8),
             Aov::Normal | Aov::Scratch => (g.colors[1], colour, 8),
             Aov::Material => (g.colors[2], colour, 8),
             Aov::Emissive => (g.colors[3], colour, 8),
@@ -118,13 +118,7 @@ pub fn decode(
     let f32s = || bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]));
     let halves = || bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32());
     let rgba: Vec<f32> = match aov {
-        Aov::Albedo => bytes
-            .chunks_exact(4)
-            .flat_map(|p| {
-                let c = super::materials::srgb_to_linear;
-                [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 255.0]
-            })
-            .collect(),
+        Aov::Albedo => bytes.chunks_exact(2).map(|c| u16::from_le_bytes([c[0], c[1]]) as f32 / 65535.0).collect(),
         Aov::Normal | Aov::Scratch => {
             let at = if aov == Aov::Normal { 0 } else { 4 };
             bytes

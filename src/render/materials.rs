@@ -84,7 +84,7 @@ pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
 
 /// sRGB-encoded 8-bit colour to linear (the exact inverse transfer
 /// function, as an `_SRGB` format decodes texels before filtering).
-pub(crate) fn srgb_to_linear(code: u8) -> f32 {
+fn srgb_to_linear(code: u8) -> f32 {
     let x = code as f64 / 255.0;
     let linear = if x <= 0.04045 { x / 12.92 } else { ((x + 0.055) / 1.055).powf(2.4) };
     linear as f32
