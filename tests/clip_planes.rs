@@ -4,12 +4,13 @@
 //! level with its belly (and without its floor, so that coverage is the
 //! objects'), the pixels the GPU covers (from its depth buffer) match the
 //! reference's coverage to within the pixels on the reference's coverage
-//! edges; with the floor, the image matches under FLIP.
+//! edges; with the floor, the image matches under FLIP; both for the
+//! forward path and the deferred one (its G-buffer pass clips).
 
 mod common;
 
 use umbra::render::{RenderOptions, Renderer};
-use umbra::scene::Scene;
+use umbra::scene::{RenderPath, Scene};
 
 /// The teapot scene with the plane y = 0.15 keeping what lies below it.
 fn cut_teapot() -> (Scene, RenderOptions) {
@@ -27,11 +28,18 @@ fn floorless(mut scene: Scene) -> Scene {
 
 #[test]
 fn the_pixels_covered_are_the_cpu_predictions_within_the_edge_pixels() {
-    let (scene, options) = cut_teapot();
-    let scene = floorless(scene);
+    for path in RenderPath::ALL {
+        let (scene, options) = cut_teapot();
+        covered_as_predicted(Scene { path, ..floorless(scene) }, &options);
+    }
+}
+
+/// The depth buffer's coverage (the depth pre-pass's, or the G-buffer's)
+/// against the CPU reference's.
+fn covered_as_predicted(scene: Scene, options: &RenderOptions) {
     let reference = umbra::reference::raycast::render(&scene, options.width, options.height);
     let (_, depth) =
-        common::with_gpu(|ctx| Renderer::new(ctx, scene.clone()).unwrap().render_with_depth(&options).unwrap());
+        common::with_gpu(|ctx| Renderer::new(ctx, scene.clone()).unwrap().render_with_depth(options).unwrap());
     let w = options.width as usize;
     let covered_cpu: Vec<bool> = reference.object.iter().map(Option::is_some).collect();
     let covered_gpu: Vec<bool> = depth.iter().map(|&d| d < 1.0).collect();
@@ -50,7 +58,8 @@ fn the_pixels_covered_are_the_cpu_predictions_within_the_edge_pixels() {
     let differing = (0..covered_cpu.len()).filter(|&i| covered_cpu[i] != covered_gpu[i]).count();
     let off_edges = (0..covered_cpu.len()).filter(|&i| covered_cpu[i] != covered_gpu[i] && !edge(i)).count();
     println!(
-        "covered: GPU {gpu}, CPU {cpu}; {differing} pixels differ, {off_edges} of them off the {edges} edge pixels"
+        "{} path, covered: GPU {gpu}, CPU {cpu}; {differing} pixels differ, {off_edges} of them off the {edges} edge pixels",
+        scene.path.name()
     );
     assert!(gpu.abs_diff(cpu) <= edges, "GPU {gpu} vs CPU {cpu} with {edges} edge pixels");
     assert_eq!(off_edges, 0, "a pixel off the coverage edges differs");
@@ -62,8 +71,14 @@ fn the_pixels_covered_are_the_cpu_predictions_within_the_edge_pixels() {
 
 #[test]
 fn the_cut_teapot_matches_the_cpu_reference_under_flip() {
-    let (scene, options) = cut_teapot();
-    common::assert_matches_reference(&scene, &options, "teapot cut at y = 0.15");
+    for path in RenderPath::ALL {
+        let (scene, options) = cut_teapot();
+        common::assert_matches_reference(
+            &Scene { path, ..scene },
+            &options,
+            &format!("teapot cut at y = 0.15, {}", path.name()),
+        );
+    }
 }
 
 #[test]

@@ -30,12 +30,14 @@ fn explicit_view_volumes_match_the_cpu_reference() {
     for (label, volume) in [
         ("off-centre frustum", "frustum = [-0.002, 0.006, -0.0035, 0.0025, 0.01, 3.0]"),
         ("orthographic box", "ortho_box = [-0.2, 0.35, -0.25, 0.2, 0.01, 3.0]"),
+        // Pixels twice as wide as tall: (r - l) : (t - b) = a w : h.
+        ("the lens with pixel aspect 2", "focal_length_mm = 35\npixel_aspect = 2.0"),
     ] {
         let text = format!(
             "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\ndirection = [0, 0, 1]\n{volume}\n"
         );
         let (scene, _) = file::parse("volume.toml", &text).unwrap();
-        assert!(scene.camera.window.is_some());
+        assert!(scene.camera.window.is_some() || scene.camera.pixel_aspect == 2.0);
         let options = RenderOptions { width: 160, height: 96, ..RenderOptions::default() };
         common::assert_matches_reference(&scene, &options, label);
     }

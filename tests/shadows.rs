@@ -312,6 +312,12 @@ fn shadow_maps_agree_with_the_oracle_away_from_shadow_edges() {
         ("teapot, spot light", teapot_light("spot"), (256, 192)),
         ("teapot, directional light (cascades)", teapot_light("directional"), (256, 192)),
         ("teapot cut at y = 0.15, point light (cube)", cut(teapot_light("point")), (256, 192)),
+        // The deferred lighting pass reads the same maps.
+        (
+            "teapot, spot light, deferred",
+            Scene { path: umbra::scene::RenderPath::Deferred, ..teapot_light("spot") },
+            (256, 192),
+        ),
     ];
     for (label, scene, size) in cases {
         let a = agreement(&scene, Shadows::Maps, size, 2);

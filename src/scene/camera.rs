@@ -198,6 +198,10 @@ pub struct Camera {
     /// (radians) from the image's x axis, undistorted at depth a: (k, β, a).
     /// Cavalier is (1, 45°, a), cabinet (1/2, 45°, a).
     pub oblique: Option<[f64; 3]>,
+    /// A pixel's width over its height, a (1: square pixels): the view
+    /// volume from the lens (or `orthographic`) has (r − l) : (t − b) =
+    /// a·w : h (slide 24). An explicit `window` is drawn as given.
+    pub pixel_aspect: f64,
 }
 
 impl Camera {
@@ -207,13 +211,13 @@ impl Camera {
         DMat4::look_to_rh(self.position.as_dvec3(), self.direction.as_dvec3(), self.up.as_dvec3())
     }
 
-    /// The frustum for a `width` x `height` image of square pixels: the
-    /// film's height sets t - b; r - l follows the image's aspect, so that
-    /// (r - l) : (t - b) = w : h (slide 24). A square film in a square image
-    /// is the film exactly.
+    /// The frustum for a `width` x `height` image: the film's height sets
+    /// t - b; r - l follows the image's aspect and the pixels' (a), so that
+    /// (r - l) : (t - b) = a·w : h (slide 24). A square film in a square
+    /// image of square pixels is the film exactly.
     pub fn frustum(&self, width: u32, height: u32) -> Frustum {
         let t = self.near * self.film_height / (2.0 * self.focal_length);
-        let r = t * width as f64 / height as f64;
+        let r = t * self.pixel_aspect * width as f64 / height as f64;
         Frustum { l: -r, r, b: -t, t, n: self.near, f: self.far }
     }
 
@@ -223,7 +227,7 @@ impl Camera {
             (Some([l, r, b, t]), _) => Frustum { l, r, b, t, n, f },
             (None, None) => self.frustum(width, height),
             (None, Some(t)) => {
-                let r = t * width as f64 / height as f64;
+                let r = t * self.pixel_aspect * width as f64 / height as f64;
                 Frustum { l: -r, r, b: -t, t, n, f }
             }
         };
@@ -292,6 +296,16 @@ pub fn project(m: &DMat4, p: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_view_volume_honours_the_pixel_aspect() {
+        for orthographic in [None, Some(0.4)] {
+            let camera = Camera { pixel_aspect: 2.0, orthographic, ..crate::scene::cornell::cornell_box().camera };
+            let f = camera.projection(100, 50).volume();
+            // (r - l) : (t - b) = a w : h = 2 * 100 : 50.
+            assert!(((f.r - f.l) / (f.t - f.b) - 4.0).abs() < 1e-12, "{f:?}");
+        }
+    }
 
     #[test]
     fn the_centre_of_projection_is_the_eye_or_the_direction_rays_come_from() {

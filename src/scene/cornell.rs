@@ -146,6 +146,7 @@ pub fn cornell_box() -> Scene {
         orthographic: None,
         window: None,
         oblique: None,
+        pixel_aspect: 1.0,
     };
     Scene { objects, lights: light_samples(), ambient: AMBIENT, ..Scene::empty("cornell", camera) }
 }

@@ -134,6 +134,8 @@ struct CameraSpec {
     axonometric: Option<String>,
     /// An oblique view [k, beta_deg] (with ortho_height or ortho_box).
     oblique: Option<[f64; 2]>,
+    /// A pixel's width over its height (1: square pixels).
+    pixel_aspect: Option<f64>,
 }
 
 /// A stereo pair from physical viewing parameters (millimetres).
@@ -622,7 +624,11 @@ fn camera_lens(src: &Source, c: &Spanned<CameraSpec>) -> Result<Camera, SceneFil
         orthographic: s.ortho_height.map(|h| h / 2.0),
         window: None,
         oblique: None,
+        pixel_aspect: s.pixel_aspect.unwrap_or(1.0),
     };
+    if !(camera.pixel_aspect.is_finite() && (0.1..=10.0).contains(&camera.pixel_aspect)) {
+        return Err(src.error(c, "camera: pixel_aspect", "must lie in [0.1, 10] (a pixel's width over its height)"));
+    }
     if let Some([l, r, b, t, n, f]) = volume {
         let key = if s.frustum.is_some() { "camera.frustum" } else { "camera.ortho_box" };
         let finite = [l, r, b, t].iter().all(|x| x.is_finite() && x.abs() < 1e6);

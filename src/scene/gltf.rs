@@ -628,6 +628,7 @@ impl Loader<'_> {
             orthographic,
             window: None,
             oblique: None,
+            pixel_aspect: 1.0,
         })
     }
 }
