@@ -173,3 +173,38 @@ fn clip_planes_may_start_with_a_minus_sign() {
     assert_clean(&o);
     assert!(dir.join("umbra.png").exists());
 }
+
+/// `--aov` writes each asked attachment as an EXR beside the output,
+/// through the deferred path, with the G-buffer passes in the timing table.
+#[test]
+fn aovs_are_written_as_exrs_beside_the_output() {
+    let dir = workdir("aov");
+    let o = umbra(&dir, &["render", "--size", "64x64", "--out", "box.png", "--aov", "albedo,normal,id,depth,position"]);
+    assert_clean(&o);
+    let (out, _) = text(&o);
+    for pass in ["g-buffer", "deferred lighting", "tonemap"] {
+        assert!(out.lines().any(|l| l.starts_with(pass)), "no `{pass}` row in:\n{out}");
+    }
+    for name in ["albedo", "normal", "id", "depth", "position"] {
+        let img = image::open(dir.join(format!("box.{name}.exr"))).expect("an EXR").to_rgba32f();
+        assert_eq!(img.dimensions(), (64, 64), "{name}");
+    }
+    // Unit normals, object ids among the Cornell box's eight objects (0: none).
+    let normals = image::open(dir.join("box.normal.exr")).unwrap().to_rgba32f();
+    let p = normals.get_pixel(32, 32);
+    assert!(((p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() - 1.0).abs() < 1e-3);
+    let ids = image::open(dir.join("box.id.exr")).unwrap().to_rgba32f();
+    assert!(ids.pixels().all(|p| p[0] >= 0.0 && p[0] <= 8.0 && p[0].fract() == 0.0));
+    assert_refused("aov-unknown", &["render", "--aov", "albedo,shine"], &["shine", "not an AOV"]);
+}
+
+#[test]
+fn the_deferred_graph_shows_the_g_buffer_and_lighting_passes() {
+    let dir = workdir("graph-deferred");
+    let o = umbra(&dir, &["graph", "--path", "deferred", "--dot", "g.dot"]);
+    assert_clean(&o);
+    let dot = std::fs::read_to_string(dir.join("g.dot")).unwrap();
+    for needle in ["g-buffer", "g-buffer normal", "g-buffer id", "deferred lighting", "tonemap"] {
+        assert!(dot.contains(needle), "no `{needle}` in the DOT");
+    }
+}
