@@ -32,6 +32,29 @@ struct Surface {
     float ior;
 };
 
+// A surface from its parts; `params` are (shape, metallic, specular,
+// anisotropy), the G-buffer's material channels in order.
+Surface make_surface(vec3 n, vec3 t, vec3 base, uint code, vec4 params, float ior) {
+    Surface s;
+    s.n = n;
+    s.t = t;
+    s.base = base;
+    s.code = code;
+    s.shape = params.x;
+    s.metallic = params.y;
+    s.specular = params.z;
+    s.anisotropy = params.w;
+    s.ior = ior;
+    return s;
+}
+
+// The unit direction from world point p toward the viewer, for the centre
+// of projection `eye`, homogeneous: (eye, 1), or (toward the viewer, 0)
+// for parallel projections (Camera::centre_of_projection).
+vec3 toward_viewer(vec4 eye, vec3 p) {
+    return normalize(eye.xyz - p * eye.w);
+}
+
 vec3 diffuse_color(Surface s) {
     return s.base * (1.0 - s.metallic);
 }

@@ -54,19 +54,12 @@ void main() {
     vec4 nt = FETCH(g_normal, at);
     vec4 m = FETCH(g_material, at);
     vec4 emissive = FETCH(g_emissive, at);
-    Surface s;
-    s.n = oct_decode(nt.xy);
+    vec3 n = oct_decode(nt.xy);
     vec3 t = oct_decode(nt.zw);
-    s.t = normalize(t - s.n * dot(s.n, t));
-    s.base = albedo.rgb;
-    s.code = texelFetch(usampler2D(g_model, g_sampler), at, 0).r;
-    s.shape = m.x;
-    s.metallic = m.y;
-    s.specular = m.z;
-    s.anisotropy = m.w;
-    s.ior = emissive.a;
+    uint code = texelFetch(usampler2D(g_model, g_sampler), at, 0).r;
+    Surface s = make_surface(n, normalize(t - n * dot(n, t)), albedo.rgb, code, m, emissive.a);
     vec3 p = world_position(at);
-    vec3 v = normalize(params.eye.xyz - p * params.eye.w);
+    vec3 v = toward_viewer(params.eye, p);
     vec3 L = emissive.rgb + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb,
                                               lights.zenith.xyz, albedo.a);
     for (uint i = v_lighting.x; i < v_lighting.x + v_lighting.y; ++i) {

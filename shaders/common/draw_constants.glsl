@@ -17,9 +17,4 @@ layout(push_constant) uniform Draw {
     // viewer, 0) for parallel projections (Camera::centre_of_projection).
     vec4 eye;
 } draw;
-
-// The unit direction from world point p toward the viewer.
-vec3 toward_viewer(vec4 eye, vec3 p) {
-    return normalize(eye.xyz - p * eye.w);
-}
 #endif

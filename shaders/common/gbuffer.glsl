@@ -24,14 +24,9 @@ layout(location = 6) out vec4 g_position;
 #endif
 
 void main() {
-    vec3 face = normalize(cross(dFdy(v_world), dFdx(v_world)));
-    vec4 base = base_color(v_uv, v_color);
-    if (alpha_discarded(base.a)) {
-        discard;
-    }
-    float ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
-    vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
-    Surface s = material_surface(v_uv, base, n, v_tangent.xyz, v_model);
+    vec4 base;
+    float ao;
+    Surface s = fragment_surface(base, ao);
     g_albedo = vec4(base.rgb, ao);
     g_normal = vec4(oct_encode(s.n), oct_encode(s.t));
     g_material = vec4(s.shape, s.metallic, s.specular, s.anisotropy);

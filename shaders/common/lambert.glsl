@@ -23,17 +23,10 @@
 layout(location = 0) out vec4 radiance;
 
 void main() {
-    // The face's own normal, toward the viewer (screen x right, y down),
-    // taken before any discard while every pixel of the quad still runs.
-    vec3 face = normalize(cross(dFdy(v_world), dFdx(v_world)));
-    vec4 base = base_color(v_uv, v_color);
-    if (alpha_discarded(base.a)) {
-        discard;
-    }
-    float ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
+    vec4 base;
+    float ao;
+    Surface s = fragment_surface(base, ao);
     vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
-    vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
-    Surface s = material_surface(v_uv, base, n, v_tangent.xyz, v_model);
     vec3 v = toward_viewer(draw.eye, v_world);
     vec3 ambient = ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, ao);
     vec3 L = float(v_lighting.z) * (emitted + ambient);
@@ -43,7 +36,7 @@ void main() {
     uint per_pixel = v_shading == SHADING_GOURAUD ? 0u : v_lighting.y;
     for (uint i = v_lighting.x; i < v_lighting.x + per_pixel; ++i) {
         vec3 l = light_direction(i, v_world);
-        L += brdf(s, l, v) * light_irradiance(i, v_world, n) * SHADOWED(i, v_world);
+        L += brdf(s, l, v) * light_irradiance(i, v_world, s.n) * SHADOWED(i, v_world);
     }
     radiance = vec4(L, mix(1.0, base.a, material.alpha.y));
 }

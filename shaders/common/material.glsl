@@ -48,20 +48,12 @@ vec4 base_color(vec2 uv, vec4 vertex_color) {
 // branch on the uniform itself would be inlined (the note above).
 Surface material_surface(vec2 uv, vec4 base, vec3 n, vec3 t, uint code) {
     vec2 mr = SAMPLE(metallic_roughness, uv, vec4(1.0)).bg;
-    Surface s;
-    s.n = n;
-    s.t = scratch_direction(n, t, material.lobe.w);
-    s.base = base.rgb;
-    s.code = code;
-    s.metallic = material.params.x * mr.x;
     float roughness = material.params.y * mr.y;
-    uint model = s.code & 7u;
-    s.shape = (model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG)
-        ? material.lobe.y : roughness;
-    s.specular = material.lobe.x;
-    s.anisotropy = material.lobe.z;
-    s.ior = material.optics.x;
-    return s;
+    uint model = code & 7u;
+    bool phong_family = model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG;
+    float shape = phong_family ? material.lobe.y : roughness;
+    vec4 params = vec4(shape, material.params.x * mr.x, material.lobe.x, material.lobe.z);
+    return make_surface(n, scratch_direction(n, t, material.lobe.w), base.rgb, code, params, material.optics.x);
 }
 
 // Whether a masked material discards this fragment (the cutoff of other

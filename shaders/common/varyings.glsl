@@ -37,4 +37,19 @@ vec3 shading_normal() {
     }
     return gl_FrontFacing ? n : -n;
 }
+
+// The surface this fragment shows, with its base colour and ambient
+// occlusion; alpha-masked fragments are discarded. The face's own normal
+// (flat shading; toward the viewer, screen x right, y down) is taken
+// before the discard, while every pixel of the quad still runs.
+Surface fragment_surface(out vec4 base, out float ao) {
+    vec3 face = normalize(cross(dFdy(v_world), dFdx(v_world)));
+    base = base_color(v_uv, v_color);
+    if (alpha_discarded(base.a)) {
+        discard;
+    }
+    ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
+    vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
+    return material_surface(v_uv, base, n, v_tangent.xyz, v_model);
+}
 #endif

@@ -32,7 +32,7 @@ use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_SET};
 use super::{bytes_of_f32, Error, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
 use crate::scene::{PositionSource, Scene, Shadows};
-use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -146,17 +146,7 @@ impl DeferredLighting {
         let pipeline = Pipeline::graphics(
             ctx,
             "deferred lighting",
-            &GraphicsDesc {
-                vertex: &shaders::DEFERRED_LIGHTING_VERT,
-                fragment: Some(fragment),
-                color_formats: &[HDR_FORMAT],
-                depth_format: None,
-                depth: DepthState::NONE,
-                cull: vk::CullModeFlags::NONE,
-                blend: Blend::Off,
-                stencil: None,
-                depth_bias: None,
-            },
+            &GraphicsDesc::fullscreen(&shaders::DEFERRED_LIGHTING_VERT, fragment, &[HDR_FORMAT]),
         )?;
         let lights_set = DescriptorSet::new(ctx, "deferred lights", &pipeline.layout, LIGHTS_SET)?;
         lights_set.write(0, Descriptor::Buffer(lights.raw))?;

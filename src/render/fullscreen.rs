@@ -6,10 +6,9 @@
 
 use super::{Error, RenderOptions, LDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
-use crate::vk::pipeline::{Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Context, ImageDesc};
-use ash::vk;
 use std::sync::Arc;
 
 pub struct Fullscreen {
@@ -23,17 +22,7 @@ impl Fullscreen {
         let pipeline = Pipeline::graphics(
             ctx,
             name,
-            &GraphicsDesc {
-                vertex: &shaders::POST_FULLSCREEN_VERT,
-                fragment: Some(fragment),
-                color_formats: &[LDR_FORMAT],
-                depth_format: None,
-                depth: DepthState::NONE,
-                cull: vk::CullModeFlags::NONE,
-                blend: Blend::Off,
-                stencil: None,
-                depth_bias: None,
-            },
+            &GraphicsDesc::fullscreen(&shaders::POST_FULLSCREEN_VERT, fragment, &[LDR_FORMAT]),
         )?;
         let sampler = Sampler::nearest(ctx, &format!("{name} sampler"))?;
         Ok(Fullscreen { name, pipeline, sampler })

@@ -198,17 +198,16 @@ mod tests {
         }
     }
 
+    /// A light of `kind` under the Cornell box's ceiling.
+    fn spot(kind: LightKind) -> Light {
+        let position = Vec3::new(0.278, 0.5, 0.28);
+        Light { position, intensity: Vec3::ONE, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE }
+    }
+
     #[test]
     fn a_spot_lights_map_holds_its_cone() {
         let direction = Vec3::new(0.2, -1.0, 0.1).normalize();
-        let kind = LightKind::Spot { direction, inner: 0.3, outer: 0.5 };
-        let light = Light {
-            position: Vec3::new(0.278, 0.5, 0.28),
-            intensity: Vec3::ONE,
-            kind,
-            casts_shadows: true,
-            attenuation: crate::scene::INVERSE_SQUARE,
-        };
+        let light = spot(LightKind::Spot { direction, inner: 0.3, outer: 0.5 });
         let LightViews::Spot(view) = light_views(&light, &cornell_box().camera, (64, 64), &room(), (3, 0.75)) else {
             panic!("one map")
         };
@@ -222,14 +221,7 @@ mod tests {
 
     #[test]
     fn a_spot_light_too_wide_for_one_map_gets_a_cube() {
-        let kind = LightKind::Spot { direction: Vec3::NEG_Y, inner: 1.3, outer: 1.5 };
-        let light = Light {
-            position: Vec3::new(0.278, 0.5, 0.28),
-            intensity: Vec3::ONE,
-            kind,
-            casts_shadows: true,
-            attenuation: crate::scene::INVERSE_SQUARE,
-        };
+        let light = spot(LightKind::Spot { direction: Vec3::NEG_Y, inner: 1.3, outer: 1.5 });
         let views = light_views(&light, &cornell_box().camera, (64, 64), &room(), (3, 0.75));
         assert!(matches!(views, LightViews::Cube(_)), "an 86° cone");
     }

@@ -216,6 +216,24 @@ pub struct GraphicsDesc<'a> {
     pub depth_bias: Option<(f32, f32)>,
 }
 
+impl<'a> GraphicsDesc<'a> {
+    /// A fullscreen pass's: one triangle from `vertex` (no vertex inputs),
+    /// no depth, no culling, no blending.
+    pub fn fullscreen(vertex: &'a Shader, fragment: &'a Shader, color_formats: &'a [vk::Format]) -> Self {
+        GraphicsDesc {
+            vertex,
+            fragment: Some(fragment),
+            color_formats,
+            depth_format: None,
+            depth: DepthState::NONE,
+            cull: vk::CullModeFlags::NONE,
+            blend: Blend::Off,
+            stencil: None,
+            depth_bias: None,
+        }
+    }
+}
+
 pub struct Pipeline {
     ctx: Arc<Context>,
     pub raw: vk::Pipeline,
