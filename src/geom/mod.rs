@@ -1,5 +1,9 @@
 //! CPU geometry algorithms of the lecture, pure functions, no Vulkan.
 
 pub mod bezier;
+pub mod hull;
 pub mod octahedral;
+pub mod packing;
+pub mod polygon;
 pub mod shadow_casters;
+pub mod union_find;
