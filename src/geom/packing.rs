@@ -78,7 +78,7 @@ impl Tree {
 pub fn pack(sizes: &[(u32, u32)]) -> Packing {
     let mut trees: Vec<Option<Tree>> = Vec::new();
     let mut heap = BinaryHeap::new();
-    let mut push = |trees: &mut Vec<Option<Tree>>, heap: &mut BinaryHeap<Reverse<(u32, u32, usize)>>, t: Tree| {
+    let push = |trees: &mut Vec<Option<Tree>>, heap: &mut BinaryHeap<Reverse<(u32, u32, usize)>>, t: Tree| {
         let (w, h) = t.size();
         heap.push(Reverse((w, h, trees.len())));
         trees.push(Some(t));
