@@ -8,6 +8,7 @@
 pub mod demo;
 pub mod geom;
 pub mod graph;
+pub mod radiosity;
 pub mod reference;
 pub mod render;
 pub mod scene;

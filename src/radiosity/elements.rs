@@ -1,0 +1,216 @@
+//! Elements and macroelements (lecture sections 51.3 and 51.4): every
+//! lightmap texel that a triangle's image covers is clipped against each
+//! covering triangle of its chart (Sutherland–Hodgman); a texel covered by
+//! less than `MIN_COVER` of its square is unused; otherwise it is an
+//! element, its area the world area of the covered part, its collocation
+//! point the preimage of the centroid of its largest piece, and its
+//! reflectance the material's diffuse colour averaged over 4 × 4 samples of
+//! that piece (the lecture lets texture filtering average it). Elements are
+//! numbered in texel order (i = w y + x), and a texel table gives each
+//! used texel its element.
+//!
+//! Macroelements: each chart's rectangle is cut into `macro_size` ×
+//! `macro_size` checkerboard cells; the elements of one chart's cell make
+//! one macroelement, numbered densely in order of (chart, cell). The matrix
+//! A (m × n) averages a vector over each macroelement's elements weighted
+//! by their areas: each column has one entry.
+//!
+//! This is the CPU form of the lecture's GPU preprocessing, and the oracle
+//! for it. Oracle here: the tests below (element areas sum to the scene's
+//! area, every collocation point lies on its triangle, A's rows sum to 1).
+
+use super::atlas::Atlas;
+use crate::geom::polygon::{area, centroid, clip, texel};
+use crate::scene::Scene;
+use glam::{DVec2, DVec3};
+
+/// The least part of a texel's square a used texel's triangles cover.
+pub const MIN_COVER: f64 = 1e-3;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Element {
+    pub x: u32,
+    pub y: u32,
+    /// The triangle (index into `Atlas::triangles`) of its largest piece.
+    pub triangle: usize,
+    /// The collocation point and the triangle's unit normal.
+    pub point: DVec3,
+    pub normal: DVec3,
+    /// World area of the covered part, m².
+    pub area: f64,
+    /// The diffuse reflectance c (ρ = c/π), RGB.
+    pub reflectance: DVec3,
+    pub emission: DVec3,
+    pub macroelement: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct Elements {
+    pub elements: Vec<Element>,
+    /// Per texel (w y + x), its element, or None.
+    pub texel_element: Vec<Option<u32>>,
+    /// The number of macroelements, m.
+    pub macroelements: usize,
+}
+
+/// What one texel accumulates: its covered area (in texels), and its
+/// largest piece (area, triangle, centroid, the piece itself).
+#[derive(Clone, Default)]
+struct Coverage {
+    covered: f64,
+    world_area: f64,
+    best: Option<(f64, usize, DVec2, Vec<DVec2>)>,
+}
+
+/// The elements of `atlas`, with macroelement cells of `macro_size` texels
+/// (at least 1).
+pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
+    let macro_size = macro_size.max(1);
+    let (w, h) = (atlas.width as usize, atlas.height as usize);
+    let mut cover = vec![Coverage::default(); w * h];
+    for (i, t) in atlas.triangles.iter().enumerate() {
+        let tri = t.lightmap_ccw();
+        let lightmap_area = area(&tri);
+        if lightmap_area <= 0.0 {
+            continue;
+        }
+        let to_world = t.area() / lightmap_area;
+        let lo = tri.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p)).floor();
+        let hi = tri.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p)).ceil();
+        for y in (lo.y.max(0.0) as usize)..(hi.y as usize).min(h) {
+            for x in (lo.x.max(0.0) as usize)..(hi.x as usize).min(w) {
+                let piece = clip(&texel(x as f64, y as f64), &tri);
+                if piece.len() < 3 {
+                    continue;
+                }
+                let a = area(&piece);
+                if a <= 0.0 {
+                    continue;
+                }
+                let c = &mut cover[y * w + x];
+                c.covered += a;
+                c.world_area += a * to_world;
+                if c.best.as_ref().is_none_or(|b| a > b.0) {
+                    c.best = Some((a, i, centroid(&piece), piece));
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    let mut texel_element = vec![None; w * h];
+    let mut cells: Vec<((usize, u32, u32), usize)> = Vec::new(); // ((chart, cell x, cell y), element)
+    for (k, c) in cover.into_iter().enumerate() {
+        let Some((_, triangle, centre, piece)) = c.best.filter(|_| c.covered >= MIN_COVER) else { continue };
+        let t = &atlas.triangles[triangle];
+        let m = &scene.objects[t.object].material;
+        let (x, y) = ((k % w) as u32, (k / w) as u32);
+        let chart = &atlas.charts[t.chart];
+        texel_element[k] = Some(out.len() as u32);
+        cells.push(((t.chart, (x - chart.x) / macro_size, (y - chart.y) / macro_size), out.len()));
+        out.push(Element {
+            x,
+            y,
+            triangle,
+            point: t.preimage(centre),
+            normal: t.normal,
+            area: c.world_area,
+            reflectance: mean_reflectance(scene, t, &piece) * (1.0 - m.metallic as f64),
+            emission: m.emission.as_dvec3(),
+            macroelement: 0,
+        });
+    }
+    cells.sort();
+    let mut macroelements = 0;
+    for (k, &(cell, element)) in cells.iter().enumerate() {
+        if k > 0 && cells[k - 1].0 != cell {
+            macroelements += 1;
+        }
+        out[element].macroelement = macroelements;
+    }
+    let count = if out.is_empty() { 0 } else { macroelements + 1 };
+    Elements { elements: out, texel_element, macroelements: count }
+}
+
+/// The base colour (material × texture × nothing else) averaged over 4 × 4
+/// points of the texel's piece, as the lecture's filtered texture read.
+fn mean_reflectance(scene: &Scene, t: &super::atlas::BakeTriangle, piece: &[DVec2]) -> DVec3 {
+    let m = &scene.objects[t.object].material;
+    let lo = piece.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p));
+    let hi = piece.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
+    let inside =
+        |p: DVec2| (0..piece.len()).all(|i| (piece[(i + 1) % piece.len()] - piece[i]).perp_dot(p - piece[i]) >= 0.0);
+    let mut sum = DVec3::ZERO;
+    let mut count = 0;
+    for j in 0..4 {
+        for i in 0..4 {
+            let p = lo + (hi - lo) * DVec2::new((i as f64 + 0.5) / 4.0, (j as f64 + 0.5) / 4.0);
+            if inside(p) {
+                sum += texture_colour(scene, m, t.uv_at(p));
+                count += 1;
+            }
+        }
+    }
+    let base = m.albedo.as_dvec3();
+    if count == 0 {
+        base * texture_colour(scene, m, t.uv_at(centroid(piece)))
+    } else {
+        base * sum / count as f64
+    }
+}
+
+fn texture_colour(scene: &Scene, m: &crate::scene::Material, uv: DVec2) -> DVec3 {
+    m.base_color_texture
+        .map_or(DVec3::ONE, |i| crate::reference::texture::sample(&scene.textures[i], uv, true).truncate())
+}
+
+impl Elements {
+    /// The matrix A (m × n) as, per element, its macroelement and its
+    /// weight: its area over the macroelement's.
+    pub fn averaging(&self) -> Vec<(usize, f64)> {
+        let mut totals = vec![0.0; self.macroelements];
+        for e in &self.elements {
+            totals[e.macroelement] += e.area;
+        }
+        self.elements.iter().map(|e| (e.macroelement, e.area / totals[e.macroelement])).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cornell_elements_cover_its_area_lie_on_their_triangles_and_average_to_one() {
+        let scene = crate::scene::cornell::cornell_box();
+        let atlas = crate::radiosity::atlas::build(&scene, 0.02).unwrap();
+        let e = elements(&scene, &atlas, 4);
+        let total: f64 = atlas.triangles.iter().map(|t| t.area()).sum();
+        let covered: f64 = e.elements.iter().map(|x| x.area).sum();
+        println!(
+            "{} elements, {} macroelements, area {covered:.6} of {total:.6} m²",
+            e.elements.len(),
+            e.macroelements
+        );
+        // Texels covered by less than MIN_COVER drop out: a sliver of area.
+        assert!((covered - total).abs() < 1e-3 * total, "{covered} vs {total}");
+        for x in &e.elements {
+            let t = &atlas.triangles[x.triangle];
+            // On the triangle's plane, inside it.
+            let [a, b, c] = t.world;
+            assert!((x.point - a).dot(t.normal).abs() < 1e-9);
+            let inside =
+                [(a, b), (b, c), (c, a)].iter().all(|&(p, q)| (q - p).cross(x.point - p).dot(t.normal) >= -1e-9);
+            assert!(inside, "a collocation point off its triangle");
+            assert_eq!(
+                e.texel_element[(x.y * atlas.width + x.x) as usize].map(|i| &e.elements[i as usize].point),
+                Some(&x.point)
+            );
+        }
+        let mut rows = vec![0.0; e.macroelements];
+        for (m, w) in e.averaging() {
+            rows[m] += w;
+        }
+        assert!(rows.iter().all(|r| (r - 1.0).abs() < 1e-12), "a row of A does not sum to 1");
+        assert!(e.macroelements * 4 < e.elements.len() && e.macroelements > 18);
+    }
+}
