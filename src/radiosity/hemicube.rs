@@ -99,11 +99,8 @@ impl Hemicube {
                         .map(|(a, b)| self.face_point(face, s0 + a * ds, tt0 + b * dt));
                     let centre = self.face_point(face, s0 + ds / 2.0, tt0 + dt / 2.0);
                     let r2 = centre.length_squared();
-                    let point_weight = if face == 0 {
-                        c * c * ds * dt / (r2 * r2)
-                    } else {
-                        centre.z * ds * dt / (r2 * r2)
-                    };
+                    let point_weight =
+                        if face == 0 { c * c * ds * dt / (r2 * r2) } else { centre.z * ds * dt / (r2 * r2) };
                     out.push(Pixel { face, centre, weight: projected_area(&corners), point_weight });
                 }
             }
@@ -169,7 +166,9 @@ mod tests {
     #[test]
     fn the_most_even_height_is_near_the_lectures() {
         let c = optimal_height(DEFAULT_RESOLUTION);
-        println!("the height that evens the weights of a 36-pixel hemicube: C = {c:.4} (the lecture: {LECTURE_HEIGHT})");
+        println!(
+            "the height that evens the weights of a 36-pixel hemicube: C = {c:.4} (the lecture: {LECTURE_HEIGHT})"
+        );
         assert!((c - LECTURE_HEIGHT).abs() < 0.05, "C = {c}");
     }
 

@@ -5,6 +5,7 @@
 pub mod brdf;
 pub mod bvh;
 pub mod color;
+pub mod form_factors;
 pub mod raycast;
 pub mod shadow;
 pub mod texture;
