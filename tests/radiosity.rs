@@ -74,7 +74,8 @@ fn hemicube_form_factors_match_the_closed_forms_within_two_percent() {
             disc(1.0, 1.0, 256),
         ]
     };
-    let cases: [(&str, &dyn Fn() -> Vec<Object>, f64, f64); 3] = [
+    type Case<'a> = (&'a str, &'a dyn Fn() -> Vec<Object>, f64, f64);
+    let cases: [Case; 3] = [
         ("parallel unit squares, distance 1", &parallel, 0.1, parallel_rectangles(1.0, 1.0, 1.0)),
         ("perpendicular unit squares, shared edge", &perpendicular, 0.1, perpendicular_rectangles(1.0, 1.0, 1.0)),
         ("element under a disc, r = h = 1", &point, 0.01, point_to_disc(1.0, 1.0)),
