@@ -125,8 +125,8 @@ struct RenderArgs {
     #[arg(long, value_parser = parse_stereo)]
     stereo: Option<StereoOutput>,
     /// Also write G-buffer attachments as EXRs beside the output
-    /// (OUT.NAME.exr): some of albedo, normal, material, emissive, model,
-    /// id, depth, position, comma-separated. Renders through the deferred path.
+    /// (OUT.NAME.exr): some of albedo, normal, scratch, material, emissive,
+    /// model, id, depth, position, comma-separated. Renders through the deferred path.
     #[arg(long, value_parser = parse_aovs)]
     aov: Option<AovList>,
 }

@@ -140,10 +140,8 @@ fn every_lighting_model_matches_its_golden_image_under_flip_deferred_and_forward
     for (name, scene) in golden_cases() {
         common::assert_matches_golden(&name, &common::render(scene.clone(), &options));
         // The forward pass shades with the same BRDFs.
-        if name.contains("cook") || name.contains("anisotropic") {
-            let forward = Scene { path: RenderPath::Forward, ..scene };
-            common::assert_matches_golden(&name, &common::render(forward, &options));
-        }
+        let forward = Scene { path: RenderPath::Forward, ..scene };
+        common::assert_matches_golden(&name, &common::render(forward, &options));
     }
 }
 
@@ -226,6 +224,11 @@ fn the_deferred_path_refuses_shadow_volumes_and_gouraud_and_aovs_need_it() {
     assert!(volumes.contains("shadow maps, not shadow volumes"), "{volumes}");
     let gouraud = refused(Scene { shading: umbra::scene::Shading::Gouraud, ..scene.clone() });
     assert!(gouraud.contains("Gouraud"), "{gouraud}");
+    // Forward, Gouraud takes only Lambertian materials: the file's Phong
+    // sphere is named.
+    let glossy = Scene { shading: umbra::scene::Shading::Gouraud, path: RenderPath::Forward, ..scene.clone() };
+    let glossy = refused(glossy);
+    assert!(glossy.contains("object `phong` uses the phong model"), "{glossy}");
     let forward = Scene { path: RenderPath::Forward, ..scene };
     let err = common::with_gpu(|ctx| {
         Renderer::new(ctx, forward).unwrap().render_with_aovs(&options, &[Aov::Albedo]).err().unwrap().to_string()

@@ -37,7 +37,10 @@ fn explicit_view_volumes_match_the_cpu_reference() {
             "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\ndirection = [0, 0, 1]\n{volume}\n"
         );
         let (scene, _) = file::parse("volume.toml", &text).unwrap();
-        assert!(scene.camera.window.is_some() || scene.camera.pixel_aspect == 2.0);
+        let f = scene.camera.projection(160, 96).volume();
+        let ratio = (f.r - f.l) / (f.t - f.b);
+        let expected = if scene.camera.window.is_some() { ratio } else { 2.0 * 160.0 / 96.0 };
+        assert!((ratio - expected).abs() < 1e-12, "{label}: (r - l) : (t - b) = {ratio}");
         let options = RenderOptions { width: 160, height: 96, ..RenderOptions::default() };
         common::assert_matches_reference(&scene, &options, label);
     }

@@ -90,13 +90,15 @@ vec3 cook_torrance(Surface s, vec3 l, vec3 v) {
     float mu = max(s.shape, MIN_ROUGHNESS);
     float mv = max(mu * s.anisotropy, MIN_ROUGHNESS);
     vec3 b = cross(s.n, s.t);
-    float x = pow(dot(h, s.t) / mu, 2.0) + pow(dot(h, b) / mv, 2.0);
+    float ht = dot(h, s.t) / mu;
+    float hb = dot(h, b) / mv;
+    float x = ht * ht + hb * hb;
     float nh2 = nh * nh;
     float d = (s.code & D_TROWBRIDGE_REITZ) != 0u
         ? 1.0 / (PI * mu * mv * (nh2 + x) * (nh2 + x))
         : exp(-x / nh2) / (PI * mu * mv * nh2 * nh2);
     float g = min(1.0, min(2.0 * nh * cv / dot(v, h), 2.0 * nh * cl / dot(l, h)));
-    float c = dot(l, h);
+    float c = clamp(dot(l, h), 0.0, 1.0);
     float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
     vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);
     vec3 f = (s.code & F_SCHLICK) != 0u
@@ -117,7 +119,7 @@ float oren_nayar(Surface s, vec3 l, vec3 v) {
     vec3 lp = l - s.n * cl;
     vec3 vp = v - s.n * dot(s.n, v);
     float lengths = length(lp) * length(vp);
-    float c = lengths > 1e-6 ? dot(lp, vp) / lengths : 0.0;
+    float c = lengths > 1e-6 ? dot(lp, vp) / lengths : 0.0; // as brdf.rs
     float c1 = 1.0 - 0.5 * sigma2 / (sigma2 + 0.33);
     float d = c >= 0.0 ? sin(alpha) : sin(alpha) - pow(2.0 * beta / PI, 3.0);
     float c2 = 0.45 * sigma2 / (sigma2 + 0.09) * d;
@@ -126,7 +128,8 @@ float oren_nayar(Surface s, vec3 l, vec3 v) {
 }
 
 // rho(l, v), 1/sr: zero with the light behind the surface; the specular
-// lobes zero with the viewer behind it.
+// lobes zero with the viewer behind it (the lecture's nu for them; the
+// diffuse part stays: reference/brdf.rs says why).
 vec3 brdf(Surface s, vec3 l, vec3 v) {
     float cl = dot(s.n, l);
     float cv = dot(s.n, v);
@@ -161,8 +164,9 @@ vec3 brdf(Surface s, vec3 l, vec3 v) {
     return diffuse * (1.0 - s.specular) + lobe * s.specular;
 }
 
-// The ambient radiance reflected: hemispherical materials from the sky
-// and the ground (the lecture's t), the others `uniform` from all around.
+// The ambient radiance reflected by the diffuse part k_d c_d: hemispherical
+// materials from the sky and the ground (the lecture's t), the others
+// `uniform` from all around.
 vec3 ambient_reflected(Surface s, vec3 v, vec3 uniform_ambient, vec3 sky, vec3 ground, vec3 zenith, float ao) {
     vec3 incident = uniform_ambient;
     if ((s.code & 7u) == MODEL_HEMISPHERICAL) {
@@ -170,7 +174,11 @@ vec3 ambient_reflected(Surface s, vec3 v, vec3 uniform_ambient, vec3 sky, vec3 g
         float t = dot(v, s.n) > 0.0 ? (1.0 - z) / 2.0 : (1.0 + z) / 2.0;
         incident = mix(sky, ground, t);
     }
-    return diffuse_color(s) * incident * ao;
+    uint model = s.code & 7u;
+    bool specular = model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG
+        || model == MODEL_COOK_TORRANCE;
+    float kd = specular ? 1.0 - s.specular : 1.0;
+    return diffuse_color(s) * incident * (kd * ao);
 }
 
 // The scratch direction: t (the mesh's tangent, or zero for none) made

@@ -1,9 +1,10 @@
-// Forward Lambert (lecture section 41) with a glTF material:
-// L = Le + rho * La * ao + sum_i rho/pi * E_i, where rho = base colour *
-// (1 - metallic) and E_i is the irradiance of light i at the (normal-mapped)
-// shading normal. A pass adds the lights of its range (all of them; or, with
-// shadow volumes, none in the base pass and one per lit pass). Double-sided materials shade back faces with the normal
-// flipped. Oracle: src/reference/raycast.rs.
+// Forward shading (lecture sections 41-46) with a glTF material and its
+// lighting model: L = Le + ambient + sum_i brdf(l_i, v) * E_i, with the
+// BRDFs of common/brdf.glsl and E_i the irradiance of light i (attenuated,
+// lights.glsl) at the (normal-mapped) shading normal. A pass adds the
+// lights of its range (all of them; or, with shadow volumes, none in the
+// base pass and one per lit pass). Double-sided materials shade back faces
+// with the normal flipped. Oracle: src/reference/raycast.rs.
 //
 // Included by forward/lambert.frag (untextured materials: no texture reads,
 // the slots' default values instead) and forward/lambert_textured.frag

@@ -26,7 +26,7 @@ layout(set = 0, binding = 0) uniform Lights {
     vec4 sky;       // hemispherical lighting (lecture section 42): sky radiance,
     vec4 ground;    // ground radiance
     vec4 zenith;    // and the unit zenith
-    Light light[MAX_LIGHTS]; // a pass's range of them: draw.lighting (draw.glsl)
+    Light light[MAX_LIGHTS]; // a pass's range of them: draw.lighting (draw_constants.glsl)
 } lights;
 
 // The unit direction from `p` toward light `i`.

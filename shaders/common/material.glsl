@@ -16,7 +16,7 @@ layout(std140, set = 2, binding = 0) uniform Material {
     vec4 alpha;      // x: cutoff (0 unless masked), y: 1 if blended (alpha written), else 0
     // The lighting model (common/brdf.glsl, src/scene/lighting.rs):
     vec4 lobe;       // x: specular k_s, y: exponent m, z: anisotropy a, w: scratch angle (radians)
-    vec4 optics;     // x: index of refraction, y: the model code
+    vec4 optics;     // x: index of refraction (the model code comes per draw: draw_constants.glsl)
 } material;
 layout(set = 2, binding = 1) uniform texture2D base_color_texture;
 layout(set = 2, binding = 2) uniform texture2D metallic_roughness_texture;
@@ -44,8 +44,8 @@ vec4 base_color(vec2 uv, vec4 vertex_color) {
 
 // The surface the lighting models read at a point with shading normal n
 // (toward the viewer) and tangent t (zero for none). `code` is the model
-// code (material.optics.y), passed in from a varying or an image: a
-// branch on the uniform itself would be inlined (the note above).
+// code, passed in from a varying or an image, never a uniform: a branch on
+// a uniform would be inlined (the note above).
 Surface material_surface(vec2 uv, vec4 base, vec3 n, vec3 t, uint code) {
     vec2 mr = SAMPLE(metallic_roughness, uv, vec4(1.0)).bg;
     float roughness = material.params.y * mr.y;

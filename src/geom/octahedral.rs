@@ -8,7 +8,8 @@
 //! 16-bit SNORM channels errs by at most 0.0037° (mean 0.0013°); the same
 //! in 8 bits by 0.95°; x, y, z in RGB10A2 UNORM by 0.096°. A lobe
 //! cos^e θ changes by about √e·δθ relative at its half-width θ = 1/√e:
-//! 2e-3 for e = 1000 under the 16-bit error, 0.5 under the 8-bit one. So
+//! 2e-3 for e = 1000 (2.9e-3 for Blinn–Phong's 2m = 2000) under the 16-bit
+//! error, 0.5 under the 8-bit one. So
 //! two 16-bit channels, leaving two for the scratch direction.
 
 use glam::{DVec2, DVec3};

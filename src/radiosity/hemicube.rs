@@ -109,6 +109,88 @@ impl Hemicube {
     }
 }
 
+/// One face as the GPU renders it: a camera at the collocation point
+/// looking along `forward` with `up`, the window [l, r] × [b, t] it sees at
+/// unit distance (the face's extent), its pixels, and its first row in the
+/// element's tile (the top face, then +x, −x, +y, −y, stacked).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceView {
+    pub forward: DVec3,
+    pub up: DVec3,
+    pub window: [f64; 4],
+    pub cols: u32,
+    pub rows: u32,
+    pub tile_row: u32,
+}
+
+impl FaceView {
+    /// The view's right vector (look_to_rh's x axis).
+    pub fn right(&self) -> DVec3 {
+        self.forward.cross(self.up).normalize()
+    }
+}
+
+impl Hemicube {
+    /// An element's tile: `resolution` wide, the top face and four sides tall.
+    pub fn tile_size(&self) -> (u32, u32) {
+        (self.resolution, self.resolution + 4 * self.side_rows())
+    }
+
+    /// The five faces as cameras (in the hemicube's frame, z the normal).
+    pub fn face_views(&self) -> [FaceView; 5] {
+        let (n, rows) = (self.resolution, self.side_rows());
+        let axes = [
+            (DVec3::Z, DVec3::Y),
+            (DVec3::X, DVec3::Z),
+            (-DVec3::X, DVec3::Z),
+            (DVec3::Y, DVec3::Z),
+            (-DVec3::Y, DVec3::Z),
+        ];
+        std::array::from_fn(|face| {
+            let (forward, up) = axes[face];
+            let right = forward.cross(up);
+            // The window is the face's corners seen at unit distance.
+            let (t0, t1) = if face == 0 { (-1.0, 1.0) } else { (0.0, self.height) };
+            let corners = [(-1.0, t0), (1.0, t0), (1.0, t1), (-1.0, t1)].map(|(s, t)| self.face_point(face, s, t));
+            let (mut lo, mut hi) = (glam::DVec2::splat(f64::INFINITY), glam::DVec2::splat(f64::NEG_INFINITY));
+            for c in corners {
+                let q = glam::DVec2::new(right.dot(c), up.dot(c)) / forward.dot(c);
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+            let (cols, face_rows) = if face == 0 { (n, n) } else { (n, rows) };
+            let tile_row = if face == 0 { 0 } else { n + (face as u32 - 1) * rows };
+            FaceView { forward, up, window: [lo.x, hi.x, lo.y, hi.y], cols, rows: face_rows, tile_row }
+        })
+    }
+
+    /// Every pixel's weight in tile order (row by row, rows from the top as
+    /// the GPU stores them), from the faces' cameras: Lambert's formula for
+    /// the pixel's rectangle on the window.
+    pub fn tile_weights(&self) -> Vec<f32> {
+        let (w, h) = self.tile_size();
+        let mut out = vec![0.0f32; (w * h) as usize];
+        for f in self.face_views() {
+            let [l, r, b, t] = f.window;
+            let right = f.right();
+            for row in 0..f.rows {
+                for col in 0..f.cols {
+                    // Vulkan's rows run down: row 0 is the window's top.
+                    let corner = |c: f64, rr: f64| {
+                        let x = l + (r - l) * c / f.cols as f64;
+                        let y = t - (t - b) * rr / f.rows as f64;
+                        f.forward + right * x + f.up * y
+                    };
+                    let (c, rr) = (col as f64, row as f64);
+                    let quad = [corner(c, rr), corner(c + 1.0, rr), corner(c + 1.0, rr + 1.0), corner(c, rr + 1.0)];
+                    out[((f.tile_row + row) * w + col) as usize] = projected_area(&quad) as f32;
+                }
+            }
+        }
+        out
+    }
+}
+
 /// A frame with `n` as its z axis (for turning hemicube directions into
 /// the world).
 pub fn frame(n: DVec3) -> DMat3 {
@@ -170,6 +252,28 @@ mod tests {
             "the height that evens the weights of a 36-pixel hemicube: C = {c:.4} (the lecture: {LECTURE_HEIGHT})"
         );
         assert!((c - LECTURE_HEIGHT).abs() < 0.05, "C = {c}");
+    }
+
+    #[test]
+    fn the_faces_cameras_see_the_faces_and_their_weights_are_the_pixels() {
+        let h = Hemicube::new(12);
+        let tile: f64 = h.tile_weights().iter().map(|&w| w as f64).sum();
+        assert!((tile - PI).abs() < 1e-5, "{tile}");
+        // Face by face, the same weights as `pixels` (another derivation).
+        let views = h.face_views();
+        let pixels = h.pixels();
+        let (w, _) = h.tile_size();
+        for (face, v) in views.iter().enumerate() {
+            let from_pixels: f64 = pixels.iter().filter(|p| p.face == face).map(|p| p.weight).sum();
+            let weights = h.tile_weights();
+            let from_tile: f64 = (0..v.rows * v.cols)
+                .map(|k| weights[((v.tile_row + k / v.cols) * w + k % v.cols) as usize] as f64)
+                .sum();
+            assert!((from_pixels - from_tile).abs() < 1e-5, "face {face}: {from_pixels} vs {from_tile}");
+        }
+        // The top face at unit distance spans ±1/C.
+        let c = h.height;
+        assert!((views[0].window[1] - 1.0 / c).abs() < 1e-12 && (views[1].window[3] - c).abs() < 1e-12);
     }
 
     #[test]

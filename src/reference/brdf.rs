@@ -1,10 +1,13 @@
 //! The lighting models in f64 (lecture sections 41, 42, 44–46): the CPU
-//! twin of `shaders/common/brdf.glsl`, written again from the lecture's
-//! formulas, and the oracle the deferred and forward paths are checked
-//! against. Its own tests are the white furnace (directional albedo ≤ 1
-//! for every incident angle over a grid of the accepted parameters) and
-//! Helmholtz reciprocity (ρ(l, v) = ρ(v, l)), with Phong documented as the
-//! model that breaks it.
+//! twin of `shaders/common/brdf.glsl`, the oracle the deferred and forward
+//! paths are checked against. The two follow the same lecture formulas
+//! with the same choices, side by side, so a shared mistake would pass the
+//! GPU-against-CPU tests; what checks this file against physics instead is
+//! its own tests: the white furnace (directional albedo ≤ 1 for every
+//! incident angle over a grid of the accepted parameters; exactly the
+//! albedo for Lambert), Helmholtz reciprocity (ρ(l, v) = ρ(v, l)) with
+//! Phong documented as the model that breaks it, D's normalisation
+//! ∫ D ⟨n,h⟩ dω = 1 for every distribution, and Fresnel's F₀ and F(90°).
 //!
 //! Choices the lecture leaves open, made so that every albedo is bounded:
 //! - Phong: W = ⟨n,l⟩/⟨n,v⟩, so ρ_s = s (m+1)/(2π) ⟨r,v⟩^m / ⟨n,v⟩. With
@@ -22,6 +25,11 @@
 //!   MIN_ROUGHNESS) along the scratch direction t and n × t; F₀ =
 //!   ((η−1)/(η+1))² for a dielectric, the base colour for a metal (mixed by
 //!   metallic); exact F takes η per channel back from F₀.
+//! - The lecture's ν (l and v on one side of the surface) zeroes the
+//!   specular lobes when the viewer is behind the shading normal (a normal
+//!   map can tilt it away) but keeps the diffuse part, as the forward
+//!   pass always has: it then depends on the light alone.
+//! - Ambient light is reflected by the diffuse part, k_d c_d.
 //! - Diffuse colour c_d = base · (1 − metallic); the Phong family's
 //!   specular colour s = mix(1, base, metallic) (grey for dielectrics, as
 //!   the lecture says s usually is).
@@ -107,23 +115,29 @@ fn blinn_phong(s: &Surface, n: DVec3, h: DVec3, scale: f64, cl: f64, cv: f64) ->
     scale * (e + 1.0) / (8.0 * PI) * n.dot(h).max(0.0).powf(e) / cl.max(cv)
 }
 
-/// D G F / (4 ⟨n,l⟩⟨n,v⟩).
-fn cook_torrance(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
-    let h = (l + v).normalize();
-    let (nh, cl, cv) = (s.n.dot(h), s.n.dot(l), s.n.dot(v));
+/// The microfacet distribution D(h): Beckmann–Spizzichino or
+/// Trowbridge–Reitz, m_u along the scratch direction t, m_v across it.
+pub fn distribution(s: &Surface, h: DVec3) -> f64 {
     let mu = s.roughness.max(MIN_ROUGHNESS as f64);
     let mv = (mu * s.anisotropy).max(MIN_ROUGHNESS as f64);
     let b = s.n.cross(s.t);
     // tan²θ (c²/m_u² + s²/m_v²) = x / ⟨n,h⟩².
     let x = (h.dot(s.t) / mu).powi(2) + (h.dot(b) / mv).powi(2);
-    let nh2 = nh * nh;
-    let d = match s.distribution {
+    let nh2 = s.n.dot(h).powi(2);
+    match s.distribution {
         Distribution::Beckmann => (-x / nh2).exp() / (PI * mu * mv * nh2 * nh2),
         // 1 / (π m_u m_v cos⁴θ (1 + tan²θ(…))²) = 1 / (π m_u m_v (cos²θ + x)²).
         Distribution::TrowbridgeReitz => 1.0 / (PI * mu * mv * (nh2 + x).powi(2)),
-    };
+    }
+}
+
+/// D G F / (4 ⟨n,l⟩⟨n,v⟩).
+fn cook_torrance(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
+    let h = (l + v).normalize();
+    let (nh, cl, cv) = (s.n.dot(h), s.n.dot(l), s.n.dot(v));
+    let d = distribution(s, h);
     let g = 1.0f64.min(2.0 * nh * cv / v.dot(h)).min(2.0 * nh * cl / l.dot(h));
-    let c = l.dot(h);
+    let c = l.dot(h).clamp(0.0, 1.0);
     let f = s.f0().to_array().map(|f0| match s.fresnel {
         Fresnel::Schlick => f0 + (1.0 - f0) * (1.0 - c).powi(5),
         Fresnel::Exact => fresnel_exact(f0, c),
@@ -150,7 +164,7 @@ fn oren_nayar(s: &Surface, l: DVec3, v: DVec3) -> f64 {
     let (lp, vp) = (l - s.n * cl, v - s.n * s.n.dot(v));
     let lengths = lp.length() * vp.length();
     // cos Δφ; irrelevant (its terms vanish) when either is along n.
-    let c = if lengths > 1e-12 { lp.dot(vp) / lengths } else { 0.0 };
+    let c = if lengths > 1e-6 { lp.dot(vp) / lengths } else { 0.0 };
     let c1 = 1.0 - 0.5 * sigma2 / (sigma2 + 0.33);
     let d = if c >= 0.0 { alpha.sin() } else { alpha.sin() - (2.0 * beta / PI).powi(3) };
     let c2 = 0.45 * sigma2 / (sigma2 + 0.09) * d;
@@ -171,7 +185,7 @@ pub fn ground_share(zenith: DVec3, n: DVec3, v: DVec3) -> f64 {
 
 /// The radiance a surface reflects of the ambient light: hemispherical
 /// materials from the sky and the ground, the others `ambient` from all
-/// around; times c_d and the ambient occlusion.
+/// around; times k_d c_d and the ambient occlusion.
 pub fn ambient(s: &Surface, v: DVec3, ambient: DVec3, hemisphere: &Hemisphere, ao: f64) -> DVec3 {
     let incident = match s.model {
         Model::Hemispherical => {
@@ -180,7 +194,8 @@ pub fn ambient(s: &Surface, v: DVec3, ambient: DVec3, hemisphere: &Hemisphere, a
         }
         _ => ambient,
     };
-    s.diffuse_color() * incident * ao
+    let kd = if s.model.has_specular() { 1.0 - s.specular } else { 1.0 };
+    s.diffuse_color() * incident * (kd * ao)
 }
 
 /// The scratch direction: the tangent t (the mesh's, else `fallback_tangent`)
@@ -379,38 +394,37 @@ mod tests {
     }
 
     #[test]
-    fn anisotropic_distributions_reduce_to_the_isotropic_ones_and_are_normalised() {
-        for distribution in [Distribution::Beckmann, Distribution::TrowbridgeReitz] {
+    fn every_distribution_is_normalised_and_the_anisotropic_ones_reduce_to_the_isotropic() {
+        for d in [Distribution::Beckmann, Distribution::TrowbridgeReitz] {
             for anisotropy in [1.0, 0.3] {
-                let s = Surface { distribution, anisotropy, roughness: 0.4, ..surface(Model::CookTorrance) };
+                let s = Surface { distribution: d, anisotropy, roughness: 0.4, ..surface(Model::CookTorrance) };
                 // ∫ D(h) ⟨n,h⟩ dω_h = 1 (the lecture's normalisation).
-                let (mu, mv) = (0.4, (0.4f64 * anisotropy).max(MIN_ROUGHNESS as f64));
                 let n = 400;
-                let mut sum = 0.0;
+                let mut sum = 0.0f64;
                 for i in 0..n {
                     let u = (i as f64 + 0.5) / n as f64;
                     let theta = PI / 2.0 * u * u;
                     for j in 0..n {
                         let phi = (j as f64 + 0.5) / n as f64 * 2.0 * PI;
                         let h = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
-                        let x = (h.x / mu).powi(2) + (h.y / mv).powi(2);
-                        let nh2 = h.z * h.z;
-                        let d = match s.distribution {
-                            Distribution::Beckmann => (-x / nh2).exp() / (PI * mu * mv * nh2 * nh2),
-                            Distribution::TrowbridgeReitz => 1.0 / (PI * mu * mv * (nh2 + x).powi(2)),
-                        };
-                        sum += d * h.z * theta.sin() * PI * u / n as f64 * 2.0 * PI / n as f64;
+                        sum += distribution(&s, h) * h.z * theta.sin() * PI * u / n as f64 * 2.0 * PI / n as f64;
                     }
                 }
-                assert!((sum - 1.0).abs() < 5e-3, "{distribution:?} a = {anisotropy}: ∫D cos = {sum}");
+                assert!((sum - 1.0f64).abs() < 5e-3, "{d:?} a = {anisotropy}: ∫D cos = {sum}");
             }
         }
-        // Isotropic GGX in the lecture's own form.
-        let m: f64 = 0.4;
-        let c: f64 = 0.8;
-        let lecture = m * m / (PI * (1.0 + (m * m - 1.0) * c * c).powi(2));
-        let x = (1.0 - c * c) / (m * m);
-        assert!((lecture - 1.0 / (PI * m * m * (c * c + x).powi(2))).abs() < 1e-12);
+        // With a = 1 the anisotropic forms are the lecture's isotropic ones,
+        // in any tangent direction.
+        let (m, h) = (0.4f64, DVec3::new(0.3, 0.2, 0.9).normalize());
+        let c2 = h.z * h.z;
+        let tan2 = (1.0 - c2) / c2;
+        for t in [DVec3::X, DVec3::new(1.0, 1.0, 0.0).normalize()] {
+            let s = |d| Surface { distribution: d, t, roughness: m, ..surface(Model::CookTorrance) };
+            let beckmann = (-tan2 / (m * m)).exp() / (PI * m * m * c2 * c2);
+            let ggx = m * m / (PI * (1.0 + (m * m - 1.0) * c2).powi(2));
+            assert!((distribution(&s(Distribution::Beckmann), h) / beckmann - 1.0).abs() < 1e-12);
+            assert!((distribution(&s(Distribution::TrowbridgeReitz), h) / ggx - 1.0).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! A CPU ray caster: primary visibility by ray-triangle tests (Möller–
 //! Trumbore, lecture section 58) through a BVH (`bvh.rs`; `trace` here is
-//! the brute-force loop it is checked against) and direct Lambert shading in f64,
+//! the brute-force loop it is checked against) and direct shading in f64
+//! with the lighting models of `brdf.rs`,
 //! the oracle of the forward pass, materials, textures (`texture.rs`),
 //! alpha masks and blending included. Rays come from the pinhole camera's
 //! physical film (focal length, film height, the image aspect), not from the
@@ -211,7 +212,7 @@ pub fn kept(scene: &Scene, hit: &Hit) -> bool {
     masked_in && crate::scene::unclipped(&scene.clip_planes, hit.lerp(hit.triangle.v))
 }
 
-/// The normal-mapped shading normal (as shaders/common/lambert.glsl).
+/// The normal-mapped shading normal (as shaders/common/varyings.glsl).
 pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
     let m = &scene.objects[hit.object].material;
     let n = shading_normal(hit.triangle.n, hit.u, hit.v);

@@ -1,4 +1,5 @@
-//! The forward path (lecture section 41, Lambert; sections 35 and 62,
+//! The forward path (lecture sections 41-46, the lighting models of
+//! shaders/common/brdf.glsl; sections 35 and 62,
 //! bounding volumes over the scene hierarchy): instances outside the view
 //! frustum are culled, whole subtrees at a time (`scene::bounds::cull`),
 //! and counted; a depth pre-pass draws the opaque and alpha-masked
@@ -598,8 +599,9 @@ impl Forward {
         unsafe { res.device().cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0; STREAMS]) };
     }
 
-    /// Declare the depth pre-pass and the shading passes: one Lambert pass
-    /// with every light; or, with shadow volumes, the ambient and emission,
+    /// Declare the depth pre-pass and the shading passes: one shading pass
+    /// with every light (or, on the deferred path, the G-buffer and lighting
+    /// passes: `declare_deferred`); or, with shadow volumes, the ambient and emission,
     /// then per light its volume's counting pass and the light where the
     /// count is zero, then the blended objects with every light (they take
     /// no shadows).

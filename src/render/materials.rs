@@ -51,7 +51,7 @@ fn block(m: &Material) -> Vec<u8> {
     words.extend_from_slice(&[cutoff, blended, 0.0, 0.0]);
     let l = &m.lighting;
     words.extend_from_slice(&[l.specular, l.exponent, l.anisotropy, l.anisotropy_angle]);
-    words.extend_from_slice(&[l.ior, l.code() as f32, 0.0, 0.0]);
+    words.extend_from_slice(&[l.ior, 0.0, 0.0, 0.0]);
     let bytes = bytes_of_f32(&words);
     debug_assert_eq!(bytes.len(), BLOCK_SIZE);
     bytes

@@ -1,8 +1,8 @@
 //! GPU passes and the assembly of a frame's graph from settings.
 //!
-//! The default frame (DESIGN.md, render/): depth pre-pass → forward Lambert
-//! → tonemap (or the depth view) → readback or present blit, all
-//! frame-graph passes. Oracle: the CPU ray caster in `reference/raycast.rs`,
+//! The default frame (DESIGN.md, render/): depth pre-pass → forward shading
+//! (or G-buffer → deferred lighting, `deferred.rs`) → tonemap (or the depth
+//! view) → readback or present blit, all frame-graph passes. Oracle: the CPU ray caster in `reference/raycast.rs`,
 //! through the golden images and the radiance tests in `tests/render.rs`
 //! and `tests/scene_files.rs`.
 

@@ -69,7 +69,6 @@ impl ShadowMaps {
         Ok(Some(ShadowMaps { sampler, bounds }))
     }
 
-    /// The frame's views and their tiles.
     /// The frame's set SHADOW_SET for a pipeline of `layout` (one that
     /// includes shaders/common/shadow_maps.glsl). Failures are bugs (the
     /// bindings come from the reflection).
@@ -82,6 +81,7 @@ impl ShadowMaps {
         set
     }
 
+    /// The frame's views and their tiles.
     pub fn atlas(&self, scene: &Scene, width: u32, height: u32) -> Atlas {
         let s = scene.shadow_maps;
         let lights: Vec<Option<LightViews>> = scene

@@ -67,11 +67,6 @@ impl Model {
     pub fn has_specular(self) -> bool {
         matches!(self, Model::Phong | Model::BlinnPhong | Model::AnisotropicBlinnPhong | Model::CookTorrance)
     }
-
-    /// Whether the model reads the specular exponent (else roughness).
-    pub fn uses_exponent(self) -> bool {
-        matches!(self, Model::Phong | Model::BlinnPhong | Model::AnisotropicBlinnPhong)
-    }
 }
 
 /// Cook–Torrance's microfacet distribution D.
