@@ -9,10 +9,18 @@
 //! differential element under a coaxial parallel disc of radius r = h
 //! (0.5). The table over hemicube sizes is printed; the lecture's 36 must
 //! be within 2%.
+//!
+//! The GPU's rows (`radiosity::form_factors`: hemicubes rasterised block by
+//! block, reduced in compute) must equal the ray-cast rows, sum to π in a
+//! closed box (within 1%) and never exceed it, and give reciprocal form
+//! factors between the Cornell box's walls (A_i F_ij = A_j F_ji within 3%).
+
+mod common;
 
 use glam::Vec3;
 use umbra::radiosity::atlas;
 use umbra::radiosity::elements::elements;
+use umbra::radiosity::form_factors::{FormFactors, Row};
 use umbra::radiosity::hemicube::Hemicube;
 use umbra::reference::form_factors::{assembled, parallel_rectangles, perpendicular_rectangles, point_to_disc};
 use umbra::scene::{Material, Mesh, Object, Scene};
@@ -93,5 +101,125 @@ fn hemicube_form_factors_match_the_closed_forms_within_two_percent() {
         // levels off at the elements' own collocation error).
         let (small, large) = (errors[0].abs().max(errors[1].abs()), errors[3].abs());
         assert!(large < small, "{label}: no better at 72 than at 8 and 16: {errors:?}");
+    }
+}
+
+/// The scene's lightmap, elements and every row of G from the GPU.
+fn gpu_rows(
+    scene: &Scene,
+    texel: f64,
+    macro_size: u32,
+) -> (atlas::Atlas, umbra::radiosity::elements::Elements, Vec<Row>) {
+    let atlas = atlas::build(scene, texel).unwrap();
+    let e = elements(scene, &atlas, macro_size);
+    let rows = common::with_gpu(|ctx| {
+        let g = FormFactors::new(ctx, &atlas, &e, Hemicube::new(36)).unwrap();
+        g.rows(0, e.elements.len(), 64).unwrap()
+    });
+    (atlas, e, rows)
+}
+
+fn scene_of(objects: Vec<Object>) -> Scene {
+    let mut scene = Scene::empty("test", Scene::builtin("cornell").unwrap().camera);
+    scene.objects = objects;
+    scene
+}
+
+/// F from the elements of object `a` to those of object `b`, from rows.
+fn assembled_from_rows(
+    atlas: &atlas::Atlas,
+    e: &umbra::radiosity::elements::Elements,
+    rows: &[Row],
+    a: usize,
+    b: usize,
+) -> f64 {
+    let object = |i: usize| atlas.triangles[e.elements[i].triangle].object;
+    let targets: std::collections::HashSet<u32> =
+        (0..e.elements.len()).filter(|&i| object(i) == b).map(|i| e.elements[i].macroelement as u32).collect();
+    let (mut area, mut sum) = (0.0, 0.0);
+    for i in (0..e.elements.len()).filter(|&i| object(i) == a) {
+        area += e.elements[i].area;
+        sum += e.elements[i].area
+            * rows[i].iter().filter(|(m, _)| targets.contains(m)).map(|(_, g)| *g as f64).sum::<f64>();
+    }
+    sum / area / std::f64::consts::PI
+}
+
+#[test]
+fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
+    let plates = scene_of(vec![
+        quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
+        quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
+    ]);
+    let (atlas, e, rows) = gpu_rows(&plates, 0.1, 1);
+    let cube = Hemicube::new(36);
+    let mut worst = 0.0f64;
+    for (i, row) in rows.iter().enumerate() {
+        let cpu = umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &cube);
+        let gpu_sum: f64 = row.iter().map(|(_, g)| *g as f64).sum();
+        let cpu_sum: f64 = cpu.iter().map(|(_, g)| g).sum();
+        // Entry by entry: the pixels that differ are those whose centres
+        // lie on a macroelement's edge, where rasterisation and the ray
+        // test may disagree.
+        let mut diff = 0.0;
+        for &(m, g) in row {
+            let c = cpu.iter().find(|(k, _)| *k == m as usize).map_or(0.0, |(_, g)| *g);
+            diff += (g as f64 - c).abs();
+        }
+        diff += cpu.iter().filter(|(k, _)| !row.iter().any(|(m, _)| *m as usize == *k)).map(|(_, g)| g).sum::<f64>();
+        worst = worst.max(diff / std::f64::consts::PI);
+        assert!((gpu_sum - cpu_sum).abs() < 0.01 * std::f64::consts::PI, "row {i}: {gpu_sum} vs {cpu_sum}");
+    }
+    let f = assembled_from_rows(&atlas, &e, &rows, 0, 1);
+    let exact = parallel_rectangles(1.0, 1.0, 1.0);
+    println!("GPU rows: F = {f:.6} against {exact:.6} ({:+.2}%); the worst row differs from its ray-cast twin by {:.3}% of π", 100.0 * (f / exact - 1.0), 100.0 * worst);
+    assert!((f / exact - 1.0).abs() < 0.02);
+    assert!(worst < 0.02, "a GPU row differs by {worst} of π from the ray-cast one");
+}
+
+#[test]
+fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
+    // A unit cube seen from inside: six quads facing the centre.
+    let c = [0.5, 0.5, 0.5];
+    let faces = [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]],
+        [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]],
+        [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 1.0], [0.0, 0.0, 1.0]],
+        [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [1.0, 0.0, 1.0]],
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]],
+    ];
+    let cube = scene_of(faces.iter().enumerate().map(|(k, f)| quad(&format!("face {k}"), *f, c)).collect());
+    let (_, e, rows) = gpu_rows(&cube, 0.125, 2);
+    let sums: Vec<f64> = rows.iter().map(|r| r.iter().map(|(_, g)| *g as f64).sum()).collect();
+    let (lo, hi) = sums.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
+    let pi = std::f64::consts::PI;
+    println!("closed box, {} elements: row sums in [{:.5}, {:.5}] (π = {pi:.5})", e.elements.len(), lo, hi);
+    assert!(e.elements.len() == 384);
+    assert!((lo / pi - 1.0).abs() < 0.01 && (hi / pi - 1.0).abs() < 0.01);
+
+    let cornell = umbra::scene::cornell::cornell_box();
+    let (atlas, e, rows) = gpu_rows(&cornell, 0.05, 2);
+    let worst = rows.iter().map(|r| r.iter().map(|(_, g)| *g as f64).sum::<f64>()).fold(0.0f64, f64::max);
+    println!(
+        "Cornell box, {} elements, {} macroelements: the largest row sum is {worst:.5}",
+        e.elements.len(),
+        e.macroelements
+    );
+    assert!(worst <= pi * (1.0 + 1e-4), "a row sums to {worst} > π");
+    // Reciprocity between whole walls: A_i F_ij = A_j F_ji.
+    let index = |name: &str| cornell.objects.iter().position(|o| o.name == name).unwrap();
+    let area = |o: usize| atlas.triangles.iter().filter(|t| t.object == o).map(|t| t.area()).sum::<f64>();
+    for (a, b) in [
+        ("floor", "ceiling"),
+        ("floor", "back wall"),
+        ("left wall (red)", "right wall (green)"),
+        ("ceiling", "tall block"),
+    ] {
+        let (i, j) = (index(a), index(b));
+        let (fij, fji) = (assembled_from_rows(&atlas, &e, &rows, i, j), assembled_from_rows(&atlas, &e, &rows, j, i));
+        let (x, y) = (area(i) * fij, area(j) * fji);
+        println!("{a} and {b}: A F = {x:.5}, {y:.5} ({:+.2}%)", 100.0 * (x / y - 1.0));
+        assert!((x / y - 1.0).abs() < 0.03, "{a} and {b}: {x} vs {y}");
     }
 }

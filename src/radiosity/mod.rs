@@ -4,11 +4,13 @@
 //! from hemicubes, and a Neumann series solves the Lambertian balance.
 //!
 //! Built so far: the CPU preprocessing (charts, packing, elements and their
-//! collocation points, macroelements) and the hemicube's geometry and
-//! weights; each module says which oracle checks it.
+//! collocation points, macroelements), the hemicube's geometry and weights,
+//! and the rows of G on the GPU (`form_factors.rs`); each module says which
+//! oracle checks it.
 
 pub mod atlas;
 pub mod elements;
+pub mod form_factors;
 pub mod hemicube;
 
 /// What the bake refuses, naming the scene and the fix.
@@ -16,4 +18,8 @@ pub mod hemicube;
 pub enum BakeError {
     #[error("scene `{scene}`: {message}")]
     Scene { scene: String, message: String },
+    #[error("{0}")]
+    Options(String),
+    #[error(transparent)]
+    Vulkan(#[from] crate::vk::Error),
 }

@@ -1,0 +1,275 @@
+//! Form factors on the GPU (lecture section 51.5): for a block of elements,
+//! one raster pass draws the bake's triangles from each element's
+//! collocation point through the five cameras of its hemicube into the
+//! element's tile of a block-wide R32_UINT image (a viewport per face), each
+//! pixel recording the macroelement it sees (shaders/radiosity/
+//! hemicube.vert, .frag); then one compute dispatch, a workgroup per
+//! element, sorts the tile's (id, weight) pairs in shared memory with a
+//! bitonic network and sums each run: row i of G, entries appended through
+//! an atomic counter (shaders/radiosity/reduce.comp). Rows come back block
+//! by block and are sorted by column here.
+//!
+//! One depth range per face instead of the lecture's two: D32 float depth
+//! with near = texel / 1000 keeps nearby walls apart. The reduction holds
+//! 4096 pairs in lavapipe's 32 KiB of shared memory, so the hemicube has
+//! at most 36 pixels a side (3 × 36² = 3888 pixels).
+//!
+//! Oracle: `reference::form_factors::hemicube_row`, a ray per pixel centre
+//! through the same weights, and the closed forms, in tests/radiosity.rs.
+
+use super::atlas::Atlas;
+use super::elements::Elements;
+use super::hemicube::{frame, Hemicube};
+use super::BakeError;
+use crate::graph::{Access, FrameGraph, Load};
+use crate::scene::{Frustum, Projection};
+use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context, ImageDesc};
+use ash::vk;
+use glam::{DMat4, DVec3};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// A pixel that sees no macroelement.
+pub const NONE: u32 = u32::MAX;
+/// The largest hemicube the shared-memory reduction takes.
+pub const MAX_RESOLUTION: u32 = 36;
+/// Pairs per element in the reduction (`PAIRS` in reduce.comp).
+const PAIRS: u64 = 4096;
+/// Tiles per row of a block's image.
+const TILES_PER_ROW: usize = 16;
+const ID_FORMAT: vk::Format = vk::Format::R32_UINT;
+const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// A row of G: (macroelement, weight), by macroelement.
+pub type Row = Vec<(u32, f32)>;
+
+pub struct FormFactors {
+    ctx: Arc<Context>,
+    cube: Hemicube,
+    raster: Pipeline,
+    reduce: Pipeline,
+    positions: Buffer,
+    lightmap: Buffer,
+    vertex_count: u32,
+    table_set: DescriptorSet,
+    /// Kept alive for `table_set`.
+    _table: Buffer,
+    weights: Buffer,
+    sampler: Sampler,
+    lightmap_size: (u32, u32),
+    /// Per element: collocation point and normal.
+    elements: Vec<(DVec3, DVec3)>,
+    near: f64,
+    far: f64,
+}
+
+fn bytes<T: Copy>(values: &[T], f: impl Fn(T) -> [u8; 4]) -> Vec<u8> {
+    values.iter().flat_map(|&v| f(v)).collect()
+}
+
+impl FormFactors {
+    pub fn new(
+        ctx: &Arc<Context>,
+        atlas: &Atlas,
+        elements: &Elements,
+        cube: Hemicube,
+    ) -> Result<FormFactors, BakeError> {
+        if cube.resolution > MAX_RESOLUTION || cube.resolution < 2 || cube.resolution % 2 != 0 {
+            return Err(BakeError::Options(format!(
+                "a hemicube of {} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)",
+                cube.resolution
+            )));
+        }
+        let raster = Pipeline::graphics(
+            ctx,
+            "hemicube",
+            &GraphicsDesc {
+                vertex: &shaders::RADIOSITY_HEMICUBE_VERT,
+                fragment: Some(&shaders::RADIOSITY_HEMICUBE_FRAG),
+                color_formats: &[ID_FORMAT],
+                depth_format: Some(DEPTH_FORMAT),
+                depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
+                cull: vk::CullModeFlags::NONE,
+                blend: Blend::Off,
+                stencil: None,
+                depth_bias: None,
+            },
+        )?;
+        let reduce = Pipeline::compute(ctx, "hemicube reduction", &shaders::RADIOSITY_REDUCE_COMP)?;
+        let corners: Vec<[f32; 3]> =
+            atlas.triangles.iter().flat_map(|t| t.world.map(|p| p.as_vec3().to_array())).collect();
+        let uvs: Vec<[f32; 2]> =
+            atlas.triangles.iter().flat_map(|t| t.lightmap.map(|p| p.as_vec2().to_array())).collect();
+        let vertex = vk::BufferUsageFlags::VERTEX_BUFFER;
+        let positions = Buffer::with_data(ctx, "bake positions", vertex, &bytes(&corners.concat(), f32::to_le_bytes))?;
+        let lightmap =
+            Buffer::with_data(ctx, "bake lightmap positions", vertex, &bytes(&uvs.concat(), f32::to_le_bytes))?;
+        let table: Vec<u32> = (elements.texel_element.iter())
+            .map(|e| e.map_or(NONE, |i| elements.elements[i as usize].macroelement as u32))
+            .collect();
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let table = Buffer::with_data(ctx, "texel macroelements", storage, &bytes(&table, u32::to_le_bytes))?;
+        let table_set = DescriptorSet::new(ctx, "hemicube texel table", &raster.layout, 0)?;
+        table_set.write(0, Descriptor::Buffer(table.raw))?;
+        let weights =
+            Buffer::with_data(ctx, "hemicube weights", storage, &bytes(&cube.tile_weights(), f32::to_le_bytes))?;
+        let (lo, hi) = atlas
+            .triangles
+            .iter()
+            .flat_map(|t| t.world)
+            .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        Ok(FormFactors {
+            ctx: ctx.clone(),
+            cube,
+            raster,
+            reduce,
+            positions,
+            lightmap,
+            vertex_count: corners.len() as u32,
+            table_set,
+            _table: table,
+            weights,
+            sampler: Sampler::nearest(ctx, "hemicube id sampler")?,
+            lightmap_size: (atlas.width, atlas.height),
+            elements: elements.elements.iter().map(|e| (e.point, e.normal)).collect(),
+            near: atlas.texel * 1e-3,
+            far: 2.0 * (hi - lo).length().max(atlas.texel),
+        })
+    }
+
+    /// World to Vulkan clip space of face `face` of element `e`'s hemicube.
+    fn face_matrix(&self, e: usize, face: usize) -> DMat4 {
+        let (point, normal) = self.elements[e];
+        let f = frame(normal);
+        let v = self.cube.face_views()[face];
+        let eye = point + normal * (self.near * 1e-2);
+        let view = DMat4::look_to_rh(eye, f * v.forward, f * v.up);
+        let [l, r, b, t] = v.window.map(|x| x * self.near);
+        Projection::Perspective(Frustum { l, r, b, t, n: self.near, f: self.far }).vulkan() * view
+    }
+
+    /// Rows of G for the elements `first..first + count`, `block` at a time.
+    pub fn rows(&self, first: usize, count: usize, block: usize) -> Result<Vec<Row>, BakeError> {
+        let mut out = Vec::with_capacity(count);
+        let mut start = first;
+        while start < first + count {
+            let n = block.max(1).min(first + count - start);
+            out.extend(self.block(start, n)?);
+            start += n;
+        }
+        Ok(out)
+    }
+
+    /// One block: the hemicube pass, the reduction, the rows read back.
+    fn block(&self, first: usize, n: usize) -> Result<Vec<Row>, BakeError> {
+        let ctx = &self.ctx;
+        let per_row = TILES_PER_ROW.min(n);
+        let (tw, th) = self.cube.tile_size();
+        let (iw, ih) = (per_row as u32 * tw, n.div_ceil(per_row) as u32 * th);
+        let host = |name: &str, size: u64| {
+            let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+            Buffer::new(ctx, name, size, usage, MemoryLocation::GpuToCpu)
+        };
+        let mut entries = host("G block entries", n as u64 * PAIRS * 8)?;
+        let mut counts = host("G block counts", n as u64 * 4)?;
+        let views = self.cube.face_views();
+        let size = [self.lightmap_size.0, self.lightmap_size.1, 0, 0];
+        let draws: Vec<(Vec<u8>, vk::Viewport, vk::Rect2D)> = (0..n)
+            .flat_map(|k| views.iter().enumerate().map(move |(face, v)| (k, face, *v)))
+            .map(|(k, face, v)| {
+                let mut push =
+                    crate::render::bytes_of_f32(&self.face_matrix(first + k, face).as_mat4().to_cols_array());
+                push.extend(bytes(&size, u32::to_le_bytes));
+                let (x, y) = ((k % per_row) as u32 * tw, (k / per_row) as u32 * th + v.tile_row);
+                let viewport = vk::Viewport {
+                    x: x as f32,
+                    y: y as f32,
+                    width: v.cols as f32,
+                    height: v.rows as f32,
+                    min_depth: 0.0,
+                    max_depth: 1.0,
+                };
+                let extent = vk::Extent2D { width: v.cols, height: v.rows };
+                (push, viewport, vk::Rect2D { offset: vk::Offset2D { x: x as i32, y: y as i32 }, extent })
+            })
+            .collect();
+        {
+            let mut graph = FrameGraph::new();
+            let uploaded = Some(Access::TransferDst);
+            let positions = graph.import_buffer(&self.positions, uploaded, None);
+            let lightmap = graph.import_buffer(&self.lightmap, uploaded, None);
+            let table = graph.import_buffer(&self._table, uploaded, None);
+            let weights = graph.import_buffer(&self.weights, uploaded, None);
+            let entries_h = graph.import_buffer(&entries, None, Some(Access::HostRead));
+            let counts_h = graph.import_buffer(&counts, None, Some(Access::HostRead));
+            let ids = graph.add_pass("hemicubes", |p| {
+                let ids = p.create_image("hemicube ids", ImageDesc::new(iw, ih, ID_FORMAT));
+                let depth = p.create_image("hemicube depth", ImageDesc::new(iw, ih, DEPTH_FORMAT));
+                p.color(ids, Load::Clear([f32::from_bits(NONE); 4]));
+                p.depth(depth, Load::ClearDepth(1.0));
+                p.read(positions, Access::VertexRead);
+                p.read(lightmap, Access::VertexRead);
+                p.read(table, Access::StorageReadFragment);
+                p.raster(move |cmd, res| {
+                    let device = res.device();
+                    self.raster.bind(cmd);
+                    self.raster.bind_set(cmd, 0, &self.table_set);
+                    let buffers = [res.buffer(positions), res.buffer(lightmap)];
+                    unsafe { device.cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0, 0]) };
+                    for (push, viewport, scissor) in &draws {
+                        self.raster.layout.push(cmd, push);
+                        unsafe {
+                            device.cmd_set_viewport(cmd, 0, &[*viewport]);
+                            device.cmd_set_scissor(cmd, 0, &[*scissor]);
+                            device.cmd_draw(cmd, self.vertex_count, 1, 0, 0);
+                        }
+                    }
+                });
+                ids
+            });
+            graph.add_pass("clear row counts", |p| {
+                p.write(counts_h, Access::TransferDst);
+                p.transfer(move |cmd, res| unsafe {
+                    res.device().cmd_fill_buffer(cmd, res.buffer(counts_h), 0, vk::WHOLE_SIZE, 0)
+                });
+            });
+            let tile = [tw, th, per_row as u32, n as u32];
+            graph.add_pass("hemicube reduction", |p| {
+                p.read(ids, Access::SampledCompute);
+                p.read(weights, Access::StorageReadCompute);
+                p.write(entries_h, Access::StorageWriteCompute);
+                p.write(counts_h, Access::StorageReadWriteCompute);
+                p.compute(move |cmd, res| {
+                    // Failures are bugs: the bindings come from reflection.
+                    let set = res.descriptor_set("hemicube reduction", &self.reduce.layout, 0).expect("set");
+                    let layout = Access::SampledCompute.info().layout;
+                    set.write(0, Descriptor::Image(res.sampled_view(ids), layout)).expect("binding 0: the ids");
+                    set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1: their sampler");
+                    set.write(2, Descriptor::Buffer(res.buffer(weights))).expect("binding 2: the weights");
+                    set.write(3, Descriptor::Buffer(res.buffer(entries_h))).expect("binding 3: the entries");
+                    set.write(4, Descriptor::Buffer(res.buffer(counts_h))).expect("binding 4: the counts");
+                    self.reduce.bind(cmd);
+                    self.reduce.bind_set(cmd, 0, &set);
+                    self.reduce.layout.push(cmd, &bytes(&tile, u32::to_le_bytes));
+                    unsafe { res.device().cmd_dispatch(cmd, n as u32, 1, 1) };
+                });
+            });
+            graph.execute(ctx)?;
+        }
+        let counts = counts.read()?;
+        let entries = entries.read()?;
+        let word = |b: &[u8], i: usize| u32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
+        Ok((0..n)
+            .map(|k| {
+                let at = k * PAIRS as usize;
+                let mut row: Row = (0..word(&counts, k) as usize)
+                    .map(|j| (word(&entries, 2 * (at + j)), f32::from_bits(word(&entries, 2 * (at + j) + 1))))
+                    .collect();
+                row.sort_by_key(|e| e.0);
+                row
+            })
+            .collect())
+    }
+}
