@@ -76,7 +76,7 @@ impl FormFactors {
         elements: &Elements,
         cube: Hemicube,
     ) -> Result<FormFactors, BakeError> {
-        if cube.resolution > MAX_RESOLUTION || cube.resolution < 2 || cube.resolution % 2 != 0 {
+        if cube.resolution > MAX_RESOLUTION || cube.resolution < 2 || !cube.resolution.is_multiple_of(2) {
             return Err(BakeError::Options(format!(
                 "a hemicube of {} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)",
                 cube.resolution
