@@ -177,9 +177,9 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     assert!(worst < 0.02, "a GPU row differs by {worst} of π from the ray-cast one");
 }
 
-#[test]
-fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
-    // A unit cube seen from inside: six quads facing the centre.
+/// A unit cube seen from inside, six quads facing its centre; face 0 (the
+/// floor) emits `emission`, every face reflects `albedo`.
+fn closed_box(albedo: f32, emission: f32) -> Scene {
     let c = [0.5, 0.5, 0.5];
     let faces = [
         [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]],
@@ -189,8 +189,65 @@ fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
         [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
         [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]],
     ];
-    let cube = scene_of(faces.iter().enumerate().map(|(k, f)| quad(&format!("face {k}"), *f, c)).collect());
-    let (_, e, rows) = gpu_rows(&cube, 0.125, 2);
+    scene_of(
+        faces
+            .iter()
+            .enumerate()
+            .map(|(k, f)| {
+                let mut o = quad(&format!("face {k}"), *f, c);
+                let e = if k == 0 { emission } else { 0.0 };
+                o.material = Material::lambert(Vec3::splat(albedo), Vec3::splat(e));
+                o
+            })
+            .collect(),
+    )
+}
+
+/// The Neumann series on the GPU against the same iteration in f64, and
+/// two laws: with ρ = 0 the solution is L_e exactly; in a closed box of
+/// albedo c the balance Σ A L (1 − c) = Σ A L_e holds (every watt emitted
+/// or reflected lands somewhere in the box).
+#[test]
+fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
+    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Solver, Sparse};
+    let scene = closed_box(0.5, 1.0);
+    let (_, e, rows) = gpu_rows(&scene, 0.125, 2);
+    let g = Sparse::from_rows(&rows);
+    let a = averaging_rows(&e);
+    let emitted: Vec<glam::DVec3> = e.elements.iter().map(|x| x.emission).collect();
+    let reflectance: Vec<glam::DVec3> = e.elements.iter().map(|x| x.reflectance).collect();
+    let black = vec![glam::DVec3::ZERO; reflectance.len()];
+    // Sixteen steps: beyond, the residual reaches f32's rounding of L (1e-7).
+    let iterations = 16;
+    let (solution, unreflected) = common::with_gpu(|ctx| {
+        let solver = Solver::new(ctx).unwrap();
+        let s = solver.solve(ctx, (&g, &a), &emitted, &reflectance, iterations).unwrap();
+        (s, solver.solve(ctx, (&g, &a), &emitted, &black, 3).unwrap())
+    });
+    let r = &solution.residuals;
+    println!("residuals: {:?}", r.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>());
+    assert!(r.windows(2).all(|w| w[1] < w[0]), "the residual does not fall at every step");
+    assert!(r[iterations - 1] < 1e-4 * r[0], "{} after {iterations} steps from {}", r[iterations - 1], r[0]);
+    let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
+    let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
+    let worst = (0..cpu.len())
+        .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
+        .fold(0.0, f64::max);
+    println!("GPU against CPU: worst relative difference {worst:.2e}");
+    assert!(worst < 1e-4);
+    assert!(
+        unreflected.radiance.iter().zip(&emitted).all(|(l, le)| l.as_vec3() == le.as_vec3()),
+        "rho = 0 must give L_e"
+    );
+    let sum = |v: &[glam::DVec3]| -> f64 { e.elements.iter().zip(v).map(|(x, l)| x.area * l.x).sum() };
+    let balance = sum(&solution.radiance) * (1.0 - 0.5) / sum(&emitted);
+    println!("closed box: Σ A L (1 − c) / Σ A L_e = {balance:.4}");
+    assert!((balance - 1.0).abs() < 0.02, "{balance}");
+}
+
+#[test]
+fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
+    let (_, e, rows) = gpu_rows(&closed_box(0.5, 0.0), 0.125, 2);
     let sums: Vec<f64> = rows.iter().map(|r| r.iter().map(|(_, g)| *g as f64).sum()).collect();
     let (lo, hi) = sums.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
     let pi = std::f64::consts::PI;

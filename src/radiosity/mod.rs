@@ -12,6 +12,7 @@ pub mod atlas;
 pub mod elements;
 pub mod form_factors;
 pub mod hemicube;
+pub mod solve;
 
 /// What the bake refuses, naming the scene and the fix.
 #[derive(Debug, thiserror::Error)]

@@ -1,0 +1,275 @@
+//! The solve (lecture sections 51.2 and 51.6): K steps of the Neumann
+//! series L_k = L_e + D G A L_{k−1} in compute, RGB, with D = diag(c)/π the
+//! elements' diffuse reflectance over π (the lecture's π ρ, with G here the
+//! hemicube's weights, rows summing to π): per step one dispatch averages
+//! the radiance over each macroelement (x = A L, shaders/radiosity/
+//! average.comp) and one gathers each element's irradiance from G and
+//! steps it (shaders/radiosity/gather.comp), recording the step's residual
+//! max |L_k − L_{k−1}|. Then the irradiance G A L_K (without D), which the
+//! lightmap holds. All steps are passes of one frame graph.
+//!
+//! Oracle: `iterate_on_cpu`, the same iteration in f64 (tests/radiosity.rs
+//! compares them), and two laws: with ρ = 0 the solution is L_e exactly,
+//! and the residual falls geometrically.
+
+use super::elements::Elements;
+use super::form_factors::Row;
+use super::BakeError;
+use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::vk::pipeline::{Descriptor, Pipeline};
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context};
+use ash::vk;
+use glam::DVec3;
+use gpu_allocator::MemoryLocation;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// A sparse matrix by rows (CSR).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Sparse {
+    /// Row i's entries are start[i]..start[i + 1].
+    pub start: Vec<u32>,
+    pub column: Vec<u32>,
+    pub value: Vec<f32>,
+}
+
+impl Sparse {
+    pub fn from_rows(rows: &[Row]) -> Sparse {
+        let mut s = Sparse { start: vec![0], ..Default::default() };
+        for row in rows {
+            for &(c, v) in row {
+                s.column.push(c);
+                s.value.push(v);
+            }
+            s.start.push(s.column.len() as u32);
+        }
+        s
+    }
+
+    pub fn rows(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    pub fn nonzeros(&self) -> usize {
+        self.column.len()
+    }
+
+    /// Row i as (column, value) pairs.
+    pub fn row(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let range = self.start[i] as usize..self.start[i + 1] as usize;
+        range.map(|k| (self.column[k] as usize, self.value[k] as f64))
+    }
+}
+
+/// A by macroelement: per macroelement its (element, weight) pairs.
+pub fn averaging_rows(elements: &Elements) -> Sparse {
+    let mut rows: Vec<Row> = vec![Vec::new(); elements.macroelements];
+    for (e, (m, w)) in elements.averaging().into_iter().enumerate() {
+        rows[m].push((e as u32, w as f32));
+    }
+    Sparse::from_rows(&rows)
+}
+
+/// What the solve gives: per element L_K and G A L_K, and the residual of
+/// each step.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub radiance: Vec<DVec3>,
+    pub irradiance: Vec<DVec3>,
+    pub residuals: Vec<f64>,
+}
+
+fn vec4s(v: &[DVec3]) -> Vec<u8> {
+    v.iter().flat_map(|c| [c.x as f32, c.y as f32, c.z as f32, 0.0]).flat_map(f32::to_le_bytes).collect()
+}
+
+fn words<T: Copy>(v: &[T], f: impl Fn(T) -> [u8; 4]) -> Vec<u8> {
+    v.iter().flat_map(|&x| f(x)).collect()
+}
+
+fn read_vec3s(bytes: &[u8]) -> Vec<DVec3> {
+    bytes
+        .chunks_exact(16)
+        .map(|c| {
+            let f = |k: usize| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]]) as f64;
+            DVec3::new(f(0), f(1), f(2))
+        })
+        .collect()
+}
+
+pub struct Solver {
+    average: Pipeline,
+    gather: Pipeline,
+}
+
+impl Solver {
+    pub fn new(ctx: &Arc<Context>) -> Result<Solver, BakeError> {
+        Ok(Solver {
+            average: Pipeline::compute(ctx, "radiosity: A L", &shaders::RADIOSITY_AVERAGE_COMP)?,
+            gather: Pipeline::compute(ctx, "radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
+        })
+    }
+
+    /// K = `iterations` steps from L_0 = L_e (`emitted`), with the elements'
+    /// reflectance `c` and G by rows.
+    pub fn solve(
+        &self,
+        ctx: &Arc<Context>,
+        (g, a): (&Sparse, &Sparse),
+        emitted: &[DVec3],
+        reflectance: &[DVec3],
+        iterations: usize,
+    ) -> Result<Solution, BakeError> {
+        let (n, m) = (g.rows(), a.rows());
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        // Empty buffers still bind (a zero-size buffer does not exist).
+        let data = |name: &str, bytes: Vec<u8>| {
+            let bytes = if bytes.is_empty() { vec![0; 16] } else { bytes };
+            Buffer::with_data(ctx, name, storage | vk::BufferUsageFlags::TRANSFER_SRC, &bytes)
+        };
+        let host = |name: &str, size: usize| {
+            let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+            Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuToCpu)
+        };
+        let inputs = [
+            data("G starts", words(&g.start, u32::to_le_bytes))?,
+            data("G columns", words(&g.column, u32::to_le_bytes))?,
+            data("G values", words(&g.value, f32::to_le_bytes))?,
+            data("A starts", words(&a.start, u32::to_le_bytes))?,
+            data("A elements", words(&a.column, u32::to_le_bytes))?,
+            data("A weights", words(&a.value, f32::to_le_bytes))?,
+            data("emitted radiance", vec4s(emitted))?,
+            data("reflectance", vec4s(reflectance))?,
+        ];
+        let mut radiance = [host("radiance 0", 16 * n)?, host("radiance 1", 16 * n)?];
+        let macro_radiance = host("macroelement radiance", 16 * m)?;
+        let mut irradiance = host("irradiance", 16 * n)?;
+        let mut residuals = host("residuals", 4 * iterations.max(1))?;
+        {
+            let mut graph = FrameGraph::new();
+            let uploaded = Some(Access::TransferDst);
+            let ins: Vec<BufferHandle> = inputs.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+            let l = [
+                graph.import_buffer(&radiance[0], None, Some(Access::HostRead)),
+                graph.import_buffer(&radiance[1], None, Some(Access::HostRead)),
+            ];
+            let x = graph.import_buffer(&macro_radiance, None, None);
+            let e = graph.import_buffer(&irradiance, None, Some(Access::HostRead));
+            let r = graph.import_buffer(&residuals, None, Some(Access::HostRead));
+            graph.add_pass("radiosity: clear residuals", |p| {
+                p.write(r, Access::TransferDst);
+                p.transfer(move |cmd, res| unsafe {
+                    res.device().cmd_fill_buffer(cmd, res.buffer(r), 0, vk::WHOLE_SIZE, 0)
+                });
+            });
+            let (le, l0, bytes) = (ins[6], l[0], 16 * n as u64);
+            graph.add_pass("radiosity: L_0 = L_e", |p| {
+                p.read(le, Access::TransferSrc);
+                p.write(l0, Access::TransferDst);
+                p.transfer(move |cmd, res| unsafe {
+                    let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.max(16) };
+                    res.device().cmd_copy_buffer(cmd, res.buffer(le), res.buffer(l0), &[region])
+                });
+            });
+            for k in 0..=iterations {
+                let (current, next) = (l[k % 2], l[(k + 1) % 2]);
+                self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[3..6], current, x), (n, m));
+                let last = k == iterations;
+                let (name, out) = if last {
+                    ("radiosity: irradiance G A L".into(), e)
+                } else {
+                    (format!("radiosity {k}: G x"), next)
+                };
+                let step = [n as u32, k as u32, u32::from(last), 0];
+                self.declare_gather(&mut graph, &name, (&ins, x, current, out, r), step);
+            }
+            graph.execute(ctx)?;
+        }
+        let final_radiance = read_vec3s(&radiance[iterations % 2].read()?)[..n].to_vec();
+        let bits = residuals.read()?;
+        let residuals = (0..iterations)
+            .map(|k| {
+                f32::from_bits(u32::from_le_bytes([bits[4 * k], bits[4 * k + 1], bits[4 * k + 2], bits[4 * k + 3]]))
+                    as f64
+            })
+            .collect();
+        Ok(Solution { radiance: final_radiance, irradiance: read_vec3s(&irradiance.read()?)[..n].to_vec(), residuals })
+    }
+
+    fn declare_average<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        name: &str,
+        (a, l, x): (&[BufferHandle], BufferHandle, BufferHandle),
+        (n, m): (usize, usize),
+    ) {
+        let a = [a[0], a[1], a[2]];
+        graph.add_pass(name, |p| {
+            for b in a.iter().chain([&l]) {
+                p.read(*b, Access::StorageReadCompute);
+            }
+            p.write(x, Access::StorageWriteCompute);
+            p.compute(move |cmd, res| {
+                // Failures are bugs: the bindings come from reflection.
+                let set = res.descriptor_set("A L", &self.average.layout, 0).expect("set");
+                for (binding, b) in a.iter().chain([&l, &x]).enumerate() {
+                    set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
+                }
+                self.average.bind(cmd);
+                self.average.bind_set(cmd, 0, &set);
+                self.average.layout.push(cmd, &words(&[n as u32, m as u32, 0, 0], u32::to_le_bytes));
+                unsafe { res.device().cmd_dispatch(cmd, (m as u32).div_ceil(64), 1, 1) };
+            });
+        });
+    }
+
+    fn declare_gather<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        name: &str,
+        (ins, x, old, out, r): (&[BufferHandle], BufferHandle, BufferHandle, BufferHandle, BufferHandle),
+        step: [u32; 4],
+    ) {
+        // Bindings 0-8: G's three arrays, x, L_e, c, the old and new
+        // radiance, the residuals.
+        let reads = [ins[0], ins[1], ins[2], x, ins[6], ins[7], old];
+        graph.add_pass(name, |p| {
+            for &b in &reads {
+                p.read(b, Access::StorageReadCompute);
+            }
+            p.write(out, Access::StorageWriteCompute);
+            p.write(r, Access::StorageReadWriteCompute);
+            p.compute(move |cmd, res| {
+                let set = res.descriptor_set("G x", &self.gather.layout, 0).expect("set");
+                for (binding, b) in reads.iter().chain([&out, &r]).enumerate() {
+                    set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
+                }
+                self.gather.bind(cmd);
+                self.gather.bind_set(cmd, 0, &set);
+                self.gather.layout.push(cmd, &words(&step, u32::to_le_bytes));
+                unsafe { res.device().cmd_dispatch(cmd, step[0].div_ceil(64), 1, 1) };
+            });
+        });
+    }
+}
+
+/// The same iteration in f64 on the CPU: L_K and G A L_K.
+pub fn iterate_on_cpu(
+    (g, a): (&Sparse, &Sparse),
+    emitted: &[DVec3],
+    reflectance: &[DVec3],
+    iterations: usize,
+) -> (Vec<DVec3>, Vec<DVec3>) {
+    let gather = |l: &[DVec3]| -> Vec<DVec3> {
+        let x: Vec<DVec3> = (0..a.rows()).map(|j| a.row(j).map(|(e, w)| l[e] * w).sum()).collect();
+        (0..g.rows()).map(|i| g.row(i).map(|(j, v)| x[j] * v).sum()).collect()
+    };
+    let mut l = emitted.to_vec();
+    for _ in 0..iterations {
+        let y = gather(&l);
+        l = (0..l.len()).map(|i| emitted[i] + reflectance[i] / PI * y[i]).collect();
+    }
+    let e = gather(&l);
+    (l, e)
+}
