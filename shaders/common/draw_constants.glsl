@@ -11,7 +11,8 @@ layout(push_constant) uniform Draw {
     // x: the farthest eye depth drawn, for projections whose far plane is
     // at infinity (shadow volumes); otherwise past the far plane.
     // y: the shading method (SHADING_* in forward/lambert.vert); z: the
-    // material's lighting model code (common/brdf.glsl), per draw.
+    // material's lighting model code (common/brdf.glsl), per draw; w: 1 to
+    // shade with the lightmap (render/lightmap.rs) instead of the ambient.
     vec4 frame;
     // The centre of projection, homogeneous: (eye, 1), or (toward the
     // viewer, 0) for parallel projections (Camera::centre_of_projection).

@@ -14,6 +14,7 @@
 #include "draw_constants.glsl"
 #include "lights.glsl"
 #include "material.glsl"
+#include "lightmap.glsl"
 #ifdef SHADOW_MAPS
 #include "shadow_maps.glsl"
 #define SHADOWED(i, p) shadow_visibility(i, p, v_lighting.w)
@@ -30,7 +31,10 @@ void main() {
     vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
     vec3 v = toward_viewer(draw.eye, v_world);
     vec3 ambient = ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, ao);
-    vec3 L = float(v_lighting.z) * (emitted + ambient);
+    // With a lightmap: c/pi times its irradiance instead of the ambient.
+    float baked = float(v_baked);
+    vec3 indirect = mix(ambient, diffuse_color(s) / PI * baked_irradiance(v_lightmap), baked);
+    vec3 L = float(v_lighting.z) * (emitted + indirect);
     // Gouraud (Lambertian materials only): the irradiance the vertices
     // found; otherwise the BRDF per pixel.
     L += diffuse_color(s) / PI * (gl_FrontFacing ? v_irradiance : v_irradiance_back);

@@ -19,6 +19,8 @@ layout(location = 7) in vec3 v_irradiance;
 layout(location = 8) in vec3 v_irradiance_back;
 layout(location = 9) flat in uint v_model;
 layout(location = 10) flat in uint v_object;
+layout(location = 11) in vec2 v_lightmap;
+layout(location = 12) flat in uint v_baked;
 #define SHADING_GOURAUD 1u
 #define SHADING_FLAT 2u
 

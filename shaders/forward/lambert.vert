@@ -6,6 +6,8 @@ layout(location = 1) in vec3 normal;
 layout(location = 2) in vec2 uv;
 layout(location = 3) in vec4 tangent;
 layout(location = 4) in vec4 color;
+// Its position in the lightmap, in texels (zero without a bake).
+layout(location = 5) in vec2 lightmap_position;
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec2 v_uv;
@@ -31,6 +33,9 @@ layout(location = 9) flat out uint v_model;
 // The object's index + 1 (the instance record carries it), for the
 // G-buffer's id; 0 is the background.
 layout(location = 10) flat out uint v_object;
+// Whether the frame shades with a lightmap (render/lightmap.rs), and where.
+layout(location = 11) out vec2 v_lightmap;
+layout(location = 12) flat out uint v_baked;
 void main() {
     Instance i = instances.instance[gl_InstanceIndex];
     v_world = (i.model * vec4(position, 1.0)).xyz;
@@ -45,6 +50,8 @@ void main() {
     v_shading = uint(draw.frame.y);
     v_model = uint(draw.frame.z);
     v_object = uint(i.normal[3].x) + 1u;
+    v_lightmap = lightmap_position;
+    v_baked = uint(draw.frame.w);
     // Gouraud: the pass's lights at the vertex (no lights otherwise). The
     // bound comes from push constants: lavapipe 22.3 inlines (and leaks on)
     // uniform-bounded loops in fragment shaders, not here (measured: the

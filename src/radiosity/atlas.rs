@@ -29,6 +29,8 @@ pub const MAX_SIDE: u32 = 8192;
 #[derive(Debug, Clone, Copy)]
 pub struct BakeTriangle {
     pub object: usize,
+    /// Its index among the object's mesh triangles.
+    pub index: usize,
     /// World positions, counter-clockwise seen from the front.
     pub world: [DVec3; 3],
     /// The unit geometric normal.
@@ -132,6 +134,7 @@ pub fn build(scene: &Scene, texel: f64) -> Result<Atlas, BakeError> {
             let normal = normal.normalize();
             triangles.push(BakeTriangle {
                 object,
+                index,
                 world: [t[0], t[1], t[2]],
                 normal,
                 lightmap: [DVec2::ZERO; 3],

@@ -152,18 +152,27 @@ impl FormFactors {
 
     /// Rows of G for the elements `first..first + count`, `block` at a time.
     pub fn rows(&self, first: usize, count: usize, block: usize) -> Result<Vec<Row>, BakeError> {
+        Ok(self.rows_timed(first, count, block)?.0)
+    }
+
+    /// The same, with the GPU milliseconds of the hemicube raster passes.
+    pub fn rows_timed(&self, first: usize, count: usize, block: usize) -> Result<(Vec<Row>, f64), BakeError> {
         let mut out = Vec::with_capacity(count);
+        let mut draw_ms = 0.0;
         let mut start = first;
         while start < first + count {
             let n = block.max(1).min(first + count - start);
-            out.extend(self.block(start, n)?);
+            let (rows, ms) = self.block(start, n)?;
+            out.extend(rows);
+            draw_ms += ms;
             start += n;
         }
-        Ok(out)
+        Ok((out, draw_ms))
     }
 
-    /// One block: the hemicube pass, the reduction, the rows read back.
-    fn block(&self, first: usize, n: usize) -> Result<Vec<Row>, BakeError> {
+    /// One block: the hemicube pass, the reduction, the rows read back, and
+    /// the raster pass's GPU milliseconds.
+    fn block(&self, first: usize, n: usize) -> Result<(Vec<Row>, f64), BakeError> {
         let ctx = &self.ctx;
         let per_row = TILES_PER_ROW.min(n);
         let (tw, th) = self.cube.tile_size();
@@ -174,6 +183,7 @@ impl FormFactors {
         };
         let mut entries = host("G block entries", n as u64 * PAIRS * 8)?;
         let mut counts = host("G block counts", n as u64 * 4)?;
+        let draw_ms;
         let views = self.cube.face_views();
         let size = [self.lightmap_size.0, self.lightmap_size.1, 0, 0];
         let draws: Vec<(Vec<u8>, vk::Viewport, vk::Rect2D)> = (0..n)
@@ -256,12 +266,13 @@ impl FormFactors {
                     unsafe { res.device().cmd_dispatch(cmd, n as u32, 1, 1) };
                 });
             });
-            graph.execute(ctx)?;
+            let timings = graph.execute(ctx)?;
+            draw_ms = timings.passes.iter().filter(|p| p.name == "hemicubes").map(|p| p.gpu_ms).sum();
         }
         let counts = counts.read()?;
         let entries = entries.read()?;
         let word = |b: &[u8], i: usize| u32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
-        Ok((0..n)
+        let rows = (0..n)
             .map(|k| {
                 let at = k * PAIRS as usize;
                 let mut row: Row = (0..word(&counts, k) as usize)
@@ -270,6 +281,7 @@ impl FormFactors {
                 row.sort_by_key(|e| e.0);
                 row
             })
-            .collect())
+            .collect();
+        Ok((rows, draw_ms))
     }
 }

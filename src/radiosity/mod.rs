@@ -9,6 +9,7 @@
 //! oracle checks it.
 
 pub mod atlas;
+pub mod bake;
 pub mod elements;
 pub mod form_factors;
 pub mod hemicube;

@@ -17,6 +17,7 @@
 
 use super::deferred::{DeferredLighting, GBuffer, LightingParams};
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
+use super::lightmap::{Baked, LightmapBinding, LIGHTMAP_SET};
 use super::materials::{Interned, Materials};
 use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
 use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
@@ -79,7 +80,7 @@ enum AlphaClass {
 }
 
 /// The vertex streams, one buffer each (binding = location in the shaders).
-const STREAMS: usize = 5;
+const STREAMS: usize = 6;
 
 pub struct Forward {
     streams: Vec<Buffer>,
@@ -103,6 +104,9 @@ pub struct Forward {
     maps: Option<ShadowMaps>,
     /// The deferred path's lighting pass, when the scene takes that path.
     deferred: Option<DeferredLighting>,
+    /// The lightmap the shading passes read (a black one without a bake).
+    lightmap: LightmapBinding,
+    baked: bool,
 }
 
 /// A variant's pipelines.
@@ -146,6 +150,8 @@ pub(crate) struct DrawConstants {
     /// The farthest eye depth drawn.
     pub depth_limit: f32,
     pub shading: Shading,
+    /// Shade with the lightmap instead of the ambient.
+    pub baked: bool,
 }
 
 /// Where `frame.z`, the model code, lies in the bytes.
@@ -171,7 +177,7 @@ impl DrawConstants {
             Shading::Flat => 2.0,
         };
         // z: the model code, patched per batch (`with_model_code`).
-        bytes.extend(bytes_of_f32(&[self.depth_limit, method, 0.0, 0.0]));
+        bytes.extend(bytes_of_f32(&[self.depth_limit, method, 0.0, f32::from(u8::from(self.baked))]));
         bytes.extend(bytes_of_f32(&self.eye.to_array()));
         bytes
     }
@@ -226,12 +232,13 @@ fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     Ok(bytes)
 }
 
-/// The five vertex streams of the given meshes, concatenated; absent
-/// attributes get UV (0, 0), a zero tangent (no normal mapping) and white.
-fn stream_bytes(meshes: &[&Arc<Mesh>]) -> [Vec<u8>; STREAMS] {
+/// The six vertex streams of the given meshes (each with its lightmap
+/// positions, if baked), concatenated; absent attributes get UV (0, 0), a
+/// zero tangent (no normal mapping), white and lightmap position (0, 0).
+fn stream_bytes(meshes: &[(&Arc<Mesh>, Option<&[glam::Vec2]>)]) -> [Vec<u8>; STREAMS] {
     let mut out: [Vec<u8>; STREAMS] = Default::default();
     let put = |v: &mut Vec<u8>, floats: &[f32]| v.extend(floats.iter().flat_map(|x| x.to_le_bytes()));
-    for m in meshes {
+    for (m, lightmap) in meshes {
         let n = m.positions.len();
         for i in 0..n {
             put(&mut out[0], &m.positions[i].to_array());
@@ -239,6 +246,7 @@ fn stream_bytes(meshes: &[&Arc<Mesh>]) -> [Vec<u8>; STREAMS] {
             put(&mut out[2], &m.uvs.get(i).map_or([0.0; 2], |u| u.to_array()));
             put(&mut out[3], &m.tangents.get(i).map_or([0.0; 4], |t| t.to_array()));
             put(&mut out[4], &m.colors.get(i).map_or([1.0; 4], |c| c.to_array()));
+            put(&mut out[5], &lightmap.and_then(|l| l.get(i)).map_or([0.0; 2], |p| p.to_array()));
         }
     }
     out
@@ -362,15 +370,34 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
 }
 
 impl Forward {
-    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Forward, Error> {
-        // Each distinct mesh (by identity) once; batches of (mesh, material).
-        let mut unique: Vec<&Arc<Mesh>> = Vec::new();
-        let mut mesh_index: HashMap<*const Mesh, usize> = HashMap::new();
+    /// The forward passes for `scene`, shading with `baked` where given.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, baked: Option<&Baked>) -> Result<Forward, Error> {
+        if let Some(b) = baked.filter(|b| b.positions.len() != scene.objects.len()) {
+            return Err(Error::Options(format!(
+                "scene `{}` has {} objects and its lightmap positions are for {}: bake it again",
+                scene.name,
+                scene.objects.len(),
+                b.positions.len()
+            )));
+        }
+        if baked.is_some() && scene.path == RenderPath::Deferred {
+            return Err(Error::Options(format!(
+                "scene `{}`: a lightmap renders through the forward path: use path = \"forward\"",
+                scene.name
+            )));
+        }
+        // Each distinct mesh (by identity) once; batches of (mesh,
+        // material). A lightmap gives every object positions of its own,
+        // so then no two objects share their vertices.
+        let mut unique: Vec<(&Arc<Mesh>, Option<&[glam::Vec2]>)> = Vec::new();
+        let mut mesh_index: HashMap<(*const Mesh, usize), usize> = HashMap::new();
         let mut interned = Interned::default();
         let mut keyed: Vec<((usize, usize), usize)> = Vec::new(); // ((mesh, material), object)
         for (i, o) in scene.objects.iter().enumerate() {
-            let mesh = *mesh_index.entry(Arc::as_ptr(&o.mesh)).or_insert_with(|| {
-                unique.push(&o.mesh);
+            let own = baked.map(|b| b.positions[i].as_slice());
+            let key = (Arc::as_ptr(&o.mesh), if own.is_some() { i } else { 0 });
+            let mesh = *mesh_index.entry(key).or_insert_with(|| {
+                unique.push((&o.mesh, own));
                 unique.len() - 1
             });
             keyed.push(((mesh, interned.index(&o.material)), i));
@@ -391,12 +418,12 @@ impl Forward {
         }
         let mut meshes = Vec::new();
         let mut first_vertex = 0;
-        for m in &unique {
+        for (m, _) in &unique {
             let vertex_count = m.positions.len() as u32;
             meshes.push(MeshRange { first_vertex, vertex_count });
             first_vertex += vertex_count;
         }
-        let names = ["positions", "normals", "uvs", "tangents", "colors"];
+        let names = ["positions", "normals", "uvs", "tangents", "colors", "lightmap positions"];
         // An empty scene still binds valid (one-vertex) streams.
         let streams = stream_bytes(&unique)
             .into_iter()
@@ -505,6 +532,7 @@ impl Forward {
             blocks.push((buffer, set));
         }
         let materials = Materials::new(ctx, scene, material_list, layout)?;
+        let lightmap = LightmapBinding::new(ctx, baked, layout)?;
         let node_bounds = node_bounds(&scene.nodes, &object_bounds);
         Ok(Forward {
             streams,
@@ -522,6 +550,8 @@ impl Forward {
             volumes,
             maps,
             deferred,
+            lightmap,
+            baked: baked.is_some(),
         })
     }
 
@@ -571,8 +601,11 @@ impl Forward {
                 if !matches!(stage, Stage::Depth | Stage::Map) {
                     pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
                 }
-                if let Some(set) = maps_set.filter(|_| pipeline.layout.set_layouts.len() > SHADOW_SET as usize) {
+                if let Some(set) = maps_set.filter(|_| pipeline.layout.bindings.contains_key(&(SHADOW_SET, 0))) {
                     pipeline.bind_set(cmd, SHADOW_SET, set);
+                }
+                if pipeline.layout.bindings.contains_key(&(LIGHTMAP_SET, 0)) {
+                    pipeline.bind_set(cmd, LIGHTMAP_SET, &self.lightmap.set);
                 }
                 (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
             }
@@ -657,6 +690,7 @@ impl Forward {
             pcf_radius: (scene.shadow_maps.pcf.max(1) - 1) / 2,
             depth_limit,
             shading: scene.shading,
+            baked: self.baked,
         };
         let push = |lights: (usize, usize), base: bool| DrawConstants { lights, base, ..constants }.bytes();
         let every_light = push((0, scene.lights.len()), true);
@@ -768,8 +802,9 @@ impl Forward {
             blocks: self.blocks.iter().map(|(b, _)| b).chain([&self.clip]).map(|b| uploaded(graph, b)).collect(),
             lights: graph.import_buffer(&self.lights, Some(Access::HostWrite), None),
             material_blocks: self.materials.blocks.iter().map(|b| uploaded(graph, b)).collect(),
-            // Left sampled-ready by their upload (vk/texture.rs).
-            textures: (self.materials.images.iter())
+            // Left sampled-ready by their upload (vk/texture.rs); the
+            // lightmap with them.
+            textures: (self.materials.images.iter().chain([&self.lightmap.image]))
                 .map(|i| graph.import_image(i, Some(Access::SampledFragment), None))
                 .collect(),
         }
@@ -811,7 +846,7 @@ impl Forward {
     fn maps_set(&self, res: &Resources, m: MapInputs) -> DescriptorSet {
         let maps = self.maps.as_ref().expect("map inputs come with shadow maps");
         let layout = &(self.pipelines.iter().map(|p| &p.shade.layout))
-            .find(|l| l.set_layouts.len() > SHADOW_SET as usize)
+            .find(|l| l.bindings.contains_key(&(SHADOW_SET, 0)))
             .expect("a shading pipeline reads the shadow maps");
         maps.descriptor_set(res, layout, m)
     }
@@ -842,6 +877,7 @@ impl Forward {
                     pcf_radius: 0,
                     depth_limit: f32::MAX,
                     shading: Shading::Phong,
+                    baked: false,
                 };
                 (constants.bytes(), *tile)
             })

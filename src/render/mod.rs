@@ -12,6 +12,7 @@ pub mod depth_view;
 pub mod forward;
 pub mod fullscreen;
 pub mod instances;
+pub mod lightmap;
 pub mod materials;
 pub mod output;
 pub mod present;
@@ -142,7 +143,12 @@ pub struct Readbacks<'b> {
 
 impl Renderer {
     pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Renderer, Error> {
-        let forward = forward::Forward::new(ctx, &scene)?;
+        Self::with_lightmap(ctx, scene, None)
+    }
+
+    /// A renderer that shades with a baked lightmap (`lightmap.rs`).
+    pub fn with_lightmap(ctx: &Arc<Context>, scene: Scene, baked: Option<&lightmap::Baked>) -> Result<Renderer, Error> {
+        let forward = forward::Forward::new(ctx, &scene, baked)?;
         let tonemap = tonemap::Tonemap::new(ctx)?;
         let depth_view = depth_view::DepthView::new(ctx)?;
         Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap, depth_view })

@@ -148,7 +148,13 @@ pub fn cornell_box() -> Scene {
         oblique: None,
         pixel_aspect: 1.0,
     };
-    Scene { objects, lights: light_samples(), ambient: AMBIENT, ..Scene::empty("cornell", camera) }
+    Scene {
+        objects,
+        lights: light_samples(),
+        ambient: AMBIENT,
+        lights_stand_for_emitters: true,
+        ..Scene::empty("cornell", camera)
+    }
 }
 
 #[cfg(test)]

@@ -370,6 +370,11 @@ pub struct Scene {
     pub path: RenderPath,
     /// The deferred path's source of world positions.
     pub position: PositionSource,
+    /// Whether the point lights stand in for the scene's emissive surfaces
+    /// (the Cornell box's 16 samples of its light quad): a radiosity bake,
+    /// which has the surfaces themselves, leaves them out, and so does a
+    /// render with its lightmap.
+    pub lights_stand_for_emitters: bool,
 }
 
 /// User clip planes a scene may have (every device umbra runs on has them).
@@ -422,6 +427,7 @@ impl Scene {
             hemisphere: None,
             path: RenderPath::Forward,
             position: PositionSource::Depth,
+            lights_stand_for_emitters: false,
         }
     }
 

@@ -1,0 +1,252 @@
+//! The bake (lecture section 51, end to end): charts and the lightmap,
+//! elements and macroelements, the rows of G on the GPU block by block, the
+//! emission L_e, K steps of the solve, and the irradiance lightmap G A L_K
+//! with its unused texels next to used ones dilated from their used
+//! neighbours (one ring, which the gutter leaves room for), so that
+//! bilinear filtering never reads an undefined texel. Each stage reports
+//! its progress and time, for `umbra bake`'s table.
+//!
+//! L_e per element: the material's emission, plus, unless the scene's
+//! point lights stand for its emissive surfaces (the Cornell box), each
+//! light's direct radiance c/π E at the collocation point, without shadows,
+//! as the lecture renders it (the lecture averages 4 × 4 samples per texel
+//! on the GPU; here one sample, on the CPU, with the reference's irradiance).
+//!
+//! The lightmap file is an RGBA f32 EXR of the irradiance (W/m², in the
+//! units of the emitted radiance × sr) with the bake's settings in a
+//! sidecar `FILE.exr.bake` (the texel size and macroelement size), from
+//! which a render rebuilds the same atlas and checks its size.
+//!
+//! Oracle: tests/radiosity.rs (form factors, solve) and the render of a
+//! bake against the CPU reference through the same lightmap.
+
+use super::atlas::{self, Atlas};
+use super::elements::{elements, Elements};
+use super::form_factors::FormFactors;
+use super::hemicube::Hemicube;
+use super::solve::{averaging_rows, Solution, Solver, Sparse};
+use super::BakeError;
+use crate::scene::Scene;
+use crate::vk::Context;
+use glam::DVec3;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// How to bake.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BakeOptions {
+    /// Metres per lightmap texel.
+    pub texel: f64,
+    /// Macroelement cells, texels a side.
+    pub macro_size: u32,
+    /// Hemicube pixels a side (at most 36).
+    pub resolution: u32,
+    /// Elements per hemicube block.
+    pub block: usize,
+    /// Steps of the solve, K.
+    pub iterations: usize,
+}
+
+impl Default for BakeOptions {
+    fn default() -> Self {
+        BakeOptions { texel: 0.02, macro_size: 4, resolution: 36, block: 64, iterations: 32 }
+    }
+}
+
+/// Seconds per stage, as the lecture's table has them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BakeTimes {
+    /// Charts, packing, elements, macroelements (CPU).
+    pub prep: f64,
+    /// The rows of G, wall time.
+    pub g: f64,
+    /// Of which the hemicube raster passes, GPU time.
+    pub draw: f64,
+    /// The solve, wall time, and its parts.
+    pub solve: f64,
+    pub emission: f64,
+    pub iterations: f64,
+    pub texture: f64,
+}
+
+/// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
+/// defined (an element's texel or a dilated neighbour).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lightmap {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[f32; 4]>,
+    /// The settings the atlas was built with.
+    pub texel: f64,
+    pub macro_size: u32,
+}
+
+pub struct Bake {
+    pub atlas: Atlas,
+    pub elements: Elements,
+    pub g: Sparse,
+    pub solution: Solution,
+    pub lightmap: Lightmap,
+    pub times: BakeTimes,
+}
+
+/// The emitted radiance L_e per element.
+pub fn emission(scene: &Scene, elements: &Elements) -> Vec<DVec3> {
+    elements
+        .elements
+        .iter()
+        .map(|e| {
+            let direct: DVec3 = if scene.lights_stand_for_emitters {
+                DVec3::ZERO
+            } else {
+                (scene.lights.iter()).map(|l| crate::reference::raycast::irradiance(l, e.point, e.normal)).sum()
+            };
+            e.emission + e.reflectance / std::f64::consts::PI * direct
+        })
+        .collect()
+}
+
+/// The irradiance per element into the texels, then one ring of dilation.
+pub fn lightmap(atlas: &Atlas, elements: &Elements, irradiance: &[DVec3], options: &BakeOptions) -> Lightmap {
+    let (w, h) = (atlas.width as usize, atlas.height as usize);
+    let mut texels = vec![[0.0f32; 4]; w * h];
+    for (e, irr) in elements.elements.iter().zip(irradiance) {
+        texels[e.y as usize * w + e.x as usize] = [irr.x as f32, irr.y as f32, irr.z as f32, 1.0];
+    }
+    let used = texels.clone();
+    for y in 0..h {
+        for x in 0..w {
+            if used[y * w + x][3] == 1.0 {
+                continue;
+            }
+            let (mut sum, mut count) = ([0.0f32; 3], 0);
+            for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                    continue;
+                }
+                let t = used[ny as usize * w + nx as usize];
+                if t[3] == 1.0 {
+                    (0..3).for_each(|c| sum[c] += t[c]);
+                    count += 1;
+                }
+            }
+            if count > 0 {
+                let c = count as f32;
+                texels[y * w + x] = [sum[0] / c, sum[1] / c, sum[2] / c, 1.0];
+            }
+        }
+    }
+    Lightmap { width: atlas.width, height: atlas.height, texels, texel: options.texel, macro_size: options.macro_size }
+}
+
+/// Bake `scene`; `progress(stage, fraction)` hears of each stage.
+pub fn bake(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    options: &BakeOptions,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Bake, BakeError> {
+    let start = Instant::now();
+    progress("charts and elements", 0.0);
+    let atlas = atlas::build(scene, options.texel)?;
+    let elements = elements(scene, &atlas, options.macro_size);
+    if elements.elements.is_empty() {
+        return Err(BakeError::Scene {
+            scene: scene.name.clone(),
+            message: "no surface to bake: it has no triangles".into(),
+        });
+    }
+    progress("charts and elements", 1.0);
+    let prep = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let form_factors = FormFactors::new(ctx, &atlas, &elements, Hemicube::new(options.resolution))?;
+    let n = elements.elements.len();
+    let mut rows = Vec::with_capacity(n);
+    let mut draw = 0.0;
+    let chunk = (options.block.max(1) * 8).min(n);
+    while rows.len() < n {
+        let count = chunk.min(n - rows.len());
+        let (block_rows, ms) = form_factors.rows_timed(rows.len(), count, options.block)?;
+        rows.extend(block_rows);
+        draw += ms / 1000.0;
+        progress("form factors", rows.len() as f64 / n as f64);
+    }
+    let g = Sparse::from_rows(&rows);
+    let g_time = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    progress("solve", 0.0);
+    let le = emission(scene, &elements);
+    let emission_time = start.elapsed().as_secs_f64();
+    let reflectance: Vec<DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
+    let iterations_start = Instant::now();
+    let solution =
+        Solver::new(ctx)?.solve(ctx, (&g, &averaging_rows(&elements)), &le, &reflectance, options.iterations)?;
+    let iterations = iterations_start.elapsed().as_secs_f64();
+    progress("solve", 1.0);
+    let texture_start = Instant::now();
+    let lightmap = lightmap(&atlas, &elements, &solution.irradiance, options);
+    let texture = texture_start.elapsed().as_secs_f64();
+    let times = BakeTimes {
+        prep,
+        g: g_time,
+        draw,
+        solve: start.elapsed().as_secs_f64(),
+        emission: emission_time,
+        iterations,
+        texture,
+    };
+    Ok(Bake { atlas, elements, g, solution, lightmap, times })
+}
+
+fn sidecar(path: &Path) -> std::path::PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".bake");
+    name.into()
+}
+
+/// Write the lightmap as an EXR with its sidecar (each atomically).
+pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), crate::render::Error> {
+    let w = lightmap.width as usize;
+    crate::render::output::write_atomically(path, |tmp| {
+        exr::prelude::write_rgba_file(tmp, w, lightmap.height as usize, |x, y| {
+            let t = lightmap.texels[y * w + x];
+            (t[0], t[1], t[2], t[3])
+        })
+        .map_err(|e| e.to_string())
+    })?;
+    let text = format!("texel = {}\nmacro_size = {}\n", lightmap.texel, lightmap.macro_size);
+    crate::render::output::write_atomically(&sidecar(path), |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))
+}
+
+/// Read a lightmap and its sidecar; errors name the file and the fix.
+pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
+    let shown = path.display().to_string();
+    let fail = |m: String| BakeError::Options(format!("{shown}: {m}"));
+    let settings = std::fs::read_to_string(sidecar(path)).map_err(|e| {
+        fail(format!("cannot read its settings {} ({e}): bake it again with `umbra bake`", sidecar(path).display()))
+    })?;
+    let value = |key: &str| -> Result<f64, BakeError> {
+        (settings.lines())
+            .find_map(|l| l.strip_prefix(key).and_then(|r| r.trim().strip_prefix('=')).map(|v| v.trim().parse::<f64>()))
+            .and_then(Result::ok)
+            .ok_or_else(|| fail(format!("its settings lack a number for `{key}`: bake it again")))
+    };
+    let (texel, macro_size) = (value("texel")?, value("macro_size")?);
+    let image = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |resolution, _| (resolution.width(), vec![[0.0f32; 4]; resolution.width() * resolution.height()]),
+        |(w, texels), pos, (r, g, b, a): (f32, f32, f32, f32)| texels[pos.y() * *w + pos.x()] = [r, g, b, a],
+    )
+    .map_err(|e| fail(format!("not a readable EXR: {e}")))?;
+    let size = image.layer_data.size;
+    let (_, texels) = image.layer_data.channel_data.pixels;
+    Ok(Lightmap {
+        width: size.width() as u32,
+        height: size.height() as u32,
+        texels,
+        texel,
+        macro_size: macro_size as u32,
+    })
+}

@@ -1,0 +1,52 @@
+//! A baked irradiance lightmap in the forward pass (lecture section 51.6,
+//! the final image): each vertex carries its lightmap position (a sixth
+//! vertex stream), the fragment shader filters the lightmap bilinearly and
+//! adds c/π times its irradiance to the emission, in place of the ambient
+//! term; direct lights that the bake does not hold are added on top (none
+//! for the Cornell box, whose point lights stand for its emissive quad).
+//! Shaders: shaders/common/lightmap.glsl. Oracle: the CPU reference shades
+//! through the same lightmap (`reference::raycast::render_baked`).
+
+use super::Error;
+use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout, Sampler};
+use crate::vk::texture::upload_texture;
+use crate::vk::{Context, Image};
+use ash::vk;
+use glam::Vec2;
+use std::sync::Arc;
+
+/// The lightmap's descriptor set (shaders/common/lightmap.glsl).
+pub const LIGHTMAP_SET: u32 = 4;
+
+/// A lightmap to render with: its texels (RGB irradiance, A = 1 where
+/// defined) and, per object of the scene and per vertex of its mesh, the
+/// vertex's lightmap position in texels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baked {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[f32; 4]>,
+    pub positions: Vec<Vec<Vec2>>,
+}
+
+/// The lightmap on the GPU with its set; a black 1×1 one without a bake.
+pub struct LightmapBinding {
+    pub image: Image,
+    _sampler: Sampler,
+    pub set: DescriptorSet,
+}
+
+impl LightmapBinding {
+    pub fn new(ctx: &Arc<Context>, baked: Option<&Baked>, layout: &PipelineLayout) -> Result<LightmapBinding, Error> {
+        let image = match baked {
+            Some(b) => upload_texture(ctx, "lightmap", b.width, b.height, false, &b.texels)?,
+            None => upload_texture(ctx, "no lightmap", 1, 1, false, &[[0.0; 4]])?,
+        };
+        let info = Sampler::nearest_info().mag_filter(vk::Filter::LINEAR).min_filter(vk::Filter::LINEAR);
+        let sampler = Sampler::new(ctx, "lightmap sampler", &info)?;
+        let set = DescriptorSet::new(ctx, "lightmap", layout, LIGHTMAP_SET)?;
+        set.write(0, Descriptor::Image(image.view, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))?;
+        set.write(1, Descriptor::Sampler(sampler.raw))?;
+        Ok(LightmapBinding { image, _sampler: sampler, set })
+    }
+}
