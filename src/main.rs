@@ -42,6 +42,9 @@ enum Command {
         #[arg(long)]
         script: bool,
     },
+    /// Bake a scene's diffuse global illumination into an irradiance
+    /// lightmap (the lecture's radiosity method), printing its table.
+    Bake(BakeArgs),
     /// Write the compiled frame graph of a scene as Graphviz DOT.
     Graph {
         #[command(flatten)]
@@ -129,6 +132,41 @@ struct RenderArgs {
     /// model, id, depth, position, comma-separated. Renders through the deferred path.
     #[arg(long, value_parser = parse_aovs)]
     aov: Option<AovList>,
+    /// Shade with a lightmap from `umbra bake` (its emission and direct
+    /// lights are then the bake's).
+    #[arg(long)]
+    lightmap: Option<PathBuf>,
+}
+
+#[derive(Args, Clone)]
+struct BakeArgs {
+    /// A built-in scene name or a scene file (.toml).
+    #[arg(default_value = "cornell")]
+    scene: String,
+    /// Metres per lightmap texel (each used texel is an element) [default: 0.02].
+    #[arg(long, conflicts_with = "elements")]
+    texel: Option<f64>,
+    /// Instead of --texel: about this many elements.
+    #[arg(long)]
+    elements: Option<usize>,
+    /// Macroelement cells, texels a side.
+    #[arg(long = "macro", default_value_t = 4)]
+    macro_size: u32,
+    /// Hemicube pixels a side (even, at most 36).
+    #[arg(long, default_value_t = 36)]
+    hemicube: u32,
+    /// Elements per hemicube block.
+    #[arg(long, default_value_t = 64)]
+    block: usize,
+    /// Steps of the solve, K.
+    #[arg(long, default_value_t = 32)]
+    iterations: usize,
+    /// The lightmap to write (RGBA f32 EXR, with FILE.bake beside it).
+    #[arg(long, default_value = "lightmap.exr")]
+    lightmap: PathBuf,
+    /// Use the first Vulkan device whose name contains this.
+    #[arg(long)]
+    device: Option<String>,
 }
 
 /// The `--aov` list.
@@ -252,7 +290,16 @@ fn render(args: RenderArgs) -> Result<()> {
     let ctx = context(&args.common.device)?;
     let options =
         RenderOptions { width, height, exposure, show: args.common.show, read_hdr: kind == output::OutputKind::Exr };
-    let mut renderer = Renderer::new(&ctx, scene)?;
+    let baked = match &args.lightmap {
+        Some(path) => {
+            let lightmap = umbra::radiosity::bake::read_lightmap(path)?;
+            let baked = umbra::radiosity::bake::baked_input(&scene, &lightmap)?;
+            scene = umbra::radiosity::bake::lit_by_bake(scene);
+            Some(baked)
+        }
+        None => None,
+    };
+    let mut renderer = Renderer::with_lightmap(&ctx, scene, baked.as_ref())?;
     let (frame, aov_images) = match renderer.scene.stereo {
         Some(stereo) => (umbra::render::stereo::render(&mut renderer, &options, &stereo)?, Vec::new()),
         None if aovs.is_empty() => (renderer.render(&options)?, Vec::new()),
@@ -275,6 +322,75 @@ fn render(args: RenderArgs) -> Result<()> {
     println!(
         "transient memory: {} blocks for {} transients (aliased where lifetimes do not overlap)",
         frame.timings.memory_blocks, frame.timings.transients
+    );
+    Ok(())
+}
+
+fn bake(args: BakeArgs) -> Result<()> {
+    use umbra::radiosity::bake::{self, BakeOptions};
+    let common = Common {
+        scene: args.scene.clone(),
+        size: None,
+        device: args.device.clone(),
+        show: Show::Final,
+        shadows: None,
+        clip: Vec::new(),
+        shading: None,
+        path: None,
+        position: None,
+        lighting: None,
+    };
+    let Loaded { scene, .. } = load_scene(&common, None)?;
+    let texel = match (args.texel, args.elements) {
+        (Some(t), _) => t,
+        (None, Some(n)) => bake::texel_for(&scene, n),
+        (None, None) => BakeOptions::default().texel,
+    };
+    let options = BakeOptions {
+        texel,
+        macro_size: args.macro_size,
+        resolution: args.hemicube,
+        block: args.block,
+        iterations: args.iterations,
+    };
+    let ctx = context(&args.device)?;
+    let mut progress = |stage: &str, fraction: f64| {
+        eprint!("\r{stage:<22} {:>5.1}%", 100.0 * fraction);
+        if fraction >= 1.0 {
+            eprintln!();
+        }
+    };
+    let b = bake::bake(&ctx, &scene, &options, &mut progress)?;
+    bake::write_lightmap(&b.lightmap, &args.lightmap)?;
+    let (n, m) = (b.elements.elements.len(), b.elements.macroelements);
+    let nnz = b.g.nonzeros();
+    println!(
+        "wrote {} ({}x{} texels, {} on {})",
+        args.lightmap.display(),
+        b.atlas.width,
+        b.atlas.height,
+        scene.name,
+        ctx.info.name
+    );
+    println!(
+        "| n | m | w × h | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | iterations s | texture s | residual |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let t = b.times;
+    println!(
+        "| {n} | {m} | {}×{} | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {:.1e} after {} |",
+        b.atlas.width,
+        b.atlas.height,
+        100.0 * nnz as f64 / (n as f64 * m as f64),
+        t.prep,
+        t.g,
+        t.draw,
+        t.solve,
+        t.emission,
+        t.iterations,
+        t.texture,
+        b.solution.residuals.last().copied().unwrap_or(0.0),
+        options.iterations
     );
     Ok(())
 }
@@ -362,7 +478,9 @@ fn main() {
             exposure: None,
             stereo: None,
             aov: None,
+            lightmap: None,
         }),
+        Some(Command::Bake(args)) => bake(args),
         Some(Command::Render(args)) => render(args),
         Some(Command::View { common, exposure, present, frames, script }) => {
             view(common, exposure, present, frames, script)

@@ -280,3 +280,47 @@ fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
         assert!((x / y - 1.0).abs() < 0.03, "{a} and {b}: {x} vs {y}");
     }
 }
+
+/// `umbra bake` then a render with its lightmap, on the Cornell box: the
+/// blocks' faces toward the red and the green wall take their colours, and
+/// the GPU's render through the lightmap is the CPU reference's through the
+/// same lightmap (and the golden image, the reference's at blessing).
+#[test]
+fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_lightmap() {
+    use umbra::radiosity::bake::{bake, baked_input, lit_by_bake, BakeOptions};
+    use umbra::render::{RenderOptions, Renderer};
+    let scene = umbra::scene::cornell::cornell_box();
+    let options = RenderOptions { width: 128, height: 128, ..Default::default() };
+    let bake_options = BakeOptions { texel: 0.05, ..Default::default() };
+    let (b, baked, frame) = common::with_gpu(|ctx| {
+        let b = bake(ctx, &scene, &bake_options, &mut |_, _| {}).unwrap();
+        let baked = baked_input(&scene, &b.lightmap).unwrap();
+        let renderer = Renderer::with_lightmap(ctx, lit_by_bake(scene.clone()), Some(&baked)).unwrap();
+        let frame = renderer.render(&options).unwrap();
+        (b, baked, frame)
+    });
+    let block = scene.objects.iter().position(|o| o.name == "tall block").unwrap();
+    let faces: Vec<usize> = (0..b.elements.elements.len())
+        .filter(|&i| b.atlas.triangles[b.elements.elements[i].triangle].object == block)
+        .collect();
+    let ratio = |toward: f64| {
+        let face: Vec<usize> =
+            faces.iter().copied().filter(|&i| b.elements.elements[i].normal.x * toward > 0.9).collect();
+        let e: glam::DVec3 = face.iter().map(|&i| b.solution.irradiance[i]).sum();
+        e.x / e.y
+    };
+    let (red, green) = (ratio(1.0), ratio(-1.0));
+    println!("the tall block's irradiance, red over green: {red:.3} facing the red wall, {green:.3} facing the green");
+    assert!(red > 1.5 * green, "no colour bleeding: {red} vs {green}");
+    let lit = lit_by_bake(scene.clone());
+    let reference =
+        umbra::reference::raycast::render_baked(&lit, 128, 128, Some(&baked)).display(options.exposure as f64);
+    let mean = common::flip_mean(&reference, &frame.ldr, 128, 128, None);
+    println!("mean FLIP, GPU render through the lightmap vs the CPU reference through it: {mean:.5}");
+    assert!(mean < common::FLIP_THRESHOLD, "{mean}");
+    let golden = "cornell-radiosity.png";
+    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
+        common::write_png(&common::golden(golden), 128, 128, &reference);
+    }
+    common::assert_matches_golden(golden, &frame);
+}

@@ -250,3 +250,55 @@ pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
         macro_size: macro_size as u32,
     })
 }
+
+/// What a render needs of `lightmap` for `scene`: the atlas rebuilt with
+/// the bake's settings and checked against the file's size, and each
+/// object's vertices' lightmap positions.
+pub fn baked_input(scene: &Scene, lightmap: &Lightmap) -> Result<crate::render::lightmap::Baked, BakeError> {
+    let atlas = atlas::build(scene, lightmap.texel)?;
+    if (atlas.width, atlas.height) != (lightmap.width, lightmap.height) {
+        return Err(BakeError::Scene {
+            scene: scene.name.clone(),
+            message: format!(
+                "its lightmap at {} m per texel is {}x{}, and the file is {}x{}: it was baked for another scene; bake this one",
+                lightmap.texel, atlas.width, atlas.height, lightmap.width, lightmap.height
+            ),
+        });
+    }
+    let mut positions: Vec<Vec<glam::Vec2>> =
+        scene.objects.iter().map(|o| vec![glam::Vec2::ZERO; o.mesh.positions.len()]).collect();
+    for t in &atlas.triangles {
+        for k in 0..3 {
+            positions[t.object][3 * t.index + k] = t.lightmap[k].as_vec2();
+        }
+    }
+    Ok(crate::render::lightmap::Baked {
+        width: lightmap.width,
+        height: lightmap.height,
+        texels: lightmap.texels.clone(),
+        positions,
+    })
+}
+
+/// The texel size that gives about `elements` elements over the scene's
+/// surface area.
+pub fn texel_for(scene: &Scene, elements: usize) -> f64 {
+    let area: f64 = scene
+        .objects
+        .iter()
+        .map(|o| {
+            let p: Vec<DVec3> = o.world_positions().map(|p| p.as_dvec3()).collect();
+            p.chunks_exact(3).map(|t| (t[1] - t[0]).cross(t[2] - t[0]).length() / 2.0).sum::<f64>()
+        })
+        .sum();
+    (area / elements.max(1) as f64).sqrt()
+}
+
+/// `scene` as it renders with its own lightmap: without the point lights
+/// that stand for its emitters (the bake holds their light).
+pub fn lit_by_bake(mut scene: Scene) -> Scene {
+    if scene.lights_stand_for_emitters {
+        scene.lights.clear();
+    }
+    scene
+}

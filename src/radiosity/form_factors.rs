@@ -9,8 +9,11 @@
 //! an atomic counter (shaders/radiosity/reduce.comp). Rows come back block
 //! by block and are sorted by column here.
 //!
-//! One depth range per face instead of the lecture's two: D32 float depth
-//! with near = texel / 1000 keeps nearby walls apart. The reduction holds
+//! One depth range per face instead of the lecture's two: reversed depth
+//! (1 at the near plane, 0 at the far, compared GREATER) in D32 float keeps
+//! a relative precision of about 1e-7 at every distance, where standard
+//! depth with near = texel / 1000 cannot tell the Cornell box's light quad
+//! from the ceiling 0.1 mm above it (they fought, and the floor went dark). The reduction holds
 //! 4096 pairs in lavapipe's 32 KiB of shared memory, so the hemicube has
 //! at most 36 pixels a side (3 × 36² = 3888 pixels).
 //!
@@ -41,6 +44,14 @@ const PAIRS: u64 = 4096;
 const TILES_PER_ROW: usize = 16;
 const ID_FORMAT: vk::Format = vk::Format::R32_UINT;
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// Vulkan clip space with its depth reversed: z' = w − z, so depth' = 1 − depth.
+const REVERSED_DEPTH: DMat4 = DMat4::from_cols_array(&[
+    1.0, 0.0, 0.0, 0.0, //
+    0.0, 1.0, 0.0, 0.0, //
+    0.0, 0.0, -1.0, 0.0, //
+    0.0, 0.0, 1.0, 1.0,
+]);
 
 /// A row of G: (macroelement, weight), by macroelement.
 pub type Row = Vec<(u32, f32)>;
@@ -90,7 +101,7 @@ impl FormFactors {
                 fragment: Some(&shaders::RADIOSITY_HEMICUBE_FRAG),
                 color_formats: &[ID_FORMAT],
                 depth_format: Some(DEPTH_FORMAT),
-                depth: DepthState { test: true, write: true, compare: vk::CompareOp::LESS },
+                depth: DepthState { test: true, write: true, compare: vk::CompareOp::GREATER },
                 cull: vk::CullModeFlags::NONE,
                 blend: Blend::Off,
                 stencil: None,
@@ -147,7 +158,7 @@ impl FormFactors {
         let eye = point + normal * (self.near * 1e-2);
         let view = DMat4::look_to_rh(eye, f * v.forward, f * v.up);
         let [l, r, b, t] = v.window.map(|x| x * self.near);
-        Projection::Perspective(Frustum { l, r, b, t, n: self.near, f: self.far }).vulkan() * view
+        REVERSED_DEPTH * Projection::Perspective(Frustum { l, r, b, t, n: self.near, f: self.far }).vulkan() * view
     }
 
     /// Rows of G for the elements `first..first + count`, `block` at a time.
@@ -218,7 +229,7 @@ impl FormFactors {
                 let ids = p.create_image("hemicube ids", ImageDesc::new(iw, ih, ID_FORMAT));
                 let depth = p.create_image("hemicube depth", ImageDesc::new(iw, ih, DEPTH_FORMAT));
                 p.color(ids, Load::Clear([f32::from_bits(NONE); 4]));
-                p.depth(depth, Load::ClearDepth(1.0));
+                p.depth(depth, Load::ClearDepth(0.0));
                 p.read(positions, Access::VertexRead);
                 p.read(lightmap, Access::VertexRead);
                 p.read(table, Access::StorageReadFragment);

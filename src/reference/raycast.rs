@@ -8,6 +8,7 @@
 //! projection matrices the GPU path uses. Back faces are hit only for
 //! double-sided materials, as the renderer culls them otherwise.
 
+use crate::render::lightmap::Baked;
 use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Shading, Shadows};
 use glam::{DVec2, DVec3, DVec4};
 use std::f64::consts::PI;
@@ -23,6 +24,8 @@ pub struct WorldTriangle {
     pub tangent: [DVec4; 3],
     pub color: [DVec4; 3],
     pub object: usize,
+    /// Its index among the object's mesh triangles.
+    pub index: usize,
     pub double_sided: bool,
 }
 
@@ -40,6 +43,7 @@ pub fn world_triangles(scene: &Scene) -> Vec<WorldTriangle> {
                 tangent: [0, 1, 2].map(|k| world.tangents.get(at(k)).map_or(DVec4::ZERO, |t| t.as_dvec4())),
                 color: [0, 1, 2].map(|k| world.colors.get(at(k)).map_or(DVec4::ONE, |c| c.as_dvec4())),
                 object,
+                index: t,
                 double_sided: o.material.double_sided,
             });
         }
@@ -243,6 +247,33 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// (flat shading), or at the vertices and interpolated (Gouraud, which only
 /// Lambertian materials take); the last two use no normal maps.
 pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) -> (DVec3, f64) {
+    shade_with(scene, hit, reaches, None)
+}
+
+/// The lightmap's bilinear filtering as the GPU's (texel centres at
+/// half-integers, clamped to the edge) at lightmap position `p` (texels).
+pub fn bilinear(baked: &Baked, p: DVec2) -> DVec3 {
+    let s = p - 0.5;
+    let (i, f) = (s.floor(), s - s.floor());
+    let texel = |x: f64, y: f64| {
+        let x = (x as i64).clamp(0, baked.width as i64 - 1) as usize;
+        let y = (y as i64).clamp(0, baked.height as i64 - 1) as usize;
+        let t = baked.texels[y * baked.width as usize + x];
+        DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
+    };
+    let top = texel(i.x, i.y) * (1.0 - f.x) + texel(i.x + 1.0, i.y) * f.x;
+    let bottom = texel(i.x, i.y + 1.0) * (1.0 - f.x) + texel(i.x + 1.0, i.y + 1.0) * f.x;
+    top * (1.0 - f.y) + bottom * f.y
+}
+
+/// `shade`, with a baked lightmap where given: c_d/π times its filtered
+/// irradiance in place of the ambient term (render/lightmap.rs).
+pub fn shade_with(
+    scene: &Scene,
+    hit: &Hit,
+    reaches: &dyn Fn(&Light, DVec3) -> bool,
+    baked: Option<&Baked>,
+) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
     let base = base_color(scene, hit);
@@ -283,7 +314,14 @@ pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) 
             .map(|l| super::brdf::brdf(&surface, toward(l, point), v) * irradiance(l, point, n))
             .sum(),
     };
-    let ambient = super::brdf::ambient(&surface, v, scene.ambient.as_dvec3(), &scene.sky_and_ground(), ao);
+    let ambient = match baked {
+        Some(b) => {
+            let at = b.positions[hit.object][3 * tri.index..3 * tri.index + 3].iter().map(|p| p.as_dvec2());
+            let at: Vec<DVec2> = at.collect();
+            surface.diffuse_color() / PI * bilinear(b, hit.lerp([at[0], at[1], at[2]]))
+        }
+        None => super::brdf::ambient(&surface, v, scene.ambient.as_dvec3(), &scene.sky_and_ground(), ao),
+    };
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
     (emission + ambient + direct, alpha)
 }
@@ -363,7 +401,7 @@ impl ReferenceImage {
 /// over it back to front (`src·α + dst·(1 − α)`, as the blend pass);
 /// `any_blended` says whether the scene has blended surfaces at all.
 fn radiance(
-    scene: &Scene,
+    (scene, baked): (&Scene, Option<&Baked>),
     bvh: &super::bvh::Bvh,
     (o, d): (DVec3, DVec3),
     reaches: &dyn Fn(&Light, DVec3) -> bool,
@@ -375,7 +413,7 @@ fn radiance(
     // front of the near plane is passed over, not in the way).
     let within = |h: &Hit| (scene.camera.near..scene.camera.far).contains(&(h.t * d.dot(forward)));
     let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h) && within(h));
-    let mut l = opaque.map_or(DVec3::ZERO, |h| shade(scene, &h, reaches).0);
+    let mut l = opaque.map_or(DVec3::ZERO, |h| shade_with(scene, &h, reaches, baked).0);
     let mut seen = opaque.map(|h| h.object);
     if !any_blended {
         return (l, seen);
@@ -385,7 +423,7 @@ fn radiance(
         bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h) && kept(scene, h)).collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
-        let (c, a) = shade(scene, &h, &|_, _| true);
+        let (c, a) = shade_with(scene, &h, &|_, _| true, baked);
         l = c * a + l * (1.0 - a);
         seen = Some(h.object);
     }
@@ -396,6 +434,11 @@ fn radiance(
 /// scene asks for shadows, a shadow ray per light decides which reach each
 /// point (`reference/shadow.rs`), whatever technique the GPU uses.
 pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
+    render_baked(scene, width, height, None)
+}
+
+/// `render`, shading with a baked lightmap where given.
+pub fn render_baked(scene: &Scene, width: u32, height: u32, baked: Option<&Baked>) -> ReferenceImage {
     let bvh = super::bvh::Bvh::new(scene);
     let occluders = (scene.shadows != Shadows::None).then(|| super::shadow::occluders(scene));
     let eye = scene.camera.position.as_dvec3();
@@ -407,7 +450,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let (l, seen) = radiance(scene, &bvh, (o, d), &reaches, any_blended);
+            let (l, seen) = radiance((scene, baked), &bvh, (o, d), &reaches, any_blended);
             radiance_out.push(l);
             object.push(seen);
         }
