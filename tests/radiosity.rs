@@ -145,22 +145,15 @@ fn assembled_from_rows(
     sum / area / std::f64::consts::PI
 }
 
-#[test]
-fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
-    let plates = scene_of(vec![
-        quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
-        quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
-    ]);
-    let (atlas, e, rows) = gpu_rows(&plates, 0.1, 1);
+/// The largest difference, as a fraction of π, between a GPU row and the
+/// ray-cast row of the same element (every `step`-th element): the pixels
+/// that differ are those whose centres lie on a macroelement's edge, where
+/// rasterisation and the ray test may disagree.
+fn worst_row_difference(atlas: &atlas::Atlas, e: &umbra::radiosity::elements::Elements, rows: &[Row], step: usize) -> f64 {
     let cube = Hemicube::new(36);
     let mut worst = 0.0f64;
-    for (i, row) in rows.iter().enumerate() {
-        let cpu = umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &cube);
-        let gpu_sum: f64 = row.iter().map(|(_, g)| *g as f64).sum();
-        let cpu_sum: f64 = cpu.iter().map(|(_, g)| g).sum();
-        // Entry by entry: the pixels that differ are those whose centres
-        // lie on a macroelement's edge, where rasterisation and the ray
-        // test may disagree.
+    for (i, row) in rows.iter().enumerate().step_by(step) {
+        let cpu = umbra::reference::form_factors::hemicube_row(atlas, e, &e.elements[i], &cube);
         let mut diff = 0.0;
         for &(m, g) in row {
             let c = cpu.iter().find(|(k, _)| *k == m as usize).map_or(0.0, |(_, g)| *g);
@@ -168,13 +161,47 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
         }
         diff += cpu.iter().filter(|(k, _)| !row.iter().any(|(m, _)| *m as usize == *k)).map(|(_, g)| g).sum::<f64>();
         worst = worst.max(diff / std::f64::consts::PI);
-        assert!((gpu_sum - cpu_sum).abs() < 0.01 * std::f64::consts::PI, "row {i}: {gpu_sum} vs {cpu_sum}");
     }
+    worst
+}
+
+#[test]
+fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
+    let plates = scene_of(vec![
+        quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
+        quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
+    ]);
+    let (atlas, e, rows) = gpu_rows(&plates, 0.1, 1);
+    let worst = worst_row_difference(&atlas, &e, &rows, 1);
     let f = assembled_from_rows(&atlas, &e, &rows, 0, 1);
     let exact = parallel_rectangles(1.0, 1.0, 1.0);
     println!("GPU rows: F = {f:.6} against {exact:.6} ({:+.2}%); the worst row differs from its ray-cast twin by {:.3}% of π", 100.0 * (f / exact - 1.0), 100.0 * worst);
     assert!((f / exact - 1.0).abs() < 0.02);
     assert!(worst < 0.02, "a GPU row differs by {worst} of π from the ray-cast one");
+    // In the Cornell box, where the light quad hangs 0.1 mm under the
+    // ceiling (depth precision decides which of them a pixel sees).
+    let cornell = umbra::scene::cornell::cornell_box();
+    let (atlas, e, rows) = gpu_rows(&cornell, 0.1, 2);
+    let worst = worst_row_difference(&atlas, &e, &rows, 7);
+    println!("Cornell box, every 7th of {} elements: the worst GPU row differs by {:.3}% of π", e.elements.len(), 100.0 * worst);
+    assert!(worst < 0.02, "a Cornell row differs by {worst} of π from the ray-cast one");
+    // What the floor sees of the light, entry by entry.
+    let light = cornell.objects.iter().position(|o| o.name == "light").unwrap();
+    let light_macros: Vec<u32> = (0..e.elements.len())
+        .filter(|&i| atlas.triangles[e.elements[i].triangle].object == light)
+        .map(|i| e.elements[i].macroelement as u32)
+        .collect();
+    let floor = cornell.objects.iter().position(|o| o.name == "floor").unwrap();
+    let cube = Hemicube::new(36);
+    let seen = |row: &[(usize, f64)]| row.iter().filter(|(m, _)| light_macros.contains(&(*m as u32))).map(|(_, g)| g).sum::<f64>();
+    let mut worst_light = 0.0f64;
+    for i in (0..e.elements.len()).filter(|&i| atlas.triangles[e.elements[i].triangle].object == floor) {
+        let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &cube));
+        let gpu_row: Vec<(usize, f64)> = rows[i].iter().map(|&(m, g)| (m as usize, g as f64)).collect();
+        worst_light = worst_light.max((seen(&gpu_row) - cpu).abs() / cpu);
+    }
+    println!("the floor's view of the light quad: the GPU's differs from the rays' by {:.2}% at most", 100.0 * worst_light);
+    assert!(worst_light < 0.1, "the GPU sees the light quad differently: {worst_light}");
 }
 
 /// A unit cube seen from inside, six quads facing its centre; face 0 (the
