@@ -149,7 +149,12 @@ fn assembled_from_rows(
 /// ray-cast row of the same element (every `step`-th element): the pixels
 /// that differ are those whose centres lie on a macroelement's edge, where
 /// rasterisation and the ray test may disagree.
-fn worst_row_difference(atlas: &atlas::Atlas, e: &umbra::radiosity::elements::Elements, rows: &[Row], step: usize) -> f64 {
+fn worst_row_difference(
+    atlas: &atlas::Atlas,
+    e: &umbra::radiosity::elements::Elements,
+    rows: &[Row],
+    step: usize,
+) -> f64 {
     let cube = Hemicube::new(36);
     let mut worst = 0.0f64;
     for (i, row) in rows.iter().enumerate().step_by(step) {
@@ -183,7 +188,11 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     let cornell = umbra::scene::cornell::cornell_box();
     let (atlas, e, rows) = gpu_rows(&cornell, 0.1, 2);
     let worst = worst_row_difference(&atlas, &e, &rows, 7);
-    println!("Cornell box, every 7th of {} elements: the worst GPU row differs by {:.3}% of π", e.elements.len(), 100.0 * worst);
+    println!(
+        "Cornell box, every 7th of {} elements: the worst GPU row differs by {:.3}% of π",
+        e.elements.len(),
+        100.0 * worst
+    );
     assert!(worst < 0.02, "a Cornell row differs by {worst} of π from the ray-cast one");
     // What the floor sees of the light, entry by entry.
     let light = cornell.objects.iter().position(|o| o.name == "light").unwrap();
@@ -193,14 +202,19 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
         .collect();
     let floor = cornell.objects.iter().position(|o| o.name == "floor").unwrap();
     let cube = Hemicube::new(36);
-    let seen = |row: &[(usize, f64)]| row.iter().filter(|(m, _)| light_macros.contains(&(*m as u32))).map(|(_, g)| g).sum::<f64>();
+    let seen = |row: &[(usize, f64)]| {
+        row.iter().filter(|(m, _)| light_macros.contains(&(*m as u32))).map(|(_, g)| g).sum::<f64>()
+    };
     let mut worst_light = 0.0f64;
     for i in (0..e.elements.len()).filter(|&i| atlas.triangles[e.elements[i].triangle].object == floor) {
         let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &cube));
         let gpu_row: Vec<(usize, f64)> = rows[i].iter().map(|&(m, g)| (m as usize, g as f64)).collect();
         worst_light = worst_light.max((seen(&gpu_row) - cpu).abs() / cpu);
     }
-    println!("the floor's view of the light quad: the GPU's differs from the rays' by {:.2}% at most", 100.0 * worst_light);
+    println!(
+        "the floor's view of the light quad: the GPU's differs from the rays' by {:.2}% at most",
+        100.0 * worst_light
+    );
     assert!(worst_light < 0.1, "the GPU sees the light quad differently: {worst_light}");
 }
 
@@ -350,4 +364,40 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
         common::write_png(&common::golden(golden), 128, 128, &reference);
     }
     common::assert_matches_golden(golden, &frame);
+}
+
+/// L_e on the GPU (4 × 4 samples a texel) against the f64 value at the
+/// collocation points: emitters exactly, lit surfaces within the lights'
+/// variation over a texel.
+#[test]
+fn emission_on_the_gpu_averages_what_the_cpu_gives_at_the_collocation_points() {
+    let (mut scene, _) = common::asset("teapot.toml");
+    scene.objects[0].material.emission = Vec3::new(0.5, 0.25, 0.125);
+    let atlas = atlas::build(&scene, 0.04).unwrap();
+    let e = elements(&scene, &atlas, 4);
+    let gpu = common::with_gpu(|ctx| umbra::radiosity::emission::emission_on_gpu(ctx, &scene, &atlas, &e).unwrap());
+    let cpu = umbra::radiosity::bake::emission(&scene, &e);
+    // Relative differences, sorted: a texel that the terminator or a spot
+    // light's cone crosses is lit in part where its collocation point is
+    // not (or the reverse), so the tail is wide; the bulk must agree.
+    let mut d: Vec<f64> =
+        gpu.iter().zip(&cpu).map(|(g, c)| (*g - *c).abs().max_element() / c.max_element().max(1e-2)).collect();
+    d.sort_by(f64::total_cmp);
+    let at = |q: f64| d[((d.len() - 1) as f64 * q) as usize];
+    println!(
+        "{} elements: L_e GPU against CPU, relative difference median {:.2e}, 90% {:.2e}, 99% {:.2e}",
+        d.len(),
+        at(0.5),
+        at(0.9),
+        at(0.99)
+    );
+    assert!(at(0.5) < 0.01 && at(0.9) < 0.05, "median {}, 90% {}", at(0.5), at(0.9));
+    // The Cornell box's light quad emits exactly (17, 12, 4); nothing else does.
+    let cornell = umbra::scene::cornell::cornell_box();
+    let atlas = atlas::build(&cornell, 0.05).unwrap();
+    let e = elements(&cornell, &atlas, 4);
+    let gpu = common::with_gpu(|ctx| umbra::radiosity::emission::emission_on_gpu(ctx, &cornell, &atlas, &e).unwrap());
+    for (x, l) in e.elements.iter().zip(&gpu) {
+        assert!((*l - x.emission).abs().max_element() < 1e-5, "{l} vs {}", x.emission);
+    }
 }

@@ -7,10 +7,10 @@
 //! its progress and time, for `umbra bake`'s table.
 //!
 //! L_e per element: the material's emission, plus, unless the scene's
-//! point lights stand for its emissive surfaces (the Cornell box), each
-//! light's direct radiance c/π E at the collocation point, without shadows,
-//! as the lecture renders it (the lecture averages 4 × 4 samples per texel
-//! on the GPU; here one sample, on the CPU, with the reference's irradiance).
+//! point lights stand for its emissive surfaces (the Cornell box), c/π
+//! times the lights' unshadowed irradiance averaged over 4 × 4 samples of
+//! the texel, rendered in the lightmap domain as the lecture does
+//! (`emission.rs`); `emission` is its f64 oracle at the collocation points.
 //!
 //! The lightmap file is an RGBA f32 EXR of the irradiance (W/m², in the
 //! units of the emitted radiance × sr) with the bake's settings in a
@@ -91,7 +91,8 @@ pub struct Bake {
     pub times: BakeTimes,
 }
 
-/// The emitted radiance L_e per element.
+/// The emitted radiance L_e per element at the collocation points, in f64:
+/// the oracle of `emission::emission_on_gpu`, which the bake uses.
 pub fn emission(scene: &Scene, elements: &Elements) -> Vec<DVec3> {
     elements
         .elements
@@ -177,7 +178,7 @@ pub fn bake(
     let g_time = start.elapsed().as_secs_f64();
     let start = Instant::now();
     progress("solve", 0.0);
-    let le = emission(scene, &elements);
+    let le = super::emission::emission_on_gpu(ctx, scene, &atlas, &elements)?;
     let emission_time = start.elapsed().as_secs_f64();
     let reflectance: Vec<DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
     let iterations_start = Instant::now();

@@ -11,6 +11,7 @@
 pub mod atlas;
 pub mod bake;
 pub mod elements;
+pub mod emission;
 pub mod form_factors;
 pub mod hemicube;
 pub mod solve;

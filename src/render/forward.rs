@@ -184,7 +184,7 @@ impl DrawConstants {
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140.
-fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
+pub(crate) fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     if scene.lights.len() > MAX_LIGHTS {
         return Err(Error::TooManyLights { scene: scene.name.clone(), count: scene.lights.len(), max: MAX_LIGHTS });
     }

@@ -1,0 +1,155 @@
+//! L_e on the GPU (lecture section 51.6): the bake's triangles drawn into
+//! the lightmap domain at `SCALE` times its resolution, each sample the
+//! lights' unshadowed irradiance, then a compute dispatch giving each
+//! element its emission plus c/π times the mean of its SCALE × SCALE
+//! samples (a texel too thin for any sample takes its collocation point's
+//! irradiance), c its own texture-averaged reflectance.
+//! Shaders: shaders/radiosity/emission.*, common/emitted.glsl.
+//!
+//! Oracle: `bake::emission`, the same radiance at the collocation points
+//! in f64 (tests/radiosity.rs: equal for emitters, within the variation of
+//! the lights over a texel otherwise).
+
+use super::atlas::Atlas;
+use super::elements::Elements;
+use super::BakeError;
+use crate::graph::{Access, FrameGraph, Load};
+use crate::scene::Scene;
+use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context, ImageDesc};
+use ash::vk;
+use glam::DVec3;
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// Samples per texel side (the lecture's s = 4).
+pub const SCALE: u32 = 4;
+const SAMPLE_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+
+fn floats(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
+
+/// L_e per element, from the GPU; the scene's lights count unless they
+/// stand for its emitters.
+pub fn emission_on_gpu(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    atlas: &Atlas,
+    elements: &Elements,
+) -> Result<Vec<DVec3>, BakeError> {
+    let light_count = if scene.lights_stand_for_emitters { 0 } else { scene.lights.len() as u32 };
+    let draw = Pipeline::graphics(
+        ctx,
+        "radiosity emission",
+        &GraphicsDesc {
+            vertex: &shaders::RADIOSITY_EMISSION_VERT,
+            fragment: Some(&shaders::RADIOSITY_EMISSION_FRAG),
+            color_formats: &[SAMPLE_FORMAT],
+            depth_format: None,
+            depth: DepthState::NONE,
+            cull: vk::CullModeFlags::NONE,
+            blend: Blend::Off,
+            stencil: None,
+            depth_bias: None,
+        },
+    )?;
+    let average = Pipeline::compute(ctx, "radiosity emission average", &shaders::RADIOSITY_EMISSION_AVERAGE_COMP)?;
+    // Per triangle vertex: position, lightmap position, normal.
+    let mut streams: [Vec<f32>; 3] = Default::default();
+    for t in &atlas.triangles {
+        for k in 0..3 {
+            streams[0].extend(t.world[k].as_vec3().to_array());
+            streams[1].extend(t.lightmap[k].as_vec2().to_array());
+            streams[2].extend(t.normal.as_vec3().to_array());
+        }
+    }
+    let vertex = vk::BufferUsageFlags::VERTEX_BUFFER;
+    let names = ["positions", "lightmap positions", "normals"];
+    let buffers = (streams.iter().zip(names))
+        .map(|(s, n)| Buffer::with_data(ctx, &format!("emission {n}"), vertex, &floats(s)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
+    let block = crate::render::forward::lights_block(scene).map_err(|e| BakeError::Options(e.to_string()))?;
+    let lights = Buffer::with_data(ctx, "emission lights", uniform, &block)?;
+    let records: Vec<f32> = (elements.elements.iter())
+        .flat_map(|e| {
+            let (p, n, c, l) = (e.point.as_vec3(), e.normal.as_vec3(), e.reflectance.as_vec3(), e.emission.as_vec3());
+            [p.x, p.y, p.z, e.x as f32, n.x, n.y, n.z, e.y as f32, c.x, c.y, c.z, 0.0, l.x, l.y, l.z, 0.0]
+        })
+        .collect();
+    let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+    let element_buffer = Buffer::with_data(ctx, "emission elements", storage, &floats(&records))?;
+    let n = elements.elements.len();
+    let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+    let mut out = Buffer::new(ctx, "emitted radiance", (16 * n).max(16) as u64, usage, MemoryLocation::GpuToCpu)?;
+    let draw_lights = DescriptorSet::new(ctx, "emission lights", &draw.layout, 0)?;
+    draw_lights.write(0, Descriptor::Buffer(lights.raw))?;
+    let average_lights = DescriptorSet::new(ctx, "emission average lights", &average.layout, 0)?;
+    average_lights.write(0, Descriptor::Buffer(lights.raw))?;
+    let sampler = Sampler::nearest(ctx, "emission samples")?;
+    let (w, h) = (atlas.width * SCALE, atlas.height * SCALE);
+    let vertex_count = 3 * atlas.triangles.len() as u32;
+    {
+        let mut graph = FrameGraph::new();
+        let uploaded = Some(Access::TransferDst);
+        let vb: Vec<_> = buffers.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+        let lights_h = graph.import_buffer(&lights, uploaded, None);
+        let elements_h = graph.import_buffer(&element_buffer, uploaded, None);
+        let out_h = graph.import_buffer(&out, None, Some(Access::HostRead));
+        let size = [atlas.width, atlas.height, light_count, 0];
+        let samples = graph.add_pass("radiosity: emission samples", |p| {
+            let samples = p.create_image("emission samples", ImageDesc::new(w, h, SAMPLE_FORMAT));
+            p.color(samples, Load::Clear([0.0; 4]));
+            for &b in &vb {
+                p.read(b, Access::VertexRead);
+            }
+            p.read(lights_h, Access::UniformRead);
+            let (draw, draw_lights, vb) = (&draw, &draw_lights, vb.clone());
+            p.raster(move |cmd, res| {
+                draw.bind(cmd);
+                draw.bind_set(cmd, 0, draw_lights);
+                let raw: Vec<vk::Buffer> = vb.iter().map(|&b| res.buffer(b)).collect();
+                draw.layout.push(cmd, &size.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>());
+                unsafe {
+                    res.device().cmd_bind_vertex_buffers(cmd, 0, &raw, &[0; 3]);
+                    res.device().cmd_draw(cmd, vertex_count, 1, 0, 0);
+                }
+            });
+            samples
+        });
+        graph.add_pass("radiosity: emission per element", |p| {
+            p.read(samples, Access::SampledCompute);
+            p.read(lights_h, Access::UniformRead);
+            p.read(elements_h, Access::StorageReadCompute);
+            p.write(out_h, Access::StorageWriteCompute);
+            let (average, average_lights, sampler) = (&average, &average_lights, &sampler);
+            p.compute(move |cmd, res| {
+                // Failures are bugs: the bindings come from reflection.
+                let set = res.descriptor_set("emission average", &average.layout, 1).expect("set");
+                let layout = Access::SampledCompute.info().layout;
+                set.write(0, Descriptor::Image(res.sampled_view(samples), layout)).expect("binding 0: the samples");
+                set.write(1, Descriptor::Sampler(sampler.raw)).expect("binding 1: their sampler");
+                set.write(2, Descriptor::Buffer(res.buffer(elements_h))).expect("binding 2: the elements");
+                set.write(3, Descriptor::Buffer(res.buffer(out_h))).expect("binding 3: L_e");
+                average.bind(cmd);
+                average.bind_set(cmd, 0, average_lights);
+                average.bind_set(cmd, 1, &set);
+                let params = [n as u32, SCALE, light_count, 0];
+                average.layout.push(cmd, &params.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>());
+                unsafe { res.device().cmd_dispatch(cmd, (n as u32).div_ceil(64), 1, 1) };
+            });
+        });
+        graph.execute(ctx)?;
+    }
+    let bytes = out.read()?;
+    Ok(bytes
+        .chunks_exact(16)
+        .take(n)
+        .map(|c| {
+            let f = |k: usize| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]]) as f64;
+            DVec3::new(f(0), f(1), f(2))
+        })
+        .collect())
+}
