@@ -109,6 +109,24 @@ fn parse_model(s: &str) -> Result<Model, String> {
     Model::parse(s).ok_or_else(|| format!("`{s}` is not a lighting model: use one of {}", Model::names()))
 }
 
+impl Common {
+    /// `scene` on `device`, every other setting the scene's own.
+    fn of(scene: &str, device: Option<String>) -> Common {
+        Common {
+            scene: scene.into(),
+            size: None,
+            device,
+            show: Show::Final,
+            shadows: None,
+            clip: Vec::new(),
+            shading: None,
+            path: None,
+            position: None,
+            lighting: None,
+        }
+    }
+}
+
 fn parse_shading(s: &str) -> Result<Shading, String> {
     Shading::parse(s).ok_or_else(|| format!("`{s}` is not a shading method: use phong, gouraud or flat"))
 }
@@ -328,19 +346,7 @@ fn render(args: RenderArgs) -> Result<()> {
 
 fn bake(args: BakeArgs) -> Result<()> {
     use umbra::radiosity::bake::{self, BakeOptions};
-    let common = Common {
-        scene: args.scene.clone(),
-        size: None,
-        device: args.device.clone(),
-        show: Show::Final,
-        shadows: None,
-        clip: Vec::new(),
-        shading: None,
-        path: None,
-        position: None,
-        lighting: None,
-    };
-    let Loaded { scene, .. } = load_scene(&common, None)?;
+    let Loaded { scene, .. } = load_scene(&Common::of(&args.scene, args.device.clone()), None)?;
     let texel = match (args.texel, args.elements) {
         (Some(t), _) => t,
         (None, Some(n)) => bake::texel_for(&scene, n),
@@ -354,10 +360,14 @@ fn bake(args: BakeArgs) -> Result<()> {
         iterations: args.iterations,
     };
     let ctx = context(&args.device)?;
+    // A line per stage on a terminal; quiet when stderr is not one.
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut progress = |stage: &str, fraction: f64| {
-        eprint!("\r{stage:<22} {:>5.1}%", 100.0 * fraction);
-        if fraction >= 1.0 {
-            eprintln!();
+        if terminal {
+            eprint!("\r{stage:<22} {:>5.1}%", 100.0 * fraction);
+            if fraction >= 1.0 {
+                eprintln!();
+            }
         }
     };
     let b = bake::bake(&ctx, &scene, &options, &mut progress)?;
@@ -462,18 +472,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => render(RenderArgs {
-            common: Common {
-                scene: "cornell".into(),
-                size: None,
-                device: None,
-                show: Show::Final,
-                shadows: None,
-                clip: Vec::new(),
-                shading: None,
-                path: None,
-                position: None,
-                lighting: None,
-            },
+            common: Common::of("cornell", None),
             out: PathBuf::from("umbra.png"),
             exposure: None,
             stereo: None,

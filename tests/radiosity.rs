@@ -14,6 +14,11 @@
 //! block, reduced in compute) must equal the ray-cast rows, sum to π in a
 //! closed box (within 1%) and never exceed it, and give reciprocal form
 //! factors between the Cornell box's walls (A_i F_ij = A_j F_ji within 3%).
+//! The solve must match the same iteration in f64, converge geometrically,
+//! give L_e with ρ = 0 and keep a closed box's energy balance; L_e on the
+//! GPU must match the f64 value at the collocation points; a baked Cornell
+//! box must bleed colour and render as the CPU reference through its
+//! lightmap; a lightmap file must round-trip and refuse another scene.
 
 mod common;
 
@@ -400,4 +405,30 @@ fn emission_on_the_gpu_averages_what_the_cpu_gives_at_the_collocation_points() {
     for (x, l) in e.elements.iter().zip(&gpu) {
         assert!((*l - x.emission).abs().max_element() < 1e-5, "{l} vs {}", x.emission);
     }
+}
+
+/// A lightmap written and read back is the same, and a scene it was not
+/// baked for refuses it by name; a missing sidecar is refused too.
+#[test]
+fn a_lightmap_file_round_trips_and_refuses_another_scene() {
+    use umbra::radiosity::bake::{baked_input, lightmap, read_lightmap, write_lightmap, BakeOptions};
+    let scene = closed_box(0.5, 1.0);
+    let options = BakeOptions { texel: 0.25, ..Default::default() };
+    let atlas = atlas::build(&scene, options.texel).unwrap();
+    let e = elements(&scene, &atlas, 2);
+    let irradiance: Vec<glam::DVec3> = (0..e.elements.len()).map(|i| glam::DVec3::splat(i as f64 * 0.01)).collect();
+    let map = lightmap(&atlas, &e, &irradiance, &options);
+    let dir = common::fresh_dir("lightmap-file");
+    let path = dir.join("box.exr");
+    write_lightmap(&map, &path).unwrap();
+    let back = read_lightmap(&path).unwrap();
+    assert_eq!(back, map);
+    assert!(baked_input(&scene, &back).is_ok());
+    let mut other = scene.clone();
+    other.objects.pop();
+    let err = baked_input(&other, &back).unwrap_err().to_string();
+    assert!(err.contains("bake this scene"), "{err}");
+    std::fs::remove_file(dir.join("box.exr.bake")).unwrap();
+    let err = read_lightmap(&path).unwrap_err().to_string();
+    assert!(err.contains("box.exr") && err.contains("bake it again"), "{err}");
 }

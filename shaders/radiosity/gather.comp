@@ -2,7 +2,7 @@
 // One step of the Neumann series (lecture section 51.6): per element i,
 // y = (G x)_i = sum over row i of G (CSR) of G_ij x_j, the irradiance from
 // the macroelements' radiance; then L_new = L_e + c / pi * y (c the
-// element's diffuse reflectance: D = pi rho), and the step's residual
+// element's diffuse reflectance, rho = c / pi), and the step's residual
 // max |L_new - L_old| by an atomic max on the bits of the non-negative
 // float. With `irradiance` set, y itself is written instead (the lightmap's
 // G A L_K, without D). Oracle: src/radiosity/solve.rs's CPU iteration.

@@ -17,8 +17,7 @@ layout(std430, set = 0, binding = 2) readonly buffer Weights {
     float weight[]; // per tile pixel, row-major
 } weights;
 layout(std430, set = 0, binding = 3) buffer Rows {
-    // Per element of the block: `PAIRS` slots of (id, weight bits), then
-    // the counts after all of them.
+    // Per element of the block: `PAIRS` slots of (id, weight bits).
     uvec2 entry[];
 } rows;
 layout(std430, set = 0, binding = 4) buffer Counts {

@@ -1,4 +1,5 @@
-//! Planar convex hulls by Graham's scan and the minimum-area bounding
+//! Planar convex hulls by Graham's scan (Andrew's monotone-chain form) and
+//! the minimum-area bounding
 //! rectangle of a convex polygon (lecture section 51.3: a chart's projected
 //! vertices, then the rotation that fits them in the smallest rectangle).
 //! The rectangle has a side along one of the hull's edges (Freeman and
@@ -13,29 +14,29 @@ fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
     (a - o).perp_dot(b - o)
 }
 
-/// The convex hull, counter-clockwise, without collinear vertices.
-/// Fewer than three distinct points give those points.
+/// The convex hull, counter-clockwise, without collinear vertices, by
+/// Andrew's monotone chain (Graham's scan over points sorted by x then y
+/// instead of by angle: the lexicographic order is total, where an angle
+/// order from floating-point cross products is not for nearly collinear
+/// points). Fewer than three distinct points give those points.
 pub fn graham(points: &[DVec2]) -> Vec<DVec2> {
     let mut pts: Vec<DVec2> = points.to_vec();
-    let Some(&pivot) = pts.iter().min_by(|a, b| a.y.total_cmp(&b.y).then(a.x.total_cmp(&b.x))) else {
-        return Vec::new();
-    };
-    // By angle about the lowest point, nearer first on ties.
-    pts.sort_by(|a, b| {
-        let c = cross(pivot, *a, *b);
-        if c.abs() > 0.0 {
-            0.0f64.total_cmp(&c)
-        } else {
-            pivot.distance_squared(*a).total_cmp(&pivot.distance_squared(*b))
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let mut hull: Vec<DVec2> = Vec::with_capacity(2 * pts.len());
+    // The lower chain left to right, then the upper chain right to left.
+    for pass in [pts.clone(), pts.iter().rev().copied().collect()] {
+        let start = hull.len();
+        for p in pass {
+            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(p);
         }
-    });
-    pts.dedup_by(|a, b| a == b);
-    let mut hull: Vec<DVec2> = Vec::new();
-    for p in pts {
-        while hull.len() >= 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
-            hull.pop();
-        }
-        hull.push(p);
+        hull.pop(); // the chain's last point starts the next one
     }
     hull
 }

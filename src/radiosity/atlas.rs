@@ -22,8 +22,9 @@ use std::collections::HashMap;
 
 /// Texels of border around each chart.
 pub const GUTTER: u32 = 2;
-/// The largest lightmap side.
-pub const MAX_SIDE: u32 = 8192;
+/// The largest lightmap side: its emission target is 4× that, 16384, the
+/// largest image lavapipe makes.
+pub const MAX_SIDE: u32 = 4096;
 
 /// A scene triangle as the bake sees it.
 #[derive(Debug, Clone, Copy)]

@@ -48,6 +48,32 @@ pub struct BakeOptions {
     pub iterations: usize,
 }
 
+/// The most elements per hemicube block: 16 tiles a row of 108 rows each
+/// keep the id image within 16384 pixels, and the block's rows within
+/// 32 MiB a block per 1024 elements.
+pub const MAX_BLOCK: usize = 1024;
+
+impl BakeOptions {
+    /// Whether the options can bake; the message says what to change.
+    pub fn check(&self) -> Result<(), BakeError> {
+        let r = self.resolution;
+        let bad = |m: String| Err(BakeError::Options(m));
+        if !(2..=super::form_factors::MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
+            return bad(format!(
+                "a hemicube of {r} pixels a side: use an even size from 2 to {} (the reduction's shared memory)",
+                super::form_factors::MAX_RESOLUTION
+            ));
+        }
+        if !(1..=MAX_BLOCK).contains(&self.block) {
+            return bad(format!("a block of {} elements: use 1 to {MAX_BLOCK}", self.block));
+        }
+        if self.macro_size == 0 {
+            return bad("macroelements of 0 texels: use at least 1".into());
+        }
+        Ok(())
+    }
+}
+
 impl Default for BakeOptions {
     fn default() -> Self {
         BakeOptions { texel: 0.02, macro_size: 4, resolution: 36, block: 64, iterations: 32 }
@@ -77,9 +103,11 @@ pub struct Lightmap {
     pub width: u32,
     pub height: u32,
     pub texels: Vec<[f32; 4]>,
-    /// The settings the atlas was built with.
+    /// The texel size the atlas was built with.
     pub texel: f64,
-    pub macro_size: u32,
+    /// The scene's fingerprint: its bake triangles and their total area.
+    pub triangles: usize,
+    pub area: f64,
 }
 
 pub struct Bake {
@@ -139,7 +167,14 @@ pub fn lightmap(atlas: &Atlas, elements: &Elements, irradiance: &[DVec3], option
             }
         }
     }
-    Lightmap { width: atlas.width, height: atlas.height, texels, texel: options.texel, macro_size: options.macro_size }
+    Lightmap {
+        width: atlas.width,
+        height: atlas.height,
+        texels,
+        texel: options.texel,
+        triangles: atlas.triangles.len(),
+        area: atlas.triangles.iter().map(|t| t.area()).sum(),
+    }
 }
 
 /// Bake `scene`; `progress(stage, fraction)` hears of each stage.
@@ -149,6 +184,7 @@ pub fn bake(
     options: &BakeOptions,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Bake, BakeError> {
+    options.check()?;
     let start = Instant::now();
     progress("charts and elements", 0.0);
     let atlas = atlas::build(scene, options.texel)?;
@@ -175,6 +211,7 @@ pub fn bake(
         progress("form factors", rows.len() as f64 / n as f64);
     }
     let g = Sparse::from_rows(&rows);
+    drop(rows);
     let g_time = start.elapsed().as_secs_f64();
     let start = Instant::now();
     progress("solve", 0.0);
@@ -208,7 +245,15 @@ fn sidecar(path: &Path) -> std::path::PathBuf {
 }
 
 /// Write the lightmap as an EXR with its sidecar (each atomically).
+///
+/// The sidecar goes first: a failure between the two leaves an old EXR
+/// that the new sidecar's fingerprint or size refuses, never a new EXR read
+/// with old settings.
 pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), crate::render::Error> {
+    let text = format!("texel = {}\ntriangles = {}\narea = {}\n", lightmap.texel, lightmap.triangles, lightmap.area);
+    crate::render::output::write_atomically(&sidecar(path), |tmp| {
+        std::fs::write(tmp, &text).map_err(|e| e.to_string())
+    })?;
     let w = lightmap.width as usize;
     crate::render::output::write_atomically(path, |tmp| {
         exr::prelude::write_rgba_file(tmp, w, lightmap.height as usize, |x, y| {
@@ -216,9 +261,7 @@ pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), crate::ren
             (t[0], t[1], t[2], t[3])
         })
         .map_err(|e| e.to_string())
-    })?;
-    let text = format!("texel = {}\nmacro_size = {}\n", lightmap.texel, lightmap.macro_size);
-    crate::render::output::write_atomically(&sidecar(path), |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))
+    })
 }
 
 /// Read a lightmap and its sidecar; errors name the file and the fix.
@@ -234,7 +277,10 @@ pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
             .and_then(Result::ok)
             .ok_or_else(|| fail(format!("its settings lack a number for `{key}`: bake it again")))
     };
-    let (texel, macro_size) = (value("texel")?, value("macro_size")?);
+    let (texel, triangles, area) = (value("texel")?, value("triangles")?, value("area")?);
+    if !(texel.is_finite() && texel > 0.0 && triangles >= 0.0 && triangles.fract() == 0.0 && area.is_finite()) {
+        return Err(fail("its settings are not a bake's: bake it again".into()));
+    }
     let image = exr::prelude::read_first_rgba_layer_from_file(
         path,
         |resolution, _| (resolution.width(), vec![[0.0f32; 4]; resolution.width() * resolution.height()]),
@@ -248,7 +294,8 @@ pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
         height: size.height() as u32,
         texels,
         texel,
-        macro_size: macro_size as u32,
+        triangles: triangles as usize,
+        area,
     })
 }
 
@@ -257,6 +304,18 @@ pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
 /// object's vertices' lightmap positions.
 pub fn baked_input(scene: &Scene, lightmap: &Lightmap) -> Result<crate::render::lightmap::Baked, BakeError> {
     let atlas = atlas::build(scene, lightmap.texel)?;
+    let area: f64 = atlas.triangles.iter().map(|t| t.area()).sum();
+    if atlas.triangles.len() != lightmap.triangles || (area - lightmap.area).abs() > 1e-9 * area.max(1.0) {
+        return Err(BakeError::Scene {
+            scene: scene.name.clone(),
+            message: format!(
+                "the lightmap was baked for {} triangles of {:.6} m², and the scene has {} of {area:.6} m²: bake this scene",
+                lightmap.triangles,
+                lightmap.area,
+                atlas.triangles.len()
+            ),
+        });
+    }
     if (atlas.width, atlas.height) != (lightmap.width, lightmap.height) {
         return Err(BakeError::Scene {
             scene: scene.name.clone(),

@@ -4,8 +4,11 @@
 //! less than `MIN_COVER` of its square is unused; otherwise it is an
 //! element, its area the world area of the covered part, its collocation
 //! point the preimage of the centroid of its largest piece, and its
-//! reflectance the material's diffuse colour averaged over 4 × 4 samples of
-//! that piece (the lecture lets texture filtering average it). Elements are
+//! reflectance and emission the material's, textures included, averaged
+//! over 4 × 4 samples of that piece (the lecture lets texture filtering
+//! average them). Charts are joined by shared vertices alone, without the
+//! lecture's test that their projections do not overlap: a chart that
+//! folds over itself shares texels (its smaller pieces lose theirs). Elements are
 //! numbered in texel order (i = w y + x), and a texel table gives each
 //! used texel its element.
 //!
@@ -114,8 +117,8 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
             point: t.preimage(centre),
             normal: t.normal,
             area: c.world_area,
-            reflectance: mean_reflectance(scene, t, &piece) * (1.0 - m.metallic as f64),
-            emission: m.emission.as_dvec3(),
+            reflectance: mean_over(t, &piece, &|uv| diffuse_colour(scene, m, uv)),
+            emission: mean_over(t, &piece, &|uv| emission(scene, m, uv)),
             macroelement: 0,
         });
     }
@@ -131,10 +134,9 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
     Elements { elements: out, texel_element, macroelements: count }
 }
 
-/// The base colour (material × texture × nothing else) averaged over 4 × 4
-/// points of the texel's piece, as the lecture's filtered texture read.
-fn mean_reflectance(scene: &Scene, t: &super::atlas::BakeTriangle, piece: &[DVec2]) -> DVec3 {
-    let m = &scene.objects[t.object].material;
+/// `f` of the texture coordinates averaged over 4 × 4 points of the
+/// texel's piece, as the lecture's filtered texture read.
+fn mean_over(t: &super::atlas::BakeTriangle, piece: &[DVec2], f: &dyn Fn(DVec2) -> DVec3) -> DVec3 {
     let lo = piece.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p));
     let hi = piece.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
     let inside =
@@ -145,22 +147,33 @@ fn mean_reflectance(scene: &Scene, t: &super::atlas::BakeTriangle, piece: &[DVec
         for i in 0..4 {
             let p = lo + (hi - lo) * DVec2::new((i as f64 + 0.5) / 4.0, (j as f64 + 0.5) / 4.0);
             if inside(p) {
-                sum += texture_colour(scene, m, t.uv_at(p));
+                sum += f(t.uv_at(p));
                 count += 1;
             }
         }
     }
-    let base = m.albedo.as_dvec3();
     if count == 0 {
-        base * texture_colour(scene, m, t.uv_at(centroid(piece)))
+        f(t.uv_at(centroid(piece)))
     } else {
-        base * sum / count as f64
+        sum / count as f64
     }
 }
 
-fn texture_colour(scene: &Scene, m: &crate::scene::Material, uv: DVec2) -> DVec3 {
-    m.base_color_texture
-        .map_or(DVec3::ONE, |i| crate::reference::texture::sample(&scene.textures[i], uv, true).truncate())
+/// A texture slot at uv (white when empty), as the renderer reads it.
+fn slot(scene: &Scene, texture: Option<usize>, uv: DVec2, srgb: bool) -> glam::DVec4 {
+    texture.map_or(glam::DVec4::ONE, |i| crate::reference::texture::sample(&scene.textures[i], uv, srgb))
+}
+
+/// The diffuse colour c = base × (1 − metallic), textures included
+/// (vertex colours are not: the bake reads only texture coordinates).
+fn diffuse_colour(scene: &Scene, m: &crate::scene::Material, uv: DVec2) -> DVec3 {
+    let base = m.albedo.as_dvec3() * slot(scene, m.base_color_texture, uv, true).truncate();
+    base * (1.0 - m.metallic as f64 * slot(scene, m.metallic_roughness_texture, uv, false).z)
+}
+
+/// The emitted radiance, the emissive texture included.
+fn emission(scene: &Scene, m: &crate::scene::Material, uv: DVec2) -> DVec3 {
+    m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate()
 }
 
 impl Elements {

@@ -11,11 +11,12 @@
 //! the lights over a texel otherwise).
 
 use super::atlas::Atlas;
+use super::bytes::{of_f32, of_u32, vec3s};
 use super::elements::Elements;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph, Load};
 use crate::scene::Scene;
-use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -27,10 +28,6 @@ use std::sync::Arc;
 pub const SCALE: u32 = 4;
 const SAMPLE_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
-fn floats(v: &[f32]) -> Vec<u8> {
-    v.iter().flat_map(|x| x.to_le_bytes()).collect()
-}
-
 /// L_e per element, from the GPU; the scene's lights count unless they
 /// stand for its emitters.
 pub fn emission_on_gpu(
@@ -40,21 +37,10 @@ pub fn emission_on_gpu(
     elements: &Elements,
 ) -> Result<Vec<DVec3>, BakeError> {
     let light_count = if scene.lights_stand_for_emitters { 0 } else { scene.lights.len() as u32 };
-    let draw = Pipeline::graphics(
-        ctx,
-        "radiosity emission",
-        &GraphicsDesc {
-            vertex: &shaders::RADIOSITY_EMISSION_VERT,
-            fragment: Some(&shaders::RADIOSITY_EMISSION_FRAG),
-            color_formats: &[SAMPLE_FORMAT],
-            depth_format: None,
-            depth: DepthState::NONE,
-            cull: vk::CullModeFlags::NONE,
-            blend: Blend::Off,
-            stencil: None,
-            depth_bias: None,
-        },
-    )?;
+    // No depth, culling or blending: GraphicsDesc::fullscreen's state.
+    let (vertex, fragment) = (&shaders::RADIOSITY_EMISSION_VERT, &shaders::RADIOSITY_EMISSION_FRAG);
+    let draw =
+        Pipeline::graphics(ctx, "radiosity emission", &GraphicsDesc::fullscreen(vertex, fragment, &[SAMPLE_FORMAT]))?;
     let average = Pipeline::compute(ctx, "radiosity emission average", &shaders::RADIOSITY_EMISSION_AVERAGE_COMP)?;
     // Per triangle vertex: position, lightmap position, normal.
     let mut streams: [Vec<f32>; 3] = Default::default();
@@ -68,7 +54,7 @@ pub fn emission_on_gpu(
     let vertex = vk::BufferUsageFlags::VERTEX_BUFFER;
     let names = ["positions", "lightmap positions", "normals"];
     let buffers = (streams.iter().zip(names))
-        .map(|(s, n)| Buffer::with_data(ctx, &format!("emission {n}"), vertex, &floats(s)))
+        .map(|(s, n)| Buffer::with_data(ctx, &format!("emission {n}"), vertex, &of_f32(s)))
         .collect::<Result<Vec<_>, _>>()?;
     let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
     let block = crate::render::forward::lights_block(scene).map_err(|e| BakeError::Options(e.to_string()))?;
@@ -80,7 +66,7 @@ pub fn emission_on_gpu(
         })
         .collect();
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-    let element_buffer = Buffer::with_data(ctx, "emission elements", storage, &floats(&records))?;
+    let element_buffer = Buffer::with_data(ctx, "emission elements", storage, &of_f32(&records))?;
     let n = elements.elements.len();
     let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
     let mut out = Buffer::new(ctx, "emitted radiance", (16 * n).max(16) as u64, usage, MemoryLocation::GpuToCpu)?;
@@ -111,7 +97,7 @@ pub fn emission_on_gpu(
                 draw.bind(cmd);
                 draw.bind_set(cmd, 0, draw_lights);
                 let raw: Vec<vk::Buffer> = vb.iter().map(|&b| res.buffer(b)).collect();
-                draw.layout.push(cmd, &size.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>());
+                draw.layout.push(cmd, &of_u32(&size));
                 unsafe {
                     res.device().cmd_bind_vertex_buffers(cmd, 0, &raw, &[0; 3]);
                     res.device().cmd_draw(cmd, vertex_count, 1, 0, 0);
@@ -137,19 +123,11 @@ pub fn emission_on_gpu(
                 average.bind_set(cmd, 0, average_lights);
                 average.bind_set(cmd, 1, &set);
                 let params = [n as u32, SCALE, light_count, 0];
-                average.layout.push(cmd, &params.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>());
+                average.layout.push(cmd, &of_u32(&params));
                 unsafe { res.device().cmd_dispatch(cmd, (n as u32).div_ceil(64), 1, 1) };
             });
         });
         graph.execute(ctx)?;
     }
-    let bytes = out.read()?;
-    Ok(bytes
-        .chunks_exact(16)
-        .take(n)
-        .map(|c| {
-            let f = |k: usize| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]]) as f64;
-            DVec3::new(f(0), f(1), f(2))
-        })
-        .collect())
+    Ok(vec3s(&out.read()?)[..n].to_vec())
 }

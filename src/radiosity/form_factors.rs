@@ -21,6 +21,7 @@
 //! through the same weights, and the closed forms, in tests/radiosity.rs.
 
 use super::atlas::Atlas;
+use super::bytes::{of_f32, of_u32, word};
 use super::elements::Elements;
 use super::hemicube::{frame, Hemicube};
 use super::BakeError;
@@ -65,8 +66,9 @@ pub struct FormFactors {
     lightmap: Buffer,
     vertex_count: u32,
     table_set: DescriptorSet,
-    /// Kept alive for `table_set`.
-    _table: Buffer,
+    /// Per texel, its element's macroelement (NONE where unused): what
+    /// `table_set` binds for the fragment shader.
+    table: Buffer,
     weights: Buffer,
     sampler: Sampler,
     lightmap_size: (u32, u32),
@@ -76,10 +78,6 @@ pub struct FormFactors {
     far: f64,
 }
 
-fn bytes<T: Copy>(values: &[T], f: impl Fn(T) -> [u8; 4]) -> Vec<u8> {
-    values.iter().flat_map(|&v| f(v)).collect()
-}
-
 impl FormFactors {
     pub fn new(
         ctx: &Arc<Context>,
@@ -87,12 +85,7 @@ impl FormFactors {
         elements: &Elements,
         cube: Hemicube,
     ) -> Result<FormFactors, BakeError> {
-        if cube.resolution > MAX_RESOLUTION || cube.resolution < 2 || !cube.resolution.is_multiple_of(2) {
-            return Err(BakeError::Options(format!(
-                "a hemicube of {} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)",
-                cube.resolution
-            )));
-        }
+        debug_assert!(cube.resolution <= MAX_RESOLUTION, "BakeOptions::check bounds the hemicube");
         let raster = Pipeline::graphics(
             ctx,
             "hemicube",
@@ -114,18 +107,16 @@ impl FormFactors {
         let uvs: Vec<[f32; 2]> =
             atlas.triangles.iter().flat_map(|t| t.lightmap.map(|p| p.as_vec2().to_array())).collect();
         let vertex = vk::BufferUsageFlags::VERTEX_BUFFER;
-        let positions = Buffer::with_data(ctx, "bake positions", vertex, &bytes(&corners.concat(), f32::to_le_bytes))?;
-        let lightmap =
-            Buffer::with_data(ctx, "bake lightmap positions", vertex, &bytes(&uvs.concat(), f32::to_le_bytes))?;
+        let positions = Buffer::with_data(ctx, "bake positions", vertex, &of_f32(&corners.concat()))?;
+        let lightmap = Buffer::with_data(ctx, "bake lightmap positions", vertex, &of_f32(&uvs.concat()))?;
         let table: Vec<u32> = (elements.texel_element.iter())
             .map(|e| e.map_or(NONE, |i| elements.elements[i as usize].macroelement as u32))
             .collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let table = Buffer::with_data(ctx, "texel macroelements", storage, &bytes(&table, u32::to_le_bytes))?;
+        let table = Buffer::with_data(ctx, "texel macroelements", storage, &of_u32(&table))?;
         let table_set = DescriptorSet::new(ctx, "hemicube texel table", &raster.layout, 0)?;
         table_set.write(0, Descriptor::Buffer(table.raw))?;
-        let weights =
-            Buffer::with_data(ctx, "hemicube weights", storage, &bytes(&cube.tile_weights(), f32::to_le_bytes))?;
+        let weights = Buffer::with_data(ctx, "hemicube weights", storage, &of_f32(&cube.tile_weights()))?;
         let (lo, hi) = atlas
             .triangles
             .iter()
@@ -140,7 +131,7 @@ impl FormFactors {
             lightmap,
             vertex_count: corners.len() as u32,
             table_set,
-            _table: table,
+            table,
             weights,
             sampler: Sampler::nearest(ctx, "hemicube id sampler")?,
             lightmap_size: (atlas.width, atlas.height),
@@ -202,7 +193,7 @@ impl FormFactors {
             .map(|(k, face, v)| {
                 let mut push =
                     crate::render::bytes_of_f32(&self.face_matrix(first + k, face).as_mat4().to_cols_array());
-                push.extend(bytes(&size, u32::to_le_bytes));
+                push.extend(of_u32(&size));
                 let (x, y) = ((k % per_row) as u32 * tw, (k / per_row) as u32 * th + v.tile_row);
                 let viewport = vk::Viewport {
                     x: x as f32,
@@ -221,7 +212,7 @@ impl FormFactors {
             let uploaded = Some(Access::TransferDst);
             let positions = graph.import_buffer(&self.positions, uploaded, None);
             let lightmap = graph.import_buffer(&self.lightmap, uploaded, None);
-            let table = graph.import_buffer(&self._table, uploaded, None);
+            let table = graph.import_buffer(&self.table, uploaded, None);
             let weights = graph.import_buffer(&self.weights, uploaded, None);
             let entries_h = graph.import_buffer(&entries, None, Some(Access::HostRead));
             let counts_h = graph.import_buffer(&counts, None, Some(Access::HostRead));
@@ -273,7 +264,7 @@ impl FormFactors {
                     set.write(4, Descriptor::Buffer(res.buffer(counts_h))).expect("binding 4: the counts");
                     self.reduce.bind(cmd);
                     self.reduce.bind_set(cmd, 0, &set);
-                    self.reduce.layout.push(cmd, &bytes(&tile, u32::to_le_bytes));
+                    self.reduce.layout.push(cmd, &of_u32(&tile));
                     unsafe { res.device().cmd_dispatch(cmd, n as u32, 1, 1) };
                 });
             });
@@ -282,7 +273,6 @@ impl FormFactors {
         }
         let counts = counts.read()?;
         let entries = entries.read()?;
-        let word = |b: &[u8], i: usize| u32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
         let rows = (0..n)
             .map(|k| {
                 let at = k * PAIRS as usize;

@@ -71,9 +71,8 @@ impl Hemicube {
         self.resolution / 2
     }
 
-    /// The face's frame: the face's centre direction, and the directions of
-    /// its pixel columns (u) and rows (v), such that a face point is
-    /// centre + s u + t v with s ∈ [−1, 1] and t over the face's extent.
+    /// The point of face `face` at (s, t): s ∈ [−1, 1] across the face, t
+    /// over [−1, 1] on the top face and [0, C] up a side.
     fn face_point(&self, face: usize, s: f64, t: f64) -> DVec3 {
         let c = self.height;
         match face {

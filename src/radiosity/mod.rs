@@ -3,13 +3,15 @@
 //! texels are the elements (`atlas.rs`, `elements.rs`), form factors come
 //! from hemicubes, and a Neumann series solves the Lambertian balance.
 //!
-//! Built so far: the CPU preprocessing (charts, packing, elements and their
-//! collocation points, macroelements), the hemicube's geometry and weights,
-//! and the rows of G on the GPU (`form_factors.rs`); each module says which
-//! oracle checks it.
+//! The CPU preprocessing (charts, packing, elements and their collocation
+//! points, macroelements), the hemicube's geometry and weights, the rows of
+//! G (`form_factors.rs`), L_e (`emission.rs`) and the solve (`solve.rs`) on
+//! the GPU, and the bake that runs them in turn (`bake.rs`); each module
+//! says which oracle checks it.
 
 pub mod atlas;
 pub mod bake;
+mod bytes;
 pub mod elements;
 pub mod emission;
 pub mod form_factors;

@@ -1,7 +1,8 @@
 //! The solve (lecture sections 51.2 and 51.6): K steps of the Neumann
-//! series L_k = L_e + D G A L_{k−1} in compute, RGB, with D = diag(c)/π the
-//! elements' diffuse reflectance over π (the lecture's π ρ, with G here the
-//! hemicube's weights, rows summing to π): per step one dispatch averages
+//! series L_k = L_e + ρ G A L_{k−1} in compute, RGB, with ρ = c/π per
+//! element (c its diffuse reflectance) and G the hemicube's weights, rows
+//! summing to π; the lecture writes it L_k = L_e + D (G/π) A L_{k−1} with
+//! D = π ρ = diag(c): per step one dispatch averages
 //! the radiance over each macroelement (x = A L, shaders/radiosity/
 //! average.comp) and one gathers each element's irradiance from G and
 //! steps it (shaders/radiosity/gather.comp), recording the step's residual
@@ -12,6 +13,7 @@
 //! compares them), and two laws: with ρ = 0 the solution is L_e exactly,
 //! and the residual falls geometrically.
 
+use super::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
 use super::elements::Elements;
 use super::form_factors::Row;
 use super::BakeError;
@@ -80,24 +82,6 @@ pub struct Solution {
     pub residuals: Vec<f64>,
 }
 
-fn vec4s(v: &[DVec3]) -> Vec<u8> {
-    v.iter().flat_map(|c| [c.x as f32, c.y as f32, c.z as f32, 0.0]).flat_map(f32::to_le_bytes).collect()
-}
-
-fn words<T: Copy>(v: &[T], f: impl Fn(T) -> [u8; 4]) -> Vec<u8> {
-    v.iter().flat_map(|&x| f(x)).collect()
-}
-
-fn read_vec3s(bytes: &[u8]) -> Vec<DVec3> {
-    bytes
-        .chunks_exact(16)
-        .map(|c| {
-            let f = |k: usize| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]]) as f64;
-            DVec3::new(f(0), f(1), f(2))
-        })
-        .collect()
-}
-
 pub struct Solver {
     average: Pipeline,
     gather: Pipeline,
@@ -133,14 +117,14 @@ impl Solver {
             Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuToCpu)
         };
         let inputs = [
-            data("G starts", words(&g.start, u32::to_le_bytes))?,
-            data("G columns", words(&g.column, u32::to_le_bytes))?,
-            data("G values", words(&g.value, f32::to_le_bytes))?,
-            data("A starts", words(&a.start, u32::to_le_bytes))?,
-            data("A elements", words(&a.column, u32::to_le_bytes))?,
-            data("A weights", words(&a.value, f32::to_le_bytes))?,
-            data("emitted radiance", vec4s(emitted))?,
-            data("reflectance", vec4s(reflectance))?,
+            data("G starts", of_u32(&g.start))?,
+            data("G columns", of_u32(&g.column))?,
+            data("G values", of_f32(&g.value))?,
+            data("A starts", of_u32(&a.start))?,
+            data("A elements", of_u32(&a.column))?,
+            data("A weights", of_f32(&a.value))?,
+            data("emitted radiance", of_vec3s(emitted))?,
+            data("reflectance", of_vec3s(reflectance))?,
         ];
         let mut radiance = [host("radiance 0", 16 * n)?, host("radiance 1", 16 * n)?];
         let macro_radiance = host("macroelement radiance", 16 * m)?;
@@ -186,15 +170,10 @@ impl Solver {
             }
             graph.execute(ctx)?;
         }
-        let final_radiance = read_vec3s(&radiance[iterations % 2].read()?)[..n].to_vec();
+        let final_radiance = vec3s(&radiance[iterations % 2].read()?)[..n].to_vec();
         let bits = residuals.read()?;
-        let residuals = (0..iterations)
-            .map(|k| {
-                f32::from_bits(u32::from_le_bytes([bits[4 * k], bits[4 * k + 1], bits[4 * k + 2], bits[4 * k + 3]]))
-                    as f64
-            })
-            .collect();
-        Ok(Solution { radiance: final_radiance, irradiance: read_vec3s(&irradiance.read()?)[..n].to_vec(), residuals })
+        let residuals = (0..iterations).map(|k| f32::from_bits(word(&bits, k)) as f64).collect();
+        Ok(Solution { radiance: final_radiance, irradiance: vec3s(&irradiance.read()?)[..n].to_vec(), residuals })
     }
 
     fn declare_average<'a>(
@@ -218,7 +197,7 @@ impl Solver {
                 }
                 self.average.bind(cmd);
                 self.average.bind_set(cmd, 0, &set);
-                self.average.layout.push(cmd, &words(&[n as u32, m as u32, 0, 0], u32::to_le_bytes));
+                self.average.layout.push(cmd, &of_u32(&[n as u32, m as u32, 0, 0]));
                 unsafe { res.device().cmd_dispatch(cmd, (m as u32).div_ceil(64), 1, 1) };
             });
         });
@@ -247,7 +226,7 @@ impl Solver {
                 }
                 self.gather.bind(cmd);
                 self.gather.bind_set(cmd, 0, &set);
-                self.gather.layout.push(cmd, &words(&step, u32::to_le_bytes));
+                self.gather.layout.push(cmd, &of_u32(&step));
                 unsafe { res.device().cmd_dispatch(cmd, step[0].div_ceil(64), 1, 1) };
             });
         });

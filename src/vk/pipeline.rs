@@ -217,8 +217,9 @@ pub struct GraphicsDesc<'a> {
 }
 
 impl<'a> GraphicsDesc<'a> {
-    /// A fullscreen pass's: one triangle from `vertex` (no vertex inputs),
-    /// no depth, no culling, no blending.
+    /// A fullscreen pass's: no depth, no culling, no blending (one triangle
+    /// from `vertex`, or any geometry drawn flat, as the bake's lightmap-
+    /// domain passes do).
     pub fn fullscreen(vertex: &'a Shader, fragment: &'a Shader, color_formats: &'a [vk::Format]) -> Self {
         GraphicsDesc {
             vertex,
