@@ -160,10 +160,10 @@ fn worst_row_difference(
     rows: &[Row],
     step: usize,
 ) -> f64 {
-    let cube = Hemicube::new(36);
+    let pixels = Hemicube::new(36).pixels();
     let mut worst = 0.0f64;
     for (i, row) in rows.iter().enumerate().step_by(step) {
-        let cpu = umbra::reference::form_factors::hemicube_row(atlas, e, &e.elements[i], &cube);
+        let cpu = umbra::reference::form_factors::hemicube_row(atlas, e, &e.elements[i], &pixels);
         let mut diff = 0.0;
         for &(m, g) in row {
             let c = cpu.iter().find(|(k, _)| *k == m as usize).map_or(0.0, |(_, g)| *g);
@@ -206,13 +206,13 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
         .map(|i| e.elements[i].macroelement as u32)
         .collect();
     let floor = cornell.objects.iter().position(|o| o.name == "floor").unwrap();
-    let cube = Hemicube::new(36);
+    let pixels = Hemicube::new(36).pixels();
     let seen = |row: &[(usize, f64)]| {
         row.iter().filter(|(m, _)| light_macros.contains(&(*m as u32))).map(|(_, g)| g).sum::<f64>()
     };
     let mut worst_light = 0.0f64;
     for i in (0..e.elements.len()).filter(|&i| atlas.triangles[e.elements[i].triangle].object == floor) {
-        let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &cube));
+        let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &pixels));
         let gpu_row: Vec<(usize, f64)> = rows[i].iter().map(|&(m, g)| (m as usize, g as f64)).collect();
         worst_light = worst_light.max((seen(&gpu_row) - cpu).abs() / cpu);
     }

@@ -31,9 +31,9 @@ void main() {
     vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
     vec3 v = toward_viewer(draw.eye, v_world);
     vec3 ambient = ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, ao);
-    // With a lightmap: c/pi times its irradiance instead of the ambient.
-    float baked = float(v_baked);
-    vec3 indirect = mix(ambient, diffuse_color(s) / PI * baked_irradiance(v_lightmap), baked);
+    // With a lightmap: c/pi times its irradiance instead of the ambient (a
+    // branch on a flat varying, so frames without one sample nothing).
+    vec3 indirect = v_baked == 1u ? diffuse_color(s) / PI * baked_irradiance(v_lightmap) : ambient;
     vec3 L = float(v_lighting.z) * (emitted + indirect);
     // Gouraud (Lambertian materials only): the irradiance the vertices
     // found; otherwise the BRDF per pixel.

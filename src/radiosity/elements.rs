@@ -108,6 +108,7 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
         let m = &scene.objects[t.object].material;
         let (x, y) = ((k % w) as u32, (k / w) as u32);
         let chart = &atlas.charts[t.chart];
+        let uvs = sample_uvs(t, &piece);
         texel_element[k] = Some(out.len() as u32);
         cells.push(((t.chart, (x - chart.x) / macro_size, (y - chart.y) / macro_size), out.len()));
         out.push(Element {
@@ -117,8 +118,8 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
             point: t.preimage(centre),
             normal: t.normal,
             area: c.world_area,
-            reflectance: mean_over(t, &piece, &|uv| diffuse_colour(scene, m, uv)),
-            emission: mean_over(t, &piece, &|uv| emission(scene, m, uv)),
+            reflectance: mean_over(&uvs, &|uv| diffuse_colour(scene, m, uv)),
+            emission: mean_over(&uvs, &|uv| emission(scene, m, uv)),
             macroelement: 0,
         });
     }
@@ -134,29 +135,29 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
     Elements { elements: out, texel_element, macroelements: count }
 }
 
-/// `f` of the texture coordinates averaged over 4 × 4 points of the
-/// texel's piece, as the lecture's filtered texture read.
-fn mean_over(t: &super::atlas::BakeTriangle, piece: &[DVec2], f: &dyn Fn(DVec2) -> DVec3) -> DVec3 {
+/// The texture coordinates of the 4 × 4 points of the texel's piece that
+/// lie in it (its centroid's when none does), where the lecture's filtered
+/// texture read would sample.
+fn sample_uvs(t: &super::atlas::BakeTriangle, piece: &[DVec2]) -> Vec<DVec2> {
     let lo = piece.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p));
     let hi = piece.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
     let inside =
         |p: DVec2| (0..piece.len()).all(|i| (piece[(i + 1) % piece.len()] - piece[i]).perp_dot(p - piece[i]) >= 0.0);
-    let mut sum = DVec3::ZERO;
-    let mut count = 0;
-    for j in 0..4 {
-        for i in 0..4 {
-            let p = lo + (hi - lo) * DVec2::new((i as f64 + 0.5) / 4.0, (j as f64 + 0.5) / 4.0);
-            if inside(p) {
-                sum += f(t.uv_at(p));
-                count += 1;
-            }
-        }
-    }
-    if count == 0 {
-        f(t.uv_at(centroid(piece)))
+    let uvs: Vec<DVec2> = (0..16)
+        .map(|k| lo + (hi - lo) * DVec2::new((k % 4) as f64 + 0.5, (k / 4) as f64 + 0.5) / 4.0)
+        .filter(|&p| inside(p))
+        .map(|p| t.uv_at(p))
+        .collect();
+    if uvs.is_empty() {
+        vec![t.uv_at(centroid(piece))]
     } else {
-        sum / count as f64
+        uvs
     }
+}
+
+/// The mean of `f` over `uvs` (at least one).
+fn mean_over(uvs: &[DVec2], f: &dyn Fn(DVec2) -> DVec3) -> DVec3 {
+    uvs.iter().map(|&uv| f(uv)).sum::<DVec3>() / uvs.len() as f64
 }
 
 /// A texture slot at uv (white when empty), as the renderer reads it.

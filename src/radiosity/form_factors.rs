@@ -23,7 +23,7 @@
 use super::atlas::Atlas;
 use super::bytes::{of_f32, of_u32, word};
 use super::elements::Elements;
-use super::hemicube::{frame, Hemicube};
+use super::hemicube::{frame, FaceView, Hemicube};
 use super::BakeError;
 use crate::graph::{Access, FrameGraph, Load};
 use crate::scene::{Frustum, Projection};
@@ -141,11 +141,10 @@ impl FormFactors {
         })
     }
 
-    /// World to Vulkan clip space of face `face` of element `e`'s hemicube.
-    fn face_matrix(&self, e: usize, face: usize) -> DMat4 {
+    /// World to Vulkan clip space of face `v` of element `e`'s hemicube.
+    fn face_matrix(&self, e: usize, v: &FaceView) -> DMat4 {
         let (point, normal) = self.elements[e];
         let f = frame(normal);
-        let v = self.cube.face_views()[face];
         let eye = point + normal * (self.near * 1e-2);
         let view = DMat4::look_to_rh(eye, f * v.forward, f * v.up);
         let [l, r, b, t] = v.window.map(|x| x * self.near);
@@ -189,10 +188,9 @@ impl FormFactors {
         let views = self.cube.face_views();
         let size = [self.lightmap_size.0, self.lightmap_size.1, 0, 0];
         let draws: Vec<(Vec<u8>, vk::Viewport, vk::Rect2D)> = (0..n)
-            .flat_map(|k| views.iter().enumerate().map(move |(face, v)| (k, face, *v)))
-            .map(|(k, face, v)| {
-                let mut push =
-                    crate::render::bytes_of_f32(&self.face_matrix(first + k, face).as_mat4().to_cols_array());
+            .flat_map(|k| views.iter().map(move |v| (k, *v)))
+            .map(|(k, v)| {
+                let mut push = of_f32(&self.face_matrix(first + k, &v).as_mat4().to_cols_array());
                 push.extend(of_u32(&size));
                 let (x, y) = ((k % per_row) as u32 * tw, (k / per_row) as u32 * th + v.tile_row);
                 let viewport = vk::Viewport {

@@ -9,7 +9,7 @@
 
 use crate::radiosity::atlas::Atlas;
 use crate::radiosity::elements::{Element, Elements};
-use crate::radiosity::hemicube::{frame, Hemicube};
+use crate::radiosity::hemicube::{frame, Hemicube, Pixel};
 use glam::DVec2;
 use std::f64::consts::PI;
 
@@ -44,13 +44,14 @@ pub fn point_to_disc(r: f64, h: f64) -> f64 {
 }
 
 /// Row i of G (n × m) for element `e`: per macroelement, the summed
-/// weights of the hemicube pixels whose centre ray sees it first (rays that
-/// see nothing, a back face or an unused texel give theirs to nobody).
-pub fn hemicube_row(atlas: &Atlas, elements: &Elements, e: &Element, cube: &Hemicube) -> Vec<(usize, f64)> {
+/// weights of the hemicube's `pixels` (`Hemicube::pixels`, computed once
+/// for every row) whose centre ray sees it first (rays that see nothing, a
+/// back face or an unused texel give theirs to nobody).
+pub fn hemicube_row(atlas: &Atlas, elements: &Elements, e: &Element, pixels: &[Pixel]) -> Vec<(usize, f64)> {
     let f = frame(e.normal);
     let origin = e.point + e.normal * 1e-9;
     let mut row: Vec<(usize, f64)> = Vec::new();
-    for pixel in cube.pixels() {
+    for pixel in pixels {
         let d = (f * pixel.centre).normalize();
         let nearest = (atlas.triangles.iter().enumerate())
             .filter_map(|(k, t)| {
@@ -80,11 +81,12 @@ pub fn hemicube_row(atlas: &Atlas, elements: &Elements, e: &Element, cube: &Hemi
 /// (1/A) Σᵢ Aᵢ Σⱼ Gᵢⱼ / π.
 pub fn assembled(atlas: &Atlas, elements: &Elements, cube: &Hemicube, from: &[usize], to: &[usize]) -> f64 {
     let area: f64 = from.iter().map(|&i| elements.elements[i].area).sum();
+    let pixels = cube.pixels();
     let sum: f64 = from
         .iter()
         .map(|&i| {
             let e = &elements.elements[i];
-            let row = hemicube_row(atlas, elements, e, cube);
+            let row = hemicube_row(atlas, elements, e, &pixels);
             e.area * row.iter().filter(|(m, _)| to.contains(m)).map(|(_, g)| g).sum::<f64>()
         })
         .sum();
