@@ -104,16 +104,17 @@ fn compile(
     options.set_source_language(shaderc::SourceLanguage::GLSL);
     options.set_warnings_as_errors();
     let common = shader_dir.join("common");
-    let shader_dir = shader_dir.to_path_buf();
+    // Names are `shaders/...`, the includer's too: relative to the root.
+    let root = shader_dir.parent().unwrap_or(shader_dir).to_path_buf();
     options.set_include_callback(move |name, _ty, includer, _depth| {
-        let includer_dir = shader_dir.join(includer).parent().map(Path::to_path_buf);
+        let includer_dir = root.join(includer).parent().map(Path::to_path_buf);
         let candidates = includer_dir.into_iter().chain(std::iter::once(common.clone()));
         for dir in candidates {
             let p = dir.join(name);
             if let Ok(content) = std::fs::read_to_string(&p) {
                 println!("cargo:rerun-if-changed={}", p.display());
                 return Ok(shaderc::ResolvedInclude {
-                    resolved_name: p.strip_prefix(&shader_dir).unwrap_or(&p).to_string_lossy().into(),
+                    resolved_name: p.strip_prefix(&root).unwrap_or(&p).to_string_lossy().into(),
                     content,
                 });
             }

@@ -373,7 +373,7 @@ fn bake(args: BakeArgs) -> Result<()> {
     let b = bake::bake(&ctx, &scene, &options, &mut progress)?;
     bake::write_lightmap(&b.lightmap, &args.lightmap)?;
     let (n, m) = (b.elements.elements.len(), b.elements.macroelements);
-    let nnz = b.g.nonzeros();
+    let nnz = b.nonzeros;
     println!(
         "wrote {} ({}x{} texels, {} on {})",
         args.lightmap.display(),

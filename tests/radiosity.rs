@@ -109,20 +109,33 @@ fn hemicube_form_factors_match_the_closed_forms_within_two_percent() {
     }
 }
 
-/// The scene's lightmap, elements and every row of G from the GPU.
+/// The scene's lightmap, elements and every row of G, assembled on the GPU
+/// `block` rows at a time into pages of `page` entries (or as few as the
+/// block allows).
 fn gpu_rows(
     scene: &Scene,
     texel: f64,
     macro_size: u32,
+    (block, page): (usize, u64),
 ) -> (atlas::Atlas, umbra::radiosity::elements::Elements, Vec<Row>) {
     let atlas = atlas::build(scene, texel).unwrap();
     let e = elements(scene, &atlas, macro_size);
-    let rows = common::with_gpu(|ctx| {
-        let g = FormFactors::new(ctx, &atlas, &e, Hemicube::new(36)).unwrap();
-        g.rows(0, e.elements.len(), 64).unwrap()
+    let (rows, pages): (Vec<Row>, usize) = common::with_gpu(|ctx| {
+        let g =
+            FormFactors::new(ctx, &atlas, &e, Hemicube::new(36)).unwrap().matrix(block, page, &mut |_| {}).unwrap().0;
+        let s = g.read(ctx).unwrap();
+        ((0..s.rows()).map(|i| s.row_entries(i)).collect(), g.pages.len())
     });
+    let entries: usize = rows.iter().map(Vec::len).sum();
+    println!("G of {}: {} rows, {entries} entries in {pages} pages", scene.name, rows.len());
+    if page < u64::MAX {
+        assert!(pages > 2, "{pages} pages: the test should cross page boundaries");
+    }
     (atlas, e, rows)
 }
+
+/// As the bake assembles G: 64 rows a block, pages as large as the device takes.
+const BAKE_LIKE: (usize, u64) = (64, u64::MAX);
 
 fn scene_of(objects: Vec<Object>) -> Scene {
     let mut scene = Scene::empty("test", Scene::builtin("cornell").unwrap().camera);
@@ -181,7 +194,7 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
         quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
         quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
     ]);
-    let (atlas, e, rows) = gpu_rows(&plates, 0.1, 1);
+    let (atlas, e, rows) = gpu_rows(&plates, 0.1, 1, BAKE_LIKE);
     let worst = worst_row_difference(&atlas, &e, &rows, 1);
     let f = assembled_from_rows(&atlas, &e, &rows, 0, 1);
     let exact = parallel_rectangles(1.0, 1.0, 1.0);
@@ -191,7 +204,7 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     // In the Cornell box, where the light quad hangs 0.1 mm under the
     // ceiling (depth precision decides which of them a pixel sees).
     let cornell = umbra::scene::cornell::cornell_box();
-    let (atlas, e, rows) = gpu_rows(&cornell, 0.1, 2);
+    let (atlas, e, rows) = gpu_rows(&cornell, 0.1, 2, BAKE_LIKE);
     let worst = worst_row_difference(&atlas, &e, &rows, 7);
     println!(
         "Cornell box, every 7th of {} elements: the worst GPU row differs by {:.3}% of π",
@@ -255,9 +268,10 @@ fn closed_box(albedo: f32, emission: f32) -> Scene {
 /// or reflected lands somewhere in the box).
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
-    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Solver, Sparse};
+    use umbra::radiosity::matrix::{Matrix, Sparse};
+    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Solver};
     let scene = closed_box(0.5, 1.0);
-    let (_, e, rows) = gpu_rows(&scene, 0.125, 2);
+    let (_, e, rows) = gpu_rows(&scene, 0.125, 2, BAKE_LIKE);
     let g = Sparse::from_rows(&rows);
     let a = averaging_rows(&e);
     let emitted: Vec<glam::DVec3> = e.elements.iter().map(|x| x.emission).collect();
@@ -265,11 +279,17 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     let black = vec![glam::DVec3::ZERO; reflectance.len()];
     // Sixteen steps: beyond, the residual reaches f32's rounding of L (1e-7).
     let iterations = 16;
-    let (solution, unreflected) = common::with_gpu(|ctx| {
+    // G in pages of at most 1000 entries: a dispatch per page.
+    let (solution, unreflected, pages, read_back) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
-        let s = solver.solve(ctx, (&g, &a), &emitted, &reflectance, iterations).unwrap();
-        (s, solver.solve(ctx, (&g, &a), &emitted, &black, 3).unwrap())
+        let gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
+        let s = solver.solve(ctx, (&gpu_g, &a), &emitted, &reflectance, iterations).unwrap();
+        let unreflected = solver.solve(ctx, (&gpu_g, &a), &emitted, &black, 3).unwrap();
+        (s, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
     });
+    println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
+    assert!(pages > 10, "{pages} pages");
+    assert!(read_back == g, "G uploaded in pages does not read back the same");
     let r = &solution.residuals;
     println!("residuals: {:?}", r.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>());
     assert!(r.windows(2).all(|w| w[1] < w[0]), "the residual does not fall at every step");
@@ -293,7 +313,7 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
 
 #[test]
 fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
-    let (_, e, rows) = gpu_rows(&closed_box(0.5, 0.0), 0.125, 2);
+    let (_, e, rows) = gpu_rows(&closed_box(0.5, 0.0), 0.125, 2, BAKE_LIKE);
     let sums: Vec<f64> = rows.iter().map(|r| r.iter().map(|(_, g)| *g as f64).sum()).collect();
     let (lo, hi) = sums.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
     let pi = std::f64::consts::PI;
@@ -302,7 +322,9 @@ fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
     assert!((lo / pi - 1.0).abs() < 0.01 && (hi / pi - 1.0).abs() < 0.01);
 
     let cornell = umbra::scene::cornell::cornell_box();
-    let (atlas, e, rows) = gpu_rows(&cornell, 0.05, 2);
+    // Blocks of 16 rows into pages of 16 × 3888 entries (the least they
+    // take): G in many pages, rows placed across their boundaries.
+    let (atlas, e, rows) = gpu_rows(&cornell, 0.05, 2, (16, 0));
     let worst = rows.iter().map(|r| r.iter().map(|(_, g)| *g as f64).sum::<f64>()).fold(0.0f64, f64::max);
     println!(
         "Cornell box, {} elements, {} macroelements: the largest row sum is {worst:.5}",

@@ -5,7 +5,10 @@
 // element's diffuse reflectance, rho = c / pi), and the step's residual
 // max |L_new - L_old| by an atomic max on the bits of the non-negative
 // float. With `irradiance` set, y itself is written instead (the lightmap's
-// G A L_K, without D). Oracle: src/radiosity/solve.rs's CPU iteration.
+// G A L_K, without D). G's entries come in pages of whole rows (each
+// within the storage-buffer range): a dispatch per page, its columns and
+// values bound, their offsets start[i] less the page's first.
+// Oracle: src/radiosity/solve.rs's CPU iteration.
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
 layout(std430, set = 0, binding = 1) readonly buffer Column { uint column[]; } g_column;
@@ -17,24 +20,25 @@ layout(std430, set = 0, binding = 6) readonly buffer Old { vec4 l[]; } old;
 layout(std430, set = 0, binding = 7) writeonly buffer New { vec4 l[]; } new_radiance;
 layout(std430, set = 0, binding = 8) buffer Residual { uint bits[]; } residual;
 layout(push_constant) uniform Step {
-    uvec4 step; // x: n elements, y: the iteration (residual slot), z: 1 to write irradiance
+    uvec4 page; // x: its first row, y: its rows, z: its first offset
+    uvec4 step; // x: the iteration (residual slot), y: 1 to write irradiance
 } p;
 const float PI = 3.14159265358979323846;
 void main() {
-    uint i = gl_GlobalInvocationID.x;
-    if (i >= p.step.x) {
+    if (gl_GlobalInvocationID.x >= p.page.y) {
         return;
     }
+    uint i = p.page.x + gl_GlobalInvocationID.x;
     vec3 y = vec3(0.0);
-    for (uint k = g_start.start[i]; k < g_start.start[i + 1u]; ++k) {
+    for (uint k = g_start.start[i] - p.page.z; k < g_start.start[i + 1u] - p.page.z; ++k) {
         y += g_value.value[k] * macro.x[g_column.column[k]].xyz;
     }
-    if (p.step.z == 1u) {
+    if (p.step.y == 1u) {
         new_radiance.l[i] = vec4(y, 1.0);
         return;
     }
     vec3 l = emitted.le[i].xyz + reflectance.c[i].xyz / PI * y;
     vec3 d = abs(l - old.l[i].xyz);
     new_radiance.l[i] = vec4(l, 1.0);
-    atomicMax(residual.bits[p.step.y], floatBitsToUint(max(d.x, max(d.y, d.z))));
+    atomicMax(residual.bits[p.step.x], floatBitsToUint(max(d.x, max(d.y, d.z))));
 }

@@ -24,7 +24,8 @@ use super::atlas::{self, Atlas};
 use super::elements::{elements, Elements};
 use super::form_factors::FormFactors;
 use super::hemicube::Hemicube;
-use super::solve::{averaging_rows, Solution, Solver, Sparse};
+use super::matrix::Matrix;
+use super::solve::{averaging_rows, Solution, Solver};
 use super::BakeError;
 use crate::scene::Scene;
 use crate::vk::Context;
@@ -113,7 +114,8 @@ pub struct Lightmap {
 pub struct Bake {
     pub atlas: Atlas,
     pub elements: Elements,
-    pub g: Sparse,
+    /// The entries of G (it stays on the GPU, and goes with the bake).
+    pub nonzeros: u64,
     pub solution: Solution,
     pub lightmap: Lightmap,
     pub times: BakeTimes,
@@ -199,19 +201,9 @@ pub fn bake(
     let prep = start.elapsed().as_secs_f64();
     let start = Instant::now();
     let form_factors = FormFactors::new(ctx, &atlas, &elements, Hemicube::new(options.resolution))?;
-    let n = elements.elements.len();
-    let mut rows = Vec::with_capacity(n);
-    let mut draw = 0.0;
-    let chunk = (options.block.max(1) * 8).min(n);
-    while rows.len() < n {
-        let count = chunk.min(n - rows.len());
-        let (block_rows, ms) = form_factors.rows_timed(rows.len(), count, options.block)?;
-        rows.extend(block_rows);
-        draw += ms / 1000.0;
-        progress("form factors", rows.len() as f64 / n as f64);
-    }
-    let g = Sparse::from_rows(&rows);
-    drop(rows);
+    let block = options.block;
+    let (g, draw) = form_factors.matrix(block, Matrix::page_entries(ctx), &mut |f| progress("form factors", f))?;
+    let draw = draw / 1000.0;
     let g_time = start.elapsed().as_secs_f64();
     let start = Instant::now();
     progress("solve", 0.0);
@@ -235,7 +227,7 @@ pub fn bake(
         iterations,
         texture,
     };
-    Ok(Bake { atlas, elements, g, solution, lightmap, times })
+    Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }
 
 fn sidecar(path: &Path) -> std::path::PathBuf {

@@ -5,9 +5,14 @@
 //! pixel recording the macroelement it sees (shaders/radiosity/
 //! hemicube.vert, .frag); then one compute dispatch, a workgroup per
 //! element, sorts the tile's (id, weight) pairs in shared memory with a
-//! bitonic network and sums each run: row i of G, entries appended through
-//! an atomic counter (shaders/radiosity/reduce.comp). Rows come back block
-//! by block and are sorted by column here.
+//! bitonic network, flags the first pixel of each run, which sums the run,
+//! and prefix-sums the flags: row i of G, by column
+//! (shaders/radiosity/reduce.comp). One workgroup prefix-sums the block's
+//! row lengths into CSR row starts (row_starts.comp), and a last dispatch
+//! moves each row's entries to their place in the matrix's current page
+//! (scatter.comp): G is assembled on the GPU, where the solve reads it; the
+//! host learns only each block's total, to open a new page when the next
+//! block might not fit.
 //!
 //! One depth range per face instead of the lecture's two: reversed depth
 //! (1 at the near plane, 0 at the far, compared GREATER) in D32 float keeps
@@ -24,6 +29,7 @@ use super::atlas::Atlas;
 use super::bytes::{of_f32, of_u32, word};
 use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
+use super::matrix::Matrix;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph, Load};
 use crate::scene::{Frustum, Projection};
@@ -62,6 +68,8 @@ pub struct FormFactors {
     cube: Hemicube,
     raster: Pipeline,
     reduce: Pipeline,
+    row_starts: Pipeline,
+    scatter: Pipeline,
     positions: Buffer,
     lightmap: Buffer,
     vertex_count: u32,
@@ -102,6 +110,8 @@ impl FormFactors {
             },
         )?;
         let reduce = Pipeline::compute(ctx, "hemicube reduction", &shaders::RADIOSITY_REDUCE_COMP)?;
+        let row_starts = Pipeline::compute(ctx, "G row starts", &shaders::RADIOSITY_ROW_STARTS_COMP)?;
+        let scatter = Pipeline::compute(ctx, "G entries", &shaders::RADIOSITY_SCATTER_COMP)?;
         let corners: Vec<[f32; 3]> =
             atlas.triangles.iter().flat_map(|t| t.world.map(|p| p.as_vec3().to_array())).collect();
         let uvs: Vec<[f32; 2]> =
@@ -127,6 +137,8 @@ impl FormFactors {
             cube,
             raster,
             reduce,
+            row_starts,
+            scatter,
             positions,
             lightmap,
             vertex_count: corners.len() as u32,
@@ -151,39 +163,57 @@ impl FormFactors {
         REVERSED_DEPTH * Projection::Perspective(Frustum { l, r, b, t, n: self.near, f: self.far }).vulkan() * view
     }
 
-    /// Rows of G for the elements `first..first + count`, `block` at a time.
-    pub fn rows(&self, first: usize, count: usize, block: usize) -> Result<Vec<Row>, BakeError> {
-        Ok(self.rows_timed(first, count, block)?.0)
-    }
-
-    /// The same, with the GPU milliseconds of the hemicube raster passes.
-    pub fn rows_timed(&self, first: usize, count: usize, block: usize) -> Result<(Vec<Row>, f64), BakeError> {
-        let mut out = Vec::with_capacity(count);
+    /// G on the GPU, `block` rows at a time, in pages of at most
+    /// `page_limit` entries (`Matrix::page_entries` for the most the device
+    /// takes); `progress` hears the fraction done. Also the GPU
+    /// milliseconds of the hemicube raster passes.
+    pub fn matrix(
+        &self,
+        block: usize,
+        page_limit: u64,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(Matrix, f64), BakeError> {
+        let ctx = &self.ctx;
+        let n = self.elements.len();
+        let block = block.clamp(1, n.max(1));
+        let pixels = u64::from(self.cube.tile_size().0 * self.cube.tile_size().1);
+        let page_limit = page_limit.min(Matrix::page_entries(ctx)).max(block as u64 * pixels);
+        let mut g = Matrix::empty(ctx, n)?;
+        let device = |name: &str, size: u64| {
+            let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
+            Buffer::new(ctx, name, size, usage, MemoryLocation::GpuOnly)
+        };
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let mut scratch = Scratch {
+            entries: device("G block entries", block as u64 * PAIRS * 8)?,
+            counts: device("G block counts", block as u64 * 4)?,
+            total: Buffer::new(ctx, "G block total", 4, usage, MemoryLocation::GpuToCpu)?,
+            used: false,
+        };
         let mut draw_ms = 0.0;
-        let mut start = first;
-        while start < first + count {
-            let n = block.max(1).min(first + count - start);
-            let (rows, ms) = self.block(start, n)?;
-            out.extend(rows);
-            draw_ms += ms;
-            start += n;
+        let mut first = 0;
+        while first < n {
+            let rows = block.min(n - first);
+            let worst = rows as u64 * pixels;
+            if g.pages.last().is_none_or(|p| p.used + worst > p.capacity) {
+                // Room for the rest of the rows at their worst, within the page limit.
+                g.add_page(ctx, first, page_limit.min((n - first) as u64 * pixels))?;
+            }
+            draw_ms += self.block(first, rows, &mut g, &mut scratch)?;
+            first += rows;
+            progress(first as f64 / n as f64);
         }
-        Ok((out, draw_ms))
+        Ok((g, draw_ms))
     }
 
-    /// One block: the hemicube pass, the reduction, the rows read back, and
-    /// the raster pass's GPU milliseconds.
-    fn block(&self, first: usize, n: usize) -> Result<(Vec<Row>, f64), BakeError> {
+    /// Rows `first..first + n`: the hemicube pass, the reduction, the row
+    /// starts and the entries into the last page of `g`; the total comes
+    /// back. Returns the raster pass's GPU milliseconds.
+    fn block(&self, first: usize, n: usize, g: &mut Matrix, scratch: &mut Scratch) -> Result<f64, BakeError> {
         let ctx = &self.ctx;
         let per_row = TILES_PER_ROW.min(n);
         let (tw, th) = self.cube.tile_size();
         let (iw, ih) = (per_row as u32 * tw, n.div_ceil(per_row) as u32 * th);
-        let host = |name: &str, size: u64| {
-            let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
-            Buffer::new(ctx, name, size, usage, MemoryLocation::GpuToCpu)
-        };
-        let mut entries = host("G block entries", n as u64 * PAIRS * 8)?;
-        let mut counts = host("G block counts", n as u64 * 4)?;
         let draw_ms;
         let views = self.cube.face_views();
         let size = [self.lightmap_size.0, self.lightmap_size.1, 0, 0];
@@ -212,8 +242,18 @@ impl FormFactors {
             let lightmap = graph.import_buffer(&self.lightmap, uploaded, None);
             let table = graph.import_buffer(&self.table, uploaded, None);
             let weights = graph.import_buffer(&self.weights, uploaded, None);
-            let entries_h = graph.import_buffer(&entries, None, Some(Access::HostRead));
-            let counts_h = graph.import_buffer(&counts, None, Some(Access::HostRead));
+            // The previous block's compute passes read and wrote these.
+            let before = scratch.used.then_some(Access::StorageReadWriteCompute);
+            let entries = graph.import_buffer(&scratch.entries, before, None);
+            let counts = graph.import_buffer(&scratch.counts, before, None);
+            let total = graph.import_buffer(&scratch.total, None, Some(Access::HostRead));
+            let written = Some(g.written_by);
+            let start = graph.import_buffer(&g.start, written, None);
+            let page = g.pages.last().expect("FormFactors::matrix adds a page first");
+            let before = (!page.rows.is_empty()).then_some(Access::StorageWriteCompute);
+            let column = graph.import_buffer(&page.column, before, None);
+            let value = graph.import_buffer(&page.value, before, None);
+            let base = page.base;
             let ids = graph.add_pass("hemicubes", |p| {
                 let ids = p.create_image("hemicube ids", ImageDesc::new(iw, ih, ID_FORMAT));
                 let depth = p.create_image("hemicube depth", ImageDesc::new(iw, ih, DEPTH_FORMAT));
@@ -239,18 +279,12 @@ impl FormFactors {
                 });
                 ids
             });
-            graph.add_pass("clear row counts", |p| {
-                p.write(counts_h, Access::TransferDst);
-                p.transfer(move |cmd, res| unsafe {
-                    res.device().cmd_fill_buffer(cmd, res.buffer(counts_h), 0, vk::WHOLE_SIZE, 0)
-                });
-            });
             let tile = [tw, th, per_row as u32, n as u32];
             graph.add_pass("hemicube reduction", |p| {
                 p.read(ids, Access::SampledCompute);
                 p.read(weights, Access::StorageReadCompute);
-                p.write(entries_h, Access::StorageWriteCompute);
-                p.write(counts_h, Access::StorageReadWriteCompute);
+                p.write(entries, Access::StorageWriteCompute);
+                p.write(counts, Access::StorageWriteCompute);
                 p.compute(move |cmd, res| {
                     // Failures are bugs: the bindings come from reflection.
                     let set = res.descriptor_set("hemicube reduction", &self.reduce.layout, 0).expect("set");
@@ -258,29 +292,79 @@ impl FormFactors {
                     set.write(0, Descriptor::Image(res.sampled_view(ids), layout)).expect("binding 0: the ids");
                     set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1: their sampler");
                     set.write(2, Descriptor::Buffer(res.buffer(weights))).expect("binding 2: the weights");
-                    set.write(3, Descriptor::Buffer(res.buffer(entries_h))).expect("binding 3: the entries");
-                    set.write(4, Descriptor::Buffer(res.buffer(counts_h))).expect("binding 4: the counts");
+                    set.write(3, Descriptor::Buffer(res.buffer(entries))).expect("binding 3: the entries");
+                    set.write(4, Descriptor::Buffer(res.buffer(counts))).expect("binding 4: the counts");
                     self.reduce.bind(cmd);
                     self.reduce.bind_set(cmd, 0, &set);
                     self.reduce.layout.push(cmd, &of_u32(&tile));
                     unsafe { res.device().cmd_dispatch(cmd, n as u32, 1, 1) };
                 });
             });
+            let block = [first as u32, n as u32, 0, 0];
+            graph.add_pass("G row starts", |p| {
+                p.read(counts, Access::StorageReadCompute);
+                p.write(start, Access::StorageReadWriteCompute);
+                p.write(total, Access::StorageWriteCompute);
+                p.compute(move |cmd, res| {
+                    let bound = [counts, start, total];
+                    self.dispatch(cmd, res, ("G row starts", &self.row_starts), &bound, &block, 1);
+                });
+            });
+            let at = [first as u32, base, 0, 0];
+            graph.add_pass("G entries", |p| {
+                for b in [entries, counts, start] {
+                    p.read(b, Access::StorageReadCompute);
+                }
+                p.write(column, Access::StorageWriteCompute);
+                p.write(value, Access::StorageWriteCompute);
+                p.compute(move |cmd, res| {
+                    let bound = [entries, counts, start, column, value];
+                    self.dispatch(cmd, res, ("G entries", &self.scatter), &bound, &at, n as u32);
+                });
+            });
             let timings = graph.execute(ctx)?;
             draw_ms = timings.passes.iter().filter(|p| p.name == "hemicubes").map(|p| p.gpu_ms).sum();
         }
-        let counts = counts.read()?;
-        let entries = entries.read()?;
-        let rows = (0..n)
-            .map(|k| {
-                let at = k * PAIRS as usize;
-                let mut row: Row = (0..word(&counts, k) as usize)
-                    .map(|j| (word(&entries, 2 * (at + j)), f32::from_bits(word(&entries, 2 * (at + j) + 1))))
-                    .collect();
-                row.sort_by_key(|e| e.0);
-                row
-            })
-            .collect();
-        Ok((rows, draw_ms))
+        scratch.used = true;
+        g.written_by = Access::StorageReadWriteCompute;
+        let total = u64::from(word(&scratch.total.read()?, 0));
+        let page = g.pages.last_mut().expect("the block's page");
+        page.rows.end = first + n;
+        page.used = total - u64::from(page.base);
+        Ok(draw_ms)
     }
+
+    /// One compute dispatch of `groups` workgroups with `bound` in
+    /// bindings 0.. of set 0 and `push` as its constants.
+    fn dispatch(
+        &self,
+        cmd: vk::CommandBuffer,
+        res: &crate::graph::Resources,
+        (name, pipeline): (&str, &Pipeline),
+        bound: &[crate::graph::BufferHandle],
+        push: &[u32],
+        groups: u32,
+    ) {
+        // Failures are bugs: the bindings come from reflection.
+        let set = res.descriptor_set(name, &pipeline.layout, 0).expect("set");
+        for (binding, b) in bound.iter().enumerate() {
+            set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
+        }
+        pipeline.bind(cmd);
+        pipeline.bind_set(cmd, 0, &set);
+        pipeline.layout.push(cmd, &of_u32(push));
+        unsafe { res.device().cmd_dispatch(cmd, groups, 1, 1) };
+    }
+}
+
+/// The buffers a block's passes share, reused from block to block.
+struct Scratch {
+    /// Per element of the block, `PAIRS` slots of its row's entries.
+    entries: Buffer,
+    /// Per element of the block, its row's length.
+    counts: Buffer,
+    /// The matrix's entries after the block, for the host.
+    total: Buffer,
+    /// Whether a block has run (and its passes must come before the next's).
+    used: bool,
 }

@@ -5,8 +5,8 @@
 //!
 //! The CPU preprocessing (charts, packing, elements and their collocation
 //! points, macroelements), the hemicube's geometry and weights, the rows of
-//! G (`form_factors.rs`), L_e (`emission.rs`) and the solve (`solve.rs`) on
-//! the GPU, and the bake that runs them in turn (`bake.rs`); each module
+//! G (`form_factors.rs`, assembled on the GPU into `matrix.rs`), L_e
+//! (`emission.rs`) and the solve (`solve.rs`) on the GPU, and the bake that runs them in turn (`bake.rs`); each module
 //! says which oracle checks it.
 
 pub mod atlas;
@@ -16,6 +16,7 @@ pub mod elements;
 pub mod emission;
 pub mod form_factors;
 pub mod hemicube;
+pub mod matrix;
 pub mod solve;
 
 /// What the bake refuses, naming the scene and the fix.

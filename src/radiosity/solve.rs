@@ -16,6 +16,7 @@
 use super::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
 use super::elements::Elements;
 use super::form_factors::Row;
+use super::matrix::{Matrix, Sparse};
 use super::BakeError;
 use crate::graph::{Access, BufferHandle, FrameGraph};
 use crate::vk::pipeline::{Descriptor, Pipeline};
@@ -26,43 +27,6 @@ use glam::DVec3;
 use gpu_allocator::MemoryLocation;
 use std::f64::consts::PI;
 use std::sync::Arc;
-
-/// A sparse matrix by rows (CSR).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Sparse {
-    /// Row i's entries are start[i]..start[i + 1].
-    pub start: Vec<u32>,
-    pub column: Vec<u32>,
-    pub value: Vec<f32>,
-}
-
-impl Sparse {
-    pub fn from_rows(rows: &[Row]) -> Sparse {
-        let mut s = Sparse { start: vec![0], ..Default::default() };
-        for row in rows {
-            for &(c, v) in row {
-                s.column.push(c);
-                s.value.push(v);
-            }
-            s.start.push(s.column.len() as u32);
-        }
-        s
-    }
-
-    pub fn rows(&self) -> usize {
-        self.start.len() - 1
-    }
-
-    pub fn nonzeros(&self) -> usize {
-        self.column.len()
-    }
-
-    /// Row i as (column, value) pairs.
-    pub fn row(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let range = self.start[i] as usize..self.start[i + 1] as usize;
-        range.map(|k| (self.column[k] as usize, self.value[k] as f64))
-    }
-}
 
 /// A by macroelement: per macroelement its (element, weight) pairs.
 pub fn averaging_rows(elements: &Elements) -> Sparse {
@@ -96,11 +60,11 @@ impl Solver {
     }
 
     /// K = `iterations` steps from L_0 = L_e (`emitted`), with the elements'
-    /// reflectance `c` and G by rows.
+    /// reflectance `c`, G on the GPU and A.
     pub fn solve(
         &self,
         ctx: &Arc<Context>,
-        (g, a): (&Sparse, &Sparse),
+        (g, a): (&Matrix, &Sparse),
         emitted: &[DVec3],
         reflectance: &[DVec3],
         iterations: usize,
@@ -117,9 +81,6 @@ impl Solver {
             Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuToCpu)
         };
         let inputs = [
-            data("G starts", of_u32(&g.start))?,
-            data("G columns", of_u32(&g.column))?,
-            data("G values", of_f32(&g.value))?,
             data("A starts", of_u32(&a.start))?,
             data("A elements", of_u32(&a.column))?,
             data("A weights", of_f32(&a.value))?,
@@ -134,6 +95,16 @@ impl Solver {
             let mut graph = FrameGraph::new();
             let uploaded = Some(Access::TransferDst);
             let ins: Vec<BufferHandle> = inputs.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+            let written = Some(g.written_by);
+            let g_start = graph.import_buffer(&g.start, written, None);
+            let pages: Vec<PageHandles> = (g.pages.iter())
+                .map(|p| PageHandles {
+                    rows: p.rows.clone(),
+                    base: p.base,
+                    column: graph.import_buffer(&p.column, written, None),
+                    value: graph.import_buffer(&p.value, written, None),
+                })
+                .collect();
             let l = [
                 graph.import_buffer(&radiance[0], None, Some(Access::HostRead)),
                 graph.import_buffer(&radiance[1], None, Some(Access::HostRead)),
@@ -147,7 +118,7 @@ impl Solver {
                     res.device().cmd_fill_buffer(cmd, res.buffer(r), 0, vk::WHOLE_SIZE, 0)
                 });
             });
-            let (le, l0, bytes) = (ins[6], l[0], 16 * n as u64);
+            let (le, l0, bytes) = (ins[3], l[0], 16 * n as u64);
             graph.add_pass("radiosity: L_0 = L_e", |p| {
                 p.read(le, Access::TransferSrc);
                 p.write(l0, Access::TransferDst);
@@ -158,15 +129,16 @@ impl Solver {
             });
             for k in 0..=iterations {
                 let (current, next) = (l[k % 2], l[(k + 1) % 2]);
-                self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[3..6], current, x), (n, m));
+                self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[0..3], current, x), (n, m));
                 let last = k == iterations;
                 let (name, out) = if last {
                     ("radiosity: irradiance G A L".into(), e)
                 } else {
                     (format!("radiosity {k}: G x"), next)
                 };
-                let step = [n as u32, k as u32, u32::from(last), 0];
-                self.declare_gather(&mut graph, &name, (&ins, x, current, out, r), step);
+                let step = [k as u32, u32::from(last), 0, 0];
+                let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
+                self.declare_gather(&mut graph, &name, (g_start, &pages), vectors, step);
             }
             graph.execute(ctx)?;
         }
@@ -207,30 +179,61 @@ impl Solver {
         &'a self,
         graph: &mut FrameGraph<'a>,
         name: &str,
-        (ins, x, old, out, r): (&[BufferHandle], BufferHandle, BufferHandle, BufferHandle, BufferHandle),
+        (start, pages): (BufferHandle, &[PageHandles]),
+        v: Vectors,
         step: [u32; 4],
     ) {
-        // Bindings 0-8: G's three arrays, x, L_e, c, the old and new
-        // radiance, the residuals.
-        let reads = [ins[0], ins[1], ins[2], x, ins[6], ins[7], old];
+        let pages = pages.to_vec();
         graph.add_pass(name, |p| {
-            for &b in &reads {
-                p.read(b, Access::StorageReadCompute);
+            let reads = [start, v.x, v.emitted, v.reflectance, v.old];
+            for b in reads.iter().chain(pages.iter().flat_map(|p| [&p.column, &p.value])) {
+                p.read(*b, Access::StorageReadCompute);
             }
-            p.write(out, Access::StorageWriteCompute);
-            p.write(r, Access::StorageReadWriteCompute);
+            p.write(v.new, Access::StorageWriteCompute);
+            p.write(v.residuals, Access::StorageReadWriteCompute);
             p.compute(move |cmd, res| {
-                let set = res.descriptor_set("G x", &self.gather.layout, 0).expect("set");
-                for (binding, b) in reads.iter().chain([&out, &r]).enumerate() {
-                    set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
-                }
                 self.gather.bind(cmd);
-                self.gather.bind_set(cmd, 0, &set);
-                self.gather.layout.push(cmd, &of_u32(&step));
-                unsafe { res.device().cmd_dispatch(cmd, step[0].div_ceil(64), 1, 1) };
+                // A dispatch per page of G, its rows' threads.
+                for page in &pages {
+                    // Bindings 0-8: G's starts, the page's columns and
+                    // values, x, L_e, c, the old and new radiance, the
+                    // residuals. Failures are bugs: they come from reflection.
+                    let set = res.descriptor_set("G x", &self.gather.layout, 0).expect("set");
+                    let bound =
+                        [start, page.column, page.value, v.x, v.emitted, v.reflectance, v.old, v.new, v.residuals];
+                    for (binding, b) in bound.iter().enumerate() {
+                        set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
+                    }
+                    self.gather.bind_set(cmd, 0, &set);
+                    let rows = page.rows.len() as u32;
+                    let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
+                    self.gather.layout.push(cmd, &of_u32(&push));
+                    unsafe { res.device().cmd_dispatch(cmd, rows.div_ceil(64), 1, 1) };
+                }
             });
         });
     }
+}
+
+/// A page of G in a frame graph.
+#[derive(Clone)]
+struct PageHandles {
+    rows: std::ops::Range<usize>,
+    base: u32,
+    column: BufferHandle,
+    value: BufferHandle,
+}
+
+/// The vectors of one step: x = A L, L_e, c, L_{k−1}, L_k (or the
+/// irradiance) and the residuals.
+#[derive(Clone, Copy)]
+struct Vectors {
+    x: BufferHandle,
+    emitted: BufferHandle,
+    reflectance: BufferHandle,
+    old: BufferHandle,
+    new: BufferHandle,
+    residuals: BufferHandle,
 }
 
 /// The same iteration in f64 on the CPU: L_K and G A L_K.

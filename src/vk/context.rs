@@ -53,6 +53,9 @@ pub struct DeviceInfo {
     pub kind: vk::PhysicalDeviceType,
     pub api_version: u32,
     pub timestamp_period_ns: f32,
+    /// The most bytes one storage-buffer descriptor may reach
+    /// (`maxStorageBufferRange`: 128 MiB on lavapipe).
+    pub max_storage_buffer_range: u32,
 }
 
 pub struct Context {
@@ -164,6 +167,7 @@ fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDevice, Device
                 kind: p.device_type,
                 api_version: p.api_version,
                 timestamp_period_ns: p.limits.timestamp_period,
+                max_storage_buffer_range: p.limits.max_storage_buffer_range,
             };
             (pd, info)
         })
