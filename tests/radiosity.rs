@@ -236,6 +236,35 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     assert!(worst_light < 0.1, "the GPU sees the light quad differently: {worst_light}");
 }
 
+/// The GPU's macroelements (sorting network, flags, prefix sums) are the
+/// CPU's, number for number, for 18 charts and 62, cells of one
+/// texel or several.
+#[test]
+fn macroelements_numbered_on_the_gpu_are_the_cpus() {
+    use umbra::radiosity::elements::texel_elements;
+    let cornell = umbra::scene::cornell::cornell_box();
+    let (teapot, _) = common::asset("teapot.toml");
+    for (scene, texel, macro_size) in [(&cornell, 0.05, 4), (&cornell, 0.02, 1), (&teapot, 0.04, 2)] {
+        let atlas = atlas::build(scene, texel).unwrap();
+        let cpu = elements(scene, &atlas, macro_size);
+        let mut gpu = texel_elements(scene, &atlas);
+        common::with_gpu(|ctx| umbra::radiosity::macroelements::on_gpu(ctx, &atlas, &mut gpu, macro_size).unwrap());
+        println!(
+            "{}: {} charts, {}×{} texels, {} elements: {} macroelements of {macro_size}² texels on the GPU, {} on the CPU",
+            scene.name,
+            atlas.charts.len(),
+            atlas.width,
+            atlas.height,
+            cpu.elements.len(),
+            gpu.macroelements,
+            cpu.macroelements
+        );
+        assert_eq!(gpu.macroelements, cpu.macroelements);
+        let differ = cpu.elements.iter().zip(&gpu.elements).filter(|(c, g)| c.macroelement != g.macroelement).count();
+        assert_eq!(differ, 0, "{differ} elements numbered differently");
+    }
+}
+
 /// A unit cube seen from inside, six quads facing its centre; face 0 (the
 /// floor) emits `emission`, every face reflects `albedo`.
 fn closed_box(albedo: f32, emission: f32) -> Scene {

@@ -21,7 +21,7 @@
 //! bake against the CPU reference through the same lightmap.
 
 use super::atlas::{self, Atlas};
-use super::elements::{elements, Elements};
+use super::elements::{texel_elements, Elements};
 use super::form_factors::FormFactors;
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
@@ -190,13 +190,14 @@ pub fn bake(
     let start = Instant::now();
     progress("charts and elements", 0.0);
     let atlas = atlas::build(scene, options.texel)?;
-    let elements = elements(scene, &atlas, options.macro_size);
+    let mut elements = texel_elements(scene, &atlas);
     if elements.elements.is_empty() {
         return Err(BakeError::Scene {
             scene: scene.name.clone(),
             message: "no surface to bake: it has no triangles".into(),
         });
     }
+    super::macroelements::on_gpu(ctx, &atlas, &mut elements, options.macro_size)?;
     progress("charts and elements", 1.0);
     let prep = start.elapsed().as_secs_f64();
     let start = Instant::now();

@@ -14,7 +14,8 @@
 //!
 //! Macroelements: each chart's rectangle is cut into `macro_size` ×
 //! `macro_size` checkerboard cells; the elements of one chart's cell make
-//! one macroelement, numbered densely in order of (chart, cell). The matrix
+//! one macroelement, numbered densely in order of (chart, cell): here on
+//! the CPU, in `macroelements.rs` on the GPU as the lecture does. The matrix
 //! A (m × n) averages a vector over each macroelement's elements weighted
 //! by their areas: each column has one entry.
 //!
@@ -66,9 +67,16 @@ struct Coverage {
 }
 
 /// The elements of `atlas`, with macroelement cells of `macro_size` texels
-/// (at least 1).
+/// (at least 1), numbered on the CPU.
 pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
-    let macro_size = macro_size.max(1);
+    let mut e = texel_elements(scene, atlas);
+    number_macroelements(atlas, &mut e, macro_size);
+    e
+}
+
+/// The elements of `atlas`, their macroelements not yet numbered (all 0,
+/// and m = 0): `number_macroelements` or `macroelements::on_gpu` do that.
+pub fn texel_elements(scene: &Scene, atlas: &Atlas) -> Elements {
     let (w, h) = (atlas.width as usize, atlas.height as usize);
     let mut cover = vec![Coverage::default(); w * h];
     for (i, t) in atlas.triangles.iter().enumerate() {
@@ -101,16 +109,13 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
     }
     let mut out = Vec::new();
     let mut texel_element = vec![None; w * h];
-    let mut cells: Vec<((usize, u32, u32), usize)> = Vec::new(); // ((chart, cell x, cell y), element)
     for (k, c) in cover.into_iter().enumerate() {
         let Some((_, triangle, centre, piece)) = c.best.filter(|_| c.covered >= MIN_COVER) else { continue };
         let t = &atlas.triangles[triangle];
         let m = &scene.objects[t.object].material;
         let (x, y) = ((k % w) as u32, (k / w) as u32);
-        let chart = &atlas.charts[t.chart];
         let uvs = sample_uvs(t, &piece);
         texel_element[k] = Some(out.len() as u32);
-        cells.push(((t.chart, (x - chart.x) / macro_size, (y - chart.y) / macro_size), out.len()));
         out.push(Element {
             x,
             y,
@@ -123,16 +128,30 @@ pub fn elements(scene: &Scene, atlas: &Atlas, macro_size: u32) -> Elements {
             macroelement: 0,
         });
     }
+    Elements { elements: out, texel_element, macroelements: 0 }
+}
+
+/// Number the macroelements on the CPU: the elements of one chart's cell
+/// (`macro_size` texels a side, at least 1) make one, numbered densely in
+/// order of (chart, cell x, cell y). The oracle of `macroelements::on_gpu`.
+pub fn number_macroelements(atlas: &Atlas, e: &mut Elements, macro_size: u32) {
+    let macro_size = macro_size.max(1);
+    let mut cells: Vec<((usize, u32, u32), usize)> = (e.elements.iter().enumerate())
+        .map(|(k, x)| {
+            let c = atlas.triangles[x.triangle].chart;
+            let chart = &atlas.charts[c];
+            ((c, (x.x - chart.x) / macro_size, (x.y - chart.y) / macro_size), k)
+        })
+        .collect();
     cells.sort();
     let mut macroelements = 0;
     for (k, &(cell, element)) in cells.iter().enumerate() {
         if k > 0 && cells[k - 1].0 != cell {
             macroelements += 1;
         }
-        out[element].macroelement = macroelements;
+        e.elements[element].macroelement = macroelements;
     }
-    let count = if out.is_empty() { 0 } else { macroelements + 1 };
-    Elements { elements: out, texel_element, macroelements: count }
+    e.macroelements = if cells.is_empty() { 0 } else { macroelements + 1 };
 }
 
 /// The texture coordinates of the 4 × 4 points of the texel's piece that

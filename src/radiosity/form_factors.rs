@@ -27,6 +27,7 @@
 
 use super::atlas::Atlas;
 use super::bytes::{of_f32, of_u32, word};
+use super::compute::dispatch;
 use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
 use super::matrix::Matrix;
@@ -307,7 +308,7 @@ impl FormFactors {
                 p.write(total, Access::StorageWriteCompute);
                 p.compute(move |cmd, res| {
                     let bound = [counts, start, total];
-                    self.dispatch(cmd, res, ("G row starts", &self.row_starts), &bound, &block, 1);
+                    dispatch(cmd, res, ("G row starts", &self.row_starts), &bound, &block, 1);
                 });
             });
             let at = [first as u32, base, 0, 0];
@@ -319,7 +320,7 @@ impl FormFactors {
                 p.write(value, Access::StorageWriteCompute);
                 p.compute(move |cmd, res| {
                     let bound = [entries, counts, start, column, value];
-                    self.dispatch(cmd, res, ("G entries", &self.scatter), &bound, &at, n as u32);
+                    dispatch(cmd, res, ("G entries", &self.scatter), &bound, &at, n as u32);
                 });
             });
             let timings = graph.execute(ctx)?;
@@ -332,28 +333,6 @@ impl FormFactors {
         page.rows.end = first + n;
         page.used = total - u64::from(page.base);
         Ok(draw_ms)
-    }
-
-    /// One compute dispatch of `groups` workgroups with `bound` in
-    /// bindings 0.. of set 0 and `push` as its constants.
-    fn dispatch(
-        &self,
-        cmd: vk::CommandBuffer,
-        res: &crate::graph::Resources,
-        (name, pipeline): (&str, &Pipeline),
-        bound: &[crate::graph::BufferHandle],
-        push: &[u32],
-        groups: u32,
-    ) {
-        // Failures are bugs: the bindings come from reflection.
-        let set = res.descriptor_set(name, &pipeline.layout, 0).expect("set");
-        for (binding, b) in bound.iter().enumerate() {
-            set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
-        }
-        pipeline.bind(cmd);
-        pipeline.bind_set(cmd, 0, &set);
-        pipeline.layout.push(cmd, &of_u32(push));
-        unsafe { res.device().cmd_dispatch(cmd, groups, 1, 1) };
     }
 }
 

@@ -12,10 +12,12 @@
 pub mod atlas;
 pub mod bake;
 mod bytes;
+mod compute;
 pub mod elements;
 pub mod emission;
 pub mod form_factors;
 pub mod hemicube;
+pub mod macroelements;
 pub mod matrix;
 pub mod solve;
 

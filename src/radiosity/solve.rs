@@ -14,12 +14,13 @@
 //! and the residual falls geometrically.
 
 use super::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
+use super::compute::dispatch;
 use super::elements::Elements;
 use super::form_factors::Row;
 use super::matrix::{Matrix, Sparse};
 use super::BakeError;
 use crate::graph::{Access, BufferHandle, FrameGraph};
-use crate::vk::pipeline::{Descriptor, Pipeline};
+use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
 use ash::vk;
@@ -162,15 +163,15 @@ impl Solver {
             }
             p.write(x, Access::StorageWriteCompute);
             p.compute(move |cmd, res| {
-                // Failures are bugs: the bindings come from reflection.
-                let set = res.descriptor_set("A L", &self.average.layout, 0).expect("set");
-                for (binding, b) in a.iter().chain([&l, &x]).enumerate() {
-                    set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
-                }
-                self.average.bind(cmd);
-                self.average.bind_set(cmd, 0, &set);
-                self.average.layout.push(cmd, &of_u32(&[n as u32, m as u32, 0, 0]));
-                unsafe { res.device().cmd_dispatch(cmd, (m as u32).div_ceil(64), 1, 1) };
+                let bound = [a[0], a[1], a[2], l, x];
+                dispatch(
+                    cmd,
+                    res,
+                    ("A L", &self.average),
+                    &bound,
+                    &[n as u32, m as u32, 0, 0],
+                    (m as u32).div_ceil(64),
+                );
             });
         });
     }
@@ -192,23 +193,15 @@ impl Solver {
             p.write(v.new, Access::StorageWriteCompute);
             p.write(v.residuals, Access::StorageReadWriteCompute);
             p.compute(move |cmd, res| {
-                self.gather.bind(cmd);
-                // A dispatch per page of G, its rows' threads.
+                // A dispatch per page of G, its rows' threads; bindings 0-8:
+                // G's starts, the page's columns and values, x, L_e, c, the
+                // old and new radiance, the residuals.
                 for page in &pages {
-                    // Bindings 0-8: G's starts, the page's columns and
-                    // values, x, L_e, c, the old and new radiance, the
-                    // residuals. Failures are bugs: they come from reflection.
-                    let set = res.descriptor_set("G x", &self.gather.layout, 0).expect("set");
                     let bound =
                         [start, page.column, page.value, v.x, v.emitted, v.reflectance, v.old, v.new, v.residuals];
-                    for (binding, b) in bound.iter().enumerate() {
-                        set.write(binding as u32, Descriptor::Buffer(res.buffer(*b))).expect("a buffer binding");
-                    }
-                    self.gather.bind_set(cmd, 0, &set);
                     let rows = page.rows.len() as u32;
                     let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
-                    self.gather.layout.push(cmd, &of_u32(&push));
-                    unsafe { res.device().cmd_dispatch(cmd, rows.div_ceil(64), 1, 1) };
+                    dispatch(cmd, res, ("G x", &self.gather), &bound, &push, rows.div_ceil(64));
                 }
             });
         });

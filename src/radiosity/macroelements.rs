@@ -1,0 +1,193 @@
+//! Macroelements on the GPU (lecture section 51.3, GPU preprocessing step
+//! 4): every used texel gets a provisional id from its chart and its
+//! checkerboard cell (`macro_keys.comp`; unused texels NONE), the (id,
+//! texel) pairs are sorted by id with a bitonic network (`sort_step.comp`,
+//! a frame-graph pass per step), the first pair of each run of equal ids
+//! is flagged (`macro_flags.comp`), the flags are prefix-summed level by
+//! level (`scan_blocks.comp`, `scan_add.comp`), and each texel takes its
+//! run's number (`macro_numbers.comp`): m is the last sum. Ids are ordered
+//! as (chart, cell x, cell y), so the numbers are the CPU's.
+//!
+//! Elements keep their texel order (i = w y + x) rather than the sort's:
+//! the numbering is what the form factors and A need.
+//!
+//! Oracle: `elements::number_macroelements`, equal number for number
+//! (tests/radiosity.rs).
+
+use super::atlas::Atlas;
+use super::bytes::{of_u32, word};
+use super::compute::dispatch;
+use super::elements::Elements;
+use super::BakeError;
+use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::vk::pipeline::Pipeline;
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+const NONE: u32 = u32::MAX;
+/// Threads per workgroup of the pair-wise kernels: 16M texels (4096²) in
+/// 32768 workgroups, within lavapipe's 65535.
+const GROUP: u32 = 512;
+const SCAN_BLOCK: u32 = 1024;
+
+struct Kernels {
+    keys: Pipeline,
+    sort: Pipeline,
+    flags: Pipeline,
+    scan: Pipeline,
+    add: Pipeline,
+    numbers: Pipeline,
+}
+
+/// Number `e`'s macroelements (cells of `macro_size` texels a side, at
+/// least 1) on the GPU.
+pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u32) -> Result<(), BakeError> {
+    let macro_size = macro_size.max(1);
+    let texels = e.texel_element.len() as u32;
+    let pairs = texels.next_power_of_two().max(2);
+    let chart_of: Vec<u32> = (e.texel_element.iter())
+        .map(|t| t.map_or(NONE, |i| atlas.triangles[e.elements[i as usize].triangle].chart as u32))
+        .collect();
+    let mut rects = Vec::with_capacity(4 * atlas.charts.len());
+    let mut first_cell = 0u64;
+    for c in &atlas.charts {
+        let (across, down) = (c.width / macro_size + 1, c.height / macro_size + 1);
+        rects.extend([c.x, c.y, down, first_cell as u32]);
+        first_cell += u64::from(across) * u64::from(down);
+    }
+    if rects.is_empty() {
+        rects.extend([0; 4]); // a buffer must hold something
+    }
+    if first_cell >= u64::from(NONE) {
+        return Err(BakeError::Options(format!(
+            "{first_cell} macroelement cells do not fit 32-bit ids: use larger macroelements"
+        )));
+    }
+    let k = Kernels {
+        keys: Pipeline::compute(ctx, "macroelement ids", &shaders::RADIOSITY_MACRO_KEYS_COMP)?,
+        sort: Pipeline::compute(ctx, "bitonic sort step", &shaders::RADIOSITY_SORT_STEP_COMP)?,
+        flags: Pipeline::compute(ctx, "first-occurrence flags", &shaders::RADIOSITY_MACRO_FLAGS_COMP)?,
+        scan: Pipeline::compute(ctx, "prefix sum blocks", &shaders::RADIOSITY_SCAN_BLOCKS_COMP)?,
+        add: Pipeline::compute(ctx, "prefix sum add", &shaders::RADIOSITY_SCAN_ADD_COMP)?,
+        numbers: Pipeline::compute(ctx, "macroelement numbers", &shaders::RADIOSITY_MACRO_NUMBERS_COMP)?,
+    };
+    let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+    let chart_table = Buffer::with_data(ctx, "texel charts", storage, &of_u32(&chart_of))?;
+    let rect_table = Buffer::with_data(ctx, "chart rectangles", storage, &of_u32(&rects))?;
+    let device = |name: &str, words: u32| Buffer::new(ctx, name, 4 * words as u64, storage, MemoryLocation::GpuOnly);
+    let pair_buffer = device("macroelement pairs", 2 * pairs)?;
+    // The scan's levels: the flags, then each level's block totals, down
+    // to one block (whose total goes to a last word).
+    let mut level_sizes = vec![pairs];
+    while *level_sizes.last().expect("one level") > 1 {
+        level_sizes.push(level_sizes.last().expect("one level").div_ceil(SCAN_BLOCK));
+    }
+    let levels = (level_sizes.iter())
+        .enumerate()
+        .map(|(l, &n)| device(&format!("prefix sums {l}"), n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let host = |name: &str, words: u32| {
+        let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+        Buffer::new(ctx, name, 4 * words as u64, usage, MemoryLocation::GpuToCpu)
+    };
+    let mut numbers = host("texel macroelements", texels.max(1))?;
+    let mut count = host("macroelement count", 1)?;
+    {
+        let mut graph = FrameGraph::new();
+        let uploaded = Some(Access::TransferDst);
+        let (charts, rects) =
+            (graph.import_buffer(&chart_table, uploaded, None), graph.import_buffer(&rect_table, uploaded, None));
+        let pair_h = graph.import_buffer(&pair_buffer, None, None);
+        let level_h: Vec<BufferHandle> = levels.iter().map(|b| graph.import_buffer(b, None, None)).collect();
+        let numbers_h = graph.import_buffer(&numbers, None, Some(Access::HostRead));
+        let count_h = graph.import_buffer(&count, None, Some(Access::HostRead));
+        let k = &k;
+        let groups = |n: u32| n.div_ceil(GROUP);
+        let sizes = [atlas.width, texels, pairs, macro_size];
+        graph.add_pass("macroelements: provisional ids", |p| {
+            p.read(charts, Access::StorageReadCompute);
+            p.read(rects, Access::StorageReadCompute);
+            p.write(pair_h, Access::StorageWriteCompute);
+            p.compute(move |cmd, res| {
+                dispatch(cmd, res, ("ids", &k.keys), &[charts, rects, pair_h], &sizes, groups(pairs))
+            });
+        });
+        let mut size = 2;
+        while size <= pairs {
+            let mut stride = size / 2;
+            while stride > 0 {
+                let step = [size, stride, pairs / 2, 0];
+                graph.add_pass(&format!("macroelements: sort {size}/{stride}"), |p| {
+                    p.write(pair_h, Access::StorageReadWriteCompute);
+                    p.compute(move |cmd, res| {
+                        dispatch(cmd, res, ("sort", &k.sort), &[pair_h], &step, groups(pairs / 2))
+                    });
+                });
+                stride /= 2;
+            }
+            size *= 2;
+        }
+        let flags_h = level_h[0];
+        graph.add_pass("macroelements: first occurrences", |p| {
+            p.read(pair_h, Access::StorageReadCompute);
+            p.write(flags_h, Access::StorageWriteCompute);
+            p.compute(move |cmd, res| {
+                dispatch(cmd, res, ("flags", &k.flags), &[pair_h, flags_h], &[pairs, 0, 0, 0], groups(pairs))
+            });
+        });
+        declare_prefix_sum(&mut graph, k, &level_h, &level_sizes);
+        graph.add_pass("macroelements: clear numbers", |p| {
+            p.write(numbers_h, Access::TransferDst);
+            p.transfer(move |cmd, res| unsafe {
+                res.device().cmd_fill_buffer(cmd, res.buffer(numbers_h), 0, vk::WHOLE_SIZE, NONE)
+            });
+        });
+        graph.add_pass("macroelements: numbers", |p| {
+            p.read(pair_h, Access::StorageReadCompute);
+            p.read(flags_h, Access::StorageReadCompute);
+            p.write(numbers_h, Access::StorageWriteCompute);
+            p.write(count_h, Access::StorageWriteCompute);
+            p.compute(move |cmd, res| {
+                let bound = [pair_h, flags_h, numbers_h, count_h];
+                dispatch(cmd, res, ("numbers", &k.numbers), &bound, &[pairs, 0, 0, 0], groups(pairs))
+            });
+        });
+        graph.execute(ctx)?;
+    }
+    let numbers = numbers.read()?;
+    for x in &mut e.elements {
+        x.macroelement = word(&numbers, (x.y * atlas.width + x.x) as usize) as usize;
+    }
+    e.macroelements = word(&count.read()?, 0) as usize;
+    Ok(())
+}
+
+/// An inclusive prefix sum of `levels[0]` in place: each level's blocks
+/// scanned, their totals into the next level, down to one block; then,
+/// from the coarsest up, each block adds its predecessors' total.
+fn declare_prefix_sum<'a>(graph: &mut FrameGraph<'a>, k: &'a Kernels, levels: &[BufferHandle], sizes: &[u32]) {
+    let depth = levels.len() - 1;
+    for l in 0..depth {
+        let (values, totals, n) = (levels[l], levels[l + 1], sizes[l]);
+        graph.add_pass(&format!("prefix sum: level {l} blocks"), |p| {
+            p.write(values, Access::StorageReadWriteCompute);
+            p.write(totals, Access::StorageWriteCompute);
+            p.compute(move |cmd, res| {
+                dispatch(cmd, res, ("scan", &k.scan), &[values, totals], &[n, 0, 0, 0], n.div_ceil(SCAN_BLOCK))
+            });
+        });
+    }
+    for l in (0..depth.saturating_sub(1)).rev() {
+        let (values, totals, n) = (levels[l], levels[l + 1], sizes[l]);
+        graph.add_pass(&format!("prefix sum: level {l} add"), |p| {
+            p.write(values, Access::StorageReadWriteCompute);
+            p.read(totals, Access::StorageReadCompute);
+            p.compute(move |cmd, res| {
+                dispatch(cmd, res, ("add", &k.add), &[values, totals], &[n, 0, 0, 0], n.div_ceil(SCAN_BLOCK))
+            });
+        });
+    }
+}
