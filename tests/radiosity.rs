@@ -312,8 +312,8 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     let (solution, unreflected, pages, read_back) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
         let gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
-        let s = solver.solve(ctx, (&gpu_g, &a), &emitted, &reflectance, iterations).unwrap();
-        let unreflected = solver.solve(ctx, (&gpu_g, &a), &emitted, &black, 3).unwrap();
+        let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
+        let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
         (s, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
     });
     println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
@@ -384,7 +384,7 @@ fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
 /// same lightmap (and the golden image, the reference's at blessing).
 #[test]
 fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_lightmap() {
-    use umbra::radiosity::bake::{bake, baked_input, lit_by_bake, BakeOptions};
+    use umbra::radiosity::bake::{bake, baked_input, lightmap, lit_by_bake, BakeOptions};
     use umbra::render::{RenderOptions, Renderer};
     let scene = umbra::scene::cornell::cornell_box();
     let options = RenderOptions { width: 128, height: 128, ..Default::default() };
@@ -396,6 +396,25 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
         let frame = renderer.render(&options).unwrap();
         (b, baked, frame)
     });
+    // The GPU's texels and dilation against the CPU's, from the same irradiance.
+    let cpu = lightmap(&b.atlas, &b.elements, &b.solution.irradiance, &bake_options);
+    let scale = cpu.texels.iter().flatten().fold(0.0f32, |m, x| m.max(x.abs()));
+    let worst = (cpu.texels.iter().flatten())
+        .zip(b.lightmap.texels.iter().flatten())
+        .map(|(c, g)| (c - g).abs())
+        .fold(0.0, f32::max);
+    let defined = |m: &umbra::radiosity::bake::Lightmap| m.texels.iter().filter(|t| t[3] == 1.0).count();
+    println!(
+        "lightmap {}×{}: {} texels defined ({} elements), the GPU's differ from the CPU's by {:.1e} of the largest",
+        cpu.width,
+        cpu.height,
+        defined(&b.lightmap),
+        b.elements.elements.len(),
+        worst / scale
+    );
+    assert_eq!(defined(&b.lightmap), defined(&cpu));
+    assert!(defined(&cpu) > b.elements.elements.len(), "no texel dilated");
+    assert!(worst <= 1e-6 * scale, "the GPU's lightmap differs by {worst}");
     let block = scene.objects.iter().position(|o| o.name == "tall block").unwrap();
     let faces: Vec<usize> = (0..b.elements.elements.len())
         .filter(|&i| b.atlas.triangles[b.elements.elements[i].triangle].object == block)

@@ -25,7 +25,7 @@ use super::elements::{texel_elements, Elements};
 use super::form_factors::FormFactors;
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
-use super::solve::{averaging_rows, Solution, Solver};
+use super::solve::{averaging_rows, Solution, Solver, Texels};
 use super::BakeError;
 use crate::scene::Scene;
 use crate::vk::Context;
@@ -138,7 +138,8 @@ pub fn emission(scene: &Scene, elements: &Elements) -> Vec<DVec3> {
         .collect()
 }
 
-/// The irradiance per element into the texels, then one ring of dilation.
+/// The irradiance per element into the texels, then one ring of dilation,
+/// on the CPU: the oracle of the solve's lightmap passes.
 pub fn lightmap(atlas: &Atlas, elements: &Elements, irradiance: &[DVec3], options: &BakeOptions) -> Lightmap {
     let (w, h) = (atlas.width as usize, atlas.height as usize);
     let mut texels = vec![[0.0f32; 4]; w * h];
@@ -169,6 +170,11 @@ pub fn lightmap(atlas: &Atlas, elements: &Elements, irradiance: &[DVec3], option
             }
         }
     }
+    with_texels(atlas, options, texels)
+}
+
+/// A lightmap of `texels` for `atlas`, with the bake's settings.
+fn with_texels(atlas: &Atlas, options: &BakeOptions, texels: Vec<[f32; 4]>) -> Lightmap {
     Lightmap {
         width: atlas.width,
         height: atlas.height,
@@ -212,13 +218,13 @@ pub fn bake(
     let emission_time = start.elapsed().as_secs_f64();
     let reflectance: Vec<DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
     let iterations_start = Instant::now();
-    let solution =
-        Solver::new(ctx)?.solve(ctx, (&g, &averaging_rows(&elements)), &le, &reflectance, options.iterations)?;
-    let iterations = iterations_start.elapsed().as_secs_f64();
+    let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
+    let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
+    let mut solution = Solver::new(ctx)?.solve(ctx, matrices, vectors, options.iterations, Some(texels))?;
+    let texture = solution.texture_ms / 1000.0;
+    let iterations = iterations_start.elapsed().as_secs_f64() - texture;
     progress("solve", 1.0);
-    let texture_start = Instant::now();
-    let lightmap = lightmap(&atlas, &elements, &solution.irradiance, options);
-    let texture = texture_start.elapsed().as_secs_f64();
+    let lightmap = with_texels(&atlas, options, solution.texels.take().expect("the solve's lightmap"));
     let times = BakeTimes {
         prep,
         g: g_time,

@@ -7,10 +7,12 @@
 //! average.comp) and one gathers each element's irradiance from G and
 //! steps it (shaders/radiosity/gather.comp), recording the step's residual
 //! max |L_k − L_{k−1}|. Then the irradiance G A L_K (without D), which the
-//! lightmap holds. All steps are passes of one frame graph.
+//! lightmap holds: into its texels and dilated by a ring
+//! (shaders/radiosity/lightmap_texels.comp, lightmap_dilate.comp). All
+//! steps are passes of one frame graph.
 //!
 //! Oracle: `iterate_on_cpu`, the same iteration in f64 (tests/radiosity.rs
-//! compares them), and two laws: with ρ = 0 the solution is L_e exactly,
+//! compares them), `bake::lightmap` for the texels, and two laws: with ρ = 0 the solution is L_e exactly,
 //! and the residual falls geometrically.
 
 use super::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
@@ -45,11 +47,25 @@ pub struct Solution {
     pub radiance: Vec<DVec3>,
     pub irradiance: Vec<DVec3>,
     pub residuals: Vec<f64>,
+    /// The dilated lightmap's texels (RGBA, w y + x), when asked for.
+    pub texels: Option<Vec<[f32; 4]>>,
+    /// GPU milliseconds of the lightmap's passes.
+    pub texture_ms: f64,
+}
+
+/// Where the lightmap's texels are: its size and each texel's element.
+#[derive(Clone, Copy)]
+pub struct Texels<'a> {
+    pub width: u32,
+    pub height: u32,
+    pub element: &'a [Option<u32>],
 }
 
 pub struct Solver {
     average: Pipeline,
     gather: Pipeline,
+    texels: Pipeline,
+    dilate: Pipeline,
 }
 
 impl Solver {
@@ -57,18 +73,21 @@ impl Solver {
         Ok(Solver {
             average: Pipeline::compute(ctx, "radiosity: A L", &shaders::RADIOSITY_AVERAGE_COMP)?,
             gather: Pipeline::compute(ctx, "radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
+            texels: Pipeline::compute(ctx, "lightmap texels", &shaders::RADIOSITY_LIGHTMAP_TEXELS_COMP)?,
+            dilate: Pipeline::compute(ctx, "lightmap dilation", &shaders::RADIOSITY_LIGHTMAP_DILATE_COMP)?,
         })
     }
 
     /// K = `iterations` steps from L_0 = L_e (`emitted`), with the elements'
-    /// reflectance `c`, G on the GPU and A.
+    /// reflectance `c`, G on the GPU and A; with `texels`, the irradiance
+    /// into them too, dilated (lecture section 51.6, t_3).
     pub fn solve(
         &self,
         ctx: &Arc<Context>,
         (g, a): (&Matrix, &Sparse),
-        emitted: &[DVec3],
-        reflectance: &[DVec3],
+        (emitted, reflectance): (&[DVec3], &[DVec3]),
         iterations: usize,
+        texels: Option<Texels>,
     ) -> Result<Solution, BakeError> {
         let (n, m) = (g.rows(), a.rows());
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -92,6 +111,17 @@ impl Solver {
         let macro_radiance = host("macroelement radiance", 16 * m)?;
         let mut irradiance = host("irradiance", 16 * n)?;
         let mut residuals = host("residuals", 4 * iterations.max(1))?;
+        let table = texels.map(|t| -> Vec<u32> { t.element.iter().map(|e| e.unwrap_or(u32::MAX)).collect() });
+        let count = table.as_ref().map_or(0, Vec::len);
+        let lightmap = match &table {
+            Some(table) => Some([
+                data("texel elements", of_u32(table))?,
+                Buffer::new(ctx, "lightmap texels", 16 * count as u64, storage, MemoryLocation::GpuOnly)?,
+                host("lightmap", 16 * count)?,
+            ]),
+            None => None,
+        };
+        let texture_ms;
         {
             let mut graph = FrameGraph::new();
             let uploaded = Some(Access::TransferDst);
@@ -141,12 +171,44 @@ impl Solver {
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
                 self.declare_gather(&mut graph, &name, (g_start, &pages), vectors, step);
             }
-            graph.execute(ctx)?;
+            if let (Some(t), Some([table, undilated, dilated])) = (texels, &lightmap) {
+                let table = graph.import_buffer(table, uploaded, None);
+                let undilated = graph.import_buffer(undilated, None, None);
+                let dilated = graph.import_buffer(dilated, None, Some(Access::HostRead));
+                let groups = (count as u32).div_ceil(256);
+                graph.add_pass("lightmap: texels", |p| {
+                    p.read(table, Access::StorageReadCompute);
+                    p.read(e, Access::StorageReadCompute);
+                    p.write(undilated, Access::StorageWriteCompute);
+                    p.compute(move |cmd, res| {
+                        let push = [count as u32, 0, 0, 0];
+                        dispatch(cmd, res, ("texels", &self.texels), &[table, e, undilated], &push, groups)
+                    });
+                });
+                graph.add_pass("lightmap: dilation", |p| {
+                    p.read(undilated, Access::StorageReadCompute);
+                    p.write(dilated, Access::StorageWriteCompute);
+                    p.compute(move |cmd, res| {
+                        let push = [t.width, t.height, 0, 0];
+                        dispatch(cmd, res, ("dilation", &self.dilate), &[undilated, dilated], &push, groups)
+                    });
+                });
+            }
+            let timings = graph.execute(ctx)?;
+            texture_ms = timings.passes.iter().filter(|p| p.name.starts_with("lightmap")).map(|p| p.gpu_ms).sum();
         }
+        let texels = match lightmap {
+            Some([_, _, mut dilated]) => {
+                let bytes = dilated.read()?;
+                Some((0..count).map(|k| std::array::from_fn(|c| f32::from_bits(word(&bytes, 4 * k + c)))).collect())
+            }
+            None => None,
+        };
         let final_radiance = vec3s(&radiance[iterations % 2].read()?)[..n].to_vec();
         let bits = residuals.read()?;
         let residuals = (0..iterations).map(|k| f32::from_bits(word(&bits, k)) as f64).collect();
-        Ok(Solution { radiance: final_radiance, irradiance: vec3s(&irradiance.read()?)[..n].to_vec(), residuals })
+        let irradiance = vec3s(&irradiance.read()?)[..n].to_vec();
+        Ok(Solution { radiance: final_radiance, irradiance, residuals, texels, texture_ms })
     }
 
     fn declare_average<'a>(
