@@ -129,7 +129,11 @@ fn gpu_rows(
     let entries: usize = rows.iter().map(Vec::len).sum();
     println!("G of {}: {} rows, {entries} entries in {pages} pages", scene.name, rows.len());
     if page < u64::MAX {
-        assert!(pages > 2, "{pages} pages: the test should cross page boundaries");
+        let blocks = rows.len().div_ceil(block);
+        assert!(
+            pages > 2 && pages < blocks,
+            "{pages} pages of {blocks} blocks: the test should fill pages with blocks"
+        );
     }
     (atlas, e, rows)
 }
@@ -351,9 +355,9 @@ fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
     assert!((lo / pi - 1.0).abs() < 0.01 && (hi / pi - 1.0).abs() < 0.01);
 
     let cornell = umbra::scene::cornell::cornell_box();
-    // Blocks of 16 rows into pages of 16 × 3888 entries (the least they
-    // take): G in many pages, rows placed across their boundaries.
-    let (atlas, e, rows) = gpu_rows(&cornell, 0.05, 2, (16, 0));
+    // Blocks of 16 rows into pages of 20000 entries: G in several pages,
+    // each of several blocks, most starting past entry 0.
+    let (atlas, e, rows) = gpu_rows(&cornell, 0.05, 2, (16, 20_000));
     let worst = rows.iter().map(|r| r.iter().map(|(_, g)| *g as f64).sum::<f64>()).fold(0.0f64, f64::max);
     println!(
         "Cornell box, {} elements, {} macroelements: the largest row sum is {worst:.5}",

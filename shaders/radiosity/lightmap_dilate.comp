@@ -4,7 +4,7 @@
 // never reads an undefined texel; one ring, which the charts' gutter
 // leaves room for. Neighbours are summed in the CPU's order.
 // Oracle: bake::lightmap on the CPU (tests/radiosity.rs).
-layout(local_size_x = 256) in;
+layout(local_size_x = 512) in;
 layout(std430, set = 0, binding = 0) readonly buffer Texels { vec4 texel[]; } texels;
 layout(std430, set = 0, binding = 1) writeonly buffer Dilated { vec4 texel[]; } dilated;
 layout(push_constant) uniform Sizes {

@@ -4,7 +4,7 @@
 // A = 0 until lightmap_dilate.comp. Oracle: bake::lightmap on the CPU
 // (tests/radiosity.rs).
 #define NONE 0xffffffffu
-layout(local_size_x = 256) in;
+layout(local_size_x = 512) in;
 layout(std430, set = 0, binding = 0) readonly buffer Table { uint element[]; } table; // per texel, NONE if unused
 layout(std430, set = 0, binding = 1) readonly buffer Irradiance { vec4 e[]; } irradiance; // per element
 layout(std430, set = 0, binding = 2) writeonly buffer Texels { vec4 texel[]; } texels;

@@ -2,14 +2,15 @@
 // The per-element reduction (lecture section 51.5): one workgroup per
 // element of the block; its tile's (macroelement id, weight) pairs,
 // padded with NONE to 4096 (3 N^2 <= 4096 for N <= 36), are sorted by id
-// with a bitonic network; a flag marks the first pixel of each run of
-// equal ids, the run's weights are summed, and a prefix sum of the flags
-// over the workgroup (scan.glsl) gives each run its place: row i of G, by
-// column, in the element's slots of `rows`, its length in `counts`.
+// with a bitonic network; each run of equal ids is summed, and a prefix
+// sum over the workgroup (scan.glsl) of the runs each invocation starts
+// (the lecture's first-occurrence flags, counted per invocation) gives
+// each run its place: row i of G, by column, in the element's slots of
+// `rows`, its length in `counts`.
 //
 // Each invocation holds OWN consecutive pairs in registers: the network's
 // steps with a stride below OWN exchange within one invocation, without a
-// barrier (48 barriers instead of 78), and each run is summed from the
+// barrier (45 barriers instead of 79), and each run is summed from the
 // invocations' partial sums (a run crossing invocations collects the
 // heads of those it covers), not pixel by pixel. 4096 uints and 4096
 // floats are the 32 KiB of shared memory lavapipe has; the summing and the
@@ -33,7 +34,7 @@ layout(std430, set = 0, binding = 4) writeonly buffer Counts {
     uint count[];
 } counts;
 layout(push_constant) uniform Block {
-    uvec4 tile; // x: tile width, y: tile height, z: tiles per row of the image, w: elements in the block
+    uvec4 tile; // x: tile width, y: tile height, z: tiles per row of the image
 } block;
 shared uint key[PAIRS];
 shared float value[PAIRS];

@@ -1,10 +1,12 @@
-//! The bake (lecture section 51, end to end): charts and the lightmap,
-//! elements and macroelements, the rows of G on the GPU block by block, the
-//! emission L_e, K steps of the solve, and the irradiance lightmap G A L_K
-//! with its unused texels next to used ones dilated from their used
-//! neighbours (one ring, which the gutter leaves room for), so that
-//! bilinear filtering never reads an undefined texel. Each stage reports
-//! its progress and time, for `umbra bake`'s table.
+//! The bake (lecture section 51, end to end): charts, the lightmap and its
+//! elements on the CPU; on the GPU the macroelements (`macroelements.rs`),
+//! G assembled block by block (`form_factors.rs`), the emission L_e, K
+//! steps of the solve, and the irradiance lightmap G A L_K with its unused
+//! texels next to used ones dilated from their used neighbours (one ring,
+//! which the gutter leaves room for), so that bilinear filtering never
+//! reads an undefined texel (`solve.rs`). G stays on the GPU from its
+//! assembly to the solve. Each stage reports its progress and time, for
+//! `umbra bake`'s table.
 //!
 //! L_e per element: the material's emission, plus, unless the scene's
 //! point lights stand for its emissive surfaces (the Cornell box), c/π
@@ -17,8 +19,9 @@
 //! sidecar `FILE.exr.bake` (the texel size and macroelement size), from
 //! which a render rebuilds the same atlas and checks its size.
 //!
-//! Oracle: tests/radiosity.rs (form factors, solve) and the render of a
-//! bake against the CPU reference through the same lightmap.
+//! Oracle: tests/radiosity.rs (form factors, macroelements, solve, the
+//! lightmap against `lightmap` here) and the render of a bake against the
+//! CPU reference through the same lightmap.
 
 use super::atlas::{self, Atlas};
 use super::elements::{texel_elements, Elements};
@@ -84,13 +87,14 @@ impl Default for BakeOptions {
 /// Seconds per stage, as the lecture's table has them.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BakeTimes {
-    /// Charts, packing, elements, macroelements (CPU).
+    /// Charts, packing, elements (CPU), macroelements (GPU).
     pub prep: f64,
     /// The rows of G, wall time.
     pub g: f64,
     /// Of which the hemicube raster passes, GPU time.
     pub draw: f64,
-    /// The solve, wall time, and its parts.
+    /// The solve, wall time, and its parts (the iterations' wall time less
+    /// the lightmap passes' GPU time, which is `texture`).
     pub solve: f64,
     pub emission: f64,
     pub iterations: f64,
@@ -203,6 +207,7 @@ pub fn bake(
             message: "no surface to bake: it has no triangles".into(),
         });
     }
+    fits_the_device(ctx, scene, &atlas, elements.elements.len())?;
     super::macroelements::on_gpu(ctx, &atlas, &mut elements, options.macro_size)?;
     progress("charts and elements", 1.0);
     let prep = start.elapsed().as_secs_f64();
@@ -235,6 +240,29 @@ pub fn bake(
         texture,
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
+}
+
+/// The most elements: the per-element dispatches (64 invocations a
+/// workgroup) stay within 65535 workgroups.
+pub const MAX_ELEMENTS: usize = 65535 * 64;
+
+/// Whether the bake's per-element and per-texel arrays fit the device: the
+/// element count within the dispatches, a lightmap of RGBA f32 texels
+/// within one storage buffer's range.
+fn fits_the_device(ctx: &Context, scene: &Scene, atlas: &Atlas, n: usize) -> Result<(), BakeError> {
+    let bytes = 16 * u64::from(atlas.width) * u64::from(atlas.height);
+    let range = u64::from(ctx.info.max_storage_buffer_range);
+    let fail = |message: String| Err(BakeError::Scene { scene: scene.name.clone(), message });
+    if n > MAX_ELEMENTS {
+        return fail(format!("{n} elements, more than {MAX_ELEMENTS}: bake with a larger --texel"));
+    }
+    if bytes > range {
+        return fail(format!(
+            "a {}×{} lightmap ({bytes} bytes of RGBA f32) exceeds this device's storage-buffer range of {range}: bake with a larger --texel",
+            atlas.width, atlas.height
+        ));
+    }
+    Ok(())
 }
 
 fn sidecar(path: &Path) -> std::path::PathBuf {

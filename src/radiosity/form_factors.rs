@@ -5,8 +5,8 @@
 //! pixel recording the macroelement it sees (shaders/radiosity/
 //! hemicube.vert, .frag); then one compute dispatch, a workgroup per
 //! element, sorts the tile's (id, weight) pairs in shared memory with a
-//! bitonic network, flags the first pixel of each run, which sums the run,
-//! and prefix-sums the flags: row i of G, by column
+//! bitonic network, sums each run of equal ids, and places the runs by a
+//! prefix sum of their counts: row i of G, by column
 //! (shaders/radiosity/reduce.comp). One workgroup prefix-sums the block's
 //! row lengths into CSR row starts (row_starts.comp), and a last dispatch
 //! moves each row's entries to their place in the matrix's current page
@@ -83,6 +83,8 @@ pub struct FormFactors {
     lightmap_size: (u32, u32),
     /// Per element: collocation point and normal.
     elements: Vec<(DVec3, DVec3)>,
+    /// m, the most entries a row can have.
+    macroelements: usize,
     near: f64,
     far: f64,
 }
@@ -149,6 +151,7 @@ impl FormFactors {
             sampler: Sampler::nearest(ctx, "hemicube id sampler")?,
             lightmap_size: (atlas.width, atlas.height),
             elements: elements.elements.iter().map(|e| (e.point, e.normal)).collect(),
+            macroelements: elements.macroelements,
             near: atlas.texel * 1e-3,
             far: 2.0 * (hi - lo).length().max(atlas.texel),
         })
@@ -176,9 +179,11 @@ impl FormFactors {
     ) -> Result<(Matrix, f64), BakeError> {
         let ctx = &self.ctx;
         let n = self.elements.len();
-        let block = block.clamp(1, n.max(1));
-        let pixels = u64::from(self.cube.tile_size().0 * self.cube.tile_size().1);
-        let page_limit = page_limit.min(Matrix::page_entries(ctx)).max(block as u64 * pixels);
+        // row_starts.comp scans a block in one workgroup of MAX_BLOCK.
+        let block = block.clamp(1, n.clamp(1, super::bake::MAX_BLOCK));
+        // A row has at most an entry per pixel, and per macroelement.
+        let widest = u64::from(self.cube.tile_size().0 * self.cube.tile_size().1).min(self.macroelements as u64);
+        let page_limit = page_limit.min(Matrix::page_entries(ctx)).max(block as u64 * widest);
         let mut g = Matrix::empty(ctx, n)?;
         let device = |name: &str, size: u64| {
             let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -195,10 +200,10 @@ impl FormFactors {
         let mut first = 0;
         while first < n {
             let rows = block.min(n - first);
-            let worst = rows as u64 * pixels;
+            let worst = rows as u64 * widest;
             if g.pages.last().is_none_or(|p| p.used + worst > p.capacity) {
                 // Room for the rest of the rows at their worst, within the page limit.
-                g.add_page(ctx, first, page_limit.min((n - first) as u64 * pixels))?;
+                g.add_page(ctx, first, page_limit.min((n - first) as u64 * widest))?;
             }
             draw_ms += self.block(first, rows, &mut g, &mut scratch)?;
             first += rows;
@@ -280,7 +285,7 @@ impl FormFactors {
                 });
                 ids
             });
-            let tile = [tw, th, per_row as u32, n as u32];
+            let tile = [tw, th, per_row as u32, 0];
             graph.add_pass("hemicube reduction", |p| {
                 p.read(ids, Access::SampledCompute);
                 p.read(weights, Access::StorageReadCompute);

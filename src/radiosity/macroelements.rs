@@ -3,8 +3,8 @@
 //! checkerboard cell (`macro_keys.comp`; unused texels NONE), the (id,
 //! texel) pairs are sorted by id with a bitonic network (`sort_step.comp`,
 //! a frame-graph pass per step), the first pair of each run of equal ids
-//! is flagged (`macro_flags.comp`), the flags are prefix-summed level by
-//! level (`scan_blocks.comp`, `scan_add.comp`), and each texel takes its
+//! is flagged (`macro_flags.comp`), the flags are prefix-summed
+//! (`prefix_sum.rs`), and each texel takes its
 //! run's number (`macro_numbers.comp`): m is the last sum. Ids are ordered
 //! as (chart, cell x, cell y), so the numbers are the CPU's.
 //!
@@ -18,8 +18,9 @@ use super::atlas::Atlas;
 use super::bytes::{of_u32, word};
 use super::compute::dispatch;
 use super::elements::Elements;
+use super::prefix_sum::PrefixSum;
 use super::BakeError;
-use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::graph::{Access, FrameGraph};
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
@@ -31,14 +32,11 @@ const NONE: u32 = u32::MAX;
 /// Threads per workgroup of the pair-wise kernels: 16M texels (4096²) in
 /// 32768 workgroups, within lavapipe's 65535.
 const GROUP: u32 = 512;
-const SCAN_BLOCK: u32 = 1024;
 
 struct Kernels {
     keys: Pipeline,
     sort: Pipeline,
     flags: Pipeline,
-    scan: Pipeline,
-    add: Pipeline,
     numbers: Pipeline,
 }
 
@@ -70,8 +68,6 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
         keys: Pipeline::compute(ctx, "macroelement ids", &shaders::RADIOSITY_MACRO_KEYS_COMP)?,
         sort: Pipeline::compute(ctx, "bitonic sort step", &shaders::RADIOSITY_SORT_STEP_COMP)?,
         flags: Pipeline::compute(ctx, "first-occurrence flags", &shaders::RADIOSITY_MACRO_FLAGS_COMP)?,
-        scan: Pipeline::compute(ctx, "prefix sum blocks", &shaders::RADIOSITY_SCAN_BLOCKS_COMP)?,
-        add: Pipeline::compute(ctx, "prefix sum add", &shaders::RADIOSITY_SCAN_ADD_COMP)?,
         numbers: Pipeline::compute(ctx, "macroelement numbers", &shaders::RADIOSITY_MACRO_NUMBERS_COMP)?,
     };
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -79,16 +75,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
     let rect_table = Buffer::with_data(ctx, "chart rectangles", storage, &of_u32(&rects))?;
     let device = |name: &str, words: u32| Buffer::new(ctx, name, 4 * words as u64, storage, MemoryLocation::GpuOnly);
     let pair_buffer = device("macroelement pairs", 2 * pairs)?;
-    // The scan's levels: the flags, then each level's block totals, down
-    // to one block (whose total goes to a last word).
-    let mut level_sizes = vec![pairs];
-    while *level_sizes.last().expect("one level") > 1 {
-        level_sizes.push(level_sizes.last().expect("one level").div_ceil(SCAN_BLOCK));
-    }
-    let levels = (level_sizes.iter())
-        .enumerate()
-        .map(|(l, &n)| device(&format!("prefix sums {l}"), n))
-        .collect::<Result<Vec<_>, _>>()?;
+    let prefix = PrefixSum::new(ctx, "macroelement flags", pairs)?;
     let host = |name: &str, words: u32| {
         let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
         Buffer::new(ctx, name, 4 * words as u64, usage, MemoryLocation::GpuToCpu)
@@ -101,7 +88,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
         let (charts, rects) =
             (graph.import_buffer(&chart_table, uploaded, None), graph.import_buffer(&rect_table, uploaded, None));
         let pair_h = graph.import_buffer(&pair_buffer, None, None);
-        let level_h: Vec<BufferHandle> = levels.iter().map(|b| graph.import_buffer(b, None, None)).collect();
+        let level_h = prefix.import(&mut graph);
         let numbers_h = graph.import_buffer(&numbers, None, Some(Access::HostRead));
         let count_h = graph.import_buffer(&count, None, Some(Access::HostRead));
         let k = &k;
@@ -138,7 +125,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
                 dispatch(cmd, res, ("flags", &k.flags), &[pair_h, flags_h], &[pairs, 0, 0, 0], groups(pairs))
             });
         });
-        declare_prefix_sum(&mut graph, k, &level_h, &level_sizes);
+        prefix.declare(&mut graph, &level_h);
         graph.add_pass("macroelements: clear numbers", |p| {
             p.write(numbers_h, Access::TransferDst);
             p.transfer(move |cmd, res| unsafe {
@@ -163,31 +150,4 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
     }
     e.macroelements = word(&count.read()?, 0) as usize;
     Ok(())
-}
-
-/// An inclusive prefix sum of `levels[0]` in place: each level's blocks
-/// scanned, their totals into the next level, down to one block; then,
-/// from the coarsest up, each block adds its predecessors' total.
-fn declare_prefix_sum<'a>(graph: &mut FrameGraph<'a>, k: &'a Kernels, levels: &[BufferHandle], sizes: &[u32]) {
-    let depth = levels.len() - 1;
-    for l in 0..depth {
-        let (values, totals, n) = (levels[l], levels[l + 1], sizes[l]);
-        graph.add_pass(&format!("prefix sum: level {l} blocks"), |p| {
-            p.write(values, Access::StorageReadWriteCompute);
-            p.write(totals, Access::StorageWriteCompute);
-            p.compute(move |cmd, res| {
-                dispatch(cmd, res, ("scan", &k.scan), &[values, totals], &[n, 0, 0, 0], n.div_ceil(SCAN_BLOCK))
-            });
-        });
-    }
-    for l in (0..depth.saturating_sub(1)).rev() {
-        let (values, totals, n) = (levels[l], levels[l + 1], sizes[l]);
-        graph.add_pass(&format!("prefix sum: level {l} add"), |p| {
-            p.write(values, Access::StorageReadWriteCompute);
-            p.read(totals, Access::StorageReadCompute);
-            p.compute(move |cmd, res| {
-                dispatch(cmd, res, ("add", &k.add), &[values, totals], &[n, 0, 0, 0], n.div_ceil(SCAN_BLOCK))
-            });
-        });
-    }
 }

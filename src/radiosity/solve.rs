@@ -175,7 +175,7 @@ impl Solver {
                 let table = graph.import_buffer(table, uploaded, None);
                 let undilated = graph.import_buffer(undilated, None, None);
                 let dilated = graph.import_buffer(dilated, None, Some(Access::HostRead));
-                let groups = (count as u32).div_ceil(256);
+                let groups = (count as u32).div_ceil(512); // 32768 for 4096², within 65535
                 graph.add_pass("lightmap: texels", |p| {
                     p.read(table, Access::StorageReadCompute);
                     p.read(e, Access::StorageReadCompute);

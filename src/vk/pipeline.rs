@@ -168,6 +168,11 @@ pub enum Blend {
     /// `src + dst` in colour, the alpha kept: accumulation, one light at a
     /// time.
     Add,
+    /// `src + dst` in colour, `max(src, dst)` in alpha: a sum and a largest
+    /// value per pixel (the bake's texel coverage).
+    SumAndMax,
+    /// `min(src, dst)` in every channel.
+    Min,
 }
 
 /// Two-sided stencil state, the reference value 0, all bits compared and
@@ -309,13 +314,18 @@ impl Pipeline {
         if let Some(st) = desc.stencil {
             depth = depth.stencil_test_enable(true).front(st.front).back(st.back);
         }
-        // Accumulation adds colour and keeps the alpha already there.
-        let ((src, dst), (src_alpha, dst_alpha)) = match desc.blend {
+        // Accumulation adds colour and keeps the alpha already there; MIN
+        // and MAX ignore the factors.
+        let one = (vk::BlendFactor::ONE, vk::BlendFactor::ONE);
+        let (add, max, min) = (vk::BlendOp::ADD, vk::BlendOp::MAX, vk::BlendOp::MIN);
+        let (((src, dst), color_op), ((src_alpha, dst_alpha), alpha_op)) = match desc.blend {
             Blend::Off | Blend::Alpha => {
                 let over = (vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA);
-                (over, over)
+                ((over, add), (over, add))
             }
-            Blend::Add => ((vk::BlendFactor::ONE, vk::BlendFactor::ONE), (vk::BlendFactor::ZERO, vk::BlendFactor::ONE)),
+            Blend::Add => ((one, add), ((vk::BlendFactor::ZERO, vk::BlendFactor::ONE), add)),
+            Blend::SumAndMax => ((one, add), (one, max)),
+            Blend::Min => ((one, min), (one, min)),
         };
         let attachments: Vec<_> = desc
             .color_formats
@@ -326,10 +336,10 @@ impl Pipeline {
                     .blend_enable(desc.blend != Blend::Off)
                     .src_color_blend_factor(src)
                     .dst_color_blend_factor(dst)
-                    .color_blend_op(vk::BlendOp::ADD)
+                    .color_blend_op(color_op)
                     .src_alpha_blend_factor(src_alpha)
                     .dst_alpha_blend_factor(dst_alpha)
-                    .alpha_blend_op(vk::BlendOp::ADD)
+                    .alpha_blend_op(alpha_op)
             })
             .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
