@@ -240,6 +240,65 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     assert!(worst_light < 0.1, "the GPU sees the light quad differently: {worst_light}");
 }
 
+/// The GPU's elements (texel coverage blended over each triangle's box,
+/// the largest piece's triangle, flags and a prefix sum) are the CPU's:
+/// the same texels, the same triangles, their areas and collocation points
+/// within f32's rounding (ties between two triangles' equal pieces aside);
+/// thin triangles (a disc of 256 sectors) included; every collocation point
+/// on its triangle.
+#[test]
+fn elements_found_on_the_gpu_are_the_cpus() {
+    use umbra::radiosity::elements::texel_elements;
+    let cornell = umbra::scene::cornell::cornell_box();
+    let (teapot, _) = common::asset("teapot.toml");
+    let disc = scene_of(vec![disc(1.0, 1.0, 256)]);
+    for (scene, texel) in [(&cornell, 0.05), (&cornell, 0.013), (&teapot, 0.02), (&disc, 0.01)] {
+        let atlas = atlas::build(scene, texel).unwrap();
+        let cpu = texel_elements(scene, &atlas);
+        let gpu = common::with_gpu(|ctx| umbra::radiosity::coverage::elements_on_gpu(ctx, scene, &atlas).unwrap());
+        let same_texels =
+            cpu.texel_element.iter().zip(&gpu.texel_element).filter(|(c, g)| c.is_some() == g.is_some()).count();
+        let (mut other_triangle, mut area, mut point) = (0, 0.0f64, 0.0f64);
+        for g in &gpu.elements {
+            let Some(c) = cpu.texel_element[(g.y * atlas.width + g.x) as usize].map(|i| &cpu.elements[i as usize])
+            else {
+                continue;
+            };
+            let t = &atlas.triangles[g.triangle];
+            let [a, b, c3] = t.world;
+            let on = [(a, b), (b, c3), (c3, a)].iter().all(|&(p, q)| (q - p).cross(g.point - p).dot(t.normal) >= -1e-6);
+            assert!(on && (g.point - a).dot(t.normal).abs() < 1e-5, "a collocation point off its triangle");
+            if c.triangle != g.triangle {
+                // A tie: the two triangles' pieces of the texel are as large.
+                let piece = |i: usize| {
+                    let square = umbra::geom::polygon::texel(g.x as f64, g.y as f64);
+                    umbra::geom::polygon::area(&umbra::geom::polygon::clip(&square, &atlas.triangles[i].lightmap_ccw()))
+                };
+                let (mine, theirs) = (piece(g.triangle), piece(c.triangle));
+                assert!((mine - theirs).abs() <= 1e-5 * theirs, "not a tie: {mine} against {theirs}");
+                other_triangle += 1;
+                continue;
+            }
+            area = area.max((g.area - c.area).abs() / (texel * texel));
+            point = point.max((g.point - c.point).length() / texel);
+        }
+        println!(
+            "{} at {texel} m: {} elements on the CPU, {} on the GPU; {} of {} texels agree on use; {other_triangle} pick another triangle; areas within {area:.1e} texel², points within {point:.1e} texel",
+            scene.name,
+            cpu.elements.len(),
+            gpu.elements.len(),
+            same_texels,
+            cpu.texel_element.len()
+        );
+        assert_eq!(same_texels, cpu.texel_element.len());
+        assert_eq!(gpu.elements.len(), cpu.elements.len());
+        // f32 keeps a vertex within about 1e-7 texel of the texel it is
+        // clipped against; areas summed over many slivers (the disc's 256
+        // sectors meet in one texel) and their centroids lose more.
+        assert!(area < 1e-4 && point < 1e-3, "areas {area} texel², points {point} texel");
+    }
+}
+
 /// The GPU's macroelements (sorting network, flags, prefix sums) are the
 /// CPU's, number for number, for 18 charts and 62, cells of one
 /// texel or several.

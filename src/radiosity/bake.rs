@@ -1,5 +1,6 @@
-//! The bake (lecture section 51, end to end): charts, the lightmap and its
-//! elements on the CPU; on the GPU the macroelements (`macroelements.rs`),
+//! The bake (lecture section 51, end to end): charts and the lightmap on
+//! the CPU; on the GPU the elements (`coverage.rs`), the macroelements
+//! (`macroelements.rs`),
 //! G assembled block by block (`form_factors.rs`), the emission L_e, K
 //! steps of the solve, and the irradiance lightmap G A L_K with its unused
 //! texels next to used ones dilated from their used neighbours (one ring,
@@ -24,7 +25,7 @@
 //! CPU reference through the same lightmap.
 
 use super::atlas::{self, Atlas};
-use super::elements::{texel_elements, Elements};
+use super::elements::Elements;
 use super::form_factors::FormFactors;
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
@@ -87,7 +88,7 @@ impl Default for BakeOptions {
 /// Seconds per stage, as the lecture's table has them.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BakeTimes {
-    /// Charts, packing, elements (CPU), macroelements (GPU).
+    /// Charts and packing (CPU), elements and macroelements (GPU).
     pub prep: f64,
     /// The rows of G, wall time.
     pub g: f64,
@@ -200,14 +201,14 @@ pub fn bake(
     let start = Instant::now();
     progress("charts and elements", 0.0);
     let atlas = atlas::build(scene, options.texel)?;
-    let mut elements = texel_elements(scene, &atlas);
+    lightmap_fits(ctx, scene, &atlas)?;
+    let mut elements = super::coverage::elements_on_gpu(ctx, scene, &atlas)?;
     if elements.elements.is_empty() {
         return Err(BakeError::Scene {
             scene: scene.name.clone(),
             message: "no surface to bake: it has no triangles".into(),
         });
     }
-    fits_the_device(ctx, scene, &atlas, elements.elements.len())?;
     super::macroelements::on_gpu(ctx, &atlas, &mut elements, options.macro_size)?;
     progress("charts and elements", 1.0);
     let prep = start.elapsed().as_secs_f64();
@@ -246,21 +247,18 @@ pub fn bake(
 /// workgroup) stay within 65535 workgroups.
 pub const MAX_ELEMENTS: usize = 65535 * 64;
 
-/// Whether the bake's per-element and per-texel arrays fit the device: the
-/// element count within the dispatches, a lightmap of RGBA f32 texels
-/// within one storage buffer's range.
-fn fits_the_device(ctx: &Context, scene: &Scene, atlas: &Atlas, n: usize) -> Result<(), BakeError> {
+/// Whether a lightmap of RGBA f32 texels fits one storage buffer's range.
+fn lightmap_fits(ctx: &Context, scene: &Scene, atlas: &Atlas) -> Result<(), BakeError> {
     let bytes = 16 * u64::from(atlas.width) * u64::from(atlas.height);
     let range = u64::from(ctx.info.max_storage_buffer_range);
-    let fail = |message: String| Err(BakeError::Scene { scene: scene.name.clone(), message });
-    if n > MAX_ELEMENTS {
-        return fail(format!("{n} elements, more than {MAX_ELEMENTS}: bake with a larger --texel"));
-    }
     if bytes > range {
-        return fail(format!(
-            "a {}×{} lightmap ({bytes} bytes of RGBA f32) exceeds this device's storage-buffer range of {range}: bake with a larger --texel",
-            atlas.width, atlas.height
-        ));
+        return Err(BakeError::Scene {
+            scene: scene.name.clone(),
+            message: format!(
+                "a {}×{} lightmap ({bytes} bytes of RGBA f32) exceeds this device's storage-buffer range of {range}: bake with a larger --texel",
+                atlas.width, atlas.height
+            ),
+        });
     }
     Ok(())
 }

@@ -20,7 +20,7 @@
 //! by their areas: each column has one entry.
 //!
 //! This is the CPU form of the lecture's GPU preprocessing, and the oracle
-//! for it. Oracle here: the tests below (element areas sum to the scene's
+//! for it (`coverage.rs`, `macroelements.rs`, which the bake runs). Oracle here: the tests below (element areas sum to the scene's
 //! area, every collocation point lies on its triangle, A's rows sum to 1).
 
 use super::atlas::Atlas;
@@ -111,22 +111,10 @@ pub fn texel_elements(scene: &Scene, atlas: &Atlas) -> Elements {
     let mut texel_element = vec![None; w * h];
     for (k, c) in cover.into_iter().enumerate() {
         let Some((_, triangle, centre, piece)) = c.best.filter(|_| c.covered >= MIN_COVER) else { continue };
-        let t = &atlas.triangles[triangle];
-        let m = &scene.objects[t.object].material;
         let (x, y) = ((k % w) as u32, (k / w) as u32);
-        let uvs = sample_uvs(t, &piece);
+        let point = atlas.triangles[triangle].preimage(centre);
         texel_element[k] = Some(out.len() as u32);
-        out.push(Element {
-            x,
-            y,
-            triangle,
-            point: t.preimage(centre),
-            normal: t.normal,
-            area: c.world_area,
-            reflectance: mean_over(&uvs, &|uv| diffuse_colour(scene, m, uv)),
-            emission: mean_over(&uvs, &|uv| emission(scene, m, uv)),
-            macroelement: 0,
-        });
+        out.push(element(scene, atlas, (x, y), triangle, (point, c.world_area), &piece));
     }
     Elements { elements: out, texel_element, macroelements: 0 }
 }
@@ -152,6 +140,33 @@ pub fn number_macroelements(atlas: &Atlas, e: &mut Elements, macro_size: u32) {
         e.elements[element].macroelement = macroelements;
     }
     e.macroelements = if cells.is_empty() { 0 } else { macroelements + 1 };
+}
+
+/// The element of texel (x, y), its largest piece `piece` of `triangle`
+/// (lightmap coordinates), its collocation point and world area: its
+/// reflectance and emission averaged over the piece.
+pub fn element(
+    scene: &Scene,
+    atlas: &Atlas,
+    (x, y): (u32, u32),
+    triangle: usize,
+    (point, area): (DVec3, f64),
+    piece: &[DVec2],
+) -> Element {
+    let t = &atlas.triangles[triangle];
+    let m = &scene.objects[t.object].material;
+    let uvs = sample_uvs(t, piece);
+    Element {
+        x,
+        y,
+        triangle,
+        point,
+        normal: t.normal,
+        area,
+        reflectance: mean_over(&uvs, &|uv| diffuse_colour(scene, m, uv)),
+        emission: mean_over(&uvs, &|uv| emission(scene, m, uv)),
+        macroelement: 0,
+    }
 }
 
 /// The texture coordinates of the 4 × 4 points of the texel's piece that

@@ -3,16 +3,20 @@
 //! texels are the elements (`atlas.rs`, `elements.rs`), form factors come
 //! from hemicubes, and a Neumann series solves the Lambertian balance.
 //!
-//! The CPU preprocessing (charts, packing, elements and their collocation
-//! points, macroelements), the hemicube's geometry and weights, the rows of
-//! G (`form_factors.rs`, assembled on the GPU into `matrix.rs`), L_e
-//! (`emission.rs`) and the solve (`solve.rs`) on the GPU, and the bake that runs them in turn (`bake.rs`); each module
-//! says which oracle checks it.
+//! On the CPU: charts and packing (`atlas.rs`), the hemicube's geometry and
+//! weights (`hemicube.rs`), and each element's reflectance and emission,
+//! textures included. On the GPU, as frame-graph passes: the elements and
+//! their collocation points (`coverage.rs`; `elements.rs` is its CPU
+//! twin and oracle), the macroelements (`macroelements.rs`), the rows of G
+//! assembled into CSR (`form_factors.rs`, `matrix.rs`), L_e
+//! (`emission.rs`), the solve and the lightmap (`solve.rs`); `bake.rs`
+//! runs them in turn. Each module says which oracle checks it.
 
 pub mod atlas;
 pub mod bake;
 mod bytes;
 mod compute;
+pub mod coverage;
 pub mod elements;
 pub mod emission;
 pub mod form_factors;
