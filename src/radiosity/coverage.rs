@@ -22,11 +22,12 @@
 use super::atlas::Atlas;
 use super::bake::MAX_ELEMENTS;
 use super::bytes::{of_f32, of_u32, word};
+use super::compute::{dispatch_with, Bound};
 use super::elements::{element, Elements, MIN_COVER};
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
 use crate::geom::polygon::{clip, texel};
-use crate::graph::{Access, FrameGraph, Load};
+use crate::graph::{Access, FrameGraph, ImageHandle, Load};
 use crate::scene::Scene;
 use crate::vk::pipeline::{Blend, Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
@@ -190,16 +191,13 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
             p.write(flags_h, Access::StorageWriteCompute);
             let flags = &flags;
             p.compute(move |cmd, res| {
-                let set = res.descriptor_set("element flags", &flags.layout, 0).expect("set");
-                let layout = Access::SampledCompute.info().layout;
-                set.write(0, Descriptor::Image(res.sampled_view(coverage), layout)).expect("binding 0: coverage");
-                set.write(1, Descriptor::Image(res.sampled_view(best), layout)).expect("binding 1: triangles");
-                set.write(2, Descriptor::Sampler(sampler.raw)).expect("binding 2: their sampler");
-                set.write(3, Descriptor::Buffer(res.buffer(flags_h))).expect("binding 3: the flags");
-                flags.bind(cmd);
-                flags.bind_set(cmd, 0, &set);
-                flags.layout.push(cmd, &of_u32(&sizes));
-                unsafe { res.device().cmd_dispatch(cmd, groups, 1, 1) };
+                let bound = [
+                    Bound::Sampled(coverage),
+                    Bound::Sampled(best),
+                    Bound::Sampler(sampler.raw),
+                    Bound::Buffer(flags_h),
+                ];
+                dispatch_with(cmd, res, ("element flags", flags), &bound, &sizes, groups)
             });
         });
         prefix.declare(&mut graph, &levels);
@@ -213,18 +211,11 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
             }
             let record = &record;
             p.compute(move |cmd, res| {
-                let set = res.descriptor_set("element records", &record.layout, 0).expect("set");
-                let layout = Access::SampledCompute.info().layout;
-                set.write(0, Descriptor::Image(res.sampled_view(coverage), layout)).expect("binding 0: coverage");
-                set.write(1, Descriptor::Image(res.sampled_view(best), layout)).expect("binding 1: triangles");
-                set.write(2, Descriptor::Sampler(sampler.raw)).expect("binding 2: their sampler");
-                for (binding, b) in [flags_h, triangles, records_h, table_h, count_h].into_iter().enumerate() {
-                    set.write(3 + binding as u32, Descriptor::Buffer(res.buffer(b))).expect("a buffer binding");
-                }
-                record.bind(cmd);
-                record.bind_set(cmd, 0, &set);
-                record.layout.push(cmd, &of_u32(&[w, texels, room as u32, 0]));
-                unsafe { res.device().cmd_dispatch(cmd, groups, 1, 1) };
+                let bound = images(coverage, best, sampler.raw)
+                    .into_iter()
+                    .chain([flags_h, triangles, records_h, table_h, count_h].map(Bound::Buffer));
+                let push = [w, texels, room as u32, 0];
+                dispatch_with(cmd, res, ("element records", record), &bound.collect::<Vec<_>>(), &push, groups)
             });
         });
         graph.execute(ctx)?;
@@ -248,6 +239,11 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
         .collect();
     let texel_element = (0..texels as usize).map(|k| Some(word(&table, k)).filter(|&e| e != u32::MAX)).collect();
     Ok(Elements { elements, texel_element, macroelements: 0 })
+}
+
+/// Bindings 0-2 of element_flags.comp and element_records.comp.
+fn images(coverage: ImageHandle, best: ImageHandle, sampler: vk::Sampler) -> [Bound; 3] {
+    [Bound::Sampled(coverage), Bound::Sampled(best), Bound::Sampler(sampler)]
 }
 
 /// `values`, or one zero: a buffer must hold something.

@@ -27,7 +27,7 @@
 
 use super::atlas::Atlas;
 use super::bytes::{of_f32, of_u32, word};
-use super::compute::dispatch;
+use super::compute::{dispatch, dispatch_with, Bound};
 use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
 use super::matrix::Matrix;
@@ -292,18 +292,14 @@ impl FormFactors {
                 p.write(entries, Access::StorageWriteCompute);
                 p.write(counts, Access::StorageWriteCompute);
                 p.compute(move |cmd, res| {
-                    // Failures are bugs: the bindings come from reflection.
-                    let set = res.descriptor_set("hemicube reduction", &self.reduce.layout, 0).expect("set");
-                    let layout = Access::SampledCompute.info().layout;
-                    set.write(0, Descriptor::Image(res.sampled_view(ids), layout)).expect("binding 0: the ids");
-                    set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1: their sampler");
-                    set.write(2, Descriptor::Buffer(res.buffer(weights))).expect("binding 2: the weights");
-                    set.write(3, Descriptor::Buffer(res.buffer(entries))).expect("binding 3: the entries");
-                    set.write(4, Descriptor::Buffer(res.buffer(counts))).expect("binding 4: the counts");
-                    self.reduce.bind(cmd);
-                    self.reduce.bind_set(cmd, 0, &set);
-                    self.reduce.layout.push(cmd, &of_u32(&tile));
-                    unsafe { res.device().cmd_dispatch(cmd, n as u32, 1, 1) };
+                    let bound = [
+                        Bound::Sampled(ids),
+                        Bound::Sampler(self.sampler.raw),
+                        Bound::Buffer(weights),
+                        Bound::Buffer(entries),
+                        Bound::Buffer(counts),
+                    ];
+                    dispatch_with(cmd, res, ("hemicube reduction", &self.reduce), &bound, &tile, n as u32)
                 });
             });
             let block = [first as u32, n as u32, 0, 0];
