@@ -1,13 +1,12 @@
 //! The bake (lecture section 51, end to end): charts and the lightmap on
 //! the CPU; on the GPU the elements (`coverage.rs`), the macroelements
-//! (`macroelements.rs`),
-//! G assembled block by block (`form_factors.rs`), the emission L_e, K
-//! steps of the solve, and the irradiance lightmap G A L_K with its unused
-//! texels next to used ones dilated from their used neighbours (one ring,
-//! which the gutter leaves room for), so that bilinear filtering never
-//! reads an undefined texel (`solve.rs`). G stays on the GPU from its
-//! assembly to the solve. Each stage reports its progress and time, for
-//! `umbra bake`'s table.
+//! (`macroelements.rs`), G assembled block by block (`form_factors.rs`),
+//! the emission L_e, K steps of the solve, and the irradiance lightmap
+//! G A L_K with its unused texels next to used ones dilated from their
+//! used neighbours (one ring, which the gutter leaves room for), so that
+//! bilinear filtering never reads an undefined texel (`solve.rs`). G stays
+//! on the GPU from its assembly to the solve. Each stage reports its
+//! progress and time, for `umbra bake`'s table.
 //!
 //! L_e per element: the material's emission, plus, unless the scene's
 //! point lights stand for its emissive surfaces (the Cornell box), c/π
