@@ -291,12 +291,25 @@ fn elements_found_on_the_gpu_are_the_cpus() {
             cpu.texel_element.len()
         );
         assert_eq!(same_texels, cpu.texel_element.len());
+        assert!(cpu.texel_element == gpu.texel_element, "elements numbered differently");
         assert_eq!(gpu.elements.len(), cpu.elements.len());
         // f32 keeps a vertex within about 1e-7 texel of the texel it is
         // clipped against; areas summed over many slivers (the disc's 256
         // sectors meet in one texel) and their centroids lose more.
         assert!(area < 1e-4 && point < 1e-3, "areas {area} texel², points {point} texel");
     }
+}
+
+/// A scene with nothing to bake is refused by name, before any GPU pass.
+#[test]
+fn a_scene_without_triangles_is_refused() {
+    use umbra::radiosity::bake::{bake, BakeOptions};
+    let empty = scene_of(Vec::new());
+    let message = common::with_gpu(|ctx| bake(ctx, &empty, &BakeOptions::default(), &mut |_, _| {}).err())
+        .expect("an empty scene baked")
+        .to_string();
+    println!("{message}");
+    assert!(message.contains("`test`") && message.contains("no surface to bake"), "{message}");
 }
 
 /// The GPU's macroelements (sorting network, flags, prefix sums) are the

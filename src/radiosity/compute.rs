@@ -30,6 +30,7 @@ pub fn dispatch(
     dispatch_with(cmd, res, kernel, &bound, push, groups);
 }
 
+/// A dispatch with `bound` in bindings 0.., in order.
 pub fn dispatch_with(
     cmd: vk::CommandBuffer,
     res: &Resources,

@@ -26,7 +26,7 @@ use super::compute::{dispatch_with, Bound};
 use super::elements::{element, Elements, MIN_COVER};
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
-use crate::geom::polygon::{clip, texel};
+use crate::geom::polygon::{area, clip, texel};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};
 use crate::scene::Scene;
 use crate::vk::pipeline::{Blend, Descriptor, GraphicsDesc, Pipeline, Sampler};
@@ -49,14 +49,22 @@ const NO_TRIANGLE: f32 = 3.0e38;
 /// The elements of `atlas`, found on the GPU; their macroelements not yet
 /// numbered.
 pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Result<Elements, BakeError> {
-    if atlas.triangles.len() >= MAX_TRIANGLES {
-        return Err(BakeError::Scene {
-            scene: scene.name.clone(),
-            message: format!("{} triangles to bake, more than {MAX_TRIANGLES}: simplify it", atlas.triangles.len()),
-        });
-    }
     let (w, h) = (atlas.width, atlas.height);
     let texels = w * h;
+    if atlas.triangles.is_empty() || texels == 0 {
+        return Ok(Elements { elements: Vec::new(), texel_element: vec![None; texels as usize], macroelements: 0 });
+    }
+    let refuse = |message: String| Err(BakeError::Scene { scene: scene.name.clone(), message });
+    if atlas.triangles.len() >= MAX_TRIANGLES {
+        let count = atlas.triangles.len();
+        return refuse(format!("{count} triangles to bake, {MAX_TRIANGLES} or more: simplify it"));
+    }
+    for format in [COVERAGE_FORMAT, BEST_FORMAT] {
+        let features = unsafe { ctx.instance.get_physical_device_format_properties(ctx.physical, format) };
+        if !features.optimal_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT_BLEND) {
+            return refuse(format!("this device cannot blend into {format:?}, which the bake's texel coverage needs"));
+        }
+    }
     // Per vertex of each triangle's box (6 a triangle): the corner, the
     // triangle counter-clockwise as whole texels and fractions, the world
     // area per texel², the triangle. Per triangle for the records: the
@@ -76,7 +84,7 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
         for k in order {
             records.extend(t.world[k].as_vec3().extend(0.0).to_array());
         }
-        let lightmap_area = (tri[1] - tri[0]).perp_dot(tri[2] - tri[0]) / 2.0;
+        let lightmap_area = area(&tri);
         let lo = tri.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p)).floor().max(DVec2::ZERO);
         let hi = tri.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p)).ceil();
         let hi = hi.min(DVec2::new(w as f64, h as f64));

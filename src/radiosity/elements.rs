@@ -20,8 +20,9 @@
 //! by their areas: each column has one entry.
 //!
 //! This is the CPU form of the lecture's GPU preprocessing, and the oracle
-//! for it (`coverage.rs`, `macroelements.rs`, which the bake runs). Oracle here: the tests below (element areas sum to the scene's
-//! area, every collocation point lies on its triangle, A's rows sum to 1).
+//! for it (`coverage.rs`, `macroelements.rs`, which the bake runs). Oracle
+//! here: the tests below (element areas sum to the scene's area, every
+//! collocation point lies on its triangle, A's rows sum to 1).
 
 use super::atlas::Atlas;
 use crate::geom::polygon::{area, centroid, clip, texel};
