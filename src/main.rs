@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
+use umbra::radiosity::bake::BakeOptions;
 use umbra::render::aov::Aov;
 use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
 use umbra::scene::lighting::Model;
@@ -168,16 +169,16 @@ struct BakeArgs {
     #[arg(long)]
     elements: Option<usize>,
     /// Macroelement cells, texels a side.
-    #[arg(long = "macro", default_value_t = 4)]
+    #[arg(long = "macro", default_value_t = BakeOptions::default().macro_size)]
     macro_size: u32,
     /// Hemicube pixels a side (even, at most 36).
-    #[arg(long, default_value_t = 36)]
+    #[arg(long, default_value_t = BakeOptions::default().resolution)]
     hemicube: u32,
     /// Elements per hemicube block.
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = BakeOptions::default().block)]
     block: usize,
     /// Steps of the solve, K.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = BakeOptions::default().iterations)]
     iterations: usize,
     /// The lightmap to write (RGBA f32 EXR, with FILE.bake beside it).
     #[arg(long, default_value = "lightmap.exr")]
@@ -345,7 +346,7 @@ fn render(args: RenderArgs) -> Result<()> {
 }
 
 fn bake(args: BakeArgs) -> Result<()> {
-    use umbra::radiosity::bake::{self, BakeOptions};
+    use umbra::radiosity::bake;
     let Loaded { scene, .. } = load_scene(&Common::of(&args.scene, args.device.clone()), None)?;
     let texel = match (args.texel, args.elements) {
         (Some(t), _) => t,

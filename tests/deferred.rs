@@ -106,6 +106,7 @@ fn the_lighting_pass_equals_the_cpu_evaluation_of_its_g_buffer_for_every_model()
                     continue;
                 }
                 let cpu = cpu_radiance(&scene, &aovs, eye, i);
+                assert!(cpu.is_finite(), "the CPU's radiance at pixel {i} is {cpu}");
                 for c in 0..3 {
                     let gpu = hdr[4 * i + c] as f64;
                     let e = if gpu.is_finite() { (gpu - cpu[c]).abs() / cpu[c].abs().max(1e-3) } else { f64::INFINITY };
@@ -211,9 +212,11 @@ fn the_position_reconstructed_from_depth_is_measured_against_the_stored_one() {
     assert!(n > 400_000, "{n} pixels");
     // Shadow-edge pixels only: a wrong reconstruction moves whole shadows.
     assert!(changed < n / 500, "{changed} pixels change");
-    // The box is 0.55 m deep: a millimetre would be a visible shift.
-    assert!(max32 < 1e-3 && max64 < 1e-3, "reconstruction errs by {max32} m");
-    assert!(radiance < 1e-2, "the radiance changes by {radiance}");
+    // The box is 0.55 m deep: a tenth of a millimetre would be a visible
+    // shift (0.038 mm measured, f32's depth and matrix).
+    assert!(max32 < 1e-4 && max64 < 1e-4, "reconstruction errs by {max32} m");
+    // 9.3e-4 measured.
+    assert!(radiance < 2e-3, "the radiance changes by {radiance}");
 }
 
 #[test]

@@ -231,7 +231,13 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     for i in (0..e.elements.len()).filter(|&i| atlas.triangles[e.elements[i].triangle].object == floor) {
         let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &pixels));
         let gpu_row: Vec<(usize, f64)> = rows[i].iter().map(|&(m, g)| (m as usize, g as f64)).collect();
-        worst_light = worst_light.max((seen(&gpu_row) - cpu).abs() / cpu);
+        let gpu = seen(&gpu_row);
+        if cpu == 0.0 {
+            // Under a block: neither sees the light.
+            assert!(gpu == 0.0, "element {i} sees {gpu} of a light its rays do not reach");
+            continue;
+        }
+        worst_light = worst_light.max((gpu - cpu).abs() / cpu);
     }
     println!(
         "the floor's view of the light quad: the GPU's differs from the rays' by {:.2}% at most",
@@ -405,7 +411,8 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
         .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
         .fold(0.0, f64::max);
     println!("GPU against CPU: worst relative difference {worst:.2e}");
-    assert!(worst < 1e-4);
+    // f32 against f64: 5.8e-7 measured.
+    assert!(worst < 1e-5, "{worst}");
     assert!(
         unreflected.radiance.iter().zip(&emitted).all(|(l, le)| l.as_vec3() == le.as_vec3()),
         "rho = 0 must give L_e"
@@ -413,7 +420,9 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     let sum = |v: &[glam::DVec3]| -> f64 { e.elements.iter().zip(v).map(|(x, l)| x.area * l.x).sum() };
     let balance = sum(&solution.radiance) * (1.0 - 0.5) / sum(&emitted);
     println!("closed box: Σ A L (1 − c) / Σ A L_e = {balance:.4}");
-    assert!((balance - 1.0).abs() < 0.02, "{balance}");
+    // The closed box's rows sum to π within 0.5% (the test below): so much
+    // of the energy may go astray.
+    assert!((balance - 1.0).abs() < 0.005, "{balance}");
 }
 
 #[test]
@@ -490,6 +499,8 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
     );
     assert_eq!(defined(&b.lightmap), defined(&cpu));
     assert!(defined(&cpu) > b.elements.elements.len(), "no texel dilated");
+    // Equal on lavapipe; a GPU may divide the dilation's sums a rounding
+    // away (GLSL's division is within 2.5 ulp).
     assert!(worst <= 1e-6 * scale, "the GPU's lightmap differs by {worst}");
     let block = scene.objects.iter().position(|o| o.name == "tall block").unwrap();
     let faces: Vec<usize> = (0..b.elements.elements.len())

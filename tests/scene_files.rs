@@ -27,11 +27,12 @@ fn the_cornell_file_renders_exactly_as_the_built_in_scene() {
 /// rays come from the window's l, r, b, t, not from the matrices.
 #[test]
 fn explicit_view_volumes_match_the_cpu_reference() {
-    for (label, volume) in [
-        ("off-centre frustum", "frustum = [-0.002, 0.006, -0.0035, 0.0025, 0.01, 3.0]"),
-        ("orthographic box", "ortho_box = [-0.2, 0.35, -0.25, 0.2, 0.01, 3.0]"),
+    // Each with the (r - l) : (t - b) its window gives.
+    for (label, volume, expected) in [
+        ("off-centre frustum", "frustum = [-0.002, 0.006, -0.0035, 0.0025, 0.01, 3.0]", 0.008 / 0.006),
+        ("orthographic box", "ortho_box = [-0.2, 0.35, -0.25, 0.2, 0.01, 3.0]", 0.55 / 0.45),
         // Pixels twice as wide as tall: (r - l) : (t - b) = a w : h.
-        ("the lens with pixel aspect 2", "focal_length_mm = 35\npixel_aspect = 2.0"),
+        ("the lens with pixel aspect 2", "focal_length_mm = 35\npixel_aspect = 2.0", 2.0 * 160.0 / 96.0),
     ] {
         let text = format!(
             "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\ndirection = [0, 0, 1]\n{volume}\n"
@@ -39,7 +40,6 @@ fn explicit_view_volumes_match_the_cpu_reference() {
         let (scene, _) = file::parse("volume.toml", &text).unwrap();
         let f = scene.camera.projection(160, 96).volume();
         let ratio = (f.r - f.l) / (f.t - f.b);
-        let expected = if scene.camera.window.is_some() { ratio } else { 2.0 * 160.0 / 96.0 };
         assert!((ratio - expected).abs() < 1e-12, "{label}: (r - l) : (t - b) = {ratio}");
         let options = RenderOptions { width: 160, height: 96, ..RenderOptions::default() };
         common::assert_matches_reference(&scene, &options, label);

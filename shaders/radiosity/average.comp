@@ -10,11 +10,11 @@ layout(std430, set = 0, binding = 2) readonly buffer Weight { float weight[]; } 
 layout(std430, set = 0, binding = 3) readonly buffer Radiance { vec4 l[]; } radiance;
 layout(std430, set = 0, binding = 4) writeonly buffer Macro { vec4 x[]; } macro;
 layout(push_constant) uniform Sizes {
-    uvec4 sizes; // x: n elements, y: m macroelements
+    uvec4 sizes; // x: m macroelements
 } p;
 void main() {
     uint j = gl_GlobalInvocationID.x;
-    if (j >= p.sizes.y) {
+    if (j >= p.sizes.x) {
         return;
     }
     vec3 sum = vec3(0.0);

@@ -69,14 +69,19 @@ impl BakeTriangle {
         self.uv[0] + (self.uv[1] - self.uv[0]) * u + (self.uv[2] - self.uv[0]) * v
     }
 
-    /// The lightmap triangle, counter-clockwise.
-    pub fn lightmap_ccw(&self) -> [DVec2; 3] {
+    /// The order of its vertices that runs counter-clockwise in the lightmap.
+    pub fn ccw_order(&self) -> [usize; 3] {
         let [a, b, c] = self.lightmap;
         if (b - a).perp_dot(c - a) >= 0.0 {
-            [a, b, c]
+            [0, 1, 2]
         } else {
-            [a, c, b]
+            [0, 2, 1]
         }
+    }
+
+    /// The lightmap triangle, counter-clockwise.
+    pub fn lightmap_ccw(&self) -> [DVec2; 3] {
+        self.ccw_order().map(|k| self.lightmap[k])
     }
 }
 
@@ -100,6 +105,13 @@ pub struct Atlas {
     pub texel: f64,
     pub triangles: Vec<BakeTriangle>,
     pub charts: Vec<Chart>,
+}
+
+impl Atlas {
+    /// The world area of its triangles, m².
+    pub fn area(&self) -> f64 {
+        self.triangles.iter().map(|t| t.area()).sum()
+    }
 }
 
 /// The axis class of a normal: the largest of n·(±eₖ).

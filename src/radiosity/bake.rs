@@ -80,7 +80,8 @@ impl BakeOptions {
 
 impl Default for BakeOptions {
     fn default() -> Self {
-        BakeOptions { texel: 0.02, macro_size: 4, resolution: 36, block: 64, iterations: 32 }
+        let resolution = super::hemicube::DEFAULT_RESOLUTION;
+        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32 }
     }
 }
 
@@ -185,7 +186,7 @@ fn with_texels(atlas: &Atlas, options: &BakeOptions, texels: Vec<[f32; 4]>) -> L
         texels,
         texel: options.texel,
         triangles: atlas.triangles.len(),
-        area: atlas.triangles.iter().map(|t| t.area()).sum(),
+        area: atlas.area(),
     }
 }
 
@@ -279,13 +280,7 @@ pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), crate::ren
         std::fs::write(tmp, &text).map_err(|e| e.to_string())
     })?;
     let w = lightmap.width as usize;
-    crate::render::output::write_atomically(path, |tmp| {
-        exr::prelude::write_rgba_file(tmp, w, lightmap.height as usize, |x, y| {
-            let t = lightmap.texels[y * w + x];
-            (t[0], t[1], t[2], t[3])
-        })
-        .map_err(|e| e.to_string())
-    })
+    crate::render::output::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| lightmap.texels[y * w + x])
 }
 
 /// Read a lightmap and its sidecar; errors name the file and the fix.
@@ -328,7 +323,7 @@ pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
 /// object's vertices' lightmap positions.
 pub fn baked_input(scene: &Scene, lightmap: &Lightmap) -> Result<crate::render::lightmap::Baked, BakeError> {
     let atlas = atlas::build(scene, lightmap.texel)?;
-    let area: f64 = atlas.triangles.iter().map(|t| t.area()).sum();
+    let area = atlas.area();
     if atlas.triangles.len() != lightmap.triangles || (area - lightmap.area).abs() > 1e-9 * area.max(1.0) {
         return Err(BakeError::Scene {
             scene: scene.name.clone(),

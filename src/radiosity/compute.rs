@@ -3,8 +3,8 @@
 //! resources in bindings 0.. of set 0, the push constants, `groups`
 //! workgroups along x.
 
-use super::bytes::of_u32;
 use crate::graph::{Access, BufferHandle, ImageHandle, Resources};
+use crate::vk::bytes::of_u32;
 use crate::vk::pipeline::{Descriptor, Pipeline};
 use ash::vk;
 

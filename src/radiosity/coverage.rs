@@ -21,7 +21,6 @@
 
 use super::atlas::Atlas;
 use super::bake::MAX_ELEMENTS;
-use super::bytes::{of_f32, of_u32, word};
 use super::compute::{dispatch_with, Bound};
 use super::elements::{element, Elements, MIN_COVER};
 use super::prefix_sum::PrefixSum;
@@ -29,6 +28,7 @@ use super::BakeError;
 use crate::geom::polygon::{area, clip, texel};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};
 use crate::scene::Scene;
+use crate::vk::bytes::{of_f32, of_u32, word};
 use crate::vk::pipeline::{Blend, Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -73,9 +73,8 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
     let mut indices: Vec<u32> = Vec::new();
     let mut records: Vec<f32> = Vec::with_capacity(24 * atlas.triangles.len());
     for (i, t) in atlas.triangles.iter().enumerate() {
-        let lightmap_ccw = (t.lightmap[1] - t.lightmap[0]).perp_dot(t.lightmap[2] - t.lightmap[0]) >= 0.0;
-        let order = if lightmap_ccw { [0, 1, 2] } else { [0, 2, 1] };
-        let tri = order.map(|k| t.lightmap[k]);
+        let order = t.ccw_order();
+        let tri = t.lightmap_ccw();
         let split = tri.map(|p| {
             let whole = p.floor();
             [whole.x as f32, whole.y as f32, (p.x - whole.x) as f32, (p.y - whole.y) as f32]

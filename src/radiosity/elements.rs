@@ -233,7 +233,7 @@ mod tests {
         let scene = crate::scene::cornell::cornell_box();
         let atlas = crate::radiosity::atlas::build(&scene, 0.02).unwrap();
         let e = elements(&scene, &atlas, 4);
-        let total: f64 = atlas.triangles.iter().map(|t| t.area()).sum();
+        let total = atlas.area();
         let covered: f64 = e.elements.iter().map(|x| x.area).sum();
         println!(
             "{} elements, {} macroelements, area {covered:.6} of {total:.6} m²",

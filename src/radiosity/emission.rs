@@ -11,11 +11,11 @@
 //! the lights over a texel otherwise).
 
 use super::atlas::Atlas;
-use super::bytes::{of_f32, of_u32, vec3s};
 use super::elements::Elements;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph, Load};
 use crate::scene::Scene;
+use crate::vk::bytes::{of_f32, of_u32, vec3s};
 use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};

@@ -26,7 +26,6 @@
 //! through the same weights, and the closed forms, in tests/radiosity.rs.
 
 use super::atlas::Atlas;
-use super::bytes::{of_f32, of_u32, word};
 use super::compute::{dispatch, dispatch_with, Bound};
 use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
@@ -34,6 +33,7 @@ use super::matrix::Matrix;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph, Load};
 use crate::scene::{Frustum, Projection};
+use crate::vk::bytes::{of_f32, of_u32, word};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};

@@ -15,12 +15,12 @@
 //! (tests/radiosity.rs).
 
 use super::atlas::Atlas;
-use super::bytes::{of_u32, word};
 use super::compute::dispatch;
 use super::elements::Elements;
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph};
+use crate::vk::bytes::{of_u32, word};
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};

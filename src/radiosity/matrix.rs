@@ -11,10 +11,10 @@
 //! the assembled rows equal ray-cast ones, and the solve through several
 //! pages equals the CPU's iteration.
 
-use super::bytes::{of_f32, of_u32, word};
 use super::form_factors::Row;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph};
+use crate::vk::bytes::{of_f32, of_u32, word};
 use crate::vk::{Buffer, Context};
 use ash::vk;
 use gpu_allocator::MemoryLocation;

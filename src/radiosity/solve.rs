@@ -15,13 +15,13 @@
 //! compares them), `bake::lightmap` for the texels, and two laws: with ρ = 0 the solution is L_e exactly,
 //! and the residual falls geometrically.
 
-use super::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
 use super::compute::dispatch;
 use super::elements::Elements;
 use super::form_factors::Row;
 use super::matrix::{Matrix, Sparse};
 use super::BakeError;
 use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::vk::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
@@ -160,7 +160,7 @@ impl Solver {
             });
             for k in 0..=iterations {
                 let (current, next) = (l[k % 2], l[(k + 1) % 2]);
-                self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[0..3], current, x), (n, m));
+                self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[0..3], current, x), m);
                 let last = k == iterations;
                 let (name, out) = if last {
                     ("radiosity: irradiance G A L".into(), e)
@@ -216,7 +216,7 @@ impl Solver {
         graph: &mut FrameGraph<'a>,
         name: &str,
         (a, l, x): (&[BufferHandle], BufferHandle, BufferHandle),
-        (n, m): (usize, usize),
+        m: usize,
     ) {
         let a = [a[0], a[1], a[2]];
         graph.add_pass(name, |p| {
@@ -226,14 +226,7 @@ impl Solver {
             p.write(x, Access::StorageWriteCompute);
             p.compute(move |cmd, res| {
                 let bound = [a[0], a[1], a[2], l, x];
-                dispatch(
-                    cmd,
-                    res,
-                    ("A L", &self.average),
-                    &bound,
-                    &[n as u32, m as u32, 0, 0],
-                    (m as u32).div_ceil(64),
-                );
+                dispatch(cmd, res, ("A L", &self.average), &bound, &[m as u32, 0, 0, 0], (m as u32).div_ceil(64));
             });
         });
     }

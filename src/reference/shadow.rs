@@ -13,7 +13,7 @@
 use super::bvh::Bvh;
 use super::raycast::kept;
 use crate::scene::{Light, LightKind, Scene};
-use glam::{DMat4, DVec3, DVec4};
+use glam::{DMat4, DVec3};
 
 /// How far along a shadow ray its first possible hit lies, as a fraction
 /// of the point's distance from the eye: the rebuilt point is a depth
@@ -52,10 +52,7 @@ pub fn points_from_depth(depth: &[f32], width: u32, height: u32, view_proj: DMat
                 return None;
             }
             let (x, y) = ((i as u32 % width) as f64, (i as u32 / width) as f64);
-            let ndc =
-                DVec4::new((x + 0.5) / width as f64 * 2.0 - 1.0, (y + 0.5) / height as f64 * 2.0 - 1.0, d as f64, 1.0);
-            let h = inverse * ndc;
-            Some(h.truncate() / h.w)
+            Some(crate::render::aov::reconstruct(inverse, (width, height), (x, y), d as f64))
         })
         .collect()
 }

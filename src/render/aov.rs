@@ -115,7 +115,7 @@ pub fn decode(
     stored_position: bool,
     view_proj: DMat4,
 ) -> Result<AovImage, Error> {
-    let f32s = || bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]));
+    let floats = || crate::vk::bytes::f32s(bytes).into_iter();
     let halves = || bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32());
     let rgba: Vec<f32> = match aov {
         Aov::Albedo => bytes.chunks_exact(2).map(|c| u16::from_le_bytes([c[0], c[1]]) as f32 / 65535.0).collect(),
@@ -134,15 +134,14 @@ pub fn decode(
         }
         Aov::Material | Aov::Emissive => halves().collect(),
         Aov::Model => bytes.iter().flat_map(|&c| [c as f32, 0.0, 0.0, 1.0]).collect(),
-        Aov::Id => bytes
-            .chunks_exact(4)
-            .flat_map(|c| [u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f32, 0.0, 0.0, 1.0])
-            .collect(),
-        Aov::Depth => f32s().flat_map(|d| [d, d, d, 1.0]).collect(),
-        Aov::Position if stored_position => f32s().collect(),
+        Aov::Id => {
+            (0..bytes.len() / 4).flat_map(|i| [crate::vk::bytes::word(bytes, i) as f32, 0.0, 0.0, 1.0]).collect()
+        }
+        Aov::Depth => floats().flat_map(|d| [d, d, d, 1.0]).collect(),
+        Aov::Position if stored_position => floats().collect(),
         Aov::Position => {
             let clip_to_world = view_proj.inverse();
-            f32s()
+            floats()
                 .enumerate()
                 .flat_map(|(i, d)| {
                     let (x, y) = ((i as u32 % width) as f64, (i as u32 / width) as f64);

@@ -29,9 +29,10 @@
 //! caster's image.
 
 use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_SET};
-use super::{bytes_of_f32, Error, HDR_FORMAT};
+use super::{Error, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
 use crate::scene::{PositionSource, Scene, Shadows};
+use crate::vk::bytes::{of_f32, of_u32};
 use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -116,11 +117,11 @@ pub struct LightingParams {
 
 impl LightingParams {
     fn bytes(&self) -> Vec<u8> {
-        let mut bytes = bytes_of_f32(&self.clip_to_world.to_cols_array());
-        bytes.extend(bytes_of_f32(&self.eye.to_array()));
-        bytes.extend(bytes_of_f32(&[self.extent.0 as f32, self.extent.1 as f32, 0.0, 0.0]));
+        let mut bytes = of_f32(&self.clip_to_world.to_cols_array());
+        bytes.extend(of_f32(&self.eye.to_array()));
+        bytes.extend(of_f32(&[self.extent.0 as f32, self.extent.1 as f32, 0.0, 0.0]));
         let words = [0, self.light_count as u32, 0, self.pcf_radius];
-        bytes.extend(words.iter().flat_map(|x| x.to_le_bytes()));
+        bytes.extend(of_u32(&words));
         bytes
     }
 }

@@ -4,9 +4,10 @@
 //! shading pass, whose output nothing reads.
 
 use super::fullscreen::Fullscreen;
-use super::{bytes_of_f32, Error, RenderOptions};
+use super::{Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
 use crate::scene::Scene;
+use crate::vk::bytes::of_f32;
 use crate::vk::reflect::shaders;
 use crate::vk::Context;
 use std::sync::Arc;
@@ -41,6 +42,6 @@ impl DepthView {
         // Parallel projections store depth linearly (1: weigh that inverse in).
         let parallel = if scene.camera.orthographic.is_some() { 1.0 } else { 0.0 };
         let params = [scene.camera.near as f32, far, nearest, farthest, parallel];
-        self.0.declare(graph, (depth, None), options, bytes_of_f32(&params))
+        self.0.declare(graph, (depth, None), options, of_f32(&params))
     }
 }

@@ -21,11 +21,12 @@ use super::lightmap::{Baked, LightmapBinding, LIGHTMAP_SET};
 use super::materials::{Interned, Materials};
 use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
 use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
-use super::{bytes_of_f32, Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
+use super::{Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
 use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{AlphaMode, Camera, LightKind, Mesh, RenderPath, Scene, Shading, MAX_CLIP_PLANES};
+use crate::vk::bytes::{of_f32, of_u32};
 use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Buffer, Context, ImageDesc};
@@ -166,10 +167,10 @@ fn with_model_code(push: &[u8], code: u32) -> Vec<u8> {
 
 impl DrawConstants {
     pub fn bytes(&self) -> Vec<u8> {
-        let mut bytes = bytes_of_f32(&self.view_proj.to_cols_array());
+        let mut bytes = of_f32(&self.view_proj.to_cols_array());
         let (first, count) = self.lights;
         let words = [first as u32, count as u32, u32::from(self.base), self.pcf_radius];
-        bytes.extend(words.iter().flat_map(|x| x.to_le_bytes()));
+        bytes.extend(of_u32(&words));
         // SHADING_* in shaders/forward/lambert.vert.
         let method = match self.shading {
             Shading::Phong => 0.0,
@@ -177,8 +178,8 @@ impl DrawConstants {
             Shading::Flat => 2.0,
         };
         // z: the model code, patched per batch (`with_model_code`).
-        bytes.extend(bytes_of_f32(&[self.depth_limit, method, 0.0, f32::from(u8::from(self.baked))]));
-        bytes.extend(bytes_of_f32(&self.eye.to_array()));
+        bytes.extend(of_f32(&[self.depth_limit, method, 0.0, f32::from(u8::from(self.baked))]));
+        bytes.extend(of_f32(&self.eye.to_array()));
         bytes
     }
 }
@@ -193,7 +194,7 @@ pub(crate) fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
     for (i, v) in [scene.ambient, hemisphere.sky, hemisphere.ground, hemisphere.zenith].iter().enumerate() {
         words[4 * i..4 * i + 3].copy_from_slice(&v.to_array());
     }
-    let mut bytes = bytes_of_f32(&words);
+    let mut bytes = of_f32(&words);
     for (i, l) in scene.lights.iter().enumerate() {
         // Kinds as LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL in lights.glsl.
         let (kind, axis, lobe, cone) = match l.kind {
@@ -227,7 +228,7 @@ pub(crate) fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
             0.0,
         ];
         let at = LIGHTS_HEADER + i * LIGHT_STRIDE;
-        bytes[at..at + LIGHT_STRIDE].copy_from_slice(&bytes_of_f32(&light));
+        bytes[at..at + LIGHT_STRIDE].copy_from_slice(&of_f32(&light));
     }
     Ok(bytes)
 }
@@ -237,7 +238,7 @@ pub(crate) fn lights_block(scene: &Scene) -> Result<Vec<u8>, Error> {
 /// zero tangent (no normal mapping), white and lightmap position (0, 0).
 fn stream_bytes(meshes: &[(&Arc<Mesh>, Option<&[glam::Vec2]>)]) -> [Vec<u8>; STREAMS] {
     let mut out: [Vec<u8>; STREAMS] = Default::default();
-    let put = |v: &mut Vec<u8>, floats: &[f32]| v.extend(floats.iter().flat_map(|x| x.to_le_bytes()));
+    let put = |v: &mut Vec<u8>, floats: &[f32]| v.extend(of_f32(floats));
     for (m, lightmap) in meshes {
         let n = m.positions.len();
         for i in 0..n {
@@ -519,12 +520,12 @@ impl Forward {
         }
         let mut planes = [glam::Vec4::W; MAX_CLIP_PLANES];
         planes[..scene.clip_planes.len()].copy_from_slice(&scene.clip_planes);
-        let clip_bytes = bytes_of_f32(&planes.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>());
+        let clip_bytes = of_f32(&planes.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>());
         let clip = Buffer::with_data(ctx, "clip planes", vk::BufferUsageFlags::UNIFORM_BUFFER, &clip_bytes)?;
         let mut blocks = Vec::new();
         for (i, chunk) in transforms.chunks(INSTANCES_PER_BLOCK).enumerate() {
             let name = format!("{} instances {i}", scene.name);
-            let records = bytes_of_f32(&block_records(chunk));
+            let records = of_f32(&block_records(chunk));
             let buffer = Buffer::with_data(ctx, &name, vk::BufferUsageFlags::UNIFORM_BUFFER, &records)?;
             let set = DescriptorSet::new(ctx, &name, layout, INSTANCE_SET)?;
             set.write(0, Descriptor::Buffer(buffer.raw))?;

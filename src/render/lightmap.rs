@@ -45,7 +45,7 @@ impl LightmapBinding {
         let info = Sampler::nearest_info().mag_filter(vk::Filter::LINEAR).min_filter(vk::Filter::LINEAR);
         let sampler = Sampler::new(ctx, "lightmap sampler", &info)?;
         let set = DescriptorSet::new(ctx, "lightmap", layout, LIGHTMAP_SET)?;
-        set.write(0, Descriptor::Image(image.view, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))?;
+        set.write(0, Descriptor::Image(image.view, crate::graph::Access::SampledFragment.info().layout))?;
         set.write(1, Descriptor::Sampler(sampler.raw))?;
         Ok(LightmapBinding { image, _sampler: sampler, set })
     }

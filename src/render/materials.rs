@@ -6,9 +6,10 @@
 //! mip chains when their sampler filters between levels; empty slots read a
 //! 1×1 white texture (a flat normal for normal maps). Oracle: `reference/texture.rs` samples the same way on the CPU.
 
-use super::{bytes_of_f32, Error};
+use super::Error;
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
 use crate::scene::{AlphaMode, Material, Scene, Texture};
+use crate::vk::bytes::of_f32;
 use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout, Sampler};
 use crate::vk::texture::upload_texture;
 use crate::vk::{Buffer, Context, Image};
@@ -52,7 +53,7 @@ fn block(m: &Material) -> Vec<u8> {
     let l = &m.lighting;
     words.extend_from_slice(&[l.specular, l.exponent, l.anisotropy, l.anisotropy_angle]);
     words.extend_from_slice(&[l.ior, 0.0, 0.0, 0.0]);
-    let bytes = bytes_of_f32(&words);
+    let bytes = of_f32(&words);
     debug_assert_eq!(bytes.len(), BLOCK_SIZE);
     bytes
 }

@@ -24,6 +24,7 @@ pub mod tonemap;
 
 use crate::graph::{FrameGraph, ImageHandle, Timings};
 use crate::scene::Scene;
+use crate::vk::bytes::f32s;
 use crate::vk::{self, Buffer, Context};
 use ash::vk as raw;
 use gpu_allocator::MemoryLocation;
@@ -311,13 +312,4 @@ pub fn read_frame(
         None => None,
     };
     Ok(Frame { width: options.width, height: options.height, ldr: ldr.read()?, hdr, timings, counts })
-}
-
-fn f32s(bytes: &[u8]) -> Vec<f32> {
-    bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
-}
-
-/// Little-endian bytes of f32s and u32s, for push constants and uniforms.
-pub(crate) fn bytes_of_f32(values: &[f32]) -> Vec<u8> {
-    values.iter().flat_map(|v| v.to_le_bytes()).collect()
 }

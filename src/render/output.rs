@@ -84,10 +84,23 @@ pub fn aov_path(out: &Path, aov: super::aov::Aov) -> PathBuf {
 /// Write an AOV as an RGBA f32 EXR.
 pub fn write_aov(image: &super::aov::AovImage, path: &Path) -> Result<(), Error> {
     let w = image.width as usize;
+    write_rgba_exr(path, (image.width, image.height), |x, y| {
+        let i = 4 * (y * w + x);
+        [image.rgba[i], image.rgba[i + 1], image.rgba[i + 2], image.rgba[i + 3]]
+    })
+}
+
+/// Write `w × h` RGBA f32 pixels, `pixel(x, y)` (row 0 at the top), as an
+/// EXR, atomically.
+pub fn write_rgba_exr(
+    path: &Path,
+    (w, h): (u32, u32),
+    pixel: impl Fn(usize, usize) -> [f32; 4] + Sync,
+) -> Result<(), Error> {
     write_atomically(path, |tmp| {
-        exr::prelude::write_rgba_file(tmp, w, image.height as usize, |x, y| {
-            let i = 4 * (y * w + x);
-            (image.rgba[i], image.rgba[i + 1], image.rgba[i + 2], image.rgba[i + 3])
+        exr::prelude::write_rgba_file(tmp, w as usize, h as usize, |x, y| {
+            let [r, g, b, a] = pixel(x, y);
+            (r, g, b, a)
         })
         .map_err(|e| e.to_string())
     })

@@ -16,6 +16,7 @@ use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Resources};
 use crate::scene::bounds::Aabb;
 use crate::scene::light_views::{light_views, LightViews};
 use crate::scene::{Scene, Shadows};
+use crate::vk::bytes::of_f32;
 use crate::vk::pipeline::Sampler;
 use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout};
 use crate::vk::Context;
@@ -134,7 +135,7 @@ impl ShadowMaps {
                 }
             }
         }
-        super::bytes_of_f32(&words)
+        of_f32(&words)
     }
 
     /// Declare the transfer pass writing `data` into a buffer for the

@@ -22,6 +22,7 @@ use super::Error;
 use crate::geom::shadow_casters::Casters;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
 use crate::scene::{LightKind, Scene, Shadows};
+use crate::vk::bytes::{of_f32, of_u32};
 use crate::vk::pipeline::{stencil_face, Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
@@ -111,9 +112,8 @@ impl ShadowVolumes {
             bytes.resize(bytes.len().max(16), 0);
             bytes
         };
-        let corners =
-            Buffer::with_data(ctx, "shadow casters: corners", storage, &at_least(super::bytes_of_f32(&corners)))?;
-        let across_bytes: Vec<u8> = across.iter().flat_map(|x| x.to_le_bytes()).collect();
+        let corners = Buffer::with_data(ctx, "shadow casters: corners", storage, &at_least(of_f32(&corners)))?;
+        let across_bytes = of_u32(&across);
         let across = Buffer::with_data(ctx, "shadow casters: across", storage, &at_least(across_bytes))?;
         let lights = scene
             .lights
@@ -170,7 +170,7 @@ impl ShadowVolumes {
                 p.write(v.indirect, Access::TransferDst);
             }
             p.transfer(move |cmd, res| {
-                let empty: Vec<u8> = [0u32, 1, 0, 0].iter().flat_map(|x| x.to_le_bytes()).collect();
+                let empty = of_u32(&[0, 1, 0, 0]);
                 for v in &reset {
                     unsafe { res.device().cmd_update_buffer(cmd, res.buffer(v.indirect), 0, &empty) };
                 }
@@ -196,10 +196,10 @@ impl ShadowVolumes {
                         set.write(binding as u32, Descriptor::Buffer(b)).expect("a storage buffer binding");
                     }
                     self.extrude.bind_set(cmd, 0, &set);
-                    let mut push = super::bytes_of_f32(&light.to_array());
-                    push.extend(super::bytes_of_f32(&eye.extend(near).to_array()));
+                    let mut push = of_f32(&light.to_array());
+                    push.extend(of_f32(&eye.extend(near).to_array()));
                     let triangles = if *casts { self.triangles } else { 0 };
-                    push.extend([triangles, 0, 0, 0].iter().flat_map(|x| x.to_le_bytes()));
+                    push.extend(of_u32(&[triangles, 0, 0, 0]));
                     self.extrude.layout.push(cmd, &push);
                     unsafe { res.device().cmd_dispatch(cmd, triangles.div_ceil(GROUP_SIZE), 1, 1) };
                 }
@@ -238,7 +238,7 @@ impl ShadowVolumes {
                     layer_count: 1,
                 };
                 self.count.bind(cmd);
-                self.count.layout.push(cmd, &super::bytes_of_f32(&view_proj));
+                self.count.layout.push(cmd, &of_f32(&view_proj));
                 unsafe {
                     device.cmd_clear_attachments(cmd, &[clear], &[rect]);
                     device.cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(volume.vertices)], &[0]);

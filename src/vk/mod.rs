@@ -2,6 +2,7 @@
 //!
 //! - [`context`]: instance, validation and messenger, device choice, queue,
 //!   allocator, timeline-semaphore submission
+//! - [`bytes`]: little-endian bytes of f32s, u32s and RGB vectors, and back
 //! - [`memory`]: RAII buffers and images over gpu-allocator, staging uploads,
 //!   host readback
 //! - [`commands`]: command pools and one-shot recording
@@ -12,6 +13,7 @@
 //! - [`debug`]: the validation messenger and its counts
 //! - [`reflect`]: the shader reflection build.rs generates
 
+pub mod bytes;
 pub mod commands;
 pub mod context;
 pub mod debug;

@@ -1,5 +1,5 @@
-//! Little-endian bytes for the bake's GPU buffers and push constants, and
-//! back: the one place the radiosity passes convert.
+//! Little-endian bytes for GPU buffers, uniforms and push constants, and
+//! back: the one place the render and radiosity passes convert.
 
 use glam::DVec3;
 
@@ -9,6 +9,11 @@ pub fn of_f32(values: &[f32]) -> Vec<u8> {
 
 pub fn of_u32(values: &[u32]) -> Vec<u8> {
     values.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
+
+/// The f32s of little-endian bytes.
+pub fn f32s(bytes: &[u8]) -> Vec<f32> {
+    bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
 }
 
 /// The `i`-th 32-bit word.
