@@ -16,9 +16,12 @@
 //! factors between the Cornell box's walls (A_i F_ij = A_j F_ji within 3%).
 //! The solve must match the same iteration in f64, converge geometrically,
 //! give L_e with ρ = 0 and keep a closed box's energy balance; L_e on the
-//! GPU must match the f64 value at the collocation points; a baked Cornell
-//! box must bleed colour and render as the CPU reference through its
-//! lightmap; a lightmap file must round-trip and refuse another scene.
+//! GPU must match the f64 value at the collocation points; the GPU's
+//! elements, macroelements and lightmap must be the CPU's; a whole bake's
+//! irradiance must be the f64 iteration over ray-cast rows of the CPU's
+//! elements; a baked Cornell box must bleed colour and render as the CPU
+//! reference through its lightmap; a lightmap file must round-trip and
+//! refuse another scene; an empty scene must be refused.
 
 mod common;
 
@@ -526,6 +529,60 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
         common::write_png(&common::golden(golden), 128, 128, &reference);
     }
     common::assert_matches_golden(golden, &frame);
+}
+
+/// The bake's irradiance against the same iteration in f64 over G from
+/// rays (`reference::form_factors::hemicube_row`) and L_e at the
+/// collocation points, all from the CPU's elements: the whole GPU pipeline
+/// (elements, macroelements, hemicubes, assembly, solve) against a CPU path
+/// that shares only the atlas.
+#[test]
+fn the_bakes_irradiance_is_the_cpu_iteration_over_ray_cast_rows() {
+    use umbra::radiosity::bake::{bake, emission, BakeOptions};
+    use umbra::radiosity::matrix::Sparse;
+    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu};
+    let scene = umbra::scene::cornell::cornell_box();
+    let options = BakeOptions { texel: 0.1, ..Default::default() };
+    let b = common::with_gpu(|ctx| bake(ctx, &scene, &options, &mut |_, _| {}).unwrap());
+    let pixels = Hemicube::new(options.resolution).pixels();
+    // The same texels and numbering (elements_found_on_the_gpu_are_the_cpus).
+    let e = elements(&scene, &b.atlas, options.macro_size);
+    assert!(e.texel_element == b.elements.texel_element);
+    let rows: Vec<Row> = (e.elements.iter())
+        .map(|x| {
+            let row = umbra::reference::form_factors::hemicube_row(&b.atlas, &e, x, &pixels);
+            row.into_iter().map(|(m, g)| (m as u32, g as f32)).collect()
+        })
+        .collect();
+    let reflectance: Vec<glam::DVec3> = e.elements.iter().map(|x| x.reflectance).collect();
+    let (g, a) = (Sparse::from_rows(&rows), averaging_rows(&e));
+    let (_, cpu) = iterate_on_cpu((&g, &a), &emission(&scene, &e), &reflectance, options.iterations);
+    // The ceiling above the light quad sees its back 0.1 mm away, nearer
+    // than the hemicube's near plane (a thousandth of a texel): the GPU
+    // clips what the rays see there. Hidden from every view; left out.
+    let light = scene.objects.iter().position(|o| o.name == "light").unwrap();
+    let (lo, hi) = (b.atlas.triangles.iter().filter(|t| t.object == light).flat_map(|t| t.world))
+        .fold((glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let over_the_light = |p: glam::DVec3| p.x >= lo.x && p.x <= hi.x && p.z >= lo.z && p.z <= hi.z && p.y > hi.y;
+    let kept: Vec<usize> = (0..cpu.len()).filter(|&i| !over_the_light(e.elements[i].point)).collect();
+    let largest = cpu.iter().map(|e| e.max_element()).fold(0.0, f64::max);
+    let differences: Vec<f64> =
+        kept.iter().map(|&i| (b.solution.irradiance[i] - cpu[i]).abs().max_element() / largest).collect();
+    let worst = differences.iter().copied().fold(0.0, f64::max);
+    let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+    println!(
+        "{} of {} elements (those over the light left out): the bake's irradiance against the CPU's over ray-cast rows differs by {:.2e} at most, {:.2e} on average, of the largest ({largest:.3})",
+        kept.len(),
+        cpu.len(),
+        worst,
+        mean
+    );
+    assert!(kept.len() + 8 > cpu.len(), "{} elements left out", cpu.len() - kept.len());
+    assert!(differences.iter().all(|d| d.is_finite()));
+    // A GPU row differs from its ray-cast twin by up to 0.65% of π (the
+    // pixels on macroelement edges; the test above), so an irradiance may
+    // differ by about that part of the largest; 2.75e-3 measured.
+    assert!(worst < 1e-2, "the bake's irradiance differs by {worst} of the largest");
 }
 
 /// L_e on the GPU (4 × 4 samples a texel) against the f64 value at the
