@@ -104,11 +104,11 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
     let vertex = vk::BufferUsageFlags::VERTEX_BUFFER;
     let names = ["box corners", "triangles' a", "triangles' b", "triangles' c", "world scales"];
     let mut vertex_buffers = (streams.iter().zip(names))
-        .map(|(s, name)| Buffer::with_data(ctx, &format!("coverage {name}"), vertex, &of_f32(&padded(s))))
+        .map(|(s, name)| Buffer::with_data(ctx, &format!("coverage {name}"), vertex, &of_f32(s)))
         .collect::<Result<Vec<_>, _>>()?;
-    vertex_buffers.push(Buffer::with_data(ctx, "coverage triangle indices", vertex, &of_u32(&padded(&indices)))?);
+    vertex_buffers.push(Buffer::with_data(ctx, "coverage triangle indices", vertex, &of_u32(&indices))?);
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-    let triangle_table = Buffer::with_data(ctx, "coverage triangles", storage, &of_f32(&padded(&records)))?;
+    let triangle_table = Buffer::with_data(ctx, "coverage triangles", storage, &of_f32(&records))?;
 
     let desc = |fragment, format: &'static [vk::Format], blend| GraphicsDesc {
         blend,
@@ -251,13 +251,4 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
 /// Bindings 0-2 of element_flags.comp and element_records.comp.
 fn images(coverage: ImageHandle, best: ImageHandle, sampler: vk::Sampler) -> [Bound; 3] {
     [Bound::Sampled(coverage), Bound::Sampled(best), Bound::Sampler(sampler)]
-}
-
-/// `values`, or one zero: a buffer must hold something.
-fn padded<T: Copy + Default>(values: &[T]) -> Vec<T> {
-    if values.is_empty() {
-        vec![T::default()]
-    } else {
-        values.to_vec()
-    }
 }

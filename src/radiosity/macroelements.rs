@@ -56,9 +56,6 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
         rects.extend([c.x, c.y, down, first_cell as u32]);
         first_cell += u64::from(across) * u64::from(down);
     }
-    if rects.is_empty() {
-        rects.extend([0; 4]); // a buffer must hold something
-    }
     if first_cell >= u64::from(NONE) {
         return Err(BakeError::Options(format!(
             "{first_cell} macroelement cells do not fit 32-bit ids: use larger macroelements"

@@ -140,11 +140,7 @@ impl Matrix {
     pub fn upload(ctx: &Arc<Context>, s: &Sparse, limit: u64) -> Result<Matrix, BakeError> {
         let limit = limit.min(Self::page_entries(ctx));
         let usage = STORAGE | vk::BufferUsageFlags::TRANSFER_SRC;
-        // A zero-size buffer does not exist: an empty page holds one word.
-        let data = |name: String, bytes: Vec<u8>| {
-            let bytes = if bytes.is_empty() { vec![0; 4] } else { bytes };
-            Buffer::with_data(ctx, &name, usage, &bytes)
-        };
+        let data = |name: String, bytes: Vec<u8>| Buffer::with_data(ctx, &name, usage, &bytes);
         let mut pages = Vec::new();
         let mut row = 0;
         loop {

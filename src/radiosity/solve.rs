@@ -107,8 +107,14 @@ impl Solver {
             data("emitted radiance", of_vec3s(emitted))?,
             data("reflectance", of_vec3s(reflectance))?,
         ];
-        let mut radiance = [host("radiance 0", 16 * n)?, host("radiance 1", 16 * n)?];
-        let macro_radiance = host("macroelement radiance", 16 * m)?;
+        // The steps' vectors stay on the device; L_K is copied out.
+        let device = |name: &str, size: usize| {
+            let usage = storage | vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST;
+            Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuOnly)
+        };
+        let radiance = [device("radiance 0", 16 * n)?, device("radiance 1", 16 * n)?];
+        let macro_radiance = device("macroelement radiance", 16 * m)?;
+        let mut final_radiance = host("radiance L_K", 16 * n)?;
         let mut irradiance = host("irradiance", 16 * n)?;
         let mut residuals = host("residuals", 4 * iterations.max(1))?;
         let table = texels.map(|t| -> Vec<u32> { t.element.iter().map(|e| e.unwrap_or(u32::MAX)).collect() });
@@ -136,10 +142,8 @@ impl Solver {
                     value: graph.import_buffer(&p.value, written, None),
                 })
                 .collect();
-            let l = [
-                graph.import_buffer(&radiance[0], None, Some(Access::HostRead)),
-                graph.import_buffer(&radiance[1], None, Some(Access::HostRead)),
-            ];
+            let l = [graph.import_buffer(&radiance[0], None, None), graph.import_buffer(&radiance[1], None, None)];
+            let l_k = graph.import_buffer(&final_radiance, None, Some(Access::HostRead));
             let x = graph.import_buffer(&macro_radiance, None, None);
             let e = graph.import_buffer(&irradiance, None, Some(Access::HostRead));
             let r = graph.import_buffer(&residuals, None, Some(Access::HostRead));
@@ -149,15 +153,18 @@ impl Solver {
                     res.device().cmd_fill_buffer(cmd, res.buffer(r), 0, vk::WHOLE_SIZE, 0)
                 });
             });
-            let (le, l0, bytes) = (ins[3], l[0], 16 * n as u64);
-            graph.add_pass("radiosity: L_0 = L_e", |p| {
-                p.read(le, Access::TransferSrc);
-                p.write(l0, Access::TransferDst);
-                p.transfer(move |cmd, res| unsafe {
-                    let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.max(16) };
-                    res.device().cmd_copy_buffer(cmd, res.buffer(le), res.buffer(l0), &[region])
+            let bytes = (16 * n as u64).max(16);
+            let copy = |graph: &mut FrameGraph, name: &str, from: BufferHandle, to: BufferHandle| {
+                graph.add_pass(name, |p| {
+                    p.read(from, Access::TransferSrc);
+                    p.write(to, Access::TransferDst);
+                    p.transfer(move |cmd, res| unsafe {
+                        let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes };
+                        res.device().cmd_copy_buffer(cmd, res.buffer(from), res.buffer(to), &[region])
+                    });
                 });
-            });
+            };
+            copy(&mut graph, "radiosity: L_0 = L_e", ins[3], l[0]);
             for k in 0..=iterations {
                 let (current, next) = (l[k % 2], l[(k + 1) % 2]);
                 self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[0..3], current, x), m);
@@ -171,6 +178,7 @@ impl Solver {
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
                 self.declare_gather(&mut graph, &name, (g_start, &pages), vectors, step);
             }
+            copy(&mut graph, "radiosity: L_K to the host", l[iterations % 2], l_k);
             if let (Some(t), Some([table, undilated, dilated])) = (texels, &lightmap) {
                 let table = graph.import_buffer(table, uploaded, None);
                 let undilated = graph.import_buffer(undilated, None, None);
@@ -204,7 +212,7 @@ impl Solver {
             }
             None => None,
         };
-        let final_radiance = vec3s(&radiance[iterations % 2].read()?)[..n].to_vec();
+        let final_radiance = vec3s(&final_radiance.read()?)[..n].to_vec();
         let bits = residuals.read()?;
         let residuals = (0..iterations).map(|k| f32::from_bits(word(&bits, k)) as f64).collect();
         let irradiance = vec3s(&irradiance.read()?)[..n].to_vec();

@@ -112,13 +112,15 @@ impl Buffer {
         Ok(staging)
     }
 
-    /// A device-local buffer filled from `data` through a staging buffer.
+    /// A device-local buffer filled from `data` through a staging buffer;
+    /// one zero word when `data` is empty (a buffer must hold something).
     pub fn with_data(
         ctx: &Arc<Context>,
         name: &str,
         usage: vk::BufferUsageFlags,
         data: &[u8],
     ) -> Result<Buffer, Error> {
+        let data = if data.is_empty() { &[0u8; 4][..] } else { data };
         let buffer = Buffer::new(
             ctx,
             name,
