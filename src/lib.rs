@@ -13,3 +13,6 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod vk;
+
+#[cfg(test)]
+mod test_random;

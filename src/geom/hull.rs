@@ -93,17 +93,13 @@ pub fn min_area_rectangle(hull: &[DVec2]) -> Rectangle {
 mod tests {
     use super::*;
 
-    fn random_points(seed: &mut u64, n: usize) -> Vec<DVec2> {
-        let mut next = || {
-            *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (*seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        (0..n).map(|_| DVec2::new(next() * 3.0 - 1.0, next() * 2.0 + 0.5)).collect()
+    fn random_points(random: &mut crate::test_random::Lcg, n: usize) -> Vec<DVec2> {
+        (0..n).map(|_| DVec2::new(random.unit() * 3.0 - 1.0, random.unit() * 2.0 + 0.5)).collect()
     }
 
     #[test]
     fn the_hull_is_convex_and_holds_every_point() {
-        let mut seed = 5;
+        let mut seed = crate::test_random::Lcg(5);
         for n in [3, 4, 10, 100] {
             let pts = random_points(&mut seed, n);
             let hull = graham(&pts);
@@ -126,7 +122,7 @@ mod tests {
 
     #[test]
     fn the_rectangle_is_the_smallest_over_all_angles_and_wider_than_tall() {
-        let mut seed = 11;
+        let mut seed = crate::test_random::Lcg(11);
         for _ in 0..20 {
             let hull = graham(&random_points(&mut seed, 12));
             let r = min_area_rectangle(&hull);

@@ -55,11 +55,8 @@ mod tests {
     use super::*;
 
     fn random_units(count: usize) -> Vec<DVec3> {
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::test_random::Lcg(12345);
+        let mut next = || random.unit();
         (0..count)
             .map(|_| {
                 let (z, phi) = (2.0 * next() - 1.0, next() * std::f64::consts::TAU);

@@ -140,11 +140,8 @@ mod tests {
 
     #[test]
     fn packed_rectangles_never_overlap_and_stay_inside() {
-        let mut seed = 3u64;
-        let mut next = |n: u32| {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            1 + (seed >> 33) as u32 % n
-        };
+        let mut random = crate::test_random::Lcg(3);
+        let mut next = |n: u32| 1 + random.below(n as u64) as u32;
         for count in [1, 2, 3, 7, 40, 200] {
             let sizes: Vec<(u32, u32)> = (0..count).map(|_| (next(30), next(12))).collect();
             let p = check(&sizes);

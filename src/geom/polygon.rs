@@ -80,11 +80,8 @@ mod tests {
 
     #[test]
     fn clipped_areas_match_a_monte_carlo_count() {
-        let mut seed = 17u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::test_random::Lcg(17);
+        let mut next = || random.unit();
         for _ in 0..20 {
             let mut tri = [0; 3].map(|_| DVec2::new(next() * 2.0 - 0.5, next() * 2.0 - 0.5));
             if area(&tri) < 0.0 {

@@ -61,11 +61,8 @@ mod tests {
 
     #[test]
     fn components_match_a_breadth_first_search() {
-        let mut seed = 99u64;
-        let mut next = |n: usize| {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 33) as usize % n
-        };
+        let mut random = crate::test_random::Lcg(99);
+        let mut next = |n: usize| random.below(n as u64) as usize;
         for _ in 0..50 {
             let n = 60;
             let edges: Vec<(usize, usize)> = (0..40).map(|_| (next(n), next(n))).collect();

@@ -323,19 +323,15 @@ mod tests {
         assert!(worst.0 <= 1.0 + 2e-3, "albedo {} > 1: {}", worst.0, worst.1);
     }
 
-    fn random_unit(seed: &mut u64) -> DVec3 {
-        let mut next = || {
-            *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (*seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let (z, phi) = (next(), next() * 2.0 * PI);
+    fn random_unit(random: &mut crate::test_random::Lcg) -> DVec3 {
+        let (z, phi) = (random.unit(), random.unit() * 2.0 * PI);
         let r = (1.0 - z * z).sqrt();
         DVec3::new(r * phi.cos(), r * phi.sin(), z.max(0.05)).normalize()
     }
 
     #[test]
     fn every_model_but_phong_is_reciprocal() {
-        let mut seed = 7;
+        let mut seed = crate::test_random::Lcg(7);
         let t = DVec3::new(1.0, 1.0, 0.0).normalize();
         for model in Model::ALL {
             for distribution in [Distribution::Beckmann, Distribution::TrowbridgeReitz] {
