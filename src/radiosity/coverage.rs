@@ -41,8 +41,6 @@ const COVERAGE_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 const BEST_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 /// Triangle indices are exact as f32 below this (best_triangle.frag).
 const MAX_TRIANGLES: usize = 1 << 24;
-/// Threads per workgroup of the per-texel kernels.
-const GROUP: u32 = 512;
 /// No triangle yet (Blend::Min keeps the lowest index).
 const NO_TRIANGLE: f32 = 3.0e38;
 
@@ -190,7 +188,6 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
             best
         });
         let flags_h = levels[0];
-        let groups = texels.div_ceil(GROUP);
         let sizes = [w, texels, (MIN_COVER as f32).to_bits(), 0];
         graph.add_pass("elements: used texels", |p| {
             p.read(coverage, Access::SampledCompute);
@@ -204,7 +201,7 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
                     Bound::Sampler(sampler.raw),
                     Bound::Buffer(flags_h),
                 ];
-                dispatch_with(cmd, res, ("element flags", flags), &bound, &sizes, groups)
+                dispatch_with(cmd, res, ("element flags", flags), &bound, &sizes, flags.groups(texels))
             });
         });
         prefix.declare(&mut graph, &levels);
@@ -222,7 +219,14 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
                     .into_iter()
                     .chain([flags_h, triangles, records_h, table_h, count_h].map(Bound::Buffer));
                 let push = [w, texels, room as u32, 0];
-                dispatch_with(cmd, res, ("element records", record), &bound.collect::<Vec<_>>(), &push, groups)
+                dispatch_with(
+                    cmd,
+                    res,
+                    ("element records", record),
+                    &bound.collect::<Vec<_>>(),
+                    &push,
+                    record.groups(texels),
+                )
             });
         });
         graph.execute(ctx)?;

@@ -124,7 +124,7 @@ pub fn emission_on_gpu(
                 average.bind_set(cmd, 1, &set);
                 let params = [n as u32, SCALE, light_count, 0];
                 average.layout.push(cmd, &of_u32(&params));
-                unsafe { res.device().cmd_dispatch(cmd, (n as u32).div_ceil(64), 1, 1) };
+                unsafe { res.device().cmd_dispatch(cmd, average.groups(n as u32), 1, 1) };
             });
         });
         graph.execute(ctx)?;

@@ -29,9 +29,6 @@ use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
 const NONE: u32 = u32::MAX;
-/// Threads per workgroup of the pair-wise kernels: 16M texels (4096²) in
-/// 32768 workgroups, within lavapipe's 65535.
-const GROUP: u32 = 512;
 
 struct Kernels {
     keys: Pipeline,
@@ -89,14 +86,13 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
         let numbers_h = graph.import_buffer(&numbers, None, Some(Access::HostRead));
         let count_h = graph.import_buffer(&count, None, Some(Access::HostRead));
         let k = &k;
-        let groups = |n: u32| n.div_ceil(GROUP);
         let sizes = [atlas.width, texels, pairs, macro_size];
         graph.add_pass("macroelements: provisional ids", |p| {
             p.read(charts, Access::StorageReadCompute);
             p.read(rects, Access::StorageReadCompute);
             p.write(pair_h, Access::StorageWriteCompute);
             p.compute(move |cmd, res| {
-                dispatch(cmd, res, ("ids", &k.keys), &[charts, rects, pair_h], &sizes, groups(pairs))
+                dispatch(cmd, res, ("ids", &k.keys), &[charts, rects, pair_h], &sizes, k.keys.groups(pairs))
             });
         });
         let mut size = 2;
@@ -107,7 +103,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
                 graph.add_pass(&format!("macroelements: sort {size}/{stride}"), |p| {
                     p.write(pair_h, Access::StorageReadWriteCompute);
                     p.compute(move |cmd, res| {
-                        dispatch(cmd, res, ("sort", &k.sort), &[pair_h], &step, groups(pairs / 2))
+                        dispatch(cmd, res, ("sort", &k.sort), &[pair_h], &step, k.sort.groups(pairs / 2))
                     });
                 });
                 stride /= 2;
@@ -119,7 +115,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
             p.read(pair_h, Access::StorageReadCompute);
             p.write(flags_h, Access::StorageWriteCompute);
             p.compute(move |cmd, res| {
-                dispatch(cmd, res, ("flags", &k.flags), &[pair_h, flags_h], &[pairs, 0, 0, 0], groups(pairs))
+                dispatch(cmd, res, ("flags", &k.flags), &[pair_h, flags_h], &[pairs, 0, 0, 0], k.flags.groups(pairs))
             });
         });
         prefix.declare(&mut graph, &level_h);
@@ -136,7 +132,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
             p.write(count_h, Access::StorageWriteCompute);
             p.compute(move |cmd, res| {
                 let bound = [pair_h, flags_h, numbers_h, count_h];
-                dispatch(cmd, res, ("numbers", &k.numbers), &bound, &[pairs, 0, 0, 0], groups(pairs))
+                dispatch(cmd, res, ("numbers", &k.numbers), &bound, &[pairs, 0, 0, 0], k.numbers.groups(pairs))
             });
         });
         graph.execute(ctx)?;

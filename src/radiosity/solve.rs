@@ -183,14 +183,20 @@ impl Solver {
                 let table = graph.import_buffer(table, uploaded, None);
                 let undilated = graph.import_buffer(undilated, None, None);
                 let dilated = graph.import_buffer(dilated, None, Some(Access::HostRead));
-                let groups = (count as u32).div_ceil(512); // 32768 for 4096², within 65535
                 graph.add_pass("lightmap: texels", |p| {
                     p.read(table, Access::StorageReadCompute);
                     p.read(e, Access::StorageReadCompute);
                     p.write(undilated, Access::StorageWriteCompute);
                     p.compute(move |cmd, res| {
                         let push = [count as u32, 0, 0, 0];
-                        dispatch(cmd, res, ("texels", &self.texels), &[table, e, undilated], &push, groups)
+                        dispatch(
+                            cmd,
+                            res,
+                            ("texels", &self.texels),
+                            &[table, e, undilated],
+                            &push,
+                            self.texels.groups(count as u32),
+                        )
                     });
                 });
                 graph.add_pass("lightmap: dilation", |p| {
@@ -198,7 +204,14 @@ impl Solver {
                     p.write(dilated, Access::StorageWriteCompute);
                     p.compute(move |cmd, res| {
                         let push = [t.width, t.height, 0, 0];
-                        dispatch(cmd, res, ("dilation", &self.dilate), &[undilated, dilated], &push, groups)
+                        dispatch(
+                            cmd,
+                            res,
+                            ("dilation", &self.dilate),
+                            &[undilated, dilated],
+                            &push,
+                            self.dilate.groups(count as u32),
+                        )
                     });
                 });
             }
@@ -234,7 +247,7 @@ impl Solver {
             p.write(x, Access::StorageWriteCompute);
             p.compute(move |cmd, res| {
                 let bound = [a[0], a[1], a[2], l, x];
-                dispatch(cmd, res, ("A L", &self.average), &bound, &[m as u32, 0, 0, 0], (m as u32).div_ceil(64));
+                dispatch(cmd, res, ("A L", &self.average), &bound, &[m as u32, 0, 0, 0], self.average.groups(m as u32));
             });
         });
     }
@@ -264,7 +277,7 @@ impl Solver {
                         [start, page.column, page.value, v.x, v.emitted, v.reflectance, v.old, v.new, v.residuals];
                     let rows = page.rows.len() as u32;
                     let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
-                    dispatch(cmd, res, ("G x", &self.gather), &bound, &push, rows.div_ceil(64));
+                    dispatch(cmd, res, ("G x", &self.gather), &bound, &push, self.gather.groups(rows));
                 }
             });
         });

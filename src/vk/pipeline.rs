@@ -245,6 +245,9 @@ pub struct Pipeline {
     pub raw: vk::Pipeline,
     pub layout: PipelineLayout,
     pub bind_point: vk::PipelineBindPoint,
+    /// A compute shader's workgroup size along x, from its reflection (1
+    /// for graphics).
+    workgroup_x: u32,
 }
 
 impl Pipeline {
@@ -366,7 +369,7 @@ impl Pipeline {
         let raw = unsafe { ctx.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateGraphicsPipelines")(e))?[0];
         ctx.name(raw, name);
-        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS })
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS, workgroup_x: 1 })
     }
 
     /// A compute pipeline.
@@ -384,7 +387,13 @@ impl Pipeline {
         let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
         ctx.name(raw, name);
-        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE })
+        let workgroup_x = shader.reflection.workgroup_size[0].max(1);
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE, workgroup_x })
+    }
+
+    /// Workgroups along x for `invocations` invocations of a compute shader.
+    pub fn groups(&self, invocations: u32) -> u32 {
+        invocations.div_ceil(self.workgroup_x)
     }
 
     pub fn bind(&self, cmd: vk::CommandBuffer) {
