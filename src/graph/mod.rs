@@ -208,6 +208,28 @@ impl<'a> FrameGraph<'a> {
         BufferHandle(self.add_resource(&buffer.name, ResourceKind::Buffer { size: buffer.size }, Some(imported)))
     }
 
+    /// A transfer pass filling all of `buffer` with the word `value`.
+    pub fn fill_buffer(&mut self, name: &str, buffer: BufferHandle, value: u32) {
+        self.add_pass(name, |p| {
+            p.write(buffer, Access::TransferDst);
+            p.transfer(move |cmd, res| unsafe {
+                res.device().cmd_fill_buffer(cmd, res.buffer(buffer), 0, vk::WHOLE_SIZE, value)
+            });
+        });
+    }
+
+    /// A transfer pass copying the first `size` bytes of `from` to `to`.
+    pub fn copy_buffer(&mut self, name: &str, from: BufferHandle, to: BufferHandle, size: u64) {
+        self.add_pass(name, |p| {
+            p.read(from, Access::TransferSrc);
+            p.write(to, Access::TransferDst);
+            p.transfer(move |cmd, res| unsafe {
+                let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size };
+                res.device().cmd_copy_buffer(cmd, res.buffer(from), res.buffer(to), &[region])
+            });
+        });
+    }
+
     /// Declare a pass. The closure declares its accesses on the builder and
     /// sets its recording; whatever it returns (typically handles of what
     /// it created) is returned.

@@ -119,12 +119,7 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
             });
         });
         prefix.declare(&mut graph, &level_h);
-        graph.add_pass("macroelements: clear numbers", |p| {
-            p.write(numbers_h, Access::TransferDst);
-            p.transfer(move |cmd, res| unsafe {
-                res.device().cmd_fill_buffer(cmd, res.buffer(numbers_h), 0, vk::WHOLE_SIZE, NONE)
-            });
-        });
+        graph.fill_buffer("macroelements: clear numbers", numbers_h, NONE);
         graph.add_pass("macroelements: numbers", |p| {
             p.read(pair_h, Access::StorageReadCompute);
             p.read(flags_h, Access::StorageReadCompute);

@@ -195,14 +195,7 @@ impl Matrix {
             for (from, to, size) in copies {
                 let src = graph.import_buffer(from, Some(self.written_by), None);
                 let dst = graph.import_buffer(to, None, Some(Access::HostRead));
-                graph.add_pass(&format!("read {}", from.name), |p| {
-                    p.read(src, Access::TransferSrc);
-                    p.write(dst, Access::TransferDst);
-                    p.transfer(move |cmd, res| unsafe {
-                        let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size };
-                        res.device().cmd_copy_buffer(cmd, res.buffer(src), res.buffer(dst), &[region])
-                    });
-                });
+                graph.copy_buffer(&format!("read {}", from.name), src, dst, size);
             }
             graph.execute(ctx)?;
         }

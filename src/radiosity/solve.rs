@@ -147,24 +147,9 @@ impl Solver {
             let x = graph.import_buffer(&macro_radiance, None, None);
             let e = graph.import_buffer(&irradiance, None, Some(Access::HostRead));
             let r = graph.import_buffer(&residuals, None, Some(Access::HostRead));
-            graph.add_pass("radiosity: clear residuals", |p| {
-                p.write(r, Access::TransferDst);
-                p.transfer(move |cmd, res| unsafe {
-                    res.device().cmd_fill_buffer(cmd, res.buffer(r), 0, vk::WHOLE_SIZE, 0)
-                });
-            });
+            graph.fill_buffer("radiosity: clear residuals", r, 0);
             let bytes = (16 * n as u64).max(16);
-            let copy = |graph: &mut FrameGraph, name: &str, from: BufferHandle, to: BufferHandle| {
-                graph.add_pass(name, |p| {
-                    p.read(from, Access::TransferSrc);
-                    p.write(to, Access::TransferDst);
-                    p.transfer(move |cmd, res| unsafe {
-                        let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes };
-                        res.device().cmd_copy_buffer(cmd, res.buffer(from), res.buffer(to), &[region])
-                    });
-                });
-            };
-            copy(&mut graph, "radiosity: L_0 = L_e", ins[3], l[0]);
+            graph.copy_buffer("radiosity: L_0 = L_e", ins[3], l[0], bytes);
             for k in 0..=iterations {
                 let (current, next) = (l[k % 2], l[(k + 1) % 2]);
                 self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[0..3], current, x), m);
@@ -178,7 +163,7 @@ impl Solver {
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
                 self.declare_gather(&mut graph, &name, (g_start, &pages), vectors, step);
             }
-            copy(&mut graph, "radiosity: L_K to the host", l[iterations % 2], l_k);
+            graph.copy_buffer("radiosity: L_K to the host", l[iterations % 2], l_k, bytes);
             if let (Some(t), Some([table, undilated, dilated])) = (texels, &lightmap) {
                 let table = graph.import_buffer(table, uploaded, None);
                 let undilated = graph.import_buffer(undilated, None, None);
