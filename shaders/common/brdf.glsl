@@ -13,6 +13,16 @@
 #define MODEL_HEMISPHERICAL 4u
 #define MODEL_COOK_TORRANCE 5u
 #define MODEL_OREN_NAYAR 6u
+
+// The Phong family's lobes take an exponent (the others a roughness).
+bool uses_exponent(uint model) {
+    return model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG;
+}
+
+// The models with a specular lobe, whose diffuse part is weighted k_d.
+bool has_specular(uint model) {
+    return uses_exponent(model) || model == MODEL_COOK_TORRANCE;
+}
 // Flags of the model code: D = Trowbridge-Reitz (else Beckmann), F =
 // Schlick (else exact).
 #define D_TROWBRIDGE_REITZ 8u
@@ -169,15 +179,13 @@ vec3 brdf(Surface s, vec3 l, vec3 v) {
 // `uniform` from all around.
 vec3 ambient_reflected(Surface s, vec3 v, vec3 uniform_ambient, vec3 sky, vec3 ground, vec3 zenith, float ao) {
     vec3 incident = uniform_ambient;
-    if ((s.code & 7u) == MODEL_HEMISPHERICAL) {
+    uint model = s.code & 7u;
+    if (model == MODEL_HEMISPHERICAL) {
         float z = dot(zenith, s.n);
         float t = dot(v, s.n) > 0.0 ? (1.0 - z) / 2.0 : (1.0 + z) / 2.0;
         incident = mix(sky, ground, t);
     }
-    uint model = s.code & 7u;
-    bool specular = model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG
-        || model == MODEL_COOK_TORRANCE;
-    float kd = specular ? 1.0 - s.specular : 1.0;
+    float kd = has_specular(model) ? 1.0 - s.specular : 1.0;
     return diffuse_color(s) * incident * (kd * ao);
 }
 

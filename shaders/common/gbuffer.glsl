@@ -30,7 +30,7 @@ void main() {
     g_albedo = vec4(base.rgb, ao);
     g_normal = vec4(oct_encode(s.n), oct_encode(s.t));
     g_material = vec4(s.shape, s.metallic, s.specular, s.anisotropy);
-    g_emissive = vec4(material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb, s.ior);
+    g_emissive = vec4(emitted_radiance(v_uv), s.ior);
     g_model = v_model;
     g_id = v_object;
 #ifdef STORED_POSITION

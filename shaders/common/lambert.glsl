@@ -28,7 +28,7 @@ void main() {
     vec4 base;
     float ao;
     Surface s = fragment_surface(base, ao);
-    vec3 emitted = material.emission.rgb * SAMPLE(emissive, v_uv, vec4(1.0)).rgb;
+    vec3 emitted = emitted_radiance(v_uv);
     vec3 v = toward_viewer(draw.eye, v_world);
     vec3 ambient = ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, ao);
     // With a lightmap: c/pi times its irradiance instead of the ambient (a

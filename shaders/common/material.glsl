@@ -37,6 +37,11 @@ layout(set = 2, binding = 10) uniform sampler emissive_sampler;
 #define SAMPLE(slot, uv, untextured) (untextured)
 #endif
 
+// The emitted radiance: the factor times the emissive texture.
+vec3 emitted_radiance(vec2 uv) {
+    return material.emission.rgb * SAMPLE(emissive, uv, vec4(1.0)).rgb;
+}
+
 // Base colour times texture times vertex colour, RGBA.
 vec4 base_color(vec2 uv, vec4 vertex_color) {
     return material.base_color * SAMPLE(base_color, uv, vec4(1.0)) * vertex_color;
@@ -49,9 +54,7 @@ vec4 base_color(vec2 uv, vec4 vertex_color) {
 Surface material_surface(vec2 uv, vec4 base, vec3 n, vec3 t, uint code) {
     vec2 mr = SAMPLE(metallic_roughness, uv, vec4(1.0)).bg;
     float roughness = material.params.y * mr.y;
-    uint model = code & 7u;
-    bool phong_family = model == MODEL_PHONG || model == MODEL_BLINN_PHONG || model == MODEL_ANISOTROPIC_BLINN_PHONG;
-    float shape = phong_family ? material.lobe.y : roughness;
+    float shape = uses_exponent(code & 7u) ? material.lobe.y : roughness;
     vec4 params = vec4(shape, material.params.x * mr.x, material.lobe.x, material.lobe.z);
     return make_surface(n, scratch_direction(n, t, material.lobe.w), base.rgb, code, params, material.optics.x);
 }

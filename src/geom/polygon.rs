@@ -36,6 +36,12 @@ pub fn clip(subject: &[DVec2], clipper: &[DVec2]) -> Vec<DVec2> {
     out
 }
 
+/// The corners (min, max) of the points' axis-aligned bounding box.
+pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
+    let start = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    points.iter().fold(start, |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+}
+
 /// Signed area (positive counter-clockwise).
 pub fn area(polygon: &[DVec2]) -> f64 {
     (0..polygon.len()).map(|i| polygon[i].perp_dot(polygon[(i + 1) % polygon.len()])).sum::<f64>() / 2.0

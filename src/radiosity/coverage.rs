@@ -25,7 +25,7 @@ use super::compute::{dispatch_with, Bound};
 use super::elements::{element, Elements, MIN_COVER};
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
-use crate::geom::polygon::{area, clip, texel};
+use crate::geom::polygon::{area, bounds, clip, texel};
 use crate::graph::{Access, FrameGraph, ImageHandle, Load};
 use crate::scene::Scene;
 use crate::vk::bytes::{of_f32, of_u32, word};
@@ -82,9 +82,8 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
             records.extend(t.world[k].as_vec3().extend(0.0).to_array());
         }
         let lightmap_area = area(&tri);
-        let lo = tri.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p)).floor().max(DVec2::ZERO);
-        let hi = tri.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p)).ceil();
-        let hi = hi.min(DVec2::new(w as f64, h as f64));
+        let (lo, hi) = bounds(&tri);
+        let (lo, hi) = (lo.floor().max(DVec2::ZERO), hi.ceil().min(DVec2::new(w as f64, h as f64)));
         if lightmap_area <= 0.0 || hi.x <= lo.x || hi.y <= lo.y {
             continue;
         }

@@ -25,7 +25,7 @@
 //! collocation point lies on its triangle, A's rows sum to 1).
 
 use super::atlas::Atlas;
-use crate::geom::polygon::{area, centroid, clip, texel};
+use crate::geom::polygon::{area, bounds, centroid, clip, texel};
 use crate::scene::Scene;
 use glam::{DVec2, DVec3};
 
@@ -87,8 +87,8 @@ pub fn texel_elements(scene: &Scene, atlas: &Atlas) -> Elements {
             continue;
         }
         let to_world = t.area() / lightmap_area;
-        let lo = tri.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p)).floor();
-        let hi = tri.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p)).ceil();
+        let (lo, hi) = bounds(&tri);
+        let (lo, hi) = (lo.floor(), hi.ceil());
         for y in (lo.y.max(0.0) as usize)..(hi.y as usize).min(h) {
             for x in (lo.x.max(0.0) as usize)..(hi.x as usize).min(w) {
                 let piece = clip(&texel(x as f64, y as f64), &tri);
@@ -174,8 +174,7 @@ pub fn element(
 /// lie in it (its centroid's when none does), where the lecture's filtered
 /// texture read would sample.
 fn sample_uvs(t: &super::atlas::BakeTriangle, piece: &[DVec2]) -> Vec<DVec2> {
-    let lo = piece.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p));
-    let hi = piece.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
+    let (lo, hi) = bounds(piece);
     let inside =
         |p: DVec2| (0..piece.len()).all(|i| (piece[(i + 1) % piece.len()] - piece[i]).perp_dot(p - piece[i]) >= 0.0);
     let uvs: Vec<DVec2> = (0..16)

@@ -253,17 +253,12 @@ pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) 
 /// The lightmap's bilinear filtering as the GPU's (texel centres at
 /// half-integers, clamped to the edge) at lightmap position `p` (texels).
 pub fn bilinear(baked: &Baked, p: DVec2) -> DVec3 {
-    let s = p - 0.5;
-    let (i, f) = (s.floor(), s - s.floor());
-    let texel = |x: f64, y: f64| {
-        let x = (x as i64).clamp(0, baked.width as i64 - 1) as usize;
-        let y = (y as i64).clamp(0, baked.height as i64 - 1) as usize;
+    super::texture::linear(p, |x, y| {
+        let x = x.clamp(0, baked.width as i64 - 1) as usize;
+        let y = y.clamp(0, baked.height as i64 - 1) as usize;
         let t = baked.texels[y * baked.width as usize + x];
         DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
-    };
-    let top = texel(i.x, i.y) * (1.0 - f.x) + texel(i.x + 1.0, i.y) * f.x;
-    let bottom = texel(i.x, i.y + 1.0) * (1.0 - f.x) + texel(i.x + 1.0, i.y + 1.0) * f.x;
-    top * (1.0 - f.y) + bottom * f.y
+    })
 }
 
 /// `shade`, with a baked lightmap where given: c_d/π times its filtered
@@ -316,9 +311,8 @@ pub fn shade_with(
     };
     let ambient = match baked {
         Some(b) => {
-            let at = b.positions[hit.object][3 * tri.index..3 * tri.index + 3].iter().map(|p| p.as_dvec2());
-            let at: Vec<DVec2> = at.collect();
-            surface.diffuse_color() / PI * bilinear(b, hit.lerp([at[0], at[1], at[2]]))
+            let at = &b.positions[hit.object][3 * tri.index..3 * tri.index + 3];
+            surface.diffuse_color() / PI * bilinear(b, hit.lerp([0, 1, 2].map(|k| at[k].as_dvec2())))
         }
         None => super::brdf::ambient(&surface, v, scene.ambient.as_dvec3(), &scene.sky_and_ground(), ao),
     };

@@ -48,15 +48,22 @@ pub fn sample(t: &Texture, uv: DVec2, srgb: bool) -> DVec4 {
             let p = (uv * size).floor();
             texel(t, p.x as i64, p.y as i64, srgb)
         }
-        Filter::Linear => {
-            let p = uv * size - 0.5;
-            let base = p.floor();
-            let f = p - base;
-            let (x, y) = (base.x as i64, base.y as i64);
-            let row = |y: i64| texel(t, x, y, srgb) * (1.0 - f.x) + texel(t, x + 1, y, srgb) * f.x;
-            row(y) * (1.0 - f.y) + row(y + 1) * f.y
-        }
+        Filter::Linear => linear(uv * size, |x, y| texel(t, x, y, srgb)),
     }
+}
+
+/// Bilinear filtering at `p` (in texels) as the GPU does it, texel
+/// centres at half-integers, over `texel(x, y)`, which wraps or clamps.
+pub fn linear<T>(p: DVec2, texel: impl Fn(i64, i64) -> T) -> T
+where
+    T: std::ops::Mul<f64, Output = T> + std::ops::Add<Output = T>,
+{
+    let p = p - 0.5;
+    let base = p.floor();
+    let f = p - base;
+    let (x, y) = (base.x as i64, base.y as i64);
+    let row = |y: i64| texel(x, y) * (1.0 - f.x) + texel(x + 1, y) * f.x;
+    row(y) * (1.0 - f.y) + row(y + 1) * f.y
 }
 
 #[cfg(test)]
