@@ -117,7 +117,7 @@ fn blinn_phong(s: &Surface, n: DVec3, h: DVec3, scale: f64, cl: f64, cv: f64) ->
 
 /// The microfacet distribution D(h): Beckmann–Spizzichino or
 /// Trowbridge–Reitz, m_u along the scratch direction t, m_v across it.
-pub fn distribution(s: &Surface, h: DVec3) -> f64 {
+fn distribution(s: &Surface, h: DVec3) -> f64 {
     let mu = s.roughness.max(MIN_ROUGHNESS as f64);
     let mv = (mu * s.anisotropy).max(MIN_ROUGHNESS as f64);
     let b = s.n.cross(s.t);

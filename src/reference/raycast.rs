@@ -245,25 +245,10 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// c_d = base colour × (1 − metallic); and its alpha. E is taken per pixel
 /// at the interpolated (normal-mapped) normal, or at the face's own normal
 /// (flat shading), or at the vertices and interpolated (Gouraud, which only
-/// Lambertian materials take); the last two use no normal maps.
-pub fn shade(scene: &Scene, hit: &Hit, reaches: &dyn Fn(&Light, DVec3) -> bool) -> (DVec3, f64) {
-    shade_with(scene, hit, reaches, None)
-}
-
-/// The lightmap's bilinear filtering as the GPU's (texel centres at
-/// half-integers, clamped to the edge) at lightmap position `p` (texels).
-pub fn bilinear(baked: &Baked, p: DVec2) -> DVec3 {
-    super::texture::linear(p, |x, y| {
-        let x = x.clamp(0, baked.width as i64 - 1) as usize;
-        let y = y.clamp(0, baked.height as i64 - 1) as usize;
-        let t = baked.texels[y * baked.width as usize + x];
-        DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
-    })
-}
-
-/// `shade`, with a baked lightmap where given: c_d/π times its filtered
-/// irradiance in place of the ambient term (render/lightmap.rs).
-pub fn shade_with(
+/// Lambertian materials take); the last two use no normal maps. With a
+/// baked lightmap, c_d/π times its filtered irradiance takes the ambient
+/// term's place (render/lightmap.rs).
+fn shade_with(
     scene: &Scene,
     hit: &Hit,
     reaches: &dyn Fn(&Light, DVec3) -> bool,
@@ -318,6 +303,17 @@ pub fn shade_with(
     };
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
     (emission + ambient + direct, alpha)
+}
+
+/// The lightmap's bilinear filtering as the GPU's (texel centres at
+/// half-integers, clamped to the edge) at lightmap position `p` (texels).
+fn bilinear(baked: &Baked, p: DVec2) -> DVec3 {
+    super::texture::linear(p, |x, y| {
+        let x = x.clamp(0, baked.width as i64 - 1) as usize;
+        let y = y.clamp(0, baked.height as i64 - 1) as usize;
+        let t = baked.texels[y * baked.width as usize + x];
+        DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
+    })
 }
 
 /// The unit direction from `p` toward a light.
@@ -492,6 +488,6 @@ mod tests {
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
-        assert!((shade(&scene, &hit, &|_, _| true).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
+        assert!((shade_with(&scene, &hit, &|_, _| true, None).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
     }
 }
