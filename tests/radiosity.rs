@@ -54,10 +54,17 @@ fn disc(radius: f32, height: f32, segments: usize) -> Object {
     Object::new("disc", mesh, Material::lambert(Vec3::splat(0.5), Vec3::ZERO))
 }
 
+/// Two parallel, directly opposed unit squares at distance 1, facing.
+fn parallel_plates() -> Vec<Object> {
+    vec![
+        quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
+        quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
+    ]
+}
+
 /// F from object 0 to object 1 of a two-object scene at `texel` m.
 fn form_factor(objects: Vec<Object>, texel: f64, resolution: u32) -> f64 {
-    let mut scene = Scene::empty("plates", Scene::builtin("cornell").unwrap().camera);
-    scene.objects = objects;
+    let scene = scene_of(objects);
     let atlas = atlas::build(&scene, texel).unwrap();
     let e = elements(&scene, &atlas, 1);
     let object = |i: usize| atlas.triangles[e.elements[i].triangle].object;
@@ -71,12 +78,6 @@ fn form_factor(objects: Vec<Object>, texel: f64, resolution: u32) -> f64 {
 
 #[test]
 fn hemicube_form_factors_match_the_closed_forms_within_two_percent() {
-    let parallel = || {
-        vec![
-            quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
-            quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
-        ]
-    };
     let perpendicular = || {
         vec![
             quad("floor", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
@@ -92,7 +93,7 @@ fn hemicube_form_factors_match_the_closed_forms_within_two_percent() {
     };
     type Case<'a> = (&'a str, &'a dyn Fn() -> Vec<Object>, f64, f64);
     let cases: [Case; 3] = [
-        ("parallel unit squares, distance 1", &parallel, 0.1, parallel_rectangles(1.0, 1.0, 1.0)),
+        ("parallel unit squares, distance 1", &parallel_plates, 0.1, parallel_rectangles(1.0, 1.0, 1.0)),
         ("perpendicular unit squares, shared edge", &perpendicular, 0.1, perpendicular_rectangles(1.0, 1.0, 1.0)),
         ("element under a disc, r = h = 1", &point, 0.01, point_to_disc(1.0, 1.0)),
     ];
@@ -197,10 +198,7 @@ fn worst_row_difference(
 
 #[test]
 fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
-    let plates = scene_of(vec![
-        quad("a", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]], [0.5, 1.0, 0.5]),
-        quad("b", [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]], [0.5, 0.0, 0.5]),
-    ]);
+    let plates = scene_of(parallel_plates());
     let (atlas, e, rows) = gpu_rows(&plates, 0.1, 1, BAKE_LIKE);
     let worst = worst_row_difference(&atlas, &e, &rows, 1);
     let f = assembled_from_rows(&atlas, &e, &rows, 0, 1);
