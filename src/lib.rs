@@ -2,8 +2,10 @@
 //! graph, companion to the lecture in `../shared/seed/` (DESIGN.md is the
 //! house plan).
 //!
-//! Rooms talk downward: [`render`] uses [`graph`], [`scene`] and [`vk`];
-//! [`graph`] uses [`vk`]; [`scene`] and [`reference`] use neither.
+//! Rooms talk downward: [`render`] uses [`settings`], [`graph`], [`scene`]
+//! and [`vk`]; [`settings`] (the render settings and the frame plan they
+//! validate into) uses [`scene`]; [`graph`] uses [`vk`]; [`scene`] and
+//! [`reference`] use neither `graph` nor `render`.
 
 pub mod demo;
 pub mod geom;
@@ -12,6 +14,7 @@ pub mod radiosity;
 pub mod reference;
 pub mod render;
 pub mod scene;
+pub mod settings;
 pub mod vk;
 
 #[cfg(test)]

@@ -1,4 +1,7 @@
-//! The `umbra` command line: `render` (the default), `view`, `graph` and `info`.
+//! The `umbra` command line: `render` (the default), `view`, `bake`,
+//! `graph` and `info`. Flags fill the same `Settings` as scene files and
+//! the viewer (each flag named as the origin of its value), over the scene
+//! file's; `Settings::plan` validates them.
 
 use anyhow::{bail, Result};
 use clap::{Args, Parser, Subcommand};
@@ -7,11 +10,12 @@ use std::sync::Arc;
 use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
 use umbra::radiosity::bake::BakeOptions;
-use umbra::render::aov::Aov;
-use umbra::render::{output, Readbacks, RenderOptions, Renderer, Show, DEFAULT_EXPOSURE};
+use umbra::render::lightmap::Baked;
+use umbra::render::{output, Readbacks, Renderer};
 use umbra::scene::lighting::Model;
 use umbra::scene::stereo::{Stereo, StereoOutput};
-use umbra::scene::{PositionSource, RenderPath, Scene, Shading, Shadows};
+use umbra::scene::Scene;
+use umbra::settings::{parse_choice, Aov, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -42,6 +46,9 @@ enum Command {
         /// Press every setting key and resize the window while running (tests, soak runs).
         #[arg(long)]
         script: bool,
+        /// A lightmap from `umbra bake` that a key switches on and off (on at the start).
+        #[arg(long)]
+        lightmap: Option<PathBuf>,
     },
     /// Bake a scene's diffuse global illumination into an irradiance
     /// lightmap (the lecture's radiosity method), printing its table.
@@ -58,7 +65,7 @@ enum Command {
     Info,
 }
 
-#[derive(Args, Clone)]
+#[derive(Args, Clone, Default)]
 struct Common {
     /// A built-in scene name or a scene file (.toml).
     #[arg(default_value = "cornell")]
@@ -69,27 +76,28 @@ struct Common {
     /// Use the first Vulkan device whose name contains this.
     #[arg(long)]
     device: Option<String>,
-    /// What to show: final (tonemapped radiance) or depth.
-    #[arg(long, default_value = "final", value_parser = parse_show)]
-    show: Show,
+    /// What to show: final (tonemapped radiance), depth, or a G-buffer
+    /// attachment (albedo, normal, material, emissive, id: the deferred path's).
+    #[arg(long, value_parser = parse_choice::<Show>)]
+    show: Option<Show>,
     /// Shadows: none, volumes (stencil, depth fail), volumes-depth-pass or
     /// maps [default: the scene file's, else none].
-    #[arg(long, value_parser = parse_shadows)]
+    #[arg(long, value_parser = parse_choice::<Shadows>)]
     shadows: Option<Shadows>,
     /// A user clip plane a,b,c,d: keeps a x + b y + c z + d >= 0 (world
     /// space, repeatable, at most 8) [default: the scene file's].
     #[arg(long = "clip", value_parser = parse_plane, allow_hyphen_values = true)]
     clip: Vec<[f32; 4]>,
     /// Shading method: phong, gouraud or flat [default: the scene file's, else phong].
-    #[arg(long, value_parser = parse_shading)]
+    #[arg(long, value_parser = parse_choice::<Shading>)]
     shading: Option<Shading>,
     /// Rendering path: forward or deferred (a G-buffer, then one lighting
     /// pass) [default: the scene file's, else forward].
-    #[arg(long, value_parser = parse_path)]
+    #[arg(long, value_parser = parse_choice::<RenderPath>)]
     path: Option<RenderPath>,
     /// The deferred path's world positions: depth (reconstructed) or stored
     /// [default: the scene file's, else depth].
-    #[arg(long, value_parser = parse_position)]
+    #[arg(long, value_parser = parse_choice::<PositionSource>)]
     position: Option<PositionSource>,
     /// One lighting model for every material: lambert, phong, blinn-phong,
     /// anisotropic-blinn-phong, hemispherical, cook-torrance or oren-nayar
@@ -98,38 +106,47 @@ struct Common {
     lighting: Option<Model>,
 }
 
-fn parse_path(s: &str) -> Result<RenderPath, String> {
-    RenderPath::parse(s).ok_or_else(|| format!("`{s}` is not a rendering path: use forward or deferred"))
-}
-
-fn parse_position(s: &str) -> Result<PositionSource, String> {
-    PositionSource::parse(s).ok_or_else(|| format!("`{s}` is not a position source: use depth or stored"))
-}
-
 fn parse_model(s: &str) -> Result<Model, String> {
     Model::parse(s).ok_or_else(|| format!("`{s}` is not a lighting model: use one of {}", Model::names()))
+}
+
+fn flag(name: &str) -> Origin {
+    Origin::Flag(name.into())
 }
 
 impl Common {
     /// `scene` on `device`, every other setting the scene's own.
     fn of(scene: &str, device: Option<String>) -> Common {
-        Common {
-            scene: scene.into(),
-            size: None,
-            device,
-            show: Show::Final,
-            shadows: None,
-            clip: Vec::new(),
-            shading: None,
-            path: None,
-            position: None,
-            lighting: None,
+        Common { scene: scene.into(), device, ..Default::default() }
+    }
+
+    /// The flags given, over `settings`.
+    fn apply(&self, s: &mut Settings) {
+        if let Some(v) = self.size {
+            s.size.set(v, flag("--size"));
+        }
+        if let Some(v) = self.show {
+            s.show.set(v, flag("--show"));
+        }
+        if let Some(v) = self.shadows {
+            s.shadows.set(v, flag("--shadows"));
+        }
+        if let Some(v) = self.shading {
+            s.shading.set(v, flag("--shading"));
+        }
+        if let Some(v) = self.path {
+            s.path.set(v, flag("--path"));
+        }
+        if let Some(v) = self.position {
+            s.position.set(v, flag("--position"));
+        }
+        if let Some(v) = self.lighting {
+            s.lighting.set(Some(v), flag("--lighting"));
+        }
+        if !self.clip.is_empty() {
+            s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
         }
     }
-}
-
-fn parse_shading(s: &str) -> Result<Shading, String> {
-    Shading::parse(s).ok_or_else(|| format!("`{s}` is not a shading method: use phong, gouraud or flat"))
 }
 
 #[derive(Args, Clone)]
@@ -211,13 +228,6 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-fn parse_show(s: &str) -> Result<Show, String> {
-    Show::parse(s).ok_or_else(|| {
-        let names: Vec<_> = Show::ALL.iter().map(|v| v.name()).collect();
-        format!("`{s}` is not a view: use one of {}", names.join(", "))
-    })
-}
-
 fn parse_present(s: &str) -> Result<PresentMode, String> {
     match s {
         "fifo" => Ok(PresentMode::Fifo),
@@ -225,14 +235,6 @@ fn parse_present(s: &str) -> Result<PresentMode, String> {
         "immediate" => Ok(PresentMode::Immediate),
         _ => Err(format!("`{s}` is not a present mode: use fifo, mailbox or immediate")),
     }
-}
-
-/// A loaded scene with the size and exposure to render it at: the command
-/// line's, else the scene file's, else the defaults.
-struct Loaded {
-    scene: Scene,
-    size: (u32, u32),
-    exposure: f32,
 }
 
 fn parse_plane(s: &str) -> Result<[f32; 4], String> {
@@ -244,41 +246,23 @@ fn parse_plane(s: &str) -> Result<[f32; 4], String> {
     numbers.try_into().map_err(|_| format!("`{s}` is not a plane: give four numbers a,b,c,d"))
 }
 
-fn parse_shadows(s: &str) -> Result<Shadows, String> {
-    Shadows::parse(s).ok_or_else(|| {
-        let names: Vec<_> = Shadows::ALL.iter().map(|v| v.name()).collect();
-        format!("`{s}` is not a shadow technique: use one of {}", names.join(", "))
-    })
-}
-
-fn load_scene(common: &Common, exposure: Option<f32>) -> Result<Loaded> {
+/// The scene and its settings: a scene file's (or a built-in scene with the
+/// defaults), the flags of `common` over them.
+fn load_scene(common: &Common) -> Result<(Scene, Settings)> {
     let name = &common.scene;
-    let (mut scene, settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
-        umbra::scene::file::load(std::path::Path::new(name))?
+    let (scene, mut settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
+        umbra::settings::file::load(std::path::Path::new(name))?
     } else {
         match Scene::builtin(name) {
-            Some(s) => (s, Default::default()),
+            Some(s) => (s, Settings::default()),
             None => bail!(
                 "unknown scene `{name}`: give a scene file (.toml) or a built-in scene ({})",
                 Scene::BUILTIN.join(", ")
             ),
         }
     };
-    scene.shadows = common.shadows.unwrap_or(scene.shadows);
-    scene.shading = common.shading.unwrap_or(scene.shading);
-    scene.path = common.path.unwrap_or(scene.path);
-    scene.position = common.position.unwrap_or(scene.position);
-    if let Some(model) = common.lighting {
-        scene.override_lighting(model);
-    }
-    if !common.clip.is_empty() {
-        scene.clip_planes = umbra::scene::clip_planes(&common.clip).map_err(|m| anyhow::anyhow!("--clip: {m}"))?;
-    }
-    Ok(Loaded {
-        scene,
-        size: common.size.or(settings.size).unwrap_or((512, 512)),
-        exposure: exposure.or(settings.exposure).unwrap_or(DEFAULT_EXPOSURE),
-    })
+    common.apply(&mut settings);
+    Ok((scene, settings))
 }
 
 fn context(device: &Option<String>) -> Result<Arc<Context>> {
@@ -286,43 +270,45 @@ fn context(device: &Option<String>) -> Result<Arc<Context>> {
     Ok(Context::new(&options)?)
 }
 
+/// A lightmap file for `scene`: what the renderer shades with, and the
+/// scene lit by the bake (its stand-in lights left out).
+fn lightmap_for(scene: &Scene, path: &std::path::Path) -> Result<(Baked, Scene)> {
+    let lightmap = umbra::radiosity::bake::read_lightmap(path)?;
+    let baked = umbra::radiosity::bake::baked_input(scene, &lightmap)?;
+    Ok((baked, umbra::radiosity::bake::lit_by_bake(scene.clone())))
+}
+
 fn render(args: RenderArgs) -> Result<()> {
     let kind = output::OutputKind::of(&args.out)?;
-    let Loaded { mut scene, size: (width, height), exposure } = load_scene(&args.common, args.exposure)?;
+    let (mut scene, mut settings) = load_scene(&args.common)?;
+    if let Some(e) = args.exposure {
+        settings.exposure.set(e, flag("--exposure"));
+    }
     if let Some(output) = args.stereo {
-        let rig = scene.stereo.map_or_else(Default::default, |s| s.rig);
-        scene.stereo = Some(Stereo { rig, output });
+        let rig = settings.stereo.value.map_or_else(Default::default, |s| s.rig);
+        settings.stereo.set(Some(Stereo { rig, output }), flag("--stereo"));
     }
-    if scene.stereo.is_some() && scene.camera.orthographic.is_some() {
-        bail!("a stereo pair is two perspective views: the scene's camera is orthographic");
+    if let Some(aovs) = args.aov {
+        settings.aovs.set(aovs.0, flag("--aov"));
     }
-    if scene.stereo.is_some() && scene.gamut == umbra::scene::color::Gamut::Desaturate {
-        bail!("a stereo pair is rendered one view at a time, and the lecture's desaturation takes one factor for the whole picture: use gamut = \"clip\" with stereo");
-    }
-    let aovs = args.aov.map(|a| a.0).unwrap_or_default();
-    if !aovs.is_empty() {
-        if scene.stereo.is_some() {
-            bail!("--aov writes one view's G-buffer: render the stereo pair without it");
-        }
-        scene.path = RenderPath::Deferred;
-    }
+    settings.lightmap.set(args.lightmap.is_some(), flag("--lightmap"));
+    settings.read_hdr = kind == output::OutputKind::Exr;
+    let plan = settings.plan(&scene)?;
     let ctx = context(&args.common.device)?;
-    let options =
-        RenderOptions { width, height, exposure, show: args.common.show, read_hdr: kind == output::OutputKind::Exr };
     let baked = match &args.lightmap {
         Some(path) => {
-            let lightmap = umbra::radiosity::bake::read_lightmap(path)?;
-            let baked = umbra::radiosity::bake::baked_input(&scene, &lightmap)?;
-            scene = umbra::radiosity::bake::lit_by_bake(scene);
+            let (baked, lit) = lightmap_for(&scene, path)?;
+            scene = lit;
             Some(baked)
         }
         None => None,
     };
-    let mut renderer = Renderer::with_lightmap(&ctx, scene, baked.as_ref())?;
-    let (frame, aov_images) = match renderer.scene.stereo {
+    let options = plan.frame;
+    let mut renderer = Renderer::new(&ctx, scene, &plan.technique, baked.as_ref())?;
+    let (frame, aov_images) = match plan.stereo {
         Some(stereo) => (umbra::render::stereo::render(&mut renderer, &options, &stereo)?, Vec::new()),
-        None if aovs.is_empty() => (renderer.render(&options)?, Vec::new()),
-        None => renderer.render_with_aovs(&options, &aovs)?,
+        None if plan.aovs.is_empty() => (renderer.render(&options)?, Vec::new()),
+        None => renderer.render_with_aovs(&options, &plan.aovs)?,
     };
     output::write(&frame, &args.out)?;
     for image in &aov_images {
@@ -347,7 +333,7 @@ fn render(args: RenderArgs) -> Result<()> {
 
 fn bake(args: BakeArgs) -> Result<()> {
     use umbra::radiosity::bake;
-    let Loaded { scene, .. } = load_scene(&Common::of(&args.scene, args.device.clone()), None)?;
+    let (scene, _) = load_scene(&Common::of(&args.scene, args.device.clone()))?;
     let texel = match (args.texel, args.elements) {
         (Some(t), _) => t,
         (None, Some(n)) => bake::texel_for(&scene, n),
@@ -416,13 +402,13 @@ fn bake(args: BakeArgs) -> Result<()> {
 }
 
 fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
-    let Loaded { scene, size: (width, height), exposure } = load_scene(&common, None)?;
+    let (scene, settings) = load_scene(&common)?;
+    let plan = settings.plan(&scene)?;
     let ctx = context(&common.device)?;
-    let options = RenderOptions { width, height, exposure, show: common.show, read_hdr: false };
-    let renderer = Renderer::new(&ctx, scene)?;
-    let (ldr, _) = renderer.readbacks(&options)?;
+    let renderer = Renderer::new(&ctx, scene, &plan.technique, None)?;
+    let (ldr, _) = renderer.readbacks(&plan.frame)?;
     let mut g = FrameGraph::new();
-    renderer.declare(&mut g, &options, &Readbacks { ldr: &ldr, hdr: None });
+    renderer.declare(&mut g, &plan.frame, &Readbacks { ldr: &ldr, hdr: None });
     let compiled = g.compile_for(&ctx)?;
     let text = dot::to_dot(&g.resources, &g.passes, &compiled);
     output::write_atomically(&dot_path, |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))?;
@@ -430,23 +416,37 @@ fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
     Ok(())
 }
 
-fn view(
+/// What `umbra view` was asked.
+struct ViewArgs {
     common: Common,
     exposure: Option<f32>,
     present_mode: PresentMode,
     frames: Option<u64>,
     script: bool,
-) -> Result<()> {
-    let Loaded { scene, size: (width, height), exposure } = load_scene(&common, exposure)?;
-    let render = RenderOptions { width, height, exposure, show: common.show, read_hdr: false };
-    Renderer::check(&render)?;
+    lightmap: Option<PathBuf>,
+}
+
+fn view(args: ViewArgs) -> Result<()> {
+    let (scene, mut settings) = load_scene(&args.common)?;
+    if let Some(e) = args.exposure {
+        settings.exposure.set(e, flag("--exposure"));
+    }
+    let lightmap = match &args.lightmap {
+        Some(path) => {
+            settings.lightmap.set(true, flag("--lightmap"));
+            Some(lightmap_for(&scene, path)?)
+        }
+        None => None,
+    };
+    settings.plan(&scene)?;
     let options = ViewOptions {
-        render,
-        present_mode,
-        frames,
-        script,
-        device: common.device,
+        settings,
+        present_mode: args.present_mode,
+        frames: args.frames,
+        script: args.script,
+        device: args.common.device,
         validation: ContextOptions::from_env().validation,
+        lightmap,
     };
     let report = demo::run(scene, options)?;
     println!(
@@ -491,8 +491,8 @@ fn main() {
         }),
         Some(Command::Bake(args)) => bake(args),
         Some(Command::Render(args)) => render(args),
-        Some(Command::View { common, exposure, present, frames, script }) => {
-            view(common, exposure, present, frames, script)
+        Some(Command::View { common, exposure, present, frames, script, lightmap }) => {
+            view(ViewArgs { common, exposure, present_mode: present, frames, script, lightmap })
         }
         Some(Command::Graph { common, dot }) => graph(common, dot),
         Some(Command::Info) => info(),

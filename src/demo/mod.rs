@@ -1,7 +1,16 @@
 //! The windowed viewer, `umbra view`: a winit window with a Vulkan
 //! swapchain, the same frame as `umbra render` (declared by the renderer
-//! from the same `RenderOptions`) plus a blit into the acquired swapchain
-//! image, with two frames in flight.
+//! from the same plan) plus a blit into the acquired swapchain image, with
+//! two frames in flight.
+//!
+//! Every technique is live (`settings.rs` lists the keys): a key changes
+//! the `Settings`, which are planned again; a refused combination is
+//! printed (`refused: ...`, the command line's message) and shown in the
+//! title while the last good plan keeps drawing. A new plan rebuilds what
+//! it changed: nothing for the view, the exposure or stereo; the
+//! technique's pipelines for shadows, shading, path, lighting model and
+//! clip planes (`Renderer::set_technique`); the scene's uploads only for
+//! the lightmap, whose scene and vertex streams differ.
 //!
 //! Each frame slot has its command pool, timestamp pool, acquire semaphore
 //! and the recording that owns its transients; before a slot is reused, the
@@ -20,8 +29,10 @@ pub mod settings;
 pub mod stats;
 
 use crate::graph::{FrameGraph, Recording};
-use crate::render::{self, output, present, Readbacks, RenderOptions, Renderer};
+use crate::render::lightmap::Baked;
+use crate::render::{self, output, present, Readbacks, Renderer};
 use crate::scene::Scene;
+use crate::settings::{FramePlan, Settings};
 use crate::vk::commands::{Commands, Semaphore};
 use crate::vk::context::WindowHandles;
 use crate::vk::swapchain::{Acquired, PresentMode, Swapchain};
@@ -60,9 +71,12 @@ pub enum Error {
     Vulkan(#[from] crate::vk::Error),
 }
 
-#[derive(Debug, Clone)]
 pub struct ViewOptions {
-    pub render: RenderOptions,
+    /// The settings to start from (the command line's over the scene file's).
+    pub settings: Settings,
+    /// A lightmap the viewer may shade with: what the renderer reads, and
+    /// the scene lit by the bake.
+    pub lightmap: Option<(Baked, Scene)>,
     pub present_mode: PresentMode,
     /// Exit after this many presented frames.
     pub frames: Option<u64>,
@@ -121,8 +135,17 @@ struct Running {
 }
 
 struct App {
-    scene: Option<Scene>,
+    /// The scene as loaded (lit by its own lights).
+    scene: Scene,
     options: ViewOptions,
+    /// The plan being drawn (the last good one).
+    plan: FramePlan,
+    /// A plan to switch to before the next frame.
+    pending: Option<FramePlan>,
+    /// Why the settings are refused, while they are.
+    refusal: Option<String>,
+    /// Shift or Ctrl held: the wheel moves the clip plane.
+    modifiers: bool,
     running: Option<Running>,
     controls: Controls,
     error: Option<Error>,
@@ -138,6 +161,19 @@ struct App {
     screenshot: bool,
 }
 
+/// The scene and lightmap a plan draws: the scene lit by the bake with the
+/// lightmap, or the scene as loaded.
+fn scene_for<'s>(
+    scene: &Scene,
+    lightmap: &'s Option<(Baked, Scene)>,
+    plan: &FramePlan,
+) -> (Scene, Option<&'s Baked>) {
+    match (lightmap, plan.technique.baked()) {
+        (Some((baked, lit)), true) => (lit.clone(), Some(baked)),
+        _ => (scene.clone(), None),
+    }
+}
+
 fn scene_centre(scene: &Scene) -> Vec3 {
     let points = scene.objects.iter().flat_map(|o| o.world_positions());
     let (lo, hi) = points.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
@@ -146,11 +182,16 @@ fn scene_centre(scene: &Scene) -> Vec3 {
 
 /// Run the viewer until the window closes or `frames` are presented.
 pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
+    let plan = options.settings.plan(&scene).map_err(render::Error::from)?;
     let event_loop = EventLoop::new().map_err(|e| Error::NoDisplay(e.to_string()))?;
     let controls = Controls::new(scene.camera, scene_centre(&scene));
     let mut app = App {
-        scene: Some(scene),
+        scene,
         options,
+        plan,
+        pending: None,
+        refusal: None,
+        modifiers: false,
         running: None,
         controls,
         error: None,
@@ -178,7 +219,7 @@ pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
 
 impl App {
     fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
-        let (w, h) = (self.options.render.width, self.options.render.height);
+        let (w, h) = (self.plan.frame.width, self.plan.frame.height);
         let attributes = Window::default_attributes().with_title("umbra view").with_inner_size(PhysicalSize::new(w, h));
         let window = event_loop.create_window(attributes).map_err(|e| Error::NoDisplay(e.to_string()))?;
         let display = window.display_handle().map_err(|e| Error::NoDisplay(e.to_string()))?.as_raw();
@@ -188,7 +229,8 @@ impl App {
             device: self.options.device.clone(),
             window: Some(WindowHandles { display, window: handle }),
         })?;
-        let renderer = Renderer::new(&ctx, self.scene.take().expect("started once"))?;
+        let (scene, baked) = scene_for(&self.scene, &self.options.lightmap, &self.plan);
+        let renderer = Renderer::new(&ctx, scene, &self.plan.technique, baked)?;
         let slots = (0..FRAMES_IN_FLIGHT)
             .map(|i| {
                 Ok(Slot {
@@ -210,9 +252,57 @@ impl App {
         Ok(())
     }
 
+    /// Plan the settings again: the plan to switch to, or the refusal.
+    fn replan(&mut self) {
+        match self.options.settings.plan(&self.scene) {
+            Ok(plan) => {
+                if self.refusal.take().is_some() {
+                    println!("settings accepted again");
+                }
+                self.pending = Some(plan);
+            }
+            Err(e) => {
+                println!("refused: {e}");
+                self.refusal = Some(e.to_string());
+            }
+        }
+    }
+
+    /// Switch to the pending plan, rebuilding what it changed; a plan the
+    /// renderer cannot build is refused like one the settings refuse.
+    fn switch_plan(&mut self) -> Result<(), Error> {
+        let Some(plan) = self.pending.take() else { return Ok(()) };
+        let running = self.running.as_mut().expect("switching after start");
+        let gpu = &mut running.gpu;
+        let built = if plan.technique.baked() != gpu.renderer.technique().baked() {
+            let (scene, baked) = scene_for(&self.scene, &self.options.lightmap, &plan);
+            // Frames in flight still draw with the old renderer's objects.
+            unsafe { gpu.ctx.device.device_wait_idle() }
+                .map_err(|result| crate::vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
+            Renderer::new(&gpu.ctx, scene, &plan.technique, baked).map(|r| gpu.renderer = r)
+        } else {
+            gpu.renderer.set_technique(&plan.technique)
+        };
+        match built {
+            Ok(()) => self.plan = plan,
+            Err(render::Error::Vulkan(e)) => return Err(e.into()),
+            Err(e) => {
+                println!("refused: {e}");
+                self.refusal = Some(e.to_string());
+            }
+        }
+        Ok(())
+    }
+
     fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
-        if let Some(line) = settings::apply(&mut self.options.render, action) {
+        let at = settings::Context {
+            centre: scene_centre(&self.scene),
+            camera: self.controls.camera,
+            has_lightmap: self.options.lightmap.is_some(),
+        };
+        if let Some(line) = settings::apply(&mut self.options.settings, action, &at) {
             println!("{line}");
+            self.replan();
             return;
         }
         let Some(running) = self.running.as_ref() else { return };
@@ -239,7 +329,7 @@ impl App {
                 println!("script: {}", if on { "minimise" } else { "restore" });
                 running.window.set_minimized(on);
             }
-            Action::CycleShow | Action::ExposureUp | Action::ExposureDown => {}
+            _ => {}
         }
     }
 
@@ -263,10 +353,15 @@ impl App {
             Mode::Orbit => "orbit",
             Mode::Fly => "fly",
         };
+        let t = &self.plan.technique;
+        let refused = self.refusal.as_ref().map(|r| format!("REFUSED: {r} | ")).unwrap_or_default();
         running.window.set_title(&format!(
-            "umbra view | {} | exposure {:.2} | {mode} | {:.1} ms/frame | GPU ms: {}",
-            self.options.render.show.name(),
-            self.options.render.exposure,
+            "umbra view | {refused}{} | {} {} {} shadows | exposure {:.2} | {mode} | {:.1} ms/frame | GPU ms: {}",
+            self.plan.frame.show.name(),
+            if t.deferred().is_some() { "deferred" } else { "forward" },
+            t.shading().name(),
+            t.shadows().name(),
+            self.plan.frame.exposure,
             self.stats.mean_frame_ms(30),
             passes.join(", ")
         ));
@@ -290,6 +385,7 @@ impl App {
 
     /// Render and present one frame; returns false when nothing was drawn.
     fn draw(&mut self) -> Result<bool, Error> {
+        self.switch_plan()?;
         let running = self.running.as_mut().expect("drawing after start");
         let gpu = &mut running.gpu;
         let size = running.window.inner_size();
@@ -333,7 +429,7 @@ impl App {
             }
         };
 
-        let mut options = self.options.render;
+        let mut options = self.plan.frame;
         options.width = extent.width;
         options.height = extent.height;
         options.read_hdr = self.screenshot;
@@ -341,7 +437,10 @@ impl App {
         let shots = if self.screenshot { Some(gpu.renderer.readbacks(&options)?) } else { None };
 
         let mut graph = FrameGraph::new();
-        let images = gpu.renderer.declare_frame(&mut graph, &options);
+        let images = match &self.plan.stereo {
+            Some(stereo) => gpu.renderer.declare_anaglyph(&mut graph, &options, stereo),
+            None => gpu.renderer.declare_frame(&mut graph, &options),
+        };
         let target = graph.import_swapchain_image(
             &format!("swapchain image {index}"),
             ImageDesc::new(extent.width, extent.height, swapchain.format),
@@ -477,12 +576,19 @@ impl ApplicationHandler for App {
                 }
                 self.cursor = Some((position.x, position.y));
             }
+            WindowEvent::ModifiersChanged(m) => {
+                self.modifiers = m.state().shift_key() || m.state().control_key();
+            }
             WindowEvent::MouseWheel { delta, .. } => {
                 let steps = match delta {
                     MouseScrollDelta::LineDelta(_, y) => y,
                     MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
                 };
-                self.controls.zoom(steps);
+                if self.modifiers {
+                    self.act(Action::MoveClipPlane(steps), event_loop);
+                } else {
+                    self.controls.zoom(steps);
+                }
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             _ => {}

@@ -12,7 +12,7 @@
 //! tests/shadows.rs.
 
 use crate::scene::halfedge::HalfEdgeMesh;
-use crate::scene::{AlphaMode, Object, OpenCasters, Scene};
+use crate::scene::{AlphaMode, Object, Scene};
 use glam::Vec3;
 
 /// Welding tolerance for casters (metres): corners closer than this are one
@@ -20,7 +20,7 @@ use glam::Vec3;
 pub const WELD_TOLERANCE: f32 = 1e-5;
 
 /// `across` of a triangle of an open mesh cast face by face
-/// ([`OpenCasters::Faces`]): it has no neighbours.
+/// (`open_faces`): it has no neighbours.
 pub const OPEN: u32 = u32::MAX;
 
 /// The casters of a scene, flattened.
@@ -69,7 +69,8 @@ impl Casters {
     }
 
     /// The casting objects of `scene`, each checked closed.
-    pub fn of(scene: &Scene) -> Result<Casters, CasterError> {
+    /// `open_faces`: cast an open mesh face by face instead of refusing it.
+    pub fn of(scene: &Scene, open_faces: bool) -> Result<Casters, CasterError> {
         let mut out = Casters::default();
         for o in scene.objects.iter().filter(|o| casts(o)) {
             if let AlphaMode::Mask { .. } = o.material.alpha_mode {
@@ -77,7 +78,7 @@ impl Casters {
             }
             let world: Vec<Vec3> = o.world_positions().collect();
             let mesh = HalfEdgeMesh::from_triangles(&world, WELD_TOLERANCE);
-            if !mesh.is_closed_manifold() && scene.open_casters == OpenCasters::Faces {
+            if !mesh.is_closed_manifold() && open_faces {
                 out.corners.extend(&world);
                 out.across.extend(std::iter::repeat_n([OPEN; 3], world.len() / 3));
                 continue;
@@ -147,7 +148,7 @@ mod tests {
     #[test]
     fn a_closed_box_has_every_neighbour_and_a_ring_for_its_silhouette() {
         let boxed = Object::new("box", primitives::cuboid(Vec3::ONE), Material::lambert(Vec3::ONE, Vec3::ZERO));
-        let c = Casters::of(&scene_of(vec![boxed])).unwrap();
+        let c = Casters::of(&scene_of(vec![boxed]), false).unwrap();
         assert_eq!(c.triangle_count(), 12);
         for t in 0..12 {
             for k in 0..3 {
@@ -170,7 +171,7 @@ mod tests {
 
     #[test]
     fn the_cornell_boxes_blocks_are_closed_and_its_walls_cast_nothing() {
-        let c = Casters::of(&cornell::cornell_box()).unwrap();
+        let c = Casters::of(&cornell::cornell_box(), false).unwrap();
         assert_eq!(c.triangle_count(), 2 * 12, "two blocks of six quads");
     }
 
@@ -180,7 +181,7 @@ mod tests {
         open.positions.truncate(30); // drop the last face: four open edges
         open.normals.truncate(30);
         let o = Object::new("lidless", open, Material::lambert(Vec3::ONE, Vec3::ZERO));
-        let e = Casters::of(&scene_of(vec![o])).unwrap_err();
+        let e = Casters::of(&scene_of(vec![o]), false).unwrap_err();
         let CasterError::NotClosed { object, open, non_manifold, .. } = &e else { panic!("{e}") };
         assert_eq!((object.as_str(), *open, *non_manifold), ("lidless", 4, 0));
         assert!(e.to_string().contains("object `lidless` cannot cast shadow volumes"), "{e}");
@@ -192,13 +193,13 @@ mod tests {
         let material = |alpha_mode| Material { alpha_mode, ..Material::lambert(Vec3::ONE, Vec3::ZERO) };
         let cube = |m| Object::new("fence", primitives::cuboid(Vec3::ONE), m);
         let masked = cube(material(crate::scene::AlphaMode::Mask { cutoff: 0.5 }));
-        let e = Casters::of(&scene_of(vec![masked])).unwrap_err();
+        let e = Casters::of(&scene_of(vec![masked]), false).unwrap_err();
         assert!(
             matches!(e, CasterError::Masked { .. }) && e.to_string().contains("`fence` has an alpha-masked"),
             "{e}"
         );
         let blended = cube(material(crate::scene::AlphaMode::Blend));
-        assert_eq!(Casters::of(&scene_of(vec![blended])).unwrap().triangle_count(), 0);
+        assert_eq!(Casters::of(&scene_of(vec![blended]), false).unwrap().triangle_count(), 0);
     }
 
     #[test]
@@ -206,8 +207,7 @@ mod tests {
         let teapot =
             Object::new("teapot", crate::scene::teapot::teapot(4, 1.0), Material::lambert(Vec3::ONE, Vec3::ZERO));
         let faces = teapot.mesh.positions.len() / 3;
-        let scene = Scene { open_casters: OpenCasters::Faces, ..scene_of(vec![teapot]) };
-        let c = Casters::of(&scene).unwrap();
+        let c = Casters::of(&scene_of(vec![teapot]), true).unwrap();
         assert_eq!(c.triangle_count(), faces);
         assert!(c.across.iter().all(|a| *a == [OPEN; 3]));
     }

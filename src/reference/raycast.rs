@@ -9,8 +9,9 @@
 //! double-sided materials, as the renderer culls them otherwise.
 
 use crate::render::lightmap::Baked;
-use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Shading, Shadows};
-use glam::{DVec2, DVec3, DVec4};
+use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene};
+use crate::settings::{Shading, Shadows, Technique};
+use glam::{DVec2, DVec3, DVec4, Vec4};
 use std::f64::consts::PI;
 
 /// A world-space triangle with its interpolated attributes, as the vertex
@@ -206,14 +207,14 @@ pub fn base_color(scene: &Scene, hit: &Hit) -> DVec4 {
 }
 
 /// Whether the rasteriser keeps this hit: masked materials drop alpha
-/// below their cutoff, and the scene's clip planes cut what lies on their
+/// below their cutoff, and the clip planes cut what lies on their
 /// negative side.
-pub fn kept(scene: &Scene, hit: &Hit) -> bool {
+pub fn kept(scene: &Scene, clip_planes: &[Vec4], hit: &Hit) -> bool {
     let masked_in = match scene.objects[hit.object].material.alpha_mode {
         AlphaMode::Mask { cutoff } => base_color(scene, hit).w >= cutoff as f64,
         _ => true,
     };
-    masked_in && crate::scene::unclipped(&scene.clip_planes, hit.lerp(hit.triangle.v))
+    masked_in && crate::scene::unclipped(clip_planes, hit.lerp(hit.triangle.v))
 }
 
 /// The normal-mapped shading normal (as shaders/common/varyings.glsl).
@@ -249,7 +250,7 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// baked lightmap, c_d/π times its filtered irradiance takes the ambient
 /// term's place (render/lightmap.rs).
 fn shade_with(
-    scene: &Scene,
+    (scene, shading): (&Scene, Shading),
     hit: &Hit,
     reaches: &dyn Fn(&Light, DVec3) -> bool,
     baked: Option<&Baked>,
@@ -264,7 +265,7 @@ fn shade_with(
     let emission = m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate();
     let point = hit.lerp(hit.triangle.v);
     let tri = &hit.triangle;
-    let n = match scene.shading {
+    let n = match shading {
         // The face's own normal, on the side the ray sees.
         Shading::Flat => {
             let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
@@ -278,7 +279,7 @@ fn shade_with(
     };
     let surface = surface(m, base.truncate(), metal_rough, n, hit.lerp(tri.tangent).truncate());
     let v = -hit.dir;
-    let direct: DVec3 = match scene.shading {
+    let direct: DVec3 = match shading {
         // Lit at the vertices (their unit normals, every light of the
         // scene: Gouraud takes no shadows), then interpolated.
         Shading::Gouraud => {
@@ -391,7 +392,7 @@ impl ReferenceImage {
 /// over it back to front (`src·α + dst·(1 − α)`, as the blend pass);
 /// `any_blended` says whether the scene has blended surfaces at all.
 fn radiance(
-    (scene, baked): (&Scene, Option<&Baked>),
+    (scene, technique, baked): (&Scene, &Technique, Option<&Baked>),
     bvh: &super::bvh::Bvh,
     (o, d): (DVec3, DVec3),
     reaches: &dyn Fn(&Light, DVec3) -> bool,
@@ -402,35 +403,51 @@ fn radiance(
     // Between the near and far planes, as the rasteriser clips (a hit in
     // front of the near plane is passed over, not in the way).
     let within = |h: &Hit| (scene.camera.near..scene.camera.far).contains(&(h.t * d.dot(forward)));
-    let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, h) && within(h));
-    let mut l = opaque.map_or(DVec3::ZERO, |h| shade_with(scene, &h, reaches, baked).0);
+    let clip = &technique.clip_planes;
+    let shaded = (scene, technique.shading());
+    let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, clip, h) && within(h));
+    let mut l = opaque.map_or(DVec3::ZERO, |h| shade_with(shaded, &h, reaches, baked).0);
     let mut seen = opaque.map(|h| h.object);
     if !any_blended {
         return (l, seen);
     }
     let t_max = opaque.map_or(f64::INFINITY, |h| h.t);
     let mut layers: Vec<Hit> =
-        bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h) && kept(scene, h)).collect();
+        bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h) && kept(scene, clip, h)).collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
-        let (c, a) = shade_with(scene, &h, &|_, _| true, baked);
+        let (c, a) = shade_with(shaded, &h, &|_, _| true, baked);
         l = c * a + l * (1.0 - a);
         seen = Some(h.object);
     }
     (l, seen)
 }
 
-/// Render through the BVH (`trace` is its brute-force oracle); when the
-/// scene asks for shadows, a shadow ray per light decides which reach each
-/// point (`reference/shadow.rs`), whatever technique the GPU uses.
-pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
-    render_baked(scene, width, height, None)
+/// Render `scene` as `technique` draws it (its clip planes, shading,
+/// lighting override and gamut) through the BVH (`trace` is its
+/// brute-force oracle); when the technique has shadows, a shadow ray per
+/// light decides which reach each point (`reference/shadow.rs`), whatever
+/// technique the GPU uses.
+pub fn render(scene: &Scene, technique: &Technique, width: u32, height: u32) -> ReferenceImage {
+    render_baked(scene, technique, width, height, None)
 }
 
 /// `render`, shading with a baked lightmap where given.
-pub fn render_baked(scene: &Scene, width: u32, height: u32, baked: Option<&Baked>) -> ReferenceImage {
+pub fn render_baked(
+    scene: &Scene,
+    technique: &Technique,
+    width: u32,
+    height: u32,
+    baked: Option<&Baked>,
+) -> ReferenceImage {
+    let mut overridden = scene.clone();
+    for o in &mut overridden.objects {
+        o.material.lighting = technique.lighting_of(&o.material.lighting);
+    }
+    let scene = &overridden;
     let bvh = super::bvh::Bvh::new(scene);
-    let occluders = (scene.shadows != Shadows::None).then(|| super::shadow::occluders(scene));
+    let occluders =
+        (technique.shadows() != Shadows::None).then(|| super::shadow::occluders(scene, &technique.clip_planes));
     let eye = scene.camera.position.as_dvec3();
     let reaches =
         |l: &Light, p: DVec3| !l.casts_shadows || occluders.as_ref().is_none_or(|o| super::shadow::lit(o, l, p, eye));
@@ -440,12 +457,12 @@ pub fn render_baked(scene: &Scene, width: u32, height: u32, baked: Option<&Baked
     for y in 0..height {
         for x in 0..width {
             let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let (l, seen) = radiance((scene, baked), &bvh, (o, d), &reaches, any_blended);
+            let (l, seen) = radiance((scene, technique, baked), &bvh, (o, d), &reaches, any_blended);
             radiance_out.push(l);
             object.push(seen);
         }
     }
-    ReferenceImage { width, height, radiance: radiance_out, object, gamut: scene.gamut }
+    ReferenceImage { width, height, radiance: radiance_out, object, gamut: technique.gamut }
 }
 
 #[cfg(test)]
@@ -488,6 +505,6 @@ mod tests {
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
-        assert!((shade_with(&scene, &hit, &|_, _| true, None).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
+        assert!((shade_with((&scene, Shading::Phong), &hit, &|_, _| true, None).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
     }
 }

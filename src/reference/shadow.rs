@@ -13,7 +13,7 @@
 use super::bvh::Bvh;
 use super::raycast::kept;
 use crate::scene::{Light, LightKind, Scene};
-use glam::{DMat4, DVec3};
+use glam::{DMat4, DVec3, Vec4};
 
 /// How far along a shadow ray its first possible hit lies, as a fraction
 /// of the point's distance from the eye: the rebuilt point is a depth
@@ -26,17 +26,19 @@ pub const RAY_START: f64 = 1e-3;
 /// but not where its alpha mask or a clip plane removes it.
 pub struct Occluders {
     scene: Scene,
+    clip_planes: Vec<Vec4>,
     bvh: Bvh,
 }
 
-pub fn occluders(scene: &Scene) -> Occluders {
+/// `scene`'s occluders, cut by `clip_planes`.
+pub fn occluders(scene: &Scene, clip_planes: &[Vec4]) -> Occluders {
     let mut casters = scene.clone();
     casters.objects.retain(crate::geom::shadow_casters::casts);
     for o in &mut casters.objects {
         o.material.double_sided = true;
     }
     let bvh = Bvh::new(&casters);
-    Occluders { scene: casters, bvh }
+    Occluders { scene: casters, clip_planes: clip_planes.to_vec(), bvh }
 }
 
 /// The world points seen in each pixel (rows top to bottom; None where
@@ -68,7 +70,7 @@ pub fn lit(occluders: &Occluders, light: &Light, point: DVec3, eye: DVec3) -> bo
     };
     let start = RAY_START * point.distance(eye);
     let origin = point + to_light * start;
-    let blocks = |h: &super::raycast::Hit| h.t < distance - start && kept(&occluders.scene, h);
+    let blocks = |h: &super::raycast::Hit| h.t < distance - start && kept(&occluders.scene, &occluders.clip_planes, h);
     occluders.bvh.trace(origin, to_light, &blocks).is_none()
 }
 

@@ -17,61 +17,14 @@ use crate::graph::ImageHandle;
 use ash::vk;
 use glam::{DMat4, DVec4};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Aov {
-    Albedo,
-    Normal,
-    /// The scratch direction of the anisotropic models (x, y, z).
-    Scratch,
-    Material,
-    Emissive,
-    Model,
-    Id,
-    Depth,
-    Position,
+pub use crate::settings::Aov;
+
+/// Where each AOV lies in the G-buffer.
+trait Source {
+    fn source(self, g: &GBuffer) -> (ImageHandle, vk::ImageAspectFlags, u64);
 }
 
-impl Aov {
-    pub const ALL: [Aov; 9] = [
-        Aov::Albedo,
-        Aov::Normal,
-        Aov::Scratch,
-        Aov::Material,
-        Aov::Emissive,
-        Aov::Model,
-        Aov::Id,
-        Aov::Depth,
-        Aov::Position,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Aov::Albedo => "albedo",
-            Aov::Normal => "normal",
-            Aov::Scratch => "scratch",
-            Aov::Material => "material",
-            Aov::Emissive => "emissive",
-            Aov::Model => "model",
-            Aov::Id => "id",
-            Aov::Depth => "depth",
-            Aov::Position => "position",
-        }
-    }
-
-    /// A comma-separated list, e.g. `albedo,normal,depth`.
-    pub fn parse_list(s: &str) -> Result<Vec<Aov>, String> {
-        let names = || Aov::ALL.map(Aov::name).join(", ");
-        let mut out = Vec::new();
-        for name in s.split(',').map(str::trim) {
-            let aov = (Aov::ALL.into_iter().find(|a| a.name() == name))
-                .ok_or_else(|| format!("`{name}` is not an AOV: use some of {}", names()))?;
-            if !out.contains(&aov) {
-                out.push(aov);
-            }
-        }
-        Ok(out)
-    }
-
+impl Source for Aov {
     /// The image this AOV reads, its aspect and bytes per pixel.
     fn source(self, g: &GBuffer) -> (ImageHandle, vk::ImageAspectFlags, u64) {
         let colour = vk::ImageAspectFlags::COLOR;

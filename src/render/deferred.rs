@@ -2,7 +2,9 @@
 //! pixel, what the lighting models need of the nearest opaque surface;
 //! one fullscreen lighting pass then shades every pixel once, for every
 //! light. Blended materials are drawn forward on top, against the
-//! G-buffer's depth (render/forward.rs declares both geometry passes).
+//! G-buffer's depth (with forward.rs's shading pass). The frame
+//! (`declare`): the G-buffer pass over the opaque and masked runs, the
+//! shadow maps if any, the lighting pass, then the blended runs.
 //!
 //! The attachments (shaders/common/gbuffer.glsl writes them):
 //!
@@ -28,14 +30,18 @@
 //! `reference/brdf.rs` in f64, and compares the whole path with the CPU ray
 //! caster's image.
 
-use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_SET};
+use super::draw::variants::Stage;
+use super::draw::SceneGpu;
+use super::forward::{declare_blended, Target};
+use super::frame::Geometry;
+use super::shadow_maps::FrameMaps;
 use super::{Error, HDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
-use crate::scene::{PositionSource, Scene, Shadows};
+use crate::settings::PositionSource;
 use crate::vk::bytes::{of_f32, of_u32};
 use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
-use crate::vk::{Buffer, Context, ImageDesc};
+use crate::vk::{Context, ImageDesc};
 use ash::vk;
 use std::sync::Arc;
 
@@ -103,9 +109,44 @@ impl GBuffer {
     }
 }
 
+/// Declare the deferred path's passes; returns the G-buffer and the radiance.
+pub fn declare<'a>(
+    graph: &mut FrameGraph<'a>,
+    geometry: &Geometry<'a>,
+    lighting: &'a DeferredLighting,
+    maps: Option<FrameMaps<'a>>,
+) -> (GBuffer, ImageHandle) {
+    let draws = geometry.draws;
+    let inputs = geometry.inputs.clone();
+    let push = geometry.every_light();
+    let runs = geometry.runs.opaque.clone();
+    let size = geometry.extent;
+    let position = lighting.position;
+    let gbuffer = graph.add_pass("g-buffer", |p| {
+        let g = GBuffer::create(p, size, position);
+        inputs.declare(p, true, true);
+        p.raster(move |cmd, res| {
+            draws.bind_streams(cmd, res, &inputs);
+            draws.draw_runs(cmd, res, &push, (&runs, Stage::GBuffer), None);
+        });
+        g
+    });
+    let constants = geometry.constants;
+    let params = LightingParams {
+        clip_to_world: constants.view_proj.inverse(),
+        eye: constants.eye,
+        extent: size,
+        light_count: geometry.scene.lights.len(),
+        pcf_radius: constants.pcf_radius,
+    };
+    let radiance = lighting.declare(graph, &gbuffer, geometry.inputs.lights, maps, params);
+    declare_blended(graph, geometry, Target { radiance, load: Load::Keep, depth: gbuffer.depth });
+    (gbuffer, radiance)
+}
+
 /// The lighting pass's push constants (shaders/common/lighting_constants.glsl).
 #[derive(Debug, Clone, Copy)]
-pub struct LightingParams {
+struct LightingParams {
     /// (PV)⁻¹: Vulkan clip space to world.
     pub clip_to_world: glam::Mat4,
     /// The centre of projection, homogeneous.
@@ -128,17 +169,22 @@ impl LightingParams {
 
 /// The lighting pass's pipeline and what it binds.
 pub struct DeferredLighting {
+    position: PositionSource,
     pipeline: Pipeline,
     sampler: Sampler,
     lights_set: DescriptorSet,
 }
 
 impl DeferredLighting {
-    /// The pass for `scene` (its position source and shadows pick the
-    /// shader), reading the lights from `lights` (the forward pass's block).
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, lights: &Buffer) -> Result<DeferredLighting, Error> {
-        let shadowed = scene.shadows == Shadows::Maps;
-        let fragment = match (scene.position, shadowed) {
+    /// The pass taking world positions from `position`, weighing lights by
+    /// shadow maps if `shadowed`, reading the lights of `gpu`.
+    pub fn new(
+        ctx: &Arc<Context>,
+        gpu: &SceneGpu,
+        position: PositionSource,
+        shadowed: bool,
+    ) -> Result<DeferredLighting, Error> {
+        let fragment = match (position, shadowed) {
             (PositionSource::Depth, false) => &shaders::DEFERRED_LIGHTING_FRAG,
             (PositionSource::Stored, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
             (PositionSource::Depth, true) => &shaders::DEFERRED_LIGHTING_SHADOWED_FRAG,
@@ -150,18 +196,18 @@ impl DeferredLighting {
             &GraphicsDesc::fullscreen(&shaders::DEFERRED_LIGHTING_VERT, fragment, &[HDR_FORMAT]),
         )?;
         let lights_set = DescriptorSet::new(ctx, "deferred lights", &pipeline.layout, LIGHTS_SET)?;
-        lights_set.write(0, Descriptor::Buffer(lights.raw))?;
+        lights_set.write(0, Descriptor::Buffer(gpu.lights_buffer().raw))?;
         let sampler = Sampler::nearest(ctx, "g-buffer sampler")?;
-        Ok(DeferredLighting { pipeline, sampler, lights_set })
+        Ok(DeferredLighting { position, pipeline, sampler, lights_set })
     }
 
     /// Declare the lighting pass over `g`; returns the radiance it writes.
-    pub fn declare<'a>(
+    fn declare<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
         g: &GBuffer,
         lights: BufferHandle,
-        maps: Option<(&'a ShadowMaps, MapInputs)>,
+        maps: Option<FrameMaps<'a>>,
         params: LightingParams,
     ) -> ImageHandle {
         let (w, h) = params.extent;
@@ -174,9 +220,8 @@ impl DeferredLighting {
                 p.read(image, Access::SampledFragment);
             }
             p.read(lights, Access::UniformRead);
-            if let Some((_, m)) = maps {
-                p.read(m.atlas, Access::SampledFragment);
-                p.read(m.data, Access::StorageReadFragment);
+            if let Some(m) = maps {
+                m.declare_reads(p);
             }
             p.raster(move |cmd, res| {
                 // Failures here are bugs: the bindings come from reflection.
@@ -190,8 +235,8 @@ impl DeferredLighting {
                 self.pipeline.bind(cmd);
                 self.pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
                 self.pipeline.bind_set(cmd, GBUFFER_SET, &set);
-                if let Some((shadow_maps, m)) = maps {
-                    self.pipeline.bind_set(cmd, SHADOW_SET, &shadow_maps.descriptor_set(res, &self.pipeline.layout, m));
+                if let Some(m) = maps {
+                    self.pipeline.bind_set(cmd, super::shadow_maps::SHADOW_SET, &m.descriptor_set(res, &self.pipeline.layout));
                 }
                 self.pipeline.layout.push(cmd, &push);
                 unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };

@@ -1,32 +1,44 @@
-//! GPU passes and the assembly of a frame's graph from settings.
+//! GPU passes and the assembly of a frame's graph from its plan.
 //!
-//! The default frame (DESIGN.md, render/): depth pre-pass → forward shading
-//! (or G-buffer → deferred lighting, `deferred.rs`) → tonemap (or the depth
-//! view) → readback or present blit, all frame-graph passes. Oracle: the CPU ray caster in `reference/raycast.rs`,
-//! through the golden images and the radiance tests in `tests/render.rs`
-//! and `tests/scene_files.rs`.
+//! Rooms, one per technique: the scene's uploads and the draw plumbing
+//! (`draw/`), the depth pre-pass (`depth_prepass.rs`), forward shading
+//! (`forward.rs`), G-buffer and deferred lighting (`deferred.rs`), shadow
+//! maps (`shadow_maps.rs`), shadow volumes (`shadow_volumes.rs`), the post
+//! chain and display (`post/`), readback or present (`readback.rs`,
+//! `present.rs`); `frame.rs` assembles them by matching on the plan
+//! (`settings::plan`). A `Renderer` keeps the scene's uploads across
+//! technique changes and rebuilds only the technique's pipelines.
+//! Oracle: the CPU ray caster in `reference/raycast.rs`, through the golden
+//! images and the radiance tests in `tests/render.rs` and
+//! `tests/scene_files.rs`.
 
 pub mod aov;
 pub mod deferred;
-pub mod depth_view;
+pub mod depth_prepass;
+pub mod draw;
 pub mod forward;
-pub mod fullscreen;
+pub mod frame;
 pub mod instances;
 pub mod lightmap;
 pub mod materials;
 pub mod output;
+pub mod post;
 pub mod present;
 pub mod readback;
 pub mod shadow_maps;
 pub mod shadow_volumes;
 pub mod stereo;
-pub mod tonemap;
+
+pub use crate::settings::{RenderOptions, Show, DEFAULT_EXPOSURE};
+pub use draw::DrawCounts;
 
 use crate::graph::{FrameGraph, ImageHandle, Timings};
-use crate::scene::Scene;
+use crate::scene::{Camera, Scene};
+use crate::settings::{PlanError, PositionSource, Settings, Technique};
 use crate::vk::bytes::f32s;
 use crate::vk::{self, Buffer, Context};
 use ash::vk as raw;
+use frame::Techniques;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -41,78 +53,30 @@ pub const DEPTH_FORMAT: raw::Format = raw::Format::D32_SFLOAT;
 pub enum Error {
     #[error(transparent)]
     Vulkan(#[from] vk::Error),
-    #[error("scene `{scene}` has {count} lights; the forward pass takes at most {max}: remove some")]
-    TooManyLights { scene: String, count: usize, max: usize },
     #[error("cannot write {path}: {message}")]
     Output { path: String, message: String },
     #[error("{0}")]
     Options(String),
     #[error(transparent)]
+    Plan(#[from] PlanError),
+    #[error(transparent)]
     Casters(#[from] crate::geom::shadow_casters::CasterError),
-}
-
-/// Which image the display shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Show {
-    /// The tonemapped radiance.
-    #[default]
-    Final,
-    /// The depth buffer of the depth pre-pass (the shading pass is then
-    /// culled: nothing reads its output).
-    Depth,
-}
-
-impl Show {
-    pub const ALL: [Show; 2] = [Show::Final, Show::Depth];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Show::Final => "final",
-            Show::Depth => "depth",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Show> {
-        Show::ALL.into_iter().find(|v| v.name() == s)
-    }
-}
-
-/// What to render: the settings the CLI and the viewer share.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RenderOptions {
-    pub width: u32,
-    pub height: u32,
-    /// Multiplies radiance before the tonemapping operator.
-    pub exposure: f32,
-    pub show: Show,
-    /// Also read back the linear HDR radiance.
-    pub read_hdr: bool,
-}
-
-impl Default for RenderOptions {
-    fn default() -> Self {
-        RenderOptions { width: 512, height: 512, exposure: DEFAULT_EXPOSURE, show: Show::Final, read_hdr: false }
-    }
 }
 
 /// The images a declared frame produces.
 #[derive(Debug, Clone)]
 pub struct FrameImages {
-    /// Linear radiance (HDR_FORMAT).
+    /// Linear radiance (HDR_FORMAT), after the post chain.
     pub radiance: ImageHandle,
     /// What the display shows (LDR_FORMAT, sRGB-encoded).
     pub display: ImageHandle,
     /// The depth pre-pass's buffer (with shadow volumes, their stencil).
     pub depth: ImageHandle,
     /// Objects drawn and culled.
-    pub counts: forward::DrawCounts,
+    pub counts: DrawCounts,
     /// The deferred path's G-buffer.
     pub gbuffer: Option<deferred::GBuffer>,
 }
-
-/// The default exposure: puts the Cornell box's directly lit floor near the
-/// middle of the display range.
-pub const DEFAULT_EXPOSURE: f32 = 2.0;
 
 /// A rendered frame, read back.
 #[derive(Debug, Clone)]
@@ -124,16 +88,16 @@ pub struct Frame {
     /// Linear radiance, RGBA32F, when asked for.
     pub hdr: Option<Vec<f32>>,
     pub timings: Timings,
-    pub counts: forward::DrawCounts,
+    pub counts: DrawCounts,
 }
 
-/// A scene on the GPU with the pipelines that draw it.
+/// A scene on the GPU with the pipelines of one technique.
 pub struct Renderer {
     ctx: Arc<Context>,
     pub scene: Scene,
-    forward: forward::Forward,
-    tonemap: tonemap::Tonemap,
-    depth_view: depth_view::DepthView,
+    gpu: draw::SceneGpu,
+    techniques: Techniques,
+    post: post::Post,
 }
 
 /// Where a frame's results go.
@@ -143,55 +107,106 @@ pub struct Readbacks<'b> {
 }
 
 impl Renderer {
-    pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Renderer, Error> {
-        Self::with_lightmap(ctx, scene, None)
+    /// `scene` uploaded, drawn with `technique` (a validated plan's),
+    /// shading with `baked` (`lightmap.rs`) where the technique says so.
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: Scene,
+        technique: &Technique,
+        baked: Option<&lightmap::Baked>,
+    ) -> Result<Renderer, Error> {
+        if technique.baked() != baked.is_some() {
+            return Err(Error::Options(format!(
+                "scene `{}`: the plan {} a lightmap and the renderer was {} one",
+                scene.name,
+                if technique.baked() { "shades with" } else { "has no" },
+                if baked.is_some() { "given" } else { "not given" }
+            )));
+        }
+        let mut gpu = draw::SceneGpu::new(ctx, &scene, baked)?;
+        gpu.set_clip_planes(technique)?;
+        let techniques = Techniques::new(ctx, &scene, &gpu, technique)?;
+        let post = post::Post::new(ctx)?;
+        Ok(Renderer { ctx: ctx.clone(), scene, gpu, techniques, post })
     }
 
-    /// A renderer that shades with a baked lightmap (`lightmap.rs`).
-    pub fn with_lightmap(ctx: &Arc<Context>, scene: Scene, baked: Option<&lightmap::Baked>) -> Result<Renderer, Error> {
-        let forward = forward::Forward::new(ctx, &scene, baked)?;
-        let tonemap = tonemap::Tonemap::new(ctx)?;
-        let depth_view = depth_view::DepthView::new(ctx)?;
-        Ok(Renderer { ctx: ctx.clone(), scene, forward, tonemap, depth_view })
+    /// `scene` drawn as `settings` say (validated here into their plan;
+    /// no lightmap).
+    pub fn planned(ctx: &Arc<Context>, scene: Scene, settings: &Settings) -> Result<Renderer, Error> {
+        let plan = settings.plan(&scene)?;
+        Renderer::new(ctx, scene, &plan.technique, None)
+    }
+
+    /// The technique the renderer draws with.
+    pub fn technique(&self) -> &Technique {
+        &self.techniques.technique
+    }
+
+    /// Draw with `technique` from now on: its pipelines and passes are
+    /// built (the scene's uploads kept); on an error the old technique
+    /// stays. Waits for the GPU first: frames in flight use the old ones.
+    pub fn set_technique(&mut self, technique: &Technique) -> Result<(), Error> {
+        if *technique == self.techniques.technique {
+            return Ok(());
+        }
+        unsafe { self.ctx.device.device_wait_idle() }.map_err(|result| vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
+        let techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, technique)?;
+        self.gpu.set_clip_planes(technique)?;
+        self.techniques = techniques;
+        Ok(())
+    }
+
+    /// Declare the frame of a stereo pair around the scene's camera: each
+    /// eye's frame, then their anaglyph (the viewer's stereo view; the
+    /// images are the left eye's but for the display).
+    pub fn declare_anaglyph<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        options: &RenderOptions,
+        stereo: &crate::scene::stereo::Stereo,
+    ) -> FrameImages {
+        let [left, right] = stereo.rig.cameras(&self.scene.camera).map(|eye| self.declare_view(graph, options, &eye));
+        let display = self.post.anaglyph.declare(graph, (left.display, right.display), options);
+        FrameImages { display, ..left }
+    }
+
+    /// The post chain, for stages to be added to.
+    pub fn post_mut(&mut self) -> &mut post::Post {
+        &mut self.post
     }
 
     /// Distinct meshes uploaded, the bytes of their positions (objects
     /// that share a mesh share its vertices), and the textures uploaded
     /// (the two 1×1 defaults included).
     pub fn uploaded(&self) -> (usize, u64, usize) {
-        self.forward.uploaded()
-    }
-
-    pub fn check(options: &RenderOptions) -> Result<(), Error> {
-        const MAX: u32 = 16384;
-        if options.width == 0 || options.height == 0 || options.width > MAX || options.height > MAX {
-            return Err(Error::Options(format!(
-                "image size {}x{} is out of range: width and height must be 1..={MAX}",
-                options.width, options.height
-            )));
-        }
-        if !options.exposure.is_finite() || options.exposure <= 0.0 {
-            return Err(Error::Options(format!("exposure {} must be a positive number", options.exposure)));
-        }
-        Ok(())
+        self.gpu.uploaded()
     }
 
     /// Declare the passes that make the frame's images into `graph`.
     pub fn declare_frame<'a>(&'a self, graph: &mut FrameGraph<'a>, options: &RenderOptions) -> FrameImages {
-        let forward = self.forward.declare(graph, &self.scene, options);
-        let display = match options.show {
-            Show::Final => self.tonemap.declare(graph, forward.radiance, options, self.scene.gamut),
-            Show::Depth => self.depth_view.declare(graph, forward.depth, &self.scene, options),
-        };
-        FrameImages {
-            radiance: forward.radiance,
-            display,
-            depth: forward.depth,
-            counts: forward.counts,
-            gbuffer: forward.gbuffer,
-        }
+        self.declare_view(graph, options, &self.scene.camera)
     }
 
+    /// Declare a frame seen by `camera` (one eye of a stereo pair).
+    pub fn declare_view<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        options: &RenderOptions,
+        camera: &Camera,
+    ) -> FrameImages {
+        let (images, counts) = self.techniques.declare(graph, (&self.gpu, &self.scene), camera, options);
+        let mut frame = post::PostFrame {
+            radiance: images.radiance,
+            depth: images.depth,
+            gbuffer: images.gbuffer.as_ref(),
+            scene: &self.scene,
+            camera,
+            technique: &self.techniques.technique,
+            options,
+        };
+        let display = self.post.declare(graph, &mut frame);
+        FrameImages { radiance: frame.radiance, display, depth: images.depth, counts, gbuffer: images.gbuffer }
+    }
     /// Declare a frame read back into `out`.
     pub fn declare<'a>(
         &'a self,
@@ -206,7 +221,6 @@ impl Renderer {
 
     /// Readback buffers for a frame of this size.
     pub fn readbacks(&self, options: &RenderOptions) -> Result<(Buffer, Option<Buffer>), Error> {
-        Self::check(options)?;
         let pixels = options.width as u64 * options.height as u64;
         let usage = raw::BufferUsageFlags::TRANSFER_DST;
         let ldr = Buffer::new(&self.ctx, "display readback", pixels * 4, usage, MemoryLocation::GpuToCpu)?;
@@ -239,12 +253,12 @@ impl Renderer {
         options: &RenderOptions,
         aovs: &[aov::Aov],
     ) -> Result<(Frame, Vec<aov::AovImage>), Error> {
-        if self.scene.path != crate::scene::RenderPath::Deferred {
+        let Some(position) = self.technique().deferred() else {
             return Err(Error::Options(format!(
                 "scene `{}`: AOVs are the deferred path's G-buffer: render with path = \"deferred\"",
                 self.scene.name
             )));
-        }
+        };
         let pixels = options.width as u64 * options.height as u64;
         let sources = |images: &FrameImages| {
             let g = images.gbuffer.as_ref().expect("the deferred path declares a g-buffer");
@@ -252,7 +266,7 @@ impl Renderer {
         };
         let (frame, bytes) = self.render_reading(options, &sources)?;
         let view_proj = self.scene.camera.view_proj_f64(options.width, options.height);
-        let stored = self.scene.position == crate::scene::PositionSource::Stored;
+        let stored = position == PositionSource::Stored;
         let size = (options.width, options.height);
         let images = (aovs.iter().zip(&bytes))
             .map(|(&a, b)| aov::decode(a, b, size, stored, view_proj))
@@ -305,7 +319,7 @@ pub fn read_frame(
     ldr: &mut Buffer,
     hdr: Option<&mut Buffer>,
     timings: Timings,
-    counts: forward::DrawCounts,
+    counts: DrawCounts,
 ) -> Result<Frame, Error> {
     let hdr = match hdr {
         Some(b) => Some(f32s(&b.read()?)),

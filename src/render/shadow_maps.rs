@@ -11,15 +11,19 @@
 //! of two pixels around the shadows' edges (where a map's texels, the bias
 //! and the filter blur them by design).
 
+use super::draw::constants::DrawConstants;
+use super::draw::variants::Stage;
+use super::frame::Geometry;
 use super::Error;
-use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Resources};
+use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder, Resources};
 use crate::scene::bounds::Aabb;
 use crate::scene::light_views::{light_views, LightViews};
-use crate::scene::{Scene, Shadows};
+use crate::scene::{Camera, Scene};
+use crate::settings::{ShadowMapSettings, Shading};
 use crate::vk::bytes::of_f32;
 use crate::vk::pipeline::Sampler;
 use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout};
-use crate::vk::Context;
+use crate::vk::{Context, ImageDesc};
 use ash::vk;
 use glam::DMat4;
 use std::sync::Arc;
@@ -34,14 +38,16 @@ const HEADER_BYTES: usize = 48;
 const LIGHT_BYTES: usize = 32 + 6 * 80;
 
 /// A frame's shadow maps, as its graph holds them.
-#[derive(Debug, Clone, Copy)]
-pub struct MapInputs {
+#[derive(Clone, Copy)]
+pub struct FrameMaps<'a> {
+    maps: &'a ShadowMaps,
     pub atlas: ImageHandle,
     pub data: BufferHandle,
 }
 
 pub struct ShadowMaps {
-    pub sampler: Sampler,
+    sampler: Sampler,
+    settings: ShadowMapSettings,
     /// The whole scene's bounds: every map's depth range holds them.
     bounds: Aabb,
 }
@@ -57,40 +63,45 @@ pub struct Atlas {
     pub tiles: Vec<(DMat4, [u32; 3])>,
 }
 
-impl ShadowMaps {
-    /// None unless the scene asks for shadow maps; `bounds` are the whole
-    /// scene's (None for an empty one).
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, bounds: Option<Aabb>) -> Result<Option<ShadowMaps>, Error> {
-        if scene.shadows != Shadows::Maps {
-            return Ok(None);
-        }
-        let info = Sampler::nearest_info().compare_enable(true).compare_op(vk::CompareOp::LESS_OR_EQUAL);
-        let sampler = Sampler::new(ctx, "shadow map comparison sampler", &info)?;
-        let bounds = bounds.unwrap_or(Aabb { lo: glam::Vec3::ZERO, hi: glam::Vec3::ONE });
-        Ok(Some(ShadowMaps { sampler, bounds }))
+impl<'a> FrameMaps<'a> {
+    /// Declare a shading pass's reads of the maps.
+    pub fn declare_reads(&self, p: &mut PassBuilder<'_, '_>) {
+        p.read(self.atlas, Access::SampledFragment);
+        p.read(self.data, Access::StorageReadFragment);
     }
 
     /// The frame's set SHADOW_SET for a pipeline of `layout` (one that
     /// includes shaders/common/shadow_maps.glsl). Failures are bugs (the
     /// bindings come from the reflection).
-    pub fn descriptor_set(&self, res: &Resources, layout: &PipelineLayout, m: MapInputs) -> DescriptorSet {
+    pub fn descriptor_set(&self, res: &Resources, layout: &PipelineLayout) -> DescriptorSet {
         let set = res.descriptor_set("shadow maps", layout, SHADOW_SET).expect("shadow map set");
         let sampled = Access::SampledFragment.info().layout;
-        set.write(0, Descriptor::Buffer(res.buffer(m.data))).expect("binding 0: the views");
-        set.write(1, Descriptor::Image(res.sampled_view(m.atlas), sampled)).expect("binding 1: the atlas");
-        set.write(2, Descriptor::Sampler(self.sampler.raw)).expect("binding 2: the comparison sampler");
+        set.write(0, Descriptor::Buffer(res.buffer(self.data))).expect("binding 0: the views");
+        set.write(1, Descriptor::Image(res.sampled_view(self.atlas), sampled)).expect("binding 1: the atlas");
+        set.write(2, Descriptor::Sampler(self.maps.sampler.raw)).expect("binding 2: the comparison sampler");
         set
     }
+}
 
-    /// The frame's views and their tiles.
-    pub fn atlas(&self, scene: &Scene, width: u32, height: u32) -> Atlas {
-        let s = scene.shadow_maps;
+impl ShadowMaps {
+    /// Shadow maps made as `settings` say, for a scene within `bounds`
+    /// (None for an empty one).
+    pub fn new(ctx: &Arc<Context>, bounds: Option<Aabb>, settings: ShadowMapSettings) -> Result<ShadowMaps, Error> {
+        let info = Sampler::nearest_info().compare_enable(true).compare_op(vk::CompareOp::LESS_OR_EQUAL);
+        let sampler = Sampler::new(ctx, "shadow map comparison sampler", &info)?;
+        let bounds = bounds.unwrap_or(Aabb { lo: glam::Vec3::ZERO, hi: glam::Vec3::ONE });
+        Ok(ShadowMaps { sampler, settings, bounds })
+    }
+
+    /// The frame's views (from `camera`) and their tiles.
+    pub fn atlas(&self, scene: &Scene, camera: &Camera, width: u32, height: u32) -> Atlas {
+        let s = self.settings;
         let lights: Vec<Option<LightViews>> = scene
             .lights
             .iter()
             .map(|l| {
                 let settings = (s.cascades, s.cascade_lambda as f64);
-                l.casts_shadows.then(|| light_views(l, &scene.camera, (width, height), &self.bounds, settings))
+                l.casts_shadows.then(|| light_views(l, camera, (width, height), &self.bounds, settings))
             })
             .collect();
         let count = lights.iter().flatten().map(|l| l.views().len()).sum::<usize>().max(1) as u32;
@@ -104,9 +115,8 @@ impl ShadowMaps {
     }
 
     /// The bytes of the shaders' `ShadowData` for `atlas`.
-    pub fn data(scene: &Scene, atlas: &Atlas) -> Vec<u8> {
+    pub fn data(camera: &Camera, atlas: &Atlas) -> Vec<u8> {
         let mut words: Vec<f32> = Vec::with_capacity((HEADER_BYTES + atlas.lights.len() * LIGHT_BYTES) / 4);
-        let camera = &scene.camera;
         words.extend(camera.position.extend(1.0).to_array());
         words.extend(camera.direction.normalize().extend(0.0).to_array());
         words.extend([1.0 / atlas.width as f32, 1.0 / atlas.height as f32, 0.0, 0.0]);
@@ -138,9 +148,66 @@ impl ShadowMaps {
         of_f32(&words)
     }
 
+    /// Declare the frame's shadow maps: the views for the shaders, and one
+    /// pass drawing every casting instance into each map's tile of the
+    /// atlas (no view-frustum culling: casters out of view still shadow).
+    pub fn declare<'a>(&'a self, graph: &mut FrameGraph<'a>, geometry: &Geometry<'a>) -> FrameMaps<'a> {
+        let scene = geometry.scene;
+        let (w, h) = geometry.extent;
+        let atlas = self.atlas(scene, &geometry.camera, w, h);
+        let data = Self::declare_data(graph, Self::data(&geometry.camera, &atlas));
+        let casters = geometry.draws.scene.caster_runs(scene);
+        let draws = geometry.draws;
+        let masked = draws.masked(&casters);
+        let tiles: Vec<(Vec<u8>, [u32; 3])> = (atlas.tiles.iter())
+            .map(|(view, tile)| {
+                let constants = DrawConstants {
+                    view_proj: view.as_mat4(),
+                    eye: glam::Vec4::ZERO,
+                    lights: (0, 0),
+                    base: false,
+                    pcf_radius: 0,
+                    depth_limit: f32::MAX,
+                    shading: Shading::Phong,
+                    baked: false,
+                };
+                (constants.bytes(), *tile)
+            })
+            .collect();
+        let inputs = geometry.inputs.clone();
+        let image = graph.add_pass("shadow maps", |p| {
+            let image = p.create_image("shadow atlas", ImageDesc::new(atlas.width, atlas.height, SHADOW_MAP_FORMAT));
+            p.depth(image, Load::ClearDepth(1.0));
+            inputs.declare(p, false, masked);
+            p.raster(move |cmd, res| {
+                draws.bind_streams(cmd, res, &inputs);
+                for (push, [x, y, side]) in &tiles {
+                    let (x, y, side) = (*x, *y, *side);
+                    let viewport = vk::Viewport {
+                        x: x as f32,
+                        y: y as f32,
+                        width: side as f32,
+                        height: side as f32,
+                        min_depth: 0.0,
+                        max_depth: 1.0,
+                    };
+                    let extent = vk::Extent2D { width: side, height: side };
+                    let scissor = vk::Rect2D { offset: vk::Offset2D { x: x as i32, y: y as i32 }, extent };
+                    unsafe {
+                        res.device().cmd_set_viewport(cmd, 0, &[viewport]);
+                        res.device().cmd_set_scissor(cmd, 0, &[scissor]);
+                    }
+                    draws.draw_runs(cmd, res, push, (&casters, Stage::Map), None);
+                }
+            });
+            image
+        });
+        FrameMaps { maps: self, atlas: image, data }
+    }
+
     /// Declare the transfer pass writing `data` into a buffer for the
     /// frame; returns the buffer.
-    pub fn declare_data(graph: &mut FrameGraph<'_>, data: Vec<u8>) -> BufferHandle {
+    fn declare_data(graph: &mut FrameGraph<'_>, data: Vec<u8>) -> BufferHandle {
         graph.add_pass("shadow maps: views", move |p| {
             let buffer = p.create_buffer("shadow map views", data.len() as u64);
             p.write(buffer, Access::TransferDst);

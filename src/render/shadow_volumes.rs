@@ -11,21 +11,32 @@
 //!    behind the depth +1, front faces −1, so the camera may stand inside a
 //!    volume) or depth pass (front +1, back −1 in front of the depth: the
 //!    lecture's first form, wrong once the camera is inside);
-//! 3. the light added where the count is zero (`forward.rs`, additive).
+//! 3. the light added where the count is zero (forward.rs's shading pass,
+//!    additive).
+//!
+//! The frame (`declare_lit`): the depth pre-pass, then ambient and
+//! emission, then per light its volume's counting pass and the light where
+//! the count is zero, then the blended objects with every light (they take
+//! no shadows).
 //!
 //! The frame's projection then has its far plane at infinity
 //! (`Frustum::perspective_gl_infinite`), so that the far caps are never
 //! clipped. Oracle: tests/shadows.rs, against the ray-cast shadow test of
 //! `reference/shadow.rs`.
 
-use super::Error;
+use super::draw::variants::Stage;
+use super::forward::{declare_blended, shading_pass, Target};
+use super::frame::Geometry;
+use super::{Error, HDR_FORMAT};
 use crate::geom::shadow_casters::Casters;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
-use crate::scene::{LightKind, Scene, Shadows};
+use crate::scene::{LightKind, Scene};
+use crate::settings::plan::Counting;
+use crate::settings::OpenCasters;
 use crate::vk::bytes::{of_f32, of_u32};
 use crate::vk::pipeline::{stencil_face, Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::shaders;
-use crate::vk::{Buffer, Context};
+use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
 use glam::Vec4;
 use std::sync::Arc;
@@ -60,38 +71,27 @@ pub struct Volume {
 }
 
 /// The two-sided stencil ops of a counting method.
-fn counting(shadows: Shadows) -> StencilState {
+fn stencil_ops(counting: Counting) -> StencilState {
     const DEC: vk::StencilOp = vk::StencilOp::DECREMENT_AND_WRAP;
     const INC: vk::StencilOp = vk::StencilOp::INCREMENT_AND_WRAP;
     const KEEP: vk::StencilOp = vk::StencilOp::KEEP;
     let face = |pass, depth_fail| stencil_face(vk::CompareOp::ALWAYS, pass, depth_fail);
-    match shadows {
-        Shadows::VolumesDepthPass => StencilState { front: face(INC, KEEP), back: face(DEC, KEEP) },
-        _ => StencilState { front: face(KEEP, DEC), back: face(KEEP, INC) },
+    match counting {
+        Counting::DepthPass => StencilState { front: face(INC, KEEP), back: face(DEC, KEEP) },
+        Counting::DepthFail => StencilState { front: face(KEEP, DEC), back: face(KEEP, INC) },
     }
 }
 
 impl ShadowVolumes {
-    /// None when the scene asks for no shadow volumes.
-    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Option<ShadowVolumes>, Error> {
-        if !scene.shadows.volumes() {
-            return Ok(None);
-        }
-        if scene.camera.orthographic.is_some() {
-            return Err(Error::Options(format!(
-                "scene `{}`: shadow volumes need a perspective camera (their far caps lie at infinity); \
-                 use a perspective camera or --shadows none",
-                scene.name
-            )));
-        }
-        if !scene.clip_planes.is_empty() {
-            return Err(Error::Options(format!(
-                "scene `{}`: shadow volumes do not take clip planes (a cut caster would still cast its whole \
-                 volume); use --shadows maps, which draws the cut casters",
-                scene.name
-            )));
-        }
-        let casters = Casters::of(scene)?;
+    /// The volumes of `scene`'s casters, counted as `counting` says (the
+    /// plan has checked the camera is perspective and there are no clip
+    /// planes).
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        (counting, open_casters): (Counting, OpenCasters),
+    ) -> Result<ShadowVolumes, Error> {
+        let casters = Casters::of(scene, open_casters == OpenCasters::Faces)?;
         let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
         let triangles = casters.triangle_count() as u64;
         let bytes = VERTICES_PER_TRIANGLE * 16 * triangles;
@@ -129,7 +129,7 @@ impl ShadowVolumes {
         let extrude = Pipeline::compute(ctx, "shadow volume extrusion", &shaders::SHADOWS_EXTRUDE_COMP)?;
         let count = Pipeline::graphics(
             ctx,
-            &format!("shadow volume counting ({})", scene.shadows.name()),
+            &format!("shadow volume counting ({counting:?})"),
             &GraphicsDesc {
                 vertex: &shaders::SHADOWS_VOLUME_VERT,
                 fragment: None,
@@ -138,11 +138,35 @@ impl ShadowVolumes {
                 depth: DepthState { test: true, write: false, compare: vk::CompareOp::LESS },
                 cull: vk::CullModeFlags::NONE,
                 blend: Blend::Off,
-                stencil: Some(counting(scene.shadows)),
+                stencil: Some(stencil_ops(counting)),
                 depth_bias: None,
             },
         )?;
-        Ok(Some(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count }))
+        Ok(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count })
+    }
+
+    /// Declare the shading of a frame over the pre-pass's `depth`: ambient
+    /// and emission, then per light its volume counted and the light added
+    /// where the count is zero, then the blended objects; returns the
+    /// radiance.
+    pub fn declare_lit<'a>(&'a self, graph: &mut FrameGraph<'a>, geometry: &Geometry<'a>, depth: ImageHandle) -> ImageHandle {
+        let (w, h) = geometry.extent;
+        let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+        let opaque = &geometry.runs.opaque;
+        let clear = Target { radiance, load: Load::Clear([0.0, 0.0, 0.0, 1.0]), depth };
+        let base = (opaque.clone(), Stage::Shade);
+        shading_pass(graph, "forward ambient and emission", geometry, clear, base, geometry.push((0, 0), true), None);
+        let camera = &geometry.camera;
+        let (eye, near) = (camera.position, camera.near as f32);
+        let keep = Target { radiance, load: Load::Keep, depth };
+        let view_proj = geometry.constants.view_proj.to_cols_array();
+        for (i, volume) in self.declare_extrusion(graph, eye, near).into_iter().enumerate() {
+            self.declare_count(graph, i, volume, depth, view_proj);
+            let lit = (opaque.clone(), Stage::Lit);
+            shading_pass(graph, &format!("light {i}: lit"), geometry, keep, lit, geometry.push((i, 1), false), None);
+        }
+        declare_blended(graph, geometry, keep);
+        radiance
     }
 
     /// The bytes of one light's volume: at most 24 vertices a triangle.
@@ -153,7 +177,7 @@ impl ShadowVolumes {
     /// Declare the extrusion of every light's volume seen from `eye` with
     /// its `near` plane distance (a transfer pass setting the indirect draws to (0, 1, 0, 0), then one
     /// compute pass).
-    pub fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>, eye: glam::Vec3, near: f32) -> Vec<Volume> {
+    fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>, eye: glam::Vec3, near: f32) -> Vec<Volume> {
         let capacity = self.capacity();
         let corners = graph.import_buffer(&self.corners, Some(Access::TransferDst), None);
         let across = graph.import_buffer(&self.across, Some(Access::TransferDst), None);
@@ -210,7 +234,7 @@ impl ShadowVolumes {
 
     /// Declare light `light`'s counting pass into `depth`'s stencil, with
     /// `view_proj` the frame's infinite-far world-to-clip matrix.
-    pub fn declare_count<'a>(
+    fn declare_count<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
         light: usize,

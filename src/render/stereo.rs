@@ -32,15 +32,9 @@ pub fn composed_width(width: u32, output: StereoOutput) -> u32 {
 
 /// Render both views of `stereo` and compose them; the timings are the
 /// two frames' passes, named for their eye. The scene's camera is left as
-/// it was.
+/// it was. (The plan refuses a stereo pair with the gamut's desaturation,
+/// which takes one factor for a whole picture.)
 pub fn render(renderer: &mut Renderer, options: &RenderOptions, stereo: &Stereo) -> Result<Frame, Error> {
-    if renderer.scene.gamut != crate::scene::color::Gamut::Clip {
-        return Err(Error::Options(
-            "a stereo pair is rendered one view at a time, and the lecture's desaturation takes one factor for \
-             the whole picture: use gamut = \"clip\" with stereo"
-                .into(),
-        ));
-    }
     let centre = renderer.scene.camera;
     let mut frames = Vec::new();
     for eye in stereo.rig.cameras(&centre) {

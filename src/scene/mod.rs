@@ -9,7 +9,6 @@ pub mod bounds;
 pub mod camera;
 pub mod color;
 pub mod cornell;
-pub mod file;
 pub mod gltf;
 pub mod halfedge;
 pub mod light_views;
@@ -181,162 +180,6 @@ pub struct Light {
 /// Attenuation (1, 0, 0): the inverse-square law.
 pub const INVERSE_SQUARE: Vec3 = Vec3::new(1.0, 0.0, 0.0);
 
-/// Which path shades the opaque objects (`[render] path`, `--path`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum RenderPath {
-    /// Each object shaded as it is drawn (blended objects always are).
-    #[default]
-    Forward,
-    /// A G-buffer pass, then one lighting pass over its pixels (lecture
-    /// section 52).
-    Deferred,
-}
-
-impl RenderPath {
-    pub const ALL: [RenderPath; 2] = [RenderPath::Forward, RenderPath::Deferred];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            RenderPath::Forward => "forward",
-            RenderPath::Deferred => "deferred",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<RenderPath> {
-        RenderPath::ALL.into_iter().find(|v| v.name() == s)
-    }
-}
-
-/// Where the deferred lighting pass takes each pixel's world position from
-/// (`[render] position`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum PositionSource {
-    /// Reconstructed from the depth buffer through (PV)⁻¹ (section 52).
-    #[default]
-    Depth,
-    /// Written by the G-buffer pass into an RGBA32F attachment of its own.
-    Stored,
-}
-
-impl PositionSource {
-    pub const ALL: [PositionSource; 2] = [PositionSource::Depth, PositionSource::Stored];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            PositionSource::Depth => "depth",
-            PositionSource::Stored => "stored",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<PositionSource> {
-        PositionSource::ALL.into_iter().find(|v| v.name() == s)
-    }
-}
-
-/// How lights cast shadows (scene files' `[render] shadows`, the command
-/// line's `--shadows`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Shadows {
-    /// Every light reaches every surface facing it.
-    #[default]
-    None,
-    /// Stencil shadow volumes, depth fail (Carmack's reverse).
-    Volumes,
-    /// Stencil shadow volumes counted depth pass: wrong where the camera
-    /// stands inside a volume; kept for the lecture's comparison.
-    VolumesDepthPass,
-    /// Shadow maps: a depth image rendered from each light, compared.
-    Maps,
-}
-
-impl Shadows {
-    pub const ALL: [Shadows; 4] = [Shadows::None, Shadows::Volumes, Shadows::VolumesDepthPass, Shadows::Maps];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Shadows::None => "none",
-            Shadows::Volumes => "volumes",
-            Shadows::VolumesDepthPass => "volumes-depth-pass",
-            Shadows::Maps => "maps",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Shadows> {
-        Shadows::ALL.into_iter().find(|v| v.name() == s)
-    }
-
-    pub fn volumes(self) -> bool {
-        matches!(self, Shadows::Volumes | Shadows::VolumesDepthPass)
-    }
-}
-
-/// How a surface's normal and lighting vary across a triangle (lecture
-/// section 55; scene files' `[render] shading`, the command line's
-/// `--shading`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Shading {
-    /// Vertex normals interpolated, lit per pixel.
-    #[default]
-    Phong,
-    /// Lit at the vertices, the irradiance interpolated (Mach bands show).
-    Gouraud,
-    /// The face's own normal, lit per pixel: facets show.
-    Flat,
-}
-
-impl Shading {
-    pub const ALL: [Shading; 3] = [Shading::Phong, Shading::Gouraud, Shading::Flat];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Shading::Phong => "phong",
-            Shading::Gouraud => "gouraud",
-            Shading::Flat => "flat",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Shading> {
-        Shading::ALL.into_iter().find(|v| v.name() == s)
-    }
-}
-
-/// How shadow maps are made (scene files' `[render.shadow_maps]`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ShadowMapSettings {
-    /// Texels per side of one map (a spot light's, a cube face's, a
-    /// cascade's).
-    pub size: u32,
-    /// Depth bias of the maps' rasterisation: constant (in the depth
-    /// format's smallest steps) and slope-scaled (times the depth slope).
-    pub bias_constant: f32,
-    pub bias_slope: f32,
-    /// Percentage-closer filtering over pcf × pcf texels (odd).
-    pub pcf: u32,
-    /// Cascades of a directional light, and the split scheme's λ: split i
-    /// of k lies at λ n (f/n)^(i/k) + (1 − λ) (n + (f − n) i/k).
-    pub cascades: u32,
-    pub cascade_lambda: f32,
-}
-
-impl Default for ShadowMapSettings {
-    fn default() -> Self {
-        ShadowMapSettings { size: 1024, bias_constant: 2.0, bias_slope: 2.0, pcf: 3, cascades: 3, cascade_lambda: 0.75 }
-    }
-}
-
-/// What shadow volumes do with a casting mesh that is not a closed
-/// 2-manifold (scene files' `[render] open_casters`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum OpenCasters {
-    /// Refuse it, naming it and its open and non-manifold edges.
-    #[default]
-    Refuse,
-    /// Give each of its faces the lecture's elementary volume (the face,
-    /// a quad per edge, a far cap): right for any set of faces, at three
-    /// quads a face instead of one per silhouette edge.
-    Faces,
-}
-
 /// The most lights the renderer takes (shaders/common/lights.glsl).
 pub const MAX_LIGHTS: usize = 64;
 
@@ -352,51 +195,14 @@ pub struct Scene {
     /// Ambient radiance: every surface reflects albedo times this.
     pub ambient: Vec3,
     pub camera: Camera,
-    pub shadows: Shadows,
-    pub open_casters: OpenCasters,
-    pub shadow_maps: ShadowMapSettings,
-    /// User clip planes (a, b, c, d), world space: a point p is kept where
-    /// a p.x + b p.y + c p.z + d >= 0 (lecture section 21). At most
-    /// MAX_CLIP_PLANES.
-    pub clip_planes: Vec<Vec4>,
-    /// A stereo pair around `camera` instead of its one view.
-    pub stereo: Option<stereo::Stereo>,
-    /// How the display brings colours outside the sRGB gamut into it.
-    pub gamut: color::Gamut,
-    pub shading: Shading,
     /// Sky and ground radiance for materials with the hemispherical model
     /// (they reflect `ambient` from both when it is absent).
     pub hemisphere: Option<lighting::Hemisphere>,
-    pub path: RenderPath,
-    /// The deferred path's source of world positions.
-    pub position: PositionSource,
     /// Whether the point lights stand in for the scene's emissive surfaces
     /// (the Cornell box's 16 samples of its light quad): a radiosity bake,
     /// which has the surfaces themselves, leaves them out, and so does a
     /// render with its lightmap.
     pub lights_stand_for_emitters: bool,
-}
-
-/// User clip planes a scene may have (every device umbra runs on has them).
-pub const MAX_CLIP_PLANES: usize = 8;
-
-/// Checked clip planes: finite, with a non-zero normal, at most
-/// MAX_CLIP_PLANES; the error says which and why.
-pub fn clip_planes(planes: &[[f32; 4]]) -> Result<Vec<Vec4>, String> {
-    if planes.len() > MAX_CLIP_PLANES {
-        return Err(format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
-    }
-    planes
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let plane = Vec4::from_array(*p);
-            if !plane.is_finite() || plane.truncate().length() < 1e-9 {
-                return Err(format!("plane {} {p:?} needs finite numbers and a non-zero normal (a, b, c)", i + 1));
-            }
-            Ok(plane)
-        })
-        .collect()
 }
 
 /// Whether `p` is kept by every one of `planes`.
@@ -405,9 +211,7 @@ pub fn unclipped(planes: &[Vec4], p: glam::DVec3) -> bool {
 }
 
 impl Scene {
-    /// A scene with nothing in it yet, seen by `camera`, with the default
-    /// render settings (no shadows, Phong shading, no clip planes, gamut
-    /// clipped, a single view).
+    /// A scene with nothing in it yet, seen by `camera`.
     pub fn empty(name: &str, camera: Camera) -> Scene {
         Scene {
             name: name.into(),
@@ -417,25 +221,8 @@ impl Scene {
             textures: Vec::new(),
             ambient: Vec3::ZERO,
             camera,
-            shadows: Shadows::None,
-            open_casters: OpenCasters::Refuse,
-            shadow_maps: ShadowMapSettings::default(),
-            clip_planes: Vec::new(),
-            stereo: None,
-            gamut: color::Gamut::Clip,
-            shading: Shading::Phong,
             hemisphere: None,
-            path: RenderPath::Forward,
-            position: PositionSource::Depth,
             lights_stand_for_emitters: false,
-        }
-    }
-
-    /// Every material shaded by `model` instead of its own (the scene-wide
-    /// override: `[render] lighting`, `--lighting`).
-    pub fn override_lighting(&mut self, model: lighting::Model) {
-        for o in &mut self.objects {
-            o.material.lighting.model = model;
         }
     }
 

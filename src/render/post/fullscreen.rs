@@ -2,9 +2,10 @@
 //! fragment shader that reads one input image (`texture2D` at binding 0, its
 //! `sampler` at binding 1), optionally a storage buffer (binding 2), and
 //! push constants, written to a new LDR image.
-//! The tonemap and the depth view are this pass with their own shaders.
+//! The tonemap, the depth view and the G-buffer views are this pass with
+//! their own shaders.
 
-use super::{Error, RenderOptions, LDR_FORMAT};
+use crate::render::{Error, RenderOptions, LDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
 use crate::vk::pipeline::{Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::{shaders, Shader};
@@ -57,7 +58,9 @@ impl Fullscreen {
                 }
                 self.pipeline.bind(cmd);
                 self.pipeline.bind_set(cmd, 0, &set);
-                self.pipeline.layout.push(cmd, &push);
+                if !push.is_empty() {
+                    self.pipeline.layout.push(cmd, &push);
+                }
                 unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
             });
             out

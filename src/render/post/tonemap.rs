@@ -7,7 +7,7 @@
 //! `reference/color.rs`.
 
 use super::fullscreen::Fullscreen;
-use super::{Error, RenderOptions};
+use crate::render::{Error, RenderOptions};
 use crate::graph::{Access, FrameGraph, ImageHandle};
 use crate::scene::color::Gamut;
 use crate::vk::pipeline::{Descriptor, Pipeline, Sampler};

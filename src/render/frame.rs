@@ -1,0 +1,146 @@
+//! The assembly of a frame's graph from its plan (DESIGN.md, render/):
+//! the technique's passes are built once (`Techniques::new`), and each
+//! frame matches on the plan's path and shadows to declare them, room by
+//! room: the depth pre-pass (`depth_prepass.rs`), forward shading
+//! (`forward.rs`), shadow maps (`shadow_maps.rs`), shadow volumes
+//! (`shadow_volumes.rs`), or the G-buffer and deferred lighting
+//! (`deferred.rs`); the post chain and display follow (`post/`).
+//! Oracle: the golden and reference tests of every technique (tests/).
+
+use super::deferred::{DeferredLighting, GBuffer};
+use super::draw::constants::DrawConstants;
+use super::draw::variants::{depth_format, Pipelines};
+use super::draw::{Draws, FrameRuns, Inputs, SceneGpu};
+use super::shadow_maps::ShadowMaps;
+use super::shadow_volumes::ShadowVolumes;
+use super::{depth_prepass, forward, Error, RenderOptions};
+use crate::graph::{FrameGraph, ImageHandle};
+use crate::scene::bounds::Frustum;
+use crate::scene::{Camera, Scene};
+use crate::settings::plan::{ForwardLighting, ForwardShadows, Path};
+use crate::settings::Technique;
+use crate::vk::Context;
+use std::sync::Arc;
+
+/// What one technique draws with: the variants' pipelines and the
+/// technique's own objects.
+pub struct Techniques {
+    pub technique: Technique,
+    pipelines: Pipelines,
+    volumes: Option<ShadowVolumes>,
+    maps: Option<ShadowMaps>,
+    deferred: Option<DeferredLighting>,
+}
+
+/// What every geometry pass of one frame shares.
+pub struct Geometry<'a> {
+    pub draws: Draws<'a>,
+    pub scene: &'a Scene,
+    /// The view (the scene's camera, or one eye of a stereo pair).
+    pub camera: Camera,
+    pub inputs: Inputs,
+    pub runs: FrameRuns,
+    /// The frame's constants with no lights and no base term.
+    pub constants: DrawConstants,
+    pub extent: (u32, u32),
+}
+
+impl Geometry<'_> {
+    /// The push constants for lights `first..first + count`, with or
+    /// without emission and ambient.
+    pub fn push(&self, lights: (usize, usize), base: bool) -> Vec<u8> {
+        DrawConstants { lights, base, ..self.constants }.bytes()
+    }
+
+    /// Every light, with emission and ambient.
+    pub fn every_light(&self) -> Vec<u8> {
+        self.push((0, self.scene.lights.len()), true)
+    }
+}
+
+/// What the geometry passes produce.
+pub struct GeometryImages {
+    /// Depth of the pre-pass or the G-buffer (with shadow volumes, its stencil).
+    pub depth: ImageHandle,
+    /// Linear radiance (HDR_FORMAT).
+    pub radiance: ImageHandle,
+    /// The deferred path's G-buffer.
+    pub gbuffer: Option<GBuffer>,
+}
+
+impl Techniques {
+    /// Build `technique`'s pipelines and passes for the scene uploaded as `gpu`.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, gpu: &SceneGpu, technique: &Technique) -> Result<Techniques, Error> {
+        let pipelines = Pipelines::new(ctx, &gpu.variants, technique)?;
+        let volumes = technique.volumes().map(|v| ShadowVolumes::new(ctx, scene, v)).transpose()?;
+        let maps = technique.shadow_maps().map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose()?;
+        let deferred = technique.deferred().map(|p| DeferredLighting::new(ctx, gpu, p, maps.is_some())).transpose()?;
+        Ok(Techniques { technique: technique.clone(), pipelines, volumes, maps, deferred })
+    }
+
+    /// Declare the geometry passes of a frame of `scene` seen by `camera`.
+    pub fn declare<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        (gpu, scene): (&'a SceneGpu, &'a Scene),
+        camera: &Camera,
+        options: &RenderOptions,
+    ) -> (GeometryImages, super::draw::DrawCounts) {
+        let (w, h) = (options.width, options.height);
+        // Shadow volumes draw with the far plane at infinity, and cut at the
+        // camera's far distance by a clip distance instead; culling takes
+        // the finite volume.
+        let finite = camera.view_proj(w, h);
+        let (clip, depth_limit) = match self.volumes {
+            Some(_) => (
+                camera.view_proj_infinite_far(w, h).expect("the plan refuses shadow volumes for orthographic cameras"),
+                camera.far as f32,
+            ),
+            None => (finite, f32::MAX),
+        };
+        let runs = gpu.frame_runs(scene, &Frustum::from_clip(finite), camera.position);
+        let counts = runs.counts;
+        let technique = &self.technique;
+        let geometry = Geometry {
+            draws: Draws { scene: gpu, pipelines: &self.pipelines, technique },
+            scene,
+            camera: *camera,
+            inputs: gpu.import(graph),
+            runs,
+            constants: DrawConstants {
+                view_proj: clip,
+                eye: Camera::centre_of_projection(finite.as_dmat4(), camera.direction.as_dvec3()).as_vec4(),
+                lights: (0, 0),
+                base: false,
+                pcf_radius: technique.shadow_maps().map_or(0, |m| (m.pcf.max(1) - 1) / 2),
+                depth_limit,
+                shading: technique.shading(),
+                baked: technique.baked(),
+            },
+            extent: (w, h),
+        };
+        let images = match technique.path {
+            Path::Deferred { .. } => {
+                let lighting = self.deferred.as_ref().expect("built for the deferred path");
+                let maps = self.maps.as_ref().map(|m| m.declare(graph, &geometry));
+                let (gbuffer, radiance) = super::deferred::declare(graph, &geometry, lighting, maps);
+                GeometryImages { depth: gbuffer.depth, radiance, gbuffer: Some(gbuffer) }
+            }
+            Path::Forward { lighting, .. } => {
+                let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
+                let radiance = match lighting {
+                    ForwardLighting::PerPixel { shadows: ForwardShadows::Volumes { .. }, .. } => {
+                        let volumes = self.volumes.as_ref().expect("built for shadow volumes");
+                        volumes.declare_lit(graph, &geometry, depth)
+                    }
+                    _ => {
+                        let maps = self.maps.as_ref().map(|m| m.declare(graph, &geometry));
+                        forward::declare(graph, &geometry, depth, maps)
+                    }
+                };
+                GeometryImages { depth, radiance, gbuffer: None }
+            }
+        };
+        (images, counts)
+    }
+}

@@ -1,0 +1,113 @@
+//! A scene file's `[render]` table into `Settings` (settings/mod.rs): each
+//! value with its origin, the file's line and key, so the plan's refusals
+//! name them. Names are checked here (`x` is not one of ...); ranges and
+//! combinations are the plan's (settings/plan.rs).
+
+use super::{Source, SceneFileError};
+use crate::scene::color::Gamut;
+use crate::scene::lighting::Model;
+use crate::settings::{OpenCasters, Origin, PositionSource, RenderPath, Settings, ShadowMapSettings, Shading, Shadows};
+use glam::Vec4;
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RenderSpec {
+    size: Option<Spanned<[u32; 2]>>,
+    exposure: Option<Spanned<f32>>,
+    shadows: Option<Spanned<String>>,
+    open_casters: Option<Spanned<String>>,
+    shadow_maps: Option<Spanned<ShadowMapSpec>>,
+    /// clip or desaturate: how colours outside the sRGB gamut are shown.
+    gamut: Option<Spanned<String>>,
+    /// phong, gouraud or flat.
+    shading: Option<Spanned<String>>,
+    /// User clip planes [a, b, c, d]: kept where a x + b y + c z + d >= 0.
+    clip: Option<Spanned<Vec<[f32; 4]>>>,
+    /// forward or deferred.
+    path: Option<Spanned<String>>,
+    /// depth or stored: the deferred path's world positions.
+    position: Option<Spanned<String>>,
+    /// A lighting model for every material (overriding theirs).
+    lighting: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShadowMapSpec {
+    size: Option<u32>,
+    bias: Option<[f32; 2]>,
+    pcf: Option<u32>,
+    cascades: Option<u32>,
+    cascade_lambda: Option<f32>,
+}
+
+impl Source<'_> {
+    /// Where a value of `[render]` came from.
+    pub(super) fn origin<T>(&self, span: &Spanned<T>, key: &str) -> Origin {
+        Origin::File { path: self.path.into(), line: self.line(span.span().start), key: key.into() }
+    }
+
+    /// A named choice: `parse` it, or refuse it listing `names`.
+    fn choice<T>(
+        &self,
+        value: &Spanned<String>,
+        key: &str,
+        parse: fn(&str) -> Option<T>,
+        names: String,
+    ) -> Result<T, SceneFileError> {
+        let name = value.get_ref();
+        parse(name).ok_or_else(|| self.error(value, key, format!("`{name}` is not one of: {names}")))
+    }
+}
+
+/// The `[render]` table's settings over the defaults.
+pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, SceneFileError> {
+    let mut s = Settings::default();
+    if let Some(v) = &spec.size {
+        let [w, h] = *v.get_ref();
+        s.size.set((w, h), src.origin(v, "render.size"));
+    }
+    if let Some(v) = &spec.exposure {
+        s.exposure.set(*v.get_ref(), src.origin(v, "render.exposure"));
+    }
+    macro_rules! choose {
+        ($field:ident, $key:literal, $ty:ty) => {
+            if let Some(v) = &spec.$field {
+                let value = src.choice(v, $key, <$ty>::parse, <$ty>::names())?;
+                s.$field.set(value, src.origin(v, $key));
+            }
+        };
+    }
+    choose!(shadows, "render.shadows", Shadows);
+    choose!(open_casters, "render.open_casters", OpenCasters);
+    choose!(shading, "render.shading", Shading);
+    choose!(path, "render.path", RenderPath);
+    choose!(position, "render.position", PositionSource);
+    if let Some(v) = &spec.gamut {
+        let gamut = src.choice(v, "render.gamut", Gamut::parse, "clip, desaturate".into())?;
+        s.gamut.set(gamut, src.origin(v, "render.gamut"));
+    }
+    if let Some(v) = &spec.lighting {
+        let model = src.choice(v, "render.lighting", Model::parse, Model::names())?;
+        s.lighting.set(Some(model), src.origin(v, "render.lighting"));
+    }
+    if let Some(v) = &spec.clip {
+        let planes = v.get_ref().iter().map(|p| Vec4::from_array(*p)).collect();
+        s.clip_planes.set(planes, src.origin(v, "render.clip"));
+    }
+    if let Some(m) = &spec.shadow_maps {
+        let (spec, d) = (m.get_ref(), ShadowMapSettings::default());
+        let maps = ShadowMapSettings {
+            size: spec.size.unwrap_or(d.size),
+            bias_constant: spec.bias.map_or(d.bias_constant, |b| b[0]),
+            bias_slope: spec.bias.map_or(d.bias_slope, |b| b[1]),
+            pcf: spec.pcf.unwrap_or(d.pcf),
+            cascades: spec.cascades.unwrap_or(d.cascades),
+            cascade_lambda: spec.cascade_lambda.unwrap_or(d.cascade_lambda),
+        };
+        s.shadow_maps.set(maps, src.origin(m, "render.shadow_maps"));
+    }
+    Ok(s)
+}

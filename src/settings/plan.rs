@@ -1,0 +1,543 @@
+//! The frame plan: settings validated against a scene, once, here, with
+//! every combination rule and limit of the renderer. What the plan's types
+//! cannot hold cannot be rendered: the deferred path has no shadow volumes
+//! and no Gouraud shading, Gouraud shading has no shadows, a lightmap
+//! shades only the forward path. The frame assembly (`render/`) matches
+//! on the plan and never re-checks it; the CPU reference reads the same
+//! plan. A refusal names where each setting involved came from (file and
+//! line, flag, viewer key) and what to change.
+//!
+//! Oracle: the tests below (each rule refused with its origin named, and a
+//! plan for every choice the viewer cycles).
+
+use super::{Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, ShadowMapSettings, Shading, Shadows, Show};
+use crate::scene::color::Gamut;
+use crate::scene::lighting::{Lighting, Model};
+use crate::scene::stereo::Stereo;
+use crate::scene::{Scene, MAX_LIGHTS};
+use crate::vk::context::MAX_CLIP_PLANES;
+use glam::Vec4;
+
+/// The largest image side the renderer takes.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// A refused setting: where it came from and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{origin}: {message}")]
+pub struct PlanError {
+    pub origin: Origin,
+    pub message: String,
+}
+
+/// What one frame is: the technique (what the renderer builds pipelines
+/// for) and the per-frame options (which change without rebuilding).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FramePlan {
+    pub technique: Technique,
+    pub frame: RenderOptions,
+    /// A stereo pair instead of one view (never with the gamut's
+    /// desaturation, which takes one factor for a whole picture).
+    pub stereo: Option<Stereo>,
+    /// G-buffer attachments to read back (only on the deferred path, one view).
+    pub aovs: Vec<Aov>,
+}
+
+/// The per-frame options: what the viewer changes from frame to frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Multiplies radiance before the tonemapping operator.
+    pub exposure: f32,
+    /// A G-buffer attachment only on the deferred path.
+    pub show: Show,
+    /// Also read back the linear HDR radiance.
+    pub read_hdr: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions { width: 512, height: 512, exposure: super::DEFAULT_EXPOSURE, show: Show::Final, read_hdr: false }
+    }
+}
+
+/// How the frame shades: what the renderer builds pipelines and passes for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Technique {
+    pub path: Path,
+    /// At most MAX_CLIP_PLANES, each finite with a non-zero normal.
+    pub clip_planes: Vec<Vec4>,
+    /// One lighting model for every material instead of their own.
+    pub lighting: Option<Model>,
+    pub gamut: Gamut,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Path {
+    /// Each object shaded as it is drawn; `baked`: with the lightmap in
+    /// place of the ambient.
+    Forward { lighting: ForwardLighting, baked: bool },
+    /// A G-buffer, then one lighting pass (lecture section 52).
+    Deferred { shading: PixelShading, position: PositionSource, maps: Option<ShadowMapSettings> },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ForwardLighting {
+    /// Lit at the vertices: no shadows (they fall inside triangles).
+    Gouraud,
+    /// Lit per pixel, with a shadow technique.
+    PerPixel { shading: PixelShading, shadows: ForwardShadows },
+}
+
+/// Shading lit per pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PixelShading {
+    Phong,
+    Flat,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ForwardShadows {
+    None,
+    /// Stencil shadow volumes (a perspective camera, no clip planes).
+    Volumes { counting: Counting, open_casters: OpenCasters },
+    Maps(ShadowMapSettings),
+}
+
+/// How shadow volumes count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Counting {
+    /// Carmack's reverse: right with the camera inside a volume.
+    DepthFail,
+    /// The lecture's first form.
+    DepthPass,
+}
+
+impl Technique {
+    pub fn shading(&self) -> Shading {
+        let pixel = |s: PixelShading| match s {
+            PixelShading::Phong => Shading::Phong,
+            PixelShading::Flat => Shading::Flat,
+        };
+        match self.path {
+            Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shading::Gouraud,
+            Path::Forward { lighting: ForwardLighting::PerPixel { shading, .. }, .. } => pixel(shading),
+            Path::Deferred { shading, .. } => pixel(shading),
+        }
+    }
+
+    /// The shadow technique, as the settings name it.
+    pub fn shadows(&self) -> Shadows {
+        match self.path {
+            Path::Forward { lighting: ForwardLighting::PerPixel { shadows, .. }, .. } => match shadows {
+                ForwardShadows::None => Shadows::None,
+                ForwardShadows::Volumes { counting: Counting::DepthFail, .. } => Shadows::Volumes,
+                ForwardShadows::Volumes { counting: Counting::DepthPass, .. } => Shadows::VolumesDepthPass,
+                ForwardShadows::Maps(_) => Shadows::Maps,
+            },
+            Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shadows::None,
+            Path::Deferred { maps: Some(_), .. } => Shadows::Maps,
+            Path::Deferred { maps: None, .. } => Shadows::None,
+        }
+    }
+
+    /// Shadow maps' settings, on either path.
+    pub fn shadow_maps(&self) -> Option<ShadowMapSettings> {
+        match self.path {
+            Path::Forward { lighting: ForwardLighting::PerPixel { shadows: ForwardShadows::Maps(m), .. }, .. } => {
+                Some(m)
+            }
+            Path::Deferred { maps, .. } => maps,
+            _ => None,
+        }
+    }
+
+    /// Shadow volumes' counting and open-caster rule (forward only).
+    pub fn volumes(&self) -> Option<(Counting, OpenCasters)> {
+        match self.path {
+            Path::Forward {
+                lighting: ForwardLighting::PerPixel { shadows: ForwardShadows::Volumes { counting, open_casters }, .. },
+                ..
+            } => Some((counting, open_casters)),
+            _ => None,
+        }
+    }
+
+    /// The deferred path's position source (None: the forward path).
+    pub fn deferred(&self) -> Option<PositionSource> {
+        match self.path {
+            Path::Deferred { position, .. } => Some(position),
+            Path::Forward { .. } => None,
+        }
+    }
+
+    pub fn baked(&self) -> bool {
+        matches!(self.path, Path::Forward { baked: true, .. })
+    }
+
+    /// A material's lighting under this technique's override.
+    pub fn lighting_of(&self, own: &Lighting) -> Lighting {
+        Lighting { model: self.lighting.unwrap_or(own.model), ..*own }
+    }
+}
+
+impl Default for Technique {
+    /// The default settings' technique: forward, Phong, no shadows.
+    fn default() -> Self {
+        let lighting = ForwardLighting::PerPixel { shading: PixelShading::Phong, shadows: ForwardShadows::None };
+        Technique {
+            path: Path::Forward { lighting, baked: false },
+            clip_planes: Vec::new(),
+            lighting: None,
+            gamut: Gamut::Clip,
+        }
+    }
+}
+
+fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
+    Err(PlanError { origin: origin.clone(), message: message.into() })
+}
+
+impl Settings {
+    /// Validate these settings for `scene` into the plan of its frames.
+    pub fn plan(&self, scene: &Scene) -> Result<FramePlan, PlanError> {
+        let frame = self.frame_options()?;
+        let technique = self.technique(scene)?;
+        let stereo = self.stereo.value;
+        if stereo.is_some() {
+            if scene.camera.orthographic.is_some() {
+                return refuse(&self.stereo.origin, "a stereo pair is two perspective views: the scene's camera is orthographic");
+            }
+            if technique.gamut == Gamut::Desaturate {
+                return refuse(
+                    &self.stereo.origin,
+                    format!(
+                        "a stereo pair is rendered one view at a time, and the lecture's desaturation ({}) takes one \
+                         factor for the whole picture: use gamut = \"clip\" with stereo",
+                        self.gamut.origin
+                    ),
+                );
+            }
+            if !self.aovs.value.is_empty() {
+                return refuse(&self.aovs.origin, "AOVs are one view's G-buffer: render the stereo pair without them");
+            }
+        }
+        Ok(FramePlan { technique, frame, stereo, aovs: self.aovs.value.clone() })
+    }
+
+    fn frame_options(&self) -> Result<RenderOptions, PlanError> {
+        let (width, height) = self.size.value;
+        let sides = 1..=MAX_IMAGE_SIDE;
+        if !sides.contains(&width) || !sides.contains(&height) {
+            return refuse(
+                &self.size.origin,
+                format!("image size {width}x{height} is out of range: width and height must be 1..={MAX_IMAGE_SIDE}"),
+            );
+        }
+        let exposure = self.exposure.value;
+        if !exposure.is_finite() || exposure <= 0.0 {
+            return refuse(&self.exposure.origin, format!("exposure {exposure} must be a positive number"));
+        }
+        Ok(RenderOptions { width, height, exposure, show: self.show.value, read_hdr: self.read_hdr })
+    }
+
+    /// The path the settings ask for: the deferred one when AOVs or a
+    /// G-buffer view need it and no path was chosen.
+    fn path_asked(&self) -> Result<RenderPath, PlanError> {
+        let needs_gbuffer = [
+            (!self.aovs.value.is_empty()).then_some(&self.aovs.origin),
+            self.show.value.is_attachment().then_some(&self.show.origin),
+        ];
+        match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
+            (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
+            (RenderPath::Forward, Some(origin)) => refuse(
+                origin,
+                format!(
+                    "shows the deferred path's G-buffer, and {} chooses the forward path: use path = \"deferred\"",
+                    self.path.origin
+                ),
+            ),
+            (path, _) => Ok(path),
+        }
+    }
+
+    fn technique(&self, scene: &Scene) -> Result<Technique, PlanError> {
+        if scene.lights.len() > MAX_LIGHTS {
+            let count = scene.lights.len();
+            return refuse(
+                &Origin::Default,
+                format!("scene `{}` has {count} lights; the renderer takes at most {MAX_LIGHTS}: remove some", scene.name),
+            );
+        }
+        let clip_planes = self.clip_planes()?;
+        let lighting = self.lighting.value;
+        let maps = match self.shadows.value {
+            Shadows::Maps => {
+                let m = self.shadow_maps.value;
+                if let Err((key, message)) = m.check() {
+                    return refuse(&self.shadow_maps.origin, format!("{key}: {message}"));
+                }
+                Some(m)
+            }
+            _ => None,
+        };
+        let shading = self.shading.value;
+        let gouraud_refused = |what: &str| {
+            refuse(
+                &self.shading.origin,
+                format!("Gouraud shading lights the vertices, and {what}: use phong or flat shading"),
+            )
+        };
+        let pixel = match shading {
+            Shading::Phong => PixelShading::Phong,
+            Shading::Flat => PixelShading::Flat,
+            Shading::Gouraud => {
+                let glossy = scene.objects.iter().find(|o| {
+                    let model = lighting.unwrap_or(o.material.lighting.model);
+                    !matches!(model, Model::Lambert | Model::Hemispherical)
+                });
+                if let Some(o) = glossy {
+                    let model = lighting.unwrap_or(o.material.lighting.model);
+                    return gouraud_refused(&format!(
+                        "object `{}` uses the {} model ({}), and Gouraud shading interpolates irradiance, which only \
+                         a Lambertian material can use; or use the lambert model",
+                        o.name,
+                        model.name(),
+                        if lighting.is_some() { self.lighting.origin.to_string() } else { "its material".into() }
+                    ));
+                }
+                PixelShading::Phong
+            }
+        };
+        let path = match self.path_asked()? {
+            RenderPath::Deferred => {
+                if self.shadows.value.volumes() {
+                    return refuse(
+                        &self.shadows.origin,
+                        format!(
+                            "the deferred path ({}) takes shadow maps, not shadow volumes: use shadows = \"maps\", or \
+                             path = \"forward\" for volumes",
+                            self.path.origin
+                        ),
+                    );
+                }
+                if shading == Shading::Gouraud {
+                    return gouraud_refused(&format!("the deferred path ({}) lights pixels", self.path.origin));
+                }
+                if self.lightmap.value {
+                    return refuse(
+                        &self.lightmap.origin,
+                        format!(
+                            "a lightmap renders through the forward path, and {} chooses the deferred one: use path = \"forward\"",
+                            self.path.origin
+                        ),
+                    );
+                }
+                let position = self.position.value;
+                Path::Deferred { shading: pixel, position, maps }
+            }
+            RenderPath::Forward => {
+                let lighting = match (shading, self.shadows.value) {
+                    (Shading::Gouraud, Shadows::None) => ForwardLighting::Gouraud,
+                    (Shading::Gouraud, shadows) => {
+                        return gouraud_refused(&format!(
+                            "shadows ({} = {}) fall inside triangles",
+                            self.shadows.origin,
+                            shadows.name()
+                        ))
+                    }
+                    (_, Shadows::None) => ForwardLighting::PerPixel { shading: pixel, shadows: ForwardShadows::None },
+                    (_, Shadows::Maps) => ForwardLighting::PerPixel {
+                        shading: pixel,
+                        shadows: ForwardShadows::Maps(maps.expect("checked above")),
+                    },
+                    (_, volumes) => {
+                        self.volumes_allowed(scene, &clip_planes)?;
+                        let counting =
+                            if volumes == Shadows::VolumesDepthPass { Counting::DepthPass } else { Counting::DepthFail };
+                        let shadows = ForwardShadows::Volumes { counting, open_casters: self.open_casters.value };
+                        ForwardLighting::PerPixel { shading: pixel, shadows }
+                    }
+                };
+                Path::Forward { lighting, baked: self.lightmap.value }
+            }
+        };
+        Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value })
+    }
+
+    fn volumes_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
+        if scene.camera.orthographic.is_some() {
+            return refuse(
+                &self.shadows.origin,
+                format!(
+                    "scene `{}`: shadow volumes need a perspective camera (their far caps lie at infinity); use a \
+                     perspective camera or shadows \"none\"",
+                    scene.name
+                ),
+            );
+        }
+        if !clip_planes.is_empty() {
+            return refuse(
+                &self.shadows.origin,
+                format!(
+                    "shadow volumes do not take clip planes ({}): a cut caster would still cast its whole volume; use \
+                     shadows \"maps\", which draws the cut casters",
+                    self.clip_planes.origin
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    fn clip_planes(&self) -> Result<Vec<Vec4>, PlanError> {
+        let planes = &self.clip_planes.value;
+        if planes.len() > MAX_CLIP_PLANES as usize {
+            return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
+        }
+        for (i, p) in planes.iter().enumerate() {
+            if !p.is_finite() || p.truncate().length() < 1e-9 {
+                return refuse(
+                    &self.clip_planes.origin,
+                    format!("plane {} {:?} needs finite numbers and a non-zero normal (a, b, c)", i + 1, p.to_array()),
+                );
+            }
+        }
+        Ok(planes.clone())
+    }
+}
+
+impl Shadows {
+    pub fn volumes(self) -> bool {
+        matches!(self, Shadows::Volumes | Shadows::VolumesDepthPass)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::cornell::cornell_box;
+
+    fn flag(name: &str) -> Origin {
+        Origin::Flag(name.into())
+    }
+
+    fn refused(settings: &Settings) -> String {
+        settings.plan(&cornell_box()).expect_err("refused").to_string()
+    }
+
+    #[test]
+    fn the_default_settings_plan_the_default_technique() {
+        let plan = Settings::default().plan(&cornell_box()).unwrap();
+        assert_eq!(plan.technique, Technique::default());
+        assert_eq!(plan.frame, RenderOptions::default());
+    }
+
+    #[test]
+    fn gouraud_with_shadows_names_both_settings() {
+        let mut s = Settings::default();
+        s.shading.set(Shading::Gouraud, Origin::File { path: "a.toml".into(), line: 7, key: "render.shading".into() });
+        s.shadows.set(Shadows::Maps, flag("--shadows"));
+        let e = refused(&s);
+        assert!(e.starts_with("a.toml:7: render.shading: Gouraud"), "{e}");
+        assert!(e.contains("--shadows = maps"), "{e}");
+    }
+
+    #[test]
+    fn the_deferred_path_refuses_volumes_gouraud_and_lightmaps() {
+        for change in [
+            |s: &mut Settings| s.shadows.set(Shadows::Volumes, Origin::Flag("--shadows".into())),
+            |s: &mut Settings| s.shading.set(Shading::Gouraud, Origin::Flag("--shading".into())),
+            |s: &mut Settings| s.lightmap.set(true, Origin::Flag("--lightmap".into())),
+        ] {
+            let mut s = Settings::default();
+            s.path.set(RenderPath::Deferred, flag("--path"));
+            change(&mut s);
+            let e = refused(&s);
+            assert!(e.contains("--path"), "{e}");
+        }
+    }
+
+    #[test]
+    fn volumes_refuse_clip_planes_and_orthographic_cameras() {
+        let mut s = Settings::default();
+        s.shadows.set(Shadows::Volumes, flag("--shadows"));
+        s.clip_planes.set(vec![Vec4::new(0.0, 1.0, 0.0, -0.2)], flag("--clip"));
+        assert!(refused(&s).starts_with("--shadows: shadow volumes do not take clip planes (--clip)"));
+        let mut scene = cornell_box();
+        scene.camera.orthographic = Some(1.0);
+        s.clip_planes.code(Vec::new());
+        assert!(s.plan(&scene).unwrap_err().message.contains("perspective camera"));
+    }
+
+    #[test]
+    fn limits_are_refused_where_they_were_set() {
+        let mut s = Settings::default();
+        s.size.set((0, 5), flag("--size"));
+        assert!(refused(&s).starts_with("--size: image size 0x5"));
+        let mut s = Settings::default();
+        s.size.code((MAX_IMAGE_SIDE + 1, 1));
+        assert!(refused(&s).contains("out of range"));
+        let mut s = Settings::default();
+        s.clip_planes.set(vec![Vec4::W; MAX_CLIP_PLANES as usize + 1], flag("--clip"));
+        assert!(refused(&s).starts_with("--clip: 9 planes"));
+        s.clip_planes.set(vec![Vec4::new(0.0, 0.0, 0.0, 1.0)], flag("--clip"));
+        assert!(refused(&s).contains("non-zero normal"));
+        let mut s = Settings::default();
+        s.shadows.code(Shadows::Maps);
+        s.shadow_maps.code(ShadowMapSettings { pcf: 4, ..Default::default() });
+        assert!(refused(&s).contains("pcf: 4 must be odd"));
+        let mut scene = cornell_box();
+        let light = scene.lights[0];
+        scene.lights.resize(MAX_LIGHTS + 1, light);
+        assert!(Settings::default().plan(&scene).unwrap_err().message.contains("at most 64"));
+    }
+
+    #[test]
+    fn a_gbuffer_view_or_aovs_choose_the_deferred_path_unless_told_otherwise() {
+        let mut s = Settings::default();
+        s.show.set(Show::Albedo, Origin::Key("Tab".into()));
+        assert!(s.plan(&cornell_box()).unwrap().technique.deferred().is_some());
+        s.path.set(RenderPath::Forward, flag("--path"));
+        assert!(refused(&s).starts_with("viewer key Tab: shows the deferred path's G-buffer, and --path"));
+    }
+
+    #[test]
+    fn gouraud_refuses_glossy_materials_named_by_object_or_override() {
+        let mut s = Settings::default();
+        s.shading.set(Shading::Gouraud, flag("--shading"));
+        assert!(s.plan(&cornell_box()).is_ok(), "the Cornell box is Lambertian");
+        s.lighting.set(Some(Model::CookTorrance), flag("--lighting"));
+        let e = refused(&s);
+        assert!(e.contains("cook-torrance model (--lighting)"), "{e}");
+    }
+
+    #[test]
+    fn stereo_refuses_desaturation_and_aovs() {
+        let mut s = Settings::default();
+        s.stereo.set(Some(Stereo { rig: Default::default(), output: crate::scene::stereo::StereoOutput::Anaglyph }), flag("--stereo"));
+        s.gamut.set(Gamut::Desaturate, flag("--gamut"));
+        assert!(refused(&s).contains("(--gamut)"));
+        s.gamut.code(Gamut::Clip);
+        s.aovs.set(vec![Aov::Albedo], flag("--aov"));
+        assert!(refused(&s).starts_with("--aov: AOVs are one view's"));
+    }
+
+    #[test]
+    fn every_shadow_and_shading_choice_plans_or_is_refused_by_a_rule() {
+        for &shadows in Shadows::ALL {
+            for &shading in Shading::ALL {
+                for &path in RenderPath::ALL {
+                    let mut s = Settings::default();
+                    (s.shadows.code(shadows), s.shading.code(shading), s.path.code(path));
+                    match s.plan(&cornell_box()) {
+                        Ok(p) => {
+                            assert_eq!(p.technique.shadows(), shadows);
+                            assert_eq!(p.technique.shading(), shading);
+                        }
+                        Err(e) => assert!(shading == Shading::Gouraud || shadows.volumes(), "{e}"),
+                    }
+                }
+            }
+        }
+    }
+}
