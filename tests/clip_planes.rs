@@ -9,14 +9,18 @@
 
 mod common;
 
-use umbra::render::{RenderOptions, Renderer};
-use umbra::scene::{RenderPath, Scene};
+use common::with;
+use umbra::scene::Scene;
+use umbra::settings::{OpenCasters, RenderPath, Settings, Shadows};
 
 /// The teapot scene with the plane y = 0.15 keeping what lies below it.
-fn cut_teapot() -> (Scene, RenderOptions) {
-    let (mut scene, options) = common::asset("teapot.toml");
-    scene.clip_planes = vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)];
-    (scene, RenderOptions { width: 256, height: 192, ..options })
+fn cut_teapot() -> (Scene, Settings) {
+    let (scene, settings) = common::asset("teapot.toml");
+    let settings = with(settings, |s| {
+        s.clip_planes.code(vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)]);
+        s.size.code((256, 192));
+    });
+    (scene, settings)
 }
 
 /// Without its floor, so that coverage is the objects' alone.
@@ -28,19 +32,21 @@ fn floorless(mut scene: Scene) -> Scene {
 
 #[test]
 fn the_pixels_covered_are_the_cpu_predictions_within_the_edge_pixels() {
-    for path in RenderPath::ALL {
-        let (scene, options) = cut_teapot();
-        covered_as_predicted(Scene { path, ..floorless(scene) }, &options);
+    for &path in RenderPath::ALL {
+        let (scene, settings) = cut_teapot();
+        covered_as_predicted(floorless(scene), &with(settings, |s| s.path.code(path)));
     }
 }
 
 /// The depth buffer's coverage (the depth pre-pass's, or the G-buffer's)
 /// against the CPU reference's.
-fn covered_as_predicted(scene: Scene, options: &RenderOptions) {
-    let reference = umbra::reference::raycast::render(&scene, options.width, options.height);
-    let (_, depth) =
-        common::with_gpu(|ctx| Renderer::new(ctx, scene.clone()).unwrap().render_with_depth(options).unwrap());
-    let w = options.width as usize;
+fn covered_as_predicted(scene: Scene, settings: &Settings) {
+    let reference = common::reference(&scene, settings);
+    let (_, depth) = common::with_gpu(|ctx| {
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), settings);
+        renderer.render_with_depth(&plan.frame).unwrap()
+    });
+    let w = common::plan(&scene, settings).frame.width as usize;
     let covered_cpu: Vec<bool> = reference.object.iter().map(Option::is_some).collect();
     let covered_gpu: Vec<bool> = depth.iter().map(|&d| d < 1.0).collect();
     let edge = |i: usize| {
@@ -59,36 +65,35 @@ fn covered_as_predicted(scene: Scene, options: &RenderOptions) {
     let off_edges = (0..covered_cpu.len()).filter(|&i| covered_cpu[i] != covered_gpu[i] && !edge(i)).count();
     println!(
         "{} path, covered: GPU {gpu}, CPU {cpu}; {differing} pixels differ, {off_edges} of them off the {edges} edge pixels",
-        scene.path.name()
+        settings.path.value.name()
     );
     assert!(gpu.abs_diff(cpu) <= edges, "GPU {gpu} vs CPU {cpu} with {edges} edge pixels");
     assert_eq!(off_edges, 0, "a pixel off the coverage edges differs");
     // The cut shows: the unclipped teapot covers more.
     let whole = floorless(common::asset("teapot.toml").0);
-    let uncut = umbra::reference::raycast::render(&whole, options.width, options.height);
+    let uncut = common::reference(&whole, &with(settings.clone(), |s| s.clip_planes.code(Vec::new())));
     assert!(uncut.object.iter().filter(|o| o.is_some()).count() > cpu + 1000, "the plane cut nothing");
 }
 
 #[test]
 fn the_cut_teapot_matches_the_cpu_reference_under_flip() {
-    for path in RenderPath::ALL {
-        let (scene, options) = cut_teapot();
-        common::assert_matches_reference(
-            &Scene { path, ..scene },
-            &options,
-            &format!("teapot cut at y = 0.15, {}", path.name()),
-        );
+    for &path in RenderPath::ALL {
+        let (scene, settings) = cut_teapot();
+        let settings = with(settings, |s| s.path.code(path));
+        common::assert_matches_reference(&scene, &settings, &format!("teapot cut at y = 0.15, {}", path.name()));
     }
 }
 
 #[test]
 fn shadow_volumes_refuse_clip_planes_and_too_many_planes_are_refused() {
-    let (mut scene, _) = cut_teapot();
-    scene.shadows = umbra::scene::Shadows::Volumes;
-    scene.open_casters = umbra::scene::OpenCasters::Faces;
-    let err = common::with_gpu(|ctx| Renderer::new(ctx, scene).err().expect("refused").to_string());
+    let (scene, settings) = cut_teapot();
+    let volumes = with(settings.clone(), |s| {
+        s.shadows.code(Shadows::Volumes);
+        s.open_casters.code(OpenCasters::Faces);
+    });
+    let err = volumes.plan(&scene).err().expect("refused").to_string();
     assert!(err.contains("shadow volumes do not take clip planes") && err.contains("maps"), "{err}");
-    let nine = [[0.0, 1.0, 0.0, 1.0]; 9];
-    let err = umbra::scene::clip_planes(&nine).unwrap_err();
+    let nine = with(settings, |s| s.clip_planes.code(vec![glam::Vec4::new(0.0, 1.0, 0.0, 1.0); 9]));
+    let err = nine.plan(&scene).unwrap_err().to_string();
     assert!(err.contains("9 planes; at most 8"), "{err}");
 }

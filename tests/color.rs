@@ -7,9 +7,9 @@
 
 mod common;
 
-use umbra::render::RenderOptions;
 use umbra::scene::color::Gamut;
-use umbra::scene::{file, Scene};
+use umbra::scene::Scene;
+use umbra::settings::{file, Settings};
 
 const GREEN_LIGHT: &str = r#"
 ambient = [0.02, 0.02, 0.02]
@@ -38,19 +38,21 @@ position = [-0.6, 0.8, 0.4]
 intensity_xyz = [0.06, 0.71, 0.08]
 "#;
 
-fn scene(gamut: Gamut) -> Scene {
-    let (scene, _) = file::parse("green.toml", GREEN_LIGHT).unwrap();
-    Scene { gamut, ..scene }
+fn scene() -> Scene {
+    file::parse("green.toml", GREEN_LIGHT).unwrap().0
+}
+
+fn settings(gamut: Gamut) -> Settings {
+    common::with(common::sized(128, 96), |s| s.gamut.code(gamut))
 }
 
 #[test]
 fn an_xyz_light_outside_the_gamut_is_clipped_or_desaturated_as_the_reference_does() {
-    let options = RenderOptions { width: 128, height: 96, ..RenderOptions::default() };
-    let green = scene(Gamut::Clip).lights[1].intensity;
+    let green = scene().lights[1].intensity;
     assert!(green.x < 0.0, "the spectral green has a negative red: {green}");
-    let clipped = common::assert_matches_reference(&scene(Gamut::Clip), &options, "clip");
-    let desaturated = common::assert_matches_reference(&scene(Gamut::Desaturate), &options, "desaturate");
-    let [a, b] = [Gamut::Clip, Gamut::Desaturate].map(|g| common::render(scene(g), &options).ldr);
+    let clipped = common::assert_matches_reference(&scene(), &settings(Gamut::Clip), "clip");
+    let desaturated = common::assert_matches_reference(&scene(), &settings(Gamut::Desaturate), "desaturate");
+    let [a, b] = [Gamut::Clip, Gamut::Desaturate].map(|g| common::render(scene(), &settings(g)).ldr);
     let differ = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
     println!("FLIP against the reference: clip {clipped:.5}, desaturate {desaturated:.5}; {differ} pixels differ");
     assert!(differ > 128 * 96 / 4, "desaturation changed only {differ} pixels");

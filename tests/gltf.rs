@@ -8,14 +8,14 @@ mod common;
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use umbra::render::RenderOptions;
 use umbra::scene::gltf;
+use umbra::settings::Settings;
 
 fn assets() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets")
 }
 
-fn textured() -> (umbra::scene::Scene, RenderOptions) {
+fn textured() -> (umbra::scene::Scene, Settings) {
     common::asset("textured.toml")
 }
 
@@ -78,8 +78,8 @@ fn the_loader_builds_the_hierarchy_materials_samplers_camera_and_light() {
 fn a_mesh_used_by_three_nodes_is_uploaded_once_and_drawn_in_one_instanced_call() {
     let (scene, options) = textured();
     let (uploaded, frame) = common::with_gpu(|ctx| {
-        let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
-        (renderer.uploaded(), renderer.render(&options).unwrap())
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &options);
+        (renderer.uploaded(), renderer.render(&plan.frame).unwrap())
     });
     let vertices: u64 = [0, 1, 4, 5].iter().map(|&i| scene.objects[i].mesh.positions.len() as u64).sum();
     assert_eq!((uploaded.0, uploaded.1), (4, 12 * vertices), "ground, crate, pane and fence, each once");
@@ -95,7 +95,7 @@ fn a_subtree_behind_the_camera_is_culled_by_one_test_of_its_root() {
     // Stand between the crates and the glass, looking at the glass.
     scene.camera.position = glam::Vec3::new(0.2, 0.4, 0.6);
     scene.camera.direction = glam::Vec3::Z;
-    let frame = common::with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).unwrap().render(&options).unwrap());
+    let frame = common::render(scene, &options);
     let c = frame.counts;
     assert_eq!((c.drawn, c.culled), (2, 4), "the glass and the ground in view; the crates and the fence not");
     assert_eq!(c.culled_subtrees, 2, "the crates as one subtree, and the fence");

@@ -13,8 +13,8 @@
 
 mod common;
 
-use umbra::render::{RenderOptions, DEFAULT_EXPOSURE};
 use umbra::scene::Scene;
+use umbra::settings::{Settings, DEFAULT_EXPOSURE};
 
 fn cornell() -> Scene {
     Scene::builtin("cornell").unwrap()
@@ -22,12 +22,12 @@ fn cornell() -> Scene {
 
 #[test]
 fn the_golden_image_is_the_cpu_reference() {
-    common::golden_is_reference("cornell.png", &cornell(), &RenderOptions::default());
+    common::golden_is_reference("cornell.png", &cornell(), &Settings::default());
 }
 
 #[test]
 fn the_default_render_matches_the_golden_image_under_flip() {
-    let frame = common::render(cornell(), &RenderOptions::default());
+    let frame = common::render(cornell(), &Settings::default());
     common::assert_matches_golden("cornell.png", &frame);
     for name in ["depth pre-pass", "forward lambert", "tonemap", "readback display"] {
         assert!(frame.timings.passes.iter().any(|p| p.name == name), "no timing for pass {name}");
@@ -36,8 +36,8 @@ fn the_default_render_matches_the_golden_image_under_flip() {
 
 #[test]
 fn a_ten_percent_exposure_error_fails_the_flip_threshold() {
-    let options = RenderOptions { exposure: DEFAULT_EXPOSURE * 1.1, ..RenderOptions::default() };
-    let frame = common::render(cornell(), &options);
+    let settings = common::with(Settings::default(), |s| s.exposure.code(DEFAULT_EXPOSURE * 1.1));
+    let frame = common::render(cornell(), &settings);
     let (w, h, golden) = common::read_png(&common::golden("cornell.png"));
     let mean = common::flip_mean(&golden, &frame.ldr, w, h, None);
     println!("mean FLIP, exposure x1.1 vs golden: {mean:.5}");
@@ -46,8 +46,7 @@ fn a_ten_percent_exposure_error_fails_the_flip_threshold() {
 
 #[test]
 fn hdr_radiance_matches_the_reference_away_from_silhouettes() {
-    let options = RenderOptions { width: 128, height: 96, ..RenderOptions::default() };
-    let (worst, compared) = common::hdr_error(&cornell(), &options);
+    let (worst, compared) = common::hdr_error(&cornell(), &common::sized(128, 96));
     println!("radiance: {compared} interior pixels, worst relative error {worst:.2e}");
     assert!(compared > 128 * 96 / 2, "too few pixels compared: {compared}");
     // f32 shading of 16 lights against f64: measured 5.5e-6 on lavapipe.

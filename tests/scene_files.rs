@@ -8,16 +8,17 @@
 
 mod common;
 
+use common::with;
 use std::path::{Path, PathBuf};
 use umbra::render::RenderOptions;
-use umbra::scene::file;
+use umbra::settings::file;
 
 #[test]
 fn the_cornell_file_renders_exactly_as_the_built_in_scene() {
-    let (scene, options) = common::asset("cornell.toml");
-    assert_eq!(options, RenderOptions::default());
-    let from_file = common::render(scene, &options);
-    let builtin = common::render(umbra::scene::Scene::builtin("cornell").unwrap(), &options);
+    let (scene, settings) = common::asset("cornell.toml");
+    assert_eq!(common::plan(&scene, &settings).frame, RenderOptions::default());
+    let from_file = common::render(scene, &settings);
+    let builtin = common::render(umbra::scene::Scene::builtin("cornell").unwrap(), &settings);
     assert!(from_file.ldr == builtin.ldr, "the file's Cornell box differs from the built-in one");
 }
 
@@ -37,12 +38,11 @@ fn explicit_view_volumes_match_the_cpu_reference() {
         let text = format!(
             "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\ndirection = [0, 0, 1]\n{volume}\n"
         );
-        let (scene, _) = file::parse("volume.toml", &text).unwrap();
+        let (scene, settings) = file::parse("volume.toml", &text).unwrap();
         let f = scene.camera.projection(160, 96).volume();
         let ratio = (f.r - f.l) / (f.t - f.b);
         assert!((ratio - expected).abs() < 1e-12, "{label}: (r - l) : (t - b) = {ratio}");
-        let options = RenderOptions { width: 160, height: 96, ..RenderOptions::default() };
-        common::assert_matches_reference(&scene, &options, label);
+        common::assert_matches_reference(&scene, &with(settings, |s| s.size.code((160, 96))), label);
     }
 }
 
@@ -55,30 +55,28 @@ fn isometric_dimetric_cavalier_and_cabinet_views_match_the_cpu_reference() {
             "builtin = \"cornell\"\n[camera]\nposition = [0.278, 0.273, -0.8]\nlook_at = [0.278, 0.273, 0.28]\n\
              ortho_height = 0.9\nnear = 0.01\nfar = 5.0\naxonometric = \"{view}\"\n"
         );
-        let (scene, _) = file::parse("parallel.toml", &text).unwrap();
-        let options = RenderOptions { width: 128, height: 128, ..RenderOptions::default() };
-        common::assert_matches_reference(&scene, &options, view);
+        let (scene, settings) = file::parse("parallel.toml", &text).unwrap();
+        common::assert_matches_reference(&scene, &with(settings, |s| s.size.code((128, 128))), view);
     }
 }
 
 #[test]
 fn the_teapot_golden_image_is_the_cpu_reference() {
-    let (scene, options) = common::asset("teapot.toml");
-    common::golden_is_reference("teapot.png", &scene, &options);
+    let (scene, settings) = common::asset("teapot.toml");
+    common::golden_is_reference("teapot.png", &scene, &settings);
 }
 
 #[test]
 fn the_teapot_scene_matches_its_golden_image_under_flip() {
-    let (scene, options) = common::asset("teapot.toml");
-    let frame = common::render(scene, &options);
+    let (scene, settings) = common::asset("teapot.toml");
+    let frame = common::render(scene, &settings);
     common::assert_matches_golden("teapot.png", &frame);
 }
 
 #[test]
 fn the_teapot_scene_radiance_matches_the_reference() {
-    let (scene, file_options) = common::asset("teapot.toml");
-    let options = RenderOptions { width: 160, height: 120, ..file_options };
-    let (worst, compared) = common::hdr_error(&scene, &options);
+    let (scene, settings) = common::asset("teapot.toml");
+    let (worst, compared) = common::hdr_error(&scene, &with(settings, |s| s.size.code((160, 120))));
     println!("teapot radiance: {compared} interior pixels, worst relative error {worst:.2e}");
     assert!(compared > 160 * 120 / 2, "too few pixels compared: {compared}");
     // Interpolated normals in f32 against f64: measured 8.2e-5 on lavapipe.
@@ -122,7 +120,7 @@ fn the_command_line_refuses_a_malformed_file_and_writes_nothing() {
 
 #[test]
 fn an_object_behind_the_camera_is_culled_and_counted() {
-    let (mut scene, file_options) = common::asset("teapot.toml");
+    let (mut scene, settings) = common::asset("teapot.toml");
     let everything = scene.objects.len();
     let behind = scene.camera.position - scene.camera.direction * 2.0;
     let mut ball = umbra::scene::primitives::sphere(0.1, 12);
@@ -131,8 +129,7 @@ fn an_object_behind_the_camera_is_culled_and_counted() {
     }
     let material = umbra::scene::Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
     scene.objects.push(umbra::scene::Object::new("behind", ball, material));
-    let options = RenderOptions { width: 64, height: 48, ..file_options };
-    let frame = common::render(scene, &options);
+    let frame = common::render(scene, &with(settings, |s| s.size.code((64, 48))));
     assert_eq!((frame.counts.drawn, frame.counts.culled), (everything, 1));
 }
 
@@ -184,11 +181,10 @@ albedo = [0.2, 0.2, 0.8]
 #[test]
 fn objects_of_one_shape_share_one_upload_and_one_instanced_draw() {
     let (scene, settings) = file::parse("instanced.toml", INSTANCED).unwrap();
-    let options = common::options_of(settings);
     let (meshes, frame) = common::with_gpu(|ctx| {
-        let renderer = umbra::render::Renderer::new(ctx, scene.clone()).unwrap();
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &settings);
         let (meshes, bytes, _) = renderer.uploaded();
-        ((meshes, bytes), renderer.render(&options).unwrap())
+        ((meshes, bytes), renderer.render(&plan.frame).unwrap())
     });
     let sphere_vertices = scene.objects[1].mesh.positions.len() as u64;
     let box_vertices = scene.objects[0].mesh.positions.len() as u64;
@@ -197,7 +193,7 @@ fn objects_of_one_shape_share_one_upload_and_one_instanced_draw() {
     // two spheres of the default albedo, and one per coloured sphere.
     assert_eq!((frame.counts.drawn, frame.counts.draw_calls), (6, 5), "one instanced draw per mesh and material");
     // And each instance is where, and as big, as its transform says.
-    let (worst, compared) = common::hdr_error(&scene, &options);
+    let (worst, compared) = common::hdr_error(&scene, &settings);
     println!("instanced radiance: {compared} interior pixels, worst relative error {worst:.2e}");
     // Measured 1.1e-4 on lavapipe (f32 transforms and interpolation).
     assert!(compared > 160 * 120 / 2 && worst < 5e-4, "worst relative error {worst} over {compared} pixels");
@@ -211,10 +207,10 @@ fn the_near_plane_cuts_in_the_reference_as_on_the_gpu() {
                 [[object]]\nname = \"before near\"\nshape = \"box\"\nsize = [1, 1, 0.2]\ntranslate = [0, 0, -1]\nalbedo = [0.9, 0.1, 0.1]\n\
                 [[object]]\nname = \"beyond\"\nshape = \"box\"\nsize = [1.5, 1.5, 0.2]\ntranslate = [0, 0, -5]\nalbedo = [0.1, 0.9, 0.1]\n\
                 [[light]]\nkind = \"directional\"\ndirection = [0, 0, -1]\nintensity = [1, 1, 1]\n";
-    let (scene, _) = file::parse("near.toml", text).unwrap();
-    let options = RenderOptions { width: 64, height: 64, ..RenderOptions::default() };
-    let reference = umbra::reference::raycast::render(&scene, 64, 64);
+    let (scene, settings) = file::parse("near.toml", text).unwrap();
+    let settings = with(settings, |s| s.size.code((64, 64)));
+    let reference = common::reference(&scene, &settings);
     let seen = reference.object[32 * 64 + 32].map(|o| scene.objects[o].name.as_str());
     assert_eq!(seen, Some("beyond"), "the box before the near plane is clipped");
-    common::assert_matches_reference(&scene, &options, "near plane");
+    common::assert_matches_reference(&scene, &settings, "near plane");
 }

@@ -8,12 +8,17 @@
 
 mod common;
 
-use umbra::render::RenderOptions;
-use umbra::scene::{Scene, Shading};
+use common::with;
+use umbra::scene::Scene;
+use umbra::settings::{Settings, Shading, Shadows};
 
-fn teapot(shading: Shading) -> (Scene, RenderOptions) {
-    let (scene, options) = common::asset("teapot.toml");
-    (Scene { shading, ..scene }, RenderOptions { width: 256, height: 192, ..options })
+fn teapot(shading: Shading) -> (Scene, Settings) {
+    let (scene, settings) = common::asset("teapot.toml");
+    let settings = with(settings, |s| {
+        s.shading.code(shading);
+        s.size.code((256, 192));
+    });
+    (scene, settings)
 }
 
 #[test]
@@ -42,9 +47,8 @@ fn the_three_methods_differ_and_gouraud_refuses_shadows() {
     let (pg, pf) = (differ(&phong, &gouraud), differ(&phong, &flat));
     println!("pixels differing from Phong: Gouraud {pg}, flat {pf}");
     assert!(pg > 1000 && pf > 1000, "Gouraud {pg}, flat {pf}");
-    let (mut scene, _) = teapot(Shading::Gouraud);
-    scene.shadows = umbra::scene::Shadows::Maps;
-    let err = common::with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).err().expect("refused").to_string());
+    let (scene, settings) = teapot(Shading::Gouraud);
+    let err = with(settings, |s| s.shadows.code(Shadows::Maps)).plan(&scene).err().expect("refused").to_string();
     assert!(err.contains("Gouraud shading lights the vertices"), "{err}");
 }
 
@@ -73,12 +77,11 @@ fn every_method_lights_the_back_of_a_double_sided_face_from_its_own_side() {
     scene.camera.position = Vec3::new(0.0, 0.0, -3.0);
     scene.camera.direction = Vec3::Z;
     scene.camera.far = 10.0;
-    let options = RenderOptions { width: 64, height: 64, ..RenderOptions::default() };
-    for shading in Shading::ALL {
-        let s = Scene { shading, ..scene.clone() };
-        common::assert_matches_reference(&s, &options, shading.name());
+    for &shading in Shading::ALL {
+        let settings = with(common::sized(64, 64), |s| s.shading.code(shading));
+        common::assert_matches_reference(&scene, &settings, shading.name());
         let centre = 4 * (32 * 64 + 32);
-        let frame = common::render(s, &options);
+        let frame = common::render(scene.clone(), &settings);
         assert!(frame.ldr[centre] > 50, "{}: the back is dark ({})", shading.name(), frame.ldr[centre]);
     }
 }

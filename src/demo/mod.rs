@@ -163,11 +163,7 @@ struct App {
 
 /// The scene and lightmap a plan draws: the scene lit by the bake with the
 /// lightmap, or the scene as loaded.
-fn scene_for<'s>(
-    scene: &Scene,
-    lightmap: &'s Option<(Baked, Scene)>,
-    plan: &FramePlan,
-) -> (Scene, Option<&'s Baked>) {
+fn scene_for<'s>(scene: &Scene, lightmap: &'s Option<(Baked, Scene)>, plan: &FramePlan) -> (Scene, Option<&'s Baked>) {
     match (lightmap, plan.technique.baked()) {
         (Some((baked, lit)), true) => (lit.clone(), Some(baked)),
         _ => (scene.clone(), None),

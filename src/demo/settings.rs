@@ -57,7 +57,12 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred"),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
-    (KeyCode::KeyC, "C", Action::AddClipPlane, "add a clip plane through the scene centre (Shift/Ctrl + wheel moves it)"),
+    (
+        KeyCode::KeyC,
+        "C",
+        Action::AddClipPlane,
+        "add a clip plane through the scene centre (Shift/Ctrl + wheel moves it)",
+    ),
     (KeyCode::KeyX, "X", Action::ClearClipPlanes, "remove the clip planes"),
     (KeyCode::KeyV, "V", Action::ToggleStereo, "stereo anaglyph on / off"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "orbit / fly (WASD, Q/E down/up)"),
@@ -177,7 +182,8 @@ fn planes_text(planes: &[Vec4]) -> String {
     if planes.is_empty() {
         return "none".into();
     }
-    let each: Vec<String> = planes.iter().map(|p| format!("[{:.3}, {:.3}, {:.3}, {:.3}]", p.x, p.y, p.z, p.w)).collect();
+    let each: Vec<String> =
+        planes.iter().map(|p| format!("[{:.3}, {:.3}, {:.3}, {:.3}]", p.x, p.y, p.z, p.w)).collect();
     each.join(", ")
 }
 
@@ -185,18 +191,58 @@ fn planes_text(planes: &[Vec4]) -> String {
 const STEPS: &[Action] = {
     use Action::*;
     &[
-        CycleShow, CycleShow, CycleShow, CycleShow, CycleShow, CycleShow, CycleShow, // every view, back to final
-        CycleLighting, CycleLighting, CycleLighting, CycleLighting, CycleLighting, CycleLighting, CycleLighting,
+        CycleShow,
+        CycleShow,
+        CycleShow,
+        CycleShow,
+        CycleShow,
+        CycleShow,
+        CycleShow, // every view, back to final
+        CycleLighting,
+        CycleLighting,
+        CycleLighting,
+        CycleLighting,
+        CycleLighting,
+        CycleLighting,
+        CycleLighting,
         CycleLighting, // every model, back to each material's own
-        CycleShadows, CycleShadows, CycleShadows, CycleShadows, // none, volumes, depth pass, maps, none
-        CycleShading, CycleShadows, CycleShadows, CycleShadows, CycleShadows, // Gouraud refuses shadows
-        CycleShading, CycleShading, // flat, phong
-        CyclePath, CyclePosition, CyclePosition, CyclePath, // deferred: stored, depth; forward
-        AddClipPlane, MoveClipPlane(2.0), MoveClipPlane(-1.0), CycleShadows, // volumes refuse the plane
-        CycleShadows, CycleShadows, CycleShadows, ClearClipPlanes,
-        ToggleStereo, ToggleStereo, ToggleLightmap, ToggleLightmap,
-        ExposureUp, Drag(40.0, -15.0), Pan(12.0, 6.0), Zoom(1.5), ToggleFly, Drag(-30.0, 5.0), ToggleFly,
-        ExposureDown, ResetCamera, PrintTimings,
+        CycleShadows,
+        CycleShadows,
+        CycleShadows,
+        CycleShadows, // none, volumes, depth pass, maps, none
+        CycleShading,
+        CycleShadows,
+        CycleShadows,
+        CycleShadows,
+        CycleShadows, // Gouraud refuses shadows
+        CycleShading,
+        CycleShading, // flat, phong
+        CyclePath,
+        CyclePosition,
+        CyclePosition,
+        CyclePath, // deferred: stored, depth; forward
+        AddClipPlane,
+        MoveClipPlane(2.0),
+        MoveClipPlane(-1.0),
+        CycleShadows, // volumes refuse the plane
+        CycleShadows,
+        CycleShadows,
+        CycleShadows,
+        ClearClipPlanes,
+        ToggleStereo,
+        ToggleStereo,
+        ToggleLightmap,
+        ToggleLightmap,
+        ExposureUp,
+        Drag(40.0, -15.0),
+        Pan(12.0, 6.0),
+        Zoom(1.5),
+        ToggleFly,
+        Drag(-30.0, 5.0),
+        ToggleFly,
+        ExposureDown,
+        ResetCamera,
+        PrintTimings,
     ]
 };
 

@@ -412,8 +412,11 @@ fn radiance(
         return (l, seen);
     }
     let t_max = opaque.map_or(f64::INFINITY, |h| h.t);
-    let mut layers: Vec<Hit> =
-        bvh.all_hits(o, d).into_iter().filter(|h| blended(h) && h.t < t_max && within(h) && kept(scene, clip, h)).collect();
+    let mut layers: Vec<Hit> = bvh
+        .all_hits(o, d)
+        .into_iter()
+        .filter(|h| blended(h) && h.t < t_max && within(h) && kept(scene, clip, h))
+        .collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
         let (c, a) = shade_with(shaded, &h, &|_, _| true, baked);

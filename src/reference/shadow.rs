@@ -82,7 +82,7 @@ mod tests {
     #[test]
     fn a_point_under_a_block_is_shadowed_and_one_beside_it_lit() {
         let scene = cornell_box();
-        let bvh = occluders(&scene);
+        let bvh = occluders(&scene, &[]);
         let light = Light { position: glam::Vec3::new(0.278, 0.548, 0.2795), ..scene.lights[0] };
         let eye = scene.camera.position.as_dvec3();
         // On the floor just outside the short block's footprint, where the

@@ -236,7 +236,11 @@ impl DeferredLighting {
                 self.pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
                 self.pipeline.bind_set(cmd, GBUFFER_SET, &set);
                 if let Some(m) = maps {
-                    self.pipeline.bind_set(cmd, super::shadow_maps::SHADOW_SET, &m.descriptor_set(res, &self.pipeline.layout));
+                    self.pipeline.bind_set(
+                        cmd,
+                        super::shadow_maps::SHADOW_SET,
+                        &m.descriptor_set(res, &self.pipeline.layout),
+                    );
                 }
                 self.pipeline.layout.push(cmd, &push);
                 unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };

@@ -15,9 +15,9 @@
 //! images and radiance tests of tests/render.rs, tests/scene_files.rs and
 //! tests/shading_methods.rs.
 
-use super::instances::Run;
 use super::draw::variants::Stage;
 use super::frame::Geometry;
+use super::instances::Run;
 use super::shadow_maps::{FrameMaps, SHADOW_SET};
 use super::HDR_FORMAT;
 use crate::graph::{FrameGraph, ImageHandle, Load};
@@ -82,7 +82,8 @@ pub fn shading_pass<'a>(
         }
         p.raster(move |cmd, res| {
             let set = maps.map(|m| {
-                let layout = draws.pipelines.shading_layout_with(SHADOW_SET).expect("a shading pipeline reads the maps");
+                let layout =
+                    draws.pipelines.shading_layout_with(SHADOW_SET).expect("a shading pipeline reads the maps");
                 m.descriptor_set(res, layout)
             });
             draws.bind_streams(cmd, res, &inputs);

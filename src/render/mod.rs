@@ -149,7 +149,8 @@ impl Renderer {
         if *technique == self.techniques.technique {
             return Ok(());
         }
-        unsafe { self.ctx.device.device_wait_idle() }.map_err(|result| vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
+        unsafe { self.ctx.device.device_wait_idle() }
+            .map_err(|result| vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
         let techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, technique)?;
         self.gpu.set_clip_planes(technique)?;
         self.techniques = techniques;

@@ -19,7 +19,7 @@ use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuil
 use crate::scene::bounds::Aabb;
 use crate::scene::light_views::{light_views, LightViews};
 use crate::scene::{Camera, Scene};
-use crate::settings::{ShadowMapSettings, Shading};
+use crate::settings::{Shading, ShadowMapSettings};
 use crate::vk::bytes::of_f32;
 use crate::vk::pipeline::Sampler;
 use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout};

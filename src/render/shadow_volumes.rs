@@ -149,7 +149,12 @@ impl ShadowVolumes {
     /// and emission, then per light its volume counted and the light added
     /// where the count is zero, then the blended objects; returns the
     /// radiance.
-    pub fn declare_lit<'a>(&'a self, graph: &mut FrameGraph<'a>, geometry: &Geometry<'a>, depth: ImageHandle) -> ImageHandle {
+    pub fn declare_lit<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        geometry: &Geometry<'a>,
+        depth: ImageHandle,
+    ) -> ImageHandle {
         let (w, h) = geometry.extent;
         let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
         let opaque = &geometry.runs.opaque;

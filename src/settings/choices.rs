@@ -177,7 +177,8 @@ impl Aov {
     pub fn parse_list(s: &str) -> Result<Vec<Aov>, String> {
         let mut out = Vec::new();
         for name in s.split(',').map(str::trim) {
-            let aov = Aov::parse(name).ok_or_else(|| format!("`{name}` is not an AOV: use some of {}", Aov::names()))?;
+            let aov =
+                Aov::parse(name).ok_or_else(|| format!("`{name}` is not an AOV: use some of {}", Aov::names()))?;
             if !out.contains(&aov) {
                 out.push(aov);
             }

@@ -37,6 +37,20 @@ pub enum Origin {
     Code,
 }
 
+impl Origin {
+    /// The origin of `key` within this one: a scene file's table
+    /// `render.shadow_maps` gives `render.shadow_maps.pcf`; a flag or a key
+    /// stays itself.
+    pub fn sub(&self, key: &str) -> Origin {
+        match self {
+            Origin::File { path, line, key: table } => {
+                Origin::File { path: path.clone(), line: *line, key: format!("{table}.{key}") }
+            }
+            other => other.clone(),
+        }
+    }
+}
+
 impl std::fmt::Display for Origin {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

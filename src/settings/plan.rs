@@ -10,7 +10,9 @@
 //! Oracle: the tests below (each rule refused with its origin named, and a
 //! plan for every choice the viewer cycles).
 
-use super::{Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, ShadowMapSettings, Shading, Shadows, Show};
+use super::{
+    Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
+};
 use crate::scene::color::Gamut;
 use crate::scene::lighting::{Lighting, Model};
 use crate::scene::stereo::Stereo;
@@ -100,7 +102,10 @@ pub enum PixelShading {
 pub enum ForwardShadows {
     None,
     /// Stencil shadow volumes (a perspective camera, no clip planes).
-    Volumes { counting: Counting, open_casters: OpenCasters },
+    Volumes {
+        counting: Counting,
+        open_casters: OpenCasters,
+    },
     Maps(ShadowMapSettings),
 }
 
@@ -206,7 +211,10 @@ impl Settings {
         let stereo = self.stereo.value;
         if stereo.is_some() {
             if scene.camera.orthographic.is_some() {
-                return refuse(&self.stereo.origin, "a stereo pair is two perspective views: the scene's camera is orthographic");
+                return refuse(
+                    &self.stereo.origin,
+                    "a stereo pair is two perspective views: the scene's camera is orthographic",
+                );
             }
             if technique.gamut == Gamut::Desaturate {
                 return refuse(
@@ -231,12 +239,12 @@ impl Settings {
         if !sides.contains(&width) || !sides.contains(&height) {
             return refuse(
                 &self.size.origin,
-                format!("image size {width}x{height} is out of range: width and height must be 1..={MAX_IMAGE_SIDE}"),
+                format!("{width}x{height} is out of range: width and height must be 1..={MAX_IMAGE_SIDE}"),
             );
         }
         let exposure = self.exposure.value;
         if !exposure.is_finite() || exposure <= 0.0 {
-            return refuse(&self.exposure.origin, format!("exposure {exposure} must be a positive number"));
+            return refuse(&self.exposure.origin, format!("{exposure} must be a positive number"));
         }
         Ok(RenderOptions { width, height, exposure, show: self.show.value, read_hdr: self.read_hdr })
     }
@@ -266,21 +274,21 @@ impl Settings {
             let count = scene.lights.len();
             return refuse(
                 &Origin::Default,
-                format!("scene `{}` has {count} lights; the renderer takes at most {MAX_LIGHTS}: remove some", scene.name),
+                format!(
+                    "scene `{}` has {count} lights; the renderer takes at most {MAX_LIGHTS}: remove some",
+                    scene.name
+                ),
             );
         }
         let clip_planes = self.clip_planes()?;
         let lighting = self.lighting.value;
-        let maps = match self.shadows.value {
-            Shadows::Maps => {
-                let m = self.shadow_maps.value;
-                if let Err((key, message)) = m.check() {
-                    return refuse(&self.shadow_maps.origin, format!("{key}: {message}"));
-                }
-                Some(m)
-            }
-            _ => None,
-        };
+        // Checked whether or not the frame has shadow maps: a bad table is
+        // refused where it was written.
+        let m = self.shadow_maps.value;
+        if let Err((key, message)) = m.check() {
+            return refuse(&self.shadow_maps.origin.sub(key), message);
+        }
+        let maps = (self.shadows.value == Shadows::Maps).then_some(m);
         let shading = self.shading.value;
         let gouraud_refused = |what: &str| {
             refuse(
@@ -353,8 +361,11 @@ impl Settings {
                     },
                     (_, volumes) => {
                         self.volumes_allowed(scene, &clip_planes)?;
-                        let counting =
-                            if volumes == Shadows::VolumesDepthPass { Counting::DepthPass } else { Counting::DepthFail };
+                        let counting = if volumes == Shadows::VolumesDepthPass {
+                            Counting::DepthPass
+                        } else {
+                            Counting::DepthFail
+                        };
                         let shadows = ForwardShadows::Volumes { counting, open_casters: self.open_casters.value };
                         ForwardLighting::PerPixel { shading: pixel, shadows }
                     }
@@ -473,7 +484,7 @@ mod tests {
     fn limits_are_refused_where_they_were_set() {
         let mut s = Settings::default();
         s.size.set((0, 5), flag("--size"));
-        assert!(refused(&s).starts_with("--size: image size 0x5"));
+        assert!(refused(&s).starts_with("--size: 0x5 is out of range"));
         let mut s = Settings::default();
         s.size.code((MAX_IMAGE_SIDE + 1, 1));
         assert!(refused(&s).contains("out of range"));
@@ -485,7 +496,9 @@ mod tests {
         let mut s = Settings::default();
         s.shadows.code(Shadows::Maps);
         s.shadow_maps.code(ShadowMapSettings { pcf: 4, ..Default::default() });
-        assert!(refused(&s).contains("pcf: 4 must be odd"));
+        assert!(refused(&s).starts_with("the program: 4 must be odd"));
+        s.shadow_maps.origin = Origin::File { path: "m.toml".into(), line: 6, key: "render.shadow_maps".into() };
+        assert!(refused(&s).starts_with("m.toml:6: render.shadow_maps.pcf: 4 must be odd"));
         let mut scene = cornell_box();
         let light = scene.lights[0];
         scene.lights.resize(MAX_LIGHTS + 1, light);
@@ -514,7 +527,10 @@ mod tests {
     #[test]
     fn stereo_refuses_desaturation_and_aovs() {
         let mut s = Settings::default();
-        s.stereo.set(Some(Stereo { rig: Default::default(), output: crate::scene::stereo::StereoOutput::Anaglyph }), flag("--stereo"));
+        s.stereo.set(
+            Some(Stereo { rig: Default::default(), output: crate::scene::stereo::StereoOutput::Anaglyph }),
+            flag("--stereo"),
+        );
         s.gamut.set(Gamut::Desaturate, flag("--gamut"));
         assert!(refused(&s).contains("(--gamut)"));
         s.gamut.code(Gamut::Clip);

@@ -7,6 +7,8 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
+use umbra::scene::Scene;
+use umbra::settings::{FramePlan, Settings};
 use umbra::vk::{Context, ContextOptions, ValidationCounts};
 
 pub fn gpu() -> Arc<Context> {
@@ -91,12 +93,43 @@ pub fn write_png(path: &std::path::Path, width: u32, height: u32, rgba: &[u8]) {
 /// threshold sits between, about 100x from each.
 pub const FLIP_THRESHOLD: f32 = 0.001;
 
+/// Settings of the given size, every other one the default.
+pub fn sized(width: u32, height: u32) -> Settings {
+    let mut s = Settings::default();
+    s.size.code((width, height));
+    s
+}
+
+/// `settings` changed by `f` (for one-line variations).
+pub fn with(mut settings: Settings, f: impl FnOnce(&mut Settings)) -> Settings {
+    f(&mut settings);
+    settings
+}
+
+/// The plan of `settings` for `scene`; a refusal fails the test.
+pub fn plan(scene: &Scene, settings: &Settings) -> FramePlan {
+    settings.plan(scene).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A renderer of `scene` as `settings` plan it, on `ctx`.
+pub fn renderer(ctx: &Arc<Context>, scene: Scene, settings: &Settings) -> (umbra::render::Renderer, FramePlan) {
+    let plan = plan(&scene, settings);
+    let renderer = umbra::render::Renderer::new(ctx, scene, &plan.technique, None).unwrap_or_else(|e| panic!("{e}"));
+    (renderer, plan)
+}
+
+/// The CPU reference's image of `scene` as `settings` plan it.
+pub fn reference(scene: &Scene, settings: &Settings) -> umbra::reference::raycast::ReferenceImage {
+    let plan = plan(scene, settings);
+    umbra::reference::raycast::render(scene, &plan.technique, plan.frame.width, plan.frame.height)
+}
+
 /// The CPU reference's display image of `scene`; with `UMBRA_BLESS=1`
 /// it is also written as golden `name` (only ever from the reference).
 /// Fails unless the golden file is that image (to one 8-bit level).
-pub fn golden_is_reference(name: &str, scene: &umbra::scene::Scene, options: &umbra::render::RenderOptions) {
-    let reference =
-        umbra::reference::raycast::render(scene, options.width, options.height).display(options.exposure as f64);
+pub fn golden_is_reference(name: &str, scene: &Scene, settings: &Settings) {
+    let options = plan(scene, settings).frame;
+    let reference = reference(scene, settings).display(options.exposure as f64);
     let path = golden(name);
     if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
         write_png(&path, options.width, options.height, &reference);
@@ -107,24 +140,18 @@ pub fn golden_is_reference(name: &str, scene: &umbra::scene::Scene, options: &um
     assert!(max <= 1, "tests/golden/{name} is not the reference's image (max difference {max} levels): rebless it");
 }
 
-/// The render options a scene file gives (its size and exposure must be
-/// set).
-pub fn options_of(settings: umbra::scene::file::FileSettings) -> umbra::render::RenderOptions {
-    let (width, height) = settings.size.expect("the file sets its size");
-    let exposure = settings.exposure.expect("the file sets its exposure");
-    umbra::render::RenderOptions { width, height, exposure, ..Default::default() }
-}
-
-/// `assets/NAME` loaded, with the render options it gives.
-pub fn asset(name: &str) -> (umbra::scene::Scene, umbra::render::RenderOptions) {
+/// `assets/NAME` loaded, with the settings it gives.
+pub fn asset(name: &str) -> (Scene, Settings) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets").join(name);
-    let (scene, settings) = umbra::scene::file::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    (scene, options_of(settings))
+    umbra::settings::file::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Render `scene` on a validated context.
-pub fn render(scene: umbra::scene::Scene, options: &umbra::render::RenderOptions) -> umbra::render::Frame {
-    with_gpu(|ctx| umbra::render::Renderer::new(ctx, scene).unwrap().render(options).unwrap())
+/// Render `scene` as `settings` plan it, on a validated context.
+pub fn render(scene: Scene, settings: &Settings) -> umbra::render::Frame {
+    with_gpu(|ctx| {
+        let (renderer, plan) = renderer(ctx, scene, settings);
+        renderer.render(&plan.frame).unwrap()
+    })
 }
 
 /// Mean FLIP of `frame` against golden `name`; on a mismatch writes the
@@ -146,14 +173,10 @@ pub fn assert_matches_golden(name: &str, frame: &umbra::render::Frame) -> f32 {
 /// Mean FLIP of the GPU's render of `scene` against the CPU reference's,
 /// rendered here (for views no golden image is kept for); fails at the
 /// golden threshold.
-pub fn assert_matches_reference(
-    scene: &umbra::scene::Scene,
-    options: &umbra::render::RenderOptions,
-    label: &str,
-) -> f32 {
-    let reference =
-        umbra::reference::raycast::render(scene, options.width, options.height).display(options.exposure as f64);
-    let frame = render(scene.clone(), options);
+pub fn assert_matches_reference(scene: &Scene, settings: &Settings, label: &str) -> f32 {
+    let options = plan(scene, settings).frame;
+    let reference = reference(scene, settings).display(options.exposure as f64);
+    let frame = render(scene.clone(), settings);
     let mean = flip_mean(&reference, &frame.ldr, options.width, options.height, None);
     println!("mean FLIP, GPU render vs CPU reference, {label}: {mean:.5} (threshold {FLIP_THRESHOLD})");
     assert!(mean < FLIP_THRESHOLD, "{label}: mean FLIP {mean} >= {FLIP_THRESHOLD}");
@@ -163,11 +186,12 @@ pub fn assert_matches_reference(
 /// The worst relative error of the GPU's linear radiance against the CPU
 /// reference, over pixels whose four neighbours see the same object (away
 /// from silhouettes); also how many pixels that was.
-pub fn hdr_error(scene: &umbra::scene::Scene, options: &umbra::render::RenderOptions) -> (f64, usize) {
-    let options = umbra::render::RenderOptions { read_hdr: true, ..*options };
-    let frame = render(scene.clone(), &options);
+pub fn hdr_error(scene: &Scene, settings: &Settings) -> (f64, usize) {
+    let settings = with(settings.clone(), |s| s.read_hdr = true);
+    let options = plan(scene, &settings).frame;
+    let frame = render(scene.clone(), &settings);
     let hdr = frame.hdr.unwrap();
-    let reference = umbra::reference::raycast::render(scene, options.width, options.height);
+    let reference = reference(scene, &settings);
     let (w, h) = (options.width as usize, options.height as usize);
     let mut compared = 0;
     let mut worst = 0.0f64;

@@ -105,4 +105,3 @@ pub fn lights_block(scene: &Scene) -> Vec<u8> {
     }
     bytes
 }
-

@@ -116,7 +116,6 @@ fn stream_bytes(meshes: &[(&Arc<Mesh>, Option<&[glam::Vec2]>)]) -> [Vec<u8>; STR
     out
 }
 
-
 impl SceneGpu {
     /// Upload `scene`, shading with `baked` where given.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, baked: Option<&Baked>) -> Result<SceneGpu, Error> {

@@ -195,7 +195,6 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
     Ok(VariantPipelines { variant: v, depth, map, shade, lit, gbuffer })
 }
 
-
 /// Every variant's pipelines for one technique.
 pub struct Pipelines {
     variants: Vec<VariantPipelines>,

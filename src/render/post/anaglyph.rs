@@ -17,7 +17,8 @@ pub struct Anaglyph {
 
 impl Anaglyph {
     pub fn new(ctx: &Arc<Context>) -> Result<Anaglyph, Error> {
-        let desc = GraphicsDesc::fullscreen(&shaders::POST_FULLSCREEN_VERT, &shaders::POST_ANAGLYPH_FRAG, &[LDR_FORMAT]);
+        let desc =
+            GraphicsDesc::fullscreen(&shaders::POST_FULLSCREEN_VERT, &shaders::POST_ANAGLYPH_FRAG, &[LDR_FORMAT]);
         Ok(Anaglyph {
             pipeline: Pipeline::graphics(ctx, "anaglyph", &desc)?,
             sampler: Sampler::nearest(ctx, "anaglyph sampler")?,

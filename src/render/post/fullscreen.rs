@@ -5,8 +5,8 @@
 //! The tonemap, the depth view and the G-buffer views are this pass with
 //! their own shaders.
 
-use crate::render::{Error, RenderOptions, LDR_FORMAT};
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
+use crate::render::{Error, RenderOptions, LDR_FORMAT};
 use crate::vk::pipeline::{Descriptor, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Context, ImageDesc};

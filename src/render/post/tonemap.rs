@@ -7,8 +7,8 @@
 //! `reference/color.rs`.
 
 use super::fullscreen::Fullscreen;
-use crate::render::{Error, RenderOptions};
 use crate::graph::{Access, FrameGraph, ImageHandle};
+use crate::render::{Error, RenderOptions};
 use crate::scene::color::Gamut;
 use crate::vk::pipeline::{Descriptor, Pipeline, Sampler};
 use crate::vk::reflect::shaders;

@@ -87,7 +87,6 @@ pub(super) fn stereo(src: &Source, c: &Spanned<CameraSpec>, s: &StereoSpec) -> R
     Ok(Stereo { rig, output })
 }
 
-
 /// The camera with its named parallel view, if any (lecture section 4):
 /// isometric and dimetric look along fixed directions at `look_at` (from
 /// the given distance); cavalier and cabinet are oblique projections along

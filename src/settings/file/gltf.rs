@@ -145,4 +145,3 @@ pub(super) fn place_gltf(
         c
     }))
 }
-

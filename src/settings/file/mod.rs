@@ -256,11 +256,16 @@ fn transform_of(translate: [f32; 3], rotate_deg: [f32; 3], scale: [f32; 3]) -> M
 }
 
 /// Add `light` to `scene`, refusing the one past MAX_LIGHTS by `span`.
-fn push_light<T>(src: &Source, span: &Spanned<T>, label: &str, scene: &mut Scene, light: Light) -> Result<(), SceneFileError> {
+fn push_light<T>(
+    src: &Source,
+    span: &Spanned<T>,
+    label: &str,
+    scene: &mut Scene,
+    light: Light,
+) -> Result<(), SceneFileError> {
     if scene.lights.len() == MAX_LIGHTS {
         return Err(src.error(span, label, format!("a scene may have at most {MAX_LIGHTS} lights: remove some")));
     }
     scene.lights.push(light);
     Ok(())
 }
-

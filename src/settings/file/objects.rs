@@ -298,4 +298,3 @@ pub(super) fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Resul
     };
     Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows, attenuation })
 }
-

@@ -3,10 +3,10 @@
 //! name them. Names are checked here (`x` is not one of ...); ranges and
 //! combinations are the plan's (settings/plan.rs).
 
-use super::{Source, SceneFileError};
+use super::{SceneFileError, Source};
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
-use crate::settings::{OpenCasters, Origin, PositionSource, RenderPath, Settings, ShadowMapSettings, Shading, Shadows};
+use crate::settings::{OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows};
 use glam::Vec4;
 use serde::Deserialize;
 use toml::Spanned;
