@@ -12,11 +12,14 @@
 //! - [`swapchain`]: the window's swapchain, acquire and present
 //! - [`debug`]: the validation messenger and its counts
 //! - [`reflect`]: the shader reflection build.rs generates
+//! - [`glsl`]: the GLSL compile, include rules, naga validation and
+//!   reflection, shared with build.rs
 
 pub mod bytes;
 pub mod commands;
 pub mod context;
 pub mod debug;
+pub mod glsl;
 pub mod memory;
 pub mod pipeline;
 pub mod reflect;
