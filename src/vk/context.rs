@@ -76,6 +76,8 @@ pub struct Context {
     timeline: vk::Semaphore,
     last_submitted: AtomicU64,
     validation: Option<Arc<ValidationCounts>>,
+    /// Replacement SPIR-V for shaders reloaded at run time.
+    pub shader_overrides: super::hot_reload::ShaderOverrides,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -354,6 +356,7 @@ impl Context {
             timeline,
             last_submitted: AtomicU64::new(0),
             validation: counts,
+            shader_overrides: Default::default(),
         };
         ctx.name(ctx.timeline, "timeline");
         ctx.name(queue, "queue");

@@ -14,12 +14,15 @@
 //! - [`reflect`]: the shader reflection build.rs generates
 //! - [`glsl`]: the GLSL compile, include rules, naga validation and
 //!   reflection, shared with build.rs
+//! - [`hot_reload`]: shader files watched, recompiled and checked against
+//!   the build-time reflection; the per-context SPIR-V overrides
 
 pub mod bytes;
 pub mod commands;
 pub mod context;
 pub mod debug;
 pub mod glsl;
+pub mod hot_reload;
 pub mod memory;
 pub mod pipeline;
 pub mod reflect;

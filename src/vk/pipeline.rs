@@ -130,9 +130,15 @@ struct ShaderModule<'a> {
 }
 
 impl<'a> ShaderModule<'a> {
+    /// From the shader's override (a hot reload) if it has one, else from
+    /// the SPIR-V build.rs compiled.
     fn new(ctx: &'a Context, shader: &Shader) -> Result<Self, Error> {
-        let words = ash::util::read_spv(&mut std::io::Cursor::new(shader.spirv))
-            .map_err(|e| Error::Mismatch(format!("{}: bad SPIR-V: {e}", shader.name)))?;
+        let words: Arc<[u32]> = match ctx.shader_overrides.get(shader) {
+            Some(words) => words,
+            None => ash::util::read_spv(&mut std::io::Cursor::new(shader.spirv))
+                .map_err(|e| Error::Mismatch(format!("{}: bad SPIR-V: {e}", shader.name)))?
+                .into(),
+        };
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
         let raw = unsafe { ctx.device.create_shader_module(&info, None) }.map_err(Error::vk("vkCreateShaderModule"))?;
         ctx.name(raw, shader.name);
