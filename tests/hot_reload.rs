@@ -15,7 +15,7 @@ use std::time::Duration;
 use umbra::graph::{Access, FrameGraph};
 use umbra::vk::bytes::{of_u32, word};
 use umbra::vk::glsl;
-use umbra::vk::hot_reload::{ReloadError, ShaderOverrides, Watcher};
+use umbra::vk::hot_reload::{self, ReloadError, ShaderOverrides, Watcher};
 use umbra::vk::pipeline::{Descriptor, Pipeline};
 use umbra::vk::reflect::{shaders, Shader};
 use umbra::vk::Buffer;
@@ -24,7 +24,7 @@ use umbra::vk::Buffer;
 fn copy_of_shaders(name: &str) -> PathBuf {
     let root = common::output_dir().join("hot_reload").join(name);
     let _ = std::fs::remove_dir_all(&root);
-    copy_tree(&Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders"), &root);
+    copy_tree(&hot_reload::source_root(), &root);
     root
 }
 
@@ -119,6 +119,20 @@ fn a_syntax_error_names_the_file_and_line_and_keeps_the_old_code() {
     assert!(message.starts_with(&expected), "`{message}` should start with `{expected}`");
     assert!(message.contains("the old pipeline stays"), "{message}");
     assert!(overrides.get(&shaders::POST_TONEMAP_FRAG).is_none(), "a failed compile sets no override");
+
+    // In a header: the header's line, once for all its includers (the two
+    // tonemap shaders).
+    edit(&root, "post/tonemap.frag", replace("this is not glsl\n", ""));
+    edit(&root, "common/color.glsl", |s| format!("{s}this is not glsl either\n"));
+    let line = std::fs::read_to_string(root.join("common/color.glsl")).unwrap().lines().count();
+    let reload = watcher.reload(&overrides);
+    let messages: Vec<String> = reload.errors.iter().map(|e| e.to_string()).collect();
+    let expected = format!("{}:{line}: error:", root.join("common/color.glsl").display());
+    assert!(
+        messages.len() == 1 && messages[0].starts_with(&expected),
+        "one message starting with `{expected}`, got {messages:?}"
+    );
+    assert!(reload.reloaded.is_empty());
 }
 
 /// The one mismatch error `compile_replacement` gives for `shader` once

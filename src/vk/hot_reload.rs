@@ -69,6 +69,12 @@ impl ShaderOverrides {
     }
 }
 
+/// The repository's `shaders/`, the folder build.rs compiled: what
+/// `umbra view --watch` watches unless given another.
+pub fn source_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders")
+}
+
 /// What a file looked like at the last look: modification time and length
 /// (None: missing).
 type Stamp = Option<(Option<SystemTime>, u64)>;
@@ -87,8 +93,9 @@ pub struct Watcher {
 pub struct Reload {
     /// Shaders whose override was set: rebuild the pipelines that use them.
     pub reloaded: Vec<&'static Shader>,
-    /// Shaders that changed but did not compile or no longer match; their
-    /// pipelines stay as they are.
+    /// Why shaders that changed did not compile or no longer match, each
+    /// message once (an error in a header fails each of its includers
+    /// alike); their pipelines stay as they are.
     pub errors: Vec<ReloadError>,
 }
 
@@ -163,13 +170,18 @@ impl Watcher {
     /// once a frame.
     pub fn reload(&mut self, overrides: &ShaderOverrides) -> Reload {
         let mut reload = Reload::default();
+        let mut messages = BTreeSet::new();
         for shader in self.changed() {
             match self.compile_replacement(shader) {
                 Ok(words) => {
                     overrides.set(shader, words);
                     reload.reloaded.push(shader);
                 }
-                Err(e) => reload.errors.push(e),
+                Err(e) => {
+                    if messages.insert(e.to_string()) {
+                        reload.errors.push(e);
+                    }
+                }
             }
         }
         reload

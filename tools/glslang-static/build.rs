@@ -1,6 +1,7 @@
 //! Debian's libshaderc_combined.a leaves glslang's and SPIRV-Tools' symbols
-//! undefined. This crate, a build-dependency of umbra that its build.rs
-//! names, links those archives whole (`+whole-archive`), so their order on
+//! undefined. This crate, a dependency of umbra's build.rs and of its
+//! library (both through `src/vk/glsl.rs`, which names it), links those
+//! archives whole (`+whole-archive`), so their order on
 //! the linker's command line does not matter and no linker flags need to be
 //! set in a cargo config (which `--target` or `RUSTFLAGS` would override).
 //! The folder is the multiarch one, or `SHADERC_LIB_DIR` when set.
