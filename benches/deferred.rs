@@ -9,21 +9,23 @@
 //!
 //! Run: `cargo bench --bench deferred` (a few minutes on two cores).
 
-use umbra::render::{RenderOptions, Renderer};
+use umbra::render::Renderer;
 use umbra::scene::lighting::Model;
-use umbra::scene::{PositionSource, RenderPath, Scene};
+use umbra::scene::Scene;
+use umbra::settings::{PositionSource, RenderPath, Settings};
 use umbra::vk::{Context, ContextOptions};
 
 const FRAMES: usize = 5;
 
 /// Per pass, the median GPU milliseconds over FRAMES frames (the frames
 /// sorted by their total), and that frame's total.
-fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions) -> (Vec<(String, f64)>, f64) {
-    let renderer = Renderer::new(ctx, scene).expect("renderer");
-    renderer.render(options).expect("warm-up frame");
+fn measure(ctx: &std::sync::Arc<Context>, scene: &Scene, settings: &Settings) -> (Vec<(String, f64)>, f64) {
+    let plan = settings.plan(scene).expect("a valid plan");
+    let renderer = Renderer::new(ctx, scene.clone(), &plan.technique, None).expect("renderer");
+    renderer.render(&plan.frame).expect("warm-up frame");
     let mut frames: Vec<Vec<(String, f64)>> = (0..FRAMES)
         .map(|_| {
-            let t = renderer.render(options).expect("frame").timings;
+            let t = renderer.render(&plan.frame).expect("frame").timings;
             t.passes.iter().filter(|p| !p.name.starts_with("readback")).map(|p| (p.name.clone(), p.gpu_ms)).collect()
         })
         .collect();
@@ -34,29 +36,34 @@ fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions)
     (median, sum)
 }
 
-fn with(scene: &Scene, path: RenderPath, position: PositionSource) -> Scene {
-    Scene { path, position, ..scene.clone() }
+/// `settings` at 1280×720 through `path`, with positions from `position`.
+fn with(settings: &Settings, path: RenderPath, position: PositionSource) -> Settings {
+    let mut s = settings.clone();
+    s.size.code((1280, 720));
+    s.path.code(path);
+    s.position.code(position);
+    s
 }
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
-    let options = RenderOptions { width: 1280, height: 720, ..RenderOptions::default() };
     println!("forward and deferred on {}, {}x{}, median of {FRAMES} frames, GPU ms", ctx.info.name, 1280, 720);
-    let materials = umbra::scene::file::load(std::path::Path::new("assets/materials.toml")).expect("the asset").0;
+    let (materials, materials_settings) =
+        umbra::settings::file::load(std::path::Path::new("assets/materials.toml")).expect("the asset");
     let scenes = [
-        ("Cornell box, 16 lights", Scene::builtin("cornell").unwrap()),
-        ("materials.toml, 3 lights", materials.clone()),
+        ("Cornell box, 16 lights", Scene::builtin("cornell").unwrap(), Settings::default()),
+        ("materials.toml, 3 lights", materials.clone(), materials_settings.clone()),
     ];
-    for (label, scene) in &scenes {
+    for (label, scene, settings) in &scenes {
         println!("\n{label}");
         println!("{:<36} {:<24} {:>9} {:>9}", "path", "pass", "GPU ms", "ratio");
-        let (_, forward) = measure(&ctx, with(scene, RenderPath::Forward, PositionSource::Depth), &options);
+        let (_, forward) = measure(&ctx, scene, &with(settings, RenderPath::Forward, PositionSource::Depth));
         for (name, path, position) in [
             ("forward", RenderPath::Forward, PositionSource::Depth),
             ("deferred, position from depth", RenderPath::Deferred, PositionSource::Depth),
             ("deferred, position stored", RenderPath::Deferred, PositionSource::Stored),
         ] {
-            let (passes, total) = measure(&ctx, with(scene, path, position), &options);
+            let (passes, total) = measure(&ctx, scene, &with(settings, path, position));
             for (pass, ms) in &passes {
                 println!("{name:<36} {pass:<24} {ms:>9.2}");
             }
@@ -66,9 +73,9 @@ fn main() {
     println!("\nthe deferred lighting pass of materials.toml with every material in one model");
     println!("{:<26} {:>9} {:>9}", "model", "GPU ms", "ratio");
     let lighting = |model: Model| {
-        let mut s = with(&materials, RenderPath::Deferred, PositionSource::Depth);
-        s.override_lighting(model);
-        let (passes, _) = measure(&ctx, s, &options);
+        let mut s = with(&materials_settings, RenderPath::Deferred, PositionSource::Depth);
+        s.lighting.code(Some(model));
+        let (passes, _) = measure(&ctx, &materials, &s);
         passes.iter().find(|p| p.0 == "deferred lighting").expect("a lighting pass").1
     };
     let lambert = lighting(Model::Lambert);

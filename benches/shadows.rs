@@ -9,13 +9,17 @@
 //! on two cores).
 
 use glam::Vec3;
-use umbra::render::{RenderOptions, Renderer};
-use umbra::scene::{primitives, teapot, Light, LightKind, Material, Object, OpenCasters, Scene, Shadows};
+use umbra::render::Renderer;
+use umbra::scene::{primitives, teapot, Light, LightKind, Material, Object, Scene};
+use umbra::settings::{OpenCasters, Settings, Shadows};
 use umbra::vk::{Context, ContextOptions};
 
 const FRAMES: usize = 3;
+const SIZE: (u32, u32) = (320, 240);
 
-fn scene(caster: Object, lights: usize, shadows: Shadows) -> Scene {
+/// The bench scene with `lights` point lights around `caster`, and the
+/// settings that shadow it by `shadows`.
+fn scene(caster: Object, lights: usize, shadows: Shadows) -> (Scene, Settings) {
     let mut s = Scene::builtin("cornell").unwrap();
     s.name = format!("bench {}", caster.name);
     let floor = Object::new(
@@ -41,20 +45,23 @@ fn scene(caster: Object, lights: usize, shadows: Shadows) -> Scene {
     s.camera.direction = (Vec3::new(0.0, 0.14, 0.0) - s.camera.position).normalize();
     s.camera.near = 0.01;
     s.camera.far = 100.0;
-    s.shadows = shadows;
-    s.open_casters = OpenCasters::Faces;
     s.ambient = Vec3::splat(0.03);
-    s
+    let mut settings = Settings::default();
+    settings.size.code(SIZE);
+    settings.shadows.code(shadows);
+    settings.open_casters.code(OpenCasters::Faces);
+    (s, settings)
 }
 
 /// Median per-frame GPU milliseconds of: volume extrusion, volume
 /// counting, lit passes, the shadow-map pass, the whole frame.
-fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions) -> [f64; 5] {
-    let renderer = Renderer::new(ctx, scene).expect("renderer");
-    renderer.render(options).expect("warm-up frame");
+fn measure(ctx: &std::sync::Arc<Context>, (scene, settings): (Scene, Settings)) -> [f64; 5] {
+    let plan = settings.plan(&scene).expect("a valid plan");
+    let renderer = Renderer::new(ctx, scene, &plan.technique, None).expect("renderer");
+    renderer.render(&plan.frame).expect("warm-up frame");
     let mut samples: Vec<[f64; 5]> = (0..FRAMES)
         .map(|_| {
-            let t = renderer.render(options).expect("frame").timings;
+            let t = renderer.render(&plan.frame).expect("frame").timings;
             let sum = |f: &dyn Fn(&str) -> bool| t.passes.iter().filter(|p| f(&p.name)).map(|p| p.gpu_ms).sum();
             [
                 sum(&|n| n.contains("extrude")),
@@ -71,8 +78,7 @@ fn measure(ctx: &std::sync::Arc<Context>, scene: Scene, options: &RenderOptions)
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
-    let options = RenderOptions { width: 320, height: 240, ..RenderOptions::default() };
-    println!("shadows on {}, {}x{}, median of {FRAMES} frames, GPU ms", ctx.info.name, options.width, options.height);
+    println!("shadows on {}, {}x{}, median of {FRAMES} frames, GPU ms", ctx.info.name, SIZE.0, SIZE.1);
     println!(
         "{:<28} {:>9} {:>6} | {:>8} {:>8} {:>8} {:>8} {:>6} | {:>8} {:>8} {:>6} | {:>8}",
         "caster", "triangles", "lights", "extrude", "count", "lit", "frame", "ratio", "maps", "frame", "ratio", "none"
@@ -92,10 +98,9 @@ fn main() {
     for (label, caster) in casters {
         let triangles = caster.mesh.positions.len() / 3;
         for lights in [1, 2, 4, 8] {
-            let [extrude, count, lit, _, volumes] =
-                measure(&ctx, scene(caster.clone(), lights, Shadows::Volumes), &options);
-            let [_, _, _, map_pass, maps] = measure(&ctx, scene(caster.clone(), lights, Shadows::Maps), &options);
-            let none = measure(&ctx, scene(caster.clone(), lights, Shadows::None), &options)[4];
+            let [extrude, count, lit, _, volumes] = measure(&ctx, scene(caster.clone(), lights, Shadows::Volumes));
+            let [_, _, _, map_pass, maps] = measure(&ctx, scene(caster.clone(), lights, Shadows::Maps));
+            let none = measure(&ctx, scene(caster.clone(), lights, Shadows::None))[4];
             println!(
                 "{label:<28} {triangles:>9} {lights:>6} | {extrude:>8.2} {count:>8.2} {lit:>8.2} {volumes:>8.2} {:>6.2} | \
                  {map_pass:>8.2} {maps:>8.2} {:>6.2} | {none:>8.2}",

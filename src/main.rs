@@ -49,6 +49,14 @@ enum Command {
         /// A lightmap from `umbra bake` that a key switches on and off (on at the start).
         #[arg(long)]
         lightmap: Option<PathBuf>,
+        /// Watch a shaders/ tree (default: the repository's) and hot-reload
+        /// an edited shader: compiled again as build.rs does, its pipelines
+        /// rebuilt; an error is printed and the old pipelines stay.
+        #[arg(long, value_name = "DIR", num_args = 0..=1)]
+        watch: Option<Option<PathBuf>>,
+        /// Write a screenshot (PNG and EXR) every N frames.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        screenshots: Option<u64>,
     },
     /// Bake a scene's diffuse global illumination into an irradiance
     /// lightmap (the lecture's radiosity method), printing its table.
@@ -424,6 +432,8 @@ struct ViewArgs {
     frames: Option<u64>,
     script: bool,
     lightmap: Option<PathBuf>,
+    watch: Option<Option<PathBuf>>,
+    screenshots: Option<u64>,
 }
 
 fn view(args: ViewArgs) -> Result<()> {
@@ -447,6 +457,8 @@ fn view(args: ViewArgs) -> Result<()> {
         device: args.common.device,
         validation: ContextOptions::from_env().validation,
         lightmap,
+        watch: args.watch.map(|dir| dir.unwrap_or_else(umbra::vk::hot_reload::source_root)),
+        screenshot_every: args.screenshots,
     };
     let report = demo::run(scene, options)?;
     println!(
@@ -491,8 +503,8 @@ fn main() {
         }),
         Some(Command::Bake(args)) => bake(args),
         Some(Command::Render(args)) => render(args),
-        Some(Command::View { common, exposure, present, frames, script, lightmap }) => {
-            view(ViewArgs { common, exposure, present_mode: present, frames, script, lightmap })
+        Some(Command::View { common, exposure, present, frames, script, lightmap, watch, screenshots }) => {
+            view(ViewArgs { common, exposure, present_mode: present, frames, script, lightmap, watch, screenshots })
         }
         Some(Command::Graph { common, dot }) => graph(common, dot),
         Some(Command::Info) => info(),

@@ -91,7 +91,7 @@ fn shadow_volumes_refuse_clip_planes_and_too_many_planes_are_refused() {
         s.shadows.code(Shadows::Volumes);
         s.open_casters.code(OpenCasters::Faces);
     });
-    let err = volumes.plan(&scene).err().expect("refused").to_string();
+    let err = volumes.plan(&scene).expect_err("refused").to_string();
     assert!(err.contains("shadow volumes do not take clip planes") && err.contains("maps"), "{err}");
     let nine = with(settings, |s| s.clip_planes.code(vec![glam::Vec4::new(0.0, 1.0, 0.0, 1.0); 9]));
     let err = nine.plan(&scene).unwrap_err().to_string();

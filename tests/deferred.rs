@@ -14,28 +14,29 @@
 
 mod common;
 
+use common::with;
 use glam::{DVec3, DVec4};
 use umbra::reference::brdf::{self, Surface};
 use umbra::reference::raycast::{irradiance, toward};
-use umbra::render::aov::{Aov, AovImage};
-use umbra::render::{RenderOptions, Renderer};
+use umbra::render::aov::AovImage;
 use umbra::scene::lighting::{Distribution, Fresnel, Lighting, Model};
-use umbra::scene::{Camera, PositionSource, RenderPath, Scene};
+use umbra::scene::{Camera, Scene};
+use umbra::settings::{Aov, PositionSource, RenderPath, Settings, Shading, Shadows};
 
-fn materials(width: u32, height: u32) -> (Scene, RenderOptions) {
-    let (scene, options) = common::asset("materials.toml");
-    (scene, RenderOptions { width, height, ..options })
+fn materials(width: u32, height: u32) -> (Scene, Settings) {
+    let (scene, settings) = common::asset("materials.toml");
+    (scene, with(settings, |s| s.size.code((width, height))))
 }
 
-/// The scene's materials with every model `model`; Cook–Torrance also as
-/// Beckmann with Schlick's F and anisotropic (a = 0.3).
-fn variants() -> Vec<(String, Scene)> {
-    let (base, _) = materials(1, 1);
-    let mut out = vec![("as-the-file-gives-them".to_string(), base.clone())];
+/// The scene's materials with every model `model` (the settings' lighting
+/// override); Cook–Torrance also as Beckmann with Schlick's F and
+/// anisotropic (a = 0.3); the settings at `width` × `height`.
+fn variants(width: u32, height: u32) -> Vec<(String, Scene, Settings)> {
+    let (base, settings) = materials(width, height);
+    let mut out = vec![("as-the-file-gives-them".to_string(), base.clone(), settings.clone())];
     for model in Model::ALL {
-        let mut s = base.clone();
-        s.override_lighting(model);
-        out.push((model.name().to_string(), s));
+        let overridden = with(settings.clone(), |s| s.lighting.code(Some(model)));
+        out.push((model.name().to_string(), base.clone(), overridden));
     }
     let mut s = base.clone();
     for o in &mut s.objects {
@@ -48,7 +49,7 @@ fn variants() -> Vec<(String, Scene)> {
             ..*l
         };
     }
-    out.push(("cook-torrance-beckmann-schlick-anisotropic".into(), s));
+    out.push(("cook-torrance-beckmann-schlick-anisotropic".into(), s, settings));
     out
 }
 
@@ -57,7 +58,7 @@ fn pixel(image: &AovImage, i: usize) -> DVec4 {
 }
 
 /// The radiance the lighting pass should give pixel `i`, in f64 from the
-/// decoded G-buffer (`aovs` in `ALL_AOVS` order).
+/// decoded G-buffer (`aovs` in `Aov::ALL` order).
 fn cpu_radiance(scene: &Scene, aovs: &[AovImage], eye: DVec4, i: usize) -> DVec3 {
     let [albedo, normal, scratch, material, emissive, model, _, _, position] =
         [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|k| pixel(&aovs[k], i));
@@ -86,17 +87,17 @@ fn cpu_radiance(scene: &Scene, aovs: &[AovImage], eye: DVec4, i: usize) -> DVec3
     emissive.truncate() + ambient + direct
 }
 
-const ALL_AOVS: [Aov; 9] = Aov::ALL;
-
 #[test]
 fn the_lighting_pass_equals_the_cpu_evaluation_of_its_g_buffer_for_every_model() {
-    let (_, base_options) = materials(160, 80);
-    let options = RenderOptions { read_hdr: true, ..base_options };
     common::with_gpu(|ctx| {
-        for (label, mut scene) in variants() {
-            scene.position = PositionSource::Stored;
-            let renderer = Renderer::new(ctx, scene.clone()).unwrap();
-            let (frame, aovs) = renderer.render_with_aovs(&options, &ALL_AOVS).unwrap();
+        for (label, scene, settings) in variants(160, 80) {
+            let settings = with(settings, |s| {
+                s.position.code(PositionSource::Stored);
+                s.read_hdr = true;
+            });
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), &settings);
+            let options = plan.frame;
+            let (frame, aovs) = renderer.render_with_aovs(&options, Aov::ALL).unwrap();
             let hdr = frame.hdr.unwrap();
             let vp = scene.camera.view_proj(options.width, options.height).as_dmat4();
             let eye = Camera::centre_of_projection(vp, scene.camera.direction.as_dvec3());
@@ -122,27 +123,29 @@ fn the_lighting_pass_equals_the_cpu_evaluation_of_its_g_buffer_for_every_model()
 }
 
 /// One golden image per lighting model: the CPU reference's image of the
-/// materials scene with every material in that model.
-fn golden_cases() -> Vec<(String, Scene)> {
-    variants().into_iter().skip(1).map(|(label, s)| (format!("model-{label}.png"), s)).collect()
+/// materials scene with every material in that model, at 240 × 120.
+fn golden_cases() -> Vec<(String, Scene, Settings)> {
+    variants(240, 120)
+        .into_iter()
+        .skip(1)
+        .map(|(label, s, settings)| (format!("model-{label}.png"), s, settings))
+        .collect()
 }
 
 #[test]
 fn the_lighting_model_golden_images_are_the_cpu_reference() {
-    let (_, options) = materials(240, 120);
-    for (name, scene) in golden_cases() {
-        common::golden_is_reference(&name, &scene, &options);
+    for (name, scene, settings) in golden_cases() {
+        common::golden_is_reference(&name, &scene, &settings);
     }
 }
 
 #[test]
 fn every_lighting_model_matches_its_golden_image_under_flip_deferred_and_forward() {
-    let (_, options) = materials(240, 120);
-    for (name, scene) in golden_cases() {
-        common::assert_matches_golden(&name, &common::render(scene.clone(), &options));
+    for (name, scene, settings) in golden_cases() {
+        common::assert_matches_golden(&name, &common::render(scene.clone(), &settings));
         // The forward pass shades with the same BRDFs.
-        let forward = Scene { path: RenderPath::Forward, ..scene };
-        common::assert_matches_golden(&name, &common::render(forward, &options));
+        let forward = with(settings, |s| s.path.code(RenderPath::Forward));
+        common::assert_matches_golden(&name, &common::render(scene, &forward));
     }
 }
 
@@ -152,15 +155,19 @@ fn every_lighting_model_matches_its_golden_image_under_flip_deferred_and_forward
 /// shader does it in f32, and as the radiance it changes.
 #[test]
 fn the_position_reconstructed_from_depth_is_measured_against_the_stored_one() {
-    let mut scene = Scene::builtin("cornell").unwrap();
-    scene.path = RenderPath::Deferred;
-    scene.position = PositionSource::Stored;
-    let options = RenderOptions { width: 1280, height: 720, read_hdr: true, ..Default::default() };
-    let (stored_frame, aovs) = common::with_gpu(|ctx| {
-        Renderer::new(ctx, scene.clone()).unwrap().render_with_aovs(&options, &[Aov::Position, Aov::Depth]).unwrap()
+    let scene = Scene::builtin("cornell").unwrap();
+    let settings = with(common::sized(1280, 720), |s| {
+        s.path.code(RenderPath::Deferred);
+        s.position.code(PositionSource::Stored);
+        s.read_hdr = true;
     });
-    let depth_frame = common::render(Scene { position: PositionSource::Depth, ..scene.clone() }, &options);
-    let (w, h) = (options.width, options.height);
+    let (stored_frame, aovs) = common::with_gpu(|ctx| {
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &settings);
+        renderer.render_with_aovs(&plan.frame, &[Aov::Position, Aov::Depth]).unwrap()
+    });
+    let depth_frame =
+        common::render(scene.clone(), &with(settings.clone(), |s| s.position.code(PositionSource::Depth)));
+    let (w, h) = settings.size.value;
     let vp = scene.camera.view_proj(w, h);
     let (inverse64, inverse32) = (vp.as_dmat4().inverse(), vp.inverse());
     let eye = scene.camera.position.as_dvec3();
@@ -201,8 +208,11 @@ fn the_position_reconstructed_from_depth_is_measured_against_the_stored_one() {
     // The lecture's worry is shadow tests: with shadow maps, the pixels
     // whose radiance the two positions change by more than 1%.
     let maps = |position| {
-        let s = Scene { position, shadows: umbra::scene::Shadows::Maps, ..scene.clone() };
-        common::render(s, &options).hdr.unwrap()
+        let s = with(settings.clone(), |s| {
+            s.position.code(position);
+            s.shadows.code(Shadows::Maps);
+        });
+        common::render(scene.clone(), &s).hdr.unwrap()
     };
     let (a, b) = (maps(PositionSource::Stored), maps(PositionSource::Depth));
     let changed = (0..(w * h) as usize)
@@ -221,20 +231,24 @@ fn the_position_reconstructed_from_depth_is_measured_against_the_stored_one() {
 
 #[test]
 fn the_deferred_path_refuses_shadow_volumes_and_gouraud_and_aovs_need_it() {
-    let (scene, options) = materials(32, 16);
-    let refused = |s: Scene| common::with_gpu(|ctx| Renderer::new(ctx, s).err().expect("refused").to_string());
-    let volumes = refused(Scene { shadows: umbra::scene::Shadows::Volumes, ..scene.clone() });
+    let (scene, settings) = materials(32, 16);
+    let refused =
+        |change: fn(&mut Settings)| with(settings.clone(), change).plan(&scene).expect_err("refused").to_string();
+    let volumes = refused(|s| s.shadows.code(Shadows::Volumes));
     assert!(volumes.contains("shadow maps, not shadow volumes"), "{volumes}");
-    let gouraud = refused(Scene { shading: umbra::scene::Shading::Gouraud, ..scene.clone() });
+    let gouraud = refused(|s| s.shading.code(Shading::Gouraud));
     assert!(gouraud.contains("Gouraud"), "{gouraud}");
     // Forward, Gouraud takes only Lambertian materials: the file's Phong
     // sphere is named.
-    let glossy = Scene { shading: umbra::scene::Shading::Gouraud, path: RenderPath::Forward, ..scene.clone() };
-    let glossy = refused(glossy);
+    let glossy = refused(|s| {
+        s.shading.code(Shading::Gouraud);
+        s.path.code(RenderPath::Forward);
+    });
     assert!(glossy.contains("object `phong` uses the phong model"), "{glossy}");
-    let forward = Scene { path: RenderPath::Forward, ..scene };
+    let forward = with(settings, |s| s.path.code(RenderPath::Forward));
     let err = common::with_gpu(|ctx| {
-        Renderer::new(ctx, forward).unwrap().render_with_aovs(&options, &[Aov::Albedo]).err().unwrap().to_string()
+        let (renderer, plan) = common::renderer(ctx, scene, &forward);
+        renderer.render_with_aovs(&plan.frame, &[Aov::Albedo]).err().unwrap().to_string()
     });
     assert!(err.contains("path = \"deferred\""), "{err}");
 }
@@ -244,14 +258,15 @@ fn the_deferred_path_refuses_shadow_volumes_and_gouraud_and_aovs_need_it() {
 /// the id AOV names each object (+1) where the reference sees it.
 #[test]
 fn blended_objects_are_drawn_forward_over_the_deferred_frame() {
-    let (mut scene, options) = materials(160, 80);
+    let (mut scene, settings) = materials(160, 80);
     let glass = scene.objects.iter_mut().find(|o| o.name == "hemispherical").unwrap();
     glass.material.alpha_mode = umbra::scene::AlphaMode::Blend;
     glass.material.alpha = 0.4;
-    common::assert_matches_reference(&scene, &options, "materials, one blended sphere, deferred");
-    let reference = umbra::reference::raycast::render(&scene, options.width, options.height);
+    common::assert_matches_reference(&scene, &settings, "materials, one blended sphere, deferred");
+    let reference = common::reference(&scene, &settings);
     let (_, aovs) = common::with_gpu(|ctx| {
-        Renderer::new(ctx, scene.clone()).unwrap().render_with_aovs(&options, &[Aov::Id]).unwrap()
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &settings);
+        renderer.render_with_aovs(&plan.frame, &[Aov::Id]).unwrap()
     });
     let opaque_hits = (0..reference.object.len())
         .filter(|&i| {

@@ -471,15 +471,16 @@ fn rows_sum_to_pi_in_a_closed_box_and_never_exceed_it_in_the_cornell_box() {
 #[test]
 fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_lightmap() {
     use umbra::radiosity::bake::{bake, baked_input, lightmap, lit_by_bake, BakeOptions};
-    use umbra::render::{RenderOptions, Renderer};
+    use umbra::render::Renderer;
     let scene = umbra::scene::cornell::cornell_box();
-    let options = RenderOptions { width: 128, height: 128, ..Default::default() };
+    let lit = lit_by_bake(scene.clone());
+    let plan = common::plan(&lit, &common::with(common::sized(128, 128), |s| s.lightmap.code(true)));
     let bake_options = BakeOptions { texel: 0.05, ..Default::default() };
     let (b, baked, frame) = common::with_gpu(|ctx| {
         let b = bake(ctx, &scene, &bake_options, &mut |_, _| {}).unwrap();
         let baked = baked_input(&scene, &b.lightmap).unwrap();
-        let renderer = Renderer::with_lightmap(ctx, lit_by_bake(scene.clone()), Some(&baked)).unwrap();
-        let frame = renderer.render(&options).unwrap();
+        let renderer = Renderer::new(ctx, lit.clone(), &plan.technique, Some(&baked)).unwrap();
+        let frame = renderer.render(&plan.frame).unwrap();
         (b, baked, frame)
     });
     // The GPU's texels and dilation against the CPU's, from the same irradiance.
@@ -516,9 +517,8 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
     let (red, green) = (ratio(1.0), ratio(-1.0));
     println!("the tall block's irradiance, red over green: {red:.3} facing the red wall, {green:.3} facing the green");
     assert!(red > 1.5 * green, "no colour bleeding: {red} vs {green}");
-    let lit = lit_by_bake(scene.clone());
-    let reference =
-        umbra::reference::raycast::render_baked(&lit, 128, 128, Some(&baked)).display(options.exposure as f64);
+    let reference = umbra::reference::raycast::render_baked(&lit, &plan.technique, 128, 128, Some(&baked))
+        .display(plan.frame.exposure as f64);
     let mean = common::flip_mean(&reference, &frame.ldr, 128, 128, None);
     println!("mean FLIP, GPU render through the lightmap vs the CPU reference through it: {mean:.5}");
     assert!(mean < common::FLIP_THRESHOLD, "{mean}");

@@ -48,7 +48,7 @@ fn the_three_methods_differ_and_gouraud_refuses_shadows() {
     println!("pixels differing from Phong: Gouraud {pg}, flat {pf}");
     assert!(pg > 1000 && pf > 1000, "Gouraud {pg}, flat {pf}");
     let (scene, settings) = teapot(Shading::Gouraud);
-    let err = with(settings, |s| s.shadows.code(Shadows::Maps)).plan(&scene).err().expect("refused").to_string();
+    let err = with(settings, |s| s.shadows.code(Shadows::Maps)).plan(&scene).expect_err("refused").to_string();
     assert!(err.contains("Gouraud shading lights the vertices"), "{err}");
 }
 

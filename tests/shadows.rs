@@ -9,10 +9,12 @@
 
 mod common;
 
+use common::with;
 use glam::{DVec3, Vec3};
 use umbra::reference::shadow::{lit, occluders, points_from_depth};
-use umbra::render::{RenderOptions, Renderer};
-use umbra::scene::{Light, LightKind, OpenCasters, Scene, Shadows};
+use umbra::render::Renderer;
+use umbra::scene::{Light, LightKind, Scene};
+use umbra::settings::{OpenCasters, RenderPath, Settings, Shadows};
 
 /// The Cornell box lit by one point light at the centre of its light quad,
 /// 1 mm below it, emitting downward as the quad does.
@@ -87,20 +89,32 @@ fn luminance(hdr: &[f32], i: usize) -> f64 {
     umbra::reference::color::luminance(glam::Vec3::from_slice(&hdr[4 * i..4 * i + 3]).as_dvec3())
 }
 
-/// The GPU's shadows of `scene`'s one light by `shadows` against the
-/// oracle, leaving out the pixels within `band` pixels of an edge of the
-/// oracle's shadows.
-fn agreement(scene: &Scene, shadows: Shadows, (width, height): (u32, u32), band: usize) -> Agreement {
+/// The GPU's shadows of `scene`'s one light by `shadows` (the rest of
+/// the frame as `settings` give it) against the oracle, leaving out the
+/// pixels within `band` pixels of an edge of the oracle's shadows.
+fn agreement(
+    scene: &Scene,
+    settings: &Settings,
+    shadows: Shadows,
+    (width, height): (u32, u32),
+    band: usize,
+) -> Agreement {
     assert_eq!(scene.lights.len(), 1);
-    let options = RenderOptions { width, height, read_hdr: true, ..RenderOptions::default() };
-    let unshadowed = Scene { shadows: Shadows::None, ..scene.clone() };
-    let unlit = Scene { lights: Vec::new(), ..unshadowed.clone() };
-    let shadowed = Scene { shadows, ..scene.clone() };
+    let settings = with(settings.clone(), |s| {
+        s.size.code((width, height));
+        s.read_hdr = true;
+    });
+    let unshadowed = with(settings.clone(), |s| s.shadows.code(Shadows::None));
+    let unlit = Scene { lights: Vec::new(), ..scene.clone() };
+    let shadowed = with(settings.clone(), |s| s.shadows.code(shadows));
     let ([with_light, without_light, with_shadows], depth) = common::with_gpu(|ctx| {
-        let frame = |s: &Scene| Renderer::new(ctx, s.clone()).unwrap().render(&options).unwrap().hdr.unwrap();
-        let (shadowed_frame, depth) =
-            Renderer::new(ctx, shadowed.clone()).unwrap().render_with_depth(&options).unwrap();
-        ([frame(&unshadowed), frame(&unlit), shadowed_frame.hdr.unwrap()], depth)
+        let frame = |scene: &Scene, settings: &Settings| {
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), settings);
+            renderer.render(&plan.frame).unwrap().hdr.unwrap()
+        };
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &shadowed);
+        let (shadowed_frame, depth) = renderer.render_with_depth(&plan.frame).unwrap();
+        ([frame(scene, &unshadowed), frame(&unlit, &unshadowed), shadowed_frame.hdr.unwrap()], depth)
     });
     // The projection the shadowed frame drew with (volumes put the far plane at infinity).
     let view_proj = match shadows.volumes() {
@@ -108,7 +122,7 @@ fn agreement(scene: &Scene, shadows: Shadows, (width, height): (u32, u32), band:
         false => scene.camera.projection(width, height).vulkan() * scene.camera.view(),
     };
     let points = points_from_depth(&depth, width, height, view_proj);
-    let bvh = occluders(scene);
+    let bvh = occluders(scene, &settings.clip_planes.value);
     let eye = scene.camera.position.as_dvec3();
     let oracle: Vec<Option<bool>> = points.iter().map(|p| p.map(|p| lit(&bvh, &scene.lights[0], p, eye))).collect();
     let near_edge = edge_band(&oracle, width as usize, band);
@@ -176,7 +190,7 @@ fn edge_band(lit: &[Option<bool>], width: usize, band: usize) -> Vec<bool> {
 fn cornell_shadow_volumes_agree_with_the_oracle() {
     let scene = cornell_point_light();
     for shadows in [Shadows::Volumes, Shadows::VolumesDepthPass] {
-        let a = agreement(&scene, shadows, (256, 256), 0);
+        let a = agreement(&scene, &Settings::default(), shadows, (256, 256), 0);
         a.print(&format!("Cornell box, point light, {}", shadows.name()));
         assert!(a.compared > a.covered / 2, "too few pixels compared: {a:?}");
         a.assert_mixed();
@@ -197,7 +211,7 @@ fn camera_in_shadow() -> Scene {
 /// Whether `p` is in the shadow of `scene`'s one light (the occluders
 /// built once, for tests that ask often).
 fn shadow_test(scene: &Scene) -> impl Fn(Vec3) -> bool {
-    let (occ, light) = (occluders(scene), scene.lights[0]);
+    let (occ, light) = (occluders(scene, &[]), scene.lights[0]);
     move |p| !lit(&occ, &light, p.as_dvec3(), p.as_dvec3() + DVec3::X)
 }
 
@@ -205,11 +219,11 @@ fn shadow_test(scene: &Scene) -> impl Fn(Vec3) -> bool {
 fn with_the_camera_inside_a_volume_depth_fail_is_right_and_depth_pass_is_not() {
     let scene = camera_in_shadow();
     assert!(shadow_test(&scene)(scene.camera.position), "the camera stands in the tall block's shadow");
-    let fail = agreement(&scene, Shadows::Volumes, (192, 192), 0);
+    let fail = agreement(&scene, &Settings::default(), Shadows::Volumes, (192, 192), 0);
     fail.print("camera inside a volume, depth fail");
     fail.assert_mixed();
     assert!(fail.fraction() >= 0.999, "{fail:?}");
-    let pass = agreement(&scene, Shadows::VolumesDepthPass, (192, 192), 0);
+    let pass = agreement(&scene, &Settings::default(), Shadows::VolumesDepthPass, (192, 192), 0);
     pass.print("camera inside a volume, depth pass");
     // Depth pass counts from the eye, which starts at 1 here: it inverts
     // the shadows of the volume it stands in.
@@ -245,11 +259,11 @@ fn a_volume_crossing_the_near_plane_is_still_right_with_depth_fail() {
     let shadowed = corners.iter().filter(|&&c| in_shadow(c)).count();
     assert!(shadowed > 0 && shadowed < 4, "{shadowed} of the near plane's corners in shadow");
     println!("near plane: {shadowed} of its 4 corners inside the volume");
-    let a = agreement(&scene, Shadows::Volumes, (w, h), 0);
+    let a = agreement(&scene, &Settings::default(), Shadows::Volumes, (w, h), 0);
     a.print("volume crossing the near plane, depth fail");
     a.assert_mixed();
     assert!(a.fraction() >= 0.999, "{a:?}");
-    let pass = agreement(&scene, Shadows::VolumesDepthPass, (w, h), 0);
+    let pass = agreement(&scene, &Settings::default(), Shadows::VolumesDepthPass, (w, h), 0);
     pass.print("volume crossing the near plane, depth pass");
     assert!(pass.fraction() < 0.99, "depth pass should break where the near plane cuts the volume: {pass:?}");
 }
@@ -267,21 +281,24 @@ fn near_plane_corners(scene: &Scene, width: u32, height: u32) -> Vec<Vec3> {
 
 /// assets/teapot.toml lit by its point light alone; the teapot (open at its
 /// rim, spout and handle) cast face by face.
-fn teapot_point_light() -> Scene {
-    Scene { open_casters: OpenCasters::Faces, ..teapot_light("point") }
+fn teapot_point_light() -> (Scene, Settings) {
+    let (scene, settings) = teapot_light("point");
+    (scene, with(settings, |s| s.open_casters.code(OpenCasters::Faces)))
 }
 
 #[test]
 fn teapot_shadow_volumes_agree_with_the_oracle() {
-    let a = agreement(&teapot_point_light(), Shadows::Volumes, (256, 192), 0);
+    let (scene, settings) = teapot_point_light();
+    let a = agreement(&scene, &settings, Shadows::Volumes, (256, 192), 0);
     a.print("teapot, point light, depth fail, open teapot cast face by face");
     a.assert_mixed();
     assert!(a.fraction() >= 0.999, "{a:?}");
 }
 
-/// assets/teapot.toml lit by its light of `kind` alone.
-fn teapot_light(kind: &str) -> Scene {
-    let (mut scene, _) = common::asset("teapot.toml");
+/// assets/teapot.toml lit by its light of `kind` alone, with the settings
+/// the file gives.
+fn teapot_light(kind: &str) -> (Scene, Settings) {
+    let (mut scene, settings) = common::asset("teapot.toml");
     scene.lights.retain(|l| {
         let k = match l.kind {
             LightKind::Point { .. } => "point",
@@ -290,13 +307,13 @@ fn teapot_light(kind: &str) -> Scene {
         };
         k == kind
     });
-    scene
+    (scene, settings)
 }
 
 /// `scene` cut by the plane y = 0.15: the maps' pass cuts the casters as
 /// the oracle's occluders are cut.
-fn cut(scene: Scene) -> Scene {
-    Scene { clip_planes: vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)], ..scene }
+fn cut((scene, settings): (Scene, Settings)) -> (Scene, Settings) {
+    (scene, with(settings, |s| s.clip_planes.code(vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)])))
 }
 
 /// Shadow maps blur and shift a shadow's edge by a texel or so (the map's
@@ -306,21 +323,19 @@ fn cut(scene: Scene) -> Scene {
 /// the teapot cut by a clip plane.
 #[test]
 fn shadow_maps_agree_with_the_oracle_away_from_shadow_edges() {
+    let deferred =
+        |(scene, settings): (Scene, Settings)| (scene, with(settings, |s| s.path.code(RenderPath::Deferred)));
     let cases = [
-        ("Cornell box, point light (cube)", cornell_point_light(), (256, 256)),
+        ("Cornell box, point light (cube)", (cornell_point_light(), Settings::default()), (256, 256)),
         ("teapot, point light (cube)", teapot_light("point"), (256, 192)),
         ("teapot, spot light", teapot_light("spot"), (256, 192)),
         ("teapot, directional light (cascades)", teapot_light("directional"), (256, 192)),
         ("teapot cut at y = 0.15, point light (cube)", cut(teapot_light("point")), (256, 192)),
         // The deferred lighting pass reads the same maps.
-        (
-            "teapot, spot light, deferred",
-            Scene { path: umbra::scene::RenderPath::Deferred, ..teapot_light("spot") },
-            (256, 192),
-        ),
+        ("teapot, spot light, deferred", deferred(teapot_light("spot")), (256, 192)),
     ];
-    for (label, scene, size) in cases {
-        let a = agreement(&scene, Shadows::Maps, size, 2);
+    for (label, (scene, settings), size) in cases {
+        let a = agreement(&scene, &settings, Shadows::Maps, size, 2);
         a.print(&format!("{label}, shadow maps"));
         a.assert_mixed();
         assert!(a.fraction() >= 0.99 && a.fraction_in_shadow() >= 0.99, "{label}: {a:?}");
@@ -338,8 +353,8 @@ fn a_coarse_smooth_sphere_shadows_its_own_dark_facets() {
                 [[object]]\nname = \"floor\"\nshape = \"box\"\nsize = [3, 0.02, 3]\ntranslate = [0, -0.01, 0]\n\
                 [[object]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.3\nsegments = 10\ntranslate = [0, 0.3, 0]\n\
                 [[light]]\nkind = \"directional\"\ndirection = [-1, -0.3, -0.2]\nintensity = [1, 1, 1]\n";
-    let (scene, _) = umbra::scene::file::parse("coarse.toml", text).unwrap();
-    let a = agreement(&scene, Shadows::Volumes, (192, 144), 0);
+    let (scene, settings) = umbra::settings::file::parse("coarse.toml", text).unwrap();
+    let a = agreement(&scene, &settings, Shadows::Volumes, (192, 144), 0);
     a.print("coarse smooth sphere, directional light, volumes");
     a.assert_mixed();
     assert!(a.fraction() >= 0.999 && a.fraction_in_shadow() >= 0.999, "{a:?}");
@@ -353,11 +368,14 @@ fn shadow_volume_frames_keep_the_far_plane() {
                 [[object]]\nshape = \"sphere\"\nradius = 0.3\ntranslate = [0, 0, -3]\n\
                 [[object]]\nshape = \"box\"\ntranslate = [0, 0, -1.5]\nsize = [0.1, 0.1, 0.1]\n\
                 [[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nintensity = [1, 1, 1]\n";
-    let (scene, _) = umbra::scene::file::parse("far.toml", text).unwrap();
-    let options = RenderOptions { width: 64, height: 64, ..RenderOptions::default() };
+    let (scene, settings) = umbra::settings::file::parse("far.toml", text).unwrap();
+    let settings = with(settings, |s| s.size.code((64, 64)));
     let covered = |shadows: Shadows| {
-        let s = Scene { shadows, ..scene.clone() };
-        let (_, depth) = common::with_gpu(|ctx| Renderer::new(ctx, s).unwrap().render_with_depth(&options).unwrap());
+        let s = with(settings.clone(), |s| s.shadows.code(shadows));
+        let (_, depth) = common::with_gpu(|ctx| {
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), &s);
+            renderer.render_with_depth(&plan.frame).unwrap()
+        });
         depth.iter().filter(|&&d| d < 1.0).count()
     };
     let (none, volumes) = (covered(Shadows::None), covered(Shadows::Volumes));
@@ -368,9 +386,9 @@ fn shadow_volume_frames_keep_the_far_plane() {
 #[test]
 fn an_open_caster_is_refused_by_name() {
     let mut scene = cornell_point_light();
-    scene.shadows = Shadows::Volumes;
+    let settings = with(Settings::default(), |s| s.shadows.code(Shadows::Volumes));
     scene.objects.iter_mut().find(|o| o.name == "left wall (red)").unwrap().casts_shadows = true;
-    let err = common::with_gpu(|ctx| Renderer::new(ctx, scene).err().expect("refused").to_string());
+    let err = common::with_gpu(|ctx| Renderer::planned(ctx, scene, &settings).err().expect("refused").to_string());
     println!("{err}");
     assert!(err.contains("object `left wall (red)` cannot cast shadow volumes"), "{err}");
     assert!(err.contains("4 open edges"), "{err}");
@@ -378,16 +396,16 @@ fn an_open_caster_is_refused_by_name() {
 
 #[test]
 fn the_shadowed_teapot_golden_image_is_the_cpu_reference() {
-    let (scene, options) = common::asset("teapot-shadows.toml");
-    common::golden_is_reference("teapot-shadows.png", &scene, &options);
+    let (scene, settings) = common::asset("teapot-shadows.toml");
+    common::golden_is_reference("teapot-shadows.png", &scene, &settings);
 }
 
 /// Point, spot and directional lights, each with its volumes, against the
 /// reference's shadow rays.
 #[test]
 fn the_shadowed_teapot_matches_its_golden_image_under_flip() {
-    let (scene, options) = common::asset("teapot-shadows.toml");
-    common::assert_matches_golden("teapot-shadows.png", &common::render(scene, &options));
+    let (scene, settings) = common::asset("teapot-shadows.toml");
+    common::assert_matches_golden("teapot-shadows.png", &common::render(scene, &settings));
 }
 
 /// A light with `casts_shadows = false` lights every surface facing it,
@@ -396,10 +414,10 @@ fn the_shadowed_teapot_matches_its_golden_image_under_flip() {
 fn a_light_that_casts_no_shadows_reaches_everything() {
     let mut scene = cornell_point_light();
     scene.lights[0].casts_shadows = false;
-    let options = RenderOptions { width: 128, height: 128, read_hdr: true, ..RenderOptions::default() };
+    let settings = with(common::sized(128, 128), |s| s.read_hdr = true);
     let hdr = |shadows: Shadows| {
-        let s = Scene { shadows, ..scene.clone() };
-        common::render(s, &options).hdr.unwrap()
+        let s = with(settings.clone(), |s| s.shadows.code(shadows));
+        common::render(scene.clone(), &s).hdr.unwrap()
     };
     let none = hdr(Shadows::None);
     for shadows in [Shadows::Volumes, Shadows::Maps] {

@@ -1,7 +1,12 @@
 //! `umbra view` under Xvfb on lavapipe, validation on: the scripted mode
-//! presses every setting key, drags, zooms, takes a screenshot and resizes
-//! the window (and minimises it) while it runs; it must exit 0 with zero
-//! validation messages. Resident memory must stay flat over 1,000 frames;
+//! presses every setting key through every value (every view and G-buffer
+//! attachment, every lighting model, shadows, shading, path, position
+//! source, clip planes, stereo), drags, zooms, takes a screenshot and
+//! resizes the window (and minimises it) while it runs; a refused
+//! combination is printed and the viewer goes on; it must exit 0 with zero
+//! validation messages. With `--watch`, an edited shader changes the next
+//! screenshots, and a syntax error is printed with its file and line while
+//! frames keep coming. Resident memory must stay flat over 1,000 frames;
 //! the 10,000-frame soak is `#[ignore]`d (one to two minutes):
 //! `cargo test --test view -- --ignored --nocapture`.
 
@@ -90,9 +95,34 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
     let x = Xvfb::start();
     let dir = common::fresh_dir("view");
     let out = check(&view(&dir, &x, 300, true), true);
-    for expected in [
-        "setting: view = depth",
-        "setting: view = final",
+    let mut expected: Vec<String> = Vec::new();
+    for &show in umbra::settings::Show::ALL {
+        expected.push(format!("setting: view = {}", show.name()));
+    }
+    for model in umbra::scene::lighting::Model::ALL {
+        expected.push(format!("setting: lighting = {}", model.name()));
+    }
+    for (name, values) in [
+        ("shadows", umbra::settings::Shadows::names()),
+        ("shading", umbra::settings::Shading::names()),
+        ("path", umbra::settings::RenderPath::names()),
+        ("position", umbra::settings::PositionSource::names()),
+    ] {
+        expected.extend(values.split(", ").map(|v| format!("setting: {name} = {v}")));
+    }
+    for line in out.lines().filter(|l| l.starts_with("setting: ")) {
+        println!("{line}");
+    }
+    for expected in expected.iter().map(String::as_str).chain([
+        "setting: lighting = each material's own",
+        "setting: clip planes = [",
+        "setting: clip planes = none",
+        "setting: stereo = anaglyph",
+        "setting: stereo = off",
+        "setting: lightmap: none given",
+        "refused: viewer key 3: Gouraud shading lights the vertices",
+        "refused: viewer key 1: shadow volumes do not take clip planes",
+        "settings accepted again",
         "setting: exposure = 2.500",
         "setting: exposure = 2.000",
         "setting: camera = Fly",
@@ -104,7 +134,7 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         "script: minimise",
         "script: restore",
         "frames: 300,",
-    ] {
+    ]) {
         assert!(out.contains(expected), "no `{expected}` in:\n{out}");
     }
     let resizes = out.lines().filter(|l| l.starts_with("window: resized to")).count();
@@ -112,6 +142,93 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
     // The screenshot has the size the window had then (160x120 in the script).
     let (w, h, _) = common::read_png(&dir.join("umbra-view-00150.png"));
     assert_eq!((w, h), (160, 120));
+}
+
+/// The viewer on a copy of shaders/ with `--watch`, a screenshot every 40
+/// frames: the tonemap's exposure edited (four times brighter) changes
+/// the screenshots after its reload; a syntax error then is printed with
+/// the file and line, and frames keep coming with the last good pipelines.
+#[test]
+fn an_edited_shader_is_hot_reloaded_and_a_broken_one_keeps_the_old_pipeline() {
+    use std::io::BufRead;
+    let x = Xvfb::start();
+    let dir = common::fresh_dir("view-watch");
+    let shaders = dir.join("shaders");
+    copy_tree(&Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders"), &shaders);
+    let tonemap = shaders.join("post/tonemap.frag");
+    let original = std::fs::read_to_string(&tonemap).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(["view", "--frames", "600", "--size", "160x120", "--screenshots", "40", "--watch"])
+        .arg(&shaders)
+        .current_dir(&dir)
+        .env("DISPLAY", &x.display)
+        .env("UMBRA_VALIDATION", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("umbra runs");
+    let stdout = std::io::BufReader::new(child.stdout.take().expect("piped"));
+    let touch = |text: &str| {
+        std::fs::write(&tonemap, text).unwrap();
+        // A later modification time than any the watcher saw.
+        let later = std::time::SystemTime::now() + std::time::Duration::from_secs(2);
+        std::fs::File::options().write(true).open(&tonemap).unwrap().set_modified(later).unwrap();
+    };
+    let (mut first, mut brighter, mut broken, mut after_error) = (None, None, false, None);
+    let mut lines = Vec::new();
+    for line in stdout.lines() {
+        let line = line.unwrap();
+        lines.push(line.clone());
+        let shot = line.strip_prefix("screenshot: wrote ").filter(|p| p.ends_with(".png")).map(String::from);
+        match (&first, &brighter, broken) {
+            (None, _, _) if shot.is_some() => {
+                first = shot;
+                touch(&original.replace("params.exposure", "(4.0 * params.exposure)"));
+            }
+            (Some(_), None, _) if line.starts_with("reloaded: ") => brighter = Some(None),
+            (Some(_), Some(None), _) if shot.is_some() => {
+                brighter = Some(shot);
+                touch(&original.replace("void main() {", "void main() { this is not glsl"));
+            }
+            (_, Some(Some(_)), false) if line.starts_with("shader error: ") => {
+                assert!(line.contains("post/tonemap.frag:") && line.contains("error"), "{line}");
+                broken = true;
+            }
+            (_, _, true) if shot.is_some() && after_error.is_none() => after_error = shot,
+            _ => {}
+        }
+    }
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    let out = lines.join("\n");
+    assert!(status.success(), "umbra view failed:\n{out}\n{err}");
+    assert!(err.contains("validation: 0 warnings, 0 errors"), "{err}");
+    let (first, brighter) =
+        (first.expect("a first screenshot"), brighter.flatten().expect("a reload, then a screenshot"));
+    assert!(broken, "no shader error printed:\n{out}");
+    let after_error = after_error.expect("frames keep coming after the error");
+    let mean = |name: &str| {
+        let (_, _, rgba) = common::read_png(&dir.join(name));
+        rgba.iter().map(|&v| v as f64).sum::<f64>() / rgba.len() as f64
+    };
+    let (a, b, c) = (mean(&first), mean(&brighter), mean(&after_error));
+    println!("mean display value: {a:.1} before the edit, {b:.1} after it, {c:.1} after the broken edit");
+    assert!(b > a + 10.0, "the edited tonemap did not brighten the picture: {a} then {b}");
+    assert!((c - b).abs() < 1.0, "the broken shader changed the picture: {b} then {c}");
+}
+
+/// Copy a folder tree.
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap().flatten() {
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).unwrap();
+        }
+    }
 }
 
 #[test]

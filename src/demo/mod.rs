@@ -35,6 +35,7 @@ use crate::scene::Scene;
 use crate::settings::{FramePlan, Settings};
 use crate::vk::commands::{Commands, Semaphore};
 use crate::vk::context::WindowHandles;
+use crate::vk::hot_reload::Watcher;
 use crate::vk::swapchain::{Acquired, PresentMode, Swapchain};
 use crate::vk::timestamps::Timestamps;
 use crate::vk::{Context, ContextOptions, ImageDesc};
@@ -69,6 +70,8 @@ pub enum Error {
     Render(#[from] render::Error),
     #[error(transparent)]
     Vulkan(#[from] crate::vk::Error),
+    #[error("--watch: {0}")]
+    Watch(String),
 }
 
 pub struct ViewOptions {
@@ -84,6 +87,11 @@ pub struct ViewOptions {
     pub script: bool,
     pub device: Option<String>,
     pub validation: bool,
+    /// A shaders/ tree to watch: an edited shader is compiled again and the
+    /// pipelines rebuilt (`vk/hot_reload.rs`); an error keeps the old ones.
+    pub watch: Option<std::path::PathBuf>,
+    /// Take a screenshot every this many frames.
+    pub screenshot_every: Option<u64>,
 }
 
 /// What a run did, printed at exit.
@@ -146,6 +154,8 @@ struct App {
     refusal: Option<String>,
     /// Shift or Ctrl held: the wheel moves the clip plane.
     modifiers: bool,
+    /// `--watch`: the shaders being watched, and when they were last polled.
+    watcher: Option<(Watcher, Instant)>,
     running: Option<Running>,
     controls: Controls,
     error: Option<Error>,
@@ -179,6 +189,14 @@ fn scene_centre(scene: &Scene) -> Vec3 {
 /// Run the viewer until the window closes or `frames` are presented.
 pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
     let plan = options.settings.plan(&scene).map_err(render::Error::from)?;
+    let watcher = match &options.watch {
+        Some(root) => {
+            let w = Watcher::new(root).map_err(|e| Error::Watch(e.to_string()))?;
+            println!("watching {} for shader edits", w.root().display());
+            Some((w, Instant::now()))
+        }
+        None => None,
+    };
     let event_loop = EventLoop::new().map_err(|e| Error::NoDisplay(e.to_string()))?;
     let controls = Controls::new(scene.camera, scene_centre(&scene));
     let mut app = App {
@@ -188,6 +206,7 @@ pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
         pending: None,
         refusal: None,
         modifiers: false,
+        watcher,
         running: None,
         controls,
         error: None,
@@ -290,6 +309,33 @@ impl App {
         Ok(())
     }
 
+    /// With `--watch`, at most every 100 ms: compile the edited shaders
+    /// again and rebuild the pipelines; print each error (file:line and
+    /// glslang's message, or the reflection that changed), keeping the old
+    /// pipelines.
+    fn hot_reload(&mut self) -> Result<(), Error> {
+        let Some((watcher, polled)) = self.watcher.as_mut() else { return Ok(()) };
+        if polled.elapsed().as_millis() < 100 {
+            return Ok(());
+        }
+        *polled = Instant::now();
+        let gpu = &mut self.running.as_mut().expect("polling after start").gpu;
+        let reload = watcher.reload(&gpu.ctx.shader_overrides);
+        for e in &reload.errors {
+            println!("shader error: {e}");
+        }
+        if reload.reloaded.is_empty() {
+            return Ok(());
+        }
+        let names: Vec<&str> = reload.reloaded.iter().map(|s| s.name).collect();
+        match gpu.renderer.rebuild_pipelines() {
+            Ok(()) => println!("reloaded: {}", names.join(", ")),
+            Err(render::Error::Vulkan(e)) => return Err(e.into()),
+            Err(e) => println!("shader error: {e} (the old pipelines stay)"),
+        }
+        Ok(())
+    }
+
     fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
         let at = settings::Context {
             centre: scene_centre(&self.scene),
@@ -382,6 +428,7 @@ impl App {
     /// Render and present one frame; returns false when nothing was drawn.
     fn draw(&mut self) -> Result<bool, Error> {
         self.switch_plan()?;
+        self.hot_reload()?;
         let running = self.running.as_mut().expect("drawing after start");
         let gpu = &mut running.gpu;
         let size = running.window.inner_size();
@@ -473,6 +520,9 @@ impl App {
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        if self.options.screenshot_every.is_some_and(|n| self.frame > 0 && self.frame.is_multiple_of(n)) {
+            self.screenshot = true;
+        }
         if self.options.script {
             for action in settings::scripted(self.frame) {
                 self.act(action, event_loop);

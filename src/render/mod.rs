@@ -171,6 +171,19 @@ impl Renderer {
         FrameImages { display, ..left }
     }
 
+    /// Build every pipeline again (after a shader's hot reload: pipelines
+    /// made from now on read the overrides); on an error the old ones
+    /// stay. Waits for the GPU first: frames in flight use the old ones.
+    pub fn rebuild_pipelines(&mut self) -> Result<(), Error> {
+        unsafe { self.ctx.device.device_wait_idle() }
+            .map_err(|result| vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
+        let techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, &self.techniques.technique)?;
+        let mut post = post::Post::new(&self.ctx)?;
+        std::mem::swap(&mut post.stages, &mut self.post.stages);
+        (self.techniques, self.post) = (techniques, post);
+        Ok(())
+    }
+
     /// The post chain, for stages to be added to.
     pub fn post_mut(&mut self) -> &mut post::Post {
         &mut self.post

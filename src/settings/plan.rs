@@ -544,7 +544,9 @@ mod tests {
             for &shading in Shading::ALL {
                 for &path in RenderPath::ALL {
                     let mut s = Settings::default();
-                    (s.shadows.code(shadows), s.shading.code(shading), s.path.code(path));
+                    s.shadows.code(shadows);
+                    s.shading.code(shading);
+                    s.path.code(path);
                     match s.plan(&cornell_box()) {
                         Ok(p) => {
                             assert_eq!(p.technique.shadows(), shadows);

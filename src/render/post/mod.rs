@@ -47,7 +47,7 @@ pub trait PostStage {
 /// The chain's stages and the display stages.
 pub struct Post {
     /// HDR stages in order (none of the lecture's are built yet).
-    stages: Vec<Box<dyn PostStage>>,
+    pub(super) stages: Vec<Box<dyn PostStage>>,
     tonemap: tonemap::Tonemap,
     depth_view: depth_view::DepthView,
     gbuffer_view: gbuffer_view::GBufferView,
