@@ -91,6 +91,8 @@ pub enum CompileError {
     WrongKind { pass: String, resource: String, access: Access, expected: &'static str },
     #[error("passes depend on each other in a cycle: {0}")]
     Cycle(String),
+    #[error(transparent)]
+    Binding(#[from] super::BindingError),
 }
 
 fn is_image_only(a: Access) -> bool {
@@ -130,6 +132,9 @@ struct Edges {
 }
 
 fn check_accesses(resources: &[ResourceDecl], passes: &[PassDecl]) -> Result<(), CompileError> {
+    if let Some(e) = passes.iter().find_map(|p| p.binding_error.clone()) {
+        return Err(e.into());
+    }
     for p in passes {
         let mut seen = BTreeSet::new();
         for &(r, a) in &p.accesses {
@@ -517,6 +522,7 @@ mod tests {
                 kind: PassKind::Transfer,
                 accesses: accesses.to_vec(),
                 attachments: Vec::new(),
+                binding_error: None,
             });
             self.passes.len() - 1
         }
@@ -535,6 +541,16 @@ mod tests {
     fn only(b: &[Barrier]) -> Barrier {
         assert_eq!(b.len(), 1, "{b:#?}");
         b[0]
+    }
+
+    #[test]
+    fn a_pass_whose_bindings_did_not_match_fails_the_compile_with_its_error() {
+        let mut g = G::new();
+        let out = g.output_buffer("out");
+        let p = g.pass("kernel", &[(out, Access::StorageWriteCompute)]);
+        let e = super::super::BindingError::Missing { pass: "kernel".into(), set: 0, binding: 1, name: "rows" };
+        g.passes[p].binding_error = Some(e.clone());
+        assert_eq!(g.compile().unwrap_err(), CompileError::Binding(e));
     }
 
     #[test]

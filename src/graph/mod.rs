@@ -9,17 +9,24 @@
 //! [`execute`] creates the transients, records the passes with dynamic
 //! rendering, a debug label and a timestamp pair each, submits, and reports
 //! per-pass GPU and CPU times. [`dot`] writes the compiled graph for Graphviz.
+//! A pass binds its shaders' resources in declared order ([`bindings`]);
+//! a compute pass is one chain ([`compute`]).
 //!
-//! Oracles: the compiler's unit tests (no GPU) in `compile.rs`, and the GPU
-//! aliasing test in `tests/graph_gpu.rs`.
+//! Oracles: the compiler's unit tests (no GPU) in `compile.rs`, the binding
+//! checks' in `bindings.rs`, and the GPU aliasing test in
+//! `tests/graph_gpu.rs`.
 
 pub mod access;
+pub mod bindings;
 pub mod compile;
+pub mod compute;
 pub mod dot;
 pub mod execute;
 
 pub use access::{Access, AccessInfo};
+pub use bindings::{Bind, BindingError, Bindings, Bound, Use};
 pub use compile::{compile, Barrier, CompileError, Compiled, MemoryNeeds};
+pub use compute::ComputePass;
 pub use execute::{PassTiming, Recording, Resources, Timings};
 
 use crate::vk::{Buffer, Image, ImageDesc};
@@ -125,6 +132,9 @@ pub struct PassDecl {
     pub kind: PassKind,
     pub accesses: Vec<(ResourceId, Access)>,
     pub attachments: Vec<Attachment>,
+    /// The first of its declared bindings that did not match its
+    /// pipeline's reflection; the compile reports it.
+    pub binding_error: Option<BindingError>,
 }
 
 impl PassDecl {
@@ -239,6 +249,7 @@ impl<'a> FrameGraph<'a> {
             kind: PassKind::Transfer,
             accesses: Vec::new(),
             attachments: Vec::new(),
+            binding_error: None,
         });
         self.records.push(None);
         let index = self.passes.len() - 1;
@@ -266,17 +277,26 @@ impl<'a> PassBuilder<'_, 'a> {
         self.graph.create_buffer(name, size)
     }
 
+    fn access(&mut self, r: ResourceId, access: Access) {
+        self.pass().accesses.push((r, access));
+    }
+
+    /// Record a binding mismatch (the first one is reported).
+    fn fail(&mut self, e: BindingError) {
+        self.pass().binding_error.get_or_insert(e);
+    }
+
     /// Declare a read. Panics if `access` is a writing kind: that is a bug
     /// in the pass, not bad input.
     pub fn read(&mut self, h: impl Handle, access: Access) {
         assert!(!access.info().writes, "{access:?} writes; declare it with write()");
-        self.pass().accesses.push((h.id(), access));
+        self.access(h.id(), access);
     }
 
     /// Declare a write (or read-write).
     pub fn write(&mut self, h: impl Handle, access: Access) {
         assert!(access.info().writes, "{access:?} does not write; declare it with read()");
-        self.pass().accesses.push((h.id(), access));
+        self.access(h.id(), access);
     }
 
     /// A colour attachment of this raster pass, in declaration order.

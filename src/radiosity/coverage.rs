@@ -21,15 +21,14 @@
 
 use super::atlas::Atlas;
 use super::bake::MAX_ELEMENTS;
-use super::compute::{dispatch_with, Bound};
 use super::elements::{element, Elements, MIN_COVER};
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
 use crate::geom::polygon::{area, bounds, clip, texel};
-use crate::graph::{Access, FrameGraph, ImageHandle, Load};
+use crate::graph::{Access, Bind, FrameGraph, Load};
 use crate::scene::Scene;
 use crate::vk::bytes::{of_f32, of_u32, word};
-use crate::vk::pipeline::{Blend, Descriptor, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Blend, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -172,62 +171,34 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
             for &b in &vb {
                 p.read(b, Access::VertexRead);
             }
-            p.read(coverage, Access::SampledFragment);
             let (pipeline, vb) = (&best_draw, vb.clone());
+            let bindings = p.bind(pipeline, &[Bind::read(coverage), Bind::sampler(sampler.raw)]);
             p.raster(move |cmd, res| {
-                // Failures are bugs: the bindings come from reflection.
-                let set = res.descriptor_set("texel triangles", &pipeline.layout, 0).expect("set");
-                let layout = Access::SampledFragment.info().layout;
-                set.write(0, Descriptor::Image(res.sampled_view(coverage), layout)).expect("binding 0: coverage");
-                set.write(1, Descriptor::Sampler(sampler.raw)).expect("binding 1: its sampler");
-                pipeline.bind(cmd);
-                pipeline.bind_set(cmd, 0, &set);
+                bindings.bind(cmd, res);
                 draw(cmd, res, pipeline, &vb);
             });
             best
         });
         let flags_h = levels[0];
-        let sizes = [w, texels, (MIN_COVER as f32).to_bits(), 0];
-        graph.add_pass("elements: used texels", |p| {
-            p.read(coverage, Access::SampledCompute);
-            p.read(best, Access::SampledCompute);
-            p.write(flags_h, Access::StorageWriteCompute);
-            let flags = &flags;
-            p.compute(move |cmd, res| {
-                let bound = [
-                    Bound::Sampled(coverage),
-                    Bound::Sampled(best),
-                    Bound::Sampler(sampler.raw),
-                    Bound::Buffer(flags_h),
-                ];
-                dispatch_with(cmd, res, ("element flags", flags), &bound, &sizes, flags.groups(texels))
-            });
-        });
+        (graph.compute_pass("elements: used texels", &flags))
+            .read(coverage)
+            .read(best)
+            .sampler(sampler)
+            .write(flags_h)
+            .constants(&of_u32(&[w, texels, (MIN_COVER as f32).to_bits(), 0]))
+            .dispatch([texels, 1, 1]);
         prefix.declare(&mut graph, &levels);
-        graph.add_pass("elements: records", |p| {
-            p.read(coverage, Access::SampledCompute);
-            p.read(best, Access::SampledCompute);
-            p.read(flags_h, Access::StorageReadCompute);
-            p.read(triangles, Access::StorageReadCompute);
-            for b in [records_h, table_h, count_h] {
-                p.write(b, Access::StorageWriteCompute);
-            }
-            let record = &record;
-            p.compute(move |cmd, res| {
-                let bound = images(coverage, best, sampler.raw)
-                    .into_iter()
-                    .chain([flags_h, triangles, records_h, table_h, count_h].map(Bound::Buffer));
-                let push = [w, texels, room as u32, 0];
-                dispatch_with(
-                    cmd,
-                    res,
-                    ("element records", record),
-                    &bound.collect::<Vec<_>>(),
-                    &push,
-                    record.groups(texels),
-                )
-            });
-        });
+        (graph.compute_pass("elements: records", &record))
+            .read(coverage)
+            .read(best)
+            .sampler(sampler)
+            .read(flags_h)
+            .read(triangles)
+            .write(records_h)
+            .write(table_h)
+            .write(count_h)
+            .constants(&of_u32(&[w, texels, room as u32, 0]))
+            .dispatch([texels, 1, 1]);
         graph.execute(ctx)?;
     }
     let n = word(&out_count.read()?, 0) as usize;
@@ -249,9 +220,4 @@ pub fn elements_on_gpu(ctx: &Arc<Context>, scene: &Scene, atlas: &Atlas) -> Resu
         .collect();
     let texel_element = (0..texels as usize).map(|k| Some(word(&table, k)).filter(|&e| e != u32::MAX)).collect();
     Ok(Elements { elements, texel_element, macroelements: 0 })
-}
-
-/// Bindings 0-2 of element_flags.comp and element_records.comp.
-fn images(coverage: ImageHandle, best: ImageHandle, sampler: vk::Sampler) -> [Bound; 3] {
-    [Bound::Sampled(coverage), Bound::Sampled(best), Bound::Sampler(sampler)]
 }

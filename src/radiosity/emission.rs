@@ -13,10 +13,10 @@
 use super::atlas::Atlas;
 use super::elements::Elements;
 use super::BakeError;
-use crate::graph::{Access, FrameGraph, Load};
+use crate::graph::{Access, Bind, FrameGraph, Load};
 use crate::scene::Scene;
 use crate::vk::bytes::{of_f32, of_u32, vec3s};
-use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -70,10 +70,6 @@ pub fn emission_on_gpu(
     let n = elements.elements.len();
     let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
     let mut out = Buffer::new(ctx, "emitted radiance", (16 * n).max(16) as u64, usage, MemoryLocation::GpuToCpu)?;
-    let draw_lights = DescriptorSet::new(ctx, "emission lights", &draw.layout, 0)?;
-    draw_lights.write(0, Descriptor::Buffer(lights.raw))?;
-    let average_lights = DescriptorSet::new(ctx, "emission average lights", &average.layout, 0)?;
-    average_lights.write(0, Descriptor::Buffer(lights.raw))?;
     let sampler = Sampler::nearest(ctx, "emission samples")?;
     let (w, h) = (atlas.width * SCALE, atlas.height * SCALE);
     let vertex_count = 3 * atlas.triangles.len() as u32;
@@ -91,11 +87,10 @@ pub fn emission_on_gpu(
             for &b in &vb {
                 p.read(b, Access::VertexRead);
             }
-            p.read(lights_h, Access::UniformRead);
-            let (draw, draw_lights, vb) = (&draw, &draw_lights, vb.clone());
+            let (draw, vb) = (&draw, vb.clone());
+            let bindings = p.bind(draw, &[Bind::read(lights_h)]);
             p.raster(move |cmd, res| {
-                draw.bind(cmd);
-                draw.bind_set(cmd, 0, draw_lights);
+                bindings.bind(cmd, res);
                 let raw: Vec<vk::Buffer> = vb.iter().map(|&b| res.buffer(b)).collect();
                 draw.layout.push(cmd, &of_u32(&size));
                 unsafe {
@@ -105,28 +100,16 @@ pub fn emission_on_gpu(
             });
             samples
         });
-        graph.add_pass("radiosity: emission per element", |p| {
-            p.read(samples, Access::SampledCompute);
-            p.read(lights_h, Access::UniformRead);
-            p.read(elements_h, Access::StorageReadCompute);
-            p.write(out_h, Access::StorageWriteCompute);
-            let (average, average_lights, sampler) = (&average, &average_lights, &sampler);
-            p.compute(move |cmd, res| {
-                // Failures are bugs: the bindings come from reflection.
-                let set = res.descriptor_set("emission average", &average.layout, 1).expect("set");
-                let layout = Access::SampledCompute.info().layout;
-                set.write(0, Descriptor::Image(res.sampled_view(samples), layout)).expect("binding 0: the samples");
-                set.write(1, Descriptor::Sampler(sampler.raw)).expect("binding 1: their sampler");
-                set.write(2, Descriptor::Buffer(res.buffer(elements_h))).expect("binding 2: the elements");
-                set.write(3, Descriptor::Buffer(res.buffer(out_h))).expect("binding 3: L_e");
-                average.bind(cmd);
-                average.bind_set(cmd, 0, average_lights);
-                average.bind_set(cmd, 1, &set);
-                let params = [n as u32, SCALE, light_count, 0];
-                average.layout.push(cmd, &of_u32(&params));
-                unsafe { res.device().cmd_dispatch(cmd, average.groups(n as u32), 1, 1) };
-            });
-        });
+        // Set 0: the lights; set 1: the samples, their sampler, the
+        // elements and L_e.
+        (graph.compute_pass("radiosity: emission per element", &average))
+            .read(lights_h)
+            .read(samples)
+            .sampler(&sampler)
+            .read(elements_h)
+            .write(out_h)
+            .constants(&of_u32(&[n as u32, SCALE, light_count, 0]))
+            .dispatch([n as u32, 1, 1]);
         graph.execute(ctx)?;
     }
     Ok(vec3s(&out.read()?)[..n].to_vec())

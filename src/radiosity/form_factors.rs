@@ -26,15 +26,14 @@
 //! through the same weights, and the closed forms, in tests/radiosity.rs.
 
 use super::atlas::Atlas;
-use super::compute::{dispatch, dispatch_with, Bound};
 use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
 use super::matrix::Matrix;
 use super::BakeError;
-use crate::graph::{Access, FrameGraph, Load};
+use crate::graph::{Access, Bind, FrameGraph, Load};
 use crate::scene::{Frustum, Projection};
 use crate::vk::bytes::{of_f32, of_u32, word};
-use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Blend, DepthState, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -74,9 +73,8 @@ pub struct FormFactors {
     positions: Buffer,
     lightmap: Buffer,
     vertex_count: u32,
-    table_set: DescriptorSet,
-    /// Per texel, its element's macroelement (NONE where unused): what
-    /// `table_set` binds for the fragment shader.
+    /// Per texel, its element's macroelement (NONE where unused), for the
+    /// fragment shader.
     table: Buffer,
     weights: Buffer,
     sampler: Sampler,
@@ -127,8 +125,6 @@ impl FormFactors {
             .collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let table = Buffer::with_data(ctx, "texel macroelements", storage, &of_u32(&table))?;
-        let table_set = DescriptorSet::new(ctx, "hemicube texel table", &raster.layout, 0)?;
-        table_set.write(0, Descriptor::Buffer(table.raw))?;
         let weights = Buffer::with_data(ctx, "hemicube weights", storage, &of_f32(&cube.tile_weights()))?;
         let (lo, hi) = atlas
             .triangles
@@ -145,7 +141,6 @@ impl FormFactors {
             positions,
             lightmap,
             vertex_count: corners.len() as u32,
-            table_set,
             table,
             weights,
             sampler: Sampler::nearest(ctx, "hemicube id sampler")?,
@@ -267,11 +262,10 @@ impl FormFactors {
                 p.depth(depth, Load::ClearDepth(0.0));
                 p.read(positions, Access::VertexRead);
                 p.read(lightmap, Access::VertexRead);
-                p.read(table, Access::StorageReadFragment);
+                let bindings = p.bind(&self.raster, &[Bind::read(table)]);
                 p.raster(move |cmd, res| {
                     let device = res.device();
-                    self.raster.bind(cmd);
-                    self.raster.bind_set(cmd, 0, &self.table_set);
+                    bindings.bind(cmd, res);
                     let buffers = [res.buffer(positions), res.buffer(lightmap)];
                     unsafe { device.cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0, 0]) };
                     for (push, viewport, scissor) in &draws {
@@ -285,45 +279,31 @@ impl FormFactors {
                 });
                 ids
             });
-            let tile = [tw, th, per_row as u32, 0];
-            graph.add_pass("hemicube reduction", |p| {
-                p.read(ids, Access::SampledCompute);
-                p.read(weights, Access::StorageReadCompute);
-                p.write(entries, Access::StorageWriteCompute);
-                p.write(counts, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let bound = [
-                        Bound::Sampled(ids),
-                        Bound::Sampler(self.sampler.raw),
-                        Bound::Buffer(weights),
-                        Bound::Buffer(entries),
-                        Bound::Buffer(counts),
-                    ];
-                    dispatch_with(cmd, res, ("hemicube reduction", &self.reduce), &bound, &tile, n as u32)
-                });
-            });
-            let block = [first as u32, n as u32, 0, 0];
-            graph.add_pass("G row starts", |p| {
-                p.read(counts, Access::StorageReadCompute);
-                p.write(start, Access::StorageReadWriteCompute);
-                p.write(total, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let bound = [counts, start, total];
-                    dispatch(cmd, res, ("G row starts", &self.row_starts), &bound, &block, 1);
-                });
-            });
-            let at = [first as u32, base, 0, 0];
-            graph.add_pass("G entries", |p| {
-                for b in [entries, counts, start] {
-                    p.read(b, Access::StorageReadCompute);
-                }
-                p.write(column, Access::StorageWriteCompute);
-                p.write(value, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let bound = [entries, counts, start, column, value];
-                    dispatch(cmd, res, ("G entries", &self.scatter), &bound, &at, n as u32);
-                });
-            });
+            // A workgroup per element for the reduction and the scatter; one
+            // for the row starts (row_starts.comp scans the block in it).
+            let one_per_element = [n as u32, 1, 1];
+            (graph.compute_pass("hemicube reduction", &self.reduce))
+                .read(ids)
+                .sampler(&self.sampler)
+                .read(weights)
+                .write(entries)
+                .write(counts)
+                .constants(&of_u32(&[tw, th, per_row as u32, 0]))
+                .dispatch_groups(one_per_element);
+            (graph.compute_pass("G row starts", &self.row_starts))
+                .read(counts)
+                .read_write(start)
+                .write(total)
+                .constants(&of_u32(&[first as u32, n as u32, 0, 0]))
+                .dispatch_groups([1, 1, 1]);
+            (graph.compute_pass("G entries", &self.scatter))
+                .read(entries)
+                .read(counts)
+                .read(start)
+                .write(column)
+                .write(value)
+                .constants(&of_u32(&[first as u32, base, 0, 0]))
+                .dispatch_groups(one_per_element);
             let timings = graph.execute(ctx)?;
             draw_ms = timings.passes.iter().filter(|p| p.name == "hemicubes").map(|p| p.gpu_ms).sum();
         }

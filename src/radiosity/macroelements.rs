@@ -15,7 +15,6 @@
 //! (tests/radiosity.rs).
 
 use super::atlas::Atlas;
-use super::compute::dispatch;
 use super::elements::Elements;
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
@@ -87,49 +86,39 @@ pub fn on_gpu(ctx: &Arc<Context>, atlas: &Atlas, e: &mut Elements, macro_size: u
         let count_h = graph.import_buffer(&count, None, Some(Access::HostRead));
         let k = &k;
         let sizes = [atlas.width, texels, pairs, macro_size];
-        graph.add_pass("macroelements: provisional ids", |p| {
-            p.read(charts, Access::StorageReadCompute);
-            p.read(rects, Access::StorageReadCompute);
-            p.write(pair_h, Access::StorageWriteCompute);
-            p.compute(move |cmd, res| {
-                dispatch(cmd, res, ("ids", &k.keys), &[charts, rects, pair_h], &sizes, k.keys.groups(pairs))
-            });
-        });
+        (graph.compute_pass("macroelements: provisional ids", &k.keys))
+            .read(charts)
+            .read(rects)
+            .write(pair_h)
+            .constants(&of_u32(&sizes))
+            .dispatch([pairs, 1, 1]);
         let mut size = 2;
         while size <= pairs {
             let mut stride = size / 2;
             while stride > 0 {
-                let step = [size, stride, pairs / 2, 0];
-                graph.add_pass(&format!("macroelements: sort {size}/{stride}"), |p| {
-                    p.write(pair_h, Access::StorageReadWriteCompute);
-                    p.compute(move |cmd, res| {
-                        dispatch(cmd, res, ("sort", &k.sort), &[pair_h], &step, k.sort.groups(pairs / 2))
-                    });
-                });
+                (graph.compute_pass(&format!("macroelements: sort {size}/{stride}"), &k.sort))
+                    .read_write(pair_h)
+                    .constants(&of_u32(&[size, stride, pairs / 2, 0]))
+                    .dispatch([pairs / 2, 1, 1]);
                 stride /= 2;
             }
             size *= 2;
         }
         let flags_h = level_h[0];
-        graph.add_pass("macroelements: first occurrences", |p| {
-            p.read(pair_h, Access::StorageReadCompute);
-            p.write(flags_h, Access::StorageWriteCompute);
-            p.compute(move |cmd, res| {
-                dispatch(cmd, res, ("flags", &k.flags), &[pair_h, flags_h], &[pairs, 0, 0, 0], k.flags.groups(pairs))
-            });
-        });
+        (graph.compute_pass("macroelements: first occurrences", &k.flags))
+            .read(pair_h)
+            .write(flags_h)
+            .constants(&of_u32(&[pairs, 0, 0, 0]))
+            .dispatch([pairs, 1, 1]);
         prefix.declare(&mut graph, &level_h);
         graph.fill_buffer("macroelements: clear numbers", numbers_h, NONE);
-        graph.add_pass("macroelements: numbers", |p| {
-            p.read(pair_h, Access::StorageReadCompute);
-            p.read(flags_h, Access::StorageReadCompute);
-            p.write(numbers_h, Access::StorageWriteCompute);
-            p.write(count_h, Access::StorageWriteCompute);
-            p.compute(move |cmd, res| {
-                let bound = [pair_h, flags_h, numbers_h, count_h];
-                dispatch(cmd, res, ("numbers", &k.numbers), &bound, &[pairs, 0, 0, 0], k.numbers.groups(pairs))
-            });
-        });
+        (graph.compute_pass("macroelements: numbers", &k.numbers))
+            .read(pair_h)
+            .read(flags_h)
+            .write(numbers_h)
+            .write(count_h)
+            .constants(&of_u32(&[pairs, 0, 0, 0]))
+            .dispatch([pairs, 1, 1]);
         graph.execute(ctx)?;
     }
     let numbers = numbers.read()?;

@@ -14,7 +14,6 @@
 
 pub mod atlas;
 pub mod bake;
-mod compute;
 pub mod coverage;
 pub mod elements;
 pub mod emission;

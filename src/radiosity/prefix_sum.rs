@@ -8,9 +8,9 @@
 //! Oracle: the counts and numbers it gives, against the CPU's, in
 //! tests/radiosity.rs.
 
-use super::compute::dispatch;
 use super::BakeError;
-use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::graph::{BufferHandle, FrameGraph};
+use crate::vk::bytes::of_u32;
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
@@ -18,7 +18,10 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
-const BLOCK: u32 = 1024;
+/// Values a workgroup of scan_blocks.comp scans: its local size, which
+/// scan_add.comp shares (a workgroup adds its block's predecessors' total).
+const BLOCK: u32 = shaders::RADIOSITY_SCAN_BLOCKS_COMP.reflection.workgroup_size[0];
+const _: () = assert!(shaders::RADIOSITY_SCAN_ADD_COMP.reflection.workgroup_size[0] == BLOCK);
 
 pub struct PrefixSum {
     scan: Pipeline,
@@ -59,25 +62,19 @@ impl PrefixSum {
         let depth = levels.len() - 1;
         for l in 0..depth {
             let (values, totals, n) = (levels[l], levels[l + 1], self.sizes[l]);
-            graph.add_pass(&format!("prefix sum: level {l} blocks"), |p| {
-                p.write(values, Access::StorageReadWriteCompute);
-                p.write(totals, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let push = [n, 0, 0, 0];
-                    dispatch(cmd, res, ("scan", &self.scan), &[values, totals], &push, n.div_ceil(BLOCK))
-                });
-            });
+            (graph.compute_pass(&format!("prefix sum: level {l} blocks"), &self.scan))
+                .read_write(values)
+                .write(totals)
+                .constants(&of_u32(&[n, 0, 0, 0]))
+                .dispatch([n, 1, 1]);
         }
         for l in (0..depth.saturating_sub(1)).rev() {
             let (values, totals, n) = (levels[l], levels[l + 1], self.sizes[l]);
-            graph.add_pass(&format!("prefix sum: level {l} add"), |p| {
-                p.write(values, Access::StorageReadWriteCompute);
-                p.read(totals, Access::StorageReadCompute);
-                p.compute(move |cmd, res| {
-                    let push = [n, 0, 0, 0];
-                    dispatch(cmd, res, ("add", &self.add), &[values, totals], &push, n.div_ceil(BLOCK))
-                });
-            });
+            (graph.compute_pass(&format!("prefix sum: level {l} add"), &self.add))
+                .read_write(values)
+                .read(totals)
+                .constants(&of_u32(&[n, 0, 0, 0]))
+                .dispatch([n, 1, 1]);
         }
     }
 }

@@ -15,7 +15,6 @@
 //! compares them), `bake::lightmap` for the texels, and two laws: with ρ = 0 the solution is L_e exactly,
 //! and the residual falls geometrically.
 
-use super::compute::dispatch;
 use super::elements::Elements;
 use super::form_factors::Row;
 use super::matrix::{Matrix, Sparse};
@@ -168,37 +167,17 @@ impl Solver {
                 let table = graph.import_buffer(table, uploaded, None);
                 let undilated = graph.import_buffer(undilated, None, None);
                 let dilated = graph.import_buffer(dilated, None, Some(Access::HostRead));
-                graph.add_pass("lightmap: texels", |p| {
-                    p.read(table, Access::StorageReadCompute);
-                    p.read(e, Access::StorageReadCompute);
-                    p.write(undilated, Access::StorageWriteCompute);
-                    p.compute(move |cmd, res| {
-                        let push = [count as u32, 0, 0, 0];
-                        dispatch(
-                            cmd,
-                            res,
-                            ("texels", &self.texels),
-                            &[table, e, undilated],
-                            &push,
-                            self.texels.groups(count as u32),
-                        )
-                    });
-                });
-                graph.add_pass("lightmap: dilation", |p| {
-                    p.read(undilated, Access::StorageReadCompute);
-                    p.write(dilated, Access::StorageWriteCompute);
-                    p.compute(move |cmd, res| {
-                        let push = [t.width, t.height, 0, 0];
-                        dispatch(
-                            cmd,
-                            res,
-                            ("dilation", &self.dilate),
-                            &[undilated, dilated],
-                            &push,
-                            self.dilate.groups(count as u32),
-                        )
-                    });
-                });
+                (graph.compute_pass("lightmap: texels", &self.texels))
+                    .read(table)
+                    .read(e)
+                    .write(undilated)
+                    .constants(&of_u32(&[count as u32, 0, 0, 0]))
+                    .dispatch([count as u32, 1, 1]);
+                (graph.compute_pass("lightmap: dilation", &self.dilate))
+                    .read(undilated)
+                    .write(dilated)
+                    .constants(&of_u32(&[t.width, t.height, 0, 0]))
+                    .dispatch([count as u32, 1, 1]);
             }
             let timings = graph.execute(ctx)?;
             texture_ms = timings.passes.iter().filter(|p| p.name.starts_with("lightmap")).map(|p| p.gpu_ms).sum();
@@ -224,17 +203,14 @@ impl Solver {
         (a, l, x): (&[BufferHandle], BufferHandle, BufferHandle),
         m: usize,
     ) {
-        let a = [a[0], a[1], a[2]];
-        graph.add_pass(name, |p| {
-            for b in a.iter().chain([&l]) {
-                p.read(*b, Access::StorageReadCompute);
-            }
-            p.write(x, Access::StorageWriteCompute);
-            p.compute(move |cmd, res| {
-                let bound = [a[0], a[1], a[2], l, x];
-                dispatch(cmd, res, ("A L", &self.average), &bound, &[m as u32, 0, 0, 0], self.average.groups(m as u32));
-            });
-        });
+        (graph.compute_pass(name, &self.average))
+            .read(a[0])
+            .read(a[1])
+            .read(a[2])
+            .read(l)
+            .write(x)
+            .constants(&of_u32(&[m as u32, 0, 0, 0]))
+            .dispatch([m as u32, 1, 1]);
     }
 
     fn declare_gather<'a>(
@@ -245,27 +221,25 @@ impl Solver {
         v: Vectors,
         step: [u32; 4],
     ) {
-        let pages = pages.to_vec();
-        graph.add_pass(name, |p| {
-            let reads = [start, v.x, v.emitted, v.reflectance, v.old];
-            for b in reads.iter().chain(pages.iter().flat_map(|p| [&p.column, &p.value])) {
-                p.read(*b, Access::StorageReadCompute);
-            }
-            p.write(v.new, Access::StorageWriteCompute);
-            p.write(v.residuals, Access::StorageReadWriteCompute);
-            p.compute(move |cmd, res| {
-                // A dispatch per page of G, its rows' threads; bindings 0-8:
-                // G's starts, the page's columns and values, x, L_e, c, the
-                // old and new radiance, the residuals.
-                for page in &pages {
-                    let bound =
-                        [start, page.column, page.value, v.x, v.emitted, v.reflectance, v.old, v.new, v.residuals];
-                    let rows = page.rows.len() as u32;
-                    let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
-                    dispatch(cmd, res, ("G x", &self.gather), &bound, &push, self.gather.groups(rows));
-                }
-            });
-        });
+        // A pass per page of G, its rows' threads, each writing its rows
+        // of the new radiance.
+        for (k, page) in pages.iter().enumerate() {
+            let name = if pages.len() == 1 { name.to_string() } else { format!("{name}, page {k}") };
+            let rows = page.rows.len() as u32;
+            let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
+            (graph.compute_pass(&name, &self.gather))
+                .read(start)
+                .read(page.column)
+                .read(page.value)
+                .read(v.x)
+                .read(v.emitted)
+                .read(v.reflectance)
+                .read(v.old)
+                .write(v.new)
+                .read_write(v.residuals)
+                .constants(&of_u32(&push))
+                .dispatch([rows, 1, 1]);
+        }
     }
 }
 

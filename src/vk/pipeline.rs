@@ -245,9 +245,9 @@ pub struct Pipeline {
     pub raw: vk::Pipeline,
     pub layout: PipelineLayout,
     pub bind_point: vk::PipelineBindPoint,
-    /// A compute shader's workgroup size along x, from its reflection (1
+    /// A compute shader's workgroup size, from its reflection (1, 1, 1
     /// for graphics).
-    workgroup_x: u32,
+    workgroup: [u32; 3],
 }
 
 impl Pipeline {
@@ -369,7 +369,7 @@ impl Pipeline {
         let raw = unsafe { ctx.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateGraphicsPipelines")(e))?[0];
         ctx.name(raw, name);
-        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS, workgroup_x: 1 })
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS, workgroup: [1; 3] })
     }
 
     /// A compute pipeline.
@@ -387,13 +387,19 @@ impl Pipeline {
         let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
         ctx.name(raw, name);
-        let workgroup_x = shader.reflection.workgroup_size[0].max(1);
-        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE, workgroup_x })
+        let workgroup = shader.reflection.workgroup_size.map(|n| n.max(1));
+        Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE, workgroup })
     }
 
-    /// Workgroups along x for `invocations` invocations of a compute shader.
-    pub fn groups(&self, invocations: u32) -> u32 {
-        invocations.div_ceil(self.workgroup_x)
+    /// The reflected workgroup size (local size) of a compute shader.
+    pub fn workgroup_size(&self) -> [u32; 3] {
+        self.workgroup
+    }
+
+    /// The workgroups that cover `invocations` invocations of a compute
+    /// shader, per axis.
+    pub fn groups(&self, invocations: [u32; 3]) -> [u32; 3] {
+        std::array::from_fn(|k| invocations[k].div_ceil(self.workgroup[k]))
     }
 
     pub fn bind(&self, cmd: vk::CommandBuffer) {
