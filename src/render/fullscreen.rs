@@ -1,12 +1,13 @@
 //! A fullscreen pass: one triangle (shaders/post/fullscreen.vert), a
 //! fragment shader that reads one input image (`texture2D` at binding 0, its
 //! `sampler` at binding 1), optionally a storage buffer (binding 2), and
-//! push constants, written to a new LDR image.
+//! push constants, written to a new LDR image; bound in declared order
+//! (`graph/bindings.rs`).
 //! The tonemap and the depth view are this pass with their own shaders.
 
 use super::{Error, RenderOptions, LDR_FORMAT};
-use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
-use crate::vk::pipeline::{Descriptor, GraphicsDesc, Pipeline, Sampler};
+use crate::graph::{Bind, BufferHandle, FrameGraph, ImageHandle, Load};
+use crate::vk::pipeline::{GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::{shaders, Shader};
 use crate::vk::{Context, ImageDesc};
 use std::sync::Arc;
@@ -39,24 +40,12 @@ impl Fullscreen {
     ) -> ImageHandle {
         graph.add_pass(self.name, |p| {
             let out = p.create_image("display", ImageDesc::new(options.width, options.height, LDR_FORMAT));
-            p.read(input, Access::SampledFragment);
-            if let Some(b) = buffer {
-                p.read(b, Access::StorageReadFragment);
-            }
+            let mut declared = vec![Bind::read(input), Bind::sampler(self.sampler.raw)];
+            declared.extend(buffer.map(Bind::read));
+            let bindings = p.bind(&self.pipeline, &declared);
             p.color(out, Load::DontCare);
             p.raster(move |cmd, res| {
-                // The input exists only now; a set per frame keeps frames in
-                // flight from sharing one. Failures here are bugs (bindings
-                // come from the reflection), not input errors.
-                let set = res.descriptor_set(self.name, &self.pipeline.layout, 0).expect("descriptor set");
-                let layout = Access::SampledFragment.info().layout;
-                set.write(0, Descriptor::Image(res.sampled_view(input), layout)).expect("binding 0 is the input image");
-                set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1 is its sampler");
-                if let Some(b) = buffer {
-                    set.write(2, Descriptor::Buffer(res.buffer(b))).expect("binding 2 is the buffer");
-                }
-                self.pipeline.bind(cmd);
-                self.pipeline.bind_set(cmd, 0, &set);
+                bindings.bind(cmd, res);
                 self.pipeline.layout.push(cmd, &push);
                 unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
             });

@@ -4,7 +4,7 @@
 //! 1. its volume extruded on the GPU from the casters' half-edge adjacency
 //!    (`geom/shadow_casters.rs`, `shaders/shadows/extrude.comp`): silhouette
 //!    quads swept to infinity (w = 0) and the two caps, into a buffer drawn
-//!    indirectly (one compute pass extrudes every light's volume);
+//!    indirectly (a compute pass per light);
 //! 2. a counting pass (`shaders/shadows/volume.vert`): the stencil cleared,
 //!    the volume drawn with the depth test on but no depth writes, no
 //!    colour, no culling and two-sided stencil, counting depth fail (Carmack's reverse: back faces
@@ -23,7 +23,7 @@ use crate::geom::shadow_casters::Casters;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
 use crate::scene::{LightKind, Scene, Shadows};
 use crate::vk::bytes::{of_f32, of_u32};
-use crate::vk::pipeline::{stencil_face, Blend, DepthState, Descriptor, GraphicsDesc, Pipeline, StencilState};
+use crate::vk::pipeline::{stencil_face, Blend, DepthState, GraphicsDesc, Pipeline, StencilState};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
 use ash::vk;
@@ -38,7 +38,6 @@ pub const DEPTH_STENCIL_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 const VERTICES_PER_TRIANGLE: u64 = 24;
 /// VkDrawIndirectCommand.
 const INDIRECT_BYTES: u64 = 16;
-const GROUP_SIZE: u32 = 64;
 
 pub struct ShadowVolumes {
     corners: Buffer,
@@ -95,7 +94,8 @@ impl ShadowVolumes {
         let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
         let triangles = casters.triangle_count() as u64;
         let bytes = VERTICES_PER_TRIANGLE * 16 * triangles;
-        let groups = triangles.div_ceil(GROUP_SIZE as u64);
+        let extrude = Pipeline::compute(ctx, "shadow volume extrusion", &shaders::SHADOWS_EXTRUDE_COMP)?;
+        let groups = triangles.div_ceil(extrude.workgroup_size()[0] as u64);
         if bytes > limits.max_storage_buffer_range as u64 || groups > limits.max_compute_work_group_count[0] as u64 {
             return Err(Error::Options(format!(
                 "scene `{}`: {triangles} caster triangles are more than this device's shadow-volume buffers hold \
@@ -126,7 +126,6 @@ impl ShadowVolumes {
                 (at, l.casts_shadows)
             })
             .collect();
-        let extrude = Pipeline::compute(ctx, "shadow volume extrusion", &shaders::SHADOWS_EXTRUDE_COMP)?;
         let count = Pipeline::graphics(
             ctx,
             &format!("shadow volume counting ({})", scene.shadows.name()),
@@ -151,8 +150,8 @@ impl ShadowVolumes {
     }
 
     /// Declare the extrusion of every light's volume seen from `eye` with
-    /// its `near` plane distance (a transfer pass setting the indirect draws to (0, 1, 0, 0), then one
-    /// compute pass).
+    /// its `near` plane distance (a transfer pass setting the indirect draws
+    /// to (0, 1, 0, 0), then a compute pass per light).
     pub fn declare_extrusion<'a>(&'a self, graph: &mut FrameGraph<'a>, eye: glam::Vec3, near: f32) -> Vec<Volume> {
         let capacity = self.capacity();
         let corners = graph.import_buffer(&self.corners, Some(Access::TransferDst), None);
@@ -176,35 +175,20 @@ impl ShadowVolumes {
                 }
             });
         });
-        let extruded = volumes.clone();
-        graph.add_pass("shadow volumes: extrude", |p| {
-            p.read(corners, Access::StorageReadCompute);
-            p.read(across, Access::StorageReadCompute);
-            for v in &extruded {
-                p.write(v.indirect, Access::StorageReadWriteCompute);
-                p.write(v.vertices, Access::StorageWriteCompute);
-            }
-            p.compute(move |cmd, res| {
-                self.extrude.bind(cmd);
-                for (v, (light, casts)) in extruded.iter().zip(&self.lights) {
-                    // Per frame: the volume buffers exist only now. Failures
-                    // are bugs (the bindings come from the reflection).
-                    let set = res.descriptor_set("shadow volume extrusion", &self.extrude.layout, 0).expect("set");
-                    let buffers =
-                        [res.buffer(corners), res.buffer(across), res.buffer(v.indirect), res.buffer(v.vertices)];
-                    for (binding, b) in buffers.into_iter().enumerate() {
-                        set.write(binding as u32, Descriptor::Buffer(b)).expect("a storage buffer binding");
-                    }
-                    self.extrude.bind_set(cmd, 0, &set);
-                    let mut push = of_f32(&light.to_array());
-                    push.extend(of_f32(&eye.extend(near).to_array()));
-                    let triangles = if *casts { self.triangles } else { 0 };
-                    push.extend(of_u32(&[triangles, 0, 0, 0]));
-                    self.extrude.layout.push(cmd, &push);
-                    unsafe { res.device().cmd_dispatch(cmd, triangles.div_ceil(GROUP_SIZE), 1, 1) };
-                }
-            });
-        });
+        for (i, (v, (light, casts))) in volumes.iter().zip(&self.lights).enumerate() {
+            // A light that casts none runs no invocation: its draw stays empty.
+            let triangles = if *casts { self.triangles } else { 0 };
+            let mut push = of_f32(&light.to_array());
+            push.extend(of_f32(&eye.extend(near).to_array()));
+            push.extend(of_u32(&[triangles, 0, 0, 0]));
+            (graph.compute_pass(&format!("light {i}: extrude shadow volume"), &self.extrude))
+                .read(corners)
+                .read(across)
+                .read_write(v.indirect)
+                .write(v.vertices)
+                .constants(&push)
+                .dispatch([triangles, 1, 1]);
+        }
         volumes
     }
 

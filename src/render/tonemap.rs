@@ -8,9 +8,9 @@
 
 use super::fullscreen::Fullscreen;
 use super::{Error, RenderOptions};
-use crate::graph::{Access, FrameGraph, ImageHandle};
+use crate::graph::{BufferHandle, FrameGraph, ImageHandle};
 use crate::scene::color::Gamut;
-use crate::vk::pipeline::{Descriptor, Pipeline, Sampler};
+use crate::vk::pipeline::{Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::Context;
 use std::sync::Arc;
@@ -59,32 +59,14 @@ impl Tonemap {
         graph: &mut FrameGraph<'a>,
         hdr: ImageHandle,
         options: &RenderOptions,
-    ) -> crate::graph::BufferHandle {
-        let factor = graph.add_pass("gamut: reset factor", |p| {
-            let factor = p.create_buffer("desaturation factor", 4);
-            p.write(factor, Access::TransferDst);
-            p.transfer(move |cmd, res| unsafe {
-                res.device().cmd_fill_buffer(cmd, res.buffer(factor), 0, 4, ONE_BITS)
-            });
-            factor
-        });
-        let (w, h) = (options.width, options.height);
-        graph.add_pass("gamut: desaturation factor", |p| {
-            p.read(hdr, Access::SampledCompute);
-            p.write(factor, Access::StorageReadWriteCompute);
-            p.compute(move |cmd, res| {
-                // Per frame: the image and buffer exist only now; failures
-                // are bugs (the bindings come from the reflection).
-                let set = res.descriptor_set("gamut", &self.factor.layout, 0).expect("set");
-                let layout = Access::SampledCompute.info().layout;
-                set.write(0, Descriptor::Image(res.sampled_view(hdr), layout)).expect("binding 0: the radiance");
-                set.write(1, Descriptor::Sampler(self.sampler.raw)).expect("binding 1: its sampler");
-                set.write(2, Descriptor::Buffer(res.buffer(factor))).expect("binding 2: the factor");
-                self.factor.bind(cmd);
-                self.factor.bind_set(cmd, 0, &set);
-                unsafe { res.device().cmd_dispatch(cmd, w.div_ceil(8), h.div_ceil(8), 1) };
-            });
-        });
+    ) -> BufferHandle {
+        let factor = graph.create_buffer("desaturation factor", 4);
+        graph.fill_buffer("gamut: reset factor", factor, ONE_BITS);
+        (graph.compute_pass("gamut: desaturation factor", &self.factor))
+            .read(hdr)
+            .sampler(&self.sampler)
+            .read_write(factor)
+            .dispatch([options.width, options.height, 1]);
         factor
     }
 }
