@@ -1,66 +1,29 @@
-//! Shadow-volume casters (lecture section 40, on the half-edge B-rep of
-//! section 33): each casting object's world triangles welded into a
-//! half-edge mesh, refused unless it is a closed 2-manifold, and flattened
-//! into what the extrusion compute shader reads: three corners per
-//! triangle and, per edge, the triangle across it. An open mesh may instead
-//! be cast face by face (the lecture's elementary volumes).
+//! Shadow-volume casters, flattened (lecture section 40): what the
+//! extrusion compute shader reads, three corners per triangle and, per
+//! edge, the triangle across it, built from plain data (a closed mesh's
+//! corners and the faces across its edges, or triangles cast face by face,
+//! the lecture's elementary volumes); and the silhouette rule the shader
+//! applies, stated on the CPU. The scene's casters are welded and checked
+//! closed above, in `render/shadow_casters.rs`.
 //!
-//! Oracle: the tests (a closed box has every neighbour, and its silhouette
-//! from a light is the ring of edges between faces toward and away from the
-//! light; an open box and a fin are refused by name with their edge
-//! counts). The GPU's volumes are checked against the ray-cast oracle in
-//! tests/shadows.rs.
+//! Oracle: the tests below (a tetrahedron's silhouette from a light, by
+//! hand), those of `render/shadow_casters.rs` on welded meshes, and the
+//! GPU's volumes against the ray-cast oracle in tests/shadows.rs.
 
-use crate::scene::halfedge::HalfEdgeMesh;
-use crate::scene::{AlphaMode, Object, OpenCasters, Scene};
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
-/// Welding tolerance for casters (metres): corners closer than this are one
-/// vertex, so that a mesh written with split vertices is still closed.
-pub const WELD_TOLERANCE: f32 = 1e-5;
-
-/// `across` of a triangle of an open mesh cast face by face
-/// ([`OpenCasters::Faces`]): it has no neighbours.
+/// `across` of a triangle cast face by face: it has no neighbours.
 pub const OPEN: u32 = u32::MAX;
 
-/// The casters of a scene, flattened.
+/// Casters, flattened.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Casters {
-    /// Three welded world-space corners per triangle, counter-clockwise
-    /// from outside.
+    /// Three world-space corners per triangle, counter-clockwise from
+    /// outside.
     pub corners: Vec<Vec3>,
     /// Per triangle, the triangle across each edge (corner k to k + 1);
-    /// [`OPEN`] for a triangle of an open mesh cast face by face.
+    /// [`OPEN`] for a triangle cast face by face.
     pub across: Vec<[u32; 3]>,
-}
-
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CasterError {
-    #[error(
-        "scene `{scene}`: object `{object}` cannot cast shadow volumes: it is not a closed 2-manifold \
-         ({open} open edges{first_open}, {non_manifold} non-manifold edges); close the mesh, \
-         set `casts_shadows = false` on it, or cast open meshes face by face (`[render] open_casters = \"faces\"`)"
-    )]
-    NotClosed {
-        scene: String,
-        object: String,
-        open: usize,
-        non_manifold: usize,
-        /// The first open edge's end points, where there is one.
-        first_open: String,
-    },
-    #[error(
-        "scene `{scene}`: object `{object}` has an alpha-masked material, whose holes a shadow volume \
-         cannot follow; use shadow maps, or set `casts_shadows = false` on it"
-    )]
-    Masked { scene: String, object: String },
-}
-
-/// Whether an object occludes lights: it says it does, and it is not
-/// blended (see-through surfaces take and cast no shadows, with either
-/// technique and in the oracle).
-pub fn casts(o: &Object) -> bool {
-    o.casts_shadows && o.material.alpha_mode != AlphaMode::Blend
 }
 
 impl Casters {
@@ -68,46 +31,20 @@ impl Casters {
         self.across.len()
     }
 
-    /// The casting objects of `scene`, each checked closed.
-    pub fn of(scene: &Scene) -> Result<Casters, CasterError> {
-        let mut out = Casters::default();
-        for o in scene.objects.iter().filter(|o| casts(o)) {
-            if let AlphaMode::Mask { .. } = o.material.alpha_mode {
-                return Err(CasterError::Masked { scene: scene.name.clone(), object: o.name.clone() });
-            }
-            let world: Vec<Vec3> = o.world_positions().collect();
-            let mesh = HalfEdgeMesh::from_triangles(&world, WELD_TOLERANCE);
-            if !mesh.is_closed_manifold() && scene.open_casters == OpenCasters::Faces {
-                out.corners.extend(&world);
-                out.across.extend(std::iter::repeat_n([OPEN; 3], world.len() / 3));
-                continue;
-            }
-            if !mesh.is_closed_manifold() {
-                let first_open = mesh
-                    .open_edges
-                    .first()
-                    .map_or(String::new(), |e| format!(", the first from {} to {}", e.from, e.to));
-                return Err(CasterError::NotClosed {
-                    scene: scene.name.clone(),
-                    object: o.name.clone(),
-                    open: mesh.open_edges.len(),
-                    non_manifold: mesh.non_manifold_edges.len(),
-                    first_open,
-                });
-            }
-            out.append(&mesh);
-        }
-        Ok(out)
+    /// Append a closed mesh: `corners` three per face, counter-clockwise
+    /// from outside, and per face the mesh's own face across each of its
+    /// edges (numbered from 0 within the mesh).
+    pub fn push_closed(&mut self, corners: impl IntoIterator<Item = Vec3>, across: impl IntoIterator<Item = [u32; 3]>) {
+        let first = self.across.len() as u32;
+        self.corners.extend(corners);
+        self.across.extend(across.into_iter().map(|a| a.map(|f| first + f)));
+        debug_assert_eq!(self.corners.len(), 3 * self.across.len(), "three corners a face");
     }
 
-    fn append(&mut self, mesh: &HalfEdgeMesh) {
-        let first = self.across.len() as u32;
-        for f in 0..mesh.face_count() as u32 {
-            let h = 3 * f;
-            self.corners.extend((h..h + 3).map(|e| mesh.positions[mesh.origin(e) as usize]));
-            let across = |e: u32| first + mesh.face(mesh.twin(e).expect("closed: every half-edge has a twin"));
-            self.across.push([across(h), across(h + 1), across(h + 2)]);
-        }
+    /// Append triangles (three corners each) cast face by face.
+    pub fn push_faces(&mut self, corners: &[Vec3]) {
+        self.corners.extend(corners);
+        self.across.extend(std::iter::repeat_n([OPEN; 3], corners.len() / 3));
     }
 
     fn triangle(&self, t: usize) -> [Vec3; 3] {
@@ -117,7 +54,7 @@ impl Casters {
     /// Whether triangle `t` faces a light at homogeneous `light` (w = 1: a
     /// point; w = 0: the direction toward a directional light), as the
     /// extrusion shader decides it.
-    pub fn faces(&self, t: usize, light: glam::Vec4) -> bool {
+    pub fn faces(&self, t: usize, light: Vec4) -> bool {
         let [a, b, c] = self.triangle(t);
         (b - a).cross(c - a).dot(light.truncate() - a * light.w) > 0.0
     }
@@ -125,7 +62,7 @@ impl Casters {
     /// The silhouette from `light`: the edges (triangle, edge index) of
     /// triangles facing away whose neighbour across faces the light. The
     /// CPU statement of the shader's rule, for tests and counts.
-    pub fn silhouette(&self, light: glam::Vec4) -> Vec<(usize, usize)> {
+    pub fn silhouette(&self, light: Vec4) -> Vec<(usize, usize)> {
         (0..self.triangle_count())
             .filter(|&t| self.across[t][0] != OPEN && !self.faces(t, light))
             .flat_map(|t| (0..3).map(move |k| (t, k)))
@@ -137,78 +74,43 @@ impl Casters {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{cornell, primitives, Material};
-    use glam::Vec4;
 
-    fn scene_of(objects: Vec<Object>) -> Scene {
-        Scene { name: "test".into(), objects, ..cornell::cornell_box() }
+    /// The tetrahedron (0, x, y, z): its four faces outward and, per edge,
+    /// the face across (worked out by hand).
+    fn tetrahedron(offset: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let [a, b, c, d] = [Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z].map(|p| p + offset);
+        let corners = vec![a, c, b, a, b, d, a, d, c, b, c, d];
+        (corners, vec![[2, 3, 1], [0, 3, 2], [1, 3, 0], [0, 2, 1]])
     }
 
     #[test]
-    fn a_closed_box_has_every_neighbour_and_a_ring_for_its_silhouette() {
-        let boxed = Object::new("box", primitives::cuboid(Vec3::ONE), Material::lambert(Vec3::ONE, Vec3::ZERO));
-        let c = Casters::of(&scene_of(vec![boxed])).unwrap();
-        assert_eq!(c.triangle_count(), 12);
-        for t in 0..12 {
-            for k in 0..3 {
-                let n = c.across[t][k] as usize;
-                assert!(c.across[n].contains(&(t as u32)), "neighbours are mutual");
-            }
+    fn a_tetrahedrons_silhouette_from_beyond_its_slanted_face_is_that_faces_ring() {
+        let mut c = Casters::default();
+        let (corners, across) = tetrahedron(Vec3::ZERO);
+        c.push_closed(corners, across);
+        let toward = Vec4::new(1.0, 1.0, 1.0, 0.0);
+        assert_eq!((0..4).filter(|&t| c.faces(t, toward)).collect::<Vec<_>>(), [3]);
+        // Each face away from the light meets the slanted one along its edge 1.
+        assert_eq!(c.silhouette(toward), [(0, 1), (1, 1), (2, 1)]);
+        // From below the base (a point light): the base alone faces it.
+        let below = Vec4::new(0.2, 0.2, -5.0, 1.0);
+        assert_eq!(c.silhouette(below).len(), 3);
+        assert!(c.silhouette(below).iter().all(|&(t, _)| t != 0));
+    }
+
+    #[test]
+    fn a_second_mesh_numbers_its_neighbours_after_the_first_and_faces_have_none() {
+        let mut c = Casters::default();
+        for offset in [Vec3::ZERO, Vec3::splat(3.0)] {
+            let (corners, across) = tetrahedron(offset);
+            c.push_closed(corners, across);
         }
-        // From straight above: the top faces the light, the bottom and the
-        // sides face away; the silhouette is the top's four edges.
-        let above = Vec4::new(0.0, 10.0, 0.0, 1.0);
-        let ring = c.silhouette(above);
-        assert_eq!(ring.len(), 4);
-        for (t, k) in ring {
-            let [a, b] = [c.corners[3 * t + k], c.corners[3 * t + (k + 1) % 3]];
-            assert!(a.y == 1.0 && b.y == 1.0, "a top edge: {a} {b}");
-        }
-        // From a corner direction: three faces toward, three away, six edges.
-        assert_eq!(c.silhouette(Vec4::new(1.0, 2.0, 3.0, 0.0)).len(), 6);
-    }
-
-    #[test]
-    fn the_cornell_boxes_blocks_are_closed_and_its_walls_cast_nothing() {
-        let c = Casters::of(&cornell::cornell_box()).unwrap();
-        assert_eq!(c.triangle_count(), 2 * 12, "two blocks of six quads");
-    }
-
-    #[test]
-    fn an_open_mesh_is_refused_by_name() {
-        let mut open = primitives::cuboid(Vec3::ONE);
-        open.positions.truncate(30); // drop the last face: four open edges
-        open.normals.truncate(30);
-        let o = Object::new("lidless", open, Material::lambert(Vec3::ONE, Vec3::ZERO));
-        let e = Casters::of(&scene_of(vec![o])).unwrap_err();
-        let CasterError::NotClosed { object, open, non_manifold, .. } = &e else { panic!("{e}") };
-        assert_eq!((object.as_str(), *open, *non_manifold), ("lidless", 4, 0));
-        assert!(e.to_string().contains("object `lidless` cannot cast shadow volumes"), "{e}");
-        assert!(e.to_string().contains("set `casts_shadows = false`"), "{e}");
-    }
-
-    #[test]
-    fn masked_casters_are_refused_and_blended_ones_cast_nothing() {
-        let material = |alpha_mode| Material { alpha_mode, ..Material::lambert(Vec3::ONE, Vec3::ZERO) };
-        let cube = |m| Object::new("fence", primitives::cuboid(Vec3::ONE), m);
-        let masked = cube(material(crate::scene::AlphaMode::Mask { cutoff: 0.5 }));
-        let e = Casters::of(&scene_of(vec![masked])).unwrap_err();
-        assert!(
-            matches!(e, CasterError::Masked { .. }) && e.to_string().contains("`fence` has an alpha-masked"),
-            "{e}"
-        );
-        let blended = cube(material(crate::scene::AlphaMode::Blend));
-        assert_eq!(Casters::of(&scene_of(vec![blended])).unwrap().triangle_count(), 0);
-    }
-
-    #[test]
-    fn an_open_mesh_may_be_cast_face_by_face() {
-        let teapot =
-            Object::new("teapot", crate::scene::teapot::teapot(4, 1.0), Material::lambert(Vec3::ONE, Vec3::ZERO));
-        let faces = teapot.mesh.positions.len() / 3;
-        let scene = Scene { open_casters: OpenCasters::Faces, ..scene_of(vec![teapot]) };
-        let c = Casters::of(&scene).unwrap();
-        assert_eq!(c.triangle_count(), faces);
-        assert!(c.across.iter().all(|a| *a == [OPEN; 3]));
+        assert_eq!(c.across[4], [6, 7, 5]);
+        let (corners, _) = tetrahedron(-Vec3::splat(3.0));
+        c.push_faces(&corners);
+        assert_eq!((c.triangle_count(), c.corners.len()), (12, 36));
+        assert!(c.across[8..].iter().all(|a| *a == [OPEN; 3]));
+        // The open faces give no silhouette; each tetrahedron gives its own.
+        assert_eq!(c.silhouette(Vec4::new(1.0, 1.0, 1.0, 0.0)).len(), 6);
     }
 }

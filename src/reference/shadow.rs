@@ -21,7 +21,7 @@ use glam::{DMat4, DVec3};
 /// scenes), and must not shadow itself.
 pub const RAY_START: f64 = 1e-3;
 
-/// The objects that cast shadows (`geom::shadow_casters::casts`: not the
+/// The objects that cast shadows (`Object::occludes`: not the
 /// blended ones), as occluders: every face blocks light from both sides,
 /// but not where its alpha mask or a clip plane removes it.
 pub struct Occluders {
@@ -31,7 +31,7 @@ pub struct Occluders {
 
 pub fn occluders(scene: &Scene) -> Occluders {
     let mut casters = scene.clone();
-    casters.objects.retain(crate::geom::shadow_casters::casts);
+    casters.objects.retain(|o| o.occludes());
     for o in &mut casters.objects {
         o.material.double_sided = true;
     }

@@ -22,7 +22,6 @@ use super::materials::{Interned, Materials};
 use super::shadow_maps::{MapInputs, ShadowMaps, SHADOW_MAP_FORMAT, SHADOW_SET};
 use super::shadow_volumes::{ShadowVolumes, DEPTH_STENCIL_FORMAT};
 use super::{Error, RenderOptions, DEPTH_FORMAT, HDR_FORMAT};
-use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{AlphaMode, Camera, LightKind, Mesh, RenderPath, Scene, Shading, MAX_CLIP_PLANES};
@@ -865,7 +864,7 @@ impl Forward {
     ) -> MapInputs {
         let atlas = maps.atlas(scene, options.width, options.height);
         let data = ShadowMaps::declare_data(graph, ShadowMaps::data(scene, &atlas));
-        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| casts(&scene.objects[o])).collect();
+        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| scene.objects[o].occludes()).collect();
         let casters = runs(&self.batches, &casting);
         let masked = casters.iter().any(|r| self.variant(&self.batches[r.batch]).alpha == AlphaClass::Mask);
         let tiles: Vec<(Vec<u8>, [u32; 3])> = (atlas.tiles.iter())

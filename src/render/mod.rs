@@ -17,6 +17,7 @@ pub mod materials;
 pub mod output;
 pub mod present;
 pub mod readback;
+pub mod shadow_casters;
 pub mod shadow_maps;
 pub mod shadow_volumes;
 pub mod stereo;
@@ -48,7 +49,7 @@ pub enum Error {
     #[error("{0}")]
     Options(String),
     #[error(transparent)]
-    Casters(#[from] crate::geom::shadow_casters::CasterError),
+    Casters(#[from] shadow_casters::CasterError),
 }
 
 /// Which image the display shows.

@@ -2,7 +2,7 @@
 //! the depth pre-pass and an ambient-and-emission pass, each light has:
 //!
 //! 1. its volume extruded on the GPU from the casters' half-edge adjacency
-//!    (`geom/shadow_casters.rs`, `shaders/shadows/extrude.comp`): silhouette
+//!    (`shadow_casters.rs`, `shaders/shadows/extrude.comp`): silhouette
 //!    quads swept to infinity (w = 0) and the two caps, into a buffer drawn
 //!    indirectly (a compute pass per light);
 //! 2. a counting pass (`shaders/shadows/volume.vert`): the stencil cleared,
@@ -19,7 +19,6 @@
 //! `reference/shadow.rs`.
 
 use super::Error;
-use crate::geom::shadow_casters::Casters;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load};
 use crate::scene::{LightKind, Scene, Shadows};
 use crate::vk::bytes::{of_f32, of_u32};
@@ -90,7 +89,7 @@ impl ShadowVolumes {
                 scene.name
             )));
         }
-        let casters = Casters::of(scene)?;
+        let casters = super::shadow_casters::casters(scene, scene.open_casters)?;
         let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
         let triangles = casters.triangle_count() as u64;
         let bytes = VERTICES_PER_TRIANGLE * 16 * triangles;

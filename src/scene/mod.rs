@@ -132,6 +132,13 @@ impl Object {
     pub fn world_positions(&self) -> impl Iterator<Item = Vec3> + '_ {
         self.mesh.positions.iter().map(|p| self.transform.transform_point3(*p))
     }
+
+    /// Whether it occludes lights: it says it casts shadows, and it is not
+    /// blended (see-through surfaces take and cast no shadows, with either
+    /// technique and in the oracle).
+    pub fn occludes(&self) -> bool {
+        self.casts_shadows && self.material.alpha_mode != AlphaMode::Blend
+    }
 }
 
 /// A node of the scene tree (lecture section 34: scene trees and DAGs): a
