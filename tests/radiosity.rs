@@ -517,8 +517,15 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
     println!("the tall block's irradiance, red over green: {red:.3} facing the red wall, {green:.3} facing the green");
     assert!(red > 1.5 * green, "no colour bleeding: {red} vs {green}");
     let lit = lit_by_bake(scene.clone());
+    // The oracle's own view of the same lightmap data.
+    let lightmap = umbra::reference::lightmap::Lightmap {
+        width: baked.width,
+        height: baked.height,
+        texels: &baked.texels,
+        positions: &baked.positions,
+    };
     let reference =
-        umbra::reference::raycast::render_baked(&lit, 128, 128, Some(&baked)).display(options.exposure as f64);
+        umbra::reference::raycast::render_baked(&lit, 128, 128, Some(&lightmap)).display(options.exposure as f64);
     let mean = common::flip_mean(&reference, &frame.ldr, 128, 128, None);
     println!("mean FLIP, GPU render through the lightmap vs the CPU reference through it: {mean:.5}");
     assert!(mean < common::FLIP_THRESHOLD, "{mean}");

@@ -5,7 +5,11 @@
 //! (Möller–Trumbore against every bake triangle), each pixel giving its
 //! weight to the macroelement it sees. The oracle of the GPU's hemicube
 //! passes, and checked itself against the closed forms (tests below and
-//! tests/radiosity.rs).
+//! tests/radiosity.rs). What it shares with the GPU path is its input: the
+//! atlas and the CPU's elements, and the hemicube's pixels as
+//! `Hemicube::pixels` derives them from the faces' geometry (the GPU's
+//! weights come from its face cameras, `Hemicube::tile_weights`; hemicube.rs
+//! checks the two agree); visibility, by rays, is its own.
 
 use crate::radiosity::atlas::Atlas;
 use crate::radiosity::elements::{Element, Elements};

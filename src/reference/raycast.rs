@@ -8,7 +8,7 @@
 //! projection matrices the GPU path uses. Back faces are hit only for
 //! double-sided materials, as the renderer culls them otherwise.
 
-use crate::render::lightmap::Baked;
+use super::lightmap::Lightmap;
 use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Shading, Shadows};
 use glam::{DVec2, DVec3, DVec4};
 use std::f64::consts::PI;
@@ -247,12 +247,12 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// (flat shading), or at the vertices and interpolated (Gouraud, which only
 /// Lambertian materials take); the last two use no normal maps. With a
 /// baked lightmap, c_d/π times its filtered irradiance takes the ambient
-/// term's place (render/lightmap.rs).
+/// term's place (`lightmap.rs`).
 fn shade_with(
     scene: &Scene,
     hit: &Hit,
     reaches: &dyn Fn(&Light, DVec3) -> bool,
-    baked: Option<&Baked>,
+    baked: Option<&Lightmap>,
 ) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
@@ -295,25 +295,11 @@ fn shade_with(
             .sum(),
     };
     let ambient = match baked {
-        Some(b) => {
-            let at = &b.positions[hit.object][3 * tri.index..3 * tri.index + 3];
-            surface.diffuse_color() / PI * bilinear(b, hit.lerp([0, 1, 2].map(|k| at[k].as_dvec2())))
-        }
+        Some(b) => surface.diffuse_color() / PI * b.irradiance(hit.object, tri.index, (hit.u, hit.v)),
         None => super::brdf::ambient(&surface, v, scene.ambient.as_dvec3(), &scene.sky_and_ground(), ao),
     };
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
     (emission + ambient + direct, alpha)
-}
-
-/// The lightmap's bilinear filtering as the GPU's (texel centres at
-/// half-integers, clamped to the edge) at lightmap position `p` (texels).
-fn bilinear(baked: &Baked, p: DVec2) -> DVec3 {
-    super::texture::linear(p, |x, y| {
-        let x = x.clamp(0, baked.width as i64 - 1) as usize;
-        let y = y.clamp(0, baked.height as i64 - 1) as usize;
-        let t = baked.texels[y * baked.width as usize + x];
-        DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
-    })
 }
 
 /// The unit direction from `p` toward a light.
@@ -391,7 +377,7 @@ impl ReferenceImage {
 /// over it back to front (`src·α + dst·(1 − α)`, as the blend pass);
 /// `any_blended` says whether the scene has blended surfaces at all.
 fn radiance(
-    (scene, baked): (&Scene, Option<&Baked>),
+    (scene, baked): (&Scene, Option<&Lightmap>),
     bvh: &super::bvh::Bvh,
     (o, d): (DVec3, DVec3),
     reaches: &dyn Fn(&Light, DVec3) -> bool,
@@ -428,7 +414,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> ReferenceImage {
 }
 
 /// `render`, shading with a baked lightmap where given.
-pub fn render_baked(scene: &Scene, width: u32, height: u32, baked: Option<&Baked>) -> ReferenceImage {
+pub fn render_baked(scene: &Scene, width: u32, height: u32, baked: Option<&Lightmap>) -> ReferenceImage {
     let bvh = super::bvh::Bvh::new(scene);
     let occluders = (scene.shadows != Shadows::None).then(|| super::shadow::occluders(scene));
     let eye = scene.camera.position.as_dvec3();

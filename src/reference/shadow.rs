@@ -1,6 +1,9 @@
 //! The shadow oracle (lecture section 40's question, answered exactly by
 //! ray casting): for each pixel, the point the GPU saw there, rebuilt from
-//! its depth buffer through the inverse of the frame's projection, and a
+//! its depth buffer as the meeting point of the three world-space planes
+//! that the pixel's NDC x, y and depth each fix through the frame's
+//! world-to-clip matrix (no inverse, unlike the renderer's own
+//! reconstruction in `render/aov.rs`), and a
 //! shadow ray from it to a light through a BVH of the casting objects'
 //! triangles, each an occluder from both sides. Lit when nothing lies
 //! between. The CPU reference renderer uses the same test for the points
@@ -13,7 +16,7 @@
 use super::bvh::Bvh;
 use super::raycast::kept;
 use crate::scene::{Light, LightKind, Scene};
-use glam::{DMat4, DVec3};
+use glam::{DMat4, DVec2, DVec3};
 
 /// How far along a shadow ray its first possible hit lies, as a fraction
 /// of the point's distance from the eye: the rebuilt point is a depth
@@ -43,7 +46,7 @@ pub fn occluders(scene: &Scene) -> Occluders {
 /// nothing was drawn), from a Vulkan depth buffer and the frame's
 /// world-to-clip matrix.
 pub fn points_from_depth(depth: &[f32], width: u32, height: u32, view_proj: DMat4) -> Vec<Option<DVec3>> {
-    let inverse = view_proj.inverse();
+    let size = DVec2::new(width as f64, height as f64);
     depth
         .iter()
         .enumerate()
@@ -51,10 +54,23 @@ pub fn points_from_depth(depth: &[f32], width: u32, height: u32, view_proj: DMat
             if d >= 1.0 {
                 return None;
             }
-            let (x, y) = ((i as u32 % width) as f64, (i as u32 / width) as f64);
-            Some(crate::render::aov::reconstruct(inverse, (width, height), (x, y), d as f64))
+            // The pixel's centre in Vulkan NDC (row 0 at y = −1).
+            let pixel = DVec2::new((i as u32 % width) as f64, (i as u32 / width) as f64);
+            let ndc = (pixel + 0.5) / size * 2.0 - 1.0;
+            Some(unproject(view_proj, ndc.extend(d as f64)))
         })
         .collect()
+}
+
+/// The world point p whose clip coordinates c = M p divide to `ndc`: each
+/// coordinate k says (row_k − ndc_k row_3) · (p, 1) = 0, a plane n · p = −w;
+/// the three planes meet at (Cramer's rule)
+/// p = (−w₀ (n₁ × n₂) − w₁ (n₂ × n₀) − w₂ (n₀ × n₁)) / (n₀ · (n₁ × n₂)).
+fn unproject(m: DMat4, ndc: DVec3) -> DVec3 {
+    let plane = |k: usize| m.row(k) - m.row(3) * ndc[k];
+    let [a, b, c] = [plane(0), plane(1), plane(2)];
+    let (na, nb, nc) = (a.truncate(), b.truncate(), c.truncate());
+    (nb.cross(nc) * -a.w + nc.cross(na) * -b.w + na.cross(nb) * -c.w) / na.dot(nb.cross(nc))
 }
 
 /// Whether `light` reaches `point` (seen from `eye`) unblocked.
@@ -89,6 +105,20 @@ mod tests {
         let open = DVec3::new(0.45, 0.0, 0.05);
         assert!(!lit(&bvh, &light, under, eye));
         assert!(lit(&bvh, &light, open, eye));
+    }
+
+    #[test]
+    fn the_three_planes_meet_at_the_projected_point() {
+        let camera = cornell_box().camera;
+        for m in
+            [camera.view_proj_infinite_far_f64(64, 48).unwrap(), camera.view_proj_infinite_far_f64(17, 90).unwrap()]
+        {
+            for world in [DVec3::new(0.3, 0.2, 0.4), DVec3::new(0.01, 0.5, -0.2), DVec3::new(0.5, 0.05, 0.3)] {
+                let h = m * world.extend(1.0);
+                let p = unproject(m, h.truncate() / h.w);
+                assert!(p.distance(world) < 1e-12, "{p} vs {world}");
+            }
+        }
     }
 
     #[test]
