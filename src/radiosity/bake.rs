@@ -25,7 +25,7 @@
 
 use super::atlas::{self, Atlas};
 use super::elements::Elements;
-use super::form_factors::FormFactors;
+use super::form_factors::{FormFactors, MAX_BLOCK, MAX_RESOLUTION};
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
 use super::solve::{averaging_rows, Solution, Solver, Texels};
@@ -52,20 +52,14 @@ pub struct BakeOptions {
     pub iterations: usize,
 }
 
-/// The most elements per hemicube block: 16 tiles a row of 108 rows each
-/// keep the id image within 16384 pixels, and the block's rows within
-/// 32 MiB a block per 1024 elements.
-pub const MAX_BLOCK: usize = 1024;
-
 impl BakeOptions {
     /// Whether the options can bake; the message says what to change.
     pub fn check(&self) -> Result<(), BakeError> {
         let r = self.resolution;
         let bad = |m: String| Err(BakeError::Options(m));
-        if !(2..=super::form_factors::MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
+        if !(2..=MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
             return bad(format!(
-                "a hemicube of {r} pixels a side: use an even size from 2 to {} (the reduction's shared memory)",
-                super::form_factors::MAX_RESOLUTION
+                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)"
             ));
         }
         if !(1..=MAX_BLOCK).contains(&self.block) {
@@ -242,10 +236,6 @@ pub fn bake(
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }
-
-/// The most elements: the per-element dispatches (64 invocations a
-/// workgroup) stay within 65535 workgroups.
-pub const MAX_ELEMENTS: usize = 65535 * 64;
 
 /// Whether a lightmap of RGBA f32 texels fits one storage buffer's range.
 fn lightmap_fits(ctx: &Context, scene: &Scene, atlas: &Atlas) -> Result<(), BakeError> {

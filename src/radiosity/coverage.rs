@@ -20,7 +20,6 @@
 //! (tests/radiosity.rs: the same texels, triangles, areas and points).
 
 use super::atlas::Atlas;
-use super::bake::MAX_ELEMENTS;
 use super::elements::{element, Elements, MIN_COVER};
 use super::prefix_sum::PrefixSum;
 use super::BakeError;
@@ -42,6 +41,20 @@ const BEST_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 const MAX_TRIANGLES: usize = 1 << 24;
 /// No triangle yet (Blend::Min keeps the lowest index).
 const NO_TRIANGLE: f32 = 3.0e38;
+/// Invocations a workgroup of the per-element kernels (gather.comp,
+/// emission_average.comp): the smaller local size.
+const PER_ELEMENT_GROUP: u32 = {
+    let gather = shaders::RADIOSITY_GATHER_COMP.reflection.workgroup_size[0];
+    let emission = shaders::RADIOSITY_EMISSION_AVERAGE_COMP.reflection.workgroup_size[0];
+    if gather < emission {
+        gather
+    } else {
+        emission
+    }
+};
+/// The most elements: the per-element dispatches stay within the 65535
+/// workgroups along x that every device takes.
+pub const MAX_ELEMENTS: usize = 65535 * PER_ELEMENT_GROUP as usize;
 
 /// The elements of `atlas`, found on the GPU; their macroelements not yet
 /// numbered.

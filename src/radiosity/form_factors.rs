@@ -45,6 +45,11 @@ use std::sync::Arc;
 pub const NONE: u32 = u32::MAX;
 /// The largest hemicube the shared-memory reduction takes.
 pub const MAX_RESOLUTION: u32 = 36;
+/// The most elements per hemicube block: row_starts.comp scans the block's
+/// row lengths in one workgroup (its local size, 1024); 16 tiles a row of
+/// 108 rows each keep the id image within 16384 pixels, and the block's
+/// rows within 32 MiB a block per 1024 elements.
+pub const MAX_BLOCK: usize = shaders::RADIOSITY_ROW_STARTS_COMP.reflection.workgroup_size[0] as usize;
 /// Pairs per element in the reduction (`PAIRS` in reduce.comp).
 const PAIRS: u64 = 4096;
 /// Tiles per row of a block's image.
@@ -174,8 +179,7 @@ impl FormFactors {
     ) -> Result<(Matrix, f64), BakeError> {
         let ctx = &self.ctx;
         let n = self.elements.len();
-        // row_starts.comp scans a block in one workgroup of MAX_BLOCK.
-        let block = block.clamp(1, n.clamp(1, super::bake::MAX_BLOCK));
+        let block = block.clamp(1, n.clamp(1, MAX_BLOCK));
         // A row has at most an entry per pixel, and per macroelement.
         let widest = u64::from(self.cube.tile_size().0 * self.cube.tile_size().1).min(self.macroelements as u64);
         let page_limit = page_limit.min(Matrix::page_entries(ctx)).max(block as u64 * widest);
