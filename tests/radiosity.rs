@@ -28,8 +28,9 @@ mod common;
 use glam::Vec3;
 use umbra::radiosity::atlas;
 use umbra::radiosity::elements::elements;
-use umbra::radiosity::form_factors::{FormFactors, Row};
+use umbra::radiosity::form_factors::FormFactors;
 use umbra::radiosity::hemicube::Hemicube;
+use umbra::radiosity::matrix::Row;
 use umbra::reference::form_factors::{assembled, parallel_rectangles, perpendicular_rectangles, point_to_disc};
 use umbra::scene::{Material, Mesh, Object, Scene};
 

@@ -65,9 +65,6 @@ const REVERSED_DEPTH: DMat4 = DMat4::from_cols_array(&[
     0.0, 0.0, 1.0, 1.0,
 ]);
 
-/// A row of G: (macroelement, weight), by macroelement.
-pub type Row = Vec<(u32, f32)>;
-
 pub struct FormFactors {
     ctx: Arc<Context>,
     cube: Hemicube,

@@ -11,7 +11,6 @@
 //! the assembled rows equal ray-cast ones, and the solve through several
 //! pages equals the CPU's iteration.
 
-use super::form_factors::Row;
 use super::BakeError;
 use crate::graph::{Access, FrameGraph};
 use crate::vk::bytes::{of_f32, of_u32, word};
@@ -20,6 +19,10 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::ops::Range;
 use std::sync::Arc;
+
+/// A row of a sparse matrix on the host: (column, value), by column (a row
+/// of G: per macroelement, its weight).
+pub type Row = Vec<(u32, f32)>;
 
 /// A sparse matrix by rows (CSR).
 #[derive(Debug, Clone, Default, PartialEq)]

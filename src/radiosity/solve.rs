@@ -16,8 +16,7 @@
 //! and the residual falls geometrically.
 
 use super::elements::Elements;
-use super::form_factors::Row;
-use super::matrix::{Matrix, Sparse};
+use super::matrix::{Matrix, Row, Sparse};
 use super::BakeError;
 use crate::graph::{Access, BufferHandle, FrameGraph};
 use crate::vk::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
