@@ -651,4 +651,7 @@ fn a_lightmap_file_round_trips_and_refuses_another_scene() {
     std::fs::remove_file(dir.join("box.exr.bake")).unwrap();
     let err = read_lightmap(&path).unwrap_err().to_string();
     assert!(err.contains("box.exr") && err.contains("bake it again"), "{err}");
+    // Writing fails with the same error type, naming the file.
+    let err = write_lightmap(&map, &dir.join("missing").join("box.exr")).unwrap_err().to_string();
+    assert!(err.contains("box.exr.bake") && err.contains("cannot write it"), "{err}");
 }

@@ -264,19 +264,29 @@ fn sidecar(path: &Path) -> std::path::PathBuf {
 /// The sidecar goes first: a failure between the two leaves an old EXR
 /// that the new sidecar's fingerprint or size refuses, never a new EXR read
 /// with old settings.
-pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), crate::render::Error> {
+pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), BakeError> {
+    // The atomic writes name the file (the sidecar or the EXR) they failed on.
+    let written = |r: Result<(), crate::render::Error>| {
+        r.map_err(|e| match e {
+            crate::render::Error::Output { path, message } => {
+                BakeError::File { path, message: format!("cannot write it: {message}") }
+            }
+            other => BakeError::File { path: path.display().to_string(), message: other.to_string() },
+        })
+    };
     let text = format!("texel = {}\ntriangles = {}\narea = {}\n", lightmap.texel, lightmap.triangles, lightmap.area);
-    crate::render::output::write_atomically(&sidecar(path), |tmp| {
+    written(crate::render::output::write_atomically(&sidecar(path), |tmp| {
         std::fs::write(tmp, &text).map_err(|e| e.to_string())
-    })?;
+    }))?;
     let w = lightmap.width as usize;
-    crate::render::output::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| lightmap.texels[y * w + x])
+    written(crate::render::output::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| {
+        lightmap.texels[y * w + x]
+    }))
 }
 
 /// Read a lightmap and its sidecar; errors name the file and the fix.
 pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
-    let shown = path.display().to_string();
-    let fail = |m: String| BakeError::Options(format!("{shown}: {m}"));
+    let fail = |message: String| BakeError::File { path: path.display().to_string(), message };
     let settings = std::fs::read_to_string(sidecar(path)).map_err(|e| {
         fail(format!("cannot read its settings {} ({e}): bake it again with `umbra bake`", sidecar(path).display()))
     })?;

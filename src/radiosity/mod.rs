@@ -31,6 +31,9 @@ pub enum BakeError {
     Scene { scene: String, message: String },
     #[error("{0}")]
     Options(String),
+    /// A lightmap file that cannot be read or written.
+    #[error("{path}: {message}")]
+    File { path: String, message: String },
     #[error(transparent)]
     Vulkan(#[from] crate::vk::Error),
 }
