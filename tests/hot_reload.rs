@@ -16,7 +16,7 @@ use umbra::graph::{Access, FrameGraph};
 use umbra::vk::bytes::{of_u32, word};
 use umbra::vk::glsl;
 use umbra::vk::hot_reload::{self, ReloadError, ShaderOverrides, Watcher};
-use umbra::vk::pipeline::{Descriptor, Pipeline};
+use umbra::vk::pipeline::Pipeline;
 use umbra::vk::reflect::{shaders, Shader};
 use umbra::vk::Buffer;
 
@@ -229,19 +229,12 @@ fn run_scan_add(ctx: &std::sync::Arc<umbra::vk::Context>, pipeline: &Pipeline) -
         let t = graph.import_buffer(&totals, None, None);
         graph.fill_buffer("zero values", v, 0);
         graph.fill_buffer("block totals", t, 5);
-        graph.add_pass("scan add", |p| {
-            p.read(t, Access::StorageReadCompute);
-            p.write(v, Access::StorageReadWriteCompute);
-            p.compute(move |cmd, res| {
-                let set = res.descriptor_set("scan add", &pipeline.layout, 0).unwrap();
-                set.write(0, Descriptor::Buffer(res.buffer(v))).unwrap();
-                set.write(1, Descriptor::Buffer(res.buffer(t))).unwrap();
-                pipeline.bind(cmd);
-                pipeline.bind_set(cmd, 0, &set);
-                pipeline.layout.push(cmd, &of_u32(&[N, 0, 0, 0]));
-                unsafe { res.device().cmd_dispatch(cmd, pipeline.groups(N), 1, 1) };
-            });
-        });
+        // scan_add.comp's bindings: the values, then the block totals.
+        (graph.compute_pass("scan add", pipeline))
+            .read_write(v)
+            .read(t)
+            .constants(&of_u32(&[N, 0, 0, 0]))
+            .dispatch([N, 1, 1]);
         graph.execute(ctx).unwrap();
     }
     let bytes = values.read().unwrap();

@@ -28,8 +28,9 @@ mod common;
 use glam::Vec3;
 use umbra::radiosity::atlas;
 use umbra::radiosity::elements::elements;
-use umbra::radiosity::form_factors::{FormFactors, Row};
+use umbra::radiosity::form_factors::FormFactors;
 use umbra::radiosity::hemicube::Hemicube;
+use umbra::radiosity::matrix::Row;
 use umbra::reference::form_factors::{assembled, parallel_rectangles, perpendicular_rectangles, point_to_disc};
 use umbra::scene::{Material, Mesh, Object, Scene};
 
@@ -517,7 +518,14 @@ fn the_baked_cornell_box_bleeds_colour_and_renders_as_the_reference_through_its_
     let (red, green) = (ratio(1.0), ratio(-1.0));
     println!("the tall block's irradiance, red over green: {red:.3} facing the red wall, {green:.3} facing the green");
     assert!(red > 1.5 * green, "no colour bleeding: {red} vs {green}");
-    let reference = umbra::reference::raycast::render_baked(&lit, &plan.technique, 128, 128, Some(&baked))
+    // The oracle's own view of the same lightmap data.
+    let lightmap = umbra::reference::lightmap::Lightmap {
+        width: baked.width,
+        height: baked.height,
+        texels: &baked.texels,
+        positions: &baked.positions,
+    };
+    let reference = umbra::reference::raycast::render_baked(&lit, &plan.technique, 128, 128, Some(&lightmap))
         .display(plan.frame.exposure as f64);
     let mean = common::flip_mean(&reference, &frame.ldr, 128, 128, None);
     println!("mean FLIP, GPU render through the lightmap vs the CPU reference through it: {mean:.5}");
@@ -643,4 +651,7 @@ fn a_lightmap_file_round_trips_and_refuses_another_scene() {
     std::fs::remove_file(dir.join("box.exr.bake")).unwrap();
     let err = read_lightmap(&path).unwrap_err().to_string();
     assert!(err.contains("box.exr") && err.contains("bake it again"), "{err}");
+    // Writing fails with the same error type, naming the file.
+    let err = write_lightmap(&map, &dir.join("missing").join("box.exr")).unwrap_err().to_string();
+    assert!(err.contains("box.exr.bake") && err.contains("cannot write it"), "{err}");
 }

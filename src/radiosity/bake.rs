@@ -25,7 +25,7 @@
 
 use super::atlas::{self, Atlas};
 use super::elements::Elements;
-use super::form_factors::FormFactors;
+use super::form_factors::{FormFactors, MAX_BLOCK, MAX_RESOLUTION};
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
 use super::solve::{averaging_rows, Solution, Solver, Texels};
@@ -52,20 +52,14 @@ pub struct BakeOptions {
     pub iterations: usize,
 }
 
-/// The most elements per hemicube block: 16 tiles a row of 108 rows each
-/// keep the id image within 16384 pixels, and the block's rows within
-/// 32 MiB a block per 1024 elements.
-pub const MAX_BLOCK: usize = 1024;
-
 impl BakeOptions {
     /// Whether the options can bake; the message says what to change.
     pub fn check(&self) -> Result<(), BakeError> {
         let r = self.resolution;
         let bad = |m: String| Err(BakeError::Options(m));
-        if !(2..=super::form_factors::MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
+        if !(2..=MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
             return bad(format!(
-                "a hemicube of {r} pixels a side: use an even size from 2 to {} (the reduction's shared memory)",
-                super::form_factors::MAX_RESOLUTION
+                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)"
             ));
         }
         if !(1..=MAX_BLOCK).contains(&self.block) {
@@ -243,10 +237,6 @@ pub fn bake(
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }
 
-/// The most elements: the per-element dispatches (64 invocations a
-/// workgroup) stay within 65535 workgroups.
-pub const MAX_ELEMENTS: usize = 65535 * 64;
-
 /// Whether a lightmap of RGBA f32 texels fits one storage buffer's range.
 fn lightmap_fits(ctx: &Context, scene: &Scene, atlas: &Atlas) -> Result<(), BakeError> {
     let bytes = 16 * u64::from(atlas.width) * u64::from(atlas.height);
@@ -274,19 +264,29 @@ fn sidecar(path: &Path) -> std::path::PathBuf {
 /// The sidecar goes first: a failure between the two leaves an old EXR
 /// that the new sidecar's fingerprint or size refuses, never a new EXR read
 /// with old settings.
-pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), crate::render::Error> {
+pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), BakeError> {
+    // The atomic writes name the file (the sidecar or the EXR) they failed on.
+    let written = |r: Result<(), crate::render::Error>| {
+        r.map_err(|e| match e {
+            crate::render::Error::Output { path, message } => {
+                BakeError::File { path, message: format!("cannot write it: {message}") }
+            }
+            other => BakeError::File { path: path.display().to_string(), message: other.to_string() },
+        })
+    };
     let text = format!("texel = {}\ntriangles = {}\narea = {}\n", lightmap.texel, lightmap.triangles, lightmap.area);
-    crate::render::output::write_atomically(&sidecar(path), |tmp| {
+    written(crate::render::output::write_atomically(&sidecar(path), |tmp| {
         std::fs::write(tmp, &text).map_err(|e| e.to_string())
-    })?;
+    }))?;
     let w = lightmap.width as usize;
-    crate::render::output::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| lightmap.texels[y * w + x])
+    written(crate::render::output::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| {
+        lightmap.texels[y * w + x]
+    }))
 }
 
 /// Read a lightmap and its sidecar; errors name the file and the fix.
 pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
-    let shown = path.display().to_string();
-    let fail = |m: String| BakeError::Options(format!("{shown}: {m}"));
+    let fail = |message: String| BakeError::File { path: path.display().to_string(), message };
     let settings = std::fs::read_to_string(sidecar(path)).map_err(|e| {
         fail(format!("cannot read its settings {} ({e}): bake it again with `umbra bake`", sidecar(path).display()))
     })?;

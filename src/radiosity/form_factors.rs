@@ -26,15 +26,14 @@
 //! through the same weights, and the closed forms, in tests/radiosity.rs.
 
 use super::atlas::Atlas;
-use super::compute::{dispatch, dispatch_with, Bound};
 use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
 use super::matrix::Matrix;
 use super::BakeError;
-use crate::graph::{Access, FrameGraph, Load};
+use crate::graph::{Access, Bind, FrameGraph, Load};
 use crate::scene::{Frustum, Projection};
 use crate::vk::bytes::{of_f32, of_u32, word};
-use crate::vk::pipeline::{Blend, DepthState, Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{Blend, DepthState, GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, ImageDesc};
 use ash::vk;
@@ -46,6 +45,11 @@ use std::sync::Arc;
 pub const NONE: u32 = u32::MAX;
 /// The largest hemicube the shared-memory reduction takes.
 pub const MAX_RESOLUTION: u32 = 36;
+/// The most elements per hemicube block: row_starts.comp scans the block's
+/// row lengths in one workgroup (its local size, 1024); 16 tiles a row of
+/// 108 rows each keep the id image within 16384 pixels, and the block's
+/// rows within 32 MiB a block per 1024 elements.
+pub const MAX_BLOCK: usize = shaders::RADIOSITY_ROW_STARTS_COMP.reflection.workgroup_size[0] as usize;
 /// Pairs per element in the reduction (`PAIRS` in reduce.comp).
 const PAIRS: u64 = 4096;
 /// Tiles per row of a block's image.
@@ -61,9 +65,6 @@ const REVERSED_DEPTH: DMat4 = DMat4::from_cols_array(&[
     0.0, 0.0, 1.0, 1.0,
 ]);
 
-/// A row of G: (macroelement, weight), by macroelement.
-pub type Row = Vec<(u32, f32)>;
-
 pub struct FormFactors {
     ctx: Arc<Context>,
     cube: Hemicube,
@@ -74,9 +75,8 @@ pub struct FormFactors {
     positions: Buffer,
     lightmap: Buffer,
     vertex_count: u32,
-    table_set: DescriptorSet,
-    /// Per texel, its element's macroelement (NONE where unused): what
-    /// `table_set` binds for the fragment shader.
+    /// Per texel, its element's macroelement (NONE where unused), for the
+    /// fragment shader.
     table: Buffer,
     weights: Buffer,
     sampler: Sampler,
@@ -127,8 +127,6 @@ impl FormFactors {
             .collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let table = Buffer::with_data(ctx, "texel macroelements", storage, &of_u32(&table))?;
-        let table_set = DescriptorSet::new(ctx, "hemicube texel table", &raster.layout, 0)?;
-        table_set.write(0, Descriptor::Buffer(table.raw))?;
         let weights = Buffer::with_data(ctx, "hemicube weights", storage, &of_f32(&cube.tile_weights()))?;
         let (lo, hi) = atlas
             .triangles
@@ -145,7 +143,6 @@ impl FormFactors {
             positions,
             lightmap,
             vertex_count: corners.len() as u32,
-            table_set,
             table,
             weights,
             sampler: Sampler::nearest(ctx, "hemicube id sampler")?,
@@ -179,8 +176,7 @@ impl FormFactors {
     ) -> Result<(Matrix, f64), BakeError> {
         let ctx = &self.ctx;
         let n = self.elements.len();
-        // row_starts.comp scans a block in one workgroup of MAX_BLOCK.
-        let block = block.clamp(1, n.clamp(1, super::bake::MAX_BLOCK));
+        let block = block.clamp(1, n.clamp(1, MAX_BLOCK));
         // A row has at most an entry per pixel, and per macroelement.
         let widest = u64::from(self.cube.tile_size().0 * self.cube.tile_size().1).min(self.macroelements as u64);
         let page_limit = page_limit.min(Matrix::page_entries(ctx)).max(block as u64 * widest);
@@ -267,11 +263,10 @@ impl FormFactors {
                 p.depth(depth, Load::ClearDepth(0.0));
                 p.read(positions, Access::VertexRead);
                 p.read(lightmap, Access::VertexRead);
-                p.read(table, Access::StorageReadFragment);
+                let bindings = p.bind(&self.raster, &[Bind::read(table)]);
                 p.raster(move |cmd, res| {
                     let device = res.device();
-                    self.raster.bind(cmd);
-                    self.raster.bind_set(cmd, 0, &self.table_set);
+                    bindings.bind(cmd, res);
                     let buffers = [res.buffer(positions), res.buffer(lightmap)];
                     unsafe { device.cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0, 0]) };
                     for (push, viewport, scissor) in &draws {
@@ -285,45 +280,31 @@ impl FormFactors {
                 });
                 ids
             });
-            let tile = [tw, th, per_row as u32, 0];
-            graph.add_pass("hemicube reduction", |p| {
-                p.read(ids, Access::SampledCompute);
-                p.read(weights, Access::StorageReadCompute);
-                p.write(entries, Access::StorageWriteCompute);
-                p.write(counts, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let bound = [
-                        Bound::Sampled(ids),
-                        Bound::Sampler(self.sampler.raw),
-                        Bound::Buffer(weights),
-                        Bound::Buffer(entries),
-                        Bound::Buffer(counts),
-                    ];
-                    dispatch_with(cmd, res, ("hemicube reduction", &self.reduce), &bound, &tile, n as u32)
-                });
-            });
-            let block = [first as u32, n as u32, 0, 0];
-            graph.add_pass("G row starts", |p| {
-                p.read(counts, Access::StorageReadCompute);
-                p.write(start, Access::StorageReadWriteCompute);
-                p.write(total, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let bound = [counts, start, total];
-                    dispatch(cmd, res, ("G row starts", &self.row_starts), &bound, &block, 1);
-                });
-            });
-            let at = [first as u32, base, 0, 0];
-            graph.add_pass("G entries", |p| {
-                for b in [entries, counts, start] {
-                    p.read(b, Access::StorageReadCompute);
-                }
-                p.write(column, Access::StorageWriteCompute);
-                p.write(value, Access::StorageWriteCompute);
-                p.compute(move |cmd, res| {
-                    let bound = [entries, counts, start, column, value];
-                    dispatch(cmd, res, ("G entries", &self.scatter), &bound, &at, n as u32);
-                });
-            });
+            // A workgroup per element for the reduction and the scatter; one
+            // for the row starts (row_starts.comp scans the block in it).
+            let one_per_element = [n as u32, 1, 1];
+            (graph.compute_pass("hemicube reduction", &self.reduce))
+                .read(ids)
+                .sampler(&self.sampler)
+                .read(weights)
+                .write(entries)
+                .write(counts)
+                .constants(&of_u32(&[tw, th, per_row as u32, 0]))
+                .dispatch_groups(one_per_element);
+            (graph.compute_pass("G row starts", &self.row_starts))
+                .read(counts)
+                .read_write(start)
+                .write(total)
+                .constants(&of_u32(&[first as u32, n as u32, 0, 0]))
+                .dispatch_groups([1, 1, 1]);
+            (graph.compute_pass("G entries", &self.scatter))
+                .read(entries)
+                .read(counts)
+                .read(start)
+                .write(column)
+                .write(value)
+                .constants(&of_u32(&[first as u32, base, 0, 0]))
+                .dispatch_groups(one_per_element);
             let timings = graph.execute(ctx)?;
             draw_ms = timings.passes.iter().filter(|p| p.name == "hemicubes").map(|p| p.gpu_ms).sum();
         }

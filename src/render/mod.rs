@@ -25,6 +25,7 @@ pub mod output;
 pub mod post;
 pub mod present;
 pub mod readback;
+pub mod shadow_casters;
 pub mod shadow_maps;
 pub mod shadow_volumes;
 pub mod stereo;
@@ -60,7 +61,7 @@ pub enum Error {
     #[error(transparent)]
     Plan(#[from] PlanError),
     #[error(transparent)]
-    Casters(#[from] crate::geom::shadow_casters::CasterError),
+    Casters(#[from] shadow_casters::CasterError),
 }
 
 /// The images a declared frame produces.

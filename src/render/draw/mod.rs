@@ -23,7 +23,6 @@ use super::lightmap::{Baked, LightmapBinding, LIGHTMAP_SET};
 use super::materials::{Interned, Materials, MATERIAL_SET};
 use super::shadow_maps::SHADOW_SET;
 use super::Error;
-use crate::geom::shadow_casters::casts;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, PassBuilder, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
 use crate::scene::{Mesh, Scene};
@@ -292,7 +291,7 @@ impl SceneGpu {
     /// The runs of every instance that casts shadows (no view-frustum
     /// culling: casters out of view still shadow).
     pub fn caster_runs(&self, scene: &Scene) -> Vec<Run> {
-        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| casts(&scene.objects[o])).collect();
+        let casting: Vec<bool> = self.slot_objects.iter().map(|&o| scene.objects[o].occludes()).collect();
         runs(&self.batches, &casting)
     }
 
