@@ -8,6 +8,7 @@
 //! [`reference`] use neither `graph` nor `render`.
 
 pub mod demo;
+pub mod files;
 pub mod geom;
 pub mod graph;
 pub mod radiosity;

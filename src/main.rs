@@ -10,9 +10,9 @@ use std::sync::Arc;
 use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
 use umbra::radiosity::bake::BakeOptions;
-use umbra::render::lightmap::Baked;
 use umbra::render::{output, Readbacks, Renderer};
 use umbra::scene::lighting::Model;
+use umbra::scene::lightmap::Baked;
 use umbra::scene::stereo::{Stereo, StereoOutput};
 use umbra::scene::Scene;
 use umbra::settings::{parse_choice, Aov, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show};
@@ -419,7 +419,7 @@ fn graph(common: Common, dot_path: PathBuf) -> Result<()> {
     renderer.declare(&mut g, &plan.frame, &Readbacks { ldr: &ldr, hdr: None });
     let compiled = g.compile_for(&ctx)?;
     let text = dot::to_dot(&g.resources, &g.passes, &compiled);
-    output::write_atomically(&dot_path, |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))?;
+    umbra::files::write_atomically(&dot_path, |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))?;
     println!("wrote {} ({} passes, {} culled)", dot_path.display(), compiled.order.len(), compiled.culled.len());
     Ok(())
 }

@@ -29,8 +29,8 @@ pub mod settings;
 pub mod stats;
 
 use crate::graph::{FrameGraph, Recording};
-use crate::render::lightmap::Baked;
 use crate::render::{self, output, present, Readbacks, Renderer};
+use crate::scene::lightmap::Baked;
 use crate::scene::Scene;
 use crate::settings::{FramePlan, Settings};
 use crate::vk::commands::{Commands, Semaphore};

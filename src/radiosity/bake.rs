@@ -266,22 +266,15 @@ fn sidecar(path: &Path) -> std::path::PathBuf {
 /// with old settings.
 pub fn write_lightmap(lightmap: &Lightmap, path: &Path) -> Result<(), BakeError> {
     // The atomic writes name the file (the sidecar or the EXR) they failed on.
-    let written = |r: Result<(), crate::render::Error>| {
-        r.map_err(|e| match e {
-            crate::render::Error::Output { path, message } => {
-                BakeError::File { path, message: format!("cannot write it: {message}") }
-            }
-            other => BakeError::File { path: path.display().to_string(), message: other.to_string() },
-        })
+    let written = |r: Result<(), crate::files::FileError>| {
+        r.map_err(|e| BakeError::File { path: e.path, message: format!("cannot write it: {}", e.message) })
     };
     let text = format!("texel = {}\ntriangles = {}\narea = {}\n", lightmap.texel, lightmap.triangles, lightmap.area);
-    written(crate::render::output::write_atomically(&sidecar(path), |tmp| {
+    written(crate::files::write_atomically(&sidecar(path), |tmp| {
         std::fs::write(tmp, &text).map_err(|e| e.to_string())
     }))?;
     let w = lightmap.width as usize;
-    written(crate::render::output::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| {
-        lightmap.texels[y * w + x]
-    }))
+    written(crate::files::write_rgba_exr(path, (lightmap.width, lightmap.height), |x, y| lightmap.texels[y * w + x]))
 }
 
 /// Read a lightmap and its sidecar; errors name the file and the fix.
@@ -321,7 +314,7 @@ pub fn read_lightmap(path: &Path) -> Result<Lightmap, BakeError> {
 /// What a render needs of `lightmap` for `scene`: the atlas rebuilt with
 /// the bake's settings and checked against the file's size, and each
 /// object's vertices' lightmap positions.
-pub fn baked_input(scene: &Scene, lightmap: &Lightmap) -> Result<crate::render::lightmap::Baked, BakeError> {
+pub fn baked_input(scene: &Scene, lightmap: &Lightmap) -> Result<crate::scene::lightmap::Baked, BakeError> {
     let atlas = atlas::build(scene, lightmap.texel)?;
     let area = atlas.area();
     if atlas.triangles.len() != lightmap.triangles || (area - lightmap.area).abs() > 1e-9 * area.max(1.0) {
@@ -351,7 +344,7 @@ pub fn baked_input(scene: &Scene, lightmap: &Lightmap) -> Result<crate::render::
             positions[t.object][3 * t.index + k] = t.lightmap[k].as_vec2();
         }
     }
-    Ok(crate::render::lightmap::Baked {
+    Ok(crate::scene::lightmap::Baked {
         width: lightmap.width,
         height: lightmap.height,
         texels: lightmap.texels.clone(),

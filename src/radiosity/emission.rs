@@ -57,7 +57,7 @@ pub fn emission_on_gpu(
         .map(|(s, n)| Buffer::with_data(ctx, &format!("emission {n}"), vertex, &of_f32(s)))
         .collect::<Result<Vec<_>, _>>()?;
     let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
-    let block = crate::render::draw::constants::lights_block(scene);
+    let block = crate::scene::light_block::lights_block(scene);
     let lights = Buffer::with_data(ctx, "emission lights", uniform, &block)?;
     let records: Vec<f32> = (elements.elements.iter())
         .flat_map(|e| {

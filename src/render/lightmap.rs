@@ -8,26 +8,15 @@
 //! through the same lightmap (`reference::raycast::render_baked`).
 
 use super::Error;
+use crate::scene::lightmap::Baked;
 use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout, Sampler};
 use crate::vk::texture::upload_texture;
 use crate::vk::{Context, Image};
 use ash::vk;
-use glam::Vec2;
 use std::sync::Arc;
 
 /// The lightmap's descriptor set (shaders/common/lightmap.glsl).
 pub const LIGHTMAP_SET: u32 = 4;
-
-/// A lightmap to render with: its texels (RGB irradiance, A = 1 where
-/// defined) and, per object of the scene and per vertex of its mesh, the
-/// vertex's lightmap position in texels.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Baked {
-    pub width: u32,
-    pub height: u32,
-    pub texels: Vec<[f32; 4]>,
-    pub positions: Vec<Vec<Vec2>>,
-}
 
 /// The lightmap on the GPU with its set; a black 1×1 one without a bake.
 pub struct LightmapBinding {

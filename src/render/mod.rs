@@ -114,7 +114,7 @@ impl Renderer {
         ctx: &Arc<Context>,
         scene: Scene,
         technique: &Technique,
-        baked: Option<&lightmap::Baked>,
+        baked: Option<&crate::scene::lightmap::Baked>,
     ) -> Result<Renderer, Error> {
         if technique.baked() != baked.is_some() {
             return Err(Error::Options(format!(

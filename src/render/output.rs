@@ -4,6 +4,7 @@
 //! output.
 
 use super::{Error, Frame};
+use crate::files::{write_atomically, write_rgba_exr, FileError};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,25 +26,14 @@ impl OutputKind {
     }
 }
 
-fn temporary(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.partial"))
-}
-
 fn fail(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Output { path: path.display().to_string(), message: e.to_string() }
 }
 
-/// Write a file through `write_to` (given a temporary path beside `path`)
-/// and rename it into place; on any failure the temporary file is removed,
-/// so `path` is either complete or untouched.
-pub fn write_atomically(path: &Path, write_to: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), Error> {
-    let tmp = temporary(path);
-    let result = write_to(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    result.map_err(|message| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(path, message)
-    })
+impl From<FileError> for Error {
+    fn from(e: FileError) -> Error {
+        Error::Output { path: e.path, message: e.message }
+    }
 }
 
 /// Write `frame` to `path` in the format its extension names.
@@ -52,7 +42,7 @@ pub fn write(frame: &Frame, path: &Path) -> Result<(), Error> {
     if kind == OutputKind::Exr && frame.hdr.is_none() {
         return Err(fail(path, "the frame was rendered without its HDR radiance"));
     }
-    write_atomically(path, |tmp| match kind {
+    Ok(write_atomically(path, |tmp| match kind {
         OutputKind::Png => image::save_buffer_with_format(
             tmp,
             &frame.ldr,
@@ -71,7 +61,7 @@ pub fn write(frame: &Frame, path: &Path) -> Result<(), Error> {
             })
             .map_err(|e| e.to_string())
         }
-    })
+    })?)
 }
 
 /// Where AOV `aov` of an image written to `out` goes: `OUT_STEM.NAME.exr`
@@ -84,24 +74,8 @@ pub fn aov_path(out: &Path, aov: super::aov::Aov) -> PathBuf {
 /// Write an AOV as an RGBA f32 EXR.
 pub fn write_aov(image: &super::aov::AovImage, path: &Path) -> Result<(), Error> {
     let w = image.width as usize;
-    write_rgba_exr(path, (image.width, image.height), |x, y| {
+    Ok(write_rgba_exr(path, (image.width, image.height), |x, y| {
         let i = 4 * (y * w + x);
         [image.rgba[i], image.rgba[i + 1], image.rgba[i + 2], image.rgba[i + 3]]
-    })
-}
-
-/// Write `w × h` RGBA f32 pixels, `pixel(x, y)` (row 0 at the top), as an
-/// EXR, atomically.
-pub fn write_rgba_exr(
-    path: &Path,
-    (w, h): (u32, u32),
-    pixel: impl Fn(usize, usize) -> [f32; 4] + Sync,
-) -> Result<(), Error> {
-    write_atomically(path, |tmp| {
-        exr::prelude::write_rgba_file(tmp, w as usize, h as usize, |x, y| {
-            let [r, g, b, a] = pixel(x, y);
-            (r, g, b, a)
-        })
-        .map_err(|e| e.to_string())
-    })
+    })?)
 }

@@ -1,15 +1,9 @@
-//! The draws' constants: the push constants of shaders/common/draw.glsl
-//! and the `Lights` uniform block of shaders/common/lights.glsl, std140,
-//! as every shading pass (forward, G-buffer, deferred lighting, the
-//! radiosity bake's emission) reads them.
+//! The draws' constants: the push constants of shaders/common/draw.glsl,
+//! as every geometry pass (depth, shadow maps, forward, G-buffer) reads
+//! them. (The lights' block is `scene::light_block`.)
 
-use crate::scene::{LightKind, Scene, MAX_LIGHTS};
 use crate::settings::Shading;
 use crate::vk::bytes::{of_f32, of_u32};
-
-/// std140 size of one `Light` and of the block's header.
-const LIGHT_STRIDE: usize = 80;
-const LIGHTS_HEADER: usize = 64;
 
 /// The push constants of shaders/common/draw.glsl.
 #[derive(Debug, Clone, Copy)]
@@ -57,51 +51,4 @@ impl DrawConstants {
         bytes.extend(of_f32(&self.eye.to_array()));
         bytes
     }
-}
-
-/// The `Lights` uniform block of shaders/common/lights.glsl, std140 (the
-/// plan holds a scene to MAX_LIGHTS).
-pub fn lights_block(scene: &Scene) -> Vec<u8> {
-    let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_LIGHTS * LIGHT_STRIDE) / 4];
-    let hemisphere = scene.sky_and_ground();
-    for (i, v) in [scene.ambient, hemisphere.sky, hemisphere.ground, hemisphere.zenith].iter().enumerate() {
-        words[4 * i..4 * i + 3].copy_from_slice(&v.to_array());
-    }
-    let mut bytes = of_f32(&words);
-    for (i, l) in scene.lights.iter().enumerate() {
-        // Kinds as LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL in lights.glsl.
-        let (kind, axis, lobe, cone) = match l.kind {
-            LightKind::Point { lobe_axis: Some(a) } => (0.0, a.normalize(), 1.0, [0.0, 0.0]),
-            LightKind::Point { lobe_axis: None } => (0.0, glam::Vec3::ZERO, 0.0, [0.0, 0.0]),
-            LightKind::Spot { direction, inner, outer } => {
-                (1.0, direction.normalize(), 0.0, [inner.cos(), outer.cos()])
-            }
-            LightKind::Directional { direction } => (2.0, direction.normalize(), 0.0, [0.0, 0.0]),
-        };
-        let light = [
-            l.position.x,
-            l.position.y,
-            l.position.z,
-            kind, //
-            l.intensity.x,
-            l.intensity.y,
-            l.intensity.z,
-            0.0, //
-            axis.x,
-            axis.y,
-            axis.z,
-            lobe, //
-            cone[0],
-            cone[1],
-            0.0,
-            0.0, //
-            l.attenuation.x,
-            l.attenuation.y,
-            l.attenuation.z,
-            0.0,
-        ];
-        let at = LIGHTS_HEADER + i * LIGHT_STRIDE;
-        bytes[at..at + LIGHT_STRIDE].copy_from_slice(&of_f32(&light));
-    }
-    bytes
 }

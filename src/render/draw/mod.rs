@@ -19,12 +19,13 @@ pub mod constants;
 pub mod variants;
 
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
-use super::lightmap::{Baked, LightmapBinding, LIGHTMAP_SET};
+use super::lightmap::{LightmapBinding, LIGHTMAP_SET};
 use super::materials::{Interned, Materials, MATERIAL_SET};
 use super::shadow_maps::SHADOW_SET;
 use super::Error;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, PassBuilder, Resources};
 use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
+use crate::scene::lightmap::Baked;
 use crate::scene::{Mesh, Scene};
 use crate::settings::Technique;
 use crate::vk::bytes::of_f32;
@@ -184,7 +185,7 @@ impl SceneGpu {
 
         let layout =
             PipelineLayout::new(ctx, "scene sets", &[&shaders::FORWARD_LAMBERT_VERT, &shaders::FORWARD_LAMBERT_FRAG])?;
-        let block = constants::lights_block(scene);
+        let block = crate::scene::light_block::lights_block(scene);
         let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let mut lights =
             Buffer::new(ctx, &format!("{} lights", scene.name), block.len() as u64, usage, MemoryLocation::CpuToGpu)?;
