@@ -1,13 +1,19 @@
 //! The frame graph on the GPU: two transients whose lifetimes do not
 //! overlap share one memory block, and both still give the right result,
-//! with zero validation messages (synchronization validation included).
+//! with zero validation messages (synchronization validation included);
+//! with a transient cache, the viewer's steady frame creates no Vulkan
+//! object and makes no allocation, and still gives the uncached image.
 
 mod common;
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
-use umbra::graph::{Access, FrameGraph};
+use umbra::graph::{Access, FrameGraph, Recording, TransientCache};
+use umbra::render::{Readbacks, RenderOptions, Renderer};
+use umbra::scene::Scene;
 use umbra::vk::commands::copy_image_to_buffer;
+use umbra::vk::commands::Commands;
+use umbra::vk::timestamps::Timestamps;
 const COLOR: ash::vk::ImageAspectFlags = ash::vk::ImageAspectFlags::COLOR;
 use umbra::vk::{Buffer, ImageDesc};
 
@@ -102,5 +108,74 @@ fn an_imported_image_keeps_its_contents_and_layout_across_graphs() {
             graph.execute(ctx).unwrap();
         }
         assert!(out.read().unwrap().chunks(4).all(|p| p == [0, 255, 0, 255]));
+    });
+}
+
+/// One frame in flight: what the viewer keeps per slot.
+struct Slot {
+    commands: Commands,
+    timestamps: Option<Timestamps>,
+    ldr: Buffer,
+    submitted: u64,
+    recording: Option<Recording>,
+}
+
+/// The viewer's frame loop without a window: the default Cornell frame,
+/// two frames in flight (a slot is reused once its timeline value is
+/// reached, and only then is its recording dropped), one cache. The first
+/// frame of each slot fills the cache; every later frame must create
+/// nothing and give the image an uncached render gives, byte for byte.
+#[test]
+fn a_steady_frame_with_a_warm_cache_creates_no_vulkan_object_and_allocates_nothing() {
+    common::with_gpu(|ctx| {
+        let renderer = Renderer::new(ctx, Scene::builtin("cornell").unwrap()).unwrap();
+        let options = RenderOptions::default();
+        let uncached = renderer.render(&options).unwrap();
+        let size = options.width as u64 * options.height as u64 * 4;
+        let usage = vk::BufferUsageFlags::TRANSFER_DST;
+        let mut slots: Vec<Slot> = (0..2)
+            .map(|i| Slot {
+                commands: Commands::new(ctx, &format!("slot {i}")).unwrap(),
+                timestamps: None,
+                ldr: Buffer::new(ctx, &format!("readback {i}"), size, usage, MemoryLocation::GpuToCpu).unwrap(),
+                submitted: 0,
+                recording: None,
+            })
+            .collect();
+        let cache = TransientCache::new(ctx);
+        let frames = 6;
+        let mut made = Vec::new();
+        for frame in 0..frames + 2 {
+            let slot = &mut slots[frame % 2];
+            ctx.wait(slot.submitted).unwrap();
+            if let Some(done) = slot.recording.take() {
+                let timings = done.timings(slot.timestamps.as_ref().unwrap()).unwrap();
+                let (objects, allocations) = made[frame - 2];
+                assert_eq!((timings.objects_created, timings.allocations), (objects, allocations));
+                drop(done);
+                let ldr = slot.ldr.read().unwrap();
+                assert!(ldr == uncached.ldr, "frame {} differs from the uncached render", frame - 2);
+            }
+            if frame >= frames {
+                continue;
+            }
+            let before = ctx.counters();
+            let mut graph = FrameGraph::new();
+            renderer.declare(&mut graph, &options, &Readbacks { ldr: &slot.ldr, hdr: None });
+            let cmd = slot.commands.begin().unwrap();
+            slot.recording = Some(graph.record(ctx, &cache, cmd, &mut slot.timestamps).unwrap());
+            slot.commands.end().unwrap();
+            slot.submitted = ctx.submit(&[cmd]).unwrap();
+            let counts = ctx.counters().since(before);
+            made.push((counts.objects_created, counts.allocations));
+        }
+        println!("Cornell default frame, objects created and allocations per frame, two in flight: {made:?}");
+        println!("uncached (FrameGraph::execute): {}", uncached.timings);
+        assert!(made[0].0 > 0 && made[0].1 > 0, "the first frame filled the cache: {:?}", made[0]);
+        assert!(made[1].0 > 0, "frame 1 ran while frame 0 held its transients: {:?}", made[1]);
+        assert!(made[2..].iter().all(|&m| m == (0, 0)), "a steady frame created objects: {made:?}");
+        let (blocks, arenas) = cache.idle();
+        assert_eq!(arenas, 2, "one descriptor arena per frame in flight");
+        assert_eq!(blocks, 2 * uncached.timings.memory_blocks, "one set of memory blocks per frame in flight");
     });
 }

@@ -19,7 +19,7 @@ pub mod controls;
 pub mod settings;
 pub mod stats;
 
-use crate::graph::{FrameGraph, Recording};
+use crate::graph::{FrameGraph, Recording, TransientCache};
 use crate::render::{self, output, present, Readbacks, RenderOptions, Renderer};
 use crate::scene::Scene;
 use crate::vk::commands::{Commands, Semaphore};
@@ -104,6 +104,7 @@ struct Gpu {
     retired: Vec<(u64, Swapchain)>,
     swapchain: Option<Swapchain>,
     renderer: Renderer,
+    cache: TransientCache,
     ctx: Arc<Context>,
 }
 
@@ -204,8 +205,10 @@ impl App {
             "umbra view: {} on {} ({:?} present mode requested)",
             renderer.scene.name, ctx.info.name, self.options.present_mode
         );
-        self.running =
-            Some(Running { gpu: Gpu { slots, retired: Vec::new(), swapchain: None, renderer, ctx }, window });
+        self.running = Some(Running {
+            gpu: Gpu { slots, retired: Vec::new(), swapchain: None, renderer, cache: TransientCache::new(&ctx), ctx },
+            window,
+        });
         self.recreate = true;
         Ok(())
     }
@@ -354,7 +357,7 @@ impl App {
             render::declare_readbacks(&mut graph, &images, &Readbacks { ldr, hdr: hdr.as_ref() });
         }
         let cmd = slot.commands.begin()?;
-        let recording = graph.record(&gpu.ctx, cmd, &mut slot.timestamps)?;
+        let recording = graph.record(&gpu.ctx, &gpu.cache, cmd, &mut slot.timestamps)?;
         slot.commands.end()?;
         slot.submitted = gpu.ctx.submit_with(
             &[cmd],

@@ -1,19 +1,22 @@
-//! Executing a compiled frame graph on the GPU: transients are created
-//! unbound, their memory requirements feed the compiler's aliasing, slots are
-//! allocated and bound; then every pass is recorded with its barrier batch,
-//! a debug label, a timestamp pair and, for raster passes, dynamic rendering
-//! over its attachments. One submission, waited for; the report gives each
-//! pass's GPU time (timestamps) and CPU recording time.
+//! Executing a compiled frame graph on the GPU: the transients' memory
+//! requirements (queried from their create infos, no object made) feed the
+//! compiler's aliasing; each memory slot, with its members bound into it,
+//! is leased from the [`TransientCache`] (`cache.rs`) or made; then every
+//! pass is recorded with its barrier batch, a debug label, a timestamp pair
+//! and, for raster passes, dynamic rendering over its attachments. One
+//! submission, waited for; the report gives each pass's GPU time
+//! (timestamps) and CPU recording time, and the Vulkan objects created and
+//! allocations made meanwhile.
 
+use super::cache::{Lease, SlotKey, Transient, TransientCache};
 use super::compile::{compile, Barrier, Compiled, MemoryNeeds};
 use super::{FrameGraph, Load, PassKind, RawResource, ResourceKind};
 use crate::vk::commands::Commands;
 use crate::vk::memory::{aspect_of, subresource_range};
 use crate::vk::pipeline::{DescriptorArena, DescriptorSet, PipelineLayout};
 use crate::vk::timestamps::Timestamps;
-use crate::vk::{Buffer, Context, Error, Image, ImageDesc, Memory};
+use crate::vk::{Buffer, Context, Counts, Error, Image, ImageDesc};
 use ash::vk;
-use gpu_allocator::MemoryLocation;
 use std::cell::RefCell;
 use std::ffi::CString;
 use std::fmt;
@@ -39,9 +42,10 @@ impl Resources {
         &self.device
     }
 
-    /// A descriptor set for this frame only: it lives until the frame's
+    /// A descriptor set for this frame only: it is valid until the frame's
     /// recording is dropped, after the GPU has finished with it, so a pass
-    /// never rewrites a set an earlier frame in flight still reads.
+    /// never rewrites a set an earlier frame in flight still reads (a later
+    /// frame may be handed the same set again, to rewrite).
     pub fn descriptor_set(&self, name: &str, layout: &PipelineLayout, set: u32) -> Result<DescriptorSet, Error> {
         self.descriptors.borrow_mut().allocate(name, layout, set)
     }
@@ -93,10 +97,15 @@ pub struct PassTiming {
 #[derive(Debug, Clone, Default)]
 pub struct Timings {
     pub passes: Vec<PassTiming>,
-    /// How many transient memory blocks were allocated, and for how many
+    /// How many transient memory blocks the frame used, and for how many
     /// transients.
     pub memory_blocks: usize,
     pub transients: usize,
+    /// Vulkan objects created and memory allocations made while the frame
+    /// was recorded ([`FrameGraph::execute`]: also its command pool and
+    /// query pool): 0 and 0 for a steady frame with a warm cache.
+    pub objects_created: u64,
+    pub allocations: u64,
 }
 
 impl fmt::Display for Timings {
@@ -108,20 +117,13 @@ impl fmt::Display for Timings {
         }
         let gpu: f64 = self.passes.iter().map(|p| p.gpu_ms).sum();
         let cpu: f64 = self.passes.iter().map(|p| p.cpu_record_ms).sum();
-        write!(f, "{:<w$}  {:>9.3}  {:>14.3}", "total", gpu, cpu)
+        writeln!(f, "{:<w$}  {:>9.3}  {:>14.3}", "total", gpu, cpu)?;
+        write!(
+            f,
+            "created during the frame: {} Vulkan objects, {} memory allocations",
+            self.objects_created, self.allocations
+        )
     }
-}
-
-enum Transient {
-    Image(Image),
-    Buffer(Buffer),
-}
-
-/// The transients of one execution: objects first, so they are destroyed
-/// before the memory they are bound to.
-struct Transients {
-    objects: Vec<Option<Transient>>,
-    _memory: Vec<Memory>,
 }
 
 fn needs_of(req: vk::MemoryRequirements) -> MemoryNeeds {
@@ -129,129 +131,89 @@ fn needs_of(req: vk::MemoryRequirements) -> MemoryNeeds {
 }
 
 impl<'a> FrameGraph<'a> {
-    /// Compile against the device's memory requirements, creating the
-    /// (unbound) transients on the way.
-    fn compile_on(&self, ctx: &Arc<Context>) -> Result<(Compiled, Vec<Option<Transient>>), Error> {
-        let mut objects: Vec<Option<Transient>> = (0..self.resources.len()).map(|_| None).collect();
-        let mut failure = None;
-        let compiled = compile(&self.resources, &self.passes, &mut |r, decl, usage| {
-            let made = match &decl.kind {
-                ResourceKind::Image(desc) => Image::unbound(ctx, &decl.name, desc, usage.image).map(Transient::Image),
-                ResourceKind::Buffer { size } => {
-                    Buffer::unbound(ctx, &decl.name, *size, usage.buffer).map(Transient::Buffer)
-                }
-            };
-            match made {
-                Ok(t) => {
-                    let req = match &t {
-                        Transient::Image(i) => i.requirements(),
-                        Transient::Buffer(b) => b.requirements(),
-                    };
-                    objects[r.0] = Some(t);
-                    needs_of(req)
-                }
-                Err(e) => {
-                    failure = Some(e);
-                    MemoryNeeds { size: 0, alignment: 1, type_bits: u32::MAX }
-                }
-            }
-        })
-        .map_err(|e| Error::Mismatch(format!("frame graph: {e}")))?;
-        if let Some(e) = failure {
-            return Err(e);
-        }
-        Ok((compiled, objects))
-    }
-
-    /// Compile without recording (for `umbra graph`).
+    /// Compile against the device's memory requirements (for `umbra graph`
+    /// too); creates nothing.
     pub fn compile_for(&self, ctx: &Arc<Context>) -> Result<Compiled, Error> {
-        self.compile_on(ctx).map(|(c, _)| c)
+        compile(&self.resources, &self.passes, &mut |_, decl, usage| {
+            needs_of(match &decl.kind {
+                ResourceKind::Image(desc) => Image::requirements_of(ctx, desc, usage.image),
+                ResourceKind::Buffer { size } => Buffer::requirements_of(ctx, *size, usage.buffer),
+            })
+        })
+        .map_err(|e| Error::Mismatch(format!("frame graph: {e}")))
     }
 
-    fn allocate(
-        &self,
-        ctx: &Arc<Context>,
-        compiled: &Compiled,
-        mut objects: Vec<Option<Transient>>,
-    ) -> Result<Transients, Error> {
-        let mut memory = Vec::with_capacity(compiled.slots.len());
-        for (i, slot) in compiled.slots.iter().enumerate() {
-            let names: Vec<&str> = slot.members.iter().map(|m| self.resources[m.0].name.as_str()).collect();
-            let req = vk::MemoryRequirements {
-                size: slot.needs.size,
-                alignment: slot.needs.alignment,
-                memory_type_bits: slot.needs.type_bits,
-            };
-            let m = Memory::new(
-                ctx,
-                &format!("transient slot {i}: {}", names.join(" + ")),
-                req,
-                MemoryLocation::GpuOnly,
-                slot.linear,
-            )?;
-            for r in &slot.members {
-                match objects[r.0].as_mut() {
-                    Some(Transient::Image(img)) => img.bind(&m)?,
-                    Some(Transient::Buffer(buf)) => buf.bind(&m)?,
-                    None => unreachable!("every slot member was created"),
-                }
-            }
-            memory.push(m);
-        }
-        Ok(Transients { objects, _memory: memory })
-    }
-
-    /// Compile, record, submit and wait. Returns the per-pass timings.
+    /// Compile, record, submit and wait, with transients that live only
+    /// for this call. Returns the per-pass timings.
     pub fn execute(self, ctx: &Arc<Context>) -> Result<Timings, Error> {
+        self.execute_in(ctx, &TransientCache::new(ctx))
+    }
+
+    /// [`FrameGraph::execute`] with transients and descriptor sets from
+    /// `cache`, which keeps them for the next call.
+    pub fn execute_in(self, ctx: &Arc<Context>, cache: &TransientCache) -> Result<Timings, Error> {
+        let before = ctx.counters();
         let commands = Commands::new(ctx, "frame graph")?;
         let cmd = commands.begin()?;
         let mut timestamps = None;
-        let recording = self.record(ctx, cmd, &mut timestamps)?;
+        let recording = self.record(ctx, cache, cmd, &mut timestamps)?;
         commands.submit_and_wait()?;
-        recording.timings(timestamps.as_ref().expect("record creates the pool"))
+        let mut timings = recording.timings(timestamps.as_ref().expect("record creates the pool"))?;
+        let created = ctx.counters().since(before);
+        (timings.objects_created, timings.allocations) = (created.objects_created, created.allocations);
+        Ok(timings)
     }
 
     /// Compile and record into `cmd` (begun, not ended), with timestamps in
-    /// `timestamps`, replaced by a larger pool when it is too small. The
-    /// returned recording owns the transients: keep it until the GPU has
-    /// finished, then read its timings.
+    /// `timestamps`, replaced by a larger pool when it is too small, and
+    /// transients and descriptor sets leased from `cache`. The returned
+    /// recording holds the lease: keep it until the GPU has finished, then
+    /// read its timings and drop it, which gives the lease back.
     pub fn record(
         mut self,
         ctx: &Arc<Context>,
+        cache: &TransientCache,
         cmd: vk::CommandBuffer,
         timestamps: &mut Option<Timestamps>,
     ) -> Result<Recording, Error> {
-        let (compiled, objects) = self.compile_on(ctx)?;
-        let transients = self.allocate(ctx, &compiled, objects)?;
-        let resources = Resources {
-            device: ctx.device.clone(),
-            descriptors: RefCell::new(DescriptorArena::new(ctx)),
-            entries: self
-                .resources
-                .iter()
-                .zip(&transients.objects)
-                .map(|(decl, t)| match (&decl.imported, t) {
-                    (Some(imp), _) => Some(match imp.raw {
-                        RawResource::Image { image, view } => {
-                            let extent = match &decl.kind {
-                                ResourceKind::Image(d) => d.extent(),
-                                ResourceKind::Buffer { .. } => vk::Extent2D::default(),
-                            };
-                            Entry::Image { image, view, sampled_view: view, extent }
-                        }
-                        RawResource::Buffer(b) => Entry::Buffer(b),
-                    }),
-                    (None, Some(Transient::Image(i))) => Some(Entry::Image {
+        let before = ctx.counters();
+        let compiled = self.compile_for(ctx)?;
+        let mut lease = cache.lease();
+        for (i, slot) in compiled.slots.iter().enumerate() {
+            lease.add_block(i, slot, SlotKey::of(slot, &self.resources, &compiled.usage))?;
+        }
+        let mut entries: Vec<Option<Entry>> = self
+            .resources
+            .iter()
+            .map(|decl| {
+                let imported = decl.imported.as_ref()?;
+                Some(match imported.raw {
+                    RawResource::Image { image, view } => {
+                        let extent = match &decl.kind {
+                            ResourceKind::Image(d) => d.extent(),
+                            ResourceKind::Buffer { .. } => vk::Extent2D::default(),
+                        };
+                        Entry::Image { image, view, sampled_view: view, extent }
+                    }
+                    RawResource::Buffer(b) => Entry::Buffer(b),
+                })
+            })
+            .collect();
+        for (slot, (_, block)) in compiled.slots.iter().zip(&lease.blocks) {
+            for (r, object) in slot.members.iter().zip(&block.objects) {
+                entries[r.0] = Some(match object {
+                    Transient::Image(i) => Entry::Image {
                         image: i.raw,
                         view: i.view,
                         sampled_view: i.sampled_view,
                         extent: i.desc.extent(),
-                    }),
-                    (None, Some(Transient::Buffer(b))) => Some(Entry::Buffer(b.raw)),
-                    (None, None) => None,
-                })
-                .collect(),
-        };
+                    },
+                    Transient::Buffer(b) => Entry::Buffer(b.raw),
+                });
+            }
+        }
+        let arena = lease.arena.take().expect("a lease starts with an arena");
+        let resources = Resources { device: ctx.device.clone(), descriptors: RefCell::new(arena), entries };
 
         let queries = 2 * compiled.order.len() as u32;
         if timestamps.as_ref().is_none_or(|t| t.count < queries) {
@@ -287,26 +249,29 @@ impl<'a> FrameGraph<'a> {
             cpu_ms.push(start.elapsed().as_secs_f64() * 1e3);
         }
         record_barriers(ctx, cmd, &self.resources, &resources, &compiled.final_barriers);
+        lease.arena = Some(resources.descriptors.into_inner());
         Ok(Recording {
             names: compiled.order.iter().map(|&p| self.passes[p].name.clone()).collect(),
             cpu_ms,
             memory_blocks: compiled.slots.len(),
             transient_count: compiled.slots.iter().map(|s| s.members.len()).sum(),
-            _descriptors: resources.descriptors.into_inner(),
-            _transients: transients,
+            created: ctx.counters().since(before),
+            _lease: lease,
         })
     }
 }
 
-/// A recorded frame: owns its transients until dropped (after the GPU is
-/// done with them) and reads its timings back.
+/// A recorded frame: holds its transients and descriptor sets until
+/// dropped (after the GPU is done with them), which gives them back to the
+/// cache, and reads its timings back.
 pub struct Recording {
     names: Vec<String>,
     cpu_ms: Vec<f64>,
     memory_blocks: usize,
     transient_count: usize,
-    _descriptors: DescriptorArena,
-    _transients: Transients,
+    /// During [`FrameGraph::record`].
+    created: Counts,
+    _lease: Lease,
 }
 
 impl Recording {
@@ -323,7 +288,13 @@ impl Recording {
                 cpu_record_ms: self.cpu_ms[pos],
             })
             .collect();
-        Ok(Timings { passes, memory_blocks: self.memory_blocks, transients: self.transient_count })
+        Ok(Timings {
+            passes,
+            memory_blocks: self.memory_blocks,
+            transients: self.transient_count,
+            objects_created: self.created.objects_created,
+            allocations: self.created.allocations,
+        })
     }
 }
 

@@ -6,19 +6,25 @@
 //! reports a read of something nothing wrote, computes lifetimes, aliases
 //! transient memory whose lifetimes do not overlap, and derives every barrier
 //! and layout transition from the access table, one batch per pass boundary.
-//! [`execute`] creates the transients, records the passes with dynamic
-//! rendering, a debug label and a timestamp pair each, submits, and reports
-//! per-pass GPU and CPU times. [`dot`] writes the compiled graph for Graphviz.
+//! [`execute`] leases the transients from a [`TransientCache`] (`cache`:
+//! kept across frames, so a steady frame creates nothing), records the
+//! passes with dynamic rendering, a debug label and a timestamp pair each,
+//! submits, and reports per-pass GPU and CPU times and the Vulkan objects
+//! and allocations the frame made. [`dot`] writes the compiled graph for
+//! Graphviz.
 //!
-//! Oracles: the compiler's unit tests (no GPU) in `compile.rs`, and the GPU
-//! aliasing test in `tests/graph_gpu.rs`.
+//! Oracles: the compiler's and the cache's unit tests (no GPU) in
+//! `compile.rs` and `cache.rs`, and the GPU aliasing and steady-frame tests
+//! in `tests/graph_gpu.rs`.
 
 pub mod access;
+pub mod cache;
 pub mod compile;
 pub mod dot;
 pub mod execute;
 
 pub use access::{Access, AccessInfo};
+pub use cache::TransientCache;
 pub use compile::{compile, Barrier, CompileError, Compiled, MemoryNeeds};
 pub use execute::{PassTiming, Recording, Resources, Timings};
 

@@ -17,7 +17,7 @@ impl Commands {
             .queue_family_index(ctx.queue_family)
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
         let pool = unsafe { ctx.device.create_command_pool(&info, None) }.map_err(Error::vk("vkCreateCommandPool"))?;
-        ctx.name(pool, name);
+        ctx.created(pool, name);
         let alloc = vk::CommandBufferAllocateInfo::default()
             .command_pool(pool)
             .level(vk::CommandBufferLevel::PRIMARY)
@@ -29,7 +29,7 @@ impl Commands {
                 return Err(Error::vk("vkAllocateCommandBuffers")(e));
             }
         };
-        ctx.name(buffer, name);
+        ctx.created(buffer, name);
         Ok(Commands { ctx: ctx.clone(), pool, buffer })
     }
 
@@ -98,7 +98,7 @@ impl Semaphore {
     pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Semaphore, Error> {
         let raw = unsafe { ctx.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
             .map_err(Error::vk("vkCreateSemaphore"))?;
-        ctx.name(raw, name);
+        ctx.created(raw, name);
         Ok(Semaphore { ctx: ctx.clone(), raw })
     }
 }

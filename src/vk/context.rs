@@ -5,6 +5,7 @@
 //! destroyed only after the last object, and the validation layer's report
 //! of objects left alive comes through the messenger before the summary.
 
+use super::counters::{Counters, Counts};
 use super::debug::{messenger_info, ValidationCounts};
 use super::Error;
 use ash::vk;
@@ -76,6 +77,7 @@ pub struct Context {
     timeline: vk::Semaphore,
     last_submitted: AtomicU64,
     validation: Option<Arc<ValidationCounts>>,
+    counters: Counters,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -354,8 +356,9 @@ impl Context {
             timeline,
             last_submitted: AtomicU64::new(0),
             validation: counts,
+            counters: Counters::default(),
         };
-        ctx.name(ctx.timeline, "timeline");
+        ctx.created(ctx.timeline, "timeline");
         ctx.name(queue, "queue");
         Ok(Arc::new(ctx))
     }
@@ -363,6 +366,24 @@ impl Context {
     /// The validation counters, when validation is on.
     pub fn validation(&self) -> Option<Arc<ValidationCounts>> {
         self.validation.clone()
+    }
+
+    /// Objects created and allocations made on this context so far; diff
+    /// two snapshots with [`Counts::since`].
+    pub fn counters(&self) -> Counts {
+        self.counters.snapshot()
+    }
+
+    /// Count a Vulkan object just created and give it its debug name: every
+    /// creation site in `vk/` calls this once per object.
+    pub(crate) fn created<H: vk::Handle>(&self, handle: H, name: &str) {
+        self.counters.object();
+        self.name(handle, name);
+    }
+
+    /// Count an allocation made through the allocator.
+    pub(crate) fn allocated(&self) {
+        self.counters.allocation();
     }
 
     /// Give a Vulkan object a debug name (when debug utils are loaded).

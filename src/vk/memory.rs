@@ -33,6 +33,7 @@ impl Memory {
             linear,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         })?;
+        ctx.allocated();
         Ok(Memory { ctx: ctx.clone(), allocation: Some(allocation) })
     }
 
@@ -83,15 +84,24 @@ impl Buffer {
 
     /// A buffer without memory; bind it with [`Buffer::bind`].
     pub fn unbound(ctx: &Arc<Context>, name: &str, size: u64, usage: vk::BufferUsageFlags) -> Result<Buffer, Error> {
-        let info =
-            vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
-        let raw = unsafe { ctx.device.create_buffer(&info, None) }.map_err(Error::vk("vkCreateBuffer"))?;
-        ctx.name(raw, name);
+        let raw = unsafe { ctx.device.create_buffer(&buffer_info(size, usage), None) }
+            .map_err(Error::vk("vkCreateBuffer"))?;
+        ctx.created(raw, name);
         Ok(Buffer { ctx: ctx.clone(), raw, size, name: name.to_string(), memory: None })
     }
 
     pub fn requirements(&self) -> vk::MemoryRequirements {
         unsafe { self.ctx.device.get_buffer_memory_requirements(self.raw) }
+    }
+
+    /// What [`Buffer::unbound`] with these arguments would require, without
+    /// creating it (`vkGetDeviceBufferMemoryRequirements`, Vulkan 1.3).
+    pub fn requirements_of(ctx: &Context, size: u64, usage: vk::BufferUsageFlags) -> vk::MemoryRequirements {
+        let info = buffer_info(size, usage);
+        let query = vk::DeviceBufferMemoryRequirements::default().create_info(&info);
+        let mut out = vk::MemoryRequirements2::default();
+        unsafe { ctx.device.get_device_buffer_memory_requirements(&query, &mut out) };
+        out.memory_requirements
     }
 
     pub fn bind(&self, memory: &Memory) -> Result<(), Error> {
@@ -165,6 +175,10 @@ impl Buffer {
     }
 }
 
+fn buffer_info(size: u64, usage: vk::BufferUsageFlags) -> vk::BufferCreateInfo<'static> {
+    vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE)
+}
+
 impl Drop for Buffer {
     fn drop(&mut self) {
         unsafe { self.ctx.device.destroy_buffer(self.raw, None) };
@@ -172,7 +186,7 @@ impl Drop for Buffer {
 }
 
 /// What an image is; its usage flags come from how it is used.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct ImageDesc {
     pub width: u32,
     pub height: u32,
@@ -243,19 +257,9 @@ impl Image {
         desc: &ImageDesc,
         usage: vk::ImageUsageFlags,
     ) -> Result<Image, Error> {
-        let info = vk::ImageCreateInfo::default()
-            .image_type(vk::ImageType::TYPE_2D)
-            .format(desc.format)
-            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
-            .mip_levels(desc.mip_levels)
-            .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
-            .tiling(vk::ImageTiling::OPTIMAL)
-            .usage(usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE)
-            .initial_layout(vk::ImageLayout::UNDEFINED);
-        let raw = unsafe { ctx.device.create_image(&info, None) }.map_err(Error::vk("vkCreateImage"))?;
-        ctx.name(raw, name);
+        let raw =
+            unsafe { ctx.device.create_image(&image_info(desc, usage), None) }.map_err(Error::vk("vkCreateImage"))?;
+        ctx.created(raw, name);
         Ok(Image {
             ctx: ctx.clone(),
             raw,
@@ -270,6 +274,16 @@ impl Image {
 
     pub fn requirements(&self) -> vk::MemoryRequirements {
         unsafe { self.ctx.device.get_image_memory_requirements(self.raw) }
+    }
+
+    /// What [`Image::unbound`] with these arguments would require, without
+    /// creating it (`vkGetDeviceImageMemoryRequirements`, Vulkan 1.3).
+    pub fn requirements_of(ctx: &Context, desc: &ImageDesc, usage: vk::ImageUsageFlags) -> vk::MemoryRequirements {
+        let info = image_info(desc, usage);
+        let query = vk::DeviceImageMemoryRequirements::default().create_info(&info);
+        let mut out = vk::MemoryRequirements2::default();
+        unsafe { ctx.device.get_device_image_memory_requirements(&query, &mut out) };
+        out.memory_requirements
     }
 
     /// Bind to memory and create the image's view (when its usage allows one).
@@ -292,7 +306,7 @@ impl Image {
                 .subresource_range(subresource_range(aspect).level_count(self.desc.mip_levels));
             let v =
                 unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
-            self.ctx.name(v, &name);
+            self.ctx.created(v, &name);
             Ok(v)
         };
         self.view = view(self.desc.aspect(), format!("{} view", self.name))?;
@@ -305,6 +319,20 @@ impl Image {
         };
         Ok(())
     }
+}
+
+fn image_info(desc: &ImageDesc, usage: vk::ImageUsageFlags) -> vk::ImageCreateInfo<'static> {
+    vk::ImageCreateInfo::default()
+        .image_type(vk::ImageType::TYPE_2D)
+        .format(desc.format)
+        .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
+        .mip_levels(desc.mip_levels)
+        .array_layers(1)
+        .samples(vk::SampleCountFlags::TYPE_1)
+        .tiling(vk::ImageTiling::OPTIMAL)
+        .usage(usage)
+        .sharing_mode(vk::SharingMode::EXCLUSIVE)
+        .initial_layout(vk::ImageLayout::UNDEFINED)
 }
 
 pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {

@@ -11,11 +11,13 @@
 //! - [`timestamps`]: timestamp query pools
 //! - [`swapchain`]: the window's swapchain, acquire and present
 //! - [`debug`]: the validation messenger and its counts
+//! - [`counters`]: objects created and allocations made, per context
 //! - [`reflect`]: the shader reflection build.rs generates
 
 pub mod bytes;
 pub mod commands;
 pub mod context;
+pub mod counters;
 pub mod debug;
 pub mod memory;
 pub mod pipeline;
@@ -26,6 +28,7 @@ pub mod timestamps;
 
 pub use ash::vk as raw;
 pub use context::{Context, ContextOptions, DeviceInfo};
+pub use counters::Counts;
 pub use debug::ValidationCounts;
 pub use memory::{Buffer, Image, ImageDesc, Memory};
 

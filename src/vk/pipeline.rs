@@ -7,7 +7,8 @@
 use super::reflect::{Binding, DescriptorKind, Shader, Stage};
 use super::{Context, Error};
 use ash::vk;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 /// One binding of a pipeline layout: the union over its shader stages.
@@ -44,6 +45,9 @@ pub fn merge_bindings(shaders: &[&Shader]) -> Result<BTreeMap<(u32, u32), Layout
 /// A pipeline layout with its descriptor-set layouts, built from reflection.
 pub struct PipelineLayout {
     ctx: Arc<Context>,
+    /// Unique in the process (a handle value may be reused once destroyed):
+    /// what a [`DescriptorArena`] keeps its sets by.
+    id: u64,
     pub raw: vk::PipelineLayout,
     pub set_layouts: Vec<vk::DescriptorSetLayout>,
     pub bindings: BTreeMap<(u32, u32), LayoutBinding>,
@@ -56,8 +60,10 @@ impl PipelineLayout {
     pub fn new(ctx: &Arc<Context>, name: &str, shaders: &[&Shader]) -> Result<PipelineLayout, Error> {
         let bindings = merge_bindings(shaders)?;
         let set_count = bindings.keys().map(|(s, _)| s + 1).max().unwrap_or(0);
+        static NEXT_ID: AtomicU64 = AtomicU64::new(0);
         let mut layout = PipelineLayout {
             ctx: ctx.clone(),
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             raw: vk::PipelineLayout::null(),
             set_layouts: Vec::new(),
             bindings,
@@ -81,7 +87,7 @@ impl PipelineLayout {
             let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&vk_bindings);
             let raw = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }
                 .map_err(Error::vk("vkCreateDescriptorSetLayout"))?;
-            ctx.name(raw, &format!("{name} set {set}"));
+            ctx.created(raw, &format!("{name} set {set}"));
             layout.set_layouts.push(raw);
         }
         for s in shaders {
@@ -96,7 +102,7 @@ impl PipelineLayout {
             .push_constant_ranges(if layout.push_size > 0 { &ranges } else { &[] });
         layout.raw =
             unsafe { ctx.device.create_pipeline_layout(&info, None) }.map_err(Error::vk("vkCreatePipelineLayout"))?;
-        ctx.name(layout.raw, name);
+        ctx.created(layout.raw, name);
         Ok(layout)
     }
 
@@ -135,7 +141,7 @@ impl<'a> ShaderModule<'a> {
             .map_err(|e| Error::Mismatch(format!("{}: bad SPIR-V: {e}", shader.name)))?;
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
         let raw = unsafe { ctx.device.create_shader_module(&info, None) }.map_err(Error::vk("vkCreateShaderModule"))?;
-        ctx.name(raw, shader.name);
+        ctx.created(raw, shader.name);
         Ok(ShaderModule { ctx, raw })
     }
 }
@@ -368,7 +374,7 @@ impl Pipeline {
             .push_next(&mut rendering);
         let raw = unsafe { ctx.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateGraphicsPipelines")(e))?[0];
-        ctx.name(raw, name);
+        ctx.created(raw, name);
         Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS, workgroup_x: 1 })
     }
 
@@ -386,7 +392,7 @@ impl Pipeline {
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
         let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
-        ctx.name(raw, name);
+        ctx.created(raw, name);
         let workgroup_x = shader.reflection.workgroup_size[0].max(1);
         Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::COMPUTE, workgroup_x })
     }
@@ -423,7 +429,7 @@ impl Drop for Pipeline {
 /// A descriptor set, with the reflected bindings its writes are checked
 /// against. Made with [`DescriptorSet::new`] it owns a pool of its own (a
 /// set written once, like a scene's lights); made by a [`DescriptorArena`]
-/// it lives as long as the arena (per-frame sets).
+/// it is valid until the arena is recycled (per-frame sets).
 pub struct DescriptorSet {
     ctx: Arc<Context>,
     own_pool: Option<vk::DescriptorPool>,
@@ -468,7 +474,7 @@ impl DescriptorSet {
         let info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         let pool =
             unsafe { ctx.device.create_descriptor_pool(&info, None) }.map_err(Error::vk("vkCreateDescriptorPool"))?;
-        ctx.name(pool, name);
+        ctx.created(pool, name);
         let raw = match allocate_from(ctx, pool, set_layout) {
             Ok(s) => s,
             Err(e) => {
@@ -476,7 +482,7 @@ impl DescriptorSet {
                 return Err(Error::vk("vkAllocateDescriptorSets")(e));
             }
         };
-        ctx.name(raw, name);
+        ctx.created(raw, name);
         Ok(DescriptorSet { ctx: ctx.clone(), own_pool: Some(pool), raw, bindings, name: name.into() })
     }
 
@@ -531,11 +537,23 @@ impl Drop for DescriptorSet {
     }
 }
 
-/// Descriptor sets for one frame, freed together when the arena drops
-/// (after the GPU has finished with the frame). Grows by whole pools.
+/// Descriptor sets for one frame at a time. The frame that holds the arena
+/// is handed sets; once the GPU has finished with that frame,
+/// [`DescriptorArena::recycle`] makes them available again, so a frame
+/// that asks for the same sets as the one before (same pipeline layouts,
+/// same set numbers, in the same order) is handed the very same sets and
+/// allocates nothing: it only rewrites them. A frame that leaves some sets
+/// unused resets the pools instead (sets of a layout since destroyed go
+/// with them) and the next frame allocates from the same pools again.
+/// Grows by whole pools; pools are destroyed only with the arena.
 pub struct DescriptorArena {
     ctx: Arc<Context>,
     pools: Vec<vk::DescriptorPool>,
+    /// The sets allocated since the last reset, by (layout id, set
+    /// number), in the order they were first handed out, with their names.
+    sets: HashMap<(u64, u32), Vec<(vk::DescriptorSet, String)>>,
+    /// Per key: how many of its sets the current frame has been handed.
+    handed: HashMap<(u64, u32), usize>,
 }
 
 /// Sets and descriptors of each kind per pool.
@@ -543,7 +561,7 @@ const ARENA_POOL_SETS: u32 = 64;
 
 impl DescriptorArena {
     pub fn new(ctx: &Arc<Context>) -> DescriptorArena {
-        DescriptorArena { ctx: ctx.clone(), pools: Vec::new() }
+        DescriptorArena { ctx: ctx.clone(), pools: Vec::new(), sets: HashMap::new(), handed: HashMap::new() }
     }
 
     fn grow(&mut self) -> Result<vk::DescriptorPool, Error> {
@@ -561,28 +579,62 @@ impl DescriptorArena {
         let info = vk::DescriptorPoolCreateInfo::default().max_sets(ARENA_POOL_SETS).pool_sizes(&sizes);
         let pool = unsafe { self.ctx.device.create_descriptor_pool(&info, None) }
             .map_err(Error::vk("vkCreateDescriptorPool"))?;
-        self.ctx.name(pool, "frame descriptor arena");
+        self.ctx.created(pool, "frame descriptor arena");
         self.pools.push(pool);
         Ok(pool)
     }
 
-    /// A set of `layout`'s set number `set`, valid until the arena drops.
+    /// A fresh set from the pools (trying each, then a new one).
+    fn allocate_new(&mut self, layout: vk::DescriptorSetLayout) -> Result<vk::DescriptorSet, Error> {
+        for &pool in &self.pools {
+            match allocate_from(&self.ctx, pool, layout) {
+                Ok(s) => return Ok(s),
+                Err(vk::Result::ERROR_OUT_OF_POOL_MEMORY | vk::Result::ERROR_FRAGMENTED_POOL) => {}
+                Err(e) => return Err(Error::vk("vkAllocateDescriptorSets")(e)),
+            }
+        }
+        let pool = self.grow()?;
+        allocate_from(&self.ctx, pool, layout).map_err(Error::vk("vkAllocateDescriptorSets"))
+    }
+
+    /// A set of `layout`'s set number `set`, valid until the arena is
+    /// recycled: a set an earlier frame was handed at this point, or a new
+    /// one.
     pub fn allocate(&mut self, name: &str, layout: &PipelineLayout, set: u32) -> Result<DescriptorSet, Error> {
         let (set_layout, bindings) = set_layout(layout, set)?;
-        let pool = match self.pools.last() {
-            Some(&p) => p,
-            None => self.grow()?,
-        };
-        let raw = match allocate_from(&self.ctx, pool, set_layout) {
-            Ok(s) => s,
-            Err(vk::Result::ERROR_OUT_OF_POOL_MEMORY | vk::Result::ERROR_FRAGMENTED_POOL) => {
-                let pool = self.grow()?;
-                allocate_from(&self.ctx, pool, set_layout).map_err(Error::vk("vkAllocateDescriptorSets"))?
+        let key = (layout.id, set);
+        let n = *self.handed.get(&key).unwrap_or(&0);
+        let kept = self.sets.get(&key).map_or(0, Vec::len);
+        let raw = if n < kept {
+            let (raw, kept_name) = &mut self.sets.get_mut(&key).expect("counted above")[n];
+            if kept_name != name {
+                self.ctx.name(*raw, name);
+                *kept_name = name.into();
             }
-            Err(e) => return Err(Error::vk("vkAllocateDescriptorSets")(e)),
+            *raw
+        } else {
+            let raw = self.allocate_new(set_layout)?;
+            self.ctx.created(raw, name);
+            self.sets.entry(key).or_default().push((raw, name.into()));
+            raw
         };
-        self.ctx.name(raw, name);
+        self.handed.insert(key, n + 1);
         Ok(DescriptorSet { ctx: self.ctx.clone(), own_pool: None, raw, bindings, name: name.into() })
+    }
+
+    /// Make the sets available to the next frame. The GPU must have
+    /// finished with every command buffer that used them.
+    pub fn recycle(&mut self) -> Result<(), Error> {
+        let all_used = self.sets.iter().all(|(key, sets)| self.handed.get(key) == Some(&sets.len()));
+        if !all_used {
+            for &p in &self.pools {
+                unsafe { self.ctx.device.reset_descriptor_pool(p, vk::DescriptorPoolResetFlags::empty()) }
+                    .map_err(Error::vk("vkResetDescriptorPool"))?;
+            }
+            self.sets.clear();
+        }
+        self.handed.clear();
+        Ok(())
     }
 }
 
@@ -603,7 +655,7 @@ impl Sampler {
     /// A sampler as `info` describes it.
     pub fn new(ctx: &Arc<Context>, name: &str, info: &vk::SamplerCreateInfo) -> Result<Sampler, Error> {
         let raw = unsafe { ctx.device.create_sampler(info, None) }.map_err(Error::vk("vkCreateSampler"))?;
-        ctx.name(raw, name);
+        ctx.created(raw, name);
         Ok(Sampler { ctx: ctx.clone(), raw })
     }
 

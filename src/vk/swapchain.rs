@@ -126,7 +126,7 @@ impl Swapchain {
             .clipped(true)
             .old_swapchain(old.map_or(vk::SwapchainKHR::null(), |o| o.raw));
         let raw = unsafe { swapchain_fn.create_swapchain(&info, None) }.map_err(Error::vk("vkCreateSwapchainKHR"))?;
-        ctx.name(raw, "swapchain");
+        ctx.created(raw, "swapchain");
         let mut swapchain = Swapchain {
             ctx: ctx.clone(),
             raw,
@@ -148,11 +148,11 @@ impl Swapchain {
                 .subresource_range(super::memory::subresource_range(vk::ImageAspectFlags::COLOR));
             let view =
                 unsafe { ctx.device.create_image_view(&view_info, None) }.map_err(Error::vk("vkCreateImageView"))?;
-            ctx.name(view, &format!("swapchain view {i}"));
+            ctx.created(view, &format!("swapchain view {i}"));
             swapchain.views.push(view);
             let sem = unsafe { ctx.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                 .map_err(Error::vk("vkCreateSemaphore"))?;
-            ctx.name(sem, &format!("render finished {i}"));
+            ctx.created(sem, &format!("render finished {i}"));
             swapchain.render_finished.push(sem);
         }
         Ok(Some(swapchain))

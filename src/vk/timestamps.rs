@@ -14,7 +14,7 @@ impl Timestamps {
     pub fn new(ctx: &Arc<Context>, name: &str, count: u32) -> Result<Timestamps, Error> {
         let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(count.max(1));
         let pool = unsafe { ctx.device.create_query_pool(&info, None) }.map_err(Error::vk("vkCreateQueryPool"))?;
-        ctx.name(pool, name);
+        ctx.created(pool, name);
         Ok(Timestamps { ctx: ctx.clone(), pool, count: count.max(1) })
     }
 
