@@ -16,6 +16,7 @@ fn umbra(dir: &Path, args: &[&str]) -> Output {
         .args(args)
         .current_dir(dir)
         .env("UMBRA_VALIDATION", "1")
+        .env("UMBRA_PIPELINE_CACHE", dir.with_extension("pipeline-cache"))
         .output()
         .expect("umbra runs")
 }
@@ -43,6 +44,29 @@ fn the_default_command_writes_umbra_png_and_a_timing_table() {
     }
     let (w, h, _) = common::read_png(&dir.join("umbra.png"));
     assert_eq!((w, h), (512, 512));
+}
+
+#[test]
+fn a_corrupt_pipeline_cache_is_ignored_with_a_warning_and_rewritten() {
+    let dir = workdir("pipeline-cache");
+    let cache = dir.with_extension("pipeline-cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let args = ["render", "--size", "32x32"];
+    assert_clean(&umbra(&dir, &args));
+    let files: Vec<PathBuf> = std::fs::read_dir(&cache).unwrap().map(|e| e.unwrap().path()).collect();
+    assert_eq!(files.len(), 1, "one cache file: {files:?}");
+    let mut bytes = std::fs::read(&files[0]).unwrap();
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0xff;
+    std::fs::write(&files[0], &bytes).unwrap();
+    let o = umbra(&dir, &args);
+    assert_clean(&o);
+    let (_, err) = text(&o);
+    let name = files[0].file_name().unwrap().to_string_lossy().into_owned();
+    assert!(err.contains("warning: pipeline cache") && err.contains(&name) && err.contains("corrupt"), "{err}");
+    let o = umbra(&dir, &args);
+    assert_clean(&o);
+    assert!(!text(&o).1.contains("warning: pipeline cache"), "the file was rewritten: {}", text(&o).1);
 }
 
 #[test]

@@ -59,6 +59,7 @@ fn view_with(dir: &Path, x: &Xvfb, frames: u32, validation: bool, script: bool) 
         .current_dir(dir)
         .env("DISPLAY", &x.display)
         .env("UMBRA_VALIDATION", if validation { "1" } else { "0" })
+        .env("UMBRA_PIPELINE_CACHE", "off")
         .output()
         .expect("umbra runs")
 }

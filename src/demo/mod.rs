@@ -188,6 +188,7 @@ impl App {
             validation: self.options.validation,
             device: self.options.device.clone(),
             window: Some(WindowHandles { display, window: handle }),
+            ..ContextOptions::from_env()
         })?;
         let renderer = Renderer::new(&ctx, self.scene.take().expect("started once"))?;
         let slots = (0..FRAMES_IN_FLIGHT)

@@ -7,12 +7,14 @@
 
 use super::counters::{Counters, Counts};
 use super::debug::{messenger_info, ValidationCounts};
+use super::pipeline_cache::{self, DeviceKey, PipelineCache};
 use super::Error;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 use std::ffi::{c_char, CStr, CString};
 use std::mem::ManuallyDrop;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -34,15 +36,21 @@ pub struct ContextOptions {
     pub device: Option<String>,
     /// Make a surface for this window, and require presentation to it.
     pub window: Option<WindowHandles>,
+    /// The directory the pipeline cache is loaded from and saved to
+    /// (`pipeline_cache.rs`); None keeps it in memory only.
+    pub pipeline_cache: Option<PathBuf>,
 }
 
 impl ContextOptions {
-    /// Validation as the environment asks: on when `UMBRA_VALIDATION=1`.
+    /// Validation as the environment asks (on when `UMBRA_VALIDATION=1`),
+    /// and the pipeline cache where `UMBRA_PIPELINE_CACHE` says (a
+    /// directory, or `off`), by default in the user's cache directory.
     pub fn from_env() -> Self {
         ContextOptions {
             validation: std::env::var("UMBRA_VALIDATION").is_ok_and(|v| v == "1"),
             device: None,
             window: None,
+            pipeline_cache: pipeline_cache::dir_from_env(),
         }
     }
 }
@@ -78,6 +86,7 @@ pub struct Context {
     last_submitted: AtomicU64,
     validation: Option<Arc<ValidationCounts>>,
     counters: Counters,
+    pipeline_cache: PipelineCache,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -241,6 +250,7 @@ struct Partial {
     debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     surface: Option<(ash::khr::surface::Instance, vk::SurfaceKHR)>,
     device: Option<ash::Device>,
+    pipeline_cache: vk::PipelineCache,
     /// Cleared once the context owns everything.
     armed: bool,
 }
@@ -252,6 +262,7 @@ impl Drop for Partial {
         }
         unsafe {
             if let Some(d) = self.device.take() {
+                d.destroy_pipeline_cache(self.pipeline_cache, None);
                 d.destroy_device(None);
             }
             if let Some((loader, s)) = self.surface.take() {
@@ -277,8 +288,15 @@ impl Context {
             None => Vec::new(),
         };
         let instance = create_instance(&entry, options.validation, counts.as_ref(), &window_extensions)?;
-        let mut partial =
-            Partial { _entry: entry.clone(), instance, debug: None, surface: None, device: None, armed: true };
+        let mut partial = Partial {
+            _entry: entry.clone(),
+            instance,
+            debug: None,
+            surface: None,
+            device: None,
+            pipeline_cache: vk::PipelineCache::null(),
+            armed: true,
+        };
         let instance = partial.instance.clone();
         if let Some(c) = &counts {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
@@ -312,6 +330,9 @@ impl Context {
         let device =
             unsafe { instance.create_device(physical, &device_info, None) }.map_err(Error::vk("vkCreateDevice"))?;
         partial.device = Some(device.clone());
+        let pipeline_cache =
+            PipelineCache::new(&device, &DeviceKey::of(&instance, physical), options.pipeline_cache.as_deref())?;
+        partial.pipeline_cache = pipeline_cache.raw;
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let debug_device = counts.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
         let swapchain_fn = partial.surface.as_ref().map(|_| ash::khr::swapchain::Device::new(&instance, &device));
@@ -357,8 +378,10 @@ impl Context {
             last_submitted: AtomicU64::new(0),
             validation: counts,
             counters: Counters::default(),
+            pipeline_cache,
         };
         ctx.created(ctx.timeline, "timeline");
+        ctx.created(ctx.pipeline_cache.raw, "pipeline cache");
         ctx.name(queue, "queue");
         Ok(Arc::new(ctx))
     }
@@ -366,6 +389,34 @@ impl Context {
     /// The validation counters, when validation is on.
     pub fn validation(&self) -> Option<Arc<ValidationCounts>> {
         self.validation.clone()
+    }
+
+    /// The pipeline cache every pipeline is created through.
+    pub(crate) fn pipeline_cache(&self) -> vk::PipelineCache {
+        self.pipeline_cache.raw
+    }
+
+    /// The file the pipeline cache is kept in (None: in memory only), and
+    /// how many bytes of driver data it held at start (0: a cold start).
+    pub fn pipeline_cache_file(&self) -> (Option<&Path>, usize) {
+        (self.pipeline_cache.path.as_deref(), self.pipeline_cache.loaded)
+    }
+
+    /// Write the pipeline cache to its file now (also done when the
+    /// context drops). Returns whether it wrote: not when it is kept in
+    /// memory only, nor when the driver's data is what the file holds.
+    pub fn save_pipeline_cache(&self) -> Result<bool, Error> {
+        let Some(path) = &self.pipeline_cache.path else { return Ok(false) };
+        let data = unsafe { self.device.get_pipeline_cache_data(self.pipeline_cache.raw) }
+            .map_err(Error::vk("vkGetPipelineCacheData"))?;
+        let mut last = self.pipeline_cache.last.lock().unwrap_or_else(|p| p.into_inner());
+        let sum = pipeline_cache::checksum(&data);
+        if sum == *last {
+            return Ok(false);
+        }
+        pipeline_cache::store(path, &data)?;
+        *last = sum;
+        Ok(true)
     }
 
     /// Objects created and allocations made on this context so far; diff
@@ -531,8 +582,12 @@ fn choose_device(
 
 impl Drop for Context {
     fn drop(&mut self) {
+        if let Err(e) = self.save_pipeline_cache() {
+            eprintln!("warning: {e}; the next start compiles its pipelines afresh");
+        }
         unsafe {
             let _ = self.device.device_wait_idle();
+            self.device.destroy_pipeline_cache(self.pipeline_cache.raw, None);
             self.device.destroy_semaphore(self.timeline, None);
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);

@@ -8,6 +8,7 @@
 //! - [`commands`]: command pools and one-shot recording
 //! - [`pipeline`]: shader modules, descriptor-set and pipeline layouts built
 //!   from the build-time reflection, graphics pipelines, samplers
+//! - [`pipeline_cache`]: the pipeline cache on disk, checked before use
 //! - [`timestamps`]: timestamp query pools
 //! - [`swapchain`]: the window's swapchain, acquire and present
 //! - [`debug`]: the validation messenger and its counts
@@ -21,6 +22,7 @@ pub mod counters;
 pub mod debug;
 pub mod memory;
 pub mod pipeline;
+pub mod pipeline_cache;
 pub mod reflect;
 pub mod swapchain;
 pub mod texture;
@@ -46,6 +48,8 @@ pub enum Error {
     Alloc(#[from] gpu_allocator::AllocationError),
     #[error("{0}")]
     Mismatch(String),
+    #[error("cannot write the pipeline cache {path}: {message}")]
+    PipelineCache { path: String, message: String },
 }
 
 impl Error {

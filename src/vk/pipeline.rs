@@ -372,7 +372,7 @@ impl Pipeline {
             .dynamic_state(&dynamic)
             .layout(layout.raw)
             .push_next(&mut rendering);
-        let raw = unsafe { ctx.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let raw = unsafe { ctx.device.create_graphics_pipelines(ctx.pipeline_cache(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateGraphicsPipelines")(e))?[0];
         ctx.created(raw, name);
         Ok(Pipeline { ctx: ctx.clone(), raw, layout, bind_point: vk::PipelineBindPoint::GRAPHICS, workgroup_x: 1 })
@@ -390,7 +390,7 @@ impl Pipeline {
             .module(module.raw)
             .name(c"main");
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
-        let raw = unsafe { ctx.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let raw = unsafe { ctx.device.create_compute_pipelines(ctx.pipeline_cache(), &[info], None) }
             .map_err(|(_, e)| Error::vk("vkCreateComputePipelines")(e))?[0];
         ctx.created(raw, name);
         let workgroup_x = shader.reflection.workgroup_size[0].max(1);
