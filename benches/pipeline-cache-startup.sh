@@ -23,29 +23,29 @@ if [ "${MESA:-off}" != keep ]; then
     export MESA_SHADER_CACHE_DISABLE=true
 fi
 
-# One run of `umbra render ARGS`; prints its wall time in milliseconds.
+# One run of `umbra render ARGS...`; appends its wall time in milliseconds
+# to the file $1.
 run() {
-    local start end
+    local into=$1 start end
+    shift
     start=$(date +%s%N)
-    (cd "$work" && "$bin" render --out "$work/out.png" "$@" >/dev/null)
+    "$bin" render --out "$work/out.png" "$@" >/dev/null
     end=$(date +%s%N)
-    echo $(((end - start) / 1000000))
+    echo $(((end - start) / 1000000)) >>"$into"
 }
 
 median() {
-    sort -n | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+    sort -n "$1" | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
-bin=$(realpath "$bin")
-cold=()
-warm=()
 for _ in $(seq "$runs"); do
     rm -rf "$UMBRA_PIPELINE_CACHE"
-    cold+=("$(run "$@")")
-    warm+=("$(run "$@")")
+    run "$work/cold" "$@"
+    run "$work/warm" "$@"
 done
 bytes=$(stat -c %s "$UMBRA_PIPELINE_CACHE"/*.bin)
 echo "umbra render $* ($bin, Mesa shader cache ${MESA:-off})"
-echo "cold ms: ${cold[*]}  median $(printf '%s\n' "${cold[@]}" | median)"
-echo "warm ms: ${warm[*]}  median $(printf '%s\n' "${warm[@]}" | median)"
+for kind in cold warm; do
+    echo "$kind ms: $(tr '\n' ' ' <"$work/$kind") median $(median "$work/$kind")"
+done
 echo "cache file: $bytes bytes (24 of umbra's envelope, then the driver's data)"
