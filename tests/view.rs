@@ -64,6 +64,7 @@ fn view_with(dir: &Path, x: &Xvfb, frames: u32, validation: bool, script: bool) 
         .current_dir(dir)
         .env("DISPLAY", &x.display)
         .env("UMBRA_VALIDATION", if validation { "1" } else { "0" })
+        .env("UMBRA_PIPELINE_CACHE", "off")
         .output()
         .expect("umbra runs")
 }
@@ -137,6 +138,8 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
     ]) {
         assert!(out.contains(expected), "no `{expected}` in:\n{out}");
     }
+    let (steady, objects, allocations) = steady(&out);
+    assert_eq!((objects, allocations), (0, 0), "{steady} steady frames created objects or allocated memory");
     let resizes = out.lines().filter(|l| l.starts_with("window: resized to")).count();
     assert!(resizes >= 5, "only {resizes} resizes reached the window:\n{out}");
     // The screenshot has the size the window had then (160x120 in the script).
@@ -242,6 +245,25 @@ fn resident_memory_stays_flat_over_a_thousand_frames() {
     let (start, half, end) = resident(&out);
     println!("RSS {start} KiB after the first frame, {half} KiB at frame 500, {end} KiB at frame 1000");
     assert!(end < half + half / 100, "resident memory grew from {half} KiB to {end} KiB over the second half");
+    // A steady frame reuses the transient cache's images, buffers, memory
+    // and descriptor sets: it creates no Vulkan object and allocates nothing.
+    let steady = steady(&out);
+    println!("{steady:?}: steady frames, most Vulkan objects and allocations one made");
+    assert!(steady.0 > 900, "only {} steady frames of 1000", steady.0);
+    assert_eq!((steady.1, steady.2), (0, 0), "a steady frame created objects or allocated memory");
+}
+
+/// The "steady frames:" figures: how many, the most objects one created,
+/// the most allocations one made.
+fn steady(out: &str) -> (u64, u64, u64) {
+    let numbers: Vec<u64> = out
+        .lines()
+        .find(|l| l.starts_with("steady frames:"))
+        .expect("a steady-frames line")
+        .split(|c: char| !c.is_ascii_digit())
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    (numbers[0], numbers[1], numbers[2])
 }
 
 #[test]

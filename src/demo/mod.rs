@@ -28,7 +28,7 @@ pub mod controls;
 pub mod settings;
 pub mod stats;
 
-use crate::graph::{FrameGraph, Recording};
+use crate::graph::{FrameGraph, Recording, TransientCache};
 use crate::render::{self, output, present, Readbacks, Renderer};
 use crate::scene::lightmap::Baked;
 use crate::scene::Scene;
@@ -114,6 +114,8 @@ struct Slot {
     acquire: Semaphore,
     /// Timeline value of this slot's last submission.
     submitted: u64,
+    /// The last frame recorded in this slot, and its recording.
+    recorded: u64,
     recording: Option<Recording>,
 }
 
@@ -126,6 +128,7 @@ struct Gpu {
     retired: Vec<(u64, Swapchain)>,
     swapchain: Option<Swapchain>,
     renderer: Renderer,
+    cache: TransientCache,
     ctx: Arc<Context>,
 }
 
@@ -156,6 +159,9 @@ struct App {
     modifiers: bool,
     /// `--watch`: the shaders being watched, and when they were last polled.
     watcher: Option<(Watcher, Instant)>,
+    /// The last frame something changed what a frame creates (a resize, a
+    /// setting, a reload, a screenshot's readback buffers).
+    changed_at: u64,
     running: Option<Running>,
     controls: Controls,
     error: Option<Error>,
@@ -207,6 +213,7 @@ pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
         refusal: None,
         modifiers: false,
         watcher,
+        changed_at: 0,
         running: None,
         controls,
         error: None,
@@ -243,6 +250,7 @@ impl App {
             validation: self.options.validation,
             device: self.options.device.clone(),
             window: Some(WindowHandles { display, window: handle }),
+            ..ContextOptions::from_env()
         })?;
         let (scene, baked) = scene_for(&self.scene, &self.options.lightmap, &self.plan);
         let renderer = Renderer::new(&ctx, scene, &self.plan.technique, baked)?;
@@ -253,6 +261,7 @@ impl App {
                     timestamps: None,
                     acquire: Semaphore::new(&ctx, &format!("acquire {i}"))?,
                     submitted: 0,
+                    recorded: 0,
                     recording: None,
                 })
             })
@@ -261,8 +270,10 @@ impl App {
             "umbra view: {} on {} ({:?} present mode requested)",
             renderer.scene.name, ctx.info.name, self.options.present_mode
         );
-        self.running =
-            Some(Running { gpu: Gpu { slots, retired: Vec::new(), swapchain: None, renderer, ctx }, window });
+        self.running = Some(Running {
+            gpu: Gpu { slots, retired: Vec::new(), swapchain: None, renderer, cache: TransientCache::new(&ctx), ctx },
+            window,
+        });
         self.recreate = true;
         Ok(())
     }
@@ -287,6 +298,7 @@ impl App {
     /// renderer cannot build is refused like one the settings refuse.
     fn switch_plan(&mut self) -> Result<(), Error> {
         let Some(plan) = self.pending.take() else { return Ok(()) };
+        self.changed_at = self.frame;
         let running = self.running.as_mut().expect("switching after start");
         let gpu = &mut running.gpu;
         let built = if plan.technique.baked() != gpu.renderer.technique().baked() {
@@ -329,7 +341,10 @@ impl App {
         }
         let names: Vec<&str> = reload.reloaded.iter().map(|s| s.name).collect();
         match gpu.renderer.rebuild_pipelines() {
-            Ok(()) => println!("reloaded: {}", names.join(", ")),
+            Ok(()) => {
+                println!("reloaded: {}", names.join(", "));
+                self.changed_at = self.frame;
+            }
             Err(render::Error::Vulkan(e)) => return Err(e.into()),
             Err(e) => println!("shader error: {e} (the old pipelines stay)"),
         }
@@ -449,6 +464,7 @@ impl App {
             gpu.swapchain = Some(new);
             gpu.retired.extend(old.map(|o| (self.frame, o)));
             self.recreate = false;
+            self.changed_at = self.frame;
             self.report.swapchain_recreations += 1;
         }
         let frame = self.frame;
@@ -459,7 +475,11 @@ impl App {
         let slot = &mut gpu.slots[(self.frame % FRAMES_IN_FLIGHT as u64) as usize];
         gpu.ctx.wait(slot.submitted)?;
         if let Some(done) = slot.recording.take() {
-            self.stats.add_timings(done.timings(slot.timestamps.as_ref().expect("made when recording"))?);
+            // Each slot's first frames after a change fill the cache anew
+            // (and settle its descriptor pools).
+            let steady = slot.recorded > self.changed_at + 2 * FRAMES_IN_FLIGHT as u64;
+            let t = done.timings(slot.timestamps.as_ref().expect("made when recording"))?;
+            self.stats.add_timings(t, steady);
         }
         let index = match swapchain.acquire(slot.acquire.raw)? {
             Acquired::Image { index, suboptimal } => {
@@ -477,6 +497,9 @@ impl App {
         options.height = extent.height;
         options.read_hdr = self.screenshot;
         gpu.renderer.scene.camera = self.controls.camera;
+        if self.screenshot {
+            self.changed_at = self.frame;
+        }
         let shots = if self.screenshot { Some(gpu.renderer.readbacks(&options)?) } else { None };
 
         let mut graph = FrameGraph::new();
@@ -496,7 +519,7 @@ impl App {
             render::declare_readbacks(&mut graph, &images, &Readbacks { ldr, hdr: hdr.as_ref() });
         }
         let cmd = slot.commands.begin()?;
-        let recording = graph.record(&gpu.ctx, cmd, &mut slot.timestamps)?;
+        let recording = graph.record(&gpu.ctx, &gpu.cache, cmd, &mut slot.timestamps)?;
         slot.commands.end()?;
         slot.submitted = gpu.ctx.submit_with(
             &[cmd],
@@ -504,6 +527,7 @@ impl App {
             &[swapchain.render_finished[index as usize]],
         )?;
         slot.recording = Some(recording);
+        slot.recorded = self.frame;
         self.recreate |= swapchain.present(index)?;
 
         if let Some((mut ldr, mut hdr)) = shots {

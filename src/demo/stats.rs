@@ -1,5 +1,7 @@
 //! Frame statistics of the viewer: per-pass GPU times averaged over the last
-//! frames, frame-time percentiles, and the process's resident memory.
+//! frames, frame-time percentiles, the Vulkan objects and memory
+//! allocations steady frames made (none, with the transient cache), and the
+//! process's resident memory.
 
 use crate::graph::Timings;
 use std::collections::VecDeque;
@@ -12,10 +14,20 @@ pub struct Stats {
     recent: VecDeque<Timings>,
     /// Every frame's wall time, ms.
     pub frame_ms: Vec<f64>,
+    /// Frames recorded with nothing changed for a while (no resize, setting,
+    /// reload or screenshot), and the most Vulkan objects and allocations
+    /// one of them made.
+    steady: (u64, u64, u64),
 }
 
 impl Stats {
-    pub fn add_timings(&mut self, t: Timings) {
+    /// A completed frame's timings; `steady` when nothing changed shortly
+    /// before it was recorded.
+    pub fn add_timings(&mut self, t: Timings, steady: bool) {
+        if steady {
+            let (frames, objects, allocations) = self.steady;
+            self.steady = (frames + 1, objects.max(t.objects_created), allocations.max(t.allocations));
+        }
         if self.recent.len() == WINDOW {
             self.recent.pop_front();
         }
@@ -54,8 +66,10 @@ impl Stats {
         let mut sorted = self.frame_ms.clone();
         sorted.sort_by(f64::total_cmp);
         let pct = |p: f64| sorted[((sorted.len() - 1) as f64 * p).round() as usize];
+        let (steady, objects, allocations) = self.steady;
         format!(
-            "frame time ms: mean {:.2}, p50 {:.2}, p95 {:.2}, max {:.2} over {} frames",
+            "frame time ms: mean {:.2}, p50 {:.2}, p95 {:.2}, max {:.2} over {} frames\n\
+             steady frames: {steady}, each creating at most {objects} Vulkan objects and {allocations} memory allocations",
             self.mean_frame_ms(usize::MAX),
             pct(0.5),
             pct(0.95),
@@ -85,7 +99,7 @@ mod tests {
                 passes: vec![PassTiming { name: "a".into(), gpu_ms: i as f64, cpu_record_ms: 0.0 }],
                 ..Default::default()
             };
-            s.add_timings(t);
+            s.add_timings(t, true);
             s.frame_ms.push(i as f64);
         }
         let means = s.pass_means();

@@ -6,18 +6,21 @@
 //! reports a read of something nothing wrote, computes lifetimes, aliases
 //! transient memory whose lifetimes do not overlap, and derives every barrier
 //! and layout transition from the access table, one batch per pass boundary.
-//! [`execute`] creates the transients, records the passes with dynamic
-//! rendering, a debug label and a timestamp pair each, submits, and reports
-//! per-pass GPU and CPU times. [`dot`] writes the compiled graph for Graphviz.
-//! A pass binds its shaders' resources in declared order ([`bindings`]);
-//! a compute pass is one chain ([`compute`]).
+//! [`execute`] leases the transients from a [`TransientCache`] (`cache`:
+//! kept across frames, so a steady frame creates nothing), records the
+//! passes with dynamic rendering, a debug label and a timestamp pair each,
+//! submits, and reports per-pass GPU and CPU times and the Vulkan objects
+//! and allocations the frame made. [`dot`] writes the compiled graph for
+//! Graphviz. A pass binds its shaders' resources in declared order
+//! ([`bindings`]); a compute pass is one chain ([`compute`]).
 //!
-//! Oracles: the compiler's unit tests (no GPU) in `compile.rs`, the binding
-//! checks' in `bindings.rs`, and the GPU aliasing test in
-//! `tests/graph_gpu.rs`.
+//! Oracles: the compiler's, the binding checks' and the cache's unit tests
+//! (no GPU) in `compile.rs`, `bindings.rs` and `cache.rs`, and the GPU
+//! aliasing and steady-frame tests in `tests/graph_gpu.rs`.
 
 pub mod access;
 pub mod bindings;
+pub mod cache;
 pub mod compile;
 pub mod compute;
 pub mod dot;
@@ -25,6 +28,7 @@ pub mod execute;
 
 pub use access::{Access, AccessInfo};
 pub use bindings::{Bind, BindingError, Bindings, Bound, Use};
+pub use cache::TransientCache;
 pub use compile::{compile, Barrier, CompileError, Compiled, MemoryNeeds};
 pub use compute::ComputePass;
 pub use execute::{PassTiming, Recording, Resources, Timings};

@@ -8,9 +8,11 @@
 //! - [`commands`]: command pools and one-shot recording
 //! - [`pipeline`]: shader modules, descriptor-set and pipeline layouts built
 //!   from the build-time reflection, graphics pipelines, samplers
+//! - [`pipeline_cache`]: the pipeline cache on disk, checked before use
 //! - [`timestamps`]: timestamp query pools
 //! - [`swapchain`]: the window's swapchain, acquire and present
 //! - [`debug`]: the validation messenger and its counts
+//! - [`counters`]: objects created and allocations made, per context
 //! - [`reflect`]: the shader reflection build.rs generates
 //! - [`glsl`]: the GLSL compile, include rules, naga validation and
 //!   reflection, shared with build.rs
@@ -20,11 +22,13 @@
 pub mod bytes;
 pub mod commands;
 pub mod context;
+pub mod counters;
 pub mod debug;
 pub mod glsl;
 pub mod hot_reload;
 pub mod memory;
 pub mod pipeline;
+pub mod pipeline_cache;
 pub mod reflect;
 pub mod swapchain;
 pub mod texture;
@@ -32,6 +36,7 @@ pub mod timestamps;
 
 pub use ash::vk as raw;
 pub use context::{Context, ContextOptions, DeviceInfo};
+pub use counters::Counts;
 pub use debug::ValidationCounts;
 pub use memory::{Buffer, Image, ImageDesc, Memory};
 
@@ -49,6 +54,8 @@ pub enum Error {
     Alloc(#[from] gpu_allocator::AllocationError),
     #[error("{0}")]
     Mismatch(String),
+    #[error("cannot write the pipeline cache {path}: {message}")]
+    PipelineCache { path: String, message: String },
 }
 
 impl Error {
