@@ -4,7 +4,7 @@
 //!
 //! Rooms talk downward: [`render`] uses [`settings`], [`graph`], [`scene`]
 //! and [`vk`]; [`settings`] (the render settings and the frame plan they
-//! validate into) uses [`scene`]; [`graph`] uses [`vk`]; [`scene`] and
+//! validate into) uses [`scene`] (and [`vk`]'s device limits); [`graph`] uses [`vk`]; [`scene`] and
 //! [`reference`] use neither `graph` nor `render`.
 
 pub mod demo;

@@ -427,3 +427,19 @@ fn a_light_that_casts_no_shadows_reaches_everything() {
         assert!(worst < 1e-5, "{}: {worst}", shadows.name());
     }
 }
+
+/// A frame with shadow maps whose every material is blended (the Cornell
+/// box's tall block alone, half transparent): nothing takes their shadows,
+/// no shading pipeline reads the maps, and it still renders as the
+/// reference does.
+#[test]
+fn shadow_maps_with_only_blended_materials_render_as_the_reference() {
+    let mut scene = umbra::scene::Scene::builtin("cornell").unwrap();
+    scene.objects.retain(|o| o.name == "tall block");
+    scene.nodes.clear();
+    let block = &mut scene.objects[0].material;
+    block.alpha_mode = umbra::scene::AlphaMode::Blend;
+    block.alpha = 0.5;
+    let settings = common::with(common::sized(64, 64), |s| s.shadows.code(umbra::settings::Shadows::Maps));
+    common::assert_matches_reference(&scene, &settings, "the tall block alone, blended, shadow maps");
+}

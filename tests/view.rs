@@ -56,6 +56,11 @@ fn view_with(dir: &Path, x: &Xvfb, frames: u32, validation: bool, script: bool) 
     if script {
         args.push("--script");
     }
+    // A lightmap baked into the folder, for the lightmap key.
+    let lightmap = dir.join("lightmap.exr");
+    if lightmap.exists() {
+        args.extend(["--lightmap", lightmap.to_str().expect("a UTF-8 path")]);
+    }
     Command::new(env!("CARGO_BIN_EXE_umbra"))
         // glibc: one arena, a fixed mmap threshold, so freed memory shows.
         .env("MALLOC_ARENA_MAX", "1")
@@ -95,6 +100,14 @@ fn resident(out: &str) -> (u64, u64, u64) {
 fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_messages() {
     let x = Xvfb::start();
     let dir = common::fresh_dir("view");
+    // A coarse bake of the Cornell box, for the lightmap key.
+    let baked = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(["bake", "cornell", "--texel", "0.06", "--lightmap", "lightmap.exr"])
+        .current_dir(&dir)
+        .env("UMBRA_PIPELINE_CACHE", "off")
+        .output()
+        .expect("umbra bake runs");
+    assert!(baked.status.success(), "{}", String::from_utf8_lossy(&baked.stderr));
     let out = check(&view(&dir, &x, 300, true), true);
     let mut expected: Vec<String> = Vec::new();
     for &show in umbra::settings::Show::ALL {
@@ -120,7 +133,8 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         "setting: clip planes = none",
         "setting: stereo = anaglyph",
         "setting: stereo = off",
-        "setting: lightmap: none given",
+        "setting: lightmap = off",
+        "setting: lightmap = on",
         "refused: viewer key 3: Gouraud shading lights the vertices",
         "refused: viewer key 1: shadow volumes do not take clip planes",
         "settings accepted again",
@@ -139,6 +153,7 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         assert!(out.contains(expected), "no `{expected}` in:\n{out}");
     }
     let (steady, objects, allocations) = steady(&out);
+    assert!(steady > 50, "only {steady} steady frames");
     assert_eq!((objects, allocations), (0, 0), "{steady} steady frames created objects or allocated memory");
     let resizes = out.lines().filter(|l| l.starts_with("window: resized to")).count();
     assert!(resizes >= 5, "only {resizes} resizes reached the window:\n{out}");

@@ -31,6 +31,7 @@ pub mod stats;
 use crate::graph::{FrameGraph, Recording, TransientCache};
 use crate::render::{self, output, present, Readbacks, Renderer};
 use crate::scene::lightmap::Baked;
+use crate::scene::stereo::StereoOutput;
 use crate::scene::Scene;
 use crate::settings::{FramePlan, Settings};
 use crate::vk::commands::{Commands, Semaphore};
@@ -135,7 +136,7 @@ struct Gpu {
 impl Drop for Gpu {
     fn drop(&mut self) {
         // Frames in flight still use the slots' pools and semaphores.
-        let _ = unsafe { self.ctx.device.device_wait_idle() };
+        let _ = self.ctx.wait_idle();
     }
 }
 
@@ -193,7 +194,13 @@ fn scene_centre(scene: &Scene) -> Vec3 {
 }
 
 /// Run the viewer until the window closes or `frames` are presented.
-pub fn run(scene: Scene, options: ViewOptions) -> Result<ViewReport, Error> {
+pub fn run(scene: Scene, mut options: ViewOptions) -> Result<ViewReport, Error> {
+    // The window shows one image: a stereo pair as its anaglyph.
+    let stereo = &mut options.settings.stereo.value;
+    if let Some(pair) = stereo.as_mut().filter(|s| s.output != StereoOutput::Anaglyph) {
+        println!("umbra view shows a stereo pair as a red-cyan anaglyph (not {})", pair.output.name());
+        pair.output = StereoOutput::Anaglyph;
+    }
     let plan = options.settings.plan(&scene).map_err(render::Error::from)?;
     let watcher = match &options.watch {
         Some(root) => {
@@ -281,12 +288,7 @@ impl App {
     /// Plan the settings again: the plan to switch to, or the refusal.
     fn replan(&mut self) {
         match self.options.settings.plan(&self.scene) {
-            Ok(plan) => {
-                if self.refusal.take().is_some() {
-                    println!("settings accepted again");
-                }
-                self.pending = Some(plan);
-            }
+            Ok(plan) => self.pending = Some(plan),
             Err(e) => {
                 println!("refused: {e}");
                 self.refusal = Some(e.to_string());
@@ -303,15 +305,17 @@ impl App {
         let gpu = &mut running.gpu;
         let built = if plan.technique.baked() != gpu.renderer.technique().baked() {
             let (scene, baked) = scene_for(&self.scene, &self.options.lightmap, &plan);
-            // Frames in flight still draw with the old renderer's objects.
-            unsafe { gpu.ctx.device.device_wait_idle() }
-                .map_err(|result| crate::vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
-            Renderer::new(&gpu.ctx, scene, &plan.technique, baked).map(|r| gpu.renderer = r)
+            gpu.renderer.set_scene(scene, &plan.technique, baked)
         } else {
             gpu.renderer.set_technique(&plan.technique)
         };
         match built {
-            Ok(()) => self.plan = plan,
+            Ok(()) => {
+                if self.refusal.take().is_some() {
+                    println!("settings accepted again");
+                }
+                self.plan = plan;
+            }
             Err(render::Error::Vulkan(e)) => return Err(e.into()),
             Err(e) => {
                 println!("refused: {e}");

@@ -191,6 +191,8 @@ fn planes_text(planes: &[Vec4]) -> String {
 const STEPS: &[Action] = {
     use Action::*;
     &[
+        // Off (on at the start with --lightmap): the rest runs on the scene's own lights.
+        ToggleLightmap,
         CycleShow,
         CycleShow,
         CycleShow,
@@ -231,8 +233,6 @@ const STEPS: &[Action] = {
         ClearClipPlanes,
         ToggleStereo,
         ToggleStereo,
-        ToggleLightmap,
-        ToggleLightmap,
         ExposureUp,
         Drag(40.0, -15.0),
         Pan(12.0, 6.0),
@@ -243,6 +243,8 @@ const STEPS: &[Action] = {
         ExposureDown,
         ResetCamera,
         PrintTimings,
+        // On again.
+        ToggleLightmap,
     ]
 };
 

@@ -192,6 +192,16 @@ pub fn bake(
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Bake, BakeError> {
     options.check()?;
+    if scene.lights.len() > crate::scene::MAX_LIGHTS {
+        return Err(BakeError::Scene {
+            scene: scene.name.clone(),
+            message: format!(
+                "{} lights; the bake's emission pass takes at most {}: remove some",
+                scene.lights.len(),
+                crate::scene::MAX_LIGHTS
+            ),
+        });
+    }
     let start = Instant::now();
     progress("charts and elements", 0.0);
     let atlas = atlas::build(scene, options.texel)?;

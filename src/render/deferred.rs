@@ -62,7 +62,7 @@ pub const POSITION_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 const LIGHTS_SET: u32 = 0;
 const GBUFFER_SET: u32 = 1;
 
-/// The G-buffer's colour formats for a scene's position source.
+/// The G-buffer's colour formats for a position source.
 pub fn color_formats(position: PositionSource) -> Vec<vk::Format> {
     let mut formats: Vec<vk::Format> = ATTACHMENTS.iter().map(|(_, f)| *f).collect();
     if position == PositionSource::Stored {
@@ -98,6 +98,12 @@ impl GBuffer {
         let depth = p.create_image("g-buffer depth", ImageDesc::new(w, h, super::DEPTH_FORMAT));
         p.depth(depth, Load::ClearDepth(1.0));
         GBuffer { colors, position, depth }
+    }
+
+    /// The colour attachment called `name` in `ATTACHMENTS`.
+    pub fn attachment(&self, name: &str) -> ImageHandle {
+        let i = ATTACHMENTS.iter().position(|(n, _)| *n == name).expect("an attachment of ATTACHMENTS");
+        self.colors[i]
     }
 
     /// Every image a reader samples, in binding order (the position last).

@@ -81,11 +81,10 @@ pub fn shading_pass<'a>(
             m.declare_reads(p);
         }
         p.raster(move |cmd, res| {
-            let set = maps.map(|m| {
-                let layout =
-                    draws.pipelines.shading_layout_with(SHADOW_SET).expect("a shading pipeline reads the maps");
-                m.descriptor_set(res, layout)
-            });
+            // None when no pipeline of the frame reads the maps (every
+            // material blended: they take no shadows).
+            let layout = draws.pipelines.shading_layout_with(SHADOW_SET);
+            let set = maps.zip(layout).map(|(m, layout)| m.descriptor_set(res, layout));
             draws.bind_streams(cmd, res, &inputs);
             draws.draw_runs(cmd, res, &push, (&runs, stage), set.as_ref());
         });

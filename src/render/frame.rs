@@ -18,18 +18,28 @@ use crate::graph::{FrameGraph, ImageHandle};
 use crate::scene::bounds::Frustum;
 use crate::scene::{Camera, Scene};
 use crate::settings::plan::{ForwardLighting, ForwardShadows, Path};
-use crate::settings::Technique;
+use crate::settings::{ShadowMapSettings, Technique};
 use crate::vk::Context;
 use std::sync::Arc;
 
 /// What one technique draws with: the variants' pipelines and the
-/// technique's own objects.
+/// technique's own objects, shaped as its path.
 pub struct Techniques {
     pub technique: Technique,
     pipelines: Pipelines,
-    volumes: Option<ShadowVolumes>,
-    maps: Option<ShadowMaps>,
-    deferred: Option<DeferredLighting>,
+    built: Built,
+}
+
+/// The objects of a plan's path, as `settings::plan::Path` is shaped.
+enum Built {
+    Forward(ForwardBuilt),
+    Deferred { lighting: Box<DeferredLighting>, maps: Option<ShadowMaps> },
+}
+
+enum ForwardBuilt {
+    /// No shadows, or shadow maps.
+    Lit(Option<ShadowMaps>),
+    Volumes(Box<ShadowVolumes>),
 }
 
 /// What every geometry pass of one frame shares.
@@ -72,10 +82,22 @@ impl Techniques {
     /// Build `technique`'s pipelines and passes for the scene uploaded as `gpu`.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, gpu: &SceneGpu, technique: &Technique) -> Result<Techniques, Error> {
         let pipelines = Pipelines::new(ctx, &gpu.variants, technique)?;
-        let volumes = technique.volumes().map(|v| ShadowVolumes::new(ctx, scene, v)).transpose()?;
-        let maps = technique.shadow_maps().map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose()?;
-        let deferred = technique.deferred().map(|p| DeferredLighting::new(ctx, gpu, p, maps.is_some())).transpose()?;
-        Ok(Techniques { technique: technique.clone(), pipelines, volumes, maps, deferred })
+        let maps = |m: Option<ShadowMapSettings>| m.map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose();
+        let built = match technique.path {
+            Path::Deferred { position, maps: m, .. } => {
+                let lighting = Box::new(DeferredLighting::new(ctx, gpu, position, m.is_some())?);
+                Built::Deferred { lighting, maps: maps(m)? }
+            }
+            Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Built::Forward(ForwardBuilt::Lit(None)),
+            Path::Forward { lighting: ForwardLighting::PerPixel { shadows, .. }, .. } => match shadows {
+                ForwardShadows::None => Built::Forward(ForwardBuilt::Lit(None)),
+                ForwardShadows::Maps(m) => Built::Forward(ForwardBuilt::Lit(maps(Some(m))?)),
+                ForwardShadows::Volumes { counting, open_casters } => Built::Forward(ForwardBuilt::Volumes(Box::new(
+                    ShadowVolumes::new(ctx, scene, (counting, open_casters))?,
+                ))),
+            },
+        };
+        Ok(Techniques { technique: technique.clone(), pipelines, built })
     }
 
     /// Declare the geometry passes of a frame of `scene` seen by `camera`.
@@ -91,11 +113,10 @@ impl Techniques {
         // camera's far distance by a clip distance instead; culling takes
         // the finite volume.
         let finite = camera.view_proj(w, h);
-        let (clip, depth_limit) = match self.volumes {
-            Some(_) => (
-                camera.view_proj_infinite_far(w, h).expect("the plan refuses shadow volumes for orthographic cameras"),
-                camera.far as f32,
-            ),
+        let volumes = matches!(self.built, Built::Forward(ForwardBuilt::Volumes(_)));
+        // None for a parallel projection, which the plan refuses volumes.
+        let (clip, depth_limit) = match camera.view_proj_infinite_far(w, h).filter(|_| volumes) {
+            Some(infinite) => (infinite, camera.far as f32),
             None => (finite, f32::MAX),
         };
         let runs = gpu.frame_runs(scene, &Frustum::from_clip(finite), camera.position);
@@ -112,29 +133,25 @@ impl Techniques {
                 eye: Camera::centre_of_projection(finite.as_dmat4(), camera.direction.as_dvec3()).as_vec4(),
                 lights: (0, 0),
                 base: false,
-                pcf_radius: technique.shadow_maps().map_or(0, |m| (m.pcf.max(1) - 1) / 2),
+                pcf_radius: technique.shadow_maps().map_or(0, |m| (m.pcf - 1) / 2),
                 depth_limit,
                 shading: technique.shading(),
                 baked: technique.baked(),
             },
             extent: (w, h),
         };
-        let images = match technique.path {
-            Path::Deferred { .. } => {
-                let lighting = self.deferred.as_ref().expect("built for the deferred path");
-                let maps = self.maps.as_ref().map(|m| m.declare(graph, &geometry));
+        let images = match &self.built {
+            Built::Deferred { lighting, maps } => {
+                let maps = maps.as_ref().map(|m| m.declare(graph, &geometry));
                 let (gbuffer, radiance) = super::deferred::declare(graph, &geometry, lighting, maps);
                 GeometryImages { depth: gbuffer.depth, radiance, gbuffer: Some(gbuffer) }
             }
-            Path::Forward { lighting, .. } => {
+            Built::Forward(built) => {
                 let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
-                let radiance = match lighting {
-                    ForwardLighting::PerPixel { shadows: ForwardShadows::Volumes { .. }, .. } => {
-                        let volumes = self.volumes.as_ref().expect("built for shadow volumes");
-                        volumes.declare_lit(graph, &geometry, depth)
-                    }
-                    _ => {
-                        let maps = self.maps.as_ref().map(|m| m.declare(graph, &geometry));
+                let radiance = match built {
+                    ForwardBuilt::Volumes(volumes) => volumes.declare_lit(graph, &geometry, depth),
+                    ForwardBuilt::Lit(maps) => {
+                        let maps = maps.as_ref().map(|m| m.declare(graph, &geometry));
                         forward::declare(graph, &geometry, depth, maps)
                     }
                 };

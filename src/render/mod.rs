@@ -116,6 +116,18 @@ impl Renderer {
         technique: &Technique,
         baked: Option<&crate::scene::lightmap::Baked>,
     ) -> Result<Renderer, Error> {
+        let (gpu, techniques) = Self::build(ctx, &scene, technique, baked)?;
+        let post = post::Post::new(ctx)?;
+        Ok(Renderer { ctx: ctx.clone(), scene, gpu, techniques, post })
+    }
+
+    /// The scene's uploads and the technique's passes.
+    fn build(
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        technique: &Technique,
+        baked: Option<&crate::scene::lightmap::Baked>,
+    ) -> Result<(draw::SceneGpu, Techniques), Error> {
         if technique.baked() != baked.is_some() {
             return Err(Error::Options(format!(
                 "scene `{}`: the plan {} a lightmap and the renderer was {} one",
@@ -124,11 +136,26 @@ impl Renderer {
                 if baked.is_some() { "given" } else { "not given" }
             )));
         }
-        let mut gpu = draw::SceneGpu::new(ctx, &scene, baked)?;
+        let mut gpu = draw::SceneGpu::new(ctx, scene, baked)?;
         gpu.set_clip_planes(technique)?;
-        let techniques = Techniques::new(ctx, &scene, &gpu, technique)?;
-        let post = post::Post::new(ctx)?;
-        Ok(Renderer { ctx: ctx.clone(), scene, gpu, techniques, post })
+        let techniques = Techniques::new(ctx, scene, &gpu, technique)?;
+        Ok((gpu, techniques))
+    }
+
+    /// Draw `scene` from now on (shading with `baked` where `technique`
+    /// says so: a lightmap switched on or off): its uploads and the
+    /// technique's passes built anew, the post chain kept; on an error the
+    /// old ones stay. Waits for the GPU first.
+    pub fn set_scene(
+        &mut self,
+        scene: Scene,
+        technique: &Technique,
+        baked: Option<&crate::scene::lightmap::Baked>,
+    ) -> Result<(), Error> {
+        self.ctx.wait_idle()?;
+        let (gpu, techniques) = Self::build(&self.ctx, &scene, technique, baked)?;
+        (self.scene, self.gpu, self.techniques) = (scene, gpu, techniques);
+        Ok(())
     }
 
     /// `scene` drawn as `settings` say (validated here into their plan;
@@ -143,18 +170,25 @@ impl Renderer {
         &self.techniques.technique
     }
 
-    /// Draw with `technique` from now on: its pipelines and passes are
-    /// built (the scene's uploads kept); on an error the old technique
-    /// stays. Waits for the GPU first: frames in flight use the old ones.
+    /// Draw with `technique` from now on, rebuilding only what it changes:
+    /// its pipelines and passes when its path differs (the scene's uploads
+    /// kept; on an error the old technique stays), the clip planes' buffer
+    /// when they differ; the lighting override and the gamut are read per
+    /// frame. Waits for the GPU before replacing what frames in flight use.
     pub fn set_technique(&mut self, technique: &Technique) -> Result<(), Error> {
-        if *technique == self.techniques.technique {
-            return Ok(());
+        let old = &self.techniques.technique;
+        let (rebuild, clip) = (technique.path != old.path, technique.clip_planes != old.clip_planes);
+        if rebuild || clip {
+            self.ctx.wait_idle()?;
         }
-        unsafe { self.ctx.device.device_wait_idle() }
-            .map_err(|result| vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
-        let techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, technique)?;
-        self.gpu.set_clip_planes(technique)?;
-        self.techniques = techniques;
+        if rebuild {
+            self.techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, technique)?;
+        } else {
+            self.techniques.technique = technique.clone();
+        }
+        if clip {
+            self.gpu.set_clip_planes(technique)?;
+        }
         Ok(())
     }
 
@@ -176,8 +210,7 @@ impl Renderer {
     /// made from now on read the overrides); on an error the old ones
     /// stay. Waits for the GPU first: frames in flight use the old ones.
     pub fn rebuild_pipelines(&mut self) -> Result<(), Error> {
-        unsafe { self.ctx.device.device_wait_idle() }
-            .map_err(|result| vk::Error::Vk { call: "vkDeviceWaitIdle", result })?;
+        self.ctx.wait_idle()?;
         let techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, &self.techniques.technique)?;
         let mut post = post::Post::new(&self.ctx)?;
         std::mem::swap(&mut post.stages, &mut self.post.stages);

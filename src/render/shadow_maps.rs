@@ -1,5 +1,5 @@
-//! Shadow maps (lecture section 40, the depth-buffer shadow algorithm) in
-//! the forward path: each frame, every light's maps (a spot light's one, a
+//! Shadow maps (lecture section 40, the depth-buffer shadow algorithm), on
+//! the forward and the deferred path: each frame, every light's maps (a spot light's one, a
 //! point light's six cube faces, a directional light's cascades; views
 //! from `scene/light_views.rs`) are tiles of one depth atlas, rendered by
 //! one frame-graph pass from the casting objects with slope-scaled depth

@@ -16,7 +16,7 @@ fn floats(v: &[f32]) -> Vec<u8> {
 }
 
 /// The `Lights` uniform block of shaders/common/lights.glsl, std140 (the
-/// plan holds a scene to MAX_LIGHTS).
+/// frame plan and the bake hold a scene to MAX_LIGHTS).
 pub fn lights_block(scene: &Scene) -> Vec<u8> {
     let mut words: Vec<f32> = vec![0.0; (LIGHTS_HEADER + MAX_LIGHTS * LIGHT_STRIDE) / 4];
     let hemisphere = scene.sky_and_ground();

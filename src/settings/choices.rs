@@ -165,6 +165,13 @@ choice! {
     }
 }
 
+impl Shadows {
+    /// Whether this is one of the stencil shadow-volume techniques.
+    pub fn volumes(self) -> bool {
+        matches!(self, Shadows::Volumes | Shadows::VolumesDepthPass)
+    }
+}
+
 impl Show {
     /// Whether this view shows a G-buffer attachment (the deferred path's).
     pub fn is_attachment(self) -> bool {

@@ -206,7 +206,15 @@ fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError
 impl Settings {
     /// Validate these settings for `scene` into the plan of its frames.
     pub fn plan(&self, scene: &Scene) -> Result<FramePlan, PlanError> {
-        let frame = self.frame_options()?;
+        self.check_values()?;
+        let (width, height) = self.size.value;
+        let frame = RenderOptions {
+            width,
+            height,
+            exposure: self.exposure.value,
+            show: self.show.value,
+            read_hdr: self.read_hdr,
+        };
         let technique = self.technique(scene)?;
         let stereo = self.stereo.value;
         if stereo.is_some() {
@@ -233,7 +241,10 @@ impl Settings {
         Ok(FramePlan { technique, frame, stereo, aovs: self.aovs.value.clone() })
     }
 
-    fn frame_options(&self) -> Result<RenderOptions, PlanError> {
+    /// Check each value on its own (its range or limit), before any
+    /// combination: what a scene file is refused for when it loads, and the
+    /// first step of `plan`.
+    pub fn check_values(&self) -> Result<(), PlanError> {
         let (width, height) = self.size.value;
         let sides = 1..=MAX_IMAGE_SIDE;
         if !sides.contains(&width) || !sides.contains(&height) {
@@ -246,7 +257,24 @@ impl Settings {
         if !exposure.is_finite() || exposure <= 0.0 {
             return refuse(&self.exposure.origin, format!("{exposure} must be a positive number"));
         }
-        Ok(RenderOptions { width, height, exposure, show: self.show.value, read_hdr: self.read_hdr })
+        // Checked whether or not the frame has shadow maps: a bad table is
+        // refused where it was written.
+        if let Err((key, message)) = self.shadow_maps.value.check() {
+            return refuse(&self.shadow_maps.origin.sub(key), message);
+        }
+        let planes = &self.clip_planes.value;
+        if planes.len() > MAX_CLIP_PLANES as usize {
+            return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
+        }
+        for (i, p) in planes.iter().enumerate() {
+            if !p.is_finite() || p.truncate().length() < 1e-9 {
+                return refuse(
+                    &self.clip_planes.origin,
+                    format!("plane {} {:?} needs finite numbers and a non-zero normal (a, b, c)", i + 1, p.to_array()),
+                );
+            }
+        }
+        Ok(())
     }
 
     /// The path the settings ask for: the deferred one when AOVs or a
@@ -280,15 +308,9 @@ impl Settings {
                 ),
             );
         }
-        let clip_planes = self.clip_planes()?;
+        let clip_planes = self.clip_planes.value.clone();
         let lighting = self.lighting.value;
-        // Checked whether or not the frame has shadow maps: a bad table is
-        // refused where it was written.
-        let m = self.shadow_maps.value;
-        if let Err((key, message)) = m.check() {
-            return refuse(&self.shadow_maps.origin.sub(key), message);
-        }
-        let maps = (self.shadows.value == Shadows::Maps).then_some(m);
+        let maps = (self.shadows.value == Shadows::Maps).then_some(self.shadow_maps.value);
         let shading = self.shading.value;
         let gouraud_refused = |what: &str| {
             refuse(
@@ -398,28 +420,6 @@ impl Settings {
             );
         }
         Ok(())
-    }
-
-    fn clip_planes(&self) -> Result<Vec<Vec4>, PlanError> {
-        let planes = &self.clip_planes.value;
-        if planes.len() > MAX_CLIP_PLANES as usize {
-            return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
-        }
-        for (i, p) in planes.iter().enumerate() {
-            if !p.is_finite() || p.truncate().length() < 1e-9 {
-                return refuse(
-                    &self.clip_planes.origin,
-                    format!("plane {} {:?} needs finite numbers and a non-zero normal (a, b, c)", i + 1, p.to_array()),
-                );
-            }
-        }
-        Ok(planes.clone())
-    }
-}
-
-impl Shadows {
-    pub fn volumes(self) -> bool {
-        matches!(self, Shadows::Volumes | Shadows::VolumesDepthPass)
     }
 }
 

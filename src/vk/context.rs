@@ -495,6 +495,12 @@ impl Context {
         self.queue.lock().unwrap_or_else(|p| p.into_inner())
     }
 
+    /// Wait until the device is idle: before replacing what frames in
+    /// flight may still use.
+    pub fn wait_idle(&self) -> Result<(), Error> {
+        unsafe { self.device.device_wait_idle() }.map_err(|result| Error::Vk { call: "vkDeviceWaitIdle", result })
+    }
+
     /// Block until the submission that returned `value` has completed.
     pub fn wait(&self, value: u64) -> Result<(), Error> {
         let semaphores = [self.timeline];

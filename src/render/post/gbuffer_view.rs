@@ -36,18 +36,17 @@ impl GBufferView {
         show: Show,
         options: &RenderOptions,
     ) -> ImageHandle {
-        // The one-hot weights of gbuffer_view.frag and the attachment
-        // (deferred.rs's ATTACHMENTS order).
-        let (weights, attachment) = match show {
-            Show::Albedo => ([1.0, 0.0, 0.0, 0.0], 0),
-            Show::Normal => ([0.0, 1.0, 0.0, 0.0], 1),
-            Show::Material => ([0.0, 0.0, 1.0, 0.0], 2),
-            Show::Emissive => ([0.0, 0.0, 0.0, 1.0], 3),
-            Show::Id => return self.ids.declare(graph, (g.colors[5], None), options, Vec::new()),
+        // The one-hot weights of gbuffer_view.frag.
+        let weights = match show {
+            Show::Albedo => [1.0, 0.0, 0.0, 0.0],
+            Show::Normal => [0.0, 1.0, 0.0, 0.0],
+            Show::Material => [0.0, 0.0, 1.0, 0.0],
+            Show::Emissive => [0.0, 0.0, 0.0, 1.0],
+            Show::Id => return self.ids.declare(graph, (g.attachment("id"), None), options, Vec::new()),
             Show::Final | Show::Depth => unreachable!("post/mod.rs shows these itself"),
         };
         let mut push = of_f32(&weights);
         push.extend(of_f32(&[options.exposure, 0.0, 0.0, 0.0]));
-        self.colours.declare(graph, (g.colors[attachment], None), options, push)
+        self.colours.declare(graph, (g.attachment(show.name()), None), options, push)
     }
 }

@@ -105,7 +105,7 @@ fn finite(v: &[f32]) -> bool {
 }
 
 /// Load a scene file: its scene, and its render settings (which the
-/// command line or the viewer may override), refused unless they plan.
+/// command line or the viewer may override).
 pub fn load(path: &Path) -> Result<(Scene, Settings), SceneFileError> {
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path)
@@ -113,9 +113,10 @@ pub fn load(path: &Path) -> Result<(Scene, Settings), SceneFileError> {
     parse(&shown, &text)
 }
 
-/// Parse scene-file text; `path` names it in errors. The file's settings
-/// must plan on their own (`Settings::plan`): a file that asks for a
-/// combination the renderer refuses is refused here, by its line.
+/// Parse scene-file text; `path` names it in errors. Each of the file's
+/// settings must be in range (`Settings::check_values`); their
+/// combinations are planned once the command line or the viewer has added
+/// its own (`Settings::plan`).
 pub fn parse(path: &str, text: &str) -> Result<(Scene, Settings), SceneFileError> {
     let spec: FileSpec = toml::from_str(text)
         .map_err(|e| SceneFileError::Syntax { path: path.into(), message: e.to_string().trim_end().to_string() })?;
@@ -205,7 +206,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, Settings), SceneFileError
             message: "the scene has no objects: add an [[object]]".into(),
         });
     }
-    settings.plan(&scene)?;
+    settings.check_values()?;
     Ok((scene, settings))
 }
 
