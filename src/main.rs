@@ -110,12 +110,8 @@ struct Common {
     /// One lighting model for every material: lambert, phong, blinn-phong,
     /// anisotropic-blinn-phong, hemispherical, cook-torrance or oren-nayar
     /// [default: each material's own].
-    #[arg(long, value_parser = parse_model)]
+    #[arg(long, value_parser = parse_choice::<Model>)]
     lighting: Option<Model>,
-}
-
-fn parse_model(s: &str) -> Result<Model, String> {
-    Model::parse(s).ok_or_else(|| format!("`{s}` is not a lighting model: use one of {}", Model::names()))
 }
 
 fn flag(name: &str) -> Origin {
@@ -169,7 +165,7 @@ struct RenderArgs {
     exposure: Option<f32>,
     /// Render a stereo pair (the scene file's [camera.stereo], else a 24"
     /// monitor at 60 cm) as anaglyph or side-by-side.
-    #[arg(long, value_parser = parse_stereo)]
+    #[arg(long, value_parser = parse_choice::<StereoOutput>)]
     stereo: Option<StereoOutput>,
     /// Also write G-buffer attachments as EXRs beside the output
     /// (OUT.NAME.exr): some of albedo, normal, scratch, material, emissive,
@@ -219,10 +215,6 @@ struct AovList(Vec<Aov>);
 
 fn parse_aovs(s: &str) -> Result<AovList, String> {
     Aov::parse_list(s).map(AovList)
-}
-
-fn parse_stereo(s: &str) -> Result<StereoOutput, String> {
-    StereoOutput::parse(s).ok_or_else(|| format!("`{s}` is not a stereo output: use anaglyph or side-by-side"))
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {

@@ -30,12 +30,10 @@ pub enum Gamut {
 }
 
 impl Gamut {
+    pub const ALL: [Gamut; 2] = [Gamut::Clip, Gamut::Desaturate];
+
     pub fn parse(s: &str) -> Option<Gamut> {
-        match s {
-            "clip" => Some(Gamut::Clip),
-            "desaturate" => Some(Gamut::Desaturate),
-            _ => None,
-        }
+        Gamut::ALL.into_iter().find(|g| g.name() == s)
     }
 
     pub fn name(self) -> &'static str {

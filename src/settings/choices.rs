@@ -20,6 +20,31 @@ pub fn parse_choice<T: Choice>(s: &str) -> Result<T, String> {
     T::parse(s).ok_or_else(|| format!("`{s}` is not {}: use one of {}", T::WHAT, T::names()))
 }
 
+/// `Choice` for an enum with `ALL`, `name` and `parse` of its own.
+macro_rules! impl_choice {
+    ($name:ty, $what:literal) => {
+        impl Choice for $name {
+            const WHAT: &'static str = $what;
+            fn parse(s: &str) -> Option<Self> {
+                <$name>::parse(s)
+            }
+            fn names() -> String {
+                Self::all().iter().map(|v| v.name()).collect::<Vec<_>>().join(", ")
+            }
+            fn name(self) -> &'static str {
+                <$name>::name(self)
+            }
+            fn all() -> &'static [Self] {
+                &<$name>::ALL
+            }
+        }
+    };
+}
+
+impl_choice!(crate::scene::lighting::Model, "a lighting model");
+impl_choice!(crate::scene::color::Gamut, "a gamut mapping");
+impl_choice!(crate::scene::stereo::StereoOutput, "a stereo output");
+
 /// An enum of named choices: `ALL` in order, `name()`, `parse()` and the
 /// comma-separated `names()` for error messages, and its `Choice`.
 macro_rules! choice {
@@ -49,21 +74,7 @@ macro_rules! choice {
             }
         }
 
-        impl Choice for $name {
-            const WHAT: &'static str = $what;
-            fn parse(s: &str) -> Option<Self> {
-                $name::parse(s)
-            }
-            fn names() -> String {
-                $name::names()
-            }
-            fn name(self) -> &'static str {
-                $name::name(self)
-            }
-            fn all() -> &'static [Self] {
-                $name::ALL
-            }
-        }
+        impl_choice!($name, $what);
     };
 }
 

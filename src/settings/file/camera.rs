@@ -81,7 +81,8 @@ pub(super) fn stereo(src: &Source, c: &Spanned<CameraSpec>, s: &StereoSpec) -> R
     let output = match s.output.as_deref() {
         None => StereoOutput::Anaglyph,
         Some(name) => StereoOutput::parse(name).ok_or_else(|| {
-            src.error(c, "camera.stereo.output", format!("`{name}` is not one of: anaglyph, side-by-side"))
+            let names = <StereoOutput as crate::settings::Choice>::names();
+            src.error(c, "camera.stereo.output", format!("`{name}` is not one of: {names}"))
         })?,
     };
     Ok(Stereo { rig, output })

@@ -6,7 +6,9 @@
 use super::{SceneFileError, Source};
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
-use crate::settings::{OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows};
+use crate::settings::{
+    Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows,
+};
 use glam::Vec4;
 use serde::Deserialize;
 use toml::Spanned;
@@ -49,16 +51,10 @@ impl Source<'_> {
         Origin::File { path: self.path.into(), line: self.line(span.span().start), key: key.into() }
     }
 
-    /// A named choice: `parse` it, or refuse it listing `names`.
-    fn choice<T>(
-        &self,
-        value: &Spanned<String>,
-        key: &str,
-        parse: fn(&str) -> Option<T>,
-        names: String,
-    ) -> Result<T, SceneFileError> {
+    /// A named choice, or its refusal listing the names.
+    fn choice<T: Choice>(&self, value: &Spanned<String>, key: &str) -> Result<T, SceneFileError> {
         let name = value.get_ref();
-        parse(name).ok_or_else(|| self.error(value, key, format!("`{name}` is not one of: {names}")))
+        T::parse(name).ok_or_else(|| self.error(value, key, format!("`{name}` is not one of: {}", T::names())))
     }
 }
 
@@ -75,7 +71,7 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     macro_rules! choose {
         ($field:ident, $key:literal, $ty:ty) => {
             if let Some(v) = &spec.$field {
-                let value = src.choice(v, $key, <$ty>::parse, <$ty>::names())?;
+                let value = src.choice::<$ty>(v, $key)?;
                 s.$field.set(value, src.origin(v, $key));
             }
         };
@@ -85,12 +81,9 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     choose!(shading, "render.shading", Shading);
     choose!(path, "render.path", RenderPath);
     choose!(position, "render.position", PositionSource);
-    if let Some(v) = &spec.gamut {
-        let gamut = src.choice(v, "render.gamut", Gamut::parse, "clip, desaturate".into())?;
-        s.gamut.set(gamut, src.origin(v, "render.gamut"));
-    }
+    choose!(gamut, "render.gamut", Gamut);
     if let Some(v) = &spec.lighting {
-        let model = src.choice(v, "render.lighting", Model::parse, Model::names())?;
+        let model = src.choice::<Model>(v, "render.lighting")?;
         s.lighting.set(Some(model), src.origin(v, "render.lighting"));
     }
     if let Some(v) = &spec.clip {
