@@ -31,15 +31,14 @@
 //! caster's image.
 
 use super::draw::variants::Stage;
-use super::draw::SceneGpu;
 use super::forward::{declare_blended, Target};
 use super::frame::Geometry;
 use super::shadow_maps::FrameMaps;
 use super::{Error, HDR_FORMAT};
-use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
+use crate::graph::{Bind, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
 use crate::settings::PositionSource;
 use crate::vk::bytes::{of_f32, of_u32};
-use crate::vk::pipeline::{Descriptor, DescriptorSet, GraphicsDesc, Pipeline, Sampler};
+use crate::vk::pipeline::{GraphicsDesc, Pipeline, Sampler};
 use crate::vk::reflect::shaders;
 use crate::vk::{Context, ImageDesc};
 use ash::vk;
@@ -59,8 +58,6 @@ pub const ATTACHMENTS: [(&str, vk::Format); 6] = [
     ("id", vk::Format::R32_UINT),
 ];
 pub const POSITION_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
-const LIGHTS_SET: u32 = 0;
-const GBUFFER_SET: u32 = 1;
 
 /// The G-buffer's colour formats for a position source.
 pub fn color_formats(position: PositionSource) -> Vec<vk::Format> {
@@ -104,14 +101,6 @@ impl GBuffer {
     pub fn attachment(&self, name: &str) -> ImageHandle {
         let i = ATTACHMENTS.iter().position(|(n, _)| *n == name).expect("an attachment of ATTACHMENTS");
         self.colors[i]
-    }
-
-    /// Every image a reader samples, in binding order (the position last).
-    fn sampled(&self) -> Vec<ImageHandle> {
-        let mut all = self.colors.clone();
-        all.push(self.depth);
-        all.extend(self.position);
-        all
     }
 }
 
@@ -178,18 +167,12 @@ pub struct DeferredLighting {
     position: PositionSource,
     pipeline: Pipeline,
     sampler: Sampler,
-    lights_set: DescriptorSet,
 }
 
 impl DeferredLighting {
     /// The pass taking world positions from `position`, weighing lights by
-    /// shadow maps if `shadowed`, reading the lights of `gpu`.
-    pub fn new(
-        ctx: &Arc<Context>,
-        gpu: &SceneGpu,
-        position: PositionSource,
-        shadowed: bool,
-    ) -> Result<DeferredLighting, Error> {
+    /// shadow maps if `shadowed`.
+    pub fn new(ctx: &Arc<Context>, position: PositionSource, shadowed: bool) -> Result<DeferredLighting, Error> {
         let fragment = match (position, shadowed) {
             (PositionSource::Depth, false) => &shaders::DEFERRED_LIGHTING_FRAG,
             (PositionSource::Stored, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
@@ -201,13 +184,14 @@ impl DeferredLighting {
             "deferred lighting",
             &GraphicsDesc::fullscreen(&shaders::DEFERRED_LIGHTING_VERT, fragment, &[HDR_FORMAT]),
         )?;
-        let lights_set = DescriptorSet::new(ctx, "deferred lights", &pipeline.layout, LIGHTS_SET)?;
-        lights_set.write(0, Descriptor::Buffer(gpu.lights_buffer().raw))?;
         let sampler = Sampler::nearest(ctx, "g-buffer sampler")?;
-        Ok(DeferredLighting { position, pipeline, sampler, lights_set })
+        Ok(DeferredLighting { position, pipeline, sampler })
     }
 
     /// Declare the lighting pass over `g`; returns the radiance it writes.
+    /// Bound in declared order (`graph/bindings.rs`): the lights (set 0),
+    /// the G-buffer's images, its sampler and the stored position (set 1),
+    /// the shadow maps (set 3).
     fn declare<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
@@ -217,37 +201,18 @@ impl DeferredLighting {
         params: LightingParams,
     ) -> ImageHandle {
         let (w, h) = params.extent;
-        let sampled = g.sampled();
+        let mut declared = vec![Bind::read(lights)];
+        declared.extend(g.colors.iter().chain([&g.depth]).map(|&image| Bind::read(image)));
+        declared.push(Bind::sampler(self.sampler.raw));
+        declared.extend(g.position.map(Bind::read));
+        declared.extend(maps.iter().flat_map(FrameMaps::binds));
         let push = params.bytes();
         graph.add_pass("deferred lighting", |p| {
             let radiance = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
             p.color(radiance, Load::DontCare);
-            for &image in &sampled {
-                p.read(image, Access::SampledFragment);
-            }
-            p.read(lights, Access::UniformRead);
-            if let Some(m) = maps {
-                m.declare_reads(p);
-            }
+            let bindings = p.bind(&self.pipeline, &declared);
             p.raster(move |cmd, res| {
-                // Failures here are bugs: the bindings come from reflection.
-                let set = res.descriptor_set("g-buffer", &self.pipeline.layout, GBUFFER_SET).expect("g-buffer set");
-                let layout = Access::SampledFragment.info().layout;
-                let bindings = [0, 1, 2, 3, 4, 5, 6].into_iter().chain(sampled.get(7).map(|_| 8));
-                for (binding, &image) in bindings.zip(&sampled) {
-                    set.write(binding, Descriptor::Image(res.sampled_view(image), layout)).expect("a g-buffer image");
-                }
-                set.write(7, Descriptor::Sampler(self.sampler.raw)).expect("binding 7: the sampler");
-                self.pipeline.bind(cmd);
-                self.pipeline.bind_set(cmd, LIGHTS_SET, &self.lights_set);
-                self.pipeline.bind_set(cmd, GBUFFER_SET, &set);
-                if let Some(m) = maps {
-                    self.pipeline.bind_set(
-                        cmd,
-                        super::shadow_maps::SHADOW_SET,
-                        &m.descriptor_set(res, &self.pipeline.layout),
-                    );
-                }
+                bindings.bind(cmd, res);
                 self.pipeline.layout.push(cmd, &push);
                 unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
             });

@@ -85,7 +85,7 @@ impl Techniques {
         let maps = |m: Option<ShadowMapSettings>| m.map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose();
         let built = match technique.path {
             Path::Deferred { position, maps: m, .. } => {
-                let lighting = Box::new(DeferredLighting::new(ctx, gpu, position, m.is_some())?);
+                let lighting = Box::new(DeferredLighting::new(ctx, position, m.is_some())?);
                 Built::Deferred { lighting, maps: maps(m)? }
             }
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Built::Forward(ForwardBuilt::Lit(None)),

@@ -15,7 +15,7 @@ use super::draw::constants::DrawConstants;
 use super::draw::variants::Stage;
 use super::frame::Geometry;
 use super::Error;
-use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder, Resources};
+use crate::graph::{Access, Bind, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder, Resources};
 use crate::scene::bounds::Aabb;
 use crate::scene::light_views::{light_views, LightViews};
 use crate::scene::{Camera, Scene};
@@ -68,6 +68,12 @@ impl<'a> FrameMaps<'a> {
     pub fn declare_reads(&self, p: &mut PassBuilder<'_, '_>) {
         p.read(self.atlas, Access::SampledFragment);
         p.read(self.data, Access::StorageReadFragment);
+    }
+
+    /// The maps as a pass binding in declared order reads them
+    /// (`graph/bindings.rs`): the views, the atlas, the comparison sampler.
+    pub fn binds(&self) -> [Bind; 3] {
+        [Bind::read(self.data), Bind::read(self.atlas), Bind::sampler(self.maps.sampler.raw)]
     }
 
     /// The frame's set SHADOW_SET for a pipeline of `layout` (one that

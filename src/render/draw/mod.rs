@@ -232,11 +232,6 @@ impl SceneGpu {
         Ok(self.clip.write(&clip_block(&technique.clip_planes))?)
     }
 
-    /// The lights' uniform block (the deferred lighting pass reads it too).
-    pub fn lights_buffer(&self) -> &Buffer {
-        &self.lights
-    }
-
     /// The whole scene's bounds (None for an empty scene).
     pub fn bounds(&self) -> Option<crate::scene::bounds::Aabb> {
         Bounds::union(&self.object_bounds).map(|b| b.aabb)
