@@ -6,16 +6,19 @@
 //! Every technique is live (`settings.rs` lists the keys): a key changes
 //! the `Settings`, which are planned again; a refused combination is
 //! printed (`refused: ...`, the command line's message) and shown in the
-//! title while the last good plan keeps drawing. A new plan rebuilds what
-//! it changed: nothing for the view, the exposure or stereo; the
-//! technique's pipelines for shadows, shading, path, lighting model and
-//! clip planes (`Renderer::set_technique`); the scene's uploads only for
-//! the lightmap, whose scene and vertex streams differ.
+//! title while the last good plan keeps drawing (`live.rs`). A new plan
+//! rebuilds what it changed: nothing for the view, the exposure, the
+//! lighting model or stereo; the clip planes' buffer for the clip planes;
+//! the technique's pipelines for shadows, shading, path and position
+//! source (`Renderer::set_technique`); the scene's uploads only for the
+//! lightmap, whose scene and vertex streams differ.
 //!
 //! Each frame slot has its command pool, timestamp pool, acquire semaphore
-//! and the recording that owns its transients; before a slot is reused, the
-//! viewer waits for that slot's timeline value, reads its timestamps and
-//! drops its transients. Submissions are chained on the timeline semaphore,
+//! and the recording that holds its transients, leased from one transient
+//! cache; before a slot is reused, the viewer waits for that slot's
+//! timeline value, reads its timestamps and drops the recording, which
+//! gives the transients back to the cache (a steady frame creates no
+//! Vulkan object and allocates nothing; the exit report counts them). Submissions are chained on the timeline semaphore,
 //! so the CPU records frame N+1 while the GPU runs frame N. Resize,
 //! minimise (zero size: nothing is rendered), out-of-date and suboptimal
 //! swapchains recreate the swapchain.
@@ -25,6 +28,7 @@
 //! validation messages and a clean exit.
 
 pub mod controls;
+mod live;
 pub mod settings;
 pub mod stats;
 
@@ -178,15 +182,6 @@ struct App {
     screenshot: bool,
 }
 
-/// The scene and lightmap a plan draws: the scene lit by the bake with the
-/// lightmap, or the scene as loaded.
-fn scene_for<'s>(scene: &Scene, lightmap: &'s Option<(Baked, Scene)>, plan: &FramePlan) -> (Scene, Option<&'s Baked>) {
-    match (lightmap, plan.technique.baked()) {
-        (Some((baked, lit)), true) => (lit.clone(), Some(baked)),
-        _ => (scene.clone(), None),
-    }
-}
-
 fn scene_centre(scene: &Scene) -> Vec3 {
     let points = scene.objects.iter().flat_map(|o| o.world_positions());
     let (lo, hi) = points.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
@@ -259,7 +254,7 @@ impl App {
             window: Some(WindowHandles { display, window: handle }),
             ..ContextOptions::from_env()
         })?;
-        let (scene, baked) = scene_for(&self.scene, &self.options.lightmap, &self.plan);
+        let (scene, baked) = live::scene_for(&self.scene, &self.options.lightmap, &self.plan);
         let renderer = Renderer::new(&ctx, scene, &self.plan.technique, baked)?;
         let slots = (0..FRAMES_IN_FLIGHT)
             .map(|i| {
@@ -282,76 +277,6 @@ impl App {
             window,
         });
         self.recreate = true;
-        Ok(())
-    }
-
-    /// Plan the settings again: the plan to switch to, or the refusal.
-    fn replan(&mut self) {
-        match self.options.settings.plan(&self.scene) {
-            Ok(plan) => self.pending = Some(plan),
-            Err(e) => {
-                println!("refused: {e}");
-                self.refusal = Some(e.to_string());
-            }
-        }
-    }
-
-    /// Switch to the pending plan, rebuilding what it changed; a plan the
-    /// renderer cannot build is refused like one the settings refuse.
-    fn switch_plan(&mut self) -> Result<(), Error> {
-        let Some(plan) = self.pending.take() else { return Ok(()) };
-        self.changed_at = self.frame;
-        let running = self.running.as_mut().expect("switching after start");
-        let gpu = &mut running.gpu;
-        let built = if plan.technique.baked() != gpu.renderer.technique().baked() {
-            let (scene, baked) = scene_for(&self.scene, &self.options.lightmap, &plan);
-            gpu.renderer.set_scene(scene, &plan.technique, baked)
-        } else {
-            gpu.renderer.set_technique(&plan.technique)
-        };
-        match built {
-            Ok(()) => {
-                if self.refusal.take().is_some() {
-                    println!("settings accepted again");
-                }
-                self.plan = plan;
-            }
-            Err(render::Error::Vulkan(e)) => return Err(e.into()),
-            Err(e) => {
-                println!("refused: {e}");
-                self.refusal = Some(e.to_string());
-            }
-        }
-        Ok(())
-    }
-
-    /// With `--watch`, at most every 100 ms: compile the edited shaders
-    /// again and rebuild the pipelines; print each error (file:line and
-    /// glslang's message, or the reflection that changed), keeping the old
-    /// pipelines.
-    fn hot_reload(&mut self) -> Result<(), Error> {
-        let Some((watcher, polled)) = self.watcher.as_mut() else { return Ok(()) };
-        if polled.elapsed().as_millis() < 100 {
-            return Ok(());
-        }
-        *polled = Instant::now();
-        let gpu = &mut self.running.as_mut().expect("polling after start").gpu;
-        let reload = watcher.reload(&gpu.ctx.shader_overrides);
-        for e in &reload.errors {
-            println!("shader error: {e}");
-        }
-        if reload.reloaded.is_empty() {
-            return Ok(());
-        }
-        let names: Vec<&str> = reload.reloaded.iter().map(|s| s.name).collect();
-        match gpu.renderer.rebuild_pipelines() {
-            Ok(()) => {
-                println!("reloaded: {}", names.join(", "));
-                self.changed_at = self.frame;
-            }
-            Err(render::Error::Vulkan(e)) => return Err(e.into()),
-            Err(e) => println!("shader error: {e} (the old pipelines stay)"),
-        }
         Ok(())
     }
 
