@@ -7,7 +7,8 @@
 //! validation messages. With `--watch`, an edited shader changes the next
 //! screenshots, and a syntax error is printed with its file and line while
 //! frames keep coming. Resident memory must stay flat over 1,000 frames;
-//! the 10,000-frame soak is `#[ignore]`d (one to two minutes):
+//! the 10,000-frame soak is `#[ignore]`d (about seven minutes: the script
+//! rebuilds techniques some thirty times a cycle):
 //! `cargo test --test view -- --ignored --nocapture`.
 
 mod common;
@@ -282,7 +283,7 @@ fn steady(out: &str) -> (u64, u64, u64) {
 }
 
 #[test]
-#[ignore = "soak: twice 10,000 frames, one to two minutes"]
+#[ignore = "soak: twice 10,000 frames, about seven minutes"]
 fn soak_ten_thousand_frames_with_resizes() {
     let x = Xvfb::start();
     let dir = common::fresh_dir("view-soak");
