@@ -2,8 +2,15 @@
 //! (drag), pan (drag with the other button), zoom (wheel), and fly mode
 //! (WASD + mouse look). Starts from, and resets to, the scene's camera.
 
-use crate::scene::Camera;
+use crate::scene::{Camera, Scene};
 use glam::Vec3;
+
+/// The centre of the scene's bounds: what the orbit starts about.
+pub fn scene_centre(scene: &Scene) -> Vec3 {
+    let points = scene.objects.iter().flat_map(|o| o.world_positions());
+    let (lo, hi) = points.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    (lo + hi) / 2.0
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {

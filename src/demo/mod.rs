@@ -46,7 +46,6 @@ use crate::vk::timestamps::Timestamps;
 use crate::vk::{Context, ContextOptions, ImageDesc};
 use ash::vk;
 use controls::{Controls, Mode};
-use glam::Vec3;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use settings::Action;
 use stats::Stats;
@@ -182,12 +181,6 @@ struct App {
     screenshot: bool,
 }
 
-fn scene_centre(scene: &Scene) -> Vec3 {
-    let points = scene.objects.iter().flat_map(|o| o.world_positions());
-    let (lo, hi) = points.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)));
-    (lo + hi) / 2.0
-}
-
 /// Run the viewer until the window closes or `frames` are presented.
 pub fn run(scene: Scene, mut options: ViewOptions) -> Result<ViewReport, Error> {
     // The window shows one image: a stereo pair as its anaglyph.
@@ -206,7 +199,7 @@ pub fn run(scene: Scene, mut options: ViewOptions) -> Result<ViewReport, Error> 
         None => None,
     };
     let event_loop = EventLoop::new().map_err(|e| Error::NoDisplay(e.to_string()))?;
-    let controls = Controls::new(scene.camera, scene_centre(&scene));
+    let controls = Controls::new(scene.camera, controls::scene_centre(&scene));
     let mut app = App {
         scene,
         options,
@@ -282,7 +275,7 @@ impl App {
 
     fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
         let at = settings::Context {
-            centre: scene_centre(&self.scene),
+            centre: controls::scene_centre(&self.scene),
             camera: self.controls.camera,
             has_lightmap: self.options.lightmap.is_some(),
         };

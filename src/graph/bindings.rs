@@ -19,7 +19,8 @@
 //! color.rs).
 
 use super::{Access, BufferHandle, ImageHandle, ResourceId, Resources};
-use crate::vk::pipeline::{Descriptor, LayoutBinding, Pipeline};
+use crate::vk::descriptors::Descriptor;
+use crate::vk::pipeline::{LayoutBinding, Pipeline};
 use crate::vk::reflect::DescriptorKind;
 use ash::vk;
 

@@ -25,7 +25,7 @@
 
 use super::compile::{Slot, Usage};
 use super::{ResourceDecl, ResourceKind};
-use crate::vk::pipeline::DescriptorArena;
+use crate::vk::descriptors::DescriptorArena;
 use crate::vk::{Buffer, Context, Error, Image, ImageDesc, Memory};
 use ash::vk;
 use gpu_allocator::MemoryLocation;

@@ -9,7 +9,8 @@
 
 use super::Error;
 use crate::scene::lightmap::Baked;
-use crate::vk::pipeline::{Descriptor, DescriptorSet, PipelineLayout, Sampler};
+use crate::vk::descriptors::{Descriptor, DescriptorSet};
+use crate::vk::pipeline::{PipelineLayout, Sampler};
 use crate::vk::texture::upload_texture;
 use crate::vk::{Context, Image};
 use ash::vk;

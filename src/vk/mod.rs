@@ -24,6 +24,7 @@ pub mod commands;
 pub mod context;
 pub mod counters;
 pub mod debug;
+pub mod descriptors;
 pub mod glsl;
 pub mod hot_reload;
 pub mod memory;
