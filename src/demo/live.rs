@@ -92,7 +92,13 @@ impl App {
                 self.changed_at = self.frame;
             }
             Err(render::Error::Vulkan(e)) => return Err(e.into()),
-            Err(e) => println!("shader error: {e} (the old pipelines stay)"),
+            Err(e) => {
+                // Later pipelines must not pick up what this rebuild refused.
+                for shader in &reload.reloaded {
+                    gpu.ctx.shader_overrides.remove(shader);
+                }
+                println!("shader error: {e} (the old pipelines stay)");
+            }
         }
         Ok(())
     }
