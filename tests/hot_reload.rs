@@ -179,6 +179,25 @@ fn a_changed_interface_is_refused_with_what_changed() {
         &shaders::RADIOSITY_SCAN_ADD_COMP,
     );
     assert!(message.contains(": the workgroup size was [1024, 1, 1], is now [512, 1, 1]: "), "{message}");
+
+    // A varying the fragment shader reads at location 2, now written at 13.
+    let message = mismatch_after(
+        "varying",
+        "forward/lambert.vert",
+        replace("layout(location = 2) out vec2 v_uv;", "layout(location = 13) out vec2 v_uv;"),
+        &shaders::FORWARD_LAMBERT_VERT,
+    );
+    assert!(message.contains("`out 2 ") && message.contains("is gone from the stage's interface"), "{message}");
+    assert!(message.contains("`out 13 ") && message.contains("is new in the stage's interface"), "{message}");
+
+    // The display's colour output moved to an attachment the pass lacks.
+    let message = mismatch_after(
+        "output",
+        "post/tonemap.frag",
+        replace("layout(location = 0) out vec4 display;", "layout(location = 1) out vec4 display;"),
+        &shaders::POST_TONEMAP_FRAG,
+    );
+    assert!(message.contains("`out 1 ") && message.contains("is new in the stage's interface"), "{message}");
 }
 
 #[test]

@@ -111,6 +111,10 @@ pub struct Reflected {
     pub workgroup_size: [u32; 3],
     /// By location.
     pub vertex_inputs: Vec<ReflectedInput>,
+    /// The stage's interface with its neighbours: each location-bound
+    /// input and output (`in 0 vec3`, `out 1 vec4`), for hot reload to
+    /// check that a recompiled stage still fits the pipeline's others.
+    pub interface: Vec<String>,
 }
 
 /// One compiled, validated and reflected shader file.
@@ -286,7 +290,40 @@ pub fn reflect(file: &str, words: &[u32], stage: Stage) -> Result<Reflected, Com
         }
     }
     vertex_inputs.sort_by_key(|i| i.location);
-    Ok(Reflected { stage, bindings, push_constant_size, workgroup_size: entry.workgroup_size, vertex_inputs })
+    let interface = interface(&module, entry);
+    Ok(Reflected {
+        stage,
+        bindings,
+        push_constant_size,
+        workgroup_size: entry.workgroup_size,
+        vertex_inputs,
+        interface,
+    })
+}
+
+/// The entry point's location-bound inputs and outputs, sorted, each as
+/// its direction, location, interpolation and type.
+fn interface(module: &naga::Module, entry: &naga::EntryPoint) -> Vec<String> {
+    let describe = |dir: &str, binding: &Option<naga::Binding>, ty: naga::Handle<naga::Type>| match binding {
+        Some(naga::Binding::Location { location, interpolation, .. }) => {
+            Some(format!("{dir} {location} {interpolation:?} {:?}", module.types[ty].inner))
+        }
+        _ => None,
+    };
+    let members = |dir: &'static str, ty: naga::Handle<naga::Type>, binding: &Option<naga::Binding>| -> Vec<String> {
+        match &module.types[ty].inner {
+            naga::TypeInner::Struct { members, .. } if binding.is_none() => {
+                members.iter().filter_map(|m| describe(dir, &m.binding, m.ty)).collect()
+            }
+            _ => describe(dir, binding, ty).into_iter().collect(),
+        }
+    };
+    let mut out: Vec<String> = entry.function.arguments.iter().flat_map(|a| members("in", a.ty, &a.binding)).collect();
+    if let Some(r) = &entry.function.result {
+        out.extend(members("out", r.ty, &r.binding));
+    }
+    out.sort();
+    out
 }
 
 fn vertex_format(inner: &naga::TypeInner) -> Option<VertexFormat> {

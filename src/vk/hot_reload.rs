@@ -158,7 +158,12 @@ impl Watcher {
     pub fn compile_replacement(&self, shader: &Shader) -> Result<Arc<[u32]>, ReloadError> {
         let path = self.root.join(shader.name);
         let compiled = self.compiler.compile(&self.root, &path)?;
-        let changes = differences(&shader.reflection, &compiled.reflection);
+        let mut changes = differences(&shader.reflection, &compiled.reflection);
+        // The built SPIR-V's own interface, reflected the same way.
+        let words: Vec<u32> =
+            shader.spirv.chunks_exact(4).map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]])).collect();
+        let built = glsl::reflect(shader.name, &words, compiled.reflection.stage)?;
+        changes.extend(interface_changes(&built.interface, &compiled.reflection.interface));
         if !changes.is_empty() {
             return Err(ReloadError::Mismatch { file: path.display().to_string(), changes });
         }
@@ -228,6 +233,13 @@ fn includes_of(root: &Path, file: &Path, found: &mut BTreeSet<PathBuf>) {
 
 /// How the reflection of a recompiled module differs from the build-time
 /// one, a phrase per difference; empty when the pipeline still fits.
+/// What a recompiled stage's interface (`glsl::interface`) lost and gained.
+fn interface_changes(built: &[String], new: &[String]) -> Vec<String> {
+    let gone = built.iter().filter(|v| !new.contains(v)).map(|v| format!("`{v}` is gone from the stage's interface"));
+    let added = new.iter().filter(|v| !built.contains(v)).map(|v| format!("`{v}` is new in the stage's interface"));
+    gone.chain(added).collect()
+}
+
 fn differences(built: &Reflection, new: &Reflected) -> Vec<String> {
     let mut out = Vec::new();
     let old_bindings: BTreeMap<_, _> = built.bindings.iter().map(|b| ((b.set, b.binding), b)).collect();
