@@ -114,8 +114,10 @@ impl Techniques {
         // the finite volume.
         let finite = camera.view_proj(w, h);
         let volumes = matches!(self.built, Built::Forward(ForwardBuilt::Volumes(_)));
-        // None for a parallel projection, which the plan refuses volumes.
-        let (clip, depth_limit) = match camera.view_proj_infinite_far(w, h).filter(|_| volumes) {
+        // Only for volumes; None for a parallel projection, which the plan
+        // refuses them.
+        let infinite = volumes.then(|| camera.view_proj_infinite_far(w, h)).flatten();
+        let (clip, depth_limit) = match infinite {
             Some(infinite) => (infinite, camera.far as f32),
             None => (finite, f32::MAX),
         };

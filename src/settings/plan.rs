@@ -17,7 +17,7 @@ use crate::scene::color::Gamut;
 use crate::scene::lighting::{Lighting, Model};
 use crate::scene::stereo::Stereo;
 use crate::scene::{Scene, MAX_LIGHTS};
-use crate::vk::context::MAX_CLIP_PLANES;
+use crate::vk::adapter::MAX_CLIP_PLANES;
 use glam::Vec4;
 
 /// The largest image side the renderer takes.

@@ -1,10 +1,11 @@
-//! The Vulkan context: instance, validation layer and debug messenger,
-//! physical-device choice, the logical device with its one graphics+compute
+//! The Vulkan context: instance, validation layer and debug messenger, the
+//! physical device `adapter.rs` chooses, the logical device with its one graphics+compute
 //! queue, the memory allocator and the timeline semaphore every submission
 //! signals. Shared by `Arc`; every RAII object holds one, so the device is
 //! destroyed only after the last object, and the validation layer's report
 //! of objects left alive comes through the messenger before the summary.
 
+use super::adapter::{choose_device, enumerate, version_string, DeviceInfo};
 use super::counters::{Counters, Counts};
 use super::debug::{messenger_info, ValidationCounts};
 use super::pipeline_cache::{self, DeviceKey, PipelineCache};
@@ -55,18 +56,6 @@ impl ContextOptions {
     }
 }
 
-/// What a physical device is and offers.
-#[derive(Debug, Clone)]
-pub struct DeviceInfo {
-    pub name: String,
-    pub kind: vk::PhysicalDeviceType,
-    pub api_version: u32,
-    pub timestamp_period_ns: f32,
-    /// The most bytes one storage-buffer descriptor may reach
-    /// (`maxStorageBufferRange`: 128 MiB on lavapipe).
-    pub max_storage_buffer_range: u32,
-}
-
 pub struct Context {
     pub entry: ash::Entry,
     pub instance: ash::Instance,
@@ -91,69 +80,6 @@ pub struct Context {
     pipeline_cache: PipelineCache,
 }
 
-/// The features umbra cannot run without: three of Vulkan 1.3, and user
-/// clip distances (at least MAX_CLIP_PLANES of them), which every geometry
-/// pass writes.
-struct RequiredFeatures {
-    dynamic_rendering: bool,
-    synchronization2: bool,
-    timeline_semaphore: bool,
-    clip_distances: bool,
-}
-
-/// User clip planes a scene may have (shaders/common/draw.glsl).
-pub const MAX_CLIP_PLANES: u32 = 8;
-
-impl RequiredFeatures {
-    fn query(instance: &ash::Instance, pd: vk::PhysicalDevice) -> Self {
-        let mut f12 = vk::PhysicalDeviceVulkan12Features::default();
-        let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
-        {
-            let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f12).push_next(&mut f13);
-            unsafe { instance.get_physical_device_features2(pd, &mut f2) };
-        }
-        let core = unsafe { instance.get_physical_device_features(pd) };
-        let limits = unsafe { instance.get_physical_device_properties(pd) }.limits;
-        RequiredFeatures {
-            dynamic_rendering: f13.dynamic_rendering == vk::TRUE,
-            synchronization2: f13.synchronization2 == vk::TRUE,
-            timeline_semaphore: f12.timeline_semaphore == vk::TRUE,
-            clip_distances: core.shader_clip_distance == vk::TRUE && limits.max_clip_distances >= MAX_CLIP_PLANES,
-        }
-    }
-
-    fn missing(&self) -> Vec<&'static str> {
-        let mut m = Vec::new();
-        if !self.dynamic_rendering {
-            m.push("dynamicRendering");
-        }
-        if !self.synchronization2 {
-            m.push("synchronization2");
-        }
-        if !self.timeline_semaphore {
-            m.push("timelineSemaphore");
-        }
-        if !self.clip_distances {
-            m.push("shaderClipDistance (with maxClipDistances >= 8)");
-        }
-        m
-    }
-}
-
-fn type_rank(kind: vk::PhysicalDeviceType) -> u32 {
-    match kind {
-        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
-        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
-        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
-        vk::PhysicalDeviceType::CPU => 3,
-        _ => 4,
-    }
-}
-
-fn version_string(v: u32) -> String {
-    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
-}
-
 fn load_entry() -> Result<ash::Entry, Error> {
     // SAFETY: loading the system Vulkan loader; nothing else is assumed.
     unsafe { ash::Entry::load() }.map_err(|e| Error::NoDriver(format!("the Vulkan loader could not be loaded ({e})")))
@@ -166,25 +92,6 @@ pub fn list_devices() -> Result<Vec<DeviceInfo>, Error> {
     let result = enumerate(&instance).map(|v| v.into_iter().map(|(_, i)| i).collect());
     unsafe { instance.destroy_instance(None) };
     result
-}
-
-fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDevice, DeviceInfo)>, Error> {
-    let devices = unsafe { instance.enumerate_physical_devices() }.map_err(Error::vk("vkEnumeratePhysicalDevices"))?;
-    Ok(devices
-        .into_iter()
-        .map(|pd| {
-            let p = unsafe { instance.get_physical_device_properties(pd) };
-            let name = p.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
-            let info = DeviceInfo {
-                name,
-                kind: p.device_type,
-                api_version: p.api_version,
-                timestamp_period_ns: p.limits.timestamp_period,
-                max_storage_buffer_range: p.limits.max_storage_buffer_range,
-            };
-            (pd, info)
-        })
-        .collect())
 }
 
 fn create_instance(
@@ -508,85 +415,6 @@ impl Context {
         let info = vk::SemaphoreWaitInfo::default().semaphores(&semaphores).values(&values);
         unsafe { self.device.wait_semaphores(&info, u64::MAX) }.map_err(Error::vk("vkWaitSemaphores"))
     }
-}
-
-/// The queue family with graphics, compute, timestamps and (for a window)
-/// presentation to `surface`.
-fn queue_family(
-    instance: &ash::Instance,
-    pd: vk::PhysicalDevice,
-    surface: Option<&(ash::khr::surface::Instance, vk::SurfaceKHR)>,
-) -> Option<u32> {
-    let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
-    (0..families.len() as u32).find(|&i| {
-        let f = &families[i as usize];
-        let presents = surface.is_none_or(|(loader, s)| unsafe {
-            loader.get_physical_device_surface_support(pd, i, *s).unwrap_or(false)
-        });
-        f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE)
-            && f.timestamp_valid_bits > 0
-            && presents
-    })
-}
-
-fn has_swapchain(instance: &ash::Instance, pd: vk::PhysicalDevice) -> bool {
-    let exts = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
-    exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::swapchain::NAME))
-}
-
-fn choose_device(
-    instance: &ash::Instance,
-    wanted: Option<&str>,
-    surface: Option<&(ash::khr::surface::Instance, vk::SurfaceKHR)>,
-) -> Result<(vk::PhysicalDevice, DeviceInfo, u32), Error> {
-    let devices = enumerate(instance)?;
-    if devices.is_empty() {
-        return Err(Error::NoDriver("the Vulkan loader found no device".into()));
-    }
-    let mut candidates: Vec<_> = match wanted {
-        Some(w) => {
-            let lower = w.to_lowercase();
-            let found: Vec<_> =
-                devices.iter().filter(|(_, i)| i.name.to_lowercase().contains(&lower)).cloned().collect();
-            if found.is_empty() {
-                let names: Vec<_> = devices.iter().map(|(_, i)| i.name.clone()).collect();
-                return Err(Error::Unsupported(format!(
-                    "no Vulkan device matches --device {w:?}; devices: {}",
-                    names.join(", ")
-                )));
-            }
-            found
-        }
-        None => devices,
-    };
-    candidates.sort_by_key(|(_, i)| type_rank(i.kind));
-    let mut reasons = Vec::new();
-    for (pd, info) in candidates {
-        if info.api_version < vk::API_VERSION_1_3 {
-            reasons.push(format!("{}: Vulkan {} (needs 1.3)", info.name, version_string(info.api_version)));
-            continue;
-        }
-        let missing = RequiredFeatures::query(instance, pd).missing();
-        if !missing.is_empty() {
-            reasons.push(format!("{}: lacks {}", info.name, missing.join(", ")));
-            continue;
-        }
-        if surface.is_some() && !has_swapchain(instance, pd) {
-            reasons.push(format!("{}: lacks VK_KHR_swapchain", info.name));
-            continue;
-        }
-        let Some(family) = queue_family(instance, pd, surface) else {
-            let what = if surface.is_some() {
-                "graphics, compute, timestamps and presentation"
-            } else {
-                "graphics, compute and timestamps"
-            };
-            reasons.push(format!("{}: no queue family with {what}", info.name));
-            continue;
-        };
-        return Ok((pd, info, family));
-    }
-    Err(Error::Unsupported(format!("no usable Vulkan device: {}", reasons.join("; "))))
 }
 
 impl Drop for Context {

@@ -19,6 +19,7 @@
 //! - [`hot_reload`]: shader files watched, recompiled and checked against
 //!   the build-time reflection; the per-context SPIR-V overrides
 
+pub mod adapter;
 pub mod bytes;
 pub mod commands;
 pub mod context;
@@ -35,8 +36,9 @@ pub mod swapchain;
 pub mod texture;
 pub mod timestamps;
 
+pub use adapter::DeviceInfo;
 pub use ash::vk as raw;
-pub use context::{Context, ContextOptions, DeviceInfo};
+pub use context::{Context, ContextOptions};
 pub use counters::Counts;
 pub use debug::ValidationCounts;
 pub use memory::{Buffer, Image, ImageDesc, Memory};
