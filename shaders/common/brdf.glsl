@@ -13,6 +13,7 @@
 #define MODEL_HEMISPHERICAL 4u
 #define MODEL_COOK_TORRANCE 5u
 #define MODEL_OREN_NAYAR 6u
+#define MODEL_METALLIC_ROUGHNESS 7u
 
 // The Phong family's lobes take an exponent (the others a roughness).
 bool uses_exponent(uint model) {
@@ -117,6 +118,26 @@ vec3 cook_torrance(Surface s, vec3 l, vec3 v) {
     return f * (d * g / (4.0 * cl * cv));
 }
 
+// glTF 2.0's metallic-roughness BRDF: (1 - F) c_diff / pi + F D V, with
+// alpha = roughness^2, Trowbridge-Reitz D, the height-correlated Smith V
+// and Schlick's F at <v,h> (reference/brdf.rs: metallic_roughness).
+vec3 metallic_roughness(Surface s, vec3 l, vec3 v) {
+    vec3 h = normalize(l + v);
+    float nh = dot(s.n, h);
+    float cl = dot(s.n, l);
+    float cv = dot(s.n, v);
+    float alpha = max(s.shape, MIN_ROUGHNESS);
+    alpha *= alpha;
+    float a2 = alpha * alpha;
+    float q = nh * nh * (a2 - 1.0) + 1.0;
+    float d = a2 / (PI * q * q);
+    float visibility = 0.5 / (cl * sqrt(cv * cv * (1.0 - a2) + a2) + cv * sqrt(cl * cl * (1.0 - a2) + a2));
+    float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
+    vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);
+    vec3 f = f0 + (1.0 - f0) * pow(1.0 - clamp(dot(v, h), 0.0, 1.0), 5.0);
+    return (1.0 - f) * diffuse_color(s) / PI + f * (d * visibility);
+}
+
 // Oren-Nayar's first-order factor, sigma = roughness.
 float oren_nayar(Surface s, vec3 l, vec3 v) {
     float sigma2 = s.shape * s.shape;
@@ -153,6 +174,9 @@ vec3 brdf(Surface s, vec3 l, vec3 v) {
     }
     if (model == MODEL_OREN_NAYAR) {
         return diffuse * oren_nayar(s, l, v);
+    }
+    if (model == MODEL_METALLIC_ROUGHNESS) {
+        return cv <= 0.0 ? diffuse : metallic_roughness(s, l, v);
     }
     if (cv <= 0.0) {
         return diffuse * (1.0 - s.specular);

@@ -84,6 +84,8 @@ pub fn brdf(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
     match s.model {
         Model::Lambert | Model::Hemispherical => diffuse,
         Model::OrenNayar => diffuse * oren_nayar(s, l, v),
+        Model::MetallicRoughness if cv <= 0.0 => diffuse,
+        Model::MetallicRoughness => metallic_roughness(s, l, v),
         _ if cv <= 0.0 => diffuse * (1.0 - s.specular),
         model => {
             let lobe = match model {
@@ -143,6 +145,25 @@ fn cook_torrance(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
         Fresnel::Exact => fresnel_exact(f0, c),
     });
     DVec3::from_array(f) * (d * g / (4.0 * cl * cv))
+}
+
+/// glTF 2.0's metallic-roughness BRDF (Appendix B of its specification):
+/// f = (1 − F) c_diff/π + F D V with α = roughness² (roughness at least
+/// MIN_ROUGHNESS), D the Trowbridge–Reitz α²/(π((n·h)²(α²−1)+1)²), V the
+/// height-correlated Smith visibility G/(4⟨n,l⟩⟨n,v⟩) =
+/// ½ / (⟨n,l⟩√(⟨n,v⟩²(1−α²)+α²) + ⟨n,v⟩√(⟨n,l⟩²(1−α²)+α²)) (the Khronos
+/// sample viewer's; the specification prints the separable form), and
+/// Schlick's F at ⟨v,h⟩. Isotropic: the scratch direction is unused.
+fn metallic_roughness(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
+    let h = (l + v).normalize();
+    let (nh, cl, cv) = (s.n.dot(h), s.n.dot(l), s.n.dot(v));
+    let alpha = s.roughness.max(MIN_ROUGHNESS as f64).powi(2);
+    let a2 = alpha * alpha;
+    let d = a2 / (PI * (nh * nh * (a2 - 1.0) + 1.0).powi(2));
+    let visibility = 0.5 / (cl * (cv * cv * (1.0 - a2) + a2).sqrt() + cv * (cl * cl * (1.0 - a2) + a2).sqrt());
+    let schlick = (1.0 - v.dot(h).clamp(0.0, 1.0)).powi(5);
+    let f = s.f0() + (DVec3::ONE - s.f0()) * schlick;
+    (DVec3::ONE - f) * s.diffuse_color() / PI + f * (d * visibility)
 }
 
 /// The unpolarised Fresnel reflectance at cos c, η from F₀ = ((η−1)/(η+1))².
@@ -305,6 +326,10 @@ mod tests {
                 }
             }
         }
+        // glTF's dielectrics are checked below, to the angle they conserve.
+        for roughness in [0.03, 0.1, 0.3, 0.6, 1.0] {
+            cases.push(Surface { metallic: 1.0, roughness, ..surface(Model::MetallicRoughness) });
+        }
         for roughness in [0.0, 0.3, 0.6, 1.0, 1.5] {
             cases.push(Surface { roughness, ..surface(Model::OrenNayar) });
         }
@@ -320,6 +345,34 @@ mod tests {
         }
         println!("{} cases; the largest albedo is {:.4}: {}", cases.len() * ANGLES.len(), worst.0, worst.1);
         // The quadrature's own error on Lambert is below 2e-3.
+        assert!(worst.0 <= 1.0 + 2e-3, "albedo {} > 1: {}", worst.0, worst.1);
+    }
+
+    /// glTF's BRDF weighs its diffuse part by 1 − F(⟨v,h⟩), which the
+    /// specular lobe's own albedo does not make room for as the light
+    /// grazes: every renderer that follows the specification reflects more
+    /// than arrives there (here up to 1.37 at 80°). It conserves energy up
+    /// to 45° from the normal for every roughness and η, which this checks,
+    /// and the excess past it is printed, not hidden.
+    #[test]
+    fn gltf_dielectrics_conserve_energy_to_45_degrees() {
+        let mut worst = (0.0, String::new());
+        for roughness in [0.03, 0.1, 0.3, 0.6, 1.0] {
+            for ior in [1.2, 1.5, 4.0] {
+                for metallic in [0.0, 0.5] {
+                    let s = Surface { metallic, roughness, ior, ..surface(Model::MetallicRoughness) };
+                    for deg in [0.0, 15.0, 30.0, 45.0] {
+                        let a = albedo(&s, f64::to_radians(deg)).max_element();
+                        if a > worst.0 {
+                            worst = (a, format!("roughness {roughness}, η {ior}, metallic {metallic} at {deg}°"));
+                        }
+                    }
+                    let grazing = albedo(&s, f64::to_radians(80.0)).max_element();
+                    println!("roughness {roughness}, η {ior}, metallic {metallic}: albedo {grazing:.3} at 80°");
+                }
+            }
+        }
+        println!("the largest albedo to 45° is {:.4}: {}", worst.0, worst.1);
         assert!(worst.0 <= 1.0 + 2e-3, "albedo {} > 1: {}", worst.0, worst.1);
     }
 

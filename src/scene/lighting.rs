@@ -29,10 +29,16 @@ pub enum Model {
     CookTorrance,
     /// Rough diffuse (first-order Oren–Nayar), σ = roughness in radians.
     OrenNayar,
+    /// glTF 2.0's metallic-roughness BRDF (its specification's Appendix B):
+    /// Trowbridge–Reitz D with α = roughness², the height-correlated Smith
+    /// visibility, Schlick F with F₀ = mix(((η−1)/(η+1))², base, metallic),
+    /// and Lambert diffuse c_diff = base (1 − metallic) weighted by (1 − F).
+    /// The default for glTF materials.
+    MetallicRoughness,
 }
 
 impl Model {
-    pub const ALL: [Model; 7] = [
+    pub const ALL: [Model; 8] = [
         Model::Lambert,
         Model::Phong,
         Model::BlinnPhong,
@@ -40,6 +46,7 @@ impl Model {
         Model::Hemispherical,
         Model::CookTorrance,
         Model::OrenNayar,
+        Model::MetallicRoughness,
     ];
 
     pub fn name(self) -> &'static str {
@@ -51,6 +58,7 @@ impl Model {
             Model::Hemispherical => "hemispherical",
             Model::CookTorrance => "cook-torrance",
             Model::OrenNayar => "oren-nayar",
+            Model::MetallicRoughness => "metallic-roughness",
         }
     }
 
@@ -63,7 +71,8 @@ impl Model {
         Model::ALL.map(Model::name).join(", ")
     }
 
-    /// Whether the model has a specular lobe weighted by `specular`.
+    /// Whether the model has a specular lobe weighted by `specular` (the
+    /// metallic-roughness model weighs its own by Fresnel).
     pub fn has_specular(self) -> bool {
         matches!(self, Model::Phong | Model::BlinnPhong | Model::AnisotropicBlinnPhong | Model::CookTorrance)
     }
@@ -188,6 +197,6 @@ mod tests {
                 }
             }
         }
-        assert_eq!(Lighting::from_code(7), None);
+        assert_eq!(Lighting::from_code(32), None);
     }
 }

@@ -9,6 +9,7 @@ pub mod bounds;
 pub mod camera;
 pub mod color;
 pub mod cornell;
+pub mod environment;
 pub mod gltf;
 pub mod halfedge;
 pub mod light_block;
@@ -212,6 +213,10 @@ pub struct Scene {
     /// which has the surfaces themselves, leaves them out, and so does a
     /// render with its lightmap.
     pub lights_stand_for_emitters: bool,
+    /// The distant light around the scene (image-based lighting), added to
+    /// the ambient and the lights; None: no environment light, a black
+    /// background.
+    pub environment: Option<environment::Environment>,
 }
 
 /// Whether `p` is kept by every one of `planes`.
@@ -232,6 +237,7 @@ impl Scene {
             camera,
             hemisphere: None,
             lights_stand_for_emitters: false,
+            environment: None,
         }
     }
 
