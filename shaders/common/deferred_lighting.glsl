@@ -1,6 +1,6 @@
 // The deferred lighting pass (lecture section 52): for each pixel the
 // G-buffer holds a surface (common/gbuffer.glsl), its radiance is emission
-// + ambient + the sum over the lights of brdf * irradiance (shadowed by
+// + ambient + environment (common/environment.glsl) + the sum over the lights of brdf * irradiance (shadowed by
 // the shadow maps with SHADOW_MAPS), with the lighting models of
 // common/brdf.glsl. The world position is the stored one
 // (STORED_POSITION) or reconstructed from depth: pixel centre -> Vulkan
@@ -8,10 +8,12 @@
 // Vulkan's z is the depth itself, no 2z - 1). A fullscreen fragment pass
 // rather than compute: it writes the radiance attachment the forward
 // blended pass then draws into, with no copy. Oracle: the CPU evaluation
-// of the same G-buffer in tests/deferred.rs.
+// of the same G-buffer in tests/deferred.rs. Pixels with no surface show
+// the environment's background.
 #include "lighting_constants.glsl"
 #include "brdf.glsl"
 #include "octahedral.glsl"
+#include "environment_lighting.glsl"
 #ifdef SHADOW_MAPS
 #include "shadow_maps.glsl"
 #define SHADOWED(i, p) shadow_visibility(i, p, v_lighting.w)
@@ -47,7 +49,8 @@ vec3 world_position(ivec2 at) {
 void main() {
     ivec2 at = ivec2(gl_FragCoord.xy);
     if (texelFetch(usampler2D(g_id, g_sampler), at, 0).r == 0u) {
-        radiance = vec4(0.0, 0.0, 0.0, 1.0);
+        vec2 ndc = (vec2(at) + 0.5) / params.extent.xy * 2.0 - 1.0;
+        radiance = vec4(environment_background(view_ray(params.clip_to_world, ndc)), 1.0);
         return;
     }
     vec4 albedo = FETCH(g_albedo, at);
@@ -61,7 +64,8 @@ void main() {
     vec3 p = world_position(at);
     vec3 v = toward_viewer(params.eye, p);
     vec3 L = emissive.rgb + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb,
-                                              lights.zenith.xyz, albedo.a);
+                                              lights.zenith.xyz, albedo.a)
+             + environment_reflected(s, v, albedo.a);
     for (uint i = v_lighting.x; i < v_lighting.x + v_lighting.y; ++i) {
         L += brdf(s, light_direction(i, p), v) * light_irradiance(i, p, s.n) * SHADOWED(i, p);
     }

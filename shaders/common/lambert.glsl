@@ -1,5 +1,5 @@
 // Forward shading (lecture sections 41-46) with a glTF material and its
-// lighting model: L = Le + ambient + sum_i brdf(l_i, v) * E_i, with the
+// lighting model: L = Le + ambient + environment + sum_i brdf(l_i, v) * E_i, with the
 // BRDFs of common/brdf.glsl and E_i the irradiance of light i (attenuated,
 // lights.glsl) at the (normal-mapped) shading normal. A pass adds the
 // lights of its range (all of them; or, with shadow volumes, none in the
@@ -15,6 +15,7 @@
 #include "lights.glsl"
 #include "material.glsl"
 #include "lightmap.glsl"
+#include "environment_lighting.glsl"
 #ifdef SHADOW_MAPS
 #include "shadow_maps.glsl"
 #define SHADOWED(i, p) shadow_visibility(i, p, v_lighting.w)
@@ -34,7 +35,7 @@ void main() {
     // With a lightmap: c/pi times its irradiance instead of the ambient (a
     // branch on a flat varying, so frames without one sample nothing).
     vec3 indirect = v_baked == 1u ? diffuse_color(s) / PI * baked_irradiance(v_lightmap) : ambient;
-    vec3 L = float(v_lighting.z) * (emitted + indirect);
+    vec3 L = float(v_lighting.z) * (emitted + indirect + environment_reflected(s, v, ao));
     // Gouraud (Lambertian materials only): the irradiance the vertices
     // found; otherwise the BRDF per pixel.
     L += diffuse_color(s) / PI * (gl_FrontFacing ? v_irradiance : v_irradiance_back);

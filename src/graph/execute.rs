@@ -13,7 +13,7 @@ use super::compile::{compile, Barrier, Compiled, MemoryNeeds};
 use super::{FrameGraph, Load, PassKind, RawResource, ResourceKind};
 use crate::vk::commands::Commands;
 use crate::vk::descriptors::{DescriptorArena, DescriptorSet};
-use crate::vk::memory::{aspect_of, subresource_range};
+use crate::vk::memory::aspect_of;
 use crate::vk::pipeline::PipelineLayout;
 use crate::vk::timestamps::Timestamps;
 use crate::vk::{Buffer, Context, Counts, Error, Image, ImageDesc};
@@ -325,7 +325,7 @@ fn record_barriers(
                     .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                     .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                     .image(image)
-                    .subresource_range(subresource_range(desc.aspect()).level_count(desc.mip_levels)),
+                    .subresource_range(desc.full_range()),
             ),
             (Some(Entry::Buffer(buffer)), _) => buffers.push(
                 vk::BufferMemoryBarrier2::default()

@@ -31,6 +31,7 @@
 //! caster's image.
 
 use super::draw::variants::Stage;
+use super::environment::EnvironmentInputs;
 use super::forward::{declare_blended, Target};
 use super::frame::Geometry;
 use super::shadow_maps::FrameMaps;
@@ -134,7 +135,8 @@ pub fn declare<'a>(
         light_count: geometry.scene.lights.len(),
         pcf_radius: constants.pcf_radius,
     };
-    let radiance = lighting.declare(graph, &gbuffer, geometry.inputs.lights, maps, params);
+    let inputs = (geometry.inputs.lights, geometry.inputs.environment);
+    let radiance = lighting.declare(graph, &gbuffer, inputs, maps, params);
     declare_blended(graph, geometry, Target { radiance, load: Load::Keep, depth: gbuffer.depth });
     (gbuffer, radiance)
 }
@@ -191,12 +193,12 @@ impl DeferredLighting {
     /// Declare the lighting pass over `g`; returns the radiance it writes.
     /// Bound in declared order (`graph/bindings.rs`): the lights (set 0),
     /// the G-buffer's images, its sampler and the stored position (set 1),
-    /// the shadow maps (set 3).
+    /// the shadow maps (set 3), the environment (set 5).
     fn declare<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
         g: &GBuffer,
-        lights: BufferHandle,
+        (lights, environment): (BufferHandle, EnvironmentInputs),
         maps: Option<FrameMaps<'a>>,
         params: LightingParams,
     ) -> ImageHandle {
@@ -206,6 +208,7 @@ impl DeferredLighting {
         declared.push(Bind::sampler(self.sampler.raw));
         declared.extend(g.position.map(Bind::read));
         declared.extend(maps.iter().flat_map(FrameMaps::binds));
+        declared.extend(environment.binds());
         let push = params.bytes();
         graph.add_pass("deferred lighting", |p| {
             let radiance = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));

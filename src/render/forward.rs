@@ -45,7 +45,9 @@ pub fn declare<'a>(
     let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
     let mut runs = geometry.runs.opaque.clone();
     runs.extend(geometry.runs.blended.iter().copied());
-    let target = Target { radiance, load: Load::Clear([0.0, 0.0, 0.0, 1.0]), depth };
+    let background = geometry.draws.pipelines.background();
+    let load = super::environment::background::declare(graph, geometry, background, (radiance, depth));
+    let target = Target { radiance, load, depth };
     shading_pass(graph, "forward lambert", geometry, target, (runs, Stage::Shade), geometry.every_light(), maps);
     radiance
 }

@@ -16,6 +16,7 @@ pub mod aov;
 pub mod deferred;
 pub mod depth_prepass;
 pub mod draw;
+pub mod environment;
 pub mod forward;
 pub mod frame;
 pub mod instances;
@@ -216,6 +217,11 @@ impl Renderer {
         std::mem::swap(&mut post.stages, &mut self.post.stages);
         (self.techniques, self.post) = (techniques, post);
         Ok(())
+    }
+
+    /// The scene's environment as precomputed on the GPU.
+    pub fn environment(&self) -> &environment::EnvironmentGpu {
+        &self.gpu.environment
     }
 
     /// The post chain, for stages to be added to.

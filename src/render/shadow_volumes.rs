@@ -156,7 +156,9 @@ impl ShadowVolumes {
         let (w, h) = geometry.extent;
         let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
         let opaque = &geometry.runs.opaque;
-        let clear = Target { radiance, load: Load::Clear([0.0, 0.0, 0.0, 1.0]), depth };
+        let background = geometry.draws.pipelines.background();
+        let load = super::environment::background::declare(graph, geometry, background, (radiance, depth));
+        let clear = Target { radiance, load, depth };
         let base = (opaque.clone(), Stage::Shade);
         shading_pass(graph, "forward ambient and emission", geometry, clear, base, geometry.push((0, 0), true), None);
         let camera = &geometry.camera;

@@ -70,3 +70,18 @@ impl Default for Environment {
         }
     }
 }
+
+impl Environment {
+    /// The equirectangular image the GPU converts to its cube (rotation
+    /// and intensity are applied when shading).
+    pub fn equirect(&self) -> Arc<EquirectImage> {
+        let constant = |l: Vec3| {
+            Arc::new(EquirectImage { name: "uniform".into(), width: 1, height: 1, texels: vec![l.to_array()] })
+        };
+        match &self.radiance {
+            Radiance::Image(image) => image.clone(),
+            Radiance::Uniform(l) => constant(*l),
+            Radiance::Sky => constant(Vec3::ONE),
+        }
+    }
+}

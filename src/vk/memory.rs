@@ -193,11 +193,32 @@ pub struct ImageDesc {
     pub format: vk::Format,
     /// Mip levels (1 for render targets).
     pub mip_levels: u32,
+    /// A cube map: six layers (+x, −x, +y, −y, +z, −z), viewed as a cube.
+    pub cube: bool,
 }
 
 impl ImageDesc {
     pub fn new(width: u32, height: u32, format: vk::Format) -> Self {
-        ImageDesc { width, height, format, mip_levels: 1 }
+        ImageDesc { width, height, format, mip_levels: 1, cube: false }
+    }
+
+    /// A cube map of `side`-texel square faces.
+    pub fn cube(side: u32, format: vk::Format) -> Self {
+        ImageDesc { cube: true, ..ImageDesc::new(side, side, format) }
+    }
+
+    /// Array layers: 6 for a cube, else 1.
+    pub fn layers(&self) -> u32 {
+        if self.cube {
+            6
+        } else {
+            1
+        }
+    }
+
+    /// Every mip level and layer of the image's `aspect`.
+    pub fn full_range(&self) -> vk::ImageSubresourceRange {
+        subresource_range(self.aspect()).level_count(self.mip_levels).layer_count(self.layers())
     }
 
     /// The full chain of mip levels down to 1×1.
@@ -301,9 +322,9 @@ impl Image {
         let view = |aspect: vk::ImageAspectFlags, name: String| -> Result<vk::ImageView, Error> {
             let info = vk::ImageViewCreateInfo::default()
                 .image(self.raw)
-                .view_type(vk::ImageViewType::TYPE_2D)
+                .view_type(if self.desc.cube { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D })
                 .format(self.desc.format)
-                .subresource_range(subresource_range(aspect).level_count(self.desc.mip_levels));
+                .subresource_range(self.desc.full_range().aspect_mask(aspect));
             let v =
                 unsafe { self.ctx.device.create_image_view(&info, None) }.map_err(Error::vk("vkCreateImageView"))?;
             self.ctx.created(v, &name);
@@ -327,7 +348,8 @@ fn image_info(desc: &ImageDesc, usage: vk::ImageUsageFlags) -> vk::ImageCreateIn
         .format(desc.format)
         .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
         .mip_levels(desc.mip_levels)
-        .array_layers(1)
+        .array_layers(desc.layers())
+        .flags(if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() })
         .samples(vk::SampleCountFlags::TYPE_1)
         .tiling(vk::ImageTiling::OPTIMAL)
         .usage(usage)

@@ -10,14 +10,15 @@
 //!
 //! Built once per scene (and lightmap): a technique change keeps it
 //! (`render/mod.rs`). The descriptor sets are allocated from the layout of
-//! the plain shading shaders; every shading pipeline defines sets 0, 1, 2
-//! and 4 identically, so they bind to all of them.
+//! the plain shading shaders; every shading pipeline defines sets 0, 1, 2,
+//! 4 and 5 (the environment) identically, so they bind to all of them.
 //! Oracle: tests/gltf.rs (a mesh used by N nodes is uploaded once and drawn
 //! in one call), tests/render.rs (culling counts and the goldens).
 
 pub mod constants;
 pub mod variants;
 
+use super::environment::{EnvironmentGpu, ENVIRONMENT_SET};
 use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
 use super::lightmap::{LightmapBinding, LIGHTMAP_SET};
 use super::materials::{Interned, Materials, MATERIAL_SET};
@@ -85,6 +86,8 @@ pub struct SceneGpu {
     pub variants: Vec<Variant>,
     /// The lightmap the shading passes read (a black one without a bake).
     lightmap: LightmapBinding,
+    /// The scene's environment, precomputed (black placeholders without one).
+    pub environment: EnvironmentGpu,
     /// The layout the sets were allocated with, kept while they live.
     _sets_layout: PipelineLayout,
 }
@@ -208,6 +211,7 @@ impl SceneGpu {
         }
         let materials = Materials::new(ctx, scene, material_list, &layout)?;
         let lightmap = LightmapBinding::new(ctx, baked, &layout)?;
+        let environment = EnvironmentGpu::new(ctx, scene.environment.as_ref(), &layout)?;
         let node_bounds = node_bounds(&scene.nodes, &object_bounds);
         Ok(SceneGpu {
             streams,
@@ -223,6 +227,7 @@ impl SceneGpu {
             materials,
             variants,
             lightmap,
+            environment,
             _sets_layout: layout,
         })
     }
@@ -308,6 +313,7 @@ impl SceneGpu {
             textures: (self.materials.images.iter().chain([&self.lightmap.image]))
                 .map(|i| graph.import_image(i, Some(Access::SampledFragment), None))
                 .collect(),
+            environment: self.environment.import(graph),
         }
     }
 }
@@ -327,6 +333,7 @@ pub struct Inputs {
     pub lights: BufferHandle,
     material_blocks: Vec<BufferHandle>,
     textures: Vec<ImageHandle>,
+    pub environment: super::environment::EnvironmentInputs,
 }
 
 impl Inputs {
@@ -342,6 +349,7 @@ impl Inputs {
         }
         if shades {
             p.read(self.lights, Access::UniformRead);
+            self.environment.declare_reads(p);
         }
         if materials {
             for &b in &self.material_blocks {
@@ -402,6 +410,9 @@ impl<'a> Draws<'a> {
                 }
                 if pipeline.layout.bindings.contains_key(&(LIGHTMAP_SET, 0)) {
                     pipeline.bind_set(cmd, LIGHTMAP_SET, &gpu.lightmap.set);
+                }
+                if pipeline.layout.bindings.contains_key(&(ENVIRONMENT_SET, 0)) {
+                    pipeline.bind_set(cmd, ENVIRONMENT_SET, &gpu.environment.set);
                 }
                 (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
             }

@@ -198,6 +198,9 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
 /// Every variant's pipelines for one technique.
 pub struct Pipelines {
     variants: Vec<VariantPipelines>,
+    /// The environment's background, drawn by the forward paths
+    /// (`environment/background.rs`).
+    background: Option<Pipeline>,
 }
 
 impl Pipelines {
@@ -205,7 +208,11 @@ impl Pipelines {
     pub fn new(ctx: &Arc<Context>, variants: &[Variant], technique: &Technique) -> Result<Pipelines, Error> {
         let needs = Needs::of(technique);
         let variants = variants.iter().map(|&v| variant_pipelines(ctx, v, needs)).collect::<Result<_, _>>()?;
-        Ok(Pipelines { variants })
+        let background = match needs.gbuffer {
+            None => Some(crate::render::environment::background::pipeline(ctx, needs.depth_format)?),
+            Some(_) => None,
+        };
+        Ok(Pipelines { variants, background })
     }
 
     /// The pipeline `variant` draws `stage` with. Failures are bugs: the
@@ -220,6 +227,11 @@ impl Pipelines {
             Stage::Lit => p.lit.as_ref().expect("lit passes draw no blended runs"),
             Stage::GBuffer => p.gbuffer.as_ref().expect("the g-buffer pass draws no blended runs"),
         }
+    }
+
+    /// The forward paths' background pipeline.
+    pub fn background(&self) -> &Pipeline {
+        self.background.as_ref().expect("forward techniques build the background")
     }
 
     /// A shading pipeline's layout that declares `set`.

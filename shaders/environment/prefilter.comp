@@ -1,0 +1,60 @@
+#version 450
+// One level of the prefiltered radiance cube of section 50's split sum:
+// for each texel's direction r (the lecture's assumption n = v = r),
+// L_i(r) = integral of D(h) L(l) over the hemisphere about r divided by
+// the integral of D (so a uniform environment stays itself; the tables
+// hold the magnitudes), D glTF's Trowbridge-Reitz with alpha = roughness^2.
+// The lecture's quadrature: the (lambda, theta) rectangle split into N x M
+// cells, weight sin(theta), the samples rotated onto r by the Householder
+// reflection, D from cos^2(theta_h) = (1 + cos(theta_l)) / 2 - over the
+// part of the hemisphere where D exceeds 1e-4 of its peak, so a narrow
+// lobe gets every sample. Each sample reads the radiance cube at the mip
+// level of its cell's solid angle. Oracle: reference/ibl.rs, in
+// tests/environment.rs.
+#include "cube.glsl"
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform textureCube radiance;
+layout(set = 0, binding = 1) uniform sampler radiance_sampler;
+layout(std430, set = 0, binding = 2) buffer Prefiltered { vec4 texel[]; } prefiltered;
+layout(push_constant) uniform Params {
+    uvec4 sizes;  // x: this level's offset, y: its face size, z: the radiance cube's face size
+    uvec4 counts; // x: N (lambda), y: M (theta)
+    vec4 lobe;    // x: roughness
+} p;
+
+#define PI 3.14159265358979
+
+void main() {
+    uvec3 t = gl_GlobalInvocationID;
+    uint size = p.sizes.y;
+    if (t.x >= size || t.y >= size) {
+        return;
+    }
+    vec3 r = normalize(cube_direction(t.z, cube_face_point(t.xy, size)));
+    float alpha = p.lobe.x * p.lobe.x;
+    float a2 = max(alpha * alpha, 1e-12);
+    // D / D(0) = a2^2 / q^2 with q = cos^2(theta_h) (a2 - 1) + 1: below 1e-4 where q > 100 a2.
+    float cos2_max = a2 >= 0.01 ? 0.0 : (1.0 - 100.0 * a2) / (1.0 - a2);
+    // At least the texel's own footprint (a mirror's lobe is a direction).
+    float theta_max = clamp(2.0 * acos(sqrt(cos2_max)), 1.0 / float(size), 0.5 * PI);
+    uint N = p.counts.x;
+    uint M = p.counts.y;
+    vec3 sum = vec3(0.0);
+    float weights = 0.0;
+    for (uint j = 0u; j < M; ++j) {
+        float theta = theta_max * (float(j) + 0.5) / float(M);
+        float cos2_h = 0.5 * (1.0 + cos(theta));
+        float q = cos2_h * (a2 - 1.0) + 1.0;
+        float d = a2 / (PI * q * q);
+        float cell = (2.0 * PI / float(N)) * (theta_max / float(M)) * sin(theta);
+        float lod = cube_lod(cell, p.sizes.z) + 1.0;
+        for (uint i = 0u; i < N; ++i) {
+            float lambda = 2.0 * PI * (float(i) + 0.5) / float(N);
+            vec3 l = householder(r, vec3(sin(theta) * cos(lambda), sin(theta) * sin(lambda), cos(theta)));
+            float w = d * sin(theta);
+            sum += w * textureLod(samplerCube(radiance, radiance_sampler), l, lod).rgb;
+            weights += w;
+        }
+    }
+    prefiltered.texel[cube_index(p.sizes.x, size, t)] = vec4(sum / weights, 1.0);
+}
