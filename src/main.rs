@@ -319,6 +319,9 @@ fn render(args: RenderArgs) -> Result<()> {
     let (w, h) = (frame.width, frame.height);
     println!("wrote {} ({w}x{h}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
     println!("{}", frame.timings);
+    if renderer.scene.environment.is_some() {
+        println!("environment precompute (once per scene):\n{}", renderer.environment().timings);
+    }
     let c = frame.counts;
     println!(
         "objects: {} drawn in {} instanced draws per pass, {} culled (view frustum: {} subtrees culled whole, {} bounds tested)",

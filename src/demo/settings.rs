@@ -207,6 +207,7 @@ const STEPS: &[Action] = {
         CycleLighting,
         CycleLighting,
         CycleLighting,
+        CycleLighting,
         CycleLighting, // every model, back to each material's own
         CycleShadows,
         CycleShadows,
