@@ -52,7 +52,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Equal, "+ / =", Action::ExposureUp, "exposure × 1.25"),
     (KeyCode::Minus, "-", Action::ExposureDown, "exposure × 0.8"),
     (KeyCode::Digit1, "1", Action::CycleShadows, "shadows: none, volumes, volumes-depth-pass, maps"),
-    (KeyCode::Digit2, "2", Action::CycleLighting, "lighting model: each material's own, then each of the seven"),
+    (KeyCode::Digit2, "2", Action::CycleLighting, "lighting model: each material's own, then each of the eight"),
     (KeyCode::Digit3, "3", Action::CycleShading, "shading: phong, gouraud, flat"),
     (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred"),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
