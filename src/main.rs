@@ -11,6 +11,7 @@ use umbra::demo::{self, ViewOptions};
 use umbra::graph::{dot, FrameGraph};
 use umbra::radiosity::bake::BakeOptions;
 use umbra::render::{output, Readbacks, Renderer};
+use umbra::scene::environment::{DiffuseMethod, Radiance};
 use umbra::scene::lighting::Model;
 use umbra::scene::lightmap::Baked;
 use umbra::scene::stereo::{Stereo, StereoOutput};
@@ -112,6 +113,23 @@ struct Common {
     /// [default: each material's own].
     #[arg(long, value_parser = parse_choice::<Model>)]
     lighting: Option<Model>,
+    /// The environment light: sky, uniform:R,G,B or an equirectangular
+    /// .hdr or .exr image (a path from the working directory)
+    /// [default: the scene file's, else none].
+    #[arg(long, value_name = "SPEC")]
+    env: Option<String>,
+    /// Multiplies the environment's radiance [default: the scene file's, else 1].
+    #[arg(long)]
+    env_intensity: Option<f32>,
+    /// Turns the environment about +y, degrees, counter-clockwise seen
+    /// from above [default: the scene file's, else 0].
+    #[arg(long, allow_hyphen_values = true)]
+    env_rotate: Option<f32>,
+    /// The environment's diffuse term: quadrature (the golden-angle
+    /// irradiance cube) or polynomial (the 9-polynomial fit)
+    /// [default: the scene file's, else quadrature].
+    #[arg(long, value_parser = parse_diffuse)]
+    env_diffuse: Option<DiffuseMethod>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -150,6 +168,39 @@ impl Common {
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
         }
+    }
+
+    /// The `--env*` flags over the scene's environment (each replacing
+    /// the file's value; any of them without one starts from the sky).
+    fn apply_environment(&self, scene: &mut Scene) -> Result<()> {
+        let given = self.env.is_some()
+            || self.env_intensity.is_some()
+            || self.env_rotate.is_some()
+            || self.env_diffuse.is_some();
+        if !given {
+            return Ok(());
+        }
+        let mut env = scene.environment.take().unwrap_or_default();
+        if let Some(spec) = &self.env {
+            env.radiance = Radiance::parse(spec, std::path::Path::new(""))?;
+        }
+        if let Some(v) = self.env_intensity {
+            if !(v.is_finite() && v >= 0.0) {
+                bail!("--env-intensity {v}: must be a finite, non-negative number");
+            }
+            env.intensity = v;
+        }
+        if let Some(v) = self.env_rotate {
+            if !v.is_finite() {
+                bail!("--env-rotate {v}: must be a finite number of degrees");
+            }
+            env.rotation_deg = v;
+        }
+        if let Some(v) = self.env_diffuse {
+            env.diffuse = v;
+        }
+        scene.environment = Some(env);
+        Ok(())
     }
 }
 
@@ -228,6 +279,10 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+fn parse_diffuse(s: &str) -> Result<DiffuseMethod, String> {
+    DiffuseMethod::parse(s).ok_or_else(|| format!("`{s}` is not one of: {}", DiffuseMethod::NAMES))
+}
+
 fn parse_present(s: &str) -> Result<PresentMode, String> {
     match s {
         "fifo" => Ok(PresentMode::Fifo),
@@ -250,7 +305,7 @@ fn parse_plane(s: &str) -> Result<[f32; 4], String> {
 /// defaults), the flags of `common` over them.
 fn load_scene(common: &Common) -> Result<(Scene, Settings)> {
     let name = &common.scene;
-    let (scene, mut settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
+    let (mut scene, mut settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
         umbra::settings::file::load(std::path::Path::new(name))?
     } else {
         match Scene::builtin(name) {
@@ -262,6 +317,7 @@ fn load_scene(common: &Common) -> Result<(Scene, Settings)> {
         }
     };
     common.apply(&mut settings);
+    common.apply_environment(&mut scene)?;
     Ok((scene, settings))
 }
 

@@ -214,3 +214,28 @@ fn the_near_plane_cuts_in_the_reference_as_on_the_gpu() {
     assert_eq!(seen, Some("beyond"), "the box before the near plane is clipped");
     common::assert_matches_reference(&scene, &settings, "near plane");
 }
+
+/// `[environment]`: every key read, the image path taken from the scene
+/// file's folder; no table, no environment.
+#[test]
+fn the_environment_table_is_read_with_its_image_relative_to_the_file() {
+    use umbra::scene::environment::{DiffuseMethod, Radiance};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let body = "[camera]\nposition = [0, 1, 3]\nlook_at = [0, 0, 0]\n[[object]]\nshape = \"sphere\"\n";
+    let text = format!(
+        "{body}[environment]\nsource = \"environments/studio.hdr\"\nintensity = 0.5\nrotate_deg = -30\n\
+         diffuse = \"polynomial\"\nbackground = [0.1, 0.2, 0.3]\n"
+    );
+    let (scene, _) = file::parse(dir.join("env.toml").to_str().unwrap(), &text).unwrap();
+    let env = scene.environment.unwrap();
+    let Radiance::Image(image) = &env.radiance else { panic!("{:?}", env.radiance) };
+    assert_eq!((image.width, image.height), (512, 256));
+    assert_eq!((env.intensity, env.rotation_deg, env.diffuse), (0.5, -30.0, DiffuseMethod::Polynomial));
+    assert_eq!(env.background, Some(glam::Vec3::new(0.1, 0.2, 0.3)));
+    let (scene, _) =
+        file::parse("uniform.toml", &format!("{body}[environment]\nsource = \"uniform:1,0.5,0\"\n")).unwrap();
+    assert_eq!(scene.environment.unwrap().radiance, Radiance::Uniform(glam::Vec3::new(1.0, 0.5, 0.0)));
+    let (scene, _) = file::parse("sky.toml", &format!("{body}[environment]\n")).unwrap();
+    assert_eq!(scene.environment, Some(Default::default()));
+    assert_eq!(file::parse("none.toml", body).unwrap().0.environment, None);
+}

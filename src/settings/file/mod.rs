@@ -1,7 +1,8 @@
 //! Scene files (TOML; the format is in docs/scene-files.md): built-in
 //! objects with transforms and materials (`objects.rs`), lights, glTF files
 //! placed with material overrides (`gltf.rs`), the camera (`camera.rs`) and
-//! render settings (`render.rs`, into `Settings`), optionally on top of a
+//! render settings (`render.rs`, into `Settings`), the environment light
+//! (`environment.rs`), optionally on top of a
 //! built-in scene (`builtin = "cornell"`).
 //!
 //! An unknown key, a wrong type or a bad value is an error naming the file,
@@ -12,6 +13,7 @@
 //! the built-in one; a corpus of malformed files, each refused by name).
 
 mod camera;
+mod environment;
 mod gltf;
 mod objects;
 mod render;
@@ -47,6 +49,7 @@ struct FileSpec {
     hemisphere: Option<Spanned<HemisphereSpec>>,
     camera: Option<Spanned<camera::CameraSpec>>,
     render: Option<Spanned<render::RenderSpec>>,
+    environment: Option<Spanned<environment::EnvironmentSpec>>,
     #[serde(default)]
     object: Vec<Spanned<objects::ObjectSpec>>,
     #[serde(default)]
@@ -160,6 +163,9 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, Settings), SceneFileError
             ground: Vec3::from_array(*ground),
             zenith: Vec3::from_array(zenith).normalize(),
         });
+    }
+    if let Some(e) = &spec.environment {
+        scene.environment = Some(environment::environment(&src, Path::new(path).parent().unwrap_or(Path::new("")), e)?);
     }
     let mut gltf_camera = None;
     for g in &spec.gltf {
