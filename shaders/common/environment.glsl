@@ -16,7 +16,7 @@
 // Ambient occlusion multiplies the diffuse part. No environment: intensity
 // 0 and 1x1 black images (never a branch on a uniform: material.glsl's
 // note). Oracle: reference/ibl.rs's f64 integration of the same
-// environment (tests/environment.rs).
+// environment (tests/ibl.rs).
 #ifndef UMBRA_ENVIRONMENT_GLSL
 #define UMBRA_ENVIRONMENT_GLSL
 

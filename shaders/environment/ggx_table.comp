@@ -8,7 +8,7 @@
 // inverse of D <n,h>'s distribution on a stratified n x n grid, so
 // narrow lobes get every sample. Texel (i, j): cos theta_v = (i + 1/2) / w,
 // roughness = (j + 1/2) / h. Oracle: reference/ibl.rs's ggx_scale_bias in
-// f64, in tests/environment.rs.
+// f64, in tests/ibl.rs.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(std430, set = 0, binding = 0) writeonly buffer Table { vec4 texel[]; } table;
 layout(push_constant) uniform Params {

@@ -7,7 +7,7 @@
 // Each sample reads the radiance cube at the mip level whose texels cover
 // its share of the hemisphere (pi / (N cos theta) sr), so no sample skips
 // light between them. Oracle: reference/ibl.rs's quadrature in f64 over
-// the same environment, in tests/environment.rs.
+// the same environment, in tests/ibl.rs.
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform textureCube radiance;

@@ -7,7 +7,7 @@
 // (lambda, theta) rectangle in N x M cells, lambda_i = pi (2i - 1) / N,
 // theta_j = pi (2j - 1) / (4M), integral = pi^2 / (N M) sum f sin(theta).
 // Texel i: cos theta_v = (i + 1/2) / w. Oracle: reference/ibl.rs's m0_m1
-// in f64, in tests/environment.rs.
+// in f64, in tests/ibl.rs.
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) writeonly buffer Table { vec4 texel[]; } table;
 layout(push_constant) uniform Params {

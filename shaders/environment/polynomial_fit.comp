@@ -9,7 +9,7 @@
 // (pi, 2 pi / 3, pi / 4: the Funk-Hecke theorem, as Ramamoorthi and
 // Hanrahan do), so the two diffuse methods share nothing but the radiance
 // cube. Result: a[i].rgb, I(n) = sum a_i p_i(n). Oracle: reference/ibl.rs's
-// fit in f64, in tests/environment.rs.
+// fit in f64, in tests/ibl.rs.
 #include "cube.glsl"
 #define THREADS 128
 layout(local_size_x = THREADS) in;

@@ -10,7 +10,7 @@
 // part of the hemisphere where D exceeds 1e-4 of its peak, so a narrow
 // lobe gets every sample. Each sample reads the radiance cube at the mip
 // level of its cell's solid angle. Oracle: reference/ibl.rs, in
-// tests/environment.rs.
+// tests/ibl.rs.
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform textureCube radiance;

@@ -4,7 +4,7 @@
 //! composite over it. A fullscreen triangle on the far plane with the
 //! depth test `equal`. The deferred lighting pass does the same for
 //! pixels without a surface. Shaders: shaders/environment/background.*.
-//! Oracle: tests/environment.rs (the furnace's background is 1; the
+//! Oracle: tests/ibl.rs (the furnace's background is 1; the
 //! background against the environment sampled on the CPU).
 
 use crate::graph::{FrameGraph, ImageHandle, Load};

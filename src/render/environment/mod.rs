@@ -8,7 +8,7 @@
 //!
 //! A scene without an environment gets 1×1 black images and intensity 0,
 //! so every shading pipeline binds the same set and no shader branches on
-//! it. Oracle: tests/environment.rs (the white furnace; each table and
+//! it. Oracle: tests/ibl.rs (the white furnace; each table and
 //! cube against reference/ibl.rs in f64; a sphere grid against the CPU
 //! reference's integration of the same environment).
 

@@ -12,7 +12,7 @@
 //!
 //! Compute shaders write storage buffers; transfer passes copy them into
 //! the images (the graph places every barrier). Shaders:
-//! shaders/environment/. Oracle: tests/environment.rs.
+//! shaders/environment/. Oracle: tests/ibl.rs.
 
 use super::Error;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, Timings};
