@@ -75,7 +75,7 @@ enum Command {
 
 #[derive(Args, Clone, Default)]
 struct Common {
-    /// A built-in scene name or a scene file (.toml).
+    /// A built-in scene name, a scene file (.toml) or a glTF file (.gltf, .glb).
     #[arg(default_value = "cornell")]
     scene: String,
     /// Image size, WIDTHxHEIGHT [default: the scene file's, else 512x512].
@@ -180,7 +180,7 @@ struct RenderArgs {
 
 #[derive(Args, Clone)]
 struct BakeArgs {
-    /// A built-in scene name or a scene file (.toml).
+    /// A built-in scene name, a scene file (.toml) or a glTF file (.gltf, .glb).
     #[arg(default_value = "cornell")]
     scene: String,
     /// Metres per lightmap texel (each used texel is an element) [default: 0.02].
@@ -246,23 +246,25 @@ fn parse_plane(s: &str) -> Result<[f32; 4], String> {
     numbers.try_into().map_err(|_| format!("`{s}` is not a plane: give four numbers a,b,c,d"))
 }
 
-/// The scene and its settings: a scene file's (or a built-in scene with the
-/// defaults), the flags of `common` over them.
+/// The scene and its settings: a scene file's or a glTF file's (or a
+/// built-in scene with the defaults), the flags of `common` over them.
 fn load_scene(common: &Common) -> Result<(Scene, Settings)> {
     let name = &common.scene;
-    let (scene, mut settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
-        umbra::settings::file::load(std::path::Path::new(name))?
-    } else {
-        match Scene::builtin(name) {
-            Some(s) => (s, Settings::default()),
-            None => bail!(
-                "unknown scene `{name}`: give a scene file (.toml) or a built-in scene ({})",
-                Scene::BUILTIN.join(", ")
-            ),
+    let path = std::path::Path::new(name);
+    if name.ends_with(".toml") || umbra::settings::file::is_gltf(path) || path.is_file() {
+        return Ok(umbra::settings::file::open(path, |s| common.apply(s))?);
+    }
+    match Scene::builtin(name) {
+        Some(scene) => {
+            let mut settings = Settings::default();
+            common.apply(&mut settings);
+            Ok((scene, settings))
         }
-    };
-    common.apply(&mut settings);
-    Ok((scene, settings))
+        None => bail!(
+            "unknown scene `{name}`: give a scene file (.toml), a glTF file (.gltf, .glb) or a built-in scene ({})",
+            Scene::BUILTIN.join(", ")
+        ),
+    }
 }
 
 fn context(device: &Option<String>) -> Result<Arc<Context>> {

@@ -214,3 +214,44 @@ fn the_near_plane_cuts_in_the_reference_as_on_the_gpu() {
     assert_eq!(seen, Some("beyond"), "the box before the near plane is clipped");
     common::assert_matches_reference(&scene, &settings, "near plane");
 }
+
+/// A scene file without a camera (and no camera in its glTF files) is
+/// framed: its objects' bounding sphere lies inside the view volume, and,
+/// with nothing lighting it, it gets the built-in sky.
+#[test]
+fn a_scene_file_without_a_camera_is_framed_and_lit_by_the_sky() {
+    let text = "[render]\nsize = [300, 200]\n[[object]]\nshape = \"sphere\"\nradius = 0.5\ntranslate = [1, 2, 3]\n";
+    let (scene, settings) = file::parse("framed.toml", text).unwrap();
+    let b = umbra::scene::framing::scene_bounds(&scene).unwrap();
+    let (w, h) = settings.size.value;
+    let planes = umbra::scene::bounds::Frustum::from_clip(scene.camera.view_proj(w, h)).planes;
+    let d = planes.map(|p| p.truncate().dot(b.centre) + p.w);
+    assert!(d.iter().all(|&x| x >= b.radius * 0.999), "{d:?} radius {}", b.radius);
+    assert!((d[2] - b.radius).abs() < 1e-3 * b.radius, "the sphere touches the top and bottom: {d:?}");
+    assert_eq!(scene.environment, Some(umbra::scene::environment::Environment::default()));
+    // A light, or ambient light, is lighting enough.
+    let lit = format!("{text}[[light]]\nkind = \"point\"\nposition = [0, 5, 0]\nintensity = [1, 1, 1]\n");
+    assert_eq!(file::parse("lit.toml", &lit).unwrap().0.environment, None);
+    let ambient = format!("ambient = [0.1, 0.1, 0.1]\n{text}");
+    assert_eq!(file::parse("ambient.toml", &ambient).unwrap().0.environment, None);
+}
+
+/// `umbra render FILE.gltf` is the one-line scene file `[[gltf]] path =
+/// "FILE.gltf"` beside it; a broken glTF given directly is refused by the
+/// glTF loader's own error, naming the file.
+#[test]
+fn a_gltf_file_opens_as_its_one_line_scene_file() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/textured");
+    let (direct, direct_settings) = file::open(&dir.join("scene.gltf"), |_| {}).unwrap();
+    let wrapper = dir.join("scene.toml").display().to_string();
+    let (mut wrapped, wrapped_settings) = file::parse(&wrapper, "[[gltf]]\npath = \"scene.gltf\"\n").unwrap();
+    wrapped.name = direct.name.clone();
+    assert_eq!(format!("{direct:?}"), format!("{wrapped:?}"));
+    assert_eq!(format!("{direct_settings:?}"), format!("{wrapped_settings:?}"));
+    let corpus = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/gltf");
+    for (name, expect) in [("08-lines.gltf", "mode Lines is not supported"), ("22-glb-truncated.glb", "not a valid")] {
+        let path = corpus.join(name);
+        let err = file::open(&path, |_| {}).unwrap_err().to_string();
+        assert!(err.starts_with(&format!("{}: ", path.display())) && err.contains(expect), "{err}");
+    }
+}

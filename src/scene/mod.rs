@@ -10,6 +10,7 @@ pub mod camera;
 pub mod color;
 pub mod cornell;
 pub mod environment;
+pub mod framing;
 pub mod gltf;
 pub mod halfedge;
 pub mod light_block;

@@ -242,4 +242,18 @@ mod tests {
         let [x, y, z] = foreshortening("dimetric");
         assert!((x - y).abs() < 1e-6 && (z - x / 2.0).abs() < 1e-6, "{x} {y} {z}");
     }
+
+    #[test]
+    fn the_framed_cameras_printed_block_reads_back_as_the_same_camera() {
+        use crate::scene::framing;
+        let camera = framing::frame(Vec3::new(0.0, 1.0, 0.0), 1.0, 400, 300);
+        let text = format!("{}[[object]]\nshape = \"sphere\"\n", framing::camera_toml(&camera));
+        let (scene, _) = parse("framed.toml", &text).unwrap();
+        let got = scene.camera;
+        assert!(got.position.distance(camera.position) < 1e-6 && got.direction.distance(camera.direction) < 1e-6);
+        assert_eq!(
+            [got.focal_length, got.film_height, got.near, got.far],
+            [camera.focal_length, camera.film_height, camera.near, camera.far]
+        );
+    }
 }

@@ -58,7 +58,7 @@ pub(super) fn place_gltf(
         return Err(src.error(g, format!("{label}: crease_deg"), "must lie in [0, 180] degrees"));
     }
     let loaded = crate::scene::gltf::load(&base.join(&s.path), &crate::scene::gltf::LoadOptions { crease_deg })
-        .map_err(|e| src.error(g, label.clone(), e.to_string()))?;
+        .map_err(|e| if src.direct { e.into() } else { src.error(g, label.clone(), e.to_string()) })?;
     for o in &s.material {
         let m = o.get_ref();
         if !loaded.material_names.iter().any(|n| n.as_deref() == Some(m.name.as_str())) {

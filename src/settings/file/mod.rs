@@ -17,6 +17,7 @@ mod objects;
 mod render;
 
 use super::{PlanError, Settings};
+use crate::scene::environment::Environment;
 use crate::scene::lighting::Lighting;
 use crate::scene::{cornell, Light, Scene, MAX_LIGHTS};
 use glam::{EulerRot, Mat4, Quat, Vec3};
@@ -36,6 +37,9 @@ pub enum SceneFileError {
     /// the file, line and key).
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A glTF file given directly (`open`) that does not load.
+    #[error(transparent)]
+    Gltf(#[from] crate::scene::gltf::GltfError),
 }
 
 #[derive(Debug, Deserialize)]
@@ -83,6 +87,8 @@ struct LightingSpec {
 struct Source<'a> {
     path: &'a str,
     text: &'a str,
+    /// A glTF file given directly: its own errors are reported as they are.
+    direct: bool,
 }
 
 impl Source<'_> {
@@ -107,10 +113,30 @@ fn finite(v: &[f32]) -> bool {
 /// Load a scene file: its scene, and its render settings (which the
 /// command line or the viewer may override).
 pub fn load(path: &Path) -> Result<(Scene, Settings), SceneFileError> {
+    open(path, |_| {})
+}
+
+/// Whether `path` names a glTF file (`.gltf` or `.glb`, any case).
+pub fn is_gltf(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// The scene a command names: a scene file, or a glTF file (`is_gltf`),
+/// which loads exactly as the one-line scene file `[[gltf]] path = "FILE"`
+/// beside it would (its errors are the glTF loader's, naming the file).
+/// `overrides` (the command line's flags) go over the file's settings
+/// before a missing camera is framed, so the framing sees the final
+/// image size.
+pub fn open(path: &Path, overrides: impl FnOnce(&mut Settings)) -> Result<(Scene, Settings), SceneFileError> {
     let shown = path.display().to_string();
+    if is_gltf(path) {
+        let name = path.file_name().map_or(shown.clone(), |n| n.to_string_lossy().into_owned());
+        let text = format!("[[gltf]]\npath = {}\n", toml::Value::String(name));
+        return parse_source(&Source { path: &shown, text: &text, direct: true }, overrides);
+    }
     let text = std::fs::read_to_string(path)
         .map_err(|e| SceneFileError::Read { path: shown.clone(), message: e.to_string() })?;
-    parse(&shown, &text)
+    parse_source(&Source { path: &shown, text: &text, direct: false }, overrides)
 }
 
 /// Parse scene-file text; `path` names it in errors. Each of the file's
@@ -118,9 +144,13 @@ pub fn load(path: &Path) -> Result<(Scene, Settings), SceneFileError> {
 /// combinations are planned once the command line or the viewer has added
 /// its own (`Settings::plan`).
 pub fn parse(path: &str, text: &str) -> Result<(Scene, Settings), SceneFileError> {
+    parse_source(&Source { path, text, direct: false }, |_| {})
+}
+
+fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(Scene, Settings), SceneFileError> {
+    let (path, text) = (src.path, src.text);
     let spec: FileSpec = toml::from_str(text)
         .map_err(|e| SceneFileError::Syntax { path: path.into(), message: e.to_string().trim_end().to_string() })?;
-    let src = Source { path, text };
     let name = Path::new(path).file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
     let mut scene = match &spec.builtin {
         None => Scene::empty(&name, cornell::cornell_box().camera),
@@ -164,37 +194,33 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, Settings), SceneFileError
     let mut gltf_camera = None;
     for g in &spec.gltf {
         let base = Path::new(path).parent().unwrap_or(Path::new(""));
-        gltf_camera = gltf_camera.or(gltf::place_gltf(&src, base, g, &mut scene)?);
+        gltf_camera = gltf_camera.or(gltf::place_gltf(src, base, g, &mut scene)?);
     }
     let mut stereo = None;
+    let mut unframed = false;
     match (&spec.camera, &spec.builtin) {
         (Some(c), _) => {
-            scene.camera = camera::camera(&src, c)?;
-            let rig = c.get_ref().stereo.as_ref().map(|s| camera::stereo(&src, c, s)).transpose()?;
+            scene.camera = camera::camera(src, c)?;
+            let rig = c.get_ref().stereo.as_ref().map(|s| camera::stereo(src, c, s)).transpose()?;
             stereo = rig.map(|r| (r, src.origin(c, "camera.stereo")));
         }
-        (None, None) if gltf_camera.is_some() => scene.camera = gltf_camera.expect("checked"),
-        (None, None) => {
-            return Err(SceneFileError::Syntax {
-                path: path.into(),
-                message:
-                    "no [camera] (and no camera in its glTF files): add one with at least `position` and `look_at`"
-                        .into(),
-            })
-        }
+        (None, None) => match gltf_camera {
+            Some(c) => scene.camera = c,
+            None => unframed = true,
+        },
         (None, Some(_)) => {}
     }
     let mut budget = objects::TRIANGLE_BUDGET;
     let mut cache = objects::MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(objects::object(&src, i, o, &mut budget, &mut cache)?);
+        scene.objects.push(objects::object(src, i, o, &mut budget, &mut cache)?);
     }
     for (i, l) in spec.light.iter().enumerate() {
-        let light = objects::light(&src, i, l)?;
-        push_light(&src, l, &format!("light {}", i + 1), &mut scene, light)?;
+        let light = objects::light(src, i, l)?;
+        push_light(src, l, &format!("light {}", i + 1), &mut scene, light)?;
     }
     let mut settings = match &spec.render {
-        Some(r) => render::settings(&src, r.get_ref())?,
+        Some(r) => render::settings(src, r.get_ref())?,
         None => Settings::default(),
     };
     if let Some(s) = stereo {
@@ -203,11 +229,45 @@ pub fn parse(path: &str, text: &str) -> Result<(Scene, Settings), SceneFileError
     if scene.objects.is_empty() {
         return Err(SceneFileError::Syntax {
             path: path.into(),
-            message: "the scene has no objects: add an [[object]]".into(),
+            message: if src.direct {
+                "the glTF file places no meshes in its scene: nothing to render".into()
+            } else {
+                "the scene has no objects: add an [[object]]".into()
+            },
         });
     }
     settings.check_values()?;
+    overrides(&mut settings);
+    if unframed {
+        frame(path, &mut scene, settings.size.value);
+    }
+    if unlit(&scene) {
+        scene.environment = Some(Environment::default());
+    }
     Ok((scene, settings))
+}
+
+/// Give `scene` the camera that frames its bounding sphere in a `size`
+/// image (`scene::framing`), and print it as a `[camera]` block.
+fn frame(path: &str, scene: &mut Scene, (width, height): (u32, u32)) {
+    use crate::scene::framing;
+    let Some(b) = framing::scene_bounds(scene) else { return };
+    scene.camera = framing::frame(b.centre, b.radius, width, height);
+    eprintln!(
+        "{path}: no camera given, so umbra framed the model with this one (paste it into a scene file to keep it):\n{}",
+        framing::camera_toml(&scene.camera)
+    );
+}
+
+/// Whether nothing would light `scene`: no lights, no emissive material, no
+/// ambient or sky-and-ground, no environment. Such a scene gets the
+/// built-in sky (`Environment::default()`), so every model is visible.
+fn unlit(scene: &Scene) -> bool {
+    scene.lights.is_empty()
+        && scene.environment.is_none()
+        && scene.hemisphere.is_none()
+        && scene.ambient == Vec3::ZERO
+        && scene.objects.iter().all(|o| o.material.emission.max_element() <= 0.0)
 }
 
 /// `base` with the parameters `spec` gives, checked; errors name `label`.
