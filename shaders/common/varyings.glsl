@@ -5,7 +5,7 @@
 #define UMBRA_VARYINGS_GLSL
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
-layout(location = 2) in vec2 v_uv;
+layout(location = 2) in vec4 v_uv; // xy: TEXCOORD_0, zw: TEXCOORD_1
 layout(location = 3) in vec4 v_tangent;
 layout(location = 4) in vec4 v_color;
 // The pass's lights as flat varyings (forward/lambert.vert says why): the

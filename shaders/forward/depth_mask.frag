@@ -4,7 +4,7 @@
 // same fragments.
 #define TEXTURED
 #include "material.glsl"
-layout(location = 0) in vec2 v_uv;
+layout(location = 0) in vec4 v_uv;
 layout(location = 1) in vec4 v_color;
 void main() {
     if (alpha_discarded(base_color(v_uv, v_color).a)) {

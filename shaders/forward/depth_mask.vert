@@ -3,9 +3,9 @@
 // mask test needs (forward/depth_mask.frag).
 #include "draw.glsl"
 layout(location = 0) in vec3 position;
-layout(location = 2) in vec2 uv;
+layout(location = 2) in vec4 uv; // both UV sets
 layout(location = 4) in vec4 color;
-layout(location = 0) out vec2 v_uv;
+layout(location = 0) out vec4 v_uv;
 layout(location = 1) out vec4 v_color;
 void main() {
     v_uv = uv;

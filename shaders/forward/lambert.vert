@@ -3,14 +3,14 @@
 #include "lights.glsl"
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
-layout(location = 2) in vec2 uv;
+layout(location = 2) in vec4 uv; // xy: TEXCOORD_0, zw: TEXCOORD_1
 layout(location = 3) in vec4 tangent;
 layout(location = 4) in vec4 color;
 // Its position in the lightmap, in texels (zero without a bake).
 layout(location = 5) in vec2 lightmap_position;
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
-layout(location = 2) out vec2 v_uv;
+layout(location = 2) out vec4 v_uv;
 layout(location = 3) out vec4 v_tangent;
 layout(location = 4) out vec4 v_color;
 // The pass's lights reach the fragment shader as flat varyings, not as

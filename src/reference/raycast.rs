@@ -9,7 +9,7 @@
 //! double-sided materials, as the renderer culls them otherwise.
 
 use super::lightmap::Lightmap;
-use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene};
+use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Slot, UvMap};
 use crate::settings::{Shading, Shadows, Technique};
 use glam::{DVec2, DVec3, DVec4, Vec4};
 use std::f64::consts::PI;
@@ -22,6 +22,8 @@ pub struct WorldTriangle {
     pub v: [DVec3; 3],
     pub n: [DVec3; 3],
     pub uv: [DVec2; 3],
+    /// TEXCOORD_1.
+    pub uv1: [DVec2; 3],
     pub tangent: [DVec4; 3],
     pub color: [DVec4; 3],
     pub object: usize,
@@ -41,6 +43,7 @@ pub fn world_triangles(scene: &Scene) -> Vec<WorldTriangle> {
                 v: [0, 1, 2].map(|k| world.positions[at(k)].as_dvec3()),
                 n: [0, 1, 2].map(|k| world.normals[at(k)].as_dvec3()),
                 uv: [0, 1, 2].map(|k| world.uvs.get(at(k)).map_or(DVec2::ZERO, |u| u.as_dvec2())),
+                uv1: [0, 1, 2].map(|k| world.uvs1.get(at(k)).map_or(DVec2::ZERO, |u| u.as_dvec2())),
                 tangent: [0, 1, 2].map(|k| world.tangents.get(at(k)).map_or(DVec4::ZERO, |t| t.as_dvec4())),
                 color: [0, 1, 2].map(|k| world.colors.get(at(k)).map_or(DVec4::ONE, |c| c.as_dvec4())),
                 object,
@@ -71,8 +74,9 @@ impl Hit {
         a[0] * (1.0 - self.u - self.v) + a[1] * self.u + a[2] * self.v
     }
 
-    pub fn uv(&self) -> DVec2 {
-        self.lerp(self.triangle.uv)
+    /// The coordinates a texture slot with UV map `map` reads here.
+    pub fn uv(&self, map: &UvMap) -> DVec2 {
+        super::texture::mapped_uv(map, self.lerp(self.triangle.uv), self.lerp(self.triangle.uv1))
     }
 
     pub fn color(&self) -> DVec4 {
@@ -196,14 +200,16 @@ pub fn irradiance(light: &Light, p: DVec3, n: DVec3) -> DVec3 {
     intensity * lobe * cos_surface / (a.x * r2 + a.y * r2.sqrt() + a.z)
 }
 
-fn slot(scene: &Scene, texture: Option<usize>, uv: DVec2, srgb: bool) -> DVec4 {
-    texture.map_or(DVec4::ONE, |t| super::texture::sample(&scene.textures[t], uv, srgb))
+/// Slot `s` of the hit's material (white where it has no texture).
+fn slot(scene: &Scene, hit: &Hit, texture: Option<usize>, s: Slot, srgb: bool) -> DVec4 {
+    let m = &scene.objects[hit.object].material;
+    texture.map_or(DVec4::ONE, |t| super::texture::sample(&scene.textures[t], hit.uv(&m.uv_map(s)), srgb))
 }
 
 /// Base colour × texture × vertex colour at a hit, linear RGBA.
 pub fn base_color(scene: &Scene, hit: &Hit) -> DVec4 {
     let m = &scene.objects[hit.object].material;
-    m.base_color().as_dvec4() * slot(scene, m.base_color_texture, hit.uv(), true) * hit.color()
+    m.base_color().as_dvec4() * slot(scene, hit, m.base_color_texture, Slot::BaseColor, true) * hit.color()
 }
 
 /// Whether the rasteriser keeps this hit: masked materials drop alpha
@@ -228,7 +234,8 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
         if t.length_squared() > 0.0 {
             let t = (t - n * n.dot(t)).normalize();
             let b = n.cross(t) * tangent.w;
-            let s = super::texture::sample(&scene.textures[texture], hit.uv(), false).truncate() * 2.0 - 1.0;
+            let uv = hit.uv(&m.uv_map(Slot::Normal));
+            let s = super::texture::sample(&scene.textures[texture], uv, false).truncate() * 2.0 - 1.0;
             mapped = (t * s.x * scale as f64 + b * s.y * scale as f64 + n * s.z).normalize();
         }
     }
@@ -256,13 +263,12 @@ fn shade_with(
     baked: Option<&Lightmap>,
 ) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
-    let uv = hit.uv();
     let base = base_color(scene, hit);
-    let metal_rough = slot(scene, m.metallic_roughness_texture, uv, false);
+    let metal_rough = slot(scene, hit, m.metallic_roughness_texture, Slot::MetallicRoughness, false);
     let ao = m.occlusion_texture.map_or(1.0, |(t, strength)| {
-        1.0 + strength as f64 * (super::texture::sample(&scene.textures[t], uv, false).x - 1.0)
+        1.0 + strength as f64 * (slot(scene, hit, Some(t), Slot::Occlusion, false).x - 1.0)
     });
-    let emission = m.emission.as_dvec3() * slot(scene, m.emissive_texture, uv, true).truncate();
+    let emission = m.emission.as_dvec3() * slot(scene, hit, m.emissive_texture, Slot::Emissive, true).truncate();
     let point = hit.lerp(hit.triangle.v);
     let tri = &hit.triangle;
     let n = match shading {

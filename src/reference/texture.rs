@@ -5,15 +5,32 @@
 //! with weights from its fraction; indices wrap per the sampler's mode;
 //! sRGB textures decode each texel to linear before blending.
 //!
+//! A slot's coordinates are its UV set's, mapped by KHR_texture_transform's
+//! T · R · S built here in f64 from offset, rotation and scale
+//! (`mapped_uv`), not from the matrix rows the GPU's block holds.
+//!
 //! Level 0 with the magnification filter only: the oracle's scenes keep
 //! their textures magnified (a texel covers more than a pixel), where the
 //! GPU samples level 0 with that filter too. Oracle of the forward pass's
 //! texture reads; tested below on hand-computed values.
 
 use super::color::srgb_decode;
-use crate::scene::material::{Filter, Wrap};
+use crate::scene::material::{Filter, UvMap, Wrap};
 use crate::scene::Texture;
-use glam::{DVec2, DVec4};
+use glam::{DMat3, DVec2, DVec3, DVec4};
+
+/// The coordinates a slot with `map` reads, from TEXCOORD_0 (`uv0`) and
+/// TEXCOORD_1 (`uv1`): the extension's translation, rotation (its matrix
+/// [[cos, sin], [−sin, cos]] in rows) and scale, multiplied T · R · S.
+pub fn mapped_uv(map: &UvMap, uv0: DVec2, uv1: DVec2) -> DVec2 {
+    let uv = if map.set == 1 { uv1 } else { uv0 };
+    let o = map.offset.as_dvec2();
+    let (sin, cos) = (map.rotation as f64).sin_cos();
+    let t = DMat3::from_cols(DVec3::X, DVec3::Y, o.extend(1.0));
+    let r = DMat3::from_cols(DVec3::new(cos, -sin, 0.0), DVec3::new(sin, cos, 0.0), DVec3::Z);
+    let s = DMat3::from_diagonal(map.scale.as_dvec2().extend(1.0));
+    (t * r * s * uv.extend(1.0)).truncate()
+}
 
 fn wrap(i: i64, size: i64, mode: Wrap) -> i64 {
     match mode {
@@ -70,6 +87,25 @@ where
 mod tests {
     use super::*;
     use crate::scene::material::Sampler;
+
+    #[test]
+    fn a_texture_transform_scales_rotates_then_offsets_and_picks_its_uv_set() {
+        use glam::Vec2;
+        let map = UvMap {
+            set: 1,
+            offset: Vec2::new(0.5, 0.25),
+            rotation: std::f32::consts::FRAC_PI_2,
+            scale: Vec2::new(2.0, 3.0),
+        };
+        // S: (2, 3); R: (cos 2 + sin 3, -sin 2 + cos 3) = (3, -2); T: + offset.
+        let got = mapped_uv(&map, DVec2::new(9.0, 9.0), DVec2::ONE);
+        assert!(got.distance(DVec2::new(3.5, -1.75)) < 1e-6, "{got}");
+        assert_eq!(mapped_uv(&UvMap::IDENTITY, DVec2::new(0.3, 0.7), DVec2::ONE), DVec2::new(0.3, 0.7));
+        // The GPU block's rows say the same.
+        let [r0, r1] = map.rows();
+        let gpu = DVec2::new((r0[0] + r0[1] + r0[2]) as f64, (r1[0] + r1[1] + r1[2]) as f64);
+        assert!(gpu.distance(got) < 1e-6, "{gpu} vs {got}");
+    }
 
     fn two_by_one(mag: Filter, wrap_u: Wrap) -> Texture {
         Texture {

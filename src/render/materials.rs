@@ -24,7 +24,7 @@ pub const MATERIAL_SET: u32 = 2;
 const WHITE: usize = 0;
 const FLAT_NORMAL: usize = 1;
 /// Bytes of the `Material` block.
-const BLOCK_SIZE: usize = 96;
+const BLOCK_SIZE: usize = 256;
 
 pub struct Materials {
     /// The distinct materials, in first-use order; draws refer to them by index.
@@ -54,6 +54,11 @@ fn block(m: &Material) -> Vec<u8> {
     let l = &m.lighting;
     words.extend_from_slice(&[l.specular, l.exponent, l.anisotropy, l.anisotropy_angle]);
     words.extend_from_slice(&[l.ior, 0.0, 0.0, 0.0]);
+    // Each slot's UV map: its matrix's two rows, the first's w its UV set.
+    for map in &m.uv_maps {
+        let [r0, r1] = map.rows();
+        words.extend_from_slice(&[r0[0], r0[1], r0[2], map.set as f32, r1[0], r1[1], r1[2], 0.0]);
+    }
     let bytes = of_f32(&words);
     debug_assert_eq!(bytes.len(), BLOCK_SIZE);
     bytes

@@ -6,7 +6,8 @@
 //!   refused with an error naming the mesh and primitive.
 //! - Positions, normals (generated with a crease angle when absent:
 //!   `attributes::crease_normals`), tangents (MikkTSpace when absent and a
-//!   normal map needs them), TEXCOORD_0 and COLOR_0.
+//!   normal map needs them), TEXCOORD_0, TEXCOORD_1 and COLOR_0; sparse
+//!   accessors (the `gltf` crate's readers apply them).
 //! - Metallic-roughness materials with their five textures and samplers,
 //!   alpha modes and double-sidedness (`material.rs`).
 //! - The node hierarchy (TRS or matrix) walked as a DAG from the scene's
@@ -19,14 +20,24 @@
 //!   are taken as radiometric (candela as W/sr, lux as W/m²); `range` is
 //!   ignored (lights fall off with the inverse square only).
 //!
-//! A file that requires an extension other than these two is refused by
-//! the `gltf` crate's validation. Every failure names the file and the object (buffer, image, accessor,
+//! - Each texture slot's `texCoord` (TEXCOORD_0 or TEXCOORD_1; higher sets
+//!   are refused) and its KHR_texture_transform (offset, rotation, scale
+//!   and texCoord override), as the material's `UvMap`s;
+//!   KHR_materials_ior into `lighting.ior`, KHR_materials_emissive_strength
+//!   multiplying the emission. Materials (and the default material, fully
+//!   metallic and rough as glTF's defaults say) are shaded with glTF's own
+//!   BRDF, `Model::MetallicRoughness`.
+//!
+//! A file that requires an extension other than `EXTENSIONS` is refused
+//! naming it; optional ones are ignored (listed in
+//! `GltfScene::ignored_extensions`). Every failure names the file and the object (buffer, image, accessor,
 //! mesh and primitive, node). Oracle: tests/gltf.rs (the project's own
 //! asset against its generator's numbers; a corpus of malformed files,
 //! each refused by name) and the fuzz target `gltf_bytes`.
 
 use super::attributes::{crease_normals, mikktspace_tangents};
-use super::material::{AlphaMode, Filter, Material, Sampler, Texture, Wrap};
+use super::lighting::{Lighting, Model, MAX_IOR};
+use super::material::{AlphaMode, Filter, Material, Sampler, Slot, Texture, UvMap, Wrap};
 use super::{Camera, Light, LightKind, Mesh, Node, Object};
 use base64::Engine;
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -79,7 +90,14 @@ pub struct GltfScene {
     pub material_names: Vec<Option<String>>,
     /// For each object, its glTF material index (None: the default material).
     pub object_materials: Vec<Option<usize>>,
+    /// The optional extensions the file uses that umbra ignores (not in
+    /// `EXTENSIONS`), for the caller to note.
+    pub ignored_extensions: Vec<String>,
 }
+
+/// The glTF extensions umbra applies; a file that requires any other is refused.
+pub const EXTENSIONS: [&str; 4] =
+    ["KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_texture_transform"];
 
 /// Load a `.gltf` or `.glb` file; external buffers and images are read
 /// relative to its folder.
@@ -114,6 +132,7 @@ pub fn parse(
     let mut out = GltfScene {
         textures,
         material_names: gltf.materials().map(|m| m.name().map(String::from)).collect(),
+        ignored_extensions: gltf.extensions_used().filter(|e| !EXTENSIONS.contains(e)).map(String::from).collect(),
         ..Default::default()
     };
     loader.walk(&meshes, &materials, &mut out)?;
@@ -140,6 +159,12 @@ fn glb_header_length(bytes: &[u8]) -> Result<(), String> {
 fn validate(root: &gltf::json::Root) -> Result<(), (String, String)> {
     use gltf::json::mesh::Semantic;
     use gltf::json::validation::{Checked, Validate};
+    if let Some(e) = root.extensions_required.iter().find(|e| !EXTENSIONS.contains(&e.as_str())) {
+        return Err((
+            "the file".into(),
+            format!("requires the extension {e}, which umbra does not support (it supports {})", EXTENSIONS.join(", ")),
+        ));
+    }
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
             if let Some(index) = prim.attributes.get(&Checked::Valid(Semantic::Positions)) {
@@ -342,44 +367,63 @@ impl Loader<'_> {
 
     fn material(&self, m: &gltf::Material) -> Result<Material, GltfError> {
         let what = label("material", m.index().unwrap_or(0), m.name());
-        let slot = |info: Option<(usize, u32)>, which: &str| -> Result<Option<usize>, GltfError> {
-            match info {
-                Some((_, set)) if set != 0 => Err((self.err)(
-                    &what,
-                    format!("its {which} texture reads TEXCOORD_{set}; umbra reads TEXCOORD_0 only"),
-                )),
-                Some((t, _)) => Ok(Some(t)),
-                None => Ok(None),
-            }
+        let mut uv_maps = [UvMap::IDENTITY; 5];
+        // A slot's texture, its UV set and transform recorded in `uv_maps`.
+        let mut slot = |slot: Slot, which: &str, texture: Option<(usize, u32, Option<Transform>)>| {
+            let Some((index, tex_coord, transform)) = texture else { return Ok(None) };
+            uv_maps[slot as usize] =
+                uv_map(tex_coord, transform).map_err(|m| (self.err)(&what, format!("its {which} texture {m}")))?;
+            Ok::<_, GltfError>(Some(index))
         };
         let pbr = m.pbr_metallic_roughness();
-        let info = |i: Option<gltf::texture::Info>| i.map(|i| (i.texture().index(), i.tex_coord()));
+        let info = |i: Option<gltf::texture::Info>| {
+            i.map(|i| (i.texture().index(), i.tex_coord(), i.texture_transform().map(|t| Transform::of(&t))))
+        };
         let base = pbr.base_color_factor();
         let strength = m.emissive_strength().unwrap_or(1.0);
         let normal = m.normal_texture();
         let occlusion = m.occlusion_texture();
+        let base_color_texture = slot(Slot::BaseColor, "base colour", info(pbr.base_color_texture()))?;
+        let metallic_roughness_texture =
+            slot(Slot::MetallicRoughness, "metallic-roughness", info(pbr.metallic_roughness_texture()))?;
+        let normal_texture = slot(
+            Slot::Normal,
+            "normal",
+            normal.as_ref().map(|n| {
+                (n.texture().index(), n.tex_coord(), Transform::of_json(n.extension_value(TEXTURE_TRANSFORM)))
+            }),
+        )?
+        .map(|t| (t, normal.as_ref().map_or(1.0, |n| n.scale())));
+        let occlusion_texture = slot(
+            Slot::Occlusion,
+            "occlusion",
+            occlusion.as_ref().map(|o| {
+                (o.texture().index(), o.tex_coord(), Transform::of_json(o.extension_value(TEXTURE_TRANSFORM)))
+            }),
+        )?
+        .map(|t| (t, occlusion.as_ref().map_or(1.0, |o| o.strength())));
+        let emissive_texture = slot(Slot::Emissive, "emissive", info(m.emissive_texture()))?;
         let material = Material {
             albedo: Vec3::new(base[0], base[1], base[2]),
             alpha: base[3],
             emission: Vec3::from_array(m.emissive_factor()) * strength,
             metallic: pbr.metallic_factor(),
             roughness: pbr.roughness_factor(),
-            base_color_texture: slot(info(pbr.base_color_texture()), "base colour")?,
-            metallic_roughness_texture: slot(info(pbr.metallic_roughness_texture()), "metallic-roughness")?,
-            normal_texture: slot(normal.as_ref().map(|n| (n.texture().index(), n.tex_coord())), "normal")?
-                .map(|t| (t, normal.as_ref().map_or(1.0, |n| n.scale()))),
-            occlusion_texture: slot(occlusion.as_ref().map(|o| (o.texture().index(), o.tex_coord())), "occlusion")?
-                .map(|t| (t, occlusion.as_ref().map_or(1.0, |o| o.strength()))),
-            emissive_texture: slot(info(m.emissive_texture()), "emissive")?,
+            base_color_texture,
+            metallic_roughness_texture,
+            normal_texture,
+            occlusion_texture,
+            emissive_texture,
             alpha_mode: match m.alpha_mode() {
                 gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
                 gltf::material::AlphaMode::Mask => AlphaMode::Mask { cutoff: m.alpha_cutoff().unwrap_or(0.5) },
                 gltf::material::AlphaMode::Blend => AlphaMode::Blend,
             },
             double_sided: m.double_sided(),
-            lighting: Default::default(),
+            lighting: Lighting { ior: ior(m.ior()).map_err(|e| (self.err)(&what, e))?, ..gltf_lighting() },
+            uv_maps,
         };
-        let numbers = [material.alpha, material.metallic, material.roughness];
+        let numbers = [material.alpha, material.metallic, material.roughness, strength];
         if !material.albedo.is_finite() || !material.emission.is_finite() || !numbers.iter().all(|x| x.is_finite()) {
             return Err((self.err)(&what, "has non-finite factors".into()));
         }
@@ -416,11 +460,8 @@ impl Loader<'_> {
             ("POSITION", p.get(&gltf::Semantic::Positions), &[(D::Vec3, T::F32)][..]),
             ("NORMAL", p.get(&gltf::Semantic::Normals), &[(D::Vec3, T::F32)]),
             ("TANGENT", p.get(&gltf::Semantic::Tangents), &[(D::Vec4, T::F32)]),
-            (
-                "TEXCOORD_0",
-                p.get(&gltf::Semantic::TexCoords(0)),
-                &[(D::Vec2, T::F32), (D::Vec2, T::U8), (D::Vec2, T::U16)],
-            ),
+            ("TEXCOORD_0", p.get(&gltf::Semantic::TexCoords(0)), &UV_KINDS),
+            ("TEXCOORD_1", p.get(&gltf::Semantic::TexCoords(1)), &UV_KINDS),
             ("COLOR_0", p.get(&gltf::Semantic::Colors(0)), &COLOR_KINDS),
             ("its indices", p.indices(), &[(D::Scalar, T::U8), (D::Scalar, T::U16), (D::Scalar, T::U32)]),
         ] {
@@ -455,12 +496,14 @@ impl Loader<'_> {
         attribute("TANGENT", tangents.as_ref().map(Vec::len))?;
         let uvs: Option<Vec<Vec2>> = reader.read_tex_coords(0).map(|i| i.into_f32().map(Vec2::from_array).collect());
         attribute("TEXCOORD_0", uvs.as_ref().map(Vec::len))?;
+        let uvs1: Option<Vec<Vec2>> = reader.read_tex_coords(1).map(|i| i.into_f32().map(Vec2::from_array).collect());
+        attribute("TEXCOORD_1", uvs1.as_ref().map(Vec::len))?;
         let colors: Option<Vec<Vec4>> =
             reader.read_colors(0).map(|i| i.into_rgba_f32().map(Vec4::from_array).collect());
         attribute("COLOR_0", colors.as_ref().map(Vec::len))?;
         let finite = normals.iter().flatten().all(|v| v.is_finite())
             && tangents.iter().flatten().all(|v| v.is_finite())
-            && uvs.iter().flatten().all(|v| v.is_finite())
+            && uvs.iter().chain(&uvs1).flatten().all(|v| v.is_finite())
             && colors.iter().flatten().all(|v| v.is_finite());
         if !finite {
             return Err(e("has non-finite normals, tangents, UVs or colours".into()));
@@ -502,6 +545,9 @@ impl Loader<'_> {
         };
         if let Some(uv) = &uvs {
             mesh.uvs = corners.iter().map(|c| uv[pick(c)]).collect();
+        }
+        if let Some(uv) = &uvs1 {
+            mesh.uvs1 = corners.iter().map(|c| uv[pick(c)]).collect();
         }
         if let Some(c) = &colors {
             mesh.colors = corners.iter().map(|i| c[pick(i)]).collect();
@@ -636,6 +682,8 @@ impl Loader<'_> {
 /// glTF's default material: white, rough, dielectric, opaque, one-sided.
 type AccessorKind = (gltf::accessor::Dimensions, gltf::accessor::DataType);
 
+const UV_KINDS: [AccessorKind; 3] = [(D::Vec2, T::F32), (D::Vec2, T::U8), (D::Vec2, T::U16)];
+
 const COLOR_KINDS: [AccessorKind; 6] =
     [(D::Vec3, T::F32), (D::Vec3, T::U8), (D::Vec3, T::U16), (D::Vec4, T::F32), (D::Vec4, T::U8), (D::Vec4, T::U16)];
 
@@ -679,8 +727,75 @@ fn readable(a: &gltf::Accessor, kinds: &[AccessorKind]) -> Result<(), String> {
     Ok(())
 }
 
+/// glTF's default material (a primitive without one): every property at
+/// its default, so white, fully metallic and fully rough (metallicFactor
+/// and roughnessFactor default to 1), opaque, one-sided, shaded with
+/// glTF's BRDF.
 fn default_material() -> Material {
-    Material::lambert(Vec3::ONE, Vec3::ZERO)
+    Material { metallic: 1.0, roughness: 1.0, lighting: gltf_lighting(), ..Material::lambert(Vec3::ONE, Vec3::ZERO) }
+}
+
+/// glTF materials' lighting: the specification's metallic-roughness BRDF.
+fn gltf_lighting() -> Lighting {
+    Lighting { model: Model::MetallicRoughness, ..Lighting::default() }
+}
+
+/// KHR_materials_ior's index of refraction as `Lighting::ior` (default
+/// 1.5). The extension allows [1, ∞) and 0 (F₀ = 1, for layers under
+/// the dielectric); umbra's models take [1, 4], so 0 and values above 4
+/// are refused by name.
+fn ior(ior: Option<f32>) -> Result<f32, String> {
+    match ior {
+        None => Ok(Lighting::default().ior),
+        Some(x) if (1.0..=MAX_IOR).contains(&x) => Ok(x),
+        Some(0.0) => Err("KHR_materials_ior: ior = 0 (F0 = 1) is not supported: give an ior in [1, 4], or make the material metallic".into()),
+        Some(x) => Err(format!("KHR_materials_ior: ior = {x} is outside [1, {MAX_IOR}], the range umbra shades")),
+    }
+}
+
+const TEXTURE_TRANSFORM: &str = "KHR_texture_transform";
+
+/// A texture reference's KHR_texture_transform.
+struct Transform {
+    offset: [f32; 2],
+    rotation: f32,
+    scale: [f32; 2],
+    tex_coord: Option<u32>,
+}
+
+impl Transform {
+    fn of(t: &gltf::texture::TextureTransform) -> Transform {
+        Transform { offset: t.offset(), rotation: t.rotation(), scale: t.scale(), tex_coord: t.tex_coord() }
+    }
+
+    /// From the extension's JSON (normal and occlusion textures, whose
+    /// transforms gltf 1.4 does not parse); a malformed one is the
+    /// identity, as gltf 1.4 would default its fields.
+    fn of_json(value: Option<&gltf::json::Value>) -> Option<Transform> {
+        let t: gltf::json::extensions::texture::TextureTransform =
+            gltf::json::deserialize::from_value(value?.clone()).unwrap_or_default();
+        Some(Transform { offset: t.offset.0, rotation: t.rotation.0, scale: t.scale.0, tex_coord: t.tex_coord })
+    }
+}
+
+/// A slot's `UvMap` from its texCoord and transform (whose texCoord, when
+/// given, overrides the texture's); the error completes "its X texture ".
+fn uv_map(tex_coord: u32, transform: Option<Transform>) -> Result<UvMap, String> {
+    let set = transform.as_ref().and_then(|t| t.tex_coord).unwrap_or(tex_coord);
+    if set >= UvMap::SETS {
+        return Err(format!("reads TEXCOORD_{set}; umbra reads TEXCOORD_0 and TEXCOORD_1 only"));
+    }
+    let map = match transform {
+        None => UvMap { set, ..UvMap::IDENTITY },
+        Some(t) => {
+            UvMap { set, offset: Vec2::from_array(t.offset), rotation: t.rotation, scale: Vec2::from_array(t.scale) }
+        }
+    };
+    let finite = map.offset.is_finite() && map.rotation.is_finite() && map.scale.is_finite();
+    if !finite {
+        return Err("has a non-finite KHR_texture_transform".into());
+    }
+    Ok(map)
 }
 
 fn sampler(s: &gltf::texture::Sampler) -> Sampler {

@@ -117,6 +117,8 @@ pub struct Lighting {
     pub ior: f32,
 }
 
+/// The largest index of refraction a material may have.
+pub const MAX_IOR: f32 = 4.0;
 /// The largest Phong exponent a scene may ask for.
 pub const MAX_EXPONENT: f32 = 1000.0;
 /// Roughness below this is taken as this (a narrower microfacet lobe is a
@@ -147,7 +149,7 @@ impl Lighting {
             ((1.0..=MAX_EXPONENT).contains(&self.exponent), "exponent must lie in [1, 1000]"),
             (self.anisotropy > 0.0 && self.anisotropy <= 1.0, "anisotropy must lie in (0, 1] (1 is isotropic)"),
             (self.anisotropy_angle.is_finite(), "anisotropy_deg must be finite"),
-            ((1.0..=4.0).contains(&self.ior) && self.ior > 1.0, "ior must lie in (1, 4]"),
+            ((1.0..=MAX_IOR).contains(&self.ior), "ior must lie in [1, 4]"),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
             Some((_, message)) => Err(message.to_string()),

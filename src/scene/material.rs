@@ -1,14 +1,19 @@
-//! Materials and textures: glTF 2.0's metallic-roughness material as the
-//! forward pass uses it (lecture section 41: the Lambertian term), with its
-//! textures, samplers, alpha modes and sidedness.
+//! Materials and textures: glTF 2.0's metallic-roughness material, with its
+//! textures, samplers, alpha modes and sidedness, and for each texture slot
+//! the UV set it reads (TEXCOORD_0 or TEXCOORD_1) and its
+//! KHR_texture_transform (`UvMap`).
 //!
-//! The forward pass shades the diffuse part of the glTF BRDF: reflectance
-//! `base colour × (1 − metallic)`, occlusion applied to the ambient term
-//! only (as glTF specifies), emission added. Roughness is carried for the
-//! deferred lighting models. Oracle: `reference/raycast.rs` and
-//! `reference/texture.rs` evaluate the same material in f64.
+//! A material's `lighting` chooses its BRDF (`lighting.rs`, lecture sections
+//! 41–46). glTF materials default to glTF's own metallic-roughness BRDF
+//! (`Model::MetallicRoughness`, its specification's Appendix B); scene-file
+//! materials and `Material::lambert` to Lambert, whose reflectance is
+//! `base colour × (1 − metallic)`. Occlusion applies to the ambient term
+//! only (as glTF specifies); emission is added. Oracle:
+//! `reference/raycast.rs` and `reference/texture.rs` evaluate the same
+//! material in f64 (texture transforms included, from offset, rotation and
+//! scale, not from `UvMap::rows`).
 
-use glam::{Vec3, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 
 /// How a texture is filtered between texels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,9 +66,46 @@ pub struct Texture {
     pub sampler: Sampler,
 }
 
-/// Which texture a material slot reads (an index into `Scene::textures`).
-/// Every slot reads TEXCOORD_0.
+/// Which texture a material slot reads (an index into `Scene::textures`);
+/// where it reads it is the slot's `UvMap`.
 pub type TextureIndex = usize;
+
+/// A material's texture slots, in the order of `Material::uv_maps` (and of
+/// the shaders' bindings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    BaseColor,
+    MetallicRoughness,
+    Normal,
+    Occlusion,
+    Emissive,
+}
+
+/// The UV set a texture slot reads and KHR_texture_transform's affine map
+/// of it: uv' = T(offset) · R(rotation) · S(scale) · uv, rotation in
+/// radians counter-clockwise in UV space (the extension's matrices).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvMap {
+    /// 0: TEXCOORD_0, 1: TEXCOORD_1.
+    pub set: u32,
+    pub offset: Vec2,
+    pub rotation: f32,
+    pub scale: Vec2,
+}
+
+impl UvMap {
+    /// TEXCOORD_0, untransformed.
+    pub const IDENTITY: UvMap = UvMap { set: 0, offset: Vec2::ZERO, rotation: 0.0, scale: Vec2::ONE };
+    /// The most UV sets a mesh carries.
+    pub const SETS: u32 = 2;
+
+    /// The two rows of the map's 2×3 matrix (for the GPU's material block).
+    pub fn rows(&self) -> [[f32; 3]; 2] {
+        let (sin, cos) = self.rotation.sin_cos();
+        let (s, o) = (self.scale, self.offset);
+        [[cos * s.x, sin * s.y, o.x], [-sin * s.x, cos * s.y, o.y]]
+    }
+}
 
 /// How a material's alpha (base colour alpha × texture alpha × vertex
 /// colour alpha) is used.
@@ -103,6 +145,8 @@ pub struct Material {
     /// The lighting model and its parameters (the deferred and forward
     /// paths' BRDF).
     pub lighting: crate::scene::lighting::Lighting,
+    /// Where each texture slot (indexed by `Slot`) reads its coordinates.
+    pub uv_maps: [UvMap; 5],
 }
 
 impl Material {
@@ -122,7 +166,13 @@ impl Material {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             lighting: Default::default(),
+            uv_maps: [UvMap::IDENTITY; 5],
         }
+    }
+
+    /// Where slot `s` reads its coordinates.
+    pub fn uv_map(&self, s: Slot) -> UvMap {
+        self.uv_maps[s as usize]
     }
 
     /// Base colour and alpha as one vector.

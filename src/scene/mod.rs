@@ -24,12 +24,12 @@ pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-pub use material::{AlphaMode, Material, Texture};
+pub use material::{AlphaMode, Material, Slot, Texture, UvMap};
 use std::sync::Arc;
 
 /// A triangle list: three consecutive vertices per triangle, counter-clockwise
-/// seen from the side the normals point to. `uvs`, `tangents` and `colors`
-/// are either empty (absent: the renderer uses (0, 0), no normal mapping
+/// seen from the side the normals point to. `uvs` (TEXCOORD_0), `uvs1`
+/// (TEXCOORD_1), `tangents` and `colors` are either empty (absent: the renderer uses (0, 0), no normal mapping
 /// and white) or one per vertex. A tangent's w is the bitangent's sign:
 /// bitangent = w · normal × tangent (glTF, MikkTSpace).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -37,6 +37,7 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
     pub uvs: Vec<Vec2>,
+    pub uvs1: Vec<Vec2>,
     pub tangents: Vec<Vec4>,
     pub colors: Vec<Vec4>,
 }
@@ -58,6 +59,7 @@ impl Mesh {
             positions: self.positions.iter().map(|p| m.transform_point3(*p)).collect(),
             normals: self.normals.iter().map(|n| (normal_matrix * *n).normalize()).collect(),
             uvs: self.uvs.clone(),
+            uvs1: self.uvs1.clone(),
             tangents: self
                 .tangents
                 .iter()
@@ -81,6 +83,7 @@ impl Mesh {
         swap(&mut self.positions);
         swap(&mut self.normals);
         swap(&mut self.uvs);
+        swap(&mut self.uvs1);
         swap(&mut self.tangents);
         swap(&mut self.colors);
     }

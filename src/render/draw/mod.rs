@@ -98,7 +98,8 @@ pub struct FrameRuns {
 }
 
 /// The six vertex streams of the given meshes (each with its lightmap
-/// positions, if baked), concatenated; absent attributes get UV (0, 0), a
+/// positions, if baked), concatenated; the UV stream holds both sets (TEXCOORD_0
+/// in xy, TEXCOORD_1 in zw); absent attributes get UV (0, 0), a
 /// zero tangent (no normal mapping), white and lightmap position (0, 0).
 fn stream_bytes(meshes: &[(&Arc<Mesh>, Option<&[glam::Vec2]>)]) -> [Vec<u8>; STREAMS] {
     let mut out: [Vec<u8>; STREAMS] = Default::default();
@@ -108,7 +109,8 @@ fn stream_bytes(meshes: &[(&Arc<Mesh>, Option<&[glam::Vec2]>)]) -> [Vec<u8>; STR
         for i in 0..n {
             put(&mut out[0], &m.positions[i].to_array());
             put(&mut out[1], &m.normals[i].to_array());
-            put(&mut out[2], &m.uvs.get(i).map_or([0.0; 2], |u| u.to_array()));
+            let uv = |set: &[glam::Vec2]| set.get(i).map_or([0.0; 2], |u| u.to_array());
+            put(&mut out[2], &[uv(&m.uvs), uv(&m.uvs1)].concat());
             put(&mut out[3], &m.tangents.get(i).map_or([0.0; 4], |t| t.to_array()));
             put(&mut out[4], &m.colors.get(i).map_or([1.0; 4], |c| c.to_array()));
             put(&mut out[5], &lightmap.and_then(|l| l.get(i)).map_or([0.0; 2], |p| p.to_array()));

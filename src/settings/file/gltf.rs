@@ -59,6 +59,12 @@ pub(super) fn place_gltf(
     }
     let loaded = crate::scene::gltf::load(&base.join(&s.path), &crate::scene::gltf::LoadOptions { crease_deg })
         .map_err(|e| if src.direct { e.into() } else { src.error(g, label.clone(), e.to_string()) })?;
+    for e in &loaded.ignored_extensions {
+        eprintln!(
+            "{}: ignoring the optional glTF extension {e}, which umbra does not support",
+            base.join(&s.path).display()
+        );
+    }
     for o in &s.material {
         let m = o.get_ref();
         if !loaded.material_names.iter().any(|n| n.as_deref() == Some(m.name.as_str())) {
