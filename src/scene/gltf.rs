@@ -28,12 +28,19 @@
 //!   metallic and rough as glTF's defaults say) are shaded with glTF's own
 //!   BRDF, `Model::MetallicRoughness`.
 //!
+//! - Skins and morph targets are not applied: a skinned mesh is drawn with
+//!   its stored vertex positions (its bind pose) under its node's
+//!   transform, a morphed one with its base positions (target weights
+//!   ignored); node animations are not played.
+//!
 //! A file that requires an extension other than `EXTENSIONS` is refused
 //! naming it; optional ones are ignored (listed in
-//! `GltfScene::ignored_extensions`). Every failure names the file and the object (buffer, image, accessor,
-//! mesh and primitive, node). Oracle: tests/gltf.rs (the project's own
-//! asset against its generator's numbers; a corpus of malformed files,
-//! each refused by name) and the fuzz target `gltf_bytes`.
+//! `GltfScene::ignored_extensions`). Every failure names the file and the
+//! object (buffer, image, accessor, mesh and primitive, node, material).
+//! Oracle: tests/gltf.rs (the project's own asset against its generator's
+//! numbers; a corpus of malformed files, each refused by name),
+//! tests/conformance.rs (one small file per feature, against the CPU
+//! reference and the specification) and the fuzz target `gltf_bytes`.
 
 use super::attributes::{crease_normals, mikktspace_tangents};
 use super::lighting::{Lighting, Model, MAX_IOR};
