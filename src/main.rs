@@ -76,7 +76,7 @@ enum Command {
 
 #[derive(Args, Clone, Default)]
 struct Common {
-    /// A built-in scene name or a scene file (.toml).
+    /// A built-in scene name, a scene file (.toml) or a glTF file (.gltf, .glb).
     #[arg(default_value = "cornell")]
     scene: String,
     /// Image size, WIDTHxHEIGHT [default: the scene file's, else 512x512].
@@ -231,7 +231,7 @@ struct RenderArgs {
 
 #[derive(Args, Clone)]
 struct BakeArgs {
-    /// A built-in scene name or a scene file (.toml).
+    /// A built-in scene name, a scene file (.toml) or a glTF file (.gltf, .glb).
     #[arg(default_value = "cornell")]
     scene: String,
     /// Metres per lightmap texel (each used texel is an element) [default: 0.02].
@@ -301,22 +301,27 @@ fn parse_plane(s: &str) -> Result<[f32; 4], String> {
     numbers.try_into().map_err(|_| format!("`{s}` is not a plane: give four numbers a,b,c,d"))
 }
 
-/// The scene and its settings: a scene file's (or a built-in scene with the
-/// defaults), the flags of `common` over them.
+/// The scene and its settings: a scene file's or a glTF file's (or a
+/// built-in scene with the defaults), the flags of `common` over them.
 fn load_scene(common: &Common) -> Result<(Scene, Settings)> {
     let name = &common.scene;
-    let (mut scene, mut settings) = if name.ends_with(".toml") || std::path::Path::new(name).is_file() {
-        umbra::settings::file::load(std::path::Path::new(name))?
-    } else {
-        match Scene::builtin(name) {
-            Some(s) => (s, Settings::default()),
-            None => bail!(
-                "unknown scene `{name}`: give a scene file (.toml) or a built-in scene ({})",
-                Scene::BUILTIN.join(", ")
-            ),
-        }
-    };
-    common.apply(&mut settings);
+    let path = std::path::Path::new(name);
+    let (mut scene, settings) =
+        if name.ends_with(".toml") || umbra::settings::file::is_gltf(path) || path.is_file() {
+            umbra::settings::file::open(path, |s| common.apply(s))?
+        } else {
+            match Scene::builtin(name) {
+                Some(scene) => {
+                    let mut settings = Settings::default();
+                    common.apply(&mut settings);
+                    (scene, settings)
+                }
+                None => bail!(
+                    "unknown scene `{name}`: give a scene file (.toml), a glTF file (.gltf, .glb) or a built-in scene ({})",
+                    Scene::BUILTIN.join(", ")
+                ),
+            }
+        };
     common.apply_environment(&mut scene)?;
     Ok((scene, settings))
 }
