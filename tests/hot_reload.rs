@@ -184,7 +184,7 @@ fn a_changed_interface_is_refused_with_what_changed() {
     let message = mismatch_after(
         "varying",
         "forward/lambert.vert",
-        replace("layout(location = 2) out vec2 v_uv;", "layout(location = 13) out vec2 v_uv;"),
+        replace("layout(location = 2) out vec4 v_uv;", "layout(location = 13) out vec4 v_uv;"),
         &shaders::FORWARD_LAMBERT_VERT,
     );
     assert!(message.contains("`out 2 ") && message.contains("is gone from the stage's interface"), "{message}");
