@@ -76,17 +76,24 @@ impl Surface {
 /// 1/sr. Zero when the light is behind the surface; specular lobes are
 /// zero when the viewer is (the lecture's ν).
 pub fn brdf(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
+    let (diffuse, specular) = brdf_parts(s, l, v);
+    diffuse + specular
+}
+
+/// `brdf` as its diffuse and specular parts (ambient occlusion darkens
+/// only the first).
+pub fn brdf_parts(s: &Surface, l: DVec3, v: DVec3) -> (DVec3, DVec3) {
     let (cl, cv) = (s.n.dot(l), s.n.dot(v));
     if cl <= 0.0 {
-        return DVec3::ZERO;
+        return (DVec3::ZERO, DVec3::ZERO);
     }
     let diffuse = s.diffuse_color() / PI;
     match s.model {
-        Model::Lambert | Model::Hemispherical => diffuse,
-        Model::OrenNayar => diffuse * oren_nayar(s, l, v),
-        Model::MetallicRoughness if cv <= 0.0 => diffuse,
+        Model::Lambert | Model::Hemispherical => (diffuse, DVec3::ZERO),
+        Model::OrenNayar => (diffuse * oren_nayar(s, l, v), DVec3::ZERO),
+        Model::MetallicRoughness if cv <= 0.0 => (diffuse, DVec3::ZERO),
         Model::MetallicRoughness => metallic_roughness(s, l, v),
-        _ if cv <= 0.0 => diffuse * (1.0 - s.specular),
+        _ if cv <= 0.0 => (diffuse * (1.0 - s.specular), DVec3::ZERO),
         model => {
             let lobe = match model {
                 Model::Phong => s.specular_color() * phong(s, l, v),
@@ -99,7 +106,7 @@ pub fn brdf(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
                 }
                 _ => cook_torrance(s, l, v),
             };
-            diffuse * (1.0 - s.specular) + lobe * s.specular
+            (diffuse * (1.0 - s.specular), lobe * s.specular)
         }
     }
 }
@@ -153,8 +160,9 @@ fn cook_torrance(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
 /// height-correlated Smith visibility G/(4⟨n,l⟩⟨n,v⟩) =
 /// ½ / (⟨n,l⟩√(⟨n,v⟩²(1−α²)+α²) + ⟨n,v⟩√(⟨n,l⟩²(1−α²)+α²)) (the Khronos
 /// sample viewer's; the specification prints the separable form), and
-/// Schlick's F at ⟨v,h⟩. Isotropic: the scratch direction is unused.
-fn metallic_roughness(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
+/// Schlick's F at ⟨v,h⟩. Isotropic: the scratch direction is unused. Its
+/// diffuse and specular parts.
+fn metallic_roughness(s: &Surface, l: DVec3, v: DVec3) -> (DVec3, DVec3) {
     let h = (l + v).normalize();
     let (nh, cl, cv) = (s.n.dot(h), s.n.dot(l), s.n.dot(v));
     let alpha = s.roughness.max(MIN_ROUGHNESS as f64).powi(2);
@@ -163,7 +171,7 @@ fn metallic_roughness(s: &Surface, l: DVec3, v: DVec3) -> DVec3 {
     let visibility = 0.5 / (cl * (cv * cv * (1.0 - a2) + a2).sqrt() + cv * (cl * cl * (1.0 - a2) + a2).sqrt());
     let schlick = (1.0 - v.dot(h).clamp(0.0, 1.0)).powi(5);
     let f = s.f0() + (DVec3::ONE - s.f0()) * schlick;
-    (DVec3::ONE - f) * s.diffuse_color() / PI + f * (d * visibility)
+    ((DVec3::ONE - f) * s.diffuse_color() / PI, f * (d * visibility))
 }
 
 /// The unpolarised Fresnel reflectance at cos c, η from F₀ = ((η−1)/(η+1))².

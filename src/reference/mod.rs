@@ -6,6 +6,7 @@ pub mod brdf;
 pub mod bvh;
 pub mod color;
 pub mod form_factors;
+pub mod ibl;
 pub mod lightmap;
 pub mod raycast;
 pub mod shadow;
