@@ -6,12 +6,16 @@
 //! alpha masks and blending included. Rays come from the pinhole camera's
 //! physical film (focal length, film height, the image aspect), not from the
 //! projection matrices the GPU path uses. Back faces are hit only for
-//! double-sided materials, as the renderer culls them otherwise.
+//! double-sided materials, as the renderer culls them otherwise. A scene's
+//! environment lights every hit by the exact f64 integral of `ibl.rs` and
+//! shows behind the scene (the furnace test below).
 
+use super::ibl::EnvironmentIntegral;
 use super::lightmap::Lightmap;
 use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene};
 use crate::settings::{Shading, Shadows, Technique};
 use glam::{DVec2, DVec3, DVec4, Vec4};
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// A world-space triangle with its interpolated attributes, as the vertex
@@ -248,12 +252,15 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// (flat shading), or at the vertices and interpolated (Gouraud, which only
 /// Lambertian materials take); the last two use no normal maps. With a
 /// baked lightmap, c_d/π times its filtered irradiance takes the ambient
-/// term's place (`lightmap.rs`).
+/// term's place (`lightmap.rs`). With an environment, its reflected
+/// radiance is added (`ibl.rs`: the exact integral, unshadowed, as the
+/// distant light the GPU's IBL is), the ambient occlusion darkening only
+/// its diffuse part.
 fn shade_with(
     (scene, shading): (&Scene, Shading),
     hit: &Hit,
     reaches: &dyn Fn(&Light, DVec3) -> bool,
-    baked: Option<&Lightmap>,
+    (baked, environment): (Option<&Lightmap>, Option<&EnvironmentIntegral>),
 ) -> (DVec3, f64) {
     let m = &scene.objects[hit.object].material;
     let uv = hit.uv();
@@ -299,8 +306,12 @@ fn shade_with(
         Some(b) => surface.diffuse_color() / PI * b.irradiance(hit.object, tri.index, (hit.u, hit.v)),
         None => super::brdf::ambient(&surface, v, scene.ambient.as_dvec3(), &scene.sky_and_ground(), ao),
     };
+    let environment = environment.map_or(DVec3::ZERO, |e| {
+        let r = e.reflect(&surface, v);
+        r.diffuse * ao + r.specular
+    });
     let alpha = if m.alpha_mode == AlphaMode::Blend { base.w } else { 1.0 };
-    (emission + ambient + direct, alpha)
+    (emission + ambient + direct + environment, alpha)
 }
 
 /// The unit direction from `p` toward a light.
@@ -376,9 +387,11 @@ impl ReferenceImage {
 /// by the lights that reach it, with the blended surfaces in front of it
 /// (lit by every light: they take no shadows, as on the GPU) composited
 /// over it back to front (`src·α + dst·(1 − α)`, as the blend pass);
-/// `any_blended` says whether the scene has blended surfaces at all.
+/// `any_blended` says whether the scene has blended surfaces at all. A ray
+/// that meets nothing shows the environment's background (black without
+/// one).
 fn radiance(
-    (scene, technique, baked): (&Scene, &Technique, Option<&Lightmap>),
+    (scene, technique, lit): (&Scene, &Technique, (Option<&Lightmap>, Option<&EnvironmentIntegral>)),
     bvh: &super::bvh::Bvh,
     (o, d): (DVec3, DVec3),
     reaches: &dyn Fn(&Light, DVec3) -> bool,
@@ -392,7 +405,8 @@ fn radiance(
     let clip = &technique.clip_planes;
     let shaded = (scene, technique.shading());
     let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, clip, h) && within(h));
-    let mut l = opaque.map_or(DVec3::ZERO, |h| shade_with(shaded, &h, reaches, baked).0);
+    let background = scene.environment.as_ref().map_or(DVec3::ZERO, |e| e.background_f64(d));
+    let mut l = opaque.map_or(background, |h| shade_with(shaded, &h, reaches, lit).0);
     let mut seen = opaque.map(|h| h.object);
     if !any_blended {
         return (l, seen);
@@ -405,7 +419,7 @@ fn radiance(
         .collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
-        let (c, a) = shade_with(shaded, &h, &|_, _| true, baked);
+        let (c, a) = shade_with(shaded, &h, &|_, _| true, lit);
         l = c * a + l * (1.0 - a);
         seen = Some(h.object);
     }
@@ -441,16 +455,15 @@ pub fn render_baked(
     let reaches =
         |l: &Light, p: DVec3| !l.casts_shadows || occluders.as_ref().is_none_or(|o| super::shadow::lit(o, l, p, eye));
     let any_blended = scene.objects.iter().any(|o| o.material.alpha_mode == AlphaMode::Blend);
-    let mut radiance_out = Vec::with_capacity((width * height) as usize);
-    let mut object = Vec::with_capacity((width * height) as usize);
-    for y in 0..height {
-        for x in 0..width {
-            let (o, d) = pinhole_ray(&scene.camera, width, height, x, y);
-            let (l, seen) = radiance((scene, technique, baked), &bvh, (o, d), &reaches, any_blended);
-            radiance_out.push(l);
-            object.push(seen);
-        }
-    }
+    let environment = scene.environment.as_ref().map(|e| move |d: DVec3| e.radiance_f64(d));
+    let integral = environment.as_ref().map(|f| EnvironmentIntegral::new(f));
+    let (radiance_out, object): (Vec<DVec3>, Vec<Option<usize>>) = (0..width * height)
+        .into_par_iter()
+        .map(|i| {
+            let (o, d) = pinhole_ray(&scene.camera, width, height, i % width, i / width);
+            radiance((scene, technique, (baked, integral.as_ref())), &bvh, (o, d), &reaches, any_blended)
+        })
+        .unzip();
     ReferenceImage { width, height, radiance: radiance_out, object, gamut: technique.gamut }
 }
 
@@ -494,6 +507,56 @@ mod tests {
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
-        assert!((shade_with((&scene, Shading::Phong), &hit, &|_, _| true, None).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
+        assert!(
+            (shade_with((&scene, Shading::Phong), &hit, &|_, _| true, (None, None)).0.x - 0.5 / PI / 4.0).abs() < 1e-12
+        );
+    }
+
+    /// A sphere in the middle of the view under `environment`: its pixels'
+    /// radiance, and the background's.
+    fn sphere_under(
+        material: crate::scene::Material,
+        environment: crate::scene::environment::Environment,
+    ) -> (Vec<DVec3>, Vec<DVec3>) {
+        use crate::scene::{Object, Scene};
+        let mut scene = Scene::empty("furnace", crate::scene::cornell::cornell_box().camera);
+        scene.camera.position = glam::Vec3::new(0.0, 0.0, 3.0);
+        scene.camera.direction = glam::Vec3::NEG_Z;
+        scene.camera.up = glam::Vec3::Y;
+        scene.objects = vec![Object::new("ball", crate::scene::primitives::sphere(0.5, 48), material)];
+        scene.environment = Some(environment);
+        let image = render(&scene, &Technique::default(), 48, 48);
+        let (mut on, mut off) = (Vec::new(), Vec::new());
+        for (l, o) in image.radiance.iter().zip(&image.object) {
+            if o.is_some() {
+                on.push(*l)
+            } else {
+                off.push(*l)
+            }
+        }
+        (on, off)
+    }
+
+    /// The white furnace: inside uniform:1,1,1 a white Lambert sphere and a
+    /// smooth white metal one (F₀ = 1, roughness at its floor) reflect 1 on
+    /// every pixel, and the background is 1. The metal to 1%: its GGX
+    /// directional albedo itself falls below 1 at the silhouette (measured
+    /// 6.6·10⁻³ at the worst pixel).
+    #[test]
+    fn white_spheres_in_the_furnace_reflect_what_arrives() {
+        use crate::scene::environment::{Environment, Radiance};
+        use crate::scene::lighting::Model;
+        use crate::scene::Material;
+        let furnace = Environment::new(Radiance::Uniform(glam::Vec3::ONE));
+        let white = Material::lambert(glam::Vec3::ONE, glam::Vec3::ZERO);
+        let mut metal = white;
+        (metal.metallic, metal.roughness, metal.lighting.model) = (1.0, 0.0, Model::MetallicRoughness);
+        for (label, material, tolerance) in [("Lambert", white, 1e-3), ("smooth metal", metal, 1e-2)] {
+            let (on, off) = sphere_under(material, furnace.clone());
+            let worst = on.iter().map(|l| (*l - DVec3::ONE).abs().max_element()).fold(0.0, f64::max);
+            println!("furnace, {label}: {} pixels, worst |L − 1| {worst:.1e}", on.len());
+            assert!(on.len() > 300 && worst < tolerance, "{label}: {worst}");
+            assert!(off.iter().all(|l| *l == DVec3::ONE));
+        }
     }
 }
