@@ -306,22 +306,21 @@ fn parse_plane(s: &str) -> Result<[f32; 4], String> {
 fn load_scene(common: &Common) -> Result<(Scene, Settings)> {
     let name = &common.scene;
     let path = std::path::Path::new(name);
-    let (mut scene, settings) =
-        if name.ends_with(".toml") || umbra::settings::file::is_gltf(path) || path.is_file() {
-            umbra::settings::file::open(path, |s| common.apply(s))?
-        } else {
-            match Scene::builtin(name) {
-                Some(scene) => {
-                    let mut settings = Settings::default();
-                    common.apply(&mut settings);
-                    (scene, settings)
-                }
-                None => bail!(
-                    "unknown scene `{name}`: give a scene file (.toml), a glTF file (.gltf, .glb) or a built-in scene ({})",
-                    Scene::BUILTIN.join(", ")
-                ),
+    let (mut scene, settings) = if name.ends_with(".toml") || umbra::settings::file::is_gltf(path) || path.is_file() {
+        umbra::settings::file::open(path, |s| common.apply(s))?
+    } else {
+        match Scene::builtin(name) {
+            Some(scene) => {
+                let mut settings = Settings::default();
+                common.apply(&mut settings);
+                (scene, settings)
             }
-        };
+            None => bail!(
+                "unknown scene `{name}`: give a scene file (.toml), a glTF file (.gltf, .glb) or a built-in scene ({})",
+                Scene::BUILTIN.join(", ")
+            ),
+        }
+    };
     common.apply_environment(&mut scene)?;
     Ok((scene, settings))
 }

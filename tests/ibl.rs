@@ -5,7 +5,10 @@
 mod common;
 
 use common::{plan, sized, with, with_gpu};
-use umbra::scene::environment::{DiffuseMethod, Environment, Radiance};
+use glam::DVec3;
+use std::sync::Arc;
+use umbra::reference::ibl::{self, basis};
+use umbra::scene::environment::{DiffuseMethod, Environment, EquirectImage, Radiance};
 use umbra::scene::Scene;
 use umbra::settings::RenderPath;
 
@@ -71,4 +74,128 @@ fn a_smooth_white_metal_in_a_white_furnace_reflects_one() {
         println!("{path:?}: smooth white metal, largest |L - 1| {surface:.5}");
         assert!(surface <= 0.01, "{path:?}: the metal sphere is {surface} from 1");
     }
+}
+
+/// The environment's images read back from a renderer of a sphere scene
+/// lit by `environment`.
+fn precomputed(environment: Environment) -> umbra::render::environment::ReadBack {
+    let mut scene = sphere_scene("albedo = [1.0, 1.0, 1.0]");
+    scene.environment = Some(environment);
+    with_gpu(|ctx| {
+        let (renderer, _) = common::renderer(ctx, scene, &sized(16, 16));
+        renderer.environment().read_back(ctx).unwrap()
+    })
+}
+
+/// The world direction through the centre of texel (x, y) of cube face
+/// `face` (Vulkan's face order and orientation), `side` texels wide.
+fn cube_direction(face: usize, x: usize, y: usize, side: usize) -> DVec3 {
+    let s = (x as f64 + 0.5) / side as f64 * 2.0 - 1.0;
+    let t = (y as f64 + 0.5) / side as f64 * 2.0 - 1.0;
+    let d = match face {
+        0 => DVec3::new(1.0, -t, -s),
+        1 => DVec3::new(-1.0, -t, s),
+        2 => DVec3::new(s, 1.0, t),
+        3 => DVec3::new(s, -1.0, -t),
+        4 => DVec3::new(s, -t, 1.0),
+        _ => DVec3::new(-s, -t, -1.0),
+    };
+    d.normalize()
+}
+
+fn rgb(t: [f32; 4]) -> DVec3 {
+    DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
+}
+
+/// A radiance that is a polynomial of degree 2 in the direction: its
+/// irradiance is exactly the cosine lobe's factor per degree times each
+/// part (π, 2π/3, π/4: Funk–Hecke), so the 9-polynomial fit is exact and
+/// both diffuse methods have a closed form to meet.
+fn quadratic_radiance(d: DVec3) -> DVec3 {
+    DVec3::new(1.0 + 0.5 * d.y + 0.3 * d.x * d.z, 1.0 - 0.4 * d.x, 0.8 + 0.2 * (d.z * d.z - d.x * d.x))
+}
+
+fn quadratic_irradiance(n: DVec3) -> DVec3 {
+    let pi = std::f64::consts::PI;
+    // Degree 0: π; 1: 2π/3; 2: π/4 on the harmonic part. z² − x² is
+    // harmonic; 0.3 xz too.
+    DVec3::new(
+        pi + 2.0 * pi / 3.0 * 0.5 * n.y + pi / 4.0 * 0.3 * n.x * n.z,
+        pi - 2.0 * pi / 3.0 * 0.4 * n.x,
+        0.8 * pi + pi / 4.0 * 0.2 * (n.z * n.z - n.x * n.x),
+    )
+}
+
+#[test]
+fn both_diffuse_methods_meet_the_closed_form_irradiance_of_a_quadratic_environment() {
+    let image = EquirectImage::from_fn("quadratic", (256, 128), 4, quadratic_radiance);
+    let r = precomputed(Environment { radiance: Radiance::Image(Arc::new(image)), ..Environment::default() });
+    let side = 32;
+    let (mut cube, mut poly) = (0.0f64, 0.0f64);
+    for face in 0..6 {
+        for y in 0..side {
+            for x in 0..side {
+                let n = cube_direction(face, x, y, side);
+                let exact = quadratic_irradiance(n);
+                let gpu_cube = rgb(r.irradiance[(face * side + y) * side + x]);
+                let gpu_poly: DVec3 = r
+                    .polynomial
+                    .iter()
+                    .zip(basis(n))
+                    .map(|(a, p)| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64) * p)
+                    .sum();
+                cube = cube.max(((gpu_cube - exact).abs() / exact).max_element());
+                poly = poly.max(((gpu_poly - exact).abs() / exact).max_element());
+            }
+        }
+    }
+    println!("quadratic environment: worst relative irradiance error, quadrature cube {cube:.5}, polynomial {poly:.5}");
+    assert!(cube < 0.005 && poly < 0.005, "cube {cube}, polynomial {poly}");
+}
+
+#[test]
+fn the_split_sum_tables_are_their_f64_integrals() {
+    let r = precomputed(Environment { radiance: Radiance::Uniform(glam::Vec3::ONE), ..Environment::default() });
+    let (w, h) = (32, 32);
+    let mut worst_ggx = (0.0f64, String::new());
+    for j in 0..h {
+        for i in 0..w {
+            let (cv, roughness) = ((i as f64 + 0.5) / w as f64, (j as f64 + 0.5) / h as f64);
+            let (a, b) = ibl::ggx_scale_bias(cv, roughness);
+            let t = r.ggx_table[j * w + i];
+            let e = (t[0] as f64 - a).abs().max((t[1] as f64 - b).abs());
+            if e > worst_ggx.0 {
+                worst_ggx = (
+                    e,
+                    format!(
+                        "cos θ_v {cv:.3}, roughness {roughness:.3}: GPU ({}, {}), f64 ({a:.4}, {b:.4})",
+                        t[0], t[1]
+                    ),
+                );
+            }
+        }
+    }
+    let mut worst_moments = (0.0f64, String::new());
+    let m = r.moments_table.len();
+    // The first texel, θ_v = 89.6°, apart: there G's kink (2⟨n,h⟩⟨n,v⟩/⟨v,h⟩
+    // against 1) falls within a few of the GPU's 256 × 128 cells.
+    let first = {
+        let (m0, m1) = ibl::m0_m1(0.5 / m as f64);
+        let t = r.moments_table[0];
+        ((t[0] as f64 - m0).abs() / m0).max((t[1] as f64 - m1).abs() / m1)
+    };
+    for (i, t) in r.moments_table.iter().enumerate().skip(1) {
+        let cv = (i as f64 + 0.5) / m as f64;
+        let (m0, m1) = ibl::m0_m1(cv);
+        let e = ((t[0] as f64 - m0).abs() / m0.max(1e-3)).max((t[1] as f64 - m1).abs() / m1);
+        if e > worst_moments.0 {
+            worst_moments = (e, format!("cos θ_v {cv:.3}: GPU ({}, {}), f64 ({m0:.4}, {m1:.4})", t[0], t[1]));
+        }
+    }
+    println!("glTF's table: largest absolute difference {:.5} at {}", worst_ggx.0, worst_ggx.1);
+    println!("the M0/M1 table: largest relative difference {:.5} at {}", worst_moments.0, worst_moments.1);
+    println!("the M0/M1 table at θ_v = 89.6°: relative difference {first:.5}");
+    assert!(worst_ggx.0 < 0.002, "{}", worst_ggx.1);
+    assert!(worst_moments.0 < 0.002, "{}", worst_moments.1);
+    assert!(first < 0.02, "the first texel differs by {first}");
 }

@@ -5,8 +5,8 @@
 // B = integral of (1 - <v,h>)^5 D V <n,l> (the UE4 form of section 50's
 // split sum; D and V as common/brdf.glsl's metallic_roughness, alpha =
 // max(roughness, MIN_ROUGHNESS)^2). The half vector is sampled by the
-// inverse of D <n,h>'s distribution on a stratified n x n grid, so
-// narrow lobes get every sample. Texel (i, j): cos theta_v = (i + 1/2) / w,
+// inverse of D <n,h>'s distribution on a stratified n x n grid (the
+// strata crowded toward the tail), so narrow lobes get every sample. Texel (i, j): cos theta_v = (i + 1/2) / w,
 // roughness = (j + 1/2) / h. Oracle: reference/ibl.rs's ggx_scale_bias in
 // f64, in tests/ibl.rs.
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -31,9 +31,16 @@ void main() {
     uint n = p.sizes.z;
     vec2 sum = vec2(0.0);
     for (uint j = 0u; j < n; ++j) {
-        float xi = (float(j) + 0.5) / float(n);
+        // xi = 1 - (1 - u)^2, weight 2 (1 - u): strata crowd toward xi = 1,
+        // the distribution's tail (h far from n), which grazing views reach.
+        float u = (float(j) + 0.5) / float(n);
+        float xi = 1.0 - (1.0 - u) * (1.0 - u);
+        float stratum = 2.0 * (1.0 - u);
         float ch = sqrt((1.0 - xi) / (1.0 + (a2 - 1.0) * xi));
         float sh = sqrt(1.0 - ch * ch);
+        // One row at a time, then into the total: fewer float roundings
+        // of a small term into a large sum.
+        vec2 row = vec2(0.0);
         for (uint i = 0u; i < n; ++i) {
             float phi = 2.0 * PI * (float(i) + 0.5) / float(n);
             vec3 h = vec3(sh * cos(phi), sh * sin(phi), ch);
@@ -45,9 +52,10 @@ void main() {
                 // f / F <n,l> / pdf(l), pdf(l) = D <n,h> / (4 <v,h>).
                 float w = 4.0 * visibility * cl * vh / ch;
                 float fc = pow(1.0 - vh, 5.0);
-                sum += vec2(1.0 - fc, fc) * w;
+                row += vec2(1.0 - fc, fc) * (w * stratum);
             }
         }
+        sum += row;
     }
     table.texel[t.y * p.sizes.x + t.x] = vec4(sum / float(n * n), 0.0, 1.0);
 }

@@ -24,6 +24,12 @@ use crate::vk::{Buffer, Context, Image, ImageDesc};
 use ash::vk;
 use std::sync::Arc;
 
+/// llvmpipe (Mesa 22.3) ends a shader's loop after 65535 iterations per
+/// invocation, counted over all passes of the loops around it: measured
+/// here, a 512 × 256-cell quadrature came back with a third of its cells.
+/// Every per-texel sample count stays within it (`Sizes`' test).
+pub const LOOP_LIMIT: u32 = 65535;
+
 /// Every image and texel buffer is RGBA32F (what the compute shaders write).
 const FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 const TEXEL: u64 = 16;
@@ -77,10 +83,25 @@ impl Sizes {
             prefiltered_levels: 6,
             prefilter_cells: (32, 16),
             ggx_table: (32, 32),
-            ggx_samples: 32,
+            ggx_samples: 128,
             moments_table: 64,
-            moments_cells: (128, 64),
+            moments_cells: (256, 128),
         }
+    }
+}
+
+impl Sizes {
+    /// The largest loop count per invocation any shader runs.
+    fn largest_loop(&self) -> u32 {
+        [
+            self.quadrature_points,
+            self.prefilter_cells.0 * self.prefilter_cells.1,
+            self.ggx_samples * self.ggx_samples,
+            self.moments_cells.0 * self.moments_cells.1,
+        ]
+        .into_iter()
+        .max()
+        .unwrap_or(0)
     }
 }
 
@@ -358,4 +379,24 @@ pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<M
         graph.execute(ctx)?
     };
     Ok(Made { radiance, irradiance, prefiltered, ggx_table, moments_table, polynomial, timings })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_loop_stays_within_llvmpipes_limit() {
+        let image = EquirectImage::uniform(glam::Vec3::ONE);
+        for sizes in [Sizes::NONE, Sizes::for_image(&image)] {
+            assert!(sizes.largest_loop() <= LOOP_LIMIT, "{sizes:?}");
+        }
+    }
+
+    #[test]
+    fn cube_levels_are_packed_level_after_level() {
+        assert_eq!(levels_of(1), 1);
+        assert_eq!(levels_of(128), 8);
+        assert_eq!(level_offsets(4, 3), vec![0, 96, 120, 126]);
+    }
 }
