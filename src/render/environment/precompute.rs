@@ -28,7 +28,7 @@ use std::sync::Arc;
 /// invocation, counted over all passes of the loops around it: measured
 /// here, a 512 × 256-cell quadrature came back with a third of its cells.
 /// Every per-texel sample count stays within it (`Sizes`' test).
-pub const LOOP_LIMIT: u32 = 65535;
+const LOOP_LIMIT: u32 = 65535;
 
 /// Every image and texel buffer is RGBA32F (what the compute shaders write).
 const FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
@@ -240,6 +240,11 @@ pub fn declare_copy(
 
 /// Run the precompute of `image` at `sizes`.
 pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<Made, Error> {
+    if sizes.largest_loop() > LOOP_LIMIT {
+        return Err(Error::Options(format!(
+            "environment sizes {sizes:?} loop past llvmpipe's {LOOP_LIMIT} iterations"
+        )));
+    }
     let pipelines = Pipelines::new(ctx)?;
     let texels: Vec<f32> = image.texels.iter().flat_map(|t| [t[0], t[1], t[2], 0.0]).collect();
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;

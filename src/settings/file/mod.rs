@@ -195,7 +195,7 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
         });
     }
     if let Some(e) = &spec.environment {
-        scene.environment = Some(environment::environment(&src, Path::new(path).parent().unwrap_or(Path::new("")), e)?);
+        scene.environment = Some(environment::environment(src, Path::new(path).parent().unwrap_or(Path::new("")), e)?);
     }
     let mut gltf_camera = None;
     for g in &spec.gltf {
