@@ -199,3 +199,105 @@ fn the_split_sum_tables_are_their_f64_integrals() {
     assert!(worst_moments.0 < 0.002, "{}", worst_moments.1);
     assert!(first < 0.02, "the first texel differs by {first}");
 }
+
+/// The mean FLIP the split sum may leave against the exact integral of
+/// an environment: measured 0.033 on the sphere grid under the studio,
+/// whose panels are 900 times its floor (the golden threshold of the exact
+/// techniques is 0.001).
+const SPLIT_SUM_FLIP: f32 = 0.05;
+
+/// Per sphere of assets/ibl.toml (roughness × metallic under the shipped
+/// studio environment), the GPU's linear radiance against the CPU
+/// reference's f64 integral of the same environment and BRDF, over the
+/// pixels away from silhouettes: mean and 95th-percentile relative error,
+/// printed as a table and bounded. What remains is the split sum's own
+/// approximation (the lobe's shape taken at n = v = r, the product of two
+/// integrals for the integral of a product), largest on rough spheres
+/// toward grazing view, and glTF's diffuse weighting: the GPU gives the
+/// diffuse part what the specular lobe does not reflect, the exact
+/// integral weighs it by the BRDF's 1 − F(⟨v,h⟩), which reflects more at
+/// grazing angles (reference/brdf.rs). Measured: dielectrics 1–3.5% of
+/// their mean radiance, metals 5–11% (largest at roughness 0.25–0.5, where
+/// the studio's small bright panels are blurred by a mix of the two
+/// nearest roughness levels); the background 2.5% (the 128-texel cube
+/// against the image sampled bilinearly).
+#[test]
+fn the_sphere_grid_under_the_studio_matches_the_f64_integration_of_the_environment() {
+    let (scene, settings) = common::asset("ibl.toml");
+    let settings = with(settings, |s| {
+        s.size.code((160, 64));
+        s.read_hdr = true;
+    });
+    let options = plan(&scene, &settings).frame;
+    let reference = common::reference(&scene, &settings);
+    let frame = common::render(scene.clone(), &settings);
+    let hdr = frame.hdr.unwrap();
+    let (w, h) = (options.width as usize, options.height as usize);
+    // Per sphere: each pixel's |GPU − CPU| (largest channel) and the CPU's
+    // radiance (largest channel); errors relative to the sphere's mean
+    // radiance, so dark reflections count by what they add to the image.
+    let mut cells: Vec<(Vec<f64>, f64)> = vec![(Vec::new(), 0.0); scene.objects.len()];
+    let mut background = 0.0f64;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            let gpu = DVec3::new(hdr[4 * i] as f64, hdr[4 * i + 1] as f64, hdr[4 * i + 2] as f64);
+            let cpu = reference.radiance[i];
+            let same = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
+            match reference.object[i] {
+                Some(o) if same => {
+                    cells[o].0.push((gpu - cpu).abs().max_element());
+                    cells[o].1 += cpu.max_element();
+                }
+                None if same => background = background.max(((gpu - cpu).abs() / cpu).max_element()),
+                _ => {}
+            }
+        }
+    }
+    println!("{:<18} {:>7} {:>9} {:>9} {:>9}", "sphere", "pixels", "radiance", "mean", "95th");
+    for (o, (e, sum)) in cells.iter_mut().enumerate() {
+        e.sort_by(f64::total_cmp);
+        let radiance = *sum / e.len() as f64;
+        let mean = e.iter().sum::<f64>() / e.len() as f64 / radiance;
+        let p95 = e[e.len() * 95 / 100] / radiance;
+        println!("{:<18} {:>7} {:>9.4} {:>9.4} {:>9.4}", scene.objects[o].name, e.len(), radiance, mean, p95);
+    }
+    println!("background: largest relative error {background:.4}");
+    let flip =
+        common::flip_mean(&reference.display(options.exposure as f64), &frame.ldr, options.width, options.height, None);
+    println!("mean FLIP, GPU against the CPU reference: {flip:.5}");
+    let (dielectric, metal) = cells.iter().enumerate().fold((0.0f64, 0.0f64), |(d, m), (o, (e, sum))| {
+        let mean = e.iter().sum::<f64>() / sum;
+        if scene.objects[o].material.metallic > 0.5 {
+            (d, m.max(mean))
+        } else {
+            (d.max(mean), m)
+        }
+    });
+    assert!(dielectric < 0.05, "a dielectric sphere is {dielectric} from the f64 integral");
+    assert!(metal < 0.15, "a metal sphere is {metal} from the f64 integral");
+    assert!(background < 0.03, "the background is {background} from the environment");
+    assert!(flip < SPLIT_SUM_FLIP, "mean FLIP {flip}");
+}
+
+/// Golden images from the CPU reference: the sphere grid and the textured
+/// glTF scene under the shipped studio environment; the GPU within the
+/// split sum's FLIP of each.
+#[test]
+fn the_environment_golden_images_are_the_cpu_reference_and_the_gpu_meets_them() {
+    let (grid, grid_settings) = common::asset("ibl.toml");
+    let grid_settings = with(grid_settings, |s| s.size.code((160, 64)));
+    let (mut textured, textured_settings) = common::asset("textured.toml");
+    textured.environment = grid.environment.clone();
+    let textured_settings = with(textured_settings, |s| s.size.code((128, 96)));
+    for (name, scene, settings) in
+        [("ibl-grid.png", &grid, &grid_settings), ("textured-studio.png", &textured, &textured_settings)]
+    {
+        common::golden_is_reference(name, scene, settings);
+        let frame = common::render(scene.clone(), settings);
+        let (w, h, golden) = common::read_png(&common::golden(name));
+        let flip = common::flip_mean(&golden, &frame.ldr, w, h, None);
+        println!("{name}: mean FLIP, GPU against the golden image {flip:.5} (threshold {SPLIT_SUM_FLIP})");
+        assert!(flip < SPLIT_SUM_FLIP, "{name}: mean FLIP {flip}");
+    }
+}

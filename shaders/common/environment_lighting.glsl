@@ -12,12 +12,21 @@ vec2 environment_table(texture2D table, vec2 at) {
     return textureLod(sampler2D(table, environment_sampler), clamp(at, 0.0, 1.0), 0.0).xy;
 }
 
+// Where a rough lobe's reflected light comes from: the mirror direction r
+// drawn toward the normal as the roughness grows (Frostbite's dominant
+// direction, mix(n, r, (1 - a)(sqrt(1 - a) + a)), a = roughness^2), where
+// the split sum's n = v = r lobe misses the true lobe's shift toward n.
+vec3 dominant_direction(vec3 n, vec3 r, float roughness) {
+    float a = roughness * roughness;
+    return normalize(mix(n, r, (1.0 - a) * (sqrt(1.0 - a) + a)));
+}
+
 // The radiance s reflects toward v of the environment, with ambient
 // occlusion ao on its diffuse part.
 vec3 environment_reflected(Surface s, vec3 v, float ao) {
     uint model = s.code & 7u;
     float cv = clamp(dot(s.n, v), 1e-4, 1.0);
-    vec3 r = 2.0 * dot(s.n, v) * s.n - v;
+    vec3 r = dominant_direction(s.n, 2.0 * dot(s.n, v) * s.n - v, s.shape);
     vec3 diffuse = diffuse_color(s) / PI * environment_irradiance_at(s.n) * ao;
     float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
     vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);

@@ -1,16 +1,22 @@
 #version 450
 // One level of the prefiltered radiance cube of section 50's split sum:
-// for each texel's direction r (the lecture's assumption n = v = r),
-// L_i(r) = integral of D(h) L(l) over the hemisphere about r divided by
-// the integral of D (so a uniform environment stays itself; the tables
-// hold the magnitudes), D glTF's Trowbridge-Reitz with alpha = roughness^2.
-// The lecture's quadrature: the (lambda, theta) rectangle split into N x M
-// cells, weight sin(theta), the samples rotated onto r by the Householder
-// reflection, D from cos^2(theta_h) = (1 + cos(theta_l)) / 2 - over the
-// part of the hemisphere where D exceeds 1e-4 of its peak, so a narrow
-// lobe gets every sample. Each sample reads the radiance cube at the mip
-// level of its cell's solid angle. Oracle: reference/ibl.rs, in
-// tests/ibl.rs.
+// for each texel's direction r (the lecture's assumption n = v = r), the
+// mean radiance over glTF's specular lobe there,
+// L_i(r) = integral of w(l) L(l) / integral of w(l), w = D(h) V <n,l>
+// (D Trowbridge-Reitz with alpha = roughness^2, V the height-correlated
+// Smith visibility at <n,v> = 1), so a uniform environment stays itself
+// and the 2D table, normalised against the same lobe, holds the
+// magnitude. The lecture weighs by D alone; at high roughness that lobe
+// reaches the horizon at a quarter of its peak, where the BRDF's V <n,l>
+// has none (measured: a rough metal under a linear environment read 25%
+// low against the f64 integral). The lecture's quadrature: the
+// (lambda, theta) rectangle split into N x M cells, weight sin(theta),
+// the samples rotated onto r by the Householder reflection, D from
+// cos^2(theta_h) = (1 + cos(theta_l)) / 2 - over the part of the
+// hemisphere where D exceeds 1e-4 of its peak, so a narrow lobe gets
+// every sample. Each sample reads the radiance cube at the mip level of
+// its cell's solid angle. Oracle: the sphere grid against the f64
+// integral, tests/ibl.rs.
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform textureCube radiance;
@@ -46,12 +52,14 @@ void main() {
         float cos2_h = 0.5 * (1.0 + cos(theta));
         float q = cos2_h * (a2 - 1.0) + 1.0;
         float d = a2 / (PI * q * q);
+        float cl = cos(theta);
+        float visibility = 0.5 / (cl + sqrt(cl * cl * (1.0 - a2) + a2));
         float cell = (2.0 * PI / float(N)) * (theta_max / float(M)) * sin(theta);
         float lod = cube_lod(cell, p.sizes.z) + 1.0;
         for (uint i = 0u; i < N; ++i) {
             float lambda = 2.0 * PI * (float(i) + 0.5) / float(N);
             vec3 l = householder(r, vec3(sin(theta) * cos(lambda), sin(theta) * sin(lambda), cos(theta)));
-            float w = d * sin(theta);
+            float w = d * visibility * cos(theta) * sin(theta);
             sum += w * textureLod(samplerCube(radiance, radiance_sampler), l, lod).rgb;
             weights += w;
         }
