@@ -19,6 +19,11 @@
 //!   are taken as radiometric (candela as W/sr, lux as W/m²); `range` is
 //!   ignored (lights fall off with the inverse square only).
 //!
+//! - Node animations (translation, rotation, scale; step, linear, cubic
+//!   spline) into `GltfScene::animation` (`gltf_animation.rs`). Skins and
+//!   morph targets are ignored: such meshes load in their bind pose, and
+//!   `weights` channels are not played.
+//!
 //! A file that requires an extension other than these two is refused by
 //! the `gltf` crate's validation. Every failure names the file and the object (buffer, image, accessor,
 //! mesh and primitive, node). Oracle: tests/gltf.rs (the project's own
@@ -79,6 +84,10 @@ pub struct GltfScene {
     pub material_names: Vec<Option<String>>,
     /// For each object, its glTF material index (None: the default material).
     pub object_materials: Vec<Option<usize>>,
+    /// For each entry of `nodes`, its glTF node index.
+    pub node_indices: Vec<usize>,
+    /// Its node animations over `nodes` and `objects` (None: none).
+    pub animation: Option<super::animation::SceneAnimation>,
 }
 
 /// Load a `.gltf` or `.glb` file; external buffers and images are read
@@ -117,6 +126,7 @@ pub fn parse(
         ..Default::default()
     };
     loader.walk(&meshes, &materials, &mut out)?;
+    out.animation = super::gltf_animation::read(&gltf.document, &buffers, &out).map_err(|(w, m)| err(&w, m))?;
     Ok(out)
 }
 
@@ -200,7 +210,7 @@ struct Loader<'a> {
     err: &'a dyn Fn(&str, String) -> GltfError,
 }
 
-fn label(kind: &str, index: usize, name: Option<&str>) -> String {
+pub(super) fn label(kind: &str, index: usize, name: Option<&str>) -> String {
     match name {
         Some(n) => format!("{kind} {index} `{n}`"),
         None => format!("{kind} {index}"),
@@ -550,6 +560,7 @@ impl Loader<'_> {
         let me = out.nodes.len();
         let first_object = out.objects.len();
         out.nodes.push(Node { name: node.name().unwrap_or(&what).into(), subtree_end: 0, objects: 0..0 });
+        out.node_indices.push(node.index());
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
         let world = parent * local;
         if !world.is_finite() {
@@ -645,7 +656,7 @@ const COLOR_KINDS: [AccessorKind; 6] =
 /// no smaller than an element, and a byte span that fits in `usize`; the
 /// same for a sparse accessor's indices and values. Whether the span lies
 /// inside its buffer the readers check themselves (and `primitive` reports).
-fn readable(a: &gltf::Accessor, kinds: &[AccessorKind]) -> Result<(), String> {
+pub(super) fn readable(a: &gltf::Accessor, kinds: &[AccessorKind]) -> Result<(), String> {
     let what = label("accessor", a.index(), a.name());
     if !kinds.contains(&(a.dimensions(), a.data_type())) {
         let kind = |(d, t): &AccessorKind| format!("{d:?} of {t:?}");

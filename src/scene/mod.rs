@@ -4,6 +4,7 @@
 //! Units are metres, the world is right-handed with y up, and front faces are
 //! counter-clockwise seen from outside (DESIGN.md, Conventions).
 
+pub mod animation;
 pub mod attributes;
 pub mod bounds;
 pub mod camera;
@@ -11,6 +12,7 @@ pub mod color;
 pub mod cornell;
 pub mod environment;
 pub mod gltf;
+mod gltf_animation;
 pub mod halfedge;
 pub mod light_block;
 pub mod light_views;
@@ -217,6 +219,9 @@ pub struct Scene {
     /// the ambient and the lights; None: no environment light, a black
     /// background.
     pub environment: Option<environment::Environment>,
+    /// The glTF node animations that move its objects (None: nothing
+    /// moves); the viewer plays them (`animation.rs`).
+    pub animation: Option<Arc<animation::SceneAnimation>>,
 }
 
 /// Whether `p` is kept by every one of `planes`.
@@ -238,6 +243,7 @@ impl Scene {
             hemisphere: None,
             lights_stand_for_emitters: false,
             environment: None,
+            animation: None,
         }
     }
 

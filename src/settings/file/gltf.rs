@@ -84,6 +84,7 @@ pub(super) fn place_gltf(
     // The placed file is one node over its own tree.
     let (node_offset, object_offset) = (scene.nodes.len() + 1, scene.objects.len());
     let end = object_offset + loaded.objects.len();
+    scene.add_animation(loaded.animation.map(|a| a.placed(transform, object_offset)));
     scene.nodes.push(Node {
         name: label.clone(),
         subtree_end: node_offset + loaded.nodes.len(),
