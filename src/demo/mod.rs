@@ -29,6 +29,7 @@
 
 pub mod controls;
 mod live;
+pub mod playback;
 pub mod settings;
 pub mod stats;
 
@@ -179,6 +180,8 @@ struct App {
     last_frame: Option<Instant>,
     last_title: Option<Instant>,
     screenshot: bool,
+    /// The animation clock (`playback.rs`).
+    playback: playback::Playback,
 }
 
 /// Run the viewer until the window closes or `frames` are presented.
@@ -222,6 +225,7 @@ pub fn run(scene: Scene, mut options: ViewOptions) -> Result<ViewReport, Error> 
         last_frame: None,
         last_title: None,
         screenshot: false,
+        playback: Default::default(),
     };
     event_loop.run_app(&mut app).map_err(|e| Error::NoDisplay(e.to_string()))?;
     app.report.rss_end_kib = stats::resident_kib();
@@ -284,8 +288,29 @@ impl App {
             self.replan();
             return;
         }
-        let Some(running) = self.running.as_ref() else { return };
+        let Some(running) = self.running.as_mut() else { return };
         match action {
+            Action::TogglePause => match &self.scene.animation {
+                Some(a) => println!("{}", self.playback.toggle(a.duration())),
+                None => println!("setting: animation: the scene has none"),
+            },
+            Action::CycleDiffuse => {
+                use crate::scene::environment::DiffuseMethod;
+                let Some(e) = self.scene.environment.as_mut() else {
+                    println!("setting: environment diffuse: the scene has no environment");
+                    return;
+                };
+                e.diffuse = match e.diffuse {
+                    DiffuseMethod::Quadrature => DiffuseMethod::Polynomial,
+                    DiffuseMethod::Polynomial => DiffuseMethod::Quadrature,
+                };
+                if let Err(err) = running.gpu.renderer.set_environment_diffuse(e.diffuse) {
+                    self.error = Some(err.into());
+                    event_loop.exit();
+                    return;
+                }
+                println!("setting: environment diffuse = {:?}", e.diffuse);
+            }
             Action::ToggleFly => {
                 self.controls.toggle_mode();
                 println!("setting: camera = {:?}", self.controls.mode);
@@ -414,6 +439,12 @@ impl App {
             }
         };
 
+        // The frame before the last is done, and this one will be
+        // submitted: its copy of the instance blocks may be written and
+        // drawn from (`playback.rs`).
+        if let Some(animation) = gpu.renderer.scene.animation.clone() {
+            gpu.renderer.set_object_transforms(&animation.pose(self.playback.at(animation.duration())))?;
+        }
         let mut options = self.plan.frame;
         options.width = extent.width;
         options.height = extent.height;
@@ -477,6 +508,7 @@ impl App {
         let now = Instant::now();
         let dt = self.last_frame.map_or(0.0, |t| now.duration_since(t).as_secs_f64());
         self.fly(dt as f32);
+        self.playback.advance(if self.options.script { playback::SCRIPT_STEP } else { dt as f32 });
         match self.draw() {
             Ok(true) => {
                 if self.frame > 0 {

@@ -31,6 +31,10 @@ pub enum Action {
     /// (the wheel with Shift or Ctrl held).
     MoveClipPlane(f32),
     ToggleStereo,
+    /// Pause or resume the scene's animations.
+    TogglePause,
+    /// The environment's diffuse method: quadrature, polynomial.
+    CycleDiffuse,
     ToggleFly,
     ResetCamera,
     PrintTimings,
@@ -56,6 +60,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit3, "3", Action::CycleShading, "shading: phong, gouraud, flat"),
     (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred"),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
+    (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
     (
         KeyCode::KeyC,
@@ -65,6 +70,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     ),
     (KeyCode::KeyX, "X", Action::ClearClipPlanes, "remove the clip planes"),
     (KeyCode::KeyV, "V", Action::ToggleStereo, "stereo anaglyph on / off"),
+    (KeyCode::Space, "Space", Action::TogglePause, "pause / resume the scene's animations"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "orbit / fly (WASD, Q/E down/up)"),
     (KeyCode::KeyR, "R", Action::ResetCamera, "reset the camera"),
     (KeyCode::KeyT, "T", Action::PrintTimings, "print the pass timings"),
@@ -193,6 +199,10 @@ const STEPS: &[Action] = {
     &[
         // Off (on at the start with --lightmap): the rest runs on the scene's own lights.
         ToggleLightmap,
+        TogglePause,
+        TogglePause, // paused from frame 7 to 12 (tests/view.rs)
+        CycleDiffuse,
+        CycleDiffuse,
         CycleShow,
         CycleShow,
         CycleShow,

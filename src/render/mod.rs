@@ -219,6 +219,33 @@ impl Renderer {
         Ok(())
     }
 
+    /// Move objects: each `(object, world transform)` of an animation's
+    /// pose (`SceneAnimation::pose`) written into the scene, its instance
+    /// blocks and its culling bounds, nothing rebuilt. The scene must have
+    /// an animation (its blocks are then host-visible, double-buffered);
+    /// call at most once a frame, after waiting for the frame before the
+    /// last one submitted (the viewer's two frames in flight). Shadow
+    /// volumes keep the casters they were built with.
+    pub fn set_object_transforms(&mut self, transforms: &[(usize, glam::Mat4)]) -> Result<(), Error> {
+        self.gpu.set_object_transforms(&self.scene.nodes, transforms)?;
+        for &(object, m) in transforms {
+            self.scene.objects[object].transform = m;
+        }
+        Ok(())
+    }
+
+    /// Shade the environment's diffuse light by `method` from now on (its
+    /// parameters block rewritten, nothing rebuilt). Waits for the GPU
+    /// first: frames in flight read the block.
+    pub fn set_environment_diffuse(&mut self, method: crate::scene::environment::DiffuseMethod) -> Result<(), Error> {
+        self.ctx.wait_idle()?;
+        self.gpu.environment.set_diffuse(method)?;
+        if let Some(e) = self.scene.environment.as_mut() {
+            e.diffuse = method;
+        }
+        Ok(())
+    }
+
     /// The scene's environment as precomputed on the GPU.
     pub fn environment(&self) -> &environment::EnvironmentGpu {
         &self.gpu.environment

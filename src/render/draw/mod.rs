@@ -16,16 +16,17 @@
 //! in one call), tests/render.rs (culling counts and the goldens).
 
 pub mod constants;
+pub mod instance_blocks;
 pub mod variants;
 
 use super::environment::{EnvironmentGpu, ENVIRONMENT_SET};
-use super::instances::{block_records, runs, Batch, Run, INSTANCES_PER_BLOCK};
+use super::instances::{runs, Batch, Run, INSTANCES_PER_BLOCK};
 use super::lightmap::{LightmapBinding, LIGHTMAP_SET};
 use super::materials::{Interned, Materials, MATERIAL_SET};
 use super::shadow_maps::SHADOW_SET;
 use super::Error;
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle, PassBuilder, Resources};
-use crate::scene::bounds::{cull, node_bounds, Bounds, Frustum};
+use crate::scene::bounds::{cull, node_bounds, Aabb, Bounds, Frustum};
 use crate::scene::lightmap::Baked;
 use crate::scene::{Mesh, Scene};
 use crate::settings::Technique;
@@ -36,7 +37,9 @@ use crate::vk::pipeline::PipelineLayout;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context};
 use ash::vk;
+use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
+use instance_blocks::InstanceBlocks;
 use std::collections::HashMap;
 use std::sync::Arc;
 use variants::{variant_of, AlphaClass, Pipelines, Stage, Variant};
@@ -71,7 +74,7 @@ pub struct SceneGpu {
     streams: Vec<Buffer>,
     lights: Buffer,
     lights_set: DescriptorSet,
-    blocks: Vec<(Buffer, DescriptorSet)>,
+    blocks: InstanceBlocks,
     /// The user clip planes' uniform block, bound with every instance block.
     clip: Buffer,
     meshes: Vec<MeshRange>,
@@ -79,6 +82,10 @@ pub struct SceneGpu {
     /// World bounds per object and per node of the scene tree.
     object_bounds: Vec<Bounds>,
     node_bounds: Vec<Option<Bounds>>,
+    /// Each object's mesh's box in its own space (for bounds of new poses).
+    object_boxes: Vec<Aabb>,
+    /// The whole scene's bounds over its animation (None: still).
+    swept: Option<Aabb>,
     /// The object in each instance slot.
     slot_objects: Vec<usize>,
     materials: Materials,
@@ -138,6 +145,7 @@ impl SceneGpu {
         let mut mesh_index: HashMap<(*const Mesh, usize), usize> = HashMap::new();
         let mut interned = Interned::default();
         let mut keyed: Vec<((usize, usize), usize)> = Vec::new(); // ((mesh, material), object)
+        let mut object_meshes = Vec::new();
         for (i, o) in scene.objects.iter().enumerate() {
             let own = baked.map(|b| b.positions[i].as_slice());
             let key = (Arc::as_ptr(&o.mesh), if own.is_some() { i } else { 0 });
@@ -146,6 +154,7 @@ impl SceneGpu {
                 unique.len() - 1
             });
             keyed.push(((mesh, interned.index(&o.material)), i));
+            object_meshes.push(mesh);
         }
         let material_list = interned.list;
         keyed.sort_by_key(|(k, _)| *k);
@@ -186,6 +195,9 @@ impl SceneGpu {
         variants.dedup();
         let object_bounds: Vec<Bounds> =
             scene.objects.iter().map(|o| Bounds::of(&o.world_positions().collect::<Vec<_>>())).collect();
+        let mesh_boxes: Vec<Aabb> = unique.iter().map(|(m, _)| Aabb::of(&m.positions)).collect();
+        let object_boxes: Vec<Aabb> = object_meshes.iter().map(|&m| mesh_boxes[m]).collect();
+        let swept = scene.animation.as_ref().and_then(|a| swept_bounds(a, &object_bounds, &object_boxes));
 
         let layout =
             PipelineLayout::new(ctx, "scene sets", &[&shaders::FORWARD_LAMBERT_VERT, &shaders::FORWARD_LAMBERT_FRAG])?;
@@ -199,16 +211,7 @@ impl SceneGpu {
         let clip_bytes = (MAX_CLIP_PLANES as u64) * 16;
         let mut clip = Buffer::new(ctx, "clip planes", clip_bytes, usage, MemoryLocation::CpuToGpu)?;
         clip.write(&clip_block(&[]))?;
-        let mut blocks = Vec::new();
-        for (i, chunk) in transforms.chunks(INSTANCES_PER_BLOCK).enumerate() {
-            let name = format!("{} instances {i}", scene.name);
-            let records = of_f32(&block_records(chunk));
-            let buffer = Buffer::with_data(ctx, &name, usage, &records)?;
-            let set = DescriptorSet::new(ctx, &name, &layout, INSTANCE_SET)?;
-            set.write(0, Descriptor::Buffer(buffer.raw))?;
-            set.write(1, Descriptor::Buffer(clip.raw))?;
-            blocks.push((buffer, set));
-        }
+        let blocks = InstanceBlocks::new(ctx, &scene.name, &layout, &clip, transforms, scene.animation.is_some())?;
         let materials = Materials::new(ctx, scene, material_list, &layout)?;
         let lightmap = LightmapBinding::new(ctx, baked, &layout)?;
         let environment = EnvironmentGpu::new(ctx, scene.environment.as_ref(), &layout)?;
@@ -223,6 +226,8 @@ impl SceneGpu {
             batches,
             object_bounds,
             node_bounds,
+            object_boxes,
+            swept,
             slot_objects,
             materials,
             variants,
@@ -238,9 +243,27 @@ impl SceneGpu {
         Ok(self.clip.write(&clip_block(&technique.clip_planes))?)
     }
 
-    /// The whole scene's bounds (None for an empty scene).
-    pub fn bounds(&self) -> Option<crate::scene::bounds::Aabb> {
-        Bounds::union(&self.object_bounds).map(|b| b.aabb)
+    /// The whole scene's bounds (None for an empty scene); for an
+    /// animated one, over its animation.
+    pub fn bounds(&self) -> Option<Aabb> {
+        self.swept.or_else(|| Bounds::union(&self.object_bounds).map(|b| b.aabb))
+    }
+
+    /// Give objects new world transforms (an animation's pose) in the
+    /// instance blocks and the culling bounds; an error for a scene without
+    /// an animation. The caller has waited for the frame before the last one
+    /// drawn (`instance_blocks.rs`).
+    pub fn set_object_transforms(
+        &mut self,
+        nodes: &[crate::scene::Node],
+        transforms: &[(usize, Mat4)],
+    ) -> Result<(), Error> {
+        self.blocks.set_transforms(transforms)?;
+        for &(object, m) in transforms {
+            self.object_bounds[object] = posed_bounds(&self.object_boxes[object], m);
+        }
+        self.node_bounds = node_bounds(nodes, &self.object_bounds);
+        Ok(())
     }
 
     /// How many distinct meshes were uploaded (objects sharing a mesh share
@@ -301,7 +324,7 @@ impl SceneGpu {
     pub fn import(&self, graph: &mut FrameGraph<'_>) -> Inputs {
         let uploaded = |graph: &mut FrameGraph<'_>, b: &Buffer| graph.import_buffer(b, Some(Access::TransferDst), None);
         // The instance blocks and the clip planes bound with them.
-        let mut blocks: Vec<BufferHandle> = self.blocks.iter().map(|(b, _)| uploaded(graph, b)).collect();
+        let mut blocks = self.blocks.import(graph);
         blocks.push(graph.import_buffer(&self.clip, Some(Access::HostWrite), None));
         Inputs {
             streams: self.streams.iter().map(|s| uploaded(graph, s)).collect(),
@@ -316,6 +339,28 @@ impl SceneGpu {
             environment: self.environment.import(graph),
         }
     }
+}
+
+/// The bounds of a mesh with box `b` under `m`: its eight corners'.
+fn posed_bounds(b: &Aabb, m: Mat4) -> Bounds {
+    let corners: Vec<Vec3> = (0..8)
+        .map(|k| m.transform_point3(Vec3::select(glam::BVec3::new(k & 1 != 0, k & 2 != 0, k & 4 != 0), b.hi, b.lo)))
+        .collect();
+    Bounds::of(&corners)
+}
+
+/// The scene's box over its animation: the rest pose's, and each pose at
+/// 30 Hz over the longest channel (at most 1,000 of them; motion between
+/// samples may reach past it, which only the shadow maps' depth ranges see).
+fn swept_bounds(animation: &crate::scene::animation::SceneAnimation, rest: &[Bounds], boxes: &[Aabb]) -> Option<Aabb> {
+    let mut all = Bounds::union(rest)?;
+    let samples = ((animation.duration() * 30.0).ceil() as usize).clamp(1, 1000);
+    for k in 0..=samples {
+        let t = animation.duration() * k as f32 / samples as f32;
+        let posed: Vec<Bounds> = animation.pose(t).iter().map(|&(o, m)| posed_bounds(&boxes[o], m)).collect();
+        all = Bounds::union(&[&[all][..], &posed].concat())?;
+    }
+    Some(all.aabb)
 }
 
 /// The clip planes' uniform block: unused slots keep everything (w = 1).
@@ -417,7 +462,7 @@ impl<'a> Draws<'a> {
                 (bound_pipeline, bound_block, bound_material) = (Some(pipeline.raw), None, None);
             }
             if bound_block != Some(r.block) {
-                pipeline.bind_set(cmd, INSTANCE_SET, &gpu.blocks[r.block].1);
+                pipeline.bind_set(cmd, INSTANCE_SET, gpu.blocks.set(r.block));
                 bound_block = Some(r.block);
             }
             let needs_material = !matches!(stage, Stage::Depth | Stage::Map) || variant.alpha == AlphaClass::Mask;

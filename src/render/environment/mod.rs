@@ -149,6 +149,17 @@ impl EnvironmentGpu {
     }
 }
 
+impl EnvironmentGpu {
+    /// Shade diffuse light by `method` from now on: the parameters block's
+    /// second word (`params_block`) rewritten. The caller makes sure no
+    /// frame in flight reads it.
+    pub fn set_diffuse(&mut self, method: DiffuseMethod) -> Result<(), Error> {
+        let mut block = self.params.read()?;
+        block[4..8].copy_from_slice(&f32::from(u8::from(method == DiffuseMethod::Polynomial)).to_le_bytes());
+        Ok(self.params.write(&block)?)
+    }
+}
+
 /// The precomputed images read back, RGBA per texel, every level and
 /// layer packed (levels one after another, faces +x −x +y −y +z −z, rows
 /// top to bottom); and the 9-polynomial's coefficients.
