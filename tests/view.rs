@@ -237,6 +237,39 @@ fn an_edited_shader_is_hot_reloaded_and_a_broken_one_keeps_the_old_pipeline() {
     assert!((c - b).abs() < 1.0, "the broken shader changed the picture: {b} then {c}");
 }
 
+/// The animated cube under the script (whose clock moves 1/30 s a frame):
+/// it plays from the start, Space pauses it at frame 7 and resumes it at
+/// frame 12, and key 6 (frame 17) says the scene has no environment. The screenshots
+/// of frames 4 and 6 differ (the cube moved), those of frames 8 and 10,
+/// taken while paused, are identical; zero validation messages.
+#[test]
+fn an_animated_scene_plays_and_pauses_with_zero_validation_messages() {
+    let x = Xvfb::start();
+    let dir = common::fresh_dir("view-animation");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/animated_cube.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .arg("view")
+        .arg(&scene)
+        .args(["--frames", "20", "--size", "160x120", "--script", "--screenshots", "2"])
+        .current_dir(&dir)
+        .env("DISPLAY", &x.display)
+        .env("UMBRA_VALIDATION", "1")
+        .env("UMBRA_PIPELINE_CACHE", "off")
+        .output()
+        .expect("umbra runs");
+    let out = check(&o, true);
+    for expected in [
+        "setting: animation = paused at 0.23 s of 4.00 s",
+        "setting: animation = playing at 0.23 s of 4.00 s",
+        "setting: environment diffuse: the scene has no environment",
+    ] {
+        assert!(out.contains(expected), "no `{expected}` in:\n{out}");
+    }
+    let shot = |frame: u32| common::read_png(&dir.join(format!("umbra-view-{frame:05}.png"))).2;
+    assert!(shot(4) != shot(6), "the cube did not move between frames 4 and 6");
+    assert!(shot(8) == shot(10), "the paused cube moved between frames 8 and 10");
+}
+
 /// Copy a folder tree.
 fn copy_tree(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();

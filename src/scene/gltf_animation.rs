@@ -142,7 +142,8 @@ mod tests {
         put(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]); // 84..132
         put(&glam::Mat4::IDENTITY.to_cols_array()); // 132..196
         put(&[0.0, 1.0]); // 196..204
-        put(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.7071068, 0.0, 0.7071068]); // 204..236
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        put(&[0.0, 0.0, 0.0, 1.0, 0.0, h, 0.0, h]); // 204..236
         put(&[0.0, 1.0]); // 236..244
         let data = base64::Engine::encode(&base64::engine::general_purpose::STANDARD, &bytes);
         let json = format!(
