@@ -28,10 +28,12 @@
 //!   metallic and rough as glTF's defaults say) are shaded with glTF's own
 //!   BRDF, `Model::MetallicRoughness`.
 //!
+//! - Node animations (translation, rotation, scale; step, linear, cubic
+//!   spline) into `GltfScene::animation` (`gltf_animation.rs`).
 //! - Skins and morph targets are not applied: a skinned mesh is drawn with
 //!   its stored vertex positions (its bind pose) under its node's
 //!   transform, a morphed one with its base positions (target weights
-//!   ignored); node animations are not played.
+//!   ignored, `weights` channels not played).
 //!
 //! A file that requires an extension other than `EXTENSIONS` is refused
 //! naming it; optional ones are ignored (listed in
@@ -100,6 +102,10 @@ pub struct GltfScene {
     /// The optional extensions the file uses that umbra ignores (not in
     /// `EXTENSIONS`), for the caller to note.
     pub ignored_extensions: Vec<String>,
+    /// For each entry of `nodes`, its glTF node index.
+    pub node_indices: Vec<usize>,
+    /// Its node animations over `nodes` and `objects` (None: none).
+    pub animation: Option<super::animation::SceneAnimation>,
 }
 
 /// The glTF extensions umbra applies; a file that requires any other is refused.
@@ -143,6 +149,7 @@ pub fn parse(
         ..Default::default()
     };
     loader.walk(&meshes, &materials, &mut out)?;
+    out.animation = super::gltf_animation::read(&gltf.document, &buffers, &out).map_err(|(w, m)| err(&w, m))?;
     Ok(out)
 }
 
@@ -232,7 +239,7 @@ struct Loader<'a> {
     err: &'a dyn Fn(&str, String) -> GltfError,
 }
 
-fn label(kind: &str, index: usize, name: Option<&str>) -> String {
+pub(super) fn label(kind: &str, index: usize, name: Option<&str>) -> String {
     match name {
         Some(n) => format!("{kind} {index} `{n}`"),
         None => format!("{kind} {index}"),
@@ -603,6 +610,7 @@ impl Loader<'_> {
         let me = out.nodes.len();
         let first_object = out.objects.len();
         out.nodes.push(Node { name: node.name().unwrap_or(&what).into(), subtree_end: 0, objects: 0..0 });
+        out.node_indices.push(node.index());
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
         let world = parent * local;
         if !world.is_finite() {
@@ -700,7 +708,7 @@ const COLOR_KINDS: [AccessorKind; 6] =
 /// no smaller than an element, and a byte span that fits in `usize`; the
 /// same for a sparse accessor's indices and values. Whether the span lies
 /// inside its buffer the readers check themselves (and `primitive` reports).
-fn readable(a: &gltf::Accessor, kinds: &[AccessorKind]) -> Result<(), String> {
+pub(super) fn readable(a: &gltf::Accessor, kinds: &[AccessorKind]) -> Result<(), String> {
     let what = label("accessor", a.index(), a.name());
     if !kinds.contains(&(a.dimensions(), a.data_type())) {
         let kind = |(d, t): &AccessorKind| format!("{d:?} of {t:?}");
