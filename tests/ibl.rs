@@ -130,7 +130,7 @@ fn quadratic_irradiance(n: DVec3) -> DVec3 {
 fn both_diffuse_methods_meet_the_closed_form_irradiance_of_a_quadratic_environment() {
     let image = EquirectImage::from_fn("quadratic", (256, 128), 4, quadratic_radiance);
     let r = precomputed(Environment { radiance: Radiance::Image(Arc::new(image)), ..Environment::default() });
-    let side = 32;
+    let side = ((r.irradiance.len() / 6) as f64).sqrt() as usize;
     let (mut cube, mut poly) = (0.0f64, 0.0f64);
     for face in 0..6 {
         for y in 0..side {
@@ -300,4 +300,95 @@ fn the_environment_golden_images_are_the_cpu_reference_and_the_gpu_meets_them() 
         println!("{name}: mean FLIP, GPU against the golden image {flip:.5} (threshold {SPLIT_SUM_FLIP})");
         assert!(flip < SPLIT_SUM_FLIP, "{name}: mean FLIP {flip}");
     }
+}
+
+/// The studio's precomputed cubes against f64 on the CPU, texel by texel
+/// (every 4th of each face): the irradiance cube against section 48's
+/// quadrature of the environment's own radiance (bilinear in the image,
+/// not the cube), the prefiltered cube against the mean over glTF's lobe
+/// at n = v = r integrated finely; and how far the two diffuse methods lie
+/// apart (the 9-polynomial's truncation of a 900:1 studio), reported.
+#[test]
+fn the_studios_cubes_are_their_f64_integrals_and_the_diffuse_methods_are_compared() {
+    let (scene, _) = common::asset("ibl.toml");
+    let environment = scene.environment.clone().unwrap();
+    let radiance = |d: DVec3| environment.radiance_f64(d);
+    let r = precomputed(environment.clone());
+    let side = ((r.irradiance.len() / 6) as f64).sqrt() as usize;
+    let brightest = r.irradiance.iter().map(|&t| rgb(t).max_element()).fold(0.0, f64::max);
+    let (mut cube, mut apart, mut apart_sum, mut count) = (0.0f64, 0.0f64, 0.0f64, 0);
+    for face in 0..6 {
+        for y in (0..side).step_by(2) {
+            for x in (0..side).step_by(2) {
+                let n = cube_direction(face, x, y, side);
+                let exact = ibl::irradiance_quadrature(radiance, n, 50_000);
+                let gpu = rgb(r.irradiance[(face * side + y) * side + x]);
+                let poly: DVec3 = r
+                    .polynomial
+                    .iter()
+                    .zip(basis(n))
+                    .map(|(a, p)| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64) * p)
+                    .sum();
+                cube = cube.max(((gpu - exact).abs() / exact).max_element());
+                let d = (poly - gpu).abs().max_element() / brightest;
+                apart = apart.max(d);
+                apart_sum += d;
+                count += 1;
+            }
+        }
+    }
+    println!("studio irradiance: the quadrature cube is within {cube:.4} of the f64 quadrature (N = 50000)");
+    println!(
+        "studio irradiance: the 9-polynomial lies {:.4} on average, {apart:.4} at most, from the quadrature cube \
+         (of the brightest irradiance, {brightest:.3})",
+        apart_sum / count as f64
+    );
+    // The largest differences face down, where the bright panels stand
+    // low in the hemisphere, few samples see them and each reads a wide
+    // mip footprint.
+    assert!(cube < 0.06, "the irradiance cube is {cube} from the f64 quadrature");
+    // The prefiltered cube: level k holds roughness k / 5.
+    let mut offset = 0;
+    let mut worst = 0.0f64;
+    for level in 0..6usize {
+        let side = 64usize >> level;
+        let roughness = level as f64 / 5.0;
+        let a2 = (roughness * roughness).powi(2).max(1e-12);
+        for (face, x, y) in [(0, side / 2, side / 3), (2, side / 4, side / 2), (5, side / 2, side / 2)] {
+            let dir = cube_direction(face, x, y, side);
+            let gpu = rgb(r.prefiltered[offset + (face * side + y) * side + x]);
+            // The mean of L over the lobe D(h) V ⟨n,l⟩ about dir, by a fine
+            // midpoint rule in (θ, φ) over the part of the hemisphere where
+            // D exceeds 10⁻⁶ of its peak (a mirror: the radiance itself).
+            let exact = if level == 0 {
+                radiance(dir)
+            } else {
+                let (mut sum, mut weights) = (DVec3::ZERO, 0.0);
+                let cos2_max = ((1.0 - 1000.0 * a2) / (1.0 - a2)).max(0.0);
+                let theta_max = (2.0 * cos2_max.sqrt().acos()).min(std::f64::consts::FRAC_PI_2);
+                let (ntheta, nphi) = (600, 360);
+                for i in 0..ntheta {
+                    let theta = (i as f64 + 0.5) / ntheta as f64 * theta_max;
+                    let z = theta.cos();
+                    let q = 0.5 * (1.0 + z) * (a2 - 1.0) + 1.0;
+                    let w = a2 / (q * q) * 0.5 / (z + (z * z * (1.0 - a2) + a2).sqrt()) * z * theta.sin();
+                    for j in 0..nphi {
+                        let phi = (j as f64 + 0.5) / nphi as f64 * std::f64::consts::TAU;
+                        let l = ibl::householder(dir, DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), z));
+                        sum += radiance(l) * w;
+                        weights += w;
+                    }
+                }
+                sum / weights
+            };
+            let e = ((gpu - exact).abs() / exact.max(DVec3::splat(1e-3))).max_element();
+            println!(
+                "prefiltered level {level} (roughness {roughness:.1}) at {dir:.2?}: GPU {gpu:.4?}, f64 {exact:.4?}"
+            );
+            worst = worst.max(e);
+        }
+        offset += 6 * side * side;
+    }
+    println!("the prefiltered cube: largest relative difference {worst:.4}");
+    assert!(worst < 0.03, "the prefiltered cube is {worst} from its f64 integral");
 }

@@ -34,7 +34,7 @@ void main() {
         float r = sqrt(float(i) / float(2u * N));
         float z = sqrt(float(2u * N - i) / float(2u * N));
         vec3 l = householder(n, vec3(r * cos(phi), r * sin(phi), z));
-        float lod = cube_lod(PI / (float(N) * z), p.sizes.z) + 1.0;
+        float lod = cube_lod(PI / (float(N) * z), p.sizes.z);
         sum += textureLod(samplerCube(radiance, radiance_sampler), l, lod).rgb;
     }
     irradiance.texel[cube_index(0u, size, t)] = vec4(sum * (PI / float(N)), 1.0);

@@ -13,8 +13,8 @@
 // (lambda, theta) rectangle split into N x M cells, weight sin(theta),
 // the samples rotated onto r by the Householder reflection, D from
 // cos^2(theta_h) = (1 + cos(theta_l)) / 2 - over the part of the
-// hemisphere where D exceeds 1e-4 of its peak, so a narrow lobe gets
-// every sample. Each sample reads the radiance cube at the mip level of
+// hemisphere where D exceeds 1e-6 of its peak, the rows crowded toward
+// the lobe's core, so a narrow lobe gets its samples and a long tail too. Each sample reads the radiance cube at the mip level of
 // its cell's solid angle. Oracle: the sphere grid against the f64
 // integral, tests/ibl.rs.
 #include "cube.glsl"
@@ -39,8 +39,11 @@ void main() {
     vec3 r = normalize(cube_direction(t.z, cube_face_point(t.xy, size)));
     float alpha = p.lobe.x * p.lobe.x;
     float a2 = max(alpha * alpha, 1e-12);
-    // D / D(0) = a2^2 / q^2 with q = cos^2(theta_h) (a2 - 1) + 1: below 1e-4 where q > 100 a2.
-    float cos2_max = a2 >= 0.01 ? 0.0 : (1.0 - 100.0 * a2) / (1.0 - a2);
+    // D / D(0) = a2^2 / q^2 with q = cos^2(theta_h) (a2 - 1) + 1: below 1e-6
+    // where q > 1000 a2. Trowbridge-Reitz's tail is long: cut at 1e-4, a
+    // lobe of roughness 0.2 loses 0.8% of its weight, and next to a panel
+    // 900 times brighter than the room that is 7% of what it reflects.
+    float cos2_max = a2 >= 0.001 ? 0.0 : (1.0 - 1000.0 * a2) / (1.0 - a2);
     // At least the texel's own footprint (a mirror's lobe is a direction).
     float theta_max = clamp(2.0 * acos(sqrt(cos2_max)), 1.0 / float(size), 0.5 * PI);
     uint N = p.counts.x;
@@ -48,18 +51,22 @@ void main() {
     vec3 sum = vec3(0.0);
     float weights = 0.0;
     for (uint j = 0u; j < M; ++j) {
-        float theta = theta_max * (float(j) + 0.5) / float(M);
+        // theta = theta_max u^2: rows crowd toward the lobe's core, each
+        // weighed by its width d(theta)/du = 2 theta_max u.
+        float u = (float(j) + 0.5) / float(M);
+        float theta = theta_max * u * u;
+        float width = 2.0 * theta_max * u / float(M);
         float cos2_h = 0.5 * (1.0 + cos(theta));
         float q = cos2_h * (a2 - 1.0) + 1.0;
         float d = a2 / (PI * q * q);
         float cl = cos(theta);
         float visibility = 0.5 / (cl + sqrt(cl * cl * (1.0 - a2) + a2));
-        float cell = (2.0 * PI / float(N)) * (theta_max / float(M)) * sin(theta);
+        float cell = (2.0 * PI / float(N)) * width * sin(theta);
         float lod = cube_lod(cell, p.sizes.z) + 1.0;
+        float w = d * visibility * cl * sin(theta) * width;
         for (uint i = 0u; i < N; ++i) {
             float lambda = 2.0 * PI * (float(i) + 0.5) / float(N);
-            vec3 l = householder(r, vec3(sin(theta) * cos(lambda), sin(theta) * sin(lambda), cos(theta)));
-            float w = d * visibility * cos(theta) * sin(theta);
+            vec3 l = householder(r, vec3(sin(theta) * cos(lambda), sin(theta) * sin(lambda), cl));
             sum += w * textureLod(samplerCube(radiance, radiance_sampler), l, lod).rgb;
             weights += w;
         }

@@ -45,8 +45,8 @@ pub struct Sizes {
     /// The prefiltered cube's level-0 face side and its levels.
     pub prefiltered: u32,
     pub prefiltered_levels: u32,
-    /// The prefilter's cells in λ and θ (from its third level on; a
-    /// quarter and a half of them in each direction at the first two).
+    /// The prefilter's cells in λ and θ (a quarter of them in each
+    /// direction at the mirror level).
     pub prefilter_cells: (u32, u32),
     /// glTF's table: cos θ_v × roughness texels, n × n half vectors each.
     pub ggx_table: (u32, u32),
@@ -77,11 +77,11 @@ impl Sizes {
         let radiance = (image.width / 4).clamp(16, 512).next_power_of_two().min(512);
         Sizes {
             radiance,
-            irradiance: 32,
-            quadrature_points: 1500,
+            irradiance: 16,
+            quadrature_points: 6000,
             prefiltered: 64,
             prefiltered_levels: 6,
-            prefilter_cells: (32, 16),
+            prefilter_cells: (64, 32),
             ggx_table: (32, 32),
             ggx_samples: 128,
             moments_table: 64,
@@ -344,10 +344,10 @@ pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<M
             let s = (sizes.prefiltered >> level).max(1);
             let roughness = if p_levels > 1 { level as f32 / (p_levels - 1) as f32 } else { 0.0 };
             let mut push = of_u32(&[p_offsets[level as usize], s, side, 0]);
-            // Narrow lobes need fewer cells: a quarter in each direction at
-            // the mirror level, half at the next.
+            // The mirror level's lobe is one texel: a quarter of the cells
+            // in each direction there.
             let (n, m) = sizes.prefilter_cells;
-            let shift = 2u32.saturating_sub(level);
+            let shift = if level == 0 { 2 } else { 0 };
             push.extend(of_u32(&[(n >> shift).max(1), (m >> shift).max(1), 0, 0]));
             push.extend(of_f32(&[roughness, 0.0, 0.0, 0.0]));
             // Each level keeps what the ones before it wrote.
