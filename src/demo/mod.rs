@@ -12,6 +12,9 @@
 //! the technique's pipelines for shadows, shading, path and position
 //! source (`Renderer::set_technique`); the scene's uploads only for the
 //! lightmap, whose scene and vertex streams differ.
+//! A scene's node animations play, Space pausing them (`playback.rs`):
+//! each frame's pose rewrites only the instance blocks and bounds
+//! (`Renderer::set_object_transforms`).
 //!
 //! Each frame slot has its command pool, timestamp pool, acquire semaphore
 //! and the recording that holds its transients, leased from one transient

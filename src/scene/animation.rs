@@ -265,7 +265,8 @@ impl SceneAnimation {
     /// The world transform at time `t` (seconds, clamped to each channel's
     /// keys) of every object an animated node or one of its descendants
     /// places. A pose that scales an object to nothing gives it the zero
-    /// matrix (nothing is drawn).
+    /// matrix (nothing is drawn); one that mirrors it (a negative scale)
+    /// keeps its winding, so it is drawn inside out.
     pub fn pose(&self, t: f32) -> Vec<(usize, Mat4)> {
         let rests: HashMap<usize, Trs> = self.nodes.iter().filter_map(|n| Some((n.id, n.rest?))).collect();
         let mut animated: HashMap<usize, Trs> = HashMap::new();

@@ -13,7 +13,8 @@
 //! and a channel moves both. An animated node's rest TRS is its `matrix`
 //! decomposed where it has one (the specification forbids a matrix on an
 //! animated node; files that break the rule still play). Cameras and
-//! lights stay where the rest pose puts them.
+//! lights stay where the rest pose puts them, and an object the rest pose
+//! scales to nothing is not loaded (`gltf.rs`), so it never appears.
 //!
 //! Oracle: tests/animation.rs (the project's animated cube: its channels
 //! against the generator's keys, a pose against the composed matrices;
