@@ -14,18 +14,26 @@ use umbra::scene::Scene;
 use umbra::settings::{RenderPath, Settings};
 use umbra::vk::{Context, ContextOptions};
 
-const FRAMES: usize = 5;
+const FRAMES: usize = 9;
 
-/// Median GPU milliseconds of a frame of `scene`.
-fn frame_ms(ctx: &std::sync::Arc<Context>, scene: Scene, settings: &Settings) -> f64 {
-    let plan = settings.plan(&scene).expect("a valid plan");
-    let renderer = Renderer::new(ctx, scene, &plan.technique, None).expect("renderer");
-    renderer.render(&plan.frame).expect("warm-up frame");
-    let mut samples: Vec<f64> = (0..FRAMES)
-        .map(|_| renderer.render(&plan.frame).expect("frame").timings.passes.iter().map(|p| p.gpu_ms).sum())
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[FRAMES / 2]
+/// Median GPU milliseconds of a frame of `with` and of `without`, the two
+/// renderers drawing in turn (so both see the same load on a shared
+/// machine).
+fn frame_ms(ctx: &std::sync::Arc<Context>, (with, without): (Scene, Scene), settings: &Settings) -> (f64, f64) {
+    let renderer = |scene: Scene| {
+        let plan = settings.plan(&scene).expect("a valid plan");
+        let renderer = Renderer::new(ctx, scene, &plan.technique, None).expect("renderer");
+        renderer.render(&plan.frame).expect("warm-up frame");
+        (renderer, plan.frame)
+    };
+    let (a, b) = (renderer(with), renderer(without));
+    let time = |(r, options): &(Renderer, umbra::settings::RenderOptions)| -> f64 {
+        r.render(options).expect("frame").timings.passes.iter().map(|p| p.gpu_ms).sum()
+    };
+    let (mut ta, mut tb): (Vec<f64>, Vec<f64>) = (0..FRAMES).map(|_| (time(&a), time(&b))).unzip();
+    ta.sort_by(f64::total_cmp);
+    tb.sort_by(f64::total_cmp);
+    (ta[FRAMES / 2], tb[FRAMES / 2])
 }
 
 /// The precompute's GPU milliseconds by stage.
@@ -50,7 +58,15 @@ fn main() {
     let (scene, settings) = umbra::settings::file::load(&path).expect("assets/materials.toml");
     let size = settings.size.value;
     println!("environment lighting on {}, assets/materials.toml at {}x{}, GPU ms", ctx.info.name, size.0, size.1);
-    let environments = [("uniform", Radiance::Uniform(glam::Vec3::ONE)), ("sky", Radiance::Sky)];
+    let studio = umbra::scene::environment::EquirectImage::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/environments/studio.hdr"),
+    )
+    .expect("assets/environments/studio.hdr");
+    let environments = [
+        ("uniform", Radiance::Uniform(glam::Vec3::ONE)),
+        ("sky", Radiance::Sky),
+        ("studio", Radiance::Image(std::sync::Arc::new(studio))),
+    ];
     println!(
         "{:<10} | {:>9} {:>10} {:>10} {:>9} {:>7} {:>9} | {:>9} {:>9} {:>6} | {:>9} {:>9} {:>6}",
         "source",
@@ -77,8 +93,7 @@ fn main() {
         for path in [RenderPath::Forward, RenderPath::Deferred] {
             let mut s = settings.clone();
             s.path.code(path);
-            let with = frame_ms(&ctx, lit.clone(), &s);
-            let without = frame_ms(&ctx, scene.clone(), &s);
+            let (with, without) = frame_ms(&ctx, (lit.clone(), scene.clone()), &s);
             row += &format!(" {with:>9.2} {without:>9.2} {:>6.2} |", with / without);
         }
         println!("{}", row.trim_end_matches(" |"));

@@ -107,6 +107,11 @@ fn rgb(t: [f32; 4]) -> DVec3 {
     DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)
 }
 
+/// The GPU's 9-polynomial irradiance at the unit normal n.
+fn polynomial_at(r: &umbra::render::environment::ReadBack, n: DVec3) -> DVec3 {
+    r.polynomial.iter().zip(basis(n)).map(|(a, p)| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64) * p).sum()
+}
+
 /// A radiance that is a polynomial of degree 2 in the direction: its
 /// irradiance is exactly the cosine lobe's factor per degree times each
 /// part (π, 2π/3, π/4: Funk–Hecke), so the 9-polynomial fit is exact and
@@ -138,12 +143,7 @@ fn both_diffuse_methods_meet_the_closed_form_irradiance_of_a_quadratic_environme
                 let n = cube_direction(face, x, y, side);
                 let exact = quadratic_irradiance(n);
                 let gpu_cube = rgb(r.irradiance[(face * side + y) * side + x]);
-                let gpu_poly: DVec3 = r
-                    .polynomial
-                    .iter()
-                    .zip(basis(n))
-                    .map(|(a, p)| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64) * p)
-                    .sum();
+                let gpu_poly = polynomial_at(&r, n);
                 cube = cube.max(((gpu_cube - exact).abs() / exact).max_element());
                 poly = poly.max(((gpu_poly - exact).abs() / exact).max_element());
             }
@@ -323,12 +323,7 @@ fn the_studios_cubes_are_their_f64_integrals_and_the_diffuse_methods_are_compare
                 let n = cube_direction(face, x, y, side);
                 let exact = ibl::irradiance_quadrature(radiance, n, 50_000);
                 let gpu = rgb(r.irradiance[(face * side + y) * side + x]);
-                let poly: DVec3 = r
-                    .polynomial
-                    .iter()
-                    .zip(basis(n))
-                    .map(|(a, p)| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64) * p)
-                    .sum();
+                let poly = polynomial_at(&r, n);
                 cube = cube.max(((gpu - exact).abs() / exact).max_element());
                 let d = (poly - gpu).abs().max_element() / brightest;
                 apart = apart.max(d);

@@ -158,9 +158,17 @@ impl ShadowVolumes {
         let opaque = &geometry.runs.opaque;
         let background = geometry.draws.pipelines.background();
         let load = super::environment::background::declare(graph, geometry, background, (radiance, depth));
-        let clear = Target { radiance, load, depth };
+        let base_target = Target { radiance, load, depth };
         let base = (opaque.clone(), Stage::Shade);
-        shading_pass(graph, "forward ambient and emission", geometry, clear, base, geometry.push((0, 0), true), None);
+        shading_pass(
+            graph,
+            "forward ambient and emission",
+            geometry,
+            base_target,
+            base,
+            geometry.push((0, 0), true),
+            None,
+        );
         let camera = &geometry.camera;
         let (eye, near) = (camera.position, camera.near as f32);
         let keep = Target { radiance, load: Load::Keep, depth };

@@ -104,12 +104,7 @@ impl EnvironmentGpu {
             MemoryLocation::CpuToGpu,
         )?;
         params.write(&params_block(environment, sizes.prefiltered_levels))?;
-        let info = Sampler::nearest_info()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .max_lod(vk::LOD_CLAMP_NONE);
-        let sampler = Sampler::new(ctx, "environment sampler", &info)?;
+        let sampler = precompute::trilinear(ctx, "environment sampler")?;
         let set = DescriptorSet::new(ctx, "environment", layout, ENVIRONMENT_SET)?;
         let sampled = Access::SampledFragment.info().layout;
         set.write(0, Descriptor::Buffer(params.raw))?;

@@ -155,6 +155,17 @@ impl Pipelines {
     }
 }
 
+/// A sampler filtering linearly within and between mip levels, clamped
+/// at the edges (cube maps filter across their faces regardless).
+pub fn trilinear(ctx: &Arc<Context>, name: &str) -> Result<Sampler, Error> {
+    let info = Sampler::nearest_info()
+        .mag_filter(vk::Filter::LINEAR)
+        .min_filter(vk::Filter::LINEAR)
+        .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+        .max_lod(vk::LOD_CLAMP_NONE);
+    Ok(Sampler::new(ctx, name, &info)?)
+}
+
 /// An image the shaders sample, written by copies.
 fn sampled_image(ctx: &Arc<Context>, name: &str, desc: ImageDesc) -> Result<Image, Error> {
     let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
@@ -268,12 +279,7 @@ pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<M
     let prefiltered = sampled_image(ctx, "environment prefiltered", prefiltered_desc.clone())?;
     let ggx_table = sampled_image(ctx, "environment ggx table", ggx_desc.clone())?;
     let moments_table = sampled_image(ctx, "environment moments table", moments_desc.clone())?;
-    let sampler_info = Sampler::nearest_info()
-        .mag_filter(vk::Filter::LINEAR)
-        .min_filter(vk::Filter::LINEAR)
-        .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-        .max_lod(vk::LOD_CLAMP_NONE);
-    let sampler = Sampler::new(ctx, "environment precompute sampler", &sampler_info)?;
+    let sampler = trilinear(ctx, "environment precompute sampler")?;
 
     let timings = {
         let mut graph = FrameGraph::new();
