@@ -21,9 +21,14 @@ fn sphere_scene(material: &str) -> Scene {
     umbra::settings::file::parse("furnace.toml", &text).unwrap_or_else(|e| panic!("{e}")).0
 }
 
-fn furnace(mut scene: Scene, diffuse: DiffuseMethod, path: RenderPath) -> (Vec<f32>, Vec<bool>) {
-    scene.environment =
-        Some(Environment { radiance: Radiance::Uniform(glam::Vec3::ONE), diffuse, ..Environment::default() });
+fn furnace(scene: Scene, diffuse: DiffuseMethod, path: RenderPath) -> (Vec<f32>, Vec<bool>) {
+    lit_by(scene, Radiance::Uniform(glam::Vec3::ONE), diffuse, path)
+}
+
+/// `scene` lit by `radiance` alone, rendered at 64×64: the linear
+/// radiance, and which pixels the CPU reference sees a surface in.
+fn lit_by(mut scene: Scene, radiance: Radiance, diffuse: DiffuseMethod, path: RenderPath) -> (Vec<f32>, Vec<bool>) {
+    scene.environment = Some(Environment { radiance, diffuse, ..Environment::default() });
     let settings = with(sized(64, 64), |s| {
         s.read_hdr = true;
         s.path.code(path);
@@ -62,6 +67,21 @@ fn a_white_lambert_sphere_in_a_white_furnace_reflects_one() {
             assert!(background <= 1e-5, "{path:?}, {diffuse:?}: the background is {background} from 1");
         }
     }
+}
+
+/// An image wider than the upload width (an 8K HDR would pass lavapipe's
+/// 128 MiB storage-buffer range) is halved on the CPU first
+/// (precompute.rs's unit test checks the boxes): the halved upload of a
+/// white 4096-texel-wide furnace still reflects one.
+#[test]
+fn a_wide_environment_image_is_halved_before_upload() {
+    let image = EquirectImage { name: "wide".into(), width: 4096, height: 16, texels: vec![[1.0; 3]; 4096 * 16] };
+    let scene = sphere_scene("albedo = [1.0, 1.0, 1.0]");
+    let (hdr, covered) =
+        lit_by(scene, Radiance::Image(Arc::new(image)), DiffuseMethod::Quadrature, RenderPath::Forward);
+    let (surface, background) = deviation(&hdr, &covered);
+    println!("a 4096 x 16 white image: largest |L - 1| {surface:.5} on the sphere, {background:.5} around it");
+    assert!(surface <= 0.005 && background <= 1e-5, "{surface}, {background}");
 }
 
 #[test]

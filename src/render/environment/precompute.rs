@@ -105,6 +105,32 @@ impl Sizes {
     }
 }
 
+/// The widest equirectangular image uploaded: four texels per texel of
+/// the largest radiance cube's face (512) at the equator. A wider one
+/// (an 8K HDR is 512 MiB as RGBA32F, past lavapipe's 128 MiB storage
+/// buffer range) is halved on the CPU first, which loses nothing the cube
+/// keeps.
+const MAX_UPLOAD_WIDTH: u32 = 2048;
+
+/// `image`, halved by 2×2 boxes (an odd last row or column averaged with
+/// itself) until it is at most `width` texels wide.
+fn within_width(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
+    let mut out = std::borrow::Cow::Borrowed(image);
+    while out.width > width {
+        let (w, h) = ((out.width + 1) / 2, (out.height + 1) / 2);
+        let at = |x: u32, y: u32| out.texels[(y.min(out.height - 1) * out.width + x.min(out.width - 1)) as usize];
+        let texels = (0..w * h)
+            .map(|i| {
+                let (x, y) = (2 * (i % w), 2 * (i / w));
+                let q = [at(x, y), at(x + 1, y), at(x, y + 1), at(x + 1, y + 1)];
+                std::array::from_fn(|c| q.iter().map(|t| t[c]).sum::<f32>() / 4.0)
+            })
+            .collect();
+        out = std::borrow::Cow::Owned(EquirectImage { name: out.name.clone(), width: w, height: h, texels });
+    }
+    out
+}
+
 /// Mip levels of a cube face side: down to 1×1.
 fn levels_of(side: u32) -> u32 {
     32 - side.leading_zeros()
@@ -257,6 +283,7 @@ pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<M
         )));
     }
     let pipelines = Pipelines::new(ctx)?;
+    let image = &within_width(image, MAX_UPLOAD_WIDTH);
     let texels: Vec<f32> = image.texels.iter().flat_map(|t| [t[0], t[1], t[2], 0.0]).collect();
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
     let equirect = Buffer::with_data(ctx, &format!("environment {}", image.name), storage, &of_f32(&texels))?;
@@ -402,6 +429,19 @@ mod tests {
         for sizes in [Sizes::NONE, Sizes::for_image(&image)] {
             assert!(sizes.largest_loop() <= LOOP_LIMIT, "{sizes:?}");
         }
+    }
+
+    #[test]
+    fn wide_images_are_halved_by_boxes_to_the_upload_width() {
+        let texels: Vec<[f32; 3]> = (0..5 * 3).map(|i| [i as f32, 1.0, 0.0]).collect();
+        let image = EquirectImage { name: "wide".into(), width: 5, height: 3, texels };
+        let half = within_width(&image, 4);
+        assert_eq!((half.width, half.height), (3, 2));
+        // Texel (0, 0) averages (0, 0), (1, 0), (0, 1), (1, 1): 0, 1, 5, 6.
+        assert_eq!(half.texels[0], [3.0, 1.0, 0.0]);
+        // The odd last column and row average with themselves: (4, 2) alone.
+        assert_eq!(half.texels[5], [14.0, 1.0, 0.0]);
+        assert!(matches!(within_width(&image, 5), std::borrow::Cow::Borrowed(_)));
     }
 
     #[test]
