@@ -117,7 +117,7 @@ const MAX_UPLOAD_WIDTH: u32 = 2048;
 fn within_width(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
     let mut out = std::borrow::Cow::Borrowed(image);
     while out.width > width {
-        let (w, h) = ((out.width + 1) / 2, (out.height + 1) / 2);
+        let (w, h) = (out.width.div_ceil(2), out.height.div_ceil(2));
         let at = |x: u32, y: u32| out.texels[(y.min(out.height - 1) * out.width + x.min(out.width - 1)) as usize];
         let texels = (0..w * h)
             .map(|i| {
