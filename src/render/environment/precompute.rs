@@ -113,10 +113,10 @@ impl Sizes {
 const MAX_UPLOAD_WIDTH: u32 = 2048;
 
 /// `image`, halved by 2×2 boxes (an odd last row or column averaged with
-/// itself) until it is at most `width` texels wide.
+/// itself) until it is at most `width` texels wide and high.
 fn within_width(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
     let mut out = std::borrow::Cow::Borrowed(image);
-    while out.width > width {
+    while out.width > width || out.height > width {
         let (w, h) = (out.width.div_ceil(2), out.height.div_ceil(2));
         let at = |x: u32, y: u32| out.texels[(y.min(out.height - 1) * out.width + x.min(out.width - 1)) as usize];
         let texels = (0..w * h)
@@ -442,6 +442,8 @@ mod tests {
         // The odd last column and row average with themselves: (4, 2) alone.
         assert_eq!(half.texels[5], [14.0, 1.0, 0.0]);
         assert!(matches!(within_width(&image, 5), std::borrow::Cow::Borrowed(_)));
+        // A tall one is halved too.
+        assert_eq!(within_width(&image, 2).height, 1);
     }
 
     #[test]
