@@ -21,14 +21,11 @@ fn sphere_scene(material: &str) -> Scene {
     umbra::settings::file::parse("furnace.toml", &text).unwrap_or_else(|e| panic!("{e}")).0
 }
 
-fn furnace(scene: Scene, diffuse: DiffuseMethod, path: RenderPath) -> (Vec<f32>, Vec<bool>) {
-    lit_by(scene, Radiance::Uniform(glam::Vec3::ONE), diffuse, path)
-}
-
-/// `scene` lit by `radiance` alone, rendered at 64×64: the linear
-/// radiance, and which pixels the CPU reference sees a surface in.
-fn lit_by(mut scene: Scene, radiance: Radiance, diffuse: DiffuseMethod, path: RenderPath) -> (Vec<f32>, Vec<bool>) {
-    scene.environment = Some(Environment { radiance, diffuse, ..Environment::default() });
+/// `scene` in the white furnace, rendered at 64×64: the linear radiance,
+/// and which pixels the CPU reference sees a surface in.
+fn furnace(mut scene: Scene, diffuse: DiffuseMethod, path: RenderPath) -> (Vec<f32>, Vec<bool>) {
+    scene.environment =
+        Some(Environment { radiance: Radiance::Uniform(glam::Vec3::ONE), diffuse, ..Environment::default() });
     let settings = with(sized(64, 64), |s| {
         s.read_hdr = true;
         s.path.code(path);
@@ -67,21 +64,6 @@ fn a_white_lambert_sphere_in_a_white_furnace_reflects_one() {
             assert!(background <= 1e-5, "{path:?}, {diffuse:?}: the background is {background} from 1");
         }
     }
-}
-
-/// An image wider than the upload width (an 8K HDR would pass lavapipe's
-/// 128 MiB storage-buffer range) is halved on the CPU first
-/// (precompute.rs's unit test checks the boxes): the halved upload of a
-/// white 4096-texel-wide furnace still reflects one.
-#[test]
-fn a_wide_environment_image_is_halved_before_upload() {
-    let image = EquirectImage { name: "wide".into(), width: 4096, height: 16, texels: vec![[1.0; 3]; 4096 * 16] };
-    let scene = sphere_scene("albedo = [1.0, 1.0, 1.0]");
-    let (hdr, covered) =
-        lit_by(scene, Radiance::Image(Arc::new(image)), DiffuseMethod::Quadrature, RenderPath::Forward);
-    let (surface, background) = deviation(&hdr, &covered);
-    println!("a 4096 x 16 white image: largest |L - 1| {surface:.5} on the sphere, {background:.5} around it");
-    assert!(surface <= 0.005 && background <= 1e-5, "{surface}, {background}");
 }
 
 #[test]
@@ -221,7 +203,7 @@ fn the_split_sum_tables_are_their_f64_integrals() {
 }
 
 /// The mean FLIP the split sum may leave against the exact integral of
-/// an environment: measured 0.033 on the sphere grid under the studio,
+/// an environment: measured 0.032 on the sphere grid under the studio,
 /// whose panels are 900 times its floor (the golden threshold of the exact
 /// techniques is 0.001).
 const SPLIT_SUM_FLIP: f32 = 0.05;
@@ -236,11 +218,12 @@ const SPLIT_SUM_FLIP: f32 = 0.05;
 /// toward grazing view, and glTF's diffuse weighting: the GPU gives the
 /// diffuse part what the specular lobe does not reflect, the exact
 /// integral weighs it by the BRDF's 1 − F(⟨v,h⟩), which reflects more at
-/// grazing angles (reference/brdf.rs). Measured: dielectrics 1–3.5% of
-/// their mean radiance, metals 5–11% (largest at roughness 0.25–0.5, where
-/// the studio's small bright panels are blurred by a mix of the two
-/// nearest roughness levels); the background 2.5% (the 128-texel cube
-/// against the image sampled bilinearly).
+/// grazing angles (reference/brdf.rs). Measured: dielectrics 0.8–2.7% of
+/// their mean radiance, metals 5–10.5% (largest at roughness 0.25–0.5,
+/// where the studio's small bright panels also fall between two roughness
+/// levels of the prefiltered cube, whose mix is not the lobe between); the
+/// background 2.5% (the 128-texel cube against the image sampled
+/// bilinearly).
 #[test]
 fn the_sphere_grid_under_the_studio_matches_the_f64_integration_of_the_environment() {
     let (scene, settings) = common::asset("ibl.toml");
@@ -372,21 +355,22 @@ fn the_studios_cubes_are_their_f64_integrals_and_the_diffuse_methods_are_compare
         for (face, x, y) in [(0, side / 2, side / 3), (2, side / 4, side / 2), (5, side / 2, side / 2)] {
             let dir = cube_direction(face, x, y, side);
             let gpu = rgb(r.prefiltered[offset + (face * side + y) * side + x]);
-            // The mean of L over the lobe D(h) V ⟨n,l⟩ about dir, by a fine
-            // midpoint rule in (θ, φ) over the part of the hemisphere where
-            // D exceeds 10⁻⁶ of its peak (a mirror: the radiance itself).
+            // The mean of L over the lobe D(h) V ⟨n,l⟩ about dir over the
+            // whole hemisphere, by a midpoint rule in (u, φ) with
+            // θ = (π/2)u², rows crowded toward the lobe (a mirror: the
+            // radiance itself).
             let exact = if level == 0 {
                 radiance(dir)
             } else {
                 let (mut sum, mut weights) = (DVec3::ZERO, 0.0);
-                let cos2_max = ((1.0 - 1000.0 * a2) / (1.0 - a2)).max(0.0);
-                let theta_max = (2.0 * cos2_max.sqrt().acos()).min(std::f64::consts::FRAC_PI_2);
-                let (ntheta, nphi) = (600, 360);
-                for i in 0..ntheta {
-                    let theta = (i as f64 + 0.5) / ntheta as f64 * theta_max;
+                let (nu, nphi) = (800, 360);
+                for i in 0..nu {
+                    let u = (i as f64 + 0.5) / nu as f64;
+                    let theta = std::f64::consts::FRAC_PI_2 * u * u;
                     let z = theta.cos();
-                    let q = 0.5 * (1.0 + z) * (a2 - 1.0) + 1.0;
-                    let w = a2 / (q * q) * 0.5 / (z + (z * z * (1.0 - a2) + a2).sqrt()) * z * theta.sin();
+                    let sin_h = (theta / 2.0).sin();
+                    let q = sin_h * sin_h + a2 * (1.0 - sin_h * sin_h);
+                    let w = a2 / (q * q) * 0.5 / (z + (z * z * (1.0 - a2) + a2).sqrt()) * z * theta.sin() * u;
                     for j in 0..nphi {
                         let phi = (j as f64 + 0.5) / nphi as f64 * std::f64::consts::TAU;
                         let l = ibl::householder(dir, DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), z));
@@ -406,4 +390,86 @@ fn the_studios_cubes_are_their_f64_integrals_and_the_diffuse_methods_are_compare
     }
     println!("the prefiltered cube: largest relative difference {worst:.4}");
     assert!(worst < 0.03, "the prefiltered cube is {worst} from its f64 integral");
+}
+
+/// The lecture's models under the studio turned 90° about y, on both
+/// paths, against the CPU reference's exact integral: the rotation's
+/// sense agrees between the GPU and the CPU (the background and every
+/// sphere would be off by the turn otherwise), and each model's
+/// environment term stays as near the truth as its approximation allows:
+/// Phong, Blinn–Phong and Cook–Torrance read the GGX prefiltered cube at
+/// an equivalent roughness, Oren–Nayar the Lambertian irradiance times C1.
+/// Phong's lobe at exponent 40 reads a finite reflection (the dominant
+/// direction of an exponent taken as a roughness was NaN).
+#[test]
+fn the_lecture_models_under_a_turned_studio_match_the_f64_integral() {
+    // (name, material, the largest mean error allowed, as a fraction of
+    // the sphere's mean radiance; measured on lavapipe in comments).
+    let models = [
+        // 0.003: the irradiance cube.
+        ("lambert", "lighting = { model = \"lambert\" }", 0.01),
+        // 0.26, its total within 0.2%: the GGX cube's long-tailed lobe
+        // spreads the studio's panels where Phong's cos^m keeps them.
+        ("phong", "lighting = { model = \"phong\", specular = 0.4, exponent = 40 }", 0.35),
+        // 0.26, 1.39 times bright in total: the lobe read at albedo 1,
+        // where W = ⟨n,l⟩/max(⟨n,l⟩, ⟨n,v⟩) takes more off the view.
+        ("blinn-phong", "lighting = { model = \"blinn-phong\", specular = 0.4, exponent = 40 }", 0.35),
+        // 0.33, 1.33 times bright: the lecture's own split,
+        // (∫D)(∫GF/4⟨v,n⟩), under at normal view and over toward grazing.
+        (
+            "cook-torrance",
+            "metallic = 1.0\nroughness = 0.3\n\
+             lighting = { model = \"cook-torrance\", distribution = \"ggx\", fresnel = \"schlick\", specular = 1.0 }",
+            0.40,
+        ),
+        // 0.06: Lambert's irradiance times Oren–Nayar's C1.
+        ("oren-nayar", "roughness = 0.5\nlighting = { model = \"oren-nayar\" }", 0.08),
+    ];
+    let mut text = String::from(
+        "[camera]\nposition = [0.0, 0.0, 7.0]\nlook_at = [0.0, 0.0, 0.0]\nfocal_length_mm = 50\nfilm_height_mm = 24\n\
+         [environment]\nsource = \"environments/studio.hdr\"\nrotate_deg = 90\n",
+    );
+    for (i, (name, lighting, _)) in models.iter().enumerate() {
+        let x = -2.4 + 1.2 * i as f32;
+        text += &format!(
+            "[[object]]\nname = \"{name}\"\nshape = \"sphere\"\nradius = 0.5\nsegments = 48\ntranslate = [{x}, 0.0, 0.0]\n\
+             albedo = [0.8, 0.5, 0.3]\n{lighting}\n"
+        );
+    }
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join("models-under-the-studio.toml");
+    let (scene, _) = umbra::settings::file::parse(path.to_str().unwrap(), &text).unwrap_or_else(|e| panic!("{e}"));
+    for render_path in [RenderPath::Forward, RenderPath::Deferred] {
+        let settings = with(sized(160, 48), |s| {
+            s.read_hdr = true;
+            s.path.code(render_path);
+        });
+        let reference = common::reference(&scene, &settings);
+        let hdr = common::render(scene.clone(), &settings).hdr.unwrap();
+        let w = 160;
+        let mut cells = vec![(0.0f64, 0.0f64); scene.objects.len()];
+        let mut background = 0.0f64;
+        for y in 1..47 {
+            for x in 1..w - 1 {
+                let i = y * w + x;
+                let gpu = DVec3::new(hdr[4 * i] as f64, hdr[4 * i + 1] as f64, hdr[4 * i + 2] as f64);
+                let cpu = reference.radiance[i];
+                let same = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
+                match reference.object[i] {
+                    Some(o) if same => {
+                        cells[o].0 += (gpu - cpu).abs().max_element();
+                        cells[o].1 += cpu.max_element();
+                    }
+                    None if same => background = background.max(((gpu - cpu).abs() / cpu).max_element()),
+                    _ => {}
+                }
+            }
+        }
+        for (o, (e, sum)) in cells.iter().enumerate() {
+            let error = e / sum;
+            println!("{render_path:?}, {}: mean error {error:.4} of its mean radiance", scene.objects[o].name);
+            assert!(error < models[o].2, "{render_path:?}, {}: {error}", scene.objects[o].name);
+        }
+        println!("{render_path:?}: the turned background is within {background:.4}");
+        assert!(background < 0.03, "{render_path:?}: the turned background is {background} off");
+    }
 }

@@ -5,14 +5,15 @@
 // (section 48's quadrature) or the 9-polynomial (section 49) for the
 // diffuse part; the prefiltered radiance cube, one level per roughness,
 // times a table for the specular part (section 50's split sum):
-// - metallic-roughness: L(r, roughness) (F0 A + B), with glTF's 2D table,
+// - metallic-roughness: L(r', roughness) (F0 A + B), with glTF's 2D table,
 //   and the diffuse part c_diff I(n) / pi (1 - (F0 A + B)): what the
-//   specular lobe does not reflect;
-// - Cook-Torrance: the lecture's (2 / pi) L(r) (M0 + F0 M1) with its 1D
+//   specular lobe does not reflect (as the Khronos sample viewer);
+// - Cook-Torrance: the lecture's (2 / pi) L(r') (M0 + F0 M1) with its 1D
 //   table of the V-groove G, L at the GGX roughness sqrt(m) (alpha ~ m);
-// - the Phong family: k_s s L(r) at the roughness of the Beckmann lobe
-//   Blinn-Phong approximates, m_b^2 = 2 / (2m + 2);
-// - Lambert, hemispherical and Oren-Nayar: c_d I(n) / pi.
+// - the Phong family: k_s s L at the roughness of the Beckmann lobe
+//   Blinn-Phong approximates, m_b^2 = 2 / (2m + 2) (Phong's about r);
+// - Lambert and hemispherical: c_d I(n) / pi; Oren-Nayar times its C1.
+// r' is the lobe's dominant direction (common/environment_lighting.glsl).
 // Ambient occlusion multiplies the diffuse part. No environment: intensity
 // 0 and 1x1 black images (never a branch on a uniform: material.glsl's
 // note). Oracle: reference/ibl.rs's f64 integration of the same
@@ -63,7 +64,7 @@ vec3 environment_background(vec3 d) {
 // The irradiance at world normal n, by the chosen diffuse method.
 vec3 environment_irradiance_at(vec3 n) {
     vec3 e = environment_direction(n);
-    vec3 cube = texture(samplerCube(environment_irradiance, environment_sampler), e).rgb;
+    vec3 cube = textureLod(samplerCube(environment_irradiance, environment_sampler), e, 0.0).rgb;
     float p[9] = float[9](1.0, e.x, e.y, e.z, e.x * e.y, e.y * e.z, e.z * e.x, (e.x + e.y) * (e.x - e.y),
                           2.0 * e.z * e.z - e.x * e.x - e.y * e.y);
     vec3 polynomial = vec3(0.0);

@@ -21,30 +21,53 @@ vec3 dominant_direction(vec3 n, vec3 r, float roughness) {
     return normalize(mix(n, r, (1.0 - a) * (sqrt(1.0 - a) + a)));
 }
 
+// The GGX roughness (alpha = roughness^2) whose prefiltered level stands
+// for a model's specular lobe: glTF's own; Cook-Torrance's m as alpha;
+// the Phong family's exponent by the Beckmann lobe Blinn-Phong
+// approximates, m_b^2 = 2 / (2m + 2), m_b as alpha.
+float environment_roughness(Surface s) {
+    uint model = s.code & 7u;
+    if (model == MODEL_COOK_TORRANCE) {
+        return sqrt(max(s.shape, MIN_ROUGHNESS) * mix(1.0, s.anisotropy, 0.5));
+    }
+    if (uses_exponent(model)) {
+        return sqrt(sqrt(2.0 / (2.0 * s.shape + 2.0)));
+    }
+    return clamp(s.shape, 0.0, 1.0);
+}
+
 // The radiance s reflects toward v of the environment, with ambient
 // occlusion ao on its diffuse part.
 vec3 environment_reflected(Surface s, vec3 v, float ao) {
     uint model = s.code & 7u;
     float cv = clamp(dot(s.n, v), 1e-4, 1.0);
-    vec3 r = dominant_direction(s.n, 2.0 * dot(s.n, v) * s.n - v, s.shape);
+    float roughness = environment_roughness(s);
+    vec3 mirror = 2.0 * dot(s.n, v) * s.n - v;
+    // Phong's lobe is about r itself; the microfacet lobes lean toward n.
+    vec3 r = model == MODEL_PHONG ? mirror : dominant_direction(s.n, mirror, roughness);
     vec3 diffuse = diffuse_color(s) / PI * environment_irradiance_at(s.n) * ao;
     float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
     vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);
     if (model == MODEL_METALLIC_ROUGHNESS) {
-        vec2 ab = environment_table(environment_ggx_table, vec2(cv, s.shape));
+        vec2 ab = environment_table(environment_ggx_table, vec2(cv, roughness));
         vec3 e = f0 * ab.x + ab.y;
-        return diffuse * (1.0 - e) + environment_prefiltered_at(r, s.shape) * e;
+        return diffuse * (1.0 - e) + environment_prefiltered_at(r, roughness) * e;
     }
     if (model == MODEL_COOK_TORRANCE) {
         vec2 m = environment_table(environment_moments_table, vec2(cv, 0.5));
-        float roughness = sqrt(max(s.shape, MIN_ROUGHNESS) * mix(1.0, s.anisotropy, 0.5));
         vec3 specular = 2.0 / PI * environment_prefiltered_at(r, roughness) * (m.x + f0 * m.y);
         return diffuse * (1.0 - s.specular) + specular * s.specular;
     }
     if (uses_exponent(model)) {
-        float roughness = sqrt(sqrt(2.0 / (2.0 * s.shape + 2.0)));
         vec3 grey = mix(vec3(1.0), s.base, s.metallic);
         return diffuse * (1.0 - s.specular) + grey * environment_prefiltered_at(r, roughness) * s.specular;
+    }
+    if (model == MODEL_OREN_NAYAR) {
+        // Oren-Nayar's C1 = 1 - sigma^2 / (2 (sigma^2 + 0.33)): its
+        // view-independent part, what it keeps of Lambert's reflection
+        // of a uniform surround (the C2 and C3 terms add about 2%).
+        float sigma2 = s.shape * s.shape;
+        return diffuse * (1.0 - 0.5 * sigma2 / (sigma2 + 0.33));
     }
     return diffuse;
 }

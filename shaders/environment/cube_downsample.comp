@@ -1,7 +1,9 @@
 #version 450
 // One mip level of a cube in the environment's buffer (common/cube.glsl's
 // layout): each texel the mean of the four below it on the same face (the
-// box filter a blit would apply). Oracle: tests/ibl.rs.
+// box filter a blit would apply). Oracle: tests/ibl.rs, through what
+// reads the mips: the studio's irradiance and prefiltered cubes against
+// their f64 integrals.
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(std430, set = 0, binding = 0) buffer Cube { vec4 texel[]; } cube;

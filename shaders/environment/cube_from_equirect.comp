@@ -3,8 +3,8 @@
 // map a texture(samplerCube, w) lookup intersects): each texel the mean of
 // 4x4 bilinear samples of the equirectangular image (src/scene/environment.rs
 // gives its convention: u = 1/2 + atan2(x, -z) / 2 pi, v = acos(y) / pi),
-// wrapping in u and clamped in v. Oracle: tests/ibl.rs reads the
-// cube back against the image sampled on the CPU.
+// wrapping in u and clamped in v. Oracle: tests/ibl.rs, the background
+// (level 0 along each pixel's ray) against the image sampled on the CPU.
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(std430, set = 0, binding = 0) readonly buffer Equirect { vec4 texel[]; } equirect;

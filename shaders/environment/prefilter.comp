@@ -29,6 +29,7 @@ layout(push_constant) uniform Params {
 } p;
 
 #define PI 3.14159265358979
+#define MIN_ROUGHNESS 0.03
 
 void main() {
     uvec3 t = gl_GlobalInvocationID;
@@ -37,8 +38,10 @@ void main() {
         return;
     }
     vec3 r = normalize(cube_direction(t.z, cube_face_point(t.xy, size)));
-    float alpha = p.lobe.x * p.lobe.x;
-    float a2 = max(alpha * alpha, 1e-12);
+    // Roughness at least MIN_ROUGHNESS, as the BRDF and the GGX table.
+    float alpha = max(p.lobe.x, MIN_ROUGHNESS);
+    alpha *= alpha;
+    float a2 = alpha * alpha;
     // D / D(0) = a2^2 / q^2 with q = cos^2(theta_h) (a2 - 1) + 1: below 1e-6
     // where q > 1000 a2. Trowbridge-Reitz's tail is long: cut at 1e-4, a
     // lobe of roughness 0.2 loses 0.8% of its weight, and next to a panel
@@ -56,8 +59,11 @@ void main() {
         float u = (float(j) + 0.5) / float(M);
         float theta = theta_max * u * u;
         float width = 2.0 * theta_max * u / float(M);
-        float cos2_h = 0.5 * (1.0 + cos(theta));
-        float q = cos2_h * (a2 - 1.0) + 1.0;
+        // q = cos^2(theta_h) (a2 - 1) + 1 = sin^2(theta_h) + a2 cos^2(theta_h),
+        // theta_h = theta / 2: never 0 (the first form rounds to 0 on the
+        // mirror level wherever cos(theta) rounds to 1).
+        float sin_h = sin(0.5 * theta);
+        float q = sin_h * sin_h + a2 * (1.0 - sin_h * sin_h);
         float d = a2 / (PI * q * q);
         float cl = cos(theta);
         float visibility = 0.5 / (cl + sqrt(cl * cl * (1.0 - a2) + a2));

@@ -3,7 +3,8 @@
 //!    bilinear samples a texel), its mip chain by 2×2 box filtering, all in
 //!    one storage buffer, copied into the cube image;
 //! 2. the irradiance cube by section 48's golden-angle quadrature (N =
-//!    1500, the lecture's default), reading the radiance cube's mips;
+//!    6000 on 16-texel faces; the lecture's default is 1500, which puts
+//!    three samples on the sky's sun), reading the radiance cube's mips;
 //! 3. the 9-polynomial fit of section 49 over the radiance cube's 64×64
 //!    (or smaller) level: one workgroup;
 //! 4. the prefiltered cube, one level per roughness k / (levels − 1), by
@@ -105,16 +106,17 @@ impl Sizes {
     }
 }
 
-/// The widest equirectangular image uploaded: four texels per texel of
-/// the largest radiance cube's face (512) at the equator. A wider one
+/// The widest (and highest) equirectangular image uploaded: four texels
+/// per texel of the largest radiance cube's face (512) at the equator. A
+/// larger one
 /// (an 8K HDR is 512 MiB as RGBA32F, past lavapipe's 128 MiB storage
 /// buffer range) is halved on the CPU first, which loses nothing the cube
 /// keeps.
-const MAX_UPLOAD_WIDTH: u32 = 2048;
+const MAX_UPLOAD_SIDE: u32 = 2048;
 
 /// `image`, halved by 2×2 boxes (an odd last row or column averaged with
 /// itself) until it is at most `width` texels wide and high.
-fn within_width(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
+fn within_side(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
     let mut out = std::borrow::Cow::Borrowed(image);
     while out.width > width || out.height > width {
         let (w, h) = (out.width.div_ceil(2), out.height.div_ceil(2));
@@ -283,7 +285,7 @@ pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<M
         )));
     }
     let pipelines = Pipelines::new(ctx)?;
-    let image = &within_width(image, MAX_UPLOAD_WIDTH);
+    let image = &within_side(image, MAX_UPLOAD_SIDE);
     let texels: Vec<f32> = image.texels.iter().flat_map(|t| [t[0], t[1], t[2], 0.0]).collect();
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
     let equirect = Buffer::with_data(ctx, &format!("environment {}", image.name), storage, &of_f32(&texels))?;
@@ -432,18 +434,18 @@ mod tests {
     }
 
     #[test]
-    fn wide_images_are_halved_by_boxes_to_the_upload_width() {
+    fn large_images_are_halved_by_boxes_to_the_upload_side() {
         let texels: Vec<[f32; 3]> = (0..5 * 3).map(|i| [i as f32, 1.0, 0.0]).collect();
         let image = EquirectImage { name: "wide".into(), width: 5, height: 3, texels };
-        let half = within_width(&image, 4);
+        let half = within_side(&image, 4);
         assert_eq!((half.width, half.height), (3, 2));
         // Texel (0, 0) averages (0, 0), (1, 0), (0, 1), (1, 1): 0, 1, 5, 6.
         assert_eq!(half.texels[0], [3.0, 1.0, 0.0]);
         // The odd last column and row average with themselves: (4, 2) alone.
         assert_eq!(half.texels[5], [14.0, 1.0, 0.0]);
-        assert!(matches!(within_width(&image, 5), std::borrow::Cow::Borrowed(_)));
+        assert!(matches!(within_side(&image, 5), std::borrow::Cow::Borrowed(_)));
         // A tall one is halved too.
-        assert_eq!(within_width(&image, 2).height, 1);
+        assert_eq!(within_side(&image, 2).height, 1);
     }
 
     #[test]
