@@ -11,7 +11,15 @@ use umbra::scene::Scene;
 use umbra::settings::{FramePlan, Settings};
 use umbra::vk::{Context, ContextOptions, ValidationCounts};
 
+/// Held while a test creates or destroys its device: the tests of one
+/// binary run on parallel threads, and creating or destroying Vulkan
+/// devices concurrently is where drivers race (a test binary of three
+/// GPU tests died once of SIGSEGV on lavapipe 22.3 in a CI run, not
+/// reproduced in 70 runs since).
+static DEVICE_LIFETIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 pub fn gpu() -> Arc<Context> {
+    let _one_at_a_time = DEVICE_LIFETIME.lock().unwrap_or_else(|e| e.into_inner());
     match Context::new(&ContextOptions { validation: true, ..Default::default() }) {
         Ok(ctx) => ctx,
         Err(e) => panic!(
@@ -26,6 +34,7 @@ pub fn gpu() -> Arc<Context> {
 pub fn finish(ctx: Arc<Context>) -> Arc<ValidationCounts> {
     let counts = ctx.validation().expect("test contexts have validation on");
     assert_eq!(Arc::strong_count(&ctx), 1, "something still holds the context: objects would outlive the device");
+    let _one_at_a_time = DEVICE_LIFETIME.lock().unwrap_or_else(|e| e.into_inner());
     drop(ctx);
     counts
 }
