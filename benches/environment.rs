@@ -40,7 +40,7 @@ fn frame_ms(ctx: &std::sync::Arc<Context>, (with, without): (Scene, Scene), sett
 fn precompute_ms(ctx: &std::sync::Arc<Context>, scene: Scene, settings: &Settings) -> [f64; 6] {
     let plan = settings.plan(&scene).expect("a valid plan");
     let renderer = Renderer::new(ctx, scene, &plan.technique, None).expect("renderer");
-    let t = &renderer.environment().timings;
+    let t = &renderer.environment().precomputed.timings;
     let sum = |f: &dyn Fn(&str) -> bool| t.passes.iter().filter(|p| f(&p.name)).map(|p| p.gpu_ms).sum();
     [
         sum(&|n| n.starts_with("radiance") || n == "copy radiance"),

@@ -380,7 +380,7 @@ fn render(args: RenderArgs) -> Result<()> {
     println!("wrote {} ({w}x{h}, {} on {})", args.out.display(), renderer.scene.name, ctx.info.name);
     println!("{}", frame.timings);
     if renderer.scene.environment.is_some() {
-        println!("environment precompute (once per scene):\n{}", renderer.environment().timings);
+        println!("environment precompute (once per scene):\n{}", renderer.environment().precomputed.timings);
     }
     let c = frame.counts;
     println!(

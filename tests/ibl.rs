@@ -202,6 +202,39 @@ fn the_split_sum_tables_are_their_f64_integrals() {
     assert!(first < 0.02, "the first texel differs by {first}");
 }
 
+/// The GPU's linear radiance `hdr` against the CPU reference, away from
+/// silhouettes: per object, each pixel's |GPU − CPU| (largest channel)
+/// and the sum of the CPU's radiance (largest channel), so errors can be
+/// taken relative to an object's mean radiance (dark reflections count by
+/// what they add to the image); and the background's largest relative
+/// error.
+fn compare_by_object(
+    hdr: &[f32],
+    reference: &umbra::reference::raycast::ReferenceImage,
+    objects: usize,
+) -> (Vec<(Vec<f64>, f64)>, f64) {
+    let (w, h) = (reference.width as usize, reference.height as usize);
+    let mut cells: Vec<(Vec<f64>, f64)> = vec![(Vec::new(), 0.0); objects];
+    let mut background = 0.0f64;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            let gpu = DVec3::new(hdr[4 * i] as f64, hdr[4 * i + 1] as f64, hdr[4 * i + 2] as f64);
+            let cpu = reference.radiance[i];
+            let same = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
+            match reference.object[i] {
+                Some(o) if same => {
+                    cells[o].0.push((gpu - cpu).abs().max_element());
+                    cells[o].1 += cpu.max_element();
+                }
+                None if same => background = background.max(((gpu - cpu).abs() / cpu).max_element()),
+                _ => {}
+            }
+        }
+    }
+    (cells, background)
+}
+
 /// The mean FLIP the split sum may leave against the exact integral of
 /// an environment: measured 0.032 on the sphere grid under the studio,
 /// whose panels are 900 times its floor (the golden threshold of the exact
@@ -235,28 +268,7 @@ fn the_sphere_grid_under_the_studio_matches_the_f64_integration_of_the_environme
     let reference = common::reference(&scene, &settings);
     let frame = common::render(scene.clone(), &settings);
     let hdr = frame.hdr.unwrap();
-    let (w, h) = (options.width as usize, options.height as usize);
-    // Per sphere: each pixel's |GPU − CPU| (largest channel) and the CPU's
-    // radiance (largest channel); errors relative to the sphere's mean
-    // radiance, so dark reflections count by what they add to the image.
-    let mut cells: Vec<(Vec<f64>, f64)> = vec![(Vec::new(), 0.0); scene.objects.len()];
-    let mut background = 0.0f64;
-    for y in 1..h - 1 {
-        for x in 1..w - 1 {
-            let i = y * w + x;
-            let gpu = DVec3::new(hdr[4 * i] as f64, hdr[4 * i + 1] as f64, hdr[4 * i + 2] as f64);
-            let cpu = reference.radiance[i];
-            let same = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
-            match reference.object[i] {
-                Some(o) if same => {
-                    cells[o].0.push((gpu - cpu).abs().max_element());
-                    cells[o].1 += cpu.max_element();
-                }
-                None if same => background = background.max(((gpu - cpu).abs() / cpu).max_element()),
-                _ => {}
-            }
-        }
-    }
+    let (mut cells, background) = compare_by_object(&hdr, &reference, scene.objects.len());
     println!("{:<18} {:>7} {:>9} {:>9} {:>9}", "sphere", "pixels", "radiance", "mean", "95th");
     for (o, (e, sum)) in cells.iter_mut().enumerate() {
         e.sort_by(f64::total_cmp);
@@ -445,27 +457,9 @@ fn the_lecture_models_under_a_turned_studio_match_the_f64_integral() {
         });
         let reference = common::reference(&scene, &settings);
         let hdr = common::render(scene.clone(), &settings).hdr.unwrap();
-        let w = 160;
-        let mut cells = vec![(0.0f64, 0.0f64); scene.objects.len()];
-        let mut background = 0.0f64;
-        for y in 1..47 {
-            for x in 1..w - 1 {
-                let i = y * w + x;
-                let gpu = DVec3::new(hdr[4 * i] as f64, hdr[4 * i + 1] as f64, hdr[4 * i + 2] as f64);
-                let cpu = reference.radiance[i];
-                let same = [i - 1, i + 1, i - w, i + w].iter().all(|&j| reference.object[j] == reference.object[i]);
-                match reference.object[i] {
-                    Some(o) if same => {
-                        cells[o].0 += (gpu - cpu).abs().max_element();
-                        cells[o].1 += cpu.max_element();
-                    }
-                    None if same => background = background.max(((gpu - cpu).abs() / cpu).max_element()),
-                    _ => {}
-                }
-            }
-        }
+        let (cells, background) = compare_by_object(&hdr, &reference, scene.objects.len());
         for (o, (e, sum)) in cells.iter().enumerate() {
-            let error = e / sum;
+            let error = e.iter().sum::<f64>() / sum;
             println!("{render_path:?}, {}: mean error {error:.4} of its mean radiance", scene.objects[o].name);
             assert!(error < models[o].2, "{render_path:?}, {}: {error}", scene.objects[o].name);
         }

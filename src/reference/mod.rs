@@ -5,6 +5,7 @@
 pub mod brdf;
 pub mod bvh;
 pub mod color;
+pub mod environment_integral;
 pub mod form_factors;
 pub mod ibl;
 pub mod lightmap;

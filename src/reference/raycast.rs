@@ -10,7 +10,7 @@
 //! environment lights every hit by the exact f64 integral of `ibl.rs` and
 //! shows behind the scene (the furnace test below).
 
-use super::ibl::EnvironmentIntegral;
+use super::environment_integral::EnvironmentIntegral;
 use super::lightmap::Lightmap;
 use crate::scene::{AlphaMode, Camera, Light, LightKind, Projection, Scene, Slot, UvMap};
 use crate::settings::{Shading, Shadows, Technique};

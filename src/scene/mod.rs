@@ -14,6 +14,7 @@ pub mod environment;
 pub mod framing;
 pub mod gltf;
 mod gltf_animation;
+mod gltf_material;
 pub mod halfedge;
 pub mod light_block;
 pub mod light_views;

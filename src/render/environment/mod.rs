@@ -15,15 +15,15 @@
 pub mod background;
 mod precompute;
 
-pub use precompute::Sizes;
+pub use precompute::{Precomputed, Sizes};
 
 use super::Error;
-use crate::graph::{Access, Bind, BufferHandle, FrameGraph, ImageHandle, PassBuilder, Timings};
+use crate::graph::{Access, Bind, BufferHandle, FrameGraph, ImageHandle, PassBuilder};
 use crate::scene::environment::{DiffuseMethod, Environment};
 use crate::vk::bytes::of_f32;
 use crate::vk::descriptors::{Descriptor, DescriptorSet};
 use crate::vk::pipeline::{PipelineLayout, Sampler};
-use crate::vk::{Buffer, Context, Image};
+use crate::vk::{Buffer, Context};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
@@ -31,21 +31,14 @@ use std::sync::Arc;
 /// The environment's descriptor set (shaders/common/environment.glsl).
 pub const ENVIRONMENT_SET: u32 = 5;
 
-/// What the precompute made, kept for the scene's lifetime.
+/// The environment on the GPU, kept for the scene's lifetime.
 pub struct EnvironmentGpu {
-    pub radiance: Image,
-    pub irradiance: Image,
-    pub prefiltered: Image,
-    pub ggx_table: Image,
-    pub moments_table: Image,
-    /// The 9-polynomial's coefficients: 9 × vec4 (RGB).
-    pub polynomial: Buffer,
+    /// What the precompute made, with its passes' GPU times.
+    pub precomputed: Precomputed,
     params: Buffer,
     sampler: Sampler,
     /// The set the forward passes bind.
     pub set: DescriptorSet,
-    /// The precompute's passes and their GPU times.
-    pub timings: Timings,
 }
 
 /// The environment's resources imported into a frame's graph (the
@@ -95,7 +88,7 @@ impl EnvironmentGpu {
             ..Default::default()
         };
         let image = environment.unwrap_or(&black).equirect();
-        let made = precompute::run(ctx, &image, &sizes)?;
+        let precomputed = precompute::run(ctx, &image, &sizes)?;
         let mut params = Buffer::new(
             ctx,
             "environment parameters",
@@ -108,36 +101,21 @@ impl EnvironmentGpu {
         let set = DescriptorSet::new(ctx, "environment", layout, ENVIRONMENT_SET)?;
         let sampled = Access::SampledFragment.info().layout;
         set.write(0, Descriptor::Buffer(params.raw))?;
-        set.write(1, Descriptor::Buffer(made.polynomial.raw))?;
-        let images = [&made.radiance, &made.irradiance, &made.prefiltered, &made.ggx_table, &made.moments_table];
-        for (binding, image) in (2..).zip(images) {
+        set.write(1, Descriptor::Buffer(precomputed.polynomial.raw))?;
+        for (binding, image) in (2..).zip(precomputed.images()) {
             set.write(binding, Descriptor::Image(image.view, sampled))?;
         }
         set.write(7, Descriptor::Sampler(sampler.raw))?;
-        let precompute::Made { radiance, irradiance, prefiltered, ggx_table, moments_table, polynomial, timings } =
-            made;
-        Ok(EnvironmentGpu {
-            radiance,
-            irradiance,
-            prefiltered,
-            ggx_table,
-            moments_table,
-            polynomial,
-            params,
-            sampler,
-            set,
-            timings,
-        })
+        Ok(EnvironmentGpu { precomputed, params, sampler, set })
     }
 
     /// Import the environment into a frame's graph.
     pub fn import(&self, graph: &mut FrameGraph<'_>) -> EnvironmentInputs {
         let (read, buffer_read) = (Some(Access::SampledFragment), Some(Access::StorageReadFragment));
-        let images = [&self.radiance, &self.irradiance, &self.prefiltered, &self.ggx_table, &self.moments_table]
-            .map(|image| graph.import_image(image, read, read));
+        let images = self.precomputed.images().map(|image| graph.import_image(image, read, read));
         EnvironmentInputs {
             params: graph.import_buffer(&self.params, Some(Access::UniformRead), Some(Access::UniformRead)),
-            polynomial: graph.import_buffer(&self.polynomial, buffer_read, buffer_read),
+            polynomial: graph.import_buffer(&self.precomputed.polynomial, buffer_read, buffer_read),
             images,
             sampler: self.sampler.raw,
         }
@@ -172,7 +150,7 @@ impl EnvironmentGpu {
     /// Read every precomputed image and the polynomial back (for the
     /// oracles).
     pub fn read_back(&self, ctx: &Arc<Context>) -> Result<ReadBack, Error> {
-        let images = [&self.radiance, &self.irradiance, &self.prefiltered, &self.ggx_table, &self.moments_table];
+        let images = self.precomputed.images();
         let usage = vk::BufferUsageFlags::TRANSFER_DST;
         let mut buffers = images
             .iter()
@@ -197,7 +175,7 @@ impl EnvironmentGpu {
                 precompute::declare_copy(&mut graph, &name, (b, h), &image.desc, precompute::Copy::ImageToBuffer);
             }
             let buffer_read = Some(Access::StorageReadFragment);
-            let from = graph.import_buffer(&self.polynomial, buffer_read, buffer_read);
+            let from = graph.import_buffer(&self.precomputed.polynomial, buffer_read, buffer_read);
             let to = graph.import_buffer(&polynomial, None, Some(Access::HostRead));
             graph.copy_buffer("read back the polynomial", from, to, 9 * 16);
             graph.execute(ctx)?;

@@ -148,14 +148,24 @@ fn level_offsets(side: u32, levels: u32) -> Vec<u32> {
     offsets
 }
 
-pub struct Made {
+/// What the precompute makes.
+pub struct Precomputed {
     pub radiance: Image,
     pub irradiance: Image,
     pub prefiltered: Image,
     pub ggx_table: Image,
     pub moments_table: Image,
+    /// The 9-polynomial's coefficients: 9 × vec4 (RGB).
     pub polynomial: Buffer,
+    /// The precompute's passes and their GPU times.
     pub timings: Timings,
+}
+
+impl Precomputed {
+    /// The images, in the order set 5 binds them (2 to 6).
+    pub fn images(&self) -> [&Image; 5] {
+        [&self.radiance, &self.irradiance, &self.prefiltered, &self.ggx_table, &self.moments_table]
+    }
 }
 
 struct Pipelines {
@@ -278,7 +288,7 @@ pub fn declare_copy(
 }
 
 /// Run the precompute of `image` at `sizes`.
-pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<Made, Error> {
+pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<Precomputed, Error> {
     if sizes.largest_loop() > LOOP_LIMIT {
         return Err(Error::Options(format!(
             "environment sizes {sizes:?} loop past llvmpipe's {LOOP_LIMIT} iterations"
@@ -418,7 +428,7 @@ pub fn run(ctx: &Arc<Context>, image: &EquirectImage, sizes: &Sizes) -> Result<M
         declare_copy(&mut graph, "copy moments table", (moments_buffer, moments_h), &moments_desc, Copy::BufferToImage);
         graph.execute(ctx)?
     };
-    Ok(Made { radiance, irradiance, prefiltered, ggx_table, moments_table, polynomial, timings })
+    Ok(Precomputed { radiance, irradiance, prefiltered, ggx_table, moments_table, polynomial, timings })
 }
 
 #[cfg(test)]
