@@ -66,6 +66,13 @@ vec3 toward_viewer(vec4 eye, vec3 p) {
     return normalize(eye.xyz - p * eye.w);
 }
 
+// Fresnel's F0: ((eta - 1) / (eta + 1))^2 for a dielectric, the base
+// colour for a metal, mixed by metallic (reference/brdf.rs: Surface::f0).
+vec3 specular_f0(Surface s) {
+    float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
+    return mix(vec3(dielectric), s.base, s.metallic);
+}
+
 vec3 diffuse_color(Surface s) {
     return s.base * (1.0 - s.metallic);
 }
@@ -110,8 +117,7 @@ vec3 cook_torrance(Surface s, vec3 l, vec3 v) {
         : exp(-x / nh2) / (PI * mu * mv * nh2 * nh2);
     float g = min(1.0, min(2.0 * nh * cv / dot(v, h), 2.0 * nh * cl / dot(l, h)));
     float c = clamp(dot(l, h), 0.0, 1.0);
-    float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
-    vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);
+    vec3 f0 = specular_f0(s);
     vec3 f = (s.code & F_SCHLICK) != 0u
         ? f0 + (1.0 - f0) * pow(1.0 - c, 5.0)
         : vec3(fresnel_exact(f0.r, c), fresnel_exact(f0.g, c), fresnel_exact(f0.b, c));
@@ -132,8 +138,7 @@ vec3 metallic_roughness(Surface s, vec3 l, vec3 v) {
     float q = nh * nh * (a2 - 1.0) + 1.0;
     float d = a2 / (PI * q * q);
     float visibility = 0.5 / (cl * sqrt(cv * cv * (1.0 - a2) + a2) + cv * sqrt(cl * cl * (1.0 - a2) + a2));
-    float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
-    vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);
+    vec3 f0 = specular_f0(s);
     vec3 f = f0 + (1.0 - f0) * pow(1.0 - clamp(dot(v, h), 0.0, 1.0), 5.0);
     return (1.0 - f) * diffuse_color(s) / PI + f * (d * visibility);
 }

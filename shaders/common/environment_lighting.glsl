@@ -46,8 +46,7 @@ vec3 environment_reflected(Surface s, vec3 v, float ao) {
     // Phong's lobe is about r itself; the microfacet lobes lean toward n.
     vec3 r = model == MODEL_PHONG ? mirror : dominant_direction(s.n, mirror, roughness);
     vec3 diffuse = diffuse_color(s) / PI * environment_irradiance_at(s.n) * ao;
-    float dielectric = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
-    vec3 f0 = mix(vec3(dielectric), s.base, s.metallic);
+    vec3 f0 = specular_f0(s);
     if (model == MODEL_METALLIC_ROUGHNESS) {
         vec2 ab = environment_table(environment_ggx_table, vec2(cv, roughness));
         vec3 e = f0 * ab.x + ab.y;
