@@ -5,7 +5,9 @@
 //! Rooms talk downward: [`render`] uses [`settings`], [`graph`], [`scene`]
 //! and [`vk`]; [`settings`] (the render settings and the frame plan they
 //! validate into) uses [`scene`] (and [`vk`]'s device limits); [`graph`] uses [`vk`]; [`scene`] and
-//! [`reference`] use neither `graph` nor `render`.
+//! [`reference`] use neither `graph` nor `render`; [`software`] (the
+//! lecture's CPU pipeline as a render path) uses [`geom`], [`scene`],
+//! [`settings`] and [`reference`]'s f64 shading, never `vk`.
 
 pub mod demo;
 pub mod files;
@@ -16,6 +18,7 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod settings;
+pub mod software;
 pub mod vk;
 
 #[cfg(test)]

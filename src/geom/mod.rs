@@ -1,6 +1,7 @@
 //! CPU geometry algorithms of the lecture, pure functions, no Vulkan.
 
 pub mod bezier;
+pub mod bresenham;
 pub mod hull;
 pub mod octahedral;
 pub mod packing;
