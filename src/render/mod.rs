@@ -13,6 +13,7 @@
 //! `tests/scene_files.rs`.
 
 pub mod aov;
+pub mod cpu_image;
 pub mod deferred;
 pub mod depth_prepass;
 pub mod draw;
@@ -21,6 +22,7 @@ pub mod forward;
 pub mod frame;
 pub mod instances;
 pub mod lightmap;
+pub mod line_overlay;
 pub mod materials;
 pub mod output;
 pub mod post;
