@@ -4,3 +4,4 @@
 //! visibility algorithms of sections 17, 21, 37 and 39, and hidden-line
 //! drawings by Appel's quantitative invisibility (section 38), on top of
 //! `geom`'s 2D algorithms (sections 11–20).
+pub mod hidden_lines;
