@@ -17,6 +17,7 @@ use umbra::scene::lightmap::Baked;
 use umbra::scene::stereo::{Stereo, StereoOutput};
 use umbra::scene::Scene;
 use umbra::settings::{parse_choice, Aov, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show};
+use umbra::software::hidden_lines::{self, Hidden, Style};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -227,6 +228,18 @@ struct RenderArgs {
     /// lights are then the bake's).
     #[arg(long)]
     lightmap: Option<PathBuf>,
+    /// shaded (the renderer's image) or lines: a hidden-line drawing of the
+    /// visible silhouettes, creases and boundaries (Appel's quantitative
+    /// invisibility), written to a .svg or .png --out with no GPU.
+    #[arg(long, default_value = "shaded", value_parser = parse_choice::<Style>)]
+    style: Style,
+    /// With --style lines: none (left out) or dashed [default: none].
+    #[arg(long, value_parser = parse_choice::<Hidden>)]
+    hidden: Option<Hidden>,
+    /// With --style lines: edges between faces whose normals differ by more
+    /// than this many degrees are drawn as creases [default: 30].
+    #[arg(long, value_name = "DEG")]
+    crease_angle: Option<f64>,
 }
 
 #[derive(Args, Clone)]
@@ -338,7 +351,56 @@ fn lightmap_for(scene: &Scene, path: &std::path::Path) -> Result<(Baked, Scene)>
     Ok((baked, umbra::radiosity::bake::lit_by_bake(scene.clone())))
 }
 
+/// `--style lines`: a hidden-line drawing, no Vulkan; flags that only
+/// shading reads are refused.
+fn render_lines(args: &RenderArgs) -> Result<()> {
+    let format = hidden_lines::Format::of(&args.out)?;
+    let c = &args.common;
+    let shading_only = [
+        ("--exposure", args.exposure.is_some()),
+        ("--stereo", args.stereo.is_some()),
+        ("--aov", args.aov.is_some()),
+        ("--lightmap", args.lightmap.is_some()),
+        ("--device", c.device.is_some()),
+        ("--show", c.show.is_some()),
+        ("--shadows", c.shadows.is_some()),
+        ("--shading", c.shading.is_some()),
+        ("--path", c.path.is_some()),
+        ("--position", c.position.is_some()),
+        ("--lighting", c.lighting.is_some()),
+        (
+            "--env, --env-*",
+            c.env.is_some() || c.env_intensity.is_some() || c.env_rotate.is_some() || c.env_diffuse.is_some(),
+        ),
+    ];
+    if let Some((name, _)) = shading_only.iter().find(|(_, given)| *given) {
+        bail!("{name} shades the image: a --style lines drawing has no shading; leave it out or use --style shaded");
+    }
+    let (scene, settings) = load_scene(c)?;
+    let plan = settings.plan(&scene)?;
+    let options = hidden_lines::Options {
+        crease_angle_deg: args.crease_angle.unwrap_or(hidden_lines::Options::default().crease_angle_deg),
+        clip_planes: plan.technique.clip_planes.clone(),
+    };
+    let size = (plan.frame.width, plan.frame.height);
+    let drawing = hidden_lines::draw(&scene, size, &options)?;
+    hidden_lines::write(&drawing, args.hidden.unwrap_or_default(), &args.out)?;
+    let visible = drawing.visible().count();
+    println!("wrote {} ({}x{}, {} as lines, {format:?})", args.out.display(), size.0, size.1, scene.name);
+    println!("segments: {} ({visible} visible); {}", drawing.segments.len(), drawing.stats);
+    Ok(())
+}
+
 fn render(args: RenderArgs) -> Result<()> {
+    if args.style == Style::Lines {
+        return render_lines(&args);
+    }
+    if let Some(flag) = [("--hidden", args.hidden.is_some()), ("--crease-angle", args.crease_angle.is_some())]
+        .iter()
+        .find_map(|(name, given)| given.then_some(name))
+    {
+        bail!("{flag} needs --style lines: it is a setting of hidden-line drawings");
+    }
     let kind = output::OutputKind::of(&args.out)?;
     let (mut scene, mut settings) = load_scene(&args.common)?;
     if let Some(e) = args.exposure {
@@ -555,6 +617,9 @@ fn main() {
             stereo: None,
             aov: None,
             lightmap: None,
+            style: Style::Shaded,
+            hidden: None,
+            crease_angle: None,
         }),
         Some(Command::Bake(args)) => bake(args),
         Some(Command::Render(args)) => render(args),

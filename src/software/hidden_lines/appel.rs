@@ -66,6 +66,17 @@ pub struct Stats {
     pub loop_mismatches: usize,
 }
 
+impl std::fmt::Display for Stats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "Appel: {} drawn edges in {} components, {} contour edges, {} crossings; propagation and a fresh count \
+             disagreed at {} edge starts, {} vertices were reached with two values",
+            self.edges, self.components, self.contours, self.crossings, self.disagreements, self.loop_mismatches
+        )
+    }
+}
+
 /// What the propagation works on.
 pub struct Input<'a> {
     pub surface: &'a Surface,
