@@ -86,6 +86,15 @@ fn the_cornell_boxs_segments_agree_with_ray_casts() {
 }
 
 #[test]
+fn an_orthographic_cornell_box_agrees_with_ray_casts_too() {
+    let mut scene = Scene::builtin("cornell").unwrap();
+    scene.camera.orthographic = Some(0.3);
+    scene.camera.position = glam::Vec3::new(0.9, 0.75, -0.6);
+    scene.camera.direction = (glam::Vec3::new(0.28, 0.27, 0.28) - scene.camera.position).normalize();
+    check_against_ray_casts("cornell, orthographic", &scene, (192, 192));
+}
+
+#[test]
 fn the_teapot_scenes_segments_agree_with_ray_casts() {
     let (scene, size) = teapot_scene();
     let d = check_against_ray_casts("teapot", &scene, size);
