@@ -263,7 +263,7 @@ pub fn mapped_normal(scene: &Scene, hit: &Hit) -> DVec3 {
 /// radiance is added (`ibl.rs`: the exact integral, unshadowed, as the
 /// distant light the GPU's IBL is), the ambient occlusion darkening only
 /// its diffuse part.
-fn shade_with(
+pub fn shade(
     (scene, shading): (&Scene, Shading),
     hit: &Hit,
     reaches: &dyn Fn(&Light, DVec3) -> bool,
@@ -412,7 +412,7 @@ fn radiance(
     let shaded = (scene, technique.shading());
     let opaque = bvh.trace(o, d, &|h| !blended(h) && kept(scene, clip, h) && within(h));
     let background = scene.environment.as_ref().map_or(DVec3::ZERO, |e| e.background_f64(d));
-    let mut l = opaque.map_or(background, |h| shade_with(shaded, &h, reaches, lit).0);
+    let mut l = opaque.map_or(background, |h| shade(shaded, &h, reaches, lit).0);
     let mut seen = opaque.map(|h| h.object);
     if !any_blended {
         return (l, seen);
@@ -425,7 +425,7 @@ fn radiance(
         .collect();
     layers.sort_by(|a, b| b.t.total_cmp(&a.t));
     for h in layers {
-        let (c, a) = shade_with(shaded, &h, &|_, _| true, lit);
+        let (c, a) = shade(shaded, &h, &|_, _| true, lit);
         l = c * a + l * (1.0 - a);
         seen = Some(h.object);
     }
@@ -514,7 +514,7 @@ mod tests {
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
         assert!(
-            (shade_with((&scene, Shading::Phong), &hit, &|_, _| true, (None, None)).0.x - 0.5 / PI / 4.0).abs() < 1e-12
+            (shade((&scene, Shading::Phong), &hit, &|_, _| true, (None, None)).0.x - 0.5 / PI / 4.0).abs() < 1e-12
         );
     }
 

@@ -114,6 +114,23 @@ choice! {
         /// A G-buffer pass, then one lighting pass over its pixels (lecture
         /// section 52).
         Deferred = "deferred",
+        /// The lecture's CPU pipeline (`software/`): no Vulkan at all.
+        Software = "software",
+    }
+}
+
+choice! {
+    /// How the software path decides what each pixel sees (lecture
+    /// section 39; `[render] visibility`, `--visibility`).
+    Visibility ("a visibility algorithm") {
+        /// A depth per pixel, the nearest fragment kept.
+        Zbuffer = "zbuffer",
+        /// Painter's depth sort with the overlap tests, split where they fail.
+        Painter = "painter",
+        /// A BSP tree of the scene, traversed back to front from the eye.
+        Bsp = "bsp",
+        /// All polygons a scan line at a time, a one-line depth buffer.
+        Scanline = "scanline",
     }
 }
 

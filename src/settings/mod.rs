@@ -13,7 +13,9 @@ mod choices;
 pub mod file;
 pub mod plan;
 
-pub use choices::{parse_choice, Aov, Choice, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show};
+pub use choices::{
+    parse_choice, Aov, Choice, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Visibility,
+};
 pub use plan::{FramePlan, PlanError, RenderOptions, Technique};
 
 use crate::scene::color::Gamut;
@@ -159,6 +161,8 @@ pub struct Settings {
     pub shadow_maps: Sourced<ShadowMapSettings>,
     pub shading: Sourced<Shading>,
     pub path: Sourced<RenderPath>,
+    /// The software path's visibility algorithm.
+    pub visibility: Sourced<Visibility>,
     /// The deferred path's source of world positions.
     pub position: Sourced<PositionSource>,
     /// One lighting model for every material instead of their own.
@@ -193,6 +197,7 @@ impl Default for Settings {
             shadow_maps: Sourced::default_value(ShadowMapSettings::default()),
             shading: Sourced::default_value(Shading::Phong),
             path: Sourced::default_value(RenderPath::Forward),
+            visibility: Sourced::default_value(Visibility::Zbuffer),
             position: Sourced::default_value(PositionSource::Depth),
             lighting: Sourced::default_value(None),
             clip_planes: Sourced::default_value(Vec::new()),

@@ -12,6 +12,7 @@
 
 use super::{
     Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
+    Visibility,
 };
 use crate::scene::color::Gamut;
 use crate::scene::lighting::{Lighting, Model};
@@ -42,6 +43,11 @@ pub struct FramePlan {
     pub stereo: Option<Stereo>,
     /// G-buffer attachments to read back (only on the deferred path, one view).
     pub aovs: Vec<Aov>,
+    /// Rendered by the software path (`software/`) with this visibility
+    /// algorithm instead of on the GPU; `technique` is then the forward
+    /// path's, the lighting the software path reproduces (its shadows, when
+    /// any technique is named, are exact shadow rays).
+    pub software: Option<Visibility>,
 }
 
 /// The per-frame options: what the viewer changes from frame to frame.
@@ -216,6 +222,10 @@ impl Settings {
             read_hdr: self.read_hdr,
         };
         let technique = self.technique(scene)?;
+        let software = (self.path.value == RenderPath::Software).then_some(self.visibility.value);
+        if software.is_some() {
+            self.software_allowed()?;
+        }
         let stereo = self.stereo.value;
         if stereo.is_some() {
             if scene.camera.orthographic.is_some() {
@@ -238,7 +248,7 @@ impl Settings {
                 return refuse(&self.aovs.origin, "AOVs are one view's G-buffer: render the stereo pair without them");
             }
         }
-        Ok(FramePlan { technique, frame, stereo, aovs: self.aovs.value.clone() })
+        Ok(FramePlan { technique, frame, stereo, aovs: self.aovs.value.clone(), software })
     }
 
     /// Check each value on its own (its range or limit), before any
@@ -286,6 +296,14 @@ impl Settings {
         ];
         match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
             (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
+            (RenderPath::Software, Some(origin)) => refuse(
+                origin,
+                format!(
+                    "shows the deferred path's G-buffer, and {} chooses the software path, which has none: use path \
+                     = \"deferred\"",
+                    self.path.origin
+                ),
+            ),
             (RenderPath::Forward, Some(origin)) => refuse(
                 origin,
                 format!(
@@ -366,7 +384,8 @@ impl Settings {
                 let position = self.position.value;
                 Path::Deferred { shading: pixel, position, maps }
             }
-            RenderPath::Forward => {
+            // The software path reproduces the forward path's lighting.
+            RenderPath::Forward | RenderPath::Software => {
                 let lighting = match (shading, self.shadows.value) {
                     (Shading::Gouraud, Shadows::None) => ForwardLighting::Gouraud,
                     (Shading::Gouraud, shadows) => {
@@ -396,6 +415,31 @@ impl Settings {
             }
         };
         Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value })
+    }
+
+    /// What the software path does not do: the depth view, lightmaps and
+    /// stereo pairs (G-buffer views and AOVs are refused by `path_asked`).
+    fn software_allowed(&self) -> Result<(), PlanError> {
+        let path = &self.path.origin;
+        if self.show.value == Show::Depth {
+            return refuse(
+                &self.show.origin,
+                format!("the software path ({path}) shows the final image only: use show = \"final\" or path = \"forward\""),
+            );
+        }
+        if self.lightmap.value {
+            return refuse(
+                &self.lightmap.origin,
+                format!("the software path ({path}) does not shade with lightmaps: use path = \"forward\""),
+            );
+        }
+        if self.stereo.value.is_some() {
+            return refuse(
+                &self.stereo.origin,
+                format!("the software path ({path}) renders one view: use path = \"forward\" for a stereo pair"),
+            );
+        }
+        Ok(())
     }
 
     fn volumes_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {

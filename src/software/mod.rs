@@ -4,3 +4,6 @@
 //! visibility algorithms of sections 17, 21, 37 and 39, and hidden-line
 //! drawings by Appel's quantitative invisibility (section 38), on top of
 //! `geom`'s 2D algorithms (sections 11–20).
+
+pub mod clip;
+pub mod raster;

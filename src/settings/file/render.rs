@@ -8,6 +8,7 @@ use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
 use crate::settings::{
     Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows,
+    Visibility,
 };
 use glam::Vec4;
 use serde::Deserialize;
@@ -27,8 +28,10 @@ pub(super) struct RenderSpec {
     shading: Option<Spanned<String>>,
     /// User clip planes [a, b, c, d]: kept where a x + b y + c z + d >= 0.
     clip: Option<Spanned<Vec<[f32; 4]>>>,
-    /// forward or deferred.
+    /// forward, deferred or software.
     path: Option<Spanned<String>>,
+    /// zbuffer, painter, bsp or scanline: the software path's visibility.
+    visibility: Option<Spanned<String>>,
     /// depth or stored: the deferred path's world positions.
     position: Option<Spanned<String>>,
     /// A lighting model for every material (overriding theirs).
@@ -80,6 +83,7 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     choose!(open_casters, "render.open_casters", OpenCasters);
     choose!(shading, "render.shading", Shading);
     choose!(path, "render.path", RenderPath);
+    choose!(visibility, "render.visibility", Visibility);
     choose!(position, "render.position", PositionSource);
     choose!(gamut, "render.gamut", Gamut);
     if let Some(v) = &spec.lighting {
