@@ -16,7 +16,9 @@ use umbra::scene::lighting::Model;
 use umbra::scene::lightmap::Baked;
 use umbra::scene::stereo::{Stereo, StereoOutput};
 use umbra::scene::Scene;
-use umbra::settings::{parse_choice, Aov, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show};
+use umbra::settings::{
+    parse_choice, Aov, FramePlan, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show, Visibility,
+};
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -100,10 +102,15 @@ struct Common {
     /// Shading method: phong, gouraud or flat [default: the scene file's, else phong].
     #[arg(long, value_parser = parse_choice::<Shading>)]
     shading: Option<Shading>,
-    /// Rendering path: forward or deferred (a G-buffer, then one lighting
-    /// pass) [default: the scene file's, else forward].
+    /// Rendering path: forward, deferred (a G-buffer, then one lighting
+    /// pass) or software (the lecture's CPU pipeline, no Vulkan)
+    /// [default: the scene file's, else forward].
     #[arg(long, value_parser = parse_choice::<RenderPath>)]
     path: Option<RenderPath>,
+    /// The software path's visibility algorithm: zbuffer, painter, bsp or
+    /// scanline [default: the scene file's, else zbuffer].
+    #[arg(long, value_parser = parse_choice::<Visibility>)]
+    visibility: Option<Visibility>,
     /// The deferred path's world positions: depth (reconstructed) or stored
     /// [default: the scene file's, else depth].
     #[arg(long, value_parser = parse_choice::<PositionSource>)]
@@ -158,6 +165,9 @@ impl Common {
         }
         if let Some(v) = self.path {
             s.path.set(v, flag("--path"));
+        }
+        if let Some(v) = self.visibility {
+            s.visibility.set(v, flag("--visibility"));
         }
         if let Some(v) = self.position {
             s.position.set(v, flag("--position"));
@@ -354,6 +364,9 @@ fn render(args: RenderArgs) -> Result<()> {
     settings.lightmap.set(args.lightmap.is_some(), flag("--lightmap"));
     settings.read_hdr = kind == output::OutputKind::Exr;
     let plan = settings.plan(&scene)?;
+    if let Some(visibility) = plan.software {
+        return render_software(&scene, &plan, visibility, &args.out);
+    }
     let ctx = context(&args.common.device)?;
     let baked = match &args.lightmap {
         Some(path) => {
@@ -390,6 +403,23 @@ fn render(args: RenderArgs) -> Result<()> {
     println!(
         "transient memory: {} blocks for {} transients (aliased where lifetimes do not overlap)",
         frame.timings.memory_blocks, frame.timings.transients
+    );
+    Ok(())
+}
+
+/// `render` on the software path: no Vulkan context.
+fn render_software(scene: &Scene, plan: &FramePlan, visibility: Visibility, out: &std::path::Path) -> Result<()> {
+    let software = umbra::software::Software::new(scene, &plan.technique);
+    let frame = software.render(&plan.frame, visibility);
+    let hdr = plan.frame.read_hdr.then(|| frame.hdr());
+    output::write_pixels((plan.frame.width, plan.frame.height), &frame.ldr, hdr.as_deref(), out)?;
+    let (w, h) = (plan.frame.width, plan.frame.height);
+    println!("wrote {} ({w}x{h}, {} on the software path, {})", out.display(), scene.name, visibility.name());
+    println!("{}", frame.timings);
+    let r = frame.report;
+    println!(
+        "pieces drawn: {} (painter's splits: {}, of them for cyclic overlaps: {}; BSP nodes: {})",
+        r.pieces, r.splits, r.cyclic_splits, r.bsp_nodes
     );
     Ok(())
 }

@@ -38,24 +38,31 @@ impl From<FileError> for Error {
 
 /// Write `frame` to `path` in the format its extension names.
 pub fn write(frame: &Frame, path: &Path) -> Result<(), Error> {
+    write_pixels((frame.width, frame.height), &frame.ldr, frame.hdr.as_deref(), path)
+}
+
+/// Write a `width` × `height` image to `path` in the format its extension
+/// names: `ldr` display RGBA8, `hdr` linear RGBA32F (the GPU path's
+/// readbacks, or the software path's images).
+pub fn write_pixels((width, height): (u32, u32), ldr: &[u8], hdr: Option<&[f32]>, path: &Path) -> Result<(), Error> {
     let kind = OutputKind::of(path)?;
-    if kind == OutputKind::Exr && frame.hdr.is_none() {
+    if kind == OutputKind::Exr && hdr.is_none() {
         return Err(fail(path, "the frame was rendered without its HDR radiance"));
     }
     Ok(write_atomically(path, |tmp| match kind {
         OutputKind::Png => image::save_buffer_with_format(
             tmp,
-            &frame.ldr,
-            frame.width,
-            frame.height,
+            ldr,
+            width,
+            height,
             image::ExtendedColorType::Rgba8,
             image::ImageFormat::Png,
         )
         .map_err(|e| e.to_string()),
         OutputKind::Exr => {
-            let hdr = frame.hdr.as_ref().expect("checked above");
-            let w = frame.width as usize;
-            exr::prelude::write_rgb_file(tmp, w, frame.height as usize, |x, y| {
+            let hdr = hdr.expect("checked above");
+            let w = width as usize;
+            exr::prelude::write_rgb_file(tmp, w, height as usize, |x, y| {
                 let i = 4 * (y * w + x);
                 (hdr[i], hdr[i + 1], hdr[i + 2])
             })

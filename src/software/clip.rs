@@ -87,15 +87,15 @@ pub fn split(polygon: &[Vertex], distance: impl Fn(&Vertex) -> f64) -> (Vec<Vert
     (inside, outside)
 }
 
-/// A triangle clipped to the view volume and the user planes (world
-/// space), stopping as soon as nothing is left.
-pub fn clip_triangle(triangle: [Vertex; 3], user_planes: &[DVec4]) -> Vec<Vertex> {
-    let mut polygon = triangle.to_vec();
+/// A convex polygon (a triangle, or a BSP or painter's piece of one)
+/// clipped to the view volume and the user planes (world space), stopping
+/// as soon as nothing is left.
+pub fn clip_convex(mut polygon: Vec<Vertex>, user_planes: &[DVec4]) -> Vec<Vertex> {
     // Entirely inside every plane: nothing to do (the common case).
     let inside = |v: &Vertex| {
         VIEW_VOLUME.iter().all(|d| d(v.clip) >= 0.0) && user_planes.iter().all(|p| p.dot(v.world.extend(1.0)) >= 0.0)
     };
-    if triangle.iter().all(inside) {
+    if polygon.iter().all(inside) {
         return polygon;
     }
     for d in VIEW_VOLUME {
@@ -138,7 +138,7 @@ mod tests {
         let a = vertex(DVec4::new(0.0, 0.0, 0.5, 1.0), DVec3::X);
         let b = vertex(DVec4::new(3.0, 0.0, 0.5, 1.0), DVec3::Y);
         let c = vertex(DVec4::new(0.0, 0.5, 0.5, 1.0), DVec3::Z);
-        let out = clip_triangle([a, b, c], &[]);
+        let out = clip_convex(vec![a, b, c], &[]);
         assert_eq!(out.len(), 4);
         let cut: Vec<&Vertex> = out.iter().filter(|v| (v.clip.x - v.clip.w).abs() < 1e-12).collect();
         assert_eq!(cut.len(), 2);
@@ -156,11 +156,11 @@ mod tests {
         let a = vertex(DVec4::new(0.0, 0.0, -1.0, 1.0), DVec3::X);
         let b = vertex(DVec4::new(0.0, 0.2, 1.0, 3.0), DVec3::Y);
         let c = vertex(DVec4::new(0.2, 0.0, 1.0, 3.0), DVec3::Z);
-        let out = clip_triangle([a, b, c], &[]);
+        let out = clip_convex(vec![a, b, c], &[]);
         assert!(out.iter().all(|v| v.clip.z >= -1e-15));
         assert_eq!(out.iter().filter(|v| v.clip.z.abs() < 1e-12).count(), 2);
         let plane = DVec4::new(0.0, -1.0, 0.0, 0.04); // keeps world y <= 0.04
-        let cut = clip_triangle([b, c, a], &[plane]);
+        let cut = clip_convex(vec![b, c, a], &[plane]);
         assert!(cut.iter().all(|v| v.world.y <= 0.04 + 1e-12), "{cut:?}");
         assert!(cut.iter().any(|v| (v.world.y - 0.04).abs() < 1e-12));
     }
@@ -178,7 +178,7 @@ mod tests {
                 Vertex { clip, world: DVec3::new(signed(rng), signed(rng), signed(rng)), bary: b }
             };
             let tri = [v(&mut rng, DVec3::X), v(&mut rng, DVec3::Y), v(&mut rng, DVec3::Z)];
-            let out = clip_triangle(tri, &planes);
+            let out = clip_convex(tri.to_vec(), &planes);
             assert!(out.len() <= max_vertices(k), "{} vertices with {k} planes", out.len());
             most = most.max(out.len());
             for p in &out {

@@ -1,0 +1,183 @@
+//! A BSP tree of the scene (lecture section 36), built once in world
+//! space and traversed per view back to front, painter-style: at each node
+//! the far side (away from the eye), then the node's own faces, then the
+//! near side. Faces are inserted in turn; one crossing a node's plane is
+//! split there (Sutherland–Hodgman, `clip::split`, the attributes carried
+//! along) and each part goes down its own side. The splitting face at each
+//! node is chosen among a handful of candidates by the lecture's heuristic:
+//! the fewest faces split, then the most even division. Build and traversal
+//! use explicit stacks (a convex solid makes a tree as tall as its face
+//! count).
+//!
+//! Oracle: tests/software.rs (the same visible triangle per pixel as the
+//! z-buffer on every asset).
+
+use crate::reference::raycast::WorldTriangle;
+use crate::software::clip::{split, Vertex};
+use crate::software::pipeline::{assemble, Piece};
+use glam::{DVec3, DVec4};
+use rayon::prelude::*;
+
+/// A face: a convex piece of a source triangle, world space.
+#[derive(Debug, Clone)]
+struct Face {
+    triangle: usize,
+    polygon: Vec<Vertex>,
+}
+
+#[derive(Debug)]
+struct Node {
+    /// (n, d) with |n| = 1: the plane n · p + d = 0, n toward the front.
+    plane: DVec4,
+    faces: Vec<Face>,
+    front: Option<usize>,
+    back: Option<usize>,
+}
+
+pub struct Bsp {
+    nodes: Vec<Node>,
+    root: Option<usize>,
+    double_sided: Vec<bool>,
+}
+
+/// How far from a plane a point still lies on it (metres): the f32 world
+/// positions' rounding, well under any feature of a scene.
+const ON_PLANE: f64 = 1e-6;
+
+/// Candidate splitting faces tried at each node.
+const CANDIDATES: usize = 8;
+
+fn plane_of(t: &WorldTriangle) -> DVec4 {
+    let n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize();
+    n.extend(-n.dot(t.v[0]))
+}
+
+enum Side {
+    On,
+    Front,
+    Back,
+    Both,
+}
+
+fn side(plane: DVec4, polygon: &[Vertex]) -> Side {
+    let d = polygon.iter().map(|v| plane.dot(v.world.extend(1.0)));
+    let (lo, hi) = d.fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    match (lo >= -ON_PLANE, hi <= ON_PLANE) {
+        (true, true) => Side::On,
+        (true, false) => Side::Front,
+        (false, true) => Side::Back,
+        (false, false) => Side::Both,
+    }
+}
+
+impl Bsp {
+    /// The tree of every triangle that `which` takes.
+    pub fn new(triangles: &[WorldTriangle], which: &(dyn Fn(&WorldTriangle) -> bool + Sync)) -> Bsp {
+        let faces: Vec<Face> = (triangles.iter().enumerate())
+            .filter(|(_, t)| which(t) && (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).length_squared() > 0.0)
+            .map(|(i, t)| Face {
+                triangle: i,
+                polygon: [0, 1, 2]
+                    .map(|k| Vertex { clip: DVec4::ZERO, world: t.v[k], bary: [DVec3::X, DVec3::Y, DVec3::Z][k] })
+                    .to_vec(),
+            })
+            .collect();
+        let mut nodes: Vec<Node> = Vec::new();
+        // (faces, the parent's slot to fill with the new node).
+        let mut work: Vec<(Vec<Face>, Option<(usize, bool)>)> = vec![(faces, None)];
+        let mut root = None;
+        while let Some((faces, parent)) = work.pop() {
+            if faces.is_empty() {
+                continue;
+            }
+            let plane = Self::choose(triangles, &faces);
+            let (mut on, mut front, mut back) = (Vec::new(), Vec::new(), Vec::new());
+            for f in faces {
+                match side(plane, &f.polygon) {
+                    Side::On => on.push(f),
+                    Side::Front => front.push(f),
+                    Side::Back => back.push(f),
+                    Side::Both => {
+                        let (a, b) = split(&f.polygon, |v| plane.dot(v.world.extend(1.0)));
+                        for (part, to) in [(a, &mut front), (b, &mut back)] {
+                            if !part.is_empty() {
+                                to.push(Face { triangle: f.triangle, polygon: part });
+                            }
+                        }
+                    }
+                }
+            }
+            let id = nodes.len();
+            nodes.push(Node { plane, faces: on, front: None, back: None });
+            match parent {
+                None => root = Some(id),
+                Some((p, true)) => nodes[p].front = Some(id),
+                Some((p, false)) => nodes[p].back = Some(id),
+            }
+            work.push((front, Some((id, true))));
+            work.push((back, Some((id, false))));
+        }
+        Bsp { nodes, root, double_sided: triangles.iter().map(|t| t.double_sided).collect() }
+    }
+
+    /// The lecture's heuristic over a few evenly spaced candidates: fewest
+    /// splits, then the most even division.
+    fn choose(triangles: &[WorldTriangle], faces: &[Face]) -> DVec4 {
+        let step = faces.len().div_ceil(CANDIDATES).max(1);
+        (0..faces.len())
+            .step_by(step)
+            .map(|c| {
+                let plane = plane_of(&triangles[faces[c].triangle]);
+                let (mut splits, mut front, mut back) = (0i64, 0i64, 0i64);
+                for f in faces {
+                    match side(plane, &f.polygon) {
+                        Side::Both => splits += 1,
+                        Side::Front => front += 1,
+                        Side::Back => back += 1,
+                        Side::On => {}
+                    }
+                }
+                (splits * 8 + (front - back).abs(), plane)
+            })
+            .min_by_key(|(score, _)| *score)
+            .map(|(_, plane)| plane)
+            .expect("faces is not empty")
+    }
+
+    pub fn nodes(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Every face, back to front from the centre of projection `eye`
+    /// (homogeneous: w = 0 for a parallel projection), through the
+    /// pipeline's clipping and culling.
+    pub fn back_to_front(&self, eye: DVec4, to_clip: &(dyn Fn(DVec3) -> DVec4 + Sync), planes: &[DVec4]) -> Vec<Piece> {
+        enum Step {
+            Visit(usize),
+            Emit(usize),
+        }
+        let mut ordered: Vec<&Face> = Vec::new();
+        let mut stack: Vec<Step> = self.root.map(Step::Visit).into_iter().collect();
+        while let Some(step) = stack.pop() {
+            match step {
+                Step::Emit(n) => ordered.extend(&self.nodes[n].faces),
+                Step::Visit(n) => {
+                    let node = &self.nodes[n];
+                    let eye_in_front = node.plane.dot(eye) >= 0.0;
+                    let (far, near) = if eye_in_front { (node.back, node.front) } else { (node.front, node.back) };
+                    // Popped in reverse: far side, the node's faces, near side.
+                    stack.extend(near.map(Step::Visit));
+                    stack.push(Step::Emit(n));
+                    stack.extend(far.map(Step::Visit));
+                }
+            }
+        }
+        ordered
+            .par_iter()
+            .filter_map(|f| {
+                let polygon = f.polygon.iter().map(|v| Vertex { clip: to_clip(v.world), ..*v }).collect();
+                assemble(polygon, f.triangle, self.double_sided[f.triangle], planes)
+            })
+            .collect()
+    }
+}
