@@ -1,0 +1,253 @@
+//! The software path (`umbra::software`, issue 20 item 2) against its
+//! oracles: the Vulkan forward path on lavapipe (GLSL shading, the GPU's
+//! rasteriser: a separate code path) on every asset and built-in scene,
+//! and the z-buffer for the other three visibility algorithms.
+//!
+//! Against the GPU, per scene at 64 × 48:
+//! - coverage: the object each pixel sees (the deferred G-buffer's id AOV,
+//!   drawn by the same vertex shaders as the forward path) and whether the
+//!   forward depth buffer covers it are the software path's at every pixel
+//!   whose four neighbours see the same object; pixels on coverage edges
+//!   may differ (the tie-break there is implementation-defined) and are
+//!   counted;
+//! - radiance within 1e-4 relative on those interior pixels, except three
+//!   classes where the GPU legitimately computes something else, each
+//!   counted and bounded apart: pixels of textured materials (the GPU
+//!   filters mip levels, the software path reads level 0; a blended layer
+//!   over a textured surface counts), scenes with an
+//!   environment (the GPU's split-sum prefilter against the exact
+//!   integral), and pixels next to a shadow boundary (whether a light
+//!   reaches the point changes between neighbours: the GPU decides at its
+//!   own f32 point; with shadow maps, also its filter).
+
+mod common;
+
+use common::with;
+use umbra::reference::raycast::world_triangles;
+use umbra::scene::Scene;
+use umbra::settings::{Aov, RenderPath, Settings, Shading, Shadows, Visibility};
+use umbra::software::Software;
+
+const SIZE: (u32, u32) = (64, 48);
+
+/// Every asset and built-in scene, at `SIZE`.
+fn scenes() -> Vec<(String, Scene, Settings)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    let mut out: Vec<(String, Scene, Settings)> = names
+        .into_iter()
+        .map(|n| {
+            let (scene, settings) = common::asset(&n);
+            (n, scene, settings)
+        })
+        .collect();
+    for &name in Scene::BUILTIN {
+        out.push((format!("built-in {name}"), Scene::builtin(name).unwrap(), Settings::default()));
+    }
+    for (_, _, s) in &mut out {
+        s.size.code(SIZE);
+    }
+    assert!(out.len() >= 8, "{} scenes", out.len());
+    out
+}
+
+fn software(scene: &Scene, settings: &Settings, visibility: Visibility) -> umbra::software::SoftwareFrame {
+    let settings = with(settings.clone(), |s| {
+        s.path.code(RenderPath::Software);
+        s.visibility.code(visibility);
+    });
+    let plan = common::plan(scene, &settings);
+    assert_eq!(plan.software, Some(visibility));
+    Software::new(scene, &plan.technique).render(&plan.frame, visibility)
+}
+
+/// Pixels whose four neighbours hold the same value (image borders excluded).
+fn interior<T: PartialEq>(values: &[T], w: usize) -> Vec<bool> {
+    (0..values.len())
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            x > 0 && y > 0 && x + 1 < w && i + w < values.len() && {
+                [i - 1, i + 1, i - w, i + w].iter().all(|&j| values[j] == values[i])
+            }
+        })
+        .collect()
+}
+
+#[derive(Default)]
+struct Errors {
+    pixels: usize,
+    worst: f64,
+    sum: f64,
+}
+
+impl Errors {
+    fn add(&mut self, e: f64) {
+        self.pixels += 1;
+        self.worst = self.worst.max(e);
+        self.sum += e;
+    }
+
+    fn text(&self) -> String {
+        let mean = if self.pixels > 0 { self.sum / self.pixels as f64 } else { 0.0 };
+        format!("{} px, worst {:.1e}, mean {:.1e}", self.pixels, self.worst, mean)
+    }
+}
+
+#[test]
+fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
+    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+    let mut failures = Vec::new();
+    for (name, scene, settings) in scenes() {
+        let forward = with(settings.clone(), |s| {
+            s.path.code(RenderPath::Forward);
+            s.read_hdr = true;
+        });
+        // The id AOV: the deferred G-buffer, shadows and shading aside
+        // (coverage does not depend on them).
+        let ids = with(settings.clone(), |s| {
+            s.path.code(RenderPath::Deferred);
+            s.shadows.code(Shadows::None);
+            s.shading.code(Shading::Phong);
+        });
+        let ((frame, depth), aovs) = common::with_gpu(|ctx| {
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), &forward);
+            let lit = renderer.render_with_depth(&plan.frame).unwrap();
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), &ids);
+            (lit, renderer.render_with_aovs(&plan.frame, &[Aov::Id]).unwrap().1)
+        });
+        let hdr = frame.hdr.unwrap();
+        let sw = software(&scene, &settings, Visibility::Zbuffer);
+        let triangles = world_triangles(&scene);
+        // Opaque coverage: the object each pixel's opaque fragment belongs to.
+        let sw_object: Vec<Option<usize>> = sw.visible.iter().map(|f| f.map(|f| triangles[f.triangle].object)).collect();
+        let gpu_object: Vec<Option<usize>> =
+            (0..w * h).map(|i| (aovs[0].rgba[4 * i] as usize).checked_sub(1)).collect();
+        let inside = interior(&sw_object, w);
+        let off_edge = (0..w * h).filter(|&i| inside[i] && sw_object[i] != gpu_object[i]).count();
+        let on_edge = (0..w * h).filter(|&i| !inside[i] && sw_object[i] != gpu_object[i]).count();
+        let depth_off = (0..w * h).filter(|&i| inside[i] && sw.visible[i].is_some() != (depth[i] < 1.0)).count();
+        // Radiance, by class.
+        let seen = interior(&sw.image.object, w);
+        let textured = |o: usize| {
+            let m = &scene.objects[o].material;
+            m.base_color_texture.is_some()
+                || m.normal_texture.is_some()
+                || m.metallic_roughness_texture.is_some()
+                || m.occlusion_texture.is_some()
+                || m.emissive_texture.is_some()
+        };
+        let boundary = shadow_boundary(&scene, &settings, &sw, w);
+        let (mut same, mut tex, mut env, mut shadow) =
+            (Errors::default(), Errors::default(), Errors::default(), Errors::default());
+        for i in 0..w * h {
+            if !seen[i] {
+                continue;
+            }
+            let cpu = sw.image.radiance[i];
+            let e = (0..3)
+                .map(|c| {
+                    let g = hdr[4 * i + c] as f64;
+                    if g.is_finite() { (g - cpu[c]).abs() / cpu[c].abs().max(1e-3) } else { f64::INFINITY }
+                })
+                .fold(0.0, f64::max);
+            let class = if scene.environment.is_some() {
+                &mut env
+            } else if sw.image.object[i].is_some_and(textured) || sw_object[i].is_some_and(textured) {
+                &mut tex
+            } else if boundary[i] {
+                &mut shadow
+            } else {
+                &mut same
+            };
+            class.add(e);
+        }
+        println!(
+            "{name}: coverage differs at {off_edge} interior and {on_edge} edge pixels (depth coverage: {depth_off} \
+             interior); radiance: same shading {}; textured {}; environment {}; shadow boundary {}",
+            same.text(),
+            tex.text(),
+            env.text(),
+            shadow.text()
+        );
+        if off_edge > 0 || depth_off > 0 || same.worst >= 1e-4 {
+            failures.push(name.clone());
+        }
+        // What the exclusions leave: the textured and environment pixels
+        // still agree on average (bounds over the measured means).
+        if tex.pixels > 0 && tex.sum / tex.pixels as f64 > 0.05 || env.pixels > 0 && env.sum / env.pixels as f64 > 0.1 {
+            failures.push(format!("{name} (excluded classes)"));
+        }
+    }
+    assert!(failures.is_empty(), "failed: {failures:?}");
+}
+
+/// Pixels next to a change in which lights reach the visible point.
+fn shadow_boundary(scene: &Scene, settings: &Settings, sw: &umbra::software::SoftwareFrame, w: usize) -> Vec<bool> {
+    let plan = common::plan(scene, settings);
+    if plan.technique.shadows() == Shadows::None {
+        return vec![false; sw.visible.len()];
+    }
+    let occluders = umbra::reference::shadow::occluders(scene, &plan.technique.clip_planes);
+    let triangles = world_triangles(scene);
+    let eye = scene.camera.position.as_dvec3();
+    let mask: Vec<u64> = sw
+        .visible
+        .iter()
+        .map(|f| {
+            f.map_or(0, |f| {
+                let t = &triangles[f.triangle];
+                let p = t.v[0] * f.bary.x + t.v[1] * f.bary.y + t.v[2] * f.bary.z;
+                (scene.lights.iter().enumerate())
+                    .filter(|(_, l)| umbra::reference::shadow::lit(&occluders, l, p, eye))
+                    .fold(0u64, |m, (k, _)| m | 1 << k)
+            })
+        })
+        .collect();
+    let inside = interior(&mask, w);
+    inside.iter().map(|i| !i).collect()
+}
+
+#[test]
+fn painter_bsp_and_scanline_see_what_the_zbuffer_sees_on_every_scene() {
+    let (w, _) = (SIZE.0 as usize, SIZE.1 as usize);
+    let mut failures = Vec::new();
+    for (name, scene, settings) in scenes() {
+        let z = software(&scene, &settings, Visibility::Zbuffer);
+        let id: Vec<Option<usize>> = z.visible.iter().map(|f| f.map(|f| f.triangle)).collect();
+        let inside = interior(&id, w);
+        for visibility in [Visibility::Painter, Visibility::Bsp, Visibility::Scanline] {
+            let other = software(&scene, &settings, visibility);
+            let differ: Vec<usize> =
+                (0..id.len()).filter(|&i| other.visible[i].map(|f| f.triangle) != id[i]).collect();
+            // Off the triangles' edges, a difference is a depth tie at most.
+            let wrong = differ
+                .iter()
+                .filter(|&&i| inside[i])
+                .filter(|&&i| match (z.visible[i], other.visible[i]) {
+                    (Some(a), Some(b)) => (a.z - b.z).abs() > 1e-9,
+                    _ => true,
+                })
+                .count();
+            let r = other.report;
+            println!(
+                "{name}, {}: {} pixels differ from the z-buffer ({wrong} off triangle edges); {} pieces, {} splits \
+                 ({} for cyclic overlaps), {} BSP nodes",
+                visibility.name(),
+                differ.len(),
+                r.pieces,
+                r.splits,
+                r.cyclic_splits,
+                r.bsp_nodes
+            );
+            if wrong > 0 {
+                failures.push(format!("{name} {}", visibility.name()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "failed: {failures:?}");
+}
