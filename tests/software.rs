@@ -124,7 +124,8 @@ fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
         let sw = software(&scene, &settings, Visibility::Zbuffer);
         let triangles = world_triangles(&scene);
         // Opaque coverage: the object each pixel's opaque fragment belongs to.
-        let sw_object: Vec<Option<usize>> = sw.visible.iter().map(|f| f.map(|f| triangles[f.triangle].object)).collect();
+        let sw_object: Vec<Option<usize>> =
+            sw.visible.iter().map(|f| f.map(|f| triangles[f.triangle].object)).collect();
         let gpu_object: Vec<Option<usize>> =
             (0..w * h).map(|i| (aovs[0].rgba[4 * i] as usize).checked_sub(1)).collect();
         let inside = interior(&sw_object, w);
@@ -152,7 +153,11 @@ fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
             let e = (0..3)
                 .map(|c| {
                     let g = hdr[4 * i + c] as f64;
-                    if g.is_finite() { (g - cpu[c]).abs() / cpu[c].abs().max(1e-3) } else { f64::INFINITY }
+                    if g.is_finite() {
+                        (g - cpu[c]).abs() / cpu[c].abs().max(1e-3)
+                    } else {
+                        f64::INFINITY
+                    }
                 })
                 .fold(0.0, f64::max);
             let class = if scene.environment.is_some() {
@@ -222,8 +227,7 @@ fn painter_bsp_and_scanline_see_what_the_zbuffer_sees_on_every_scene() {
         let inside = interior(&id, w);
         for visibility in [Visibility::Painter, Visibility::Bsp, Visibility::Scanline] {
             let other = software(&scene, &settings, visibility);
-            let differ: Vec<usize> =
-                (0..id.len()).filter(|&i| other.visible[i].map(|f| f.triangle) != id[i]).collect();
+            let differ: Vec<usize> = (0..id.len()).filter(|&i| other.visible[i].map(|f| f.triangle) != id[i]).collect();
             // Off the triangles' edges, a difference is a depth tie at most.
             let wrong = differ
                 .iter()

@@ -513,9 +513,7 @@ mod tests {
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.
-        assert!(
-            (shade((&scene, Shading::Phong), &hit, &|_, _| true, (None, None)).0.x - 0.5 / PI / 4.0).abs() < 1e-12
-        );
+        assert!((shade((&scene, Shading::Phong), &hit, &|_, _| true, (None, None)).0.x - 0.5 / PI / 4.0).abs() < 1e-12);
     }
 
     /// A sphere in the middle of the view under `environment`: its pixels'

@@ -424,7 +424,9 @@ impl Settings {
         if self.show.value == Show::Depth {
             return refuse(
                 &self.show.origin,
-                format!("the software path ({path}) shows the final image only: use show = \"final\" or path = \"forward\""),
+                format!(
+                    "the software path ({path}) shows the final image only: use show = \"final\" or path = \"forward\""
+                ),
             );
         }
         if self.lightmap.value {

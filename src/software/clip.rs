@@ -171,8 +171,9 @@ mod tests {
         let mut most = 0;
         for _ in 0..20000 {
             let k = rng.below(4) as usize;
-            let planes: Vec<DVec4> =
-                (0..k).map(|_| DVec4::new(signed(&mut rng), signed(&mut rng), signed(&mut rng), signed(&mut rng) * 0.3)).collect();
+            let planes: Vec<DVec4> = (0..k)
+                .map(|_| DVec4::new(signed(&mut rng), signed(&mut rng), signed(&mut rng), signed(&mut rng) * 0.3))
+                .collect();
             let v = |rng: &mut Lcg, b: DVec3| {
                 let clip = DVec4::new(signed(rng) * 3.0, signed(rng) * 3.0, signed(rng) * 3.0, 0.2 + rng.unit() * 2.0);
                 Vertex { clip, world: DVec3::new(signed(rng), signed(rng), signed(rng)), bary: b }

@@ -21,7 +21,6 @@ pub mod raster;
 pub mod shade;
 pub mod visibility;
 
-
 use crate::reference::environment_integral::EnvironmentIntegral;
 use crate::reference::raycast::{world_triangles, ReferenceImage, WorldTriangle};
 use crate::reference::shadow::{occluders, Occluders};
@@ -142,10 +141,14 @@ impl Software {
         let opaque = |t: &WorldTriangle| !self.blended(t);
         let (pieces, blended) = timings.time("clip and cull", || {
             let blended = |t: &WorldTriangle| self.blended(t);
-            (pipeline::pieces(&self.triangles, &clip, &planes, &opaque), pipeline::pieces(&self.triangles, &clip, &planes, &blended))
+            (
+                pipeline::pieces(&self.triangles, &clip, &planes, &opaque),
+                pipeline::pieces(&self.triangles, &clip, &planes, &blended),
+            )
         });
         let environment_fn = self.scene.environment.as_ref().map(|e| move |d: DVec3| e.radiance_f64(d));
-        let integral = timings.time("environment integral", || environment_fn.as_ref().map(|f| EnvironmentIntegral::new(f)));
+        let integral =
+            timings.time("environment integral", || environment_fn.as_ref().map(|f| EnvironmentIntegral::new(f)));
         let lighting = shade::Lighting {
             scene: &self.scene,
             triangles: &self.triangles,
@@ -196,7 +199,13 @@ impl Software {
         let object = (0..visible.len())
             .map(|i| layers[i].last().or(visible[i].as_ref()).map(|f| self.triangles[f.triangle].object))
             .collect();
-        let image = ReferenceImage { width: options.width, height: options.height, radiance, object, gamut: self.technique.gamut };
+        let image = ReferenceImage {
+            width: options.width,
+            height: options.height,
+            radiance,
+            object,
+            gamut: self.technique.gamut,
+        };
         let ldr = timings.time("tonemap", || image.display(options.exposure as f64));
         SoftwareFrame { image, visible, ldr, timings, report }
     }

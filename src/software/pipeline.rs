@@ -47,12 +47,7 @@ fn ndc_area(polygon: &[Vertex]) -> f64 {
 
 /// A world-space polygon of triangle `triangle` through clipping and
 /// culling: None where nothing is left to draw.
-pub fn assemble(
-    polygon: Vec<Vertex>,
-    triangle: usize,
-    double_sided: bool,
-    user_planes: &[DVec4],
-) -> Option<Piece> {
+pub fn assemble(polygon: Vec<Vertex>, triangle: usize, double_sided: bool, user_planes: &[DVec4]) -> Option<Piece> {
     let polygon = clip::clip_convex(polygon, user_planes);
     if polygon.is_empty() {
         return None;

@@ -134,7 +134,8 @@ impl Triangle {
     pub fn new(clip: [DVec4; 3], attributes: [DVec3; 3], viewport: Viewport) -> Option<Triangle> {
         let ndc = clip.map(|c| DVec2::new(c.x / c.w, c.y / c.w));
         let area = (ndc[1] - ndc[0]).perp_dot(ndc[2] - ndc[0]);
-        if !(area.abs() > 0.0) {
+        // Zero, or NaN from a degenerate projection.
+        if area.is_nan() || area == 0.0 {
             return None;
         }
         let v = [0, 1, 2].map(|k| (Point { p: clip[k], a: attributes[k] }, ndc[k]));
@@ -313,10 +314,16 @@ mod tests {
         // Vertices on pixel centres and pixel corners (exact in binary), W = 1:
         // every tie is exact, and the brute-force rule decides it.
         let mut rng = Lcg(3);
-        let ndc = |x: f64, y: f64| DVec4::new(2.0 * x / VP.width as f64 - 1.0, 2.0 * y / VP.height as f64 - 1.0, 0.5, 1.0);
+        let ndc =
+            |x: f64, y: f64| DVec4::new(2.0 * x / VP.width as f64 - 1.0, 2.0 * y / VP.height as f64 - 1.0, 0.5, 1.0);
         let mut ties = 0;
         for _ in 0..400 {
-            let mut v = || ndc((rng.below(2 * VP.width as u64 + 1)) as f64 / 2.0, (rng.below(2 * VP.height as u64 + 1)) as f64 / 2.0);
+            let mut v = || {
+                ndc(
+                    (rng.below(2 * VP.width as u64 + 1)) as f64 / 2.0,
+                    (rng.below(2 * VP.height as u64 + 1)) as f64 / 2.0,
+                )
+            };
             let clip = [v(), v(), v()];
             let px = to_pixels(clip);
             let mine = Triangle::new(clip, [DVec3::X, DVec3::Y, DVec3::Z], VP).map_or(Vec::new(), |t| covered(&t));

@@ -62,11 +62,11 @@ impl Lighting<'_> {
     /// its blended layers, farthest first, composited over it.
     pub fn radiance(&self, opaque: Option<&Fragment>, layers: &[Fragment], background: DVec3) -> DVec3 {
         let eye = self.scene.camera.position.as_dvec3();
-        let reaches = |l: &Light, p: DVec3| {
-            !l.casts_shadows || self.occluders.is_none_or(|o| shadow::lit(o, l, p, eye))
-        };
+        let reaches =
+            |l: &Light, p: DVec3| !l.casts_shadows || self.occluders.is_none_or(|o| shadow::lit(o, l, p, eye));
         let lit = (None, self.environment);
-        let mut l = opaque.map_or(background, |f| raycast::shade((self.scene, self.shading), &self.hit(f), &reaches, lit).0);
+        let mut l =
+            opaque.map_or(background, |f| raycast::shade((self.scene, self.shading), &self.hit(f), &reaches, lit).0);
         for f in layers {
             let (c, a) = raycast::shade((self.scene, self.shading), &self.hit(f), &|_, _| true, lit);
             l = c * a + l * (1.0 - a);

@@ -7,8 +7,7 @@ use super::{SceneFileError, Source};
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
 use crate::settings::{
-    Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows,
-    Visibility,
+    Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Visibility,
 };
 use glam::Vec4;
 use serde::Deserialize;

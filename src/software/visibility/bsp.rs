@@ -83,8 +83,9 @@ impl Bsp {
             })
             .collect();
         let mut nodes: Vec<Node> = Vec::new();
-        // (faces, the parent's slot to fill with the new node).
-        let mut work: Vec<(Vec<Face>, Option<(usize, bool)>)> = vec![(faces, None)];
+        // Faces, and the parent's slot (node, front side?) the new node fills.
+        type Work = (Vec<Face>, Option<(usize, bool)>);
+        let mut work: Vec<Work> = vec![(faces, None)];
         let mut root = None;
         while let Some((faces, parent)) = work.pop() {
             if faces.is_empty() {

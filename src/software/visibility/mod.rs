@@ -40,9 +40,7 @@ const TILE: u32 = 32;
 
 /// A piece's triangles set up for rasterisation (its fan).
 pub fn setup(piece: &Piece, viewport: Viewport) -> Vec<Triangle> {
-    fan(&piece.polygon)
-        .filter_map(|t| Triangle::new(t.map(|v| v.clip), t.map(|v| v.bary), viewport))
-        .collect()
+    fan(&piece.polygon).filter_map(|t| Triangle::new(t.map(|v| v.clip), t.map(|v| v.bary), viewport)).collect()
 }
 
 /// The framebuffer's tiles, row-major.

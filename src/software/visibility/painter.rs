@@ -80,7 +80,10 @@ fn projections_overlap(a: &Poly, b: &Poly) -> bool {
             let (p, q) = (edge_of.ndc[i].truncate(), edge_of.ndc[(i + 1) % n].truncate());
             let axis = DVec2::new(q.y - p.y, p.x - q.x);
             let range = |poly: &Poly| {
-                poly.ndc.iter().map(|v| axis.dot(v.truncate())).fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
+                poly.ndc
+                    .iter()
+                    .map(|v| axis.dot(v.truncate()))
+                    .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
             };
             let ((a0, a1), (b0, b1)) = (range(a), range(b));
             let eps = EPS * axis.length();
@@ -110,8 +113,7 @@ pub fn sort(pieces: Vec<Piece>) -> (Vec<Piece>, Splits) {
     while let Some(p) = list.front() {
         let mut action = Action::Paint;
         if splits.splits < budget {
-            for k in 1..list.len() {
-                let q = &list[k];
+            for (k, q) in list.iter().enumerate().skip(1) {
                 if q.hi.z <= p.lo.z + EPS {
                     break; // sorted by farthest z: no later Q reaches P's depths
                 }
@@ -151,7 +153,8 @@ pub fn sort(pieces: Vec<Piece>) -> (Vec<Piece>, Splits) {
                 }
                 let plane = list[by].plane;
                 let piece = list.remove(cut).expect("in range").piece;
-                let distance = |v: &crate::software::clip::Vertex| plane.truncate().dot(v.clip.truncate()) + plane.w * v.clip.w;
+                let distance =
+                    |v: &crate::software::clip::Vertex| plane.truncate().dot(v.clip.truncate()) + plane.w * v.clip.w;
                 let (a, b) = split(&piece.polygon, distance);
                 splits.splits += 1;
                 splits.cyclic += usize::from(cyclic);
