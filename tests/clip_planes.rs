@@ -13,6 +13,10 @@ use common::with;
 use umbra::scene::Scene;
 use umbra::settings::{OpenCasters, RenderPath, Settings, Shadows};
 
+/// The GPU paths (the software path's clipping is checked against the
+/// forward path's in tests/software.rs, the cut teapot included).
+const GPU_PATHS: [RenderPath; 2] = [RenderPath::Forward, RenderPath::Deferred];
+
 /// The teapot scene with the plane y = 0.15 keeping what lies below it.
 fn cut_teapot() -> (Scene, Settings) {
     let (scene, settings) = common::asset("teapot.toml");
@@ -32,7 +36,7 @@ fn floorless(mut scene: Scene) -> Scene {
 
 #[test]
 fn the_pixels_covered_are_the_cpu_predictions_within_the_edge_pixels() {
-    for &path in RenderPath::ALL {
+    for path in GPU_PATHS {
         let (scene, settings) = cut_teapot();
         covered_as_predicted(floorless(scene), &with(settings, |s| s.path.code(path)));
     }
@@ -77,7 +81,7 @@ fn covered_as_predicted(scene: Scene, settings: &Settings) {
 
 #[test]
 fn the_cut_teapot_matches_the_cpu_reference_under_flip() {
-    for &path in RenderPath::ALL {
+    for path in GPU_PATHS {
         let (scene, settings) = cut_teapot();
         let settings = with(settings, |s| s.path.code(path));
         common::assert_matches_reference(&scene, &settings, &format!("teapot cut at y = 0.15, {}", path.name()));

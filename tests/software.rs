@@ -1,7 +1,8 @@
 //! The software path (`umbra::software`, issue 20 item 2) against its
 //! oracles: the Vulkan forward path on lavapipe (GLSL shading, the GPU's
 //! rasteriser: a separate code path) on every asset and built-in scene,
-//! and the z-buffer for the other three visibility algorithms.
+//! and the z-buffer for the other three visibility algorithms. The teapot
+//! cut by a user clip plane is one more scene.
 //!
 //! Against the GPU, per scene at 64 × 48:
 //! - coverage: the object each pixel sees (the deferred G-buffer's id AOV,
@@ -46,6 +47,10 @@ fn scenes() -> Vec<(String, Scene, Settings)> {
             (n, scene, settings)
         })
         .collect();
+    // User clip planes: the teapot cut level with its belly.
+    let (scene, settings) = common::asset("teapot.toml");
+    let cut = with(settings, |s| s.clip_planes.code(vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)]));
+    out.push(("teapot.toml cut at y = 0.15".into(), scene, cut));
     for &name in Scene::BUILTIN {
         out.push((format!("built-in {name}"), Scene::builtin(name).unwrap(), Settings::default()));
     }

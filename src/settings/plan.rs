@@ -585,6 +585,38 @@ mod tests {
     }
 
     #[test]
+    fn the_software_path_plans_the_forward_lighting_and_refuses_what_it_does_not_do() {
+        let mut s = Settings::default();
+        s.path.set(RenderPath::Software, flag("--path"));
+        s.visibility.set(Visibility::Bsp, flag("--visibility"));
+        let plan = s.plan(&cornell_box()).unwrap();
+        assert_eq!((plan.software, plan.technique), (Some(Visibility::Bsp), Technique::default()));
+        let changes: [(fn(&mut Settings), &str); 5] = [
+            (|s: &mut Settings| s.aovs.set(vec![Aov::Id], Origin::Flag("--aov".into())), "--aov: shows the deferred"),
+            (|s: &mut Settings| s.show.set(Show::Normal, Origin::Flag("--show".into())), "--show: shows the deferred"),
+            (|s: &mut Settings| s.show.set(Show::Depth, Origin::Flag("--show".into())), "--show: the software path"),
+            (|s: &mut Settings| s.lightmap.set(true, Origin::Flag("--lightmap".into())), "--lightmap: the software"),
+            (
+                |s: &mut Settings| {
+                    s.stereo.set(
+                        Some(Stereo { rig: Default::default(), output: crate::scene::stereo::StereoOutput::Anaglyph }),
+                        Origin::Flag("--stereo".into()),
+                    )
+                },
+                "--stereo: the software path",
+            ),
+        ];
+        for (change, origin) in changes {
+            let mut refused_settings = s.clone();
+            change(&mut refused_settings);
+            let e = refused(&refused_settings);
+            assert!(e.starts_with(origin) && e.contains("--path"), "{e}");
+        }
+        let forward = Settings::default().plan(&cornell_box()).unwrap();
+        assert_eq!(forward.software, None);
+    }
+
+    #[test]
     fn every_shadow_and_shading_choice_plans_or_is_refused_by_a_rule() {
         for &shadows in Shadows::ALL {
             for &shading in Shading::ALL {

@@ -7,8 +7,10 @@
 //! disjoint, (3) P lies wholly behind Q's plane, (4) Q wholly in front of
 //! P's plane, or (5) their projections do not overlap. Otherwise, if Q lies
 //! behind P's plane or P in front of Q's, Q is painted first (moved to the
-//! head of the list and marked); a marked Q met again is a cyclic overlap,
-//! and where neither order works the pieces interpenetrate: then P is split
+//! head of the list and marked); a marked Q met again is a cyclic overlap
+//! (`Splits::cyclic` counts these), and where neither plane test orders the
+//! pair (interpenetrating pieces, or a cycle whose planes cut each other,
+//! as the pinwheel of the test below): then P is split
 //! by Q's plane (or Q by P's), in homogeneous coordinates with the plane
 //! a X + b Y + c Z + d W = 0 (section 21), and the parts sorted back in.
 //!
@@ -167,4 +169,51 @@ pub fn sort(pieces: Vec<Piece>) -> (Vec<Piece>, Splits) {
         }
     }
     (out, splits)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::software::clip::Vertex;
+    use crate::software::raster::Viewport;
+    use crate::software::visibility::{draw, zbuffer, Test};
+    use glam::DVec4;
+
+    /// Three bars in a pinwheel, each tilted in depth along its length, so
+    /// that each lies over the next where they cross: the classic cyclic
+    /// overlap no order of the three can paint.
+    fn pinwheel() -> Vec<Piece> {
+        (0..3)
+            .map(|k| {
+                let (s, c) = (k as f64 * 2.0 * std::f64::consts::PI / 3.0).sin_cos();
+                let at = |x: f64, y: f64| {
+                    let y = y + 0.3;
+                    let clip = DVec4::new(c * x - s * y, s * x + c * y, 0.5 + 0.2 * x, 1.0);
+                    Vertex { clip, world: clip.truncate(), bary: DVec3::ONE / 3.0 }
+                };
+                Piece { triangle: k, front: true, polygon: vec![at(-0.9, -0.12), at(0.9, -0.12), at(0.9, 0.12)] }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_cyclic_overlap_is_split_and_then_painted_as_the_zbuffer_sees_it() {
+        let viewport = Viewport { width: 64, height: 64 };
+        let (sorted, splits) = sort(pinwheel());
+        println!("{} pieces after {} splits, {} of them cyclic", sorted.len(), splits.splits, splits.cyclic);
+        // The bars' planes cut each other: the plane tests order no pair,
+        // and each cycle is broken by a split at once, unmarked.
+        assert!(splits.splits >= 1, "{splits:?}");
+        let order: Vec<usize> = (0..sorted.len()).collect();
+        let painted = draw(&sorted, &order, viewport, Test::Over, &|_, _| true);
+        let z = zbuffer(&pinwheel(), viewport, &|_, _| true);
+        let seen = |v: &[Option<super::super::Fragment>]| v.iter().map(|f| f.map(|f| f.triangle)).collect::<Vec<_>>();
+        let (a, b) = (seen(&painted), seen(&z));
+        let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+        assert!(b.iter().filter(|t| t.is_some()).count() > 300);
+        assert_eq!(differ, 0);
+        // Without the split, some order of the three is wrong somewhere.
+        let unsplit = draw(&pinwheel(), &[0, 1, 2], viewport, Test::Over, &|_, _| true);
+        assert!(seen(&unsplit).iter().zip(&b).any(|(x, y)| x != y));
+    }
 }
