@@ -591,7 +591,8 @@ mod tests {
         s.visibility.set(Visibility::Bsp, flag("--visibility"));
         let plan = s.plan(&cornell_box()).unwrap();
         assert_eq!((plan.software, plan.technique), (Some(Visibility::Bsp), Technique::default()));
-        let changes: [(fn(&mut Settings), &str); 5] = [
+        type Change = (fn(&mut Settings), &'static str);
+        let changes: [Change; 5] = [
             (|s: &mut Settings| s.aovs.set(vec![Aov::Id], Origin::Flag("--aov".into())), "--aov: shows the deferred"),
             (|s: &mut Settings| s.show.set(Show::Normal, Origin::Flag("--show".into())), "--show: shows the deferred"),
             (|s: &mut Settings| s.show.set(Show::Depth, Origin::Flag("--show".into())), "--show: the software path"),
