@@ -109,7 +109,9 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         .output()
         .expect("umbra bake runs");
     assert!(baked.status.success(), "{}", String::from_utf8_lossy(&baked.stderr));
-    let out = check(&view(&dir, &x, 300, true), true);
+    // The whole script, and a few frames after its last step.
+    let frames = umbra::demo::settings::SCRIPT_FRAMES as u32 + 5;
+    let out = check(&view(&dir, &x, frames, true), true);
     let mut expected: Vec<String> = Vec::new();
     for &show in umbra::settings::Show::ALL {
         expected.push(format!("setting: view = {}", show.name()));
@@ -122,6 +124,7 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         ("shading", umbra::settings::Shading::names()),
         ("path", umbra::settings::RenderPath::names()),
         ("position", umbra::settings::PositionSource::names()),
+        ("visibility", umbra::settings::Visibility::names()),
     ] {
         expected.extend(values.split(", ").map(|v| format!("setting: {name} = {v}")));
     }
@@ -134,6 +137,9 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         "setting: clip planes = none",
         "setting: stereo = anaglyph",
         "setting: stereo = off",
+        "setting: hidden-line overlay = visible lines",
+        "setting: hidden-line overlay = visible and hidden lines",
+        "setting: hidden-line overlay = off",
         "setting: lightmap = off",
         "setting: lightmap = on",
         "refused: viewer key 3: Gouraud shading lights the vertices",
@@ -149,10 +155,10 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         "screenshot: wrote umbra-view-00150.exr",
         "script: minimise",
         "script: restore",
-        "frames: 300,",
     ]) {
         assert!(out.contains(expected), "no `{expected}` in:\n{out}");
     }
+    assert!(out.contains(&format!("frames: {frames},")), "not {frames} frames:\n{out}");
     let (steady, objects, allocations) = steady(&out);
     assert!(steady > 50, "only {steady} steady frames");
     assert_eq!((objects, allocations), (0, 0), "{steady} steady frames created objects or allocated memory");

@@ -57,6 +57,7 @@ impl App {
                     println!("settings accepted again");
                 }
                 self.plan = plan;
+                gpu.cpu.invalidate();
             }
             Err(render::Error::Vulkan(e)) => return Err(e.into()),
             Err(e) => {

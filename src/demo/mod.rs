@@ -31,6 +31,7 @@
 //! validation messages and a clean exit.
 
 pub mod controls;
+mod cpu_frames;
 mod live;
 pub mod playback;
 pub mod settings;
@@ -135,6 +136,8 @@ struct Gpu {
     /// presentation engine may still wait on their semaphores.
     retired: Vec<(u64, Swapchain)>,
     swapchain: Option<Swapchain>,
+    /// The software path's frames and the hidden-line overlay (`cpu_frames.rs`).
+    cpu: cpu_frames::CpuFrames,
     renderer: Renderer,
     cache: TransientCache,
     ctx: Arc<Context>,
@@ -273,7 +276,15 @@ impl App {
             renderer.scene.name, ctx.info.name, self.options.present_mode
         );
         self.running = Some(Running {
-            gpu: Gpu { slots, retired: Vec::new(), swapchain: None, renderer, cache: TransientCache::new(&ctx), ctx },
+            gpu: Gpu {
+                slots,
+                retired: Vec::new(),
+                swapchain: None,
+                cpu: cpu_frames::CpuFrames::new(&ctx, FRAMES_IN_FLIGHT)?,
+                renderer,
+                cache: TransientCache::new(&ctx),
+                ctx,
+            },
             window,
         });
         self.recreate = true;
@@ -313,6 +324,11 @@ impl App {
                     return;
                 }
                 println!("setting: environment diffuse = {:?}", e.diffuse);
+            }
+            Action::CycleOverlay => {
+                let cpu = &mut running.gpu.cpu;
+                cpu.mode = cpu.mode.next();
+                println!("setting: hidden-line overlay = {}", cpu.mode.name());
             }
             Action::ToggleFly => {
                 self.controls.toggle_mode();
@@ -365,7 +381,11 @@ impl App {
         running.window.set_title(&format!(
             "umbra view | {refused}{} | {} {} {} shadows | exposure {:.2} | {mode} | {:.1} ms/frame | GPU ms: {}",
             self.plan.frame.show.name(),
-            if t.deferred().is_some() { "deferred" } else { "forward" },
+            match (self.plan.software, t.deferred()) {
+                (Some(visibility), _) => format!("software ({})", visibility.name()),
+                (None, Some(_)) => "deferred".into(),
+                (None, None) => "forward".into(),
+            },
             t.shading().name(),
             t.shadows().name(),
             self.plan.frame.exposure,
@@ -418,11 +438,12 @@ impl App {
             self.report.swapchain_recreations += 1;
         }
         let frame = self.frame;
+        let slot_index = (frame % FRAMES_IN_FLIGHT as u64) as usize;
         gpu.retired.retain(|(at, _)| frame < at + FRAMES_IN_FLIGHT as u64 + 1);
         let swapchain = gpu.swapchain.as_ref().expect("made above");
         let extent = swapchain.extent;
 
-        let slot = &mut gpu.slots[(self.frame % FRAMES_IN_FLIGHT as u64) as usize];
+        let slot = &mut gpu.slots[slot_index];
         gpu.ctx.wait(slot.submitted)?;
         if let Some(done) = slot.recording.take() {
             // Each slot's first frames after a change fill the cache anew
@@ -445,8 +466,9 @@ impl App {
         // The frame before the last is done, and this one will be
         // submitted: its copy of the instance blocks may be written and
         // drawn from (`playback.rs`).
-        if let Some(animation) = gpu.renderer.scene.animation.clone() {
-            gpu.renderer.set_object_transforms(&animation.pose(self.playback.at(animation.duration())))?;
+        let pose = gpu.renderer.scene.animation.clone().map(|a| a.pose(self.playback.at(a.duration())));
+        if let Some(pose) = &pose {
+            gpu.renderer.set_object_transforms(pose)?;
         }
         let mut options = self.plan.frame;
         options.width = extent.width;
@@ -456,13 +478,38 @@ impl App {
         if self.screenshot {
             self.changed_at = self.frame;
         }
-        let shots = if self.screenshot { Some(gpu.renderer.readbacks(&options)?) } else { None };
+        let camera = self.controls.camera;
+        let software = match self.plan.software {
+            Some(visibility) => {
+                let posed = pose.map(|pose| {
+                    gpu.cpu.invalidate();
+                    cpu_frames::posed(&gpu.renderer.scene, &pose)
+                });
+                let scene = posed.as_ref().unwrap_or(&gpu.renderer.scene);
+                let frame = gpu.cpu.software_frame(scene, &self.plan, &camera, &options, visibility);
+                gpu.cpu.write_software(slot_index, &frame)?;
+                Some(frame)
+            }
+            None => None,
+        };
+        let size = (extent.width, extent.height);
+        gpu.cpu.write_overlay(slot_index, (&gpu.renderer.scene, &self.plan, &camera), size)?;
+        let shots = match self.screenshot && software.is_none() {
+            true => Some(gpu.renderer.readbacks(&options)?),
+            false => None,
+        };
 
         let mut graph = FrameGraph::new();
-        let images = match &self.plan.stereo {
-            Some(stereo) => gpu.renderer.declare_anaglyph(&mut graph, &options, stereo),
-            None => gpu.renderer.declare_frame(&mut graph, &options),
+        let images = match (&software, &self.plan.stereo) {
+            (Some(_), _) => None,
+            (None, Some(stereo)) => Some(gpu.renderer.declare_anaglyph(&mut graph, &options, stereo)),
+            (None, None) => Some(gpu.renderer.declare_frame(&mut graph, &options)),
         };
+        let display = match &images {
+            Some(images) => images.display,
+            None => gpu.cpu.declare_software(&mut graph, slot_index, size),
+        };
+        gpu.cpu.declare_overlay(&mut graph, slot_index, display);
         let target = graph.import_swapchain_image(
             &format!("swapchain image {index}"),
             ImageDesc::new(extent.width, extent.height, swapchain.format),
@@ -470,9 +517,9 @@ impl App {
             swapchain.views[index as usize],
             ACQUIRE_WAIT_STAGE,
         );
-        present::declare(&mut graph, images.display, target);
-        if let Some((ldr, hdr)) = &shots {
-            render::declare_readbacks(&mut graph, &images, &Readbacks { ldr, hdr: hdr.as_ref() });
+        present::declare(&mut graph, display, target);
+        if let (Some((ldr, hdr)), Some(images)) = (&shots, &images) {
+            render::declare_readbacks(&mut graph, images, &Readbacks { ldr, hdr: hdr.as_ref() });
         }
         let cmd = slot.commands.begin()?;
         let recording = graph.record(&gpu.ctx, &gpu.cache, cmd, &mut slot.timestamps)?;
@@ -486,16 +533,23 @@ impl App {
         slot.recorded = self.frame;
         self.recreate |= swapchain.present(index)?;
 
-        if let Some((mut ldr, mut hdr)) = shots {
+        let shot = |path: &std::path::Path| println!("screenshot: wrote {}", path.display());
+        let path = |ext: &str| std::path::PathBuf::from(format!("umbra-view-{:05}.{ext}", self.frame));
+        if let (Some((mut ldr, mut hdr)), Some(images)) = (shots, &images) {
             gpu.ctx.wait(slot.submitted)?;
             let frame = render::read_frame(&options, &mut ldr, hdr.as_mut(), Default::default(), images.counts)?;
             for ext in ["png", "exr"] {
-                let path = std::path::PathBuf::from(format!("umbra-view-{:05}.{ext}", self.frame));
-                output::write(&frame, &path)?;
-                println!("screenshot: wrote {}", path.display());
+                output::write(&frame, &path(ext))?;
+                shot(&path(ext));
             }
-            self.screenshot = false;
         }
+        if let (Some(frame), true) = (&software, self.screenshot) {
+            for ext in ["png", "exr"] {
+                output::write_pixels(size, &frame.ldr, Some(&frame.hdr()), &path(ext))?;
+                shot(&path(ext));
+            }
+        }
+        self.screenshot = false;
         Ok(true)
     }
 

@@ -7,7 +7,7 @@
 use crate::scene::lighting::Model;
 use crate::scene::stereo::{Stereo, StereoOutput};
 use crate::scene::Camera;
-use crate::settings::{Choice, Origin, PositionSource, RenderPath, Settings, Shading, Shadows};
+use crate::settings::{Choice, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Visibility};
 use glam::{Vec3, Vec4};
 use winit::keyboard::KeyCode;
 
@@ -23,6 +23,8 @@ pub enum Action {
     CycleShading,
     CyclePath,
     CyclePosition,
+    /// The software path's visibility algorithm.
+    CycleVisibility,
     ToggleLightmap,
     /// A clip plane through the scene's centre, facing along the view.
     AddClipPlane,
@@ -35,6 +37,8 @@ pub enum Action {
     TogglePause,
     /// The environment's diffuse method: quadrature, polynomial.
     CycleDiffuse,
+    /// The hidden-line overlay: off, visible lines, visible and hidden.
+    CycleOverlay,
     ToggleFly,
     ResetCamera,
     PrintTimings,
@@ -58,9 +62,10 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit1, "1", Action::CycleShadows, "shadows: none, volumes, volumes-depth-pass, maps"),
     (KeyCode::Digit2, "2", Action::CycleLighting, "lighting model: each material's own, then each of the eight"),
     (KeyCode::Digit3, "3", Action::CycleShading, "shading: phong, gouraud, flat"),
-    (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred"),
+    (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred, software (the CPU pipeline)"),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
     (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
+    (KeyCode::Digit7, "7", Action::CycleVisibility, "software path visibility: zbuffer, painter, bsp, scanline"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
     (
         KeyCode::KeyC,
@@ -70,6 +75,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     ),
     (KeyCode::KeyX, "X", Action::ClearClipPlanes, "remove the clip planes"),
     (KeyCode::KeyV, "V", Action::ToggleStereo, "stereo anaglyph on / off"),
+    (KeyCode::KeyH, "H", Action::CycleOverlay, "hidden-line overlay: off, visible lines, visible and hidden (dashed)"),
     (KeyCode::Space, "Space", Action::TogglePause, "pause / resume the scene's animations"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "orbit / fly (WASD, Q/E down/up)"),
     (KeyCode::KeyR, "R", Action::ResetCamera, "reset the camera"),
@@ -146,6 +152,10 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
         Action::CyclePosition => {
             s.position.set(next::<PositionSource>(s.position.value), origin);
             line("position", s.position.value.name().into())
+        }
+        Action::CycleVisibility => {
+            s.visibility.set(next::<Visibility>(s.visibility.value), origin);
+            line("visibility", s.visibility.value.name().into())
         }
         Action::ToggleLightmap => {
             if !at.has_lightmap {
@@ -233,7 +243,13 @@ const STEPS: &[Action] = {
         CyclePath,
         CyclePosition,
         CyclePosition,
-        CyclePath, // deferred: stored, depth; forward
+        CyclePath, // deferred: stored, depth; software
+        CycleVisibility,
+        CycleVisibility,
+        CycleVisibility,
+        Screenshot,      // the software path's frame
+        CycleVisibility, // painter, bsp, scanline, zbuffer
+        CyclePath,       // forward
         AddClipPlane,
         MoveClipPlane(2.0),
         MoveClipPlane(-1.0),
@@ -244,6 +260,11 @@ const STEPS: &[Action] = {
         ClearClipPlanes,
         ToggleStereo,
         ToggleStereo,
+        CycleOverlay,
+        Drag(25.0, 10.0), // the drawing made again for the new view
+        CycleOverlay,
+        Screenshot,   // the GPU's frame under the visible and hidden lines
+        CycleOverlay, // visible, with hidden, off
         ExposureUp,
         Drag(40.0, -15.0),
         Pan(12.0, 6.0),

@@ -82,7 +82,7 @@ impl LineOverlay {
                 unsafe { res.device().cmd_bind_vertex_buffers(cmd, 0, &[res.buffer(stream)], &[0]) };
                 for (range, style) in runs {
                     let mut push = of_f32(&style.color);
-                    push.extend(of_f32(&[style.dash]));
+                    push.extend(of_f32(&[style.dash, 0.0, 0.0, 0.0]));
                     self.pipeline.layout.push(cmd, &push);
                     unsafe { res.device().cmd_draw(cmd, range.len() as u32, 1, range.start, 0) };
                 }
