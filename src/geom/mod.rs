@@ -2,6 +2,7 @@
 
 pub mod bezier;
 pub mod bresenham;
+pub mod circle;
 pub mod hull;
 pub mod octahedral;
 pub mod packing;
