@@ -12,12 +12,14 @@
 //! √(r² − x²) (no ties can occur: r² − x² is an integer, and a tie would
 //! need it to equal (y − ½)²); the full circle has no duplicate and is
 //! symmetric under the eight mirror maps.
+//!
+//! The radius is a `u16`, so c (about r²) stays well inside an `i64`.
 
 use glam::IVec2;
 
 /// Plot the octant 0 ≤ x ≤ y of the circle of radius `r` about the origin,
 /// x increasing.
-pub fn octant(r: u32, mut plot: impl FnMut(IVec2)) {
+pub fn octant(r: u16, mut plot: impl FnMut(IVec2)) {
     let (mut x, mut y) = (0i64, i64::from(r));
     let mut c = 2 * (1 - y);
     while x <= y {
@@ -32,7 +34,7 @@ pub fn octant(r: u32, mut plot: impl FnMut(IVec2)) {
 }
 
 /// Plot the circle of radius `r` about `centre`, every pixel once.
-pub fn circle(centre: IVec2, r: u32, mut plot: impl FnMut(IVec2)) {
+pub fn circle(centre: IVec2, r: u16, mut plot: impl FnMut(IVec2)) {
     if r == 0 {
         plot(centre);
         return;
@@ -58,7 +60,7 @@ pub fn circle(centre: IVec2, r: u32, mut plot: impl FnMut(IVec2)) {
 }
 
 /// The pixels of `circle`.
-pub fn pixels(centre: IVec2, r: u32) -> Vec<IVec2> {
+pub fn pixels(centre: IVec2, r: u16) -> Vec<IVec2> {
     let mut out = Vec::new();
     circle(centre, r, |p| out.push(p));
     out
@@ -69,7 +71,7 @@ mod tests {
     use super::*;
     use std::collections::HashSet;
 
-    fn octant_pixels(r: u32) -> Vec<(i32, i32)> {
+    fn octant_pixels(r: u16) -> Vec<(i32, i32)> {
         let mut out = Vec::new();
         octant(r, |p| out.push((p.x, p.y)));
         out
@@ -84,7 +86,7 @@ mod tests {
     #[test]
     fn every_octant_pixel_is_the_rounded_ideal() {
         let mut ties = 0;
-        for r in 1..=60u32 {
+        for r in 1..=60u16 {
             let got = octant_pixels(r);
             let r = r as f64;
             // Every column 0 ≤ x ≤ r/√2 (where the ideal octant ends) once.
@@ -110,7 +112,7 @@ mod tests {
     #[test]
     fn the_full_circle_is_eightfold_symmetric_without_duplicates() {
         let centre = IVec2::new(3, -7);
-        for r in 0..=60u32 {
+        for r in 0..=60u16 {
             let got = pixels(centre, r);
             let set: HashSet<IVec2> = got.iter().map(|&p| p - centre).collect();
             assert_eq!(set.len(), got.len(), "r = {r}: a pixel drawn twice");

@@ -3,6 +3,7 @@
 pub mod bezier;
 pub mod bresenham;
 pub mod circle;
+pub mod ellipse;
 pub mod hull;
 pub mod octahedral;
 pub mod packing;
