@@ -3,6 +3,7 @@
 pub mod bezier;
 pub mod bresenham;
 pub mod circle;
+pub mod conjugate_arc;
 pub mod ellipse;
 pub mod hull;
 pub mod octahedral;
