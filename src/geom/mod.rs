@@ -9,5 +9,6 @@ pub mod hull;
 pub mod octahedral;
 pub mod packing;
 pub mod polygon;
+pub mod scan_fill;
 pub mod shadow_casters;
 pub mod union_find;
