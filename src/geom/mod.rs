@@ -6,6 +6,7 @@ pub mod circle;
 pub mod conjugate_arc;
 pub mod ellipse;
 pub mod hull;
+pub mod line_clip;
 pub mod octahedral;
 pub mod packing;
 pub mod polygon;
