@@ -13,3 +13,4 @@ pub mod polygon;
 pub mod scan_fill;
 pub mod shadow_casters;
 pub mod union_find;
+pub mod weiler_atherton;
