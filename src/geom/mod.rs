@@ -5,6 +5,7 @@ pub mod bresenham;
 pub mod circle;
 pub mod conjugate_arc;
 pub mod ellipse;
+pub mod floating_horizon;
 pub mod hull;
 pub mod line_clip;
 pub mod octahedral;
