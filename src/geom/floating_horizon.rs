@@ -259,7 +259,8 @@ mod tests {
 
     #[test]
     fn visibility_matches_the_brute_force_per_column_definition() {
-        let functions: [(&str, &dyn Fn(f64, f64) -> f64); 3] = [
+        type Surface<'a> = &'a dyn Fn(f64, f64) -> f64;
+        let functions: [(&str, Surface); 3] = [
             ("waves", &|x, y| 0.5 * (3.0 * x).sin() * (2.0 * y).cos()),
             ("saddle", &|x, y| 0.7 * x * y),
             ("bump", &|x, y| (-4.0 * (x * x + y * y)).exp() - 0.3),

@@ -195,6 +195,9 @@ struct Graph {
 /// An edge between two vertex indices.
 type Edge = (usize, usize);
 
+/// Per edge, the crossing vertices in order along it.
+type Splits = Vec<Vec<usize>>;
+
 impl Graph {
     fn vertex(&mut self, at: DVec2, output: DVec2) -> usize {
         self.at.push(at);
@@ -217,7 +220,7 @@ impl Graph {
 
     /// Every crossing of an edge of `a` with one of `b`, as a new vertex;
     /// per edge, its crossings in order along it.
-    fn split(&mut self, a: &[Edge], b: &[Edge]) -> Result<(Vec<Vec<usize>>, Vec<Vec<usize>>), BooleanError> {
+    fn split(&mut self, a: &[Edge], b: &[Edge]) -> Result<(Splits, Splits), BooleanError> {
         let mut on_a: Vec<Vec<(f64, usize)>> = vec![Vec::new(); a.len()];
         let mut on_b: Vec<Vec<(f64, usize)>> = vec![Vec::new(); b.len()];
         for (i, &(a0, a1)) in a.iter().enumerate() {
