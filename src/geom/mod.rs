@@ -2,9 +2,16 @@
 
 pub mod bezier;
 pub mod bresenham;
+pub mod circle;
+pub mod conjugate_arc;
+pub mod ellipse;
+pub mod floating_horizon;
 pub mod hull;
+pub mod line_clip;
 pub mod octahedral;
 pub mod packing;
 pub mod polygon;
+pub mod scan_fill;
 pub mod shadow_casters;
 pub mod union_find;
+pub mod weiler_atherton;
