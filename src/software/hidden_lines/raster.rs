@@ -1,8 +1,8 @@
 //! A drawing rasterised to PNG with the lecture's Bresenham lines
 //! (section 11, `geom::bresenham`): white, the visible lines black, and
 //! with `Hidden::Dashed` the hidden ones grey, drawn first, four pixels
-//! on and three off. A segment is first cut to the frame (a parametric
-//! clip against its four sides: Bresenham walks every pixel of a line, and
+//! on and three off. A segment is first cut to the frame (Liang–Barsky,
+//! section 18: Bresenham walks every pixel of a line, and
 //! a line that leaves the frame far behind a near-plane vertex could be
 //! very long). Pixel (i, j) covers [i, i + 1) × [j, j + 1) of the
 //! drawing's coordinates.
@@ -12,28 +12,15 @@
 
 use super::{Drawing, Error, Hidden, Segment};
 use crate::geom::bresenham::{line, Last};
+use crate::geom::line_clip::{liang_barsky, Rect};
 use glam::{DVec2, IVec2};
 use std::path::Path;
 
-/// The part of `a`–`b` inside [0, w] × [0, h], if any.
+/// The part of `a`–`b` inside [0, w] × [0, h], if any: Liang–Barsky
+/// (section 18, `geom::line_clip`).
 fn clip_to_frame([a, b]: [DVec2; 2], (w, h): (u32, u32)) -> Option<[DVec2; 2]> {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [(-d.x, a.x), (d.x, w as f64 - a.x), (-d.y, a.y), (d.y, h as f64 - a.y)] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-            continue;
-        }
-        let r = q / p;
-        if p < 0.0 {
-            t0 = t0.max(r);
-        } else {
-            t1 = t1.min(r);
-        }
-    }
-    (t0 <= t1).then(|| [a + d * t0, a + d * t1])
+    let frame = Rect { min: DVec2::ZERO, max: DVec2::new(w as f64, h as f64) };
+    liang_barsky(a, b, &frame).map(|(a, b)| [a, b])
 }
 
 /// RGBA8 pixels of `drawing`, row 0 at the top.
