@@ -58,7 +58,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit1, "1", Action::CycleShadows, "shadows: none, volumes, volumes-depth-pass, maps"),
     (KeyCode::Digit2, "2", Action::CycleLighting, "lighting model: each material's own, then each of the eight"),
     (KeyCode::Digit3, "3", Action::CycleShading, "shading: phong, gouraud, flat"),
-    (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred"),
+    (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred, software"),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
     (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
@@ -233,7 +233,8 @@ const STEPS: &[Action] = {
         CyclePath,
         CyclePosition,
         CyclePosition,
-        CyclePath, // deferred: stored, depth; forward
+        CyclePath, // deferred: stored, depth; software
+        CyclePath, // forward
         AddClipPlane,
         MoveClipPlane(2.0),
         MoveClipPlane(-1.0),
