@@ -378,6 +378,7 @@ fn render_lines(args: &RenderArgs) -> Result<()> {
         ("--path", c.path.is_some()),
         ("--position", c.position.is_some()),
         ("--lighting", c.lighting.is_some()),
+        ("--visibility", c.visibility.is_some()),
         (
             "--env, --env-*",
             c.env.is_some() || c.env_intensity.is_some() || c.env_rotate.is_some() || c.env_diffuse.is_some(),
@@ -396,7 +397,11 @@ fn render_lines(args: &RenderArgs) -> Result<()> {
     let drawing = hidden_lines::draw(&scene, size, &options)?;
     hidden_lines::write(&drawing, args.hidden.unwrap_or_default(), &args.out)?;
     let visible = drawing.visible().count();
-    println!("wrote {} ({}x{}, {} as lines, {format:?})", args.out.display(), size.0, size.1, scene.name);
+    let written = match format {
+        hidden_lines::Format::Svg => "vector SVG",
+        hidden_lines::Format::Png => "PNG, Bresenham's lines",
+    };
+    println!("wrote {} ({}x{}, {} as lines, {written})", args.out.display(), size.0, size.1, scene.name);
     println!("segments: {} ({visible} visible); {}", drawing.segments.len(), drawing.stats);
     Ok(())
 }

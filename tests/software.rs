@@ -188,8 +188,13 @@ fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
             failures.push(name.clone());
         }
         // What the exclusions leave: the textured and environment pixels
-        // still agree on average (bounds over the measured means).
-        if tex.pixels > 0 && tex.sum / tex.pixels as f64 > 0.05 || env.pixels > 0 && env.sum / env.pixels as f64 > 0.1 {
+        // still agree on average. Measured means: 2.2e-3 (textured.toml:
+        // mip level against level 0, the worst pixels on the minified
+        // checker) and 3.8e-2 (ibl.toml: the split-sum prefilter, which
+        // tests/ibl.rs bounds per object against the exact integral); the
+        // bounds are about twice and 1.6 times those.
+        if tex.pixels > 0 && tex.sum / tex.pixels as f64 > 5e-3 || env.pixels > 0 && env.sum / env.pixels as f64 > 6e-2
+        {
             failures.push(format!("{name} (excluded classes)"));
         }
     }
