@@ -17,9 +17,10 @@ use umbra::scene::lightmap::Baked;
 use umbra::scene::stereo::{Stereo, StereoOutput};
 use umbra::scene::Scene;
 use umbra::settings::{
-    parse_choice, Aov, FramePlan, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show, Visibility,
+    parse_choice, Aov, FramePlan, Hidden, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Show, Style,
+    Visibility,
 };
-use umbra::software::hidden_lines::{self, Hidden, Style};
+use umbra::software::hidden_lines;
 use umbra::vk::swapchain::PresentMode;
 use umbra::vk::{Context, ContextOptions};
 
@@ -395,7 +396,7 @@ fn render_lines(args: &RenderArgs) -> Result<()> {
     };
     let size = (plan.frame.width, plan.frame.height);
     let drawing = hidden_lines::draw(&scene, size, &options)?;
-    hidden_lines::write(&drawing, args.hidden.unwrap_or_default(), &args.out)?;
+    hidden_lines::write(&drawing, args.hidden.unwrap_or(Hidden::None), &args.out)?;
     let visible = drawing.visible().count();
     let written = match format {
         hidden_lines::Format::Svg => "vector SVG",

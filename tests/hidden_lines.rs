@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use umbra::reference::bvh::Bvh;
 use umbra::scene::Scene;
-use umbra::software::hidden_lines::{self, Drawing, Hidden, Options, Segment};
+use umbra::settings::Hidden;
+use umbra::software::hidden_lines::{self, Drawing, Options, Segment};
 
 fn teapot_scene() -> (Scene, (u32, u32)) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml");

@@ -135,6 +135,26 @@ choice! {
 }
 
 choice! {
+    /// The picture `umbra render` makes (`--style`).
+    Style ("a style") {
+        /// The renderer's shaded image.
+        Shaded = "shaded",
+        /// A hidden-line drawing (`software::hidden_lines`).
+        Lines = "lines",
+    }
+}
+
+choice! {
+    /// What a hidden-line drawing does with the hidden lines (`--hidden`).
+    Hidden ("a way to draw hidden lines") {
+        /// Left out.
+        None = "none",
+        /// Drawn dashed and grey, under the visible ones.
+        Dashed = "dashed",
+    }
+}
+
+choice! {
     /// Where the deferred lighting pass takes each pixel's world position
     /// from (`[render] position`, `--position`).
     PositionSource ("a position source") {

@@ -14,7 +14,8 @@ pub mod file;
 pub mod plan;
 
 pub use choices::{
-    parse_choice, Aov, Choice, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Visibility,
+    parse_choice, Aov, Choice, Hidden, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Style,
+    Visibility,
 };
 pub use plan::{FramePlan, PlanError, RenderOptions, Technique};
 

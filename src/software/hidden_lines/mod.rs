@@ -33,6 +33,7 @@ pub use view::{Facing, View, EDGE_ON};
 
 use crate::files::FileError;
 use crate::scene::Scene;
+use crate::settings::Hidden;
 use glam::{DVec2, DVec3, Vec4};
 use std::path::Path;
 
@@ -48,65 +49,6 @@ pub enum Error {
     #[error(transparent)]
     File(#[from] FileError),
 }
-
-/// The picture a render makes: the renderer's shaded image, or a hidden-line drawing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Style {
-    Shaded,
-    Lines,
-}
-
-/// What a hidden-line drawing does with the hidden lines.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Hidden {
-    /// Left out.
-    #[default]
-    None,
-    /// Drawn dashed and grey, under the visible ones.
-    Dashed,
-}
-
-impl Style {
-    pub const ALL: [Style; 2] = [Style::Shaded, Style::Lines];
-    pub fn name(self) -> &'static str {
-        match self {
-            Style::Shaded => "shaded",
-            Style::Lines => "lines",
-        }
-    }
-}
-
-impl Hidden {
-    pub const ALL: [Hidden; 2] = [Hidden::None, Hidden::Dashed];
-    pub fn name(self) -> &'static str {
-        match self {
-            Hidden::None => "none",
-            Hidden::Dashed => "dashed",
-        }
-    }
-}
-
-macro_rules! named_choice {
-    ($t:ty, $what:literal) => {
-        impl crate::settings::Choice for $t {
-            const WHAT: &'static str = $what;
-            fn parse(s: &str) -> Option<Self> {
-                <$t>::ALL.into_iter().find(|v| v.name() == s)
-            }
-            fn names() -> String {
-                <$t>::ALL.map(|v| v.name()).join(", ")
-            }
-            fn name(self) -> &'static str {
-                <$t>::name(self)
-            }
-            fn all() -> &'static [Self] {
-                &<$t>::ALL
-            }
-        }
-    };
-}
-named_choice!(Style, "a style");
-named_choice!(Hidden, "a way to draw hidden lines");
 
 /// How a drawing is made.
 #[derive(Debug, Clone, PartialEq)]

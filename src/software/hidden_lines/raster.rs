@@ -10,9 +10,10 @@
 //! Oracle: tests/hidden_lines.rs (the PNG's dark pixels along the visible
 //! segments, as in the SVG's rendering).
 
-use super::{Drawing, Error, Hidden, Segment};
+use super::{Drawing, Error, Segment};
 use crate::geom::bresenham::{line, Last};
 use crate::geom::line_clip::{liang_barsky, Rect};
+use crate::settings::Hidden;
 use glam::{DVec2, IVec2};
 use std::path::Path;
 

@@ -7,7 +7,8 @@
 //! Oracle: tests/hidden_lines.rs renders the file with rsvg-convert and
 //! finds dark pixels along the segments.
 
-use super::{Class, Drawing, Error, Hidden, Segment};
+use super::{Class, Drawing, Error, Segment};
+use crate::settings::Hidden;
 use std::fmt::Write;
 use std::path::Path;
 
