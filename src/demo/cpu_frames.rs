@@ -9,8 +9,9 @@
 //! waited for the slot's last submission and replaced only when they are
 //! too small (a resize). The software path renders at whatever rate the
 //! CPU reaches; the drawing is made again only when the camera, the frame
-//! size or the clip planes change. An animated scene's software frame is
-//! rendered from the posed scene (its objects moved to the pose).
+//! size, the clip planes or the pose change. An animated scene's software
+//! frame and drawing are made from the posed scene (its objects moved to
+//! the pose), the software path's scene made again each frame.
 //!
 //! Oracle: tests/view.rs (the script switches to the software path, cycles
 //! its visibility algorithms and the overlay, with zero validation
@@ -71,10 +72,22 @@ struct SlotBuffers {
     runs: Vec<(std::ops::Range<u32>, LineStyle)>,
 }
 
+/// Objects moved by an animation: (object, world transform).
+pub type Pose = [(usize, glam::Mat4)];
+
+/// What a drawing shows: the view, the frame, the clip planes and the pose.
+#[derive(PartialEq)]
+struct MadeFor {
+    camera: Camera,
+    extent: (u32, u32),
+    clip_planes: Vec<glam::Vec4>,
+    pose: Option<Vec<(usize, glam::Mat4)>>,
+}
+
 /// The drawing for one view: what it was made for, and its quads' vertices
 /// (the visible lines' first, then the hidden ones').
 struct Lines {
-    made_for: (Camera, (u32, u32), Vec<glam::Vec4>),
+    made_for: MadeFor,
     vertices: Vec<[f32; 3]>,
     visible: u32,
 }
@@ -120,15 +133,19 @@ impl CpuFrames {
         self.software = None;
     }
 
-    /// The software path's frame of `scene` seen by `camera`, as `plan` asks.
+    /// The software path's frame of `scene` (moved to `pose`, when it is
+    /// animated) seen by `camera`, as `plan` asks.
     pub fn software_frame(
         &mut self,
-        scene: &Scene,
+        (scene, pose): (&Scene, Option<&Pose>),
         plan: &FramePlan,
         camera: &Camera,
         options: &RenderOptions,
         visibility: Visibility,
     ) -> SoftwareFrame {
+        if let Some(pose) = pose {
+            self.software = Some(Software::new(&posed(scene, pose), &plan.technique));
+        }
         let software = self.software.get_or_insert_with(|| Software::new(scene, &plan.technique));
         software.render_from(camera, options, visibility)
     }
@@ -155,18 +172,24 @@ impl CpuFrames {
     pub fn write_overlay(
         &mut self,
         slot: usize,
-        (scene, plan, camera): (&Scene, &FramePlan, &Camera),
+        (scene, pose): (&Scene, Option<&Pose>),
+        (plan, camera): (&FramePlan, &Camera),
         extent: (u32, u32),
     ) -> Result<(), crate::vk::Error> {
         self.slots[slot].runs.clear();
         if self.mode == Overlay::Off {
             return Ok(());
         }
-        let made_for = (*camera, extent, plan.technique.clip_planes.clone());
+        let made_for = MadeFor {
+            camera: *camera,
+            extent,
+            clip_planes: plan.technique.clip_planes.clone(),
+            pose: pose.map(<[_]>::to_vec),
+        };
         if self.lines.as_ref().is_none_or(|l| l.made_for != made_for) {
-            let mut seen = scene.clone();
+            let mut seen = pose.map_or_else(|| scene.clone(), |pose| posed(scene, pose));
             seen.camera = *camera;
-            let options = hidden_lines::Options { clip_planes: made_for.2.clone(), ..Default::default() };
+            let options = hidden_lines::Options { clip_planes: made_for.clip_planes.clone(), ..Default::default() };
             match hidden_lines::draw(&seen, extent, &options) {
                 Ok(drawing) => self.lines = Some(lines_of(&drawing, made_for, extent)),
                 Err(e) => {
@@ -207,7 +230,7 @@ impl CpuFrames {
 }
 
 /// `scene` with its objects moved to `pose` (object, world transform).
-pub fn posed(scene: &Scene, pose: &[(usize, glam::Mat4)]) -> Scene {
+fn posed(scene: &Scene, pose: &Pose) -> Scene {
     let mut out = scene.clone();
     for &(object, transform) in pose {
         out.objects[object].transform = transform;
@@ -215,7 +238,7 @@ pub fn posed(scene: &Scene, pose: &[(usize, glam::Mat4)]) -> Scene {
     out
 }
 
-fn lines_of(drawing: &Drawing, made_for: (Camera, (u32, u32), Vec<glam::Vec4>), extent: (u32, u32)) -> Lines {
+fn lines_of(drawing: &Drawing, made_for: MadeFor, extent: (u32, u32)) -> Lines {
     let ends = |visible: bool| -> Vec<[f32; 4]> {
         (drawing.segments.iter().filter(|s| s.visible() == visible))
             .map(|s| [s.image[0].x, s.image[0].y, s.image[1].x, s.image[1].y].map(|c| c as f32))

@@ -479,21 +479,18 @@ impl App {
             self.changed_at = self.frame;
         }
         let camera = self.controls.camera;
+        let pose = pose.as_deref();
         let software = match self.plan.software {
             Some(visibility) => {
-                let posed = pose.map(|pose| {
-                    gpu.cpu.invalidate();
-                    cpu_frames::posed(&gpu.renderer.scene, &pose)
-                });
-                let scene = posed.as_ref().unwrap_or(&gpu.renderer.scene);
-                let frame = gpu.cpu.software_frame(scene, &self.plan, &camera, &options, visibility);
+                let frame =
+                    gpu.cpu.software_frame((&gpu.renderer.scene, pose), &self.plan, &camera, &options, visibility);
                 gpu.cpu.write_software(slot_index, &frame)?;
                 Some(frame)
             }
             None => None,
         };
         let size = (extent.width, extent.height);
-        gpu.cpu.write_overlay(slot_index, (&gpu.renderer.scene, &self.plan, &camera), size)?;
+        gpu.cpu.write_overlay(slot_index, (&gpu.renderer.scene, pose), (&self.plan, &camera), size)?;
         let shots = match self.screenshot && software.is_none() {
             true => Some(gpu.renderer.readbacks(&options)?),
             false => None,

@@ -1,8 +1,9 @@
 //! Line-segment clipping (lecture section 18): Cohen–Sutherland and
 //! Liang–Barsky against an axis-aligned rectangle, and Liang–Barsky against
 //! any convex region given as half-spaces, in any dimension and in
-//! homogeneous coordinates (the software path clips in clip space, before
-//! the divide, where linear interpolation is exact).
+//! homogeneous coordinates (clip space, before the divide, where linear
+//! interpolation is exact). The hidden-line PNG cuts its segments to the
+//! frame with `liang_barsky`.
 //!
 //! Cohen–Sutherland: a 4-bit outcode per endpoint (0 inside); reject when
 //! the codes share a bit, accept when both are 0, otherwise move the outside

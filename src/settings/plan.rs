@@ -225,6 +225,18 @@ impl Settings {
         let software = (self.path.value == RenderPath::Software).then_some(self.visibility.value);
         if software.is_some() {
             self.software_allowed()?;
+        } else if matches!(self.visibility.origin, Origin::Flag(_)) {
+            // A scene file may name the algorithm for a later `--path
+            // software`, and a viewer key for a later path key; a flag
+            // given for this run would do nothing.
+            return refuse(
+                &self.visibility.origin,
+                format!(
+                    "chooses the software path's visibility algorithm, and {} chooses the {} path: add --path software",
+                    self.path.origin,
+                    self.path.value.name()
+                ),
+            );
         }
         let stereo = self.stereo.value;
         if stereo.is_some() {
@@ -615,6 +627,13 @@ mod tests {
         }
         let forward = Settings::default().plan(&cornell_box()).unwrap();
         assert_eq!(forward.software, None);
+        // A visibility flag on another path would do nothing: refused; a
+        // file's or a key's waits for the software path.
+        let mut flagged = Settings::default();
+        flagged.visibility.set(Visibility::Painter, flag("--visibility"));
+        assert!(refused(&flagged).starts_with("--visibility: chooses the software path's"));
+        flagged.visibility.set(Visibility::Painter, Origin::Key("7".into()));
+        assert_eq!(flagged.plan(&cornell_box()).unwrap().software, None);
     }
 
     #[test]
