@@ -7,6 +7,7 @@ pub mod conjugate_arc;
 pub mod ellipse;
 pub mod floating_horizon;
 pub mod hull;
+pub mod implicit;
 pub mod line_clip;
 pub mod octahedral;
 pub mod packing;
