@@ -21,7 +21,7 @@ pub mod form_factors;
 pub mod hemicube;
 pub mod macroelements;
 pub mod matrix;
-mod prefix_sum;
+pub mod prefix_sum;
 pub mod solve;
 
 /// What the bake refuses, naming the scene and the fix.

@@ -5,10 +5,12 @@
 //! next level, down to one block; then, from the coarsest level up, each
 //! block adds its predecessors' total (scan_add.comp).
 //!
+//! Also numbers implicit surfaces' vertices and places their triangles
+//! (src/render/implicit.rs).
+//!
 //! Oracle: the counts and numbers it gives, against the CPU's, in
-//! tests/radiosity.rs.
+//! tests/radiosity.rs and tests/implicit.rs.
 
-use super::BakeError;
 use crate::graph::{BufferHandle, FrameGraph};
 use crate::vk::bytes::of_u32;
 use crate::vk::pipeline::Pipeline;
@@ -33,7 +35,7 @@ pub struct PrefixSum {
 
 impl PrefixSum {
     /// A prefix sum of `n` values; `levels[0]` holds them.
-    pub fn new(ctx: &Arc<Context>, name: &str, n: u32) -> Result<PrefixSum, BakeError> {
+    pub fn new(ctx: &Arc<Context>, name: &str, n: u32) -> Result<PrefixSum, crate::vk::Error> {
         let mut sizes = vec![n.max(1)];
         while *sizes.last().expect("a level") > 1 {
             sizes.push(sizes.last().expect("a level").div_ceil(BLOCK));

@@ -20,6 +20,7 @@ pub mod draw;
 pub mod environment;
 pub mod forward;
 pub mod frame;
+pub mod implicit;
 pub mod instances;
 pub mod lightmap;
 pub mod line_overlay;

@@ -32,6 +32,16 @@ impl Surface {
         self.indices.len() / 3
     }
 
+    /// Three positions and three normals per triangle, as f32: what a
+    /// renderer's unindexed mesh holds.
+    pub fn triangle_soup(&self) -> (Vec<glam::Vec3>, Vec<glam::Vec3>) {
+        let corners = self.indices.iter().map(|&i| i as usize);
+        (
+            corners.clone().map(|i| self.positions[i].as_vec3()).collect(),
+            corners.map(|i| self.normals[i].as_vec3()).collect(),
+        )
+    }
+
     fn triangles(&self) -> impl Iterator<Item = [DVec3; 3]> + '_ {
         self.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|k| self.positions[t[k] as usize]))
     }
