@@ -66,3 +66,48 @@ fn gpu_polygonisation_equals_the_cpu_twin_and_is_closed() {
         }
     });
 }
+
+/// assets/implicit_blob.raw: 16³ u8 samples over [0, 1]³ of a density
+/// falling off from two overlapping balls (255 at their centres, 128 at
+/// radius 0.3 and 0.22), x fastest.
+fn blob_volume() -> Vec<u8> {
+    let n = 16;
+    let centres = [(DVec3::new(0.45, 0.35, 0.5), 0.3), (DVec3::new(0.55, 0.68, 0.45), 0.22)];
+    (0..n * n * n)
+        .map(|k| {
+            let p = DVec3::new((k % n) as f64, (k / n % n) as f64, (k / (n * n)) as f64) / (n - 1) as f64;
+            let density = centres.iter().map(|(c, r)| 1.0 - 0.5 * (p - *c).length() / r).fold(0.0, f64::max);
+            (255.0 * density.clamp(0.0, 1.0)).round() as u8
+        })
+        .collect()
+}
+
+/// The committed volume is the generator's (set UMBRA_WRITE_ASSETS=1 to
+/// write it after changing the generator).
+#[test]
+fn the_committed_raw_volume_is_the_generators() {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/implicit_blob.raw");
+    if std::env::var_os("UMBRA_WRITE_ASSETS").is_some() {
+        std::fs::write(&path, blob_volume()).unwrap();
+    }
+    assert_eq!(std::fs::read(&path).expect("assets/implicit_blob.raw"), blob_volume());
+}
+
+/// assets/implicit.toml loads, every implicit object a closed mesh.
+#[test]
+fn the_implicit_asset_loads_closed_surfaces() {
+    let (scene, _) = common::asset("implicit.toml");
+    for o in scene.objects.iter().filter(|o| o.name != "floor") {
+        let mesh = HalfEdgeMesh::from_triangles(&o.mesh.positions, 1e-7);
+        println!(
+            "{}: {} triangles, Euler characteristic {}",
+            o.name,
+            o.mesh.triangle_count(),
+            mesh.euler_characteristic()
+        );
+        assert!(mesh.is_closed_manifold() && mesh.degenerate_triangles == 0, "{}", o.name);
+        assert!(o.mesh.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-5), "{}: unit normals", o.name);
+    }
+    let genus_one = scene.objects.iter().find(|o| o.name == "torus").unwrap();
+    assert_eq!(HalfEdgeMesh::from_triangles(&genus_one.mesh.positions, 1e-7).euler_characteristic(), 0);
+}

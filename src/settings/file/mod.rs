@@ -15,6 +15,7 @@
 mod camera;
 mod environment;
 mod gltf;
+mod implicit;
 mod objects;
 mod render;
 

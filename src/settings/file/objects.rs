@@ -2,6 +2,7 @@
 //! cones, tori, the teapot) with transforms and materials, and its lights
 //! (`[[light]]`).
 
+use super::implicit::{self, ImplicitSpec};
 use super::{finite, lighting, transform_of, LightingSpec, SceneFileError, Source};
 use crate::scene::{primitives, teapot, Light, LightKind, Material, Mesh, Object};
 use glam::Vec3;
@@ -18,6 +19,7 @@ enum Shape {
     Cone,
     Torus,
     Teapot,
+    Implicit,
 }
 
 #[derive(Debug, Deserialize)]
@@ -34,6 +36,8 @@ pub(super) struct ObjectSpec {
     segments: Option<u32>,
     /// Teapot: quads per patch side.
     density: Option<u32>,
+    /// Implicit: the field and its sampling (`implicit.rs`).
+    implicit: Option<ImplicitSpec>,
     #[serde(default)]
     translate: [f32; 3],
     #[serde(default)]
@@ -122,6 +126,8 @@ fn triangle_estimate(s: &ObjectSpec, segments: u32) -> usize {
         Shape::Cone => 2 * n,
         Shape::Torus => 2 * n * n,
         Shape::Teapot => 64 * (s.density.unwrap_or(8) as usize).pow(2),
+        // Counted once built, against what is left (`implicit::mesh`).
+        Shape::Implicit => 0,
     }
 }
 
@@ -154,8 +160,8 @@ pub(super) fn object(
     }
     *budget -= triangles;
     let key = format!(
-        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?}",
-        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density
+        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?} {:?}",
+        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density, s.implicit
     );
     let made = match s.shape {
         Shape::Box => {
@@ -183,6 +189,7 @@ pub(super) fn object(
             }
             teapot::teapot(density, 1.0)
         }
+        Shape::Implicit => implicit::mesh(src, o, &label, s.implicit.as_ref(), budget)?,
     };
     let all = [s.translate, s.rotate_deg, s.scale, s.albedo, s.emission];
     if !all.iter().all(|v| finite(v)) {
