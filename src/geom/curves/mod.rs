@@ -7,8 +7,11 @@
 //!
 //! Oracle: each module's tests; tests/curves.rs for scene files.
 
+pub mod arcs;
 pub mod bspline;
 pub mod knots;
+pub mod lane_riesenfeld;
+pub mod nurbs;
 
 /// A control net or knot vector that defines no curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
