@@ -14,5 +14,6 @@ pub mod packing;
 pub mod polygon;
 pub mod scan_fill;
 pub mod shadow_casters;
+pub mod trimesh;
 pub mod union_find;
 pub mod weiler_atherton;

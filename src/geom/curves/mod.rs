@@ -2,16 +2,19 @@
 //! (`bspline`), Boehm knot insertion, clamping and degree elevation
 //! (`knots`), Lane-Riesenfeld subdivision (`lane_riesenfeld`), rational
 //! curves / NURBS (`nurbs`), rational circular arcs (`arcs`), and tubes
-//! along curves with rotation-minimising frames (`frames`, `tube`). Bézier
+//! along curves with rotation-minimising frames (`flatten`, `frames`, `tube`). Bézier
 //! curves are `geom::bezier`.
 //!
 //! Oracle: each module's tests; tests/curves.rs for scene files.
 
 pub mod arcs;
 pub mod bspline;
+pub mod flatten;
+pub mod frames;
 pub mod knots;
 pub mod lane_riesenfeld;
 pub mod nurbs;
+pub mod tube;
 
 /// A control net or knot vector that defines no curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
