@@ -8,4 +8,7 @@
 //! Oracle: each module's tests; the area convergence of a surface of
 //! revolution in `spherical_product`.
 
+pub mod compatible;
+pub mod loft;
 pub mod spherical_product;
+pub mod translation;
