@@ -7,6 +7,15 @@
 
 use glam::DVec3;
 
+/// Why a tessellator made no mesh.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TessellationError {
+    #[error("the tessellation would make more than {0} triangles: raise the tolerance")]
+    Budget(usize),
+    #[error("the surface is not finite at (u, v) = ({0}, {1})")]
+    NotFinite(f64, f64),
+}
+
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TriMesh {
     pub positions: Vec<DVec3>,

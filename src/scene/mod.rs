@@ -46,6 +46,17 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// A triangle list from `geom`'s indexed mesh (curves, patches, sweeps
+    /// tessellated with their exact normals).
+    pub fn from_indexed(m: &crate::geom::trimesh::TriMesh) -> Mesh {
+        let corners = m.triangles.iter().flatten().map(|&i| i as usize);
+        Mesh {
+            positions: corners.clone().map(|i| m.positions[i].as_vec3()).collect(),
+            normals: corners.map(|i| m.normals[i].as_vec3()).collect(),
+            ..Mesh::default()
+        }
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.positions.len() / 3
     }

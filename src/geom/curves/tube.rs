@@ -16,7 +16,7 @@
 use super::flatten::parameters;
 use super::frames::{perpendicular, rotation_minimising};
 use super::nurbs::Nurbs;
-use crate::geom::trimesh::TriMesh;
+use crate::geom::trimesh::{TessellationError, TriMesh};
 use glam::{DQuat, DVec3};
 
 /// Sides of a ring of radius ρ whose sagitta is at most `tolerance`.
@@ -85,9 +85,14 @@ fn is_closed(c: &Nurbs) -> bool {
     (p0 - p1).length() <= 1e-9 * scale && d0.normalize().dot(d1.normalize()) > 1.0 - 1e-9
 }
 
-/// The curve as a tube of radius ρ, flattened to `tolerance`.
-pub fn curve_tube(c: &Nurbs, radius: f64, tolerance: f64) -> TriMesh {
+/// The curve as a tube of radius ρ, flattened to `tolerance`, refused
+/// before it is built if it would make more than `max_triangles`.
+pub fn curve_tube(c: &Nurbs, radius: f64, tolerance: f64, max_triangles: usize) -> Result<TriMesh, TessellationError> {
     let t = parameters(c, tolerance);
+    let k = sides(radius, tolerance);
+    if 2 * k * (t.len() + 1) > max_triangles {
+        return Err(TessellationError::Budget(max_triangles));
+    }
     let (mut points, mut tangents): (Vec<DVec3>, Vec<DVec3>) = t.iter().map(|&t| c.point_and_derivative(t)).unzip();
     // A vanishing derivative (a cusp, repeated control points) borrows the
     // chord's direction.
@@ -104,7 +109,7 @@ pub fn curve_tube(c: &Nurbs, radius: f64, tolerance: f64) -> TriMesh {
         points[last] = points[0];
         tangents[last] = tangents[0];
     }
-    sweep_circle(&points, &tangents, radius, sides(radius, tolerance), closed)
+    Ok(sweep_circle(&points, &tangents, radius, k, closed))
 }
 
 /// The control polygon's legs as thin closed tubes.
@@ -130,7 +135,7 @@ mod tests {
         let points = vec![DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 2.0, 0.0)];
         let c = Nurbs::from_homogeneous(BSpline::clamped_uniform(2, points.iter().map(|p| p.extend(1.0)).collect()).unwrap());
         let (rho, tol) = (0.1, 1e-3);
-        let m = curve_tube(&c, rho, tol);
+        let m = curve_tube(&c, rho, tol, 100_000).unwrap();
         let k = sides(rho, tol) as f64;
         let len = 8f64.sqrt();
         // A k-gon prism inscribed in the circle of radius ρ.
@@ -144,7 +149,8 @@ mod tests {
     #[test]
     fn tube_vertices_lie_at_the_radius_from_the_curve_and_normals_point_out() {
         let c = crate::geom::curves::arcs::circle(DVec3::ZERO, 1.0);
-        let m = curve_tube(&c, 0.2, 1e-3);
+        let m = curve_tube(&c, 0.2, 1e-3, 100_000).unwrap();
+        assert_eq!(curve_tube(&c, 0.2, 1e-3, 1000), Err(TessellationError::Budget(1000)));
         for (p, n) in m.positions.iter().zip(&m.normals) {
             let on_axis = DVec3::new(p.x, p.y, 0.0).normalize();
             assert!(((*p - on_axis).length() - 0.2).abs() < 1e-12);

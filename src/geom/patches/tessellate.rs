@@ -27,20 +27,13 @@
 //! `sweep::spherical_product`).
 
 use super::Surface;
-use crate::geom::trimesh::TriMesh;
+use crate::geom::trimesh::{TessellationError, TriMesh};
 use glam::DVec3;
 use std::collections::{HashMap, HashSet};
 
 /// The deepest split of a knot cell.
 pub const MAX_DEPTH: u32 = 12;
 
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TessellationError {
-    #[error("the tessellation would make more than {0} triangles: raise the tolerance")]
-    Budget(usize),
-    #[error("the surface is not finite at (u, v) = ({0}, {1})")]
-    NotFinite(f64, f64),
-}
 
 /// A node of the quadtree: level and its cell's indices on that level's grid.
 type Node = (u32, i64, i64);

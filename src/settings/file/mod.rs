@@ -13,10 +13,13 @@
 //! the built-in one; a corpus of malformed files, each refused by name).
 
 mod camera;
+mod curve;
 mod environment;
 mod gltf;
 mod objects;
+mod patch;
 mod render;
+mod sweep;
 
 use super::{PlanError, Settings};
 use crate::scene::environment::Environment;

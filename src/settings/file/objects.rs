@@ -18,6 +18,9 @@ enum Shape {
     Cone,
     Torus,
     Teapot,
+    Curve,
+    Patch,
+    Sweep,
 }
 
 #[derive(Debug, Deserialize)]
@@ -34,6 +37,10 @@ pub(super) struct ObjectSpec {
     segments: Option<u32>,
     /// Teapot: quads per patch side.
     density: Option<u32>,
+    /// Curve, patch, sweep: their tables (curve.rs, patch.rs, sweep.rs).
+    curve: Option<Spanned<super::curve::CurveSpec>>,
+    patch: Option<Spanned<super::patch::PatchSpec>>,
+    sweep: Option<Spanned<super::sweep::SweepSpec>>,
     #[serde(default)]
     translate: [f32; 3],
     #[serde(default)]
@@ -122,7 +129,20 @@ fn triangle_estimate(s: &ObjectSpec, segments: u32) -> usize {
         Shape::Cone => 2 * n,
         Shape::Torus => 2 * n * n,
         Shape::Teapot => 64 * (s.density.unwrap_or(8) as usize).pow(2),
+        // Counted once built, against what is left.
+        Shape::Curve | Shape::Patch | Shape::Sweep => 0,
     }
+}
+
+/// The shape's one nested table, required.
+fn table<'a, T>(
+    src: &Source,
+    o: &Spanned<ObjectSpec>,
+    label: &str,
+    key: &str,
+    t: &'a Option<Spanned<T>>,
+) -> Result<&'a Spanned<T>, SceneFileError> {
+    t.as_ref().ok_or_else(|| src.error(o, format!("{label}: {key}"), format!("shape = \"{key}\" needs its table: {key} = {{ ... }}")))
 }
 
 /// Meshes made so far, by shape and parameters: objects with the same shape
@@ -154,8 +174,8 @@ pub(super) fn object(
     }
     *budget -= triangles;
     let key = format!(
-        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?}",
-        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density
+        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?} {:?} {:?} {:?}",
+        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density, s.curve, s.patch, s.sweep
     );
     let made = match s.shape {
         Shape::Box => {
@@ -183,6 +203,9 @@ pub(super) fn object(
             }
             teapot::teapot(density, 1.0)
         }
+        Shape::Curve => super::curve::mesh(src, &label, table(src, o, &label, "curve", &s.curve)?, budget)?,
+        Shape::Patch => super::patch::mesh(src, &label, table(src, o, &label, "patch", &s.patch)?, budget)?,
+        Shape::Sweep => super::sweep::mesh(src, &label, table(src, o, &label, "sweep", &s.sweep)?, budget)?,
     };
     let all = [s.translate, s.rotate_deg, s.scale, s.albedo, s.emission];
     if !all.iter().all(|v| finite(v)) {
