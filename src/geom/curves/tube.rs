@@ -112,14 +112,17 @@ pub fn curve_tube(c: &Nurbs, radius: f64, tolerance: f64, max_triangles: usize) 
     Ok(sweep_circle(&points, &tangents, radius, k, closed))
 }
 
-/// The control polygon's legs as thin closed tubes.
+/// The control polygon's legs as thin closed tubes, each pulled back by
+/// its radius at both ends, so that neighbouring legs never touch (the
+/// mesh stays a union of disjoint closed pieces).
 pub fn polygon_tubes(points: &[DVec3], radius: f64, tolerance: f64) -> TriMesh {
     let mut mesh = TriMesh::default();
     for w in points.windows(2) {
         let d = w[1] - w[0];
-        if d.length() > 1e-12 {
+        if d.length() > 4.0 * radius {
             let t = d.normalize();
-            mesh.append(&sweep_circle(w, &[t, t], radius, sides(radius, tolerance), false));
+            let ends = [w[0] + t * radius, w[1] - t * radius];
+            mesh.append(&sweep_circle(&ends, &[t, t], radius, sides(radius, tolerance), false));
         }
     }
     mesh

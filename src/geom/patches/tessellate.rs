@@ -128,6 +128,13 @@ pub fn tessellate(s: &dyn Surface, tolerance: f64, max_triangles: usize) -> Resu
         (0..grid.cells(0, 0)).flat_map(|i| (0..grid.cells(1, 0)).map(move |j| (0, i, j))).collect();
     // Each leaf makes at most 8 triangles.
     let over = |leaves: usize| leaves * 8 > max_triangles.saturating_mul(2).max(64);
+    // A chord error falls about 4 times per split, so a knot cell of error
+    // e needs about e / tolerance leaves: refuse at once a tolerance that
+    // would need 16 times the budget, rather than build towards it.
+    let predicted: f64 = work.iter().map(|&n| (grid.chord_error(n) / tolerance).max(1.0) * 4.0).sum();
+    if predicted > 16.0 * max_triangles as f64 {
+        return Err(TessellationError::Budget(max_triangles));
+    }
     while let Some(n) = work.pop() {
         if n.0 < MAX_DEPTH && grid.chord_error(n) > tolerance {
             internal.insert(n);
