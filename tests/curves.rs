@@ -64,7 +64,8 @@ fn the_sphere_from_a_file_lies_at_its_radius() {
     let (scene, _) = file::parse("sphere.toml", text).unwrap();
     let mesh = scene.objects[0].world_mesh();
     let worst = mesh.positions.iter().map(|p| (p.length() - 0.7).abs()).fold(0.0f32, f32::max);
-    let normal = mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| 1.0 - p.normalize().dot(*n)).fold(0.0f32, f32::max);
+    let normal =
+        mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| 1.0 - p.normalize().dot(*n)).fold(0.0f32, f32::max);
     println!("NURBS sphere r = 0.7 from a file: {} triangles, worst radius error {worst:.1e} (f32), worst normal error {normal:.1e}", mesh.triangle_count());
     assert!(worst < 1e-6 && normal < 1e-5);
 }

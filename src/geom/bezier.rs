@@ -38,7 +38,7 @@ pub fn de_casteljau<P: Point>(points: &[P], t: f64) -> P {
 pub fn point_and_derivative<P: Point>(points: &[P], t: f64) -> (P, P) {
     let n = points.len() - 1;
     if n == 0 {
-        return (points[0], points[0] - points[0]);
+        return (points[0], points[0] * 0.0);
     }
     let mut p = points.to_vec();
     while p.len() > 2 {

@@ -135,8 +135,10 @@ mod tests {
 
     #[test]
     fn a_straight_tube_is_a_capped_prism_at_radius_rho() {
-        let points = vec![DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 2.0, 0.0)];
-        let c = Nurbs::from_homogeneous(BSpline::clamped_uniform(2, points.iter().map(|p| p.extend(1.0)).collect()).unwrap());
+        let points = [DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 2.0, 0.0)];
+        let c = Nurbs::from_homogeneous(
+            BSpline::clamped_uniform(2, points.iter().map(|p| p.extend(1.0)).collect()).unwrap(),
+        );
         let (rho, tol) = (0.1, 1e-3);
         let m = curve_tube(&c, rho, tol, 100_000).unwrap();
         let k = sides(rho, tol) as f64;

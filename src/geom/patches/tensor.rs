@@ -142,9 +142,7 @@ pub(crate) mod tests {
 
     pub(crate) fn net(rows: usize, cols: usize) -> Vec<Vec<DVec3>> {
         (0..rows)
-            .map(|i| {
-                (0..cols).map(|j| DVec3::new(i as f64, ((i * 3 + j * 5) % 7) as f64 * 0.3, j as f64)).collect()
-            })
+            .map(|i| (0..cols).map(|j| DVec3::new(i as f64, ((i * 3 + j * 5) % 7) as f64 * 0.3, j as f64)).collect())
             .collect()
     }
 
@@ -160,7 +158,8 @@ pub(crate) mod tests {
     fn over_bezier_knots_de_boor_is_de_casteljau() {
         let n = net(4, 3);
         let bezier = BezierPatch::new(n.clone()).unwrap();
-        let b = TensorProduct::new([3, 2], vec![0., 0., 0., 0., 1., 1., 1., 1.], vec![0., 0., 0., 1., 1., 1.], n).unwrap();
+        let b =
+            TensorProduct::new([3, 2], vec![0., 0., 0., 0., 1., 1., 1., 1.], vec![0., 0., 0., 1., 1., 1.], n).unwrap();
         let mut worst = 0.0f64;
         for (u, v) in [(0.0, 0.0), (0.3, 0.7), (1.0, 0.5), (0.5, 1.0), (0.9, 0.1)] {
             let (x, y) = (bezier.eval(u, v), b.eval(u, v));

@@ -34,7 +34,6 @@ use std::collections::{HashMap, HashSet};
 /// The deepest split of a knot cell.
 pub const MAX_DEPTH: u32 = 12;
 
-
 /// A node of the quadtree: level and its cell's indices on that level's grid.
 type Node = (u32, i64, i64);
 
@@ -203,28 +202,29 @@ fn triangulate(
     let d = MAX_DEPTH + 1;
     let mut mesh = TriMesh::default();
     let mut keyed: HashMap<(i64, i64), u32> = HashMap::new();
-    let mut vertex = |mesh: &mut TriMesh, (u, v): (f64, f64), key: Option<(i64, i64)>| -> Result<u32, TessellationError> {
-        if let Some(k) = key {
-            if let Some(&i) = keyed.get(&k) {
-                return Ok(i);
+    let mut vertex =
+        |mesh: &mut TriMesh, (u, v): (f64, f64), key: Option<(i64, i64)>| -> Result<u32, TessellationError> {
+            if let Some(k) = key {
+                if let Some(&i) = keyed.get(&k) {
+                    return Ok(i);
+                }
             }
-        }
-        let [p, su, sv] = grid.s.eval(u, v);
-        let mut n = su.cross(sv);
-        if n.length() <= 1e-12 * (su.length() + sv.length()).max(1e-300).powi(2) {
-            let (u2, v2) = (u + (centre.0 - u) * 1e-5, v + (centre.1 - v) * 1e-5);
-            let [_, a, b] = grid.s.eval(u2, v2);
-            n = a.cross(b);
-        }
-        if !p.is_finite() || !n.is_finite() {
-            return Err(TessellationError::NotFinite(u, v));
-        }
-        let i = mesh.vertex(p, n.normalize_or(DVec3::Y));
-        if let Some(k) = key {
-            keyed.insert(k, i);
-        }
-        Ok(i)
-    };
+            let [p, su, sv] = grid.s.eval(u, v);
+            let mut n = su.cross(sv);
+            if n.length() <= 1e-12 * (su.length() + sv.length()).max(1e-300).powi(2) {
+                let (u2, v2) = (u + (centre.0 - u) * 1e-5, v + (centre.1 - v) * 1e-5);
+                let [_, a, b] = grid.s.eval(u2, v2);
+                n = a.cross(b);
+            }
+            if !p.is_finite() || !n.is_finite() {
+                return Err(TessellationError::NotFinite(u, v));
+            }
+            let i = mesh.vertex(p, n.normalize_or(DVec3::Y));
+            if let Some(k) = key {
+                keyed.insert(k, i);
+            }
+            Ok(i)
+        };
     let mut sorted: Vec<&Node> = leaves.iter().collect();
     sorted.sort();
     for &n in sorted {
@@ -262,7 +262,8 @@ fn triangulate(
             ring.push((i2, j2 + 1));
         }
         let c = vertex(&mut mesh, at(i2 + 1, j2 + 1), None)?;
-        let ids = ring.iter().map(|&(a, b)| vertex(&mut mesh, at(a, b), Some(key(a, b)))).collect::<Result<Vec<_>, _>>()?;
+        let ids =
+            ring.iter().map(|&(a, b)| vertex(&mut mesh, at(a, b), Some(key(a, b)))).collect::<Result<Vec<_>, _>>()?;
         for k in 0..ids.len() {
             let t = [c, ids[k], ids[(k + 1) % ids.len()]];
             let [a, b, e] = t.map(|x| mesh.positions[x as usize]);
@@ -308,7 +309,13 @@ mod tests {
 
     #[test]
     fn normals_are_unit_and_agree_with_the_winding() {
-        let b = TensorProduct::new([2, 3], vec![0., 0., 0., 0.4, 1., 1., 1.], vec![0., 0., 0., 0., 0.5, 1., 1., 1., 1.], net(4, 5)).unwrap();
+        let b = TensorProduct::new(
+            [2, 3],
+            vec![0., 0., 0., 0.4, 1., 1., 1.],
+            vec![0., 0., 0., 0., 0.5, 1., 1., 1., 1.],
+            net(4, 5),
+        )
+        .unwrap();
         for s in [&b as &dyn Surface, &sphere(1.0)] {
             let m = tessellate(s, 1e-3, 1_000_000).unwrap();
             for t in &m.triangles {

@@ -63,11 +63,8 @@ pub fn compatible(curves: &[Nurbs]) -> Vec<BSpline<DVec4>> {
             }
         }
         // One value per knot, shared by all curves.
-        let knots = s
-            .knots()
-            .iter()
-            .map(|&u| all.iter().find(|(v, _)| (u - *v).abs() <= SAME).map_or(u, |x| x.0))
-            .collect();
+        let knots =
+            s.knots().iter().map(|&u| all.iter().find(|(v, _)| (u - *v).abs() <= SAME).map_or(u, |x| x.0)).collect();
         *s = BSpline::new(degree, knots, s.points().to_vec()).expect("snapping within 1e-12 keeps the net valid");
     }
     c
@@ -81,7 +78,9 @@ mod tests {
 
     #[test]
     fn sections_share_one_basis_and_keep_their_shapes() {
-        let line = Nurbs::new(1, vec![2.0, 2.0, 3.0, 5.0, 5.0], &[DVec3::ZERO, DVec3::X, DVec3::new(2.0, 1.0, 0.0)], None).unwrap();
+        let line =
+            Nurbs::new(1, vec![2.0, 2.0, 3.0, 5.0, 5.0], &[DVec3::ZERO, DVec3::X, DVec3::new(2.0, 1.0, 0.0)], None)
+                .unwrap();
         let cubic = Nurbs::new(
             3,
             vec![0., 0., 0., 0., 0.25, 0.5, 1., 1., 1., 1.],

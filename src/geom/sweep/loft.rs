@@ -68,7 +68,7 @@ pub fn loft(sections: &[Nurbs]) -> NurbsSurface {
         // a d_k + b d_(k+1) + c d_(k+2) = q_k.
         let n = big_k - 1;
         let coef: Vec<[f64; 3]> = (1..=n).map(|k| cubic_basis_at_knot(&u, k + 3)).collect();
-        let mut rhs: Vec<DVec4> = (1..=n).map(|k| q(k)).collect();
+        let mut rhs: Vec<DVec4> = (1..=n).map(q).collect();
         rhs[0] -= d[1][j] * coef[0][0];
         rhs[n - 1] -= d[big_k + 1][j] * coef[n - 1][2];
         // Thomas' algorithm.
@@ -117,7 +117,13 @@ mod tests {
             Nurbs::new(
                 3,
                 vec![0., 0., 0., 0., 0.5, 1., 1., 1., 1.],
-                &[DVec3::new(0.5, 0.0, 1.0), DVec3::new(0.5, 0.5, 1.0), DVec3::new(-0.5, 0.5, 1.2), DVec3::new(-0.5, -0.5, 1.0), DVec3::new(0.5, 0.0, 1.0)],
+                &[
+                    DVec3::new(0.5, 0.0, 1.0),
+                    DVec3::new(0.5, 0.5, 1.0),
+                    DVec3::new(-0.5, 0.5, 1.2),
+                    DVec3::new(-0.5, -0.5, 1.0),
+                    DVec3::new(0.5, 0.0, 1.0),
+                ],
                 None,
             )
             .unwrap(),

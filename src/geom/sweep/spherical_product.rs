@@ -56,7 +56,13 @@ mod tests {
 
     #[test]
     fn the_product_is_its_definition() {
-        let e = Nurbs::new(2, vec![0., 0., 0., 0.5, 1., 1., 1.], &[DVec3::new(1., 0., 0.), DVec3::new(1., 1., 0.), DVec3::new(-0.5, 1.5, 0.), DVec3::new(-1., 0.2, 0.)], Some(&[1.0, 0.7, 1.3, 1.0])).unwrap();
+        let e = Nurbs::new(
+            2,
+            vec![0., 0., 0., 0.5, 1., 1., 1.],
+            &[DVec3::new(1., 0., 0.), DVec3::new(1., 1., 0.), DVec3::new(-0.5, 1.5, 0.), DVec3::new(-1., 0.2, 0.)],
+            Some(&[1.0, 0.7, 1.3, 1.0]),
+        )
+        .unwrap();
         let m = half_circle(DVec3::new(0.3, 0.1, 0.0), 0.8);
         let s = spherical_product(&e, &m);
         for (u, v) in [(0.1, 0.2), (0.5, 0.5), (0.77, 0.9)] {
@@ -83,7 +89,7 @@ mod tests {
             let order = last.map_or(f64::NAN, |(t0, e0)| (e0 / err).ln() / (t0 / tol).ln());
             println!("{tol:>10.2e} {:>9} {err:>12.3e} {order:>8.2}", m.triangle_count());
             assert!(err > 0.0, "inscribed triangles have less area");
-            if let Some(..) = last {
+            if last.is_some() {
                 orders.push(order);
             }
             last = Some((tol, err));

@@ -42,7 +42,13 @@ mod tests {
         let guide = Nurbs::new(
             3,
             vec![0., 0., 0., 0., 0.5, 1., 1., 1., 1.],
-            &[DVec3::ZERO, DVec3::new(0.0, 1.0, 0.5), DVec3::new(0.5, 2.0, 0.0), DVec3::new(0.0, 3.0, -0.5), DVec3::new(0.2, 4.0, 0.0)],
+            &[
+                DVec3::ZERO,
+                DVec3::new(0.0, 1.0, 0.5),
+                DVec3::new(0.5, 2.0, 0.0),
+                DVec3::new(0.0, 3.0, -0.5),
+                DVec3::new(0.2, 4.0, 0.0),
+            ],
             Some(&[1.0, 2.0, 0.5, 1.0, 1.5]),
         )
         .unwrap();

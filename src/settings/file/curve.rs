@@ -50,7 +50,13 @@ fn key_of(e: &CurveError) -> &'static str {
 }
 
 /// A positive, finite number, or the default.
-pub(super) fn positive<T>(src: &Source, span: &Spanned<T>, what: &str, v: Option<f64>, default: f64) -> Result<f64, SceneFileError> {
+pub(super) fn positive<T>(
+    src: &Source,
+    span: &Spanned<T>,
+    what: &str,
+    v: Option<f64>,
+    default: f64,
+) -> Result<f64, SceneFileError> {
     match v.unwrap_or(default) {
         x if x.is_finite() && x > 0.0 => Ok(x),
         x => Err(src.error(span, what, format!("{x} must be a positive number"))),
@@ -60,7 +66,13 @@ pub(super) fn positive<T>(src: &Source, span: &Spanned<T>, what: &str, v: Option
 /// The curve of a table `what` (its label for errors), with points of
 /// `dims` coordinates (2: the xy plane); `drawn` for shape = "curve",
 /// whose table alone may say how to draw it.
-pub(super) fn nurbs(src: &Source, span: &Spanned<CurveSpec>, what: &str, dims: usize, drawn: bool) -> Result<Nurbs, SceneFileError> {
+pub(super) fn nurbs(
+    src: &Source,
+    span: &Spanned<CurveSpec>,
+    what: &str,
+    dims: usize,
+    drawn: bool,
+) -> Result<Nurbs, SceneFileError> {
     let s = span.get_ref();
     let err = |key: &str, message: String| src.error(span, format!("{what}.{key}"), message);
     if !drawn && (s.tube_radius.is_some() || s.tolerance.is_some() || s.control_polygon.is_some()) {
@@ -78,7 +90,14 @@ pub(super) fn nurbs(src: &Source, span: &Spanned<CurveSpec>, what: &str, dims: u
     }
     let degree = match (s.kind, s.degree) {
         (CurveKind::Bezier, Some(d)) if d + 1 != points.len() => {
-            return Err(err("degree", format!("a Bézier curve of {} points has degree {}: drop degree or fix it", points.len(), points.len() - 1)))
+            return Err(err(
+                "degree",
+                format!(
+                    "a Bézier curve of {} points has degree {}: drop degree or fix it",
+                    points.len(),
+                    points.len() - 1
+                ),
+            ))
         }
         (CurveKind::Bezier, _) => points.len() - 1,
         (_, d) => d.unwrap_or(3.min(points.len() - 1)),
@@ -104,7 +123,10 @@ pub(super) fn nurbs(src: &Source, span: &Spanned<CurveSpec>, what: &str, dims: u
             return Err(err("weights", "a B-spline has no weights: use kind = \"nurbs\" for a rational curve".into()))
         }
         (CurveKind::Nurbs, None) => {
-            return Err(err("weights", "a NURBS curve needs one weight per point: give weights, or use kind = \"bspline\"".into()))
+            return Err(err(
+                "weights",
+                "a NURBS curve needs one weight per point: give weights, or use kind = \"bspline\"".into(),
+            ))
         }
         (_, w) => w.as_deref(),
     };
@@ -112,14 +134,26 @@ pub(super) fn nurbs(src: &Source, span: &Spanned<CurveSpec>, what: &str, dims: u
 }
 
 /// The tube mesh of shape = "curve", within the file's triangle budget.
-pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<CurveSpec>, budget: &mut usize) -> Result<Mesh, SceneFileError> {
+pub(super) fn mesh(
+    src: &Source,
+    label: &str,
+    spec: &Spanned<CurveSpec>,
+    budget: &mut usize,
+) -> Result<Mesh, SceneFileError> {
     let what = format!("{label}: curve");
     let c = nurbs(src, spec, &what, 3, true)?;
     let s = spec.get_ref();
-    let radius = positive(src, spec, &format!("{what}.tube_radius"), s.tube_radius, f64::NAN)
-        .map_err(|_| src.error(spec, format!("{what}.tube_radius"), "give the tube's radius in metres, a positive number"))?;
+    let radius = positive(src, spec, &format!("{what}.tube_radius"), s.tube_radius, f64::NAN).map_err(|_| {
+        src.error(spec, format!("{what}.tube_radius"), "give the tube's radius in metres, a positive number")
+    })?;
     let tolerance = positive(src, spec, &format!("{what}.tolerance"), s.tolerance, radius / 10.0)?;
-    let over = |e: TessellationError| src.error(spec, format!("{what}.tolerance"), format!("{e}: the file's objects may make at most {} triangles", super::objects::TRIANGLE_BUDGET));
+    let over = |e: TessellationError| {
+        src.error(
+            spec,
+            format!("{what}.tolerance"),
+            format!("{e}: the file's objects may make at most {} triangles", super::objects::TRIANGLE_BUDGET),
+        )
+    };
     let mut m = curve_tube(&c, radius, tolerance, *budget).map_err(over)?;
     if s.control_polygon.unwrap_or(false) {
         m.append(&polygon_tubes(&c.control_points(), radius * 0.35, tolerance));

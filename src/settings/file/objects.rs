@@ -142,7 +142,9 @@ fn table<'a, T>(
     key: &str,
     t: &'a Option<Spanned<T>>,
 ) -> Result<&'a Spanned<T>, SceneFileError> {
-    t.as_ref().ok_or_else(|| src.error(o, format!("{label}: {key}"), format!("shape = \"{key}\" needs its table: {key} = {{ ... }}")))
+    t.as_ref().ok_or_else(|| {
+        src.error(o, format!("{label}: {key}"), format!("shape = \"{key}\" needs its table: {key} = {{ ... }}"))
+    })
 }
 
 /// Meshes made so far, by shape and parameters: objects with the same shape

@@ -62,21 +62,39 @@ fn clamped_uniform(degree: usize, count: usize) -> Vec<f64> {
 }
 
 /// The tessellated patch, within the file's triangle budget.
-pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<PatchSpec>, budget: &mut usize) -> Result<Mesh, SceneFileError> {
+pub(super) fn mesh(
+    src: &Source,
+    label: &str,
+    spec: &Spanned<PatchSpec>,
+    budget: &mut usize,
+) -> Result<Mesh, SceneFileError> {
     let what = format!("{label}: patch");
     let err = |key: &str, message: String| src.error(spec, format!("{what}.{key}"), message);
     let s = spec.get_ref();
     let tolerance = positive(src, spec, &format!("{what}.tolerance"), s.tolerance, 1e-3)?;
     let surface: Box<dyn Surface> = match (s.kind, s.preset) {
         (Some(_), Some(_)) | (None, None) => {
-            return Err(err("kind", "give exactly one of kind (bezier, bspline, nurbs) and preset (sphere, torus)".into()))
+            return Err(err(
+                "kind",
+                "give exactly one of kind (bezier, bspline, nurbs) and preset (sphere, torus)".into(),
+            ))
         }
         (None, Some(preset)) => {
-            if s.points.is_some() || s.weights.is_some() || s.knots_u.is_some() || s.knots_v.is_some() || s.degree.is_some() {
-                return Err(err("preset", "a preset takes no control net: drop points, weights, knots and degree".into()));
+            if s.points.is_some()
+                || s.weights.is_some()
+                || s.knots_u.is_some()
+                || s.knots_v.is_some()
+                || s.degree.is_some()
+            {
+                return Err(err(
+                    "preset",
+                    "a preset takes no control net: drop points, weights, knots and degree".into(),
+                ));
             }
             match preset {
-                Preset::Sphere => Box::new(presets::sphere(positive(src, spec, &format!("{what}.radius"), s.radius, 0.5)?)),
+                Preset::Sphere => {
+                    Box::new(presets::sphere(positive(src, spec, &format!("{what}.radius"), s.radius, 0.5)?))
+                }
                 Preset::Torus => {
                     let major = positive(src, spec, &format!("{what}.major_radius"), s.major_radius, 0.5)?;
                     let minor = positive(src, spec, &format!("{what}.minor_radius"), s.minor_radius, 0.15)?;
@@ -90,7 +108,10 @@ pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<PatchSpec>, budget:
         (Some(kind), None) => net_surface(&err, kind, s)?,
     };
     let m = tessellate(surface.as_ref(), tolerance, *budget).map_err(|e| {
-        err("tolerance", format!("{e}: the file's objects may make at most {} triangles", super::objects::TRIANGLE_BUDGET))
+        err(
+            "tolerance",
+            format!("{e}: the file's objects may make at most {} triangles", super::objects::TRIANGLE_BUDGET),
+        )
     })?;
     finish(&err, m, budget)
 }
@@ -114,9 +135,13 @@ fn net_surface(
     s: &PatchSpec,
 ) -> Result<Box<dyn Surface>, SceneFileError> {
     if s.radius.is_some() || s.major_radius.is_some() || s.minor_radius.is_some() {
-        return Err(err("radius", "radius, major_radius and minor_radius belong to preset = \"sphere\" or \"torus\"".into()));
+        return Err(err(
+            "radius",
+            "radius, major_radius and minor_radius belong to preset = \"sphere\" or \"torus\"".into(),
+        ));
     }
-    let rows = s.points.as_ref().ok_or_else(|| err("points", "give the control net as rows of [x, y, z] points".into()))?;
+    let rows =
+        s.points.as_ref().ok_or_else(|| err("points", "give the control net as rows of [x, y, z] points".into()))?;
     let cols = rows.first().map_or(0, Vec::len);
     if rows.len() < 2 || cols < 2 {
         return Err(err("points", "the net needs at least 2 rows of at least 2 points".into()));
@@ -124,7 +149,10 @@ fn net_surface(
     let mut net = Vec::new();
     for (i, row) in rows.iter().enumerate() {
         if row.len() != cols {
-            return Err(err("points", format!("row {i} has {} points, row 0 has {cols}: every row needs as many", row.len())));
+            return Err(err(
+                "points",
+                format!("row {i} has {} points, row 0 has {cols}: every row needs as many", row.len()),
+            ));
         }
         let mut r = Vec::new();
         for (j, p) in row.iter().enumerate() {
@@ -138,10 +166,22 @@ fn net_surface(
     let size = [rows.len(), cols];
     if kind == PatchKind::Bezier {
         if s.knots_u.is_some() || s.knots_v.is_some() || s.weights.is_some() {
-            return Err(err("knots_u", "a Bézier patch has no knots or weights: use kind = \"bspline\" or \"nurbs\"".into()));
+            return Err(err(
+                "knots_u",
+                "a Bézier patch has no knots or weights: use kind = \"bspline\" or \"nurbs\"".into(),
+            ));
         }
         if s.degree.is_some_and(|d| d != [size[0] - 1, size[1] - 1]) {
-            return Err(err("degree", format!("a Bézier net of {} x {} points has degree [{}, {}]", size[0], size[1], size[0] - 1, size[1] - 1)));
+            return Err(err(
+                "degree",
+                format!(
+                    "a Bézier net of {} x {} points has degree [{}, {}]",
+                    size[0],
+                    size[1],
+                    size[0] - 1,
+                    size[1] - 1
+                ),
+            ));
         }
         return Ok(Box::new(BezierPatch::new(net).expect("a checked rectangle")));
     }
@@ -157,14 +197,16 @@ fn net_surface(
             return Err(err("weights", "a B-spline patch has no weights: use kind = \"nurbs\"".into()))
         }
         (PatchKind::Nurbs, None) => {
-            return Err(err("weights", "a NURBS patch needs weights, rows of one per point: give weights or use kind = \"bspline\"".into()))
+            return Err(err(
+                "weights",
+                "a NURBS patch needs weights, rows of one per point: give weights or use kind = \"bspline\"".into(),
+            ))
         }
         (_, Some(w)) => w.clone(),
         (_, None) => vec![vec![1.0; size[1]]; size[0]],
     };
-    NurbsSurface::new(degree, knots_u, knots_v, &net, &weights)
-        .map(|n| Box::new(n) as Box<dyn Surface>)
-        .map_err(|(axis, e)| {
+    NurbsSurface::new(degree, knots_u, knots_v, &net, &weights).map(|n| Box::new(n) as Box<dyn Surface>).map_err(
+        |(axis, e)| {
             let key = match e {
                 CurveError::Weight { .. } | CurveError::WeightCount { .. } => "weights",
                 CurveError::TooFewPoints { .. } => "points",
@@ -173,5 +215,6 @@ fn net_surface(
                 _ => "knots_v",
             };
             err(key, e.to_string())
-        })
+        },
+    )
 }

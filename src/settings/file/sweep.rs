@@ -46,7 +46,12 @@ pub(super) struct SweepSpec {
 }
 
 /// The tessellated sweep, within the file's triangle budget.
-pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<SweepSpec>, budget: &mut usize) -> Result<Mesh, SceneFileError> {
+pub(super) fn mesh(
+    src: &Source,
+    label: &str,
+    spec: &Spanned<SweepSpec>,
+    budget: &mut usize,
+) -> Result<Mesh, SceneFileError> {
     let what = format!("{label}: sweep");
     let err = |key: &str, message: String| src.error(spec, format!("{what}.{key}"), message);
     let s = spec.get_ref();
@@ -68,7 +73,9 @@ pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<SweepSpec>, budget:
     for (key, is) in given {
         match (needs.contains(&key), is) {
             (true, false) => return Err(err(key, format!("kind = \"{name}\" needs {}", needs.join(" and ")))),
-            (false, true) => return Err(err(key, format!("kind = \"{name}\" takes {}, not {key}", needs.join(" and ")))),
+            (false, true) => {
+                return Err(err(key, format!("kind = \"{name}\" takes {}, not {key}", needs.join(" and "))))
+            }
             _ => {}
         }
     }
@@ -79,7 +86,10 @@ pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<SweepSpec>, budget:
         SweepKind::Revolution => {
             let profile = curve("profile", &s.profile, 2)?;
             if profile.control_points().iter().any(|p| p.x < 0.0) {
-                return Err(err("profile", "points are [distance from the axis, height]: the distance must not be negative".into()));
+                return Err(err(
+                    "profile",
+                    "points are [distance from the axis, height]: the distance must not be negative".into(),
+                ));
             }
             spherical_product::revolution(&profile)
         }
@@ -101,7 +111,10 @@ pub(super) fn mesh(src: &Source, label: &str, spec: &Spanned<SweepSpec>, budget:
         }
     };
     let m = tessellate(&surface, tolerance, *budget).map_err(|e| {
-        err("tolerance", format!("{e}: the file's objects may make at most {} triangles", super::objects::TRIANGLE_BUDGET))
+        err(
+            "tolerance",
+            format!("{e}: the file's objects may make at most {} triangles", super::objects::TRIANGLE_BUDGET),
+        )
     })?;
     finish(&err, m, budget)
 }
