@@ -12,6 +12,16 @@
 use super::CurveError;
 use crate::geom::bezier::Point;
 
+/// Clamped knots (multiplicity n + 1 at 0 and 1) with uniform inner knots,
+/// for `count` points of `degree`.
+pub fn clamped_uniform_knots(degree: usize, count: usize) -> Vec<f64> {
+    let inner = count.saturating_sub(degree + 1);
+    let mut knots = vec![0.0; degree + 1];
+    knots.extend((1..=inner).map(|i| i as f64 / (inner + 1) as f64));
+    knots.extend(std::iter::repeat_n(1.0, degree + 1));
+    knots
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct BSpline<P> {
     degree: usize,
@@ -50,11 +60,7 @@ impl<P: Point> BSpline<P> {
     /// Clamped (end knots of multiplicity n + 1) with uniform inner knots
     /// over [0, 1]; with n + 1 points this is the Bézier curve.
     pub fn clamped_uniform(degree: usize, points: Vec<P>) -> Result<Self, CurveError> {
-        let inner = points.len().saturating_sub(degree + 1);
-        let mut knots = vec![0.0; degree + 1];
-        knots.extend((1..=inner).map(|i| i as f64 / (inner + 1) as f64));
-        knots.extend(std::iter::repeat_n(1.0, degree + 1));
-        Self::new(degree, knots, points)
+        Self::new(degree, clamped_uniform_knots(degree, points.len()), points)
     }
 
     pub fn degree(&self) -> usize {
@@ -124,11 +130,6 @@ impl<P: Point> BSpline<P> {
             })
             .collect();
         BSpline { degree: n - 1, knots: u[1..u.len() - 1].to_vec(), points }
-    }
-
-    /// The same curve with every point mapped by `f` (e.g. to homogeneous).
-    pub fn map<Q: Point>(&self, f: impl Fn(P) -> Q) -> BSpline<Q> {
-        BSpline { degree: self.degree, knots: self.knots.clone(), points: self.points.iter().map(|p| f(*p)).collect() }
     }
 
     /// The same basis with other control points (as many).

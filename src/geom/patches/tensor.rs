@@ -49,15 +49,6 @@ impl<P: Point> TensorProduct<P> {
         Ok(TensorProduct { rows, u })
     }
 
-    /// Rows and columns of the net.
-    pub fn net_size(&self) -> [usize; 2] {
-        [self.rows.len(), self.rows[0].0.points().len()]
-    }
-
-    pub fn net(&self) -> Vec<Vec<P>> {
-        self.rows.iter().map(|(s, _)| s.points().to_vec()).collect()
-    }
-
     /// [s, s_u, s_v] of the polynomial surface.
     pub fn eval_polynomial(&self, u: f64, v: f64) -> [P; 3] {
         let (q, qv): (Vec<P>, Vec<P>) = self.rows.iter().map(|(s, d)| (s.point(v), d.point(v))).unzip();

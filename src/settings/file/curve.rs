@@ -8,6 +8,7 @@
 //! net is refused by line and key).
 
 use super::{SceneFileError, Source};
+use crate::geom::curves::bspline::clamped_uniform_knots;
 use crate::geom::curves::nurbs::Nurbs;
 use crate::geom::curves::tube::{curve_tube, polygon_tubes};
 use crate::geom::curves::{CurveError, MAX_DEGREE};
@@ -110,13 +111,7 @@ pub(super) fn nurbs(
             return Err(err("knots", "a Bézier curve has no knots: use kind = \"bspline\" or drop knots".into()))
         }
         (_, Some(k)) => k.clone(),
-        (_, None) => {
-            let inner = points.len().saturating_sub(degree + 1);
-            let mut k = vec![0.0; degree + 1];
-            k.extend((1..=inner).map(|i| i as f64 / (inner + 1) as f64));
-            k.extend(std::iter::repeat_n(1.0, degree + 1));
-            k
-        }
+        (_, None) => clamped_uniform_knots(degree, points.len()),
     };
     let weights = match (s.kind, &s.weights) {
         (CurveKind::Bspline, Some(_)) => {

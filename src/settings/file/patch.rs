@@ -9,6 +9,7 @@
 
 use super::curve::positive;
 use super::{SceneFileError, Source};
+use crate::geom::curves::bspline::clamped_uniform_knots;
 use crate::geom::curves::{CurveError, MAX_DEGREE};
 use crate::geom::patches::bezier_patch::BezierPatch;
 use crate::geom::patches::tensor::NurbsSurface;
@@ -50,15 +51,6 @@ pub(super) struct PatchSpec {
     major_radius: Option<f64>,
     minor_radius: Option<f64>,
     tolerance: Option<f64>,
-}
-
-/// Clamped uniform knots for `count` points of `degree`.
-fn clamped_uniform(degree: usize, count: usize) -> Vec<f64> {
-    let inner = count.saturating_sub(degree + 1);
-    let mut k = vec![0.0; degree + 1];
-    k.extend((1..=inner).map(|i| i as f64 / (inner + 1) as f64));
-    k.extend(std::iter::repeat_n(1.0, degree + 1));
-    k
 }
 
 /// The tessellated patch, within the file's triangle budget.
@@ -189,9 +181,8 @@ fn net_surface(
     if let Some(d) = degree.iter().find(|d| !(1..=MAX_DEGREE).contains(*d)) {
         return Err(err("degree", CurveError::Degree(*d).to_string()));
     }
-    let knots = [&s.knots_u, &s.knots_v].map(|k| k.clone());
-    let knots_u = knots[0].clone().unwrap_or_else(|| clamped_uniform(degree[0], size[0]));
-    let knots_v = knots[1].clone().unwrap_or_else(|| clamped_uniform(degree[1], size[1]));
+    let knots_u = s.knots_u.clone().unwrap_or_else(|| clamped_uniform_knots(degree[0], size[0]));
+    let knots_v = s.knots_v.clone().unwrap_or_else(|| clamped_uniform_knots(degree[1], size[1]));
     let weights = match (kind, &s.weights) {
         (PatchKind::Bspline, Some(_)) => {
             return Err(err("weights", "a B-spline patch has no weights: use kind = \"nurbs\"".into()))
