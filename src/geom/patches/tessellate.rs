@@ -328,6 +328,30 @@ mod tests {
         }
     }
 
+    /// Every edge of a closed surface's tessellation is shared by exactly
+    /// two triangles once coincident positions (the seams, the poles) are
+    /// merged, although the cells differ in level (without the midpoints in
+    /// the fans, the sphere here had 324 unpaired edges).
+    #[test]
+    fn closed_surfaces_are_watertight_across_levels() {
+        use crate::geom::patches::presets::torus;
+        for (name, s) in [("sphere", Box::new(sphere(1.0)) as Box<dyn Surface>), ("torus", Box::new(torus(1.0, 0.6)))] {
+            let m = tessellate(s.as_ref(), 2e-3, 1_000_000).unwrap();
+            let key = |i: u32| (m.positions[i as usize] * 1e9).round().as_i64vec3().to_array();
+            let mut edges: HashMap<([i64; 3], [i64; 3]), i32> = HashMap::new();
+            for t in &m.triangles {
+                for k in 0..3 {
+                    let (a, b) = (key(t[k]), key(t[(k + 1) % 3]));
+                    // +1 one way, -1 the other: consistently oriented pairs cancel.
+                    *edges.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+                }
+            }
+            let unpaired = edges.values().filter(|&&c| c != 0).count();
+            println!("{name}: {} triangles, {unpaired} unpaired edges", m.triangle_count());
+            assert_eq!(unpaired, 0);
+        }
+    }
+
     #[test]
     fn the_budget_is_kept() {
         assert_eq!(tessellate(&sphere(1.0), 1e-7, 1000), Err(TessellationError::Budget(1000)));
