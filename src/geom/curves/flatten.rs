@@ -6,8 +6,8 @@
 //! which for a smooth curve bounds the chord's distance from the arc to
 //! second order.
 //!
-//! Oracle: the tests (a circle's chords within the tolerance, halving the
-//! tolerance about √2 times as many samples).
+//! Oracle: the tests (a circle's chords within the tolerance, more samples
+//! for a smaller one).
 
 use super::nurbs::Nurbs;
 use glam::DVec3;

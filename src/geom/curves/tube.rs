@@ -9,8 +9,8 @@
 //! frame's holonomy (the RMF's mismatch after one loop) spread evenly along
 //! it. Control polygons are tubes of the same kind along each leg.
 //!
-//! Oracle: the tests (a straight tube's area and volume against a
-//! cylinder's, every vertex at distance ρ from the curve, closed tubes
+//! Oracle: the tests (a straight tube's area and volume against the
+//! inscribed prism's, every vertex at distance ρ from the curve, closed tubes
 //! closed after welding in tests/curves.rs).
 
 use super::flatten::parameters;

@@ -21,10 +21,11 @@
 //! dropped. Normals are s_u × s_v normalised, taken a small step inside the
 //! domain where that vanishes (at a pole).
 //!
-//! Oracle: the tests (the chord error of the result within the tolerance
-//! at sampled points of each triangle; closedness of closed surfaces after
-//! welding in tests/curves.rs; the area convergence in
-//! `sweep::spherical_product`).
+//! Oracle: the tests (the sphere's triangle centroids within the tolerance
+//! of the sphere; every edge of the closed sphere and torus paired across
+//! cells of different levels; normals against the winding; the budget);
+//! closedness after welding in tests/curves.rs; the area convergence in
+//! `sweep::spherical_product`.
 
 use super::Surface;
 use crate::geom::trimesh::{TessellationError, TriMesh};
