@@ -265,3 +265,46 @@ fn painter_bsp_and_scanline_see_what_the_zbuffer_sees_on_every_scene() {
     }
     assert!(failures.is_empty(), "failed: {failures:?}");
 }
+
+/// `render_from` sees the frame from the camera it is given: the blended
+/// layers are sorted, and shadow rays started, from that camera, so the
+/// Cornell box with both blocks half see-through, seen from inside the back
+/// of the room toward its opening (where the tall block is the nearer, not
+/// the short one as from the scene's camera), is the frame of the same
+/// scene whose own camera stands there.
+#[test]
+fn render_from_a_camera_is_the_render_of_the_scene_seen_by_that_camera() {
+    let mut scene = Scene::builtin("cornell").unwrap();
+    for o in scene.objects.iter_mut().filter(|o| o.name.contains("block")) {
+        o.material.alpha_mode = umbra::scene::AlphaMode::Blend;
+        o.material.alpha = 0.5;
+        o.material.albedo =
+            if o.name == "short block" { glam::Vec3::new(0.9, 0.2, 0.1) } else { glam::Vec3::splat(0.8) };
+    }
+    // The walls take the blocks' place as shadow casters (an empty set of
+    // occluders panics in reference::bvh).
+    for o in scene.objects.iter_mut().filter(|o| o.name.contains("wall")) {
+        o.casts_shadows = true;
+    }
+    let behind = umbra::scene::Camera {
+        position: glam::Vec3::new(0.45, 0.35, 0.55),
+        direction: glam::Vec3::new(-0.17, -0.25, -0.35).normalize(),
+        ..scene.camera
+    };
+    let settings = with(Settings::default(), |s| {
+        s.size.code(SIZE);
+        s.shadows.code(Shadows::Volumes);
+    });
+    let seen_by_behind = Scene { camera: behind, ..scene.clone() };
+    let plan = common::plan(&scene, &settings);
+    assert_ne!(plan.technique.shadows(), Shadows::None);
+    let from = Software::new(&scene, &plan.technique).render_from(&behind, &plan.frame, Visibility::Zbuffer);
+    let own = Software::new(&seen_by_behind, &plan.technique).render(&plan.frame, Visibility::Zbuffer);
+    let layered =
+        from.image.object.iter().filter(|o| o.is_some_and(|o| scene.objects[o].name.contains("block"))).count();
+    let differ = (0..from.image.radiance.len()).filter(|&i| from.image.radiance[i] != own.image.radiance[i]).count();
+    println!("{layered} pixels see a blended block; {differ} differ");
+    assert!(layered > 100, "the blocks must be in view: {layered} pixels");
+    assert_eq!(differ, 0);
+    assert_eq!(from.image.object, own.image.object);
+}

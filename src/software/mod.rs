@@ -155,6 +155,7 @@ impl Software {
             triangles: &self.triangles,
             shading: self.technique.shading(),
             eye,
+            viewer: camera.position.as_dvec3(),
             occluders: self.occluders.as_ref(),
             environment: integral.as_ref(),
         };
@@ -180,7 +181,7 @@ impl Software {
             };
             (visible, report)
         });
-        let layers = timings.time("blended layers", || self.layers(&blended, &visible, viewport));
+        let layers = timings.time("blended layers", || self.layers(&blended, &visible, viewport, camera));
         let inverse = view_proj.inverse();
         let background = |i: usize| {
             let (x, y) = (viewport.ndc_x(i as u32 % options.width), viewport.ndc_y(i as u32 / options.width));
@@ -213,13 +214,21 @@ impl Software {
 
     /// Per pixel, the blended samples in front of (or at) the opaque
     /// depth, in the GPU's drawing order: objects farthest first by the
-    /// distance of their bounding spheres' centres from the camera, each
-    /// object's triangles in order (`render/draw/mod.rs`).
-    fn layers(&self, blended: &[Piece], opaque: &[Option<Fragment>], viewport: Viewport) -> Vec<Vec<Fragment>> {
+    /// distance of their bounding spheres' centres from the position of
+    /// the camera the frame is seen by (not the scene's own, as the GPU's
+    /// `frame_runs` is given the viewer's), each object's triangles in
+    /// order (`render/draw/mod.rs`).
+    fn layers(
+        &self,
+        blended: &[Piece],
+        opaque: &[Option<Fragment>],
+        viewport: Viewport,
+        camera: &Camera,
+    ) -> Vec<Vec<Fragment>> {
         if blended.is_empty() {
             return vec![Vec::new(); opaque.len()];
         }
-        let eye = self.scene.camera.position;
+        let eye = camera.position;
         let distance: Vec<f32> = (self.scene.objects.iter())
             .map(|o| Bounds::of(&o.world_positions().collect::<Vec<_>>()).centre.distance_squared(eye))
             .collect();

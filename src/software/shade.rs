@@ -27,6 +27,10 @@ pub struct Lighting<'a> {
     pub shading: Shading,
     /// The camera's centre of projection, homogeneous (w = 0: parallel).
     pub eye: DVec4,
+    /// The position of the camera the frame is seen by, from which shadow
+    /// rays scale their start offset (as the reference's ray caster does
+    /// from its camera).
+    pub viewer: DVec3,
     pub occluders: Option<&'a Occluders>,
     pub environment: Option<&'a EnvironmentIntegral<'a>>,
 }
@@ -61,9 +65,8 @@ impl Lighting<'_> {
     /// Radiance of a pixel: its opaque fragment (else `background`) with
     /// its blended layers, farthest first, composited over it.
     pub fn radiance(&self, opaque: Option<&Fragment>, layers: &[Fragment], background: DVec3) -> DVec3 {
-        let eye = self.scene.camera.position.as_dvec3();
         let reaches =
-            |l: &Light, p: DVec3| !l.casts_shadows || self.occluders.is_none_or(|o| shadow::lit(o, l, p, eye));
+            |l: &Light, p: DVec3| !l.casts_shadows || self.occluders.is_none_or(|o| shadow::lit(o, l, p, self.viewer));
         let lit = (None, self.environment);
         let mut l =
             opaque.map_or(background, |f| raycast::shade((self.scene, self.shading), &self.hit(f), &reaches, lit).0);
