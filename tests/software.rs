@@ -308,3 +308,49 @@ fn render_from_a_camera_is_the_render_of_the_scene_seen_by_that_camera() {
     assert_eq!(differ, 0);
     assert_eq!(from.image.object, own.image.object);
 }
+
+/// A convex solid leaves every other face on one side of each face's
+/// plane, so a tree of face planes alone would be a chain as long as the
+/// face count (quadratic to build: a 100k-triangle sphere hung); the extra
+/// balancing planes keep it O(log n) deep, and the order stays right.
+#[test]
+fn a_bsp_tree_of_a_dense_sphere_is_shallow_and_sees_what_the_zbuffer_sees() {
+    let mut scene = Scene::builtin("cornell").unwrap();
+    let sphere = umbra::scene::primitives::sphere(0.15, 142)
+        .transformed(glam::Mat4::from_translation(glam::Vec3::new(0.278, 0.2, 0.28)));
+    let faces = sphere.triangle_count();
+    let material = umbra::scene::Material::lambert(glam::Vec3::splat(0.7), glam::Vec3::ZERO);
+    scene.objects.push(umbra::scene::Object::new("sphere", sphere, material));
+    let settings = with(Settings::default(), |s| s.size.code(SIZE));
+    let triangles = world_triangles(&scene);
+    let start = std::time::Instant::now();
+    let bsp = umbra::software::visibility::bsp::Bsp::new(&triangles, &|_| true);
+    let built = start.elapsed();
+    let bound = 3 * (triangles.len() as f64).log2().ceil() as usize;
+    println!(
+        "{} triangles ({faces} on the sphere): {} BSP nodes, depth {} (bound {bound}), built in {:.0} ms",
+        triangles.len(),
+        bsp.nodes(),
+        bsp.depth(),
+        built.as_secs_f64() * 1e3
+    );
+    assert!(faces > 19_000);
+    assert!(bsp.depth() <= bound, "depth {} over {bound}", bsp.depth());
+    let z = software(&scene, &settings, Visibility::Zbuffer);
+    let b = software(&scene, &settings, Visibility::Bsp);
+    let wrong = (0..z.visible.len()).filter(|&i| !same_surface(z.visible[i], b.visible[i])).count();
+    assert_eq!(wrong, 0, "{wrong} pixels see another surface than the z-buffer's");
+}
+
+/// The same visible surface: the same triangle, or two whose depths agree
+/// (a shared edge or vertex, where either may win the tie).
+fn same_surface(
+    a: Option<umbra::software::visibility::Fragment>,
+    b: Option<umbra::software::visibility::Fragment>,
+) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => a.triangle == b.triangle || (a.z - b.z).abs() <= 1e-7,
+        (None, None) => true,
+        _ => false,
+    }
+}

@@ -5,12 +5,18 @@
 //! split there (Sutherland–Hodgman, `clip::split`, the attributes carried
 //! along) and each part goes down its own side. The splitting face at each
 //! node is chosen among a handful of candidates by the lecture's heuristic:
-//! the fewest faces split, then the most even division. Build and traversal
-//! use explicit stacks (a convex solid makes a tree as tall as its face
-//! count).
+//! the fewest faces split, then the most even division. Where even the best
+//! of them leaves one side empty (every face of a convex solid does: such a
+//! chain would make the tree as tall as the face count and its build
+//! quadratic), the node splits by an extra plane instead, as section 36
+//! says to balance the tree: axis-aligned through the median centroid along
+//! the faces' longest spread, holding only the faces that lie in it. The
+//! traversal is the same for either kind of node. Build and traversal use
+//! explicit stacks.
 //!
 //! Oracle: tests/software.rs (the same visible triangle per pixel as the
-//! z-buffer on every asset).
+//! z-buffer on every asset, and on a 20k-triangle sphere, whose tree must be
+//! O(log n) deep).
 
 use crate::reference::raycast::WorldTriangle;
 use crate::software::clip::{split, Vertex};
@@ -37,6 +43,7 @@ struct Node {
 pub struct Bsp {
     nodes: Vec<Node>,
     root: Option<usize>,
+    depth: usize,
     double_sided: Vec<bool>,
 }
 
@@ -46,6 +53,13 @@ const ON_PLANE: f64 = 1e-6;
 
 /// Candidate splitting faces tried at each node.
 const CANDIDATES: usize = 8;
+
+/// The fewest faces a node balances with an extra plane when its best
+/// face leaves one side empty: below it, a chain of face planes is short,
+/// and the extra planes' splits would cost more pieces than they save
+/// depth (on the 20k-triangle sphere of tests/software.rs, 4 gives 134k
+/// nodes at depth 27, 16 gives 40k at depth 28, 64 gives 20k at depth 46).
+const BALANCE_FROM: usize = 16;
 
 fn plane_of(t: &WorldTriangle) -> DVec4 {
     let n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize();
@@ -70,6 +84,46 @@ fn side(plane: DVec4, polygon: &[Vertex]) -> Side {
     }
 }
 
+/// The faces on a plane, in front of it and behind it; one crossing it is
+/// split there and each part goes down its own side.
+fn partition(plane: DVec4, faces: &[Face]) -> (Vec<Face>, Vec<Face>, Vec<Face>) {
+    let (mut on, mut front, mut back) = (Vec::new(), Vec::new(), Vec::new());
+    for f in faces {
+        match side(plane, &f.polygon) {
+            Side::On => on.push(f.clone()),
+            Side::Front => front.push(f.clone()),
+            Side::Back => back.push(f.clone()),
+            Side::Both => {
+                let (a, b) = split(&f.polygon, |v| plane.dot(v.world.extend(1.0)));
+                for (part, to) in [(a, &mut front), (b, &mut back)] {
+                    if !part.is_empty() {
+                        to.push(Face { triangle: f.triangle, polygon: part });
+                    }
+                }
+            }
+        }
+    }
+    (on, front, back)
+}
+
+/// Section 36's extra plane to balance the tree: axis-aligned, through the
+/// median of the faces' centroids along the axis where they spread
+/// widest. None where they do not spread at all.
+fn balancing_plane(faces: &[Face]) -> Option<DVec4> {
+    let mut centroids: Vec<DVec3> =
+        (faces.iter()).map(|f| f.polygon.iter().map(|v| v.world).sum::<DVec3>() / f.polygon.len() as f64).collect();
+    let (lo, hi) = centroids.iter().fold((DVec3::MAX, DVec3::MIN), |(lo, hi), c| (lo.min(*c), hi.max(*c)));
+    let extent = hi - lo;
+    let axis = (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).expect("three axes");
+    if extent[axis] <= ON_PLANE {
+        return None;
+    }
+    let middle = centroids.len() / 2;
+    let (_, median, _) = centroids.select_nth_unstable_by(middle, |a, b| a[axis].total_cmp(&b[axis]));
+    let n = DVec3::AXES[axis];
+    Some(n.extend(-median[axis]))
+}
+
 impl Bsp {
     /// The tree of every triangle that `which` takes.
     pub fn new(triangles: &[WorldTriangle], which: &(dyn Fn(&WorldTriangle) -> bool + Sync)) -> Bsp {
@@ -83,47 +137,44 @@ impl Bsp {
             })
             .collect();
         let mut nodes: Vec<Node> = Vec::new();
-        // Faces, and the parent's slot (node, front side?) the new node fills.
-        type Work = (Vec<Face>, Option<(usize, bool)>);
-        let mut work: Vec<Work> = vec![(faces, None)];
-        let mut root = None;
-        while let Some((faces, parent)) = work.pop() {
+        // Faces, the parent's slot (node, front side?) the new node fills,
+        // and the new node's depth (the root's is 1).
+        type Work = (Vec<Face>, Option<(usize, bool)>, usize);
+        let mut work: Vec<Work> = vec![(faces, None, 1)];
+        let (mut root, mut depth) = (None, 0);
+        while let Some((faces, parent, level)) = work.pop() {
             if faces.is_empty() {
                 continue;
             }
-            let plane = Self::choose(triangles, &faces);
-            let (mut on, mut front, mut back) = (Vec::new(), Vec::new(), Vec::new());
-            for f in faces {
-                match side(plane, &f.polygon) {
-                    Side::On => on.push(f),
-                    Side::Front => front.push(f),
-                    Side::Back => back.push(f),
-                    Side::Both => {
-                        let (a, b) = split(&f.polygon, |v| plane.dot(v.world.extend(1.0)));
-                        for (part, to) in [(a, &mut front), (b, &mut back)] {
-                            if !part.is_empty() {
-                                to.push(Face { triangle: f.triangle, polygon: part });
-                            }
-                        }
-                    }
+            let count = faces.len();
+            let (mut plane, lopsided) = Self::choose(triangles, &faces);
+            let extra = (lopsided && count >= BALANCE_FROM).then(|| balancing_plane(&faces)).flatten();
+            let (on, front, back) = match extra.map(|extra| (extra, partition(extra, &faces))) {
+                // Taken only where both sides shrink, so the build ends.
+                Some((extra, division)) if division.1.len() < count && division.2.len() < count => {
+                    plane = extra;
+                    division
                 }
-            }
+                _ => partition(plane, &faces),
+            };
             let id = nodes.len();
             nodes.push(Node { plane, faces: on, front: None, back: None });
+            depth = depth.max(level);
             match parent {
                 None => root = Some(id),
                 Some((p, true)) => nodes[p].front = Some(id),
                 Some((p, false)) => nodes[p].back = Some(id),
             }
-            work.push((front, Some((id, true))));
-            work.push((back, Some((id, false))));
+            work.push((front, Some((id, true)), level + 1));
+            work.push((back, Some((id, false)), level + 1));
         }
-        Bsp { nodes, root, double_sided: triangles.iter().map(|t| t.double_sided).collect() }
+        Bsp { nodes, root, depth, double_sided: triangles.iter().map(|t| t.double_sided).collect() }
     }
 
     /// The lecture's heuristic over a few evenly spaced candidates: fewest
-    /// splits, then the most even division.
-    fn choose(triangles: &[WorldTriangle], faces: &[Face]) -> DVec4 {
+    /// splits, then the most even division; and whether the best of them
+    /// still leaves one side empty (as every face of a convex solid does).
+    fn choose(triangles: &[WorldTriangle], faces: &[Face]) -> (DVec4, bool) {
         let step = faces.len().div_ceil(CANDIDATES).max(1);
         (0..faces.len())
             .step_by(step)
@@ -138,15 +189,20 @@ impl Bsp {
                         Side::On => {}
                     }
                 }
-                (splits * 8 + (front - back).abs(), plane)
+                (splits * 8 + (front - back).abs(), (plane, front == 0 || back == 0))
             })
             .min_by_key(|(score, _)| *score)
-            .map(|(_, plane)| plane)
+            .map(|(_, choice)| choice)
             .expect("faces is not empty")
     }
 
     pub fn nodes(&self) -> usize {
         self.nodes.len()
+    }
+
+    /// The longest path from the root to a leaf, in nodes.
+    pub fn depth(&self) -> usize {
+        self.depth
     }
 
     /// Every face, back to front from the centre of projection `eye`
