@@ -66,11 +66,15 @@ fn agreement(scene: &Scene, drawing: &Drawing) -> (f64, usize) {
 }
 
 fn check_against_ray_casts(name: &str, scene: &Scene, size: (u32, u32)) -> Drawing {
+    let start = std::time::Instant::now();
     let drawing = hidden_lines::draw(scene, size, &Options::default()).unwrap();
+    let drawn = start.elapsed();
     let (fraction, total) = agreement(scene, &drawing);
     let visible = drawing.visible().count();
     println!(
-        "{name}: {} segments ({visible} visible), {total} sample points, {:.3}% agree with ray casts; {:?}",
+        "{name}: drawn in {:.0} ms, {} segments ({visible} visible), {total} sample points, {:.3}% agree with ray \
+         casts; {:?}",
+        drawn.as_secs_f64() * 1e3,
         drawing.segments.len(),
         100.0 * fraction,
         drawing.stats

@@ -7,7 +7,8 @@
 //! direction, turned so that it is positive), and then by that sum.
 //!
 //! Each drawn edge is split at the image-space crossings with the contour
-//! edges that pass in front of it (NDC depths compared at the crossing;
+//! edges that pass in front of it (only those binned in the image-space
+//! grid cells along it are tested, `grid.rs`) (NDC depths compared at the crossing;
 //! contours sharing a vertex with it are left to the vertex rule below;
 //! a contour's own parameter is taken half-open, [0, 1), so a line through
 //! the vertex between two edges of one contour chain, oriented head to
@@ -29,6 +30,7 @@
 //! casts of tests/hidden_lines.rs.
 
 use super::edges::Surface;
+use super::grid::Grid;
 use super::occluders::{Occluders, DEPTH_EPSILON};
 use super::view::Facing;
 use glam::{DVec2, DVec3};
@@ -87,6 +89,8 @@ pub struct Input<'a> {
     pub drawn: &'a [usize],
     /// The hiding faces, for fresh counts.
     pub occluders: &'a Occluders,
+    /// The frame, pixels.
+    pub size: (u32, u32),
 }
 
 /// +1 for a face that hides from its front, -1 from its back, 0 for one that hides nothing.
@@ -118,14 +122,25 @@ fn contours(input: &Input, side: &[i32]) -> Vec<Contour> {
     out
 }
 
-/// The crossings of edge `v` behind contours: (fraction along it, change of QI going from v[0] to v[1]).
-fn crossings(input: &Input, v: [u32; 2], contours: &[Contour]) -> Vec<(f64, i32)> {
+/// The contour edges binned by their images (`grid.rs`).
+fn contour_grid(input: &Input, contours: &[Contour]) -> Grid {
+    let mut grid = Grid::new(input.size);
+    for (i, c) in contours.iter().enumerate() {
+        grid.insert(i as u32, &c.v.map(|v| input.projected[v as usize].truncate()));
+    }
+    grid
+}
+
+/// The crossings of edge `v` behind contours: (fraction along it, change
+/// of QI going from v[0] to v[1]). Only the contours binned in the cells
+/// along its image can cross it.
+fn crossings(input: &Input, v: [u32; 2], contours: &[Contour], grid: &Grid) -> Vec<(f64, i32)> {
     let p = |i: u32| input.projected[i as usize];
     let (a, b) = (p(v[0]), p(v[1]));
     let r = (b - a).truncate();
     let (lo, hi) = (a.truncate().min(b.truncate()), a.truncate().max(b.truncate()));
     let mut out = Vec::new();
-    for c in contours {
+    for c in grid.along(a.truncate(), b.truncate()).into_iter().map(|i| &contours[i as usize]) {
         if c.v.iter().any(|x| v.contains(x)) {
             continue;
         }
@@ -183,6 +198,7 @@ pub fn quantitative_invisibility(input: &Input) -> (Vec<Vec<Piece>>, Stats) {
     let s = input.surface;
     let side: Vec<i32> = s.faces.iter().zip(input.facings).map(|(f, &x)| hiding_side(x, f.double_sided)).collect();
     let contours = contours(input, &side);
+    let grid = contour_grid(input, &contours);
     let mut faces_at = vec![Vec::new(); s.positions.len()];
     for (f, face) in s.faces.iter().enumerate() {
         if side[f] != 0 {
@@ -219,7 +235,7 @@ pub fn quantitative_invisibility(input: &Input) -> (Vec<Vec<Piece>>, Stats) {
                 let ends = s.edges[input.drawn[k]].v;
                 let forward = ends[0] == v;
                 let u = if forward { ends[1] } else { ends[0] };
-                let mut cuts = crossings(input, ends, &contours);
+                let mut cuts = crossings(input, ends, &contours, &grid);
                 stats.crossings += cuts.len();
                 // In the direction of travel, from v.
                 if !forward {

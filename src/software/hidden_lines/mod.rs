@@ -8,6 +8,7 @@
 //! - `view.rs`: the camera's projection, facing (edge-on faces included);
 //! - `edges.rs`: clipping (near and far planes, user clip planes), welding,
 //!   adjacency, and the classes of edges for a view;
+//! - `grid.rs`: image-space bins of faces and contour edges;
 //! - `occluders.rs`: a fresh count of the faces in front of a point;
 //! - `appel.rs`: splitting at contour crossings and propagating the QI;
 //! - `svg.rs`, `raster.rs`: the two outputs.
@@ -22,6 +23,7 @@
 
 mod appel;
 mod edges;
+mod grid;
 mod occluders;
 mod raster;
 mod svg;
@@ -146,6 +148,7 @@ pub fn draw(scene: &Scene, size: (u32, u32), options: &Options) -> Result<Drawin
         facings: &facings,
         drawn: &drawn,
         occluders: &occluders,
+        size,
     };
     let (pieces, stats) = appel::quantitative_invisibility(&input);
     let mut segments = Vec::new();

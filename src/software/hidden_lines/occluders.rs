@@ -1,8 +1,9 @@
 //! A fresh count of quantitative invisibility (lecture section 38): how
 //! many hiding faces (front faces, and back faces of double-sided
 //! materials) lie in front of a point, counted in image space: the faces'
-//! projected triangles binned in a grid of cells over the frame (points
-//! and triangles off the frame clamped into its border cells), a face
+//! projected triangles binned in a grid of cells over the frame
+//! (`grid.rs`: points and triangles off the frame clamped into its border
+//! cells), a face
 //! hiding the point when the point lies strictly inside its image and its
 //! NDC depth there (affine in the image) is nearer. A point on a face's
 //! edge or at its vertex is not hidden by it, so a point of an edge is
@@ -13,10 +14,9 @@
 //! Oracle: the test below (a brute-force count over every face), and
 //! tests/hidden_lines.rs.
 
-use glam::{DVec2, DVec3};
+use super::grid::Grid;
+use glam::DVec3;
 
-/// Cells per side of the grid.
-const GRID: usize = 64;
 /// A point this much nearer in NDC depth than a face is not behind it.
 pub const DEPTH_EPSILON: f64 = 1e-9;
 /// Barycentric weights at most this count as on a face's edge.
@@ -25,33 +25,18 @@ const INSIDE_EPSILON: f64 = 1e-9;
 /// Projected hiding faces, binned.
 pub struct Occluders {
     triangles: Vec<[DVec3; 3]>,
-    cells: Vec<Vec<u32>>,
-    cell: DVec2,
+    grid: Grid,
 }
 
 impl Occluders {
     /// Faces given by their projected corners (pixels, NDC depth), in a
     /// `width` × `height` frame.
-    pub fn new(triangles: Vec<[DVec3; 3]>, (width, height): (u32, u32)) -> Occluders {
-        let cell = DVec2::new(width as f64, height as f64) / GRID as f64;
-        let mut cells = vec![Vec::new(); GRID * GRID];
+    pub fn new(triangles: Vec<[DVec3; 3]>, size: (u32, u32)) -> Occluders {
+        let mut grid = Grid::new(size);
         for (i, t) in triangles.iter().enumerate() {
-            let lo = t.iter().fold(DVec2::MAX, |m, p| m.min(p.truncate()));
-            let hi = t.iter().fold(DVec2::MIN, |m, p| m.max(p.truncate()));
-            let ([x0, y0], [x1, y1]) = (Self::at(cell, lo), Self::at(cell, hi));
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    cells[y * GRID + x].push(i as u32);
-                }
-            }
+            grid.insert(i as u32, &t.map(|p| p.truncate()));
         }
-        Occluders { triangles, cells, cell }
-    }
-
-    /// The cell of a point, clamped into the grid.
-    fn at(cell: DVec2, p: DVec2) -> [usize; 2] {
-        let c = (p / cell).floor();
-        [c.x, c.y].map(|v| if v.is_nan() { 0 } else { v.clamp(0.0, (GRID - 1) as f64) as usize })
+        Occluders { triangles, grid }
     }
 
     /// Whether face `t` hides the projected point `q`.
@@ -68,8 +53,7 @@ impl Occluders {
 
     /// How many faces hide the projected point `q` (pixels, NDC depth).
     pub fn count(&self, q: DVec3) -> u32 {
-        let [x, y] = Self::at(self.cell, q.truncate());
-        self.cells[y * GRID + x].iter().filter(|&&i| Self::hides(&self.triangles[i as usize], q)).count() as u32
+        self.grid.at_point(q.truncate()).iter().filter(|&&i| Self::hides(&self.triangles[i as usize], q)).count() as u32
     }
 }
 
