@@ -265,3 +265,92 @@ fn painter_bsp_and_scanline_see_what_the_zbuffer_sees_on_every_scene() {
     }
     assert!(failures.is_empty(), "failed: {failures:?}");
 }
+
+/// `render_from` sees the frame from the camera it is given: the blended
+/// layers are sorted, and shadow rays started, from that camera, so the
+/// Cornell box with both blocks half see-through, seen from inside the back
+/// of the room toward its opening (where the tall block is the nearer, not
+/// the short one as from the scene's camera), is the frame of the same
+/// scene whose own camera stands there.
+#[test]
+fn render_from_a_camera_is_the_render_of_the_scene_seen_by_that_camera() {
+    let mut scene = Scene::builtin("cornell").unwrap();
+    for o in scene.objects.iter_mut().filter(|o| o.name.contains("block")) {
+        o.material.alpha_mode = umbra::scene::AlphaMode::Blend;
+        o.material.alpha = 0.5;
+        o.material.albedo =
+            if o.name == "short block" { glam::Vec3::new(0.9, 0.2, 0.1) } else { glam::Vec3::splat(0.8) };
+    }
+    // The walls take the blocks' place as shadow casters (an empty set of
+    // occluders panics in reference::bvh).
+    for o in scene.objects.iter_mut().filter(|o| o.name.contains("wall")) {
+        o.casts_shadows = true;
+    }
+    let behind = umbra::scene::Camera {
+        position: glam::Vec3::new(0.45, 0.35, 0.55),
+        direction: glam::Vec3::new(-0.17, -0.25, -0.35).normalize(),
+        ..scene.camera
+    };
+    let settings = with(Settings::default(), |s| {
+        s.size.code(SIZE);
+        s.shadows.code(Shadows::Volumes);
+    });
+    let seen_by_behind = Scene { camera: behind, ..scene.clone() };
+    let plan = common::plan(&scene, &settings);
+    assert_ne!(plan.technique.shadows(), Shadows::None);
+    let from = Software::new(&scene, &plan.technique).render_from(&behind, &plan.frame, Visibility::Zbuffer);
+    let own = Software::new(&seen_by_behind, &plan.technique).render(&plan.frame, Visibility::Zbuffer);
+    let layered =
+        from.image.object.iter().filter(|o| o.is_some_and(|o| scene.objects[o].name.contains("block"))).count();
+    let differ = (0..from.image.radiance.len()).filter(|&i| from.image.radiance[i] != own.image.radiance[i]).count();
+    println!("{layered} pixels see a blended block; {differ} differ");
+    assert!(layered > 100, "the blocks must be in view: {layered} pixels");
+    assert_eq!(differ, 0);
+    assert_eq!(from.image.object, own.image.object);
+}
+
+/// A convex solid leaves every other face on one side of each face's
+/// plane, so a tree of face planes alone would be a chain as long as the
+/// face count (quadratic to build: a 100k-triangle sphere hung); the extra
+/// balancing planes keep it O(log n) deep, and the order stays right.
+#[test]
+fn a_bsp_tree_of_a_dense_sphere_is_shallow_and_sees_what_the_zbuffer_sees() {
+    let mut scene = Scene::builtin("cornell").unwrap();
+    let sphere = umbra::scene::primitives::sphere(0.15, 142)
+        .transformed(glam::Mat4::from_translation(glam::Vec3::new(0.278, 0.2, 0.28)));
+    let faces = sphere.triangle_count();
+    let material = umbra::scene::Material::lambert(glam::Vec3::splat(0.7), glam::Vec3::ZERO);
+    scene.objects.push(umbra::scene::Object::new("sphere", sphere, material));
+    let settings = with(Settings::default(), |s| s.size.code(SIZE));
+    let triangles = world_triangles(&scene);
+    let start = std::time::Instant::now();
+    let bsp = umbra::software::visibility::bsp::Bsp::new(&triangles, &|_| true);
+    let built = start.elapsed();
+    let bound = 3 * (triangles.len() as f64).log2().ceil() as usize;
+    println!(
+        "{} triangles ({faces} on the sphere): {} BSP nodes, depth {} (bound {bound}), built in {:.0} ms",
+        triangles.len(),
+        bsp.nodes(),
+        bsp.depth(),
+        built.as_secs_f64() * 1e3
+    );
+    assert!(faces > 19_000);
+    assert!(bsp.depth() <= bound, "depth {} over {bound}", bsp.depth());
+    let z = software(&scene, &settings, Visibility::Zbuffer);
+    let b = software(&scene, &settings, Visibility::Bsp);
+    let wrong = (0..z.visible.len()).filter(|&i| !same_surface(z.visible[i], b.visible[i])).count();
+    assert_eq!(wrong, 0, "{wrong} pixels see another surface than the z-buffer's");
+}
+
+/// The same visible surface: the same triangle, or two whose depths agree
+/// (a shared edge or vertex, where either may win the tie).
+fn same_surface(
+    a: Option<umbra::software::visibility::Fragment>,
+    b: Option<umbra::software::visibility::Fragment>,
+) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => a.triangle == b.triangle || (a.z - b.z).abs() <= 1e-7,
+        (None, None) => true,
+        _ => false,
+    }
+}
