@@ -85,6 +85,10 @@ impl Bvh {
     /// Visit the triangles of every leaf whose box the ray meets before
     /// `t_max()` (read at each node, so a nearest-hit search prunes).
     fn visit(&self, origin: DVec3, dir: DVec3, t_max: &dyn Fn() -> f64, mut f: impl FnMut(&WorldTriangle)) {
+        // An empty scene's root is a leaf of nothing, not an inner node.
+        if self.triangles.is_empty() {
+            return;
+        }
         let inv = DVec3::ONE / dir;
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
@@ -127,6 +131,17 @@ mod tests {
     use super::*;
     use crate::reference::raycast::trace;
     use crate::scene::{primitives, Material, Object};
+
+    /// A scene with nothing to hit (a shadow test whose casters are all
+    /// blended, say) misses everything instead of indexing past the root.
+    #[test]
+    fn an_empty_bvh_misses() {
+        let mut scene = crate::scene::cornell::cornell_box();
+        scene.objects.clear();
+        let bvh = Bvh::new(&scene);
+        assert!(bvh.trace(DVec3::ZERO, DVec3::NEG_Z, &|_| true).is_none());
+        assert!(bvh.all_hits(DVec3::ZERO, DVec3::NEG_Z).is_empty());
+    }
 
     #[test]
     fn the_bvh_finds_the_same_nearest_hits_as_brute_force() {
