@@ -51,6 +51,24 @@ fn scenes() -> Vec<(String, Scene, Settings)> {
     let (scene, settings) = common::asset("teapot.toml");
     let cut = with(settings, |s| s.clip_planes.code(vec![glam::Vec4::new(0.0, -1.0, 0.0, 0.15)]));
     out.push(("teapot.toml cut at y = 0.15".into(), scene, cut));
+    // Each scene lit by an environment again without it, a point light at
+    // the eye added: its direct light and emission held to the 1e-4 rule
+    // (with one, every pixel falls in the environment class).
+    let lit: Vec<(String, Scene, Settings)> = (out.iter())
+        .filter(|(_, scene, _)| scene.environment.is_some())
+        .map(|(name, scene, settings)| {
+            let mut unlit = Scene { environment: None, ..scene.clone() };
+            unlit.lights.push(umbra::scene::Light {
+                position: scene.camera.position,
+                intensity: glam::Vec3::splat(4.0),
+                kind: umbra::scene::LightKind::Point { lobe_axis: None },
+                casts_shadows: false,
+                attenuation: umbra::scene::INVERSE_SQUARE,
+            });
+            (format!("{name} without its environment, lit from the eye"), unlit, settings.clone())
+        })
+        .collect();
+    out.extend(lit);
     for &name in Scene::BUILTIN {
         out.push((format!("built-in {name}"), Scene::builtin(name).unwrap(), Settings::default()));
     }
@@ -184,7 +202,10 @@ fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
             env.text(),
             shadow.text()
         );
-        if off_edge > 0 || depth_off > 0 || same.worst >= 1e-4 {
+        // On coverage edges the tie-break is implementation-defined: 0 to 2
+        // pixels per scene differ (measured); a half-pixel shift or a wrong
+        // rule would move whole edges (tens of pixels at this size).
+        if off_edge > 0 || on_edge > 4 || depth_off > 0 || same.worst >= 1e-4 {
             failures.push(name.clone());
         }
         // What the exclusions leave: the textured and environment pixels
@@ -229,27 +250,19 @@ fn shadow_boundary(scene: &Scene, settings: &Settings, sw: &umbra::software::Sof
 
 #[test]
 fn painter_bsp_and_scanline_see_what_the_zbuffer_sees_on_every_scene() {
-    let (w, _) = (SIZE.0 as usize, SIZE.1 as usize);
     let mut failures = Vec::new();
     for (name, scene, settings) in scenes() {
         let z = software(&scene, &settings, Visibility::Zbuffer);
         let id: Vec<Option<usize>> = z.visible.iter().map(|f| f.map(|f| f.triangle)).collect();
-        let inside = interior(&id, w);
         for visibility in [Visibility::Painter, Visibility::Bsp, Visibility::Scanline] {
             let other = software(&scene, &settings, visibility);
             let differ: Vec<usize> = (0..id.len()).filter(|&i| other.visible[i].map(|f| f.triangle) != id[i]).collect();
-            // Off the triangles' edges, a difference is a depth tie at most.
-            let wrong = differ
-                .iter()
-                .filter(|&&i| inside[i])
-                .filter(|&&i| match (z.visible[i], other.visible[i]) {
-                    (Some(a), Some(b)) => (a.z - b.z).abs() > 1e-9,
-                    _ => true,
-                })
-                .count();
+            // At every pixel, a different triangle is a depth tie at most
+            // (a shared edge, or coplanar pieces split from one face).
+            let wrong = differ.iter().filter(|&&i| !same_surface(z.visible[i], other.visible[i])).count();
             let r = other.report;
             println!(
-                "{name}, {}: {} pixels differ from the z-buffer ({wrong} off triangle edges); {} pieces, {} splits \
+                "{name}, {}: {} pixels see another triangle than the z-buffer ({wrong} not at a depth tie); {} pieces, {} splits \
                  ({} for cyclic overlaps), {} BSP nodes",
                 visibility.name(),
                 differ.len(),
