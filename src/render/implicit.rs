@@ -15,13 +15,20 @@
 //!    each cell's indices, the edges' numbers, so cells sharing an edge
 //!    share its vertex.
 //!
+//! The renderer draws implicit surfaces from this mesh
+//! (`polygonised_on_gpu`, called when it takes a scene); the CPU reference
+//! and the software path draw the CPU twin's.
+//!
 //! Oracle: tests/implicit.rs (a sampled sphere by both methods against the
-//! CPU twin, closed in the half-edge check).
+//! CPU twin, closed in the half-edge check), tests/geometry.rs
+//! (assets/implicit.toml drawn from this mesh against a golden image of
+//! the CPU reference's, from the twin's).
 
 use super::Error;
 use crate::geom::implicit::{table, Grid, Method, Surface};
 use crate::graph::{Access, FrameGraph};
 use crate::radiosity::prefix_sum::PrefixSum;
+use crate::scene::{ImplicitSurface, Scene};
 use crate::vk::bytes::{of_f32, of_u32, word};
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
@@ -37,6 +44,19 @@ const MAX_BUFFER: u64 = 128 << 20;
 /// The bytes of one vertex as `vertices.comp` writes it: position and
 /// normal as vec4s.
 const VERTEX_BYTES: u64 = 32;
+
+/// `scene` with each of its implicit surfaces polygonised again here, in
+/// compute, and drawn from that mesh by every object that drew the CPU's.
+pub fn polygonised_on_gpu(ctx: &Arc<Context>, mut scene: Scene) -> Result<Scene, Error> {
+    for surface in std::mem::take(&mut scene.implicit) {
+        let mesh = Arc::new(crate::scene::Mesh::from(&polygonise(ctx, &surface.grid, surface.method)?));
+        for o in scene.objects.iter_mut().filter(|o| Arc::ptr_eq(&o.mesh, &surface.mesh)) {
+            o.mesh = mesh.clone();
+        }
+        scene.implicit.push(ImplicitSurface { mesh, ..surface });
+    }
+    Ok(scene)
+}
 
 /// Polygonise `grid`'s level set by `method` on the GPU.
 pub fn polygonise(ctx: &Arc<Context>, grid: &Grid, method: Method) -> Result<Surface, Error> {

@@ -120,6 +120,7 @@ impl Renderer {
         technique: &Technique,
         baked: Option<&crate::scene::lightmap::Baked>,
     ) -> Result<Renderer, Error> {
+        let scene = implicit::polygonised_on_gpu(ctx, scene)?;
         let (gpu, techniques) = Self::build(ctx, &scene, technique, baked)?;
         let post = post::Post::new(ctx)?;
         Ok(Renderer { ctx: ctx.clone(), scene, gpu, techniques, post })
@@ -157,6 +158,7 @@ impl Renderer {
         baked: Option<&crate::scene::lightmap::Baked>,
     ) -> Result<(), Error> {
         self.ctx.wait_idle()?;
+        let scene = implicit::polygonised_on_gpu(&self.ctx, scene)?;
         let (gpu, techniques) = Self::build(&self.ctx, &scene, technique, baked)?;
         (self.scene, self.gpu, self.techniques) = (scene, gpu, techniques);
         Ok(())

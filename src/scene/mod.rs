@@ -45,6 +45,15 @@ pub struct Mesh {
     pub colors: Vec<Vec4>,
 }
 
+impl From<&crate::geom::implicit::Surface> for Mesh {
+    /// A polygonised level set's triangles, unindexed, with the field's
+    /// gradient normals.
+    fn from(surface: &crate::geom::implicit::Surface) -> Mesh {
+        let (positions, normals) = surface.triangle_soup();
+        Mesh { positions, normals, ..Mesh::default() }
+    }
+}
+
 impl Mesh {
     /// A triangle list from `geom`'s indexed mesh (curves, patches, sweeps
     /// tessellated with their exact normals).
@@ -211,6 +220,20 @@ pub const INVERSE_SQUARE: Vec3 = Vec3::new(1.0, 0.0, 0.0);
 /// The most lights the renderer takes (shaders/common/lights.glsl).
 pub const MAX_LIGHTS: usize = 64;
 
+/// A mesh that is the polygonised level set of `grid` (a scene file's
+/// `shape = "implicit"`, lecture sections 67–68): made on the CPU when the
+/// file loads (`geom::implicit`: its errors and triangle budget, and the
+/// mesh the CPU reference and the software path draw), and again in
+/// compute by the renderer (`render/implicit.rs`), whose mesh the GPU
+/// paths draw in its place (the same vertices and indices: tests/implicit.rs).
+#[derive(Debug, Clone)]
+pub struct ImplicitSurface {
+    /// The CPU's mesh, shared by every object drawing this surface.
+    pub mesh: Arc<Mesh>,
+    pub grid: Arc<crate::geom::implicit::Grid>,
+    pub method: crate::geom::implicit::Method,
+}
+
 #[derive(Debug, Clone)]
 pub struct Scene {
     pub name: String,
@@ -238,6 +261,8 @@ pub struct Scene {
     /// The glTF node animations that move its objects (None: nothing
     /// moves); the viewer plays them (`animation.rs`).
     pub animation: Option<Arc<animation::SceneAnimation>>,
+    /// Meshes that are implicit surfaces, which the renderer polygonises again in compute.
+    pub implicit: Vec<ImplicitSurface>,
 }
 
 /// Whether `p` is kept by every one of `planes`.
@@ -260,6 +285,7 @@ impl Scene {
             lights_stand_for_emitters: false,
             environment: None,
             animation: None,
+            implicit: Vec::new(),
         }
     }
 

@@ -118,7 +118,7 @@ pub(super) fn mesh(
     label: &str,
     spec: Option<&ImplicitSpec>,
     budget: &mut usize,
-) -> Result<Mesh, SceneFileError> {
+) -> Result<(Mesh, Grid, Method), SceneFileError> {
     let err = |key: &str, message: String| src.error(o, format!("{label}: implicit.{key}"), message);
     let Some(s) = spec else {
         return Err(src.error(
@@ -171,8 +171,7 @@ pub(super) fn mesh(
         ));
     }
     *budget -= surface.triangle_count();
-    let (positions, normals) = surface.triangle_soup();
-    Ok(Mesh { positions, normals, ..Mesh::default() })
+    Ok((Mesh::from(&surface), grid, method))
 }
 
 type FieldError = (&'static str, String);

@@ -223,7 +223,7 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
     let mut budget = objects::TRIANGLE_BUDGET;
     let mut cache = objects::MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(objects::object(src, i, o, &mut budget, &mut cache)?);
+        scene.objects.push(objects::object(src, i, o, &mut budget, (&mut cache, &mut scene.implicit))?);
     }
     for (i, l) in spec.light.iter().enumerate() {
         let light = objects::light(src, i, l)?;

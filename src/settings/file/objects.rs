@@ -4,7 +4,7 @@
 
 use super::implicit::{self, ImplicitSpec};
 use super::{finite, lighting, transform_of, LightingSpec, SceneFileError, Source};
-use crate::scene::{primitives, teapot, Light, LightKind, Material, Mesh, Object};
+use crate::scene::{primitives, teapot, ImplicitSurface, Light, LightKind, Material, Mesh, Object};
 use glam::Vec3;
 use serde::Deserialize;
 use std::sync::Arc;
@@ -161,7 +161,7 @@ pub(super) fn object(
     index: usize,
     o: &Spanned<ObjectSpec>,
     budget: &mut usize,
-    cache: &mut MeshCache,
+    (cache, implicit): (&mut MeshCache, &mut Vec<ImplicitSurface>),
 ) -> Result<Object, SceneFileError> {
     let s = o.get_ref();
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
@@ -194,6 +194,8 @@ pub(super) fn object(
         s.patch,
         s.sweep
     );
+    // An implicit surface's samples, for the renderer to polygonise again in compute.
+    let mut level_set = None;
     let made = match s.shape {
         Shape::Box => {
             let size = s.size.unwrap_or([1.0; 3]);
@@ -220,7 +222,11 @@ pub(super) fn object(
             }
             teapot::teapot(density, 1.0)
         }
-        Shape::Implicit => implicit::mesh(src, o, &label, s.implicit.as_ref(), budget)?,
+        Shape::Implicit => {
+            let (mesh, grid, method) = implicit::mesh(src, o, &label, s.implicit.as_ref(), budget)?;
+            level_set = Some((grid, method));
+            mesh
+        }
         Shape::Curve => super::curve::mesh(src, &label, table(src, o, &label, "curve", &s.curve)?, budget)?,
         Shape::Patch => super::patch::mesh(src, &label, table(src, o, &label, "patch", &s.patch)?, budget)?,
         Shape::Sweep => super::sweep::mesh(src, &label, table(src, o, &label, "sweep", &s.sweep)?, budget)?,
@@ -268,6 +274,9 @@ pub(super) fn object(
         None => {
             let m = Arc::new(made);
             cache.push((key, m.clone()));
+            if let Some((grid, method)) = level_set {
+                implicit.push(ImplicitSurface { mesh: m.clone(), grid: Arc::new(grid), method });
+            }
             m
         }
     };
