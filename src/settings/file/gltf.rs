@@ -24,6 +24,8 @@ pub(super) struct GltfSpec {
     crease_deg: Option<f32>,
     #[serde(default)]
     material: Vec<Spanned<MaterialOverride>>,
+    subdivide: Option<Spanned<super::subdivide::SubdivideSpec>>,
+    deform: Option<Spanned<super::deform::DeformSpec>>,
 }
 
 /// Replaces factors of the glTF material called `name`.
@@ -47,6 +49,7 @@ pub(super) fn place_gltf(
     base: &Path,
     g: &Spanned<GltfSpec>,
     scene: &mut Scene,
+    budget: &mut usize,
 ) -> Result<Option<Camera>, SceneFileError> {
     let s = g.get_ref();
     let label = format!("gltf `{}`", s.path);
@@ -125,6 +128,9 @@ pub(super) fn place_gltf(
         object.transform = transform * object.transform;
         scene.objects.push(object);
     }
+    let reshape = super::reshape::Reshape { subdivide: s.subdivide.as_ref(), deform: s.deform.as_ref() };
+    let lattices = reshape.apply_all(src, &label, &mut scene.objects[object_offset..end], budget)?;
+    scene.objects.extend(lattices);
     if scene.objects.len() > crate::scene::gltf::MAX_INSTANCES {
         return Err(src.error(
             g,

@@ -13,10 +13,13 @@
 //! the built-in one; a corpus of malformed files, each refused by name).
 
 mod camera;
+mod deform;
 mod environment;
 mod gltf;
 mod objects;
 mod render;
+mod reshape;
+mod subdivide;
 
 use super::{PlanError, Settings};
 use crate::scene::environment::Environment;
@@ -198,9 +201,10 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
         scene.environment = Some(environment::environment(src, Path::new(path).parent().unwrap_or(Path::new("")), e)?);
     }
     let mut gltf_camera = None;
+    let mut budget = objects::TRIANGLE_BUDGET;
     for g in &spec.gltf {
         let base = Path::new(path).parent().unwrap_or(Path::new(""));
-        gltf_camera = gltf_camera.or(gltf::place_gltf(src, base, g, &mut scene)?);
+        gltf_camera = gltf_camera.or(gltf::place_gltf(src, base, g, &mut scene, &mut budget)?);
     }
     let mut stereo = None;
     let mut unframed = false;
@@ -216,10 +220,11 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
         },
         (None, Some(_)) => {}
     }
-    let mut budget = objects::TRIANGLE_BUDGET;
     let mut cache = objects::MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(objects::object(src, i, o, &mut budget, &mut cache)?);
+        let (object, lattice) = objects::object(src, i, o, &mut budget, &mut cache)?;
+        scene.objects.push(object);
+        scene.objects.extend(lattice);
     }
     for (i, l) in spec.light.iter().enumerate() {
         let light = objects::light(src, i, l)?;

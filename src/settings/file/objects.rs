@@ -51,6 +51,8 @@ pub(super) struct ObjectSpec {
     lighting: Option<LightingSpec>,
     #[serde(default = "yes")]
     casts_shadows: bool,
+    subdivide: Option<Spanned<super::subdivide::SubdivideSpec>>,
+    deform: Option<Spanned<super::deform::DeformSpec>>,
 }
 
 fn one() -> f32 {
@@ -135,7 +137,7 @@ pub(super) fn object(
     o: &Spanned<ObjectSpec>,
     budget: &mut usize,
     cache: &mut MeshCache,
-) -> Result<Object, SceneFileError> {
+) -> Result<(Object, Option<Object>), SceneFileError> {
     let s = o.get_ref();
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
     let label = format!("object `{name}`");
@@ -154,8 +156,8 @@ pub(super) fn object(
     }
     *budget -= triangles;
     let key = format!(
-        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?}",
-        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density
+        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?} {:?} {:?}",
+        s.shape, s.size, s.radius, s.height, s.major_radius, s.minor_radius, s.density, s.subdivide, s.deform
     );
     let made = match s.shape {
         Shape::Box => {
@@ -184,6 +186,8 @@ pub(super) fn object(
             teapot::teapot(density, 1.0)
         }
     };
+    let reshape = super::reshape::Reshape { subdivide: s.subdivide.as_ref(), deform: s.deform.as_ref() };
+    let (made, lattice) = reshape.apply(src, &label, made, budget)?;
     let all = [s.translate, s.rotate_deg, s.scale, s.albedo, s.emission];
     if !all.iter().all(|v| finite(v)) {
         return Err(src.error(o, label, "translate, rotate_deg, scale, albedo and emission must be finite"));
@@ -215,12 +219,12 @@ pub(super) fn object(
         lighting,
         ..Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission))
     };
+    let lattice = lattice.map(|m| super::reshape::lattice_object(&name, Arc::new(m), transform));
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
-        return Ok(Object {
-            casts_shadows: s.casts_shadows,
-            ..Object::new(&name, made.transformed(transform), material)
-        });
+        let object =
+            Object { casts_shadows: s.casts_shadows, ..Object::new(&name, made.transformed(transform), material) };
+        return Ok((object, lattice));
     }
     let mesh = match cache.iter().find(|(k, _)| *k == key) {
         Some((_, m)) => m.clone(),
@@ -230,7 +234,7 @@ pub(super) fn object(
             m
         }
     };
-    Ok(Object { name, mesh, transform, material, casts_shadows: s.casts_shadows })
+    Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows }, lattice))
 }
 
 pub(super) fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
