@@ -53,7 +53,9 @@ impl Reshape<'_> {
         if self.is_none() {
             return Ok(Vec::new());
         }
-        let mut done: Vec<(Arc<Mesh>, Arc<Mesh>, Option<Arc<Mesh>>)> = Vec::new();
+        // (input mesh, reshaped mesh, its lattice), each built once.
+        type Done = (Arc<Mesh>, Arc<Mesh>, Option<Arc<Mesh>>);
+        let mut done: Vec<Done> = Vec::new();
         let mut lattices = Vec::new();
         for o in objects.iter_mut() {
             let (mesh, lattice) = match done.iter().find(|(from, ..)| Arc::ptr_eq(from, &o.mesh)) {

@@ -144,7 +144,7 @@ mod tests {
         // Over the budget: six levels of a 64-segment sphere (25 million triangles).
         let text =
             "[[object]]\nshape = \"sphere\"\nsegments = 64\nsubdivide = { scheme = \"catmull-clark\", levels = 6 }\n";
-        let e = super::super::parse("s.toml", &text).unwrap_err().to_string();
+        let e = super::super::parse("s.toml", text).unwrap_err().to_string();
         assert!(e.contains("subdivide.levels") && e.contains("triangles"), "{e}");
     }
 }
