@@ -13,7 +13,7 @@
 //! - The Jacobian is ∂f/∂(s,t,u) · [S T U]⁻¹, the partials from the
 //!   difference lattices Δ₁, Δ₂, Δ₃ (the hodograph in each direction).
 //!
-//! EFFD (section 70) is not built.
+//! EFFD (section 70), lattices of other shapes, is `effd.rs`.
 //!
 //! Oracle: the tests (the undisplaced lattice is the identity to 1e-12; a
 //! displaced one against the Bernstein sum written out term by term; the
@@ -39,42 +39,31 @@ pub enum FfdError {
     NonFinite,
 }
 
-/// The lattice over a box, and its control points.
+/// A trivariate Bézier volume: control points f_ijk of degrees (l, m, n),
+/// over (s, t, u) in [0, 1]³.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Ffd {
-    origin: DVec3,
-    /// Columns S, T, U.
-    axes: DMat3,
-    inverse: DMat3,
-    /// Degrees (l, m, n).
+pub struct BezierVolume {
     degrees: [usize; 3],
     /// f_ijk at (i (m+1) + j) (n+1) + k.
     points: Vec<DVec3>,
 }
 
-impl Ffd {
-    /// The undisplaced lattice f_ijk = origin + i/l S + j/m T + k/n U,
-    /// which is the identity map.
-    pub fn new(origin: DVec3, axes: [DVec3; 3], degrees: [usize; 3]) -> Result<Ffd, FfdError> {
+impl BezierVolume {
+    /// The volume whose control point (i, j, k) is `point(i, j, k)`.
+    pub fn new(degrees: [usize; 3], point: impl Fn(usize, usize, usize) -> DVec3) -> Result<BezierVolume, FfdError> {
         if degrees.contains(&0) {
             return Err(FfdError::Degree(degrees));
         }
-        let m = DMat3::from_cols(axes[0], axes[1], axes[2]);
-        let scale = axes[0].length() * axes[1].length() * axes[2].length();
-        if !(scale.is_finite() && origin.is_finite() && m.determinant().abs() > 1e-12 * scale && scale > 0.0) {
-            return Err(FfdError::Degenerate);
-        }
-        let [l, mm, n] = degrees;
-        let mut points = Vec::with_capacity((l + 1) * (mm + 1) * (n + 1));
+        let [l, m, n] = degrees;
+        let mut points = Vec::with_capacity((l + 1) * (m + 1) * (n + 1));
         for i in 0..=l {
-            for j in 0..=mm {
+            for j in 0..=m {
                 for k in 0..=n {
-                    let stu = DVec3::new(i as f64 / l as f64, j as f64 / mm as f64, k as f64 / n as f64);
-                    points.push(origin + m * stu);
+                    points.push(point(i, j, k));
                 }
             }
         }
-        Ok(Ffd { origin, axes: m, inverse: m.inverse(), degrees, points })
+        Ok(BezierVolume { degrees, points })
     }
 
     pub fn degrees(&self) -> [usize; 3] {
@@ -104,14 +93,9 @@ impl Ffd {
         Ok(())
     }
 
-    /// (s, t, u) of a point: [S T U]⁻¹ (x − origin).
-    pub fn local(&self, x: DVec3) -> DVec3 {
-        self.inverse * (x - self.origin)
-    }
-
-    /// The Bézier volume at (s, t, u), and its partials ∂/∂s, ∂/∂t, ∂/∂u
-    /// (as columns), by de Casteljau on the lattice and its differences.
-    fn volume(&self, stu: DVec3) -> (DVec3, DMat3) {
+    /// The point at (s, t, u), and its partials ∂/∂s, ∂/∂t, ∂/∂u (as
+    /// columns), by de Casteljau on the lattice and its differences.
+    pub fn eval(&self, stu: DVec3) -> (DVec3, DMat3) {
         let [l, m, n] = self.degrees;
         // Along u: an (l+1) x (m+1) net, and its u-derivative.
         let mut net = Vec::with_capacity((l + 1) * (m + 1));
@@ -136,19 +120,8 @@ impl Ffd {
         (p, DMat3::from_cols(ds, dt, du))
     }
 
-    /// The deformed point.
-    pub fn apply(&self, x: DVec3) -> DVec3 {
-        self.volume(self.local(x)).0
-    }
-
-    /// The deformed point and the deformation's Jacobian ∂f/∂x there.
-    pub fn apply_with_jacobian(&self, x: DVec3) -> (DVec3, DMat3) {
-        let (p, j) = self.volume(self.local(x));
-        (p, j * self.inverse)
-    }
-
-    /// The box's twelve edges' worth of lattice lines: each pair of control
-    /// points that differ by one in one index.
+    /// The lattice's lines: each pair of control points that differ by one
+    /// in one index.
     pub fn lattice_edges(&self) -> Vec<(DVec3, DVec3)> {
         let [l, m, n] = self.degrees;
         let mut edges = Vec::new();
@@ -166,6 +139,58 @@ impl Ffd {
         }
         edges
     }
+}
+
+/// The lattice over a box (Sederberg–Parry).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ffd {
+    origin: DVec3,
+    /// Columns S, T, U.
+    axes: DMat3,
+    inverse: DMat3,
+    volume: BezierVolume,
+}
+
+impl Ffd {
+    /// The undisplaced lattice f_ijk = origin + i/l S + j/m T + k/n U,
+    /// which is the identity map.
+    pub fn new(origin: DVec3, axes: [DVec3; 3], degrees: [usize; 3]) -> Result<Ffd, FfdError> {
+        let m = DMat3::from_cols(axes[0], axes[1], axes[2]);
+        let scale = axes[0].length() * axes[1].length() * axes[2].length();
+        if !(scale.is_finite() && origin.is_finite() && m.determinant().abs() > 1e-12 * scale && scale > 0.0) {
+            return Err(FfdError::Degenerate);
+        }
+        let [l, mm, n] = degrees.map(|d| d.max(1) as f64);
+        let volume =
+            BezierVolume::new(degrees, |i, j, k| origin + m * DVec3::new(i as f64 / l, j as f64 / mm, k as f64 / n))?;
+        Ok(Ffd { origin, axes: m, inverse: m.inverse(), volume })
+    }
+
+    /// The control points.
+    pub fn volume(&self) -> &BezierVolume {
+        &self.volume
+    }
+
+    /// Move control point (i, j, k) by `by`.
+    pub fn displace(&mut self, ijk: [usize; 3], by: DVec3) -> Result<(), FfdError> {
+        self.volume.displace(ijk, by)
+    }
+
+    /// (s, t, u) of a point: [S T U]⁻¹ (x − origin).
+    pub fn local(&self, x: DVec3) -> DVec3 {
+        self.inverse * (x - self.origin)
+    }
+
+    /// The deformed point.
+    pub fn apply(&self, x: DVec3) -> DVec3 {
+        self.volume.eval(self.local(x)).0
+    }
+
+    /// The deformed point and the deformation's Jacobian ∂f/∂x there.
+    pub fn apply_with_jacobian(&self, x: DVec3) -> (DVec3, DMat3) {
+        let (p, j) = self.volume.eval(self.local(x));
+        (p, j * self.inverse)
+    }
 
     /// The box's edge vectors S, T, U (as columns).
     pub fn axes(&self) -> DMat3 {
@@ -181,7 +206,7 @@ pub fn deformed_normal(j: DMat3, n: DVec3) -> Option<DVec3> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     fn binomial(n: usize, k: usize) -> f64 {
@@ -193,7 +218,7 @@ mod tests {
     }
 
     /// Σ f_ijk Bᵢˡ(s) Bⱼᵐ(t) Bₖⁿ(u), term by term.
-    fn bernstein_sum(f: &Ffd, stu: DVec3) -> DVec3 {
+    pub(in crate::geom) fn bernstein_sum(f: &BezierVolume, stu: DVec3) -> DVec3 {
         let [l, m, n] = f.degrees();
         let mut sum = DVec3::ZERO;
         for i in 0..=l {
@@ -254,7 +279,7 @@ mod tests {
         let mut moved: f64 = 0.0;
         for x in samples(&f) {
             let y = f.apply(x);
-            worst = worst.max((y - bernstein_sum(&f, f.local(x))).length());
+            worst = worst.max((y - bernstein_sum(f.volume(), f.local(x))).length());
             moved = moved.max((y - x).length());
         }
         println!("displaced lattice: max |de Casteljau - Bernstein sum| = {worst:.2e} (points moved up to {moved:.3})");

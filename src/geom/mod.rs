@@ -4,6 +4,7 @@ pub mod bezier;
 pub mod bresenham;
 pub mod circle;
 pub mod conjugate_arc;
+pub mod effd;
 pub mod ellipse;
 pub mod ffd;
 pub mod floating_horizon;
