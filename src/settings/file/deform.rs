@@ -1,11 +1,14 @@
-//! `deform = { kind = "ffd", lattice, origin, size | axes, moves,
-//! show_lattice }` on an `[[object]]` or a `[[gltf]]` (lecture sections 69
-//! and 3, `geom::ffd`): a Sederberg–Parry lattice of degrees
-//! `lattice = [l, m, n]` over the box from `origin` with edges `size`
-//! (axis-aligned) or `axes` (three edge vectors), its control points moved
-//! by `moves = [{ index = [i, j, k], by = [dx, dy, dz] }, ...]`, deforms
-//! the mesh in its local space: positions by the Bernstein map, normals by
-//! the inverse transpose of its Jacobian, tangents by the Jacobian. A
+//! `deform = { kind, lattice, origin, ..., moves, show_lattice }` on an
+//! `[[object]]` or a `[[gltf]]` (lecture sections 69, 70 and 3,
+//! `geom::ffd`, `geom::effd`): a lattice of degrees `lattice = [l, m, n]`,
+//! its control points moved by `moves = [{ index = [i, j, k], by = [dx,
+//! dy, dz] }, ...]`, deforms the mesh in its local space: positions by the
+//! map, normals by the inverse transpose of its Jacobian, tangents by the
+//! Jacobian. `kind = "ffd"`: Sederberg–Parry over the box from `origin`
+//! with edges `size` (axis-aligned) or `axes` (three edge vectors).
+//! `kind = "effd-sector"`: Coquillart's EFFD on a cylindrical sector about
+//! the vertical axis through `origin` (`inner_radius`, `outer_radius`,
+//! `height`, `angle_deg` centred on +x); points outside it stay. A
 //! deformation that folds the mesh (Jacobian determinant ≤ 0 at a vertex)
 //! is refused. `show_lattice = true` adds the moved lattice as thin boxes
 //! along its lines, with a small cube at each control point (an object of
@@ -15,9 +18,10 @@
 //! each refusal names its line and key) and `geom::ffd`'s.
 
 use super::{SceneFileError, Source};
-use crate::geom::ffd::{deformed_normal, Ffd};
+use crate::geom::effd::Effd;
+use crate::geom::ffd::{deformed_normal, BezierVolume, Ffd, FfdError};
 use crate::scene::Mesh;
-use glam::{DVec3, Vec3};
+use glam::{DMat3, DVec3, Vec3};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -27,12 +31,18 @@ pub const MAX_DEGREE: usize = 12;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct DeformSpec {
-    /// `ffd` (EFFD is not built).
+    /// `ffd` or `effd-sector`.
     kind: String,
     lattice: [usize; 3],
     origin: [f64; 3],
+    /// FFD: the box.
     size: Option<[f64; 3]>,
     axes: Option<[[f64; 3]; 3]>,
+    /// EFFD sector: the radii, the height along y and the angle about it.
+    inner_radius: Option<f64>,
+    outer_radius: Option<f64>,
+    height: Option<f64>,
+    angle_deg: Option<f64>,
     #[serde(default)]
     moves: Vec<Spanned<MoveSpec>>,
     #[serde(default)]
@@ -57,34 +67,65 @@ pub(super) fn apply(
 ) -> Result<(Mesh, Option<Mesh>), SceneFileError> {
     let s = spec.get_ref();
     let err = |key: &str, message: String| src.error(spec, format!("{label}: deform.{key}"), message);
-    if s.kind != "ffd" {
-        return Err(err("kind", format!("`{}` is not one of: ffd", s.kind)));
-    }
     if s.lattice.iter().any(|&d| !(1..=MAX_DEGREE).contains(&d)) {
         return Err(err("lattice", format!("{:?}: each degree must lie in 1..={MAX_DEGREE}", s.lattice)));
     }
-    let axes = match (s.size, s.axes) {
-        (Some(size), None) => [DVec3::X * size[0], DVec3::Y * size[1], DVec3::Z * size[2]],
-        (None, Some(a)) => a.map(DVec3::from_array),
-        _ => {
-            return Err(err(
-                "size",
-                "give exactly one of size (an axis-aligned box) and axes (three edge vectors)".into(),
-            ))
+    let origin = DVec3::from_array(s.origin);
+    let sector = [s.inner_radius, s.outer_radius, s.height, s.angle_deg];
+    let mut lattice = match s.kind.as_str() {
+        "ffd" => {
+            if sector.iter().any(Option::is_some) {
+                return Err(err(
+                    "kind",
+                    "inner_radius, outer_radius, height and angle_deg belong to effd-sector".into(),
+                ));
+            }
+            let axes = match (s.size, s.axes) {
+                (Some(size), None) => [DVec3::X * size[0], DVec3::Y * size[1], DVec3::Z * size[2]],
+                (None, Some(a)) => a.map(DVec3::from_array),
+                _ => {
+                    return Err(err(
+                        "size",
+                        "give exactly one of size (an axis-aligned box) and axes (three edge vectors)".into(),
+                    ))
+                }
+            };
+            Lattice::Box(
+                Ffd::new(origin, axes, s.lattice)
+                    .map_err(|e| err(if s.size.is_some() { "size" } else { "axes" }, e.to_string()))?,
+            )
         }
+        "effd-sector" => {
+            let [Some(inner), Some(outer), Some(height), Some(angle)] = sector else {
+                return Err(err("kind", "effd-sector needs inner_radius, outer_radius, height and angle_deg".into()));
+            };
+            if s.size.is_some() || s.axes.is_some() {
+                return Err(err(
+                    "size",
+                    "size and axes belong to ffd; effd-sector takes radii, height and angle_deg".into(),
+                ));
+            }
+            let e = Effd::sector(origin, [inner, outer], height, angle.to_radians(), s.lattice).map_err(|_| {
+                err(
+                    "kind",
+                    "effd-sector needs 0 < inner_radius < outer_radius, height > 0 and 0 < angle_deg < 360".into(),
+                )
+            })?;
+            Lattice::Sector(e)
+        }
+        other => return Err(err("kind", format!("`{other}` is not one of: ffd, effd-sector"))),
     };
-    let mut ffd = Ffd::new(DVec3::from_array(s.origin), axes, s.lattice)
-        .map_err(|e| err(if s.size.is_some() { "size" } else { "axes" }, e.to_string()))?;
     for m in &s.moves {
         let mv = m.get_ref();
-        ffd.displace(mv.index, DVec3::from_array(mv.by))
+        lattice
+            .displace(mv.index, DVec3::from_array(mv.by))
             .map_err(|e| src.error(m, format!("{label}: deform.moves"), e.to_string()))?;
     }
     let mut out = Mesh { positions: Vec::with_capacity(mesh.positions.len()), normals: Vec::new(), ..mesh.clone() };
     out.normals.clear();
     out.tangents.clear();
     for (i, p) in mesh.positions.iter().enumerate() {
-        let (q, j) = ffd.apply_with_jacobian(p.as_dvec3());
+        let (q, j) = lattice.apply_with_jacobian(p.as_dvec3());
         let folded = || {
             err(
                 "moves",
@@ -102,7 +143,7 @@ pub(super) fn apply(
             out.tangents.push((j * t.truncate().as_dvec3()).normalize_or_zero().as_vec3().extend(t.w));
         }
     }
-    let lattice = s.show_lattice.then(|| lattice_mesh(&ffd));
+    let lattice = s.show_lattice.then(|| lattice_mesh(lattice.volume()));
     let extra = lattice.as_ref().map_or(0, Mesh::triangle_count);
     if extra > *budget {
         return Err(err("show_lattice", "the lattice's boxes would go over the file's triangle budget".into()));
@@ -111,20 +152,50 @@ pub(super) fn apply(
     Ok((out, lattice))
 }
 
+/// A box lattice or a sector's.
+enum Lattice {
+    Box(Ffd),
+    Sector(Effd),
+}
+
+impl Lattice {
+    fn volume(&self) -> &BezierVolume {
+        match self {
+            Lattice::Box(f) => f.volume(),
+            Lattice::Sector(e) => e.volume(),
+        }
+    }
+
+    fn displace(&mut self, ijk: [usize; 3], by: DVec3) -> Result<(), FfdError> {
+        match self {
+            Lattice::Box(f) => f.displace(ijk, by),
+            Lattice::Sector(e) => e.displace(ijk, by),
+        }
+    }
+
+    /// The deformed point and the Jacobian; a point outside a sector stays.
+    fn apply_with_jacobian(&self, p: DVec3) -> (DVec3, DMat3) {
+        match self {
+            Lattice::Box(f) => f.apply_with_jacobian(p),
+            Lattice::Sector(e) => e.apply_with_jacobian(p).unwrap_or((p, DMat3::IDENTITY)),
+        }
+    }
+}
+
 /// The lattice as thin boxes along its lines (stopping short of the
 /// control points) and a cube at each control point, each a closed box.
-fn lattice_mesh(ffd: &Ffd) -> Mesh {
+fn lattice_mesh(volume: &BezierVolume) -> Mesh {
     let (lo, hi) =
-        ffd.points().iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        volume.points().iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let w = (hi - lo).length() * 0.003;
     let mut m = Mesh::default();
-    for (a, b) in ffd.lattice_edges() {
+    for (a, b) in volume.lattice_edges() {
         let d = (b - a).normalize_or_zero();
         if (b - a).length() > 6.0 * w {
             push_box(&mut m, a + d * 2.5 * w, b - d * 2.5 * w, w);
         }
     }
-    for p in ffd.points() {
+    for p in volume.points() {
         push_box(&mut m, *p - DVec3::X * 2.0 * w, *p + DVec3::X * 2.0 * w, 2.0 * w);
     }
     m
@@ -178,6 +249,26 @@ mod tests {
         assert!(HalfEdgeMesh::from_triangles(&bent.objects[0].mesh.positions, 1e-6).is_closed_manifold());
         let top = bent.objects[0].mesh.positions.iter().filter(|p| p.y > 0.49).map(|p| p.x).fold(f32::MIN, f32::max);
         assert!(top > 0.55, "the top moved right: {top}");
+        // An undisplaced sector around part of the box leaves it too.
+        let sector = "kind = \"effd-sector\", lattice = [2, 1, 3], origin = [0, -1, 0], inner_radius = 0.2, outer_radius = 1, height = 2, angle_deg = 90";
+        let (same, _) = super::super::parse("d.toml", &deformed_box(sector)).unwrap();
+        let worst = a
+            .positions
+            .iter()
+            .zip(&same.objects[0].mesh.positions)
+            .map(|(p, q)| (*p - *q).length())
+            .fold(0.0, f32::max);
+        assert!(worst < 1e-6, "{worst}");
+        // Lifting an inner control point moves the vertices inside it (a
+        // box subdivided with sharp edges, so its faces have inner vertices).
+        let creased = "[[object]]\nshape = \"box\"\nsubdivide = { scheme = \"catmull-clark\", levels = 2, crease_angle_deg = 60 }\n";
+        let (flat, _) = super::super::parse("d.toml", creased).unwrap();
+        let lifted = format!("{creased}deform = {{ {sector}, moves = [{{ index = [1, 1, 1], by = [0, 0.3, 0] }}] }}\n");
+        let (bent, _) = super::super::parse("d.toml", &lifted).unwrap();
+        let pairs = || flat.objects[0].mesh.positions.iter().zip(&bent.objects[0].mesh.positions);
+        let moved = pairs().filter(|(p, q)| (**p - **q).length() > 1e-3).count();
+        let outside = pairs().filter(|(p, _)| p.x < 0.0).all(|(p, q)| p == q);
+        assert!(moved > 0 && outside, "{moved} moved; the half x < 0 is outside the sector and stays");
     }
 
     #[test]
@@ -185,6 +276,18 @@ mod tests {
         let ok = "lattice = [1, 1, 1], origin = [-1, -1, -1]";
         for (options, key, says) in [
             (format!("kind = \"twist\", {ok}, size = [2, 2, 2]"), "deform.kind", "not one of"),
+            (
+                format!("kind = \"effd-sector\", {ok}, inner_radius = 1, height = 1, angle_deg = 90"),
+                "deform.kind",
+                "needs",
+            ),
+            (
+                format!(
+                    "kind = \"effd-sector\", {ok}, inner_radius = 1, outer_radius = 0.5, height = 1, angle_deg = 90"
+                ),
+                "deform.kind",
+                "0 < inner_radius",
+            ),
             (format!("kind = \"ffd\", {ok}"), "deform.size", "exactly one"),
             (format!("kind = \"ffd\", {ok}, size = [2, 0, 2]"), "deform.size", "degenerate"),
             (
