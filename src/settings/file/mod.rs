@@ -14,12 +14,15 @@
 
 mod camera;
 mod curve;
+mod deform;
 mod environment;
 mod gltf;
 mod implicit;
 mod objects;
 mod patch;
 mod render;
+mod reshape;
+mod subdivide;
 mod sweep;
 
 use super::{PlanError, Settings};
@@ -202,9 +205,10 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
         scene.environment = Some(environment::environment(src, Path::new(path).parent().unwrap_or(Path::new("")), e)?);
     }
     let mut gltf_camera = None;
+    let mut budget = objects::TRIANGLE_BUDGET;
     for g in &spec.gltf {
         let base = Path::new(path).parent().unwrap_or(Path::new(""));
-        gltf_camera = gltf_camera.or(gltf::place_gltf(src, base, g, &mut scene)?);
+        gltf_camera = gltf_camera.or(gltf::place_gltf(src, base, g, &mut scene, &mut budget)?);
     }
     let mut stereo = None;
     let mut unframed = false;
@@ -220,10 +224,11 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
         },
         (None, Some(_)) => {}
     }
-    let mut budget = objects::TRIANGLE_BUDGET;
     let mut cache = objects::MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        scene.objects.push(objects::object(src, i, o, &mut budget, (&mut cache, &mut scene.implicit))?);
+        let (object, lattice) = objects::object(src, i, o, &mut budget, (&mut cache, &mut scene.implicit))?;
+        scene.objects.push(object);
+        scene.objects.extend(lattice);
     }
     for (i, l) in spec.light.iter().enumerate() {
         let light = objects::light(src, i, l)?;

@@ -62,6 +62,8 @@ pub(super) struct ObjectSpec {
     lighting: Option<LightingSpec>,
     #[serde(default = "yes")]
     casts_shadows: bool,
+    subdivide: Option<Spanned<super::subdivide::SubdivideSpec>>,
+    deform: Option<Spanned<super::deform::DeformSpec>>,
 }
 
 fn one() -> f32 {
@@ -162,7 +164,7 @@ pub(super) fn object(
     o: &Spanned<ObjectSpec>,
     budget: &mut usize,
     (cache, implicit): (&mut MeshCache, &mut Vec<ImplicitSurface>),
-) -> Result<Object, SceneFileError> {
+) -> Result<(Object, Option<Object>), SceneFileError> {
     let s = o.get_ref();
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
     let label = format!("object `{name}`");
@@ -181,7 +183,7 @@ pub(super) fn object(
     }
     *budget -= triangles;
     let key = format!(
-        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?} {:?} {:?} {:?} {:?}",
+        "{:?} {:?} {:?} {:?} {:?} {:?} {segments} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
         s.shape,
         s.size,
         s.radius,
@@ -192,7 +194,9 @@ pub(super) fn object(
         s.implicit,
         s.curve,
         s.patch,
-        s.sweep
+        s.sweep,
+        s.subdivide,
+        s.deform
     );
     // An implicit surface's samples, for the renderer to polygonise again in compute.
     let mut level_set = None;
@@ -231,6 +235,12 @@ pub(super) fn object(
         Shape::Patch => super::patch::mesh(src, &label, table(src, o, &label, "patch", &s.patch)?, budget)?,
         Shape::Sweep => super::sweep::mesh(src, &label, table(src, o, &label, "sweep", &s.sweep)?, budget)?,
     };
+    let reshape = super::reshape::Reshape { subdivide: s.subdivide.as_ref(), deform: s.deform.as_ref() };
+    if s.subdivide.is_some() || s.deform.is_some() {
+        // The mesh drawn is no longer the level set's: nothing to polygonise again.
+        level_set = None;
+    }
+    let (made, lattice) = reshape.apply(src, &label, made, budget)?;
     let all = [s.translate, s.rotate_deg, s.scale, s.albedo, s.emission];
     if !all.iter().all(|v| finite(v)) {
         return Err(src.error(o, label, "translate, rotate_deg, scale, albedo and emission must be finite"));
@@ -262,12 +272,12 @@ pub(super) fn object(
         lighting,
         ..Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission))
     };
+    let lattice = lattice.map(|m| super::reshape::lattice_object(&name, Arc::new(m), transform));
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
-        return Ok(Object {
-            casts_shadows: s.casts_shadows,
-            ..Object::new(&name, made.transformed(transform), material)
-        });
+        let object =
+            Object { casts_shadows: s.casts_shadows, ..Object::new(&name, made.transformed(transform), material) };
+        return Ok((object, lattice));
     }
     let mesh = match cache.iter().find(|(k, _)| *k == key) {
         Some((_, m)) => m.clone(),
@@ -280,7 +290,7 @@ pub(super) fn object(
             m
         }
     };
-    Ok(Object { name, mesh, transform, material, casts_shadows: s.casts_shadows })
+    Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows }, lattice))
 }
 
 pub(super) fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
