@@ -3,8 +3,8 @@
 //! its golden image is the CPU reference's own (tests/common's
 //! `golden_is_reference`: blessed from the reference only) and the GPU's
 //! render matches it by FLIP; then with shadow maps, and, where every
-//! object is a closed 2-manifold (or the file lets open casters cast
-//! face by face), with shadow volumes, which the f64
+//! with shadow volumes (silhouettes of closed meshes; open ones face by
+//! face), which the f64
 //! reference's shadow rays must match too (volumes are exact; maps are
 //! filtered, so their FLIP against the rays is printed, not bounded).
 
@@ -15,7 +15,7 @@ use umbra::scene::halfedge::HalfEdgeMesh;
 use umbra::settings::{OpenCasters, Shadows};
 
 /// The families' assets.
-const ASSETS: &[&str] = &["curves.toml", "surfaces.toml", "implicit.toml"];
+const ASSETS: &[&str] = &["curves.toml", "surfaces.toml", "subdivision.toml", "deform.toml", "implicit.toml"];
 
 const SIZE: (u32, u32) = (100, 75);
 
@@ -40,12 +40,16 @@ fn every_geometry_asset_renders_as_its_reference_golden_with_and_without_shadows
         let mean = common::flip_mean(&reference, &frame.ldr, options.width, options.height, None);
         println!("{name}: shadow maps against the reference's shadow rays: mean FLIP {mean:.5}");
 
-        // Open meshes cast volumes face by face where the file says so.
-        if closed(&scene) || settings.open_casters.value == OpenCasters::Faces {
-            let volumes = with(settings.clone(), |s| s.shadows.code(Shadows::Volumes));
-            common::assert_matches_reference(&scene, &volumes, &format!("{name} with shadow volumes"));
-        } else {
-            println!("{name}: not every object is closed, and open casters are refused: no shadow volumes");
-        }
+        // Closed results cast silhouette volumes; open ones (a ground
+        // plane, a lattice, an open patch) cast the lecture's elementary
+        // volume face by face.
+        let volumes = with(settings.clone(), |s| {
+            s.shadows.code(Shadows::Volumes);
+            if !closed(&scene) {
+                s.open_casters.code(OpenCasters::Faces);
+            }
+        });
+        let label = format!("{name} with shadow volumes ({} casters)", if closed(&scene) { "closed" } else { "open" });
+        common::assert_matches_reference(&scene, &volumes, &label);
     }
 }
