@@ -2,11 +2,11 @@
 //! families renders on lavapipe with validation on (any message fails),
 //! its golden image is the CPU reference's own (tests/common's
 //! `golden_is_reference`: blessed from the reference only) and the GPU's
-//! render matches it by FLIP; then with shadow maps, and, where every
-//! with shadow volumes (silhouettes of closed meshes; open ones face by
-//! face), which the f64
-//! reference's shadow rays must match too (volumes are exact; maps are
-//! filtered, so their FLIP against the rays is printed, not bounded).
+//! render matches it by FLIP; then with shadow maps, and with shadow
+//! volumes (silhouettes of closed meshes; open ones face by face), which
+//! the f64 reference's shadow rays must match too (volumes are exact;
+//! maps are filtered, so their FLIP against the rays is printed, not
+//! bounded).
 
 mod common;
 
