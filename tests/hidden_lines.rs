@@ -9,11 +9,11 @@
 
 mod common;
 
-use glam::{DVec2, DVec3};
+use glam::{DVec2, DVec3, Mat4, Vec3};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use umbra::reference::bvh::Bvh;
-use umbra::scene::Scene;
+use umbra::scene::{primitives, Material, Object, Scene};
 use umbra::settings::Hidden;
 use umbra::software::hidden_lines::{self, Drawing, Options, Segment};
 
@@ -103,9 +103,28 @@ fn an_orthographic_cornell_box_agrees_with_ray_casts_too() {
 fn the_teapot_scenes_segments_agree_with_ray_casts() {
     let (scene, size) = teapot_scene();
     let d = check_against_ray_casts("teapot", &scene, size);
-    // Appel's propagation alone is nearly always right.
+    // Appel's propagation alone is right: the spout passes through the
+    // body (two piercings), and every edge start's fresh count agrees.
     let s = d.stats;
-    assert!(s.disagreements * 100 <= s.edges, "{s:?}");
+    assert!(s.piercings > 0 && s.disagreements == 0 && s.reseeds == 0, "{s:?}");
+}
+
+#[test]
+fn a_plate_through_a_cube_is_drawn_by_following_the_piercings() {
+    // A tilted plate passing through a cube: the cube's edges go behind
+    // the plate inside the cube, where no contour crosses them.
+    let mut scene = Scene::builtin("cornell").unwrap();
+    let material = Material::lambert(Vec3::ONE, Vec3::ZERO);
+    let mut plate = Object::new("plate", primitives::cuboid(Vec3::new(0.9, 0.02, 0.9)), material);
+    plate.transform = Mat4::from_rotation_x(0.35) * Mat4::from_rotation_z(0.2);
+    scene.objects = vec![Object::new("cube", primitives::cuboid(Vec3::splat(0.5)), material), plate];
+    scene.camera.position = Vec3::new(2.0, 1.6, 3.0);
+    scene.camera.direction = -scene.camera.position.normalize();
+    scene.camera.up = Vec3::Y;
+    scene.camera.far = 20.0;
+    let d = check_against_ray_casts("plate through a cube", &scene, (200, 160));
+    let s = d.stats;
+    assert!(s.piercings >= 4 && s.disagreements == 0 && s.reseeds == 0, "{s:?}");
 }
 
 /// Whether some pixel within one of `p` is dark.

@@ -139,8 +139,9 @@ pub fn draw(scene: &Scene, size: (u32, u32), options: &Options) -> Result<Drawin
     let projected: Vec<DVec3> = surface.positions.iter().map(|&p| view.project(p)).collect();
     let (drawn, classes): (Vec<usize>, Vec<Class>) =
         (0..surface.edges.len()).filter_map(|e| surface.class(e, &facings, crease).map(|c| (e, c))).unzip();
-    let hiding = surface.faces.iter().zip(&facings).filter(|(f, &x)| appel::hiding_side(x, f.double_sided) != 0);
-    let triangles = hiding.map(|(f, _)| f.v.map(|v| projected[v as usize])).collect();
+    let hiding = surface.faces.iter().zip(&facings).enumerate();
+    let hiding = hiding.filter(|(_, (f, &x))| appel::hiding_side(x, f.double_sided) != 0);
+    let triangles = hiding.map(|(i, (f, _))| (i as u32, f.v.map(|v| projected[v as usize]))).collect();
     let occluders = occluders::Occluders::new(triangles, size);
     let input = appel::Input {
         surface: &surface,
@@ -214,8 +215,8 @@ mod tests {
             assert_eq!(hidden.len(), 3, "{hidden:#?}");
             assert!(hidden.iter().all(|s| s.qi == 1));
             assert_eq!(
-                (d.stats.components, d.stats.disagreements, d.stats.loop_mismatches),
-                (1, 0, 0),
+                (d.stats.components, d.stats.disagreements, d.stats.reseeds, d.stats.loop_mismatches),
+                (1, 0, 0, 0),
                 "{:?}",
                 d.stats
             );
