@@ -4,7 +4,9 @@
 //! (world space, kept where a x + b y + c z + d ≥ 0). A vertex carries its
 //! clip coordinates, its world position and its barycentric weights in the
 //! source triangle (every other attribute is linear in those), all three
-//! interpolated by the signed distances d_s / (d_s − d_p) along an edge.
+//! interpolated by the signed distances d_s / (d_s − d_p) along an edge
+//! (the clipper is generic over [`Lerp`]: the hidden-line drawings clip
+//! bare world positions with it).
 //! A triangle leaves as a convex polygon of at most 9 + k vertices (3, plus
 //! one per plane that cuts it).
 //!
@@ -14,7 +16,8 @@
 //! still covers each pixel once along the cut.
 //!
 //! Oracle: the tests below (analytic plane intersections, the vertex bound
-//! on random triangles).
+//! on random triangles, a shared edge cut to the same point from both
+//! sides).
 
 use glam::{DVec3, DVec4};
 
@@ -27,13 +30,27 @@ pub struct Vertex {
     pub bary: DVec3,
 }
 
-impl Vertex {
+/// What a polygon clipped by Sutherland–Hodgman is made of: anything
+/// that interpolates along an edge.
+pub trait Lerp: Copy {
+    /// The point a fraction `t` of the way from `self` to `to`.
+    fn lerp(self, to: Self, t: f64) -> Self;
+}
+
+impl Lerp for Vertex {
     fn lerp(self, to: Vertex, t: f64) -> Vertex {
         Vertex {
             clip: self.clip + (to.clip - self.clip) * t,
             world: self.world + (to.world - self.world) * t,
             bary: self.bary + (to.bary - self.bary) * t,
         }
+    }
+}
+
+/// A bare world position (the hidden-line drawings' meshes).
+impl Lerp for DVec3 {
+    fn lerp(self, to: DVec3, t: f64) -> DVec3 {
+        self + (to - self) * t
     }
 }
 
@@ -49,14 +66,14 @@ pub fn max_vertices(user_planes: usize) -> usize {
 
 /// The part of `polygon` where `distance` ≥ 0 (Sutherland–Hodgman, one
 /// half-space). A vertex exactly on the plane is kept.
-pub fn clip_polygon(polygon: &[Vertex], distance: impl Fn(&Vertex) -> f64) -> Vec<Vertex> {
+pub fn clip_polygon<V: Lerp>(polygon: &[V], distance: impl Fn(&V) -> f64) -> Vec<V> {
     split(polygon, distance).0
 }
 
 /// `polygon` cut by the plane `distance` = 0: the part where it is ≥ 0
 /// and the part where it is < 0 (either may be empty; painter's and BSP
 /// splitting).
-pub fn split(polygon: &[Vertex], distance: impl Fn(&Vertex) -> f64) -> (Vec<Vertex>, Vec<Vertex>) {
+pub fn split<V: Lerp>(polygon: &[V], distance: impl Fn(&V) -> f64) -> (Vec<V>, Vec<V>) {
     let (mut inside, mut outside) = (Vec::new(), Vec::new());
     let Some(&last) = polygon.last() else { return (inside, outside) };
     let (mut s, mut ds) = (last, distance(&last));
@@ -77,7 +94,7 @@ pub fn split(polygon: &[Vertex], distance: impl Fn(&Vertex) -> f64) -> (Vec<Vert
         }
         (s, ds) = (p, dp);
     }
-    let degenerate = |v: &Vec<Vertex>| v.len() < 3;
+    let degenerate = |v: &Vec<V>| v.len() < 3;
     if degenerate(&inside) {
         inside.clear();
     }
@@ -192,5 +209,33 @@ mod tests {
         }
         println!("most vertices after clipping: {most}");
         assert!(most >= 8, "the random cases never cut many corners: {most}");
+    }
+
+    #[test]
+    fn two_polygons_sharing_an_edge_get_the_same_cut_point_to_the_last_bit() {
+        // The edge walked a → b by one polygon and b → a by the other: the
+        // point is interpolated from the inside end both times.
+        let mut rng = Lcg(3);
+        let point = |rng: &mut Lcg| DVec3::new(signed(rng), signed(rng), signed(rng));
+        let mut cut = 0;
+        for _ in 0..2000 {
+            let (a, b, c, d) = (point(&mut rng), point(&mut rng), point(&mut rng), point(&mut rng));
+            let k = DVec4::new(signed(&mut rng), signed(&mut rng), signed(&mut rng), signed(&mut rng) * 0.3);
+            let distance = |p: &DVec3| k.dot(p.extend(1.0));
+            let (da, db) = (distance(&a), distance(&b));
+            if (da >= 0.0) == (db >= 0.0) {
+                continue;
+            }
+            let on_plane = |polygon: Vec<DVec3>| -> Vec<DVec3> {
+                let kept = clip_polygon(&polygon, distance);
+                kept.into_iter().filter(|p| !polygon.contains(p)).collect()
+            };
+            let (one, other) = (on_plane(vec![a, b, c]), on_plane(vec![b, a, d]));
+            // The new point on a–b is the one both have.
+            let shared: Vec<_> = one.iter().filter(|p| other.contains(p)).collect();
+            assert_eq!(shared.len(), 1, "{one:?} {other:?}");
+            cut += 1;
+        }
+        assert!(cut > 500, "{cut} shared edges cut");
     }
 }

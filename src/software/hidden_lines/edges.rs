@@ -1,8 +1,8 @@
 //! The edges of a hidden-line drawing (lecture sections 33, 37, 38): each
 //! object's world mesh cut by the view volume's near and far planes and
 //! the user clip planes (each triangle clipped as a convex polygon in
-//! world space, against planes taken from the clip matrix: clipping in
-//! clip space), then welded and linked by `scene::halfedge` (its grid
+//! world space by `software::clip`'s Sutherland–Hodgman, against planes
+//! taken from the clip matrix: clipping in clip space), then welded and linked by `scene::halfedge` (its grid
 //! weld, its twins), and its edges classified for one view:
 //! - boundary: an edge with one face (a cut by a clip plane makes these
 //!   too), or a non-manifold one (more than two faces, or two that
@@ -22,6 +22,7 @@ use super::view::{Facing, View};
 use super::Error;
 use crate::scene::halfedge::HalfEdgeMesh;
 use crate::scene::Scene;
+use crate::software::clip::clip_polygon;
 use glam::{DVec3, DVec4};
 use std::collections::HashMap;
 
@@ -76,23 +77,6 @@ pub struct Surface {
     pub edges: Vec<Edge>,
 }
 
-/// `polygon` (convex, planar) cut by the plane k · (p, 1) >= 0.
-fn clip_polygon(polygon: &[DVec3], k: DVec4) -> Vec<DVec3> {
-    let d = |p: DVec3| k.dot(p.extend(1.0));
-    let mut out = Vec::with_capacity(polygon.len() + 1);
-    for (i, &p) in polygon.iter().enumerate() {
-        let q = polygon[(i + 1) % polygon.len()];
-        let (dp, dq) = (d(p), d(q));
-        if dp >= 0.0 {
-            out.push(p);
-        }
-        if (dp >= 0.0) != (dq >= 0.0) {
-            out.push(p + (q - p) * (dp / (dp - dq)));
-        }
-    }
-    out
-}
-
 impl Surface {
     /// The scene's objects cut by `planes` (each keeps k · (p, 1) >= 0).
     /// A non-finite vertex is an error naming the object.
@@ -107,8 +91,8 @@ impl Surface {
             for t in mesh.positions.chunks_exact(3) {
                 let mut polygon: Vec<DVec3> = t.iter().map(|p| p.as_dvec3()).collect();
                 for &k in planes {
-                    polygon = clip_polygon(&polygon, k);
-                    if polygon.len() < 3 {
+                    polygon = clip_polygon(&polygon, |p| k.dot(p.extend(1.0)));
+                    if polygon.is_empty() {
                         break;
                     }
                 }
