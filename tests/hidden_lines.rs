@@ -2,7 +2,9 @@
 //! against their oracle: every segment's visibility against ray casts
 //! through `reference::bvh` at sample points along it (each nudged toward
 //! the viewer, so that the faces along the edge itself do not count),
-//! for the Cornell box and the teapot scene; the SVG opened by a real SVG
+//! for the Cornell box and the teapot scene, and their completeness: a
+//! visible segment near every silhouette pixel of a ray-cast object and
+//! facing buffer; the SVG opened by a real SVG
 //! renderer (rsvg-convert, package librsvg2-bin) and its dark pixels
 //! found along the visible segments, and the Bresenham PNG likewise; the
 //! command line's `--style lines` and its refusals. No Vulkan device.
@@ -65,6 +67,51 @@ fn agreement(scene: &Scene, drawing: &Drawing) -> (f64, usize) {
     (agree as f64 / total as f64, total)
 }
 
+/// The fraction of silhouette pixels with a visible segment within 1.5
+/// pixels of their centre, and how many there are. A ray through each
+/// pixel centre (from the near plane to the far one) gives its object and
+/// facing, or nothing; a silhouette pixel is one whose right or lower
+/// neighbour sees another object or facing, or nothing, where one of
+/// them sees something.
+fn completeness(scene: &Scene, drawing: &Drawing) -> (f64, usize) {
+    let bvh = Bvh::new(scene);
+    let (w, h) = drawing.size();
+    let unproject = drawing.view.view_proj.inverse();
+    let seen: Vec<Option<(usize, bool)>> = (0..w * h)
+        .map(|i| {
+            let (x, y) = ((i % w) as f64 + 0.5, (i / w) as f64 + 0.5);
+            let ndc = DVec2::new(2.0 * x / w as f64 - 1.0, 2.0 * y / h as f64 - 1.0);
+            let [near, far] = [0.0, 1.0].map(|z| unproject.project_point3(ndc.extend(z)));
+            let hit = bvh.trace(near, (far - near).normalize(), &|_| true);
+            hit.filter(|hit| hit.t <= (far - near).length()).map(|hit| (hit.object, hit.front))
+        })
+        .collect();
+    let visible: Vec<&Segment> = drawing.visible().collect();
+    let (mut found, mut total) = (0, 0);
+    for y in 0..h - 1 {
+        for x in 0..w - 1 {
+            let at = |x: u32, y: u32| seen[(y * w + x) as usize];
+            let here = at(x, y);
+            let edge = [at(x + 1, y), at(x, y + 1)].iter().any(|&n| n != here && (n.is_some() || here.is_some()));
+            if edge {
+                total += 1;
+                let centre = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                found += usize::from(visible.iter().any(|s| distance_to(s, centre) <= 1.5));
+            }
+        }
+    }
+    (found as f64 / total as f64, total)
+}
+
+/// Every silhouette pixel drawn: measured 100% on the Cornell box (2424
+/// pixels at 256 x 256) and the teapot (1483 at 512 x 384); dropping every
+/// other visible segment gives 69% and 83%.
+fn check_complete(name: &str, scene: &Scene, drawing: &Drawing) {
+    let (fraction, total) = completeness(scene, drawing);
+    println!("{name}: {:.3}% of {total} silhouette pixels have a visible segment within 1.5 px", 100.0 * fraction);
+    assert!(fraction >= 0.995, "{name}: only {:.3}% of {total} silhouette pixels drawn", 100.0 * fraction);
+}
+
 fn check_against_ray_casts(name: &str, scene: &Scene, size: (u32, u32)) -> Drawing {
     let start = std::time::Instant::now();
     let drawing = hidden_lines::draw(scene, size, &Options::default()).unwrap();
@@ -87,7 +134,8 @@ fn check_against_ray_casts(name: &str, scene: &Scene, size: (u32, u32)) -> Drawi
 #[test]
 fn the_cornell_boxs_segments_agree_with_ray_casts() {
     let scene = Scene::builtin("cornell").unwrap();
-    check_against_ray_casts("cornell", &scene, (256, 256));
+    let d = check_against_ray_casts("cornell", &scene, (256, 256));
+    check_complete("cornell", &scene, &d);
 }
 
 #[test]
@@ -103,6 +151,7 @@ fn an_orthographic_cornell_box_agrees_with_ray_casts_too() {
 fn the_teapot_scenes_segments_agree_with_ray_casts() {
     let (scene, size) = teapot_scene();
     let d = check_against_ray_casts("teapot", &scene, size);
+    check_complete("teapot", &scene, &d);
     // Appel's propagation alone is right: the spout passes through the
     // body (two piercings), and every edge start's fresh count agrees.
     let s = d.stats;
