@@ -10,7 +10,7 @@ use serde::Deserialize;
 use std::sync::Arc;
 use toml::Spanned;
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, rename_all = "lowercase")]
 enum Shape {
     Box,
@@ -169,6 +169,21 @@ pub(super) fn object(
     let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
     let label = format!("object `{name}`");
     let pos = |what: &str, v, d| positive(src, o, &format!("{label}: {what}"), v, d);
+    // A family's table describes only its own shape: given with another,
+    // it would be ignored without a word.
+    let tables = [
+        ("implicit", s.implicit.is_some(), Shape::Implicit),
+        ("curve", s.curve.is_some(), Shape::Curve),
+        ("patch", s.patch.is_some(), Shape::Patch),
+        ("sweep", s.sweep.is_some(), Shape::Sweep),
+    ];
+    if let Some((key, ..)) = tables.iter().find(|(_, given, shape)| *given && *shape != s.shape) {
+        return Err(src.error(
+            o,
+            format!("{label}: {key}"),
+            format!("describes a shape = \"{key}\" object, and this one's shape is {:?}: remove the table or set shape = \"{key}\"", s.shape).to_lowercase(),
+        ));
+    }
     let segments = s.segments.unwrap_or(32);
     if !(3..=1024).contains(&segments) {
         return Err(src.error(o, format!("{label}: segments"), format!("{segments} is out of range 3..=1024")));
