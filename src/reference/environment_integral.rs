@@ -58,7 +58,7 @@ const LOBE_GRID: (usize, usize) = (128, 128);
 /// (`half_vector_grid`, 128 × 128), the radiance read from `env` itself. Its error, measured in the tests: see
 /// `the_environment_integral_meets_closed_forms`.
 pub struct EnvironmentIntegral<'a> {
-    env: &'a (dyn Fn(DVec3) -> DVec3 + Sync),
+    env: Box<dyn Fn(DVec3) -> DVec3 + Send + Sync + 'a>,
     levels: Vec<Vec<Cell>>,
 }
 
@@ -73,7 +73,9 @@ fn luminance(c: DVec3) -> f64 {
 
 impl<'a> EnvironmentIntegral<'a> {
     /// Cells of `env` (unit world direction → radiance).
-    pub fn new(env: &'a (dyn Fn(DVec3) -> DVec3 + Sync)) -> EnvironmentIntegral<'a> {
+    /// `env` may be borrowed (`&f`) or owned (a `move` closure: the
+    /// integral then lives as long as its owner wants, built once).
+    pub fn new(env: impl Fn(DVec3) -> DVec3 + Send + Sync + 'a) -> EnvironmentIntegral<'a> {
         use rayon::prelude::*;
         let (w, h) = level_size(LEVELS - 1);
         let s = SUPERSAMPLE;
@@ -124,7 +126,7 @@ impl<'a> EnvironmentIntegral<'a> {
                 cell.centroid = cell.moment.try_normalize().unwrap_or(centre);
             }
         }
-        EnvironmentIntegral { env, levels }
+        EnvironmentIntegral { env: Box::new(env), levels }
     }
 
     /// The radiance `s` reflects toward the unit `v`.
@@ -247,7 +249,7 @@ mod tests {
         // The white furnace: Lambert reflects its albedo; a white metal its
         // directional albedo A + B.
         let one = |_: DVec3| DVec3::ONE;
-        let furnace = EnvironmentIntegral::new(&one);
+        let furnace = EnvironmentIntegral::new(one);
         let mut worst = report("furnace, Lambert", furnace.reflect(&tilted(lambert), v).total().x, 1.0);
         for roughness in [0.05, 0.2, 0.5, 1.0] {
             let s = tilted(metal(roughness, DVec3::ONE));
@@ -259,12 +261,12 @@ mod tests {
         // A linear radiance 1 + ⟨a, l⟩: Lambert reflects 1 + (2/3)⟨a, n⟩.
         let a = DVec3::new(0.3, 0.5, -0.4);
         let linear = move |l: DVec3| DVec3::splat(1.0 + a.dot(l));
-        let got = EnvironmentIntegral::new(&linear).reflect(&tilted(lambert), v).total().x;
+        let got = EnvironmentIntegral::new(linear).reflect(&tilted(lambert), v).total().x;
         worst = worst.max(report("linear radiance, Lambert", got, 1.0 + 2.0 / 3.0 * a.dot(n)));
         // A uniform disc of radius r about c: E = π S sin²r ⟨c, n⟩.
         let (c, r) = (DVec3::new(0.5, 0.7, 0.1).normalize(), 5f64.to_radians());
         let disc = move |l: DVec3| if l.dot(c) >= r.cos() { DVec3::splat(100.0) } else { DVec3::ZERO };
-        let got = EnvironmentIntegral::new(&disc).reflect(&tilted(lambert), v).total().x;
+        let got = EnvironmentIntegral::new(disc).reflect(&tilted(lambert), v).total().x;
         worst = worst.max(report("a 5° disc, Lambert", got, 100.0 * r.sin().powi(2) * c.dot(n)));
         assert!(worst < 5e-4, "worst relative error {worst}");
     }

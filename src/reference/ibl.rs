@@ -356,7 +356,7 @@ pub(super) mod tests {
         // irradiance of the sky (E = π × a white Lambert's radiance), in f64.
         let sky = crate::scene::environment::Environment::default();
         let radiance = |l: DVec3| sky.radiance_f64(l);
-        let integral = EnvironmentIntegral::new(&radiance);
+        let integral = EnvironmentIntegral::new(radiance);
         let white = Surface { model: Model::Lambert, metallic: 0.0, base: DVec3::ONE, ..metal(1.0, DVec3::ONE) };
         let exact = |n: DVec3| {
             let s = Surface { n, t: super::super::brdf::fallback_tangent(n), ..white };

@@ -462,7 +462,7 @@ pub fn render_baked(
         |l: &Light, p: DVec3| !l.casts_shadows || occluders.as_ref().is_none_or(|o| super::shadow::lit(o, l, p, eye));
     let any_blended = scene.objects.iter().any(|o| o.material.alpha_mode == AlphaMode::Blend);
     let environment = scene.environment.as_ref().map(|e| move |d: DVec3| e.radiance_f64(d));
-    let integral = environment.as_ref().map(|f| EnvironmentIntegral::new(f));
+    let integral = environment.as_ref().map(EnvironmentIntegral::new);
     let (radiance_out, object): (Vec<DVec3>, Vec<Option<usize>>) = (0..width * height)
         .into_par_iter()
         .map(|i| {

@@ -37,14 +37,17 @@ use visibility::Fragment;
 
 /// A scene made ready for the software path: its world triangles (the
 /// materials' lighting under the technique's override), the shadow
-/// occluders when the technique has shadows, and the BSP tree, built the
-/// first time a frame asks for it and kept for every later view.
+/// occluders when the technique has shadows, and the BSP tree and the
+/// environment's integral, each built the first time a frame asks for it
+/// and kept for every later view.
 pub struct Software {
     scene: Scene,
     technique: Technique,
     triangles: Vec<WorldTriangle>,
     occluders: Option<Occluders>,
     bsp: std::sync::OnceLock<visibility::bsp::Bsp>,
+    /// None inside: the scene has no environment.
+    environment: std::sync::OnceLock<Option<EnvironmentIntegral<'static>>>,
 }
 
 /// Wall time of each stage of a frame.
@@ -115,7 +118,14 @@ impl Software {
         }
         let triangles = world_triangles(&scene);
         let occluders = (technique.shadows() != Shadows::None).then(|| occluders(&scene, &technique.clip_planes));
-        Software { scene, technique: technique.clone(), triangles, occluders, bsp: Default::default() }
+        Software {
+            scene,
+            technique: technique.clone(),
+            triangles,
+            occluders,
+            bsp: Default::default(),
+            environment: Default::default(),
+        }
     }
 
     pub fn scene(&self) -> &Scene {
@@ -147,9 +157,12 @@ impl Software {
                 pipeline::pieces(&self.triangles, &clip, &planes, &blended),
             )
         });
-        let environment_fn = self.scene.environment.as_ref().map(|e| move |d: DVec3| e.radiance_f64(d));
-        let integral =
-            timings.time("environment integral", || environment_fn.as_ref().map(|f| EnvironmentIntegral::new(f)));
+        let integral = timings.time("environment integral (first frame)", || {
+            self.environment.get_or_init(|| {
+                let environment = self.scene.environment.clone()?;
+                Some(EnvironmentIntegral::new(move |d: DVec3| environment.radiance_f64(d)))
+            })
+        });
         let lighting = shade::Lighting {
             scene: &self.scene,
             triangles: &self.triangles,
