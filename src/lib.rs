@@ -13,6 +13,7 @@ pub mod demo;
 pub mod files;
 pub mod geom;
 pub mod graph;
+pub mod progress;
 pub mod radiosity;
 pub mod reference;
 pub mod render;

@@ -508,26 +508,9 @@ fn bake(args: BakeArgs) -> Result<()> {
         iterations: args.iterations,
     };
     let ctx = context(&args.device)?;
-    // A bar per stage on a terminal, with its time so far and what is
-    // left at that pace; quiet when stderr is not one.
-    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let mut started = (String::new(), std::time::Instant::now());
-    let mut progress = |stage: &str, fraction: f64| {
-        if !terminal {
-            return;
-        }
-        if started.0 != stage {
-            started = (stage.to_string(), std::time::Instant::now());
-        }
-        let elapsed = started.1.elapsed().as_secs_f64();
-        let left = if fraction > 0.0 { format!("{:.1}", elapsed * (1.0 - fraction) / fraction) } else { "?".into() };
-        let bar: String = (0..30).map(|k| if (k as f64) < 30.0 * fraction { '#' } else { '.' }).collect();
-        eprint!("\r{stage:<20} [{bar}] {:>5.1}%  {elapsed:>6.1} s, {left:>6} s left ", 100.0 * fraction);
-        if fraction >= 1.0 {
-            eprintln!();
-        }
-    };
-    let b = bake::bake(&ctx, &scene, &options, &mut progress)?;
+    let mut bars = umbra::progress::StageBars::new();
+    let b = bake::bake(&ctx, &scene, &options, &mut |stage, fraction| bars.update(stage, fraction))?;
+    drop(bars);
     bake::write_lightmap(&b.lightmap, &args.lightmap)?;
     let (n, m) = (b.elements.elements.len(), b.elements.macroelements);
     let nnz = b.nonzeros;
