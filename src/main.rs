@@ -52,7 +52,7 @@ enum Command {
         #[arg(long)]
         script: bool,
         /// A lightmap from `umbra bake` that a key switches on and off (on at the start).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "bake")]
         lightmap: Option<PathBuf>,
         /// Watch a shaders/ tree (default: the repository's) and hot-reload
         /// an edited shader: compiled again as build.rs does, its pipelines
@@ -62,6 +62,12 @@ enum Command {
         /// Write a screenshot (PNG and EXR) every N frames.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
         screenshots: Option<u64>,
+        /// Bake the scene's radiosity beside the viewer (with `umbra bake`'s
+        /// options) and shade with its lightmap as the solve refines it.
+        #[arg(long)]
+        bake: bool,
+        #[command(flatten, next_help_heading = "With --bake")]
+        knobs: BakeKnobs,
     },
     /// Bake a scene's diffuse global illumination into an irradiance
     /// lightmap (the lecture's radiosity method), printing its table.
@@ -258,6 +264,19 @@ struct BakeArgs {
     /// A built-in scene name, a scene file (.toml) or a glTF file (.gltf, .glb).
     #[arg(default_value = "cornell")]
     scene: String,
+    #[command(flatten)]
+    knobs: BakeKnobs,
+    /// The lightmap to write (RGBA f32 EXR, with FILE.bake beside it).
+    #[arg(long, default_value = "lightmap.exr")]
+    lightmap: PathBuf,
+    /// Use the first Vulkan device whose name contains this.
+    #[arg(long)]
+    device: Option<String>,
+}
+
+/// How to bake: `umbra bake`'s options, and `umbra view --bake`'s.
+#[derive(Args, Clone)]
+struct BakeKnobs {
     /// Metres per lightmap texel (each used texel is an element) [default: 0.02].
     #[arg(long, conflicts_with = "elements")]
     texel: Option<f64>,
@@ -276,12 +295,24 @@ struct BakeArgs {
     /// Steps of the solve, K.
     #[arg(long, default_value_t = BakeOptions::default().iterations)]
     iterations: usize,
-    /// The lightmap to write (RGBA f32 EXR, with FILE.bake beside it).
-    #[arg(long, default_value = "lightmap.exr")]
-    lightmap: PathBuf,
-    /// Use the first Vulkan device whose name contains this.
-    #[arg(long)]
-    device: Option<String>,
+}
+
+impl BakeKnobs {
+    /// The bake's options for `scene` (`--elements` sets the texel for it).
+    fn options(&self, scene: &Scene) -> BakeOptions {
+        let texel = match (self.texel, self.elements) {
+            (Some(t), _) => t,
+            (None, Some(n)) => umbra::radiosity::bake::texel_for(scene, n),
+            (None, None) => BakeOptions::default().texel,
+        };
+        BakeOptions {
+            texel,
+            macro_size: self.macro_size,
+            resolution: self.hemicube,
+            block: self.block,
+            iterations: self.iterations,
+        }
+    }
 }
 
 /// The `--aov` list.
@@ -495,18 +526,7 @@ fn render_software(scene: &Scene, plan: &FramePlan, visibility: Visibility, out:
 fn bake(args: BakeArgs) -> Result<()> {
     use umbra::radiosity::bake;
     let (scene, _) = load_scene(&Common::of(&args.scene, args.device.clone()))?;
-    let texel = match (args.texel, args.elements) {
-        (Some(t), _) => t,
-        (None, Some(n)) => bake::texel_for(&scene, n),
-        (None, None) => BakeOptions::default().texel,
-    };
-    let options = BakeOptions {
-        texel,
-        macro_size: args.macro_size,
-        resolution: args.hemicube,
-        block: args.block,
-        iterations: args.iterations,
-    };
+    let options = args.knobs.options(&scene);
     let ctx = context(&args.device)?;
     let mut bars = umbra::progress::StageBars::new();
     let b = bake::bake(&ctx, &scene, &options, &mut |stage, fraction| bars.update(stage, fraction))?;
@@ -568,6 +588,7 @@ struct ViewArgs {
     frames: Option<u64>,
     script: bool,
     lightmap: Option<PathBuf>,
+    bake: Option<BakeKnobs>,
     watch: Option<Option<PathBuf>>,
     screenshots: Option<u64>,
 }
@@ -593,6 +614,7 @@ fn view(args: ViewArgs) -> Result<()> {
         device: args.common.device,
         validation: ContextOptions::from_env().validation,
         lightmap,
+        bake: args.bake.map(|knobs| knobs.options(&scene)),
         watch: args.watch.map(|dir| dir.unwrap_or_else(umbra::vk::hot_reload::source_root)),
         screenshot_every: args.screenshots,
     };
@@ -642,8 +664,30 @@ fn main() {
         }),
         Some(Command::Bake(args)) => bake(args),
         Some(Command::Render(args)) => render(args),
-        Some(Command::View { common, exposure, present, frames, script, lightmap, watch, screenshots }) => {
-            view(ViewArgs { common, exposure, present_mode: present, frames, script, lightmap, watch, screenshots })
+        Some(Command::View {
+            common,
+            exposure,
+            present,
+            frames,
+            script,
+            lightmap,
+            bake,
+            knobs,
+            watch,
+            screenshots,
+        }) => {
+            let bake = bake.then_some(knobs);
+            view(ViewArgs {
+                common,
+                exposure,
+                present_mode: present,
+                frames,
+                script,
+                lightmap,
+                bake,
+                watch,
+                screenshots,
+            })
         }
         Some(Command::Graph { common, dot }) => graph(common, dot),
         Some(Command::Info) => info(),

@@ -49,5 +49,7 @@ fn bar(stage: &str) -> ProgressBar {
     let style = ProgressStyle::with_template("{prefix:<20} [{bar:30}] {percent:>3}%  {elapsed_precise}, {eta} left")
         .expect("the template is valid")
         .progress_chars("#>.");
-    ProgressBar::with_draw_target(Some(STEPS), ProgressDrawTarget::stderr()).with_style(style).with_prefix(stage.to_string())
+    ProgressBar::with_draw_target(Some(STEPS), ProgressDrawTarget::stderr())
+        .with_style(style)
+        .with_prefix(stage.to_string())
 }

@@ -344,3 +344,43 @@ fn soak_ten_thousand_frames_with_resizes() {
     println!("without validation:\n{stats}\nRSS {start} KiB after the first frame, {half} KiB at frame 5000, {end} KiB at exit");
     assert!(end < half + half / 100, "resident memory grew from {half} KiB to {end} KiB over the second half");
 }
+
+/// `umbra view --bake`: the bake runs beside the viewer on its own context,
+/// and every partial sum of the solve it refines (1, 2, 4 steps, then K =
+/// 8) is switched in, in order, before `--frames` lets the run end; both
+/// contexts finish with zero validation messages.
+#[test]
+fn the_viewer_shows_a_bake_refining_with_zero_validation_messages() {
+    let x = Xvfb::start();
+    let dir = common::fresh_dir("view-bake");
+    let o = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args([
+            "view",
+            "cornell",
+            "--bake",
+            "--texel",
+            "0.08",
+            "--iterations",
+            "8",
+            "--frames",
+            "3",
+            "--size",
+            "160x120",
+        ])
+        .current_dir(&dir)
+        .env("DISPLAY", &x.display)
+        .env("UMBRA_VALIDATION", "1")
+        .env("UMBRA_PIPELINE_CACHE", "off")
+        .output()
+        .expect("umbra runs");
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "umbra view --bake failed:\n{out}\n{err}");
+    let summaries: Vec<&str> = err.lines().filter(|l| l.starts_with("validation:")).collect();
+    assert_eq!(summaries, ["validation: 0 warnings, 0 errors"; 2], "stderr:\n{err}");
+    let shown: Vec<usize> = (out.lines())
+        .filter_map(|l| l.strip_prefix("bake: the lightmap after ")?.split(' ').next()?.parse().ok())
+        .collect();
+    assert_eq!(shown, [1, 2, 4, 8], "{out}");
+    assert!(out.contains("bake: finished"), "{out}");
+    assert!(out.contains("bake: form factors 100%"), "{out}");
+}

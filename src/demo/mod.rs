@@ -30,6 +30,7 @@
 //! cycling every setting and resizing the window, and requires zero
 //! validation messages and a clean exit.
 
+mod baking;
 pub mod controls;
 mod cpu_frames;
 mod live;
@@ -89,6 +90,9 @@ pub struct ViewOptions {
     /// A lightmap the viewer may shade with: what the renderer reads, and
     /// the scene lit by the bake.
     pub lightmap: Option<(Baked, Scene)>,
+    /// Bake the scene beside the viewer, showing its lightmap as the solve
+    /// refines it (`baking.rs`).
+    pub bake: Option<crate::radiosity::bake::BakeOptions>,
     pub present_mode: PresentMode,
     /// Exit after this many presented frames.
     pub frames: Option<u64>,
@@ -188,6 +192,8 @@ struct App {
     screenshot: bool,
     /// The animation clock (`playback.rs`).
     playback: playback::Playback,
+    /// `--bake`: the bake running beside the viewer.
+    baking: Option<baking::Baking>,
 }
 
 /// Run the viewer until the window closes or `frames` are presented.
@@ -232,7 +238,11 @@ pub fn run(scene: Scene, mut options: ViewOptions) -> Result<ViewReport, Error> 
         last_title: None,
         screenshot: false,
         playback: Default::default(),
+        baking: None,
     };
+    app.baking = (app.options.bake).map(|options| {
+        baking::Baking::start(app.scene.clone(), options, app.options.validation, app.options.device.clone())
+    });
     event_loop.run_app(&mut app).map_err(|e| Error::NoDisplay(e.to_string()))?;
     app.report.rss_end_kib = stats::resident_kib();
     app.report.frame_stats = app.stats.summary();
@@ -550,6 +560,11 @@ impl App {
         Ok(true)
     }
 
+    /// `--frames` presented, and any bake finished.
+    fn counted_out(&self) -> bool {
+        self.options.frames.is_some_and(|n| self.frame >= n) && self.baking.as_ref().is_none_or(|b| b.finished)
+    }
+
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         if self.options.screenshot_every.is_some_and(|n| self.frame > 0 && self.frame.is_multiple_of(n)) {
             self.screenshot = true;
@@ -563,6 +578,10 @@ impl App {
         let dt = self.last_frame.map_or(0.0, |t| now.duration_since(t).as_secs_f64());
         self.fly(dt as f32);
         self.playback.advance(if self.options.script { playback::SCRIPT_STEP } else { dt as f32 });
+        self.poll_bake();
+        if self.error.is_some() {
+            return event_loop.exit();
+        }
         match self.draw() {
             Ok(true) => {
                 if self.frame > 0 {
@@ -578,7 +597,7 @@ impl App {
                     self.report.rss_half_kib = stats::resident_kib();
                 }
                 self.update_title();
-                if self.options.frames.is_some_and(|n| self.frame >= n) {
+                if self.counted_out() {
                     event_loop.exit();
                 }
             }
@@ -588,7 +607,7 @@ impl App {
                 self.last_frame = Some(now);
                 if self.options.script {
                     self.frame += 1;
-                    if self.options.frames.is_some_and(|n| self.frame >= n) {
+                    if self.counted_out() {
                         event_loop.exit();
                     }
                 }

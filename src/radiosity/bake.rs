@@ -191,6 +191,31 @@ pub fn bake(
     options: &BakeOptions,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Bake, BakeError> {
+    bake_refining(ctx, scene, options, progress, None)
+}
+
+/// Hears each lightmap a refining bake shows, after its number of steps.
+pub type Shown<'a> = dyn FnMut(usize, &Lightmap) + 'a;
+
+/// The solve's step counts at which a refining bake shows its lightmap:
+/// 1, 2, 4, … and K itself.
+pub fn refinement_steps(iterations: usize) -> Vec<usize> {
+    let doubling = std::iter::successors(Some(1usize), |k| k.checked_mul(2)).take_while(|&k| k < iterations);
+    doubling.chain(std::iter::once(iterations)).collect()
+}
+
+/// `bake`, and with `shown`, the lightmap of L_k after k steps of the solve
+/// for each k of `refinement_steps` (the last is the bake's own), so that
+/// a viewer can show the solution converge bounce by bounce. Each shown
+/// lightmap is the solve run again from L_e to k steps: the series' partial
+/// sums, not an estimate.
+pub fn bake_refining(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    options: &BakeOptions,
+    progress: &mut dyn FnMut(&str, f64),
+    mut shown: Option<&mut Shown>,
+) -> Result<Bake, BakeError> {
     options.check()?;
     if scene.lights.len() > crate::scene::MAX_LIGHTS {
         return Err(BakeError::Scene {
@@ -230,11 +255,22 @@ pub fn bake(
     let iterations_start = Instant::now();
     let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
     let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
-    let mut solution = Solver::new(ctx)?.solve(ctx, matrices, vectors, options.iterations, Some(texels))?;
+    let solver = Solver::new(ctx)?;
+    if let Some(shown) = shown.as_mut() {
+        for &k in refinement_steps(options.iterations).iter().take_while(|&&k| k < options.iterations) {
+            let partial = solver.solve(ctx, matrices, vectors, k, Some(texels))?;
+            shown(k, &with_texels(&atlas, options, partial.texels.expect("the solve's lightmap")));
+            progress("solve", k as f64 / options.iterations as f64);
+        }
+    }
+    let mut solution = solver.solve(ctx, matrices, vectors, options.iterations, Some(texels))?;
     let texture = solution.texture_ms / 1000.0;
     let iterations = iterations_start.elapsed().as_secs_f64() - texture;
     progress("solve", 1.0);
     let lightmap = with_texels(&atlas, options, solution.texels.take().expect("the solve's lightmap"));
+    if let Some(shown) = shown {
+        shown(options.iterations, &lightmap);
+    }
     let times = BakeTimes {
         prep,
         g: g_time,
