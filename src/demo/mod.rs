@@ -14,7 +14,9 @@
 //! lightmap, whose scene and vertex streams differ.
 //! A scene's node animations play, Space pausing them (`playback.rs`):
 //! each frame's pose rewrites only the instance blocks and bounds
-//! (`Renderer::set_object_transforms`).
+//! (`Renderer::set_object_transforms`). With `--bake` the radiosity bake
+//! runs beside it and its lightmap is switched in as the solve refines it
+//! (`baking.rs`).
 //!
 //! Each frame slot has its command pool, timestamp pool, acquire semaphore
 //! and the recording that holds its transients, leased from one transient
