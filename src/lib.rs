@@ -14,6 +14,7 @@ pub mod files;
 pub mod geom;
 pub mod graph;
 pub mod radiosity;
+pub mod raytrace;
 pub mod reference;
 pub mod render;
 pub mod scene;

@@ -1,0 +1,9 @@
+//! Compute-shader ray tracing (lecture sections 57–62). So far the shared
+//! piece: a BVH over triangles built on the CPU and flattened for the GPU
+//! (`bvh.rs`), traversed by shaders/raytrace/bvh.glsl (any hit for shadow
+//! rays, closest hit for the tracers to come). Its first user is the
+//! radiosity bake's shadowed L_e (`radiosity::emission`).
+//!
+//! It uses only `glam`: no Vulkan, no scene; callers upload its bytes.
+
+pub mod bvh;
