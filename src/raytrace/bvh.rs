@@ -320,7 +320,7 @@ fn split(tris: &mut [(Triangle, Bounds, Vec3)], bounds: Bounds) -> Option<usize>
     // (cost, axis, the first bin on the right)
     let mut best: Option<(f32, usize, usize)> = None;
     for axis in 0..3 {
-        if !(extent[axis] > 0.0) {
+        if extent[axis].is_nan() || extent[axis] <= 0.0 {
             continue;
         }
         let mut bins = [(0usize, Bounds::EMPTY); BINS];
