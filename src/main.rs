@@ -276,6 +276,9 @@ struct BakeArgs {
     /// Steps of the solve, K.
     #[arg(long, default_value_t = BakeOptions::default().iterations)]
     iterations: usize,
+    /// The lecture's L_0: direct light from the lights ignores occlusion.
+    #[arg(long)]
+    unshadowed: bool,
     /// The lightmap to write (RGBA f32 EXR, with FILE.bake beside it).
     #[arg(long, default_value = "lightmap.exr")]
     lightmap: PathBuf,
@@ -506,6 +509,7 @@ fn bake(args: BakeArgs) -> Result<()> {
         resolution: args.hemicube,
         block: args.block,
         iterations: args.iterations,
+        shadowed: !args.unshadowed,
     };
     let ctx = context(&args.device)?;
     // A bar per stage on a terminal, with its time so far and what is

@@ -562,7 +562,7 @@ fn the_bakes_irradiance_is_the_cpu_iteration_over_ray_cast_rows() {
         .collect();
     let reflectance: Vec<glam::DVec3> = e.elements.iter().map(|x| x.reflectance).collect();
     let (g, a) = (Sparse::from_rows(&rows), averaging_rows(&e));
-    let (_, cpu) = iterate_on_cpu((&g, &a), &emission(&scene, &e), &reflectance, options.iterations);
+    let (_, cpu) = iterate_on_cpu((&g, &a), &emission(&scene, &e, true), &reflectance, options.iterations);
     // The ceiling above the light quad sees its back 0.1 mm away, nearer
     // than the hemicube's near plane (a thousandth of a texel): the GPU
     // clips what the rays see there. Hidden from every view; left out.
@@ -592,36 +592,61 @@ fn the_bakes_irradiance_is_the_cpu_iteration_over_ray_cast_rows() {
 }
 
 /// L_e on the GPU (4 × 4 samples a texel) against the f64 value at the
-/// collocation points: emitters exactly, lit surfaces within the lights'
-/// variation over a texel.
+/// collocation points, shadowed through the GPU's BVH and the CPU's ray
+/// caster, and unshadowed: emitters exactly, lit surfaces within the
+/// lights' variation over a texel. Shadowed, the teapot's and the ball's
+/// shadows take light from the floor that the unshadowed form gives it.
 #[test]
 fn emission_on_the_gpu_averages_what_the_cpu_gives_at_the_collocation_points() {
     let (mut scene, _) = common::asset("teapot.toml");
     scene.objects[0].material.emission = Vec3::new(0.5, 0.25, 0.125);
     let atlas = atlas::build(&scene, 0.04).unwrap();
     let e = elements(&scene, &atlas, 4);
-    let gpu = common::with_gpu(|ctx| umbra::radiosity::emission::emission_on_gpu(ctx, &scene, &atlas, &e).unwrap());
-    let cpu = umbra::radiosity::bake::emission(&scene, &e);
-    // Relative differences, sorted: a texel that the terminator or a spot
-    // light's cone crosses is lit in part where its collocation point is
-    // not (or the reverse), so the tail is wide; the bulk must agree.
-    let mut d: Vec<f64> =
-        gpu.iter().zip(&cpu).map(|(g, c)| (*g - *c).abs().max_element() / c.max_element().max(1e-2)).collect();
-    d.sort_by(f64::total_cmp);
-    let at = |q: f64| d[((d.len() - 1) as f64 * q) as usize];
-    println!(
-        "{} elements: L_e GPU against CPU, relative difference median {:.2e}, 90% {:.2e}, 99% {:.2e}",
-        d.len(),
-        at(0.5),
-        at(0.9),
-        at(0.99)
-    );
-    assert!(at(0.5) < 0.01 && at(0.9) < 0.05, "median {}, 90% {}", at(0.5), at(0.9));
+    let gpu = common::with_gpu(|ctx| {
+        let on = |shadowed| umbra::radiosity::emission::emission_on_gpu(ctx, &scene, &atlas, &e, shadowed).unwrap();
+        [on(true), on(false)]
+    });
+    let floor = scene.objects.iter().position(|o| o.name == "floor").unwrap();
+    let mut floor_sums = Vec::new();
+    for (gpu, shadowed) in gpu.iter().zip([true, false]) {
+        let cpu = umbra::radiosity::bake::emission(&scene, &e, shadowed);
+        // Relative differences, sorted: a texel that the terminator, a
+        // spot light's cone or a shadow's edge crosses is lit in part
+        // where its collocation point is not (or the reverse), so the tail
+        // is wide; the bulk must agree.
+        let mut d: Vec<f64> =
+            gpu.iter().zip(&cpu).map(|(g, c)| (*g - *c).abs().max_element() / c.max_element().max(1e-2)).collect();
+        d.sort_by(f64::total_cmp);
+        let at = |q: f64| d[((d.len() - 1) as f64 * q) as usize];
+        // The floor's reflected L_e (less its emission) summed, GPU and CPU.
+        let on_floor = |l: &[glam::DVec3]| -> f64 {
+            (e.elements.iter().zip(l))
+                .filter(|(x, _)| atlas.triangles[x.triangle].object == floor)
+                .map(|(x, l)| l.y - x.emission.y)
+                .sum()
+        };
+        let (g, c) = (on_floor(gpu), on_floor(&cpu));
+        println!(
+            "{} elements, {}: L_e GPU against CPU, relative difference median {:.2e}, 90% {:.2e}, 99% {:.2e}; the floor's sum {g:.3} (CPU {c:.3})",
+            d.len(),
+            if shadowed { "shadowed" } else { "unshadowed" },
+            at(0.5),
+            at(0.9),
+            at(0.99)
+        );
+        assert!(at(0.5) < 0.01 && at(0.9) < 0.05, "median {}, 90% {}", at(0.5), at(0.9));
+        assert!((g / c - 1.0).abs() < 0.01, "the floor's L_e: GPU {g}, CPU {c}");
+        floor_sums.push(c);
+    }
+    // The shadows of the teapot and the ball (the sun's and the point
+    // light's fall on the floor) take a measurable part of its light.
+    assert!(floor_sums[0] < 0.95 * floor_sums[1], "shadowed {} vs unshadowed {}", floor_sums[0], floor_sums[1]);
     // The Cornell box's light quad emits exactly (17, 12, 4); nothing else does.
     let cornell = umbra::scene::cornell::cornell_box();
     let atlas = atlas::build(&cornell, 0.05).unwrap();
     let e = elements(&cornell, &atlas, 4);
-    let gpu = common::with_gpu(|ctx| umbra::radiosity::emission::emission_on_gpu(ctx, &cornell, &atlas, &e).unwrap());
+    let gpu =
+        common::with_gpu(|ctx| umbra::radiosity::emission::emission_on_gpu(ctx, &cornell, &atlas, &e, true).unwrap());
     for (x, l) in e.elements.iter().zip(&gpu) {
         assert!((*l - x.emission).abs().max_element() < 1e-5, "{l} vs {}", x.emission);
     }

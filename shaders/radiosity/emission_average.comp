@@ -2,8 +2,10 @@
 // Each element's L_e = e + c / pi * E, E the mean of the irradiance
 // samples (alpha 1) in its texel's scale x scale block of the emission
 // target (radiosity/emission.frag); a texel too thin for any sample takes
-// E at its collocation point. c is the element's own (texture-averaged)
-// reflectance.
+// E at its collocation point, shadowed as the samples are. c is the
+// element's own (texture-averaged) reflectance.
+#define BVH_SET 0
+#define BVH_BINDING 1
 #include "emitted.glsl"
 layout(local_size_x = 64) in;
 layout(set = 1, binding = 0) uniform texture2D samples;
@@ -18,6 +20,7 @@ layout(std430, set = 1, binding = 2) readonly buffer Elements { Element e[]; } e
 layout(std430, set = 1, binding = 3) writeonly buffer Emitted { vec4 le[]; } emitted;
 layout(push_constant) uniform Params {
     uvec4 params; // x: elements, y: scale, z: the lights' count
+    uvec4 shadow; // as radiosity/emission.vert's
 } p;
 void main() {
     uint i = gl_GlobalInvocationID.x;
@@ -35,6 +38,8 @@ void main() {
             count += s.a;
         }
     }
-    vec3 e = count > 0.0 ? sum / count : lights_irradiance(el.point.xyz, el.normal.xyz, p.params.z);
+    vec3 e = count > 0.0
+        ? sum / count
+        : lights_irradiance(el.point.xyz, el.normal.xyz, p.params.z, p.shadow.xy, uintBitsToFloat(p.shadow.z));
     emitted.le[i] = vec4(el.emission.rgb + el.reflectance.rgb / PI * e, 0.0);
 }

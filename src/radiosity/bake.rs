@@ -10,9 +10,11 @@
 //!
 //! L_e per element: the material's emission, plus, unless the scene's
 //! point lights stand for its emissive surfaces (the Cornell box), c/π
-//! times the lights' unshadowed irradiance averaged over 4 × 4 samples of
-//! the texel, rendered in the lightmap domain as the lecture does
-//! (`emission.rs`); `emission` is its f64 oracle at the collocation points.
+//! times the lights' irradiance averaged over 4 × 4 samples of the texel,
+//! rendered in the lightmap domain as the lecture does, shadowed by shadow
+//! rays unless `BakeOptions::shadowed` is off (the lecture's L_0 is
+//! unshadowed; `emission.rs`); `emission` is its f64 oracle at the
+//! collocation points.
 //!
 //! The lightmap file is an RGBA f32 EXR of the irradiance (W/m², in the
 //! units of the emitted radiance × sr) with the bake's settings in a
@@ -50,6 +52,9 @@ pub struct BakeOptions {
     pub block: usize,
     /// Steps of the solve, K.
     pub iterations: usize,
+    /// Whether L_e's direct light honours occlusion (the lecture's L_0
+    /// does not; `emission.rs`).
+    pub shadowed: bool,
 }
 
 impl BakeOptions {
@@ -75,7 +80,7 @@ impl BakeOptions {
 impl Default for BakeOptions {
     fn default() -> Self {
         let resolution = super::hemicube::DEFAULT_RESOLUTION;
-        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32 }
+        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32, shadowed: true }
     }
 }
 
@@ -121,17 +126,33 @@ pub struct Bake {
 }
 
 /// The emitted radiance L_e per element at the collocation points, in f64:
-/// the oracle of `emission::emission_on_gpu`, which the bake uses.
-pub fn emission(scene: &Scene, elements: &Elements) -> Vec<DVec3> {
+/// the oracle of `emission::emission_on_gpu`, which the bake uses. Shadowed,
+/// a light counts where the ray from the point moved
+/// `emission::shadow_offset` along its normal reaches it past the same
+/// occluders (`emission::occludes`), by `reference::shadow`'s ray caster.
+pub fn emission(scene: &Scene, elements: &Elements, shadowed: bool) -> Vec<DVec3> {
+    let mut casters = scene.clone();
+    casters.objects.retain(super::emission::occludes);
+    let occluders = crate::reference::shadow::occluders(&casters, &[]);
+    let offset = super::emission::shadow_offset(scene);
     elements
         .elements
         .iter()
         .map(|e| {
-            let direct: DVec3 = if scene.lights_stand_for_emitters {
-                DVec3::ZERO
-            } else {
-                (scene.lights.iter()).map(|l| crate::reference::raycast::irradiance(l, e.point, e.normal)).sum()
+            let lit = |l: &crate::scene::Light| {
+                let irradiance = crate::reference::raycast::irradiance(l, e.point, e.normal);
+                let blocked = shadowed
+                    && l.casts_shadows
+                    && irradiance.max_element() > 0.0
+                    && !crate::reference::shadow::reaches(&occluders, l, e.point + e.normal * offset);
+                if blocked {
+                    DVec3::ZERO
+                } else {
+                    irradiance
+                }
             };
+            let direct: DVec3 =
+                if scene.lights_stand_for_emitters { DVec3::ZERO } else { scene.lights.iter().map(lit).sum() };
             e.emission + e.reflectance / std::f64::consts::PI * direct
         })
         .collect()
@@ -224,7 +245,7 @@ pub fn bake(
     let g_time = start.elapsed().as_secs_f64();
     let start = Instant::now();
     progress("solve", 0.0);
-    let le = super::emission::emission_on_gpu(ctx, scene, &atlas, &elements)?;
+    let le = super::emission::emission_on_gpu(ctx, scene, &atlas, &elements, options.shadowed)?;
     let emission_time = start.elapsed().as_secs_f64();
     let reflectance: Vec<DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
     let iterations_start = Instant::now();

@@ -77,17 +77,28 @@ fn unproject(m: DMat4, ndc: DVec3) -> DVec3 {
 
 /// Whether `light` reaches `point` (seen from `eye`) unblocked.
 pub fn lit(occluders: &Occluders, light: &Light, point: DVec3, eye: DVec3) -> bool {
-    let (to_light, distance) = match light.kind {
-        LightKind::Directional { direction } => (-direction.as_dvec3().normalize(), f64::INFINITY),
-        _ => {
-            let d = light.position.as_dvec3() - point;
-            (d.normalize(), d.length())
-        }
-    };
     let start = RAY_START * point.distance(eye);
-    let origin = point + to_light * start;
-    let blocks = |h: &super::raycast::Hit| h.t < distance - start && kept(&occluders.scene, &occluders.clip_planes, h);
-    occluders.bvh.trace(origin, to_light, &blocks).is_none()
+    reaches(occluders, light, point + to_light(light, point) * start)
+}
+
+/// The unit direction from `point` toward `light`.
+fn to_light(light: &Light, point: DVec3) -> DVec3 {
+    match light.kind {
+        LightKind::Directional { direction } => -direction.as_dvec3().normalize(),
+        _ => (light.position.as_dvec3() - point).normalize(),
+    }
+}
+
+/// Whether the ray from `origin` to `light` (for a directional light: on
+/// forever) meets no occluder: the caller has moved `origin` off its own
+/// surface.
+pub fn reaches(occluders: &Occluders, light: &Light, origin: DVec3) -> bool {
+    let distance = match light.kind {
+        LightKind::Directional { .. } => f64::INFINITY,
+        _ => light.position.as_dvec3().distance(origin),
+    };
+    let blocks = |h: &super::raycast::Hit| h.t < distance && kept(&occluders.scene, &occluders.clip_planes, h);
+    occluders.bvh.trace(origin, to_light(light, origin), &blocks).is_none()
 }
 
 #[cfg(test)]

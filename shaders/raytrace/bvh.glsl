@@ -1,0 +1,164 @@
+// Rays through a BVH of triangles (lecture section 62), as src/raytrace/bvh.rs
+// builds and flattens it (its layout is documented there; its CPU twins of
+// these functions are checked against brute force). Near-first traversal
+// with an explicit stack, ray against box by slabs, the triangle test of
+// section 58 (n and the rows of A+ precomputed); triangles are hit from
+// both sides.
+//
+// The includer defines BVH_SET and BVH_BINDING (the nodes' binding; the
+// triangles' is the next) before including it.
+#ifndef UMBRA_BVH_GLSL
+#define UMBRA_BVH_GLSL
+
+#define BVH_LEAF 0x80000000u
+// One entry a level: src/raytrace/bvh.rs's MAX_DEPTH.
+#define BVH_STACK 64
+// pbrt's gamma_3: a box test rounded the wrong way must not miss a
+// triangle on the box's face (SLAB_SLACK in bvh.rs).
+const float BVH_SLAB_SLACK = 1.0 + 3.0 * 1.1920929e-7;
+
+struct BvhNode {
+    vec3 lo;
+    uint first; // inner: the first of two children; leaf: the first triangle
+    vec3 hi;
+    uint count; // leaf: BVH_LEAF | its triangles; inner: 0
+};
+struct BvhTriangle {
+    vec4 p0; // w: the triangle's index in the CPU's list, as bits
+    vec4 n;  // v1 x v2
+    vec4 r1; // the rows of A+ = (A^T A)^-1 A^T, A = [v1, v2]
+    vec4 r2;
+};
+layout(std430, set = BVH_SET, binding = BVH_BINDING) readonly buffer BvhNodes { BvhNode node[]; } bvh_nodes;
+layout(std430, set = BVH_SET, binding = BVH_BINDING + 1) readonly buffer BvhTriangles { BvhTriangle tri[]; } bvh_triangles;
+
+struct BvhHit {
+    float t;
+    uint triangle; // its index in the CPU's list
+    vec2 uv;       // the weights of its second and third vertex
+    bool front;    // the counter-clockwise face
+};
+
+// 1/d, a zero component replaced by a tiny one of its sign (no 0 * inf).
+vec3 bvh_inverse(vec3 d) {
+    bvec3 tiny = lessThan(abs(d), vec3(1e-30));
+    return 1.0 / mix(d, mix(vec3(1e-30), vec3(-1e-30), lessThan(d, vec3(0.0))), tiny);
+}
+
+// Where the ray enters node i's box before t_max, or -1.
+float bvh_enters(uint i, vec3 o, vec3 inv, float t_max) {
+    vec3 a = (bvh_nodes.node[i].lo - o) * inv;
+    vec3 b = (bvh_nodes.node[i].hi - o) * inv;
+    vec3 near = min(a, b);
+    vec3 far = max(a, b);
+    float t_near = max(max(near.x, near.y), max(near.z, 0.0));
+    float t_far = min(min(far.x, far.y), min(far.z, t_max)) * BVH_SLAB_SLACK;
+    return t_near <= t_far ? t_near : -1.0;
+}
+
+// Section 58: t = <n, p0 - a> / <n, w> in (0, t_max), then
+// (u1, u2) = A+ (a + t w - p0) inside the triangle.
+bool bvh_triangle(uint k, vec3 o, vec3 d, float t_max, out float t, out vec2 uv) {
+    BvhTriangle T = bvh_triangles.tri[k];
+    float dn = dot(T.n.xyz, d);
+    t = dn != 0.0 ? dot(T.n.xyz, T.p0.xyz - o) / dn : -1.0;
+    if (!(t > 0.0 && t < t_max)) {
+        return false;
+    }
+    vec3 b = o + d * t - T.p0.xyz;
+    uv = vec2(dot(T.r1.xyz, b), dot(T.r2.xyz, b));
+    return uv.x >= 0.0 && uv.y >= 0.0 && uv.x + uv.y <= 1.0;
+}
+
+// Whether the ray o + t d meets a triangle at 0 < t < t_max (shadow rays).
+bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
+    vec3 inv = bvh_inverse(d);
+    if (bvh_enters(0u, o, inv, t_max) < 0.0) {
+        return false;
+    }
+    uint stack[BVH_STACK];
+    uint depth = 0u;
+    uint i = 0u;
+    for (;;) {
+        BvhNode n = bvh_nodes.node[i];
+        if ((n.count & BVH_LEAF) != 0u) {
+            uint end = n.first + (n.count & ~BVH_LEAF);
+            for (uint k = n.first; k < end; ++k) {
+                float t;
+                vec2 uv;
+                if (bvh_triangle(k, o, d, t_max, t, uv)) {
+                    return true;
+                }
+            }
+        } else {
+            float a = bvh_enters(n.first, o, inv, t_max);
+            float b = bvh_enters(n.first + 1u, o, inv, t_max);
+            if (a >= 0.0 && b >= 0.0) {
+                stack[depth++] = a <= b ? n.first + 1u : n.first;
+                i = a <= b ? n.first : n.first + 1u;
+                continue;
+            }
+            if (a >= 0.0 || b >= 0.0) {
+                i = a >= 0.0 ? n.first : n.first + 1u;
+                continue;
+            }
+        }
+        if (depth == 0u) {
+            return false;
+        }
+        i = stack[--depth];
+    }
+}
+
+// The nearest triangle the ray meets at 0 < t < t_max; hit.t < 0 if none.
+BvhHit bvh_closest_hit(vec3 o, vec3 d, float t_max) {
+    BvhHit hit = BvhHit(-1.0, 0u, vec2(0.0), false);
+    vec3 inv = bvh_inverse(d);
+    if (bvh_enters(0u, o, inv, t_max) < 0.0) {
+        return hit;
+    }
+    uint stack[BVH_STACK];
+    float entry[BVH_STACK];
+    uint depth = 0u;
+    uint i = 0u;
+    for (;;) {
+        BvhNode n = bvh_nodes.node[i];
+        if ((n.count & BVH_LEAF) != 0u) {
+            uint end = n.first + (n.count & ~BVH_LEAF);
+            for (uint k = n.first; k < end; ++k) {
+                float t;
+                vec2 uv;
+                if (bvh_triangle(k, o, d, t_max, t, uv)) {
+                    t_max = t;
+                    BvhTriangle T = bvh_triangles.tri[k];
+                    hit = BvhHit(t, floatBitsToUint(T.p0.w), uv, dot(T.n.xyz, d) < 0.0);
+                }
+            }
+        } else {
+            float a = bvh_enters(n.first, o, inv, t_max);
+            float b = bvh_enters(n.first + 1u, o, inv, t_max);
+            if (a >= 0.0 && b >= 0.0) {
+                stack[depth] = a <= b ? n.first + 1u : n.first;
+                entry[depth++] = max(a, b);
+                i = a <= b ? n.first : n.first + 1u;
+                continue;
+            }
+            if (a >= 0.0 || b >= 0.0) {
+                i = a >= 0.0 ? n.first : n.first + 1u;
+                continue;
+            }
+        }
+        // The next pushed box the ray still enters before the nearest hit.
+        for (;;) {
+            if (depth == 0u) {
+                return hit;
+            }
+            --depth;
+            if (entry[depth] <= t_max) {
+                i = stack[depth];
+                break;
+            }
+        }
+    }
+}
+#endif
