@@ -127,7 +127,7 @@ fn the_floor_in_the_teapots_shadow_is_as_dark_as_the_ray_cast_oracles_predict() 
     assert!(worst < 0.01, "an element differs from its balance by {worst}");
     let gap = (ratio(bake_under, bake_beside) - ratio(oracle_under, oracle_beside)).abs();
     assert!(
-        gap < 0.02,
+        gap < 0.01,
         "shadow / beside: bake {} vs oracle {}",
         ratio(bake_under, bake_beside),
         ratio(oracle_under, oracle_beside)
