@@ -544,20 +544,23 @@ fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | iterations s | texture s | residual |"
+        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | residual |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
+        b.atlas.charts.len(),
+        100.0 * b.packing(),
         100.0 * nnz as f64 / (n as f64 * m as f64),
         t.prep,
         t.g,
         t.draw,
         t.solve,
         t.emission,
+        if options.shadowed { "shadowed" } else { "unshadowed" },
         t.iterations,
         t.texture,
         b.solution.residuals.last().copied().unwrap_or(0.0),

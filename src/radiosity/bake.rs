@@ -268,6 +268,14 @@ pub fn bake(
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }
 
+impl Bake {
+    /// Packing efficiency: the texels used (the elements) over the
+    /// lightmap's area.
+    pub fn packing(&self) -> f64 {
+        self.elements.elements.len() as f64 / (f64::from(self.atlas.width) * f64::from(self.atlas.height)).max(1.0)
+    }
+}
+
 /// Whether a lightmap of RGBA f32 texels fits one storage buffer's range.
 fn lightmap_fits(ctx: &Context, scene: &Scene, atlas: &Atlas) -> Result<(), BakeError> {
     let bytes = 16 * u64::from(atlas.width) * u64::from(atlas.height);
