@@ -143,7 +143,7 @@ fn main() {
     let mut column = Geometry::default();
     column.cylinder(0.12, 1.6, 24, 6);
     let mut fountain = Geometry::default();
-    fountain.torus(0.6, 0.1, 32, 12);
+    fountain.torus(0.6, 0.16, 32, 12);
     let mut basin = Geometry::default();
     basin.cylinder(0.55, 0.08, 32, 1);
     let mut steps = Geometry::default();
@@ -209,7 +209,7 @@ fn main() {
     let mut nodes = vec![
         r#"{"name": "ground", "mesh": 0}"#.to_string(),
         r#"{"name": "walls", "mesh": 1}"#.to_string(),
-        r#"{"name": "fountain", "mesh": 3, "translation": [0.0, 0.18, 0.6]}"#.to_string(),
+        r#"{"name": "fountain", "mesh": 3, "translation": [0.0, 0.24, 0.6]}"#.to_string(),
         r#"{"name": "basin", "mesh": 4, "translation": [0.0, 0.0, 0.6]}"#.to_string(),
         r#"{"name": "steps", "mesh": 5}"#.to_string(),
         r#"{"name": "camera", "camera": 0, "translation": [0.0, 2.2, 5.5], "rotation": [-0.17364818, 0.0, 0.0, 0.98480775]}"#
