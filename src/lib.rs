@@ -7,7 +7,9 @@
 //! validate into) uses [`scene`] (and [`vk`]'s device limits); [`graph`] uses [`vk`]; [`scene`] and
 //! [`reference`] use neither `graph` nor `render`; [`software`] (the
 //! lecture's CPU pipeline as a render path) uses [`geom`], [`scene`],
-//! [`settings`] and [`reference`]'s f64 shading, never `vk`.
+//! [`settings`] and [`reference`]'s f64 shading, never `vk`; [`raytrace`]
+//! (the BVH and its ray queries, flattened for the GPU's shaders) uses only
+//! `glam`, and [`radiosity`] builds its shadow rays' BVH with it.
 
 pub mod demo;
 pub mod files;
