@@ -241,8 +241,10 @@ struct RenderArgs {
     /// model, id, depth, position, comma-separated. Renders through the deferred path.
     #[arg(long, value_parser = parse_aovs)]
     aov: Option<AovList>,
-    /// Shade with a lightmap from `umbra bake` (its emission and direct
-    /// lights are then the bake's).
+    /// Shade with a lightmap from `umbra bake`: c/π times its irradiance in
+    /// place of the ambient; the lights stay live (their contact shadows
+    /// come from --shadows), except those standing for emitters (the
+    /// Cornell box's), which the bake holds.
     #[arg(long)]
     lightmap: Option<PathBuf>,
     /// shaded (the renderer's image) or lines: a hidden-line drawing of the
@@ -295,6 +297,9 @@ struct BakeKnobs {
     /// Steps of the solve, K.
     #[arg(long, default_value_t = BakeOptions::default().iterations)]
     iterations: usize,
+    /// The lecture's L_0: direct light from the lights ignores occlusion.
+    #[arg(long)]
+    unshadowed: bool,
 }
 
 impl BakeKnobs {
@@ -311,6 +316,7 @@ impl BakeKnobs {
             resolution: self.hemicube,
             block: self.block,
             iterations: self.iterations,
+            shadowed: !self.unshadowed,
         }
     }
 }
@@ -543,20 +549,23 @@ fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | iterations s | texture s | residual |"
+        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | residual |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
+        b.atlas.charts.len(),
+        100.0 * b.packing(),
         100.0 * nnz as f64 / (n as f64 * m as f64),
         t.prep,
         t.g,
         t.draw,
         t.solve,
         t.emission,
+        if options.shadowed { "shadowed" } else { "unshadowed" },
         t.iterations,
         t.texture,
         b.solution.residuals.last().copied().unwrap_or(0.0),
