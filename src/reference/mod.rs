@@ -9,6 +9,7 @@ pub mod environment_integral;
 pub mod form_factors;
 pub mod ibl;
 pub mod lightmap;
+pub mod pathtrace;
 pub mod raycast;
 pub mod shadow;
 pub mod texture;
