@@ -506,6 +506,7 @@ fn bake(args: BakeArgs) -> Result<()> {
         resolution: args.hemicube,
         block: args.block,
         iterations: args.iterations,
+        ..BakeOptions::default()
     };
     let ctx = context(&args.device)?;
     // A bar per stage on a terminal, with its time so far and what is

@@ -182,10 +182,10 @@ fn worst_row_difference(
     rows: &[Row],
     step: usize,
 ) -> f64 {
-    let pixels = Hemicube::new(36).pixels();
-    let mut worst = 0.0f64;
+    let (cube, mut worst) = (Hemicube::new(36), 0.0f64);
+    let pixels = cube.pixels();
     for (i, row) in rows.iter().enumerate().step_by(step) {
-        let cpu = umbra::reference::form_factors::hemicube_row(atlas, e, &e.elements[i], &pixels);
+        let cpu = umbra::reference::form_factors::hemicube_row(atlas, e, &e.elements[i], (&cube, &pixels));
         let mut diff = 0.0;
         for &(m, g) in row {
             let c = cpu.iter().find(|(k, _)| *k == m as usize).map_or(0.0, |(_, g)| *g);
@@ -225,13 +225,14 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
         .map(|i| e.elements[i].macroelement as u32)
         .collect();
     let floor = cornell.objects.iter().position(|o| o.name == "floor").unwrap();
-    let pixels = Hemicube::new(36).pixels();
+    let cube = Hemicube::new(36);
+    let pixels = cube.pixels();
     let seen = |row: &[(usize, f64)]| {
         row.iter().filter(|(m, _)| light_macros.contains(&(*m as u32))).map(|(_, g)| g).sum::<f64>()
     };
     let mut worst_light = 0.0f64;
     for i in (0..e.elements.len()).filter(|&i| atlas.triangles[e.elements[i].triangle].object == floor) {
-        let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], &pixels));
+        let cpu = seen(&umbra::reference::form_factors::hemicube_row(&atlas, &e, &e.elements[i], (&cube, &pixels)));
         let gpu_row: Vec<(usize, f64)> = rows[i].iter().map(|&(m, g)| (m as usize, g as f64)).collect();
         let gpu = seen(&gpu_row);
         if cpu == 0.0 {
@@ -550,13 +551,14 @@ fn the_bakes_irradiance_is_the_cpu_iteration_over_ray_cast_rows() {
     let scene = umbra::scene::cornell::cornell_box();
     let options = BakeOptions { texel: 0.1, ..Default::default() };
     let b = common::with_gpu(|ctx| bake(ctx, &scene, &options, &mut |_, _| {}).unwrap());
-    let pixels = Hemicube::new(options.resolution).pixels();
+    let cube = options.hemicube();
+    let pixels = cube.pixels();
     // The same texels and numbering (elements_found_on_the_gpu_are_the_cpus).
     let e = elements(&scene, &b.atlas, options.macro_size);
     assert!(e.texel_element == b.elements.texel_element);
     let rows: Vec<Row> = (e.elements.iter())
         .map(|x| {
-            let row = umbra::reference::form_factors::hemicube_row(&b.atlas, &e, x, &pixels);
+            let row = umbra::reference::form_factors::hemicube_row(&b.atlas, &e, x, (&cube, &pixels));
             row.into_iter().map(|(m, g)| (m as u32, g as f32)).collect()
         })
         .collect();
@@ -587,8 +589,21 @@ fn the_bakes_irradiance_is_the_cpu_iteration_over_ray_cast_rows() {
     assert!(differences.iter().all(|d| d.is_finite()));
     // A GPU row differs from its ray-cast twin by up to 0.65% of π (the
     // pixels on macroelement edges; the test above), so an irradiance may
-    // differ by about that part of the largest; 2.75e-3 measured.
-    assert!(worst < 1e-2, "the bake's irradiance differs by {worst} of the largest");
+    // differ by about that part of the largest. Except where a column of a
+    // side face runs along an edge of the light quad: a side face's column
+    // sees lines parallel to the element's normal, as the light's edges
+    // are for the walls, so a column whose centres pass within the
+    // rasteriser's subpixel snapping of such an edge (1.7e-3 pixel, measured) goes to the light
+    // on the GPU and to the ceiling by the rays, or the reverse, as a whole:
+    // measured once in 248 elements with the hemicubes turned (4 pixels,
+    // 0.0031 of weight, × L_e = 17: 1.25% of the largest irradiance), at
+    // most one such column in an element. The bulk: 5.4e-4 on average.
+    let beyond = differences.iter().filter(|&&d| d > 1e-2).count();
+    assert!(
+        mean < 1e-3 && beyond * 100 <= differences.len(),
+        "{beyond} elements differ by over 1e-2, {mean} on average"
+    );
+    assert!(worst < 2.5e-2, "the bake's irradiance differs by {worst} of the largest");
 }
 
 /// L_e on the GPU (4 × 4 samples a texel) against the f64 value at the

@@ -50,6 +50,10 @@ pub struct BakeOptions {
     pub block: usize,
     /// Steps of the solve, K.
     pub iterations: usize,
+    /// Whether each element's hemicube is turned about its normal by its
+    /// own pseudo-random angle (`Hemicube::turned`; on by default: without
+    /// it the hemicube's aliasing shows as bands along texel rows).
+    pub turned: bool,
 }
 
 impl BakeOptions {
@@ -70,12 +74,17 @@ impl BakeOptions {
         }
         Ok(())
     }
+
+    /// The hemicube these options bake with.
+    pub fn hemicube(&self) -> Hemicube {
+        Hemicube { turned: self.turned, ..Hemicube::new(self.resolution) }
+    }
 }
 
 impl Default for BakeOptions {
     fn default() -> Self {
         let resolution = super::hemicube::DEFAULT_RESOLUTION;
-        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32 }
+        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32, turned: true }
     }
 }
 
@@ -217,7 +226,7 @@ pub fn bake(
     progress("charts and elements", 1.0);
     let prep = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let form_factors = FormFactors::new(ctx, &atlas, &elements, Hemicube::new(options.resolution))?;
+    let form_factors = FormFactors::new(ctx, &atlas, &elements, options.hemicube())?;
     let block = options.block;
     let (g, draw) = form_factors.matrix(block, Matrix::page_entries(ctx), &mut |f| progress("form factors", f))?;
     let draw = draw / 1000.0;

@@ -27,7 +27,7 @@
 
 use super::atlas::Atlas;
 use super::elements::Elements;
-use super::hemicube::{frame, FaceView, Hemicube};
+use super::hemicube::{FaceView, Hemicube};
 use super::matrix::Matrix;
 use super::BakeError;
 use crate::graph::{Access, Bind, FrameGraph, Load};
@@ -157,7 +157,7 @@ impl FormFactors {
     /// World to Vulkan clip space of face `v` of element `e`'s hemicube.
     fn face_matrix(&self, e: usize, v: &FaceView) -> DMat4 {
         let (point, normal) = self.elements[e];
-        let f = frame(normal);
+        let f = self.cube.element_frame(normal, e);
         let eye = point + normal * (self.near * 1e-2);
         let view = DMat4::look_to_rh(eye, f * v.forward, f * v.up);
         let [l, r, b, t] = v.window.map(|x| x * self.near);

@@ -13,6 +13,14 @@
 //! `optimal_height` finds it again by golden-section search, and the test
 //! says what it finds.
 //!
+//! Each element's hemicube may be turned about its normal by a
+//! pseudo-random angle, a hash of the element's index (`turned`, the
+//! default; `element_frame`): with one orientation for every element, the
+//! pixel grid's aliasing of G is the same for neighbouring elements and
+//! shows as bands along rows and columns of texels; turned, it is noise
+//! from texel to texel, which the lightmap's bilinear filter averages.
+//! The ray-cast rows of `reference::form_factors` turn the same way.
+//!
 //! Oracle: the tests below (the weights sum to π; the point estimates
 //! approach the exact ones as pixels shrink; the optimal height), and the
 //! form factors of `reference/form_factors.rs` built on these weights
@@ -32,6 +40,9 @@ pub struct Hemicube {
     pub resolution: u32,
     /// The top face's height C.
     pub height: f64,
+    /// Whether each element's hemicube is turned about its normal by its
+    /// own angle (`element_frame`).
+    pub turned: bool,
 }
 
 /// One pixel: its face (0 top, then +x, −x, +y, −y), its centre's
@@ -63,7 +74,17 @@ pub fn projected_area(corners: &[DVec3]) -> f64 {
 
 impl Hemicube {
     pub fn new(resolution: u32) -> Hemicube {
-        Hemicube { resolution, height: LECTURE_HEIGHT }
+        Hemicube { resolution, height: LECTURE_HEIGHT, turned: true }
+    }
+
+    /// The hemicube frame of element `index` with normal `n`: `frame(n)`,
+    /// turned about n by `turn(index)` when the cube is `turned`.
+    pub fn element_frame(&self, n: DVec3, index: usize) -> DMat3 {
+        if self.turned {
+            frame(n) * DMat3::from_rotation_z(turn(index))
+        } else {
+            frame(n)
+        }
     }
 
     /// Rows of a side face.
@@ -198,11 +219,21 @@ pub fn frame(n: DVec3) -> DMat3 {
     DMat3::from_cols(u, n.cross(u), n)
 }
 
+/// Element `index`'s angle about its normal, in [0, π/2) (a quarter turn
+/// maps the hemicube onto itself): SplitMix64 of the index.
+pub fn turn(index: usize) -> f64 {
+    let mut z = (index as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::FRAC_PI_2
+}
+
 /// The height C that minimises the sum of squared deviations of the exact
 /// pixel weights from their mean, by golden-section search on [0.5, 3].
 pub fn optimal_height(resolution: u32) -> f64 {
     let spread = |c: f64| {
-        let w: Vec<f64> = Hemicube { resolution, height: c }.pixels().iter().map(|p| p.weight).collect();
+        let w: Vec<f64> = Hemicube { resolution, height: c, turned: false }.pixels().iter().map(|p| p.weight).collect();
         let mean = w.iter().sum::<f64>() / w.len() as f64;
         w.iter().map(|x| (x - mean).powi(2)).sum::<f64>()
     };
@@ -273,6 +304,25 @@ mod tests {
         // The top face at unit distance spans ±1/C.
         let c = h.height;
         assert!((views[0].window[1] - 1.0 / c).abs() < 1e-12 && (views[1].window[3] - c).abs() < 1e-12);
+    }
+
+    #[test]
+    fn turned_frames_keep_the_normal_and_differ_from_element_to_element() {
+        let n = DVec3::new(0.3, -0.5, 0.8).normalize();
+        let (turned, fixed) = (Hemicube::new(8), Hemicube { turned: false, ..Hemicube::new(8) });
+        let angles: Vec<f64> = (0..64).map(turn).collect();
+        for (i, &a) in angles.iter().enumerate() {
+            let f = turned.element_frame(n, i);
+            assert!((f * DVec3::Z - n).length() < 1e-12 && (f.determinant() - 1.0).abs() < 1e-12);
+            assert!((0.0..std::f64::consts::FRAC_PI_2).contains(&a));
+            // The frame's x axis is frame(n)'s turned by the angle.
+            let x = frame(n) * DVec3::new(a.cos(), a.sin(), 0.0);
+            assert!((f * DVec3::X - x).length() < 1e-12);
+            assert_eq!(fixed.element_frame(n, i), frame(n));
+        }
+        // Spread over the quarter turn: every eighth of it holds some.
+        assert!((0..8).all(|k| angles.iter().any(|a| (a / std::f64::consts::FRAC_PI_2 * 8.0) as usize == k)));
+        assert_eq!(turn(5), turn(5));
     }
 
     #[test]

@@ -13,7 +13,7 @@
 
 use crate::radiosity::atlas::Atlas;
 use crate::radiosity::elements::{Element, Elements};
-use crate::radiosity::hemicube::{frame, Hemicube, Pixel};
+use crate::radiosity::hemicube::{Hemicube, Pixel};
 use glam::DVec2;
 use std::f64::consts::PI;
 
@@ -48,11 +48,18 @@ pub fn point_to_disc(r: f64, h: f64) -> f64 {
 }
 
 /// Row i of G (n × m) for element `e`: per macroelement, the summed
-/// weights of the hemicube's `pixels` (`Hemicube::pixels`, computed once
-/// for every row) whose centre ray sees it first (rays that see nothing, a
-/// back face or an unused texel give theirs to nobody).
-pub fn hemicube_row(atlas: &Atlas, elements: &Elements, e: &Element, pixels: &[Pixel]) -> Vec<(usize, f64)> {
-    let f = frame(e.normal);
+/// weights of the hemicube's `pixels` (`cube.pixels()`, computed once for
+/// every row) whose centre ray sees it first (rays that see nothing, a
+/// back face or an unused texel give theirs to nobody), the cube oriented
+/// as the GPU's (`Hemicube::element_frame`, from the element's index).
+pub fn hemicube_row(
+    atlas: &Atlas,
+    elements: &Elements,
+    e: &Element,
+    (cube, pixels): (&Hemicube, &[Pixel]),
+) -> Vec<(usize, f64)> {
+    let index = elements.texel_element[(e.y * atlas.width + e.x) as usize].expect("an element's texel") as usize;
+    let f = cube.element_frame(e.normal, index);
     let origin = e.point + e.normal * 1e-9;
     let mut row: Vec<(usize, f64)> = Vec::new();
     for pixel in pixels {
@@ -90,7 +97,7 @@ pub fn assembled(atlas: &Atlas, elements: &Elements, cube: &Hemicube, from: &[us
         .iter()
         .map(|&i| {
             let e = &elements.elements[i];
-            let row = hemicube_row(atlas, elements, e, &pixels);
+            let row = hemicube_row(atlas, elements, e, (cube, &pixels));
             e.area * row.iter().filter(|(m, _)| to.contains(m)).map(|(_, g)| g).sum::<f64>()
         })
         .sum();
