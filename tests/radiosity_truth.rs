@@ -26,7 +26,7 @@ mod common;
 use glam::DVec3;
 use std::path::PathBuf;
 use umbra::radiosity::bake::{bake, baked_input, lit_by_bake, BakeOptions};
-use umbra::reference::pathtrace::{luminance, PathTracer, Seen};
+use umbra::reference::pathtrace::{luminance, PathTracer, Sampling, Seen};
 
 const SIZE: u32 = 128;
 const TRUTH: &str = "cornell-truth.exr";
@@ -52,7 +52,7 @@ fn write_the_cornell_ground_truth() {
     let scene = umbra::scene::cornell::cornell_box();
     let spp = std::env::var("UMBRA_TRUTH_SPP").ok().and_then(|s| s.parse().ok()).unwrap_or(TRUTH_SAMPLES);
     let start = std::time::Instant::now();
-    let image = PathTracer::new(&scene).render(SIZE, SIZE, spp, TRUTH_SEED);
+    let image = PathTracer::new(&scene).render(SIZE, SIZE, spp, TRUTH_SEED, Sampling::Stratified);
     let seconds = start.elapsed().as_secs_f64();
     let (mean, mean_error) = image.mean_luminance();
     let mut relative: Vec<f64> = (image.radiance.iter().zip(&image.error))
@@ -61,6 +61,7 @@ fn write_the_cornell_ground_truth() {
         .collect();
     relative.sort_by(f64::total_cmp);
     let at = |q: f64| relative[((relative.len() - 1) as f64 * q) as usize];
+    let spp = image.samples;
     let text = format!(
         "samples = {spp}\nseed = {TRUTH_SEED}\nmean luminance = {mean:.6}\nmean luminance standard error = {mean_error:.3e}\n\
          pixel relative standard error, median = {:.3e}\npixel relative standard error, 95% = {:.3e}\nseconds = {seconds:.0}\n",
@@ -178,7 +179,7 @@ fn baked_render(options: &BakeOptions) -> (Vec<DVec3>, Vec<u8>, usize) {
 fn truth_and_mask() -> (Vec<DVec3>, Vec<Option<i64>>) {
     let scene = umbra::scene::cornell::cornell_box();
     // No samples: only what each pixel's centre sees.
-    let seen = PathTracer::new(&scene).render(SIZE, SIZE, 0, 0).seen;
+    let seen = PathTracer::new(&scene).render(SIZE, SIZE, 0, 0, Sampling::Independent).seen;
     (read_truth(), distance_to_a_change(&seen))
 }
 

@@ -14,10 +14,14 @@
 //!   is built with every triangle two-sided so that they stop the path
 //!   instead of letting it through.
 //! - Emitters: next-event estimation, one shadow ray a vertex to a point
-//!   sampled uniformly by area over all emissive triangles. Emission met by
-//!   a bounce is not added (NEE only, no MIS): only the camera ray's hit
-//!   shows its own emission, so nothing is counted twice. An environment,
-//!   which NEE does not sample, is added where a bounce escapes to it.
+//!   sampled uniformly by area over all emissive triangles, and emission
+//!   met by a bounce, the two combined by multiple importance sampling
+//!   (the balance heuristic, Veach): NEE alone has unbounded variance near
+//!   an emitter's edges (1/r²), which the bounce's weight takes over. The
+//!   camera ray's hit shows its own emission in full. An emissive texture
+//!   is not sampled: the material's radiance stands for the triangle's.
+//!   An environment, which NEE does not sample, is added where a bounce
+//!   escapes to it.
 //! - Point, spot and directional lights: a shadow ray each per vertex,
 //!   unless the scene's point lights stand for its emitters (the Cornell
 //!   box: then they are ignored and its emissive quad is the only light).
@@ -32,8 +36,12 @@
 //!   each pixel's random numbers (PCG32) are seeded from the seed and the
 //!   pixel index, so an image is the same whatever the thread count.
 //!
-//! Each pixel also carries the standard error of its mean (from the
-//! samples' variance) and the surface its centre sees, for masks.
+//! A pixel's samples are split into `REPLICAS` independent estimates; its
+//! value is their mean and its standard error comes from their spread,
+//! valid for both `Sampling`s (independent numbers, or the first vertex's
+//! drawn from a randomly shifted low-discrepancy sequence, which the
+//! ground truth uses). Each pixel also records the surface its centre
+//! sees, for masks.
 //!
 //! Oracle: the tests below (a closed furnace box of albedo a and emission
 //! e gives e / (1 − a) everywhere; the image mean's error falls as
@@ -47,6 +55,34 @@ use crate::scene::{LightKind, Scene};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::f64::consts::PI;
+
+/// Independent estimates a pixel's samples are split into: the spread of
+/// their means gives the standard error, whatever the sampling.
+const REPLICAS: u32 = 8;
+/// Roberts' R₅ sequence: the powers 1/φ₅ᵏ of the root φ₅ of x⁶ = x + 1.
+const R5: [f64; 5] = {
+    const PHI: f64 = 1.134_724_138_401_519_5;
+    [
+        1.0 / PHI,
+        1.0 / (PHI * PHI),
+        1.0 / (PHI * PHI * PHI),
+        1.0 / (PHI * PHI * PHI * PHI),
+        1.0 / (PHI * PHI * PHI * PHI * PHI),
+    ]
+};
+
+/// How the first vertex's five numbers (the emitter sample and the bounce)
+/// are drawn; later vertices draw independent numbers either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampling {
+    /// Independent uniform numbers: the error of a mean falls as 1/√spp.
+    Independent,
+    /// Within each replica, the R₅ low-discrepancy sequence shifted by a
+    /// random vector (Cranley–Patterson: each sample is still uniform, so
+    /// the estimate is unbiased), which spreads a pixel's emitter samples
+    /// and bounces evenly: faster than 1/√spp.
+    Stratified,
+}
 
 /// The most vertices of a path (Russian roulette ends nearly all before).
 pub const MAX_VERTICES: usize = 64;
@@ -133,17 +169,20 @@ fn diffuse(scene: &Scene, hit: &Hit) -> DVec3 {
     base_color(scene, hit).truncate() * (1.0 - metallic)
 }
 
-/// The emitted radiance at a hit (front faces only).
+/// The emitted radiance at a hit (front faces only; the material's, as
+/// the emitter samples take it).
 fn emitted(scene: &Scene, hit: &Hit) -> DVec3 {
-    let m = &scene.objects[hit.object].material;
-    if !hit.front || m.emission == glam::Vec3::ZERO {
-        return DVec3::ZERO;
+    if hit.front {
+        scene.objects[hit.object].material.emission.as_dvec3()
+    } else {
+        DVec3::ZERO
     }
-    let texture = m.emissive_texture.map_or(DVec3::ONE, |t| {
-        let uv = hit.uv(&m.uv_map(crate::scene::Slot::Emissive));
-        super::texture::sample(&scene.textures[t], uv, true).truncate()
-    });
-    m.emission.as_dvec3() * texture
+}
+
+/// The balance heuristic's weight of a sample drawn with (solid-angle) pdf
+/// `mine` where another strategy has pdf `other`.
+fn balance(mine: f64, other: f64) -> f64 {
+    mine / (mine + other)
 }
 
 /// A unit vector's orthonormal tangents (Duff et al. 2017).
@@ -201,14 +240,14 @@ impl<'a> PathTracer<'a> {
 
     /// Radiance reaching a hit's point directly from one emitter sample
     /// and every light, times c/π, at the point `x` with normal `n`.
-    fn direct(&self, x: DVec3, n: DVec3, c: DVec3, rng: &mut Pcg) -> DVec3 {
+    fn direct(&self, x: DVec3, n: DVec3, c: DVec3, [pick, u, v]: [f64; 3]) -> DVec3 {
         let mut sum = DVec3::ZERO;
         let origin = x + n * (100.0 * self.epsilon);
         if let Some(&total) = self.cdf.last() {
-            let pick = rng.unit() * total;
+            let pick = pick * total;
             let k = self.cdf.partition_point(|&s| s <= pick).min(self.emitters.len() - 1);
             let e = &self.emitters[k];
-            let (mut u, mut v) = (rng.unit(), rng.unit());
+            let (mut u, mut v) = (u, v);
             if u + v > 1.0 {
                 (u, v) = (1.0 - u, 1.0 - v);
             }
@@ -219,8 +258,9 @@ impl<'a> PathTracer<'a> {
             let w = d / r;
             let (cos_x, cos_y) = (n.dot(w), -e.normal.dot(w));
             if cos_x > 0.0 && cos_y > 0.0 && self.clear(origin, w, r) {
-                // pdf = 1 / total area.
-                sum += e.radiance * cos_x * cos_y / r2 * total;
+                // pdf = 1 / total area; MIS against the bounce's pdf.
+                let weight = balance(r2 / (cos_y * total), cos_x / PI);
+                sum += e.radiance * cos_x * cos_y / r2 * total * weight;
             }
         }
         if !self.scene.lights_stand_for_emitters {
@@ -242,8 +282,10 @@ impl<'a> PathTracer<'a> {
         c / PI * sum
     }
 
-    /// One sample of the radiance leaving `hit` back along its ray.
-    fn sample(&self, hit: &Hit, rng: &mut Pcg) -> DVec3 {
+    /// One sample of the radiance leaving `hit` back along its ray; the
+    /// first vertex's emitter sample and bounce from `first` (uniform in
+    /// [0, 1)⁵), the rest from `rng`.
+    fn sample(&self, hit: &Hit, first: [f64; 5], rng: &mut Pcg) -> DVec3 {
         let scene = self.scene;
         let mut l = DVec3::ZERO;
         let mut throughput = DVec3::ONE;
@@ -260,7 +302,8 @@ impl<'a> PathTracer<'a> {
             let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
             let n = if face.dot(hit.dir) < 0.0 { face } else { -face };
             let x = tri.v[0] + (tri.v[1] - tri.v[0]) * hit.u + (tri.v[2] - tri.v[0]) * hit.v;
-            l += throughput * self.direct(x, n, c, rng);
+            let mut numbers = |k: usize| if vertex == 0 { first[k] } else { rng.unit() };
+            l += throughput * self.direct(x, n, c, [numbers(0), numbers(1), numbers(2)]);
             throughput *= c;
             if vertex >= ROULETTE_FROM {
                 let survive = throughput.max_element().min(0.95);
@@ -273,12 +316,23 @@ impl<'a> PathTracer<'a> {
                 break;
             }
             // Cosine-weighted: f cos / pdf = c.
-            let (u1, u2) = (rng.unit(), rng.unit());
+            let (u1, u2) = if vertex == 0 { (first[3], first[4]) } else { (rng.unit(), rng.unit()) };
             let (s, t) = tangents(n);
             let (r, phi) = (u1.sqrt(), 2.0 * PI * u2);
             let w = (s * (r * phi.cos()) + t * (r * phi.sin()) + n * (1.0 - u1).sqrt()).normalize();
             match self.trace(x + n * (100.0 * self.epsilon), w) {
-                Some(h) => hit = h,
+                Some(h) => {
+                    let le = emitted(scene, &h);
+                    if le != DVec3::ZERO {
+                        // What NEE would have sampled here: MIS's other half.
+                        let total = self.cdf.last().copied().unwrap_or(f64::INFINITY);
+                        let t = &h.triangle;
+                        let cos_y = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize().dot(-w);
+                        let weight = balance(n.dot(w) / PI, h.t * h.t / (cos_y * total));
+                        l += throughput * le * weight;
+                    }
+                    hit = h;
+                }
                 None => {
                     if let Some(env) = &scene.environment {
                         l += throughput * env.radiance_f64(w);
@@ -290,10 +344,14 @@ impl<'a> PathTracer<'a> {
         l
     }
 
-    /// The image seen by the scene's camera at `width` × `height`, `spp`
-    /// samples a pixel, from `seed`.
-    pub fn render(&self, width: u32, height: u32, spp: u32, seed: u64) -> Traced {
+    /// The image seen by the scene's camera at `width` × `height`, about
+    /// `spp` samples a pixel (`Traced::samples` says how many: a whole
+    /// number of replicas), from `seed`, the first vertex's numbers drawn
+    /// as `sampling` says.
+    pub fn render(&self, width: u32, height: u32, spp: u32, seed: u64, sampling: Sampling) -> Traced {
         let scene = self.scene;
+        let replicas = REPLICAS.min(spp);
+        let per_replica = if replicas == 0 { 0 } else { spp / replicas };
         let pixels: Vec<(DVec3, DVec3, Option<Seen>)> = (0..width * height)
             .into_par_iter()
             .map(|i| {
@@ -306,23 +364,37 @@ impl<'a> PathTracer<'a> {
                 let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
                 let seen = Seen { object: hit.object, normal: if face.dot(d) < 0.0 { face } else { -face } };
                 let mut rng = Pcg::new(seed, u64::from(i));
-                let (mut sum, mut squares) = (DVec3::ZERO, DVec3::ZERO);
-                for _ in 0..spp {
-                    let s = self.sample(&hit, &mut rng);
-                    sum += s;
-                    squares += s * s;
+                let means: Vec<DVec3> = (0..replicas)
+                    .map(|_| {
+                        let shift: [f64; 5] = std::array::from_fn(|_| rng.unit());
+                        let sum: DVec3 = (0..per_replica)
+                            .map(|j| {
+                                let first = match sampling {
+                                    Sampling::Independent => std::array::from_fn(|_| rng.unit()),
+                                    Sampling::Stratified => {
+                                        std::array::from_fn(|k| (shift[k] + f64::from(j + 1) * R5[k]).fract())
+                                    }
+                                };
+                                self.sample(&hit, first, &mut rng)
+                            })
+                            .sum();
+                        sum / f64::from(per_replica)
+                    })
+                    .collect();
+                if means.is_empty() {
+                    return (DVec3::ZERO, DVec3::ZERO, Some(seen));
                 }
-                let n = f64::from(spp.max(1));
-                let mean = sum / n;
-                let variance =
-                    if spp > 1 { (squares / n - mean * mean).max(DVec3::ZERO) * (n / (n - 1.0)) } else { DVec3::ZERO };
-                (mean, (variance / n).map(f64::sqrt), Some(seen))
+                let r = means.len() as f64;
+                let mean = means.iter().sum::<DVec3>() / r;
+                let spread: DVec3 = means.iter().map(|&m| (m - mean) * (m - mean)).sum();
+                let error = if means.len() > 1 { (spread / (r * (r - 1.0))).map(f64::sqrt) } else { DVec3::ZERO };
+                (mean, error, Some(seen))
             })
             .collect();
         Traced {
             width,
             height,
-            samples: spp,
+            samples: replicas * per_replica,
             radiance: pixels.iter().map(|p| p.0).collect(),
             error: pixels.iter().map(|p| p.1).collect(),
             seen: pixels.iter().map(|p| p.2).collect(),
@@ -383,7 +455,7 @@ mod tests {
     fn a_closed_furnace_box_shows_its_emission_over_one_minus_its_albedo() {
         for (a, e) in [(0.5, 1.0), (0.8, 0.25)] {
             let scene = furnace(a, e);
-            let image = PathTracer::new(&scene).render(12, 12, 256, 7);
+            let image = PathTracer::new(&scene).render(12, 12, 256, 7, Sampling::Independent);
             let expect = f64::from(e) / (1.0 - f64::from(a));
             let (mean, error) = image.mean_luminance();
             // Per pixel: the median deviation against the median standard
@@ -413,10 +485,11 @@ mod tests {
         let scene = crate::scene::cornell::cornell_box();
         let tracer = PathTracer::new(&scene);
         let (w, h) = (8, 8);
-        let truth = tracer.render(w, h, 1024, 1).mean_luminance().0;
+        let truth = tracer.render(w, h, 1024, 1, Sampling::Stratified).mean_luminance().0;
         let mut spread = Vec::new();
         for spp in [4u32, 16, 64] {
-            let runs: Vec<(f64, f64)> = (0..16).map(|k| tracer.render(w, h, spp, 100 + k).mean_luminance()).collect();
+            let runs: Vec<(f64, f64)> =
+                (0..16).map(|k| tracer.render(w, h, spp, 100 + k, Sampling::Independent).mean_luminance()).collect();
             let rms = (runs.iter().map(|(m, _)| (m - truth).powi(2)).sum::<f64>() / runs.len() as f64).sqrt();
             let reported = (runs.iter().map(|(_, e)| e * e).sum::<f64>() / runs.len() as f64).sqrt();
             println!("{spp} spp: rms error of the mean {rms:.5}, reported standard error {reported:.5}");
@@ -428,5 +501,18 @@ mod tests {
         let ratio = spread[0] / spread[2];
         println!("error at 4 spp over error at 64 spp: {ratio:.2} (1/√spp: 4)");
         assert!((2.0..8.0).contains(&ratio), "{ratio}");
+    }
+
+    /// The stratified sampling estimates the same image as the independent
+    /// one (unbiased), and with no more noise.
+    #[test]
+    fn stratified_sampling_agrees_with_independent_sampling_and_is_no_noisier() {
+        let scene = crate::scene::cornell::cornell_box();
+        let tracer = PathTracer::new(&scene);
+        let (si, ei) = tracer.render(8, 8, 1024, 3, Sampling::Independent).mean_luminance();
+        let (ss, es) = tracer.render(8, 8, 1024, 4, Sampling::Stratified).mean_luminance();
+        println!("image mean: independent {si:.5} ± {ei:.5}, stratified {ss:.5} ± {es:.5}");
+        assert!((si - ss).abs() < 4.0 * (ei * ei + es * es).sqrt(), "{si} vs {ss}");
+        assert!(es <= ei, "{es} > {ei}");
     }
 }
