@@ -18,8 +18,9 @@
 //!   printed, as the measure of the dark inner edges;
 //! - the whole image's mean luminance within 1%.
 //!
-//! On failure a heat map of the relative error (black 0, white ≥ 10%) and
-//! the render's display image go to target/test-output/.
+//! On failure a map of the signed relative error (red where the render is
+//! brighter, blue where darker, full at 10%) and the render's display image
+//! go to target/test-output/cornell-truth.*.png.
 
 mod common;
 
@@ -31,7 +32,7 @@ use umbra::reference::pathtrace::{luminance, PathTracer, Sampling, Seen};
 const SIZE: u32 = 128;
 const TRUTH: &str = "cornell-truth.exr";
 /// Samples per pixel of the ground truth (`UMBRA_TRUTH_SPP` overrides).
-const TRUTH_SAMPLES: u32 = 8192;
+const TRUTH_SAMPLES: u32 = 16384;
 const TRUTH_SEED: u64 = 17;
 /// Pixels an interior pixel keeps from any change of surface.
 const ERODE: i64 = 3;
@@ -128,8 +129,10 @@ struct Comparison {
     edge_pixels: usize,
     /// Mean luminance over the whole image, the render's over the truth's.
     luminance_ratio: f64,
-    /// Per pixel, its relative error (0 where the truth is black).
+    /// Per pixel, its relative error (0 where the truth is black), and
+    /// the relative error of its channels' sum, signed (dark: negative).
     errors: Vec<f64>,
+    signed: Vec<f64>,
 }
 
 fn compare(render: &[DVec3], truth: &[DVec3], distance: &[Option<i64>]) -> Comparison {
@@ -143,6 +146,9 @@ fn compare(render: &[DVec3], truth: &[DVec3], distance: &[Option<i64>]) -> Compa
             }
         })
         .collect();
+    let signed = (render.iter().zip(truth))
+        .map(|(g, t)| if t.element_sum() > 0.0 { g.element_sum() / t.element_sum() - 1.0 } else { 0.0 })
+        .collect();
     let mean_over = |keep: &dyn Fn(i64) -> bool| {
         let picked: Vec<f64> =
             (errors.iter().zip(distance)).filter(|(_, d)| d.is_some_and(keep)).map(|(e, _)| *e).collect();
@@ -151,7 +157,15 @@ fn compare(render: &[DVec3], truth: &[DVec3], distance: &[Option<i64>]) -> Compa
     let (interior, interior_pixels) = mean_over(&|d| d > ERODE);
     let (edge, edge_pixels) = mean_over(&|d| d <= ERODE);
     let mean = |v: &[DVec3]| v.iter().map(|&l| luminance(l)).sum::<f64>() / v.len() as f64;
-    Comparison { interior, interior_pixels, edge, edge_pixels, luminance_ratio: mean(render) / mean(truth), errors }
+    Comparison {
+        interior,
+        interior_pixels,
+        edge,
+        edge_pixels,
+        luminance_ratio: mean(render) / mean(truth),
+        errors,
+        signed,
+    }
 }
 
 /// The Cornell box baked with `options` and rendered through its lightmap
@@ -176,25 +190,65 @@ fn baked_render(options: &BakeOptions) -> (Vec<DVec3>, Vec<u8>, usize) {
 }
 
 /// The truth, and each pixel's distance to a change of surface.
-fn truth_and_mask() -> (Vec<DVec3>, Vec<Option<i64>>) {
+fn truth_and_mask() -> (Vec<DVec3>, Vec<Option<i64>>, Vec<Option<Seen>>) {
     let scene = umbra::scene::cornell::cornell_box();
     // No samples: only what each pixel's centre sees.
     let seen = PathTracer::new(&scene).render(SIZE, SIZE, 0, 0, Sampling::Independent).seen;
-    (read_truth(), distance_to_a_change(&seen))
+    (read_truth(), distance_to_a_change(&seen), seen)
+}
+
+/// Per surface seen (object, plane), the mean signed error of its
+/// interior pixels, largest first.
+fn by_surface(c: &Comparison, distance: &[Option<i64>], seen: &[Option<Seen>]) -> String {
+    let names: Vec<String> = umbra::scene::cornell::cornell_box().objects.iter().map(|o| o.name.clone()).collect();
+    let mut groups: Vec<(Seen, f64, usize)> = Vec::new();
+    for ((e, d), s) in c.signed.iter().zip(distance).zip(seen) {
+        let (Some(s), Some(d)) = (s, d) else { continue };
+        if *d <= ERODE {
+            continue;
+        }
+        match groups.iter_mut().find(|g| g.0.object == s.object && g.0.normal.dot(s.normal) > 0.999) {
+            Some(g) => (g.1, g.2) = (g.1 + e, g.2 + 1),
+            None => groups.push((*s, *e, 1)),
+        }
+    }
+    groups.sort_by(|a, b| b.2.cmp(&a.2));
+    (groups.iter().filter(|g| g.2 >= 50))
+        .map(|(s, sum, n)| {
+            let nn = s.normal;
+            format!(
+                "{} ({:+.1} {:+.1} {:+.1}): {:+.2}% ({n})",
+                names[s.object],
+                nn.x,
+                nn.y,
+                nn.z,
+                100.0 * sum / *n as f64
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn write_failure_images(name: &str, c: &Comparison, ldr: &[u8]) {
     let out = common::output_dir();
+    // Red where the render is brighter, blue where darker: full at 10%.
     let heat: Vec<u8> = c
-        .errors
+        .signed
         .iter()
         .flat_map(|e| {
-            let v = (e / 0.1).clamp(0.0, 1.0);
-            [(255.0 * v) as u8, (255.0 * v * v) as u8, (255.0 * v.powi(4)) as u8, 255]
+            let v = (e / 0.1).clamp(-1.0, 1.0);
+            [(255.0 * v.max(0.0)) as u8, 0, (255.0 * (-v).max(0.0)) as u8, 255]
         })
         .collect();
-    common::write_png(&out.join(format!("{name}.error.png")), SIZE, SIZE, &heat);
-    common::write_png(&out.join(format!("{name}.actual.png")), SIZE, SIZE, ldr);
+    // Four times as large, to be seen.
+    let big = |rgba: &[u8]| -> Vec<u8> {
+        let n = SIZE as usize;
+        (0..16 * n * n)
+            .flat_map(|k| (0..4).map(move |c| rgba[4 * ((k / (4 * n) / 4) * n + k % (4 * n) / 4) + c]))
+            .collect()
+    };
+    common::write_png(&out.join(format!("{name}.error.png")), 4 * SIZE, 4 * SIZE, &big(&heat));
+    common::write_png(&out.join(format!("{name}.actual.png")), 4 * SIZE, 4 * SIZE, &big(ldr));
 }
 
 fn report(label: &str, c: &Comparison) {
@@ -210,7 +264,7 @@ fn report(label: &str, c: &Comparison) {
 
 #[test]
 fn the_baked_cornell_box_renders_as_its_path_traced_ground_truth() {
-    let (truth, distance) = truth_and_mask();
+    let (truth, distance, seen) = truth_and_mask();
     let options = BakeOptions::default();
     let (render, ldr, n) = baked_render(&options);
     let c = compare(&render, &truth, &distance);
@@ -219,6 +273,7 @@ fn the_baked_cornell_box_renders_as_its_path_traced_ground_truth() {
     println!("| bake | interior mean relative error | edge band | mean luminance |");
     println!("| --- | --- | --- | --- |");
     report(&format!("default ({n} elements)"), &c);
+    println!("by surface, interior: {}", by_surface(&c, &distance, &seen));
     let fails = c.interior > 0.02 || (c.luminance_ratio - 1.0).abs() > 0.01;
     if fails {
         write_failure_images("cornell-truth", &c, &ldr);
@@ -239,7 +294,7 @@ fn the_baked_cornell_box_renders_as_its_path_traced_ground_truth() {
 #[test]
 #[ignore = "several bakes: run it in release for the README's table"]
 fn the_error_table_over_bake_sizes() {
-    let (truth, distance) = truth_and_mask();
+    let (truth, distance, seen) = truth_and_mask();
     let scene = umbra::scene::cornell::cornell_box();
     let sizes: Vec<usize> = std::env::var("UMBRA_TRUTH_ELEMENTS")
         .ok()
@@ -256,10 +311,12 @@ fn the_error_table_over_bake_sizes() {
         };
         for turned in [false, true] {
             let options = BakeOptions { texel, turned, ..Default::default() };
-            let (render, _, n) = baked_render(&options);
-            let label =
-                format!("{n} elements, texel {texel:.4} m, hemicubes {}", if turned { "turned" } else { "fixed" });
-            report(&label, &compare(&render, &truth, &distance));
+            let (render, ldr, n) = baked_render(&options);
+            let orientation = if turned { "turned" } else { "fixed" };
+            let c = compare(&render, &truth, &distance);
+            report(&format!("{n} elements, texel {texel:.4} m, hemicubes {orientation}"), &c);
+            write_failure_images(&format!("cornell-truth-{n}-{orientation}"), &c, &ldr);
+            println!("  by surface: {}", by_surface(&c, &distance, &seen));
         }
     }
 }
