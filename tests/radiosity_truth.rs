@@ -310,7 +310,9 @@ fn the_error_table_over_bake_sizes() {
             umbra::radiosity::bake::texel_for(&scene, elements)
         };
         for turned in [false, true] {
+            let macro_size = std::env::var("UMBRA_TRUTH_MACRO").ok().and_then(|m| m.parse().ok());
             let options = BakeOptions { texel, turned, ..Default::default() };
+            let options = BakeOptions { macro_size: macro_size.unwrap_or(options.macro_size), ..options };
             let (render, ldr, n) = baked_render(&options);
             let orientation = if turned { "turned" } else { "fixed" };
             let c = compare(&render, &truth, &distance);
