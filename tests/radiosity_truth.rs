@@ -129,9 +129,8 @@ struct Comparison {
     edge_pixels: usize,
     /// Mean luminance over the whole image, the render's over the truth's.
     luminance_ratio: f64,
-    /// Per pixel, its relative error (0 where the truth is black), and
-    /// the relative error of its channels' sum, signed (dark: negative).
-    errors: Vec<f64>,
+    /// Per pixel, the relative error of its channels' sum, signed (dark:
+    /// negative; 0 where the truth is black).
     signed: Vec<f64>,
 }
 
@@ -157,15 +156,7 @@ fn compare(render: &[DVec3], truth: &[DVec3], distance: &[Option<i64>]) -> Compa
     let (interior, interior_pixels) = mean_over(&|d| d > ERODE);
     let (edge, edge_pixels) = mean_over(&|d| d <= ERODE);
     let mean = |v: &[DVec3]| v.iter().map(|&l| luminance(l)).sum::<f64>() / v.len() as f64;
-    Comparison {
-        interior,
-        interior_pixels,
-        edge,
-        edge_pixels,
-        luminance_ratio: mean(render) / mean(truth),
-        errors,
-        signed,
-    }
+    Comparison { interior, interior_pixels, edge, edge_pixels, luminance_ratio: mean(render) / mean(truth), signed }
 }
 
 /// The Cornell box baked with `options` and rendered through its lightmap
@@ -212,7 +203,7 @@ fn by_surface(c: &Comparison, distance: &[Option<i64>], seen: &[Option<Seen>]) -
             None => groups.push((*s, *e, 1)),
         }
     }
-    groups.sort_by(|a, b| b.2.cmp(&a.2));
+    groups.sort_by_key(|g| std::cmp::Reverse(g.2));
     (groups.iter().filter(|g| g.2 >= 50))
         .map(|(s, sum, n)| {
             let nn = s.normal;

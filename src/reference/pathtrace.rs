@@ -351,7 +351,7 @@ impl<'a> PathTracer<'a> {
     pub fn render(&self, width: u32, height: u32, spp: u32, seed: u64, sampling: Sampling) -> Traced {
         let scene = self.scene;
         let replicas = REPLICAS.min(spp);
-        let per_replica = if replicas == 0 { 0 } else { spp / replicas };
+        let per_replica = spp.checked_div(replicas).unwrap_or(0);
         let pixels: Vec<(DVec3, DVec3, Option<Seen>)> = (0..width * height)
             .into_par_iter()
             .map(|i| {
