@@ -300,6 +300,10 @@ struct BakeKnobs {
     /// The lecture's L_0: direct light from the lights ignores occlusion.
     #[arg(long)]
     unshadowed: bool,
+    /// The lecture's hemicubes, each aligned with its chart (not turned by
+    /// its own angle about the normal): the bands of their aliasing show.
+    #[arg(long)]
+    aligned_hemicubes: bool,
 }
 
 impl BakeKnobs {
@@ -317,6 +321,7 @@ impl BakeKnobs {
             block: self.block,
             iterations: self.iterations,
             shadowed: !self.unshadowed,
+            turned: !self.aligned_hemicubes,
         }
     }
 }

@@ -16,7 +16,6 @@ mod common;
 use glam::DVec3;
 use umbra::radiosity::bake::{bake, emission, BakeOptions};
 use umbra::radiosity::elements::{elements, Elements};
-use umbra::radiosity::hemicube::Hemicube;
 
 /// L_e (f64) at the elements' collocation points moved by `shift`.
 fn emission_at(scene: &umbra::scene::Scene, e: &Elements, shift: DVec3, shadowed: bool) -> Vec<DVec3> {
@@ -89,10 +88,11 @@ fn the_floor_in_the_teapots_shadow_is_as_dark_as_the_ray_cast_oracles_predict() 
         }
         x
     };
-    let pixels = Hemicube::new(options.resolution).pixels();
+    let cube = options.hemicube();
+    let pixels = cube.pixels();
     let le = &lit[0];
     let predicted = |i: usize| -> DVec3 {
-        let row = umbra::reference::form_factors::hemicube_row(&b.atlas, &e, &e.elements[i], &pixels);
+        let row = umbra::reference::form_factors::hemicube_row(&b.atlas, &e, &e.elements[i], (&cube, &pixels));
         let gathered: DVec3 = row.iter().map(|&(m, g)| averaged[m] * g).sum();
         le[i] + e.elements[i].reflectance / std::f64::consts::PI * gathered
     };

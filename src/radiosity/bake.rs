@@ -55,6 +55,10 @@ pub struct BakeOptions {
     /// Whether L_e's direct light honours occlusion (the lecture's L_0
     /// does not; `emission.rs`).
     pub shadowed: bool,
+    /// Whether each element's hemicube is turned about its normal by its
+    /// own pseudo-random angle (`Hemicube::turned`; on by default: without
+    /// it the hemicube's aliasing shows as bands along texel rows).
+    pub turned: bool,
 }
 
 impl BakeOptions {
@@ -75,12 +79,17 @@ impl BakeOptions {
         }
         Ok(())
     }
+
+    /// The hemicube these options bake with.
+    pub fn hemicube(&self) -> Hemicube {
+        Hemicube { turned: self.turned, ..Hemicube::new(self.resolution) }
+    }
 }
 
 impl Default for BakeOptions {
     fn default() -> Self {
         let resolution = super::hemicube::DEFAULT_RESOLUTION;
-        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32, shadowed: true }
+        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32, shadowed: true, turned: true }
     }
 }
 
@@ -263,7 +272,7 @@ pub fn bake_refining(
     progress("charts and elements", 1.0);
     let prep = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let form_factors = FormFactors::new(ctx, &atlas, &elements, Hemicube::new(options.resolution))?;
+    let form_factors = FormFactors::new(ctx, &atlas, &elements, options.hemicube())?;
     let block = options.block;
     let (g, draw) = form_factors.matrix(block, Matrix::page_entries(ctx), &mut |f| progress("form factors", f))?;
     let draw = draw / 1000.0;
