@@ -1,168 +1,62 @@
 #version 450
-// The per-element reduction (lecture section 51.5): one workgroup per
-// element of the block; its tile's (macroelement id, weight) pairs,
-// padded with NONE to 4096 (3 N^2 <= 4096 for N <= 36), are sorted by id
-// with a bitonic network; each run of equal ids is summed, and a prefix
-// sum over the workgroup (scan.glsl) of the runs each invocation starts
-// (the lecture's first-occurrence flags, counted per invocation) gives
-// each run its place: row i of G, by column, in the element's slots of
-// `rows`, its length in `counts`.
-//
-// Each invocation holds OWN consecutive pairs in registers: the network's
-// steps with a stride below OWN exchange within one invocation, without a
-// barrier (45 barriers instead of 79), and each run is summed from the
-// invocations' partial sums (a run crossing invocations collects the
-// heads of those it covers), not pixel by pixel. 4096 uints and 4096
-// floats are the 32 KiB of shared memory lavapipe has; the summing and the
-// scan reuse them once the pairs are in registers.
+// The per-element reduction (lecture section 51.5), by counting instead of
+// the lecture's sort: one workgroup per element of the block adds each
+// pixel's weight of its tile into the element's dense row of m sums, at
+// the macroelement the pixel sees. The weights are fixed point (units of
+// 2^-30, each at least 1; a row's sum, at most about pi, stays below 2^32)
+// and added with integer atomics, so the sums are exact and do not depend
+// on the order of the adds. The add that finds a column at 0 is the
+// column's first: it sets the column's bit in the element's `touched`
+// words and counts it, so `counts` gets the row's length without a scan of
+// the row. scatter.comp later moves the touched columns into CSR, in
+// column order, and clears what this wrote.
 // Oracle: reference/form_factors.rs, through tests/radiosity.rs.
 #define NONE 0xffffffffu
-#define PAIRS 4096u
-#define THREADS 256u
-#define OWN 16u // PAIRS / THREADS
-layout(local_size_x = 256) in;
+#define THREADS 64u
+layout(local_size_x = 64) in;
 layout(set = 0, binding = 0) uniform utexture2D ids;
 layout(set = 0, binding = 1) uniform sampler ids_sampler;
 layout(std430, set = 0, binding = 2) readonly buffer Weights {
-    float weight[]; // per tile pixel, row-major
+    uint weight[]; // per tile pixel, row-major, fixed point
 } weights;
-layout(std430, set = 0, binding = 3) writeonly buffer Rows {
-    // Per element of the block: `PAIRS` slots of (id, weight bits).
-    uvec2 entry[];
-} rows;
-layout(std430, set = 0, binding = 4) writeonly buffer Counts {
+layout(std430, set = 0, binding = 3) buffer Dense {
+    uint sum[]; // per element of the block, m sums (0 where untouched)
+} dense;
+layout(std430, set = 0, binding = 4) buffer Touched {
+    uint bits[]; // per element of the block, ceil(m / 32) words
+} touched;
+layout(std430, set = 0, binding = 5) writeonly buffer Counts {
     uint count[];
 } counts;
 layout(push_constant) uniform Block {
     uvec4 tile; // x: tile width, y: tile height, z: tiles per row of the image
+    uvec4 row;  // x: m, y: words per element of `touched`
 } block;
-shared uint key[PAIRS];
-shared float value[PAIRS];
-#define SCAN key
-#define SCAN_THREADS THREADS
-#include "scan.glsl"
-
-// This invocation's pairs base .. base + OWN - 1.
-uint own_key[OWN];
-float own_value[OWN];
-
-// The network's steps of sequence `size` from `stride` down to 1, within
-// this invocation's pairs (stride < OWN).
-void own_steps(uint base, uint size, uint stride) {
-    for (; stride > 0u; stride >>= 1) {
-        for (uint j = 0u; j < OWN; ++j) {
-            uint partner = j ^ stride;
-            bool ascending = ((base + j) & size) == 0u;
-            if (partner > j && (own_key[j] > own_key[partner]) == ascending) {
-                uint k = own_key[j];
-                own_key[j] = own_key[partner];
-                own_key[partner] = k;
-                float v = own_value[j];
-                own_value[j] = own_value[partner];
-                own_value[partner] = v;
-            }
-        }
-    }
-}
-
-void load_own(uint base) {
-    for (uint j = 0u; j < OWN; ++j) {
-        own_key[j] = key[base + j];
-        own_value[j] = value[base + j];
-    }
-}
-
-void store_own(uint base) {
-    for (uint j = 0u; j < OWN; ++j) {
-        key[base + j] = own_key[j];
-        value[base + j] = own_value[j];
-    }
-}
+shared uint found;
 
 void main() {
     uint e = gl_WorkGroupID.x;
     uint t = gl_LocalInvocationID.x;
-    uint base = OWN * t;
+    if (t == 0u) {
+        found = 0u;
+    }
+    barrier();
     uint tw = block.tile.x;
     uint pixels = block.tile.x * block.tile.y;
     ivec2 origin = ivec2((e % block.tile.z) * tw, (e / block.tile.z) * block.tile.y);
-    for (uint j = 0u; j < OWN; ++j) {
-        uint k = base + j;
-        bool inside = k < pixels;
-        own_key[j] = inside ? texelFetch(usampler2D(ids, ids_sampler), origin + ivec2(k % tw, k / tw), 0).r : NONE;
-        own_value[j] = inside ? weights.weight[k] : 0.0;
+    uint row = e * block.row.x;
+    uint words = e * block.row.y;
+    uint mine = 0u;
+    for (uint k = t; k < pixels; k += THREADS) {
+        uint id = texelFetch(usampler2D(ids, ids_sampler), origin + ivec2(k % tw, k / tw), 0).r;
+        if (id != NONE && atomicAdd(dense.sum[row + id], weights.weight[k]) == 0u) {
+            atomicOr(touched.bits[words + id / 32u], 1u << (id % 32u));
+            mine += 1u;
+        }
     }
-    for (uint size = 2u; size <= OWN; size <<= 1) {
-        own_steps(base, size, size >> 1);
-    }
-    store_own(base);
+    atomicAdd(found, mine);
     barrier();
-    for (uint size = 2u * OWN; size <= PAIRS; size <<= 1) {
-        for (uint stride = size >> 1; stride >= OWN; stride >>= 1) {
-            for (uint q = t; q < PAIRS / 2u; q += THREADS) {
-                uint lo = (q / stride) * 2u * stride + q % stride;
-                uint hi = lo + stride;
-                bool ascending = (lo & size) == 0u;
-                uint a = key[lo];
-                uint b = key[hi];
-                if ((a > b) == ascending) {
-                    key[lo] = b;
-                    key[hi] = a;
-                    float v = value[lo];
-                    value[lo] = value[hi];
-                    value[hi] = v;
-                }
-            }
-            barrier();
-        }
-        load_own(base);
-        own_steps(base, size, OWN >> 1);
-        store_own(base);
-        barrier();
-    }
-    // The runs that start in this invocation's pairs, summed within them;
-    // `head` sums the leading pairs that continue the run before them.
-    uint before = t == 0u ? NONE : key[base - 1u];
-    uint run_ids[OWN];
-    float sums[OWN];
-    uint runs = 0u;
-    float head = 0.0;
-    uint last = before;
-    for (uint j = 0u; j < OWN; ++j) {
-        uint id = own_key[j];
-        if (id == NONE) {
-            break;
-        }
-        if (id != last) {
-            run_ids[runs] = id;
-            sums[runs] = own_value[j];
-            runs += 1u;
-            last = id;
-        } else if (runs == 0u) {
-            head += own_value[j];
-        } else {
-            sums[runs - 1u] += own_value[j];
-        }
-    }
-    // The last run collects the heads of the invocations after this one,
-    // while they continue it whole.
-    barrier();
-    value[t] = head;
-    key[t] = uint(runs == 0u && own_key[0] != NONE);
-    barrier();
-    if (runs > 0u) {
-        for (uint q = t + 1u; q < THREADS; ++q) {
-            sums[runs - 1u] += value[q];
-            if (key[q] == 0u) {
-                break;
-            }
-        }
-    }
-    uint end = inclusive_scan(t, runs);
-    for (uint j = 0u; j < runs; ++j) {
-        rows.entry[e * PAIRS + end - runs + j] = uvec2(run_ids[j], floatBitsToUint(sums[j]));
-    }
-    if (t == THREADS - 1u) {
-        counts.count[e] = end;
+    if (t == 0u) {
+        counts.count[e] = found;
     }
 }

@@ -59,7 +59,7 @@ impl BakeOptions {
         let bad = |m: String| Err(BakeError::Options(m));
         if !(2..=MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
             return bad(format!(
-                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)"
+                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the lecture's)"
             ));
         }
         if !(1..=MAX_BLOCK).contains(&self.block) {

@@ -4,23 +4,32 @@
 //! element's tile of a block-wide R32_UINT image (a viewport per face), each
 //! pixel recording the macroelement it sees (shaders/radiosity/
 //! hemicube.vert, .frag); then one compute dispatch, a workgroup per
-//! element, sorts the tile's (id, weight) pairs in shared memory with a
-//! bitonic network, sums each run of equal ids, and places the runs by a
-//! prefix sum of their counts: row i of G, by column
-//! (shaders/radiosity/reduce.comp). One workgroup prefix-sums the block's
-//! row lengths into CSR row starts (row_starts.comp), and a last dispatch
-//! moves each row's entries to their place in the matrix's current page
-//! (scatter.comp): G is assembled on the GPU, where the solve reads it; the
-//! host learns only each block's total, to open a new page when the next
-//! block might not fit.
+//! element, adds each pixel's weight into the element's dense row of m
+//! sums at the macroelement it sees, marking and counting the columns it
+//! touches first (shaders/radiosity/reduce.comp); one workgroup
+//! prefix-sums the block's row lengths into CSR row starts
+//! (row_starts.comp), and a last dispatch walks each row's touched columns
+//! in order into their place in the matrix's current page, clearing the
+//! dense row for the next block (scatter.comp): G is assembled on the GPU,
+//! where the solve reads it; the host learns only each block's total, to
+//! open a new page when the next block might not fit.
+//!
+//! The lecture sorts each tile's (id, weight) pairs and sums the runs; here
+//! the reduction counts instead, which on lavapipe is about 20 times
+//! faster (a bitonic sort of 4096 pairs takes 45 workgroup barriers per
+//! element, each a switch through all of the workgroup's invocations): the
+//! weights are fixed point, units of 2^-30 (`FIXED_POINT`), and integer
+//! atomics add them exactly, in any order, so a row is the f32 rounding of
+//! the exact sum of its pixels' rounded weights and does not depend on the
+//! GPU's scheduling; no float atomics are needed. The dense rows take
+//! 4 m bytes per element of the block, and the block shrinks to keep them
+//! within `DENSE_BYTES`.
 //!
 //! One depth range per face instead of the lecture's two: reversed depth
 //! (1 at the near plane, 0 at the far, compared GREATER) in D32 float keeps
 //! a relative precision of about 1e-7 at every distance, where standard
 //! depth with near = texel / 1000 cannot tell the Cornell box's light quad
-//! from the ceiling 0.1 mm above it (they fought, and the floor went dark). The reduction holds
-//! 4096 pairs in lavapipe's 32 KiB of shared memory, so the hemicube has
-//! at most 36 pixels a side (3 × 36² = 3888 pixels).
+//! from the ceiling 0.1 mm above it (they fought, and the floor went dark).
 //!
 //! Oracle: `reference::form_factors::hemicube_row`, a ray per pixel centre
 //! through the same weights, and the closed forms, in tests/radiosity.rs.
@@ -30,7 +39,7 @@ use super::elements::Elements;
 use super::hemicube::{frame, FaceView, Hemicube};
 use super::matrix::Matrix;
 use super::BakeError;
-use crate::graph::{Access, Bind, FrameGraph, Load};
+use crate::graph::{Access, Bind, FrameGraph, Load, TransientCache};
 use crate::scene::{Frustum, Projection};
 use crate::vk::bytes::{of_f32, of_u32, word};
 use crate::vk::pipeline::{Blend, DepthState, GraphicsDesc, Pipeline, Sampler};
@@ -43,15 +52,17 @@ use std::sync::Arc;
 
 /// A pixel that sees no macroelement.
 pub const NONE: u32 = u32::MAX;
-/// The largest hemicube the shared-memory reduction takes.
+/// The largest hemicube: 3 × 36² = 3888 pixels an element, the lecture's
+/// (a row's fixed-point sum stays below 2^32 at any size).
 pub const MAX_RESOLUTION: u32 = 36;
 /// The most elements per hemicube block: row_starts.comp scans the block's
 /// row lengths in one workgroup (its local size, 1024); 16 tiles a row of
-/// 108 rows each keep the id image within 16384 pixels, and the block's
-/// rows within 32 MiB a block per 1024 elements.
+/// 108 rows each keep the id image within 16384 pixels.
 pub const MAX_BLOCK: usize = shaders::RADIOSITY_ROW_STARTS_COMP.reflection.workgroup_size[0] as usize;
-/// Pairs per element in the reduction (`PAIRS` in reduce.comp).
-const PAIRS: u64 = 4096;
+/// Units per unit of weight in reduce.comp's sums (its `UNIT` is the inverse).
+const FIXED_POINT: f64 = (1u64 << 30) as f64;
+/// The most bytes the block's dense rows take (block × m sums).
+const DENSE_BYTES: u64 = 64 << 20;
 /// Tiles per row of a block's image.
 const TILES_PER_ROW: usize = 16;
 const ID_FORMAT: vk::Format = vk::Format::R32_UINT;
@@ -127,7 +138,7 @@ impl FormFactors {
             .collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let table = Buffer::with_data(ctx, "texel macroelements", storage, &of_u32(&table))?;
-        let weights = Buffer::with_data(ctx, "hemicube weights", storage, &of_f32(&cube.tile_weights()))?;
+        let weights = Buffer::with_data(ctx, "hemicube weights", storage, &of_u32(&fixed_point(&cube.tile_weights())))?;
         let (lo, hi) = atlas
             .triangles
             .iter()
@@ -176,7 +187,8 @@ impl FormFactors {
     ) -> Result<(Matrix, f64), BakeError> {
         let ctx = &self.ctx;
         let n = self.elements.len();
-        let block = block.clamp(1, n.clamp(1, MAX_BLOCK));
+        let m = self.macroelements.max(1) as u64;
+        let block = block.clamp(1, n.clamp(1, MAX_BLOCK)).min((DENSE_BYTES / (4 * m)).max(1) as usize);
         // A row has at most an entry per pixel, and per macroelement.
         let widest = u64::from(self.cube.tile_size().0 * self.cube.tile_size().1).min(self.macroelements as u64);
         let page_limit = page_limit.min(Matrix::page_entries(ctx)).max(block as u64 * widest);
@@ -186,10 +198,19 @@ impl FormFactors {
             Buffer::new(ctx, name, size, usage, MemoryLocation::GpuOnly)
         };
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let cleared = usage | vk::BufferUsageFlags::TRANSFER_DST;
         let mut scratch = Scratch {
-            entries: device("G block entries", block as u64 * PAIRS * 8)?,
+            dense: Buffer::new(ctx, "G block dense rows", block as u64 * m * 4, cleared, MemoryLocation::GpuOnly)?,
+            touched: Buffer::new(
+                ctx,
+                "G block touched columns",
+                block as u64 * m.div_ceil(32) * 4,
+                cleared,
+                MemoryLocation::GpuOnly,
+            )?,
             counts: device("G block counts", block as u64 * 4)?,
             total: Buffer::new(ctx, "G block total", 4, usage, MemoryLocation::GpuToCpu)?,
+            transients: TransientCache::new(ctx),
             used: false,
         };
         let mut draw_ms = 0.0;
@@ -246,8 +267,14 @@ impl FormFactors {
             let weights = graph.import_buffer(&self.weights, uploaded, None);
             // The previous block's compute passes read and wrote these.
             let before = scratch.used.then_some(Access::StorageReadWriteCompute);
-            let entries = graph.import_buffer(&scratch.entries, before, None);
+            let dense = graph.import_buffer(&scratch.dense, before, None);
+            let touched = graph.import_buffer(&scratch.touched, before, None);
             let counts = graph.import_buffer(&scratch.counts, before, None);
+            if !scratch.used {
+                // Zero once: scatter.comp clears what each block touched.
+                graph.fill_buffer("G dense rows: clear", dense, 0);
+                graph.fill_buffer("G touched columns: clear", touched, 0);
+            }
             let total = graph.import_buffer(&scratch.total, None, Some(Access::HostRead));
             let written = Some(g.written_by);
             let start = graph.import_buffer(&g.start, written, None);
@@ -283,13 +310,15 @@ impl FormFactors {
             // A workgroup per element for the reduction and the scatter; one
             // for the row starts (row_starts.comp scans the block in it).
             let one_per_element = [n as u32, 1, 1];
+            let (m, words) = (self.macroelements as u32, self.macroelements.div_ceil(32) as u32);
             (graph.compute_pass("hemicube reduction", &self.reduce))
                 .read(ids)
                 .sampler(&self.sampler)
                 .read(weights)
-                .write(entries)
+                .read_write(dense)
+                .read_write(touched)
                 .write(counts)
-                .constants(&of_u32(&[tw, th, per_row as u32, 0]))
+                .constants(&of_u32(&[tw, th, per_row as u32, 0, m, words, 0, 0]))
                 .dispatch_groups(one_per_element);
             (graph.compute_pass("G row starts", &self.row_starts))
                 .read(counts)
@@ -298,14 +327,14 @@ impl FormFactors {
                 .constants(&of_u32(&[first as u32, n as u32, 0, 0]))
                 .dispatch_groups([1, 1, 1]);
             (graph.compute_pass("G entries", &self.scatter))
-                .read(entries)
-                .read(counts)
+                .read_write(dense)
+                .read_write(touched)
                 .read(start)
                 .write(column)
                 .write(value)
-                .constants(&of_u32(&[first as u32, base, 0, 0]))
+                .constants(&of_u32(&[first as u32, base, m, words]))
                 .dispatch_groups(one_per_element);
-            let timings = graph.execute(ctx)?;
+            let timings = graph.execute_in(ctx, &scratch.transients)?;
             draw_ms = timings.passes.iter().filter(|p| p.name == "hemicubes").map(|p| p.gpu_ms).sum();
         }
         scratch.used = true;
@@ -318,14 +347,27 @@ impl FormFactors {
     }
 }
 
+/// Pixel weights in reduce.comp's fixed point, rounded, at least 1 unit
+/// (the first add to a column must find it at 0).
+fn fixed_point(weights: &[f32]) -> Vec<u32> {
+    let units: Vec<u32> = weights.iter().map(|&w| ((w as f64 * FIXED_POINT).round() as u32).max(1)).collect();
+    debug_assert!(units.iter().map(|&u| u as u64).sum::<u64>() <= u32::MAX as u64, "a row's sum overflows");
+    units
+}
+
 /// The buffers a block's passes share, reused from block to block.
 struct Scratch {
-    /// Per element of the block, `PAIRS` slots of its row's entries.
-    entries: Buffer,
+    /// Per element of the block, m fixed-point sums, zero between blocks.
+    dense: Buffer,
+    /// Per element of the block, a bit per column it touched, zero between
+    /// blocks.
+    touched: Buffer,
     /// Per element of the block, its row's length.
     counts: Buffer,
     /// The matrix's entries after the block, for the host.
     total: Buffer,
+    /// The id and depth images, kept from block to block.
+    transients: TransientCache,
     /// Whether a block has run (and its passes must come before the next's).
     used: bool,
 }
