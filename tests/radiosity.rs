@@ -248,6 +248,19 @@ fn the_gpus_rows_are_the_ray_cast_rows_and_give_the_closed_form() {
     assert!(worst_light < 0.1, "the GPU sees the light quad differently: {worst_light}");
 }
 
+/// With a macroelement per element, m is past the 2048 columns that
+/// scatter.comp's 64 invocations walk a word of 32 each: each walks
+/// several words, and the rows must still be the ray-cast ones.
+#[test]
+fn rows_of_more_than_2048_columns_are_the_ray_cast_rows() {
+    let cornell = umbra::scene::cornell::cornell_box();
+    let (atlas, e, rows) = gpu_rows(&cornell, 0.03, 1, BAKE_LIKE);
+    assert!(e.macroelements > 2048, "{} macroelements", e.macroelements);
+    let worst = worst_row_difference(&atlas, &e, &rows, 41);
+    println!("Cornell box, m = {}, every 41st row: the worst differs by {:.3}% of π", e.macroelements, 100.0 * worst);
+    assert!(worst < 0.02, "a row differs by {worst} of π from the ray-cast one");
+}
+
 /// The GPU's elements (texel coverage blended over each triangle's box,
 /// the largest piece's triangle, flags and a prefix sum) are the CPU's:
 /// the same texels, the same triangles, their areas and collocation points

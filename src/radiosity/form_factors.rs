@@ -15,9 +15,10 @@
 //! open a new page when the next block might not fit.
 //!
 //! The lecture sorts each tile's (id, weight) pairs and sums the runs; here
-//! the reduction counts instead, which on lavapipe is about 20 times
-//! faster (a bitonic sort of 4096 pairs takes 45 workgroup barriers per
-//! element, each a switch through all of the workgroup's invocations): the
+//! the reduction counts instead: on lavapipe a block of 64 Cornell-box
+//! elements took 330 ms to sort (a bitonic sort of 4096 pairs has 45
+//! workgroup barriers per element, each a switch through all of the
+//! workgroup's invocations) and takes 1.5 ms to count. The
 //! weights are fixed point, units of 2^-30 (`FIXED_POINT`), and integer
 //! atomics add them exactly, in any order, so a row is the f32 rounding of
 //! the exact sum of its pixels' rounded weights and does not depend on the
