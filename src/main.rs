@@ -540,12 +540,12 @@ fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | iterations s | texture s | residual |"
+        "| n | m | w × h | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | iterations s | texture s | step ms | copy of G ms | residual |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {:.2} | {:.2} | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
         100.0 * nnz as f64 / (n as f64 * m as f64),
@@ -556,6 +556,8 @@ fn bake(args: BakeArgs) -> Result<()> {
         t.emission,
         t.iterations,
         t.texture,
+        t.step_ms,
+        t.copy_ms,
         b.solution.residuals.last().copied().unwrap_or(0.0),
         options.iterations
     );

@@ -94,6 +94,10 @@ pub struct BakeTimes {
     pub emission: f64,
     pub iterations: f64,
     pub texture: f64,
+    /// GPU milliseconds of a step of the solve, and of a copy of G's
+    /// entries (the memory floor a step compares with).
+    pub step_ms: f64,
+    pub copy_ms: f64,
 }
 
 /// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
@@ -234,15 +238,19 @@ pub fn bake(
     let texture = solution.texture_ms / 1000.0;
     let iterations = iterations_start.elapsed().as_secs_f64() - texture;
     progress("solve", 1.0);
+    let solve = start.elapsed().as_secs_f64();
+    let copy_ms = g.copy_ms(ctx)?;
     let lightmap = with_texels(&atlas, options, solution.texels.take().expect("the solve's lightmap"));
     let times = BakeTimes {
         prep,
         g: g_time,
         draw,
-        solve: start.elapsed().as_secs_f64(),
+        solve,
         emission: emission_time,
         iterations,
         texture,
+        step_ms: solution.step_ms,
+        copy_ms,
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }

@@ -7,6 +7,9 @@
 //! on lavapipe, 32M entries a page, where the Cornell box at 171k elements
 //! has 301M.
 //!
+//! `Matrix::copy_ms` times a copy of its entries, the floor a step of the
+//! solve is measured against.
+//!
 //! Oracle: tests/radiosity.rs: an uploaded `Sparse` reads back the same,
 //! the assembled rows equal ray-cast ones, and the solve through several
 //! pages equals the CPU's iteration.
@@ -172,6 +175,24 @@ impl Matrix {
         }
         let start = Buffer::with_data(ctx, "G starts", usage, &of_u32(&s.start))?;
         Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst })
+    }
+
+    /// GPU milliseconds of one copy of its column and value arrays (each
+    /// page's, into a scratch buffer the size of the largest, through the
+    /// frame graph): the memory floor of a step of the solve, which reads
+    /// them once (`umbra bake`'s table prints both).
+    pub fn copy_ms(&self, ctx: &Arc<Context>) -> Result<f64, BakeError> {
+        let largest = self.pages.iter().map(|p| 4 * p.used).max().unwrap_or(0);
+        let scratch = device_buffer(ctx, "G copy", largest)?;
+        let mut graph = FrameGraph::new();
+        let to = graph.import_buffer(&scratch, None, None);
+        for p in self.pages.iter().filter(|p| p.used > 0) {
+            for array in [&p.column, &p.value] {
+                let from = graph.import_buffer(array, Some(self.written_by), None);
+                graph.copy_buffer(&format!("copy {}", array.name), from, to, 4 * p.used);
+            }
+        }
+        Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
     }
 
     /// The matrix on the host.

@@ -29,6 +29,9 @@ use gpu_allocator::MemoryLocation;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+/// The name of each step's passes, before the step's number.
+const STEP: &str = "radiosity step ";
+
 /// A by macroelement: per macroelement its (element, weight) pairs.
 pub fn averaging_rows(elements: &Elements) -> Sparse {
     let mut rows: Vec<Row> = vec![Vec::new(); elements.macroelements];
@@ -49,6 +52,8 @@ pub struct Solution {
     pub texels: Option<Vec<[f32; 4]>>,
     /// GPU milliseconds of the lightmap's passes.
     pub texture_ms: f64,
+    /// GPU milliseconds of a step (A L and G x), the mean over the steps.
+    pub step_ms: f64,
 }
 
 /// Where the lightmap's texels are: its size and each texel's element.
@@ -125,7 +130,7 @@ impl Solver {
             ]),
             None => None,
         };
-        let texture_ms;
+        let (texture_ms, step_ms);
         {
             let mut graph = FrameGraph::new();
             let uploaded = Some(Access::TransferDst);
@@ -150,13 +155,13 @@ impl Solver {
             graph.copy_buffer("radiosity: L_0 = L_e", ins[3], l[0], bytes);
             for k in 0..=iterations {
                 let (current, next) = (l[k % 2], l[(k + 1) % 2]);
-                self.declare_average(&mut graph, &format!("radiosity {k}: A L"), (&ins[0..3], current, x), m);
                 let last = k == iterations;
-                let (name, out) = if last {
-                    ("radiosity: irradiance G A L".into(), e)
+                let (average, name, out) = if last {
+                    ("radiosity: A L_K".into(), "radiosity: irradiance G A L_K".into(), e)
                 } else {
-                    (format!("radiosity {k}: G x"), next)
+                    (format!("{STEP}{k}: A L"), format!("{STEP}{k}: G x"), next)
                 };
+                self.declare_average(&mut graph, &average, (&ins[0..3], current, x), m);
                 let step = [k as u32, u32::from(last), 0, 0];
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
                 self.declare_gather(&mut graph, &name, (g_start, &pages), vectors, step);
@@ -179,7 +184,11 @@ impl Solver {
                     .dispatch([count as u32, 1, 1]);
             }
             let timings = graph.execute(ctx)?;
-            texture_ms = timings.passes.iter().filter(|p| p.name.starts_with("lightmap")).map(|p| p.gpu_ms).sum();
+            let ms = |prefix: &str| -> f64 {
+                timings.passes.iter().filter(|p| p.name.starts_with(prefix)).map(|p| p.gpu_ms).sum()
+            };
+            texture_ms = ms("lightmap");
+            step_ms = ms(STEP) / iterations.max(1) as f64;
         }
         let texels = match lightmap {
             Some([_, _, mut dilated]) => {
@@ -192,7 +201,7 @@ impl Solver {
         let bits = residuals.read()?;
         let residuals = (0..iterations).map(|k| f32::from_bits(word(&bits, k)) as f64).collect();
         let irradiance = vec3s(&irradiance.read()?)[..n].to_vec();
-        Ok(Solution { radiance: final_radiance, irradiance, residuals, texels, texture_ms })
+        Ok(Solution { radiance: final_radiance, irradiance, residuals, texels, texture_ms, step_ms })
     }
 
     fn declare_average<'a>(
