@@ -8,6 +8,10 @@
 // G A L_K, without D). G's entries come in pages of whole rows (each
 // within the storage-buffer range): a dispatch per page, its columns and
 // values bound, their offsets start[i] less the page's first.
+// On lavapipe a step takes about 15 times a copy of G's bytes (`umbra bake`
+// prints both): llvmpipe loads from storage buffers at per-invocation
+// offsets one invocation at a time, with bounds checks, where the copy is a
+// memcpy; the loop without its three loads takes an eighth of the time.
 // Oracle: src/radiosity/solve.rs's CPU iteration.
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
@@ -30,7 +34,8 @@ void main() {
     }
     uint i = p.page.x + gl_GlobalInvocationID.x;
     vec3 y = vec3(0.0);
-    for (uint k = g_start.start[i] - p.page.z; k < g_start.start[i + 1u] - p.page.z; ++k) {
+    uint end = g_start.start[i + 1u] - p.page.z;
+    for (uint k = g_start.start[i] - p.page.z; k < end; ++k) {
         y += g_value.value[k] * macro.x[g_column.column[k]].xyz;
     }
     if (p.step.y == 1u) {
