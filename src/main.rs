@@ -554,12 +554,12 @@ fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | residual |"
+        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | step ms | copy of G ms | residual |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("|{}", " --- |".repeat(18));
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.2} | {:.2} | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
         b.atlas.charts.len(),
@@ -573,6 +573,8 @@ fn bake(args: BakeArgs) -> Result<()> {
         if options.shadowed { "shadowed" } else { "unshadowed" },
         t.iterations,
         t.texture,
+        t.step_ms,
+        t.copy_ms,
         b.solution.residuals.last().copied().unwrap_or(0.0),
         options.iterations
     );

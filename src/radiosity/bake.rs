@@ -68,7 +68,7 @@ impl BakeOptions {
         let bad = |m: String| Err(BakeError::Options(m));
         if !(2..=MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
             return bad(format!(
-                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the reduction's shared memory)"
+                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the lecture's)"
             ));
         }
         if !(1..=MAX_BLOCK).contains(&self.block) {
@@ -108,6 +108,10 @@ pub struct BakeTimes {
     pub emission: f64,
     pub iterations: f64,
     pub texture: f64,
+    /// GPU milliseconds of a step of the solve, and of a copy of G's
+    /// entries (the memory floor a step compares with).
+    pub step_ms: f64,
+    pub copy_ms: f64,
 }
 
 /// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
@@ -297,6 +301,8 @@ pub fn bake_refining(
     let texture = solution.texture_ms / 1000.0;
     let iterations = iterations_start.elapsed().as_secs_f64() - texture;
     progress("solve", 1.0);
+    let solve = start.elapsed().as_secs_f64();
+    let copy_ms = g.copy_ms(ctx)?;
     let lightmap = with_texels(&atlas, options, solution.texels.take().expect("the solve's lightmap"));
     if let Some(shown) = shown {
         shown(options.iterations, &lightmap);
@@ -305,10 +311,12 @@ pub fn bake_refining(
         prep,
         g: g_time,
         draw,
-        solve: start.elapsed().as_secs_f64(),
+        solve,
         emission: emission_time,
         iterations,
         texture,
+        step_ms: solution.step_ms,
+        copy_ms,
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }
