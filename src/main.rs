@@ -288,7 +288,7 @@ struct BakeKnobs {
     /// Macroelement cells, texels a side.
     #[arg(long = "macro", default_value_t = BakeOptions::default().macro_size)]
     macro_size: u32,
-    /// Hemicube pixels a side (even, at most 36).
+    /// Hemicube pixels a side (even, at most 84).
     #[arg(long, default_value_t = BakeOptions::default().resolution)]
     hemicube: u32,
     /// Elements per hemicube block.

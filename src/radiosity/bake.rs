@@ -44,9 +44,11 @@ use std::time::Instant;
 pub struct BakeOptions {
     /// Metres per lightmap texel.
     pub texel: f64,
-    /// Macroelement cells, texels a side.
+    /// Macroelement cells, texels a side (2 by default: at 4 the averages
+    /// over larger cells left the Cornell box's tall block 3.6% darker
+    /// than its path-traced truth, at 2 it is 2%; tests/radiosity_truth.rs).
     pub macro_size: u32,
-    /// Hemicube pixels a side (at most 36).
+    /// Hemicube pixels a side (at most `MAX_RESOLUTION`).
     pub resolution: u32,
     /// Elements per hemicube block.
     pub block: usize,
@@ -68,7 +70,7 @@ impl BakeOptions {
         let bad = |m: String| Err(BakeError::Options(m));
         if !(2..=MAX_RESOLUTION).contains(&r) || !r.is_multiple_of(2) {
             return bad(format!(
-                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (the lecture's)"
+                "a hemicube of {r} pixels a side: use an even size from 2 to {MAX_RESOLUTION} (a block's id image bounds it)"
             ));
         }
         if !(1..=MAX_BLOCK).contains(&self.block) {
@@ -89,7 +91,7 @@ impl BakeOptions {
 impl Default for BakeOptions {
     fn default() -> Self {
         let resolution = super::hemicube::DEFAULT_RESOLUTION;
-        BakeOptions { texel: 0.02, macro_size: 4, resolution, block: 64, iterations: 32, shadowed: true, turned: true }
+        BakeOptions { texel: 0.02, macro_size: 2, resolution, block: 64, iterations: 32, shadowed: true, turned: true }
     }
 }
 

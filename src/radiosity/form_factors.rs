@@ -53,9 +53,11 @@ use std::sync::Arc;
 
 /// A pixel that sees no macroelement.
 pub const NONE: u32 = u32::MAX;
-/// The largest hemicube: 3 × 36² = 3888 pixels an element, the lecture's
-/// (a row's fixed-point sum stays below 2^32 at any size).
-pub const MAX_RESOLUTION: u32 = 36;
+/// The largest hemicube: a tile is r × 3r pixels, and a block of
+/// `MAX_BLOCK` elements, 16 tiles a row, is 192 r pixels tall, within the
+/// 16384 an image may have (a row's fixed-point sum stays below 2^32 at any
+/// size; the lecture's 36 was its reduction's shared memory).
+pub const MAX_RESOLUTION: u32 = 84;
 /// The most elements per hemicube block: row_starts.comp scans the block's
 /// row lengths in one workgroup (its local size, 1024); 16 tiles a row of
 /// 108 rows each keep the id image within 16384 pixels.

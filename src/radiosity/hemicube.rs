@@ -30,8 +30,11 @@ use glam::{DMat3, DVec3};
 
 /// The lecture's choice of height.
 pub const LECTURE_HEIGHT: f64 = 1.543;
-/// Top-face pixels a side by default (the lecture's 36).
-pub const DEFAULT_RESOLUTION: u32 = 36;
+/// Top-face pixels a side by default: 48, not the lecture's 36, which left
+/// the Cornell box's render 2.2% from its path-traced truth over interior
+/// pixels where 48 with macroelements of 2 texels leaves 1.75%
+/// (tests/radiosity_truth.rs).
+pub const DEFAULT_RESOLUTION: u32 = 48;
 
 /// A hemicube of a given resolution and height.
 #[derive(Debug, Clone, Copy, PartialEq)]
