@@ -27,7 +27,9 @@ trap 'rm -rf "$work"' EXIT
 bake() {
     local start end out
     start=$(date +%s%N)
-    out=$(cd "$work" && "$1" bake cornell --elements "$2" --lightmap "$work/lightmap.exr")
+    # The baseline's hemicube and macroelements (the defaults before they
+    # became 48 and 2), so that both binaries bake the same rows.
+    out=$(cd "$work" && "$1" bake cornell --elements "$2" --hemicube 36 --macro 4 --lightmap "$work/lightmap.exr")
     end=$(date +%s%N)
     echo "$out" | grep '^| n |'
     echo "$out" | grep -E '^\| [0-9]'
