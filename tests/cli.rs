@@ -235,7 +235,8 @@ fn the_deferred_graph_shows_the_g_buffer_and_lighting_passes() {
 
 #[test]
 fn bake_refuses_bad_options_by_name() {
-    assert_refused("bake-hemicube", &["bake", "--hemicube", "37"], &["hemicube of 37", "from 2 to 36"]);
+    assert_refused("bake-hemicube", &["bake", "--hemicube", "37"], &["hemicube of 37", "from 2 to 84"]);
+    assert_refused("bake-hemicube-large", &["bake", "--hemicube", "86"], &["hemicube of 86", "from 2 to 84"]);
     assert_refused("bake-block", &["bake", "--block", "0"], &["block of 0"]);
     assert_refused("bake-texel", &["bake", "--texel=-1"], &["texel size -1"]);
 }
