@@ -1,9 +1,11 @@
-// Rays through a BVH of triangles (lecture section 62), as src/raytrace/bvh.rs
-// builds and flattens it (its layout is documented there; its CPU twins of
-// these functions are checked against brute force). Near-first traversal
-// with an explicit stack, ray against box by slabs, the triangle test of
-// section 58 (n and the rows of A+ precomputed); triangles are hit from
-// both sides.
+// Shadow rays through a BVH of triangles (lecture section 62), as
+// src/raytrace/bvh.rs builds and flattens it (its layout is documented
+// there; its CPU twin of this traversal is checked against brute force, and
+// this one through the bake's shadowed L_e in tests/radiosity.rs). The
+// closest-hit traversal is the CPU's only, until a GPU pass needs it.
+// Near-first traversal with an explicit stack, ray against box by slabs,
+// the triangle test of section 58 (n and the rows of A+ precomputed);
+// triangles are hit from both sides.
 //
 // The includer defines BVH_SET and BVH_BINDING (the nodes' binding; the
 // triangles' is the next) before including it.
@@ -31,13 +33,6 @@ struct BvhTriangle {
 };
 layout(std430, set = BVH_SET, binding = BVH_BINDING) readonly buffer BvhNodes { BvhNode node[]; } bvh_nodes;
 layout(std430, set = BVH_SET, binding = BVH_BINDING + 1) readonly buffer BvhTriangles { BvhTriangle tri[]; } bvh_triangles;
-
-struct BvhHit {
-    float t;
-    uint triangle; // its index in the CPU's list
-    vec2 uv;       // the weights of its second and third vertex
-    bool front;    // the counter-clockwise face
-};
 
 // 1/d, a zero component replaced by a tiny one of its sign (no 0 * inf).
 vec3 bvh_inverse(vec3 d) {
@@ -107,58 +102,6 @@ bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
             return false;
         }
         i = stack[--depth];
-    }
-}
-
-// The nearest triangle the ray meets at 0 < t < t_max; hit.t < 0 if none.
-BvhHit bvh_closest_hit(vec3 o, vec3 d, float t_max) {
-    BvhHit hit = BvhHit(-1.0, 0u, vec2(0.0), false);
-    vec3 inv = bvh_inverse(d);
-    if (bvh_enters(0u, o, inv, t_max) < 0.0) {
-        return hit;
-    }
-    uint stack[BVH_STACK];
-    float entry[BVH_STACK];
-    uint depth = 0u;
-    uint i = 0u;
-    for (;;) {
-        BvhNode n = bvh_nodes.node[i];
-        if ((n.count & BVH_LEAF) != 0u) {
-            uint end = n.first + (n.count & ~BVH_LEAF);
-            for (uint k = n.first; k < end; ++k) {
-                float t;
-                vec2 uv;
-                if (bvh_triangle(k, o, d, t_max, t, uv)) {
-                    t_max = t;
-                    BvhTriangle T = bvh_triangles.tri[k];
-                    hit = BvhHit(t, floatBitsToUint(T.p0.w), uv, dot(T.n.xyz, d) < 0.0);
-                }
-            }
-        } else {
-            float a = bvh_enters(n.first, o, inv, t_max);
-            float b = bvh_enters(n.first + 1u, o, inv, t_max);
-            if (a >= 0.0 && b >= 0.0) {
-                stack[depth] = a <= b ? n.first + 1u : n.first;
-                entry[depth++] = max(a, b);
-                i = a <= b ? n.first : n.first + 1u;
-                continue;
-            }
-            if (a >= 0.0 || b >= 0.0) {
-                i = a >= 0.0 ? n.first : n.first + 1u;
-                continue;
-            }
-        }
-        // The next pushed box the ray still enters before the nearest hit.
-        for (;;) {
-            if (depth == 0u) {
-                return hit;
-            }
-            --depth;
-            if (entry[depth] <= t_max) {
-                i = stack[depth];
-                break;
-            }
-        }
     }
 }
 #endif

@@ -22,8 +22,9 @@
 //!
 //! Queries (any ray; triangles hit from both sides): `any_hit` (shadow
 //! rays: stops at the first hit before t_max) and `closest_hit`, both
-//! near-first with an explicit stack, ray against box by slabs. They are
-//! the CPU twins of the GLSL functions, in f32 as the GPU runs them.
+//! near-first with an explicit stack, ray against box by slabs, in f32 as
+//! the GPU runs them; `any_hit` is the CPU twin of the GLSL traversal
+//! (closest hits have no GPU pass yet).
 //!
 //! Oracle: the tests below (every query against the brute-force f64
 //! Möller–Trumbore loop of `reference::raycast` over the asset scenes'
