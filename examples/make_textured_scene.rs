@@ -10,8 +10,11 @@
 //! assets/textured). tests/gltf.rs regenerates it and checks the committed
 //! files are byte-identical.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
+
+#[path = "common/gltf_meshes.rs"]
+mod gltf_meshes;
+use gltf_meshes::{Buffers, Geometry};
 
 fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 4]) -> Vec<u8> {
     let mut img = image::RgbaImage::new(width, height);
@@ -21,39 +24,6 @@ fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 4]) -> Vec<u8> 
     let mut out = std::io::Cursor::new(Vec::new());
     img.write_to(&mut out, image::ImageFormat::Png).expect("PNG encoding");
     out.into_inner()
-}
-
-/// One mesh's vertex data: positions, normals, UVs and u16 indices.
-#[derive(Default)]
-struct Geometry {
-    positions: Vec<[f32; 3]>,
-    normals: Vec<[f32; 3]>,
-    uvs: Vec<[f32; 2]>,
-    indices: Vec<u16>,
-}
-
-impl Geometry {
-    /// A quad from corner `o` along `u` and `v` (counter-clockwise seen
-    /// from u × v), UVs (0, 0) at o + v to (s, s) at o + u.
-    fn quad(&mut self, o: [f32; 3], u: [f32; 3], v: [f32; 3], s: f32) {
-        let base = self.positions.len() as u16;
-        let n = normalize(cross(u, v));
-        for (a, b) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
-            self.positions.push([0, 1, 2].map(|k| o[k] + u[k] * a + v[k] * b));
-            self.normals.push(n);
-            self.uvs.push([a * s, (1.0 - b) * s]);
-        }
-        self.indices.extend([0, 1, 2, 0, 2, 3].map(|i| base + i));
-    }
-}
-
-fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn normalize(a: [f32; 3]) -> [f32; 3] {
-    let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    a.map(|x| x / l)
 }
 
 fn cube(h: f32) -> Geometry {
@@ -82,49 +52,8 @@ fn main() {
     pane.quad([-0.6, 0.0, 0.0], [1.2, 0.0, 0.0], [0.0, 0.8, 0.0], 1.0);
 
     // The binary buffer: per mesh positions, normals, UVs, indices.
-    let mut bin: Vec<u8> = Vec::new();
-    let mut views = String::new();
-    let mut accessors = String::new();
-    let mut view_count = 0;
-    let mut push = |bin: &mut Vec<u8>, bytes: Vec<u8>, target: u32| {
-        while !bin.len().is_multiple_of(4) {
-            bin.push(0);
-        }
-        let _ = write!(
-            views,
-            "{}{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{},\"target\":{target}}}",
-            if view_count > 0 { "," } else { "" },
-            bin.len(),
-            bytes.len()
-        );
-        bin.extend(bytes);
-        view_count += 1;
-        view_count - 1
-    };
-    let mut meshes_attrs = Vec::new();
-    let mut accessor_count = 0;
-    for g in [&ground, &crate_mesh, &pane] {
-        let floats = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
-        let p = push(&mut bin, floats(&g.positions.concat()), 34962);
-        let n = push(&mut bin, floats(&g.normals.concat()), 34962);
-        let t = push(&mut bin, floats(&g.uvs.concat()), 34962);
-        let i = push(&mut bin, g.indices.iter().flat_map(|x| x.to_le_bytes()).collect(), 34963);
-        let (lo, hi) = g.positions.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
-            ([0, 1, 2].map(|k| lo[k].min(p[k])), [0, 1, 2].map(|k| hi[k].max(p[k])))
-        });
-        let count = g.positions.len();
-        let sep = if accessor_count > 0 { "," } else { "" };
-        let _ = write!(
-            accessors,
-            "{sep}{{\"bufferView\":{p},\"componentType\":5126,\"count\":{count},\"type\":\"VEC3\",\"min\":{lo:?},\"max\":{hi:?}}},\
-             {{\"bufferView\":{n},\"componentType\":5126,\"count\":{count},\"type\":\"VEC3\"}},\
-             {{\"bufferView\":{t},\"componentType\":5126,\"count\":{count},\"type\":\"VEC2\"}},\
-             {{\"bufferView\":{i},\"componentType\":5123,\"count\":{},\"type\":\"SCALAR\"}}",
-            g.indices.len()
-        );
-        meshes_attrs.push(accessor_count);
-        accessor_count += 4;
-    }
+    let Buffers { bin, views, accessors } = Buffers::of(&[&ground, &crate_mesh, &pane]);
+    let meshes_attrs = [0, 4, 8];
     let prim = |a: usize, material: usize| {
         format!(
             "{{\"attributes\":{{\"POSITION\":{a},\"NORMAL\":{},\"TEXCOORD_0\":{}}},\"indices\":{},\"material\":{material}}}",

@@ -75,6 +75,18 @@ fn view_with(dir: &Path, x: &Xvfb, frames: u32, validation: bool, script: bool) 
         .expect("umbra runs")
 }
 
+/// `umbra ARGS` in `dir` on `x`'s display, validation on, no pipeline cache.
+fn validated(dir: &Path, x: &Xvfb, args: &[&std::ffi::OsStr]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(args)
+        .current_dir(dir)
+        .env("DISPLAY", &x.display)
+        .env("UMBRA_VALIDATION", "1")
+        .env("UMBRA_PIPELINE_CACHE", "off")
+        .output()
+        .expect("umbra runs")
+}
+
 fn check(o: &Output, validation: bool) -> String {
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
@@ -253,16 +265,9 @@ fn an_animated_scene_plays_and_pauses_with_zero_validation_messages() {
     let x = Xvfb::start();
     let dir = common::fresh_dir("view-animation");
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/animated_cube.toml");
-    let o = Command::new(env!("CARGO_BIN_EXE_umbra"))
-        .arg("view")
-        .arg(&scene)
-        .args(["--frames", "20", "--size", "160x120", "--script", "--screenshots", "2"])
-        .current_dir(&dir)
-        .env("DISPLAY", &x.display)
-        .env("UMBRA_VALIDATION", "1")
-        .env("UMBRA_PIPELINE_CACHE", "off")
-        .output()
-        .expect("umbra runs");
+    let mut args = vec![std::ffi::OsStr::new("view"), scene.as_os_str()];
+    args.extend(["--frames", "20", "--size", "160x120", "--script", "--screenshots", "2"].map(std::ffi::OsStr::new));
+    let o = validated(&dir, &x, &args);
     let out = check(&o, true);
     for expected in [
         "setting: animation = paused at 0.23 s of 4.00 s",
@@ -353,26 +358,9 @@ fn soak_ten_thousand_frames_with_resizes() {
 fn the_viewer_shows_a_bake_refining_with_zero_validation_messages() {
     let x = Xvfb::start();
     let dir = common::fresh_dir("view-bake");
-    let o = Command::new(env!("CARGO_BIN_EXE_umbra"))
-        .args([
-            "view",
-            "cornell",
-            "--bake",
-            "--texel",
-            "0.08",
-            "--iterations",
-            "8",
-            "--frames",
-            "3",
-            "--size",
-            "160x120",
-        ])
-        .current_dir(&dir)
-        .env("DISPLAY", &x.display)
-        .env("UMBRA_VALIDATION", "1")
-        .env("UMBRA_PIPELINE_CACHE", "off")
-        .output()
-        .expect("umbra runs");
+    let args =
+        ["view", "cornell", "--bake", "--texel", "0.08", "--iterations", "8", "--frames", "3", "--size", "160x120"];
+    let o = validated(&dir, &x, &args.map(std::ffi::OsStr::new));
     let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
     assert!(o.status.success(), "umbra view --bake failed:\n{out}\n{err}");
     let summaries: Vec<&str> = err.lines().filter(|l| l.starts_with("validation:")).collect();
