@@ -185,14 +185,6 @@ fn balance(mine: f64, other: f64) -> f64 {
     mine / (mine + other)
 }
 
-/// A unit vector's orthonormal tangents (Duff et al. 2017).
-fn tangents(n: DVec3) -> (DVec3, DVec3) {
-    let sign = 1.0f64.copysign(n.z);
-    let a = -1.0 / (sign + n.z);
-    let b = n.x * n.y * a;
-    (DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), DVec3::new(b, sign + n.y * n.y * a, -n.y))
-}
-
 impl<'a> PathTracer<'a> {
     pub fn new(scene: &'a Scene) -> PathTracer<'a> {
         let mut two_sided = scene.clone();
@@ -317,7 +309,7 @@ impl<'a> PathTracer<'a> {
             }
             // Cosine-weighted: f cos / pdf = c.
             let (u1, u2) = if vertex == 0 { (first[3], first[4]) } else { (rng.unit(), rng.unit()) };
-            let (s, t) = tangents(n);
+            let (s, t) = n.any_orthonormal_pair();
             let (r, phi) = (u1.sqrt(), 2.0 * PI * u2);
             let w = (s * (r * phi.cos()) + t * (r * phi.sin()) + n * (1.0 - u1).sqrt()).normalize();
             match self.trace(x + n * (100.0 * self.epsilon), w) {
