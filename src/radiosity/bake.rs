@@ -174,7 +174,11 @@ pub fn emission(scene: &Scene, elements: &Elements, shadowed: bool) -> Vec<DVec3
 }
 
 /// The irradiance per element into the texels, then one ring of dilation,
-/// on the CPU: the oracle of the solve's lightmap passes.
+/// on the CPU: the oracle of the solve's lightmap passes. A ring texel
+/// takes the mean over its used 8-neighbours b of the field extrapolated
+/// linearly to it, 2 b − i with i the used texel beyond b (b where there is
+/// none), each channel at least 0 (shaders/radiosity/lightmap_dilate.comp
+/// says why).
 pub fn lightmap(atlas: &Atlas, elements: &Elements, irradiance: &[DVec3], options: &BakeOptions) -> Lightmap {
     let (w, h) = (atlas.width as usize, atlas.height as usize);
     let mut texels = vec![[0.0f32; 4]; w * h];
@@ -189,15 +193,18 @@ pub fn lightmap(atlas: &Atlas, elements: &Elements, irradiance: &[DVec3], option
             }
             let (mut sum, mut count) = ([0.0f32; 3], 0);
             for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
-                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
-                    continue;
+                // The used texel k steps along (dx, dy), if any.
+                let at = |k: i64| -> Option<[f32; 4]> {
+                    let (nx, ny) = (x as i64 + k * dx, y as i64 + k * dy);
+                    let inside = nx >= 0 && ny >= 0 && nx < w as i64 && ny < h as i64;
+                    inside.then(|| used[ny as usize * w + nx as usize]).filter(|t| t[3] == 1.0)
+                };
+                let Some(b) = at(1) else { continue };
+                let beyond = at(2);
+                for c in 0..3 {
+                    sum[c] += beyond.map_or(b[c], |i| (2.0 * b[c] - i[c]).max(0.0));
                 }
-                let t = used[ny as usize * w + nx as usize];
-                if t[3] == 1.0 {
-                    (0..3).for_each(|c| sum[c] += t[c]);
-                    count += 1;
-                }
+                count += 1;
             }
             if count > 0 {
                 let c = count as f32;
