@@ -393,6 +393,45 @@ fn closed_box(albedo: f32, emission: f32) -> Scene {
 /// two laws: with ρ = 0 the solution is L_e exactly; in a closed box of
 /// albedo c the balance Σ A L (1 − c) = Σ A L_e holds (every watt emitted
 /// or reflected lands somewhere in the box).
+/// The gather reads x from a uniform block up to `UNIFORM_X`
+/// macroelements and from a storage buffer past it: the test above takes
+/// the first, this one the second, on a made-up G with more columns.
+#[test]
+fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
+    use umbra::radiosity::matrix::{Matrix, Sparse};
+    use umbra::radiosity::solve::{iterate_on_cpu, Solver, UNIFORM_X};
+    let n = UNIFORM_X + 904;
+    // Each macroelement one element; row i of G eight columns spread over
+    // all of them, summing to 2.4 (below π: a closed room's rows sum to π).
+    let a = Sparse::from_rows(&(0..n).map(|j| vec![(j as u32, 1.0)]).collect::<Vec<Row>>());
+    let rows: Vec<Row> = (0..n)
+        .map(|i| {
+            let mut row: Row = (0..8).map(|k| (((7 * i + 613 * k) % n) as u32, 0.3)).collect();
+            row.sort_by_key(|e| e.0);
+            row.dedup_by_key(|e| e.0);
+            row
+        })
+        .collect();
+    let g = Sparse::from_rows(&rows);
+    let emitted: Vec<glam::DVec3> =
+        (0..n).map(|i| if i % 97 == 0 { glam::DVec3::new(4.0, 3.0, 2.0) } else { glam::DVec3::ZERO }).collect();
+    let reflectance: Vec<glam::DVec3> = (0..n).map(|i| glam::DVec3::splat(0.2 + 0.6 * (i % 5) as f64 / 4.0)).collect();
+    let iterations = 12;
+    let solution = common::with_gpu(|ctx| {
+        let solver = Solver::new(ctx).unwrap();
+        let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
+        solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap()
+    });
+    let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
+    let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
+    let worst = (0..n)
+        .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
+        .fold(0.0, f64::max);
+    println!("{n} macroelements: GPU against CPU, worst relative difference {worst:.2e}");
+    assert!(cpu.iter().filter(|l| l.x > 0.0).count() > n / 2, "the light reaches too few elements");
+    assert!(worst < 1e-5, "{worst}");
+}
+
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
     use umbra::radiosity::matrix::{Matrix, Sparse};

@@ -5,7 +5,8 @@
 //! D = π ρ = diag(c): per step one dispatch averages
 //! the radiance over each macroelement (x = A L, shaders/radiosity/
 //! average.comp) and one gathers each element's irradiance from G and
-//! steps it (shaders/radiosity/gather.comp), recording the step's residual
+//! steps it (shaders/radiosity/gather.glsl: with x in a uniform block
+//! where it fits, `UNIFORM_X`), recording the step's residual
 //! max |L_k − L_{k−1}|. Then the irradiance G A L_K (without D), which the
 //! lightmap holds: into its texels and dilated by a ring
 //! (shaders/radiosity/lightmap_texels.comp, lightmap_dilate.comp). All
@@ -31,6 +32,11 @@ use std::sync::Arc;
 
 /// The name of each step's passes, before the step's number.
 const STEP: &str = "radiosity step ";
+
+/// The most macroelements whose x the gather reads from a uniform block
+/// (`UNIFORM_X` in shaders/radiosity/gather.glsl: 64 KiB of vec4), where
+/// the device's uniform range allows it.
+pub const UNIFORM_X: usize = 4096;
 
 /// A by macroelement: per macroelement its (element, weight) pairs.
 pub fn averaging_rows(elements: &Elements) -> Sparse {
@@ -67,6 +73,8 @@ pub struct Texels<'a> {
 pub struct Solver {
     average: Pipeline,
     gather: Pipeline,
+    /// The gather with x in a uniform block (`UNIFORM_X`).
+    gather_uniform: Pipeline,
     texels: Pipeline,
     dilate: Pipeline,
 }
@@ -76,6 +84,11 @@ impl Solver {
         Ok(Solver {
             average: Pipeline::compute(ctx, "radiosity: A L", &shaders::RADIOSITY_AVERAGE_COMP)?,
             gather: Pipeline::compute(ctx, "radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
+            gather_uniform: Pipeline::compute(
+                ctx,
+                "radiosity: G x, x uniform",
+                &shaders::RADIOSITY_GATHER_UNIFORM_COMP,
+            )?,
             texels: Pipeline::compute(ctx, "lightmap texels", &shaders::RADIOSITY_LIGHTMAP_TEXELS_COMP)?,
             dilate: Pipeline::compute(ctx, "lightmap dilation", &shaders::RADIOSITY_LIGHTMAP_DILATE_COMP)?,
         })
@@ -116,7 +129,15 @@ impl Solver {
             Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuOnly)
         };
         let radiance = [device("radiance 0", 16 * n)?, device("radiance 1", 16 * n)?];
-        let macro_radiance = device("macroelement radiance", 16 * m)?;
+        // x as a uniform block where it fits: its declared size bound.
+        let x_in_uniforms = m <= UNIFORM_X && 16 * UNIFORM_X <= ctx.info.max_uniform_buffer_range as usize;
+        let macro_radiance = if x_in_uniforms {
+            let usage = storage | vk::BufferUsageFlags::UNIFORM_BUFFER;
+            Buffer::new(ctx, "macroelement radiance", 16 * UNIFORM_X as u64, usage, MemoryLocation::GpuOnly)?
+        } else {
+            device("macroelement radiance", 16 * m)?
+        };
+        let gather = if x_in_uniforms { &self.gather_uniform } else { &self.gather };
         let mut final_radiance = host("radiance L_K", 16 * n)?;
         let mut irradiance = host("irradiance", 16 * n)?;
         let mut residuals = host("residuals", 4 * iterations.max(1))?;
@@ -164,7 +185,7 @@ impl Solver {
                 self.declare_average(&mut graph, &average, (&ins[0..3], current, x), m);
                 let step = [k as u32, u32::from(last), 0, 0];
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
-                self.declare_gather(&mut graph, &name, (g_start, &pages), vectors, step);
+                declare_gather(&mut graph, gather, &name, (g_start, &pages), vectors, step);
             }
             graph.copy_buffer("radiosity: L_K to the host", l[iterations % 2], l_k, bytes);
             if let (Some(t), Some([table, undilated, dilated])) = (texels, &lightmap) {
@@ -220,34 +241,34 @@ impl Solver {
             .constants(&of_u32(&[m as u32, 0, 0, 0]))
             .dispatch([m as u32, 1, 1]);
     }
+}
 
-    fn declare_gather<'a>(
-        &'a self,
-        graph: &mut FrameGraph<'a>,
-        name: &str,
-        (start, pages): (BufferHandle, &[PageHandles]),
-        v: Vectors,
-        step: [u32; 4],
-    ) {
-        // A pass per page of G, its rows' threads, each writing its rows
-        // of the new radiance.
-        for (k, page) in pages.iter().enumerate() {
-            let name = if pages.len() == 1 { name.to_string() } else { format!("{name}, page {k}") };
-            let rows = page.rows.len() as u32;
-            let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
-            (graph.compute_pass(&name, &self.gather))
-                .read(start)
-                .read(page.column)
-                .read(page.value)
-                .read(v.x)
-                .read(v.emitted)
-                .read(v.reflectance)
-                .read(v.old)
-                .write(v.new)
-                .read_write(v.residuals)
-                .constants(&of_u32(&push))
-                .dispatch([rows, 1, 1]);
-        }
+/// The passes of one G x: a pass per page of G, its rows' threads, each
+/// writing its rows of the new radiance.
+fn declare_gather<'a>(
+    graph: &mut FrameGraph<'a>,
+    gather: &'a Pipeline,
+    name: &str,
+    (start, pages): (BufferHandle, &[PageHandles]),
+    v: Vectors,
+    step: [u32; 4],
+) {
+    for (k, page) in pages.iter().enumerate() {
+        let name = if pages.len() == 1 { name.to_string() } else { format!("{name}, page {k}") };
+        let rows = page.rows.len() as u32;
+        let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
+        (graph.compute_pass(&name, gather))
+            .read(start)
+            .read(page.column)
+            .read(page.value)
+            .read(v.x)
+            .read(v.emitted)
+            .read(v.reflectance)
+            .read(v.old)
+            .write(v.new)
+            .read_write(v.residuals)
+            .constants(&of_u32(&push))
+            .dispatch([rows, 1, 1]);
     }
 }
 

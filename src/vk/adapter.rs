@@ -19,6 +19,9 @@ pub struct DeviceInfo {
     /// The most bytes one storage-buffer descriptor may reach
     /// (`maxStorageBufferRange`: 128 MiB on lavapipe).
     pub max_storage_buffer_range: u32,
+    /// The most bytes one uniform-buffer descriptor may reach
+    /// (`maxUniformBufferRange`).
+    pub max_uniform_buffer_range: u32,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -97,6 +100,7 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
                 api_version: p.api_version,
                 timestamp_period_ns: p.limits.timestamp_period,
                 max_storage_buffer_range: p.limits.max_storage_buffer_range,
+                max_uniform_buffer_range: p.limits.max_uniform_buffer_range,
             };
             (pd, info)
         })
