@@ -26,12 +26,13 @@ layout(location = 6) out vec4 g_position;
 void main() {
     vec4 base;
     float ao;
-    Surface s = fragment_surface(base, ao);
+    vec4 uv;
+    Surface s = fragment_surface(base, ao, uv);
     g_albedo = vec4(base.rgb, ao);
     g_normal = vec4(oct_encode(s.n), oct_encode(s.t));
     g_material = vec4(s.shape, s.metallic, s.specular, s.anisotropy);
-    g_emissive = vec4(emitted_radiance(v_uv), s.ior);
-    g_model = v_model;
+    g_emissive = vec4(emitted_radiance(uv), s.ior);
+    g_model = v_model & BUMP_LIGHTING_BITS;
     g_id = v_object;
 #ifdef STORED_POSITION
     g_position = vec4(v_world, 1.0);

@@ -28,8 +28,9 @@ layout(location = 0) out vec4 radiance;
 void main() {
     vec4 base;
     float ao;
-    Surface s = fragment_surface(base, ao);
-    vec3 emitted = emitted_radiance(v_uv);
+    vec4 uv;
+    Surface s = fragment_surface(base, ao, uv);
+    vec3 emitted = emitted_radiance(uv);
     vec3 v = toward_viewer(draw.eye, v_world);
     vec3 ambient = ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, ao);
     // With a lightmap: c/pi times its irradiance instead of the ambient (a

@@ -3,6 +3,7 @@
 // shading normal they build from it. Needs material.glsl first.
 #ifndef UMBRA_VARYINGS_GLSL
 #define UMBRA_VARYINGS_GLSL
+#include "bump.glsl"
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec4 v_uv; // xy: TEXCOORD_0, zw: TEXCOORD_1
@@ -41,17 +42,25 @@ vec3 shading_normal() {
 }
 
 // The surface this fragment shows, with its base colour and ambient
-// occlusion; alpha-masked fragments are discarded. The face's own normal
-// (flat shading; toward the viewer, screen x right, y down) is taken
-// before the discard, while every pixel of the quad still runs.
-Surface fragment_surface(out vec4 base, out float ao) {
+// occlusion, and the texture coordinates it read them at (`uv`: v_uv, or
+// bump mapping's corrected ones); alpha-masked fragments are discarded.
+// The face's own normal (flat shading; toward the viewer, screen x right,
+// y down) and the bump's partials are taken before the discard, while
+// every pixel of the quad still runs.
+Surface fragment_surface(out vec4 base, out float ao, out vec4 uv) {
     vec3 face = normalize(cross(dFdy(v_world), dFdx(v_world)));
-    base = base_color(v_uv, v_color);
+    uv = v_uv;
+    // A branch on a flat varying (the model code's bump bits), as for the
+    // lighting model: draws without a bump map take none of it.
+    bool bumped = (v_model & BUMP_ON) != 0u;
+    vec3 bump_n = bumped ? bumped_normal(v_world, normalize(v_normal), uv, v_model) : vec3(0.0);
+    base = base_color(uv, v_color);
     if (alpha_discarded(base.a)) {
         discard;
     }
-    ao = 1.0 + material.params.w * (SAMPLE(occlusion, v_uv, vec4(1.0)).r - 1.0);
-    vec3 n = v_shading == SHADING_FLAT ? face : shading_normal();
-    return material_surface(v_uv, base, n, v_tangent.xyz, v_model);
+    ao = 1.0 + material.params.w * (SAMPLE(occlusion, uv, vec4(1.0)).r - 1.0);
+    vec3 smooth_n = bumped ? (gl_FrontFacing ? bump_n : -bump_n) : shading_normal();
+    vec3 n = v_shading == SHADING_FLAT ? face : smooth_n;
+    return material_surface(uv, base, n, v_tangent.xyz, v_model & BUMP_LIGHTING_BITS);
 }
 #endif

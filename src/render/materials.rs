@@ -4,7 +4,9 @@
 //! Textures are uploaded once per (texture, colour space) as linear float
 //! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, with
 //! mip chains when their sampler filters between levels; empty slots read a
-//! 1×1 white texture (a flat normal for normal maps). Oracle: `reference/texture.rs` samples the same way on the CPU.
+//! 1×1 white texture (a flat normal for normal maps). A bump map's
+//! displacement (`scene/bump.rs`) sits in the normal slot, its height in
+//! the normal scale's place. Oracle: `reference/texture.rs` samples the same way on the CPU.
 
 use super::Error;
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
@@ -45,7 +47,8 @@ fn block(m: &Material) -> Vec<u8> {
         AlphaMode::Mask { cutoff } => (cutoff, 0.0),
         AlphaMode::Blend => (0.0, 1.0),
     };
-    let normal_scale = m.normal_texture.map_or(1.0, |(_, s)| s);
+    // A bump map's height per unit of d takes the normal scale's place.
+    let normal_scale = m.bump.map_or(m.normal_texture.map_or(1.0, |(_, s)| s), |b| b.scale);
     let occlusion = m.occlusion_texture.map_or(0.0, |(_, s)| s);
     let mut words = m.base_color().to_array().to_vec();
     words.extend_from_slice(&m.emission.extend(0.0).to_array());
@@ -174,10 +177,11 @@ impl Materials {
             let buffer = Buffer::with_data(ctx, &name, vk::BufferUsageFlags::UNIFORM_BUFFER, &block(m))?;
             let set = DescriptorSet::new(ctx, &name, layout, MATERIAL_SET)?;
             set.write(0, Descriptor::Buffer(buffer.raw))?;
+            // A bump map's displacement is read through the normal slot.
             let slots = [
                 m.base_color_texture.map(|t| (t, true)),
                 m.metallic_roughness_texture.map(|t| (t, false)),
-                m.normal_texture.map(|(t, _)| (t, false)),
+                m.normal_texture.map(|(t, _)| t).or(m.bump.map(|b| b.texture)).map(|t| (t, false)),
                 m.occlusion_texture.map(|(t, _)| (t, false)),
                 m.emissive_texture.map(|t| (t, true)),
             ];

@@ -63,6 +63,7 @@ pub(super) fn material(m: &gltf::Material, err: &dyn Fn(&str, String) -> GltfErr
         normal_texture,
         occlusion_texture,
         emissive_texture,
+        bump: None,
         alpha_mode: match m.alpha_mode() {
             gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
             gltf::material::AlphaMode::Mask => AlphaMode::Mask { cutoff: m.alpha_cutoff().unwrap_or(0.5) },

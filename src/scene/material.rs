@@ -138,6 +138,9 @@ pub struct Material {
     /// Red: ambient occlusion, and its strength.
     pub occlusion_texture: Option<(TextureIndex, f32)>,
     pub emissive_texture: Option<TextureIndex>,
+    /// A displacement texture for bump mapping (`scene/bump.rs`), read
+    /// through the normal slot's UV map; never with a normal map.
+    pub bump: Option<crate::scene::bump::Bump>,
     pub alpha_mode: AlphaMode,
     /// Back faces drawn too, shaded with the normal flipped toward the
     /// viewer; otherwise back faces are culled.
@@ -163,6 +166,7 @@ impl Material {
             normal_texture: None,
             occlusion_texture: None,
             emissive_texture: None,
+            bump: None,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             lighting: Default::default(),
@@ -189,6 +193,7 @@ impl Material {
             self.normal_texture.map(|(t, _)| (t, false)),
             self.occlusion_texture.map(|(t, _)| (t, false)),
             self.emissive_texture.map(|t| (t, true)),
+            self.bump.map(|b| (b.texture, false)),
         ]
         .into_iter()
         .flatten()

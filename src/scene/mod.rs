@@ -7,6 +7,7 @@
 pub mod animation;
 pub mod attributes;
 pub mod bounds;
+pub mod bump;
 pub mod camera;
 pub mod color;
 pub mod cornell;

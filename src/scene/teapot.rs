@@ -13,7 +13,7 @@
 
 use super::Mesh;
 use crate::geom::bezier::{de_casteljau, patch_partials, patch_point, Net};
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 const DATA: &str = include_str!("../../assets/teapot.bpt");
 
@@ -44,13 +44,14 @@ pub fn patches() -> Vec<Net> {
         .collect()
 }
 
-fn y_up(p: DVec3) -> DVec3 {
+/// The data's z-up frame to the mesh's y-up one.
+pub fn y_up(p: DVec3) -> DVec3 {
     DVec3::new(p.x, p.z, -p.y)
 }
 
 /// The outward unit normal at (u, v): p_v × p_u (the data's nets are
 /// ordered so that p_u × p_v points inwards).
-fn normal(net: &Net, u: f64, v: f64) -> DVec3 {
+pub fn normal(net: &Net, u: f64, v: f64) -> DVec3 {
     let (pu, pv) = patch_partials(net, u, v);
     let n = pv.cross(pu);
     if n.length() > 1e-9 {
@@ -63,18 +64,19 @@ fn normal(net: &Net, u: f64, v: f64) -> DVec3 {
 }
 
 /// The teapot with `density` x `density` quads per patch, two triangles
-/// each, counter-clockwise from outside.
+/// each, counter-clockwise from outside; TEXCOORD_0 is each patch's own
+/// (u, v) in [0, 1]² (bump mapping's domain, `scene/bump.rs`).
 pub fn teapot(density: u32, scale: f32) -> Mesh {
     let n = density.max(1) as usize;
     let mut mesh = Mesh::default();
     for net in patches() {
-        let grid: Vec<Vec<(Vec3, Vec3)>> = (0..=n)
+        let grid: Vec<Vec<(Vec3, Vec3, Vec2)>> = (0..=n)
             .map(|i| {
                 (0..=n)
                     .map(|j| {
                         let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
                         let p = y_up(patch_point(&net, u, v, de_casteljau)) * scale as f64;
-                        (p.as_vec3(), y_up(normal(&net, u, v)).as_vec3())
+                        (p.as_vec3(), y_up(normal(&net, u, v)).as_vec3(), Vec2::new(u as f32, v as f32))
                     })
                     .collect()
             })
@@ -88,6 +90,7 @@ pub fn teapot(density: u32, scale: f32) -> Mesh {
                     if area > 1e-12 {
                         mesh.positions.extend(tri.iter().map(|v| v.0));
                         mesh.normals.extend(tri.iter().map(|v| v.1));
+                        mesh.uvs.extend(tri.iter().map(|v| v.2));
                     }
                 }
             }

@@ -179,6 +179,9 @@ pub struct Settings {
     pub aovs: Sourced<Vec<Aov>>,
     /// Whether the frame shades with a baked lightmap.
     pub lightmap: Sourced<bool>,
+    /// Bump maps' Newton-step texture-coordinate correction (where their
+    /// material asks for it).
+    pub bump_correction: Sourced<bool>,
     /// Also read back the linear HDR radiance (an EXR output).
     pub read_hdr: bool,
 }
@@ -206,6 +209,7 @@ impl Default for Settings {
             gamut: Sourced::default_value(Gamut::Clip),
             aovs: Sourced::default_value(Vec::new()),
             lightmap: Sourced::default_value(false),
+            bump_correction: Sourced::default_value(true),
             read_hdr: false,
         }
     }

@@ -78,6 +78,9 @@ pub struct Technique {
     /// One lighting model for every material instead of their own.
     pub lighting: Option<Model>,
     pub gamut: Gamut,
+    /// Bump maps take the Newton-step texture-coordinate correction where
+    /// their material asks for it (lecture section 56, `scene/bump.rs`).
+    pub bump_correction: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,6 +204,7 @@ impl Default for Technique {
             clip_planes: Vec::new(),
             lighting: None,
             gamut: Gamut::Clip,
+            bump_correction: true,
         }
     }
 }
@@ -426,7 +430,13 @@ impl Settings {
                 Path::Forward { lighting, baked: self.lightmap.value }
             }
         };
-        Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value })
+        Ok(Technique {
+            path,
+            clip_planes,
+            lighting,
+            gamut: self.gamut.value,
+            bump_correction: self.bump_correction.value,
+        })
     }
 
     /// What the software path does not do: the depth view, lightmaps and

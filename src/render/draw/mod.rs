@@ -472,7 +472,9 @@ impl<'a> Draws<'a> {
                 if needs_material {
                     pipeline.bind_set(cmd, MATERIAL_SET, &gpu.materials.sets[batch.material]);
                 }
-                let code = self.technique.lighting_of(&gpu.materials.list[batch.material].lighting).code();
+                let material = &gpu.materials.list[batch.material];
+                let bump = crate::scene::bump::code_bits(material.bump.as_ref(), self.technique.bump_correction);
+                let code = self.technique.lighting_of(&material.lighting).code() | bump;
                 pipeline.layout.push(cmd, &constants::with_model_code(push, code));
                 bound_material = Some(batch.material);
             }
