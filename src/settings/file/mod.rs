@@ -12,6 +12,7 @@
 //! Oracle: tests/scene_files.rs (the Cornell box from its file renders as
 //! the built-in one; a corpus of malformed files, each refused by name).
 
+mod bump;
 mod camera;
 mod curve;
 mod deform;
@@ -226,7 +227,9 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
     }
     let mut cache = objects::MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
-        let (object, lattice) = objects::object(src, i, o, &mut budget, (&mut cache, &mut scene.implicit))?;
+        let (mut object, lattice) = objects::object(src, i, o, &mut budget, (&mut cache, &mut scene.implicit))?;
+        let base = Path::new(path).parent().unwrap_or(Path::new(""));
+        objects::bump(src, base, o, &mut object, &mut scene.textures)?;
         scene.objects.push(object);
         scene.objects.extend(lattice);
     }

@@ -64,6 +64,8 @@ pub(super) struct ObjectSpec {
     casts_shadows: bool,
     subdivide: Option<Spanned<super::subdivide::SubdivideSpec>>,
     deform: Option<Spanned<super::deform::DeformSpec>>,
+    /// Teapot: a bump map (`bump.rs`).
+    bump: Option<Spanned<super::bump::BumpSpec>>,
 }
 
 fn one() -> f32 {
@@ -306,6 +308,31 @@ pub(super) fn object(
         }
     };
     Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows }, lattice))
+}
+
+/// The bump map of `o` (made as `object`) into its material, its texture
+/// appended to `textures`; `base`: the scene file's folder.
+pub(super) fn bump(
+    src: &Source,
+    base: &std::path::Path,
+    o: &Spanned<ObjectSpec>,
+    object: &mut Object,
+    textures: &mut Vec<crate::scene::Texture>,
+) -> Result<(), SceneFileError> {
+    let Some(b) = &o.get_ref().bump else { return Ok(()) };
+    let label = format!("object `{}`", object.name);
+    let s = o.get_ref();
+    if s.shape != Shape::Teapot || s.subdivide.is_some() || s.deform.is_some() {
+        return Err(src.error(
+            b,
+            format!("{label}: bump"),
+            "bump maps need a parametric surface's (u, v): only an unreshaped shape = \"teapot\" has them",
+        ));
+    }
+    let (bump, map) = super::bump::bump(src, base, &label, b, textures)?;
+    object.material.bump = Some(bump);
+    object.material.uv_maps[crate::scene::Slot::Normal as usize] = map;
+    Ok(())
 }
 
 pub(super) fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Result<Light, SceneFileError> {
