@@ -3,6 +3,7 @@
 //! projection matrices; shading and colour are re-implemented in f64.
 
 pub mod brdf;
+pub mod bump;
 pub mod bvh;
 pub mod color;
 pub mod environment_integral;
