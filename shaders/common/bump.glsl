@@ -16,8 +16,9 @@
 // for the (u, v) whose displaced point the pixel sees, in one step from
 // (u0, v0) with the equal-W assumption:
 //   (u1, v1) = (u0, v0) - [Q(A p_u), Q(A p_v)]^-1 h d(q(u0, v0)) Q(A n).
-// (The digest's f has the opposite sign of P(u0) and P(u, v), which moves
-// away from the seen point; tests/bump.rs measures both.) Outside [0, 1]^2
+// (The digest's f, Q(A(P(u0) + d N - P(u, v))), gives the opposite step,
+// away from the point the pixel sees: with it tests/bump.rs measured the
+// mean normal error up from 8.0 to 10.9 degrees, against 6.1 with this one.) Outside [0, 1]^2
 // the step is skipped, clamped or wrapped (BUMP_OUTSIDE). d, Dd and every
 // texture are then read at (u1, v1); p_u, p_v and n stay those of (u0, v0).
 // Oracle: src/reference/bump.rs, a finely tessellated truly displaced

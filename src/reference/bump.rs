@@ -128,7 +128,8 @@ mod tests {
         let mesh = displaced_teapot(4, glam::Mat4::IDENTITY, &flat);
         let teapot = crate::scene::teapot::teapot(4, 1.0);
         assert_eq!(mesh.positions.len(), teapot.positions.len());
-        let worst = |a: &[glam::Vec3], b: &[glam::Vec3]| a.iter().zip(b).map(|(x, y)| x.distance(*y)).fold(0.0, f32::max);
+        let worst =
+            |a: &[glam::Vec3], b: &[glam::Vec3]| a.iter().zip(b).map(|(x, y)| x.distance(*y)).fold(0.0, f32::max);
         assert!(worst(&mesh.positions, &teapot.positions) < 1e-5);
         assert!(worst(&mesh.normals, &teapot.normals) < 2e-3, "{}", worst(&mesh.normals, &teapot.normals));
         // A constant d moves every point by h along its normal.
