@@ -18,7 +18,7 @@ use common::with;
 use glam::DVec3;
 use umbra::reference::bump::{displaced_teapot, normals, Displacement};
 use umbra::scene::bump::dimples_height;
-use umbra::scene::{Scene, Slot};
+use umbra::scene::{Scene, Slot, Texture};
 use umbra::settings::{Aov, RenderPath, Settings};
 
 const SIZE: u32 = 128;
@@ -135,4 +135,44 @@ fn bump_mapping_approaches_the_displaced_teapot_and_the_newton_correction_brings
     // The correction's gain: both errors fall.
     assert!(on.1 .0 < off.1 .0, "corrected normal error {:.2} >= uncorrected {:.2}", on.1 .0, off.1 .0);
     assert!(on.0 < off.0, "corrected FLIP {:.4} >= uncorrected {:.4}", on.0, off.0);
+}
+
+/// A constant d tilts no normal: the bump-mapped render is the unbumped
+/// one, which the CPU reference of the unshifted teapot confirms, and the
+/// truly displaced surface is the teapot shifted along its normals
+/// (`reference::bump`'s unit test: same normals at the same (u, v)), whose
+/// image differs only by that shift's lighting and parallax (printed).
+#[test]
+fn a_constant_displacement_changes_nothing_but_the_lighting_of_the_shifted_surface() {
+    let (mut scene, settings) = bump_scene();
+    let exposure = common::plan(&scene, &settings).frame.exposure as f64;
+    let level = 128u8;
+    let t = teapot(&scene);
+    let texture = scene.objects[t].material.bump.unwrap().texture;
+    let flat = [level, level, level, 255].repeat(16);
+    scene.textures[texture] = Texture { width: 4, height: 4, rgba: flat, ..scene.textures[texture].clone() };
+    let d = level as f64 / 255.0;
+    let shifted = truth(&scene, &|_| d);
+    let shifted_normals = normals(&shifted, SIZE, SIZE);
+    let shifted_image = common::reference(&shifted, &settings).display(exposure);
+    let mask = interior(&shifted_normals);
+    let mut unbumped = scene.clone();
+    unbumped.objects[t].material.bump = None;
+    let unshifted_image = common::reference(&unbumped, &settings).display(exposure);
+    let [(plain_ldr, plain_n), (bump_ldr, bump_n)] =
+        common::with_gpu(|ctx| [gpu_frames(ctx, &unbumped, &settings), gpu_frames(ctx, &scene, &settings)]);
+    let levels = plain_ldr.iter().zip(&bump_ldr).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    let normals_apart = plain_n.iter().zip(&bump_n).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+    let (mean, p95) = normal_error(&bump_n, &shifted_normals, &mask);
+    let shifted_flip = masked_flip(&shifted_image, &bump_ldr, &mask);
+    let unshifted_flip = common::flip_mean(&unshifted_image, &bump_ldr, SIZE, SIZE, None);
+    eprintln!("constant d = {d:.3}: the bump-mapped render differs from the unbumped one by at most {levels} levels, its normal AOV by {normals_apart:.2e}");
+    eprintln!(
+        "  mean FLIP against the reference of the unshifted teapot {unshifted_flip:.5} (threshold {})",
+        common::FLIP_THRESHOLD
+    );
+    eprintln!("  against the shifted teapot (the shift's lighting and parallax): mean FLIP {shifted_flip:.4}, normal error mean {mean:.2} deg (95th percentile {p95:.2})");
+    assert!(levels <= 1, "a constant d changed the image by {levels} levels");
+    assert!(normals_apart < 1e-3, "a constant d changed the normals by {normals_apart}");
+    assert!(unshifted_flip < common::FLIP_THRESHOLD, "mean FLIP {unshifted_flip} against the unshifted teapot");
 }

@@ -15,7 +15,7 @@
 
 use super::raycast::{pinhole_ray, Hit};
 use super::texture::mapped_uv;
-use crate::geom::bezier::{de_casteljau, patch_point, Net};
+use crate::geom::bezier::{de_casteljau, patch_partials, patch_point, Net};
 use crate::scene::teapot::{normal, patches, y_up};
 use crate::scene::{Mesh, Scene, UvMap};
 use glam::{DMat3, DMat4, DVec2, DVec3};
@@ -43,7 +43,7 @@ fn displaced(net: &Net, (u, v): (f64, f64), transform: &DMat4, disp: &Displaceme
 
 /// The unit outward normal of the displaced surface at (u, v): p̂_v × p̂_u
 /// (the teapot's order) from central differences, one-sided at the domain's
-/// edges, taken a small step inside where it vanishes (collapsed edges).
+/// edges.
 fn displaced_normal(net: &Net, (u, v): (f64, f64), transform: &DMat4, disp: &Displacement) -> DVec3 {
     let at = |u: f64, v: f64| displaced(net, (u, v), transform, disp);
     let partial = |u: f64, v: f64| {
@@ -53,11 +53,11 @@ fn displaced_normal(net: &Net, (u, v): (f64, f64), transform: &DMat4, disp: &Dis
         let pv = (at(u, v1) - at(u, v0)) / (v1 - v0);
         pv.cross(pu)
     };
-    let m = partial(u, v);
-    // Rounding alone, along a collapsed edge, is below 1e-9 for any
-    // teapot of a centimetre or more.
-    if m.length() > 1e-9 {
-        return m.normalize();
+    // Where the patch's own partials vanish (a collapsed edge: the lid's
+    // knob, the bottom's centre), a small step inside, as the teapot's normals.
+    let (pu, pv) = patch_partials(net, u, v);
+    if pv.cross(pu).length() > 1e-9 {
+        return partial(u, v).normalize();
     }
     let inside = |x: f64| x + (0.5 - x) * 1e-3;
     partial(inside(u), inside(v)).normalize()
@@ -123,7 +123,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn no_displacement_gives_the_teapot_back_and_a_constant_one_offsets_it() {
+    fn no_displacement_gives_the_teapot_back_and_a_constant_one_offsets_it_with_its_normals() {
         let flat = Displacement { height: 0.0, map: UvMap::IDENTITY, d: &|_| 1.0 };
         let mesh = displaced_teapot(4, glam::Mat4::IDENTITY, &flat);
         let teapot = crate::scene::teapot::teapot(4, 1.0);
@@ -132,11 +132,15 @@ mod tests {
             |a: &[glam::Vec3], b: &[glam::Vec3]| a.iter().zip(b).map(|(x, y)| x.distance(*y)).fold(0.0, f32::max);
         assert!(worst(&mesh.positions, &teapot.positions) < 1e-5);
         assert!(worst(&mesh.normals, &teapot.normals) < 2e-3, "{}", worst(&mesh.normals, &teapot.normals));
-        // A constant d moves every point by h along its normal.
-        let shifted = Displacement { height: 0.05, ..flat };
+        // A constant d moves every point by h along its normal (h below
+        // the smallest radius of curvature, the body's bottom corner, else
+        // the offset surface folds there)...
+        let shifted = Displacement { height: 0.01, ..flat };
         let mesh = displaced_teapot(4, glam::Mat4::IDENTITY, &shifted);
         for ((p, q), n) in mesh.positions.iter().zip(&teapot.positions).zip(&teapot.normals) {
-            assert!((*p - (*q + *n * 0.05)).length() < 1e-5);
+            assert!((*p - (*q + *n * 0.01)).length() < 1e-5);
         }
+        // ...and keeps its normals: an offset surface is parallel.
+        assert!(worst(&mesh.normals, &teapot.normals) < 2e-3, "{}", worst(&mesh.normals, &teapot.normals));
     }
 }
