@@ -147,6 +147,10 @@ struct Common {
     /// [default: the scene file's, else quadrature].
     #[arg(long, value_parser = parse_diffuse)]
     env_diffuse: Option<DiffuseMethod>,
+    /// Bump maps' Newton-step texture-coordinate correction: on (where a
+    /// material's `bump.correction` asks for it) or off [default: on].
+    #[arg(long, value_parser = parse_on_off)]
+    bump_correction: Option<bool>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -187,6 +191,9 @@ impl Common {
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
+        }
+        if let Some(v) = self.bump_correction {
+            s.bump_correction.set(v, flag("--bump-correction"));
         }
     }
 
@@ -284,6 +291,14 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 
 fn parse_diffuse(s: &str) -> Result<DiffuseMethod, String> {
     DiffuseMethod::parse(s).ok_or_else(|| format!("`{s}` is not one of: {}", DiffuseMethod::NAMES))
+}
+
+fn parse_on_off(s: &str) -> Result<bool, String> {
+    match s {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("`{s}` is neither on nor off")),
+    }
 }
 
 fn parse_present(s: &str) -> Result<PresentMode, String> {

@@ -176,3 +176,27 @@ fn a_constant_displacement_changes_nothing_but_the_lighting_of_the_shifted_surfa
     assert!(normals_apart < 1e-3, "a constant d changed the normals by {normals_apart}");
     assert!(unshifted_flip < common::FLIP_THRESHOLD, "mean FLIP {unshifted_flip} against the unshifted teapot");
 }
+
+/// The bump-mapped teapot's golden image, 96×96 (a regression image of the
+/// GPU render, written with `UMBRA_BLESS=1`: the reference of bump mapping
+/// is the displaced teapot, which it approaches but does not equal, as the
+/// first test measures); the forward and the deferred path both match it.
+#[test]
+fn the_bump_mapped_teapot_matches_its_golden_image_on_both_paths() {
+    let (scene, settings) = common::asset("bump.toml");
+    let settings = with(settings, |s| s.size.code((96, 96)));
+    let deferred = with(settings.clone(), |s| s.path.code(RenderPath::Deferred));
+    let frames = common::with_gpu(|ctx| {
+        [&settings, &deferred].map(|s| {
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), s);
+            renderer.render(&plan.frame).unwrap()
+        })
+    });
+    let path = common::golden("teapot-bump.png");
+    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
+        common::write_png(&path, 96, 96, &frames[0].ldr);
+    }
+    for frame in &frames {
+        common::assert_matches_golden("teapot-bump.png", frame);
+    }
+}

@@ -26,6 +26,8 @@ pub enum Action {
     /// The software path's visibility algorithm.
     CycleVisibility,
     ToggleLightmap,
+    /// Bump maps' Newton-step texture-coordinate correction on / off.
+    ToggleBumpCorrection,
     /// A clip plane through the scene's centre, facing along the view.
     AddClipPlane,
     ClearClipPlanes,
@@ -67,6 +69,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
     (KeyCode::Digit7, "7", Action::CycleVisibility, "software path visibility: zbuffer, painter, bsp, scanline"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
+    (KeyCode::KeyB, "B", Action::ToggleBumpCorrection, "bump maps' Newton-step texture-coordinate correction on / off"),
     (
         KeyCode::KeyC,
         "C",
@@ -163,6 +166,10 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
             }
             s.lightmap.set(!s.lightmap.value, origin);
             line("lightmap", if s.lightmap.value { "on" } else { "off" }.into())
+        }
+        Action::ToggleBumpCorrection => {
+            s.bump_correction.set(!s.bump_correction.value, origin);
+            line("bump correction", if s.bump_correction.value { "on" } else { "off" }.into())
         }
         Action::AddClipPlane => {
             let n = at.camera.direction.normalize();
@@ -275,6 +282,8 @@ const STEPS: &[Action] = {
         ExposureDown,
         ResetCamera,
         PrintTimings,
+        ToggleBumpCorrection,
+        ToggleBumpCorrection, // off, on
         // On again.
         ToggleLightmap,
     ]
@@ -335,6 +344,7 @@ mod tests {
             (Action::CyclePosition, PositionSource::ALL.len()),
             (Action::ToggleLightmap, 2),
             (Action::ToggleStereo, 2),
+            (Action::ToggleBumpCorrection, 2),
         ];
         for (action, n) in presses {
             for _ in 0..n {
@@ -349,6 +359,7 @@ mod tests {
         };
         assert_eq!(values(&s), values(&start));
         assert_eq!((s.lightmap.value, s.stereo.value), (start.lightmap.value, start.stereo.value));
+        assert_eq!(s.bump_correction.value, start.bump_correction.value);
     }
 
     #[test]
