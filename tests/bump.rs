@@ -38,12 +38,12 @@ fn teapot(scene: &Scene) -> usize {
 
 /// The scene with its teapot truly displaced by `d` (the bump map's
 /// height and UV map), in world space, without a bump map.
-fn truth(scene: &Scene, d: &(dyn Fn(glam::DVec2) -> f64 + Sync)) -> Scene {
+fn truth(scene: &Scene, d: &(dyn Fn(glam::DVec2) -> f64 + Sync), density: u32) -> Scene {
     let mut truth = scene.clone();
     let o = &mut truth.objects[teapot(scene)];
     let bump = o.material.bump.take().unwrap();
     let disp = Displacement { height: bump.scale as f64, map: o.material.uv_map(Slot::Normal), d };
-    o.mesh = std::sync::Arc::new(displaced_teapot(TRUTH_DENSITY, o.transform, &disp));
+    o.mesh = std::sync::Arc::new(displaced_teapot(density, o.transform, &disp));
     o.transform = glam::Mat4::IDENTITY;
     truth
 }
@@ -100,7 +100,7 @@ fn gpu_frames(ctx: &std::sync::Arc<umbra::vk::Context>, scene: &Scene, settings:
 fn bump_mapping_approaches_the_displaced_teapot_and_the_newton_correction_brings_it_closer() {
     let (scene, settings) = bump_scene();
     let exposure = common::plan(&scene, &settings).frame.exposure as f64;
-    let truth = truth(&scene, &dimples_height);
+    let truth = truth(&scene, &dimples_height, TRUTH_DENSITY);
     let truth_normals = normals(&truth, SIZE, SIZE);
     let truth_image = common::reference(&truth, &settings).display(exposure);
     let mask = interior(&truth_normals);
@@ -152,7 +152,8 @@ fn a_constant_displacement_changes_nothing_but_the_lighting_of_the_shifted_surfa
     let flat = [level, level, level, 255].repeat(16);
     scene.textures[texture] = Texture { width: 4, height: 4, rgba: flat, ..scene.textures[texture].clone() };
     let d = level as f64 / 255.0;
-    let shifted = truth(&scene, &|_| d);
+    // The shift's numbers are printed only: the GPU's density will do.
+    let shifted = truth(&scene, &|_| d, 24);
     let shifted_normals = normals(&shifted, SIZE, SIZE);
     let shifted_image = common::reference(&shifted, &settings).display(exposure);
     let mask = interior(&shifted_normals);
