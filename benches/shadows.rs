@@ -38,6 +38,7 @@ fn scene(caster: Object, lights: usize, shadows: Shadows) -> (Scene, Settings) {
                 kind: LightKind::Point { lobe_axis: None },
                 casts_shadows: true,
                 attenuation: umbra::scene::INVERSE_SQUARE,
+                glow: false,
             }
         })
         .collect();

@@ -72,6 +72,7 @@ fn every_method_lights_the_back_of_a_double_sided_face_from_its_own_side() {
         kind: LightKind::Point { lobe_axis: None },
         casts_shadows: true,
         attenuation: umbra::scene::INVERSE_SQUARE,
+        glow: false,
     }];
     scene.ambient = Vec3::ZERO;
     scene.camera.position = Vec3::new(0.0, 0.0, -3.0);

@@ -31,6 +31,7 @@ fn cornell_point_light() -> Scene {
         kind,
         casts_shadows: true,
         attenuation: umbra::scene::INVERSE_SQUARE,
+        glow: false,
     }];
     scene
 }

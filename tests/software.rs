@@ -64,6 +64,7 @@ fn scenes() -> Vec<(String, Scene, Settings)> {
                 kind: umbra::scene::LightKind::Point { lobe_axis: None },
                 casts_shadows: false,
                 attenuation: umbra::scene::INVERSE_SQUARE,
+                glow: false,
             });
             (format!("{name} without its environment, lit from the eye"), unlit, settings.clone())
         })

@@ -510,6 +510,7 @@ mod tests {
             kind: LightKind::Point { lobe_axis: None },
             casts_shadows: true,
             attenuation: crate::scene::INVERSE_SQUARE,
+            glow: false,
         }];
         let hit = trace(&world_triangles(&scene), DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y, &|_| true).unwrap();
         // E = I / d^2 = 1/4; L = rho / pi * E.

@@ -100,6 +100,7 @@ fn light_samples() -> Vec<Light> {
                 kind,
                 casts_shadows: true,
                 attenuation: crate::scene::INVERSE_SQUARE,
+                glow: false,
             });
         }
     }

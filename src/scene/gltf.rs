@@ -691,7 +691,7 @@ fn punctual(l: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
         }
         Kind::Directional => LightKind::Directional { direction },
     };
-    Light { position, intensity, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE }
+    Light { position, intensity, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE, glow: false }
 }
 
 /// Corner indices of a triangle list from a primitive's indices, or None

@@ -201,7 +201,7 @@ mod tests {
     /// A light of `kind` under the Cornell box's ceiling.
     fn spot(kind: LightKind) -> Light {
         let position = Vec3::new(0.278, 0.5, 0.28);
-        Light { position, intensity: Vec3::ONE, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE }
+        Light { position, intensity: Vec3::ONE, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE, glow: false }
     }
 
     #[test]
@@ -246,6 +246,7 @@ mod tests {
             kind,
             casts_shadows: true,
             attenuation: crate::scene::INVERSE_SQUARE,
+            glow: false,
         };
         let views = light_views(&light, &camera, (64, 64), &room(), (3, 0.75));
         let LightViews::Cascades { views, ends } = views else { panic!("cascades") };

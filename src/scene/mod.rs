@@ -212,6 +212,9 @@ pub struct Light {
     /// give intensity / (a d² + b d + c) at distance d (section 41).
     /// INVERSE_SQUARE is the physical law; directional lights ignore it.
     pub attenuation: Vec3,
+    /// Whether it glows when glow is on (a scene file's `glow = true`):
+    /// drawn as a billboard (settings/glow.rs) into the glow's sources.
+    pub glow: bool,
 }
 
 /// Attenuation (1, 0, 0): the inverse-square law.

@@ -11,12 +11,14 @@
 
 mod choices;
 pub mod file;
+mod glow;
 pub mod plan;
 
 pub use choices::{
     parse_choice, Aov, Choice, Hidden, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Style,
     Visibility,
 };
+pub use glow::{GlowSettings, LIGHT_BILLBOARD_RADIUS, LIGHT_BILLBOARD_SEGMENTS, MAX_GLOW_SOURCES, MAX_GLOW_TRIANGLES};
 pub use plan::{FramePlan, PlanError, RenderOptions, Technique};
 
 use crate::scene::color::Gamut;
@@ -181,6 +183,8 @@ pub struct Settings {
     pub lightmap: Sourced<bool>,
     /// Also read back the linear HDR radiance (an EXR output).
     pub read_hdr: bool,
+    /// Glow around emitters (lecture section 53).
+    pub glow: Sourced<GlowSettings>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -207,6 +211,7 @@ impl Default for Settings {
             aovs: Sourced::default_value(Vec::new()),
             lightmap: Sourced::default_value(false),
             read_hdr: false,
+            glow: Sourced::default_value(GlowSettings::default()),
         }
     }
 }

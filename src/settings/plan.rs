@@ -78,6 +78,8 @@ pub struct Technique {
     /// One lighting model for every material instead of their own.
     pub lighting: Option<Model>,
     pub gamut: Gamut,
+    /// Glow around the scene's emitters (settings/glow.rs), when on.
+    pub glow: Option<crate::settings::GlowSettings>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,11 +203,12 @@ impl Default for Technique {
             clip_planes: Vec::new(),
             lighting: None,
             gamut: Gamut::Clip,
+            glow: None,
         }
     }
 }
 
-fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
+pub(super) fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
     Err(PlanError { origin: origin.clone(), message: message.into() })
 }
 
@@ -283,6 +286,9 @@ impl Settings {
         // refused where it was written.
         if let Err((key, message)) = self.shadow_maps.value.check() {
             return refuse(&self.shadow_maps.origin.sub(key), message);
+        }
+        if let Err((key, message)) = self.glow.value.check() {
+            return refuse(&self.glow.origin.sub(key), message);
         }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
@@ -426,7 +432,8 @@ impl Settings {
                 Path::Forward { lighting, baked: self.lightmap.value }
             }
         };
-        Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value })
+        let glow = self.glow_planned(scene)?;
+        Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value, glow })
     }
 
     /// What the software path does not do: the depth view, lightmaps and

@@ -105,6 +105,9 @@ pub(super) struct LightSpec {
     casts_shadows: bool,
     /// [a, b, c]: intensity / (a d² + b d + c); [1, 0, 0] by default.
     attenuation: Option<[f32; 3]>,
+    /// Whether it glows when glow is on (its billboard, settings/glow.rs).
+    #[serde(default)]
+    glow: bool,
 }
 
 fn positive(
@@ -371,5 +374,5 @@ pub(super) fn light(src: &Source, index: usize, l: &Spanned<LightSpec>) -> Resul
             ))
         }
     };
-    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows, attenuation })
+    Ok(Light { position, intensity, kind, casts_shadows: s.casts_shadows, attenuation, glow: s.glow })
 }

@@ -7,7 +7,8 @@ use super::{SceneFileError, Source};
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
 use crate::settings::{
-    Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Visibility,
+    Choice, GlowSettings, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings,
+    Shadows, Visibility,
 };
 use glam::Vec4;
 use serde::Deserialize;
@@ -35,6 +36,16 @@ pub(super) struct RenderSpec {
     position: Option<Spanned<String>>,
     /// A lighting model for every material (overriding theirs).
     lighting: Option<Spanned<String>>,
+    /// Glow around emitters: `[render.glow]` with on, sigma, intensity.
+    glow: Option<Spanned<GlowSpec>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GlowSpec {
+    on: Option<bool>,
+    sigma: Option<f32>,
+    intensity: Option<f32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -104,6 +115,15 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
             cascade_lambda: spec.cascade_lambda.unwrap_or(d.cascade_lambda),
         };
         s.shadow_maps.set(maps, src.origin(m, "render.shadow_maps"));
+    }
+    if let Some(g) = &spec.glow {
+        let (spec, d) = (g.get_ref(), GlowSettings::default());
+        let glow = GlowSettings {
+            on: spec.on.unwrap_or(true),
+            sigma: spec.sigma.unwrap_or(d.sigma),
+            intensity: spec.intensity.unwrap_or(d.intensity),
+        };
+        s.glow.set(glow, src.origin(g, "render.glow"));
     }
     Ok(s)
 }

@@ -1,0 +1,95 @@
+//! Glow's settings (lecture section 53): on or off, the blur's σ in pixels
+//! and the glow's intensity; scene files' `[render.glow]`, `--glow`,
+//! `--glow-sigma`, `--glow-intensity`, the viewer's G key. Each limit is
+//! defined here, next to what it limits; `plan.rs` checks them (its tests).
+
+/// How sources glow (`render/post/glow.rs`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlowSettings {
+    pub on: bool,
+    /// The Gaussian's σ in pixels (`SIGMAS`): the blur reaches d = ⌈3σ⌉
+    /// pixels each way, and the sources are drawn on a margin of d pixels
+    /// around the frame.
+    pub sigma: f32,
+    /// The glow multiplier at full visibility: a source's glow carries
+    /// intensity × its emitted radiance × its visible pixels.
+    pub intensity: f32,
+}
+
+impl GlowSettings {
+    /// σ in pixels: below half a pixel the blur is the source itself; above
+    /// 16 the taps (2⌈3σ⌉ + 1 per axis) stop being a frame's small part.
+    pub const SIGMAS: std::ops::RangeInclusive<f32> = 0.5..=16.0;
+    /// The intensity: not negative, at most this.
+    pub const MAX_INTENSITY: f32 = 100.0;
+
+    /// d = ⌈3σ⌉: the taps each way (beyond 3σ the Gaussian is negligible,
+    /// the lecture's bound), and the sources' margin around the frame.
+    pub fn radius(&self) -> u32 {
+        (3.0 * self.sigma).ceil() as u32
+    }
+
+    /// The first out-of-range value: its key under `[render.glow]` and what
+    /// to write instead.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        if !Self::SIGMAS.contains(&self.sigma) {
+            return Err(("sigma", format!("{} is out of range {:?} pixels", self.sigma, Self::SIGMAS)));
+        }
+        if !(0.0..=Self::MAX_INTENSITY).contains(&self.intensity) {
+            return Err(("intensity", format!("{} must lie in [0, {}]", self.intensity, Self::MAX_INTENSITY)));
+        }
+        Ok(())
+    }
+}
+
+impl Default for GlowSettings {
+    fn default() -> Self {
+        GlowSettings { on: false, sigma: 4.0, intensity: 1.0 }
+    }
+}
+
+/// The most glow sources (emissive objects and glowing lights) a frame takes.
+pub const MAX_GLOW_SOURCES: usize = 64;
+/// The most triangles the sources' billboards may have together: they are
+/// uploaded each frame by one `vkCmdUpdateBuffer` (at most 64 KiB).
+pub const MAX_GLOW_TRIANGLES: usize = 1024;
+/// A glowing light's billboard: a disc facing the camera of this world
+/// radius (metres: a lamp's bulb), drawn as a fan of this many triangles,
+/// with the radiance of a sphere of that radius giving the light's
+/// intensity, L = I / (π r²).
+pub const LIGHT_BILLBOARD_RADIUS: f32 = 0.05;
+pub const LIGHT_BILLBOARD_SEGMENTS: usize = 16;
+
+impl super::Settings {
+    /// Glow as the plan takes it: None when off; refused on the software
+    /// path (it has no post chain) and past the sources' budget, naming
+    /// the scene and what to change.
+    pub(super) fn glow_planned(&self, scene: &crate::scene::Scene) -> Result<Option<GlowSettings>, super::PlanError> {
+        let glow = &self.glow;
+        if !glow.value.on {
+            return Ok(None);
+        }
+        if self.path.value == super::RenderPath::Software {
+            return super::plan::refuse(
+                &glow.origin,
+                format!("glow is a pass of the GPU paths' post chain, and {} chooses the software path: use path = \"forward\" or \"deferred\"", self.path.origin),
+            );
+        }
+        let emitters = scene.objects.iter().filter(|o| o.material.emission.max_element() > 0.0);
+        let lights = scene.lights.iter().filter(|l| l.glow).count();
+        let sources = emitters.clone().count() + lights;
+        let triangles = emitters.map(|o| o.mesh.positions.len() / 3).sum::<usize>() + lights * LIGHT_BILLBOARD_SEGMENTS;
+        if sources > MAX_GLOW_SOURCES || triangles > MAX_GLOW_TRIANGLES {
+            return super::plan::refuse(
+                &glow.origin,
+                format!(
+                    "scene `{}` has {sources} glow sources (emissive objects and lights with glow = true) of {triangles} \
+                     triangles; glow takes at most {MAX_GLOW_SOURCES} sources and {MAX_GLOW_TRIANGLES} triangles: make \
+                     fewer objects emissive, or turn glow off",
+                    scene.name
+                ),
+            );
+        }
+        Ok(Some(glow.value))
+    }
+}
