@@ -147,6 +147,17 @@ struct Common {
     /// [default: the scene file's, else quadrature].
     #[arg(long, value_parser = parse_diffuse)]
     env_diffuse: Option<DiffuseMethod>,
+    /// Glow around emissive objects and lights with glow = true (lecture
+    /// section 53) [default: the scene file's [render.glow], else off].
+    #[arg(long)]
+    glow: bool,
+    /// The glow blur's sigma in pixels, 0.5 to 16 (turns glow on)
+    /// [default: the scene file's, else 4].
+    #[arg(long)]
+    glow_sigma: Option<f32>,
+    /// The glow's intensity, 0 to 100 (turns glow on) [default: the scene file's, else 1].
+    #[arg(long)]
+    glow_intensity: Option<f32>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -187,6 +198,15 @@ impl Common {
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
+        }
+        let glow_flags =
+            [("--glow-sigma", self.glow_sigma.is_some()), ("--glow-intensity", self.glow_intensity.is_some())];
+        if let Some((name, _)) = glow_flags.into_iter().find(|g| g.1).or(self.glow.then_some(("--glow", true))) {
+            let mut glow = s.glow.value;
+            glow.on = true;
+            glow.sigma = self.glow_sigma.unwrap_or(glow.sigma);
+            glow.intensity = self.glow_intensity.unwrap_or(glow.intensity);
+            s.glow.set(glow, flag(name));
         }
     }
 

@@ -201,7 +201,14 @@ mod tests {
     /// A light of `kind` under the Cornell box's ceiling.
     fn spot(kind: LightKind) -> Light {
         let position = Vec3::new(0.278, 0.5, 0.28);
-        Light { position, intensity: Vec3::ONE, kind, casts_shadows: true, attenuation: crate::scene::INVERSE_SQUARE, glow: false }
+        Light {
+            position,
+            intensity: Vec3::ONE,
+            kind,
+            casts_shadows: true,
+            attenuation: crate::scene::INVERSE_SQUARE,
+            glow: false,
+        }
     }
 
     #[test]

@@ -75,6 +75,14 @@ impl super::Settings {
                 format!("glow is a pass of the GPU paths' post chain, and {} chooses the software path: use path = \"forward\" or \"deferred\"", self.path.origin),
             );
         }
+        if let Some(i) =
+            scene.lights.iter().position(|l| l.glow && matches!(l.kind, crate::scene::LightKind::Directional { .. }))
+        {
+            return super::plan::refuse(
+                &glow.origin,
+                format!("scene `{}`: light {} is directional and has glow = true; a directional light has no place to glow from: glow a point or spot light", scene.name, i + 1),
+            );
+        }
         let emitters = scene.objects.iter().filter(|o| o.material.emission.max_element() > 0.0);
         let lights = scene.lights.iter().filter(|l| l.glow).count();
         let sources = emitters.clone().count() + lights;

@@ -15,6 +15,9 @@ pub mod anaglyph;
 pub mod depth_view;
 pub mod fullscreen;
 pub mod gbuffer_view;
+pub mod glow;
+pub mod glow_blur;
+pub mod glow_sources;
 pub mod tonemap;
 
 use super::deferred::GBuffer;
@@ -46,7 +49,7 @@ pub trait PostStage {
 
 /// The chain's stages and the display stages.
 pub struct Post {
-    /// HDR stages in order (none of the lecture's are built yet).
+    /// HDR stages in order: glow (`glow.rs`, when the plan has it on).
     pub(super) stages: Vec<Box<dyn PostStage>>,
     tonemap: tonemap::Tonemap,
     depth_view: depth_view::DepthView,
@@ -58,7 +61,7 @@ pub struct Post {
 impl Post {
     pub fn new(ctx: &Arc<Context>) -> Result<Post, Error> {
         Ok(Post {
-            stages: Vec::new(),
+            stages: vec![Box::new(glow::Glow::new(ctx)?)],
             tonemap: tonemap::Tonemap::new(ctx)?,
             depth_view: depth_view::DepthView::new(ctx)?,
             gbuffer_view: gbuffer_view::GBufferView::new(ctx)?,
