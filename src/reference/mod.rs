@@ -7,6 +7,7 @@ pub mod bvh;
 pub mod color;
 pub mod environment_integral;
 pub mod form_factors;
+pub mod glow;
 pub mod ibl;
 pub mod lightmap;
 pub mod pathtrace;
