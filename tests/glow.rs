@@ -36,8 +36,8 @@ use umbra::vk::{Buffer, Context};
 fn gpu_blur(ctx: &Arc<Context>, sources: &Sources, frame: (u32, u32), sigma: f32) -> Vec<[f32; 4]> {
     let blur = GlowBlur::new(ctx).unwrap();
     let texels: Vec<f32> = sources.pixels.iter().flat_map(|(c, z)| [c[0], c[1], c[2], *z].map(|v| v as f32)).collect();
-    let input = Buffer::with_data(ctx, "glow test sources", vk::BufferUsageFlags::STORAGE_BUFFER, &of_f32(&texels))
-        .unwrap();
+    let input =
+        Buffer::with_data(ctx, "glow test sources", vk::BufferUsageFlags::STORAGE_BUFFER, &of_f32(&texels)).unwrap();
     let size = frame.0 as u64 * frame.1 as u64 * 16;
     let usage = vk::BufferUsageFlags::TRANSFER_DST;
     let mut out = Buffer::new(ctx, "glow test readback", size, usage, MemoryLocation::GpuToCpu).unwrap();
@@ -182,7 +182,8 @@ fn expected_glow(rects: &[([i32; 4], f64)], emission: Vec3, hidden: Option<[i32;
 /// GPU's and f64's.
 fn against(gpu: &[[f32; 3]], cpu: &[[f64; 3]]) -> (f64, f64, f64) {
     let peak = cpu.iter().flatten().fold(0.0, |a: f64, &b| a.max(b));
-    let worst = gpu.iter().zip(cpu).flat_map(|(g, c)| (0..3).map(move |k| (g[k] as f64 - c[k]).abs())).fold(0.0, f64::max);
+    let worst =
+        gpu.iter().zip(cpu).flat_map(|(g, c)| (0..3).map(move |k| (g[k] as f64 - c[k]).abs())).fold(0.0, f64::max);
     let energy = |v: &mut dyn Iterator<Item = f64>| v.sum::<f64>();
     let e_gpu = energy(&mut gpu.iter().flatten().map(|&v| v as f64));
     let e_cpu = energy(&mut cpu.iter().flatten().copied());
@@ -204,7 +205,10 @@ fn a_source_at_the_frame_edge_keeps_its_glow_and_each_glows_by_its_visible_pixel
         ("inside", scene_of(vec![pixel_box("e", inside, 0.0, emission)]), vec![(inside, 1.0)], None),
         (
             "inside, half hidden",
-            scene_of(vec![pixel_box("e", inside, 0.0, emission), pixel_box("screen", [20, 25, 18, 32], 1.0, Vec3::ZERO)]),
+            scene_of(vec![
+                pixel_box("e", inside, 0.0, emission),
+                pixel_box("screen", [20, 25, 18, 32], 1.0, Vec3::ZERO),
+            ]),
             // 50 of its 100 pixels visible: half the multiplier; no glow
             // over the screen, which stands in front of it.
             vec![(inside, 0.5)],
@@ -215,7 +219,9 @@ fn a_source_at_the_frame_edge_keeps_its_glow_and_each_glows_by_its_visible_pixel
         let gpu = added_glow(&scene);
         let cpu = expected_glow(&rects, emission, hidden);
         let (error, e_gpu, e_cpu) = against(&gpu, &cpu);
-        eprintln!("{name}: glow energy in the frame GPU {e_gpu:.5}, f64 {e_cpu:.5}; worst |GPU − f64| / peak {error:.2e}");
+        eprintln!(
+            "{name}: glow energy in the frame GPU {e_gpu:.5}, f64 {e_cpu:.5}; worst |GPU − f64| / peak {error:.2e}"
+        );
         assert!(e_cpu > 0.5, "{name}: the case is meant to glow into the frame ({e_cpu})");
         assert!(error < 2e-6, "{name}: worst relative difference {error}");
         assert!((e_gpu - e_cpu).abs() < 1e-5 * e_cpu, "{name}: energy {e_gpu} against {e_cpu}");
@@ -239,7 +245,8 @@ fn golden_on_both_paths(name: &str, scene: Scene, settings: &Settings) {
 
 #[test]
 fn the_cornell_box_light_quad_glows_as_its_golden() {
-    let settings = common::with(common::sized(128, 128), |s| s.glow.code(GlowSettings { on: true, ..Default::default() }));
+    let settings =
+        common::with(common::sized(128, 128), |s| s.glow.code(GlowSettings { on: true, ..Default::default() }));
     golden_on_both_paths("glow-cornell.png", Scene::builtin("cornell").unwrap(), &settings);
 }
 

@@ -33,10 +33,10 @@ impl GlowSettings {
     /// to write instead.
     pub fn check(&self) -> Result<(), (&'static str, String)> {
         if !Self::SIGMAS.contains(&self.sigma) {
-            return Err(("sigma", format!("{} is out of range {:?} pixels", self.sigma, Self::SIGMAS)));
+            return Err(("sigma", format!("sigma {} is out of range {:?} pixels", self.sigma, Self::SIGMAS)));
         }
         if !(0.0..=Self::MAX_INTENSITY).contains(&self.intensity) {
-            return Err(("intensity", format!("{} must lie in [0, {}]", self.intensity, Self::MAX_INTENSITY)));
+            return Err(("intensity", format!("intensity {} must lie in [0, {}]", self.intensity, Self::MAX_INTENSITY)));
         }
         Ok(())
     }
@@ -99,5 +99,63 @@ impl super::Settings {
             );
         }
         Ok(Some(glow.value))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::GlowSettings;
+    use crate::scene::cornell::cornell_box;
+    use crate::scene::{Light, LightKind};
+    use crate::settings::{Origin, RenderPath, Settings};
+
+    fn on(sigma: f32, intensity: f32) -> Settings {
+        let mut s = Settings::default();
+        s.glow.set(GlowSettings { on: true, sigma, intensity }, Origin::Flag("--glow".into()));
+        s
+    }
+
+    #[test]
+    fn glow_is_planned_when_on_and_absent_when_off() {
+        let scene = cornell_box();
+        assert_eq!(Settings::default().plan(&scene).unwrap().technique.glow, None);
+        let glow = on(2.0, 0.5).plan(&scene).unwrap().technique.glow.unwrap();
+        assert_eq!((glow.sigma, glow.intensity, glow.radius()), (2.0, 0.5, 6));
+    }
+
+    #[test]
+    fn out_of_range_values_are_refused_by_their_key() {
+        let scene = cornell_box();
+        for (s, key) in [(on(0.4, 1.0), "sigma"), (on(16.5, 1.0), "sigma"), (on(4.0, -1.0), "intensity")] {
+            let e = s.plan(&scene).expect_err("refused").to_string();
+            eprintln!("{e}");
+            assert!(e.starts_with("--glow: ") && e.contains(key), "{e}");
+        }
+        let mut s = Settings::default();
+        let origin = Origin::File { path: "a.toml".into(), line: 3, key: "render.glow".into() };
+        s.glow.set(GlowSettings { on: false, sigma: f32::NAN, intensity: 1.0 }, origin);
+        let e = s.plan(&scene).expect_err("refused even when off").to_string();
+        assert!(e.starts_with("a.toml:3: render.glow.sigma: "), "{e}");
+    }
+
+    #[test]
+    fn the_software_path_directional_lights_and_too_many_sources_are_refused() {
+        let scene = cornell_box();
+        let mut s = on(4.0, 1.0);
+        s.path.set(RenderPath::Software, Origin::Flag("--path".into()));
+        let e = s.plan(&scene).expect_err("refused").to_string();
+        assert!(e.contains("software path") && e.contains("--path"), "{e}");
+
+        let mut sun = scene.clone();
+        let direction = glam::Vec3::NEG_Y;
+        sun.lights.push(Light { kind: LightKind::Directional { direction }, glow: true, ..scene.lights[0].clone() });
+        let e = on(4.0, 1.0).plan(&sun).expect_err("refused").to_string();
+        assert!(e.contains("directional") && e.contains(&format!("light {}", sun.lights.len())), "{e}");
+
+        let mut many = scene.clone();
+        let lamp = many.objects.iter().find(|o| o.material.emission.max_element() > 0.0).unwrap().clone();
+        many.objects.extend(std::iter::repeat_n(lamp, super::MAX_GLOW_SOURCES));
+        let e = on(4.0, 1.0).plan(&many).expect_err("refused").to_string();
+        assert!(e.contains("glow sources") && e.contains("at most"), "{e}");
     }
 }
