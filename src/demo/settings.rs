@@ -7,7 +7,9 @@
 use crate::scene::lighting::Model;
 use crate::scene::stereo::{Stereo, StereoOutput};
 use crate::scene::Camera;
-use crate::settings::{Choice, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Visibility};
+use crate::settings::{
+    Choice, GlowSettings, Origin, PositionSource, RenderPath, Settings, Shading, Shadows, Visibility,
+};
 use glam::{Vec3, Vec4};
 use winit::keyboard::KeyCode;
 
@@ -39,6 +41,8 @@ pub enum Action {
     CycleDiffuse,
     /// The hidden-line overlay: off, visible lines, visible and hidden.
     CycleOverlay,
+    /// Glow around emitters on / off (lecture section 53).
+    ToggleGlow,
     ToggleFly,
     ResetCamera,
     PrintTimings,
@@ -76,6 +80,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::KeyX, "X", Action::ClearClipPlanes, "remove the clip planes"),
     (KeyCode::KeyV, "V", Action::ToggleStereo, "stereo anaglyph on / off"),
     (KeyCode::KeyH, "H", Action::CycleOverlay, "hidden-line overlay: off, visible lines, visible and hidden (dashed)"),
+    (KeyCode::KeyG, "G", Action::ToggleGlow, "glow around emitters and glowing lights on / off"),
     (KeyCode::Space, "Space", Action::TogglePause, "pause / resume the scene's animations"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "orbit / fly (WASD, Q/E down/up)"),
     (KeyCode::KeyR, "R", Action::ResetCamera, "reset the camera"),
@@ -190,6 +195,11 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
             s.stereo.set(stereo, origin);
             line("stereo", if stereo.is_some() { "anaglyph" } else { "off" }.into())
         }
+        Action::ToggleGlow => {
+            let glow = GlowSettings { on: !s.glow.value.on, ..s.glow.value };
+            s.glow.set(glow, origin);
+            line("glow", if glow.on { format!("on (sigma {} px)", glow.sigma) } else { "off".into() })
+        }
         _ => None,
     }
 }
@@ -275,6 +285,11 @@ const STEPS: &[Action] = {
         ExposureDown,
         ResetCamera,
         PrintTimings,
+        ToggleGlow, // on: forward, deferred, refused by software, forward, off
+        CyclePath,
+        CyclePath,
+        CyclePath,
+        ToggleGlow,
         // On again.
         ToggleLightmap,
     ]
@@ -335,6 +350,7 @@ mod tests {
             (Action::CyclePosition, PositionSource::ALL.len()),
             (Action::ToggleLightmap, 2),
             (Action::ToggleStereo, 2),
+            (Action::ToggleGlow, 2),
         ];
         for (action, n) in presses {
             for _ in 0..n {
@@ -349,6 +365,7 @@ mod tests {
         };
         assert_eq!(values(&s), values(&start));
         assert_eq!((s.lightmap.value, s.stereo.value), (start.lightmap.value, start.stereo.value));
+        assert_eq!(s.glow.value, start.glow.value);
     }
 
     #[test]

@@ -36,7 +36,10 @@ impl GlowSettings {
             return Err(("sigma", format!("sigma {} is out of range {:?} pixels", self.sigma, Self::SIGMAS)));
         }
         if !(0.0..=Self::MAX_INTENSITY).contains(&self.intensity) {
-            return Err(("intensity", format!("intensity {} must lie in [0, {}]", self.intensity, Self::MAX_INTENSITY)));
+            return Err((
+                "intensity",
+                format!("intensity {} must lie in [0, {}]", self.intensity, Self::MAX_INTENSITY),
+            ));
         }
         Ok(())
     }
