@@ -258,7 +258,7 @@ fn a_glowing_point_light_behind_a_pillar_matches_its_golden() {
 }
 
 #[test]
-fn glow_off_changes_nothing_and_on_changes_only_near_the_light() {
+fn glow_off_changes_nothing_and_on_changes_only_near_the_light_on_every_path() {
     let scene = Scene::builtin("cornell").unwrap();
     for path in [RenderPath::Forward, RenderPath::Deferred] {
         let base = common::with(common::sized(64, 64), |s| {
@@ -277,4 +277,11 @@ fn glow_off_changes_nothing_and_on_changes_only_near_the_light() {
         let bottom: f32 = added[added.len() / 2 + 4 * 64 * 8..].iter().sum();
         assert!(bottom.abs() < 1e-6, "{}: glow reached the floor ({bottom})", path.name());
     }
+    // Shadow volumes' depth has a stencil aspect: the sources pass reads its depth.
+    let volumes = common::with(common::sized(64, 64), |s| {
+        s.shadows.code(umbra::settings::Shadows::Volumes);
+        s.glow.code(GlowSettings { on: true, ..Default::default() });
+    });
+    let frame = common::render(scene, &volumes);
+    assert!(frame.timings.passes.iter().any(|p| p.name == "glow: sources"), "glow ran with shadow volumes");
 }

@@ -412,7 +412,9 @@ pub fn compile(
             State { read_stages: wait, ..State::fresh(layout) }
         })
         .collect();
-    // Per slot: everything its last finished occupant did.
+    // Per slot: everything its finished occupants did, all of them: a
+    // barrier covers only its own resource's range, and a later occupant
+    // may reach past the range of the one before it.
     let mut slot_last: Vec<Option<(vk::PipelineStageFlags2, vk::AccessFlags2)>> = vec![None; slots.len()];
     let mut barriers = Vec::with_capacity(order.len());
     for (pos, &p) in order.iter().enumerate() {
@@ -446,7 +448,8 @@ pub fn compile(
             if let (Some(s), Some(l)) = (slot_of[r.0], lifetimes[r.0]) {
                 if l.1 == pos {
                     let st = states[r.0];
-                    slot_last[s] = Some((st.all_stages(), st.write.map_or(vk::AccessFlags2::NONE, |w| w.1)));
+                    let done = (st.all_stages(), st.write.map_or(vk::AccessFlags2::NONE, |w| w.1));
+                    slot_last[s] = Some(slot_last[s].map_or(done, |(stage, access)| (stage | done.0, access | done.1)));
                 }
             }
         }
@@ -811,6 +814,28 @@ mod tests {
         assert!(ab.src_stage.contains(S::FRAGMENT_SHADER), "a was last sampled in a fragment shader");
         assert_eq!(ab.old_layout, L::UNDEFINED);
         assert!(c.barriers[0].iter().all(|x| !x.aliased), "the first occupant waits for nothing");
+    }
+
+    #[test]
+    fn an_aliased_resource_waits_for_every_earlier_occupant_of_its_memory() {
+        let mut g = G::new();
+        let big = g.buffer("big", 4096);
+        let small = g.buffer("small", 64);
+        let last = g.buffer("last", 1024);
+        let out = g.output_buffer("out");
+        g.pass("make big", &[(big, Access::TransferDst)]);
+        g.pass("draw big", &[(big, Access::VertexRead), (out, Access::TransferDst)]);
+        g.pass("make small", &[(small, Access::TransferDst)]);
+        g.pass("read small", &[(small, Access::StorageReadCompute), (out, Access::TransferDst)]);
+        g.pass("make last", &[(last, Access::TransferDst)]);
+        g.pass("last out", &[(last, Access::TransferSrc), (out, Access::TransferDst)]);
+        let c = g.compile().unwrap();
+        assert_eq!(c.slot_of[big.0], c.slot_of[small.0]);
+        assert_eq!(c.slot_of[big.0], c.slot_of[last.0]);
+        // `small`'s barrier covered only its 64 bytes of what `big` was
+        // drawn from: `last` waits for that vertex read itself.
+        let b = c.barriers[4].iter().find(|x| x.resource == last).unwrap();
+        assert!(b.aliased && b.src_stage.contains(S::VERTEX_ATTRIBUTE_INPUT | S::COMPUTE_SHADER), "{:?}", b.src_stage);
     }
 
     #[test]
