@@ -277,11 +277,17 @@ fn glow_off_changes_nothing_and_on_changes_only_near_the_light_on_every_path() {
         let bottom: f32 = added[added.len() / 2 + 4 * 64 * 8..].iter().sum();
         assert!(bottom.abs() < 1e-6, "{}: glow reached the floor ({bottom})", path.name());
     }
-    // Shadow volumes' depth has a stencil aspect: the sources pass reads its depth.
-    let volumes = common::with(common::sized(64, 64), |s| {
-        s.shadows.code(umbra::settings::Shadows::Volumes);
-        s.glow.code(GlowSettings { on: true, ..Default::default() });
-    });
-    let frame = common::render(scene, &volumes);
-    assert!(frame.timings.passes.iter().any(|p| p.name == "glow: sources"), "glow ran with shadow volumes");
+    // Shadow volumes' depth has a stencil aspect (the sources pass reads its
+    // depth), and their transients share memory with glow's; shadow maps on
+    // the deferred path.
+    use umbra::settings::Shadows;
+    for (path, shadows) in [(RenderPath::Forward, Shadows::Volumes), (RenderPath::Deferred, Shadows::Maps)] {
+        let settings = common::with(common::sized(64, 64), |s| {
+            s.path.code(path);
+            s.shadows.code(shadows);
+            s.glow.code(GlowSettings { on: true, ..Default::default() });
+        });
+        let frame = common::render(scene.clone(), &settings);
+        assert!(frame.timings.passes.iter().any(|p| p.name == "glow: sources"), "glow ran with {}", shadows.name());
+    }
 }

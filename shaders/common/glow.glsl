@@ -13,11 +13,14 @@ struct GlowFrame {
     vec4 intensity;  // x: the glow multiplier at full visibility
 };
 
-// One source: its emitted radiance and its triangles in the vertex buffer.
+// One source: its emitted radiance, the pixel rectangle its triangles
+// cover (a pixel outside it skips them) and its triangles in the vertex
+// buffer.
 struct GlowSource {
     vec4 emission;
-    uint first;  // first vertex
-    uint count;  // vertices (3 per triangle)
+    vec4 bounds;  // x, y least, x, y greatest
+    uint first;   // first vertex
+    uint count;   // vertices (3 per triangle)
     uint pad0;
     uint pad1;
 };

@@ -38,6 +38,9 @@ void main() {
     uint found = 0u;
     for (uint s = 0u; s < uint(src.frame.size.w); ++s) {
         GlowSource source = src.sources[s];
+        if (any(lessThan(c, source.bounds.xy)) || any(greaterThan(c, source.bounds.zw))) {
+            continue;
+        }
         for (uint k = source.first; k < source.first + source.count; k += 3u) {
             vec3 a = verts.v[k].xyz, b = verts.v[k + 1u].xyz, t = verts.v[k + 2u].xyz;
             float area = cross2(b.xy - a.xy, t.xy - a.xy);

@@ -14,12 +14,13 @@
 
 use crate::scene::{Camera, LightKind, Scene};
 use crate::settings::{GlowSettings, LIGHT_BILLBOARD_RADIUS, LIGHT_BILLBOARD_SEGMENTS};
-use crate::vk::bytes::{of_f32, of_u32};
+use crate::vk::bytes::{f32s, of_f32, of_u32};
 use glam::{DMat4, DVec3, DVec4, Vec3};
 
 /// The bytes of the sources' two buffers.
 pub struct Billboards {
-    /// `GlowFrame`, then a `GlowSource` per source.
+    /// `GlowFrame`, then a `GlowSource` per source (its emission, the
+    /// pixel rectangle its triangles cover, its vertices).
     pub sources: Vec<u8>,
     /// Each triangle's vertices: x, y in pixels of the extended image
     /// (rows down), the Vulkan depth, 0.
@@ -78,7 +79,12 @@ pub fn billboards(scene: &Scene, camera: &Camera, glow: &GlowSettings, size: (u3
                 t.iter().map(|&p| project(view_proj, p, size, margin as f64)).collect();
             vertices.extend(projected.iter().flatten().flat_map(|v| of_f32(v)));
         }
+        let corners = vertices[first as usize * 16..].chunks_exact(16).map(|v| f32s(&v[..8]));
+        let bounds = corners.fold([f32::MAX, f32::MAX, f32::MIN, f32::MIN], |[x0, y0, x1, y1], p| {
+            [x0.min(p[0]), y0.min(p[1]), x1.max(p[0]), y1.max(p[1])]
+        });
         sources.extend(of_f32(&emission.extend(0.0).to_array()));
+        sources.extend(of_f32(&bounds));
         sources.extend(of_u32(&[first, vertices.len() as u32 / 16 - first, 0, 0]));
     }
     if vertices.is_empty() {
