@@ -12,6 +12,7 @@
 //! - goldens (FLIP): the Cornell box's light quad glowing, and
 //!   assets/glow.toml's glowing point light behind a pillar; glow on and off
 //!   with zero validation messages on the forward and deferred paths.
+//!
 //! The weights' own oracle (their sum is erf((d + ½)/(σ√2))) is the unit
 //! test in `render/post/glow_blur.rs`.
 

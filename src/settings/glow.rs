@@ -151,7 +151,7 @@ mod tests {
 
         let mut sun = scene.clone();
         let direction = glam::Vec3::NEG_Y;
-        sun.lights.push(Light { kind: LightKind::Directional { direction }, glow: true, ..scene.lights[0].clone() });
+        sun.lights.push(Light { kind: LightKind::Directional { direction }, glow: true, ..scene.lights[0] });
         let e = on(4.0, 1.0).plan(&sun).expect_err("refused").to_string();
         assert!(e.contains("directional") && e.contains(&format!("light {}", sun.lights.len())), "{e}");
 

@@ -100,8 +100,8 @@ mod tests {
     /// The lecture's check: Σ_{i=−d..d} N_i telescopes to erf((d + ½)/(σ√2)).
     #[test]
     fn the_weights_sum_to_the_erf_of_their_reach() {
-        for sigma in [0.5, 1.0, 2.5, 4.0, 16.0] {
-            for d in [0, 1, 3, (3.0 * sigma as f64).ceil() as u32, 60] {
+        for sigma in [0.5f64, 1.0, 2.5, 4.0, 16.0] {
+            for d in [0, 1, 3, (3.0 * sigma).ceil() as u32, 60] {
                 let n = weights(sigma, d);
                 assert_eq!(n.len(), 2 * d as usize + 1);
                 let sum: f64 = n.iter().map(|&w| w as f64).sum();
