@@ -130,6 +130,8 @@ fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
         let forward = with(settings.clone(), |s| {
             s.path.code(RenderPath::Forward);
             s.read_hdr = true;
+            // The software path has no post chain: compared without glow.
+            s.glow.code(umbra::settings::GlowSettings { on: false, ..s.glow.value });
         });
         // The id AOV: the deferred G-buffer, shadows and shading aside
         // (coverage does not depend on them).

@@ -64,15 +64,22 @@ pub const LIGHT_BILLBOARD_RADIUS: f32 = 0.05;
 pub const LIGHT_BILLBOARD_SEGMENTS: usize = 16;
 
 impl super::Settings {
-    /// Glow as the plan takes it: None when off; refused on the software
-    /// path (it has no post chain) and past the sources' budget, naming
-    /// the scene and what to change.
+    /// Glow as the plan takes it: None when off, and on the software path
+    /// (it has no post chain) when a scene file asked for it; refused there
+    /// when a flag or key did, and past the sources' budget, naming the
+    /// scene and what to change.
     pub(super) fn glow_planned(&self, scene: &crate::scene::Scene) -> Result<Option<GlowSettings>, super::PlanError> {
         let glow = &self.glow;
         if !glow.value.on {
             return Ok(None);
         }
         if self.path.value == super::RenderPath::Software {
+            // A scene file's glow is for the GPU paths (as its visibility
+            // algorithm is for the software one); a flag or key asking for
+            // it now would do nothing.
+            if matches!(glow.origin, super::Origin::File { .. } | super::Origin::Default) {
+                return Ok(None);
+            }
             return super::plan::refuse(
                 &glow.origin,
                 format!("glow is a pass of the GPU paths' post chain, and {} chooses the software path: use path = \"forward\" or \"deferred\"", self.path.origin),
@@ -148,6 +155,9 @@ mod tests {
         s.path.set(RenderPath::Software, Origin::Flag("--path".into()));
         let e = s.plan(&scene).expect_err("refused").to_string();
         assert!(e.contains("software path") && e.contains("--path"), "{e}");
+        let file = Origin::File { path: "a.toml".into(), line: 3, key: "render.glow".into() };
+        s.glow.set(s.glow.value, file);
+        assert_eq!(s.plan(&scene).unwrap().technique.glow, None, "a file's glow is for the GPU paths");
 
         let mut sun = scene.clone();
         let direction = glam::Vec3::NEG_Y;
