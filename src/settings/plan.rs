@@ -81,6 +81,8 @@ pub struct Technique {
     /// Bump maps take the Newton-step texture-coordinate correction where
     /// their material asks for it (lecture section 56, `scene/bump.rs`).
     pub bump_correction: bool,
+    /// Glow around the scene's emitters (settings/glow.rs), when on.
+    pub glow: Option<crate::settings::GlowSettings>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -205,11 +207,12 @@ impl Default for Technique {
             lighting: None,
             gamut: Gamut::Clip,
             bump_correction: true,
+            glow: None,
         }
     }
 }
 
-fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
+pub(super) fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
     Err(PlanError { origin: origin.clone(), message: message.into() })
 }
 
@@ -287,6 +290,9 @@ impl Settings {
         // refused where it was written.
         if let Err((key, message)) = self.shadow_maps.value.check() {
             return refuse(&self.shadow_maps.origin.sub(key), message);
+        }
+        if let Err((key, message)) = self.glow.value.check() {
+            return refuse(&self.glow.origin.sub(key), message);
         }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
@@ -430,12 +436,14 @@ impl Settings {
                 Path::Forward { lighting, baked: self.lightmap.value }
             }
         };
+        let glow = self.glow_planned(scene)?;
         Ok(Technique {
             path,
             clip_planes,
             lighting,
             gamut: self.gamut.value,
             bump_correction: self.bump_correction.value,
+            glow,
         })
     }
 
