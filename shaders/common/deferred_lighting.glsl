@@ -9,7 +9,9 @@
 // rather than compute: it writes the radiance attachment the forward
 // blended pass then draws into, with no copy. Oracle: the CPU evaluation
 // of the same G-buffer in tests/deferred.rs. Pixels with no surface show
-// the environment's background.
+// the environment's background. With SSAO, the ambient factor of the
+// SSAO passes (shaders/ssao/blur.frag) multiplies the material's ambient
+// occlusion, so the ambient and environment diffuse terms.
 #include "lighting_constants.glsl"
 #include "brdf.glsl"
 #include "octahedral.glsl"
@@ -30,6 +32,12 @@ layout(set = 1, binding = 6) uniform texture2D g_depth;
 layout(set = 1, binding = 7) uniform sampler g_sampler;
 #ifdef STORED_POSITION
 layout(set = 1, binding = 8) uniform texture2D g_position;
+#endif
+#ifdef SSAO
+layout(set = 1, binding = 9) uniform texture2D ssao_factor;
+#define AMBIENT_FACTOR(at) FETCH(ssao_factor, at).r
+#else
+#define AMBIENT_FACTOR(at) 1.0
 #endif
 layout(location = 0) flat in uvec4 v_lighting;
 layout(location = 0) out vec4 radiance;
@@ -54,6 +62,7 @@ void main() {
         return;
     }
     vec4 albedo = FETCH(g_albedo, at);
+    albedo.a *= AMBIENT_FACTOR(at);
     vec4 nt = FETCH(g_normal, at);
     vec4 m = FETCH(g_material, at);
     vec4 emissive = FETCH(g_emissive, at);

@@ -4,7 +4,10 @@
 //! light. Blended materials are drawn forward on top, against the
 //! G-buffer's depth (with forward.rs's shading pass). The frame
 //! (`declare`): the G-buffer pass over the opaque and masked runs, the
-//! shadow maps if any, the lighting pass, then the blended runs.
+//! shadow maps if any, SSAO's passes if the plan has it (`post/ssao.rs`:
+//! its factor scales the lighting's ambient term, so they run before the
+//! lighting pass, and its bounced light after), the lighting pass, then
+//! the blended runs.
 //!
 //! The attachments (shaders/common/gbuffer.glsl writes them):
 //!
@@ -34,6 +37,7 @@ use super::draw::variants::Stage;
 use super::environment::EnvironmentInputs;
 use super::forward::{declare_blended, Target};
 use super::frame::Geometry;
+use super::post::ssao::{Ssao, SsaoImages};
 use super::shadow_maps::FrameMaps;
 use super::{Error, HDR_FORMAT};
 use crate::graph::{Bind, BufferHandle, FrameGraph, ImageHandle, Load, PassBuilder};
@@ -76,6 +80,9 @@ pub struct GBuffer {
     pub colors: Vec<ImageHandle>,
     pub position: Option<ImageHandle>,
     pub depth: ImageHandle,
+    /// SSAO's images, when the frame has it (made from the G-buffer, by
+    /// `post/ssao.rs`).
+    pub ssao: Option<SsaoImages>,
 }
 
 impl GBuffer {
@@ -95,7 +102,7 @@ impl GBuffer {
         });
         let depth = p.create_image("g-buffer depth", ImageDesc::new(w, h, super::DEPTH_FORMAT));
         p.depth(depth, Load::ClearDepth(1.0));
-        GBuffer { colors, position, depth }
+        GBuffer { colors, position, depth, ssao: None }
     }
 
     /// The colour attachment called `name` in `ATTACHMENTS`.
@@ -111,6 +118,7 @@ pub fn declare<'a>(
     geometry: &Geometry<'a>,
     lighting: &'a DeferredLighting,
     maps: Option<FrameMaps<'a>>,
+    ssao: Option<&'a Ssao>,
 ) -> (GBuffer, ImageHandle) {
     let draws = geometry.draws;
     let inputs = geometry.inputs.clone();
@@ -118,7 +126,7 @@ pub fn declare<'a>(
     let runs = geometry.runs.opaque.clone();
     let size = geometry.extent;
     let position = lighting.position;
-    let gbuffer = graph.add_pass("g-buffer", |p| {
+    let mut gbuffer = graph.add_pass("g-buffer", |p| {
         let g = GBuffer::create(p, size, position);
         inputs.declare(p, true, true);
         p.raster(move |cmd, res| {
@@ -128,15 +136,20 @@ pub fn declare<'a>(
         g
     });
     let constants = geometry.constants;
+    let clip_to_world = constants.view_proj.inverse();
+    gbuffer.ssao = ssao.map(|s| s.declare(graph, &gbuffer, clip_to_world, size));
     let params = LightingParams {
-        clip_to_world: constants.view_proj.inverse(),
+        clip_to_world,
         eye: constants.eye,
         extent: size,
         light_count: geometry.scene.lights.len(),
         pcf_radius: constants.pcf_radius,
     };
     let inputs = (geometry.inputs.lights, geometry.inputs.environment);
-    let radiance = lighting.declare(graph, &gbuffer, inputs, maps, params);
+    let mut radiance = lighting.declare(graph, &gbuffer, inputs, maps, params);
+    if let Some(s) = ssao {
+        radiance = s.declare_bounce(graph, &gbuffer, radiance, clip_to_world, size);
+    }
     declare_blended(graph, geometry, Target { radiance, load: Load::Keep, depth: gbuffer.depth });
     (gbuffer, radiance)
 }
@@ -173,13 +186,23 @@ pub struct DeferredLighting {
 
 impl DeferredLighting {
     /// The pass taking world positions from `position`, weighing lights by
-    /// shadow maps if `shadowed`.
-    pub fn new(ctx: &Arc<Context>, position: PositionSource, shadowed: bool) -> Result<DeferredLighting, Error> {
-        let fragment = match (position, shadowed) {
-            (PositionSource::Depth, false) => &shaders::DEFERRED_LIGHTING_FRAG,
-            (PositionSource::Stored, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
-            (PositionSource::Depth, true) => &shaders::DEFERRED_LIGHTING_SHADOWED_FRAG,
-            (PositionSource::Stored, true) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_FRAG,
+    /// shadow maps if `shadowed`, scaling the ambient term by SSAO's factor
+    /// if `ssao`.
+    pub fn new(
+        ctx: &Arc<Context>,
+        position: PositionSource,
+        shadowed: bool,
+        ssao: bool,
+    ) -> Result<DeferredLighting, Error> {
+        let fragment = match (position, shadowed, ssao) {
+            (PositionSource::Depth, false, false) => &shaders::DEFERRED_LIGHTING_FRAG,
+            (PositionSource::Stored, false, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
+            (PositionSource::Depth, true, false) => &shaders::DEFERRED_LIGHTING_SHADOWED_FRAG,
+            (PositionSource::Stored, true, false) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_FRAG,
+            (PositionSource::Depth, false, true) => &shaders::DEFERRED_LIGHTING_SSAO_FRAG,
+            (PositionSource::Stored, false, true) => &shaders::DEFERRED_LIGHTING_STORED_SSAO_FRAG,
+            (PositionSource::Depth, true, true) => &shaders::DEFERRED_LIGHTING_SHADOWED_SSAO_FRAG,
+            (PositionSource::Stored, true, true) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_SSAO_FRAG,
         };
         let pipeline = Pipeline::graphics(
             ctx,
@@ -192,7 +215,8 @@ impl DeferredLighting {
 
     /// Declare the lighting pass over `g`; returns the radiance it writes.
     /// Bound in declared order (`graph/bindings.rs`): the lights (set 0),
-    /// the G-buffer's images, its sampler and the stored position (set 1),
+    /// the G-buffer's images, its sampler, the stored position and SSAO's
+    /// factor (set 1),
     /// the shadow maps (set 3), the environment (set 5).
     fn declare<'a>(
         &'a self,
@@ -207,6 +231,7 @@ impl DeferredLighting {
         declared.extend(g.colors.iter().chain([&g.depth]).map(|&image| Bind::read(image)));
         declared.push(Bind::sampler(self.sampler.raw));
         declared.extend(g.position.map(Bind::read));
+        declared.extend(g.ssao.map(|s| Bind::read(s.factor)));
         declared.extend(maps.iter().flat_map(FrameMaps::binds));
         declared.extend(environment.binds());
         let push = params.bytes();

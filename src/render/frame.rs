@@ -11,6 +11,7 @@ use super::deferred::{DeferredLighting, GBuffer};
 use super::draw::constants::DrawConstants;
 use super::draw::variants::{depth_format, Pipelines};
 use super::draw::{Draws, FrameRuns, Inputs, SceneGpu};
+use super::post::ssao::Ssao;
 use super::shadow_maps::ShadowMaps;
 use super::shadow_volumes::ShadowVolumes;
 use super::{depth_prepass, forward, Error, RenderOptions};
@@ -33,7 +34,7 @@ pub struct Techniques {
 /// The objects of a plan's path, as `settings::plan::Path` is shaped.
 enum Built {
     Forward(ForwardBuilt),
-    Deferred { lighting: Box<DeferredLighting>, maps: Option<ShadowMaps> },
+    Deferred { lighting: Box<DeferredLighting>, maps: Option<ShadowMaps>, ssao: Option<Box<Ssao>> },
 }
 
 enum ForwardBuilt {
@@ -84,9 +85,10 @@ impl Techniques {
         let pipelines = Pipelines::new(ctx, &gpu.variants, technique)?;
         let maps = |m: Option<ShadowMapSettings>| m.map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose();
         let built = match technique.path {
-            Path::Deferred { position, maps: m, .. } => {
-                let lighting = Box::new(DeferredLighting::new(ctx, position, m.is_some())?);
-                Built::Deferred { lighting, maps: maps(m)? }
+            Path::Deferred { position, maps: m, ssao, .. } => {
+                let lighting = Box::new(DeferredLighting::new(ctx, position, m.is_some(), ssao.is_some())?);
+                let ssao = ssao.map(|s| Ssao::new(ctx, s).map(Box::new)).transpose()?;
+                Built::Deferred { lighting, maps: maps(m)?, ssao }
             }
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Built::Forward(ForwardBuilt::Lit(None)),
             Path::Forward { lighting: ForwardLighting::PerPixel { shadows, .. }, .. } => match shadows {
@@ -143,9 +145,9 @@ impl Techniques {
             extent: (w, h),
         };
         let images = match &self.built {
-            Built::Deferred { lighting, maps } => {
+            Built::Deferred { lighting, maps, ssao } => {
                 let maps = maps.as_ref().map(|m| m.declare(graph, &geometry));
-                let (gbuffer, radiance) = super::deferred::declare(graph, &geometry, lighting, maps);
+                let (gbuffer, radiance) = super::deferred::declare(graph, &geometry, lighting, maps, ssao.as_deref());
                 GeometryImages { depth: gbuffer.depth, radiance, gbuffer: Some(gbuffer) }
             }
             Built::Forward(built) => {

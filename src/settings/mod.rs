@@ -12,12 +12,14 @@
 mod choices;
 pub mod file;
 pub mod plan;
+pub mod ssao;
 
 pub use choices::{
     parse_choice, Aov, Choice, Hidden, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Style,
     Visibility,
 };
 pub use plan::{FramePlan, PlanError, RenderOptions, Technique};
+pub use ssao::SsaoSettings;
 
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
@@ -179,6 +181,10 @@ pub struct Settings {
     pub aovs: Sourced<Vec<Aov>>,
     /// Whether the frame shades with a baked lightmap.
     pub lightmap: Sourced<bool>,
+    /// Screen-space ambient occlusion on the deferred path (`--ssao`), and
+    /// how (`[render.ssao]`).
+    pub ssao: Sourced<bool>,
+    pub ssao_params: Sourced<SsaoSettings>,
     /// Also read back the linear HDR radiance (an EXR output).
     pub read_hdr: bool,
 }
@@ -206,6 +212,8 @@ impl Default for Settings {
             gamut: Sourced::default_value(Gamut::Clip),
             aovs: Sourced::default_value(Vec::new()),
             lightmap: Sourced::default_value(false),
+            ssao: Sourced::default_value(false),
+            ssao_params: Sourced::default_value(SsaoSettings::default()),
             read_hdr: false,
         }
     }

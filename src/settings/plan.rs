@@ -12,7 +12,7 @@
 
 use super::{
     Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
-    Visibility,
+    SsaoSettings, Visibility,
 };
 use crate::scene::color::Gamut;
 use crate::scene::lighting::{Lighting, Model};
@@ -85,8 +85,14 @@ pub enum Path {
     /// Each object shaded as it is drawn; `baked`: with the lightmap in
     /// place of the ambient.
     Forward { lighting: ForwardLighting, baked: bool },
-    /// A G-buffer, then one lighting pass (lecture section 52).
-    Deferred { shading: PixelShading, position: PositionSource, maps: Option<ShadowMapSettings> },
+    /// A G-buffer, then one lighting pass (lecture section 52), with
+    /// screen-space ambient occlusion between them if `ssao`.
+    Deferred {
+        shading: PixelShading,
+        position: PositionSource,
+        maps: Option<ShadowMapSettings>,
+        ssao: Option<SsaoSettings>,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -284,6 +290,9 @@ impl Settings {
         if let Err((key, message)) = self.shadow_maps.value.check() {
             return refuse(&self.shadow_maps.origin.sub(key), message);
         }
+        if let Err((key, message)) = self.ssao_params.value.check() {
+            return refuse(&self.ssao_params.origin.sub(key), message);
+        }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -305,7 +314,19 @@ impl Settings {
         let needs_gbuffer = [
             (!self.aovs.value.is_empty()).then_some(&self.aovs.origin),
             self.show.value.is_attachment().then_some(&self.show.origin),
+            self.ssao.value.then_some(&self.ssao.origin),
         ];
+        if self.ssao.value && !self.path.is_default() && self.path.value != RenderPath::Deferred {
+            return refuse(
+                &self.ssao.origin,
+                format!(
+                    "SSAO probes the deferred path's G-buffer (depth and normals) and darkens its lighting pass's \
+                     ambient term, and {} chooses the {} path: use path = \"deferred\", or turn SSAO off",
+                    self.path.origin,
+                    self.path.value.name()
+                ),
+            );
+        }
         match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
             (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
             (RenderPath::Software, Some(origin)) => refuse(
@@ -394,7 +415,8 @@ impl Settings {
                     );
                 }
                 let position = self.position.value;
-                Path::Deferred { shading: pixel, position, maps }
+                let ssao = self.ssao.value.then_some(self.ssao_params.value);
+                Path::Deferred { shading: pixel, position, maps, ssao }
             }
             // The software path reproduces the forward path's lighting.
             RenderPath::Forward | RenderPath::Software => {

@@ -15,6 +15,7 @@ pub mod anaglyph;
 pub mod depth_view;
 pub mod fullscreen;
 pub mod gbuffer_view;
+pub mod ssao;
 pub mod tonemap;
 
 use super::deferred::GBuffer;

@@ -7,7 +7,8 @@ use super::{SceneFileError, Source};
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
 use crate::settings::{
-    Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Visibility,
+    Choice, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows,
+    SsaoSettings, Visibility,
 };
 use glam::Vec4;
 use serde::Deserialize;
@@ -35,6 +36,18 @@ pub(super) struct RenderSpec {
     position: Option<Spanned<String>>,
     /// A lighting model for every material (overriding theirs).
     lighting: Option<Spanned<String>>,
+    /// Screen-space ambient occlusion (on unless `on = false`).
+    ssao: Option<Spanned<SsaoSpec>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SsaoSpec {
+    on: Option<bool>,
+    radius: Option<f32>,
+    directions: Option<u32>,
+    strength: Option<f32>,
+    bounce: Option<f32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -104,6 +117,17 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
             cascade_lambda: spec.cascade_lambda.unwrap_or(d.cascade_lambda),
         };
         s.shadow_maps.set(maps, src.origin(m, "render.shadow_maps"));
+    }
+    if let Some(t) = &spec.ssao {
+        let (spec, d) = (t.get_ref(), SsaoSettings::default());
+        let params = SsaoSettings {
+            radius: spec.radius.unwrap_or(d.radius),
+            directions: spec.directions.unwrap_or(d.directions),
+            strength: spec.strength.unwrap_or(d.strength),
+            bounce: spec.bounce.unwrap_or(d.bounce),
+        };
+        s.ssao_params.set(params, src.origin(t, "render.ssao"));
+        s.ssao.set(spec.on.unwrap_or(true), src.origin(t, "render.ssao"));
     }
     Ok(s)
 }
