@@ -20,7 +20,7 @@
 #include "cube.glsl"
 #define DPHI 2.399963229
 #define STEPS 4
-#define BIAS 0.02
+#define BIAS 0.005
 // src/settings/ssao.rs: SsaoSettings::DIRECTIONS.
 #define MAX_DIRECTIONS 512u
 layout(push_constant) uniform Params {
@@ -30,6 +30,9 @@ layout(push_constant) uniform Params {
     vec4 bounce;        // x: the bounced light's weight
 } params;
 
+// The vertex shader takes the constants only (a binding it declared would
+// be reflected as read in the vertex stage too).
+#ifndef SSAO_CONSTANTS_ONLY
 layout(set = 0, binding = 0) uniform texture2D g_depth;
 layout(set = 0, binding = 1) uniform texture2D g_normal;
 layout(set = 0, binding = 2) uniform sampler g_sampler;
@@ -85,4 +88,5 @@ ivec2 ssao_probe(mat4 world_to_clip, vec3 p, vec3 l) {
     }
     return ivec2(-1);
 }
+#endif
 #endif

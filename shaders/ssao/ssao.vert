@@ -3,6 +3,7 @@
 // viewport; the direction count reaches the fragment shader as a flat
 // varying, not a uniform loop bound (lavapipe recompiles, and leaks, a
 // shader whose loop a uniform bounds: forward/lambert.vert).
+#define SSAO_CONSTANTS_ONLY
 #include "ssao.glsl"
 layout(location = 0) flat out uvec4 v_counts;
 void main() {
