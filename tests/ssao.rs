@@ -339,3 +339,26 @@ fn the_cornell_box_with_ssao_matches_its_golden_image() {
     }
     common::assert_matches_golden("ssao_cornell.png", &frame);
 }
+
+#[test]
+fn a_scene_files_ssao_table_is_read_and_checked_by_key() {
+    use umbra::settings::file;
+    let scene = "[[object]]\nname = \"box\"\nshape = \"box\"\nsize = [1, 1, 1]\nalbedo = [0.5, 0.5, 0.5]\n";
+    let table = "[render.ssao]\nradius = 0.3\ndirections = 64\nstrength = 0.5\nbounce = 1.5\n";
+    let (_, settings) = file::parse("ao.toml", &format!("{scene}{table}")).unwrap();
+    let expected = SsaoSettings { radius: 0.3, directions: 64, strength: 0.5, bounce: 1.5 };
+    assert_eq!((settings.ssao.value, settings.ssao_params.value), (true, expected));
+    let (_, off) = file::parse("ao.toml", &format!("{scene}[render.ssao]\non = false\n")).unwrap();
+    assert!(!off.ssao.value);
+    let e = file::parse("ao.toml", &format!("{scene}[render.ssao]\ndirections = 1000\n")).unwrap_err().to_string();
+    eprintln!("{e}");
+    assert!(e.contains("ao.toml:6: render.ssao.directions: 1000 is out of range 1..=512"), "{e}");
+    let e = file::parse("ao.toml", &format!("{scene}[render.ssao]\nradios = 1\n")).unwrap_err().to_string();
+    assert!(e.contains("radios"), "{e}");
+    let e = file::parse("ao.toml", &format!("{scene}[render]\npath = \"forward\"\n[render.ssao]\n"))
+        .map(|(scene, s)| s.plan(&scene))
+        .unwrap()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("render.ssao: SSAO probes") && e.contains("render.path chooses the forward path"), "{e}");
+}

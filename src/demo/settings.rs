@@ -26,6 +26,8 @@ pub enum Action {
     /// The software path's visibility algorithm.
     CycleVisibility,
     ToggleLightmap,
+    /// Screen-space ambient occlusion on / off (the deferred path's).
+    ToggleSsao,
     /// A clip plane through the scene's centre, facing along the view.
     AddClipPlane,
     ClearClipPlanes,
@@ -67,6 +69,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
     (KeyCode::Digit7, "7", Action::CycleVisibility, "software path visibility: zbuffer, painter, bsp, scanline"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
+    (KeyCode::KeyO, "O", Action::ToggleSsao, "SSAO on / off (the deferred path; with the path unset, chooses it)"),
     (
         KeyCode::KeyC,
         "C",
@@ -164,6 +167,10 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
             s.lightmap.set(!s.lightmap.value, origin);
             line("lightmap", if s.lightmap.value { "on" } else { "off" }.into())
         }
+        Action::ToggleSsao => {
+            s.ssao.set(!s.ssao.value, origin);
+            line("ssao", if s.ssao.value { "on" } else { "off" }.into())
+        }
         Action::AddClipPlane => {
             let n = at.camera.direction.normalize();
             let mut planes = s.clip_planes.value.clone();
@@ -243,13 +250,17 @@ const STEPS: &[Action] = {
         CyclePath,
         CyclePosition,
         CyclePosition,
-        CyclePath, // deferred: stored, depth; software
+        ToggleSsao,
+        ToggleSsao, // SSAO on the deferred path, off
+        CyclePath,  // deferred: stored, depth; software
         CycleVisibility,
         CycleVisibility,
         CycleVisibility,
         Screenshot,      // the software path's frame
         CycleVisibility, // painter, bsp, scanline, zbuffer
         CyclePath,       // forward
+        ToggleSsao,
+        ToggleSsao, // refused on the forward path the key chose, off
         AddClipPlane,
         MoveClipPlane(2.0),
         MoveClipPlane(-1.0),
@@ -335,6 +346,7 @@ mod tests {
             (Action::CyclePosition, PositionSource::ALL.len()),
             (Action::ToggleLightmap, 2),
             (Action::ToggleStereo, 2),
+            (Action::ToggleSsao, 2),
         ];
         for (action, n) in presses {
             for _ in 0..n {
@@ -349,6 +361,7 @@ mod tests {
         };
         assert_eq!(values(&s), values(&start));
         assert_eq!((s.lightmap.value, s.stereo.value), (start.lightmap.value, start.stereo.value));
+        assert_eq!(s.ssao.value, start.ssao.value);
     }
 
     #[test]

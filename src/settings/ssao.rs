@@ -62,6 +62,44 @@ impl Default for SsaoSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::cornell::cornell_box;
+    use crate::settings::plan::Path;
+    use crate::settings::{Origin, RenderPath, Settings};
+
+    fn flag(name: &str) -> Origin {
+        Origin::Flag(name.into())
+    }
+
+    #[test]
+    fn ssao_plans_the_deferred_path_and_is_refused_on_the_others_by_name() {
+        let mut s = Settings::default();
+        s.ssao.set(true, flag("--ssao"));
+        let plan = s.plan(&cornell_box()).unwrap();
+        let params = SsaoSettings::default();
+        assert!(matches!(plan.technique.path, Path::Deferred { ssao: Some(p), .. } if p == params));
+        for path in [RenderPath::Forward, RenderPath::Software] {
+            s.path.set(path, Origin::Key("4".into()));
+            let e = s.plan(&cornell_box()).unwrap_err().to_string();
+            assert!(e.starts_with("--ssao: SSAO probes the deferred path's G-buffer"), "{e}");
+            assert!(e.contains(&format!("viewer key 4 chooses the {} path", path.name())), "{e}");
+        }
+        s.ssao.set(false, flag("--ssao"));
+        assert!(s.plan(&cornell_box()).is_ok(), "off, any path");
+        s.path.code(RenderPath::Deferred);
+        assert!(matches!(s.plan(&cornell_box()).unwrap().technique.path, Path::Deferred { ssao: None, .. }));
+    }
+
+    #[test]
+    fn an_out_of_range_value_is_refused_where_it_was_written() {
+        let mut s = Settings::default();
+        let file = Origin::File { path: "a.toml".into(), line: 9, key: "render.ssao".into() };
+        s.ssao_params.set(SsaoSettings { directions: 0, ..Default::default() }, file);
+        let e = s.plan(&cornell_box()).unwrap_err().to_string();
+        assert!(e.starts_with("a.toml:9: render.ssao.directions: 0 is out of range"), "{e}");
+        s.ssao_params.set(SsaoSettings { radius: -1.0, ..Default::default() }, flag("--ssao-radius"));
+        let e = s.plan(&cornell_box()).unwrap_err().to_string();
+        assert!(e.starts_with("--ssao-radius: -1 is out of range"), "{e}");
+    }
 
     #[test]
     fn the_default_is_in_range_and_each_limit_names_its_key() {
