@@ -160,7 +160,11 @@ fn corner(wall: bool) -> Scene {
     let mut objects = vec![Object::new("floor", floor, grey.clone())];
     if wall {
         let mut w = Mesh::default();
-        quad(&mut w, [[-1.0, 0.0, -0.6], [1.0, 0.0, -0.6], [1.0, 1.0, -0.6], [-1.0, 1.0, -0.6]], Vec3::new(0.0, 0.5, 1.0));
+        quad(
+            &mut w,
+            [[-1.0, 0.0, -0.6], [1.0, 0.0, -0.6], [1.0, 1.0, -0.6], [-1.0, 1.0, -0.6]],
+            Vec3::new(0.0, 0.5, 1.0),
+        );
         objects.push(Object::new("wall", w, grey));
     }
     let mut camera = Scene::builtin("cornell").unwrap().camera;
@@ -361,4 +365,35 @@ fn a_scene_files_ssao_table_is_read_and_checked_by_key() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("render.ssao: SSAO probes") && e.contains("render.path chooses the forward path"), "{e}");
+}
+
+/// Every lighting variant with SSAO (position from depth or stored, with
+/// or without shadow maps) renders with zero validation messages, and
+/// SSAO (no bounce) only ever darkens: never above the frame without it,
+/// and below it in the occluded corners.
+#[test]
+fn ssao_only_darkens_in_every_lighting_variant() {
+    use umbra::settings::{PositionSource, Shadows};
+    let size = 32;
+    let scene = Scene::builtin("cornell").unwrap();
+    for position in [PositionSource::Depth, PositionSource::Stored] {
+        for shadows in [Shadows::None, Shadows::Maps] {
+            let on = common::with(ssao_settings(size, params()), |s| {
+                s.position.code(position);
+                s.shadows.code(shadows);
+            });
+            let off = common::with(on.clone(), |s| s.ssao.code(false));
+            let (with, without) = common::with_gpu(|ctx| {
+                let frame = |settings: &Settings| {
+                    let (renderer, plan) = common::renderer(ctx, scene.clone(), settings);
+                    renderer.render(&plan.frame).unwrap().hdr.unwrap()
+                };
+                (frame(&on), frame(&off))
+            });
+            let brighter = with.iter().zip(&without).map(|(a, b)| a - b).fold(f32::MIN, f32::max);
+            let darkened = with.iter().zip(&without).filter(|(a, b)| *a < *b).count();
+            eprintln!("{position:?}, {shadows:?}: most brightened by {brighter:.2e}, {darkened} channels darkened");
+            assert!(brighter <= 1e-6 && darkened > 30, "{position:?}, {shadows:?}");
+        }
+    }
 }

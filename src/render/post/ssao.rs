@@ -48,26 +48,41 @@ pub struct SsaoImages {
 /// The SSAO passes' pipelines for one setting.
 pub struct Ssao {
     pub settings: SsaoSettings,
-    occlusion: Pipeline,
-    blur: Pipeline,
-    bounce: Option<Pipeline>,
+    occlusion: Stage,
+    blur: Stage,
+    bounce: Option<Stage>,
     sampler: Sampler,
 }
 
-fn pipeline(ctx: &Arc<Context>, name: &str, fragment: &Shader, format: vk::Format) -> Result<Pipeline, Error> {
-    let desc = GraphicsDesc::fullscreen(&shaders::SSAO_SSAO_VERT, fragment, std::slice::from_ref(&format));
-    Ok(Pipeline::graphics(ctx, name, &desc)?)
+/// One fullscreen pass: its name, the image it makes and the pipeline.
+struct Stage {
+    pass: &'static str,
+    image: &'static str,
+    format: vk::Format,
+    pipeline: Pipeline,
+}
+
+impl Stage {
+    fn new(
+        ctx: &Arc<Context>,
+        (pass, image): (&'static str, &'static str),
+        fragment: &Shader,
+        format: vk::Format,
+    ) -> Result<Stage, Error> {
+        let desc = GraphicsDesc::fullscreen(&shaders::SSAO_SSAO_VERT, fragment, std::slice::from_ref(&format));
+        Ok(Stage { pass, image, format, pipeline: Pipeline::graphics(ctx, pass, &desc)? })
+    }
 }
 
 impl Ssao {
     pub fn new(ctx: &Arc<Context>, settings: SsaoSettings) -> Result<Ssao, Error> {
         let bounce = (settings.bounce > 0.0)
-            .then(|| pipeline(ctx, "ssao bounce", &shaders::SSAO_BOUNCE_FRAG, HDR_FORMAT))
+            .then(|| Stage::new(ctx, ("ssao bounce", "radiance (bounced)"), &shaders::SSAO_BOUNCE_FRAG, HDR_FORMAT))
             .transpose()?;
         Ok(Ssao {
             settings,
-            occlusion: pipeline(ctx, "ssao", &shaders::SSAO_OCCLUSION_FRAG, FORMAT)?,
-            blur: pipeline(ctx, "ssao blur", &shaders::SSAO_BLUR_FRAG, FORMAT)?,
+            occlusion: Stage::new(ctx, ("ssao", "ssao unoccluded"), &shaders::SSAO_OCCLUSION_FRAG, FORMAT)?,
+            blur: Stage::new(ctx, ("ssao blur", "ssao factor"), &shaders::SSAO_BLUR_FRAG, FORMAT)?,
             bounce,
             sampler: Sampler::nearest(ctx, "ssao sampler")?,
         })
@@ -83,37 +98,34 @@ impl Ssao {
         bytes
     }
 
-    /// One fullscreen pass of `pipeline` over `g`'s depth and normals and
-    /// `inputs`, writing a new image of `format`.
-    #[allow(clippy::too_many_arguments)]
-    fn pass<'a>(
+    /// Declare `stage`'s pass over `g`'s depth and normals, then `inputs`
+    /// (bound in that order), seen through `clip_to_world` ((PV)⁻¹).
+    fn declare_stage<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
-        (name, image): (&str, &str),
-        pipeline: &'a Pipeline,
-        g: &GBuffer,
-        inputs: &[ImageHandle],
-        format: vk::Format,
-        (push, (w, h)): (Vec<u8>, (u32, u32)),
+        stage: &'a Stage,
+        (g, inputs): (&GBuffer, &[ImageHandle]),
+        clip_to_world: glam::Mat4,
+        (w, h): (u32, u32),
     ) -> ImageHandle {
+        let push = self.constants(clip_to_world, (w, h));
         let mut declared =
             vec![Bind::read(g.depth), Bind::read(g.attachment("normal")), Bind::sampler(self.sampler.raw)];
         declared.extend(inputs.iter().map(|&i| Bind::read(i)));
-        graph.add_pass(name, |p| {
-            let out = p.create_image(image, ImageDesc::new(w, h, format));
+        graph.add_pass(stage.pass, |p| {
+            let out = p.create_image(stage.image, ImageDesc::new(w, h, stage.format));
             p.color(out, Load::DontCare);
-            let bindings = p.bind(pipeline, &declared);
+            let bindings = p.bind(&stage.pipeline, &declared);
             p.raster(move |cmd, res| {
                 bindings.bind(cmd, res);
-                pipeline.layout.push(cmd, &push);
+                stage.pipeline.layout.push(cmd, &push);
                 unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
             });
             out
         })
     }
 
-    /// Declare the AO pass and its blur over `g` (seen through
-    /// `clip_to_world`, (PV)⁻¹); returns their images.
+    /// Declare the AO pass and its blur over `g`; returns their images.
     pub fn declare<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
@@ -121,11 +133,8 @@ impl Ssao {
         clip_to_world: glam::Mat4,
         extent: (u32, u32),
     ) -> SsaoImages {
-        let push = self.constants(clip_to_world, extent);
-        let unoccluded =
-            self.pass(graph, ("ssao", "ssao unoccluded"), &self.occlusion, g, &[], FORMAT, (push.clone(), extent));
-        let factor =
-            self.pass(graph, ("ssao blur", "ssao factor"), &self.blur, g, &[unoccluded], FORMAT, (push, extent));
+        let unoccluded = self.declare_stage(graph, &self.occlusion, (g, &[]), clip_to_world, extent);
+        let factor = self.declare_stage(graph, &self.blur, (g, &[unoccluded]), clip_to_world, extent);
         SsaoImages { unoccluded, factor }
     }
 
@@ -140,9 +149,8 @@ impl Ssao {
         extent: (u32, u32),
     ) -> ImageHandle {
         let Some(bounce) = &self.bounce else { return radiance };
-        let push = self.constants(clip_to_world, extent);
         let inputs = [radiance, g.attachment("albedo")];
-        self.pass(graph, ("ssao bounce", "radiance (bounced)"), bounce, g, &inputs, HDR_FORMAT, (push, extent))
+        self.declare_stage(graph, bounce, (g, &inputs), clip_to_world, extent)
     }
 }
 
