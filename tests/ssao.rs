@@ -157,7 +157,7 @@ fn corner(wall: bool) -> Scene {
     let mut floor = Mesh::default();
     quad(&mut floor, [[-1.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 0.0, -0.6], [-1.0, 0.0, -0.6]], Vec3::Y);
     let grey = Material::lambert(Vec3::splat(0.5), Vec3::ZERO);
-    let mut objects = vec![Object::new("floor", floor, grey.clone())];
+    let mut objects = vec![Object::new("floor", floor, grey)];
     if wall {
         let mut w = Mesh::default();
         quad(

@@ -82,7 +82,7 @@ ivec2 ssao_probe(mat4 world_to_clip, vec3 p, vec3 l) {
             continue;
         }
         vec3 b = ssao_world(at, d);
-        if (dot(q - b, ssao_normal(at)) < -BIAS * r && distance(q, b) < r) {
+        if (distance(q, b) < r && dot(q - b, ssao_normal(at)) < -BIAS * r) {
             return at;
         }
     }
