@@ -4,6 +4,7 @@
 //! file's; `Settings::plan` validates them.
 
 mod bake_command;
+mod ssao_flags;
 
 use anyhow::{bail, Result};
 use bake_command::{BakeArgs, BakeKnobs};
@@ -147,22 +148,8 @@ struct Common {
     /// [default: the scene file's, else quadrature].
     #[arg(long, value_parser = parse_diffuse)]
     env_diffuse: Option<DiffuseMethod>,
-    /// Screen-space ambient occlusion on the deferred path: on (the flag
-    /// alone) or off [default: the scene file's `[render.ssao]`, else off].
-    #[arg(long, value_name = "on|off", num_args = 0..=1, default_missing_value = "on", value_parser = parse_on_off)]
-    ssao: Option<bool>,
-    /// SSAO's hemisphere radius, metres [default: the scene file's, else 0.15].
-    #[arg(long, value_name = "M")]
-    ssao_radius: Option<f32>,
-    /// SSAO's directions per pixel [default: the scene file's, else 128].
-    #[arg(long, value_name = "N")]
-    ssao_directions: Option<u32>,
-    /// SSAO's strength, 0 to 1 [default: the scene file's, else 1].
-    #[arg(long, value_name = "S")]
-    ssao_strength: Option<f32>,
-    /// SSAO's bounced light weight, 0 (off) to 4 [default: the scene file's, else 0].
-    #[arg(long, value_name = "B")]
-    ssao_bounce: Option<f32>,
+    #[command(flatten)]
+    ssao: ssao_flags::SsaoFlags,
 }
 
 fn flag(name: &str) -> Origin {
@@ -201,26 +188,7 @@ impl Common {
         if let Some(v) = self.lighting {
             s.lighting.set(Some(v), flag("--lighting"));
         }
-        if let Some(v) = self.ssao {
-            s.ssao.set(v, flag("--ssao"));
-        }
-        let mut ssao = |name: &str, change: &dyn Fn(&mut umbra::settings::SsaoSettings)| {
-            let mut params = s.ssao_params.value;
-            change(&mut params);
-            s.ssao_params.set(params, flag(name));
-        };
-        if let Some(v) = self.ssao_radius {
-            ssao("--ssao-radius", &|p| p.radius = v);
-        }
-        if let Some(v) = self.ssao_directions {
-            ssao("--ssao-directions", &|p| p.directions = v);
-        }
-        if let Some(v) = self.ssao_strength {
-            ssao("--ssao-strength", &|p| p.strength = v);
-        }
-        if let Some(v) = self.ssao_bounce {
-            ssao("--ssao-bounce", &|p| p.bounce = v);
-        }
+        self.ssao.apply(s);
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
         }
@@ -331,14 +299,6 @@ fn parse_present(s: &str) -> Result<PresentMode, String> {
     }
 }
 
-fn parse_on_off(s: &str) -> Result<bool, String> {
-    match s {
-        "on" => Ok(true),
-        "off" => Ok(false),
-        _ => Err(format!("`{s}` is not one of: on, off")),
-    }
-}
-
 fn parse_plane(s: &str) -> Result<[f32; 4], String> {
     let numbers: Vec<f32> = s
         .split(',')
@@ -403,7 +363,7 @@ fn render_lines(args: &RenderArgs) -> Result<()> {
         ("--position", c.position.is_some()),
         ("--lighting", c.lighting.is_some()),
         ("--visibility", c.visibility.is_some()),
-        ("--ssao", c.ssao.is_some()),
+        ("--ssao, --ssao-*", c.ssao.given()),
         (
             "--env, --env-*",
             c.env.is_some() || c.env_intensity.is_some() || c.env_rotate.is_some() || c.env_diffuse.is_some(),

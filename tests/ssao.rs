@@ -397,3 +397,26 @@ fn ssao_only_darkens_in_every_lighting_variant() {
         }
     }
 }
+
+/// The command line refuses bad SSAO flags by name, writing nothing.
+#[test]
+fn bad_ssao_flags_are_refused_by_name() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["--ssao", "--ssao-directions", "0"], "--ssao-directions: 0 is out of range 1..=512"),
+        (&["--ssao", "--ssao-radius", "-1"], "--ssao-radius: -1 is out of range"),
+        (&["--path", "forward", "--ssao"], "--ssao: SSAO probes the deferred path's G-buffer"),
+        (&["--ssao", "maybe"], "`maybe` is not one of: on, off"),
+    ];
+    for (i, (flags, message)) in cases.into_iter().enumerate() {
+        let dir = common::fresh_dir(&format!("ssao-flags-{i}"));
+        let out = dir.join("out.png");
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["render", "cornell", "--size", "16x16", "--out", out.to_str().unwrap()])
+            .args(flags)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(matches!(o.status.code(), Some(1 | 2)) && err.contains(message), "{flags:?}: {err}");
+        assert!(!out.exists(), "{flags:?} wrote an image");
+    }
+}
