@@ -234,17 +234,14 @@ impl DeferredLighting {
         declared.extend(g.ssao.map(|s| Bind::read(s.factor)));
         declared.extend(maps.iter().flat_map(FrameMaps::binds));
         declared.extend(environment.binds());
-        let push = params.bytes();
-        graph.add_pass("deferred lighting", |p| {
-            let radiance = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
-            p.color(radiance, Load::DontCare);
-            let bindings = p.bind(&self.pipeline, &declared);
-            p.raster(move |cmd, res| {
-                bindings.bind(cmd, res);
-                self.pipeline.layout.push(cmd, &push);
-                unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
-            });
-            radiance
-        })
+        let radiance = ("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+        super::post::fullscreen::declare_pass(
+            graph,
+            "deferred lighting",
+            radiance,
+            &self.pipeline,
+            &declared,
+            params.bytes(),
+        )
     }
 }

@@ -4,7 +4,8 @@
 //! push constants, written to a new LDR image; bound in declared order
 //! (`graph/bindings.rs`).
 //! The tonemap, the depth view and the G-buffer views are this pass with
-//! their own shaders.
+//! their own shaders; `declare_pass` is the pass itself, which the deferred
+//! lighting and SSAO's passes declare too.
 
 use crate::graph::{Bind, BufferHandle, FrameGraph, ImageHandle, Load};
 use crate::render::{Error, RenderOptions, LDR_FORMAT};
@@ -39,20 +40,36 @@ impl Fullscreen {
         options: &RenderOptions,
         push: Vec<u8>,
     ) -> ImageHandle {
-        graph.add_pass(self.name, |p| {
-            let out = p.create_image("display", ImageDesc::new(options.width, options.height, LDR_FORMAT));
-            let mut declared = vec![Bind::read(input), Bind::sampler(self.sampler.raw)];
-            declared.extend(buffer.map(Bind::read));
-            let bindings = p.bind(&self.pipeline, &declared);
-            p.color(out, Load::DontCare);
-            p.raster(move |cmd, res| {
-                bindings.bind(cmd, res);
-                if !push.is_empty() {
-                    self.pipeline.layout.push(cmd, &push);
-                }
-                unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
-            });
-            out
-        })
+        let mut declared = vec![Bind::read(input), Bind::sampler(self.sampler.raw)];
+        declared.extend(buffer.map(Bind::read));
+        let out = ("display", ImageDesc::new(options.width, options.height, LDR_FORMAT));
+        declare_pass(graph, self.name, out, &self.pipeline, &declared, push)
     }
+}
+
+/// Declare pass `name`: one triangle over a new image (`image`: its name
+/// and description) drawn by `pipeline`, its resources bound in the order
+/// `declared`, with the push constants `push` (none when empty); returns
+/// the image.
+pub fn declare_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    name: &str,
+    (image, desc): (&str, ImageDesc),
+    pipeline: &'a Pipeline,
+    declared: &[Bind],
+    push: Vec<u8>,
+) -> ImageHandle {
+    graph.add_pass(name, |p| {
+        let out = p.create_image(image, desc);
+        let bindings = p.bind(pipeline, declared);
+        p.color(out, Load::DontCare);
+        p.raster(move |cmd, res| {
+            bindings.bind(cmd, res);
+            if !push.is_empty() {
+                pipeline.layout.push(cmd, &push);
+            }
+            unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
+        });
+        out
+    })
 }

@@ -23,7 +23,7 @@
 
 use super::super::deferred::GBuffer;
 use super::super::{Error, FrameImages, Renderer, HDR_FORMAT};
-use crate::graph::{Bind, FrameGraph, ImageHandle, Load};
+use crate::graph::{Bind, FrameGraph, ImageHandle};
 use crate::render::aov::{self, Aov};
 use crate::settings::SsaoSettings;
 use crate::vk::bytes::{of_f32, of_u32};
@@ -112,17 +112,8 @@ impl Ssao {
         let mut declared =
             vec![Bind::read(g.depth), Bind::read(g.attachment("normal")), Bind::sampler(self.sampler.raw)];
         declared.extend(inputs.iter().map(|&i| Bind::read(i)));
-        graph.add_pass(stage.pass, |p| {
-            let out = p.create_image(stage.image, ImageDesc::new(w, h, stage.format));
-            p.color(out, Load::DontCare);
-            let bindings = p.bind(&stage.pipeline, &declared);
-            p.raster(move |cmd, res| {
-                bindings.bind(cmd, res);
-                stage.pipeline.layout.push(cmd, &push);
-                unsafe { res.device().cmd_draw(cmd, 3, 1, 0, 0) };
-            });
-            out
-        })
+        let out = (stage.image, ImageDesc::new(w, h, stage.format));
+        super::fullscreen::declare_pass(graph, stage.pass, out, &stage.pipeline, &declared, push)
     }
 
     /// Declare the AO pass and its blur over `g`; returns their images.
