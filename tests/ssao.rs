@@ -17,6 +17,10 @@
 //! - the lighting: with only ambient light, the radiance with SSAO is the
 //!   radiance without it times the factor, pixel by pixel;
 //! - the bounced light: none where nothing is occluded, never negative;
+//! - SSAO only darkens, in every lighting variant (position from depth or
+//!   stored, with or without shadow maps);
+//! - a scene file's `[render.ssao]` and the `--ssao*` flags, read and
+//!   refused by key and by name;
 //! - a golden image of the Cornell box with SSAO (a GPU regression image,
 //!   written with UMBRA_BLESS=1; the oracles above check what it shows).
 //!

@@ -2,7 +2,8 @@
 //! every combination rule and limit of the renderer. What the plan's types
 //! cannot hold cannot be rendered: the deferred path has no shadow volumes
 //! and no Gouraud shading, Gouraud shading has no shadows, a lightmap
-//! shades only the forward path. The frame assembly (`render/`) matches
+//! shades only the forward path, SSAO runs only on the deferred path
+//! (`ssao.rs` holds its ranges). The frame assembly (`render/`) matches
 //! on the plan and never re-checks it; the CPU reference reads the same
 //! plan. A refusal names where each setting involved came from (file and
 //! line, flag, viewer key) and what to change.
