@@ -4,6 +4,7 @@
 //! file's; `Settings::plan` validates them.
 
 mod bake_command;
+mod ssao_flags;
 
 use anyhow::{bail, Result};
 use bake_command::{BakeArgs, BakeKnobs};
@@ -162,6 +163,8 @@ struct Common {
     /// The glow's intensity, 0 to 100 (turns glow on) [default: the scene file's, else 1].
     #[arg(long)]
     glow_intensity: Option<f32>,
+    #[command(flatten)]
+    ssao: ssao_flags::SsaoFlags,
 }
 
 fn flag(name: &str) -> Origin {
@@ -200,6 +203,7 @@ impl Common {
         if let Some(v) = self.lighting {
             s.lighting.set(Some(v), flag("--lighting"));
         }
+        self.ssao.apply(s);
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
         }
@@ -394,6 +398,7 @@ fn render_lines(args: &RenderArgs) -> Result<()> {
         ("--position", c.position.is_some()),
         ("--lighting", c.lighting.is_some()),
         ("--visibility", c.visibility.is_some()),
+        ("--ssao, --ssao-*", c.ssao.given()),
         (
             "--env, --env-*",
             c.env.is_some() || c.env_intensity.is_some() || c.env_rotate.is_some() || c.env_diffuse.is_some(),

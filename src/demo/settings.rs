@@ -30,6 +30,8 @@ pub enum Action {
     ToggleLightmap,
     /// Bump maps' Newton-step texture-coordinate correction on / off.
     ToggleBumpCorrection,
+    /// Screen-space ambient occlusion on / off (the deferred path's).
+    ToggleSsao,
     /// A clip plane through the scene's centre, facing along the view.
     AddClipPlane,
     ClearClipPlanes,
@@ -74,6 +76,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit7, "7", Action::CycleVisibility, "software path visibility: zbuffer, painter, bsp, scanline"),
     (KeyCode::KeyL, "L", Action::ToggleLightmap, "lightmap on / off (with `--lightmap FILE`)"),
     (KeyCode::KeyB, "B", Action::ToggleBumpCorrection, "bump maps' Newton-step texture-coordinate correction on / off"),
+    (KeyCode::KeyO, "O", Action::ToggleSsao, "SSAO on / off (the deferred path; with the path unset, chooses it)"),
     (
         KeyCode::KeyC,
         "C",
@@ -176,6 +179,10 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
             s.bump_correction.set(!s.bump_correction.value, origin);
             line("bump correction", if s.bump_correction.value { "on" } else { "off" }.into())
         }
+        Action::ToggleSsao => {
+            s.ssao.set(!s.ssao.value, origin);
+            line("ssao", if s.ssao.value { "on" } else { "off" }.into())
+        }
         Action::AddClipPlane => {
             let n = at.camera.direction.normalize();
             let mut planes = s.clip_planes.value.clone();
@@ -260,13 +267,17 @@ const STEPS: &[Action] = {
         CyclePath,
         CyclePosition,
         CyclePosition,
-        CyclePath, // deferred: stored, depth; software
+        ToggleSsao,
+        ToggleSsao, // SSAO on the deferred path, off
+        CyclePath,  // deferred: stored, depth; software
         CycleVisibility,
         CycleVisibility,
         CycleVisibility,
         Screenshot,      // the software path's frame
         CycleVisibility, // painter, bsp, scanline, zbuffer
         CyclePath,       // forward
+        ToggleSsao,
+        ToggleSsao, // refused on the forward path the key chose, off
         AddClipPlane,
         MoveClipPlane(2.0),
         MoveClipPlane(-1.0),
@@ -361,6 +372,7 @@ mod tests {
             (Action::ToggleStereo, 2),
             (Action::ToggleBumpCorrection, 2),
             (Action::ToggleGlow, 2),
+            (Action::ToggleSsao, 2),
         ];
         for (action, n) in presses {
             for _ in 0..n {
@@ -377,6 +389,7 @@ mod tests {
         assert_eq!((s.lightmap.value, s.stereo.value), (start.lightmap.value, start.stereo.value));
         assert_eq!(s.bump_correction.value, start.bump_correction.value);
         assert_eq!(s.glow.value, start.glow.value);
+        assert_eq!(s.ssao.value, start.ssao.value);
     }
 
     #[test]

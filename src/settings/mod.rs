@@ -13,6 +13,7 @@ mod choices;
 pub mod file;
 mod glow;
 pub mod plan;
+pub mod ssao;
 
 pub use choices::{
     parse_choice, Aov, Choice, Hidden, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Style,
@@ -20,6 +21,7 @@ pub use choices::{
 };
 pub use glow::{GlowSettings, LIGHT_BILLBOARD_RADIUS, LIGHT_BILLBOARD_SEGMENTS, MAX_GLOW_SOURCES, MAX_GLOW_TRIANGLES};
 pub use plan::{FramePlan, PlanError, RenderOptions, Technique};
+pub use ssao::SsaoSettings;
 
 use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
@@ -184,6 +186,10 @@ pub struct Settings {
     /// Bump maps' Newton-step texture-coordinate correction (where their
     /// material asks for it).
     pub bump_correction: Sourced<bool>,
+    /// Screen-space ambient occlusion on the deferred path (`--ssao`), and
+    /// how (`[render.ssao]`).
+    pub ssao: Sourced<bool>,
+    pub ssao_params: Sourced<SsaoSettings>,
     /// Also read back the linear HDR radiance (an EXR output).
     pub read_hdr: bool,
     /// Glow around emitters (lecture section 53).
@@ -214,6 +220,8 @@ impl Default for Settings {
             aovs: Sourced::default_value(Vec::new()),
             lightmap: Sourced::default_value(false),
             bump_correction: Sourced::default_value(true),
+            ssao: Sourced::default_value(false),
+            ssao_params: Sourced::default_value(SsaoSettings::default()),
             read_hdr: false,
             glow: Sourced::default_value(GlowSettings::default()),
         }

@@ -2,7 +2,8 @@
 //! every combination rule and limit of the renderer. What the plan's types
 //! cannot hold cannot be rendered: the deferred path has no shadow volumes
 //! and no Gouraud shading, Gouraud shading has no shadows, a lightmap
-//! shades only the forward path. The frame assembly (`render/`) matches
+//! shades only the forward path, SSAO runs only on the deferred path
+//! (`ssao.rs` holds its ranges). The frame assembly (`render/`) matches
 //! on the plan and never re-checks it; the CPU reference reads the same
 //! plan. A refusal names where each setting involved came from (file and
 //! line, flag, viewer key) and what to change.
@@ -12,7 +13,7 @@
 
 use super::{
     Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
-    Visibility,
+    SsaoSettings, Visibility,
 };
 use crate::scene::color::Gamut;
 use crate::scene::lighting::{Lighting, Model};
@@ -90,8 +91,14 @@ pub enum Path {
     /// Each object shaded as it is drawn; `baked`: with the lightmap in
     /// place of the ambient.
     Forward { lighting: ForwardLighting, baked: bool },
-    /// A G-buffer, then one lighting pass (lecture section 52).
-    Deferred { shading: PixelShading, position: PositionSource, maps: Option<ShadowMapSettings> },
+    /// A G-buffer, then one lighting pass (lecture section 52), with
+    /// screen-space ambient occlusion between them if `ssao`.
+    Deferred {
+        shading: PixelShading,
+        position: PositionSource,
+        maps: Option<ShadowMapSettings>,
+        ssao: Option<SsaoSettings>,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -294,6 +301,9 @@ impl Settings {
         if let Err((key, message)) = self.glow.value.check() {
             return refuse(&self.glow.origin.sub(key), message);
         }
+        if let Err((key, message)) = self.ssao_params.value.check() {
+            return refuse(&self.ssao_params.origin.sub(key), message);
+        }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -315,7 +325,19 @@ impl Settings {
         let needs_gbuffer = [
             (!self.aovs.value.is_empty()).then_some(&self.aovs.origin),
             self.show.value.is_attachment().then_some(&self.show.origin),
+            self.ssao.value.then_some(&self.ssao.origin),
         ];
+        if self.ssao.value && !self.path.is_default() && self.path.value != RenderPath::Deferred {
+            return refuse(
+                &self.ssao.origin,
+                format!(
+                    "SSAO probes the deferred path's G-buffer (depth and normals) and darkens its lighting pass's \
+                     ambient term, and {} chooses the {} path: use path = \"deferred\", or turn SSAO off",
+                    self.path.origin,
+                    self.path.value.name()
+                ),
+            );
+        }
         match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
             (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
             (RenderPath::Software, Some(origin)) => refuse(
@@ -404,7 +426,8 @@ impl Settings {
                     );
                 }
                 let position = self.position.value;
-                Path::Deferred { shading: pixel, position, maps }
+                let ssao = self.ssao.value.then_some(self.ssao_params.value);
+                Path::Deferred { shading: pixel, position, maps, ssao }
             }
             // The software path reproduces the forward path's lighting.
             RenderPath::Forward | RenderPath::Software => {

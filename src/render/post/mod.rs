@@ -18,6 +18,7 @@ pub mod gbuffer_view;
 pub mod glow;
 pub mod glow_blur;
 pub mod glow_sources;
+pub mod ssao;
 pub mod tonemap;
 
 use super::deferred::GBuffer;

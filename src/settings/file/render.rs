@@ -8,7 +8,7 @@ use crate::scene::color::Gamut;
 use crate::scene::lighting::Model;
 use crate::settings::{
     Choice, GlowSettings, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings,
-    Shadows, Visibility,
+    Shadows, SsaoSettings, Visibility,
 };
 use glam::Vec4;
 use serde::Deserialize;
@@ -38,6 +38,8 @@ pub(super) struct RenderSpec {
     lighting: Option<Spanned<String>>,
     /// Glow around emitters: `[render.glow]` with on, sigma, intensity.
     glow: Option<Spanned<GlowSpec>>,
+    /// Screen-space ambient occlusion (on unless `on = false`).
+    ssao: Option<Spanned<SsaoSpec>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -46,6 +48,16 @@ struct GlowSpec {
     on: Option<bool>,
     sigma: Option<f32>,
     intensity: Option<f32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SsaoSpec {
+    on: Option<bool>,
+    radius: Option<f32>,
+    directions: Option<u32>,
+    strength: Option<f32>,
+    bounce: Option<f32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -124,6 +136,17 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
             intensity: spec.intensity.unwrap_or(d.intensity),
         };
         s.glow.set(glow, src.origin(g, "render.glow"));
+    }
+    if let Some(t) = &spec.ssao {
+        let (spec, d) = (t.get_ref(), SsaoSettings::default());
+        let params = SsaoSettings {
+            radius: spec.radius.unwrap_or(d.radius),
+            directions: spec.directions.unwrap_or(d.directions),
+            strength: spec.strength.unwrap_or(d.strength),
+            bounce: spec.bounce.unwrap_or(d.bounce),
+        };
+        s.ssao_params.set(params, src.origin(t, "render.ssao"));
+        s.ssao.set(spec.on.unwrap_or(true), src.origin(t, "render.ssao"));
     }
     Ok(s)
 }
