@@ -147,6 +147,23 @@ struct Common {
     /// [default: the scene file's, else quadrature].
     #[arg(long, value_parser = parse_diffuse)]
     env_diffuse: Option<DiffuseMethod>,
+    /// MSAA: samples a pixel of the forward path, one of the device's
+    /// counts (`umbra info`; lavapipe: 1 or 4) [default: the scene file's, else 1].
+    #[arg(long, value_name = "N")]
+    msaa: Option<u32>,
+    /// Anisotropic texture filtering: on or off [default: the scene
+    /// file's, else on where the device has samplerAnisotropy].
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    anisotropy: Option<bool>,
+}
+
+/// `on` or `off`.
+fn parse_on_off(s: &str) -> Result<bool, String> {
+    match s {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("`{s}` is not one of: on, off")),
+    }
 }
 
 fn flag(name: &str) -> Origin {
@@ -184,6 +201,12 @@ impl Common {
         }
         if let Some(v) = self.lighting {
             s.lighting.set(Some(v), flag("--lighting"));
+        }
+        if let Some(v) = self.msaa {
+            s.msaa.set(v, flag("--msaa"));
+        }
+        if let Some(v) = self.anisotropy {
+            s.anisotropy.set(v, flag("--anisotropy"));
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
@@ -551,6 +574,9 @@ fn info() -> Result<()> {
     }
     let ctx = Context::new(&ContextOptions::from_env())?;
     println!("umbra uses: {}", ctx.info.name);
+    let counts: Vec<String> = ctx.info.msaa_counts.iter().map(u32::to_string).collect();
+    let anisotropy = ctx.info.max_anisotropy.map_or("none".into(), |a| format!("up to {a}"));
+    println!("MSAA counts (--msaa): {}; anisotropic filtering: {anisotropy}", counts.join(", "));
     Ok(())
 }
 

@@ -13,6 +13,14 @@ pub enum Access {
     DepthStencilWrite,
     /// Depth(-stencil) attachment, tested but not written.
     DepthStencilRead,
+    /// The single-sample target a raster pass resolves a multisampled
+    /// colour attachment into at its end (the average of the samples).
+    ColorResolve,
+    /// The single-sample target a raster pass resolves a multisampled
+    /// depth(-stencil) attachment into at its end (sample 0). Resolves run
+    /// in the colour-output stage with colour-attachment writes, whatever
+    /// the aspect (the spec's "Render Pass Load/Store/Resolve" rules).
+    DepthResolve,
     /// Sampled image or read in a fragment shader.
     SampledFragment,
     /// Sampled image read in a compute shader.
@@ -61,10 +69,12 @@ pub struct AccessInfo {
 }
 
 impl Access {
-    pub const ALL: [Access; 18] = [
+    pub const ALL: [Access; 20] = [
         Access::ColorAttachment,
         Access::DepthStencilWrite,
         Access::DepthStencilRead,
+        Access::ColorResolve,
+        Access::DepthResolve,
         Access::SampledFragment,
         Access::SampledCompute,
         Access::UniformRead,
@@ -115,6 +125,24 @@ impl Access {
                 L::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
                 true,
                 false,
+                U::DEPTH_STENCIL_ATTACHMENT,
+                B::empty(),
+            ),
+            Access::ColorResolve => (
+                S::COLOR_ATTACHMENT_OUTPUT,
+                A::COLOR_ATTACHMENT_WRITE,
+                L::COLOR_ATTACHMENT_OPTIMAL,
+                false,
+                true,
+                U::COLOR_ATTACHMENT,
+                B::empty(),
+            ),
+            Access::DepthResolve => (
+                S::COLOR_ATTACHMENT_OUTPUT | fragment_tests,
+                A::COLOR_ATTACHMENT_WRITE | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+                L::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                false,
+                true,
                 U::DEPTH_STENCIL_ATTACHMENT,
                 B::empty(),
             ),

@@ -522,6 +522,7 @@ mod tests {
                 kind: PassKind::Transfer,
                 accesses: accesses.to_vec(),
                 attachments: Vec::new(),
+                resolves: Vec::new(),
                 binding_error: None,
             });
             self.passes.len() - 1

@@ -10,7 +10,7 @@
 
 use super::cache::{Lease, SlotKey, Transient, TransientCache};
 use super::compile::{compile, Barrier, Compiled, MemoryNeeds};
-use super::{FrameGraph, Load, PassKind, RawResource, ResourceKind};
+use super::{Access, FrameGraph, Load, PassKind, RawResource, ResourceKind};
 use crate::vk::commands::Commands;
 use crate::vk::descriptors::{DescriptorArena, DescriptorSet};
 use crate::vk::memory::aspect_of;
@@ -373,12 +373,24 @@ fn begin_rendering(
             Load::DontCare => (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default()),
         };
         let store_op = if access.info().writes { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::NONE };
-        let info = vk::RenderingAttachmentInfo::default()
+        let mut info = vk::RenderingAttachmentInfo::default()
             .image_view(resources.view(super::ImageHandle(at.resource)))
             .image_layout(access.info().layout)
             .load_op(load_op)
             .store_op(store_op)
             .clear_value(clear);
+        let aspect = aspect_of(desc.format);
+        if let Some(&(_, into)) = pass.resolves.iter().find(|(from, _)| *from == at.resource) {
+            let (mode, kind) = if aspect.contains(vk::ImageAspectFlags::DEPTH) {
+                (vk::ResolveModeFlags::SAMPLE_ZERO, Access::DepthResolve)
+            } else {
+                (vk::ResolveModeFlags::AVERAGE, Access::ColorResolve)
+            };
+            info = info
+                .resolve_mode(mode)
+                .resolve_image_view(resources.view(super::ImageHandle(into)))
+                .resolve_image_layout(kind.info().layout);
+        }
         match extent {
             None => extent = Some(desc.extent()),
             Some(e) if e != desc.extent() => {
@@ -386,7 +398,6 @@ fn begin_rendering(
             }
             _ => {}
         }
-        let aspect = aspect_of(desc.format);
         if aspect.contains(vk::ImageAspectFlags::DEPTH) {
             depth = Some((info, aspect.contains(vk::ImageAspectFlags::STENCIL)));
         } else {

@@ -136,6 +136,9 @@ pub struct PassDecl {
     pub kind: PassKind,
     pub accesses: Vec<(ResourceId, Access)>,
     pub attachments: Vec<Attachment>,
+    /// Multisampled attachments resolved at the pass's end: (attachment,
+    /// its single-sample target).
+    pub resolves: Vec<(ResourceId, ResourceId)>,
     /// The first of its declared bindings that did not match its
     /// pipeline's reflection; the compile reports it.
     pub binding_error: Option<BindingError>,
@@ -253,6 +256,7 @@ impl<'a> FrameGraph<'a> {
             kind: PassKind::Transfer,
             accesses: Vec::new(),
             attachments: Vec::new(),
+            resolves: Vec::new(),
             binding_error: None,
         });
         self.records.push(None);
@@ -319,6 +323,19 @@ impl<'a> PassBuilder<'_, 'a> {
     pub fn depth_read(&mut self, h: ImageHandle) {
         self.read(h, Access::DepthStencilRead);
         self.pass().attachments.push(Attachment { resource: h.id(), load: Load::Keep });
+    }
+
+    /// Resolve `from`, an attachment declared before in this pass, into
+    /// the single-sample `into` when the pass ends: colour by the average
+    /// of its samples, depth(-stencil) by sample 0.
+    pub fn resolve(&mut self, from: ImageHandle, into: ImageHandle) {
+        assert!(self.pass().attachments.iter().any(|a| a.resource == from.id()), "resolve an attachment of the pass");
+        let depth = match &self.graph.resources[from.id().0].kind {
+            ResourceKind::Image(d) => d.aspect().contains(vk::ImageAspectFlags::DEPTH),
+            ResourceKind::Buffer { .. } => unreachable!("attachments are images"),
+        };
+        self.write(into, if depth { Access::DepthResolve } else { Access::ColorResolve });
+        self.pass().resolves.push((from.id(), into.id()));
     }
 
     fn set(&mut self, kind: PassKind, record: impl FnOnce(vk::CommandBuffer, &Resources) + 'a) {

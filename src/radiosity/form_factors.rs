@@ -124,6 +124,7 @@ impl FormFactors {
                 blend: Blend::Off,
                 stencil: None,
                 depth_bias: None,
+                samples: 1,
             },
         )?;
         let reduce = Pipeline::compute(ctx, "hemicube reduction", &shaders::RADIOSITY_REDUCE_COMP)?;

@@ -21,7 +21,7 @@ pub fn declare<'a>(graph: &mut FrameGraph<'a>, geometry: &Geometry<'a>, format: 
     let masked = draws.masked(&runs);
     let push = geometry.every_light();
     graph.add_pass("depth pre-pass", |p| {
-        let depth = p.create_image("depth", ImageDesc::new(w, h, format));
+        let depth = p.create_image("depth", ImageDesc::new(w, h, format).with_samples(geometry.samples));
         p.depth(depth, Load::ClearDepth(1.0));
         inputs.declare(p, false, masked);
         p.raster(move |cmd, res| {

@@ -42,7 +42,7 @@ pub fn declare<'a>(
     maps: Option<FrameMaps<'a>>,
 ) -> ImageHandle {
     let (w, h) = geometry.extent;
-    let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+    let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT).with_samples(geometry.samples));
     let mut runs = geometry.runs.opaque.clone();
     runs.extend(geometry.runs.blended.iter().copied());
     let background = geometry.draws.pipelines.background();

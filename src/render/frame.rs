@@ -3,8 +3,9 @@
 //! frame matches on the plan's path and shadows to declare them, room by
 //! room: the depth pre-pass (`depth_prepass.rs`), forward shading
 //! (`forward.rs`), shadow maps (`shadow_maps.rs`), shadow volumes
-//! (`shadow_volumes.rs`), or the G-buffer and deferred lighting
-//! (`deferred.rs`); the post chain and display follow (`post/`).
+//! (`shadow_volumes.rs`), the MSAA resolve (`resolve.rs`), or the G-buffer
+//! and deferred lighting (`deferred.rs`); the post chain and display follow
+//! (`post/`).
 //! Oracle: the golden and reference tests of every technique (tests/).
 
 use super::deferred::{DeferredLighting, GBuffer};
@@ -13,7 +14,7 @@ use super::draw::variants::{depth_format, Pipelines};
 use super::draw::{Draws, FrameRuns, Inputs, SceneGpu};
 use super::shadow_maps::ShadowMaps;
 use super::shadow_volumes::ShadowVolumes;
-use super::{depth_prepass, forward, Error, RenderOptions};
+use super::{depth_prepass, forward, resolve, Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
 use crate::scene::bounds::Frustum;
 use crate::scene::{Camera, Scene};
@@ -53,6 +54,8 @@ pub struct Geometry<'a> {
     /// The frame's constants with no lights and no base term.
     pub constants: DrawConstants,
     pub extent: (u32, u32),
+    /// Samples a pixel of the geometry passes' attachments (MSAA; 1: off).
+    pub samples: u32,
 }
 
 impl Geometry<'_> {
@@ -81,6 +84,7 @@ pub struct GeometryImages {
 impl Techniques {
     /// Build `technique`'s pipelines and passes for the scene uploaded as `gpu`.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, gpu: &SceneGpu, technique: &Technique) -> Result<Techniques, Error> {
+        technique.check_device(&ctx.info)?;
         let pipelines = Pipelines::new(ctx, &gpu.variants, technique)?;
         let maps = |m: Option<ShadowMapSettings>| m.map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose();
         let built = match technique.path {
@@ -93,7 +97,7 @@ impl Techniques {
                 ForwardShadows::None => Built::Forward(ForwardBuilt::Lit(None)),
                 ForwardShadows::Maps(m) => Built::Forward(ForwardBuilt::Lit(maps(Some(m))?)),
                 ForwardShadows::Volumes { counting, open_casters } => Built::Forward(ForwardBuilt::Volumes(Box::new(
-                    ShadowVolumes::new(ctx, scene, (counting, open_casters))?,
+                    ShadowVolumes::new(ctx, scene, (counting, open_casters), technique.msaa.value)?,
                 ))),
             },
         };
@@ -141,6 +145,7 @@ impl Techniques {
                 baked: technique.baked(),
             },
             extent: (w, h),
+            samples: technique.msaa.value,
         };
         let images = match &self.built {
             Built::Deferred { lighting, maps } => {
@@ -157,6 +162,9 @@ impl Techniques {
                         forward::declare(graph, &geometry, depth, maps)
                     }
                 };
+                // The post chain reads single-sample images.
+                let (radiance, depth) =
+                    if geometry.samples > 1 { resolve::declare(graph, radiance, depth) } else { (radiance, depth) };
                 GeometryImages { depth, radiance, gbuffer: None }
             }
         };

@@ -64,7 +64,9 @@ fn block(m: &Material) -> Vec<u8> {
     bytes
 }
 
-pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
+/// A material texture's sampler; `max_anisotropy`: anisotropic filtering
+/// up to that ratio (the device's `maxSamplerAnisotropy`), None: off.
+pub fn sampler_info(s: &SamplerDesc, max_anisotropy: Option<f32>) -> vk::SamplerCreateInfo<'static> {
     let filter = |f: Filter| match f {
         Filter::Nearest => vk::Filter::NEAREST,
         Filter::Linear => vk::Filter::LINEAR,
@@ -87,6 +89,8 @@ pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
         .address_mode_v(wrap(s.wrap_v))
         .address_mode_w(vk::SamplerAddressMode::REPEAT)
         .max_lod(max_lod)
+        .anisotropy_enable(max_anisotropy.is_some())
+        .max_anisotropy(max_anisotropy.unwrap_or(1.0))
 }
 
 /// sRGB-encoded 8-bit colour to linear (the exact inverse transfer
@@ -134,15 +138,23 @@ impl Interned {
 impl Materials {
     /// Upload `list` (each distinct material once) with the textures of
     /// `scene` they use; sets are allocated from `layout` (the shading
-    /// pipeline's).
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, list: Vec<Material>, layout: &PipelineLayout) -> Result<Self, Error> {
+    /// pipeline's); samplers filter anisotropically where `anisotropic`
+    /// and the device can.
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        list: Vec<Material>,
+        layout: &PipelineLayout,
+        anisotropic: bool,
+    ) -> Result<Self, Error> {
+        let anisotropy = ctx.info.max_anisotropy.filter(|_| anisotropic);
         // (0.5, 0.5, 1) decodes to exactly (0, 0, 1): the normal unchanged.
         let flat_normal = [0.5, 0.5, 1.0, 1.0];
         let mut images = vec![
             upload_texture(ctx, "white texture", 1, 1, false, &[[1.0; 4]])?,
             upload_texture(ctx, "flat normal texture", 1, 1, false, &[flat_normal])?,
         ];
-        let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default()))?];
+        let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default(), anisotropy))?];
         let mut image_of: HashMap<(usize, bool), usize> = HashMap::new();
         let mut sampler_of: HashMap<usize, usize> = HashMap::new();
         for m in &list {
@@ -162,7 +174,7 @@ impl Materials {
                     samplers.push(Sampler::new(
                         ctx,
                         &format!("{} sampler", texture.name),
-                        &sampler_info(&texture.sampler),
+                        &sampler_info(&texture.sampler, anisotropy),
                     )?);
                     e.insert(samplers.len() - 1);
                 }

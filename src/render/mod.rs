@@ -29,6 +29,7 @@ pub mod output;
 pub mod post;
 pub mod present;
 pub mod readback;
+pub mod resolve;
 pub mod shadow_casters;
 pub mod shadow_maps;
 pub mod shadow_volumes;
@@ -141,7 +142,7 @@ impl Renderer {
                 if baked.is_some() { "given" } else { "not given" }
             )));
         }
-        let mut gpu = draw::SceneGpu::new(ctx, scene, baked)?;
+        let mut gpu = draw::SceneGpu::new(ctx, scene, baked, technique.anisotropy)?;
         gpu.set_clip_planes(technique)?;
         let techniques = Techniques::new(ctx, scene, &gpu, technique)?;
         Ok((gpu, techniques))
@@ -183,9 +184,14 @@ impl Renderer {
     /// frame. Waits for the GPU before replacing what frames in flight use.
     pub fn set_technique(&mut self, technique: &Technique) -> Result<(), Error> {
         let old = &self.techniques.technique;
-        let (rebuild, clip) = (technique.path != old.path, technique.clip_planes != old.clip_planes);
-        if rebuild || clip {
+        let rebuild = technique.path != old.path || technique.msaa.value != old.msaa.value;
+        let clip = technique.clip_planes != old.clip_planes;
+        let anisotropy = technique.anisotropy != old.anisotropy;
+        if rebuild || clip || anisotropy {
             self.ctx.wait_idle()?;
+        }
+        if anisotropy {
+            self.gpu.set_anisotropy(&self.ctx, &self.scene, technique.anisotropy)?;
         }
         if rebuild {
             self.techniques = Techniques::new(&self.ctx, &self.scene, &self.gpu, technique)?;

@@ -83,11 +83,13 @@ fn stencil_ops(counting: Counting) -> StencilState {
 impl ShadowVolumes {
     /// The volumes of `scene`'s casters, counted as `counting` says (the
     /// plan has checked the camera is perspective and there are no clip
-    /// planes).
+    /// planes) in a stencil of `samples` a pixel: with MSAA each sample
+    /// counts its own volumes, so a shadow's edge is anti-aliased too.
     pub fn new(
         ctx: &Arc<Context>,
         scene: &Scene,
         (counting, open_casters): (Counting, OpenCasters),
+        samples: u32,
     ) -> Result<ShadowVolumes, Error> {
         let casters = super::shadow_casters::casters(scene, open_casters)?;
         let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
@@ -138,6 +140,7 @@ impl ShadowVolumes {
                 blend: Blend::Off,
                 stencil: Some(stencil_ops(counting)),
                 depth_bias: None,
+                samples,
             },
         )?;
         Ok(ShadowVolumes { corners, across, triangles: casters.triangle_count() as u32, lights, extrude, count })
@@ -154,7 +157,7 @@ impl ShadowVolumes {
         depth: ImageHandle,
     ) -> ImageHandle {
         let (w, h) = geometry.extent;
-        let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+        let radiance = graph.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT).with_samples(geometry.samples));
         let opaque = &geometry.runs.opaque;
         let background = geometry.draws.pipelines.background();
         let load = super::environment::background::declare(graph, geometry, background, (radiance, depth));

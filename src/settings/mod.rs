@@ -179,6 +179,12 @@ pub struct Settings {
     pub aovs: Sourced<Vec<Aov>>,
     /// Whether the frame shades with a baked lightmap.
     pub lightmap: Sourced<bool>,
+    /// Samples a pixel of the forward path's attachments (MSAA; 1: off),
+    /// one of the device's counts (`DeviceInfo::msaa_counts`).
+    pub msaa: Sourced<u32>,
+    /// Anisotropic filtering of material textures where the device has
+    /// `samplerAnisotropy` (on by default; off where it has not).
+    pub anisotropy: Sourced<bool>,
     /// Also read back the linear HDR radiance (an EXR output).
     pub read_hdr: bool,
 }
@@ -206,6 +212,8 @@ impl Default for Settings {
             gamut: Sourced::default_value(Gamut::Clip),
             aovs: Sourced::default_value(Vec::new()),
             lightmap: Sourced::default_value(false),
+            msaa: Sourced::default_value(1),
+            anisotropy: Sourced::default_value(true),
             read_hdr: false,
         }
     }

@@ -11,7 +11,7 @@
 //! plan for every choice the viewer cycles).
 
 use super::{
-    Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
+    Aov, OpenCasters, Origin, Sourced, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
     Visibility,
 };
 use crate::scene::color::Gamut;
@@ -23,6 +23,10 @@ use glam::Vec4;
 
 /// The largest image side the renderer takes.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// The most samples a pixel Vulkan names (`VK_SAMPLE_COUNT_64_BIT`); a
+/// device offers some of the powers of two up to it (`check_device`).
+pub const MAX_MSAA: u32 = 64;
 
 /// A refused setting: where it came from and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -78,6 +82,11 @@ pub struct Technique {
     /// One lighting model for every material instead of their own.
     pub lighting: Option<Model>,
     pub gamut: Gamut,
+    /// Samples a pixel (1: no MSAA), with where it was set, for the
+    /// device's refusal (`check_device`).
+    pub msaa: Sourced<u32>,
+    /// Anisotropic filtering of material textures (where the device has it).
+    pub anisotropy: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,6 +144,24 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::PerPixel { shading, .. }, .. } => pixel(shading),
             Path::Deferred { shading, .. } => pixel(shading),
         }
+    }
+
+    /// Refuse what the device cannot draw: an MSAA count outside its
+    /// `msaa_counts` (lavapipe: 1 and 4), named with where it was set.
+    pub fn check_device(&self, info: &crate::vk::DeviceInfo) -> Result<(), PlanError> {
+        let samples = self.msaa.value;
+        if info.msaa_counts.contains(&samples) {
+            return Ok(());
+        }
+        let counts: Vec<String> = info.msaa_counts.iter().map(u32::to_string).collect();
+        refuse(
+            &self.msaa.origin,
+            format!(
+                "{samples} samples a pixel: device `{}` supports MSAA counts {} only; use one of them",
+                info.name,
+                counts.join(", ")
+            ),
+        )
     }
 
     /// The shadow technique, as the settings name it.
@@ -201,6 +228,8 @@ impl Default for Technique {
             clip_planes: Vec::new(),
             lighting: None,
             gamut: Gamut::Clip,
+            msaa: Sourced::default_value(1),
+            anisotropy: true,
         }
     }
 }
@@ -283,6 +312,13 @@ impl Settings {
         // refused where it was written.
         if let Err((key, message)) = self.shadow_maps.value.check() {
             return refuse(&self.shadow_maps.origin.sub(key), message);
+        }
+        let msaa = self.msaa.value;
+        if !msaa.is_power_of_two() || msaa > MAX_MSAA {
+            return refuse(
+                &self.msaa.origin,
+                format!("{msaa} samples a pixel: MSAA takes a power of two up to {MAX_MSAA} (1: off)"),
+            );
         }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
@@ -393,6 +429,16 @@ impl Settings {
                         ),
                     );
                 }
+                if self.msaa.value > 1 {
+                    return refuse(
+                        &self.msaa.origin,
+                        format!(
+                            "MSAA is built on the forward path only, and {} chooses the deferred one: use path = \
+                             \"forward\" with MSAA, or msaa = 1",
+                            self.path.origin
+                        ),
+                    );
+                }
                 let position = self.position.value;
                 Path::Deferred { shading: pixel, position, maps }
             }
@@ -426,13 +472,23 @@ impl Settings {
                 Path::Forward { lighting, baked: self.lightmap.value }
             }
         };
-        Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value })
+        let (msaa, anisotropy) = (self.msaa.clone(), self.anisotropy.value);
+        Ok(Technique { path, clip_planes, lighting, gamut: self.gamut.value, msaa, anisotropy })
     }
 
     /// What the software path does not do: the depth view, lightmaps and
     /// stereo pairs (G-buffer views and AOVs are refused by `path_asked`).
     fn software_allowed(&self) -> Result<(), PlanError> {
         let path = &self.path.origin;
+        if self.msaa.value > 1 {
+            return refuse(
+                &self.msaa.origin,
+                format!(
+                    "MSAA is the GPU rasteriser's: the software path ({path}) takes one sample a pixel; use msaa = 1 \
+                     or path = \"forward\""
+                ),
+            );
+        }
         if self.show.value == Show::Depth {
             return refuse(
                 &self.show.origin,

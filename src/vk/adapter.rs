@@ -19,6 +19,13 @@ pub struct DeviceInfo {
     /// The most bytes one storage-buffer descriptor may reach
     /// (`maxStorageBufferRange`: 128 MiB on lavapipe).
     pub max_storage_buffer_range: u32,
+    /// The sample counts a frame's attachments may have: those every
+    /// colour, depth and stencil attachment supports (1 and 4 on
+    /// lavapipe), ascending. The one list MSAA settings are checked against.
+    pub msaa_counts: Vec<u32>,
+    /// `samplerAnisotropy`'s largest ratio (`maxSamplerAnisotropy`: 16 on
+    /// lavapipe); None without the feature.
+    pub max_anisotropy: Option<f32>,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -91,12 +98,20 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
         .map(|pd| {
             let p = unsafe { instance.get_physical_device_properties(pd) };
             let name = p.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+            let l = &p.limits;
+            let counts = l.framebuffer_color_sample_counts
+                & l.framebuffer_depth_sample_counts
+                & l.framebuffer_stencil_sample_counts;
+            let msaa_counts = (0..7).map(|k| 1u32 << k).filter(|&n| counts.contains(vk::SampleCountFlags::from_raw(n)));
+            let anisotropic = unsafe { instance.get_physical_device_features(pd) }.sampler_anisotropy == vk::TRUE;
             let info = DeviceInfo {
                 name,
                 kind: p.device_type,
                 api_version: p.api_version,
                 timestamp_period_ns: p.limits.timestamp_period,
                 max_storage_buffer_range: p.limits.max_storage_buffer_range,
+                msaa_counts: msaa_counts.collect(),
+                max_anisotropy: anisotropic.then_some(l.max_sampler_anisotropy),
             };
             (pd, info)
         })

@@ -229,7 +229,9 @@ impl Context {
         let mut f13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
         let extensions: Vec<*const c_char> =
             if partial.surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { Vec::new() };
-        let core = vk::PhysicalDeviceFeatures::default().shader_clip_distance(true);
+        let core = vk::PhysicalDeviceFeatures::default()
+            .shader_clip_distance(true)
+            .sampler_anisotropy(info.max_anisotropy.is_some());
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_features(&core)

@@ -195,11 +195,13 @@ pub struct ImageDesc {
     pub mip_levels: u32,
     /// A cube map: six layers (+x, −x, +y, −y, +z, −z), viewed as a cube.
     pub cube: bool,
+    /// Samples per pixel (1, or a multisampled attachment's count).
+    pub samples: u32,
 }
 
 impl ImageDesc {
     pub fn new(width: u32, height: u32, format: vk::Format) -> Self {
-        ImageDesc { width, height, format, mip_levels: 1, cube: false }
+        ImageDesc { width, height, format, mip_levels: 1, cube: false, samples: 1 }
     }
 
     /// A cube map of `side`-texel square faces.
@@ -225,6 +227,11 @@ impl ImageDesc {
     pub fn with_full_mips(self) -> Self {
         let mip_levels = 32 - self.width.max(self.height).max(1).leading_zeros();
         ImageDesc { mip_levels, ..self }
+    }
+
+    /// A multisampled attachment of `samples` samples a pixel.
+    pub fn with_samples(self, samples: u32) -> Self {
+        ImageDesc { samples, ..self }
     }
 
     pub fn extent(&self) -> vk::Extent2D {
@@ -350,7 +357,7 @@ fn image_info(desc: &ImageDesc, usage: vk::ImageUsageFlags) -> vk::ImageCreateIn
         .mip_levels(desc.mip_levels)
         .array_layers(desc.layers())
         .flags(if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() })
-        .samples(vk::SampleCountFlags::TYPE_1)
+        .samples(vk::SampleCountFlags::from_raw(desc.samples))
         .tiling(vk::ImageTiling::OPTIMAL)
         .usage(usage)
         .sharing_mode(vk::SharingMode::EXCLUSIVE)

@@ -232,6 +232,8 @@ pub struct GraphicsDesc<'a> {
     pub stencil: Option<StencilState>,
     /// Depth bias (constant factor, slope factor), for shadow maps.
     pub depth_bias: Option<(f32, f32)>,
+    /// Rasterisation samples: the attachments' sample count.
+    pub samples: u32,
 }
 
 impl<'a> GraphicsDesc<'a> {
@@ -249,6 +251,7 @@ impl<'a> GraphicsDesc<'a> {
             blend: Blend::Off,
             stencil: None,
             depth_bias: None,
+            samples: 1,
         }
     }
 }
@@ -321,8 +324,8 @@ impl Pipeline {
             }
             None => raster,
         };
-        let multisample =
-            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(vk::SampleCountFlags::from_raw(desc.samples));
         let mut depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth.test)
             .depth_write_enable(desc.depth.write)

@@ -130,8 +130,9 @@ fn stream_bytes(meshes: &[(&Arc<Mesh>, Option<&[glam::Vec2]>)]) -> [Vec<u8>; STR
 }
 
 impl SceneGpu {
-    /// Upload `scene`, shading with `baked` where given.
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, baked: Option<&Baked>) -> Result<SceneGpu, Error> {
+    /// Upload `scene`, shading with `baked` where given, its textures
+    /// filtered anisotropically where `anisotropic` (and the device can).
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, baked: Option<&Baked>, anisotropic: bool) -> Result<SceneGpu, Error> {
         if let Some(b) = baked.filter(|b| b.positions.len() != scene.objects.len()) {
             return Err(Error::Options(format!(
                 "scene `{}` has {} objects and its lightmap positions are for {}: bake it again",
@@ -214,7 +215,7 @@ impl SceneGpu {
         let mut clip = Buffer::new(ctx, "clip planes", clip_bytes, usage, MemoryLocation::CpuToGpu)?;
         clip.write(&clip_block(&[]))?;
         let blocks = InstanceBlocks::new(ctx, &scene.name, &layout, &clip, transforms, scene.animation.is_some())?;
-        let materials = Materials::new(ctx, scene, material_list, &layout)?;
+        let materials = Materials::new(ctx, scene, material_list, &layout, anisotropic)?;
         let lightmap = LightmapBinding::new(ctx, baked, &layout)?;
         let environment = EnvironmentGpu::new(ctx, scene.environment.as_ref(), &layout)?;
         let node_bounds = node_bounds(&scene.nodes, &object_bounds);
@@ -265,6 +266,15 @@ impl SceneGpu {
             self.object_bounds[object] = posed_bounds(&self.object_boxes[object], m);
         }
         self.node_bounds = node_bounds(nodes, &self.object_bounds);
+        Ok(())
+    }
+
+    /// Filter the material textures anisotropically or not from now on:
+    /// the materials uploaded again with their new samplers (the caller
+    /// waits for the GPU first: frames in flight bind the old sets).
+    pub fn set_anisotropy(&mut self, ctx: &Arc<Context>, scene: &Scene, anisotropic: bool) -> Result<(), Error> {
+        let list = self.materials.list.clone();
+        self.materials = Materials::new(ctx, scene, list, &self._sets_layout, anisotropic)?;
         Ok(())
     }
 

@@ -76,6 +76,8 @@ struct Needs {
     maps: Option<(f32, f32)>,
     /// The deferred path: the G-buffer pass, with the position stored or not.
     gbuffer: Option<PositionSource>,
+    /// Samples a pixel of the frame's attachments (not the shadow maps').
+    samples: u32,
 }
 
 impl Needs {
@@ -86,6 +88,7 @@ impl Needs {
             lit: volumes,
             maps: technique.shadow_maps().map(|m| (m.bias_constant, m.bias_slope)),
             gbuffer: technique.deferred(),
+            samples: technique.msaa.value,
         }
     }
 }
@@ -115,7 +118,7 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
         AlphaClass::Mask => Some((&shaders::FORWARD_DEPTH_MASK_VERT, Some(&shaders::FORWARD_DEPTH_MASK_FRAG))),
         AlphaClass::Blend => None,
     };
-    let depth_only = |name: &str, format: vk::Format, cull: vk::CullModeFlags, depth_bias: Option<(f32, f32)>| {
+    let depth_only = |name: &str, (format, samples): (vk::Format, u32), cull, depth_bias: Option<(f32, f32)>| {
         depth_shaders
             .map(|(vertex, fragment)| {
                 Pipeline::graphics(
@@ -131,15 +134,16 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
                         blend: Blend::Off,
                         stencil: None,
                         depth_bias,
+                        samples,
                     },
                 )
             })
             .transpose()
     };
-    let depth = depth_only("depth pre-pass", needs.depth_format, cull, None)?;
+    let depth = depth_only("depth pre-pass", (needs.depth_format, needs.samples), cull, None)?;
     // Every face occludes, whichever way it faces the light (as in the oracle).
     let map = match needs.maps {
-        Some(bias) => depth_only("shadow map", SHADOW_MAP_FORMAT, vk::CullModeFlags::NONE, Some(bias))?,
+        Some(bias) => depth_only("shadow map", (SHADOW_MAP_FORMAT, 1), vk::CullModeFlags::NONE, Some(bias))?,
         None => None,
     };
     let shading = |name: &str, blend: Blend, stencil: Option<StencilState>| {
@@ -156,6 +160,7 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
                 blend,
                 stencil,
                 depth_bias: None,
+                samples: needs.samples,
             },
         )
     };
@@ -186,6 +191,7 @@ fn variant_pipelines(ctx: &Arc<Context>, v: Variant, needs: Needs) -> Result<Var
                     blend: Blend::Off,
                     stencil: None,
                     depth_bias: None,
+                    samples: needs.samples,
                 },
             )?;
             Some(pipeline)
@@ -209,7 +215,7 @@ impl Pipelines {
         let needs = Needs::of(technique);
         let variants = variants.iter().map(|&v| variant_pipelines(ctx, v, needs)).collect::<Result<_, _>>()?;
         let background = match needs.gbuffer {
-            None => Some(crate::render::environment::background::pipeline(ctx, needs.depth_format)?),
+            None => Some(crate::render::environment::background::pipeline(ctx, needs.depth_format, needs.samples)?),
             Some(_) => None,
         };
         Ok(Pipelines { variants, background })

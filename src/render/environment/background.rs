@@ -17,10 +17,12 @@ use crate::vk::Context;
 use ash::vk;
 use std::sync::Arc;
 
-/// The background's pipeline, for a depth buffer of `depth_format`.
-pub fn pipeline(ctx: &Arc<Context>, depth_format: vk::Format) -> Result<Pipeline, Error> {
+/// The background's pipeline, for a depth buffer of `depth_format` with
+/// `samples` a pixel.
+pub fn pipeline(ctx: &Arc<Context>, depth_format: vk::Format, samples: u32) -> Result<Pipeline, Error> {
     let desc = GraphicsDesc {
         depth_format: Some(depth_format),
+        samples,
         depth: DepthState { test: true, write: false, compare: vk::CompareOp::EQUAL },
         blend: Blend::Off,
         ..GraphicsDesc::fullscreen(

@@ -35,6 +35,10 @@ pub(super) struct RenderSpec {
     position: Option<Spanned<String>>,
     /// A lighting model for every material (overriding theirs).
     lighting: Option<Spanned<String>>,
+    /// Samples a pixel (MSAA; 1: off).
+    msaa: Option<Spanned<u32>>,
+    /// Anisotropic texture filtering (default true, where the device has it).
+    anisotropy: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -85,6 +89,12 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     choose!(visibility, "render.visibility", Visibility);
     choose!(position, "render.position", PositionSource);
     choose!(gamut, "render.gamut", Gamut);
+    if let Some(v) = &spec.msaa {
+        s.msaa.set(*v.get_ref(), src.origin(v, "render.msaa"));
+    }
+    if let Some(v) = &spec.anisotropy {
+        s.anisotropy.set(*v.get_ref(), src.origin(v, "render.anisotropy"));
+    }
     if let Some(v) = &spec.lighting {
         let model = src.choice::<Model>(v, "render.lighting")?;
         s.lighting.set(Some(model), src.origin(v, "render.lighting"));
