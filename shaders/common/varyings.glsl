@@ -3,11 +3,15 @@
 // shading normal they build from it. Needs material.glsl first.
 #ifndef UMBRA_VARYINGS_GLSL
 #define UMBRA_VARYINGS_GLSL
-layout(location = 0) in vec3 v_world;
-layout(location = 1) in vec3 v_normal;
-layout(location = 2) in vec4 v_uv; // xy: TEXCOORD_0, zw: TEXCOORD_1
-layout(location = 3) in vec4 v_tangent;
-layout(location = 4) in vec4 v_color;
+// Centroid-sampled: with MSAA a pixel on a silhouette is shaded once, at
+// a point inside the covered part of its triangle, not at the pixel's
+// centre, which may lie outside it, where the interpolated normal and
+// UVs extrapolate (at one sample a pixel the two are the same).
+layout(location = 0) centroid in vec3 v_world;
+layout(location = 1) centroid in vec3 v_normal;
+layout(location = 2) centroid in vec4 v_uv; // xy: TEXCOORD_0, zw: TEXCOORD_1
+layout(location = 3) centroid in vec4 v_tangent;
+layout(location = 4) centroid in vec4 v_color;
 // The pass's lights as flat varyings (forward/lambert.vert says why): the
 // first, how many, whether to add emission and ambient, and the shadow
 // maps' filter radius.
@@ -15,11 +19,11 @@ layout(location = 5) flat in uvec4 v_lighting;
 // The shading method and, for Gouraud, the vertices' irradiance
 // (forward/lambert.vert).
 layout(location = 6) flat in uint v_shading;
-layout(location = 7) in vec3 v_irradiance;
-layout(location = 8) in vec3 v_irradiance_back;
+layout(location = 7) centroid in vec3 v_irradiance;
+layout(location = 8) centroid in vec3 v_irradiance_back;
 layout(location = 9) flat in uint v_model;
 layout(location = 10) flat in uint v_object;
-layout(location = 11) in vec2 v_lightmap;
+layout(location = 11) centroid in vec2 v_lightmap;
 layout(location = 12) flat in uint v_baked;
 #define SHADING_GOURAUD 1u
 #define SHADING_FLAT 2u

@@ -115,13 +115,20 @@ pub fn hit_triangle(origin: DVec3, dir: DVec3, tri: &WorldTriangle) -> Option<Hi
 /// as depth d grows: x + k d cos β constant), from the frustum's and the
 /// shear's numbers, not from the matrices.
 pub fn pinhole_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> (DVec3, DVec3) {
+    pinhole_ray_at(camera, width, height, DVec2::new(x as f64 + 0.5, y as f64 + 0.5))
+}
+
+/// The ray through image point `at`, in pixels from the top left corner
+/// (pixel (x, y)'s centre is (x + 0.5, y + 0.5)): `pinhole_ray`'s, at any
+/// point of the film (the sub-samples of a supersampled render).
+pub fn pinhole_ray_at(camera: &Camera, width: u32, height: u32, at: DVec2) -> (DVec3, DVec3) {
     let forward = camera.direction.as_dvec3().normalize();
     let right = forward.cross(camera.up.as_dvec3()).normalize();
     let up = right.cross(forward);
     let projection = camera.projection(width, height);
     let f = projection.volume();
-    let across = f.l + (f.r - f.l) * (x as f64 + 0.5) / width as f64;
-    let down = f.t - (f.t - f.b) * (y as f64 + 0.5) / height as f64;
+    let across = f.l + (f.r - f.l) * at.x / width as f64;
+    let down = f.t - (f.t - f.b) * at.y / height as f64;
     let on_window = right * across + up * down;
     // A parallel ray through the window's point at depth `anchor`.
     let parallel = |[sx, sy]: [f64; 2], anchor: f64| {
@@ -364,8 +371,16 @@ pub fn surface(
 pub struct ReferenceImage {
     pub width: u32,
     pub height: u32,
+    /// Linear radiance; supersampled, the box filter's mean over the
+    /// pixel's sub-samples.
     pub radiance: Vec<DVec3>,
+    /// The object seen (supersampled: at the sub-sample nearest the
+    /// pixel's centre).
     pub object: Vec<Option<usize>>,
+    /// Supersampled: whether the pixel's sub-samples see more than one
+    /// object (or some see nothing): its edge pixels. Empty for one
+    /// sample a pixel.
+    pub mixed: Vec<bool>,
     /// How the display brings out-of-gamut colours in (the scene's).
     pub gamut: crate::scene::color::Gamut,
 }
@@ -449,6 +464,22 @@ pub fn render_baked(
     height: u32,
     baked: Option<&Lightmap>,
 ) -> ReferenceImage {
+    render_supersampled(scene, technique, (width, height), baked, 1)
+}
+
+/// `render_baked` supersampled: `n` × `n` rays a pixel on a regular grid
+/// (sub-sample (i, j) through (x + (i + ½)/n, y + (j + ½)/n)), their
+/// radiance averaged with equal weights (a box filter over linear
+/// radiance: what an MSAA resolve averages before the tonemap, so the
+/// display of this image is what an anti-aliased frame should approach).
+/// `n = 1` is the plain render through pixel centres.
+pub fn render_supersampled(
+    scene: &Scene,
+    technique: &Technique,
+    (width, height): (u32, u32),
+    baked: Option<&Lightmap>,
+    n: u32,
+) -> ReferenceImage {
     let mut overridden = scene.clone();
     for o in &mut overridden.objects {
         o.material.lighting = technique.lighting_of(&o.material.lighting);
@@ -463,14 +494,28 @@ pub fn render_baked(
     let any_blended = scene.objects.iter().any(|o| o.material.alpha_mode == AlphaMode::Blend);
     let environment = scene.environment.as_ref().map(|e| move |d: DVec3| e.radiance_f64(d));
     let integral = environment.as_ref().map(EnvironmentIntegral::new);
-    let (radiance_out, object): (Vec<DVec3>, Vec<Option<usize>>) = (0..width * height)
+    let n = n.max(1);
+    let centre = (n / 2) * n + n / 2;
+    let pixels: Vec<(DVec3, Option<usize>, bool)> = (0..width * height)
         .into_par_iter()
         .map(|i| {
-            let (o, d) = pinhole_ray(&scene.camera, width, height, i % width, i / width);
-            radiance((scene, technique, (baked, integral.as_ref())), &bvh, (o, d), &reaches, any_blended)
+            let corner = DVec2::new((i % width) as f64, (i / width) as f64);
+            let samples: Vec<(DVec3, Option<usize>)> = (0..n * n)
+                .map(|k| {
+                    let at = corner + (DVec2::new((k % n) as f64, (k / n) as f64) + 0.5) / n as f64;
+                    let ray = pinhole_ray_at(&scene.camera, width, height, at);
+                    radiance((scene, technique, (baked, integral.as_ref())), &bvh, ray, &reaches, any_blended)
+                })
+                .collect();
+            let mean = samples.iter().map(|s| s.0).sum::<DVec3>() / (n * n) as f64;
+            let seen = samples[centre as usize].1;
+            (mean, seen, samples.iter().any(|s| s.1 != samples[0].1))
         })
-        .unzip();
-    ReferenceImage { width, height, radiance: radiance_out, object, gamut: technique.gamut }
+        .collect();
+    let radiance_out = pixels.iter().map(|p| p.0).collect();
+    let object = pixels.iter().map(|p| p.1).collect();
+    let mixed = if n > 1 { pixels.iter().map(|p| p.2).collect() } else { Vec::new() };
+    ReferenceImage { width, height, radiance: radiance_out, object, mixed, gamut: technique.gamut }
 }
 
 #[cfg(test)]

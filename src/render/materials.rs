@@ -154,7 +154,8 @@ impl Materials {
             upload_texture(ctx, "white texture", 1, 1, false, &[[1.0; 4]])?,
             upload_texture(ctx, "flat normal texture", 1, 1, false, &[flat_normal])?,
         ];
-        let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default(), anisotropy))?];
+        let mut samplers =
+            vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default(), anisotropy))?];
         let mut image_of: HashMap<(usize, bool), usize> = HashMap::new();
         let mut sampler_of: HashMap<usize, usize> = HashMap::new();
         for m in &list {

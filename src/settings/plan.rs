@@ -11,7 +11,7 @@
 //! plan for every choice the viewer cycles).
 
 use super::{
-    Aov, OpenCasters, Origin, Sourced, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
+    Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show, Sourced,
     Visibility,
 };
 use crate::scene::color::Gamut;

@@ -219,6 +219,7 @@ impl Software {
             height: options.height,
             radiance,
             object,
+            mixed: Vec::new(),
             gamut: self.technique.gamut,
         };
         let ldr = timings.time("tonemap", || image.display(options.exposure as f64));

@@ -84,6 +84,14 @@ pub fn flip_mean(reference: &[u8], test: &[u8], width: u32, height: u32, diff: O
     nv_flip::FlipPool::from_image(&err).mean()
 }
 
+/// The FLIP error of each pixel between two RGBA8 sRGB images (rows top
+/// to bottom): for means over a subset of pixels (edges, a region).
+pub fn flip_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> Vec<f32> {
+    let r = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference));
+    let t = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test));
+    nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
+}
+
 pub fn read_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
     let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).to_rgba8();
     (img.width(), img.height(), img.into_raw())

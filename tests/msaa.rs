@@ -1,0 +1,108 @@
+//! MSAA (issue 16 item 4): the forward path's multisampled frame, resolved
+//! by the average of its samples before the tonemap, against the CPU
+//! reference supersampled 4×4 with the same box filter
+//! (`reference::raycast::render_supersampled`), on the Cornell box and the
+//! teapot scene: the mean FLIP over edge pixels must fall by at least half
+//! from 1× to 4×. Edge pixels are defined from the reference: those whose
+//! 16 sub-samples do not all see the same object (`ReferenceImage::mixed`;
+//! a silhouette or a crease between two objects crosses them). The
+//! whole-image FLIP is printed beside. Every shadow technique of the
+//! forward path renders with MSAA with zero validation messages (shadow
+//! volumes count per sample), and the device's counts bound the setting.
+
+mod common;
+
+use umbra::reference::raycast::{render_supersampled, ReferenceImage};
+use umbra::scene::Scene;
+use umbra::settings::{Origin, Settings, Shadows};
+
+/// The mean FLIP over all pixels and over the reference's edge pixels.
+fn flip_means(reference: &ReferenceImage, ldr: &[u8], exposure: f64) -> (f32, f32, usize) {
+    let (w, h) = (reference.width, reference.height);
+    let map = common::flip_map(&reference.display(exposure), ldr, w, h);
+    let edges: Vec<f32> = map.iter().zip(&reference.mixed).filter(|(_, m)| **m).map(|(f, _)| *f).collect();
+    let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len().max(1) as f32;
+    (mean(&map), mean(&edges), edges.len())
+}
+
+/// Render `scene` at 1× and 4× and compare both with its 4×4-supersampled
+/// reference; returns the edge means (1×, 4×).
+fn edge_flip(ctx: &std::sync::Arc<umbra::vk::Context>, label: &str, scene: &Scene, settings: &Settings) -> (f32, f32) {
+    let plan = common::plan(scene, settings);
+    let (w, h) = (plan.frame.width, plan.frame.height);
+    let reference = render_supersampled(scene, &plan.technique, (w, h), None, 4);
+    let exposure = plan.frame.exposure as f64;
+    let mut edges = [0.0; 2];
+    for (k, samples) in [1, 4].into_iter().enumerate() {
+        let s = common::with(settings.clone(), |s| s.msaa.code(samples));
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &s);
+        let frame = renderer.render(&plan.frame).unwrap();
+        let (whole, edge, n) = flip_means(&reference, &frame.ldr, exposure);
+        eprintln!("{label}, MSAA {samples}x vs 4x4-supersampled reference: mean FLIP {whole:.5} whole image, {edge:.5} over {n} edge pixels");
+        edges[k] = edge;
+    }
+    eprintln!("{label}: edge FLIP 4x / 1x = {:.3} (at most 0.5)", edges[1] / edges[0]);
+    (edges[0], edges[1])
+}
+
+#[test]
+fn msaa_4x_halves_the_edge_flip_against_the_supersampled_reference() {
+    common::with_gpu(|ctx| {
+        let cornell = umbra::scene::cornell::cornell_box();
+        let (teapot, teapot_settings) = common::asset("teapot.toml");
+        let cases = [
+            ("Cornell box", cornell.clone(), common::sized(96, 96)),
+            (
+                "Cornell box, shadow volumes",
+                cornell,
+                common::with(common::sized(96, 96), |s| s.shadows.code(Shadows::Volumes)),
+            ),
+            ("teapot", teapot, common::with(teapot_settings, |s| s.size.code((96, 72)))),
+        ];
+        for (label, scene, settings) in cases {
+            let (one, four) = edge_flip(ctx, label, &scene, &settings);
+            assert!(four <= 0.5 * one, "{label}: edge FLIP {four} at 4x against {one} at 1x");
+        }
+    });
+}
+
+#[test]
+fn msaa_renders_every_forward_shadow_technique_with_zero_validation_messages() {
+    common::with_gpu(|ctx| {
+        for shadows in [Shadows::None, Shadows::Maps, Shadows::Volumes, Shadows::VolumesDepthPass] {
+            let depth = |samples: u32| {
+                let s = common::with(common::sized(32, 32), |s| {
+                    s.shadows.code(shadows);
+                    s.msaa.code(samples);
+                });
+                let (renderer, plan) = common::renderer(ctx, umbra::scene::cornell::cornell_box(), &s);
+                renderer.render_with_depth(&plan.frame).unwrap().1
+            };
+            // The resolved depth is sample 0's, off the pixel's centre: on
+            // the box's planes it differs from the 1x depth by its slope
+            // over a fraction of a pixel.
+            let (one, four) = (depth(1), depth(4));
+            let close = one.iter().zip(&four).filter(|(a, b)| (*a - *b).abs() < 1e-3).count();
+            let share = close as f64 / one.len() as f64;
+            eprintln!("{shadows:?}: resolved 4x depth within 1e-3 of the 1x depth at {:.1}% of pixels", 100.0 * share);
+            assert!(share > 0.9, "{shadows:?}: {share}");
+        }
+    });
+}
+
+#[test]
+fn a_count_the_device_lacks_is_refused_naming_the_flag_and_the_counts() {
+    common::with_gpu(|ctx| {
+        let counts = ctx.info.msaa_counts.clone();
+        eprintln!("device MSAA counts: {counts:?}");
+        assert!(counts.contains(&1) && counts.contains(&4), "lavapipe offers 1 and 4");
+        let missing = (1..=6).map(|k| 1u32 << k).find(|n| !counts.contains(n)).expect("a count the device lacks");
+        let mut s = common::sized(16, 16);
+        s.msaa.set(missing, Origin::Flag("--msaa".into()));
+        let scene = umbra::scene::cornell::cornell_box();
+        let plan = common::plan(&scene, &s);
+        let err = umbra::render::Renderer::new(ctx, scene, &plan.technique, None).err().expect("refused").to_string();
+        let listed = counts.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
+        assert!(err.starts_with(&format!("--msaa: {missing} samples")) && err.contains(&listed), "{err}");
+    });
+}
