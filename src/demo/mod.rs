@@ -308,6 +308,7 @@ impl App {
             centre: controls::scene_centre(&self.scene),
             camera: self.controls.camera,
             has_lightmap: self.options.lightmap.is_some(),
+            msaa_counts: self.running.as_ref().map_or(vec![1], |r| r.gpu.ctx.info.msaa_counts.clone()),
         };
         if let Some(line) = settings::apply(&mut self.options.settings, action, &at) {
             println!("{line}");

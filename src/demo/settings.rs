@@ -33,6 +33,10 @@ pub enum Action {
     /// (the wheel with Shift or Ctrl held).
     MoveClipPlane(f32),
     ToggleStereo,
+    /// MSAA: the next of the device's sample counts.
+    CycleMsaa,
+    /// Anisotropic texture filtering on / off.
+    ToggleAnisotropy,
     /// Pause or resume the scene's animations.
     TogglePause,
     /// The environment's diffuse method: quadrature, polynomial.
@@ -75,6 +79,8 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     ),
     (KeyCode::KeyX, "X", Action::ClearClipPlanes, "remove the clip planes"),
     (KeyCode::KeyV, "V", Action::ToggleStereo, "stereo anaglyph on / off"),
+    (KeyCode::KeyM, "M", Action::CycleMsaa, "MSAA: the device's sample counts in turn (lavapipe: 1, 4)"),
+    (KeyCode::KeyN, "N", Action::ToggleAnisotropy, "anisotropic texture filtering on / off"),
     (KeyCode::KeyH, "H", Action::CycleOverlay, "hidden-line overlay: off, visible lines, visible and hidden (dashed)"),
     (KeyCode::Space, "Space", Action::TogglePause, "pause / resume the scene's animations"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "orbit / fly (WASD, Q/E down/up)"),
@@ -102,11 +108,13 @@ fn next<T: Choice + PartialEq>(value: T) -> T {
 }
 
 /// What a key changes in the scene: where its centre is and the camera
-/// looking at it (for the clip planes), and whether a lightmap was given.
+/// looking at it (for the clip planes), whether a lightmap was given, and
+/// the device's MSAA counts (`DeviceInfo::msaa_counts`).
 pub struct Context {
     pub centre: Vec3,
     pub camera: Camera,
     pub has_lightmap: bool,
+    pub msaa_counts: Vec<u32>,
 }
 
 /// How far one wheel step moves a clip plane (metres).
@@ -190,6 +198,16 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
             s.stereo.set(stereo, origin);
             line("stereo", if stereo.is_some() { "anaglyph" } else { "off" }.into())
         }
+        Action::CycleMsaa => {
+            let counts = &at.msaa_counts;
+            let i = counts.iter().position(|n| *n == s.msaa.value).map_or(0, |i| (i + 1) % counts.len());
+            s.msaa.set(counts.get(i).copied().unwrap_or(1), origin);
+            line("msaa", format!("{}x", s.msaa.value))
+        }
+        Action::ToggleAnisotropy => {
+            s.anisotropy.set(!s.anisotropy.value, origin);
+            line("anisotropy", if s.anisotropy.value { "on" } else { "off" }.into())
+        }
         _ => None,
     }
 }
@@ -258,6 +276,10 @@ const STEPS: &[Action] = {
         CycleShadows,
         CycleShadows,
         ClearClipPlanes,
+        CycleMsaa,
+        CycleMsaa, // the device's counts: 4x, then 1x on lavapipe
+        ToggleAnisotropy,
+        ToggleAnisotropy,
         ToggleStereo,
         ToggleStereo,
         CycleOverlay,
@@ -318,7 +340,12 @@ mod tests {
     use crate::settings::Show;
 
     fn context() -> Context {
-        Context { centre: Vec3::new(0.278, 0.274, 0.279), camera: cornell_box().camera, has_lightmap: true }
+        Context {
+            centre: Vec3::new(0.278, 0.274, 0.279),
+            camera: cornell_box().camera,
+            has_lightmap: true,
+            msaa_counts: vec![1, 4],
+        }
     }
 
     #[test]
@@ -335,6 +362,8 @@ mod tests {
             (Action::CyclePosition, PositionSource::ALL.len()),
             (Action::ToggleLightmap, 2),
             (Action::ToggleStereo, 2),
+            (Action::CycleMsaa, 2),
+            (Action::ToggleAnisotropy, 2),
         ];
         for (action, n) in presses {
             for _ in 0..n {
@@ -349,6 +378,7 @@ mod tests {
         };
         assert_eq!(values(&s), values(&start));
         assert_eq!((s.lightmap.value, s.stereo.value), (start.lightmap.value, start.stereo.value));
+        assert_eq!((s.msaa.value, s.anisotropy.value), (start.msaa.value, start.anisotropy.value));
     }
 
     #[test]

@@ -693,6 +693,41 @@ mod tests {
     }
 
     #[test]
+    fn msaa_counts_are_powers_of_two_and_the_software_path_takes_none() {
+        let mut s = Settings::default();
+        s.msaa.set(4, flag("--msaa"));
+        assert_eq!(s.plan(&cornell_box()).unwrap().technique.msaa.value, 4);
+        s.msaa.set(3, Origin::File { path: "a.toml".into(), line: 4, key: "render.msaa".into() });
+        assert!(refused(&s).starts_with("a.toml:4: render.msaa: 3 samples a pixel: MSAA takes a power of two"));
+        s.msaa.set(128, flag("--msaa"));
+        assert!(refused(&s).contains("up to 64"));
+        s.msaa.set(4, flag("--msaa"));
+        s.path.set(RenderPath::Software, flag("--path"));
+        let e = refused(&s);
+        assert!(e.starts_with("--msaa: MSAA is the GPU rasteriser's: the software path (--path)"), "{e}");
+    }
+
+    #[test]
+    fn a_device_refuses_the_counts_it_lacks_naming_them_and_the_origin() {
+        let info = crate::vk::DeviceInfo {
+            name: "llvmpipe".into(),
+            kind: ash::vk::PhysicalDeviceType::CPU,
+            api_version: 0,
+            timestamp_period_ns: 1.0,
+            max_storage_buffer_range: 1 << 27,
+            msaa_counts: vec![1, 4],
+            max_anisotropy: Some(16.0),
+        };
+        let mut s = Settings::default();
+        s.msaa.set(8, Origin::Key("M".into()));
+        let technique = s.plan(&cornell_box()).unwrap().technique;
+        let e = technique.check_device(&info).unwrap_err().to_string();
+        assert_eq!(e, "viewer key M: 8 samples a pixel: device `llvmpipe` supports MSAA counts 1, 4 only; use one of them");
+        s.msaa.code(4);
+        assert!(s.plan(&cornell_box()).unwrap().technique.check_device(&info).is_ok());
+    }
+
+    #[test]
     fn every_shadow_and_shading_choice_plans_or_is_refused_by_a_rule() {
         for &shadows in Shadows::ALL {
             for &shading in Shading::ALL {
