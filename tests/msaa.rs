@@ -6,15 +6,17 @@
 //! from 1× to 4×. Edge pixels are defined from the reference: those whose
 //! 16 sub-samples do not all see the same object (`ReferenceImage::mixed`;
 //! a silhouette or a crease between two objects crosses them). The
-//! whole-image FLIP is printed beside. Every shadow technique of the
-//! forward path renders with MSAA with zero validation messages (shadow
-//! volumes count per sample), and the device's counts bound the setting.
+//! whole-image FLIP is printed beside. The deferred path (lit per sample)
+//! is held to the same bound. Every shadow technique of both paths renders
+//! with MSAA with zero validation messages (shadow volumes count per
+//! sample), its resolved depth sample 0's, and the device's counts bound
+//! the setting.
 
 mod common;
 
 use umbra::reference::raycast::{render_supersampled, ReferenceImage};
 use umbra::scene::Scene;
-use umbra::settings::{Origin, Settings, Shadows};
+use umbra::settings::{Origin, RenderPath, Settings, Shadows};
 
 /// The mean FLIP over all pixels and over the reference's edge pixels.
 fn flip_means(reference: &ReferenceImage, ldr: &[u8], exposure: f64) -> (f32, f32, usize) {
@@ -54,8 +56,13 @@ fn msaa_4x_halves_the_edge_flip_against_the_supersampled_reference() {
             ("Cornell box", cornell.clone(), common::sized(96, 96)),
             (
                 "Cornell box, shadow volumes",
-                cornell,
+                cornell.clone(),
                 common::with(common::sized(96, 96), |s| s.shadows.code(Shadows::Volumes)),
+            ),
+            (
+                "Cornell box, deferred",
+                cornell,
+                common::with(common::sized(96, 96), |s| s.path.code(RenderPath::Deferred)),
             ),
             ("teapot", teapot, common::with(teapot_settings, |s| s.size.code((96, 72)))),
         ];
@@ -69,9 +76,19 @@ fn msaa_4x_halves_the_edge_flip_against_the_supersampled_reference() {
 #[test]
 fn msaa_renders_every_forward_shadow_technique_with_zero_validation_messages() {
     common::with_gpu(|ctx| {
-        for shadows in [Shadows::None, Shadows::Maps, Shadows::Volumes, Shadows::VolumesDepthPass] {
+        let (forward, deferred) = (RenderPath::Forward, RenderPath::Deferred);
+        let cases = [
+            (forward, Shadows::None),
+            (forward, Shadows::Maps),
+            (forward, Shadows::Volumes),
+            (forward, Shadows::VolumesDepthPass),
+            (deferred, Shadows::None),
+            (deferred, Shadows::Maps),
+        ];
+        for (path, shadows) in cases {
             let depth = |samples: u32| {
                 let s = common::with(common::sized(32, 32), |s| {
+                    s.path.code(path);
                     s.shadows.code(shadows);
                     s.msaa.code(samples);
                 });
@@ -84,8 +101,11 @@ fn msaa_renders_every_forward_shadow_technique_with_zero_validation_messages() {
             let (one, four) = (depth(1), depth(4));
             let close = one.iter().zip(&four).filter(|(a, b)| (*a - *b).abs() < 1e-3).count();
             let share = close as f64 / one.len() as f64;
-            eprintln!("{shadows:?}: resolved 4x depth within 1e-3 of the 1x depth at {:.1}% of pixels", 100.0 * share);
-            assert!(share > 0.9, "{shadows:?}: {share}");
+            eprintln!(
+                "{path:?}, {shadows:?}: resolved 4x depth within 1e-3 of the 1x depth at {:.1}% of pixels",
+                100.0 * share
+            );
+            assert!(share > 0.9, "{path:?}, {shadows:?}: {share}");
         }
     });
 }

@@ -22,6 +22,14 @@
 //! by default: `tests/deferred.rs` measures it against the stored one, and
 //! the closing note of issue 4 gives the figures.
 //!
+//! With MSAA (`[render] msaa`) every attachment is multisampled, the
+//! lighting pass runs once per sample (each sample's own surface, at its
+//! own position: edges shaded per sample, interiors too: the per-pixel
+//! shortcut where a pixel's samples agree is not taken), the blended
+//! objects draw into the multisampled radiance, and `resolve.rs` averages
+//! it before the post chain. The G-buffer handed on stays multisampled
+//! (the plan refuses its views and AOVs with MSAA).
+//!
 //! The lighting pass is a fullscreen fragment pass rather than compute: it
 //! writes the radiance attachment that the blended forward pass then draws
 //! into, with no copy, and reads the G-buffer with texelFetch (one texel per
@@ -80,20 +88,21 @@ pub struct GBuffer {
 
 impl GBuffer {
     /// Create the images as the attachments of pass `p`, cleared (id 0:
-    /// the background).
-    pub fn create(p: &mut PassBuilder<'_, '_>, (w, h): (u32, u32), position: PositionSource) -> GBuffer {
+    /// the background), with `samples` a pixel.
+    pub fn create(p: &mut PassBuilder<'_, '_>, (w, h): (u32, u32), position: PositionSource, samples: u32) -> GBuffer {
+        let desc = |format| ImageDesc::new(w, h, format).with_samples(samples);
         let mut colors = Vec::new();
         for (name, format) in ATTACHMENTS {
-            let image = p.create_image(&format!("g-buffer {name}"), ImageDesc::new(w, h, format));
+            let image = p.create_image(&format!("g-buffer {name}"), desc(format));
             p.color(image, Load::Clear([0.0; 4]));
             colors.push(image);
         }
         let position = (position == PositionSource::Stored).then(|| {
-            let image = p.create_image("g-buffer position", ImageDesc::new(w, h, POSITION_FORMAT));
+            let image = p.create_image("g-buffer position", desc(POSITION_FORMAT));
             p.color(image, Load::Clear([0.0; 4]));
             image
         });
-        let depth = p.create_image("g-buffer depth", ImageDesc::new(w, h, super::DEPTH_FORMAT));
+        let depth = p.create_image("g-buffer depth", desc(super::DEPTH_FORMAT));
         p.depth(depth, Load::ClearDepth(1.0));
         GBuffer { colors, position, depth }
     }
@@ -117,9 +126,9 @@ pub fn declare<'a>(
     let push = geometry.every_light();
     let runs = geometry.runs.opaque.clone();
     let size = geometry.extent;
-    let position = lighting.position;
+    let (position, samples) = (lighting.position, lighting.samples);
     let gbuffer = graph.add_pass("g-buffer", |p| {
-        let g = GBuffer::create(p, size, position);
+        let g = GBuffer::create(p, size, position, samples);
         inputs.declare(p, true, true);
         p.raster(move |cmd, res| {
             draws.bind_streams(cmd, res, &inputs);
@@ -167,27 +176,40 @@ impl LightingParams {
 /// The lighting pass's pipeline and what it binds.
 pub struct DeferredLighting {
     position: PositionSource,
+    /// Samples a pixel of the G-buffer and the radiance (MSAA: lit per sample).
+    samples: u32,
     pipeline: Pipeline,
     sampler: Sampler,
 }
 
 impl DeferredLighting {
     /// The pass taking world positions from `position`, weighing lights by
-    /// shadow maps if `shadowed`.
-    pub fn new(ctx: &Arc<Context>, position: PositionSource, shadowed: bool) -> Result<DeferredLighting, Error> {
-        let fragment = match (position, shadowed) {
-            (PositionSource::Depth, false) => &shaders::DEFERRED_LIGHTING_FRAG,
-            (PositionSource::Stored, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
-            (PositionSource::Depth, true) => &shaders::DEFERRED_LIGHTING_SHADOWED_FRAG,
-            (PositionSource::Stored, true) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_FRAG,
+    /// shadow maps if `shadowed`, over a G-buffer of `samples` a pixel
+    /// (more than one: lit per sample, `MSAA` in deferred_lighting.glsl).
+    pub fn new(
+        ctx: &Arc<Context>,
+        position: PositionSource,
+        shadowed: bool,
+        samples: u32,
+    ) -> Result<DeferredLighting, Error> {
+        use PositionSource::{Depth, Stored};
+        let fragment = match (position, shadowed, samples > 1) {
+            (Depth, false, false) => &shaders::DEFERRED_LIGHTING_FRAG,
+            (Stored, false, false) => &shaders::DEFERRED_LIGHTING_STORED_FRAG,
+            (Depth, true, false) => &shaders::DEFERRED_LIGHTING_SHADOWED_FRAG,
+            (Stored, true, false) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_FRAG,
+            (Depth, false, true) => &shaders::DEFERRED_LIGHTING_MSAA_FRAG,
+            (Stored, false, true) => &shaders::DEFERRED_LIGHTING_STORED_MSAA_FRAG,
+            (Depth, true, true) => &shaders::DEFERRED_LIGHTING_SHADOWED_MSAA_FRAG,
+            (Stored, true, true) => &shaders::DEFERRED_LIGHTING_STORED_SHADOWED_MSAA_FRAG,
         };
-        let pipeline = Pipeline::graphics(
-            ctx,
-            "deferred lighting",
-            &GraphicsDesc::fullscreen(&shaders::DEFERRED_LIGHTING_VERT, fragment, &[HDR_FORMAT]),
-        )?;
+        let desc = GraphicsDesc {
+            samples,
+            ..GraphicsDesc::fullscreen(&shaders::DEFERRED_LIGHTING_VERT, fragment, &[HDR_FORMAT])
+        };
+        let pipeline = Pipeline::graphics(ctx, "deferred lighting", &desc)?;
         let sampler = Sampler::nearest(ctx, "g-buffer sampler")?;
-        Ok(DeferredLighting { position, pipeline, sampler })
+        Ok(DeferredLighting { position, samples, pipeline, sampler })
     }
 
     /// Declare the lighting pass over `g`; returns the radiance it writes.
@@ -211,7 +233,7 @@ impl DeferredLighting {
         declared.extend(environment.binds());
         let push = params.bytes();
         graph.add_pass("deferred lighting", |p| {
-            let radiance = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT));
+            let radiance = p.create_image("radiance", ImageDesc::new(w, h, HDR_FORMAT).with_samples(self.samples));
             p.color(radiance, Load::DontCare);
             let bindings = p.bind(&self.pipeline, &declared);
             p.raster(move |cmd, res| {

@@ -81,6 +81,21 @@ pub struct GeometryImages {
     pub gbuffer: Option<GBuffer>,
 }
 
+/// The post chain reads single-sample images: with MSAA, `radiance` and
+/// `depth` resolved.
+fn resolved(
+    graph: &mut FrameGraph<'_>,
+    geometry: &Geometry<'_>,
+    radiance: ImageHandle,
+    depth: ImageHandle,
+) -> (ImageHandle, ImageHandle) {
+    if geometry.samples > 1 {
+        resolve::declare(graph, radiance, depth)
+    } else {
+        (radiance, depth)
+    }
+}
+
 impl Techniques {
     /// Build `technique`'s pipelines and passes for the scene uploaded as `gpu`.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, gpu: &SceneGpu, technique: &Technique) -> Result<Techniques, Error> {
@@ -89,7 +104,7 @@ impl Techniques {
         let maps = |m: Option<ShadowMapSettings>| m.map(|m| ShadowMaps::new(ctx, gpu.bounds(), m)).transpose();
         let built = match technique.path {
             Path::Deferred { position, maps: m, .. } => {
-                let lighting = Box::new(DeferredLighting::new(ctx, position, m.is_some())?);
+                let lighting = Box::new(DeferredLighting::new(ctx, position, m.is_some(), technique.msaa.value)?);
                 Built::Deferred { lighting, maps: maps(m)? }
             }
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Built::Forward(ForwardBuilt::Lit(None)),
@@ -151,7 +166,8 @@ impl Techniques {
             Built::Deferred { lighting, maps } => {
                 let maps = maps.as_ref().map(|m| m.declare(graph, &geometry));
                 let (gbuffer, radiance) = super::deferred::declare(graph, &geometry, lighting, maps);
-                GeometryImages { depth: gbuffer.depth, radiance, gbuffer: Some(gbuffer) }
+                let (radiance, depth) = resolved(graph, &geometry, radiance, gbuffer.depth);
+                GeometryImages { depth, radiance, gbuffer: Some(gbuffer) }
             }
             Built::Forward(built) => {
                 let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
@@ -162,9 +178,7 @@ impl Techniques {
                         forward::declare(graph, &geometry, depth, maps)
                     }
                 };
-                // The post chain reads single-sample images.
-                let (radiance, depth) =
-                    if geometry.samples > 1 { resolve::declare(graph, radiance, depth) } else { (radiance, depth) };
+                let (radiance, depth) = resolved(graph, &geometry, radiance, depth);
                 GeometryImages { depth, radiance, gbuffer: None }
             }
         };

@@ -150,6 +150,16 @@ impl Technique {
     /// `msaa_counts` (lavapipe: 1 and 4), named with where it was set.
     pub fn check_device(&self, info: &crate::vk::DeviceInfo) -> Result<(), PlanError> {
         let samples = self.msaa.value;
+        if samples > 1 && self.deferred().is_some() && !info.sample_rate_shading {
+            return refuse(
+                &self.msaa.origin,
+                format!(
+                    "the deferred path lights each sample, and device `{}` has no sampleRateShading: use the \
+                     forward path with MSAA",
+                    info.name
+                ),
+            );
+        }
         if info.msaa_counts.contains(&samples) {
             return Ok(());
         }
@@ -266,6 +276,22 @@ impl Settings {
                     self.path.value.name()
                 ),
             );
+        }
+        if self.msaa.value > 1 {
+            let views = [
+                (!self.aovs.value.is_empty()).then_some(&self.aovs.origin),
+                self.show.value.is_attachment().then_some(&self.show.origin),
+            ];
+            if let Some(origin) = views.into_iter().flatten().next() {
+                return refuse(
+                    origin,
+                    format!(
+                        "shows the G-buffer, which MSAA ({}) multisamples and nothing resolves: use msaa = 1 for \
+                         G-buffer views and AOVs",
+                        self.msaa.origin
+                    ),
+                );
+            }
         }
         let stereo = self.stereo.value;
         if stereo.is_some() {
@@ -425,16 +451,6 @@ impl Settings {
                         &self.lightmap.origin,
                         format!(
                             "a lightmap renders through the forward path, and {} chooses the deferred one: use path = \"forward\"",
-                            self.path.origin
-                        ),
-                    );
-                }
-                if self.msaa.value > 1 {
-                    return refuse(
-                        &self.msaa.origin,
-                        format!(
-                            "MSAA is built on the forward path only, and {} chooses the deferred one: use path = \
-                             \"forward\" with MSAA, or msaa = 1",
                             self.path.origin
                         ),
                     );
@@ -702,6 +718,12 @@ mod tests {
         s.msaa.set(128, flag("--msaa"));
         assert!(refused(&s).contains("up to 64"));
         s.msaa.set(4, flag("--msaa"));
+        s.path.set(RenderPath::Deferred, flag("--path"));
+        assert!(s.plan(&cornell_box()).is_ok(), "the deferred path lights each sample");
+        s.aovs.set(vec![Aov::Albedo], flag("--aov"));
+        let e = refused(&s);
+        assert!(e.starts_with("--aov: shows the G-buffer, which MSAA (--msaa) multisamples"), "{e}");
+        s.aovs.code(Vec::new());
         s.path.set(RenderPath::Software, flag("--path"));
         let e = refused(&s);
         assert!(e.starts_with("--msaa: MSAA is the GPU rasteriser's: the software path (--path)"), "{e}");
@@ -717,12 +739,16 @@ mod tests {
             max_storage_buffer_range: 1 << 27,
             msaa_counts: vec![1, 4],
             max_anisotropy: Some(16.0),
+            sample_rate_shading: true,
         };
         let mut s = Settings::default();
         s.msaa.set(8, Origin::Key("M".into()));
         let technique = s.plan(&cornell_box()).unwrap().technique;
         let e = technique.check_device(&info).unwrap_err().to_string();
-        assert_eq!(e, "viewer key M: 8 samples a pixel: device `llvmpipe` supports MSAA counts 1, 4 only; use one of them");
+        assert_eq!(
+            e,
+            "viewer key M: 8 samples a pixel: device `llvmpipe` supports MSAA counts 1, 4 only; use one of them"
+        );
         s.msaa.code(4);
         assert!(s.plan(&cornell_box()).unwrap().technique.check_device(&info).is_ok());
     }

@@ -26,6 +26,8 @@ pub struct DeviceInfo {
     /// `samplerAnisotropy`'s largest ratio (`maxSamplerAnisotropy`: 16 on
     /// lavapipe); None without the feature.
     pub max_anisotropy: Option<f32>,
+    /// `sampleRateShading`: the deferred path's MSAA lights each sample.
+    pub sample_rate_shading: bool,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -103,7 +105,8 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
                 & l.framebuffer_depth_sample_counts
                 & l.framebuffer_stencil_sample_counts;
             let msaa_counts = (0..7).map(|k| 1u32 << k).filter(|&n| counts.contains(vk::SampleCountFlags::from_raw(n)));
-            let anisotropic = unsafe { instance.get_physical_device_features(pd) }.sampler_anisotropy == vk::TRUE;
+            let features = unsafe { instance.get_physical_device_features(pd) };
+            let anisotropic = features.sampler_anisotropy == vk::TRUE;
             let info = DeviceInfo {
                 name,
                 kind: p.device_type,
@@ -112,6 +115,7 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
                 max_storage_buffer_range: p.limits.max_storage_buffer_range,
                 msaa_counts: msaa_counts.collect(),
                 max_anisotropy: anisotropic.then_some(l.max_sampler_anisotropy),
+                sample_rate_shading: features.sample_rate_shading == vk::TRUE,
             };
             (pd, info)
         })

@@ -231,7 +231,8 @@ impl Context {
             if partial.surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { Vec::new() };
         let core = vk::PhysicalDeviceFeatures::default()
             .shader_clip_distance(true)
-            .sampler_anisotropy(info.max_anisotropy.is_some());
+            .sampler_anisotropy(info.max_anisotropy.is_some())
+            .sample_rate_shading(info.sample_rate_shading);
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_features(&core)

@@ -1,0 +1,5 @@
+#version 450
+// The deferred lighting pass, per sample of a multisampled G-buffer:
+// shaders/common/deferred_lighting.glsl.
+#define MSAA
+#include "deferred_lighting.glsl"

@@ -1,0 +1,6 @@
+#version 450
+// The deferred lighting pass, per sample of a multisampled G-buffer:
+// shaders/common/deferred_lighting.glsl.
+#define STORED_POSITION
+#define MSAA
+#include "deferred_lighting.glsl"
