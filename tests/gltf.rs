@@ -115,6 +115,9 @@ fn the_textured_golden_image_is_the_cpu_reference() {
 #[test]
 fn the_textured_scene_matches_its_golden_image_under_flip() {
     let (scene, options) = textured();
+    // The file's samplers as given: the reference samples level 0
+    // (reference/texture.rs); tests/msaa.rs tests the filtering setting.
+    let options = common::with(options, |s| s.anisotropy.code(false));
     let frame = common::render(scene, &options);
     common::assert_matches_golden("textured.png", &frame);
 }

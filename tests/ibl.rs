@@ -304,7 +304,12 @@ fn the_environment_golden_images_are_the_cpu_reference_and_the_gpu_meets_them() 
     let grid_settings = with(grid_settings, |s| s.size.code((160, 64)));
     let (mut textured, textured_settings) = common::asset("textured.toml");
     textured.environment = grid.environment.clone();
-    let textured_settings = with(textured_settings, |s| s.size.code((128, 96)));
+    // The file's samplers as given: the reference samples level 0
+    // (reference/texture.rs); tests/msaa.rs tests the filtering setting.
+    let textured_settings = with(textured_settings, |s| {
+        s.size.code((128, 96));
+        s.anisotropy.code(false);
+    });
     for (name, scene, settings) in
         [("ibl-grid.png", &grid, &grid_settings), ("textured-studio.png", &textured, &textured_settings)]
     {

@@ -126,8 +126,11 @@ fn the_software_path_matches_the_vulkan_forward_path_on_every_scene() {
     let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
     let mut failures = Vec::new();
     for (name, scene, settings) in scenes() {
+        // The file's samplers as given (the software path samples them so),
+        // not the anisotropy setting's trilinear minification.
         let forward = with(settings.clone(), |s| {
             s.path.code(RenderPath::Forward);
+            s.anisotropy.code(false);
             s.read_hdr = true;
         });
         // The id AOV: the deferred G-buffer, shadows and shading aside

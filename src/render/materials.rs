@@ -2,9 +2,15 @@
 //! block (`Material` in shaders/common/material.glsl, std140) and one
 //! descriptor set (set 2) with its five textures and their samplers.
 //! Textures are uploaded once per (texture, colour space) as linear float
-//! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, with
-//! mip chains when their sampler filters between levels; empty slots read a
-//! 1×1 white texture (a flat normal for normal maps). Oracle: `reference/texture.rs` samples the same way on the CPU.
+//! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, each
+//! with its full mip chain; empty slots read a 1×1 white texture (a flat
+//! normal for normal maps). Texture filtering (issue 16 item 5,
+//! `sampler_info`): with the anisotropy setting on (the default, where the
+//! device has `samplerAnisotropy`), linear minification is trilinear and
+//! anisotropic (16× on lavapipe); off, each sampler is the file's. The
+//! other sampled images: the environment's cubes are prefiltered per mip
+//! level (`environment/`), the lightmap is magnified (bilinear, no mips),
+//! shadow maps and the G-buffer are read texel by texel. Oracle: `reference/texture.rs` samples the same way on the CPU.
 
 use super::Error;
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
@@ -64,9 +70,16 @@ fn block(m: &Material) -> Vec<u8> {
     bytes
 }
 
-/// A material texture's sampler; `max_anisotropy`: anisotropic filtering
-/// up to that ratio (the device's `maxSamplerAnisotropy`), None: off.
+/// A material texture's sampler. `max_anisotropy` (the device's
+/// `maxSamplerAnisotropy`, when the anisotropy setting is on): a texture
+/// minified with a linear filter is filtered trilinearly (between its mip
+/// levels, even where the file asked for level 0 only, as glTF's `LINEAR`
+/// min filter does) and anisotropically up to that ratio; a nearest min
+/// filter stays nearest (texels meant to stay sharp). None: the file's
+/// sampler as given.
 pub fn sampler_info(s: &SamplerDesc, max_anisotropy: Option<f32>) -> vk::SamplerCreateInfo<'static> {
+    let filtered = max_anisotropy.filter(|_| s.min == Filter::Linear);
+    let s = &SamplerDesc { mipmap: if filtered.is_some() { Some(Filter::Linear) } else { s.mipmap }, ..*s };
     let filter = |f: Filter| match f {
         Filter::Nearest => vk::Filter::NEAREST,
         Filter::Linear => vk::Filter::LINEAR,
@@ -89,8 +102,8 @@ pub fn sampler_info(s: &SamplerDesc, max_anisotropy: Option<f32>) -> vk::Sampler
         .address_mode_v(wrap(s.wrap_v))
         .address_mode_w(vk::SamplerAddressMode::REPEAT)
         .max_lod(max_lod)
-        .anisotropy_enable(max_anisotropy.is_some())
-        .max_anisotropy(max_anisotropy.unwrap_or(1.0))
+        .anisotropy_enable(filtered.is_some())
+        .max_anisotropy(filtered.unwrap_or(1.0))
 }
 
 /// sRGB-encoded 8-bit colour to linear (the exact inverse transfer
@@ -167,7 +180,9 @@ impl Materials {
                     ))
                 })?;
                 if let std::collections::hash_map::Entry::Vacant(e) = image_of.entry((t, srgb)) {
-                    let (w, h, mips) = (texture.width, texture.height, texture.sampler.mipmap.is_some());
+                    // Every texture gets its mip chain (its sampler may
+                    // read level 0 only).
+                    let (w, h, mips) = (texture.width, texture.height, true);
                     images.push(upload_texture(ctx, &texture.name, w, h, mips, &linear_texels(texture, srgb))?);
                     e.insert(images.len() - 1);
                 }
