@@ -159,8 +159,11 @@ fn anisotropic_trilinear_filtering_steadies_the_distant_floor() {
     let (w, h) = (plan.frame.width, plan.frame.height);
     let ground = scene.objects.iter().position(|o| o.name.contains("ground")).expect("the ground object");
     let reference = render_supersampled(&scene, &plan.technique, (w, h), None, 4);
-    let at = |x: i64, y: i64| (0..w as i64).contains(&x) && (0..h as i64).contains(&y) && {
-        reference.object[(y * w as i64 + x) as usize] == Some(ground) && !reference.mixed[(y * w as i64 + x) as usize]
+    let at = |x: i64, y: i64| {
+        (0..w as i64).contains(&x) && (0..h as i64).contains(&y) && {
+            reference.object[(y * w as i64 + x) as usize] == Some(ground)
+                && !reference.mixed[(y * w as i64 + x) as usize]
+        }
     };
     let floor: Vec<(i64, i64)> = (0..(w * h) as i64)
         .map(|i| (i % w as i64, i / w as i64))

@@ -8,7 +8,10 @@
 //! projection matrices the GPU path uses. Back faces are hit only for
 //! double-sided materials, as the renderer culls them otherwise. A scene's
 //! environment lights every hit by the exact f64 integral of `ibl.rs` and
-//! shows behind the scene (the furnace test below).
+//! shows behind the scene (the furnace test below). Supersampled
+//! (`render_supersampled`, issue 16 item 4), n × n rays a pixel averaged
+//! by a box filter: the oracle of MSAA's resolved frames (tests/msaa.rs),
+//! checked below against an n-times larger render box-averaged.
 
 use super::environment_integral::EnvironmentIntegral;
 use super::lightmap::Lightmap;
@@ -521,6 +524,25 @@ pub fn render_supersampled(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_supersampled_pixel_is_the_box_average_of_the_larger_render_and_marks_its_edges() {
+        let scene = crate::scene::cornell::cornell_box();
+        let technique = Technique::default();
+        let (w, h, n) = (12u32, 12u32, 3u32);
+        let fine = render(&scene, &technique, w * n, h * n);
+        let coarse = render_supersampled(&scene, &technique, (w, h), None, n);
+        for (i, l) in coarse.radiance.iter().enumerate() {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            let block: Vec<usize> = (0..n * n).map(|k| ((y * n + k / n) * w * n + x * n + k % n) as usize).collect();
+            let mean = block.iter().map(|&j| fine.radiance[j]).sum::<DVec3>() / (n * n) as f64;
+            assert!((*l - mean).length() < 1e-9 * (1.0 + mean.length()), "pixel ({x}, {y}): {l} vs {mean}");
+            let mixed = block.iter().any(|&j| fine.object[j] != fine.object[block[0]]);
+            assert_eq!(coarse.mixed[i], mixed, "pixel ({x}, {y})");
+        }
+        assert!(coarse.mixed.iter().any(|m| *m) && !coarse.mixed.iter().all(|m| *m));
+        assert!(render(&scene, &technique, w, h).mixed.is_empty());
+    }
 
     #[test]
     fn a_ray_hits_a_front_face_at_the_right_distance_and_misses_its_back() {

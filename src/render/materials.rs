@@ -10,7 +10,10 @@
 //! anisotropic (16× on lavapipe); off, each sampler is the file's. The
 //! other sampled images: the environment's cubes are prefiltered per mip
 //! level (`environment/`), the lightmap is magnified (bilinear, no mips),
-//! shadow maps and the G-buffer are read texel by texel. Oracle: `reference/texture.rs` samples the same way on the CPU.
+//! shadow maps and the G-buffer are read texel by texel. Oracle:
+//! `reference/texture.rs` samples the same way on the CPU (level 0, the
+//! file's samplers: the tests comparing with it turn anisotropy off), and
+//! tests/msaa.rs measures the filtering's steadier distant floor.
 
 use super::Error;
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
