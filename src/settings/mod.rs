@@ -11,6 +11,7 @@
 
 mod choices;
 pub mod file;
+pub mod msaa;
 pub mod plan;
 
 pub use choices::{

@@ -24,10 +24,6 @@ use glam::Vec4;
 /// The largest image side the renderer takes.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
 
-/// The most samples a pixel Vulkan names (`VK_SAMPLE_COUNT_64_BIT`); a
-/// device offers some of the powers of two up to it (`check_device`).
-pub const MAX_MSAA: u32 = 64;
-
 /// A refused setting: where it came from and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{origin}: {message}")]
@@ -83,7 +79,7 @@ pub struct Technique {
     pub lighting: Option<Model>,
     pub gamut: Gamut,
     /// Samples a pixel (1: no MSAA), with where it was set, for the
-    /// device's refusal (`check_device`).
+    /// device's refusal (`Technique::check_device`, settings/msaa.rs).
     pub msaa: Sourced<u32>,
     /// Anisotropic filtering of material textures (where the device has it).
     pub anisotropy: bool,
@@ -144,34 +140,6 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::PerPixel { shading, .. }, .. } => pixel(shading),
             Path::Deferred { shading, .. } => pixel(shading),
         }
-    }
-
-    /// Refuse what the device cannot draw: an MSAA count outside its
-    /// `msaa_counts` (lavapipe: 1 and 4), named with where it was set.
-    pub fn check_device(&self, info: &crate::vk::DeviceInfo) -> Result<(), PlanError> {
-        let samples = self.msaa.value;
-        if samples > 1 && self.deferred().is_some() && !info.sample_rate_shading {
-            return refuse(
-                &self.msaa.origin,
-                format!(
-                    "the deferred path lights each sample, and device `{}` has no sampleRateShading: use the \
-                     forward path with MSAA",
-                    info.name
-                ),
-            );
-        }
-        if info.msaa_counts.contains(&samples) {
-            return Ok(());
-        }
-        let counts: Vec<String> = info.msaa_counts.iter().map(u32::to_string).collect();
-        refuse(
-            &self.msaa.origin,
-            format!(
-                "{samples} samples a pixel: device `{}` supports MSAA counts {} only; use one of them",
-                info.name,
-                counts.join(", ")
-            ),
-        )
     }
 
     /// The shadow technique, as the settings name it.
@@ -244,7 +212,7 @@ impl Default for Technique {
     }
 }
 
-fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
+pub(super) fn refuse<T>(origin: &Origin, message: impl Into<String>) -> Result<T, PlanError> {
     Err(PlanError { origin: origin.clone(), message: message.into() })
 }
 
@@ -277,22 +245,7 @@ impl Settings {
                 ),
             );
         }
-        if self.msaa.value > 1 {
-            let views = [
-                (!self.aovs.value.is_empty()).then_some(&self.aovs.origin),
-                self.show.value.is_attachment().then_some(&self.show.origin),
-            ];
-            if let Some(origin) = views.into_iter().flatten().next() {
-                return refuse(
-                    origin,
-                    format!(
-                        "shows the G-buffer, which MSAA ({}) multisamples and nothing resolves: use msaa = 1 for \
-                         G-buffer views and AOVs",
-                        self.msaa.origin
-                    ),
-                );
-            }
-        }
+        self.msaa_allowed(software.is_some())?;
         let stereo = self.stereo.value;
         if stereo.is_some() {
             if scene.camera.orthographic.is_some() {
@@ -339,13 +292,7 @@ impl Settings {
         if let Err((key, message)) = self.shadow_maps.value.check() {
             return refuse(&self.shadow_maps.origin.sub(key), message);
         }
-        let msaa = self.msaa.value;
-        if !msaa.is_power_of_two() || msaa > MAX_MSAA {
-            return refuse(
-                &self.msaa.origin,
-                format!("{msaa} samples a pixel: MSAA takes a power of two up to {MAX_MSAA} (1: off)"),
-            );
-        }
+        self.check_msaa()?;
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -496,15 +443,6 @@ impl Settings {
     /// stereo pairs (G-buffer views and AOVs are refused by `path_asked`).
     fn software_allowed(&self) -> Result<(), PlanError> {
         let path = &self.path.origin;
-        if self.msaa.value > 1 {
-            return refuse(
-                &self.msaa.origin,
-                format!(
-                    "MSAA is the GPU rasteriser's: the software path ({path}) takes one sample a pixel; use msaa = 1 \
-                     or path = \"forward\""
-                ),
-            );
-        }
         if self.show.value == Show::Depth {
             return refuse(
                 &self.show.origin,
@@ -706,51 +644,6 @@ mod tests {
         assert!(refused(&flagged).starts_with("--visibility: chooses the software path's"));
         flagged.visibility.set(Visibility::Painter, Origin::Key("7".into()));
         assert_eq!(flagged.plan(&cornell_box()).unwrap().software, None);
-    }
-
-    #[test]
-    fn msaa_counts_are_powers_of_two_and_the_software_path_takes_none() {
-        let mut s = Settings::default();
-        s.msaa.set(4, flag("--msaa"));
-        assert_eq!(s.plan(&cornell_box()).unwrap().technique.msaa.value, 4);
-        s.msaa.set(3, Origin::File { path: "a.toml".into(), line: 4, key: "render.msaa".into() });
-        assert!(refused(&s).starts_with("a.toml:4: render.msaa: 3 samples a pixel: MSAA takes a power of two"));
-        s.msaa.set(128, flag("--msaa"));
-        assert!(refused(&s).contains("up to 64"));
-        s.msaa.set(4, flag("--msaa"));
-        s.path.set(RenderPath::Deferred, flag("--path"));
-        assert!(s.plan(&cornell_box()).is_ok(), "the deferred path lights each sample");
-        s.aovs.set(vec![Aov::Albedo], flag("--aov"));
-        let e = refused(&s);
-        assert!(e.starts_with("--aov: shows the G-buffer, which MSAA (--msaa) multisamples"), "{e}");
-        s.aovs.code(Vec::new());
-        s.path.set(RenderPath::Software, flag("--path"));
-        let e = refused(&s);
-        assert!(e.starts_with("--msaa: MSAA is the GPU rasteriser's: the software path (--path)"), "{e}");
-    }
-
-    #[test]
-    fn a_device_refuses_the_counts_it_lacks_naming_them_and_the_origin() {
-        let info = crate::vk::DeviceInfo {
-            name: "llvmpipe".into(),
-            kind: ash::vk::PhysicalDeviceType::CPU,
-            api_version: 0,
-            timestamp_period_ns: 1.0,
-            max_storage_buffer_range: 1 << 27,
-            msaa_counts: vec![1, 4],
-            max_anisotropy: Some(16.0),
-            sample_rate_shading: true,
-        };
-        let mut s = Settings::default();
-        s.msaa.set(8, Origin::Key("M".into()));
-        let technique = s.plan(&cornell_box()).unwrap().technique;
-        let e = technique.check_device(&info).unwrap_err().to_string();
-        assert_eq!(
-            e,
-            "viewer key M: 8 samples a pixel: device `llvmpipe` supports MSAA counts 1, 4 only; use one of them"
-        );
-        s.msaa.code(4);
-        assert!(s.plan(&cornell_box()).unwrap().technique.check_device(&info).is_ok());
     }
 
     #[test]
