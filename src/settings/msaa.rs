@@ -96,15 +96,8 @@ impl Settings {
 #[cfg(test)]
 mod tests {
     use crate::scene::cornell::cornell_box;
+    use crate::settings::plan::tests::{flag, refused};
     use crate::settings::{Aov, Origin, RenderPath, Settings};
-
-    fn flag(name: &str) -> Origin {
-        Origin::Flag(name.into())
-    }
-
-    fn refused(settings: &Settings) -> String {
-        settings.plan(&cornell_box()).expect_err("refused").to_string()
-    }
 
     #[test]
     fn msaa_counts_are_powers_of_two_and_the_software_path_takes_none() {

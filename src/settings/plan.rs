@@ -492,15 +492,16 @@ impl Settings {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::scene::cornell::cornell_box;
 
-    fn flag(name: &str) -> Origin {
+    pub(crate) fn flag(name: &str) -> Origin {
         Origin::Flag(name.into())
     }
 
-    fn refused(settings: &Settings) -> String {
+    /// The refusal of `settings` for the Cornell box, as printed.
+    pub(crate) fn refused(settings: &Settings) -> String {
         settings.plan(&cornell_box()).expect_err("refused").to_string()
     }
 
