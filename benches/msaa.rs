@@ -24,7 +24,8 @@ fn measure(ctx: &std::sync::Arc<Context>, scene: &Scene, settings: &Settings) ->
     let mut samples: Vec<(f64, f64)> = (0..FRAMES)
         .map(|_| {
             let t = renderer.render(&plan.frame).expect("frame").timings;
-            let resolve = t.passes.iter().filter(|p| p.name == "msaa resolve").map(|p| p.gpu_ms).sum();
+            // + 0.0: an empty sum is −0.0 (no resolve at 1×).
+            let resolve = t.passes.iter().filter(|p| p.name == "msaa resolve").map(|p| p.gpu_ms).sum::<f64>() + 0.0;
             (t.passes.iter().map(|p| p.gpu_ms).sum(), resolve)
         })
         .collect();
