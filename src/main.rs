@@ -165,6 +165,14 @@ struct Common {
     glow_intensity: Option<f32>,
     #[command(flatten)]
     ssao: ssao_flags::SsaoFlags,
+    /// MSAA: samples a pixel of the forward path, one of the device's
+    /// counts (`umbra info`; lavapipe: 1 or 4) [default: the scene file's, else 1].
+    #[arg(long, value_name = "N")]
+    msaa: Option<u32>,
+    /// Anisotropic texture filtering: on or off [default: the scene
+    /// file's, else on where the device has samplerAnisotropy].
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    anisotropy: Option<bool>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -204,6 +212,12 @@ impl Common {
             s.lighting.set(Some(v), flag("--lighting"));
         }
         self.ssao.apply(s);
+        if let Some(v) = self.msaa {
+            s.msaa.set(v, flag("--msaa"));
+        }
+        if let Some(v) = self.anisotropy {
+            s.anisotropy.set(v, flag("--anisotropy"));
+        }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
         }
@@ -591,6 +605,9 @@ fn info() -> Result<()> {
     }
     let ctx = Context::new(&ContextOptions::from_env())?;
     println!("umbra uses: {}", ctx.info.name);
+    let counts: Vec<String> = ctx.info.msaa_counts.iter().map(u32::to_string).collect();
+    let anisotropy = ctx.info.max_anisotropy.map_or("none".into(), |a| format!("up to {a}"));
+    println!("MSAA counts (--msaa): {}; anisotropic filtering: {anisotropy}", counts.join(", "));
     Ok(())
 }
 

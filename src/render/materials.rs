@@ -2,11 +2,20 @@
 //! block (`Material` in shaders/common/material.glsl, std140) and one
 //! descriptor set (set 2) with its five textures and their samplers.
 //! Textures are uploaded once per (texture, colour space) as linear float
-//! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, with
-//! mip chains when their sampler filters between levels; empty slots read a
-//! 1×1 white texture (a flat normal for normal maps). A bump map's
-//! displacement (`scene/bump.rs`) sits in the normal slot, its height in
-//! the normal scale's place. Oracle: `reference/texture.rs` samples the same way on the CPU.
+//! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, each
+//! with its full mip chain; empty slots read a 1×1 white texture (a flat
+//! normal for normal maps). A bump map's displacement (`scene/bump.rs`)
+//! sits in the normal slot, its height in the normal scale's place.
+//! Texture filtering (issue 16 item 5,
+//! `sampler_info`): with the anisotropy setting on (the default, where the
+//! device has `samplerAnisotropy`), linear minification is trilinear and
+//! anisotropic (16× on lavapipe); off, each sampler is the file's. The
+//! other sampled images: the environment's cubes are prefiltered per mip
+//! level (`environment/`), the lightmap is magnified (bilinear, no mips),
+//! shadow maps and the G-buffer are read texel by texel. Oracle:
+//! `reference/texture.rs` samples the same way on the CPU (level 0, the
+//! file's samplers: the tests comparing with it turn anisotropy off), and
+//! tests/msaa.rs measures the filtering's steadier distant floor.
 
 use super::Error;
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
@@ -67,7 +76,16 @@ fn block(m: &Material) -> Vec<u8> {
     bytes
 }
 
-pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
+/// A material texture's sampler. `max_anisotropy` (the device's
+/// `maxSamplerAnisotropy`, when the anisotropy setting is on): a texture
+/// minified with a linear filter is filtered trilinearly (between its mip
+/// levels, even where the file asked for level 0 only, as glTF's `LINEAR`
+/// min filter does) and anisotropically up to that ratio; a nearest min
+/// filter stays nearest (texels meant to stay sharp). None: the file's
+/// sampler as given.
+pub fn sampler_info(s: &SamplerDesc, max_anisotropy: Option<f32>) -> vk::SamplerCreateInfo<'static> {
+    let filtered = max_anisotropy.filter(|_| s.min == Filter::Linear);
+    let s = &SamplerDesc { mipmap: if filtered.is_some() { Some(Filter::Linear) } else { s.mipmap }, ..*s };
     let filter = |f: Filter| match f {
         Filter::Nearest => vk::Filter::NEAREST,
         Filter::Linear => vk::Filter::LINEAR,
@@ -90,6 +108,8 @@ pub fn sampler_info(s: &SamplerDesc) -> vk::SamplerCreateInfo<'static> {
         .address_mode_v(wrap(s.wrap_v))
         .address_mode_w(vk::SamplerAddressMode::REPEAT)
         .max_lod(max_lod)
+        .anisotropy_enable(filtered.is_some())
+        .max_anisotropy(filtered.unwrap_or(1.0))
 }
 
 /// sRGB-encoded 8-bit colour to linear (the exact inverse transfer
@@ -137,15 +157,24 @@ impl Interned {
 impl Materials {
     /// Upload `list` (each distinct material once) with the textures of
     /// `scene` they use; sets are allocated from `layout` (the shading
-    /// pipeline's).
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, list: Vec<Material>, layout: &PipelineLayout) -> Result<Self, Error> {
+    /// pipeline's); samplers filter anisotropically where `anisotropic`
+    /// and the device can.
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        list: Vec<Material>,
+        layout: &PipelineLayout,
+        anisotropic: bool,
+    ) -> Result<Self, Error> {
+        let anisotropy = ctx.info.max_anisotropy.filter(|_| anisotropic);
         // (0.5, 0.5, 1) decodes to exactly (0, 0, 1): the normal unchanged.
         let flat_normal = [0.5, 0.5, 1.0, 1.0];
         let mut images = vec![
             upload_texture(ctx, "white texture", 1, 1, false, &[[1.0; 4]])?,
             upload_texture(ctx, "flat normal texture", 1, 1, false, &[flat_normal])?,
         ];
-        let mut samplers = vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default()))?];
+        let mut samplers =
+            vec![Sampler::new(ctx, "default sampler", &sampler_info(&SamplerDesc::default(), anisotropy))?];
         let mut image_of: HashMap<(usize, bool), usize> = HashMap::new();
         let mut sampler_of: HashMap<usize, usize> = HashMap::new();
         for m in &list {
@@ -157,7 +186,9 @@ impl Materials {
                     ))
                 })?;
                 if let std::collections::hash_map::Entry::Vacant(e) = image_of.entry((t, srgb)) {
-                    let (w, h, mips) = (texture.width, texture.height, texture.sampler.mipmap.is_some());
+                    // Every texture gets its mip chain (its sampler may
+                    // read level 0 only).
+                    let (w, h, mips) = (texture.width, texture.height, true);
                     images.push(upload_texture(ctx, &texture.name, w, h, mips, &linear_texels(texture, srgb))?);
                     e.insert(images.len() - 1);
                 }
@@ -165,7 +196,7 @@ impl Materials {
                     samplers.push(Sampler::new(
                         ctx,
                         &format!("{} sampler", texture.name),
-                        &sampler_info(&texture.sampler),
+                        &sampler_info(&texture.sampler, anisotropy),
                     )?);
                     e.insert(samplers.len() - 1);
                 }

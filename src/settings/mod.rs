@@ -12,6 +12,7 @@
 mod choices;
 pub mod file;
 mod glow;
+pub mod msaa;
 pub mod plan;
 pub mod ssao;
 
@@ -190,6 +191,12 @@ pub struct Settings {
     /// how (`[render.ssao]`).
     pub ssao: Sourced<bool>,
     pub ssao_params: Sourced<SsaoSettings>,
+    /// Samples a pixel of the forward path's attachments (MSAA; 1: off),
+    /// one of the device's counts (`DeviceInfo::msaa_counts`).
+    pub msaa: Sourced<u32>,
+    /// Anisotropic filtering of material textures where the device has
+    /// `samplerAnisotropy` (on by default; off where it has not).
+    pub anisotropy: Sourced<bool>,
     /// Also read back the linear HDR radiance (an EXR output).
     pub read_hdr: bool,
     /// Glow around emitters (lecture section 53).
@@ -222,6 +229,8 @@ impl Default for Settings {
             bump_correction: Sourced::default_value(true),
             ssao: Sourced::default_value(false),
             ssao_params: Sourced::default_value(SsaoSettings::default()),
+            msaa: Sourced::default_value(1),
+            anisotropy: Sourced::default_value(true),
             read_hdr: false,
             glow: Sourced::default_value(GlowSettings::default()),
         }

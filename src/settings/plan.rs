@@ -12,7 +12,7 @@
 //! plan for every choice the viewer cycles).
 
 use super::{
-    Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show,
+    Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show, Sourced,
     SsaoSettings, Visibility,
 };
 use crate::scene::color::Gamut;
@@ -84,6 +84,11 @@ pub struct Technique {
     pub bump_correction: bool,
     /// Glow around the scene's emitters (settings/glow.rs), when on.
     pub glow: Option<crate::settings::GlowSettings>,
+    /// Samples a pixel (1: no MSAA), with where it was set, for the
+    /// device's refusal (`Technique::check_device`, settings/msaa.rs).
+    pub msaa: Sourced<u32>,
+    /// Anisotropic filtering of material textures (where the device has it).
+    pub anisotropy: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -215,6 +220,8 @@ impl Default for Technique {
             gamut: Gamut::Clip,
             bump_correction: true,
             glow: None,
+            msaa: Sourced::default_value(1),
+            anisotropy: true,
         }
     }
 }
@@ -252,6 +259,7 @@ impl Settings {
                 ),
             );
         }
+        self.msaa_allowed(software.is_some())?;
         let stereo = self.stereo.value;
         if stereo.is_some() {
             if scene.camera.orthographic.is_some() {
@@ -304,6 +312,7 @@ impl Settings {
         if let Err((key, message)) = self.ssao_params.value.check() {
             return refuse(&self.ssao_params.origin.sub(key), message);
         }
+        self.check_msaa()?;
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -460,6 +469,7 @@ impl Settings {
             }
         };
         let glow = self.glow_planned(scene)?;
+        let (msaa, anisotropy) = (self.msaa.clone(), self.anisotropy.value);
         Ok(Technique {
             path,
             clip_planes,
@@ -467,6 +477,8 @@ impl Settings {
             gamut: self.gamut.value,
             bump_correction: self.bump_correction.value,
             glow,
+            msaa,
+            anisotropy,
         })
     }
 
@@ -523,15 +535,16 @@ impl Settings {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::scene::cornell::cornell_box;
 
-    fn flag(name: &str) -> Origin {
+    pub(crate) fn flag(name: &str) -> Origin {
         Origin::Flag(name.into())
     }
 
-    fn refused(settings: &Settings) -> String {
+    /// The refusal of `settings` for the Cornell box, as printed.
+    pub(crate) fn refused(settings: &Settings) -> String {
         settings.plan(&cornell_box()).expect_err("refused").to_string()
     }
 

@@ -22,6 +22,15 @@ pub struct DeviceInfo {
     /// The most bytes one uniform-buffer descriptor may reach
     /// (`maxUniformBufferRange`).
     pub max_uniform_buffer_range: u32,
+    /// The sample counts a frame's attachments may have: those every
+    /// colour, depth and stencil attachment supports (1 and 4 on
+    /// lavapipe), ascending. The one list MSAA settings are checked against.
+    pub msaa_counts: Vec<u32>,
+    /// `samplerAnisotropy`'s largest ratio (`maxSamplerAnisotropy`: 16 on
+    /// lavapipe); None without the feature.
+    pub max_anisotropy: Option<f32>,
+    /// `sampleRateShading`: the deferred path's MSAA lights each sample.
+    pub sample_rate_shading: bool,
 }
 
 /// The features umbra cannot run without: three of Vulkan 1.3, and user
@@ -94,6 +103,13 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
         .map(|pd| {
             let p = unsafe { instance.get_physical_device_properties(pd) };
             let name = p.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+            let l = &p.limits;
+            let counts = l.framebuffer_color_sample_counts
+                & l.framebuffer_depth_sample_counts
+                & l.framebuffer_stencil_sample_counts;
+            let msaa_counts = (0..7).map(|k| 1u32 << k).filter(|&n| counts.contains(vk::SampleCountFlags::from_raw(n)));
+            let features = unsafe { instance.get_physical_device_features(pd) };
+            let anisotropic = features.sampler_anisotropy == vk::TRUE;
             let info = DeviceInfo {
                 name,
                 kind: p.device_type,
@@ -101,6 +117,9 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
                 timestamp_period_ns: p.limits.timestamp_period,
                 max_storage_buffer_range: p.limits.max_storage_buffer_range,
                 max_uniform_buffer_range: p.limits.max_uniform_buffer_range,
+                msaa_counts: msaa_counts.collect(),
+                max_anisotropy: anisotropic.then_some(l.max_sampler_anisotropy),
+                sample_rate_shading: features.sample_rate_shading == vk::TRUE,
             };
             (pd, info)
         })
