@@ -35,9 +35,12 @@
 #define BUMP_CLAMP 1u
 
 // d at texture coordinates q and its gradient in q (untextured shaders
-// have no displacement: zero).
+// have no displacement: zero). Read from level 0 of its mip chain: the
+// differences are one level-0 texel apart (texel_size); at a coarser
+// level, which trilinear and anisotropic filtering would pick, the offsets
+// would reach 2^level texels and the gradient come out that much too steep.
 #ifdef TEXTURED
-#define DISPLACEMENT_AT(q, o) textureOffset(sampler2D(normal_texture, normal_sampler), q, o).r
+#define DISPLACEMENT_AT(q, o) textureLodOffset(sampler2D(normal_texture, normal_sampler), q, 0.0, o).r
 vec2 texel_size() {
     return 1.0 / vec2(textureSize(sampler2D(normal_texture, normal_sampler), 0));
 }
