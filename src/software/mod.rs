@@ -6,7 +6,8 @@
 //! with the top-left rule (`raster.rs`: sections 16, 17), the visibility
 //! algorithms (`visibility/`: section 39 and the BSP tree of section 36),
 //! shading with the forward path's lighting through the f64 BRDFs
-//! (`shade.rs`), and the tonemap of the GPU's tonemap pass
+//! (`shade.rs`; with the geometry's own normals: bump maps, section 56,
+//! and glow are the GPU paths'), and the tonemap of the GPU's tonemap pass
 //! (`ReferenceImage::display`). No Vulkan: it renders wherever the CPU
 //! does. Hidden-line drawings by Appel's quantitative invisibility
 //! (section 38) live in `hidden_lines/`, on `geom`'s 2D algorithms.
