@@ -165,7 +165,7 @@ struct Common {
     glow_intensity: Option<f32>,
     #[command(flatten)]
     ssao: ssao_flags::SsaoFlags,
-    /// MSAA: samples a pixel of the forward path, one of the device's
+    /// MSAA: samples a pixel of the forward and deferred paths, one of the device's
     /// counts (`umbra info`; lavapipe: 1 or 4) [default: the scene file's, else 1].
     #[arg(long, value_name = "N")]
     msaa: Option<u32>,
@@ -331,11 +331,12 @@ fn parse_diffuse(s: &str) -> Result<DiffuseMethod, String> {
     DiffuseMethod::parse(s).ok_or_else(|| format!("`{s}` is not one of: {}", DiffuseMethod::NAMES))
 }
 
+/// `on` or `off` (the flags that take either).
 fn parse_on_off(s: &str) -> Result<bool, String> {
     match s {
         "on" => Ok(true),
         "off" => Ok(false),
-        _ => Err(format!("`{s}` is neither on nor off")),
+        _ => Err(format!("`{s}` is not one of: on, off")),
     }
 }
 

@@ -4,7 +4,7 @@
 //! so the plan's refusals name it. Oracle: tests/ssao.rs and
 //! `settings/ssao.rs`'s tests (the ranges, the refusals).
 
-use crate::flag;
+use crate::{flag, parse_on_off};
 use clap::Args;
 use umbra::settings::{Settings, SsaoSettings};
 
@@ -60,13 +60,5 @@ impl SsaoFlags {
             || self.directions.is_some()
             || self.strength.is_some()
             || self.bounce.is_some()
-    }
-}
-
-fn parse_on_off(s: &str) -> Result<bool, String> {
-    match s {
-        "on" => Ok(true),
-        "off" => Ok(false),
-        _ => Err(format!("`{s}` is not one of: on, off")),
     }
 }

@@ -8,8 +8,10 @@
 //! surface's interpolated normals, with and without the Newton-step
 //! correction (the correction must lower both), and without bump mapping
 //! at all (the bump map must recover most of the normal). A constant d must
-//! change nothing but the shift of the surface: its render is the unbumped
-//! one, and its normals those of the offset surface. Validation is on for
+//! change nothing but the shift of the surface: its render and normals are
+//! the unbumped one's (bounded), and against the offset surface's
+//! reference its numbers are printed (the shift's parallax, which bump
+//! mapping keeps). Validation is on for
 //! every render (forward and deferred, bump on and off): any message fails.
 
 mod common;

@@ -389,10 +389,6 @@ fn closed_box(albedo: f32, emission: f32) -> Scene {
     )
 }
 
-/// The Neumann series on the GPU against the same iteration in f64, and
-/// two laws: with ρ = 0 the solution is L_e exactly; in a closed box of
-/// albedo c the balance Σ A L (1 − c) = Σ A L_e holds (every watt emitted
-/// or reflected lands somewhere in the box).
 /// The gather reads x from a uniform block up to `UNIFORM_X`
 /// macroelements and from a storage buffer past it: the test above takes
 /// the first, this one the second, on a made-up G with more columns.
@@ -432,6 +428,10 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
     assert!(worst < 1e-5, "{worst}");
 }
 
+/// The Neumann series on the GPU against the same iteration in f64, and
+/// two laws: with ρ = 0 the solution is L_e exactly; in a closed box of
+/// albedo c the balance Σ A L (1 − c) = Σ A L_e holds (every watt emitted
+/// or reflected lands somewhere in the box).
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
     use umbra::radiosity::matrix::{Matrix, Sparse};

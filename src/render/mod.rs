@@ -190,6 +190,8 @@ impl Renderer {
         if rebuild || clip || anisotropy {
             self.ctx.wait_idle()?;
         }
+        // Refused before anything changes (Techniques::new checks it too).
+        technique.check_device(&self.ctx.info)?;
         if anisotropy {
             self.gpu.set_anisotropy(&self.ctx, &self.scene, technique.anisotropy)?;
         }
@@ -351,6 +353,13 @@ impl Renderer {
                 self.scene.name
             )));
         };
+        if self.technique().msaa.value > 1 {
+            return Err(Error::Options(format!(
+                "scene `{}`: AOVs read a single-sample G-buffer, which MSAA ({}) multisamples: use msaa = 1",
+                self.scene.name,
+                self.technique().msaa.origin
+            )));
+        }
         let pixels = options.width as u64 * options.height as u64;
         let sources = |images: &FrameImages| {
             let g = images.gbuffer.as_ref().expect("the deferred path declares a g-buffer");

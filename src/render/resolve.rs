@@ -1,4 +1,4 @@
-//! The MSAA resolve of the forward path (issue 16 item 4; the lecture's
+//! The MSAA resolve of the GPU paths, forward and deferred (issue 16 item 4; the lecture's
 //! supersampling with a box filter, section 52's remedy for aliasing): the
 //! geometry passes draw into multisampled radiance and depth(-stencil), and
 //! this pass, drawing nothing, resolves them when it ends: radiance by the

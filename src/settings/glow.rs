@@ -51,6 +51,13 @@ impl Default for GlowSettings {
     }
 }
 
+/// The most pixels of the glow's images, the frame and its margin of
+/// `GlowSettings::radius` a side: one workgroup of 64 a 64 pixels in one
+/// dimension (at most 65535, Vulkan's least `maxComputeWorkGroupCount`),
+/// and 16 bytes a pixel within 2²⁷ bytes (its least
+/// `maxStorageBufferRange`), so that every device takes them.
+pub const MAX_GLOW_PIXELS: u64 = 65535 * 64;
+
 /// The most glow sources (emissive objects and glowing lights) a frame takes.
 pub const MAX_GLOW_SOURCES: usize = 64;
 /// The most triangles the sources' billboards may have together: they are
@@ -91,6 +98,20 @@ impl super::Settings {
             return super::plan::refuse(
                 &glow.origin,
                 format!("scene `{}`: light {} is directional and has glow = true; a directional light has no place to glow from: glow a point or spot light", scene.name, i + 1),
+            );
+        }
+        let (w, h) = self.size.value;
+        let d = 2 * glow.value.radius() as u64;
+        let pixels = (w as u64 + d) * (h as u64 + d);
+        if pixels > MAX_GLOW_PIXELS {
+            return super::plan::refuse(
+                &glow.origin,
+                format!(
+                    "glow at {w}×{h} with its margin of {} pixels a side takes {pixels} pixels, more than \
+                     {MAX_GLOW_PIXELS}: render smaller (with {}) or with a smaller sigma, or turn glow off",
+                    d / 2,
+                    self.size.origin
+                ),
             );
         }
         let emitters = scene.objects.iter().filter(|o| o.material.emission.max_element() > 0.0);
@@ -146,6 +167,17 @@ mod tests {
         s.glow.set(GlowSettings { on: false, sigma: f32::NAN, intensity: 1.0 }, origin);
         let e = s.plan(&scene).expect_err("refused even when off").to_string();
         assert!(e.starts_with("a.toml:3: render.glow.sigma: "), "{e}");
+    }
+
+    #[test]
+    fn a_frame_too_large_for_the_glow_images_is_refused() {
+        let scene = cornell_box();
+        let mut s = on(4.0, 1.0);
+        s.size.set((2000, 2000), Origin::Flag("--size".into()));
+        assert!(s.plan(&scene).is_ok(), "2024² pixels with the margin, within {}", super::MAX_GLOW_PIXELS);
+        s.size.set((2048, 2048), Origin::Flag("--size".into()));
+        let e = s.plan(&scene).expect_err("refused").to_string();
+        assert!(e.starts_with("--glow: glow at 2048×2048 with its margin of 12 pixels") && e.contains("--size"), "{e}");
     }
 
     #[test]

@@ -191,7 +191,7 @@ pub struct Settings {
     /// how (`[render.ssao]`).
     pub ssao: Sourced<bool>,
     pub ssao_params: Sourced<SsaoSettings>,
-    /// Samples a pixel of the forward path's attachments (MSAA; 1: off),
+    /// Samples a pixel of the GPU paths' attachments (MSAA; 1: off),
     /// one of the device's counts (`DeviceInfo::msaa_counts`).
     pub msaa: Sourced<u32>,
     /// Anisotropic filtering of material textures where the device has

@@ -28,7 +28,7 @@ impl SsaoSettings {
     /// Metres: below a millimetre the probe is under the depth's precision.
     pub const RADII: RangeInclusive<f32> = 0.001..=100.0;
     /// The lecture's "hundred-and-some" is the default; the shader's loop
-    /// is bounded by `MAX_DIRECTIONS` (shaders/common/ssao_probe.glsl).
+    /// is bounded by `MAX_DIRECTIONS` (shaders/common/ssao.glsl).
     pub const DIRECTIONS: RangeInclusive<u32> = 1..=512;
     pub const STRENGTHS: RangeInclusive<f32> = 0.0..=1.0;
     pub const BOUNCES: RangeInclusive<f32> = 0.0..=4.0;

@@ -23,8 +23,8 @@ pub struct DeviceInfo {
     /// (`maxUniformBufferRange`).
     pub max_uniform_buffer_range: u32,
     /// The sample counts a frame's attachments may have: those every
-    /// colour, depth and stencil attachment supports (1 and 4 on
-    /// lavapipe), ascending. The one list MSAA settings are checked against.
+    /// colour, depth and stencil attachment supports and the deferred
+    /// lighting samples per sample (1 and 4 on lavapipe), ascending. The one list MSAA settings are checked against.
     pub msaa_counts: Vec<u32>,
     /// `samplerAnisotropy`'s largest ratio (`maxSamplerAnisotropy`: 16 on
     /// lavapipe); None without the feature.
@@ -104,9 +104,14 @@ pub(super) fn enumerate(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDev
             let p = unsafe { instance.get_physical_device_properties(pd) };
             let name = p.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
             let l = &p.limits;
+            // Drawn into, and (the deferred path's G-buffer, colour, integer
+            // and depth) sampled per sample by the lighting pass.
             let counts = l.framebuffer_color_sample_counts
                 & l.framebuffer_depth_sample_counts
-                & l.framebuffer_stencil_sample_counts;
+                & l.framebuffer_stencil_sample_counts
+                & l.sampled_image_color_sample_counts
+                & l.sampled_image_integer_sample_counts
+                & l.sampled_image_depth_sample_counts;
             let msaa_counts = (0..7).map(|k| 1u32 << k).filter(|&n| counts.contains(vk::SampleCountFlags::from_raw(n)));
             let features = unsafe { instance.get_physical_device_features(pd) };
             let anisotropic = features.sampler_anisotropy == vk::TRUE;
