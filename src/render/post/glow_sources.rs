@@ -12,7 +12,7 @@
 //! this makes (`common/glow.glsl`'s layout). Oracle: tests/glow.rs (the
 //! frame-edge source against the f64 convolution of its known pixels).
 
-use crate::scene::{Camera, LightKind, Scene};
+use crate::scene::{Camera, Scene};
 use crate::settings::{GlowSettings, LIGHT_BILLBOARD_RADIUS, LIGHT_BILLBOARD_SEGMENTS};
 use crate::vk::bytes::{f32s, of_f32, of_u32};
 use glam::{DMat4, DVec3, DVec4, Vec3};
@@ -35,7 +35,8 @@ fn world_sources(scene: &Scene, camera: &Camera) -> Vec<(Vec3, Vec<DVec3>)> {
         emitters.map(|o| (o.material.emission, o.world_positions().map(|p| p.as_dvec3()).collect())).collect();
     let view = camera.view();
     let (right, up) = (view.row(0).truncate(), view.row(1).truncate());
-    for light in scene.lights.iter().filter(|l| l.glow && !matches!(l.kind, LightKind::Directional { .. })) {
+    // Only point and spot lights: the plan refuses a glowing directional one.
+    for light in scene.lights.iter().filter(|l| l.glow) {
         let r = LIGHT_BILLBOARD_RADIUS as f64;
         let centre = light.position.as_dvec3();
         let rim = |k: usize| {

@@ -65,8 +65,11 @@ pub(super) fn bump(
         })?,
     };
     let (scale, offset) = (s.uv_scale.unwrap_or([1.0; 2]), s.uv_offset.unwrap_or([0.0; 2]));
-    if !finite(&scale) || !finite(&offset) || scale.contains(&0.0) {
-        return Err(src.error(b, what("uv_scale"), "uv_scale and uv_offset must be finite, uv_scale non-zero"));
+    if !finite(&scale) || scale.contains(&0.0) {
+        return Err(src.error(b, what("uv_scale"), "uv_scale must be finite and non-zero"));
+    }
+    if !finite(&offset) {
+        return Err(src.error(b, what("uv_offset"), "uv_offset must be finite"));
     }
     let texture = if s.texture == DIMPLES {
         dimples(DIMPLES_SIZE)
