@@ -1,8 +1,8 @@
 // Shadow rays through a BVH of triangles (lecture section 62), as
 // src/raytrace/bvh.rs builds and flattens it (its layout is documented
 // there; its CPU twin of this traversal is checked against brute force, and
-// this one through the bake's shadowed L_e in tests/radiosity.rs). The
-// closest-hit traversal is the CPU's only, until a GPU pass needs it.
+// this one through the bake's shadowed L_e in tests/radiosity.rs).
+// bvh_closest_hit is the twin of Bvh::closest_hit.
 // Near-first traversal with an explicit stack, ray against box by slabs,
 // the triangle test of section 58 (n and the rows of A+ precomputed);
 // triangles are hit from both sides.
@@ -102,6 +102,69 @@ bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
             return false;
         }
         i = stack[--depth];
+    }
+}
+
+// The nearest hit of bvh_closest_hit.
+struct BvhHit {
+    float t;
+    uint triangle; // its index in the CPU's list (BvhTriangle.p0.w)
+    vec2 uv;       // the weights (u1, u2) of its second and third vertex
+    bool front;    // the ray met its counter-clockwise face
+};
+
+// The nearest triangle the ray o + t d meets at 0 < t < t_max. A pushed
+// box is skipped when the ray enters it beyond the nearest hit so far.
+bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
+    hit = BvhHit(t_max, 0u, vec2(0.0), false);
+    bool found = false;
+    vec3 inv = bvh_inverse(d);
+    if (bvh_enters(0u, o, inv, t_max) < 0.0) {
+        return false;
+    }
+    uint stack[BVH_STACK];
+    float stack_t[BVH_STACK];
+    uint depth = 0u;
+    uint i = 0u;
+    for (;;) {
+        BvhNode n = bvh_nodes.node[i];
+        if ((n.count & BVH_LEAF) != 0u) {
+            uint end = n.first + (n.count & ~BVH_LEAF);
+            for (uint k = n.first; k < end; ++k) {
+                float t;
+                vec2 uv;
+                if (bvh_triangle(k, o, d, hit.t, t, uv)) {
+                    BvhTriangle T = bvh_triangles.tri[k];
+                    hit = BvhHit(t, floatBitsToUint(T.p0.w), uv, dot(T.n.xyz, d) < 0.0);
+                    found = true;
+                }
+            }
+        } else {
+            float a = bvh_enters(n.first, o, inv, hit.t);
+            float b = bvh_enters(n.first + 1u, o, inv, hit.t);
+            if (a >= 0.0 && b >= 0.0) {
+                stack[depth] = a <= b ? n.first + 1u : n.first;
+                stack_t[depth] = max(a, b);
+                ++depth;
+                i = a <= b ? n.first : n.first + 1u;
+                continue;
+            }
+            if (a >= 0.0 || b >= 0.0) {
+                i = a >= 0.0 ? n.first : n.first + 1u;
+                continue;
+            }
+        }
+        // The next pushed box that the ray still enters before the hit.
+        for (;;) {
+            if (depth == 0u) {
+                return found;
+            }
+            --depth;
+            if (stack_t[depth] <= hit.t) {
+                i = stack[depth];
+                break;
+            }
+        }
     }
 }
 #endif
