@@ -53,6 +53,10 @@ pub struct BakeKnobs {
     /// its own angle about the normal): the bands of their aliasing show.
     #[arg(long)]
     aligned_hemicubes: bool,
+    /// Leave the lightmap unstitched where charts meet on smooth surfaces:
+    /// the charts' borders show as lines.
+    #[arg(long)]
+    unstitched: bool,
 }
 
 impl BakeKnobs {
@@ -71,6 +75,7 @@ impl BakeKnobs {
             iterations: self.iterations,
             shadowed: !self.unshadowed,
             turned: !self.aligned_hemicubes,
+            stitched: !self.unstitched,
         }
     }
 }

@@ -61,6 +61,10 @@ pub struct BakeOptions {
     /// own pseudo-random angle (`Hemicube::turned`; on by default: without
     /// it the hemicube's aliasing shows as bands along texel rows).
     pub turned: bool,
+    /// Whether the lightmap is stitched along the seams where charts meet
+    /// on smooth surfaces (`stitch.rs`; on by default: without it the
+    /// charts' borders show as lines across curved surfaces).
+    pub stitched: bool,
 }
 
 impl BakeOptions {
@@ -91,7 +95,16 @@ impl BakeOptions {
 impl Default for BakeOptions {
     fn default() -> Self {
         let resolution = super::hemicube::DEFAULT_RESOLUTION;
-        BakeOptions { texel: 0.02, macro_size: 2, resolution, block: 64, iterations: 32, shadowed: true, turned: true }
+        BakeOptions {
+            texel: 0.02,
+            macro_size: 2,
+            resolution,
+            block: 64,
+            iterations: 32,
+            shadowed: true,
+            turned: true,
+            stitched: true,
+        }
     }
 }
 
@@ -299,10 +312,15 @@ pub fn bake_refining(
     let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
     let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
     let solver = Solver::new(ctx)?;
+    let seams = if options.stitched { super::stitch::seam_points(scene, &atlas) } else { Vec::new() };
+    let finished = |mut texels: Vec<[f32; 4]>| {
+        super::stitch::stitch(&mut texels, &seams);
+        with_texels(&atlas, options, texels)
+    };
     if let Some(shown) = shown.as_mut() {
         for &k in refinement_steps(options.iterations).iter().take_while(|&&k| k < options.iterations) {
             let partial = solver.solve(ctx, matrices, vectors, k, Some(texels))?;
-            shown(k, &with_texels(&atlas, options, partial.texels.expect("the solve's lightmap")));
+            shown(k, &finished(partial.texels.expect("the solve's lightmap")));
             progress("solve", k as f64 / options.iterations as f64);
         }
     }
@@ -312,7 +330,7 @@ pub fn bake_refining(
     progress("solve", 1.0);
     let solve = start.elapsed().as_secs_f64();
     let copy_ms = g.copy_ms(ctx)?;
-    let lightmap = with_texels(&atlas, options, solution.texels.take().expect("the solve's lightmap"));
+    let lightmap = finished(solution.texels.take().expect("the solve's lightmap"));
     if let Some(shown) = shown {
         shown(options.iterations, &lightmap);
     }

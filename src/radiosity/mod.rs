@@ -23,6 +23,7 @@ pub mod macroelements;
 pub mod matrix;
 pub mod prefix_sum;
 pub mod solve;
+pub mod stitch;
 
 /// What the bake refuses, naming the scene and the fix.
 #[derive(Debug, thiserror::Error)]
