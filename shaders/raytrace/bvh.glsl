@@ -1,38 +1,52 @@
-// Shadow rays through a BVH of triangles (lecture section 62), as
-// src/raytrace/bvh.rs builds and flattens it (its layout is documented
-// there; its CPU twin of this traversal is checked against brute force, and
-// this one through the bake's shadowed L_e in tests/radiosity.rs).
-// bvh_closest_hit is the twin of Bvh::closest_hit.
-// Near-first traversal with an explicit stack, ray against box by slabs,
-// the triangle test of section 58 (n and the rows of A+ precomputed);
-// triangles are hit from both sides.
+// Rays through a two-level BVH of triangles (lecture sections 62 and 63:
+// a TLAS over instances, a BLAS per mesh), as src/raytrace/bvh.rs builds
+// and flattens it (its layout is documented there). The CPU twin of this
+// traversal is src/raytrace/traverse.rs; both are checked against brute
+// force in f64 over every asset (tests/raytrace_bvh.rs, through
+// raytrace/query.comp), and this one also through the bake's shadowed L_e
+// (tests/radiosity.rs).
+// Near-first traversal with one explicit stack for both levels, ray
+// against box by slabs, the triangle test of section 58 (n and the rows of
+// A+ precomputed); triangles are hit from both sides. A TLAS leaf takes the
+// ray into its instance's object space (d not renormalised, so t stays the
+// world's) and walks its BLAS; popping back to the stack depth where the
+// instance was entered brings the world ray back.
 //
-// The includer defines BVH_SET and BVH_BINDING (the nodes' binding; the
-// triangles' is the next) before including it.
+// The includer defines BVH_SET and BVH_BINDING before including it: the
+// nodes' binding, then the triangles' and the instances' (BVH_BINDINGS
+// bindings in all, in the order of Bvh::gpu_buffers).
 #ifndef UMBRA_BVH_GLSL
 #define UMBRA_BVH_GLSL
 
+#define BVH_BINDINGS 3
 #define BVH_LEAF 0x80000000u
-// One entry a level: src/raytrace/bvh.rs's MAX_DEPTH.
+#define BVH_INSTANCE 0x40000000u
+// One entry a level of both trees: twice src/raytrace/sah.rs's MAX_DEPTH.
 #define BVH_STACK 64
+#define BVH_NO_FLOOR 0xffffffffu
 // pbrt's gamma_3: a box test rounded the wrong way must not miss a
-// triangle on the box's face (SLAB_SLACK in bvh.rs).
+// triangle on the box's face (SLAB_SLACK in traverse.rs).
 const float BVH_SLAB_SLACK = 1.0 + 3.0 * 1.1920929e-7;
 
 struct BvhNode {
     vec3 lo;
-    uint first; // inner: the first of two children; leaf: the first triangle
+    uint first; // inner: the first of two children; BLAS leaf: the first triangle; TLAS leaf: the instance
     vec3 hi;
-    uint count; // leaf: BVH_LEAF | its triangles; inner: 0
+    uint count; // BLAS leaf: BVH_LEAF | its triangles; TLAS leaf: BVH_LEAF | BVH_INSTANCE; inner: 0
 };
 struct BvhTriangle {
-    vec4 p0; // w: the triangle's index in the CPU's list, as bits
+    vec4 p0; // w: the triangle's index in its mesh, as bits
     vec4 n;  // v1 x v2
     vec4 r1; // the rows of A+ = (A^T A)^-1 A^T, A = [v1, v2]
     vec4 r2;
 };
+struct BvhInstance {
+    vec4 row[3]; // the world-to-object affine map's rows
+    uvec4 info;  // x: the BLAS's root node, y: the world index of its triangle 0, z: mirrored (det < 0)
+};
 layout(std430, set = BVH_SET, binding = BVH_BINDING) readonly buffer BvhNodes { BvhNode node[]; } bvh_nodes;
 layout(std430, set = BVH_SET, binding = BVH_BINDING + 1) readonly buffer BvhTriangles { BvhTriangle tri[]; } bvh_triangles;
+layout(std430, set = BVH_SET, binding = BVH_BINDING + 2) readonly buffer BvhInstances { BvhInstance inst[]; } bvh_instances;
 
 // 1/d, a zero component replaced by a tiny one of its sign (no 0 * inf).
 vec3 bvh_inverse(vec3 d) {
@@ -65,29 +79,65 @@ bool bvh_triangle(uint k, vec3 o, vec3 d, float t_max, out float t, out vec2 uv)
     return uv.x >= 0.0 && uv.y >= 0.0 && uv.x + uv.y <= 1.0;
 }
 
+// The walk's state: the ray in the space being walked, the instance's
+// base triangle and mirroring, and the stack depth it was entered at.
+struct BvhWalk {
+    vec3 o;
+    vec3 d;
+    vec3 inv;
+    uint base;
+    bool mirrored;
+    uint floor;
+};
+
+// Into instance j's object space, entered at stack depth `depth`: returns
+// its BLAS's root.
+uint bvh_enter_instance(uint j, vec3 o, vec3 d, uint depth, inout BvhWalk w) {
+    BvhInstance I = bvh_instances.inst[j];
+    w.o = vec3(dot(I.row[0], vec4(o, 1.0)), dot(I.row[1], vec4(o, 1.0)), dot(I.row[2], vec4(o, 1.0)));
+    w.d = vec3(dot(I.row[0].xyz, d), dot(I.row[1].xyz, d), dot(I.row[2].xyz, d));
+    w.inv = bvh_inverse(w.d);
+    w.base = I.info.y;
+    w.mirrored = I.info.z != 0u;
+    w.floor = depth;
+    return I.info.x;
+}
+
+// Back to the world ray when the instance's stack entries are spent.
+void bvh_leave_instance(uint depth, vec3 o, vec3 d, vec3 inv, inout BvhWalk w) {
+    if (depth == w.floor) {
+        w = BvhWalk(o, d, inv, 0u, false, BVH_NO_FLOOR);
+    }
+}
+
 // Whether the ray o + t d meets a triangle at 0 < t < t_max (shadow rays).
 bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
     vec3 inv = bvh_inverse(d);
     if (bvh_enters(0u, o, inv, t_max) < 0.0) {
         return false;
     }
+    BvhWalk w = BvhWalk(o, d, inv, 0u, false, BVH_NO_FLOOR);
     uint stack[BVH_STACK];
     uint depth = 0u;
     uint i = 0u;
     for (;;) {
         BvhNode n = bvh_nodes.node[i];
+        if (n.count == (BVH_LEAF | BVH_INSTANCE)) {
+            i = bvh_enter_instance(n.first, o, d, depth, w);
+            continue;
+        }
         if ((n.count & BVH_LEAF) != 0u) {
             uint end = n.first + (n.count & ~BVH_LEAF);
             for (uint k = n.first; k < end; ++k) {
                 float t;
                 vec2 uv;
-                if (bvh_triangle(k, o, d, t_max, t, uv)) {
+                if (bvh_triangle(k, w.o, w.d, t_max, t, uv)) {
                     return true;
                 }
             }
         } else {
-            float a = bvh_enters(n.first, o, inv, t_max);
-            float b = bvh_enters(n.first + 1u, o, inv, t_max);
+            float a = bvh_enters(n.first, w.o, w.inv, t_max);
+            float b = bvh_enters(n.first + 1u, w.o, w.inv, t_max);
             if (a >= 0.0 && b >= 0.0) {
                 stack[depth++] = a <= b ? n.first + 1u : n.first;
                 i = a <= b ? n.first : n.first + 1u;
@@ -98,6 +148,7 @@ bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
                 continue;
             }
         }
+        bvh_leave_instance(depth, o, d, inv, w);
         if (depth == 0u) {
             return false;
         }
@@ -108,7 +159,7 @@ bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
 // The nearest hit of bvh_closest_hit.
 struct BvhHit {
     float t;
-    uint triangle; // its index in the CPU's list (BvhTriangle.p0.w)
+    uint triangle; // its world index: the instance's base + BvhTriangle.p0.w
     vec2 uv;       // the weights (u1, u2) of its second and third vertex
     bool front;    // the ray met its counter-clockwise face
 };
@@ -122,26 +173,34 @@ bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
     if (bvh_enters(0u, o, inv, t_max) < 0.0) {
         return false;
     }
+    BvhWalk w = BvhWalk(o, d, inv, 0u, false, BVH_NO_FLOOR);
     uint stack[BVH_STACK];
     float stack_t[BVH_STACK];
     uint depth = 0u;
     uint i = 0u;
     for (;;) {
         BvhNode n = bvh_nodes.node[i];
+        if (n.count == (BVH_LEAF | BVH_INSTANCE)) {
+            i = bvh_enter_instance(n.first, o, d, depth, w);
+            continue;
+        }
         if ((n.count & BVH_LEAF) != 0u) {
             uint end = n.first + (n.count & ~BVH_LEAF);
             for (uint k = n.first; k < end; ++k) {
                 float t;
                 vec2 uv;
-                if (bvh_triangle(k, o, d, hit.t, t, uv)) {
+                if (bvh_triangle(k, w.o, w.d, hit.t, t, uv)) {
                     BvhTriangle T = bvh_triangles.tri[k];
-                    hit = BvhHit(t, floatBitsToUint(T.p0.w), uv, dot(T.n.xyz, d) < 0.0);
+                    // A mirrored instance's world triangles list vertices 2
+                    // and 3 swapped, and keep the mesh's front (bvh.rs).
+                    uv = w.mirrored ? uv.yx : uv;
+                    hit = BvhHit(t, w.base + floatBitsToUint(T.p0.w), uv, dot(T.n.xyz, w.d) < 0.0);
                     found = true;
                 }
             }
         } else {
-            float a = bvh_enters(n.first, o, inv, hit.t);
-            float b = bvh_enters(n.first + 1u, o, inv, hit.t);
+            float a = bvh_enters(n.first, w.o, w.inv, hit.t);
+            float b = bvh_enters(n.first + 1u, w.o, w.inv, hit.t);
             if (a >= 0.0 && b >= 0.0) {
                 stack[depth] = a <= b ? n.first + 1u : n.first;
                 stack_t[depth] = max(a, b);
@@ -156,6 +215,7 @@ bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
         }
         // The next pushed box that the ray still enters before the hit.
         for (;;) {
+            bvh_leave_instance(depth, o, d, inv, w);
             if (depth == 0u) {
                 return found;
             }

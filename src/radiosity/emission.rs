@@ -111,8 +111,9 @@ pub fn emission_on_gpu(
     let block = crate::scene::light_block::lights_block(scene);
     let lights = Buffer::with_data(ctx, "emission lights", uniform, &block)?;
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-    let nodes = Buffer::with_data(ctx, "emission BVH nodes", storage, &bvh.node_bytes())?;
-    let triangles = Buffer::with_data(ctx, "emission BVH triangles", storage, &bvh.triangle_bytes())?;
+    let bvh_buffers = (bvh.gpu_buffers().iter())
+        .map(|(name, bytes)| Buffer::with_data(ctx, &format!("emission {name}"), storage, bytes))
+        .collect::<Result<Vec<_>, _>>()?;
     let records: Vec<f32> = (elements.elements.iter())
         .flat_map(|e| {
             let (p, n, c, l) = (e.point.as_vec3(), e.normal.as_vec3(), e.reflectance.as_vec3(), e.emission.as_vec3());
@@ -131,8 +132,7 @@ pub fn emission_on_gpu(
         let uploaded = Some(Access::TransferDst);
         let vb: Vec<_> = buffers.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
         let lights_h = graph.import_buffer(&lights, uploaded, None);
-        let nodes_h = graph.import_buffer(&nodes, uploaded, None);
-        let triangles_h = graph.import_buffer(&triangles, uploaded, None);
+        let bvh_h: Vec<_> = bvh_buffers.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
         let elements_h = graph.import_buffer(&element_buffer, uploaded, None);
         let out_h = graph.import_buffer(&out, None, Some(Access::HostRead));
         let size = [atlas.width, atlas.height, light_count, 0, shadow[0], shadow[1], shadow[2], shadow[3]];
@@ -143,7 +143,8 @@ pub fn emission_on_gpu(
                 p.read(b, Access::VertexRead);
             }
             let (draw, vb) = (&draw, vb.clone());
-            let bindings = p.bind(draw, &[Bind::read(lights_h), Bind::read(nodes_h), Bind::read(triangles_h)]);
+            let reads: Vec<Bind> = [lights_h].iter().chain(&bvh_h).map(|&h| Bind::read(h)).collect();
+            let bindings = p.bind(draw, &reads);
             p.raster(move |cmd, res| {
                 bindings.bind(cmd, res);
                 let raw: Vec<vk::Buffer> = vb.iter().map(|&b| res.buffer(b)).collect();
@@ -157,10 +158,8 @@ pub fn emission_on_gpu(
         });
         // Set 0: the lights and the BVH; set 1: the samples, their
         // sampler, the elements and L_e.
-        (graph.compute_pass("radiosity: emission per element", &average))
-            .read(lights_h)
-            .read(nodes_h)
-            .read(triangles_h)
+        let average_pass = graph.compute_pass("radiosity: emission per element", &average).read(lights_h);
+        (bvh_h.iter().fold(average_pass, |p, &h| p.read(h)))
             .read(samples)
             .sampler(&sampler)
             .read(elements_h)

@@ -1,9 +1,18 @@
-//! Compute-shader ray tracing (lecture sections 57–62). So far the shared
-//! piece: a BVH over triangles built on the CPU and flattened for the GPU
-//! (`bvh.rs`), traversed by shaders/raytrace/bvh.glsl (any hit for shadow
-//! rays, closest hit for the tracers to come). Its first user is the
-//! radiosity bake's shadowed L_e (`radiosity::emission`).
+//! Compute-shader ray tracing (lecture sections 57–63). So far the shared
+//! piece: a two-level BVH over triangles (a BLAS per mesh, a TLAS over the
+//! instances) built on the CPU by binned SAH (`sah.rs`, `bvh.rs`, and
+//! `scene_bvh.rs` for a scene's objects), flattened for the GPU and
+//! traversed by shaders/raytrace/bvh.glsl (any hit for shadow rays, closest
+//! hit for the tracers), with its CPU twin and traversal statistics
+//! (`traverse.rs`) and a GPU query harness (`query.rs`:
+//! shaders/raytrace/query.comp through the frame graph). Its first user is
+//! the radiosity bake's shadowed L_e (`radiosity::emission`).
 //!
-//! It uses only `glam`: no Vulkan, no scene; callers upload its bytes.
+//! The BVH itself uses only `glam` and the scene model; `query.rs` runs it
+//! on the GPU.
 
 pub mod bvh;
+pub mod query;
+pub mod sah;
+pub mod scene_bvh;
+pub mod traverse;
