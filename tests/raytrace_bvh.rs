@@ -7,7 +7,9 @@
 //! on) and the CPU f32 traversal, and both are judged against the
 //! brute-force f64 Möller–Trumbore loop over the scene's world triangles
 //! (`reference::raycast::world_triangles`, both faces):
-//! - the same hit or miss, t within 1e-4 relative, the hit point from the
+//! - the same hit or miss, t within 1e-4 relative (plus f32's rounding
+//!   amplified by a grazing angle: 1e-6 of the distances over the cosine
+//!   with the triangle's plane), the hit point from the
 //!   reported weights on the ray, and the same front face;
 //! - ties: a different triangle is accepted when brute force hits it too
 //!   at a t within 1e-4 relative of the nearest (shared edges, coincident
@@ -85,6 +87,14 @@ fn scenes() -> Vec<(String, Scene)> {
     out
 }
 
+/// f32's rounding of t on a ray meeting `tri` at a grazing angle: a few
+/// ulps of the distances involved over the cosine with the plane.
+fn grazing(tri: &[DVec3; 3], o: DVec3, d: DVec3) -> f64 {
+    let n = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
+    let scale = (o - tri[0]).length() + (tri[1] - tri[0]).length() + (tri[2] - tri[0]).length();
+    1e-6 * scale / n.dot(d).abs().max(1e-6)
+}
+
 /// Judges one traversal's answer against brute force: None when judged
 /// right, Some(()) when within rounding of an edge; panics otherwise.
 fn judge(what: &str, world: &[[DVec3; 3]], ray: &Ray, expected: Brute, closest: Option<Hit>, any: bool) -> Option<()> {
@@ -98,7 +108,7 @@ fn judge(what: &str, world: &[[DVec3; 3]], ray: &Ray, expected: Brute, closest: 
     match (expected, closest) {
         (None, None) => {}
         (Some((t, i, front, _)), Some(h)) => {
-            let close = |a: f64| (a - t).abs() <= T_TOLERANCE * t.max(1e-3);
+            let close = |a: f64| (a - t).abs() <= T_TOLERANCE * t.max(1e-3) + grazing(&world[i as usize], o, d);
             assert!(close(h.t as f64), "{what}: t {} vs {t} (triangles {} and {i})", h.t, h.triangle);
             if h.triangle == i {
                 assert_eq!(h.front, front, "{what}: front face of triangle {i}");
