@@ -114,7 +114,11 @@ fn judge(what: &str, world: &[[DVec3; 3]], ray: &Ray, expected: Brute, closest: 
                 assert_eq!(h.front, front, "{what}: front face of triangle {i}");
             } else {
                 let other = brute(&world[h.triangle as usize..][..1], o, d, t_max);
-                assert!(other.is_some_and(|x| close(x.0)), "{what}: triangle {} at {other:?} for {i} at {t}", h.triangle);
+                assert!(
+                    other.is_some_and(|x| close(x.0)),
+                    "{what}: triangle {} at {other:?} for {i} at {t}",
+                    h.triangle
+                );
             }
             let [a, b, c] = world[h.triangle as usize];
             let at = a * (1.0 - h.u - h.v) as f64 + b * h.u as f64 + c * h.v as f64;
@@ -144,7 +148,8 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
             let build_ms = start.elapsed().as_secs_f64() * 1e3;
             let (tlas_depth, blas_depth) = bvh.depths();
             assert!(tlas_depth < umbra::raytrace::bvh::MAX_DEPTH && blas_depth < umbra::raytrace::bvh::MAX_DEPTH);
-            let (lo, hi) = world.iter().flatten().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), &p| (l.min(p), h.max(p)));
+            let (lo, hi) =
+                world.iter().flatten().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), &p| (l.min(p), h.max(p)));
             // A box a tenth larger, so that some rays start outside.
             let (lo, size) = (lo - (hi - lo) * 0.05, (hi - lo) * 1.1);
             let rays: Vec<Ray> = (0..RAYS)

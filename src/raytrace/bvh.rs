@@ -72,7 +72,13 @@ impl Triangle {
         let (v1, v2) = (v[1] - v[0], v[2] - v[0]);
         let n = v1.cross(v2);
         let n2 = n.length_squared();
-        (n2 > 0.0 && n2.is_finite()).then(|| Triangle { p0: v[0], n, r1: v2.cross(n) / n2, r2: n.cross(v1) / n2, index })
+        (n2 > 0.0 && n2.is_finite()).then(|| Triangle {
+            p0: v[0],
+            n,
+            r1: v2.cross(n) / n2,
+            r2: n.cross(v1) / n2,
+            index,
+        })
     }
 
     /// Section 58: t = ⟨n, p₀ − a⟩ / ⟨n, w⟩ in (0, t_max), then (u₁, u₂) =
@@ -178,7 +184,8 @@ impl Bvh {
                 blases[m] = Some(blas(mesh(m)));
             }
         }
-        let placed: Vec<_> = placed.into_iter().filter(|p| blases[p.0].as_ref().is_some_and(|b| !b.1.is_empty())).collect();
+        let placed: Vec<_> =
+            placed.into_iter().filter(|p| blases[p.0].as_ref().is_some_and(|b| !b.1.is_empty())).collect();
         let items: Vec<(Bounds, Vec3)> = (placed.iter())
             .map(|&(m, to_world, ..)| {
                 let root = blases[m].as_ref().unwrap().0[0];

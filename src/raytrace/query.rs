@@ -63,7 +63,8 @@ impl Query {
     /// The answers for `rays`, and the query pass's GPU milliseconds.
     pub fn run(&self, rays: &[Ray], queries: Queries) -> Result<(Vec<Answer>, f64), Error> {
         let ctx = &self.ctx;
-        let records: Vec<f32> = (rays.iter()).flat_map(|r| [r.o.x, r.o.y, r.o.z, r.t_max, r.d.x, r.d.y, r.d.z, 0.0]).collect();
+        let records: Vec<f32> =
+            (rays.iter()).flat_map(|r| [r.o.x, r.o.y, r.o.z, r.t_max, r.d.x, r.d.y, r.d.z, 0.0]).collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let ray_buffer = Buffer::with_data(ctx, "BVH query rays", storage, &of_f32(&records))?;
         let size = (32 * rays.len()).max(32) as u64;
@@ -76,10 +77,11 @@ impl Query {
             let rays_h = graph.import_buffer(&ray_buffer, uploaded, None);
             let out_h = graph.import_buffer(&out, None, Some(Access::HostRead));
             let pass = bvh.into_iter().fold(graph.compute_pass("BVH query", &self.pipeline), |p, h| p.read(h));
-            pass.read(rays_h)
-                .write(out_h)
-                .constants(&of_u32(&[rays.len() as u32, queries as u32, 0, 0]))
-                .dispatch([rays.len() as u32, 1, 1]);
+            pass.read(rays_h).write(out_h).constants(&of_u32(&[rays.len() as u32, queries as u32, 0, 0])).dispatch([
+                rays.len() as u32,
+                1,
+                1,
+            ]);
             graph.execute(ctx)?
         };
         let gpu_ms = timings.passes.iter().filter(|p| p.name == "BVH query").map(|p| p.gpu_ms).sum();

@@ -110,7 +110,12 @@ pub fn build(items: &[(Bounds, Vec3)], leaves: Leaves) -> Tree {
         }
         let slice = &mut work_items[start..start + count];
         let bounds = slice.iter().fold(Bounds::EMPTY, |b, t| b.union(t.0));
-        let leaf = Node { lo: bounds.lo.to_array(), first: start as u32, hi: bounds.hi.to_array(), count: LEAF | count as u32 };
+        let leaf = Node {
+            lo: bounds.lo.to_array(),
+            first: start as u32,
+            hi: bounds.hi.to_array(),
+            count: LEAF | count as u32,
+        };
         nodes[i] = leaf;
         let mid = match leaves {
             _ if count <= 1 => None,

@@ -278,7 +278,10 @@ mod tests {
             let (e, h) = (expected.unwrap(), got.unwrap_or_else(|| panic!("ray {r}: missed {expected:?}")));
             hits += 1;
             assert!((h.t as f64 - e.0).abs() <= 1e-4 * e.0, "ray {r}: t {} vs {}", h.t, e.0);
-            assert!(h.triangle == e.1 || brute(&world[h.triangle as usize..][..1], o, df.as_dvec3(), e.0 * 1.0001).is_some());
+            assert!(
+                h.triangle == e.1
+                    || brute(&world[h.triangle as usize..][..1], o, df.as_dvec3(), e.0 * 1.0001).is_some()
+            );
             assert_eq!(h.front, e.2, "ray {r}: front");
             let [a, b, c] = world[h.triangle as usize];
             let at = a * (1.0 - h.u - h.v) as f64 + b * h.u as f64 + c * h.v as f64;
