@@ -8,6 +8,7 @@
 //!   hit, ending at a point light);
 //! - bounce: from each primary hit in a cosine-distributed direction about
 //!   the face's normal on the ray's side (closest hit).
+//!
 //! The GPU figure is the query pass's GPU time (raytrace/query.comp on
 //! lavapipe, the median of RUNS after a warm-up); the baseline is the CPU
 //! f32 traversal (`traverse.rs`, the same algorithm, one thread) on the

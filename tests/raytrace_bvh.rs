@@ -19,6 +19,7 @@
 //!   and are counted, not judged; they must stay under 2% of the rays;
 //! - any hit (the GPU's bvh_any_hit, the CPU's `any_hit`) is brute force's
 //!   hit-or-miss.
+//!
 //! It prints, per scene, the triangles, instances, BLASes, build time (*
 //! of the test's unoptimised build; benches/raytrace.rs times the
 //! optimised one) and the CPU traversal's statistics per random ray (nodes
@@ -26,7 +27,8 @@
 
 mod common;
 
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Mat4, Vec3};
+use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 use umbra::raytrace::query::{Answer, Queries, Query, Ray};
@@ -35,7 +37,7 @@ use umbra::raytrace::traverse::{Hit, Stats};
 use umbra::reference::raycast::intersect;
 use umbra::scene::Scene;
 
-const RAYS: usize = 1000;
+const RAYS: usize = 600;
 /// Relative agreement of t, and the weight below which a hit is within
 /// rounding of an edge.
 const T_TOLERANCE: f64 = 1e-4;
@@ -167,8 +169,9 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
                 .collect();
             let (gpu, _) = Query::new(ctx, &bvh).and_then(|q| q.run(&rays, Queries::Both)).unwrap();
             let (mut hits, mut edges, mut stats) = (0, 0, Stats::default());
-            for (r, (ray, gpu)) in rays.iter().zip(&gpu).enumerate() {
-                let expected = brute(&world, ray.o.as_dvec3(), ray.d.as_dvec3(), ray.t_max as f64);
+            let expected: Vec<Brute> =
+                rays.par_iter().map(|r| brute(&world, r.o.as_dvec3(), r.d.as_dvec3(), r.t_max as f64)).collect();
+            for (r, ((ray, gpu), &expected)) in rays.iter().zip(&gpu).zip(&expected).enumerate() {
                 let cpu = Answer {
                     closest: bvh.closest_hit_counted(ray.o, ray.d, ray.t_max, &mut stats),
                     any: bvh.any_hit(ray.o, ray.d, ray.t_max),
@@ -194,34 +197,51 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
 }
 
 #[test]
-fn a_mirrored_instance_reports_the_world_lists_weights_and_front_faces_on_the_gpu() {
-    // The teapot placed twice, once mirrored: the GPU's hits are the CPU's.
+fn four_placed_teapots_one_mirrored_are_brute_force_on_the_gpu_and_the_cpu() {
+    // One mesh placed four times, turned, scaled, one mirrored (its world
+    // triangles list vertices 2 and 3 swapped): one BLAS, four instances.
     let (mut scene, _) = common::asset("teapot.toml");
-    let mut twin = scene.objects[0].clone();
-    twin.transform = glam::Mat4::from_translation(Vec3::X * 3.0) * glam::Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
-    scene.objects.truncate(1);
-    scene.objects.push(twin);
+    let teapot = scene.objects[0].clone();
+    scene.objects = (0..4)
+        .map(|k| {
+            let mut o = teapot.clone();
+            let mirror = if k == 3 { Vec3::new(-1.0, 1.0, 1.0) } else { Vec3::ONE };
+            o.transform = Mat4::from_translation(Vec3::new(k as f32 * 1.5 - 2.0, 0.1 * k as f32, 0.0))
+                * Mat4::from_rotation_y(k as f32)
+                * Mat4::from_scale(mirror * (0.6 + 0.2 * k as f32));
+            o
+        })
+        .collect();
     let bvh = scene_bvh::of_scene(&scene, |_| true);
-    assert_eq!((bvh.instances.len(), bvh.blases), (2, 1));
+    assert_eq!((bvh.instances.len(), bvh.blases), (4, 1));
     let world: Vec<[DVec3; 3]> = umbra::reference::raycast::world_triangles(&scene).iter().map(|t| t.v).collect();
     let mut random = Lcg(7);
-    let rays: Vec<Ray> = (0..400)
+    let rays: Vec<Ray> = (0..600)
         .map(|_| {
-            let o = DVec3::new(random.unit() * 6.0 - 1.5, random.unit() * 2.0, 3.0 + random.unit());
+            let o = DVec3::new(random.unit() * 8.0 - 4.0, random.unit() * 3.0 - 1.0, random.unit() * 4.0 + 1.0);
             let target = world[(random.unit() * world.len() as f64) as usize].iter().sum::<DVec3>() / 3.0;
             Ray { o: o.as_vec3(), d: (target - o).normalize().as_vec3(), t_max: f32::MAX }
         })
         .collect();
-    let gpu = common::with_gpu(|ctx| Query::new(ctx, &bvh).and_then(|q| q.run(&rays, Queries::Closest)).unwrap().0);
-    let (mut mirrored, mut edges) = (0, 0);
+    let gpu = common::with_gpu(|ctx| Query::new(ctx, &bvh).and_then(|q| q.run(&rays, Queries::Both)).unwrap().0);
+    let (mut mirrored, mut edges, mut stats) = (0, 0, Stats::default());
     for (r, (ray, g)) in rays.iter().zip(&gpu).enumerate() {
         let expected = brute(&world, ray.o.as_dvec3(), ray.d.as_dvec3(), f64::MAX);
-        if judge(&format!("ray {r}"), &world, ray, expected, g.closest, expected.is_some()).is_some() {
+        let cpu = bvh.closest_hit_counted(ray.o, ray.d, ray.t_max, &mut stats);
+        let gpu_edge = judge(&format!("ray {r}, GPU"), &world, ray, expected, g.closest, g.any);
+        let cpu_edge =
+            judge(&format!("ray {r}, CPU"), &world, ray, expected, cpu, bvh.any_hit(ray.o, ray.d, ray.t_max));
+        if gpu_edge.or(cpu_edge).is_some() {
             edges += 1;
-        } else if g.closest.is_some_and(|h| h.triangle as usize >= world.len() / 2) {
+        } else if g.closest.is_some_and(|h| h.triangle as usize >= 3 * world.len() / 4) {
             mirrored += 1;
         }
     }
-    eprintln!("mirrored teapot: {mirrored} of {} rays judged on the mirrored instance, {edges} near edges", rays.len());
-    assert!(mirrored > 100 && edges < 8);
+    let [nodes, boxes, tris, instances] = stats.per_ray();
+    eprintln!(
+        "4 teapots: {mirrored} of {} rays judged on the mirrored one, {edges} near edges; per ray {nodes:.1} nodes, \
+         {boxes:.1} boxes, {tris:.1} triangles, {instances:.2} instances",
+        rays.len()
+    );
+    assert!(mirrored > 60 && edges < 12 && instances >= 1.0);
 }

@@ -44,8 +44,8 @@
 //!
 //! Oracle: the section-58 test below against the 3×3 solve in f64; the
 //! traversals (`traverse.rs`, bvh.glsl) against the brute-force f64 loop
-//! over every asset's world triangles (`traverse.rs`'s tests and
-//! tests/raytrace_bvh.rs), instanced scenes included.
+//! over every asset's world triangles (tests/raytrace_bvh.rs), instanced
+//! and mirrored placements included.
 
 use super::sah::{self, Bounds, Leaves};
 pub use super::sah::{Node, LEAF, MAX_DEPTH};

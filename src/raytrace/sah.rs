@@ -17,7 +17,7 @@
 //! hold an unbalanced subtree: every leaf stays above `MAX_DEPTH`.
 //!
 //! Oracle: the traversals over these trees against brute force
-//! (`traverse.rs`'s tests, tests/raytrace_bvh.rs).
+//! (tests/raytrace_bvh.rs); the tests below for the depth guard.
 
 use glam::{Mat4, Vec3};
 

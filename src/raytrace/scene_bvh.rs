@@ -7,8 +7,8 @@
 //! per-triangle normals and materials by it. Objects left out by `keep`
 //! place nothing but keep their indices.
 //!
-//! Oracle: tests/raytrace_bvh.rs (every asset's hits against brute force
-//! over `world_triangles`) and `traverse.rs`'s instanced test.
+//! Oracle: tests/raytrace_bvh.rs (every asset's hits, and four placed
+//! teapots', against brute force over `world_triangles`).
 
 use super::bvh::{Bvh, Placement};
 use crate::scene::{Object, Scene};

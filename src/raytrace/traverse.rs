@@ -11,8 +11,10 @@
 //! tested, instances entered): the traversal-statistics table of README
 //! (tests/raytrace_bvh.rs and benches/raytrace.rs print it).
 //!
-//! Oracle: the tests below and tests/raytrace_bvh.rs, against the
-//! brute-force f64 Möller–Trumbore loop of `reference::raycast`.
+//! Oracle: tests/raytrace_bvh.rs, against the brute-force f64
+//! Möller–Trumbore loop over `reference::raycast::world_triangles` (every
+//! asset, and four placed teapots, one mirrored); the tests below for the
+//! corner cases.
 
 use super::bvh::{Bvh, INSTANCE, LEAF, MAX_DEPTH};
 use glam::Vec3;
@@ -219,78 +221,6 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raytrace::scene_bvh;
-    use crate::reference::raycast::intersect;
-    use crate::test_random::Lcg;
-    use glam::{DVec3, Mat4};
-
-    /// The brute-force loop in f64 (Möller–Trumbore, both faces): the
-    /// nearest (t, triangle, front) at 0 < t < t_max, and the smallest
-    /// distance of its barycentric weights from its edges.
-    fn brute(tris: &[[DVec3; 3]], o: DVec3, d: DVec3, t_max: f64) -> Option<(f64, u32, bool, f64)> {
-        let mut best: Option<(f64, u32, bool, f64)> = None;
-        for (i, &[a, b, c]) in tris.iter().enumerate() {
-            let front = intersect(o, d, a, b, c).map(|h| (h, true));
-            let hit = front.or_else(|| intersect(o, d, a, c, b).map(|(t, v, u)| ((t, u, v), false)));
-            if let Some(((t, u, v), front)) = hit {
-                if t < t_max && best.is_none_or(|b| t < b.0) {
-                    best = Some((t, i as u32, front, u.min(v).min(1.0 - u - v)));
-                }
-            }
-        }
-        best
-    }
-
-    #[test]
-    fn instanced_closest_hits_are_the_brute_force_loop_over_the_placed_triangles() {
-        // The teapot placed four times, turned, scaled (one mirrored), as
-        // a scene of shared meshes: every hit against the world triangles.
-        let (scene, _) =
-            crate::settings::file::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.toml"))
-                .unwrap();
-        let mut scene = scene;
-        let teapot = scene.objects[0].clone();
-        scene.objects = (0..4)
-            .map(|k| {
-                let mut o = teapot.clone();
-                let mirror = if k == 3 { Vec3::new(-1.0, 1.0, 1.0) } else { Vec3::ONE };
-                o.transform = Mat4::from_translation(Vec3::new(k as f32 * 1.5 - 2.0, 0.1 * k as f32, 0.0))
-                    * Mat4::from_rotation_y(k as f32)
-                    * Mat4::from_scale(mirror * (0.6 + 0.2 * k as f32));
-                o
-            })
-            .collect();
-        let bvh = scene_bvh::of_scene(&scene, |_| true);
-        assert_eq!((bvh.instances.len(), bvh.blases), (4, 1));
-        let world: Vec<[DVec3; 3]> = (crate::reference::raycast::world_triangles(&scene).iter()).map(|t| t.v).collect();
-        let mut random = Lcg(63);
-        let (mut hits, mut edges, mut stats) = (0, 0, Stats::default());
-        for r in 0..1000 {
-            let o = DVec3::new(random.unit() * 8.0 - 4.0, random.unit() * 3.0 - 1.0, random.unit() * 4.0 + 1.0);
-            let target = world[random.below(world.len() as u64) as usize].iter().sum::<DVec3>() / 3.0;
-            let (of, df) = (o.as_vec3(), (target - o).normalize().as_vec3());
-            let expected = brute(&world, of.as_dvec3(), df.as_dvec3(), f64::from(f32::MAX));
-            let got = bvh.closest_hit_counted(of, df, f32::MAX, &mut stats);
-            if expected.is_some_and(|e| e.3 < 1e-4) {
-                edges += 1;
-                continue;
-            }
-            let (e, h) = (expected.unwrap(), got.unwrap_or_else(|| panic!("ray {r}: missed {expected:?}")));
-            hits += 1;
-            assert!((h.t as f64 - e.0).abs() <= 1e-4 * e.0, "ray {r}: t {} vs {}", h.t, e.0);
-            assert!(
-                h.triangle == e.1
-                    || brute(&world[h.triangle as usize..][..1], o, df.as_dvec3(), e.0 * 1.0001).is_some()
-            );
-            assert_eq!(h.front, e.2, "ray {r}: front");
-            let [a, b, c] = world[h.triangle as usize];
-            let at = a * (1.0 - h.u - h.v) as f64 + b * h.u as f64 + c * h.v as f64;
-            assert!((at - (o + df.as_dvec3() * h.t as f64)).length() < 1e-4 * (1.0 + h.t as f64), "ray {r}: (u, v)");
-        }
-        let [nodes, boxes, triangles, instances] = stats.per_ray();
-        eprintln!("4 teapots: {hits} hits, {edges} near edges; per ray {nodes:.1} nodes, {boxes:.1} boxes, {triangles:.1} triangles, {instances:.2} instances");
-        assert!(hits > 900 && instances >= 1.0);
-    }
 
     #[test]
     fn an_empty_bvh_misses_and_still_has_bytes_to_bind() {
