@@ -20,6 +20,11 @@
 //! - any hit (the GPU's bvh_any_hit, the CPU's `any_hit`) is brute force's
 //!   hit-or-miss.
 //!
+//! The GPU's traversal counters (raytrace/query_stats.comp: bvh.glsl with
+//! BVH_STATS) summed over a scene's rays are the CPU twin's within 0.1%
+//! (the same algorithm in f32, so a box test could round the other way;
+//! measured on lavapipe: identical on every asset).
+//!
 //! It prints, per scene, the triangles, instances, BLASes, build time (*
 //! of the test's unoptimised build; benches/raytrace.rs times the
 //! optimised one) and the CPU traversal's statistics per random ray (nodes
@@ -137,6 +142,7 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
     let scenes = scenes();
     assert!(scenes.len() >= 18, "{} scenes", scenes.len());
     let mut random = Lcg(18);
+    let mut worst_count = 0.0f64;
     common::with_gpu(|ctx| {
         eprintln!(
             "{:<26} {:>6} {:>5} {:>5} {:>8} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5}",
@@ -167,14 +173,15 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
                     Ray { o: o.as_vec3(), d: (target - o).normalize().as_vec3(), t_max }
                 })
                 .collect();
-            let (gpu, _) = Query::new(ctx, &bvh).and_then(|q| q.run(&rays, Queries::Both)).unwrap();
-            let (mut hits, mut edges, mut stats) = (0, 0, Stats::default());
+            let (gpu, _) = Query::counting(ctx, &bvh).and_then(|q| q.run(&rays, Queries::Both)).unwrap();
+            let (mut hits, mut edges, mut stats, mut any_stats) = (0, 0, Stats::default(), Stats::default());
             let expected: Vec<Brute> =
                 rays.par_iter().map(|r| brute(&world, r.o.as_dvec3(), r.d.as_dvec3(), r.t_max as f64)).collect();
             for (r, ((ray, gpu), &expected)) in rays.iter().zip(&gpu).zip(&expected).enumerate() {
                 let cpu = Answer {
                     closest: bvh.closest_hit_counted(ray.o, ray.d, ray.t_max, &mut stats),
-                    any: bvh.any_hit(ray.o, ray.d, ray.t_max),
+                    any: bvh.any_hit_counted(ray.o, ray.d, ray.t_max, &mut any_stats),
+                    counts: [0; 4],
                 };
                 let judged = [("CPU", cpu), ("GPU", *gpu)]
                     .map(|(by, a)| judge(&format!("{name}, ray {r}, {by}"), &world, ray, expected, a.closest, a.any));
@@ -183,6 +190,15 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
                 } else if expected.is_some() {
                     hits += 1;
                 }
+            }
+            // The GPU's counters (closest and any hit) are the CPU twin's.
+            let cpu_counts = [stats, any_stats].map(|s| [s.nodes, s.boxes, s.triangles, s.instances]);
+            for k in 0..4 {
+                let on_gpu: u64 = gpu.iter().map(|a| a.counts[k] as u64).sum();
+                let on_cpu = cpu_counts[0][k] + cpu_counts[1][k];
+                let off = on_gpu.abs_diff(on_cpu) as f64 / on_cpu.max(1) as f64;
+                worst_count = worst_count.max(off);
+                assert!(off <= 1e-3, "{name}: counter {k}: GPU {on_gpu}, CPU {on_cpu}");
             }
             let [nodes, boxes, tris, instances] = stats.per_ray();
             eprintln!(
@@ -194,6 +210,7 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
             assert!(hits > RAYS / 3 && edges < RAYS / 50, "{name}: {hits} hits, {edges} within rounding of an edge");
         }
     });
+    eprintln!("the GPU's traversal counters against the CPU's: worst relative difference {worst_count:.2e}");
 }
 
 #[test]

@@ -24,6 +24,15 @@
 // One entry a level of both trees: twice src/raytrace/sah.rs's MAX_DEPTH.
 #define BVH_STACK 64
 #define BVH_NO_FLOOR 0xffffffffu
+// With BVH_STATS defined, bvh_stats counts what the queries cost: nodes
+// visited, boxes tested, triangles tested, instances entered, as
+// src/raytrace/traverse.rs's Stats counts them.
+#ifdef BVH_STATS
+uvec4 bvh_stats = uvec4(0u);
+#define BVH_COUNT(k) bvh_stats[k] += 1u
+#else
+#define BVH_COUNT(k)
+#endif
 // pbrt's gamma_3: a box test rounded the wrong way must not miss a
 // triangle on the box's face (SLAB_SLACK in traverse.rs).
 const float BVH_SLAB_SLACK = 1.0 + 3.0 * 1.1920929e-7;
@@ -56,6 +65,7 @@ vec3 bvh_inverse(vec3 d) {
 
 // Where the ray enters node i's box before t_max, or -1.
 float bvh_enters(uint i, vec3 o, vec3 inv, float t_max) {
+    BVH_COUNT(1);
     vec3 a = (bvh_nodes.node[i].lo - o) * inv;
     vec3 b = (bvh_nodes.node[i].hi - o) * inv;
     vec3 near = min(a, b);
@@ -93,6 +103,7 @@ struct BvhWalk {
 // Into instance j's object space, entered at stack depth `depth`: returns
 // its BLAS's root.
 uint bvh_enter_instance(uint j, vec3 o, vec3 d, uint depth, inout BvhWalk w) {
+    BVH_COUNT(3);
     BvhInstance I = bvh_instances.inst[j];
     w.o = vec3(dot(I.row[0], vec4(o, 1.0)), dot(I.row[1], vec4(o, 1.0)), dot(I.row[2], vec4(o, 1.0)));
     w.d = vec3(dot(I.row[0].xyz, d), dot(I.row[1].xyz, d), dot(I.row[2].xyz, d));
@@ -122,6 +133,7 @@ bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
     uint i = 0u;
     for (;;) {
         BvhNode n = bvh_nodes.node[i];
+        BVH_COUNT(0);
         if (n.count == (BVH_LEAF | BVH_INSTANCE)) {
             i = bvh_enter_instance(n.first, o, d, depth, w);
             continue;
@@ -131,6 +143,7 @@ bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
             for (uint k = n.first; k < end; ++k) {
                 float t;
                 vec2 uv;
+                BVH_COUNT(2);
                 if (bvh_triangle(k, w.o, w.d, t_max, t, uv)) {
                     return true;
                 }
@@ -180,6 +193,7 @@ bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
     uint i = 0u;
     for (;;) {
         BvhNode n = bvh_nodes.node[i];
+        BVH_COUNT(0);
         if (n.count == (BVH_LEAF | BVH_INSTANCE)) {
             i = bvh_enter_instance(n.first, o, d, depth, w);
             continue;
@@ -189,6 +203,7 @@ bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
             for (uint k = n.first; k < end; ++k) {
                 float t;
                 vec2 uv;
+                BVH_COUNT(2);
                 if (bvh_triangle(k, w.o, w.d, hit.t, t, uv)) {
                     BvhTriangle T = bvh_triangles.tri[k];
                     // A mirrored instance's world triangles list vertices 2

@@ -36,11 +36,14 @@ pub enum Queries {
 }
 
 /// One ray's answers (`closest` None when not asked or missed; `any`
-/// false when not asked).
+/// false when not asked) and, from a counting query, what they cost:
+/// nodes visited, boxes tested, triangles tested, instances entered (as
+/// `traverse::Stats` counts them), summed over the queries asked.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Answer {
     pub closest: Option<Hit>,
     pub any: bool,
+    pub counts: [u32; 4],
 }
 
 /// A BVH on the GPU and the pipeline that queries it.
@@ -52,7 +55,17 @@ pub struct Query {
 
 impl Query {
     pub fn new(ctx: &Arc<Context>, bvh: &Bvh) -> Result<Query, Error> {
-        let pipeline = Pipeline::compute(ctx, "BVH query", &shaders::RAYTRACE_QUERY_COMP)?;
+        Query::with(ctx, bvh, &shaders::RAYTRACE_QUERY_COMP)
+    }
+
+    /// A query that also counts each ray's cost (shaders/raytrace/
+    /// query_stats.comp: bvh.glsl with BVH_STATS).
+    pub fn counting(ctx: &Arc<Context>, bvh: &Bvh) -> Result<Query, Error> {
+        Query::with(ctx, bvh, &shaders::RAYTRACE_QUERY_STATS_COMP)
+    }
+
+    fn with(ctx: &Arc<Context>, bvh: &Bvh, shader: &crate::vk::reflect::Shader) -> Result<Query, Error> {
+        let pipeline = Pipeline::compute(ctx, "BVH query", shader)?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let bvh = (bvh.gpu_buffers().iter())
             .map(|(name, bytes)| Buffer::with_data(ctx, name, storage, bytes))
@@ -67,7 +80,7 @@ impl Query {
             (rays.iter()).flat_map(|r| [r.o.x, r.o.y, r.o.z, r.t_max, r.d.x, r.d.y, r.d.z, 0.0]).collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let ray_buffer = Buffer::with_data(ctx, "BVH query rays", storage, &of_f32(&records))?;
-        let size = (32 * rays.len()).max(32) as u64;
+        let size = (48 * rays.len()).max(48) as u64;
         let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
         let mut out = Buffer::new(ctx, "BVH query hits", size, usage, MemoryLocation::GpuToCpu)?;
         let timings = {
@@ -86,7 +99,7 @@ impl Query {
         };
         let gpu_ms = timings.passes.iter().filter(|p| p.name == "BVH query").map(|p| p.gpu_ms).sum();
         let words: Vec<u32> = out.read()?.chunks_exact(4).map(|b| u32::from_le_bytes(b.try_into().unwrap())).collect();
-        let answers = (words.chunks_exact(8).take(rays.len()))
+        let answers = (words.chunks_exact(12).take(rays.len()))
             .map(|w| Answer {
                 closest: (w[1] != u32::MAX).then(|| Hit {
                     t: f32::from_bits(w[0]),
@@ -96,6 +109,7 @@ impl Query {
                     front: w[4] != 0,
                 }),
                 any: w[5] != 0,
+                counts: [w[8], w[9], w[10], w[11]],
             })
             .collect();
         Ok((answers, gpu_ms))
