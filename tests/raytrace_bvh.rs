@@ -193,9 +193,9 @@ fn gpu_and_cpu_closest_and_any_hits_are_brute_force_on_every_asset() {
             }
             // The GPU's counters (closest and any hit) are the CPU twin's.
             let cpu_counts = [stats, any_stats].map(|s| [s.nodes, s.boxes, s.triangles, s.instances]);
-            for k in 0..4 {
+            for (k, (closest, any)) in cpu_counts[0].iter().zip(cpu_counts[1]).enumerate() {
                 let on_gpu: u64 = gpu.iter().map(|a| a.counts[k] as u64).sum();
-                let on_cpu = cpu_counts[0][k] + cpu_counts[1][k];
+                let on_cpu = closest + any;
                 let off = on_gpu.abs_diff(on_cpu) as f64 / on_cpu.max(1) as f64;
                 worst_count = worst_count.max(off);
                 assert!(off <= 1e-3, "{name}: counter {k}: GPU {on_gpu}, CPU {on_cpu}");
