@@ -11,9 +11,9 @@
 //!
 //! The GPU figure is the query pass's GPU time (raytrace/query.comp on
 //! lavapipe, the median of RUNS after a warm-up); the baseline is the CPU
-//! f32 traversal (`traverse.rs`, the same algorithm, one thread) on the
-//! same rays in the same run, so the table's ratios hold on a noisy shared
-//! machine. Per ray, the CPU traversal's counters: nodes visited, boxes
+//! f32 traversal (`traverse.rs`, the same algorithm, one thread, the median
+//! of RUNS) on the same rays in the same run, so the table's ratios hold
+//! on a noisy shared machine. Per ray, the CPU traversal's counters: nodes visited, boxes
 //! tested, triangles tested, instances entered.
 //!
 //! The second table is the two-level BVH against the one-level one over
@@ -34,7 +34,7 @@ use umbra::scene::{LightKind, Scene};
 use umbra::vk::{Context, ContextOptions};
 
 const SIZE: (u32, u32) = (256, 192);
-const RUNS: usize = 3;
+const RUNS: usize = 5;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -91,17 +91,28 @@ fn rays(scene: &Scene, bvh: &Bvh) -> [(&'static str, Queries, Vec<Ray>); 3] {
     [("primary", Queries::Closest, primary), ("shadow", Queries::Any, shadow), ("bounce", Queries::Closest, bounce)]
 }
 
-/// CPU rays per second (one thread) and the traversal's counters.
+/// CPU rays per second (one thread, the median of RUNS) and the
+/// traversal's counters.
 fn cpu(bvh: &Bvh, rays: &[Ray], queries: Queries) -> (f64, Stats) {
     let mut stats = Stats::default();
-    let start = Instant::now();
-    for r in rays {
-        match queries {
-            Queries::Any => black_box(bvh.any_hit_counted(r.o, r.d, r.t_max, &mut stats) as u32),
-            _ => black_box(bvh.closest_hit_counted(r.o, r.d, r.t_max, &mut stats).map_or(0, |h| h.triangle)),
-        };
-    }
-    (rays.len() as f64 / start.elapsed().as_secs_f64(), stats)
+    let seconds = median(
+        (0..RUNS)
+            .map(|_| {
+                stats = Stats::default();
+                let start = Instant::now();
+                for r in rays {
+                    match queries {
+                        Queries::Any => black_box(bvh.any_hit_counted(r.o, r.d, r.t_max, &mut stats) as u32),
+                        _ => {
+                            black_box(bvh.closest_hit_counted(r.o, r.d, r.t_max, &mut stats).map_or(0, |h| h.triangle))
+                        }
+                    };
+                }
+                start.elapsed().as_secs_f64()
+            })
+            .collect(),
+    );
+    (rays.len() as f64 / seconds, stats)
 }
 
 /// GPU rays per second (the query pass's GPU time).

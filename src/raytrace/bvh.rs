@@ -49,6 +49,8 @@
 
 use super::sah::{self, Bounds, Leaves};
 pub use super::sah::{Node, LEAF, MAX_DEPTH};
+/// The hit the traversals report (`traverse.rs`), where main had it.
+pub use super::traverse::Hit;
 use glam::{Mat4, Vec3, Vec4};
 
 /// Set with `LEAF` in a TLAS leaf's `count`: its `first` is an instance.
