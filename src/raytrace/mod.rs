@@ -4,6 +4,9 @@
 //! rays, closest hit for the tracers to come). Its first user is the
 //! radiosity bake's shadowed L_e (`radiosity::emission`).
 //!
+//! CSG solids by interval lists (section 61) are in `csg/`.
+//!
 //! It uses only `glam`: no Vulkan, no scene; callers upload its bytes.
 
 pub mod bvh;
+pub mod csg;
