@@ -6,6 +6,7 @@ pub mod brdf;
 pub mod bump;
 pub mod bvh;
 pub mod color;
+pub mod csg;
 pub mod environment_integral;
 pub mod form_factors;
 pub mod glow;

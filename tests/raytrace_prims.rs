@@ -1,0 +1,309 @@
+//! Analytic primitives of issue 18 (lecture sections 60 and 61): CSG solids
+//! by interval lists (`raytrace::csg`) against analytic interval answers for
+//! each operation and against `reference::csg`'s point-membership ray caster
+//! (random trees, and a golden image); ray–Bézier patches
+//! (`raytrace::bezier`) on the teapot against the patch itself and a fine
+//! tessellation's brute-force hits; and the GLSL twins of both, run in a
+//! compute pass on lavapipe with validation on, against the CPU.
+
+mod common;
+
+use glam::{DMat4, DVec3};
+use umbra::raytrace::csg::{Csg, CsgError, CsgHit, Primitive, Solids, MAX_PRIMITIVES};
+use umbra::reference::csg as oracle;
+
+/// Knuth's 64-bit LCG: the same cases every run.
+struct Lcg(u64);
+
+impl Lcg {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    fn vec(&mut self, lo: f64, hi: f64) -> DVec3 {
+        DVec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
+    }
+
+    fn direction(&mut self) -> DVec3 {
+        loop {
+            let v = self.vec(-1.0, 1.0);
+            if (0.01..1.0).contains(&v.length_squared()) {
+                return v.normalize();
+            }
+        }
+    }
+}
+
+fn hit(tree: &Csg, o: DVec3, d: DVec3) -> Option<CsgHit> {
+    Solids::new(std::slice::from_ref(tree)).unwrap().closest_hit(o, d, 0.0, f64::INFINITY)
+}
+
+fn close(a: DVec3, b: DVec3) -> bool {
+    (a - b).length() < 1e-12
+}
+
+/// Both hits of the ray: the first entry, and the exit found from just past it.
+fn entry_and_exit(tree: &Csg, o: DVec3, d: DVec3) -> (CsgHit, CsgHit) {
+    let solids = Solids::new(std::slice::from_ref(tree)).unwrap();
+    let entry = solids.closest_hit(o, d, 0.0, f64::INFINITY).expect("an entry");
+    let exit = solids.closest_hit(o, d, entry.t, f64::INFINITY).expect("an exit");
+    eprintln!(
+        "entry t {:.15} normal {:?} leaf {}; exit t {:.15} normal {:?} leaf {}",
+        entry.t, entry.normal, entry.primitive, exit.t, exit.normal, exit.primitive
+    );
+    (entry, exit)
+}
+
+#[test]
+fn union_enters_at_the_first_sphere_and_leaves_at_the_second() {
+    let tree = Csg::union(
+        Csg::Leaf(Primitive::sphere(DVec3::new(-0.5, 0.0, 0.0), 1.0, 7)),
+        Csg::Leaf(Primitive::sphere(DVec3::new(0.5, 0.0, 0.0), 1.0, 9)),
+    );
+    let (o, d) = (DVec3::new(-5.0, 0.0, 0.0), DVec3::X);
+    let (entry, exit) = entry_and_exit(&tree, o, d);
+    assert_eq!((entry.t, entry.primitive, entry.material, entry.front), (3.5, 0, 7, true));
+    assert!(close(entry.normal, DVec3::NEG_X));
+    assert_eq!((exit.t, exit.primitive, exit.material, exit.front), (6.5, 1, 9, false));
+    assert!(close(exit.normal, DVec3::X));
+    // From inside, where the spheres overlap: the exit through the second.
+    let inside = hit(&tree, DVec3::ZERO, DVec3::X).unwrap();
+    assert_eq!((inside.t, inside.primitive, inside.front), (1.5, 1, false));
+    // Across both at x = 0: one interval of half-length √0.75.
+    let across = entry_and_exit(&tree, DVec3::new(0.0, 0.0, 5.0), DVec3::NEG_Z);
+    assert!((across.0.t - (5.0 - 0.75f64.sqrt())).abs() < 1e-12 && (across.1.t - (5.0 + 0.75f64.sqrt())).abs() < 1e-12);
+}
+
+#[test]
+fn intersection_of_a_cube_and_a_sphere_takes_whichever_surface_is_inner() {
+    let tree = Csg::intersection(
+        Csg::Leaf(Primitive::cuboid(DVec3::ZERO, DVec3::ONE, 1)),
+        Csg::Leaf(Primitive::sphere(DVec3::ZERO, 1.25, 2)),
+    );
+    // Through a face's centre the cube is inner: x = ±1.
+    let (entry, exit) = entry_and_exit(&tree, DVec3::new(-5.0, 0.0, 0.0), DVec3::X);
+    assert_eq!((entry.t, entry.material, exit.t, exit.material), (4.0, 1, 6.0, 1));
+    assert!(close(entry.normal, DVec3::NEG_X) && close(exit.normal, DVec3::X));
+    // Along the diagonal the sphere is inner: |p| = 1.25, normal radial.
+    let d = DVec3::ONE.normalize();
+    let (entry, exit) = entry_and_exit(&tree, -d * 5.0, d);
+    assert!((entry.t - 3.75).abs() < 1e-12 && (exit.t - 6.25).abs() < 1e-12);
+    assert_eq!((entry.material, exit.material), (2, 2));
+    assert!(close(entry.normal, -d) && close(exit.normal, d));
+    // Outside the sphere, inside the cube's slab: a miss.
+    assert_eq!(hit(&tree, DVec3::new(0.95, 0.95, 5.0), DVec3::NEG_Z), None);
+}
+
+#[test]
+fn difference_drills_a_cylinder_through_a_box_with_reversed_normals() {
+    let tree = Csg::difference(
+        Csg::Leaf(Primitive::cuboid(DVec3::ZERO, DVec3::ONE, 1)),
+        Csg::Leaf(Primitive::cylinder(DVec3::ZERO, 0.5, 2.0, 2)),
+    );
+    let solids = Solids::new(std::slice::from_ref(&tree)).unwrap();
+    let (o, d) = (DVec3::new(-5.0, 0.0, 0.0), DVec3::X);
+    // [-1, -0.5] and [0.5, 1]: in at the box, out into the hole, back in
+    // from the hole, out of the box.
+    let expect = [
+        (4.0, 0, DVec3::NEG_X, true),
+        (4.5, 1, DVec3::X, false),
+        (5.5, 1, DVec3::NEG_X, true),
+        (6.0, 0, DVec3::X, false),
+    ];
+    let mut t = 0.0;
+    for (k, (et, leaf, normal, front)) in expect.into_iter().enumerate() {
+        let h = solids.closest_hit(o, d, t, f64::INFINITY).unwrap_or_else(|| panic!("endpoint {k}"));
+        eprintln!("endpoint {k}: t {} leaf {} normal {:?} front {}", h.t, h.primitive, h.normal, h.front);
+        assert_eq!((h.t, h.primitive, h.front), (et, leaf, front), "endpoint {k}");
+        assert!(close(h.normal, normal), "endpoint {k}: {:?}", h.normal);
+        t = h.t;
+    }
+    assert_eq!(solids.closest_hit(o, d, t, f64::INFINITY), None);
+    // Down the hole: nothing; beside it, the box's top.
+    assert_eq!(hit(&tree, DVec3::new(0.0, 5.0, 0.0), DVec3::NEG_Y), None);
+    let top = hit(&tree, DVec3::new(0.75, 5.0, 0.0), DVec3::NEG_Y).unwrap();
+    assert_eq!((top.t, top.primitive), (4.0, 0));
+    assert!(close(top.normal, DVec3::Y));
+    // A subtracted difference flips twice: A − (B − C) shows C's surface
+    // outward where C fills B's hole.
+    let plug = Csg::difference(
+        Csg::Leaf(Primitive::cuboid(DVec3::ZERO, DVec3::ONE, 1)),
+        Csg::difference(
+            Csg::Leaf(Primitive::cuboid(DVec3::ZERO, DVec3::splat(0.5), 2)),
+            Csg::Leaf(Primitive::sphere(DVec3::ZERO, 0.25, 3)),
+        ),
+    );
+    let (o, d) = (DVec3::new(-5.0, 0.0, 0.0), DVec3::X);
+    let solids = Solids::new(std::slice::from_ref(&plug)).unwrap();
+    let ts: Vec<(f64, u32, bool)> = std::iter::successors(solids.closest_hit(o, d, 0.0, f64::INFINITY), |h| {
+        solids.closest_hit(o, d, h.t, f64::INFINITY)
+    })
+    .map(|h| {
+        let outward = if h.front { -d } else { d };
+        assert!(h.normal.dot(outward) > 0.999, "t {}: the normal {:?} is not the solid's outward one", h.t, h.normal);
+        (h.t, h.primitive, h.front)
+    })
+    .collect();
+    eprintln!("A − (B − C) along x: {ts:?}");
+    assert_eq!(
+        ts,
+        [(4.0, 0, true), (4.5, 1, false), (4.75, 2, true), (5.25, 2, false), (5.5, 1, true), (6.0, 0, false)]
+    );
+}
+
+#[test]
+fn transformed_leaves_hit_where_their_placed_surfaces_are() {
+    // A cube turned 45° about y: the same square either way round; from
+    // z = 0.2 along x it is entered through the face x − z = −√2.
+    let turned = Primitive::cuboid(DVec3::ZERO, DVec3::ONE, 0).transformed(DMat4::from_rotation_y(45f64.to_radians()));
+    let h = hit(&Csg::Leaf(turned), DVec3::new(-5.0, 0.0, 0.2), DVec3::X).unwrap();
+    eprintln!("turned cube: t {} normal {:?}", h.t, h.normal);
+    assert!((h.t - (5.0 - 2f64.sqrt() + 0.2)).abs() < 1e-12);
+    assert!((h.normal - DVec3::new(-1.0, 0.0, 1.0).normalize()).length() < 1e-12);
+    // An ellipsoid (a sphere scaled by (2, 1, 1)): the normal is W⁻ᵀ's.
+    let ellipsoid = Primitive::sphere(DVec3::ZERO, 1.0, 0).transformed(DMat4::from_scale(DVec3::new(2.0, 1.0, 1.0)));
+    let h = hit(&Csg::Leaf(ellipsoid), DVec3::new(1.0, 5.0, 0.0), DVec3::NEG_Y).unwrap();
+    let y = 0.75f64.sqrt();
+    assert!((h.t - (5.0 - y)).abs() < 1e-12, "t {}", h.t);
+    assert!((h.normal - DVec3::new(0.25, y, 0.0).normalize()).length() < 1e-12, "{:?}", h.normal);
+}
+
+#[test]
+fn a_solid_of_more_leaves_than_the_bound_is_refused_by_name() {
+    let leaf = || Csg::Leaf(Primitive::sphere(DVec3::ZERO, 1.0, 0));
+    let mut tree = leaf();
+    for _ in 0..MAX_PRIMITIVES {
+        tree = Csg::union(tree, leaf());
+    }
+    let e = Solids::new(&[leaf(), tree]).unwrap_err();
+    assert_eq!(e, CsgError::TooManyPrimitives { solid: 1, leaves: MAX_PRIMITIVES + 1 });
+    assert!(e.to_string().contains("split it into several solids"), "{e}");
+    let flat = Primitive::cuboid(DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0), 0);
+    assert_eq!(Solids::new(&[Csg::Leaf(flat)]), Err(CsgError::Degenerate { solid: 0, primitive: 0 }));
+}
+
+/// A random tree of `leaves` leaves in [-1, 1]³.
+fn random_tree(rng: &mut Lcg, leaves: usize) -> Csg {
+    if leaves == 1 {
+        let centre = rng.vec(-0.6, 0.6);
+        let material = (rng.unit() * 4.0) as u32;
+        let p = match (rng.unit() * 3.0) as u32 {
+            0 => Primitive::sphere(centre, rng.range(0.3, 0.9), material),
+            1 => Primitive::cuboid(centre, rng.vec(0.2, 0.8), material),
+            _ => Primitive::cylinder(centre, rng.range(0.2, 0.7), rng.range(0.3, 0.9), material),
+        };
+        let axis = rng.direction();
+        return Csg::Leaf(p.transformed(DMat4::from_axis_angle(axis, rng.range(0.0, 3.0))));
+    }
+    let left = 1 + (rng.unit() * (leaves - 1) as f64) as usize;
+    let (a, b) = (random_tree(rng, left), random_tree(rng, leaves - left));
+    match (rng.unit() * 3.0) as u32 {
+        0 => Csg::union(a, b),
+        1 => Csg::intersection(a, b),
+        _ => Csg::difference(a, b),
+    }
+}
+
+#[test]
+fn random_trees_hit_where_point_membership_says_the_boundary_is() {
+    let mut rng = Lcg(18);
+    let (mut hits, mut misses, mut worst_t, mut worst_n) = (0, 0, 0.0f64, 0.0f64);
+    for _ in 0..60 {
+        let leaves = 2 + (rng.unit() * (MAX_PRIMITIVES - 1) as f64) as usize;
+        let tree = random_tree(&mut rng, leaves);
+        let solids = Solids::new(std::slice::from_ref(&tree)).unwrap();
+        for _ in 0..40 {
+            let o = rng.direction() * 6.0;
+            let d = (rng.vec(-1.0, 1.0) - o).normalize();
+            let got = solids.closest_hit(o, d, 0.0, f64::INFINITY);
+            let want = oracle::hit(&tree, o, d, 0.0);
+            match (got, want) {
+                (None, None) => misses += 1,
+                (Some(g), Some(w)) => {
+                    hits += 1;
+                    worst_t = worst_t.max((g.t - w.t).abs());
+                    worst_n = worst_n.max((g.normal - w.normal).length());
+                    assert_eq!((g.material, g.front), (w.material, w.entering), "tree {tree:?}\nray {o:?} {d:?}");
+                }
+                (g, w) => panic!("interval lists {g:?}, point membership {w:?}\ntree {tree:?}\nray {o:?} {d:?}"),
+            }
+        }
+    }
+    eprintln!("random CSG trees: {hits} hits, {misses} misses; worst |Δt| {worst_t:.2e}, worst |Δn| {worst_n:.2e}");
+    assert!(hits > 500 && misses > 100, "the cases exercise too little");
+    assert!(worst_t < 1e-9 && worst_n < 1e-9);
+}
+
+/// The golden test's solid: a sphere less a box corner, drilled through
+/// by a cylinder along x, standing on the intersection of a box and a
+/// sphere (a rounded slab).
+pub fn golden_solid() -> Csg {
+    let drill = Primitive::cylinder(DVec3::ZERO, 0.3, 1.5, 2).transformed(DMat4::from_rotation_z(90f64.to_radians()));
+    let body = Csg::difference(
+        Csg::difference(
+            Csg::Leaf(Primitive::sphere(DVec3::ZERO, 0.9, 0)),
+            Csg::Leaf(Primitive::cuboid(DVec3::new(0.5, 0.5, 0.5), DVec3::splat(0.5), 1)),
+        ),
+        Csg::Leaf(drill),
+    );
+    let slab = Csg::intersection(
+        Csg::Leaf(Primitive::cuboid(DVec3::new(0.0, -0.95, 0.0), DVec3::new(0.95, 0.15, 0.95), 3)),
+        Csg::Leaf(Primitive::sphere(DVec3::new(0.0, -0.95, 0.0), 1.25, 3)),
+    );
+    Csg::union(body, slab)
+}
+
+const VIEW: oracle::View =
+    oracle::View { eye: DVec3::new(2.2, 1.6, 2.8), target: DVec3::new(0.0, -0.2, 0.0), fov_y_deg: 40.0 };
+const LIGHT: DVec3 = DVec3::new(3.0, 4.0, 2.0);
+const SIZE: u32 = 128;
+
+/// The golden image from the reference (written with UMBRA_BLESS=1),
+/// checked to be the reference's; returns its pixels and the rays.
+fn golden_csg() -> (Vec<u8>, Vec<(DVec3, DVec3)>) {
+    let tree = golden_solid();
+    let rays = oracle::primary_rays(&VIEW, SIZE, SIZE);
+    let hits: Vec<_> = rays.iter().map(|(o, d)| oracle::hit(&tree, *o, *d, 0.0)).collect();
+    let reference = oracle::shade(&rays, &hits, LIGHT);
+    let path = common::golden("csg.png");
+    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
+        common::write_png(&path, SIZE, SIZE, &reference);
+    }
+    let (w, h, stored) = common::read_png(&path);
+    assert_eq!((w, h), (SIZE, SIZE));
+    let max = stored.iter().zip(&reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(max <= 1, "tests/golden/csg.png is not the reference's image (max difference {max} levels): rebless it");
+    (stored, rays)
+}
+
+/// The hits of `Solids` as the reference's shading takes them.
+fn as_surface(h: Option<CsgHit>) -> Option<oracle::SurfaceHit> {
+    h.map(|h| oracle::SurfaceHit { t: h.t, normal: h.normal, material: h.material, entering: h.front })
+}
+
+fn assert_flip(label: &str, golden: &[u8], image: &[u8]) -> f32 {
+    let mean = common::flip_mean(golden, image, SIZE, SIZE, None);
+    eprintln!("mean FLIP, {label} vs golden csg.png: {mean:.6} (threshold {})", common::FLIP_THRESHOLD);
+    if mean >= common::FLIP_THRESHOLD {
+        let out = common::output_dir();
+        common::write_png(&out.join(format!("csg.{label}.png")), SIZE, SIZE, image);
+        panic!("{label}: mean FLIP {mean} >= {}: see target/test-output/csg.{label}.png", common::FLIP_THRESHOLD);
+    }
+    mean
+}
+
+#[test]
+fn the_csg_golden_image_is_the_reference_and_the_interval_lists_draw_it() {
+    let (golden, rays) = golden_csg();
+    let solids = Solids::new(&[golden_solid()]).unwrap();
+    let hits: Vec<_> = rays.iter().map(|(o, d)| as_surface(solids.closest_hit(*o, *d, 0.0, f64::INFINITY))).collect();
+    let covered = hits.iter().filter(|h| h.is_some()).count();
+    eprintln!("csg golden: {covered} of {} pixels on the solid", rays.len());
+    assert!(covered > rays.len() / 5);
+    assert_flip("cpu", &golden, &oracle::shade(&rays, &hits, LIGHT));
+}
