@@ -4,9 +4,12 @@
 //! rays, closest hit for the tracers to come). Its first user is the
 //! radiosity bake's shadowed L_e (`radiosity::emission`).
 //!
-//! CSG solids by interval lists (section 61) are in `csg/`.
+//! CSG solids by interval lists (section 61) are in `csg/`, Bézier
+//! patches hit by subdivision and Newton (section 60) in `bezier/`.
 //!
 //! It uses only `glam`: no Vulkan, no scene; callers upload its bytes.
 
+pub mod bezier;
 pub mod bvh;
 pub mod csg;
+pub mod slabs;

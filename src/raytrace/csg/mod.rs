@@ -34,6 +34,7 @@
 pub mod merge;
 pub mod primitive;
 
+use super::slabs::box_hit;
 use glam::{DMat4, DVec3};
 pub use merge::Op;
 use primitive::{interval, world_normal, Endpoint};
@@ -212,7 +213,7 @@ impl Solids {
         let mut best: Option<CsgHit> = None;
         for (s, solid) in self.solids.iter().enumerate() {
             let limit = best.map_or(t_max, |b| b.t);
-            if !slabs(solid.lo, solid.hi, o, d, t_min, limit) {
+            if !box_hit(solid.lo, solid.hi, o, d, t_min, limit) {
                 continue;
             }
             let list = self.intervals(s, o, d);
@@ -255,21 +256,4 @@ impl Solids {
             ("csg primitives", bytes(prims.collect())),
         ]
     }
-}
-
-/// Whether the ray meets the box [lo, hi] between t_min and t_max.
-fn slabs(lo: DVec3, hi: DVec3, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> bool {
-    let (mut near, mut far) = (t_min, t_max);
-    for k in 0..3 {
-        if d[k] == 0.0 {
-            if o[k] < lo[k] || o[k] > hi[k] {
-                return false;
-            }
-            continue;
-        }
-        let (a, b) = ((lo[k] - o[k]) / d[k], (hi[k] - o[k]) / d[k]);
-        near = near.max(a.min(b));
-        far = far.min(a.max(b));
-    }
-    near <= far
 }
