@@ -422,3 +422,179 @@ fn teapot_hits_lie_on_the_true_patch_and_agree_with_a_fine_tessellation() {
         "the tessellation disagrees by {worst_tess:.2e}, beyond twice its error {error:.2e}"
     );
 }
+
+/// A hit as prims_test.comp writes it.
+#[derive(Debug, Clone, Copy)]
+struct GpuHit {
+    t: f64,
+    normal: DVec3,
+    uv: (f64, f64),
+    id: u32,
+    material: u32,
+    front: bool,
+}
+
+/// Runs shaders/raytrace/prims_test.comp over each batch of rays (mode 0:
+/// the CSG solids, 1: the patches) in one frame graph, validation on.
+fn gpu_hits(solids: &Solids, patches: &Patches, batches: &[(u32, &[(DVec3, DVec3)])]) -> Vec<Vec<Option<GpuHit>>> {
+    use ash::vk;
+    use gpu_allocator::MemoryLocation;
+    use umbra::graph::{Access, FrameGraph};
+    use umbra::vk::bytes::{f32s, of_f32, of_u32, word};
+    use umbra::vk::pipeline::Pipeline;
+    use umbra::vk::reflect::shaders;
+    use umbra::vk::Buffer;
+    common::with_gpu(|ctx| {
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let upload = |name: &str, bytes: &[u8]| Buffer::with_data(ctx, name, storage, bytes).unwrap();
+        let scene: Vec<Buffer> = (solids.gpu_buffers().into_iter().chain(patches.gpu_buffers()))
+            .map(|(name, bytes)| upload(name, &bytes))
+            .collect();
+        let pipeline = Pipeline::compute(ctx, "prims test", &shaders::RAYTRACE_PRIMS_TEST_COMP).unwrap();
+        let mut io = Vec::new();
+        for (k, (_, rays)) in batches.iter().enumerate() {
+            let floats: Vec<f32> = (rays.iter())
+                .flat_map(|(o, d)| [o.x, o.y, o.z, 0.0, d.x, d.y, d.z, f64::INFINITY].map(|x| x as f32))
+                .collect();
+            let usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+            let size = 48 * rays.len() as u64;
+            let hits =
+                Buffer::new(ctx, &format!("prims test hits {k}"), size, usage, MemoryLocation::GpuToCpu).unwrap();
+            io.push((upload(&format!("prims test rays {k}"), &of_f32(&floats)), hits));
+        }
+        {
+            let mut graph = FrameGraph::new();
+            let uploaded = Some(Access::TransferDst);
+            let bound: Vec<_> = scene.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+            for ((mode, rays), (ray_buffer, hit_buffer)) in batches.iter().zip(&io) {
+                let r = graph.import_buffer(ray_buffer, uploaded, None);
+                let h = graph.import_buffer(hit_buffer, None, Some(Access::HostRead));
+                let n = rays.len() as u32;
+                let pass = bound
+                    .iter()
+                    .fold(graph.compute_pass(&format!("prims test, mode {mode}"), &pipeline), |p, b| p.read(*b));
+                pass.read(r).write(h).constants(&of_u32(&[n, *mode, 0, 0])).dispatch([n, 1, 1]);
+            }
+            graph.execute(ctx).unwrap();
+        }
+        io.iter_mut()
+            .map(|(_, hits)| {
+                let bytes = hits.read().unwrap();
+                let f = f32s(&bytes);
+                (0..bytes.len() / 48)
+                    .map(|i| {
+                        let v = |c: usize| f[12 * i + c] as f64;
+                        (v(3) >= 0.0).then(|| GpuHit {
+                            t: v(3),
+                            normal: DVec3::new(v(0), v(1), v(2)),
+                            uv: (v(4), v(5)),
+                            id: word(&bytes, 12 * i + 8),
+                            material: word(&bytes, 12 * i + 9),
+                            front: word(&bytes, 12 * i + 10) == 1,
+                        })
+                    })
+                    .collect()
+            })
+            .collect()
+    })
+}
+
+#[test]
+fn the_glsl_twins_hit_as_the_cpu_does() {
+    // Several random solids at once (the nearest over solids), random rays.
+    let mut rng = Lcg(61);
+    let trees: Vec<Csg> = (0..6)
+        .map(|k| {
+            let shift =
+                DMat4::from_translation(DVec3::new(2.5 * (k % 3) as f64 - 2.5, 2.5 * (k / 3) as f64 - 1.25, 0.0));
+            let tree = random_tree(&mut rng, 2 + k % (MAX_PRIMITIVES - 1));
+            transformed(tree, shift)
+        })
+        .collect();
+    let solids = Solids::new(&trees).unwrap();
+    // From in front, each through a point near one solid's centre.
+    let csg_rays: Vec<(DVec3, DVec3)> = (0..2000)
+        .map(|_| {
+            let o = DVec3::new(rng.range(-5.0, 5.0), rng.range(-4.0, 4.0), 8.0);
+            let centre = solids.solids[(rng.unit() * trees.len() as f64) as usize];
+            let target = (centre.lo + centre.hi) / 2.0 + rng.vec(-0.7, 0.7);
+            (o, (target - o).normalize())
+        })
+        .collect();
+    let (golden, image_rays) = golden_csg();
+    let image_solids = Solids::new(&[golden_solid()]).unwrap();
+    let patches = teapot();
+    let teapot_rays = teapot_rays(300);
+    let [csg, image, bezier]: [Vec<Option<GpuHit>>; 3] = {
+        let mut out = gpu_hits(&solids, &patches, &[(0, &csg_rays), (1, &teapot_rays)]);
+        let image = gpu_hits(&image_solids, &patches, &[(0, &image_rays)]).remove(0);
+        let bezier = out.remove(1);
+        [out.remove(0), image, bezier]
+    };
+
+    // CSG: the same leaf, material and side, t and normal to f32's rounding.
+    let (mut hits, mut disagree, mut worst_t, mut worst_n) = (0, 0, 0.0f64, 0.0f64);
+    for ((o, d), g) in csg_rays.iter().zip(&csg) {
+        let c = solids.closest_hit(*o, *d, 0.0, f64::INFINITY);
+        match (c, g) {
+            (None, None) => {}
+            (Some(c), Some(g)) if (c.primitive, c.material, c.front) == (g.id, g.material, g.front) => {
+                hits += 1;
+                worst_t = worst_t.max((c.t - g.t).abs() / c.t);
+                worst_n = worst_n.max((c.normal - g.normal).length());
+            }
+            (c, g) => {
+                disagree += 1;
+                eprintln!("CSG ray {o:?} {d:?}: CPU {c:?}, GPU {g:?}");
+            }
+        }
+    }
+    eprintln!("GLSL CSG: {hits} hits agree, {disagree} of {} rays disagree; worst relative |Δt| {worst_t:.2e}, worst |Δn| {worst_n:.2e}", csg_rays.len());
+    assert!(hits > 800, "the rays exercise too little");
+    assert!(disagree * 500 <= csg_rays.len(), "more than 0.2% of the rays disagree (edges within f32 rounding)");
+    assert!(worst_t < 5e-6 && worst_n < 2e-4);
+
+    // The golden image from the GPU's hits.
+    let hits: Vec<_> = image
+        .iter()
+        .map(|h| h.map(|h| oracle::SurfaceHit { t: h.t, normal: h.normal, material: h.material, entering: h.front }))
+        .collect();
+    assert_flip("gpu", &golden, &oracle::shade(&image_rays, &hits, LIGHT));
+
+    // Bézier: on the patch (f64 Horner at the GPU's (u, v)), and as the CPU.
+    let (mut hits, mut grazing, mut on_patch, mut worst_t, mut worst_uv) = (0, 0, 0.0f64, 0.0f64, 0.0f64);
+    for ((o, d), g) in teapot_rays.iter().zip(&bezier) {
+        let (c, _) = patches.closest_hit(*o, *d, 0.0, f64::INFINITY);
+        match (c, g) {
+            (None, None) => {}
+            (Some(c), Some(g)) => {
+                hits += 1;
+                let p = &patches.patches[g.id as usize];
+                let on = patch_point(&p.net, g.uv.0, g.uv.1, horner);
+                on_patch = on_patch.max((on - (*o + *d * g.t)).length() / p.size());
+                worst_t = worst_t.max((c.t - g.t).abs() / c.t);
+                if c.patch == g.id {
+                    worst_uv = worst_uv.max((c.u - g.uv.0).abs().max((c.v - g.uv.1).abs()));
+                }
+            }
+            (c, g) => {
+                let cos = c.map(|c| c.normal.dot(*d).abs()).unwrap_or(0.0);
+                eprintln!("teapot ray {o:?} {d:?}: CPU {c:?}, GPU {g:?}");
+                assert!(c.is_none() || cos < 0.2, "only a grazing ray may hit on one side and miss on the other");
+                grazing += 1;
+            }
+        }
+    }
+    eprintln!("GLSL Bézier: {hits} hits agree, {grazing} grazing disagree; worst |p(u,v) − hit| / size {on_patch:.2e}, relative |Δt| {worst_t:.2e}, |Δ(u,v)| {worst_uv:.2e}");
+    assert!(hits > 150 && grazing * 100 <= teapot_rays.len());
+    assert!(on_patch < 1e-5, "a GPU hit off its patch by {on_patch:.2e} of its size");
+    assert!(worst_t < 5e-6, "t differs from the CPU's by {worst_t:.2e}");
+}
+
+/// `tree` moved by `m`.
+fn transformed(tree: Csg, m: DMat4) -> Csg {
+    match tree {
+        Csg::Leaf(p) => Csg::Leaf(p.transformed(m)),
+        Csg::Node(op, a, b) => Csg::Node(op, Box::new(transformed(*a, m)), Box::new(transformed(*b, m))),
+    }
+}

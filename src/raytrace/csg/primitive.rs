@@ -115,7 +115,7 @@ pub fn interval(shape: Shape, to_local: &DMat4, index: u32, o: DVec3, d: DVec3) 
     let end = |t: f64, face: u32| Endpoint { t, primitive: index, face, flip: false };
     let ((t0, f0), (t1, f1)) = match shape {
         Shape::Sphere => {
-            let (t0, t1) = quadratic(d.length_squared(), o.dot(d), o.length_squared() - 1.0)?;
+            let (t0, t1) = quadratic(d.length_squared(), o.dot(d), d.length_squared() - o.cross(d).length_squared())?;
             ((t0, SIDE), (t1, SIDE))
         }
         Shape::Cuboid => {
@@ -143,7 +143,7 @@ pub fn interval(shape: Shape, to_local: &DMat4, index: u32, o: DVec3, d: DVec3) 
                 }
                 (f64::NEG_INFINITY, f64::INFINITY)
             } else {
-                quadratic(a, o.x * d.x + o.z * d.z, c)?
+                quadratic(a, o.x * d.x + o.z * d.z, a - (o.x * d.z - o.z * d.x).powi(2))?
             };
             let (ya, yb) = slab(o.y, d.y)?;
             let (cap_in, cap_out) = if d.y > 0.0 { (BOTTOM, TOP) } else { (TOP, BOTTOM) };
@@ -155,9 +155,11 @@ pub fn interval(shape: Shape, to_local: &DMat4, index: u32, o: DVec3, d: DVec3) 
     (t0 < t1).then(|| [end(t0, f0), end(t1, f1)])
 }
 
-/// The roots of a t² + 2 b t + c with a > 0, in order, if two.
-fn quadratic(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
-    let disc = b * b - a * c;
+/// The roots of a t² + 2 b t + c with a > 0, in order, if two, from
+/// the discriminant b² − a c given as `disc`: for |o + t d|² = 1 it is
+/// |d|² − |o × d|² (Lagrange's identity), free of b² − a c's cancellation
+/// on rays far from the leaf (the f32 twin needs it).
+fn quadratic(a: f64, b: f64, disc: f64) -> Option<(f64, f64)> {
     if !(disc > 0.0) {
         return None;
     }
