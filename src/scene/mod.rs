@@ -11,6 +11,7 @@ pub mod bump;
 pub mod camera;
 pub mod color;
 pub mod cornell;
+pub mod csg;
 pub mod environment;
 pub mod framing;
 pub mod gltf;
@@ -267,6 +268,8 @@ pub struct Scene {
     pub animation: Option<Arc<animation::SceneAnimation>>,
     /// Meshes that are implicit surfaces, which the renderer polygonises again in compute.
     pub implicit: Vec<ImplicitSurface>,
+    /// CSG solids (`csg.rs`): only ray tracing draws them.
+    pub csg: Vec<csg::CsgObject>,
 }
 
 /// Whether `p` is kept by every one of `planes`.
@@ -290,6 +293,7 @@ impl Scene {
             environment: None,
             animation: None,
             implicit: Vec::new(),
+            csg: Vec::new(),
         }
     }
 

@@ -10,6 +10,7 @@
 //! its origins named; a valid plan for every choice the viewer cycles).
 
 mod choices;
+mod csg;
 pub mod file;
 mod glow;
 pub mod msaa;

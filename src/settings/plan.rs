@@ -243,6 +243,7 @@ impl Settings {
             read_hdr: self.read_hdr,
         };
         let technique = self.technique(scene)?;
+        self.csg_drawn(scene)?;
         let software = (self.path.value == RenderPath::Software).then_some(self.visibility.value);
         if software.is_some() {
             self.software_allowed()?;

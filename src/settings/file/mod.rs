@@ -14,6 +14,7 @@
 
 mod bump;
 mod camera;
+mod csg;
 mod curve;
 mod deform;
 mod environment;
@@ -227,6 +228,10 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
     }
     let mut cache = objects::MeshCache::new();
     for (i, o) in spec.object.iter().enumerate() {
+        if let Some(solid) = objects::solid(src, i, o)? {
+            scene.csg.push(solid);
+            continue;
+        }
         let (mut object, lattice) = objects::object(src, i, o, &mut budget, (&mut cache, &mut scene.implicit))?;
         let base = Path::new(path).parent().unwrap_or(Path::new(""));
         objects::bump(src, base, o, &mut object, &mut scene.textures)?;
@@ -244,7 +249,7 @@ fn parse_source(src: &Source, overrides: impl FnOnce(&mut Settings)) -> Result<(
     if let Some(s) = stereo {
         settings.stereo.set(Some(s.0), s.1);
     }
-    if scene.objects.is_empty() {
+    if scene.objects.is_empty() && scene.csg.is_empty() {
         return Err(SceneFileError::Syntax {
             path: path.into(),
             message: if src.direct {

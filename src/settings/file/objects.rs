@@ -23,6 +23,7 @@ enum Shape {
     Curve,
     Patch,
     Sweep,
+    Csg,
 }
 
 #[derive(Debug, Deserialize)]
@@ -45,6 +46,8 @@ pub(super) struct ObjectSpec {
     curve: Option<Spanned<super::curve::CurveSpec>>,
     patch: Option<Spanned<super::patch::PatchSpec>>,
     sweep: Option<Spanned<super::sweep::SweepSpec>>,
+    /// Csg: the tree of operations (csg.rs).
+    csg: Option<Spanned<super::csg::CsgSpec>>,
     #[serde(default)]
     translate: [f32; 3],
     #[serde(default)]
@@ -143,6 +146,8 @@ fn triangle_estimate(s: &ObjectSpec, segments: u32) -> usize {
         // Counted once built, against what is left (`implicit::mesh` and the
         // curve, patch and sweep modules).
         Shape::Implicit | Shape::Curve | Shape::Patch | Shape::Sweep => 0,
+        // Not tessellated: `solid` takes it.
+        Shape::Csg => 0,
     }
 }
 
@@ -181,6 +186,7 @@ pub(super) fn object(
         ("curve", s.curve.is_some(), Shape::Curve),
         ("patch", s.patch.is_some(), Shape::Patch),
         ("sweep", s.sweep.is_some(), Shape::Sweep),
+        ("csg", s.csg.is_some(), Shape::Csg),
     ];
     if let Some((key, ..)) = tables.iter().find(|(_, given, shape)| *given && *shape != s.shape) {
         return Err(src.error(
@@ -254,6 +260,7 @@ pub(super) fn object(
         Shape::Curve => super::curve::mesh(src, &label, table(src, o, &label, "curve", &s.curve)?, budget)?,
         Shape::Patch => super::patch::mesh(src, &label, table(src, o, &label, "patch", &s.patch)?, budget)?,
         Shape::Sweep => super::sweep::mesh(src, &label, table(src, o, &label, "sweep", &s.sweep)?, budget)?,
+        Shape::Csg => return Err(src.error(o, label, "a CSG solid has no mesh: it is ray traced (`solid`)")),
     };
     let reshape = super::reshape::Reshape { subdivide: s.subdivide.as_ref(), deform: s.deform.as_ref() };
     if s.subdivide.is_some() || s.deform.is_some() {
@@ -268,9 +275,6 @@ pub(super) fn object(
     if s.scale.contains(&0.0) {
         return Err(src.error(o, format!("{label}: scale"), "no component may be zero"));
     }
-    if s.albedo.iter().any(|&x| !(0.0..=1.0).contains(&x)) || s.emission.iter().any(|&x| x < 0.0) {
-        return Err(src.error(o, label, "albedo must lie in [0, 1] and emission must not be negative"));
-    }
     let transform = transform_of(s.translate, s.rotate_deg, s.scale);
     let normal_matrix = glam::Mat3::from_mat4(transform).inverse().transpose();
     let finite_mesh =
@@ -282,16 +286,7 @@ pub(super) fn object(
             "its size and transform make non-finite geometry: use a moderate scale and translate",
         ));
     }
-    if !(0.0..=1.0).contains(&s.metallic) || !(0.0..=1.0).contains(&s.roughness) {
-        return Err(src.error(o, label, "metallic and roughness must lie in [0, 1]"));
-    }
-    let lighting = lighting(src, o, &label, s.lighting.as_ref(), Default::default())?;
-    let material = Material {
-        metallic: s.metallic,
-        roughness: s.roughness,
-        lighting,
-        ..Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission))
-    };
+    let material = material(src, o, &label)?;
     let lattice = lattice.map(|m| super::reshape::lattice_object(&name, Arc::new(m), transform));
     if transform.determinant() < 0.0 {
         // A mirror flips the winding: bake it into a mesh of its own.
@@ -311,6 +306,71 @@ pub(super) fn object(
         }
     };
     Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows }, lattice))
+}
+
+/// The object's material from its albedo, emission, metallic, roughness
+/// and lighting.
+fn material(src: &Source, o: &Spanned<ObjectSpec>, label: &str) -> Result<Material, SceneFileError> {
+    let s = o.get_ref();
+    if s.albedo.iter().any(|&x| !(0.0..=1.0).contains(&x)) || s.emission.iter().any(|&x| x < 0.0) {
+        return Err(src.error(o, label, "albedo must lie in [0, 1] and emission must not be negative"));
+    }
+    if !(0.0..=1.0).contains(&s.metallic) || !(0.0..=1.0).contains(&s.roughness) {
+        return Err(src.error(o, label, "metallic and roughness must lie in [0, 1]"));
+    }
+    let lighting = lighting(src, o, label, s.lighting.as_ref(), Default::default())?;
+    Ok(Material {
+        metallic: s.metallic,
+        roughness: s.roughness,
+        lighting,
+        ..Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission))
+    })
+}
+
+/// A `shape = "csg"` object as a CSG solid (csg.rs), or None for any other
+/// shape. The keys of tessellated shapes are refused on it.
+pub(super) fn solid(
+    src: &Source,
+    index: usize,
+    o: &Spanned<ObjectSpec>,
+) -> Result<Option<crate::scene::csg::CsgObject>, SceneFileError> {
+    let s = o.get_ref();
+    if s.shape != Shape::Csg {
+        return Ok(None);
+    }
+    let name = s.name.clone().unwrap_or_else(|| format!("object {}", index + 1));
+    let label = format!("object `{name}`");
+    let meshy = [
+        ("size", s.size.is_some()),
+        ("radius", s.radius.is_some() || s.major_radius.is_some() || s.minor_radius.is_some()),
+        ("height", s.height.is_some()),
+        ("segments", s.segments.is_some() || s.density.is_some()),
+        ("subdivide", s.subdivide.is_some() || s.deform.is_some()),
+        ("bump", s.bump.is_some()),
+        ("implicit", s.implicit.is_some()),
+        ("curve", s.curve.is_some()),
+        ("patch", s.patch.is_some()),
+        ("sweep", s.sweep.is_some()),
+    ];
+    if let Some((key, _)) = meshy.iter().find(|(_, given)| *given) {
+        return Err(src.error(
+            o,
+            format!("{label}: {key}"),
+            "a CSG solid's sizes belong to its primitives in the csg table, and it has no mesh to subdivide, deform or bump: move or remove the key",
+        ));
+    }
+    let all = [s.translate, s.rotate_deg, s.scale, s.albedo, s.emission];
+    if !all.iter().all(|v| finite(v)) || s.scale.contains(&0.0) {
+        return Err(src.error(
+            o,
+            label,
+            "translate, rotate_deg, scale, albedo and emission must be finite, no scale component zero",
+        ));
+    }
+    let spec = table(src, o, &label, "csg", &s.csg)?;
+    let transform = transform_of(s.translate, s.rotate_deg, s.scale);
+    let source = format!("{}:{}", src.path, src.line(o.span().start));
+    super::csg::solid(src, (&name, &label, source), spec, transform, material(src, o, &label)?).map(Some)
 }
 
 /// The bump map of `o` (made as `object`) into its material, its texture
