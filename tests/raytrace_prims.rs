@@ -598,3 +598,54 @@ fn transformed(tree: Csg, m: DMat4) -> Csg {
         Csg::Node(op, a, b) => Csg::Node(op, Box::new(transformed(*a, m)), Box::new(transformed(*b, m))),
     }
 }
+
+/// The golden solid written as a scene file's `shape = "csg"` object.
+const GOLDEN_TOML: &str = r#"
+[camera]
+position = [2.2, 1.6, 2.8]
+look_at = [0, -0.2, 0]
+[[object]]
+name = "drilled ball on a slab"
+shape = "csg"
+[object.csg]
+op = "union"
+[object.csg.a]
+op = "difference"
+a = { op = "difference", a = { shape = "sphere", radius = 0.9 }, b = { shape = "box", size = [1, 1, 1], translate = [0.5, 0.5, 0.5], albedo = [0.2, 0.6, 0.8] } }
+b = { shape = "cylinder", radius = 0.3, height = 3, rotate_deg = [0, 0, 90], albedo = [0.9, 0.8, 0.3] }
+[object.csg.b]
+op = "intersection"
+translate = [0, -0.95, 0]
+a = { shape = "box", size = [1.9, 0.3, 1.9] }
+b = { shape = "sphere", radius = 1.25 }
+"#;
+
+#[test]
+fn a_scene_file_csg_object_is_the_solid_its_tree_describes() {
+    let (scene, _) = umbra::settings::file::parse("golden.toml", GOLDEN_TOML).unwrap();
+    let solid = &scene.csg[0];
+    assert_eq!(
+        (solid.name.as_str(), solid.source.as_str(), solid.tree.leaves()),
+        ("drilled ball on a slab", "golden.toml:5", 5)
+    );
+    let albedos: Vec<[f32; 3]> = solid.materials.iter().map(|m| m.albedo.to_array()).collect();
+    assert_eq!(albedos, [[0.8; 3], [0.2, 0.6, 0.8], [0.9, 0.8, 0.3]]);
+    let from_file = Solids::new(std::slice::from_ref(&solid.tree)).unwrap();
+    let in_code = Solids::new(&[golden_solid()]).unwrap();
+    let rays = oracle::primary_rays(&VIEW, SIZE, SIZE);
+    let (mut hits, mut worst) = (0, 0.0f64);
+    for (o, d) in &rays {
+        match (from_file.closest_hit(*o, *d, 0.0, f64::INFINITY), in_code.closest_hit(*o, *d, 0.0, f64::INFINITY)) {
+            (Some(a), Some(b)) => {
+                hits += 1;
+                worst = worst.max((a.t - b.t).abs()).max((a.normal - b.normal).length());
+                assert_eq!(a.primitive, b.primitive);
+            }
+            (None, None) => {}
+            (a, b) => panic!("ray {o:?} {d:?}: from the file {a:?}, in code {b:?}"),
+        }
+    }
+    // The file's numbers are f32s.
+    eprintln!("scene-file solid: {hits} hits as the coded one's, worst |Δt|, |Δn| {worst:.2e}");
+    assert!(hits > 8000 && worst < 1e-5);
+}
