@@ -16,6 +16,8 @@
 #ifndef UMBRA_BEZIER_GLSL
 #define UMBRA_BEZIER_GLSL
 
+#include "box.glsl"
+
 #define BEZIER_BINDINGS 1
 // src/raytrace/bezier/mod.rs's MAX_DEPTH and NEWTON_STEPS.
 #define BEZIER_MAX_DEPTH 16
@@ -262,30 +264,13 @@ bool bezier_hit_patch(uint k, vec3 o, vec3 d, float t_min, float t_max, out vec3
     return found;
 }
 
-// Whether the ray meets [lo, hi] for some t in [t_min, t_max].
-bool bezier_box(vec3 lo, vec3 hi, vec3 o, vec3 d, float t_min, float t_max) {
-    float near = t_min, far = t_max;
-    for (uint k = 0u; k < 3u; ++k) {
-        if (d[k] == 0.0) {
-            if (o[k] < lo[k] || o[k] > hi[k]) {
-                return false;
-            }
-            continue;
-        }
-        float a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
-        near = max(near, min(a, b));
-        far = min(far, max(a, b));
-    }
-    return near <= far;
-}
-
 bool bezier_closest_hit(vec3 o, vec3 d, float t_min, float t_max, out BezierHit hit) {
     hit.t = t_max;
     bool found = false;
     uint count = bezier_patches.bp.length();
     for (uint k = 0u; k < count; ++k) {
         vec3 tuv;
-        if (!bezier_box(bezier_patches.bp[k].lo.xyz, bezier_patches.bp[k].hi.xyz, o, d, t_min, hit.t)
+        if (!ray_box(bezier_patches.bp[k].lo.xyz, bezier_patches.bp[k].hi.xyz, o, d, t_min, hit.t)
             || !bezier_hit_patch(k, o, d, t_min, hit.t, tuv)) {
             continue;
         }

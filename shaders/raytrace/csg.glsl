@@ -21,6 +21,8 @@
 #ifndef UMBRA_CSG_GLSL
 #define UMBRA_CSG_GLSL
 
+#include "box.glsl"
+
 #define CSG_BINDINGS 3
 // src/raytrace/csg/mod.rs's MAX_PRIMITIVES.
 #define CSG_MAX_PRIMITIVES 8
@@ -202,23 +204,6 @@ void csg_merge(uint op, uint level) {
     csg_len[la] = n;
 }
 
-// Whether the ray meets [lo, hi] for some t in [t_min, t_max].
-bool csg_box(vec3 lo, vec3 hi, vec3 o, vec3 d, float t_min, float t_max) {
-    float near = t_min, far = t_max;
-    for (uint k = 0u; k < 3u; ++k) {
-        if (d[k] == 0.0) {
-            if (o[k] < lo[k] || o[k] > hi[k]) {
-                return false;
-            }
-            continue;
-        }
-        float a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
-        near = max(near, min(a, b));
-        far = min(far, max(a, b));
-    }
-    return near <= far;
-}
-
 // The outward unit normal of the endpoint tagged `tag` at t.
 vec3 csg_normal(uint tag, vec3 o, vec3 d, float t) {
     uint k = tag >> 4, face = (tag >> 1) & 7u;
@@ -244,7 +229,7 @@ bool csg_closest_hit(vec3 o, vec3 d, float t_min, float t_max, out CsgHit hit) {
     uint solids = csg_solids.solid.length();
     for (uint s = 0u; s < solids; ++s) {
         CsgSolid solid = csg_solids.solid[s];
-        if (!csg_box(solid.lo.xyz, solid.hi.xyz, o, d, t_min, hit.t)) {
+        if (!ray_box(solid.lo.xyz, solid.hi.xyz, o, d, t_min, hit.t)) {
             continue;
         }
         uint level = 0u;
