@@ -19,12 +19,15 @@
 #include "box.glsl"
 
 #define BEZIER_BINDINGS 1
-// src/raytrace/bezier/mod.rs's MAX_DEPTH and NEWTON_STEPS.
+// src/raytrace/bezier/mod.rs's MAX_DEPTH, NEWTON_STEPS and POLISH.
 #define BEZIER_MAX_DEPTH 16
 #define BEZIER_NEWTON_STEPS 12
+#define BEZIER_POLISH 2
 // Newton's stopping residual relative to the patch's size (f32: the CPU's
-// 1e-12 is below rounding), and the uniqueness test's angular margin.
+// 1e-12 is below rounding); the hull's pruning margin relative to the patch's size
+// (PRUNE); and the uniqueness test's angular margin.
 const float BEZIER_TOLERANCE = 1e-6;
+const float BEZIER_PRUNE = 1e-6;
 const float BEZIER_MARGIN = 1e-4;
 const float BEZIER_PI = 3.14159265358979;
 
@@ -91,26 +94,28 @@ float bezier_cross(vec2 a, vec2 b) {
     return a.x * b.y - a.y * b.x;
 }
 
-// The convex-hull test: the origin outside conv{q} (bounding box first).
-bool bezier_excludes(vec3 q[16]) {
+// The convex-hull test: the origin outside conv{q} by more than margin
+// (bounding box first; tests2d.rs's excludes).
+bool bezier_excludes(vec3 q[16], float margin) {
     vec2 lo = q[0].xy, hi = q[0].xy;
     for (int k = 1; k < 16; ++k) {
         lo = min(lo, q[k].xy);
         hi = max(hi, q[k].xy);
     }
-    if (lo.x > 0.0 || lo.y > 0.0 || hi.x < 0.0 || hi.y < 0.0) {
+    if (lo.x > margin || lo.y > margin || hi.x < -margin || hi.y < -margin) {
         return true;
     }
     for (int a = 0; a < 16; ++a) {
-        if (q[a].xy == vec2(0.0)) {
+        float len = length(q[a].xy);
+        if (len <= margin) {
             continue;
         }
         bool left = true, right = true;
         for (int b = 0; b < 16; ++b) {
             float c = bezier_cross(q[a].xy, q[b].xy);
-            bool along = c == 0.0 && dot(q[a].xy, q[b].xy) > 0.0;
-            left = left && (c > 0.0 || along);
-            right = right && (c < 0.0 || along);
+            bool along = abs(c) <= margin * len && dot(q[a].xy, q[b].xy) > margin * len;
+            left = left && (c > margin * len || along);
+            right = right && (-c > margin * len || along);
         }
         if (left || right) {
             return true;
@@ -120,30 +125,34 @@ bool bezier_excludes(vec3 q[16]) {
 }
 
 // The sector (centre angle, half width) of the difference family
-// q[k + step] - q[k] over the 12 k's `step` allows, if pointed.
+// q[k + step] - q[k] over the 12 k's `step` allows, if pointed (no atan of
+// a zero vector is taken: GLSL leaves atan(0, 0) undefined).
 bool bezier_sector(vec3 q[16], int step, out vec2 sector) {
+    sector = vec2(0.0);
     vec2 sum = vec2(0.0);
-    float scale = 0.0;
+    float scale = 0.0, shortest = 3.0e38;
     for (int k = 0; k < 16; ++k) {
         if (k + step < 16 && (step == 4 || k % 4 != 3)) {
             vec2 v = q[k + step].xy - q[k].xy;
             sum += v;
             scale = max(scale, length(v));
+            shortest = min(shortest, length(v));
         }
     }
+    if (!(shortest > 1e-6 * scale && length(sum) > 1e-6 * scale)) {
+        return false;
+    }
     float lo = BEZIER_PI, hi = -BEZIER_PI;
-    bool ok = length(sum) > 1e-6 * scale;
     for (int k = 0; k < 16; ++k) {
         if (k + step < 16 && (step == 4 || k % 4 != 3)) {
             vec2 v = q[k + step].xy - q[k].xy;
-            ok = ok && length(v) > 1e-6 * scale;
             float a = atan(bezier_cross(sum, v), dot(sum, v));
             lo = min(lo, a);
             hi = max(hi, a);
         }
     }
     sector = vec2(atan(sum.y, sum.x) + 0.5 * (lo + hi), 0.5 * (hi - lo));
-    return ok && hi - lo < BEZIER_PI - BEZIER_MARGIN;
+    return hi - lo < BEZIER_PI - BEZIER_MARGIN;
 }
 
 // The uniqueness test: C_u and C_v pointed, and C_u apart from +-C_v.
@@ -177,27 +186,39 @@ void bezier_eval(vec3 net[16], vec2 uv, out vec3 p, out vec3 pu, out vec3 pv) {
     bezier_cubic(rv[0], rv[1], rv[2], rv[3], uv.x, pv, unused);
 }
 
-// Newton on the frame net's (x, y) = 0 from dom's centre: (u, v, z).
-bool bezier_newton(vec4 dom, float tolerance, out vec3 uvz) {
+// Newton on the frame net's (x, y) = 0 from dom's centre: (u, v).
+// BEZIER_POLISH more steps once the residual is below the tolerance,
+// keeping the iterate of least residual (mod.rs's POLISH).
+bool bezier_newton(vec4 dom, float tolerance, out vec2 root) {
     vec2 uv = 0.5 * vec2(dom.x + dom.y, dom.z + dom.w);
     vec3 p, pu, pv;
+    float best = tolerance;
+    int polish = BEZIER_POLISH;
+    bool found = false;
     for (int k = 0; k < BEZIER_NEWTON_STEPS; ++k) {
         bezier_eval(bezier_frame, uv, p, pu, pv);
-        if (length(p.xy) < tolerance) {
-            break;
+        float residual = length(p.xy);
+        if (residual < tolerance) {
+            if (!found || residual < best) {
+                best = residual;
+                root = uv;
+                found = true;
+            }
+            if (polish == 0) {
+                break;
+            }
+            --polish;
         }
         float det = pu.x * pv.y - pu.y * pv.x;
         if (det == 0.0) {
-            return false;
+            break;
         }
         uv -= vec2(pv.y * p.x - pv.x * p.y, pu.x * p.y - pu.y * p.x) / det;
         if (any(lessThan(uv, vec2(-0.5))) || any(greaterThan(uv, vec2(1.5)))) {
-            return false;
+            break;
         }
     }
-    bezier_eval(bezier_frame, uv, p, pu, pv);
-    uvz = vec3(uv, p.z);
-    return length(p.xy) < tolerance;
+    return found;
 }
 
 // Section 60 on patch k: (t, u, v) of its nearest hit in (t_min, t_max).
@@ -209,7 +230,8 @@ bool bezier_hit_patch(uint k, vec3 o, vec3 d, float t_min, float t_max, out vec3
     float hk = 2.0 / dot(h, h);
     float sigma = -s / len; // t = sigma z
     vec3 lo = bezier_patches.bp[k].lo.xyz, hi = bezier_patches.bp[k].hi.xyz;
-    float tolerance = BEZIER_TOLERANCE * length(hi - lo);
+    float size = length(hi - lo);
+    float tolerance = BEZIER_TOLERANCE * size;
     for (int i = 0; i < 16; ++i) {
         vec3 p = bezier_patches.bp[k].p[i].xyz - o;
         bezier_frame[i] = p - h * (hk * dot(h, p));
@@ -219,7 +241,8 @@ bool bezier_hit_patch(uint k, vec3 o, vec3 d, float t_min, float t_max, out vec3
     int top = 0;
     bezier_stack[0] = vec4(0.0, 1.0, 0.0, 1.0);
     bezier_depth[0] = 0u;
-    while (top >= 0) {
+    // At most 2^(MAX_DEPTH + 1) pops: the loop is bounded as well as the stack.
+    for (uint pops = 0u; top >= 0 && pops < (2u << BEZIER_MAX_DEPTH); ++pops) {
         vec4 dom = bezier_stack[top];
         uint depth = bezier_depth[top];
         --top;
@@ -230,20 +253,28 @@ bool bezier_hit_patch(uint k, vec3 o, vec3 d, float t_min, float t_max, out vec3
             t0 = min(t0, sigma * sub[i].z);
             t1 = max(t1, sigma * sub[i].z);
         }
-        if (t1 <= t_min || t0 >= best || bezier_excludes(sub)) {
+        if (t1 <= t_min || t0 >= best - BEZIER_PRUNE * size || bezier_excludes(sub, tolerance)) {
             continue;
         }
         bool unique = bezier_unique(sub);
         if (unique || depth == uint(BEZIER_MAX_DEPTH)) {
-            vec3 uvz;
-            if (bezier_newton(dom, tolerance, uvz)) {
-                float t = sigma * uvz.z;
-                bool inside = uvz.x >= dom.x && uvz.x <= dom.y && uvz.y >= dom.z && uvz.y <= dom.w;
-                if (inside && t > t_min && t < best) {
+            vec2 uv;
+            if (bezier_newton(dom, tolerance, uv)) {
+                // Any root of the patch is a hit, and the sub-domain's own
+                // root ends its search, both judged at Newton's point
+                // clamped to the domain (mod.rs).
+                vec3 p, pu, pv;
+                vec2 on = clamp(uv, 0.0, 1.0);
+                bezier_eval(bezier_frame, on, p, pu, pv);
+                float t = sigma * p.z;
+                if (length(p.xy) < tolerance && t > t_min && t < best) {
                     best = t;
-                    tuv = vec3(t, uvz.xy);
+                    tuv = vec3(t, on);
                     found = true;
-                    continue;
+                    bezier_eval(bezier_frame, clamp(uv, dom.xz, dom.yw), p, pu, pv);
+                    if (length(p.xy) < tolerance) {
+                        continue;
+                    }
                 }
             }
             if (depth == uint(BEZIER_MAX_DEPTH)) {

@@ -10,7 +10,10 @@
 //! is dropped when the hull test excludes a root or when its t range (the
 //! hull's z's) lies beyond the nearest hit so far or before t_min. When the
 //! uniqueness test holds, Newton runs from the sub-domain's centre on the
-//! whole net; a root inside the sub-domain is a hit, and failing that (or
+//! whole net; any root it finds is a hit, and one inside the sub-domain
+//! ends that sub-domain's search (both judged at Newton's point clamped to
+//! the domain: a root on an edge lands a rounding error outside, and on a
+//! collapsed edge, such as the teapot's lid knob, v is anything), and failing that (or
 //! without uniqueness) the sub-domain is halved across its longer side and
 //! both halves are pushed. At `MAX_DEPTH` halvings Newton is tried once
 //! without uniqueness and the sub-domain is then dropped (near collapsed
@@ -18,7 +21,8 @@
 //! The stack holds at most MAX_DEPTH + 1 entries.
 //!
 //! The hit's residual |q̂_xy| is the distance from p(u, v) to o + t d;
-//! Newton stops below `TOLERANCE` × the patch's size. The normal is
+//! Newton stops `POLISH` steps after it falls below `TOLERANCE` × the
+//! patch's size (at most `NEWTON_STEPS` steps). The normal is
 //! p_u × p_v normalised (the teapot's nets make it point inwards; a
 //! collapsed edge takes it a small step inside the patch).
 //!
@@ -44,6 +48,11 @@ pub const MAX_DEPTH: u32 = 16;
 pub const NEWTON_STEPS: u32 = 12;
 /// Newton's stopping residual, relative to the patch's size.
 pub const TOLERANCE: f64 = 1e-12;
+/// Sub-patches whose hull starts less than this × the patch's size before
+/// the nearest hit so far are dropped.
+pub const PRUNE: f64 = 1e-12;
+/// Newton's steps after the residual first falls below the tolerance.
+pub const POLISH: u32 = 2;
 /// The uniqueness test's angular margin (radians).
 const MARGIN: f64 = 1e-9;
 
@@ -165,22 +174,34 @@ pub fn hit_patch(
         let (t0, t1) =
             sub.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(t_of(p.z)), b.max(t_of(p.z))));
         let q: [DVec2; 16] = sub.map(|p| p.truncate());
-        if t1 <= t_min || t0 >= limit || tests2d::excludes(&q) {
+        // A sub-patch no nearer than the best hit to rounding (a ray onto a
+        // collapsed edge meets every sub-patch along it at one t) is dropped.
+        if t1 <= t_min || t0 >= limit - PRUNE * patch.size() || tests2d::excludes(&q, tolerance) {
             continue;
         }
         let unique = tests2d::unique(&q, MARGIN);
         if unique || depth == MAX_DEPTH {
             work.newton += 1;
-            let inside = |t: f64, u: f64, v: f64| {
-                t > t_min && t < limit && (dom[0]..=dom[1]).contains(&u) && (dom[2]..=dom[3]).contains(&v)
-            };
-            match newton(&frame, dom, tolerance).map(|(z, u, v)| (t_of(z), u, v)) {
-                Some((t, u, v)) if inside(t, u, v) => {
-                    best = Some((t, u, v));
-                    continue;
+            if let Some((u, v)) = newton(&frame, dom, tolerance) {
+                // Any root of the patch is a hit, and the sub-domain's own
+                // root (uniqueness: it has no other) ends its search. Both
+                // are tested at Newton's point clamped to the domain: a
+                // root on an edge lands a rounding error outside, and on a
+                // collapsed edge v is anything.
+                let root = |[u0, u1, v0, v1]: [f64; 4]| {
+                    let (u, v) = (u.clamp(u0, u1), v.clamp(v0, v1));
+                    let p = patch_point(&frame, u, v, de_casteljau);
+                    (p.truncate().length() < tolerance).then_some((t_of(p.z), u, v))
+                };
+                if let Some(hit) = root([0.0, 1.0, 0.0, 1.0]).filter(|h| h.0 > t_min && h.0 < limit) {
+                    best = Some(hit);
+                    if root(dom).is_some() {
+                        continue;
+                    }
                 }
-                _ if depth == MAX_DEPTH => continue,
-                _ => {}
+            }
+            if depth == MAX_DEPTH {
+                continue;
             }
         }
         let [u0, u1, v0, v1] = dom;
@@ -202,27 +223,38 @@ fn sub_net_flat(frame: &Net, dom: [f64; 4]) -> [DVec3; 16] {
 }
 
 /// Newton on q̂_xy(u, v) = 0 from the centre of `dom` over the whole net
-/// in the ray's frame: (z, u, v) at a residual below `tolerance`.
-fn newton(frame: &Net, dom: [f64; 4], tolerance: f64) -> Option<(f64, f64, f64)> {
+/// in the ray's frame: (u, v) at a residual below `tolerance`. Once the
+/// residual is below it, `POLISH` more steps run and the iterate of least
+/// residual is kept: near a collapsed edge v is poorly determined (p_v →
+/// 0) when the residual first passes the tolerance.
+fn newton(frame: &Net, dom: [f64; 4], tolerance: f64) -> Option<(f64, f64)> {
     let (mut u, mut v) = (0.5 * (dom[0] + dom[1]), 0.5 * (dom[2] + dom[3]));
+    let mut best: Option<(f64, (f64, f64))> = None;
+    let mut polish = POLISH;
     for _ in 0..NEWTON_STEPS {
         let p = patch_point(frame, u, v, de_casteljau);
-        if p.truncate().length() < tolerance {
-            return Some((p.z, u, v));
+        let residual = p.truncate().length();
+        if residual < tolerance {
+            if best.is_none_or(|b| residual < b.0) {
+                best = Some((residual, (u, v)));
+            }
+            if polish == 0 {
+                break;
+            }
+            polish -= 1;
         }
         let (pu, pv) = patch_partials(frame, u, v);
         let det = pu.x * pv.y - pu.y * pv.x;
         if det == 0.0 || !det.is_finite() {
-            return None;
+            break;
         }
         u -= (pv.y * p.x - pv.x * p.y) / det;
         v -= (pu.x * p.y - pu.y * p.x) / det;
         if !(-0.5..=1.5).contains(&u) || !(-0.5..=1.5).contains(&v) {
-            return None;
+            break;
         }
     }
-    let p = patch_point(frame, u, v, de_casteljau);
-    (p.truncate().length() < tolerance).then_some((p.z, u, v))
+    best.map(|b| b.1)
 }
 
 /// p_u × p_v at (u, v), normalised; at a collapsed edge, a small step

@@ -4,7 +4,7 @@
 //! - `excludes`: the convex-hull test, 0 ∉ conv{q̂_ij} (a bounding-box test
 //!   first, then: the origin is outside the hull of the points iff all of
 //!   them lie strictly on one side of, or on the far side along, the line
-//!   through the origin and one of them);
+//!   through the origin and one of them), by more than a margin;
 //! - `unique`: the uniqueness test: the cones C_u and C_v spanned by the
 //!   difference families Δ_u, Δ_v are pointed (every vector non-zero and
 //!   all within an angular sector narrower than π) and the sectors of C_u
@@ -59,21 +59,25 @@ fn cross(a: DVec2, b: DVec2) -> f64 {
     a.perp_dot(b)
 }
 
-/// Whether the origin lies outside the convex hull of `q`'s points.
-pub fn excludes(q: &[DVec2; 16]) -> bool {
+/// Whether the origin lies outside the convex hull of `q`'s points by
+/// more than `margin` (a root within the tolerance of the hull's edge is
+/// kept: in f32 a ray onto a collapsed edge lands a rounding error outside).
+pub fn excludes(q: &[DVec2; 16], margin: f64) -> bool {
     let (lo, hi) = q.iter().fold((q[0], q[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    if lo.x > 0.0 || lo.y > 0.0 || hi.x < 0.0 || hi.y < 0.0 {
+    if lo.x > margin || lo.y > margin || hi.x < -margin || hi.y < -margin {
         return true;
     }
     q.iter().any(|&a| {
-        // All strictly left of the line 0→a, or on it beyond 0 from a's side.
+        // All left of the line 0→a by more than the margin, or within it
+        // of the line and beyond the margin from 0 on a's side.
+        let length = a.length();
         let side = |sign: f64| {
             q.iter().all(|&b| {
                 let c = sign * cross(a, b);
-                c > 0.0 || (c == 0.0 && a.dot(b) > 0.0)
+                c > margin * length || (c.abs() <= margin * length && a.dot(b) > margin * length)
             })
         };
-        a != DVec2::ZERO && (side(1.0) || side(-1.0))
+        length > margin && (side(1.0) || side(-1.0))
     })
 }
 
@@ -116,12 +120,15 @@ mod tests {
     #[test]
     fn an_affine_net_is_unique_and_its_hull_holds_the_origin_only_when_it_should() {
         let q = grid(|u, v| DVec2::new(u - 0.3, v - 0.6));
-        assert!(unique(&q, 1e-9) && !excludes(&q));
+        assert!(unique(&q, 1e-9) && !excludes(&q, 0.0));
         let away = grid(|u, v| DVec2::new(u + 0.1, v - 0.6));
-        assert!(excludes(&away));
+        assert!(excludes(&away, 0.0) && !excludes(&away, 0.2));
         // Bounding box holds the origin, the hull does not: a thin diagonal strip.
         let strip = grid(|u, v| DVec2::new(u + 0.05 * v - 0.5, u - 0.5 + 0.3 + 0.05 * v));
-        assert!(excludes(&strip));
+        assert!(excludes(&strip, 0.0));
+        // The origin on the hull's corner is kept.
+        let corner = grid(DVec2::new);
+        assert!(!excludes(&corner, 0.0) && !excludes(&corner, 1e-9));
     }
 
     #[test]

@@ -160,7 +160,7 @@ pub fn interval(shape: Shape, to_local: &DMat4, index: u32, o: DVec3, d: DVec3) 
 /// |d|² − |o × d|² (Lagrange's identity), free of b² − a c's cancellation
 /// on rays far from the leaf (the f32 twin needs it).
 fn quadratic(a: f64, b: f64, disc: f64) -> Option<(f64, f64)> {
-    if !(disc > 0.0) {
+    if disc.is_nan() || disc <= 0.0 {
         return None;
     }
     let s = disc.sqrt();

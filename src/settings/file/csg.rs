@@ -133,7 +133,7 @@ fn node(
             let material = match s.albedo {
                 None => 0,
                 Some(a) if finite(&a) && a.iter().all(|x| (0.0..=1.0).contains(x)) => {
-                    materials.push(Material { albedo: Vec3::from_array(a), ..materials[0].clone() });
+                    materials.push(Material { albedo: Vec3::from_array(a), ..materials[0] });
                     materials.len() as u32 - 1
                 }
                 Some(_) => return Err(err(".albedo", "must be three numbers in [0, 1]".into())),
