@@ -13,6 +13,12 @@
 // of them, which the includer defines before including this file), as
 // Patches::gpu_buffers writes it:
 //   patches { vec4 lo; vec4 hi; uvec4 info (x: material); vec4 p[16] (net[i][j] at 4 i + j, i along u) }
+//
+// Known miss, not yet understood: on lavapipe a ray through the very point
+// where the teapot bottom's four collapsed edges meet (and 1e-7 beside it,
+// the same ray in f32) finds no hit on the bottom; traced alone against
+// that patch, the traversal stops after the first sub-patch although two
+// halves were pushed. The CPU twin hits it; the test leaves that ray out.
 #ifndef UMBRA_BEZIER_GLSL
 #define UMBRA_BEZIER_GLSL
 
