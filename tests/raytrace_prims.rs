@@ -525,14 +525,7 @@ fn the_glsl_twins_hit_as_the_cpu_does() {
     let image_solids = Solids::new(&[golden_solid()]).unwrap();
     let patches = teapot();
     let mut teapot_rays = teapot_rays(300);
-    // Known failure, left out: the GPU misses the bottom's centre itself
-    // (the point four patches' collapsed edges share, and 1e-7 from it,
-    // which is the same ray in f32) and sees the lid from inside instead;
-    // the CPU hits it (rays_onto_collapsed_patch_edges_...), and the GPU
-    // hits the knob's top and the bottom 1e-4 from its centre.
-    let on_bottom_centre = |o: &DVec3| o.y < 0.0 && o.x.abs() + o.z.abs() < 1e-6;
-    teapot_rays
-        .extend(collapsed_edge_rays().into_iter().filter(|(o, ..)| !on_bottom_centre(o)).map(|(o, d, _)| (o, d)));
+    teapot_rays.extend(collapsed_edge_rays().into_iter().map(|(o, d, _)| (o, d)));
     let [csg, image, bezier]: [Vec<Option<GpuHit>>; 3] = {
         let mut out = gpu_hits(&solids, &patches, &[(0, &csg_rays), (1, &teapot_rays)]);
         let image = gpu_hits(&image_solids, &patches, &[(0, &image_rays)]).remove(0);
@@ -581,7 +574,10 @@ fn the_glsl_twins_hit_as_the_cpu_does() {
                 let on = patch_point(&p.net, g.uv.0, g.uv.1, horner);
                 on_patch = on_patch.max((on - (*o + *d * g.t)).length() / p.size());
                 worst_t = worst_t.max((c.t - g.t).abs() / c.t);
-                if c.patch == g.id {
+                // (u, v) is unique where the patch is regular: on a collapsed
+                // edge any v is the same point.
+                let (pu, pv) = umbra::geom::bezier::patch_partials(&p.net, c.u, c.v);
+                if c.patch == g.id && pu.length() > 1e-6 && pv.length() > 1e-6 {
                     worst_uv = worst_uv.max((c.u - g.uv.0).abs().max((c.v - g.uv.1).abs()));
                 }
             }
@@ -593,10 +589,11 @@ fn the_glsl_twins_hit_as_the_cpu_does() {
             }
         }
     }
-    eprintln!("GLSL Bézier: {hits} hits agree, {grazing} grazing disagree; worst |p(u,v) − hit| / size {on_patch:.2e}, relative |Δt| {worst_t:.2e}, |Δ(u,v)| {worst_uv:.2e}");
+    eprintln!("GLSL Bézier: {hits} hits agree, {grazing} grazing disagree; worst |p(u,v) − hit| / size {on_patch:.2e}, relative |Δt| {worst_t:.2e}, |Δ(u,v)| {worst_uv:.2e} where the patch is regular");
     assert!(hits > 150 && grazing * 100 <= teapot_rays.len());
     assert!(on_patch < 1e-5, "a GPU hit off its patch by {on_patch:.2e} of its size");
     assert!(worst_t < 5e-6, "t differs from the CPU's by {worst_t:.2e}");
+    assert!(worst_uv < 1e-4, "(u, v) differs from the CPU's by {worst_uv:.2e}");
 }
 
 /// `tree` moved by `m`.

@@ -13,12 +13,6 @@
 // of them, which the includer defines before including this file), as
 // Patches::gpu_buffers writes it:
 //   patches { vec4 lo; vec4 hi; uvec4 info (x: material); vec4 p[16] (net[i][j] at 4 i + j, i along u) }
-//
-// Known miss, not yet understood: on lavapipe a ray through the very point
-// where the teapot bottom's four collapsed edges meet (and 1e-7 beside it,
-// the same ray in f32) finds no hit on the bottom; traced alone against
-// that patch, the traversal stops after the first sub-patch although two
-// halves were pushed. The CPU twin hits it; the test leaves that ray out.
 #ifndef UMBRA_BEZIER_GLSL
 #define UMBRA_BEZIER_GLSL
 
@@ -101,7 +95,11 @@ float bezier_cross(vec2 a, vec2 b) {
 }
 
 // The convex-hull test: the origin outside conv{q} by more than margin
-// (bounding box first; tests2d.rs's excludes).
+// (bounding box first; tests2d.rs's excludes). Written without a
+// `continue` in its loop: with one, lavapipe (Mesa 22.3) ended the caller's
+// traversal loop after its first sub-patch for a ray through the teapot
+// bottom's centre, where four collapsed edges meet (tests/raytrace_prims.rs
+// has that ray).
 bool bezier_excludes(vec3 q[16], float margin) {
     vec2 lo = q[0].xy, hi = q[0].xy;
     for (int k = 1; k < 16; ++k) {
@@ -113,10 +111,7 @@ bool bezier_excludes(vec3 q[16], float margin) {
     }
     for (int a = 0; a < 16; ++a) {
         float len = length(q[a].xy);
-        if (len <= margin) {
-            continue;
-        }
-        bool left = true, right = true;
+        bool left = len > margin, right = len > margin;
         for (int b = 0; b < 16; ++b) {
             float c = bezier_cross(q[a].xy, q[b].xy);
             bool along = abs(c) <= margin * len && dot(q[a].xy, q[b].xy) > margin * len;
