@@ -7,17 +7,20 @@
 //! root is where the first two coordinates of q̂(u, v) vanish and t = σ
 //! z/|d|. An explicit stack of sub-domains [u0, u1] × [v0, v1] starts with
 //! [0, 1]²; each popped one's sub-net (de Casteljau, `tests2d::sub_net`)
-//! is dropped when the hull test excludes a root or when its t range (the
-//! hull's z's) lies beyond the nearest hit so far or before t_min. When the
-//! uniqueness test holds, Newton runs from the sub-domain's centre on the
-//! whole net; any root it finds is a hit, and one inside the sub-domain
-//! ends that sub-domain's search (both judged at Newton's point clamped to
-//! the domain: a root on an edge lands a rounding error outside, and on a
-//! collapsed edge, such as the teapot's lid knob, v is anything), and failing that (or
-//! without uniqueness) the sub-domain is halved across its longer side and
-//! both halves are pushed. At `MAX_DEPTH` halvings Newton is tried once
-//! without uniqueness and the sub-domain is then dropped (near collapsed
-//! edges, such as the teapot's lid knob, where no sub-patch is injective).
+//! is dropped when the hull test excludes a root (by more than Newton's
+//! tolerance) or when its t range (the hull's z's) lies before t_min or no
+//! nearer than the nearest hit so far (to `PRUNE`). When the uniqueness
+//! test holds, Newton runs from the sub-domain's centre on the whole net;
+//! any root it finds is a hit, and one inside the sub-domain ends that
+//! sub-domain's search (both judged at Newton's point clamped to the
+//! domain: a root on an edge lands a rounding error outside, and on a
+//! collapsed edge, such as the teapot's lid knob, v is anything). Failing
+//! that, or without uniqueness, the sub-domain is halved across its longer
+//! side and both halves are pushed. At `MAX_DEPTH` halvings Newton is tried
+//! once without uniqueness and the sub-domain is then dropped (near
+//! collapsed edges no sub-patch is injective; a ray through the very point
+//! an edge collapses to visits every sub-patch along it: 4136 for the
+//! teapot bottom's centre, against about 11 for a ray elsewhere).
 //! The stack holds at most MAX_DEPTH + 1 entries.
 //!
 //! The hit's residual |q̂_xy| is the distance from p(u, v) to o + t d;
