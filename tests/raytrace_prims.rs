@@ -242,23 +242,9 @@ fn random_trees_hit_where_point_membership_says_the_boundary_is() {
     assert!(worst_t < 1e-9 && worst_n < 1e-9);
 }
 
-/// The golden test's solid: a sphere less a box corner, drilled through
-/// by a cylinder along x, standing on the intersection of a box and a
-/// sphere (a rounded slab).
-pub fn golden_solid() -> Csg {
-    let drill = Primitive::cylinder(DVec3::ZERO, 0.3, 1.5, 2).transformed(DMat4::from_rotation_z(90f64.to_radians()));
-    let body = Csg::difference(
-        Csg::difference(
-            Csg::Leaf(Primitive::sphere(DVec3::ZERO, 0.9, 0)),
-            Csg::Leaf(Primitive::cuboid(DVec3::new(0.5, 0.5, 0.5), DVec3::splat(0.5), 1)),
-        ),
-        Csg::Leaf(drill),
-    );
-    let slab = Csg::intersection(
-        Csg::Leaf(Primitive::cuboid(DVec3::new(0.0, -0.95, 0.0), DVec3::new(0.95, 0.15, 0.95), 3)),
-        Csg::Leaf(Primitive::sphere(DVec3::new(0.0, -0.95, 0.0), 1.25, 3)),
-    );
-    Csg::union(body, slab)
+/// The golden test's solid (`csg::drilled_ball`).
+fn golden_solid() -> Csg {
+    umbra::raytrace::csg::drilled_ball()
 }
 
 const VIEW: oracle::View =

@@ -257,3 +257,23 @@ impl Solids {
         ]
     }
 }
+
+/// A sphere less a box corner, drilled through along x by a cylinder,
+/// standing on the intersection of a box and a sphere (a rounded slab):
+/// every operation and leaf kind, with materials 0 to 3 (the golden image
+/// of tests/raytrace_prims.rs and benches/prims.rs).
+pub fn drilled_ball() -> Csg {
+    let drill = Primitive::cylinder(DVec3::ZERO, 0.3, 1.5, 2).transformed(DMat4::from_rotation_z(90f64.to_radians()));
+    let body = Csg::difference(
+        Csg::difference(
+            Csg::Leaf(Primitive::sphere(DVec3::ZERO, 0.9, 0)),
+            Csg::Leaf(Primitive::cuboid(DVec3::splat(0.5), DVec3::splat(0.5), 1)),
+        ),
+        Csg::Leaf(drill),
+    );
+    let slab = Csg::intersection(
+        Csg::Leaf(Primitive::cuboid(DVec3::new(0.0, -0.95, 0.0), DVec3::new(0.95, 0.15, 0.95), 3)),
+        Csg::Leaf(Primitive::sphere(DVec3::new(0.0, -0.95, 0.0), 1.25, 3)),
+    );
+    Csg::union(body, slab)
+}
