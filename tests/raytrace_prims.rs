@@ -1,46 +1,20 @@
 //! Analytic primitives of issue 18 (lecture sections 60 and 61): CSG solids
 //! by interval lists (`raytrace::csg`) against analytic interval answers for
 //! each operation and against `reference::csg`'s point-membership ray caster
-//! (random trees, and a golden image); ray–Bézier patches
-//! (`raytrace::bezier`) on the teapot against the patch itself and a fine
-//! tessellation's brute-force hits; and the GLSL twins of both, run in a
-//! compute pass on lavapipe with validation on, against the CPU.
+//! (random trees, and a golden image); a scene file's `shape = "csg"`; and
+//! the GLSL twins of CSG and of the ray–Bézier patch hits, run in a compute
+//! pass on lavapipe with validation on, against the CPU (the patches' own
+//! CPU tests are tests/raytrace_bezier.rs).
 
 mod common;
+mod prims;
 
-use glam::{DMat4, DVec3, DVec4};
+use glam::{DMat4, DVec3};
+use prims::{collapsed_edge_rays, random_tree, teapot, teapot_rays, transformed, Lcg};
 use umbra::geom::bezier::{horner, patch_point};
-use umbra::raytrace::bezier::{Patch, Patches};
+use umbra::raytrace::bezier::Patches;
 use umbra::raytrace::csg::{Csg, CsgError, CsgHit, Primitive, Solids, MAX_PRIMITIVES};
 use umbra::reference::csg as oracle;
-use umbra::reference::raycast::intersect;
-
-/// Knuth's 64-bit LCG: the same cases every run.
-struct Lcg(u64);
-
-impl Lcg {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    fn vec(&mut self, lo: f64, hi: f64) -> DVec3 {
-        DVec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
-    }
-
-    fn direction(&mut self) -> DVec3 {
-        loop {
-            let v = self.vec(-1.0, 1.0);
-            if (0.01..1.0).contains(&v.length_squared()) {
-                return v.normalize();
-            }
-        }
-    }
-}
 
 fn hit(tree: &Csg, o: DVec3, d: DVec3) -> Option<CsgHit> {
     Solids::new(std::slice::from_ref(tree)).unwrap().closest_hit(o, d, 0.0, f64::INFINITY)
@@ -190,28 +164,6 @@ fn a_solid_of_more_leaves_than_the_bound_is_refused_by_name() {
     assert_eq!(Solids::new(&[Csg::Leaf(flat)]), Err(CsgError::Degenerate { solid: 0, primitive: 0 }));
 }
 
-/// A random tree of `leaves` leaves in [-1, 1]³.
-fn random_tree(rng: &mut Lcg, leaves: usize) -> Csg {
-    if leaves == 1 {
-        let centre = rng.vec(-0.6, 0.6);
-        let material = (rng.unit() * 4.0) as u32;
-        let p = match (rng.unit() * 3.0) as u32 {
-            0 => Primitive::sphere(centre, rng.range(0.3, 0.9), material),
-            1 => Primitive::cuboid(centre, rng.vec(0.2, 0.8), material),
-            _ => Primitive::cylinder(centre, rng.range(0.2, 0.7), rng.range(0.3, 0.9), material),
-        };
-        let axis = rng.direction();
-        return Csg::Leaf(p.transformed(DMat4::from_axis_angle(axis, rng.range(0.0, 3.0))));
-    }
-    let left = 1 + (rng.unit() * (leaves - 1) as f64) as usize;
-    let (a, b) = (random_tree(rng, left), random_tree(rng, leaves - left));
-    match (rng.unit() * 3.0) as u32 {
-        0 => Csg::union(a, b),
-        1 => Csg::intersection(a, b),
-        _ => Csg::difference(a, b),
-    }
-}
-
 #[test]
 fn random_trees_hit_where_point_membership_says_the_boundary_is() {
     let mut rng = Lcg(18);
@@ -295,118 +247,6 @@ fn the_csg_golden_image_is_the_reference_and_the_interval_lists_draw_it() {
     eprintln!("csg golden: {covered} of {} pixels on the solid", rays.len());
     assert!(covered > rays.len() / 5);
     assert_flip("cpu", &golden, &oracle::shade(&rays, &hits, LIGHT));
-}
-
-/// The teapot's 32 patches, y up as the mesh is (x, z, −y), size 1.
-fn teapot() -> Patches {
-    let y_up = DMat4::from_cols(DVec4::X, DVec4::NEG_Z, DVec4::Y, DVec4::W);
-    Patches::new(&umbra::scene::teapot::patches(), y_up, 5)
-}
-
-/// Rays from a sphere around the teapot through random points of its box.
-fn teapot_rays(count: usize) -> Vec<(DVec3, DVec3)> {
-    let mut rng = Lcg(60);
-    let centre = DVec3::new(0.0, 1.5, 0.0);
-    (0..count)
-        .map(|_| {
-            let o = centre + rng.direction() * 8.0;
-            let target = DVec3::new(rng.range(-3.0, 3.4), rng.range(0.0, 3.2), rng.range(-2.0, 2.0));
-            (o, (target - o).normalize())
-        })
-        .collect()
-}
-
-/// The patches' (u, v) grid of n × n cells as triangles, and the
-/// tessellation's error: the largest distance of a cell's centre on the
-/// patch from its corners' bilinear mean (Horner's evaluation).
-fn tessellation(patches: &Patches, n: usize) -> (Vec<Vec<[DVec3; 3]>>, f64) {
-    let mut error = 0.0f64;
-    let tris = (patches.patches.iter())
-        .map(|p| {
-            let at = |i: usize, j: usize| patch_point(&p.net, i as f64 / n as f64, j as f64 / n as f64, horner);
-            let mut out = Vec::new();
-            for i in 0..n {
-                for j in 0..n {
-                    let [a, b, c, d] = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
-                    let centre = patch_point(&p.net, (i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64, horner);
-                    error = error.max((centre - (a + b + c + d) / 4.0).length());
-                    out.extend([[a, b, c], [a, c, d]]);
-                }
-            }
-            out
-        })
-        .collect();
-    (tris, error)
-}
-
-/// The nearest hit on the tessellation, brute force over the triangles of
-/// the patches whose box the ray meets (both sides): t.
-fn tessellated_hit(patches: &Patches, tris: &[Vec<[DVec3; 3]>], o: DVec3, d: DVec3) -> Option<f64> {
-    let mut best: Option<f64> = None;
-    for (p, list) in patches.patches.iter().zip(tris) {
-        if !umbra::raytrace::slabs::box_hit(p.lo - 1e-3, p.hi + 1e-3, o, d, 0.0, f64::INFINITY) {
-            continue;
-        }
-        for [a, b, c] in list {
-            let t = intersect(o, d, *a, *b, *c).or_else(|| intersect(o, d, *a, *c, *b)).map(|h| h.0);
-            if let Some(t) = t {
-                best = Some(best.map_or(t, |b: f64| b.min(t)));
-            }
-        }
-    }
-    best
-}
-
-#[test]
-fn teapot_hits_lie_on_the_true_patch_and_agree_with_a_fine_tessellation() {
-    let patches = teapot();
-    let rays = teapot_rays(300);
-    const CELLS: usize = 48;
-    let (tris, error) = tessellation(&patches, CELLS);
-    let size = patches.patches.iter().map(Patch::size).fold(0.0, f64::max);
-    let (mut on_patch, mut worst_tess, mut compared, mut grazing, mut hits) = (0.0f64, 0.0f64, 0, 0, 0);
-    let mut work = umbra::raytrace::bezier::Work::default();
-    for &(o, d) in &rays {
-        let (hit, w) = patches.closest_hit(o, d, 0.0, f64::INFINITY);
-        (work.popped, work.newton) = (work.popped + w.popped, work.newton + w.newton);
-        let tess = tessellated_hit(&patches, &tris, o, d);
-        let cos = hit.map_or(0.0, |h| h.normal.dot(d).abs());
-        match (hit, tess) {
-            (Some(h), Some(t)) => {
-                hits += 1;
-                let p = &patches.patches[h.patch as usize];
-                let on = patch_point(&p.net, h.u, h.v, horner);
-                on_patch = on_patch.max((on - (o + d * h.t)).length() / p.size());
-                if cos > 0.2 {
-                    compared += 1;
-                    worst_tess = worst_tess.max((t - h.t).abs() * cos);
-                } else {
-                    grazing += 1;
-                }
-            }
-            (None, None) => {}
-            (h, t) => {
-                // A silhouette ray: within the tessellation's error of grazing.
-                eprintln!("hit on the patch {h:?}, on the tessellation {t:?}: ray {o:?} {d:?}");
-                assert!(cos < 0.2, "only a grazing ray may hit one and miss the other");
-                grazing += 1;
-            }
-        }
-    }
-    eprintln!(
-        "teapot: {hits} of {} rays hit; worst |p(u,v) − hit| / size {on_patch:.2e} (size {size:.3}); \
-         tessellation {CELLS}² cells per patch, its error {error:.2e}; worst |Δt|·cos θ against it {worst_tess:.2e} \
-         over {compared} rays ({grazing} grazing left out); {:.1} sub-patches and {:.1} Newton runs per ray",
-        rays.len(),
-        work.popped as f64 / rays.len() as f64,
-        work.newton as f64 / rays.len() as f64
-    );
-    assert!(hits > rays.len() / 3 && compared > hits * 3 / 4, "the rays exercise too little");
-    assert!(on_patch < 1e-5, "a hit off its patch by {on_patch:.2e} of its size");
-    assert!(
-        worst_tess <= 2.0 * error,
-        "the tessellation disagrees by {worst_tess:.2e}, beyond twice its error {error:.2e}"
-    );
 }
 
 /// A hit as prims_test.comp writes it.
@@ -582,14 +422,6 @@ fn the_glsl_twins_hit_as_the_cpu_does() {
     assert!(worst_uv < 1e-4, "(u, v) differs from the CPU's by {worst_uv:.2e}");
 }
 
-/// `tree` moved by `m`.
-fn transformed(tree: Csg, m: DMat4) -> Csg {
-    match tree {
-        Csg::Leaf(p) => Csg::Leaf(p.transformed(m)),
-        Csg::Node(op, a, b) => Csg::Node(op, Box::new(transformed(*a, m)), Box::new(transformed(*b, m))),
-    }
-}
-
 /// The golden solid written as a scene file's `shape = "csg"` object.
 const GOLDEN_TOML: &str = r#"
 [camera]
@@ -639,30 +471,4 @@ fn a_scene_file_csg_object_is_the_solid_its_tree_describes() {
     // The file's numbers are f32s.
     eprintln!("scene-file solid: {hits} hits as the coded one's, worst |Δt|, |Δn| {worst:.2e}");
     assert!(hits > 8000 && worst < 1e-5);
-}
-
-/// Rays onto the points where teapot patches collapse an edge (the lid's
-/// knob top, the bottom's centre), and just beside them: the hit is the
-/// data's height there, and on the patch.
-fn collapsed_edge_rays() -> Vec<(DVec3, DVec3, f64)> {
-    let top = umbra::scene::teapot::patches().iter().flatten().flatten().map(|p| p.z).fold(f64::MIN, f64::max);
-    let mut rays = Vec::new();
-    for offset in [0.0, 1e-7, 1e-4, 0.01] {
-        rays.push((DVec3::new(offset, 10.0, 0.0), DVec3::NEG_Y, 10.0 - top));
-        rays.push((DVec3::new(0.0, -10.0, offset), DVec3::Y, 10.0));
-    }
-    rays
-}
-
-#[test]
-fn rays_onto_collapsed_patch_edges_hit_the_point_they_collapse_to() {
-    let patches = teapot();
-    for (o, d, t) in collapsed_edge_rays() {
-        let (hit, work) = patches.closest_hit(o, d, 0.0, f64::INFINITY);
-        let h = hit.unwrap_or_else(|| panic!("ray {o:?} {d:?} missed"));
-        let p = &patches.patches[h.patch as usize];
-        let off = (patch_point(&p.net, h.u, h.v, horner) - (o + d * h.t)).length() / p.size();
-        eprintln!("ray {o:?}: t {:.9} (expected about {t:.9}), patch {} at ({:.6}, {:.6}), off the patch {off:.1e}, {} sub-patches, {} Newton runs", h.t, h.patch, h.u, h.v, work.popped, work.newton);
-        assert!((h.t - t).abs() < 1e-3 && off < 1e-5);
-    }
 }

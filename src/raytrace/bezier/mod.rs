@@ -34,10 +34,11 @@
 //! 0, 0, 0)`; then its 16 control points as vec4 (xyz), net[i][j] at
 //! 4 i + j, i along u: 304 bytes.
 //!
-//! Oracle: tests/raytrace_prims.rs (teapot hits lie on the patch by
+//! Oracle: tests/raytrace_bezier.rs (teapot hits lie on the patch by
 //! Horner's evaluation to 1e-5 of its size, and agree with a fine
 //! tessellation's brute-force hits to within the tessellation's measured
-//! error; the GPU's hits against these).
+//! error; rays onto collapsed edges); tests/raytrace_prims.rs (the GPU's
+//! hits against these).
 
 pub mod tests2d;
 

@@ -13,7 +13,7 @@
 //!   C_u meets ±C_v);
 //! - `sub_net`: the net of [u0, u1] × [v0, v1] by de Casteljau splits.
 //!
-//! Oracle: the unit tests below, and the ray hits of tests/raytrace_prims.rs.
+//! Oracle: the unit tests below, and the ray hits of tests/raytrace_bezier.rs.
 
 use crate::geom::bezier::Net;
 use glam::{DVec2, DVec3};
