@@ -8,11 +8,17 @@
 //! shaders/raytrace/query.comp through the frame graph). Its first user is
 //! the radiosity bake's shadowed L_e (`radiosity::emission`).
 //!
+//! CSG solids by interval lists (section 61) are in `csg/`, Bézier
+//! patches hit by subdivision and Newton (section 60) in `bezier/`.
+//!
 //! The BVH itself uses only `glam` and the scene model; `query.rs` runs it
 //! on the GPU.
 
+pub mod bezier;
 pub mod bvh;
+pub mod csg;
 pub mod query;
 pub mod sah;
 pub mod scene_bvh;
+pub mod slabs;
 pub mod traverse;
