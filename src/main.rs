@@ -173,6 +173,10 @@ struct Common {
     /// file's, else on where the device has samplerAnisotropy].
     #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
     anisotropy: Option<bool>,
+    /// The ray tracer's deepest ray tree (`--path raytrace`), 1 to 8: 1 is
+    /// the primary ray alone [default: the scene file's, else 5].
+    #[arg(long, value_name = "N")]
+    ray_depth: Option<u32>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -217,6 +221,9 @@ impl Common {
         }
         if let Some(v) = self.anisotropy {
             s.anisotropy.set(v, flag("--anisotropy"));
+        }
+        if let Some(v) = self.ray_depth {
+            s.ray_depth.set(v, flag("--ray-depth"));
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));

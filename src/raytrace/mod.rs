@@ -4,6 +4,11 @@
 //! rays, closest hit for the tracers to come). Its first user is the
 //! radiosity bake's shadowed L_e (`radiosity::emission`).
 //!
-//! It uses only `glam`: no Vulkan, no scene; callers upload its bytes.
+//! `bvh.rs` uses only `glam`: no Vulkan, no scene; callers upload its
+//! bytes. The Whitted tracer (`whitted/`, `--path raytrace`) is a compute
+//! pass of the frame graph over the scene's triangles and analytic
+//! spheres; `ray_tree.rs` holds its limits.
 
 pub mod bvh;
+pub mod ray_tree;
+pub mod whitted;

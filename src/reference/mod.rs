@@ -15,3 +15,4 @@ pub mod pathtrace;
 pub mod raycast;
 pub mod shadow;
 pub mod texture;
+pub mod whitted;

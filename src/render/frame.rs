@@ -19,7 +19,8 @@ use super::{depth_prepass, forward, resolve, Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
 use crate::scene::bounds::Frustum;
 use crate::scene::{Camera, Scene};
-use crate::settings::plan::{ForwardLighting, ForwardShadows, Path};
+use crate::raytrace::whitted::Whitted;
+use crate::settings::plan::{ForwardLighting, ForwardShadows, Path, RayTree};
 use crate::settings::{ShadowMapSettings, Technique};
 use crate::vk::Context;
 use std::sync::Arc;
@@ -36,6 +37,9 @@ pub struct Techniques {
 enum Built {
     Forward(ForwardBuilt),
     Deferred { lighting: Box<DeferredLighting>, maps: Option<ShadowMaps>, ssao: Option<Box<Ssao>> },
+    /// The ray tracer, with its tree; the depth pre-pass stays for the
+    /// depth view and the post chain.
+    Raytrace(Box<Whitted>, RayTree),
 }
 
 enum ForwardBuilt {
@@ -118,6 +122,7 @@ impl Techniques {
                     ShadowVolumes::new(ctx, scene, (counting, open_casters), technique.msaa.value)?,
                 ))),
             },
+            Path::Raytrace(tree) => Built::Raytrace(Box::new(Whitted::new(ctx, scene)?), tree),
         };
         Ok(Techniques { technique: technique.clone(), pipelines, built })
     }
@@ -182,6 +187,12 @@ impl Techniques {
                     }
                 };
                 let (radiance, depth) = resolved(graph, &geometry, radiance, depth);
+                GeometryImages { depth, radiance, gbuffer: None }
+            }
+            Built::Raytrace(whitted, tree) => {
+                let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
+                let lights = geometry.inputs.lights;
+                let radiance = whitted.declare(graph, lights, (camera, options), *tree, technique.lighting);
                 GeometryImages { depth, radiance, gbuffer: None }
             }
         };

@@ -72,6 +72,7 @@ pub(super) fn material(m: &gltf::Material, err: &dyn Fn(&str, String) -> GltfErr
         double_sided: m.double_sided(),
         lighting: Lighting { ior: ior(m.ior()).map_err(|e| err(&what, e))?, ..gltf_lighting() },
         uv_maps,
+        optics: crate::scene::Optics::Opaque,
     };
     let numbers = [material.alpha, material.metallic, material.roughness, strength];
     if !material.albedo.is_finite() || !material.emission.is_finite() || !numbers.iter().all(|x| x.is_finite()) {

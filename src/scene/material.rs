@@ -150,6 +150,26 @@ pub struct Material {
     pub lighting: crate::scene::lighting::Lighting,
     /// Where each texture slot (indexed by `Slot`) reads its coordinates.
     pub uv_maps: [UvMap; 5],
+    /// The ray tracer's perfect mirror or glass (the raster paths shade
+    /// the BRDF alone).
+    pub optics: Optics,
+}
+
+/// What the ray tracer (`raytrace/whitted`, lecture section 57) adds to a
+/// material's BRDF: a perfect mirror, or a clear dielectric. Scene files'
+/// `mirror` and `glass` keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Optics {
+    /// The BRDF alone.
+    Opaque,
+    /// A mirror reflecting this fraction per channel: L = (1 − c) L_local
+    /// + c L_reflected, L_local the BRDF's shading.
+    Mirror { reflectance: Vec3 },
+    /// Glass of this index of refraction in air (1), with no BRDF: the
+    /// exact Fresnel reflectance F of section 45 weighs the reflected ray
+    /// and (1 − F) × tint the refracted one (total internal reflection
+    /// where there is none).
+    Glass { ior: f32, tint: Vec3 },
 }
 
 impl Material {
@@ -171,6 +191,7 @@ impl Material {
             double_sided: false,
             lighting: Default::default(),
             uv_maps: [UvMap::IDENTITY; 5],
+            optics: Optics::Opaque,
         }
     }
 

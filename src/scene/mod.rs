@@ -28,7 +28,7 @@ pub mod teapot;
 
 pub use camera::{Camera, Frustum, Projection};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-pub use material::{AlphaMode, Material, Slot, Texture, UvMap};
+pub use material::{AlphaMode, Material, Optics, Slot, Texture, UvMap};
 use std::sync::Arc;
 
 /// A triangle list: three consecutive vertices per triangle, counter-clockwise
@@ -141,12 +141,35 @@ pub struct Object {
     /// Whether it occludes lights (for shadow volumes a caster must be a
     /// closed 2-manifold).
     pub casts_shadows: bool,
+    /// The mesh tessellates the sphere of this radius about its origin
+    /// (a scene file's `shape = "sphere"`): the ray tracer intersects that
+    /// sphere (lecture section 59) where the transform keeps it one.
+    pub sphere: Option<f32>,
 }
 
 impl Object {
     /// An object with a mesh of its own, already in world space.
     pub fn new(name: &str, mesh: Mesh, material: Material) -> Object {
-        Object { name: name.into(), mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material, casts_shadows: true }
+        Object { name: name.into(), mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material, casts_shadows: true, sphere: None }
+    }
+
+    /// The sphere the ray tracer intersects instead of the mesh: its world
+    /// centre and radius, when `sphere` is set and the transform is a
+    /// similarity (uniform scale, rotation, translation; under any other
+    /// the sphere became an ellipsoid, and its tessellation is traced).
+    pub fn analytic_sphere(&self) -> Option<(glam::DVec3, f64)> {
+        let r = self.sphere? as f64;
+        let m = self.transform.as_dmat4();
+        let [x, y, z] = [m.x_axis, m.y_axis, m.z_axis].map(|c| c.truncate());
+        let s = x.length();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * s * s;
+        let similar = close(y.length_squared(), s * s)
+            && close(z.length_squared(), s * s)
+            && close(x.dot(y), 0.0)
+            && close(y.dot(z), 0.0)
+            && close(z.dot(x), 0.0)
+            && m.row(3) == glam::DVec4::W;
+        (similar && s > 0.0).then(|| (m.w_axis.truncate(), r * s))
     }
 
     /// The mesh in world space.

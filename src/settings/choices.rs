@@ -116,6 +116,9 @@ choice! {
         Deferred = "deferred",
         /// The lecture's CPU pipeline (`software/`): no Vulkan at all.
         Software = "software",
+        /// Whitted ray tracing in compute (lecture section 57, `raytrace/`):
+        /// shadow rays, mirrors, glass.
+        Raytrace = "raytrace",
     }
 }
 

@@ -14,6 +14,7 @@ pub mod file;
 mod glow;
 pub mod msaa;
 pub mod plan;
+mod raytrace;
 pub mod ssao;
 
 pub use choices::{
@@ -201,6 +202,9 @@ pub struct Settings {
     pub read_hdr: bool,
     /// Glow around emitters (lecture section 53).
     pub glow: Sourced<GlowSettings>,
+    /// The ray tracer's deepest ray tree (`--ray-depth`, `[render]
+    /// ray_depth`): 1 is the primary ray alone.
+    pub ray_depth: Sourced<u32>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -233,6 +237,7 @@ impl Default for Settings {
             anisotropy: Sourced::default_value(true),
             read_hdr: false,
             glow: Sourced::default_value(GlowSettings::default()),
+            ray_depth: Sourced::default_value(crate::raytrace::ray_tree::DEFAULT_DEPTH),
         }
     }
 }

@@ -104,6 +104,20 @@ pub enum Path {
         maps: Option<ShadowMapSettings>,
         ssao: Option<SsaoSettings>,
     },
+    /// Whitted ray tracing in compute (`raytrace/whitted`): primary rays
+    /// from the camera, the ray tree to its depth.
+    Raytrace(RayTree),
+}
+
+/// The Whitted tracer's ray tree (lecture section 57).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RayTree {
+    /// The deepest ray: 1 is the primary ray alone (`ray_tree::DEPTHS`).
+    pub depth: u32,
+    /// Shadow rays to every light (off only when `shadows = "none"` was
+    /// said outright: maps and volumes name shadow rays here, as on the
+    /// software path).
+    pub shadow_rays: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,6 +165,7 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shading::Gouraud,
             Path::Forward { lighting: ForwardLighting::PerPixel { shading, .. }, .. } => pixel(shading),
             Path::Deferred { shading, .. } => pixel(shading),
+            Path::Raytrace(_) => Shading::Phong,
         }
     }
 
@@ -166,6 +181,8 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shadows::None,
             Path::Deferred { maps: Some(_), .. } => Shadows::Maps,
             Path::Deferred { maps: None, .. } => Shadows::None,
+            // Shadow rays, which no raster technique names.
+            Path::Raytrace(_) => Shadows::None,
         }
     }
 
@@ -195,12 +212,20 @@ impl Technique {
     pub fn deferred(&self) -> Option<PositionSource> {
         match self.path {
             Path::Deferred { position, .. } => Some(position),
-            Path::Forward { .. } => None,
+            Path::Forward { .. } | Path::Raytrace(_) => None,
         }
     }
 
     pub fn baked(&self) -> bool {
         matches!(self.path, Path::Forward { baked: true, .. })
+    }
+
+    /// The ray tracer's tree (None: a raster path).
+    pub fn ray_tree(&self) -> Option<RayTree> {
+        match self.path {
+            Path::Raytrace(tree) => Some(tree),
+            _ => None,
+        }
     }
 
     /// A material's lighting under this technique's override.
@@ -313,6 +338,13 @@ impl Settings {
             return refuse(&self.ssao_params.origin.sub(key), message);
         }
         self.check_msaa()?;
+        let depths = crate::raytrace::ray_tree::DEPTHS;
+        if !depths.contains(&self.ray_depth.value) {
+            return refuse(
+                &self.ray_depth.origin,
+                format!("{} is out of range: the ray tree's depth must be {depths:?}", self.ray_depth.value),
+            );
+        }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -349,12 +381,13 @@ impl Settings {
         }
         match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
             (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
-            (RenderPath::Software, Some(origin)) => refuse(
+            (RenderPath::Software | RenderPath::Raytrace, Some(origin)) => refuse(
                 origin,
                 format!(
-                    "shows the deferred path's G-buffer, and {} chooses the software path, which has none: use path \
-                     = \"deferred\"",
-                    self.path.origin
+                    "shows the deferred path's G-buffer, and {} chooses the {} path, which has none: use path = \
+                     \"deferred\"",
+                    self.path.origin,
+                    self.path.value.name()
                 ),
             ),
             (RenderPath::Forward, Some(origin)) => refuse(
@@ -466,6 +499,11 @@ impl Settings {
                     }
                 };
                 Path::Forward { lighting, baked: self.lightmap.value }
+            }
+            RenderPath::Raytrace => {
+                self.raytrace_allowed(scene, &clip_planes)?;
+                let shadow_rays = self.shadows.is_default() || self.shadows.value != Shadows::None;
+                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays })
             }
         };
         let glow = self.glow_planned(scene)?;

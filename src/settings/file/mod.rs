@@ -20,6 +20,7 @@ mod environment;
 mod gltf;
 mod implicit;
 mod objects;
+mod optics;
 mod patch;
 mod render;
 mod reshape;

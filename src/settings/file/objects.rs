@@ -66,6 +66,9 @@ pub(super) struct ObjectSpec {
     deform: Option<Spanned<super::deform::DeformSpec>>,
     /// Teapot: a bump map (`bump.rs`).
     bump: Option<Spanned<super::bump::BumpSpec>>,
+    /// The ray tracer's mirror or glass (`optics.rs`).
+    mirror: Option<Spanned<super::optics::MirrorSpec>>,
+    glass: Option<Spanned<super::optics::GlassSpec>>,
 }
 
 fn one() -> f32 {
@@ -286,10 +289,12 @@ pub(super) fn object(
         return Err(src.error(o, label, "metallic and roughness must lie in [0, 1]"));
     }
     let lighting = lighting(src, o, &label, s.lighting.as_ref(), Default::default())?;
+    let optics = super::optics::optics(src, &label, s.mirror.as_ref(), s.glass.as_ref())?;
     let material = Material {
         metallic: s.metallic,
         roughness: s.roughness,
         lighting,
+        optics,
         ..Material::lambert(Vec3::from_array(s.albedo), Vec3::from_array(s.emission))
     };
     let lattice = lattice.map(|m| super::reshape::lattice_object(&name, Arc::new(m), transform));
@@ -310,7 +315,10 @@ pub(super) fn object(
             m
         }
     };
-    Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows }, lattice))
+    // A sphere stays one for the ray tracer unless reshaped.
+    let reshaped = s.subdivide.is_some() || s.deform.is_some();
+    let sphere = (s.shape == Shape::Sphere && !reshaped).then(|| s.radius.unwrap_or(0.5));
+    Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows, sphere }, lattice))
 }
 
 /// The bump map of `o` (made as `object`) into its material, its texture

@@ -44,6 +44,8 @@ pub(super) struct RenderSpec {
     msaa: Option<Spanned<u32>>,
     /// Anisotropic texture filtering (default true, where the device has it).
     anisotropy: Option<Spanned<bool>>,
+    /// The ray tracer's deepest ray (`raytrace::ray_tree::DEPTHS`).
+    ray_depth: Option<Spanned<u32>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -117,6 +119,9 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     }
     if let Some(v) = &spec.anisotropy {
         s.anisotropy.set(*v.get_ref(), src.origin(v, "render.anisotropy"));
+    }
+    if let Some(v) = &spec.ray_depth {
+        s.ray_depth.set(*v.get_ref(), src.origin(v, "render.ray_depth"));
     }
     if let Some(v) = &spec.lighting {
         let model = src.choice::<Model>(v, "render.lighting")?;

@@ -1,0 +1,124 @@
+//! What the Whitted ray tracer (`--path raytrace`, `raytrace/whitted`)
+//! takes and refuses. Its shadows are shadow rays, always exact, so the
+//! raster shadow techniques have nothing to choose there: a file's or
+//! flag's `maps` or `volumes` name shadow rays (as on the software path),
+//! and only `shadows = "none"` said outright turns them off. It shades
+//! every hit with interpolated normals (no Gouraud or flat shading), reads
+//! no textures (no descriptor arrays on lavapipe), has no alpha masks or
+//! blending (glass is its transparency), no clip planes, lightmaps or MSAA
+//! (one primary ray a pixel), and no environment yet; each is refused
+//! with the object or setting named.
+//!
+//! Oracle: the tests below.
+
+use super::plan::{refuse, PlanError};
+use super::{Settings, Shading};
+use crate::scene::{AlphaMode, Scene};
+use glam::Vec4;
+
+impl Settings {
+    pub(super) fn raytrace_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
+        let path = &self.path.origin;
+        if self.shading.value != Shading::Phong {
+            return refuse(
+                &self.shading.origin,
+                format!(
+                    "the ray tracer ({path}) shades each hit with its interpolated normal: use shading = \"phong\" \
+                     with it, or path = \"forward\""
+                ),
+            );
+        }
+        if !clip_planes.is_empty() {
+            return refuse(
+                &self.clip_planes.origin,
+                format!("the ray tracer ({path}) does not clip: remove the clip planes or use path = \"forward\""),
+            );
+        }
+        if self.lightmap.value {
+            return refuse(
+                &self.lightmap.origin,
+                format!("the ray tracer ({path}) does not shade with lightmaps: use path = \"forward\""),
+            );
+        }
+        if self.msaa.value > 1 {
+            return refuse(
+                &self.msaa.origin,
+                format!("the ray tracer ({path}) traces one primary ray a pixel, not MSAA's samples: use msaa = 1"),
+            );
+        }
+        if scene.environment.is_some() {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}` has an environment, which the ray tracer does not light with: remove it or use \
+                     path = \"forward\"",
+                    scene.name
+                ),
+            );
+        }
+        for o in &scene.objects {
+            let m = &o.material;
+            let what = if m.textures().next().is_some() {
+                "has textures, which the ray tracer does not read"
+            } else if m.alpha_mode != AlphaMode::Opaque {
+                "is alpha-masked or blended, which the ray tracer does not do (glass is its transparency)"
+            } else {
+                continue;
+            };
+            return refuse(
+                path,
+                format!(
+                    "scene `{}`: object `{}`'s material {what}: use path = \"forward\", or an untextured opaque \
+                     material",
+                    scene.name, o.name
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::plan::tests::{flag, refused};
+    use super::super::plan::RayTree;
+    use super::super::{RenderPath, Settings, Shading, Shadows};
+    use crate::scene::cornell::cornell_box;
+
+    fn raytrace() -> Settings {
+        let mut s = Settings::default();
+        s.path.set(RenderPath::Raytrace, flag("--path"));
+        s
+    }
+
+    #[test]
+    fn shadow_rays_are_on_unless_none_is_said_outright() {
+        let tree = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap();
+        let mut s = raytrace();
+        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true });
+        s.shadows.set(Shadows::Maps, flag("--shadows"));
+        assert!(tree(&s).shadow_rays);
+        s.shadows.set(Shadows::None, flag("--shadows"));
+        assert!(!tree(&s).shadow_rays);
+    }
+
+    #[test]
+    fn what_the_ray_tracer_does_not_do_is_refused_by_name() {
+        let mut s = raytrace();
+        s.shading.set(Shading::Flat, flag("--shading"));
+        assert!(refused(&s).starts_with("--shading: the ray tracer (--path)"), "{}", refused(&s));
+        let mut s = raytrace();
+        s.clip_planes.set(vec![glam::Vec4::Y], flag("--clip"));
+        assert!(refused(&s).starts_with("--clip: the ray tracer (--path) does not clip"));
+        let mut s = raytrace();
+        s.ray_depth.set(0, flag("--ray-depth"));
+        assert!(refused(&s).starts_with("--ray-depth: 0 is out of range"), "{}", refused(&s));
+        let mut s = raytrace();
+        s.aovs.set(vec![crate::settings::Aov::Albedo], flag("--aov"));
+        assert!(refused(&s).contains("chooses the raytrace path, which has none"), "{}", refused(&s));
+        let mut scene = cornell_box();
+        scene.objects[0].material.alpha_mode = crate::scene::AlphaMode::Blend;
+        let e = raytrace().plan(&scene).unwrap_err().to_string();
+        assert!(e.contains(&format!("object `{}`'s material is alpha-masked", scene.objects[0].name)), "{e}");
+    }
+}
