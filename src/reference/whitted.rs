@@ -237,14 +237,7 @@ impl<'a> Whitted<'a> {
                 self.radiance(o, d)
             })
             .collect();
-        ReferenceImage {
-            width,
-            height,
-            radiance,
-            object: Vec::new(),
-            mixed: Vec::new(),
-            gamut: self.technique.gamut,
-        }
+        ReferenceImage { width, height, radiance, object: Vec::new(), mixed: Vec::new(), gamut: self.technique.gamut }
     }
 }
 

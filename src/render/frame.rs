@@ -17,9 +17,9 @@ use super::shadow_maps::ShadowMaps;
 use super::shadow_volumes::ShadowVolumes;
 use super::{depth_prepass, forward, resolve, Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
+use crate::raytrace::whitted::Whitted;
 use crate::scene::bounds::Frustum;
 use crate::scene::{Camera, Scene};
-use crate::raytrace::whitted::Whitted;
 use crate::settings::plan::{ForwardLighting, ForwardShadows, Path, RayTree};
 use crate::settings::{ShadowMapSettings, Technique};
 use crate::vk::Context;
@@ -36,7 +36,11 @@ pub struct Techniques {
 /// The objects of a plan's path, as `settings::plan::Path` is shaped.
 enum Built {
     Forward(ForwardBuilt),
-    Deferred { lighting: Box<DeferredLighting>, maps: Option<ShadowMaps>, ssao: Option<Box<Ssao>> },
+    Deferred {
+        lighting: Box<DeferredLighting>,
+        maps: Option<ShadowMaps>,
+        ssao: Option<Box<Ssao>>,
+    },
     /// The ray tracer, with its tree; the depth pre-pass stays for the
     /// depth view and the post chain.
     Raytrace(Box<Whitted>, RayTree),

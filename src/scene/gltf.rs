@@ -568,7 +568,14 @@ impl Loader<'_> {
                 let object = if det < 0.0 {
                     Object::new(&name, prim.mesh.transformed(world), material)
                 } else {
-                    Object { name, mesh: prim.mesh.clone(), transform: world, material, casts_shadows: true, sphere: None }
+                    Object {
+                        name,
+                        mesh: prim.mesh.clone(),
+                        transform: world,
+                        material,
+                        casts_shadows: true,
+                        sphere: None,
+                    }
                 };
                 out.objects.push(object);
                 out.object_materials.push(prim.material);

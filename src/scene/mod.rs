@@ -150,7 +150,14 @@ pub struct Object {
 impl Object {
     /// An object with a mesh of its own, already in world space.
     pub fn new(name: &str, mesh: Mesh, material: Material) -> Object {
-        Object { name: name.into(), mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material, casts_shadows: true, sphere: None }
+        Object {
+            name: name.into(),
+            mesh: Arc::new(mesh),
+            transform: Mat4::IDENTITY,
+            material,
+            casts_shadows: true,
+            sphere: None,
+        }
     }
 
     /// The sphere the ray tracer intersects instead of the mesh: its world

@@ -4,7 +4,7 @@
 //! flag's `maps` or `volumes` name shadow rays (as on the software path),
 //! and only `shadows = "none"` said outright turns them off. It shades
 //! every hit with interpolated normals (no Gouraud or flat shading), reads
-//! no textures (no descriptor arrays on lavapipe), has no alpha masks or
+//! no textures (no descriptor arrays on lavapipe) or vertex colours, has no alpha masks or
 //! blending (glass is its transparency), no clip planes, lightmaps or MSAA
 //! (one primary ray a pixel), and no environment yet; each is refused
 //! with the object or setting named.
@@ -62,6 +62,8 @@ impl Settings {
                 "has textures, which the ray tracer does not read"
             } else if m.alpha_mode != AlphaMode::Opaque {
                 "is alpha-masked or blended, which the ray tracer does not do (glass is its transparency)"
+            } else if !o.mesh.colors.is_empty() {
+                "is tinted by vertex colours, which the ray tracer does not read"
             } else {
                 continue;
             };

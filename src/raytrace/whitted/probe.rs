@@ -49,6 +49,11 @@ pub fn dielectric_on_gpu(ctx: &Arc<Context>, cases: &[(f32, f32, f32)]) -> Resul
     }
     let r = f32s(&out.read()?);
     Ok((0..cases.len())
-        .map(|i| Split { reflected: r[4 * i], transmitted: r[4 * i + 1], refracts: r[4 * i + 2] > 0.5, sine: r[4 * i + 3] })
+        .map(|i| Split {
+            reflected: r[4 * i],
+            transmitted: r[4 * i + 1],
+            refracts: r[4 * i + 2] > 0.5,
+            sine: r[4 * i + 3],
+        })
         .collect())
 }

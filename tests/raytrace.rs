@@ -1,0 +1,166 @@
+//! The Whitted ray tracer (`--path raytrace`, src/raytrace/whitted)
+//! against its oracles: the CPU f64 tracer `reference::whitted` (the same
+//! ray tree, its own intersection and optics code), whose images are the
+//! goldens `tests/golden/raytrace-*.png` (with `UMBRA_BLESS=1` written from
+//! the reference only); and the transmittance of the Fresnel amplitude
+//! coefficients, against which the shader's own Fresnel reflectance is
+//! checked through a probe shader. Validation on, silent.
+
+mod common;
+
+use common::{asset, flip_mean, golden, output_dir, plan, read_png, with, with_gpu, write_png};
+use umbra::reference::whitted::Whitted;
+use umbra::settings::{RenderPath, Settings};
+
+/// Mean FLIP allowed between the GPU's and the reference's trace: the
+/// golden threshold of the raster paths (`common::FLIP_THRESHOLD`). Both
+/// cast the same rays through the pixel centres; they part only where a
+/// ray in f32 and in f64 falls on either side of an edge, seen directly or
+/// through the sphere, and by an 8-bit level where they round apart:
+/// measured below 1e-5 on lavapipe (the test prints it), against 0.03
+/// (mirror) and 0.1 (glass) for the same scenes traced one level deep.
+const TRACE_FLIP: f32 = common::FLIP_THRESHOLD;
+
+fn settings(file: &Settings) -> Settings {
+    with(file.clone(), |s| {
+        s.size.code((96, 72));
+        s.path.code(RenderPath::Raytrace);
+    })
+}
+
+/// The reference's display image of an asset at the test's size; with
+/// `UMBRA_BLESS=1` also its golden. Fails unless the golden is that image.
+fn reference_golden(name: &str, settings: &Settings) -> (String, Vec<u8>, Vec<glam::DVec3>) {
+    let (scene, _) = asset(&format!("{name}.toml"));
+    let plan = plan(&scene, settings);
+    let image = Whitted::new(&scene, &plan.technique).render(plan.frame.width, plan.frame.height);
+    let display = image.display(plan.frame.exposure as f64);
+    let file = format!("raytrace-{name}.png");
+    let path = golden(&file);
+    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
+        write_png(&path, plan.frame.width, plan.frame.height, &display);
+    }
+    let (_, _, stored) = read_png(&path);
+    let max = stored.iter().zip(&display).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(max <= 1, "tests/golden/{file} is not the reference's image (max difference {max} levels): rebless it");
+    (file, stored, image.radiance)
+}
+
+#[test]
+fn the_mirror_and_glass_scenes_match_the_cpu_reference() {
+    with_gpu(|ctx| {
+        for name in ["mirror", "glass"] {
+            let (scene, file_settings) = asset(&format!("{name}.toml"));
+            let s = with(settings(&file_settings), |s| s.read_hdr = true);
+            let (file, golden, radiance) = reference_golden(name, &s);
+            let (renderer, plan) = common::renderer(ctx, scene.clone(), &s);
+            let frame = renderer.render(&plan.frame).unwrap();
+            let (w, h) = (plan.frame.width, plan.frame.height);
+            let mean = flip_mean(&golden, &frame.ldr, w, h, None);
+            // Linear radiance, pixel by pixel: the share of pixels off by
+            // more than 0.1% (edges met on the other side in f32).
+            let hdr = frame.hdr.as_ref().unwrap();
+            let off = (radiance.iter().enumerate())
+                .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
+                .count() as f64
+                / radiance.len() as f64;
+            eprintln!("{name}: {:.3}% of pixels' radiance more than 0.1% from the reference's", 100.0 * off);
+            assert!(off < 0.01, "{name}: {off}");
+            // The same scene traced one level deep (no reflections or
+            // refractions): what the comparison must tell apart.
+            let shallow = with(s.clone(), |s| s.ray_depth.code(1));
+            let (renderer, plan) = common::renderer(ctx, scene, &shallow);
+            let flat = renderer.render(&plan.frame).unwrap();
+            let wrong = flip_mean(&golden, &flat.ldr, w, h, None);
+            let levels = golden.iter().zip(&frame.ldr).filter(|(a, b)| a != b).count();
+            eprintln!(
+                "{name}: mean FLIP GPU vs reference {mean:.2e} (bound {TRACE_FLIP}), {levels} display channels differ; \
+                 depth 1 instead: {wrong:.4}"
+            );
+            if mean >= TRACE_FLIP {
+                let out = output_dir();
+                write_png(&out.join(format!("{file}.actual.png")), w, h, &frame.ldr);
+                flip_mean(&golden, &frame.ldr, w, h, Some(&out.join(format!("{file}.flip.png"))));
+            }
+            assert!(mean < TRACE_FLIP, "{name}: mean FLIP {mean}: see target/test-output/{file}.*.png");
+            assert!(wrong > 10.0 * TRACE_FLIP, "{name}: the depth-1 trace is not told apart ({wrong})");
+        }
+    });
+}
+
+/// T from the amplitude coefficients t_s, t_p in f64, written apart from
+/// any Fresnel reflectance: T = (η₂ cos θ₂)/(η₁ cos θ₁) (t_s² + t_p²)/2.
+fn transmittance(from: f64, into: f64, theta: f64) -> f64 {
+    let sin2 = from / into * theta.sin();
+    if sin2 >= 1.0 {
+        return 0.0;
+    }
+    let (c1, c2) = (theta.cos(), (1.0 - sin2 * sin2).sqrt());
+    let ts = 2.0 * from * c1 / (from * c1 + into * c2);
+    let tp = 2.0 * from * c1 / (into * c1 + from * c2);
+    into * c2 / (from * c1) * (ts * ts + tp * tp) / 2.0
+}
+
+/// The shader's Fresnel reflectance R plus the amplitude coefficients' T
+/// is 1 to 1e-6 at every angle, into and out of glass; past the critical
+/// angle reflection is total and nothing refracts; the refracted ray obeys
+/// Snell's law. Then a slab: the light a ray leaves above and below it,
+/// summed over its internal bounces with the shader's weights at both
+/// faces, is all it brought.
+#[test]
+fn the_shaders_fresnel_conserves_energy_and_reflects_totally_past_the_critical_angle() {
+    let degrees = [0.0f32, 10.0, 25.0, 40.0, 41.0, 42.0, 50.0, 65.0, 80.0, 89.0];
+    let mut cases = Vec::new();
+    for (from, into) in [(1.0f32, 1.5f32), (1.5, 1.0), (1.0, 2.4), (1.33, 1.0)] {
+        cases.extend(degrees.iter().map(|d| (from, into, d.to_radians())));
+    }
+    let splits = with_gpu(|ctx| umbra::raytrace::whitted::probe::dielectric_on_gpu(ctx, &cases).unwrap());
+    let mut worst = 0.0f64;
+    for (&(from, into, theta), s) in cases.iter().zip(&splits) {
+        let (from, into, theta) = (from as f64, into as f64, theta as f64);
+        let critical = if from > into { (into / from).asin() } else { f64::INFINITY };
+        let t = transmittance(from, into, theta);
+        let sum = s.reflected as f64 + t;
+        eprintln!(
+            "{from} -> {into} at {:4.1}°: shader R {:.7}, T(t_s, t_p) {t:.7}, R + T - 1 = {:+.1e}{}",
+            theta.to_degrees(),
+            s.reflected,
+            sum - 1.0,
+            if theta > critical { " (total internal reflection)" } else { "" }
+        );
+        worst = worst.max((sum - 1.0).abs());
+        assert_eq!(s.refracts, theta < critical, "{from} -> {into} at {theta}");
+        if theta > critical {
+            assert_eq!((s.reflected, s.transmitted), (1.0, 0.0));
+        } else {
+            assert!((from * theta.sin() - into * s.sine as f64).abs() < 1e-6, "Snell at {theta}");
+            assert_eq!(s.reflected + s.transmitted, 1.0);
+        }
+    }
+    eprintln!("worst |R + T - 1|: {worst:.1e}");
+    assert!(worst < 1e-6);
+    // The slab: the entering split at θ, the inner one at the refracted
+    // angle (Snell's, in f64), both from the shader; the geometric series
+    // of its bounces.
+    let inner: Vec<(f32, f32, f32)> =
+        degrees.iter().map(|d| (1.5f32, 1.0f32, ((d.to_radians() as f64).sin() / 1.5).asin() as f32)).collect();
+    let inside = with_gpu(|ctx| umbra::raytrace::whitted::probe::dielectric_on_gpu(ctx, &inner).unwrap());
+    for ((deg, enter), exit) in degrees.iter().zip(&splits).zip(&inside) {
+        let (r1, t1) = (enter.reflected as f64, enter.transmitted as f64);
+        let (r2, t2) = (exit.reflected as f64, exit.transmitted as f64);
+        let (mut up, mut down, mut w) = (r1, 0.0, t1);
+        for _ in 0..64 {
+            down += w * t2;
+            w *= r2;
+            up += w * t2;
+            w *= r2;
+        }
+        eprintln!("slab at {deg}°: reflected {up:.7} + transmitted {down:.7} - 1 = {:+.1e}", up + down - 1.0);
+        assert!((up + down - 1.0).abs() < 1e-6, "slab at {deg}°");
+        // Reciprocity (Stokes): the inner face reflects as the outer one;
+        // measured 1.7e-5 apart at 89°, where the probe's f32 cosine of
+        // the grazing ray (0.017) carries the error, below 1e-7 elsewhere.
+        eprintln!("  outer face R {r1:.7}, inner face R {r2:.7}");
+        assert!((r1 - r2).abs() < 1e-4, "slab at {deg}°: {r1} outside, {r2} inside");
+    }
+}
