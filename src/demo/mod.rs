@@ -394,10 +394,11 @@ impl App {
         running.window.set_title(&format!(
             "umbra view | {refused}{} | {} {} {} shadows | exposure {:.2} | {mode} | {:.1} ms/frame | GPU ms: {}",
             self.plan.frame.show.name(),
-            match (self.plan.software, t.deferred()) {
-                (Some(visibility), _) => format!("software ({})", visibility.name()),
-                (None, Some(_)) => "deferred".into(),
-                (None, None) => "forward".into(),
+            match (self.plan.software, t.deferred(), t.ray_tree()) {
+                (Some(visibility), ..) => format!("software ({})", visibility.name()),
+                (None, Some(_), _) => "deferred".into(),
+                (None, None, Some(tree)) => format!("raytrace (depth {})", tree.depth),
+                (None, None, None) => "forward".into(),
             },
             t.shading().name(),
             t.shadows().name(),

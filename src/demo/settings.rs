@@ -74,7 +74,12 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit1, "1", Action::CycleShadows, "shadows: none, volumes, volumes-depth-pass, maps"),
     (KeyCode::Digit2, "2", Action::CycleLighting, "lighting model: each material's own, then each of the eight"),
     (KeyCode::Digit3, "3", Action::CycleShading, "shading: phong, gouraud, flat"),
-    (KeyCode::Digit4, "4", Action::CyclePath, "path: forward, deferred, software (the CPU pipeline)"),
+    (
+        KeyCode::Digit4,
+        "4",
+        Action::CyclePath,
+        "path: forward, deferred, software (the CPU pipeline), raytrace (Whitted)",
+    ),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
     (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
     (KeyCode::Digit7, "7", Action::CycleVisibility, "software path visibility: zbuffer, painter, bsp, scanline"),
@@ -293,6 +298,7 @@ const STEPS: &[Action] = {
         CycleVisibility,
         Screenshot,      // the software path's frame
         CycleVisibility, // painter, bsp, scanline, zbuffer
+        CyclePath,       // raytrace (Whitted)
         CyclePath,       // forward
         ToggleSsao,
         ToggleSsao, // refused on the forward path the key chose, off
@@ -327,7 +333,8 @@ const STEPS: &[Action] = {
         PrintTimings,
         ToggleBumpCorrection,
         ToggleBumpCorrection, // off, on
-        ToggleGlow,           // on: forward, deferred, refused by software, forward, off
+        ToggleGlow,           // on: forward, deferred, refused by software, raytrace, forward, off
+        CyclePath,
         CyclePath,
         CyclePath,
         CyclePath,

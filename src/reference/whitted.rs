@@ -260,10 +260,10 @@ mod tests {
 
     #[test]
     fn reflectance_and_transmittance_sum_to_one_and_reflection_is_total_past_the_critical_angle() {
-        for (from, into) in [(1.0, 1.5), (1.5, 1.0), (1.0, 2.4)] {
-            let critical = if from > into { (into / from as f64).asin() } else { std::f64::consts::FRAC_PI_2 };
-            for deg in [0.0, 15.0, 30.0, 41.0, 45.0, 60.0, 80.0, 89.0] {
-                let theta = (deg as f64).to_radians();
+        for (from, into) in [(1.0f64, 1.5f64), (1.5, 1.0), (1.0, 2.4)] {
+            let critical = if from > into { (into / from).asin() } else { std::f64::consts::FRAC_PI_2 };
+            for deg in [0.0f64, 15.0, 30.0, 41.0, 45.0, 60.0, 80.0, 89.0] {
+                let theta = f64::to_radians(deg);
                 let (r, t) = (fresnel(into / from, theta.cos()), transmittance(from, into, theta.cos()));
                 eprintln!("{from} -> {into} at {deg}°: R {r:.6} T {t:.6} R + T - 1 = {:.1e}", r + t - 1.0);
                 assert!((r + t - 1.0).abs() < 1e-12, "{from} -> {into} at {deg}°");

@@ -738,10 +738,16 @@ pub(crate) mod tests {
                     s.shading.code(shading);
                     s.path.code(path);
                     match s.plan(&cornell_box()) {
+                        // The ray tracer's shadows are shadow rays.
+                        Ok(p) if path == RenderPath::Raytrace => {
+                            assert_eq!(p.technique.ray_tree().unwrap().shadow_rays, shadows != Shadows::None);
+                            assert_eq!(p.technique.shading(), shading);
+                        }
                         Ok(p) => {
                             assert_eq!(p.technique.shadows(), shadows);
                             assert_eq!(p.technique.shading(), shading);
                         }
+                        Err(e) if path == RenderPath::Raytrace => assert!(shading != Shading::Phong, "{e}"),
                         Err(e) => assert!(shading == Shading::Gouraud || shadows.volumes(), "{e}"),
                     }
                 }

@@ -1,0 +1,68 @@
+//! The ray tracer's frame time against the forward path's, same scenes,
+//! same size, same run (these machines are shared and noisy): the wall
+//! time of a whole frame with its readback, median of FRAMES after a
+//! warm-up one; the Whitted tracer at depth 1 (primary and shadow rays)
+//! and at the default depth, each as a ratio to the forward frame, and
+//! its primary rays per second (one a pixel).
+//!
+//! Run: `cargo bench --bench raytrace_paths`.
+
+use std::time::Instant;
+use umbra::render::Renderer;
+use umbra::settings::{RenderPath, Settings};
+use umbra::vk::{Context, ContextOptions};
+
+const FRAMES: usize = 5;
+const SIZE: (u32, u32) = (256, 192);
+
+/// The median of FRAMES timed runs of `frame`, ms, after a warm-up one.
+fn median_ms(mut frame: impl FnMut()) -> f64 {
+    frame();
+    let mut ms: Vec<f64> = (0..FRAMES)
+        .map(|_| {
+            let start = Instant::now();
+            frame();
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    ms[FRAMES / 2]
+}
+
+fn main() {
+    let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
+    println!(
+        "ray tracer against the forward path on {}, {}x{}, median of {FRAMES} frames, wall ms",
+        ctx.info.name, SIZE.0, SIZE.1
+    );
+    let asset =
+        |name: &str| umbra::settings::file::load(&std::path::Path::new("assets").join(name)).expect("the asset");
+    let depth = umbra::raytrace::ray_tree::DEFAULT_DEPTH;
+    println!("| scene | forward ms | raytrace depth 1 ms (ratio) | raytrace depth {depth} ms (ratio) | primary rays/s at depth {depth} |");
+    println!("| --- | --- | --- | --- | --- |");
+    let cornell = (umbra::scene::Scene::builtin("cornell").unwrap(), Settings::default());
+    for (label, (scene, settings)) in
+        [("Cornell box", cornell), ("mirror.toml", asset("mirror.toml")), ("glass.toml", asset("glass.toml"))]
+    {
+        let frame_ms = |path: RenderPath, ray_depth: u32| {
+            let mut s = settings.clone();
+            s.size.code(SIZE);
+            s.path.code(path);
+            s.ray_depth.code(ray_depth);
+            let plan = s.plan(&scene).expect("a valid plan");
+            let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
+            median_ms(|| {
+                renderer.render(&plan.frame).expect("frame");
+            })
+        };
+        let forward = frame_ms(RenderPath::Forward, depth);
+        let shallow = frame_ms(RenderPath::Raytrace, 1);
+        let deep = frame_ms(RenderPath::Raytrace, depth);
+        let rays = (SIZE.0 * SIZE.1) as f64 / (deep / 1e3);
+        println!(
+            "| {label} | {forward:.1} | {shallow:.1} ({:.2}) | {deep:.1} ({:.2}) | {rays:.3e} |",
+            shallow / forward,
+            deep / forward
+        );
+    }
+}
