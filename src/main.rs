@@ -177,6 +177,12 @@ struct Common {
     /// the primary ray alone [default: the scene file's, else 5].
     #[arg(long, value_name = "N")]
     ray_depth: Option<u32>,
+    /// The path tracer's samples a pixel a frame (`--path pathtrace`), 1
+    /// to 4096: a still render is one frame of them, the viewer
+    /// accumulates frames until the camera moves [default: the scene
+    /// file's, else 1].
+    #[arg(long, value_name = "N")]
+    spp: Option<u32>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -224,6 +230,9 @@ impl Common {
         }
         if let Some(v) = self.ray_depth {
             s.ray_depth.set(v, flag("--ray-depth"));
+        }
+        if let Some(v) = self.spp {
+            s.spp.set(v, flag("--spp"));
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));

@@ -17,6 +17,7 @@
 #include "brdf.glsl"
 #include "bvh.glsl"
 #include "dielectric.glsl"
+#include "trace_scene.glsl"
 
 // src/raytrace/ray_tree.rs: MAX_DEPTH; a depth-first search pushing both
 // children of a ray holds at most one pending ray a level.
@@ -29,25 +30,10 @@ const float FAR = 3.0e38;
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-struct TraceTriangle {
-    vec4 n0; // the unit vertex normals
-    vec4 n1;
-    vec4 n2;
-    vec4 face; // xyz: the unit geometric normal (front); w: the material, as bits
-};
-struct TraceMaterial {
-    vec4 base;     // rgb: base colour; w: the BRDF's ior
-    vec4 lobe;     // roughness, exponent, metallic, k_s
-    vec4 emission; // rgb; w: the model code, as bits
-    vec4 optics;   // rgb: mirror reflectance or glass tint; w: OPTICS_*
-    vec4 extra;    // x: the glass's ior; y: anisotropy; z: its angle
-};
 struct TraceSphere {
     vec4 centre; // xyz; w: r^2
     vec4 info;   // x: r; y: the material, as bits
 };
-layout(std430, set = 1, binding = 0) readonly buffer Triangles { TraceTriangle t[]; } triangles;
-layout(std430, set = 1, binding = 1) readonly buffer Materials { TraceMaterial m[]; } materials;
 layout(std430, set = 1, binding = 2) readonly buffer Spheres { TraceSphere s[]; } spheres;
 layout(set = 1, binding = 3, rgba32f) uniform writeonly image2D radiance;
 // The camera's rays at image point (x, y): origin0 + x origin_x + y
@@ -62,14 +48,6 @@ layout(push_constant) uniform Trace {
     uvec4 size;   // width, height, the ray tree's depth, shadow rays (0 or 1)
     uvec4 counts; // lights, spheres, the lighting override's model (or NO_OVERRIDE)
 } trace;
-
-struct Meeting {
-    float t;
-    vec3 n;       // unit shading normal, on the ray's side
-    vec3 g;       // unit geometric normal, on the ray's side
-    bool outside; // from the front face, or the sphere's outside
-    uint material;
-};
 
 // Section 59, with |d| = 1 (a = 1) and r^2 stored: b = <d, o - c> and
 // c = |o - c|^2 - r^2 take 7 multiplications before the discriminant
@@ -112,10 +90,7 @@ bool meet(vec3 o, vec3 d, out Meeting m) {
         m = Meeting(FAR, vec3(0.0), vec3(0.0), false, 0u);
         return false;
     }
-    TraceTriangle T = triangles.t[hit.triangle];
-    float side = hit.front ? 1.0 : -1.0;
-    vec3 n = T.n0.xyz * (1.0 - hit.uv.x - hit.uv.y) + T.n1.xyz * hit.uv.x + T.n2.xyz * hit.uv.y;
-    m = Meeting(hit.t, normalize(n) * side, T.face.xyz * side, hit.front, floatBitsToUint(T.face.w));
+    m = triangle_meeting(hit);
     return true;
 }
 

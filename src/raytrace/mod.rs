@@ -7,8 +7,12 @@
 //! `bvh.rs` uses only `glam`: no Vulkan, no scene; callers upload its
 //! bytes. The Whitted tracer (`whitted/`, `--path raytrace`) is a compute
 //! pass of the frame graph over the scene's triangles and analytic
-//! spheres; `ray_tree.rs` holds its limits.
+//! spheres; `ray_tree.rs` holds its limits. The progressive path tracer
+//! (`pathtrace/`, `--path pathtrace`) is another, accumulating over
+//! frames; both cast the primary rays of `camera.rs`.
 
 pub mod bvh;
+pub mod camera;
+pub mod pathtrace;
 pub mod ray_tree;
 pub mod whitted;

@@ -4,8 +4,9 @@
 //! room: the depth pre-pass (`depth_prepass.rs`), forward shading
 //! (`forward.rs`), shadow maps (`shadow_maps.rs`), shadow volumes
 //! (`shadow_volumes.rs`), the MSAA resolve (`resolve.rs`), or the G-buffer
-//! and deferred lighting (`deferred.rs`); the post chain and display follow
-//! (`post/`).
+//! and deferred lighting (`deferred.rs`), or a ray tracer's compute pass
+//! (`raytrace/whitted`, `raytrace/pathtrace`) after the depth pre-pass;
+//! the post chain and display follow (`post/`).
 //! Oracle: the golden and reference tests of every technique (tests/).
 
 use super::deferred::{DeferredLighting, GBuffer};
@@ -17,6 +18,7 @@ use super::shadow_maps::ShadowMaps;
 use super::shadow_volumes::ShadowVolumes;
 use super::{depth_prepass, forward, resolve, Error, RenderOptions};
 use crate::graph::{FrameGraph, ImageHandle};
+use crate::raytrace::pathtrace::PathTracer;
 use crate::raytrace::whitted::Whitted;
 use crate::scene::bounds::Frustum;
 use crate::scene::{Camera, Scene};
@@ -44,6 +46,9 @@ enum Built {
     /// The ray tracer, with its tree; the depth pre-pass stays for the
     /// depth view and the post chain.
     Raytrace(Box<Whitted>, RayTree),
+    /// The path tracer and its samples a pixel a frame (the depth
+    /// pre-pass stays too).
+    Pathtrace(Box<PathTracer>, u32),
 }
 
 enum ForwardBuilt {
@@ -127,8 +132,17 @@ impl Techniques {
                 ))),
             },
             Path::Raytrace(tree) => Built::Raytrace(Box::new(Whitted::new(ctx, scene)?), tree),
+            Path::Pathtrace { spp } => Built::Pathtrace(Box::new(PathTracer::new(ctx, scene)?), spp),
         };
         Ok(Techniques { technique: technique.clone(), pipelines, built })
+    }
+
+    /// The path tracer, on its path.
+    pub fn path_tracer(&self) -> Option<&PathTracer> {
+        match &self.built {
+            Built::Pathtrace(tracer, _) => Some(tracer),
+            _ => None,
+        }
     }
 
     /// Declare the geometry passes of a frame of `scene` seen by `camera`.
@@ -197,6 +211,11 @@ impl Techniques {
                 let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
                 let lights = geometry.inputs.lights;
                 let radiance = whitted.declare(graph, lights, (camera, options), *tree, technique.lighting);
+                GeometryImages { depth, radiance, gbuffer: None }
+            }
+            Built::Pathtrace(tracer, spp) => {
+                let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
+                let radiance = tracer.declare(graph, geometry.inputs.lights, (camera, options), *spp);
                 GeometryImages { depth, radiance, gbuffer: None }
             }
         };

@@ -172,6 +172,12 @@ impl Renderer {
         Renderer::new(ctx, scene, &plan.technique, None)
     }
 
+    /// The path tracer, when the technique's path is its (to restart its
+    /// accumulation, or count its frames).
+    pub fn path_tracer(&self) -> Option<&crate::raytrace::pathtrace::PathTracer> {
+        self.techniques.path_tracer()
+    }
+
     /// The technique the renderer draws with.
     pub fn technique(&self) -> &Technique {
         &self.techniques.technique

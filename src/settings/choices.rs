@@ -119,6 +119,10 @@ choice! {
         /// Whitted ray tracing in compute (lecture section 57, `raytrace/`):
         /// shadow rays, mirrors, glass.
         Raytrace = "raytrace",
+        /// A progressive path tracer in compute (`raytrace/pathtrace`):
+        /// Lambertian surfaces, emitters by next-event estimation,
+        /// accumulating over frames.
+        Pathtrace = "pathtrace",
     }
 }
 

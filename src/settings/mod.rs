@@ -205,6 +205,8 @@ pub struct Settings {
     /// The ray tracer's deepest ray tree (`--ray-depth`, `[render]
     /// ray_depth`): 1 is the primary ray alone.
     pub ray_depth: Sourced<u32>,
+    /// The path tracer's samples a pixel a frame (`--spp`, `[render] spp`).
+    pub spp: Sourced<u32>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -238,6 +240,7 @@ impl Default for Settings {
             read_hdr: false,
             glow: Sourced::default_value(GlowSettings::default()),
             ray_depth: Sourced::default_value(crate::raytrace::ray_tree::DEFAULT_DEPTH),
+            spp: Sourced::default_value(1),
         }
     }
 }

@@ -107,6 +107,9 @@ pub enum Path {
     /// Whitted ray tracing in compute (`raytrace/whitted`): primary rays
     /// from the camera, the ray tree to its depth.
     Raytrace(RayTree),
+    /// The progressive path tracer (`raytrace/pathtrace`), this many
+    /// samples a pixel a frame.
+    Pathtrace { spp: u32 },
 }
 
 /// The Whitted tracer's ray tree (lecture section 57).
@@ -165,7 +168,7 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shading::Gouraud,
             Path::Forward { lighting: ForwardLighting::PerPixel { shading, .. }, .. } => pixel(shading),
             Path::Deferred { shading, .. } => pixel(shading),
-            Path::Raytrace(_) => Shading::Phong,
+            Path::Raytrace(_) | Path::Pathtrace { .. } => Shading::Phong,
         }
     }
 
@@ -182,7 +185,7 @@ impl Technique {
             Path::Deferred { maps: Some(_), .. } => Shadows::Maps,
             Path::Deferred { maps: None, .. } => Shadows::None,
             // Shadow rays, which no raster technique names.
-            Path::Raytrace(_) => Shadows::None,
+            Path::Raytrace(_) | Path::Pathtrace { .. } => Shadows::None,
         }
     }
 
@@ -212,7 +215,7 @@ impl Technique {
     pub fn deferred(&self) -> Option<PositionSource> {
         match self.path {
             Path::Deferred { position, .. } => Some(position),
-            Path::Forward { .. } | Path::Raytrace(_) => None,
+            Path::Forward { .. } | Path::Raytrace(_) | Path::Pathtrace { .. } => None,
         }
     }
 
@@ -345,6 +348,13 @@ impl Settings {
                 format!("{} is out of range: the ray tree's depth must be {depths:?}", self.ray_depth.value),
             );
         }
+        let spps = crate::raytrace::pathtrace::SPP;
+        if !spps.contains(&self.spp.value) {
+            return refuse(
+                &self.spp.origin,
+                format!("{} is out of range: samples a pixel a frame must be {spps:?}", self.spp.value),
+            );
+        }
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -381,7 +391,7 @@ impl Settings {
         }
         match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
             (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
-            (RenderPath::Software | RenderPath::Raytrace, Some(origin)) => refuse(
+            (RenderPath::Software | RenderPath::Raytrace | RenderPath::Pathtrace, Some(origin)) => refuse(
                 origin,
                 format!(
                     "shows the deferred path's G-buffer, and {} chooses the {} path, which has none: use path = \
@@ -504,6 +514,11 @@ impl Settings {
                 self.raytrace_allowed(scene, &clip_planes)?;
                 let shadow_rays = self.shadows.is_default() || self.shadows.value != Shadows::None;
                 Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays })
+            }
+            RenderPath::Pathtrace => {
+                self.raytrace_allowed(scene, &clip_planes)?;
+                self.pathtrace_allowed(scene)?;
+                Path::Pathtrace { spp: self.spp.value }
             }
         };
         let glow = self.glow_planned(scene)?;
@@ -747,7 +762,10 @@ pub(crate) mod tests {
                             assert_eq!(p.technique.shadows(), shadows);
                             assert_eq!(p.technique.shading(), shading);
                         }
-                        Err(e) if path == RenderPath::Raytrace => assert!(shading != Shading::Phong, "{e}"),
+                        Ok(p) if path == RenderPath::Pathtrace => assert_eq!(p.technique.shading(), shading),
+                        Err(e) if matches!(path, RenderPath::Raytrace | RenderPath::Pathtrace) => {
+                            assert!(shading != Shading::Phong, "{e}")
+                        }
                         Err(e) => assert!(shading == Shading::Gouraud || shadows.volumes(), "{e}"),
                     }
                 }

@@ -13,8 +13,12 @@
 
 use super::plan::{refuse, PlanError};
 use super::{Settings, Shading};
-use crate::scene::{AlphaMode, Scene};
+use crate::scene::lighting::Model;
+use crate::scene::{AlphaMode, Optics, Scene};
 use glam::Vec4;
+
+/// The most pixels the path tracer accumulates (4096 × 4096: 256 MiB of sums).
+pub const MAX_ACCUMULATED_PIXELS: u64 = 4096 * 4096;
 
 impl Settings {
     pub(super) fn raytrace_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
@@ -46,6 +50,16 @@ impl Settings {
                 format!("the ray tracer ({path}) traces one primary ray a pixel, not MSAA's samples: use msaa = 1"),
             );
         }
+        if scene.animation.is_some() {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}` is animated, and the ray tracers build their BVH once, at rest: use path = \
+                     \"forward\"",
+                    scene.name
+                ),
+            );
+        }
         if scene.environment.is_some() {
             return refuse(
                 path,
@@ -72,6 +86,51 @@ impl Settings {
                 format!(
                     "scene `{}`: object `{}`'s material {what}: use path = \"forward\", or an untextured opaque \
                      material",
+                    scene.name, o.name
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// What the path tracer adds to the Whitted tracer's refusals: it
+    /// samples the Lambertian BRDF alone (as `reference::pathtrace`, its
+    /// oracle, does), so glossy models, mirrors and glass are refused.
+    pub(super) fn pathtrace_allowed(&self, scene: &Scene) -> Result<(), PlanError> {
+        let path = &self.path.origin;
+        let (w, h) = self.size.value;
+        if w as u64 * h as u64 > MAX_ACCUMULATED_PIXELS {
+            return refuse(
+                &self.size.origin,
+                format!(
+                    "the path tracer ({path}) keeps a 16-byte sum a pixel across frames: {w}x{h} is more than its \
+                     {MAX_ACCUMULATED_PIXELS} pixels; use a smaller size"
+                ),
+            );
+        }
+        if let Some(model) = self.lighting.value.filter(|&m| m != Model::Lambert) {
+            return refuse(
+                &self.lighting.origin,
+                format!(
+                    "the path tracer ({path}) samples the Lambertian BRDF only, not the {} model: use lighting = \
+                     \"lambert\" with it",
+                    model.name()
+                ),
+            );
+        }
+        for o in &scene.objects {
+            let m = &o.material;
+            let what = if self.lighting.value.is_none() && m.lighting.model != Model::Lambert {
+                format!("uses the {} model; the path tracer samples the Lambertian BRDF only", m.lighting.model.name())
+            } else if m.optics != Optics::Opaque {
+                "is a mirror or glass, which the path tracer does not sample".into()
+            } else {
+                continue;
+            };
+            return refuse(
+                path,
+                format!(
+                    "scene `{}`: object `{}`'s material {what}: use path = \"raytrace\" or a Lambertian material",
                     scene.name, o.name
                 ),
             );

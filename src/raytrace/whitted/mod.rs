@@ -11,26 +11,25 @@
 //! put a sphere's primary hits on its facets while its reflections and
 //! refractions meet the analytic sphere; and the CPU reference casts the
 //! same pinhole ray per pixel centre, so the two compare pixel for pixel.
-//! The camera's rays are affine in the pixel position (origin and
-//! unnormalised direction), given to the shader as six vectors.
+//! The camera's rays are affine in the pixel position (`camera.rs`),
+//! given to the shader as six vectors.
 //!
 //! Oracle: tests/raytrace.rs (the GPU image against `reference::whitted`'s
 //! by FLIP on the mirror and glass scenes; the shader's Fresnel through a
 //! probe shader; validation silent).
 
 pub mod probe;
-mod upload;
+pub(super) mod upload;
 
 use crate::graph::{BufferHandle, FrameGraph, ImageHandle};
 use crate::render::{RenderOptions, HDR_FORMAT};
 use crate::scene::lighting::Model;
-use crate::scene::{Camera, Projection};
+use crate::scene::Camera;
 use crate::settings::plan::RayTree;
-use crate::vk::bytes::{of_f32, of_u32};
+use crate::vk::bytes::of_u32;
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Context, Error, ImageDesc};
-use glam::DVec3;
 use std::sync::Arc;
 pub use upload::TraceScene;
 
@@ -44,36 +43,11 @@ pub struct Whitted {
     lights: u32,
 }
 
-/// The camera's rays as affine maps of the image point (x, y) in pixels
-/// from the top left: origin o₀ + x oₓ + y o_y, direction (unnormalised)
-/// d₀ + x dₓ + y d_y, from the view volume's window [l, r] × [b, t] at the
-/// near distance n (perspective: from the eye through it; parallel: along
-/// the viewing direction through it, sheared for an oblique one).
-pub fn camera_rays(camera: &Camera, width: u32, height: u32) -> [DVec3; 6] {
-    let forward = camera.direction.as_dvec3().normalize();
-    let right = forward.cross(camera.up.as_dvec3()).normalize();
-    let up = right.cross(forward);
-    let projection = camera.projection(width, height);
-    let f = projection.volume();
-    // The window point at (x, y): corner + x across + y down.
-    let corner = right * f.l + up * f.t;
-    let (across, down) = (right * ((f.r - f.l) / width as f64), -up * ((f.t - f.b) / height as f64));
-    let eye = camera.position.as_dvec3();
-    match projection {
-        Projection::Perspective(_) => [eye, DVec3::ZERO, DVec3::ZERO, forward * f.n + corner, across, down],
-        Projection::Orthographic(_) => [eye + corner, across, down, forward, DVec3::ZERO, DVec3::ZERO],
-        Projection::Oblique { shear: [sx, sy], anchor, .. } => {
-            let slant = right * sx + up * sy;
-            [eye + corner + slant * anchor, across, down, forward - slant, DVec3::ZERO, DVec3::ZERO]
-        }
-    }
-}
-
 impl Whitted {
     pub fn new(ctx: &Arc<Context>, scene: &crate::scene::Scene) -> Result<Whitted, Error> {
         let pipeline = Pipeline::compute(ctx, "ray tracer: Whitted", &shaders::RAYTRACE_WHITTED_COMP)?;
         let lights = scene.lights.len() as u32;
-        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene)?, lights })
+        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true)?, lights })
     }
 
     /// Declare the trace of a frame seen by `camera`, lit by the scene's
@@ -88,11 +62,9 @@ impl Whitted {
         lighting: Option<Model>,
     ) -> ImageHandle {
         let (w, h) = (options.width, options.height);
-        let rays = camera_rays(camera, w, h);
         // The w components: the ray offset, the pruning weight, unused.
         let extra = [self.scene.offset, crate::raytrace::ray_tree::PRUNE_WEIGHT as f32, 0.0, 0.0, 0.0, 0.0];
-        let mut constants: Vec<u8> =
-            (rays.iter().zip(extra)).flat_map(|(v, w)| of_f32(&v.as_vec3().extend(w).to_array())).collect();
+        let mut constants = super::camera::ray_constants(camera, (w, h), extra);
         // A model's code is its place in Model::ALL (Lighting::code).
         let model = lighting.map_or(NO_OVERRIDE, |m| Model::ALL.iter().position(|&k| k == m).unwrap_or(0) as u32);
         constants.extend(of_u32(&[w, h, tree.depth, u32::from(tree.shadow_rays)]));

@@ -1,14 +1,15 @@
 //! The scene as the ray tracer reads it (std430 storage buffers, laid out
 //! as `shaders/raytrace/whitted.comp` declares them):
 //! - the BVH over the world triangles of every object but the analytic
-//!   spheres (`raytrace::bvh`, uploaded by `upload_bvh` alone);
+//!   spheres (`raytrace::bvh`, uploaded by `upload_bvh` alone; the path
+//!   tracer traces the spheres' tessellations, as its oracle does);
 //! - per triangle, in the order given to `Bvh::build` (so `BvhHit.triangle`
 //!   indexes it): its three unit vertex normals and its unit geometric
 //!   normal (v₁ × v₂, the counter-clockwise front), w the material's index;
 //! - the distinct materials: base colour and the BRDF's ior; roughness,
 //!   exponent, metallic, k_s; emission and the model code; the optics
-//!   (mirror reflectance or glass tint, its kind) with the glass's ior and
-//!   the anisotropy and its angle;
+//!   (mirror reflectance or glass tint, its kind) with the glass's ior,
+//!   the anisotropy and its angle, and whether it is double-sided;
 //! - the analytic spheres (`Object::analytic_sphere`): centre and r², the
 //!   radius and the material.
 //!
@@ -59,12 +60,13 @@ fn material_record(m: &Material) -> [Vec4; 5] {
         Vec4::new(m.roughness, l.exponent, m.metallic, l.specular),
         m.emission.extend(f32::from_bits(l.code())),
         optics.extend(kind),
-        Vec4::new(glass_ior, l.anisotropy, l.anisotropy_angle, 0.0),
+        Vec4::new(glass_ior, l.anisotropy, l.anisotropy_angle, if m.double_sided { 1.0 } else { 0.0 }),
     ]
 }
 
 impl TraceScene {
-    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<TraceScene, Error> {
+    /// `scene`'s buffers, its spheres intersected as such when `analytic`.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, analytic: bool) -> Result<TraceScene, Error> {
         let mut materials: Vec<Material> = Vec::new();
         let mut index = |m: &Material| match materials.iter().position(|k| k == m) {
             Some(i) => i,
@@ -76,7 +78,7 @@ impl TraceScene {
         let (mut corners, mut records, mut spheres) = (Vec::new(), Vec::new(), Vec::new());
         for o in &scene.objects {
             let material = f32::from_bits(index(&o.material) as u32);
-            if let Some((c, r)) = o.analytic_sphere() {
+            if let Some((c, r)) = o.analytic_sphere().filter(|_| analytic) {
                 let (c, r) = (c.as_vec3(), r as f32);
                 spheres.extend([c.extend(r * r), Vec4::new(r, material, 0.0, 0.0)]);
                 continue;

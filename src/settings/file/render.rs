@@ -46,6 +46,8 @@ pub(super) struct RenderSpec {
     anisotropy: Option<Spanned<bool>>,
     /// The ray tracer's deepest ray (`raytrace::ray_tree::DEPTHS`).
     ray_depth: Option<Spanned<u32>>,
+    /// The path tracer's samples a pixel a frame (`raytrace::pathtrace::SPP`).
+    spp: Option<Spanned<u32>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -122,6 +124,9 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     }
     if let Some(v) = &spec.ray_depth {
         s.ray_depth.set(*v.get_ref(), src.origin(v, "render.ray_depth"));
+    }
+    if let Some(v) = &spec.spp {
+        s.spp.set(*v.get_ref(), src.origin(v, "render.spp"));
     }
     if let Some(v) = &spec.lighting {
         let model = src.choice::<Model>(v, "render.lighting")?;

@@ -1,0 +1,200 @@
+#version 450
+// The progressive path tracer of src/raytrace/pathtrace (its module doc
+// says what it samples and why): one invocation a pixel, its camera ray's
+// hit found once, `spp` paths from it summed into the accumulation image
+// (rgb the sum, a the count; restarted when `frame` is 0), the mean so far
+// written as the frame's radiance. Lambertian surfaces, next-event
+// estimation to the emissive triangles by area with the balance
+// heuristic against the bounce, shadow rays to the lights, cosine-
+// weighted bounces, Russian roulette. CPU oracle:
+// src/reference/pathtrace.rs.
+#define BVH_SET 0
+#define BVH_BINDING 1
+#include "lights.glsl"
+#include "bvh.glsl"
+#include "trace_scene.glsl"
+
+// src/raytrace/pathtrace/mod.rs: MAX_VERTICES.
+#define MAX_VERTICES 64
+// Russian roulette from this vertex on (0 is the camera ray's hit).
+#define ROULETTE_FROM 3
+const float FAR = 3.0e38;
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+struct Emitter {
+    vec4 v0;       // w: the triangle's area
+    vec4 v1;       // w: the areas summed up to and including it
+    vec4 v2;
+    vec4 normal;   // the unit front normal
+    vec4 radiance; // rgb
+};
+layout(std430, set = 1, binding = 2) readonly buffer Emitters { Emitter e[]; } emitters;
+layout(set = 1, binding = 3, rgba32f) uniform image2D accumulated;
+layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D radiance;
+layout(push_constant) uniform Trace {
+    vec4 origin0;  // the camera's rays as whitted.comp's; w: the ray offset
+    vec4 origin_x; // w: the emitters' total area
+    vec4 origin_y;
+    vec4 dir0;
+    vec4 dir_x;
+    vec4 dir_y;
+    uvec4 size;   // width, height, samples this frame, frames summed before (0: start again)
+    uvec4 counts; // lights (0 where they stand for the emitters), emitters, the seed
+} trace;
+
+// PCG (O'Neill's RXS M XS, 32-bit state), one stream per invocation.
+uint rng;
+uint pcg_hash(uint v) {
+    uint s = v * 747796405u + 2891336453u;
+    uint w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+    return (w >> 22u) ^ w;
+}
+float unit() {
+    rng = rng * 747796405u + 2891336453u;
+    uint w = ((rng >> ((rng >> 28u) + 4u)) ^ rng) * 277803737u;
+    return float(((w >> 22u) ^ w) >> 8) * (1.0 / 16777216.0);
+}
+
+// The balance heuristic's weight of a sample of pdf `mine` against `other`.
+float balance(float mine, float other) {
+    return mine / (mine + other);
+}
+
+float offset() {
+    return trace.origin0.w;
+}
+
+// The light reaching x (face normal n) from one emitter sample and every
+// light, times c / pi.
+vec3 direct(vec3 x, vec3 n, vec3 c) {
+    vec3 sum = vec3(0.0);
+    vec3 origin = x + n * offset();
+    uint count = trace.counts.y;
+    float total = trace.origin_x.w;
+    float pick = unit() * total;
+    float u = unit();
+    float v = unit();
+    if (count > 0u) {
+        // The first emitter whose running area passes `pick`.
+        uint lo = 0u;
+        uint hi = count - 1u;
+        while (lo < hi) {
+            uint mid = (lo + hi) / 2u;
+            if (emitters.e[mid].v1.w <= pick) {
+                lo = mid + 1u;
+            } else {
+                hi = mid;
+            }
+        }
+        Emitter E = emitters.e[lo];
+        if (u + v > 1.0) {
+            u = 1.0 - u;
+            v = 1.0 - v;
+        }
+        vec3 y = E.v0.xyz + (E.v1.xyz - E.v0.xyz) * u + (E.v2.xyz - E.v0.xyz) * v;
+        vec3 d = y - origin;
+        float r2 = dot(d, d);
+        float r = sqrt(r2);
+        vec3 w = d / r;
+        float cos_x = dot(n, w);
+        float cos_y = -dot(E.normal.xyz, w);
+        // Short of the emitter, so that it does not hide itself.
+        if (cos_x > 0.0 && cos_y > 0.0 && !bvh_any_hit(origin, w, r * (1.0 - 1e-4))) {
+            float weight = balance(r2 / (cos_y * total), cos_x / PI);
+            sum += E.radiance.rgb * (cos_x * cos_y / r2 * total * weight);
+        }
+    }
+    for (uint i = 0u; i < trace.counts.x; ++i) {
+        vec3 e = light_irradiance(i, x, n);
+        if (e == vec3(0.0)) {
+            continue;
+        }
+        vec3 w = light_direction(i, x);
+        Light L = lights.light[i];
+        float t_max = uint(L.position.w) == LIGHT_DIRECTIONAL ? FAR : distance(L.position.xyz, origin);
+        if (!bvh_any_hit(origin, w, t_max)) {
+            sum += e;
+        }
+    }
+    return c / PI * sum;
+}
+
+// One path's radiance back along the camera ray that met `first` at p0.
+vec3 path(Meeting first, vec3 p0) {
+    vec3 l = vec3(0.0);
+    vec3 throughput = vec3(1.0);
+    Meeting m = first;
+    vec3 x = p0;
+    for (uint vertex = 0u; vertex < MAX_VERTICES; ++vertex) {
+        TraceMaterial M = materials.m[m.material];
+        if (!m.outside && M.extra.w == 0.0) {
+            break; // the back of a single-sided surface absorbs
+        }
+        if (vertex == 0u && m.outside) {
+            l += M.emission.rgb;
+        }
+        vec3 c = M.base.rgb * (1.0 - M.lobe.z);
+        vec3 n = m.g;
+        l += throughput * direct(x, n, c);
+        throughput *= c;
+        if (vertex >= ROULETTE_FROM) {
+            float survive = min(max(throughput.r, max(throughput.g, throughput.b)), 0.95);
+            if (unit() >= survive) {
+                break;
+            }
+            throughput /= survive;
+        }
+        if (throughput == vec3(0.0)) {
+            break;
+        }
+        // Cosine-weighted about n: f cos / pdf = c.
+        float u1 = unit();
+        float phi = 2.0 * PI * unit();
+        vec3 s = normalize(cross(abs(n.x) > 0.5 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+        vec3 t = cross(n, s);
+        float r = sqrt(u1);
+        vec3 w = normalize(s * (r * cos(phi)) + t * (r * sin(phi)) + n * sqrt(1.0 - u1));
+        vec3 o = x + n * offset();
+        BvhHit hit;
+        if (!bvh_closest_hit(o, w, FAR, hit)) {
+            break; // no environment on this path
+        }
+        Meeting next = triangle_meeting(hit);
+        vec3 le = next.outside ? materials.m[next.material].emission.rgb : vec3(0.0);
+        if (le != vec3(0.0)) {
+            // What next-event estimation would have drawn here.
+            float cos_y = dot(next.g, -w);
+            float weight = trace.counts.y > 0u ? balance(dot(n, w) / PI, hit.t * hit.t / (cos_y * trace.origin_x.w)) : 1.0;
+            l += throughput * le * weight;
+        }
+        m = next;
+        x = o + w * hit.t;
+    }
+    return l;
+}
+
+void main() {
+    uvec2 px = gl_GlobalInvocationID.xy;
+    if (px.x >= trace.size.x || px.y >= trace.size.y) {
+        return;
+    }
+    uint frame = trace.size.w;
+    rng = pcg_hash(px.y * trace.size.x + px.x + pcg_hash(frame + pcg_hash(trace.counts.z)));
+    vec2 at = vec2(px) + 0.5;
+    vec3 o = trace.origin0.xyz + at.x * trace.origin_x.xyz + at.y * trace.origin_y.xyz;
+    vec3 d = normalize(trace.dir0.xyz + at.x * trace.dir_x.xyz + at.y * trace.dir_y.xyz);
+    vec3 sum = vec3(0.0);
+    BvhHit hit;
+    if (bvh_closest_hit(o, d, FAR, hit)) {
+        Meeting first = triangle_meeting(hit);
+        vec3 p0 = o + d * hit.t;
+        for (uint k = 0u; k < trace.size.z; ++k) {
+            sum += path(first, p0);
+        }
+    }
+    vec4 so_far = frame == 0u ? vec4(0.0) : imageLoad(accumulated, ivec2(px));
+    so_far += vec4(sum, float(trace.size.z));
+    imageStore(accumulated, ivec2(px), so_far);
+    imageStore(radiance, ivec2(px), vec4(so_far.rgb / so_far.a, 1.0));
+}

@@ -1,0 +1,40 @@
+// The scene as the ray tracers read it (src/raytrace/whitted/upload.rs
+// writes it): per triangle its vertex and geometric normals and material,
+// indexed by BvhHit.triangle, and the materials; set 1, bindings 0 and 1.
+// Included after bvh.glsl by whitted.comp and pathtrace.comp.
+#ifndef UMBRA_TRACE_SCENE_GLSL
+#define UMBRA_TRACE_SCENE_GLSL
+
+struct TraceTriangle {
+    vec4 n0; // the unit vertex normals
+    vec4 n1;
+    vec4 n2;
+    vec4 face; // xyz: the unit geometric normal (front); w: the material, as bits
+};
+struct TraceMaterial {
+    vec4 base;     // rgb: base colour; w: the BRDF's ior
+    vec4 lobe;     // roughness, exponent, metallic, k_s
+    vec4 emission; // rgb; w: the model code, as bits
+    vec4 optics;   // rgb: mirror reflectance or glass tint; w: OPTICS_*
+    vec4 extra;    // x: the glass's ior; y: anisotropy; z: its angle; w: double-sided (1)
+};
+layout(std430, set = 1, binding = 0) readonly buffer Triangles { TraceTriangle t[]; } triangles;
+layout(std430, set = 1, binding = 1) readonly buffer Materials { TraceMaterial m[]; } materials;
+
+struct Meeting {
+    float t;
+    vec3 n;       // unit shading normal, on the ray's side
+    vec3 g;       // unit geometric normal, on the ray's side
+    bool outside; // from the front face, or the sphere's outside
+    uint material;
+};
+
+// What a BVH hit meets: the interpolated vertex normal and the face's,
+// both turned to the ray's side.
+Meeting triangle_meeting(BvhHit hit) {
+    TraceTriangle T = triangles.t[hit.triangle];
+    float side = hit.front ? 1.0 : -1.0;
+    vec3 n = T.n0.xyz * (1.0 - hit.uv.x - hit.uv.y) + T.n1.xyz * hit.uv.x + T.n2.xyz * hit.uv.y;
+    return Meeting(hit.t, normalize(n) * side, T.face.xyz * side, hit.front, floatBitsToUint(T.face.w));
+}
+#endif
