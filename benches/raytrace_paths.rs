@@ -3,7 +3,9 @@
 //! time of a whole frame with its readback, median of FRAMES after a
 //! warm-up one; the Whitted tracer at depth 1 (primary and shadow rays)
 //! and at the default depth, each as a ratio to the forward frame, and
-//! its primary rays per second (one a pixel).
+//! its primary rays per second (one a pixel); then the path tracer's
+//! frame on the Cornell box at 1, 4 and 16 samples a pixel, as a ratio to
+//! the forward frame, and its samples (paths) per second.
 //!
 //! Run: `cargo bench --bench raytrace_paths`.
 
@@ -64,5 +66,26 @@ fn main() {
             shallow / forward,
             deep / forward
         );
+    }
+    let scene = umbra::scene::Scene::builtin("cornell").unwrap();
+    let frame_ms = |s: &Settings| {
+        let plan = s.plan(&scene).expect("a valid plan");
+        let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
+        median_ms(|| {
+            renderer.render(&plan.frame).expect("frame");
+        })
+    };
+    let mut s = Settings::default();
+    s.size.code(SIZE);
+    let forward = frame_ms(&s);
+    println!("\npath tracer, Cornell box (forward frame {forward:.1} ms)");
+    println!("| spp a frame | frame ms (ratio to forward) | samples/s |");
+    println!("| --- | --- | --- |");
+    s.path.code(RenderPath::Pathtrace);
+    for spp in [1, 4, 16] {
+        s.spp.code(spp);
+        let ms = frame_ms(&s);
+        let samples = (SIZE.0 * SIZE.1 * spp) as f64 / (ms / 1e3);
+        println!("| {spp} | {ms:.1} ({:.2}) | {samples:.3e} |", ms / forward);
     }
 }

@@ -398,7 +398,10 @@ impl App {
                 (Some(visibility), ..) => format!("software ({})", visibility.name()),
                 (None, Some(_), _) => "deferred".into(),
                 (None, None, Some(tree)) => format!("raytrace (depth {})", tree.depth),
-                (None, None, None) => "forward".into(),
+                (None, None, None) => match running.gpu.renderer.path_tracer() {
+                    Some(tracer) => format!("pathtrace ({} frames accumulated)", tracer.frames()),
+                    None => "forward".into(),
+                },
             },
             t.shading().name(),
             t.shadows().name(),

@@ -78,7 +78,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
         KeyCode::Digit4,
         "4",
         Action::CyclePath,
-        "path: forward, deferred, software (the CPU pipeline), raytrace (Whitted)",
+        "path: forward, deferred, software (the CPU pipeline), raytrace (Whitted), pathtrace",
     ),
     (KeyCode::Digit5, "5", Action::CyclePosition, "deferred position source: depth, stored"),
     (KeyCode::Digit6, "6", Action::CycleDiffuse, "environment diffuse light: quadrature, polynomial"),
@@ -299,6 +299,7 @@ const STEPS: &[Action] = {
         Screenshot,      // the software path's frame
         CycleVisibility, // painter, bsp, scanline, zbuffer
         CyclePath,       // raytrace (Whitted)
+        CyclePath,       // pathtrace (accumulating)
         CyclePath,       // forward
         ToggleSsao,
         ToggleSsao, // refused on the forward path the key chose, off
@@ -333,7 +334,8 @@ const STEPS: &[Action] = {
         PrintTimings,
         ToggleBumpCorrection,
         ToggleBumpCorrection, // off, on
-        ToggleGlow,           // on: forward, deferred, refused by software, raytrace, forward, off
+        ToggleGlow,           // on: forward, deferred, refused by software, raytrace, pathtrace, forward, off
+        CyclePath,
         CyclePath,
         CyclePath,
         CyclePath,

@@ -6,8 +6,12 @@
 //! every hit with interpolated normals (no Gouraud or flat shading), reads
 //! no textures (no descriptor arrays on lavapipe) or vertex colours, has no alpha masks or
 //! blending (glass is its transparency), no clip planes, lightmaps or MSAA
-//! (one primary ray a pixel), and no environment yet; each is refused
-//! with the object or setting named.
+//! (one primary ray a pixel), no environment yet, and no animation (its
+//! BVH is built at rest); each is refused with the object or setting
+//! named. The path tracer (`--path pathtrace`) refuses the same, and what
+//! it does not sample yet: glossy models, mirrors and glass
+//! (`reference::pathtrace`, its oracle, is Lambertian), and frames past
+//! `MAX_ACCUMULATED_PIXELS`.
 //!
 //! Oracle: the tests below.
 

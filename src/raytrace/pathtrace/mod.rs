@@ -148,7 +148,7 @@ impl PathTracer {
         }
         let fits = a.image.as_ref().is_some_and(|i| (i.desc.width, i.desc.height) == (w, h));
         if !fits {
-            let usage = vk::ImageUsageFlags::STORAGE;
+            let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST;
             let desc = ImageDesc::new(w, h, HDR_FORMAT);
             // The plan bounds the size (settings/raytrace.rs): failing here
             // is the device out of memory.

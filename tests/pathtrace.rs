@@ -1,0 +1,121 @@
+//! The progressive path tracer (`--path pathtrace`, src/raytrace/pathtrace)
+//! against its oracle, the CPU f64 path tracer `reference::pathtrace` (the
+//! same estimator, its own code and random numbers): on the Cornell box,
+//! the image's mean luminance at equal samples a pixel, and the per-pixel
+//! error against a long accumulation falling as 1/√spp. Every frame
+//! accumulates into the last, validation on and silent throughout.
+
+mod common;
+
+use common::with_gpu;
+use umbra::reference::pathtrace::{luminance, PathTracer, Sampling};
+use umbra::scene::cornell::cornell_box;
+use umbra::settings::{RenderPath, Settings};
+
+/// The image side of the fast tests (the issue's 128 is the ignored
+/// test's: four times the reference's time, about 40 s here).
+const SIZE: u32 = 64;
+
+fn settings(spp: u32) -> Settings {
+    sized_settings(SIZE, spp)
+}
+
+fn sized_settings(size: u32, spp: u32) -> Settings {
+    common::with(common::sized(size, size), |s| {
+        s.path.code(RenderPath::Pathtrace);
+        s.spp.code(spp);
+        s.read_hdr = true;
+    })
+}
+
+/// The GPU's linear radiance of the Cornell box after `frames`
+/// accumulated frames of `spp` samples a pixel, from `seed`.
+fn traced(ctx: &std::sync::Arc<umbra::vk::Context>, spp: u32, frames: u32, seed: u32) -> Vec<[f64; 3]> {
+    traced_at(ctx, SIZE, (spp, frames, seed))
+}
+
+fn traced_at(
+    ctx: &std::sync::Arc<umbra::vk::Context>,
+    size: u32,
+    (spp, frames, seed): (u32, u32, u32),
+) -> Vec<[f64; 3]> {
+    let (renderer, plan) = common::renderer(ctx, cornell_box(), &sized_settings(size, spp));
+    let options = plan.frame;
+    renderer.path_tracer().expect("the path tracer's path").restart(seed);
+    let mut frame = None;
+    for _ in 0..frames {
+        frame = Some(renderer.render(&options).unwrap());
+    }
+    assert_eq!(renderer.path_tracer().unwrap().frames(), frames);
+    let hdr = frame.unwrap().hdr.unwrap();
+    hdr.chunks_exact(4).map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect()
+}
+
+fn mean_luminance(image: &[[f64; 3]]) -> f64 {
+    image.iter().map(|p| luminance(glam::DVec3::from_array(*p))).sum::<f64>() / image.len() as f64
+}
+
+/// 64 samples a pixel, as 16 accumulated frames of 4 on the GPU: the
+/// image means agree to 1%, several standard errors of the reference's
+/// own mean (which it reports) away from chance.
+#[test]
+fn the_cornell_boxs_mean_is_the_cpu_references_at_equal_samples() {
+    means_agree(SIZE);
+}
+
+/// The issue's size: `cargo test --test pathtrace -- --ignored`.
+#[test]
+#[ignore = "about 40 s: the f64 reference at 128x128"]
+fn the_cornell_boxs_mean_is_the_cpu_references_at_128() {
+    means_agree(128);
+}
+
+fn means_agree(size: u32) {
+    let scene = cornell_box();
+    let spp = 64;
+    let reference = PathTracer::new(&scene).render(size, size, spp, 7, Sampling::Independent);
+    let (cpu, cpu_error) = reference.mean_luminance();
+    let gpu = with_gpu(|ctx| mean_luminance(&traced_at(ctx, size, (4, spp / 4, 1))));
+    let off = (gpu - cpu) / cpu;
+    eprintln!(
+        "Cornell box {size}x{size}, {spp} spp (16 frames of 4 on the GPU): GPU mean luminance {gpu:.5}, CPU \
+         {cpu:.5} ± {cpu_error:.5} (standard error): {:+.3}% apart",
+        100.0 * off
+    );
+    assert!(off.abs() < 0.01, "{:.3}%", 100.0 * off);
+    assert!(cpu_error / cpu < 0.003, "the reference's own error {cpu_error} leaves 1% no meaning");
+}
+
+/// The RMS per-pixel luminance error of n samples a pixel against an
+/// independent long accumulation of N: E[e²] = σ²(1/n + 1/N), so with the
+/// long one's share taken out, quadrupling n halves the error.
+#[test]
+fn the_error_falls_as_one_over_the_root_of_the_samples() {
+    let long = 256;
+    with_gpu(|ctx| {
+        let truth = traced(ctx, 16, long / 16, 99);
+        let rms2 = |image: &[[f64; 3]]| {
+            let sum: f64 = (image.iter().zip(&truth))
+                .map(|(a, b)| (luminance(glam::DVec3::from_array(*a)) - luminance(glam::DVec3::from_array(*b))).powi(2))
+                .sum();
+            sum / image.len() as f64
+        };
+        let counts = [4u32, 16, 64];
+        // n samples as n/4 frames of 4 (accumulated) from their own seed.
+        let errors: Vec<f64> =
+            counts.iter().enumerate().map(|(k, &n)| rms2(&traced(ctx, 4, n / 4, 1 + k as u32))).collect();
+        // σ² from the least n: e² = σ² (1/n + 1/N).
+        let sigma2 = errors[0] / (1.0 / counts[0] as f64 + 1.0 / long as f64);
+        let own = |e2: f64| (e2 - sigma2 / long as f64).max(0.0).sqrt();
+        eprintln!("| spp | RMS luminance error vs {long} spp | without the {long}-spp image's share |");
+        eprintln!("| --- | --- | --- |");
+        for (n, &e2) in counts.iter().zip(&errors) {
+            eprintln!("| {n} | {:.5} | {:.5} |", e2.sqrt(), own(e2));
+        }
+        for k in 0..counts.len() - 1 {
+            let ratio = own(errors[k]) / own(errors[k + 1]);
+            eprintln!("error at {} spp / error at {} spp: {ratio:.3} (1/√spp: 2)", counts[k], counts[k + 1]);
+            assert!((1.7..2.3).contains(&ratio), "{ratio}");
+        }
+    });
+}
