@@ -16,10 +16,6 @@ use umbra::settings::{RenderPath, Settings};
 /// test's: four times the reference's time, about 40 s here).
 const SIZE: u32 = 64;
 
-fn settings(spp: u32) -> Settings {
-    sized_settings(SIZE, spp)
-}
-
 fn sized_settings(size: u32, spp: u32) -> Settings {
     common::with(common::sized(size, size), |s| {
         s.path.code(RenderPath::Pathtrace);

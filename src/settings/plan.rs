@@ -758,11 +758,11 @@ pub(crate) mod tests {
                             assert_eq!(p.technique.ray_tree().unwrap().shadow_rays, shadows != Shadows::None);
                             assert_eq!(p.technique.shading(), shading);
                         }
+                        Ok(p) if path == RenderPath::Pathtrace => assert_eq!(p.technique.shading(), shading),
                         Ok(p) => {
                             assert_eq!(p.technique.shadows(), shadows);
                             assert_eq!(p.technique.shading(), shading);
                         }
-                        Ok(p) if path == RenderPath::Pathtrace => assert_eq!(p.technique.shading(), shading),
                         Err(e) if matches!(path, RenderPath::Raytrace | RenderPath::Pathtrace) => {
                             assert!(shading != Shading::Phong, "{e}")
                         }
