@@ -9,27 +9,14 @@
 //!
 //! Run: `cargo bench --bench raytrace_paths`.
 
-use std::time::Instant;
+mod common;
+
 use umbra::render::Renderer;
 use umbra::settings::{RenderPath, Settings};
 use umbra::vk::{Context, ContextOptions};
 
 const FRAMES: usize = 5;
 const SIZE: (u32, u32) = (256, 192);
-
-/// The median of FRAMES timed runs of `frame`, ms, after a warm-up one.
-fn median_ms(mut frame: impl FnMut()) -> f64 {
-    frame();
-    let mut ms: Vec<f64> = (0..FRAMES)
-        .map(|_| {
-            let start = Instant::now();
-            frame();
-            start.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    ms.sort_by(f64::total_cmp);
-    ms[FRAMES / 2]
-}
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
@@ -53,7 +40,7 @@ fn main() {
             s.ray_depth.code(ray_depth);
             let plan = s.plan(&scene).expect("a valid plan");
             let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
-            median_ms(|| {
+            common::median_ms(FRAMES, || {
                 renderer.render(&plan.frame).expect("frame");
             })
         };
@@ -71,7 +58,7 @@ fn main() {
     let frame_ms = |s: &Settings| {
         let plan = s.plan(&scene).expect("a valid plan");
         let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
-        median_ms(|| {
+        common::median_ms(FRAMES, || {
             renderer.render(&plan.frame).expect("frame");
         })
     };

@@ -6,7 +6,8 @@
 //!
 //! Run: `cargo bench --bench software`.
 
-use std::time::Instant;
+mod common;
+
 use umbra::render::Renderer;
 use umbra::scene::Scene;
 use umbra::settings::{RenderPath, Settings, Visibility};
@@ -17,17 +18,8 @@ const FRAMES: usize = 5;
 const SIZE: (u32, u32) = (256, 192);
 
 /// The median of FRAMES timed runs of `frame`, ms, after a warm-up one.
-fn median_ms(mut frame: impl FnMut()) -> f64 {
-    frame();
-    let mut ms: Vec<f64> = (0..FRAMES)
-        .map(|_| {
-            let start = Instant::now();
-            frame();
-            start.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    ms.sort_by(f64::total_cmp);
-    ms[FRAMES / 2]
+fn median_ms(frame: impl FnMut()) -> f64 {
+    common::median_ms(FRAMES, frame)
 }
 
 fn main() {
