@@ -27,15 +27,17 @@ fn sized_settings(size: u32, spp: u32) -> Settings {
 /// The GPU's linear radiance of the Cornell box after `frames`
 /// accumulated frames of `spp` samples a pixel, from `seed`.
 fn traced(ctx: &std::sync::Arc<umbra::vk::Context>, spp: u32, frames: u32, seed: u32) -> Vec<[f64; 3]> {
-    traced_at(ctx, SIZE, (spp, frames, seed))
+    traced_at(ctx, &cornell_box(), SIZE, (spp, frames, seed))
 }
 
+/// The same for `scene` at `size` × `size`.
 fn traced_at(
     ctx: &std::sync::Arc<umbra::vk::Context>,
+    scene: &umbra::scene::Scene,
     size: u32,
     (spp, frames, seed): (u32, u32, u32),
 ) -> Vec<[f64; 3]> {
-    let (renderer, plan) = common::renderer(ctx, cornell_box(), &sized_settings(size, spp));
+    let (renderer, plan) = common::renderer(ctx, scene.clone(), &sized_settings(size, spp));
     let options = plan.frame;
     renderer.path_tracer().expect("the path tracer's path").restart(seed);
     let mut frame = None;
@@ -56,26 +58,54 @@ fn mean_luminance(image: &[[f64; 3]]) -> f64 {
 /// own mean (which it reports) away from chance.
 #[test]
 fn the_cornell_boxs_mean_is_the_cpu_references_at_equal_samples() {
-    means_agree(SIZE);
+    means_agree(cornell_box(), SIZE);
 }
 
 /// The issue's size: `cargo test --test pathtrace -- --ignored`.
 #[test]
 #[ignore = "about 40 s: the f64 reference at 128x128"]
 fn the_cornell_boxs_mean_is_the_cpu_references_at_128() {
-    means_agree(128);
+    means_agree(cornell_box(), 128);
 }
 
-fn means_agree(size: u32) {
-    let scene = cornell_box();
+/// The Cornell box with glossy blocks: Cook–Torrance (GGX, roughness 0.3)
+/// on the tall one, Blinn–Phong (exponent 20) on the short one.
+fn glossy_cornell_box() -> umbra::scene::Scene {
+    use umbra::scene::lighting::{Distribution, Model};
+    let mut scene = cornell_box();
+    scene.name = "glossy Cornell box".into();
+    for o in &mut scene.objects {
+        let l = &mut o.material.lighting;
+        if o.name == "tall block" {
+            (l.model, l.distribution, l.specular) = (Model::CookTorrance, Distribution::TrowbridgeReitz, 0.5);
+            o.material.roughness = 0.3;
+        } else if o.name == "short block" {
+            (l.model, l.exponent, l.specular) = (Model::BlinnPhong, 20.0, 0.4);
+        }
+    }
+    scene
+}
+
+/// The same for glossy materials (the BRDF library on both sides), at
+/// 48 × 48.
+#[test]
+fn the_glossy_cornell_boxs_mean_is_the_cpu_references_at_equal_samples() {
+    let scene = glossy_cornell_box();
+    let glossy = scene.objects.iter().filter(|o| o.material.lighting.model != umbra::scene::lighting::Model::Lambert);
+    assert_eq!(glossy.count(), 2, "the blocks are named as cornell.rs names them");
+    means_agree(scene, 48);
+}
+
+fn means_agree(scene: umbra::scene::Scene, size: u32) {
     let spp = 64;
     let reference = PathTracer::new(&scene).render(size, size, spp, 7, Sampling::Independent);
     let (cpu, cpu_error) = reference.mean_luminance();
-    let gpu = with_gpu(|ctx| mean_luminance(&traced_at(ctx, size, (4, spp / 4, 1))));
+    let gpu = with_gpu(|ctx| mean_luminance(&traced_at(ctx, &scene, size, (4, spp / 4, 1))));
     let off = (gpu - cpu) / cpu;
     eprintln!(
-        "Cornell box {size}x{size}, {spp} spp (16 frames of 4 on the GPU): GPU mean luminance {gpu:.5}, CPU \
+        "{} {size}x{size}, {spp} spp (16 frames of 4 on the GPU): GPU mean luminance {gpu:.5}, CPU \
          {cpu:.5} ± {cpu_error:.5} (standard error): {:+.3}% apart",
+        scene.name,
         100.0 * off
     );
     assert!(off.abs() < 0.01, "{:.3}%", 100.0 * off);

@@ -3,14 +3,14 @@
 // says what it samples and why): one invocation a pixel, its camera ray's
 // hit found once, `spp` paths from it summed into the accumulation image
 // (rgb the sum, a the count; restarted when `frame` is 0), the mean so far
-// written as the frame's radiance. Lambertian surfaces, next-event
+// written as the frame's radiance. Lambertian and glossy surfaces (the
+// BRDF library, brdf.glsl, sampled by cosine-weighted bounces), next-event
 // estimation to the emissive triangles by area with the balance
 // heuristic against the bounce, shadow rays to the lights, cosine-
 // weighted bounces, Russian roulette. CPU oracle:
 // src/reference/pathtrace.rs.
 #define BVH_SET 0
 #define BVH_BINDING 1
-#include "lights.glsl"
 #include "bvh.glsl"
 #include "trace_scene.glsl"
 
@@ -65,9 +65,15 @@ float offset() {
     return trace.origin0.w;
 }
 
+// The BRDF toward l: c / pi for a Lambertian surface (lambertian), else
+// the model's, seen from v.
+vec3 reflected(Surface s, bool lambertian, vec3 l, vec3 v) {
+    return lambertian ? diffuse_color(s) / PI : brdf(s, l, v);
+}
+
 // The light reaching x (face normal n) from one emitter sample and every
-// light, times c / pi.
-vec3 direct(vec3 x, vec3 n, vec3 c) {
+// light, each times the BRDF toward it.
+vec3 direct(vec3 x, vec3 n, Surface s, bool lambertian, vec3 view) {
     vec3 sum = vec3(0.0);
     vec3 origin = x + n * offset();
     uint count = trace.counts.y;
@@ -102,7 +108,7 @@ vec3 direct(vec3 x, vec3 n, vec3 c) {
         // Short of the emitter, so that it does not hide itself.
         if (cos_x > 0.0 && cos_y > 0.0 && !bvh_any_hit(origin, w, r * (1.0 - 1e-4))) {
             float weight = balance(r2 / (cos_y * total), cos_x / PI);
-            sum += E.radiance.rgb * (cos_x * cos_y / r2 * total * weight);
+            sum += reflected(s, lambertian, w, view) * E.radiance.rgb * (cos_x * cos_y / r2 * total * weight);
         }
     }
     for (uint i = 0u; i < trace.counts.x; ++i) {
@@ -114,14 +120,15 @@ vec3 direct(vec3 x, vec3 n, vec3 c) {
         Light L = lights.light[i];
         float t_max = uint(L.position.w) == LIGHT_DIRECTIONAL ? FAR : distance(L.position.xyz, origin);
         if (!bvh_any_hit(origin, w, t_max)) {
-            sum += e;
+            sum += reflected(s, lambertian, w, view) * e;
         }
     }
-    return c / PI * sum;
+    return sum;
 }
 
-// One path's radiance back along the camera ray that met `first` at p0.
-vec3 path(Meeting first, vec3 p0) {
+// One path's radiance back along the camera ray (direction d) that met
+// `first` at p0.
+vec3 path(Meeting first, vec3 p0, vec3 d) {
     vec3 l = vec3(0.0);
     vec3 throughput = vec3(1.0);
     Meeting m = first;
@@ -134,10 +141,20 @@ vec3 path(Meeting first, vec3 p0) {
         if (vertex == 0u && m.outside) {
             l += M.emission.rgb;
         }
-        vec3 c = M.base.rgb * (1.0 - M.lobe.z);
         vec3 n = m.g;
-        l += throughput * direct(x, n, c);
-        throughput *= c;
+        Surface s = material_surface(M, n, NO_OVERRIDE);
+        uint model = s.code & 7u;
+        bool lambertian = model == MODEL_LAMBERT || model == MODEL_HEMISPHERICAL;
+        vec3 v = -d;
+        l += throughput * direct(x, n, s, lambertian, v);
+        // Cosine-weighted about n: f cos / pdf = f pi (c for Lambert).
+        float u1 = unit();
+        float phi = 2.0 * PI * unit();
+        vec3 a = normalize(cross(abs(n.x) > 0.5 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+        vec3 b = cross(n, a);
+        float r = sqrt(u1);
+        vec3 w = normalize(a * (r * cos(phi)) + b * (r * sin(phi)) + n * sqrt(1.0 - u1));
+        throughput *= lambertian ? diffuse_color(s) : brdf(s, w, v) * PI;
         if (vertex >= ROULETTE_FROM) {
             float survive = min(max(throughput.r, max(throughput.g, throughput.b)), 0.95);
             if (unit() >= survive) {
@@ -148,13 +165,6 @@ vec3 path(Meeting first, vec3 p0) {
         if (throughput == vec3(0.0)) {
             break;
         }
-        // Cosine-weighted about n: f cos / pdf = c.
-        float u1 = unit();
-        float phi = 2.0 * PI * unit();
-        vec3 s = normalize(cross(abs(n.x) > 0.5 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
-        vec3 t = cross(n, s);
-        float r = sqrt(u1);
-        vec3 w = normalize(s * (r * cos(phi)) + t * (r * sin(phi)) + n * sqrt(1.0 - u1));
         vec3 o = x + n * offset();
         BvhHit hit;
         if (!bvh_closest_hit(o, w, FAR, hit)) {
@@ -170,6 +180,7 @@ vec3 path(Meeting first, vec3 p0) {
         }
         m = next;
         x = o + w * hit.t;
+        d = w;
     }
     return l;
 }
@@ -190,7 +201,7 @@ void main() {
         Meeting first = triangle_meeting(hit);
         vec3 p0 = o + d * hit.t;
         for (uint k = 0u; k < trace.size.z; ++k) {
-            sum += path(first, p0);
+            sum += path(first, p0, d);
         }
     }
     vec4 so_far = frame == 0u ? vec4(0.0) : imageLoad(accumulated, ivec2(px));

@@ -4,6 +4,10 @@
 // Included after bvh.glsl by whitted.comp and pathtrace.comp.
 #ifndef UMBRA_TRACE_SCENE_GLSL
 #define UMBRA_TRACE_SCENE_GLSL
+#include "brdf.glsl"
+
+// A lighting override's word for none.
+#define NO_OVERRIDE 0xffffffffu
 
 struct TraceTriangle {
     vec4 n0; // the unit vertex normals
@@ -28,6 +32,19 @@ struct Meeting {
     bool outside; // from the front face, or the sphere's outside
     uint material;
 };
+
+// The BRDF's view of material M at unit normal n (on the viewer's side),
+// its model replaced by `override_model` unless that is NO_OVERRIDE; the
+// scratch direction from no tangent (brdf.glsl's fallback).
+Surface material_surface(TraceMaterial M, vec3 n, uint override_model) {
+    uint code = floatBitsToUint(M.emission.w);
+    if (override_model != NO_OVERRIDE) {
+        code = override_model | (code & ~7u);
+    }
+    float shape = uses_exponent(code & 7u) ? M.lobe.y : M.lobe.x;
+    vec3 t = scratch_direction(n, vec3(0.0), M.extra.z);
+    return make_surface(n, t, M.base.rgb, code, vec4(shape, M.lobe.z, M.lobe.w, M.extra.y), M.base.w);
+}
 
 // What a BVH hit meets: the interpolated vertex normal and the face's,
 // both turned to the ray's side.

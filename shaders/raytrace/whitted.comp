@@ -25,7 +25,6 @@
 #define RAY_STACK (MAX_DEPTH + 1)
 #define OPTICS_MIRROR 1u
 #define OPTICS_GLASS 2u
-#define NO_OVERRIDE 0xffffffffu
 const float FAR = 3.0e38;
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -113,13 +112,7 @@ vec3 leaving(vec3 p, vec3 g, vec3 dir) {
 // Emission, ambient and every light a shadow ray reaches, seen along d.
 vec3 local_radiance(Meeting m, vec3 p, vec3 d) {
     TraceMaterial M = materials.m[m.material];
-    uint code = floatBitsToUint(M.emission.w);
-    if (trace.counts.z != NO_OVERRIDE) {
-        code = trace.counts.z | (code & ~7u);
-    }
-    float shape = uses_exponent(code & 7u) ? M.lobe.y : M.lobe.x;
-    vec3 t = scratch_direction(m.n, vec3(0.0), M.extra.z);
-    Surface s = make_surface(m.n, t, M.base.rgb, code, vec4(shape, M.lobe.z, M.lobe.w, M.extra.y), M.base.w);
+    Surface s = material_surface(M, m.n, trace.counts.z);
     vec3 v = -d;
     vec3 sum = M.emission.rgb
         + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, 1.0);

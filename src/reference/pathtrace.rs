@@ -5,8 +5,10 @@
 //! bake but the scene; intersection is `bvh.rs`, the reference's own.
 //!
 //! - Materials: Lambertian, the diffuse colour c = base colour × texture ×
-//!   vertex colour × (1 − metallic) at the hit (ρ = c/π); specular lobes are
-//!   ignored. Emission is the material's (emissive texture included), from
+//!   vertex colour × (1 − metallic) at the hit (ρ = c/π); a material of
+//!   another lighting model has its BRDF (`brdf.rs`, at the face normal,
+//!   untextured but for the base colour), sampled by the same cosine-
+//!   weighted bounces (unbiased, noisier for sharp lobes). Emission is the material's (emissive texture included), from
 //!   the front face only. The normal is the hit triangle's own (its plane's,
 //!   toward the side the ray came from), as the bake's elements take it.
 //! - Back faces of single-sided materials absorb (a path that meets one
@@ -26,7 +28,7 @@
 //!   unless the scene's point lights stand for its emitters (the Cornell
 //!   box: then they are ignored and its emissive quad is the only light).
 //!   Every triangle blocks them, whatever its `casts_shadows` says.
-//! - Paths: cosine-weighted bounces (throughput × c), Russian roulette from
+//! - Paths: cosine-weighted bounces (throughput × c, or × f π), Russian roulette from
 //!   the fourth vertex on (survival max(throughput), at most 0.95), at most
 //!   `MAX_VERTICES` vertices.
 //! - Pixels: one camera ray through each pixel's centre (`raycast::
@@ -51,6 +53,7 @@
 
 use super::bvh::Bvh;
 use super::raycast::{base_color, irradiance, pinhole_ray, toward, Hit};
+use crate::scene::lighting::Model;
 use crate::scene::{LightKind, Scene};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -169,6 +172,15 @@ fn diffuse(scene: &Scene, hit: &Hit) -> DVec3 {
     base_color(scene, hit).truncate() * (1.0 - metallic)
 }
 
+/// The BRDF of a hit's material when it is not Lambertian (None: c/π),
+/// at normal `n`, untextured (the GPU path tracer reads no textures).
+fn glossy(scene: &Scene, hit: &Hit, n: DVec3) -> Option<super::brdf::Surface> {
+    let m = &scene.objects[hit.object].material;
+    let lambertian = matches!(m.lighting.model, Model::Lambert | Model::Hemispherical);
+    (!lambertian)
+        .then(|| super::raycast::surface(m, base_color(scene, hit).truncate(), glam::DVec4::ONE, n, DVec3::ZERO))
+}
+
 /// The emitted radiance at a hit (front faces only; the material's, as
 /// the emitter samples take it).
 fn emitted(scene: &Scene, hit: &Hit) -> DVec3 {
@@ -231,8 +243,9 @@ impl<'a> PathTracer<'a> {
     }
 
     /// Radiance reaching a hit's point directly from one emitter sample
-    /// and every light, times c/π, at the point `x` with normal `n`.
-    fn direct(&self, x: DVec3, n: DVec3, c: DVec3, [pick, u, v]: [f64; 3]) -> DVec3 {
+    /// and every light, each times the BRDF `f` toward it, at the point
+    /// `x` with normal `n`.
+    fn direct(&self, x: DVec3, n: DVec3, f: &dyn Fn(DVec3) -> DVec3, [pick, u, v]: [f64; 3]) -> DVec3 {
         let mut sum = DVec3::ZERO;
         let origin = x + n * (100.0 * self.epsilon);
         if let Some(&total) = self.cdf.last() {
@@ -252,7 +265,7 @@ impl<'a> PathTracer<'a> {
             if cos_x > 0.0 && cos_y > 0.0 && self.clear(origin, w, r) {
                 // pdf = 1 / total area; MIS against the bounce's pdf.
                 let weight = balance(r2 / (cos_y * total), cos_x / PI);
-                sum += e.radiance * cos_x * cos_y / r2 * total * weight;
+                sum += f(w) * e.radiance * cos_x * cos_y / r2 * total * weight;
             }
         }
         if !self.scene.lights_stand_for_emitters {
@@ -267,11 +280,11 @@ impl<'a> PathTracer<'a> {
                     _ => (l.position.as_dvec3() - origin).length(),
                 };
                 if self.clear(origin, w, distance) {
-                    sum += e;
+                    sum += f(w) * e;
                 }
             }
         }
-        c / PI * sum
+        sum
     }
 
     /// One sample of the radiance leaving `hit` back along its ray; the
@@ -294,9 +307,18 @@ impl<'a> PathTracer<'a> {
             let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
             let n = if face.dot(hit.dir) < 0.0 { face } else { -face };
             let x = tri.v[0] + (tri.v[1] - tri.v[0]) * hit.u + (tri.v[2] - tri.v[0]) * hit.v;
+            // Lambertian: c/π; another model: its BRDF at the face normal,
+            // toward the path's previous vertex.
+            let glossy = glossy(scene, &hit, n);
+            let f = |l: DVec3| glossy.as_ref().map_or(c / PI, |s| super::brdf::brdf(s, l, -hit.dir));
             let mut numbers = |k: usize| if vertex == 0 { first[k] } else { rng.unit() };
-            l += throughput * self.direct(x, n, c, [numbers(0), numbers(1), numbers(2)]);
-            throughput *= c;
+            l += throughput * self.direct(x, n, &f, [numbers(0), numbers(1), numbers(2)]);
+            // Cosine-weighted: f cos / pdf = f π (c for Lambert).
+            let (u1, u2) = if vertex == 0 { (first[3], first[4]) } else { (rng.unit(), rng.unit()) };
+            let (s, t) = n.any_orthonormal_pair();
+            let (r, phi) = (u1.sqrt(), 2.0 * PI * u2);
+            let w = (s * (r * phi.cos()) + t * (r * phi.sin()) + n * (1.0 - u1).sqrt()).normalize();
+            throughput *= if glossy.is_some() { f(w) * PI } else { c };
             if vertex >= ROULETTE_FROM {
                 let survive = throughput.max_element().min(0.95);
                 if rng.unit() >= survive {
@@ -307,11 +329,6 @@ impl<'a> PathTracer<'a> {
             if throughput == DVec3::ZERO {
                 break;
             }
-            // Cosine-weighted: f cos / pdf = c.
-            let (u1, u2) = if vertex == 0 { (first[3], first[4]) } else { (rng.unit(), rng.unit()) };
-            let (s, t) = n.any_orthonormal_pair();
-            let (r, phi) = (u1.sqrt(), 2.0 * PI * u2);
-            let w = (s * (r * phi.cos()) + t * (r * phi.sin()) + n * (1.0 - u1).sqrt()).normalize();
             match self.trace(x + n * (100.0 * self.epsilon), w) {
                 Some(h) => {
                     let le = emitted(scene, &h);

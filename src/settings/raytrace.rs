@@ -9,15 +9,14 @@
 //! (one primary ray a pixel), no environment yet, and no animation (its
 //! BVH is built at rest); each is refused with the object or setting
 //! named. The path tracer (`--path pathtrace`) refuses the same, and what
-//! it does not sample yet: glossy models, mirrors and glass
-//! (`reference::pathtrace`, its oracle, is Lambertian), and frames past
-//! `MAX_ACCUMULATED_PIXELS`.
+//! it does not sample: mirrors and glass, a lighting override (it shades
+//! every material by its own BRDF, as `reference::pathtrace`, its oracle,
+//! does), and frames past `MAX_ACCUMULATED_PIXELS`.
 //!
 //! Oracle: the tests below.
 
 use super::plan::{refuse, PlanError};
 use super::{Settings, Shading};
-use crate::scene::lighting::Model;
 use crate::scene::{AlphaMode, Optics, Scene};
 use glam::Vec4;
 
@@ -98,8 +97,9 @@ impl Settings {
     }
 
     /// What the path tracer adds to the Whitted tracer's refusals: it
-    /// samples the Lambertian BRDF alone (as `reference::pathtrace`, its
-    /// oracle, does), so glossy models, mirrors and glass are refused.
+    /// shades each material by its own BRDF (as `reference::pathtrace`,
+    /// its oracle, does), so a lighting override is refused, and it has no
+    /// perfect mirrors or glass.
     pub(super) fn pathtrace_allowed(&self, scene: &Scene) -> Result<(), PlanError> {
         let path = &self.path.origin;
         let (w, h) = self.size.value;
@@ -112,29 +112,22 @@ impl Settings {
                 ),
             );
         }
-        if let Some(model) = self.lighting.value.filter(|&m| m != Model::Lambert) {
+        if let Some(model) = self.lighting.value {
             return refuse(
                 &self.lighting.origin,
                 format!(
-                    "the path tracer ({path}) samples the Lambertian BRDF only, not the {} model: use lighting = \
-                     \"lambert\" with it",
+                    "the path tracer ({path}) shades each material by its own model, not one for all ({}): remove \
+                     the lighting override",
                     model.name()
                 ),
             );
         }
-        for o in &scene.objects {
-            let m = &o.material;
-            let what = if self.lighting.value.is_none() && m.lighting.model != Model::Lambert {
-                format!("uses the {} model; the path tracer samples the Lambertian BRDF only", m.lighting.model.name())
-            } else if m.optics != Optics::Opaque {
-                "is a mirror or glass, which the path tracer does not sample".into()
-            } else {
-                continue;
-            };
+        if let Some(o) = scene.objects.iter().find(|o| o.material.optics != Optics::Opaque) {
             return refuse(
                 path,
                 format!(
-                    "scene `{}`: object `{}`'s material {what}: use path = \"raytrace\" or a Lambertian material",
+                    "scene `{}`: object `{}` is a mirror or glass, which the path tracer does not sample: use path \
+                     = \"raytrace\"",
                     scene.name, o.name
                 ),
             );
