@@ -5,15 +5,17 @@
 //! oracle, with its own code:
 //! - one camera ray through each pixel's centre (`camera.rs`), its hit
 //!   found once, every sample of the pixel continuing from it;
-//! - Lambertian surfaces (c = base colour × (1 − metallic)), the face's
-//!   own normal; back faces of single-sided materials end the path;
+//! - each material's BRDF (brdf.glsl; Lambertian: c/π, c = base colour ×
+//!   (1 − metallic)) at the face's own normal, seen from the path's
+//!   previous vertex; back faces of single-sided materials end the path;
 //! - emissive triangles as area lights: next-event estimation to a point
 //!   drawn uniformly by area over all of them (one shadow ray a vertex),
 //!   and emission met by a bounce, combined by the balance heuristic;
 //!   point, spot and directional lights by a shadow ray each, unless the
 //!   scene's lights stand for its emitters (the Cornell box's 16 samples
 //!   of its light quad: then its quad is the light, not them);
-//! - cosine-weighted bounces, Russian roulette from the fourth vertex
+//! - cosine-weighted bounces (throughput × f π; c for Lambert: unbiased
+//!   for any lobe, noisy for a sharp one), Russian roulette from the fourth vertex
 //!   (survival max(throughput), at most 0.95), at most `MAX_VERTICES`;
 //! - PCG random numbers per pixel, seeded by the pixel, the frame and
 //!   the tracer's seed.
@@ -26,7 +28,8 @@
 //! diagonal along the face normal.
 //!
 //! Oracle: tests/pathtrace.rs (the Cornell box's image mean within 1% of
-//! `reference::pathtrace`'s at equal samples, the error against a long
+//! `reference::pathtrace`'s at equal samples, with Lambertian and with
+//! glossy blocks; the error against a long
 //! accumulation falling as 1/√spp, validation silent over an accumulation).
 
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle};
