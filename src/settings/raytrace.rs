@@ -26,31 +26,32 @@ pub const MAX_ACCUMULATED_PIXELS: u64 = 4096 * 4096;
 impl Settings {
     pub(super) fn raytrace_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
         let path = &self.path.origin;
+        let tracer = format!("the {} path ({path})", self.path.value.name());
         if self.shading.value != Shading::Phong {
             return refuse(
                 &self.shading.origin,
                 format!(
-                    "the ray tracer ({path}) shades each hit with its interpolated normal: use shading = \"phong\" \
-                     with it, or path = \"forward\""
+                    "{tracer} takes no shading method (the Whitted tracer interpolates normals, the path \
+                     tracer takes the face's): leave shading = \"phong\", or use path = \"forward\""
                 ),
             );
         }
         if !clip_planes.is_empty() {
             return refuse(
                 &self.clip_planes.origin,
-                format!("the ray tracer ({path}) does not clip: remove the clip planes or use path = \"forward\""),
+                format!("{tracer} does not clip: remove the clip planes or use path = \"forward\""),
             );
         }
         if self.lightmap.value {
             return refuse(
                 &self.lightmap.origin,
-                format!("the ray tracer ({path}) does not shade with lightmaps: use path = \"forward\""),
+                format!("{tracer} does not shade with lightmaps: use path = \"forward\""),
             );
         }
         if self.msaa.value > 1 {
             return refuse(
                 &self.msaa.origin,
-                format!("the ray tracer ({path}) traces one primary ray a pixel, not MSAA's samples: use msaa = 1"),
+                format!("{tracer} traces one camera ray a pixel, not MSAA's samples: use msaa = 1"),
             );
         }
         if scene.animation.is_some() {
@@ -67,7 +68,7 @@ impl Settings {
             return refuse(
                 path,
                 format!(
-                    "scene `{}` has an environment, which the ray tracer does not light with: remove it or use \
+                    "scene `{}` has an environment, which the ray tracers do not light with: remove it or use \
                      path = \"forward\"",
                     scene.name
                 ),
@@ -76,11 +77,11 @@ impl Settings {
         for o in &scene.objects {
             let m = &o.material;
             let what = if m.textures().next().is_some() {
-                "has textures, which the ray tracer does not read"
+                "has textures, which the ray tracers do not read"
             } else if m.alpha_mode != AlphaMode::Opaque {
-                "is alpha-masked or blended, which the ray tracer does not do (glass is its transparency)"
+                "is alpha-masked or blended, which the ray tracers do not do (glass is its transparency)"
             } else if !o.mesh.colors.is_empty() {
-                "is tinted by vertex colours, which the ray tracer does not read"
+                "is tinted by vertex colours, which the ray tracers do not read"
             } else {
                 continue;
             };
@@ -164,10 +165,10 @@ mod tests {
     fn what_the_ray_tracer_does_not_do_is_refused_by_name() {
         let mut s = raytrace();
         s.shading.set(Shading::Flat, flag("--shading"));
-        assert!(refused(&s).starts_with("--shading: the ray tracer (--path)"), "{}", refused(&s));
+        assert!(refused(&s).starts_with("--shading: the raytrace path (--path)"), "{}", refused(&s));
         let mut s = raytrace();
         s.clip_planes.set(vec![glam::Vec4::Y], flag("--clip"));
-        assert!(refused(&s).starts_with("--clip: the ray tracer (--path) does not clip"));
+        assert!(refused(&s).starts_with("--clip: the raytrace path (--path) does not clip"));
         let mut s = raytrace();
         s.ray_depth.set(0, flag("--ray-depth"));
         assert!(refused(&s).starts_with("--ray-depth: 0 is out of range"), "{}", refused(&s));
