@@ -1,4 +1,4 @@
-// The scene as the ray tracers read it (src/raytrace/whitted/upload.rs
+// The scene as the ray tracers read it (src/raytrace/trace_scene.rs
 // writes it): per triangle its vertex and geometric normals and material,
 // indexed by BvhHit.triangle, and the materials; set 1, bindings 0 and 1.
 // Included after bvh.glsl by whitted.comp and pathtrace.comp.

@@ -10,7 +10,7 @@
 // (dielectric.glsl). A child is pushed below the depth limit only, and
 // only when its weight reaches the pruning threshold in some channel.
 // Triangles through the BVH (bvh.glsl, hit from both sides), spheres by
-// section 59's test. Buffers: src/raytrace/whitted/upload.rs. CPU twin:
+// section 59's test. Buffers: src/raytrace/trace_scene.rs. CPU twin:
 // src/reference/whitted.rs.
 #define BVH_SET 0
 #define BVH_BINDING 1

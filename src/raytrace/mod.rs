@@ -9,10 +9,12 @@
 //! pass of the frame graph over the scene's triangles and analytic
 //! spheres; `ray_tree.rs` holds its limits. The progressive path tracer
 //! (`pathtrace/`, `--path pathtrace`) is another, accumulating over
-//! frames; both cast the primary rays of `camera.rs`.
+//! frames; both cast the primary rays of `camera.rs` into the scene's
+//! buffers of `trace_scene.rs`.
 
 pub mod bvh;
 pub mod camera;
 pub mod pathtrace;
 pub mod ray_tree;
+pub mod trace_scene;
 pub mod whitted;

@@ -33,7 +33,7 @@
 //! accumulation falling as 1/√spp, validation silent over an accumulation).
 
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle};
-use crate::raytrace::whitted::upload::TraceScene;
+use crate::raytrace::trace_scene::TraceScene;
 use crate::render::{RenderOptions, HDR_FORMAT};
 use crate::scene::{Camera, Scene};
 use crate::vk::bytes::{of_f32, of_u32};

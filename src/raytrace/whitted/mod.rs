@@ -4,7 +4,7 @@
 //! the post chain takes. Per pixel: the primary ray from the camera
 //! through the pixel's centre, then the ray tree searched depth-first on
 //! an explicit stack (`ray_tree.rs`: its depth, its pruning weight), as
-//! `reference::whitted` describes; the scene's buffers are `upload.rs`'s.
+//! `reference::whitted` describes; the scene's buffers are `trace_scene.rs`'s.
 //!
 //! Why primary rays from the camera, not from the G-buffer (section 63):
 //! the G-buffer's points are the rasterised tessellation's, which would
@@ -19,7 +19,6 @@
 //! probe shader; validation silent).
 
 pub mod probe;
-pub(super) mod upload;
 
 use crate::graph::{BufferHandle, FrameGraph, ImageHandle};
 use crate::render::{RenderOptions, HDR_FORMAT};
@@ -31,7 +30,7 @@ use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Context, Error, ImageDesc};
 use std::sync::Arc;
-pub use upload::TraceScene;
+use super::trace_scene::TraceScene;
 
 /// The shader's word for "no lighting override".
 const NO_OVERRIDE: u32 = u32::MAX;

@@ -1,5 +1,5 @@
-//! The scene as the ray tracer reads it (std430 storage buffers, laid out
-//! as `shaders/raytrace/whitted.comp` declares them):
+//! The scene as the ray tracers read it (std430 storage buffers, laid out
+//! as `shaders/raytrace/trace_scene.glsl` and `whitted.comp` declare them):
 //! - the BVH over the world triangles of every object but the analytic
 //!   spheres (`raytrace::bvh`, uploaded by `upload_bvh` alone; the path
 //!   tracer traces the spheres' tessellations, as its oracle does);
