@@ -23,7 +23,8 @@ bool refract_dielectric(vec3 l, vec3 n, float eta, out vec3 r) {
 // Section 45's exact Fresnel reflectance of unpolarised light, for
 // eta = eta2 / eta1 at incidence cosine c: with g = sqrt(eta^2 + c^2 - 1),
 // F = 1/2 (g - c)^2 / (g + c)^2 (1 + (c (g + c) - 1)^2 / (c (g - c) + 1)^2);
-// 1 where g^2 < 0 (total internal reflection).
+// 1 where g^2 < 0 (total internal reflection). brdf.glsl's fresnel_exact
+// takes F0, from which eta is always read as > 1: it cannot leave glass.
 float fresnel_dielectric(float eta, float c) {
     float g2 = eta * eta + c * c - 1.0;
     if (g2 < 0.0) {

@@ -15,6 +15,9 @@
 //!
 //! Lights are the scene's light block (`scene::light_block`), shared with
 //! the raster paths.
+//!
+//! Oracle: the tracers' images against their CPU references
+//! (tests/raytrace.rs, tests/pathtrace.rs), which read the scene itself.
 
 use crate::raytrace::bvh::Bvh;
 use crate::scene::{Material, Optics, Scene};
