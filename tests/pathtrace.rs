@@ -145,3 +145,45 @@ fn the_error_falls_as_one_over_the_root_of_the_samples() {
         }
     });
 }
+
+/// 256 frames of 1 sample a pixel accumulated (validation on through all
+/// of them) against one frame of 256 (8 dispatches of 32) from another
+/// seed, at 16 × 16: the same image mean, to the two estimates' noise
+/// (one dispatch of 256 measured 26% dark on lavapipe, before frames were
+/// split: `SAMPLES_PER_DISPATCH`); and a camera move starts the
+/// accumulation again.
+#[test]
+fn a_long_accumulation_is_silent_and_sums_as_one_frame_of_its_samples() {
+    let size = 16;
+    with_gpu(|ctx| {
+        let scene = cornell_box();
+        let long = mean_luminance(&traced_at(ctx, &scene, size, (1, 256, 5)));
+        let once = mean_luminance(&traced_at(ctx, &scene, size, (256, 1, 6)));
+        let off = (long - once) / once;
+        eprintln!(
+            "{size}x{size}: 256 frames of 1 spp, mean {long:.5}; 1 frame of 256, {once:.5}: {:+.3}%",
+            100.0 * off
+        );
+        assert!(off.abs() < 0.02, "{off}");
+        let (renderer, plan) = common::renderer(ctx, scene, &sized_settings(size, 1));
+        for _ in 0..3 {
+            renderer.render(&plan.frame).unwrap();
+        }
+        assert_eq!(renderer.path_tracer().unwrap().frames(), 3);
+        // A frame seen from elsewhere starts again, and so does the next
+        // one from the first view.
+        let mut moved = renderer.scene.camera;
+        moved.position.x += 0.01;
+        let (ldr, _) = renderer.readbacks(&plan.frame).unwrap();
+        {
+            let mut graph = umbra::graph::FrameGraph::new();
+            let images = renderer.declare_view(&mut graph, &plan.frame, &moved);
+            umbra::render::declare_readbacks(&mut graph, &images, &umbra::render::Readbacks { ldr: &ldr, hdr: None });
+            graph.execute(ctx).unwrap();
+        }
+        assert_eq!(renderer.path_tracer().unwrap().frames(), 1, "a new view starts again");
+        renderer.render(&plan.frame).unwrap();
+        renderer.render(&plan.frame).unwrap();
+        assert_eq!(renderer.path_tracer().unwrap().frames(), 2);
+    });
+}

@@ -39,8 +39,8 @@ layout(push_constant) uniform Trace {
     vec4 dir0;
     vec4 dir_x;
     vec4 dir_y;
-    uvec4 size;   // width, height, samples this frame, frames summed before (0: start again)
-    uvec4 counts; // lights (0 where they stand for the emitters), emitters, the seed
+    uvec4 size;   // width, height, samples this dispatch, frames summed before (0: start again)
+    uvec4 counts; // lights (0 where they stand for the emitters), emitters, the seed, the dispatch in the frame
 } trace;
 
 // PCG (O'Neill's RXS M XS, 32-bit state), one stream per invocation.
@@ -191,7 +191,8 @@ void main() {
         return;
     }
     uint frame = trace.size.w;
-    rng = pcg_hash(px.y * trace.size.x + px.x + pcg_hash(frame + pcg_hash(trace.counts.z)));
+    uint dispatch = trace.counts.w;
+    rng = pcg_hash(px.y * trace.size.x + px.x + pcg_hash(frame + pcg_hash(dispatch + pcg_hash(trace.counts.z))));
     vec2 at = vec2(px) + 0.5;
     vec3 o = trace.origin0.xyz + at.x * trace.origin_x.xyz + at.y * trace.origin_y.xyz;
     vec3 d = normalize(trace.dir0.xyz + at.x * trace.dir_x.xyz + at.y * trace.dir_y.xyz);
@@ -204,7 +205,7 @@ void main() {
             sum += path(first, p0, d);
         }
     }
-    vec4 so_far = frame == 0u ? vec4(0.0) : imageLoad(accumulated, ivec2(px));
+    vec4 so_far = frame == 0u && dispatch == 0u ? vec4(0.0) : imageLoad(accumulated, ivec2(px));
     so_far += vec4(sum, float(trace.size.z));
     imageStore(accumulated, ivec2(px), so_far);
     imageStore(radiance, ivec2(px), vec4(so_far.rgb / so_far.a, 1.0));

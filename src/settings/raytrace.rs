@@ -48,6 +48,11 @@ impl Settings {
                 format!("{tracer} does not shade with lightmaps: use path = \"forward\""),
             );
         }
+        // The depth view would cull the trace, and with it a frame of the
+        // path tracer's accumulation.
+        if self.show.value == crate::settings::Show::Depth {
+            return refuse(&self.show.origin, format!("{tracer} shows the final image only: use show = \"final\""));
+        }
         if self.msaa.value > 1 {
             return refuse(
                 &self.msaa.origin,

@@ -20,7 +20,8 @@
 //! - PCG random numbers per pixel, seeded by the pixel, the frame and
 //!   the tracer's seed.
 //!
-//! `spp` samples a pixel each frame, summed into an accumulation image
+//! `spp` samples a pixel each frame (in dispatches of at most
+//! `SAMPLES_PER_DISPATCH`), summed into an accumulation image
 //! kept across frames (rgb the sum, a the count) whose mean is the frame's
 //! radiance: a still render (`umbra render`) is one frame of `spp`
 //! samples; the viewer's frames accumulate until the camera moves or the
@@ -48,6 +49,13 @@ use std::sync::{Arc, Mutex};
 pub const SPP: std::ops::RangeInclusive<u32> = 1..=4096;
 /// The most vertices of a path (`MAX_VERTICES` in pathtrace.comp).
 pub const MAX_VERTICES: u32 = 64;
+/// The most samples one dispatch traces a pixel: a frame of more is
+/// several dispatches. Measured on lavapipe 22.3 (tests/pathtrace.rs):
+/// in one invocation, paths past about the 190th on the Cornell box add
+/// nothing (the mean of 256 in one dispatch came out 26% dark, of 512
+/// 63%), as llvmpipe's loop limiter ends a shader's loops after 65535
+/// iterations; 32 stays well inside it.
+pub const SAMPLES_PER_DISPATCH: u32 = 32;
 
 /// What the accumulation has summed so far.
 struct Accumulation {
@@ -181,9 +189,12 @@ impl PathTracer {
             });
         }
         let extra = [self.scene.offset, self.emitter_area, 0.0, 0.0, 0.0, 0.0];
-        let mut constants = super::camera::ray_constants(camera, (w, h), extra);
-        constants.extend(of_u32(&[w, h, spp, a.frames]));
-        constants.extend(of_u32(&[self.lights, self.emitter_count, a.seed, 0]));
+        let rays = super::camera::ray_constants(camera, (w, h), extra);
+        // (samples, the dispatch's number in the frame) per dispatch.
+        let chunks: Vec<(u32, u32)> = (0..spp.div_ceil(SAMPLES_PER_DISPATCH))
+            .map(|k| ((spp - k * SAMPLES_PER_DISPATCH).min(SAMPLES_PER_DISPATCH), k))
+            .collect();
+        let (frame, seed) = (a.frames, a.seed);
         a.frames += 1;
         a.view = Some((*camera, w, h));
         drop(a);
@@ -193,15 +204,25 @@ impl PathTracer {
         let materials = graph.import_buffer(&self.scene.materials, uploaded, None);
         let emitters = graph.import_buffer(&self.emitters, uploaded, None);
         let radiance = graph.create_image("path traced radiance", ImageDesc::new(w, h, HDR_FORMAT));
-        let mut pass = graph.compute_pass("path tracer", &self.pipeline).read(lights);
-        for b in bvh {
-            pass = pass.read(b);
+        for (samples, k) in chunks {
+            let mut constants = rays.clone();
+            constants.extend(of_u32(&[w, h, samples, frame]));
+            constants.extend(of_u32(&[self.lights, self.emitter_count, seed, k]));
+            let name = if k == 0 {
+                "path tracer".to_string()
+            } else {
+                format!("path tracer, samples {}+", k * SAMPLES_PER_DISPATCH)
+            };
+            let mut pass = graph.compute_pass(&name, &self.pipeline).read(lights);
+            for &b in &bvh {
+                pass = pass.read(b);
+            }
+            (pass.read(triangles).read(materials).read(emitters))
+                .read_write(accumulated)
+                .write(radiance)
+                .constants(&constants)
+                .dispatch([w, h, 1]);
         }
-        (pass.read(triangles).read(materials).read(emitters))
-            .read_write(accumulated)
-            .write(radiance)
-            .constants(&constants)
-            .dispatch([w, h, 1]);
         radiance
     }
 }

@@ -20,6 +20,7 @@
 
 pub mod probe;
 
+use super::trace_scene::TraceScene;
 use crate::graph::{BufferHandle, FrameGraph, ImageHandle};
 use crate::render::{RenderOptions, HDR_FORMAT};
 use crate::scene::lighting::Model;
@@ -30,7 +31,6 @@ use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Context, Error, ImageDesc};
 use std::sync::Arc;
-use super::trace_scene::TraceScene;
 
 /// The shader's word for "no lighting override".
 const NO_OVERRIDE: u32 = u32::MAX;
