@@ -20,6 +20,7 @@ use crate::scene::lighting::{Lighting, Model};
 use crate::scene::stereo::Stereo;
 use crate::scene::{Scene, MAX_LIGHTS};
 use crate::vk::adapter::MAX_CLIP_PLANES;
+pub use super::raytrace::RayTree;
 use glam::Vec4;
 
 /// The largest image side the renderer takes.
@@ -110,17 +111,6 @@ pub enum Path {
     /// The progressive path tracer (`raytrace/pathtrace`), this many
     /// samples a pixel a frame.
     Pathtrace { spp: u32 },
-}
-
-/// The Whitted tracer's ray tree (lecture section 57).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct RayTree {
-    /// The deepest ray: 1 is the primary ray alone (`ray_tree::DEPTHS`).
-    pub depth: u32,
-    /// Shadow rays to every light (off only when `shadows = "none"` was
-    /// said outright: maps and volumes name shadow rays here, as on the
-    /// software path).
-    pub shadow_rays: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -341,20 +331,7 @@ impl Settings {
             return refuse(&self.ssao_params.origin.sub(key), message);
         }
         self.check_msaa()?;
-        let depths = crate::raytrace::ray_tree::DEPTHS;
-        if !depths.contains(&self.ray_depth.value) {
-            return refuse(
-                &self.ray_depth.origin,
-                format!("{} is out of range: the ray tree's depth must be {depths:?}", self.ray_depth.value),
-            );
-        }
-        let spps = crate::raytrace::pathtrace::SPP;
-        if !spps.contains(&self.spp.value) {
-            return refuse(
-                &self.spp.origin,
-                format!("{} is out of range: samples a pixel a frame must be {spps:?}", self.spp.value),
-            );
-        }
+        self.check_tracers()?;
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));

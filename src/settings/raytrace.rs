@@ -23,7 +23,37 @@ use glam::Vec4;
 /// The most pixels the path tracer accumulates (4096 × 4096: 256 MiB of sums).
 pub const MAX_ACCUMULATED_PIXELS: u64 = 4096 * 4096;
 
+/// The Whitted tracer's ray tree (lecture section 57).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RayTree {
+    /// The deepest ray: 1 is the primary ray alone (`ray_tree::DEPTHS`).
+    pub depth: u32,
+    /// Shadow rays to every light (off only when `shadows = "none"` was
+    /// said outright: maps and volumes name shadow rays here, as on the
+    /// software path).
+    pub shadow_rays: bool,
+}
+
 impl Settings {
+    /// The tracers' values each in its range (`check_values`' part).
+    pub(super) fn check_tracers(&self) -> Result<(), PlanError> {
+        let depths = crate::raytrace::ray_tree::DEPTHS;
+        if !depths.contains(&self.ray_depth.value) {
+            return refuse(
+                &self.ray_depth.origin,
+                format!("{} is out of range: the ray tree's depth must be {depths:?}", self.ray_depth.value),
+            );
+        }
+        let spps = crate::raytrace::pathtrace::SPP;
+        if !spps.contains(&self.spp.value) {
+            return refuse(
+                &self.spp.origin,
+                format!("{} is out of range: samples a pixel a frame must be {spps:?}", self.spp.value),
+            );
+        }
+        Ok(())
+    }
+
     pub(super) fn raytrace_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
         let path = &self.path.origin;
         let tracer = format!("the {} path ({path})", self.path.value.name());
@@ -145,7 +175,7 @@ impl Settings {
 #[cfg(test)]
 mod tests {
     use super::super::plan::tests::{flag, refused};
-    use super::super::plan::RayTree;
+    use super::RayTree;
     use super::super::{RenderPath, Settings, Shading, Shadows};
     use crate::scene::cornell::cornell_box;
 
