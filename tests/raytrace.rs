@@ -164,3 +164,20 @@ fn the_shaders_fresnel_conserves_energy_and_reflects_totally_past_the_critical_a
         assert!((r1 - r2).abs() < 1e-4, "slab at {deg}°: {r1} outside, {r2} inside");
     }
 }
+
+/// Where nothing mirrors or refracts, the tracer is the ray caster with
+/// shadow rays: the Cornell box (16 point lights, each a shadow ray)
+/// against `reference::raycast`'s render with shadows, the oracle of the
+/// raster paths, which shares no code with `reference::whitted`.
+#[test]
+fn the_cornell_box_traced_is_the_ray_casters_with_shadows() {
+    let scene = umbra::scene::cornell::cornell_box();
+    let traced = with(common::sized(96, 96), |s| s.path.code(RenderPath::Raytrace));
+    let cast = with(common::sized(96, 96), |s| s.shadows.code(umbra::settings::Shadows::Maps));
+    let options = plan(&scene, &cast).frame;
+    let reference = common::reference(&scene, &cast).display(options.exposure as f64);
+    let frame = common::render(scene, &traced);
+    let mean = flip_mean(&reference, &frame.ldr, 96, 96, None);
+    eprintln!("Cornell box traced vs the ray caster with shadow rays: mean FLIP {mean:.2e} (bound {TRACE_FLIP})");
+    assert!(mean < TRACE_FLIP, "{mean}");
+}

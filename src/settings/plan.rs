@@ -11,6 +11,7 @@
 //! Oracle: the tests below (each rule refused with its origin named, and a
 //! plan for every choice the viewer cycles).
 
+pub use super::raytrace::RayTree;
 use super::{
     Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show, Sourced,
     SsaoSettings, Visibility,
@@ -20,7 +21,6 @@ use crate::scene::lighting::{Lighting, Model};
 use crate::scene::stereo::Stereo;
 use crate::scene::{Scene, MAX_LIGHTS};
 use crate::vk::adapter::MAX_CLIP_PLANES;
-pub use super::raytrace::RayTree;
 use glam::Vec4;
 
 /// The largest image side the renderer takes.

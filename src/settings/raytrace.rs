@@ -175,8 +175,8 @@ impl Settings {
 #[cfg(test)]
 mod tests {
     use super::super::plan::tests::{flag, refused};
-    use super::RayTree;
     use super::super::{RenderPath, Settings, Shading, Shadows};
+    use super::RayTree;
     use crate::scene::cornell::cornell_box;
 
     fn raytrace() -> Settings {
