@@ -12,13 +12,23 @@
 //! patches hit by subdivision and Newton (section 60) in `bezier/`.
 //!
 //! The BVH itself uses only `glam` and the scene model; `query.rs` runs it
-//! on the GPU.
+//! on the GPU. The Whitted tracer (`whitted/`, `--path raytrace`) is a
+//! compute pass of the frame graph over the scene's triangles and analytic
+//! spheres; `ray_tree.rs` holds its limits. The progressive path tracer
+//! (`pathtrace/`, `--path pathtrace`) is another, accumulating over
+//! frames; both cast the primary rays of `camera.rs` into the scene's
+//! buffers of `trace_scene.rs`.
 
 pub mod bezier;
 pub mod bvh;
+pub mod camera;
 pub mod csg;
+pub mod pathtrace;
 pub mod query;
+pub mod ray_tree;
 pub mod sah;
 pub mod scene_bvh;
 pub mod slabs;
+pub mod trace_scene;
 pub mod traverse;
+pub mod whitted;

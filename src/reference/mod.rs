@@ -16,3 +16,4 @@ pub mod pathtrace;
 pub mod raycast;
 pub mod shadow;
 pub mod texture;
+pub mod whitted;

@@ -15,6 +15,7 @@ pub mod file;
 mod glow;
 pub mod msaa;
 pub mod plan;
+mod raytrace;
 pub mod ssao;
 
 pub use choices::{
@@ -202,6 +203,11 @@ pub struct Settings {
     pub read_hdr: bool,
     /// Glow around emitters (lecture section 53).
     pub glow: Sourced<GlowSettings>,
+    /// The ray tracer's deepest ray tree (`--ray-depth`, `[render]
+    /// ray_depth`): 1 is the primary ray alone.
+    pub ray_depth: Sourced<u32>,
+    /// The path tracer's samples a pixel a frame (`--spp`, `[render] spp`).
+    pub spp: Sourced<u32>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -234,6 +240,8 @@ impl Default for Settings {
             anisotropy: Sourced::default_value(true),
             read_hdr: false,
             glow: Sourced::default_value(GlowSettings::default()),
+            ray_depth: Sourced::default_value(crate::raytrace::ray_tree::DEFAULT_DEPTH),
+            spp: Sourced::default_value(1),
         }
     }
 }

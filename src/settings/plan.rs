@@ -11,6 +11,7 @@
 //! Oracle: the tests below (each rule refused with its origin named, and a
 //! plan for every choice the viewer cycles).
 
+pub use super::raytrace::RayTree;
 use super::{
     Aov, OpenCasters, Origin, PositionSource, RenderPath, Settings, Shading, ShadowMapSettings, Shadows, Show, Sourced,
     SsaoSettings, Visibility,
@@ -104,6 +105,12 @@ pub enum Path {
         maps: Option<ShadowMapSettings>,
         ssao: Option<SsaoSettings>,
     },
+    /// Whitted ray tracing in compute (`raytrace/whitted`): primary rays
+    /// from the camera, the ray tree to its depth.
+    Raytrace(RayTree),
+    /// The progressive path tracer (`raytrace/pathtrace`), this many
+    /// samples a pixel a frame.
+    Pathtrace { spp: u32 },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,6 +158,7 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shading::Gouraud,
             Path::Forward { lighting: ForwardLighting::PerPixel { shading, .. }, .. } => pixel(shading),
             Path::Deferred { shading, .. } => pixel(shading),
+            Path::Raytrace(_) | Path::Pathtrace { .. } => Shading::Phong,
         }
     }
 
@@ -166,6 +174,8 @@ impl Technique {
             Path::Forward { lighting: ForwardLighting::Gouraud, .. } => Shadows::None,
             Path::Deferred { maps: Some(_), .. } => Shadows::Maps,
             Path::Deferred { maps: None, .. } => Shadows::None,
+            // Shadow rays, which no raster technique names.
+            Path::Raytrace(_) | Path::Pathtrace { .. } => Shadows::None,
         }
     }
 
@@ -195,12 +205,20 @@ impl Technique {
     pub fn deferred(&self) -> Option<PositionSource> {
         match self.path {
             Path::Deferred { position, .. } => Some(position),
-            Path::Forward { .. } => None,
+            Path::Forward { .. } | Path::Raytrace(_) | Path::Pathtrace { .. } => None,
         }
     }
 
     pub fn baked(&self) -> bool {
         matches!(self.path, Path::Forward { baked: true, .. })
+    }
+
+    /// The ray tracer's tree (None: a raster path).
+    pub fn ray_tree(&self) -> Option<RayTree> {
+        match self.path {
+            Path::Raytrace(tree) => Some(tree),
+            _ => None,
+        }
     }
 
     /// A material's lighting under this technique's override.
@@ -314,6 +332,7 @@ impl Settings {
             return refuse(&self.ssao_params.origin.sub(key), message);
         }
         self.check_msaa()?;
+        self.check_tracers()?;
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -350,12 +369,13 @@ impl Settings {
         }
         match (self.path.value, needs_gbuffer.into_iter().flatten().next()) {
             (RenderPath::Forward, Some(_)) if self.path.is_default() => Ok(RenderPath::Deferred),
-            (RenderPath::Software, Some(origin)) => refuse(
+            (RenderPath::Software | RenderPath::Raytrace | RenderPath::Pathtrace, Some(origin)) => refuse(
                 origin,
                 format!(
-                    "shows the deferred path's G-buffer, and {} chooses the software path, which has none: use path \
-                     = \"deferred\"",
-                    self.path.origin
+                    "shows the deferred path's G-buffer, and {} chooses the {} path, which has none: use path = \
+                     \"deferred\"",
+                    self.path.origin,
+                    self.path.value.name()
                 ),
             ),
             (RenderPath::Forward, Some(origin)) => refuse(
@@ -467,6 +487,16 @@ impl Settings {
                     }
                 };
                 Path::Forward { lighting, baked: self.lightmap.value }
+            }
+            RenderPath::Raytrace => {
+                self.raytrace_allowed(scene, &clip_planes)?;
+                let shadow_rays = self.shadows.is_default() || self.shadows.value != Shadows::None;
+                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays })
+            }
+            RenderPath::Pathtrace => {
+                self.raytrace_allowed(scene, &clip_planes)?;
+                self.pathtrace_allowed(scene)?;
+                Path::Pathtrace { spp: self.spp.value }
             }
         };
         let glow = self.glow_planned(scene)?;
@@ -701,9 +731,18 @@ pub(crate) mod tests {
                     s.shading.code(shading);
                     s.path.code(path);
                     match s.plan(&cornell_box()) {
+                        // The ray tracer's shadows are shadow rays.
+                        Ok(p) if path == RenderPath::Raytrace => {
+                            assert_eq!(p.technique.ray_tree().unwrap().shadow_rays, shadows != Shadows::None);
+                            assert_eq!(p.technique.shading(), shading);
+                        }
+                        Ok(p) if path == RenderPath::Pathtrace => assert_eq!(p.technique.shading(), shading),
                         Ok(p) => {
                             assert_eq!(p.technique.shadows(), shadows);
                             assert_eq!(p.technique.shading(), shading);
+                        }
+                        Err(e) if matches!(path, RenderPath::Raytrace | RenderPath::Pathtrace) => {
+                            assert!(shading != Shading::Phong, "{e}")
                         }
                         Err(e) => assert!(shading == Shading::Gouraud || shadows.volumes(), "{e}"),
                     }

@@ -1,0 +1,218 @@
+//! What the Whitted ray tracer (`--path raytrace`, `raytrace/whitted`)
+//! takes and refuses. Its shadows are shadow rays, always exact, so the
+//! raster shadow techniques have nothing to choose there: a file's or
+//! flag's `maps` or `volumes` name shadow rays (as on the software path),
+//! and only `shadows = "none"` said outright turns them off. It shades
+//! every hit with interpolated normals (no Gouraud or flat shading), reads
+//! no textures (no descriptor arrays on lavapipe) or vertex colours, has no alpha masks or
+//! blending (glass is its transparency), no clip planes, lightmaps or MSAA
+//! (one primary ray a pixel), no environment yet, and no animation (its
+//! BVH is built at rest); each is refused with the object or setting
+//! named. The path tracer (`--path pathtrace`) refuses the same, and what
+//! it does not sample: mirrors and glass, a lighting override (it shades
+//! every material by its own BRDF, as `reference::pathtrace`, its oracle,
+//! does), and frames past `MAX_ACCUMULATED_PIXELS`.
+//!
+//! Oracle: the tests below.
+
+use super::plan::{refuse, PlanError};
+use super::{Settings, Shading};
+use crate::scene::{AlphaMode, Optics, Scene};
+use glam::Vec4;
+
+/// The most pixels the path tracer accumulates (4096 × 4096: 256 MiB of sums).
+pub const MAX_ACCUMULATED_PIXELS: u64 = 4096 * 4096;
+
+/// The Whitted tracer's ray tree (lecture section 57).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RayTree {
+    /// The deepest ray: 1 is the primary ray alone (`ray_tree::DEPTHS`).
+    pub depth: u32,
+    /// Shadow rays to every light (off only when `shadows = "none"` was
+    /// said outright: maps and volumes name shadow rays here, as on the
+    /// software path).
+    pub shadow_rays: bool,
+}
+
+impl Settings {
+    /// The tracers' values each in its range (`check_values`' part).
+    pub(super) fn check_tracers(&self) -> Result<(), PlanError> {
+        let depths = crate::raytrace::ray_tree::DEPTHS;
+        if !depths.contains(&self.ray_depth.value) {
+            return refuse(
+                &self.ray_depth.origin,
+                format!("{} is out of range: the ray tree's depth must be {depths:?}", self.ray_depth.value),
+            );
+        }
+        let spps = crate::raytrace::pathtrace::SPP;
+        if !spps.contains(&self.spp.value) {
+            return refuse(
+                &self.spp.origin,
+                format!("{} is out of range: samples a pixel a frame must be {spps:?}", self.spp.value),
+            );
+        }
+        Ok(())
+    }
+
+    pub(super) fn raytrace_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
+        let path = &self.path.origin;
+        let tracer = format!("the {} path ({path})", self.path.value.name());
+        if self.shading.value != Shading::Phong {
+            return refuse(
+                &self.shading.origin,
+                format!(
+                    "{tracer} takes no shading method (the Whitted tracer interpolates normals, the path \
+                     tracer takes the face's): leave shading = \"phong\", or use path = \"forward\""
+                ),
+            );
+        }
+        if !clip_planes.is_empty() {
+            return refuse(
+                &self.clip_planes.origin,
+                format!("{tracer} does not clip: remove the clip planes or use path = \"forward\""),
+            );
+        }
+        if self.lightmap.value {
+            return refuse(
+                &self.lightmap.origin,
+                format!("{tracer} does not shade with lightmaps: use path = \"forward\""),
+            );
+        }
+        // The depth view would cull the trace, and with it a frame of the
+        // path tracer's accumulation.
+        if self.show.value == crate::settings::Show::Depth {
+            return refuse(&self.show.origin, format!("{tracer} shows the final image only: use show = \"final\""));
+        }
+        if self.msaa.value > 1 {
+            return refuse(
+                &self.msaa.origin,
+                format!("{tracer} traces one camera ray a pixel, not MSAA's samples: use msaa = 1"),
+            );
+        }
+        if scene.animation.is_some() {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}` is animated, and the ray tracers build their BVH once, at rest: use path = \
+                     \"forward\"",
+                    scene.name
+                ),
+            );
+        }
+        if scene.environment.is_some() {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}` has an environment, which the ray tracers do not light with: remove it or use \
+                     path = \"forward\"",
+                    scene.name
+                ),
+            );
+        }
+        for o in &scene.objects {
+            let m = &o.material;
+            let what = if m.textures().next().is_some() {
+                "has textures, which the ray tracers do not read"
+            } else if m.alpha_mode != AlphaMode::Opaque {
+                "is alpha-masked or blended, which the ray tracers do not do (glass is its transparency)"
+            } else if !o.mesh.colors.is_empty() {
+                "is tinted by vertex colours, which the ray tracers do not read"
+            } else {
+                continue;
+            };
+            return refuse(
+                path,
+                format!(
+                    "scene `{}`: object `{}`'s material {what}: use path = \"forward\", or an untextured opaque \
+                     material",
+                    scene.name, o.name
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// What the path tracer adds to the Whitted tracer's refusals: it
+    /// shades each material by its own BRDF (as `reference::pathtrace`,
+    /// its oracle, does), so a lighting override is refused, and it has no
+    /// perfect mirrors or glass.
+    pub(super) fn pathtrace_allowed(&self, scene: &Scene) -> Result<(), PlanError> {
+        let path = &self.path.origin;
+        let (w, h) = self.size.value;
+        if w as u64 * h as u64 > MAX_ACCUMULATED_PIXELS {
+            return refuse(
+                &self.size.origin,
+                format!(
+                    "the path tracer ({path}) keeps a 16-byte sum a pixel across frames: {w}x{h} is more than its \
+                     {MAX_ACCUMULATED_PIXELS} pixels; use a smaller size"
+                ),
+            );
+        }
+        if let Some(model) = self.lighting.value {
+            return refuse(
+                &self.lighting.origin,
+                format!(
+                    "the path tracer ({path}) shades each material by its own model, not one for all ({}): remove \
+                     the lighting override",
+                    model.name()
+                ),
+            );
+        }
+        if let Some(o) = scene.objects.iter().find(|o| o.material.optics != Optics::Opaque) {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}`: object `{}` is a mirror or glass, which the path tracer does not sample: use path \
+                     = \"raytrace\"",
+                    scene.name, o.name
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::plan::tests::{flag, refused};
+    use super::super::{RenderPath, Settings, Shading, Shadows};
+    use super::RayTree;
+    use crate::scene::cornell::cornell_box;
+
+    fn raytrace() -> Settings {
+        let mut s = Settings::default();
+        s.path.set(RenderPath::Raytrace, flag("--path"));
+        s
+    }
+
+    #[test]
+    fn shadow_rays_are_on_unless_none_is_said_outright() {
+        let tree = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap();
+        let mut s = raytrace();
+        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true });
+        s.shadows.set(Shadows::Maps, flag("--shadows"));
+        assert!(tree(&s).shadow_rays);
+        s.shadows.set(Shadows::None, flag("--shadows"));
+        assert!(!tree(&s).shadow_rays);
+    }
+
+    #[test]
+    fn what_the_ray_tracer_does_not_do_is_refused_by_name() {
+        let mut s = raytrace();
+        s.shading.set(Shading::Flat, flag("--shading"));
+        assert!(refused(&s).starts_with("--shading: the raytrace path (--path)"), "{}", refused(&s));
+        let mut s = raytrace();
+        s.clip_planes.set(vec![glam::Vec4::Y], flag("--clip"));
+        assert!(refused(&s).starts_with("--clip: the raytrace path (--path) does not clip"));
+        let mut s = raytrace();
+        s.ray_depth.set(0, flag("--ray-depth"));
+        assert!(refused(&s).starts_with("--ray-depth: 0 is out of range"), "{}", refused(&s));
+        let mut s = raytrace();
+        s.aovs.set(vec![crate::settings::Aov::Albedo], flag("--aov"));
+        assert!(refused(&s).contains("chooses the raytrace path, which has none"), "{}", refused(&s));
+        let mut scene = cornell_box();
+        scene.objects[0].material.alpha_mode = crate::scene::AlphaMode::Blend;
+        let e = raytrace().plan(&scene).unwrap_err().to_string();
+        assert!(e.contains(&format!("object `{}`'s material is alpha-masked", scene.objects[0].name)), "{e}");
+    }
+}
