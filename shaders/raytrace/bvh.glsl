@@ -121,54 +121,6 @@ void bvh_leave_instance(uint depth, vec3 o, vec3 d, vec3 inv, inout BvhWalk w) {
     }
 }
 
-// Whether the ray o + t d meets a triangle at 0 < t < t_max (shadow rays).
-bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
-    vec3 inv = bvh_inverse(d);
-    if (bvh_enters(0u, o, inv, t_max) < 0.0) {
-        return false;
-    }
-    BvhWalk w = BvhWalk(o, d, inv, 0u, false, BVH_NO_FLOOR);
-    uint stack[BVH_STACK];
-    uint depth = 0u;
-    uint i = 0u;
-    for (;;) {
-        BvhNode n = bvh_nodes.node[i];
-        BVH_COUNT(0);
-        if (n.count == (BVH_LEAF | BVH_INSTANCE)) {
-            i = bvh_enter_instance(n.first, o, d, depth, w);
-            continue;
-        }
-        if ((n.count & BVH_LEAF) != 0u) {
-            uint end = n.first + (n.count & ~BVH_LEAF);
-            for (uint k = n.first; k < end; ++k) {
-                float t;
-                vec2 uv;
-                BVH_COUNT(2);
-                if (bvh_triangle(k, w.o, w.d, t_max, t, uv)) {
-                    return true;
-                }
-            }
-        } else {
-            float a = bvh_enters(n.first, w.o, w.inv, t_max);
-            float b = bvh_enters(n.first + 1u, w.o, w.inv, t_max);
-            if (a >= 0.0 && b >= 0.0) {
-                stack[depth++] = a <= b ? n.first + 1u : n.first;
-                i = a <= b ? n.first : n.first + 1u;
-                continue;
-            }
-            if (a >= 0.0 || b >= 0.0) {
-                i = a >= 0.0 ? n.first : n.first + 1u;
-                continue;
-            }
-        }
-        bvh_leave_instance(depth, o, d, inv, w);
-        if (depth == 0u) {
-            return false;
-        }
-        i = stack[--depth];
-    }
-}
-
 // The nearest hit of bvh_closest_hit.
 struct BvhHit {
     float t;
@@ -177,9 +129,11 @@ struct BvhHit {
     bool front;    // the ray met its counter-clockwise face
 };
 
-// The nearest triangle the ray o + t d meets at 0 < t < t_max. A pushed
-// box is skipped when the ray enters it beyond the nearest hit so far.
-bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
+// The walk of both queries: the nearest triangle the ray o + t d meets at
+// 0 < t < t_max, or with `any` the first found (shadow rays). A pushed box
+// is skipped when the ray enters it beyond the nearest hit so far, as the
+// CPU twin (traverse.rs) does for both.
+bool bvh_walk(vec3 o, vec3 d, float t_max, bool any, out BvhHit hit) {
     hit = BvhHit(t_max, 0u, vec2(0.0), false);
     bool found = false;
     vec3 inv = bvh_inverse(d);
@@ -211,6 +165,9 @@ bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
                     uv = w.mirrored ? uv.yx : uv;
                     hit = BvhHit(t, w.base + floatBitsToUint(T.p0.w), uv, dot(T.n.xyz, w.d) < 0.0);
                     found = true;
+                    if (any) {
+                        return true;
+                    }
                 }
             }
         } else {
@@ -241,5 +198,15 @@ bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
             }
         }
     }
+}
+// Whether the ray o + t d meets a triangle at 0 < t < t_max (shadow rays).
+bool bvh_any_hit(vec3 o, vec3 d, float t_max) {
+    BvhHit hit;
+    return bvh_walk(o, d, t_max, true, hit);
+}
+
+// The nearest triangle the ray o + t d meets at 0 < t < t_max.
+bool bvh_closest_hit(vec3 o, vec3 d, float t_max, out BvhHit hit) {
+    return bvh_walk(o, d, t_max, false, hit);
 }
 #endif

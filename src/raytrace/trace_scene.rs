@@ -44,7 +44,7 @@ pub struct TraceScene {
 fn upload_bvh(ctx: &Arc<Context>, triangles: &[[Vec3; 3]]) -> Result<Vec<Buffer>, Error> {
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
     (Bvh::build(triangles).gpu_buffers().into_iter())
-        .map(|(name, bytes)| Ok(Buffer::with_data(ctx, &format!("ray tracer: BVH {name}"), storage, &bytes)?))
+        .map(|(name, bytes)| Buffer::with_data(ctx, &format!("ray tracer: BVH {name}"), storage, &bytes))
         .collect()
 }
 
