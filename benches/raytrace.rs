@@ -31,6 +31,7 @@ use umbra::raytrace::scene_bvh;
 use umbra::raytrace::traverse::Stats;
 use umbra::reference::raycast::{pinhole_ray, world_triangles};
 use umbra::scene::{LightKind, Scene};
+use umbra::test_random::Lcg;
 use umbra::vk::{Context, ContextOptions};
 
 const SIZE: (u32, u32) = (256, 192);
@@ -39,16 +40,6 @@ const RUNS: usize = 5;
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
-}
-
-/// A 64-bit LCG (Knuth's MMIX constants), uniform in [0, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn unit(&mut self) -> f32 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 40) as f32) / (1u64 << 24) as f32
-    }
 }
 
 /// The primary, shadow and bounce rays of `scene`.
@@ -83,7 +74,7 @@ fn rays(scene: &Scene, bvh: &Bvh) -> [(&'static str, Queries, Vec<Ray>); 3] {
             }
         });
         // Cosine-distributed about n (Malley: a disc point lifted).
-        let (a, b) = (random.unit() * std::f32::consts::TAU, random.unit());
+        let (a, b) = (random.unit() as f32 * std::f32::consts::TAU, random.unit() as f32);
         let (t1, t2) = n.any_orthonormal_pair();
         let d = t1 * a.cos() * b.sqrt() + t2 * a.sin() * b.sqrt() + n * (1.0 - b).sqrt();
         bounce.push(Ray { o: p, d, t_max: f32::MAX });

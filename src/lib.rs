@@ -25,5 +25,5 @@ pub mod settings;
 pub mod software;
 pub mod vk;
 
-#[cfg(test)]
-mod test_random;
+#[doc(hidden)]
+pub mod test_random;

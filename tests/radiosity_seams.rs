@@ -71,7 +71,8 @@ fn seam_samples(scene: &Scene, atlas: &Atlas, map: &Lightmap) -> Vec<(f64, f64)>
         if a.chart == c.chart || !smooth {
             continue;
         }
-        for s in [1.0 / 6.0, 0.5, 5.0 / 6.0] {
+        // Points the stitch does not fit (it takes (k + ½)/count, count ≥ 3).
+        for s in [0.13, 0.37, 0.71, 0.93] {
             let pa = a.lightmap[ia].lerp(a.lightmap[ja], s);
             let pb = c.lightmap[ib].lerp(c.lightmap[jb], s);
             let (ea, eb) = (lookup(map, pa), lookup(map, pb));

@@ -88,25 +88,20 @@ fn the_mirror_and_glass_scenes_match_the_cpu_reference() {
     });
 }
 
-/// T from the amplitude coefficients t_s, t_p in f64, written apart from
-/// any Fresnel reflectance: T = (η₂ cos θ₂)/(η₁ cos θ₁) (t_s² + t_p²)/2.
+/// T from the amplitude coefficients, apart from any Fresnel reflectance
+/// (`reference::whitted::transmittance`), at angle `theta` from `from`
+/// into `into`.
 fn transmittance(from: f64, into: f64, theta: f64) -> f64 {
-    let sin2 = from / into * theta.sin();
-    if sin2 >= 1.0 {
-        return 0.0;
-    }
-    let (c1, c2) = (theta.cos(), (1.0 - sin2 * sin2).sqrt());
-    let ts = 2.0 * from * c1 / (from * c1 + into * c2);
-    let tp = 2.0 * from * c1 / (into * c1 + from * c2);
-    into * c2 / (from * c1) * (ts * ts + tp * tp) / 2.0
+    umbra::reference::whitted::transmittance(from, into, theta.cos())
 }
 
 /// The shader's Fresnel reflectance R plus the amplitude coefficients' T
 /// is 1 to 1e-6 at every angle, into and out of glass; past the critical
 /// angle reflection is total and nothing refracts; the refracted ray obeys
 /// Snell's law. Then a slab: the light a ray leaves above and below it,
-/// summed over its internal bounces with the shader's weights at both
-/// faces, is all it brought.
+/// summed over its internal bounces with the shader's reflectances at both
+/// faces and the amplitude coefficients' transmittances (not 1 − R), is
+/// all it brought.
 #[test]
 fn the_shaders_fresnel_conserves_energy_and_reflects_totally_past_the_critical_angle() {
     let degrees = [0.0f32, 10.0, 25.0, 40.0, 41.0, 42.0, 50.0, 65.0, 80.0, 89.0];
@@ -139,15 +134,16 @@ fn the_shaders_fresnel_conserves_energy_and_reflects_totally_past_the_critical_a
     }
     eprintln!("worst |R + T - 1|: {worst:.1e}");
     assert!(worst < 1e-6);
-    // The slab: the entering split at θ, the inner one at the refracted
-    // angle (Snell's, in f64), both from the shader; the geometric series
-    // of its bounces.
+    // The slab: the shader's reflectance at θ outside and at the refracted
+    // angle (Snell's, in f64) inside, each face's transmittance from t_s,
+    // t_p; the geometric series of its bounces.
     let inner: Vec<(f32, f32, f32)> =
         degrees.iter().map(|d| (1.5f32, 1.0f32, ((d.to_radians() as f64).sin() / 1.5).asin() as f32)).collect();
     let inside = with_gpu(|ctx| umbra::raytrace::whitted::probe::dielectric_on_gpu(ctx, &inner).unwrap());
-    for ((deg, enter), exit) in degrees.iter().zip(&splits).zip(&inside) {
-        let (r1, t1) = (enter.reflected as f64, enter.transmitted as f64);
-        let (r2, t2) = (exit.reflected as f64, exit.transmitted as f64);
+    for (((deg, enter), exit), &(_, _, inner_angle)) in degrees.iter().zip(&splits).zip(&inside).zip(&inner) {
+        let theta = (*deg as f64).to_radians();
+        let (r1, t1) = (enter.reflected as f64, transmittance(1.0, 1.5, theta));
+        let (r2, t2) = (exit.reflected as f64, transmittance(1.5, 1.0, inner_angle as f64));
         let (mut up, mut down, mut w) = (r1, 0.0, t1);
         for _ in 0..64 {
             down += w * t2;
@@ -156,7 +152,11 @@ fn the_shaders_fresnel_conserves_energy_and_reflects_totally_past_the_critical_a
             w *= r2;
         }
         eprintln!("slab at {deg}°: reflected {up:.7} + transmitted {down:.7} - 1 = {:+.1e}", up + down - 1.0);
-        assert!((up + down - 1.0).abs() < 1e-6, "slab at {deg}°");
+        // At 89° the inner ray lies 0.01° inside the critical angle, where
+        // R's slope (about 10³ a radian) turns the f32 angle's rounding
+        // into 1e-5: there the bound is the conditioning's.
+        let bound = if *deg < 85.0 { 1e-6 } else { 1e-4 };
+        assert!((up + down - 1.0).abs() < bound, "slab at {deg}°");
         // Reciprocity (Stokes): the inner face reflects as the outer one;
         // measured 1.7e-5 apart at 89°, where the probe's f32 cosine of
         // the grazing ray (0.017) carries the error, below 1e-7 elsewhere.
@@ -168,7 +168,8 @@ fn the_shaders_fresnel_conserves_energy_and_reflects_totally_past_the_critical_a
 /// Where nothing mirrors or refracts, the tracer is the ray caster with
 /// shadow rays: the Cornell box (16 point lights, each a shadow ray)
 /// against `reference::raycast`'s render with shadows, the oracle of the
-/// raster paths, which shares no code with `reference::whitted`.
+/// raster paths (whose shading `reference::whitted` reuses: this checks
+/// the GPU tracer, not the reference).
 #[test]
 fn the_cornell_box_traced_is_the_ray_casters_with_shadows() {
     let scene = umbra::scene::cornell::cornell_box();

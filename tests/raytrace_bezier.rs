@@ -38,16 +38,18 @@ fn tessellation(patches: &Patches, n: usize) -> (Vec<Vec<[DVec3; 3]>>, f64) {
 
 /// The nearest hit on the tessellation, brute force over the triangles of
 /// the patches whose box the ray meets (both sides): t.
-fn tessellated_hit(patches: &Patches, tris: &[Vec<[DVec3; 3]>], o: DVec3, d: DVec3) -> Option<f64> {
-    let mut best: Option<f64> = None;
+/// The nearest hit on the tessellation: t and |cos θ| against its
+/// triangle's normal.
+fn tessellated_hit(patches: &Patches, tris: &[Vec<[DVec3; 3]>], o: DVec3, d: DVec3) -> Option<(f64, f64)> {
+    let mut best: Option<(f64, f64)> = None;
     for (p, list) in patches.patches.iter().zip(tris) {
         if !umbra::raytrace::slabs::box_hit(p.lo - 1e-3, p.hi + 1e-3, o, d, 0.0, f64::INFINITY) {
             continue;
         }
         for [a, b, c] in list {
             let t = intersect(o, d, *a, *b, *c).or_else(|| intersect(o, d, *a, *c, *b)).map(|h| h.0);
-            if let Some(t) = t {
-                best = Some(best.map_or(t, |b: f64| b.min(t)));
+            if let Some(t) = t.filter(|&t| best.is_none_or(|b| t < b.0)) {
+                best = Some((t, (*b - *a).cross(*c - *a).normalize().dot(d).abs()));
             }
         }
     }
@@ -61,13 +63,15 @@ fn teapot_hits_lie_on_the_true_patch_and_agree_with_a_fine_tessellation() {
     const CELLS: usize = 48;
     let (tris, error) = tessellation(&patches, CELLS);
     let size = patches.patches.iter().map(Patch::size).fold(0.0, f64::max);
-    let (mut on_patch, mut worst_tess, mut compared, mut grazing, mut hits) = (0.0f64, 0.0f64, 0, 0, 0);
+    let (mut on_patch, mut worst_tess, mut compared, mut grazing, mut hits, mut one_sided) =
+        (0.0f64, 0.0f64, 0, 0, 0, 0);
     let mut work = umbra::raytrace::bezier::Work::default();
     for &(o, d) in &rays {
         let (hit, w) = patches.closest_hit(o, d, 0.0, f64::INFINITY);
         (work.popped, work.newton) = (work.popped + w.popped, work.newton + w.newton);
         let tess = tessellated_hit(&patches, &tris, o, d);
-        let cos = hit.map_or(0.0, |h| h.normal.dot(d).abs());
+        // |cos θ| of whichever surface was hit (the patch's, where both).
+        let cos = hit.map(|h| h.normal.dot(d).abs()).or(tess.map(|t| t.1)).unwrap_or(0.0);
         match (hit, tess) {
             (Some(h), Some(t)) => {
                 hits += 1;
@@ -76,7 +80,7 @@ fn teapot_hits_lie_on_the_true_patch_and_agree_with_a_fine_tessellation() {
                 on_patch = on_patch.max((on - (o + d * h.t)).length() / p.size());
                 if cos > 0.2 {
                     compared += 1;
-                    worst_tess = worst_tess.max((t - h.t).abs() * cos);
+                    worst_tess = worst_tess.max((t.0 - h.t).abs() * cos);
                 } else {
                     grazing += 1;
                 }
@@ -86,19 +90,22 @@ fn teapot_hits_lie_on_the_true_patch_and_agree_with_a_fine_tessellation() {
                 // A silhouette ray: within the tessellation's error of grazing.
                 eprintln!("hit on the patch {h:?}, on the tessellation {t:?}: ray {o:?} {d:?}");
                 assert!(cos < 0.2, "only a grazing ray may hit one and miss the other");
-                grazing += 1;
+                one_sided += 1;
             }
         }
     }
     eprintln!(
         "teapot: {hits} of {} rays hit; worst |p(u,v) − hit| / size {on_patch:.2e} (size {size:.3}); \
          tessellation {CELLS}² cells per patch, its error {error:.2e}; worst |Δt|·cos θ against it {worst_tess:.2e} \
-         over {compared} rays ({grazing} grazing left out); {:.1} sub-patches and {:.1} Newton runs per ray",
+         over {compared} rays ({grazing} grazing left out, {one_sided} hitting one surface alone); {:.1} sub-patches and {:.1} Newton runs per ray",
         rays.len(),
         work.popped as f64 / rays.len() as f64,
         work.newton as f64 / rays.len() as f64
     );
     assert!(hits > rays.len() / 3 && compared > hits * 3 / 4, "the rays exercise too little");
+    // A patch test that lost part of the surface would show as rays that
+    // hit only the tessellation: at most 1% of the rays may hit one alone.
+    assert!(one_sided * 100 <= rays.len(), "{one_sided} of {} rays hit one surface alone", rays.len());
     assert!(on_patch < 1e-5, "a hit off its patch by {on_patch:.2e} of its size");
     assert!(
         worst_tess <= 2.0 * error,

@@ -41,22 +41,13 @@ use umbra::raytrace::scene_bvh;
 use umbra::raytrace::traverse::{Hit, Stats};
 use umbra::reference::raycast::intersect;
 use umbra::scene::Scene;
+use umbra::test_random::Lcg;
 
 const RAYS: usize = 600;
 /// Relative agreement of t, and the weight below which a hit is within
 /// rounding of an edge.
 const T_TOLERANCE: f64 = 1e-4;
 const EDGE: f64 = 1e-4;
-
-/// A 64-bit LCG (Knuth's MMIX constants), uniform in [0, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// The nearest brute-force hit: (t, triangle, front, smallest weight).
 type Brute = Option<(f64, u32, bool, f64)>;

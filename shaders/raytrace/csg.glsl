@@ -81,6 +81,11 @@ vec3 csg_vector(uint k, vec3 v) {
     return vec3(dot(q.row[0].xyz, v), dot(q.row[1].xyz, v), dot(q.row[2].xyz, v));
 }
 
+// x² (GLSL's pow is undefined for a negative base).
+float csg_square(float x) {
+    return x * x;
+}
+
 // The roots of a t^2 + 2 b t + c (a > 0), if two, from the discriminant
 // b^2 - a c given as `disc` (primitive.rs: without its cancellation).
 bool csg_quadratic(float a, float b, float disc, out vec2 t) {
@@ -138,7 +143,7 @@ void csg_push_leaf(uint k, vec3 wo, vec3 wd, uint level) {
             if (c > 0.0) {
                 return;
             }
-        } else if (!csg_quadratic(a, o.x * d.x + o.z * d.z, a - pow(o.x * d.z - o.z * d.x, 2.0), side)) {
+        } else if (!csg_quadratic(a, o.x * d.x + o.z * d.z, a - csg_square(o.x * d.z - o.z * d.x), side)) {
             return;
         }
         vec2 cap;

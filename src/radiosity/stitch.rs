@@ -30,7 +30,7 @@
 use super::atlas::{Atlas, BakeTriangle};
 use crate::scene::Scene;
 use glam::{DVec2, DVec3};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// λ: how strongly a texel keeps its baked value against the seams'
 /// agreement (a mismatch mode of JᵀJ's eigenvalue σ² is kept λ/(λ + σ²)).
@@ -84,7 +84,9 @@ pub fn seam_points(scene: &Scene, atlas: &Atlas) -> Vec<SeamPoint> {
     let tris = &atlas.triangles;
     // (object, endpoints by key) → the triangles with that edge, each with
     // its corners at the lower and the higher key.
-    let mut edges: HashMap<EdgeKey, Vec<(usize, [usize; 2])>> = HashMap::new();
+    // Ordered, so that the points (and the solve's sums) are the same every
+    // bake.
+    let mut edges: BTreeMap<EdgeKey, Vec<(usize, [usize; 2])>> = BTreeMap::new();
     for (t, tri) in tris.iter().enumerate() {
         for i in 0..3 {
             let j = (i + 1) % 3;
@@ -220,7 +222,7 @@ mod tests {
         assert_eq!(before, DVec3::new(0.0, 1.0, 0.0));
         assert_eq!(stitch(&mut texels, &[point]), 4);
         let after = mismatch(&point, |t| DVec3::from_array(texels[t].map(f64::from)[..3].try_into().unwrap()));
-        // λ/(λ + σ²) of the mismatch is left, σ² = Σ w² = 4 × ¼².
+        // λ/(λ + σ²) of the mismatch is left, σ² = Σ w² = 4 × (½)².
         let kept = WEIGHT / (WEIGHT + 1.0);
         assert!((after.y - kept).abs() < 1e-4 * kept, "{after}");
         assert_eq!((after.x, after.z), (0.0, 0.0));

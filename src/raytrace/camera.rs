@@ -1,8 +1,11 @@
 //! The camera's primary rays for the compute ray tracers (whitted.comp,
-//! pathtrace.comp): one through each pixel's centre, as affine maps of
-//! the image point, from the camera's view volume, not its matrices (the
-//! CPU references cast `reference::raycast::pinhole_ray` through the same
-//! points; tests/raytrace.rs and tests/pathtrace.rs compare them).
+//! pathtrace.comp; lecture section 57's eye rays, section 63's "or from
+//! the camera"): one through each pixel's centre, as affine maps of the
+//! image point, from the camera's view volume, not its matrices.
+//!
+//! Oracle: the CPU references cast `reference::raycast::pinhole_ray`
+//! through the same points, and tests/raytrace.rs and tests/pathtrace.rs
+//! compare the images pixel for pixel.
 
 use crate::scene::{Camera, Projection};
 use glam::DVec3;

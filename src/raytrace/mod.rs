@@ -1,5 +1,5 @@
-//! Compute-shader ray tracing (lecture sections 57–63). So far the shared
-//! piece: a two-level BVH over triangles (a BLAS per mesh, a TLAS over the
+//! Compute-shader ray tracing (lecture sections 57–63). The shared piece
+//! is a two-level BVH over triangles (a BLAS per mesh, a TLAS over the
 //! instances) built on the CPU by binned SAH (`sah.rs`, `bvh.rs`, and
 //! `scene_bvh.rs` for a scene's objects), flattened for the GPU and
 //! traversed by shaders/raytrace/bvh.glsl (any hit for shadow rays, closest

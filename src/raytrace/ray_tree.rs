@@ -3,6 +3,10 @@
 //! stack holds `MAX_DEPTH + 1` rays: a depth-first search that pushes both
 //! children of a ray leaves at most one pending sibling a level) and the
 //! CPU reference (`reference::whitted`).
+//!
+//! Oracle: tests/raytrace.rs (a depth-1 trace is told apart from the
+//! default's; the GPU's tree against the reference's) and the malformed
+//! scene-file corpus (tests/corpus/scenes/raytrace-05-ray-depth.toml).
 
 /// The deepest ray tree a frame may ask for (1: the primary ray alone).
 pub const MAX_DEPTH: u32 = 8;

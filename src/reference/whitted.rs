@@ -241,22 +241,24 @@ impl<'a> Whitted<'a> {
     }
 }
 
+/// The transmittance from the Fresnel amplitude coefficients t_s and t_p,
+/// written apart from the reflectance `fresnel` (the energy checks' other
+/// half): T = (η₂ cos θ₂)/(η₁ cos θ₁) (t_s² + t_p²)/2, 0 past the critical
+/// angle.
+pub fn transmittance(eta1: f64, eta2: f64, cos1: f64) -> f64 {
+    let sin2 = eta1 / eta2 * (1.0 - cos1 * cos1).sqrt();
+    if sin2 >= 1.0 {
+        return 0.0;
+    }
+    let cos2 = (1.0 - sin2 * sin2).sqrt();
+    let ts = 2.0 * eta1 * cos1 / (eta1 * cos1 + eta2 * cos2);
+    let tp = 2.0 * eta1 * cos1 / (eta2 * cos1 + eta1 * cos2);
+    eta2 * cos2 / (eta1 * cos1) * (ts * ts + tp * tp) / 2.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The transmittance from the Fresnel amplitude coefficients t_s and
-    /// t_p (not from F): T = (η₂ cos θ₂)/(η₁ cos θ₁) (t_s² + t_p²)/2.
-    fn transmittance(eta1: f64, eta2: f64, cos1: f64) -> f64 {
-        let sin2 = eta1 / eta2 * (1.0 - cos1 * cos1).sqrt();
-        if sin2 >= 1.0 {
-            return 0.0;
-        }
-        let cos2 = (1.0 - sin2 * sin2).sqrt();
-        let ts = 2.0 * eta1 * cos1 / (eta1 * cos1 + eta2 * cos2);
-        let tp = 2.0 * eta1 * cos1 / (eta2 * cos1 + eta1 * cos2);
-        eta2 * cos2 / (eta1 * cos1) * (ts * ts + tp * tp) / 2.0
-    }
 
     #[test]
     fn reflectance_and_transmittance_sum_to_one_and_reflection_is_total_past_the_critical_angle() {
@@ -279,7 +281,8 @@ mod tests {
     }
 
     /// A ray into a glass slab: the weights of the rays leaving it, above
-    /// and below, after every internal bounce, sum to 1 (no absorption),
+    /// and below, after every internal bounce (reflected by `fresnel`,
+    /// transmitted by `transmittance`, not 1 − F), sum to 1 (no absorption),
     /// and Snell's law holds on the way out (the ray leaves parallel).
     #[test]
     fn a_slab_sends_back_and_through_all_it_is_given() {
@@ -299,14 +302,15 @@ mod tests {
                     stack.push((reflected, w * f, true, bounces + 1));
                     let t = through.expect("a slab has no total internal reflection");
                     assert!((t - DVec3::new(theta.sin(), t.y, 0.0)).length() < 1e-12, "{t}");
+                    let out = w * transmittance(ior, 1.0, -n.dot(d));
                     if t.y > 0.0 {
-                        up += w * (1.0 - f);
+                        up += out;
                     } else {
-                        down += w * (1.0 - f);
+                        down += out;
                     }
                 } else {
                     up += w * f;
-                    stack.push((through.unwrap(), w * (1.0 - f), true, bounces));
+                    stack.push((through.unwrap(), w * transmittance(1.0, ior, -n.dot(d)), true, bounces));
                 }
                 stack.retain(|&(_, w, _, b)| w > 1e-18 && b < 200);
             }

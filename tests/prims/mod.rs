@@ -6,32 +6,7 @@ use glam::{DMat4, DVec3, DVec4};
 use umbra::raytrace::bezier::Patches;
 use umbra::raytrace::csg::{Csg, Primitive};
 
-/// Knuth's 64-bit LCG: the same cases every run.
-pub struct Lcg(pub u64);
-
-impl Lcg {
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    pub fn vec(&mut self, lo: f64, hi: f64) -> DVec3 {
-        DVec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
-    }
-
-    pub fn direction(&mut self) -> DVec3 {
-        loop {
-            let v = self.vec(-1.0, 1.0);
-            if (0.01..1.0).contains(&v.length_squared()) {
-                return v.normalize();
-            }
-        }
-    }
-}
+pub use umbra::test_random::Lcg;
 
 /// A random tree of `leaves` leaves in [-1, 1]³.
 pub fn random_tree(rng: &mut Lcg, leaves: usize) -> Csg {

@@ -171,7 +171,9 @@ impl Solids {
             let first = out.primitives.len() as u32;
             for (primitive, p) in prims.iter().enumerate() {
                 let to_local = p.to_local();
-                if !to_local.is_finite() || !p.to_world.is_finite() || p.to_world.determinant() == 0.0 {
+                // Finite in f64 and in the GPU's f32 too.
+                let finite = to_local.as_mat4().is_finite() && p.to_world.as_mat4().is_finite();
+                if !finite || !to_local.is_finite() || !p.to_world.is_finite() || p.to_world.determinant() == 0.0 {
                     return Err(CsgError::Degenerate { solid, primitive });
                 }
                 out.primitives.push(FlatPrimitive { shape: p.shape, to_local, material: p.material });

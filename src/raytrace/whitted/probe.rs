@@ -1,4 +1,5 @@
-//! The ray tracer's dielectric surface (`shaders/raytrace/dielectric.glsl`)
+//! The ray tracer's dielectric surface (`shaders/raytrace/dielectric.glsl`,
+//! lecture section 47's exact Fresnel and section 57's refracted ray)
 //! evaluated on the GPU for given incidences (`fresnel_probe.comp`), so
 //! that tests check the shader's own Fresnel reflectance and refraction
 //! (tests/raytrace.rs: against the transmittance of the amplitude
