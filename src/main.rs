@@ -183,6 +183,14 @@ struct Common {
     /// file's, else 1].
     #[arg(long, value_name = "N")]
     spp: Option<u32>,
+    /// Photons the ray tracer shoots for its caustic map (`--path
+    /// raytrace`), 0 (off) to 1048576 [default: the scene file's, else 0].
+    #[arg(long, value_name = "N")]
+    photons: Option<u32>,
+    /// The photon map's search radius in metres [default: the scene
+    /// file's, else 1/200 of the scene's bounding box diagonal].
+    #[arg(long, value_name = "R")]
+    photon_radius: Option<f32>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -233,6 +241,12 @@ impl Common {
         }
         if let Some(v) = self.spp {
             s.spp.set(v, flag("--spp"));
+        }
+        if let Some(v) = self.photons {
+            s.photons.set(v, flag("--photons"));
+        }
+        if let Some(v) = self.photon_radius {
+            s.photon_radius.set(Some(v), flag("--photon-radius"));
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));

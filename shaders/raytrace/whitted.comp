@@ -18,6 +18,9 @@
 #include "bvh.glsl"
 #include "dielectric.glsl"
 #include "trace_scene.glsl"
+#define PHOTON_SET 2
+#define PHOTON_BINDING 0
+#include "photon_gather.glsl"
 
 // src/raytrace/ray_tree.rs: MAX_DEPTH; a depth-first search pushing both
 // children of a ray holds at most one pending ray a level.
@@ -183,7 +186,7 @@ void main() {
             weights[0] = r.w * M.optics.rgb;
             children = 1u;
         } else {
-            sum += r.w * local_radiance(m, p, r.d);
+            sum += r.w * (local_radiance(m, p, r.d) + M.base.rgb / PI * photon_irradiance(p, m.n));
         }
         for (uint k = 0u; k < children; ++k) {
             vec3 w = weights[k];

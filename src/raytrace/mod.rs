@@ -24,6 +24,7 @@ pub mod bvh;
 pub mod camera;
 pub mod csg;
 pub mod pathtrace;
+pub mod photons;
 pub mod query;
 pub mod ray_tree;
 pub mod sah;

@@ -131,7 +131,7 @@ impl Techniques {
                     ShadowVolumes::new(ctx, scene, (counting, open_casters), technique.msaa.value)?,
                 ))),
             },
-            Path::Raytrace(tree) => Built::Raytrace(Box::new(Whitted::new(ctx, scene)?), tree),
+            Path::Raytrace(tree) => Built::Raytrace(Box::new(Whitted::new(ctx, scene, tree.photons)?), tree),
             Path::Pathtrace { spp } => Built::Pathtrace(Box::new(PathTracer::new(ctx, scene)?), spp),
         };
         Ok(Techniques { technique: technique.clone(), pipelines, built })

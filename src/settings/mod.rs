@@ -14,6 +14,7 @@ mod csg;
 pub mod file;
 mod glow;
 pub mod msaa;
+mod photons;
 pub mod plan;
 mod raytrace;
 pub mod ssao;
@@ -208,6 +209,12 @@ pub struct Settings {
     pub ray_depth: Sourced<u32>,
     /// The path tracer's samples a pixel a frame (`--spp`, `[render] spp`).
     pub spp: Sourced<u32>,
+    /// The Whitted tracer's photons (`--photons`, `[render] photons`):
+    /// 0 is off.
+    pub photons: Sourced<u32>,
+    /// The photon map's search radius in metres (`--photon-radius`,
+    /// `[render] photon_radius`); None: `photons::default_radius`.
+    pub photon_radius: Sourced<Option<f32>>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -242,6 +249,8 @@ impl Default for Settings {
             glow: Sourced::default_value(GlowSettings::default()),
             ray_depth: Sourced::default_value(crate::raytrace::ray_tree::DEFAULT_DEPTH),
             spp: Sourced::default_value(1),
+            photons: Sourced::default_value(0),
+            photon_radius: Sourced::default_value(None),
         }
     }
 }

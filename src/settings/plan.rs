@@ -333,6 +333,7 @@ impl Settings {
         }
         self.check_msaa()?;
         self.check_tracers()?;
+        self.check_photons()?;
         let planes = &self.clip_planes.value;
         if planes.len() > MAX_CLIP_PLANES as usize {
             return refuse(&self.clip_planes.origin, format!("{} planes; at most {MAX_CLIP_PLANES}", planes.len()));
@@ -491,7 +492,7 @@ impl Settings {
             RenderPath::Raytrace => {
                 self.raytrace_allowed(scene, &clip_planes)?;
                 let shadow_rays = self.shadows.is_default() || self.shadows.value != Shadows::None;
-                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays })
+                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays, photons: self.photons_planned(scene) })
             }
             RenderPath::Pathtrace => {
                 self.raytrace_allowed(scene, &clip_planes)?;

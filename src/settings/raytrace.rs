@@ -24,7 +24,7 @@ use glam::Vec4;
 pub const MAX_ACCUMULATED_PIXELS: u64 = 4096 * 4096;
 
 /// The Whitted tracer's ray tree (lecture section 57).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RayTree {
     /// The deepest ray: 1 is the primary ray alone (`ray_tree::DEPTHS`).
     pub depth: u32,
@@ -32,6 +32,8 @@ pub struct RayTree {
     /// said outright: maps and volumes name shadow rays here, as on the
     /// software path).
     pub shadow_rays: bool,
+    /// The photon map gathered at diffuse hits (`settings/photons.rs`).
+    pub photons: Option<crate::raytrace::photons::PhotonSettings>,
 }
 
 impl Settings {
@@ -189,7 +191,7 @@ mod tests {
     fn shadow_rays_are_on_unless_none_is_said_outright() {
         let tree = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap();
         let mut s = raytrace();
-        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true });
+        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true, photons: None });
         s.shadows.set(Shadows::Maps, flag("--shadows"));
         assert!(tree(&s).shadow_rays);
         s.shadows.set(Shadows::None, flag("--shadows"));

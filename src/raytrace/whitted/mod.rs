@@ -14,12 +14,17 @@
 //! The camera's rays are affine in the pixel position (`camera.rs`),
 //! given to the shader as six vectors.
 //!
+//! With photons on (`--photons N`), the photon map's passes
+//! (`raytrace::photons`) run first and the tracer adds c/π·E at diffuse
+//! hits (photon_gather.glsl); off, it binds the map's stand-ins.
+//!
 //! Oracle: tests/raytrace.rs (the GPU image against `reference::whitted`'s
 //! by FLIP on the mirror and glass scenes; the shader's Fresnel through a
 //! probe shader; validation silent).
 
 pub mod probe;
 
+use super::photons::{PhotonMap, PhotonSettings};
 use super::trace_scene::TraceScene;
 use crate::graph::{BufferHandle, FrameGraph, ImageHandle};
 use crate::render::{RenderOptions, HDR_FORMAT};
@@ -40,13 +45,19 @@ pub struct Whitted {
     pipeline: Pipeline,
     scene: TraceScene,
     lights: u32,
+    photons: PhotonMap,
 }
 
 impl Whitted {
-    pub fn new(ctx: &Arc<Context>, scene: &crate::scene::Scene) -> Result<Whitted, Error> {
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: &crate::scene::Scene,
+        photons: Option<PhotonSettings>,
+    ) -> Result<Whitted, Error> {
         let pipeline = Pipeline::compute(ctx, "ray tracer: Whitted", &shaders::RAYTRACE_WHITTED_COMP)?;
         let lights = scene.lights.len() as u32;
-        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true)?, lights })
+        let photons = PhotonMap::new(ctx, scene, photons)?;
+        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true)?, lights, photons })
     }
 
     /// Declare the trace of a frame seen by `camera`, lit by the scene's
@@ -73,12 +84,15 @@ impl Whitted {
         let triangles = graph.import_buffer(&self.scene.triangles, uploaded, None);
         let materials = graph.import_buffer(&self.scene.materials, uploaded, None);
         let spheres = graph.import_buffer(&self.scene.spheres, uploaded, None);
+        let grid = self.photons.declare(graph, lights, &self.scene);
         let radiance = graph.create_image("ray traced radiance", ImageDesc::new(w, h, HDR_FORMAT));
         let mut pass = graph.compute_pass("ray tracer: Whitted", &self.pipeline).read(lights);
         for b in bvh {
             pass = pass.read(b);
         }
-        pass.read(triangles).read(materials).read(spheres).write(radiance).constants(&constants).dispatch([w, h, 1]);
+        let pass = pass.read(triangles).read(materials).read(spheres).write(radiance);
+        let pass = pass.read(grid.header).read(grid.starts).read(grid.sorted);
+        pass.constants(&constants).dispatch([w, h, 1]);
         radiance
     }
 }

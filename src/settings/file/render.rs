@@ -48,6 +48,10 @@ pub(super) struct RenderSpec {
     ray_depth: Option<Spanned<u32>>,
     /// The path tracer's samples a pixel a frame (`raytrace::pathtrace::SPP`).
     spp: Option<Spanned<u32>>,
+    /// The Whitted tracer's photons (0: off; `settings/photons.rs`).
+    photons: Option<Spanned<u32>>,
+    /// The photon map's search radius in metres.
+    photon_radius: Option<Spanned<f32>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -127,6 +131,12 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     }
     if let Some(v) = &spec.spp {
         s.spp.set(*v.get_ref(), src.origin(v, "render.spp"));
+    }
+    if let Some(v) = &spec.photons {
+        s.photons.set(*v.get_ref(), src.origin(v, "render.photons"));
+    }
+    if let Some(v) = &spec.photon_radius {
+        s.photon_radius.set(Some(*v.get_ref()), src.origin(v, "render.photon_radius"));
     }
     if let Some(v) = &spec.lighting {
         let model = src.choice::<Model>(v, "render.lighting")?;

@@ -1,0 +1,78 @@
+//! The photon map's settings (`--photons N`, `--photon-radius R`,
+//! `[render] photons`, `[render] photon_radius`; `raytrace::photons`,
+//! lecture section 57): N from 0 (off, the default) to MAX_PHOTONS, r
+//! finite and positive (by default `photons::default_radius`, a share of
+//! the scene's size); only the Whitted tracer gathers photons, so another
+//! path with photons asked for is refused, naming both origins.
+//!
+//! Oracle: the tests below.
+
+use super::plan::refuse;
+use super::{PlanError, RenderPath, Settings};
+use crate::raytrace::photons::{default_radius, PhotonSettings, MAX_PHOTONS};
+use crate::scene::Scene;
+
+impl Settings {
+    /// The photon count and radius each in range, on the Whitted path.
+    pub(super) fn check_photons(&self) -> Result<(), PlanError> {
+        let n = self.photons.value;
+        if n > MAX_PHOTONS {
+            return refuse(
+                &self.photons.origin,
+                format!("{n} is out of range: photons must be 0 (off) to {MAX_PHOTONS}"),
+            );
+        }
+        if let Some(r) = self.photon_radius.value.filter(|r| !r.is_finite() || *r <= 0.0) {
+            return refuse(
+                &self.photon_radius.origin,
+                format!("{r} is out of range: the photon radius must be a positive distance in metres"),
+            );
+        }
+        if n > 0 && self.path.value != RenderPath::Raytrace {
+            return refuse(
+                &self.photons.origin,
+                format!(
+                    "photons are gathered by the raytrace path only, and the {} path is chosen ({}): \
+                     use path = \"raytrace\", or photons = 0",
+                    self.path.value.name(),
+                    self.path.origin
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The photon map for `scene`, None when off.
+    pub(super) fn photons_planned(&self, scene: &Scene) -> Option<PhotonSettings> {
+        let radius = self.photon_radius.value.unwrap_or_else(|| default_radius(scene));
+        (self.photons.value > 0).then_some(PhotonSettings { count: self.photons.value, radius })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::plan::tests::{flag, refused};
+    use super::super::{RenderPath, Settings};
+    use crate::scene::cornell::cornell_box;
+
+    #[test]
+    fn photons_out_of_range_or_off_the_raytrace_path_are_refused_by_name() {
+        let mut s = Settings::default();
+        s.photons.set(1000, flag("--photons"));
+        let e = refused(&s);
+        assert!(e.starts_with("--photons: photons are gathered by the raytrace path only"), "{e}");
+        s.path.set(RenderPath::Raytrace, flag("--path"));
+        let plan = s.plan(&cornell_box()).unwrap();
+        let photons = plan.technique.ray_tree().unwrap().photons.unwrap();
+        assert_eq!(photons.count, 1000);
+        assert!(photons.radius > 0.0);
+        s.photons.set(crate::raytrace::photons::MAX_PHOTONS + 1, flag("--photons"));
+        assert!(refused(&s).starts_with("--photons: 1048577 is out of range"), "{}", refused(&s));
+        s.photons.set(10, flag("--photons"));
+        s.photon_radius.set(Some(-1.0), flag("--photon-radius"));
+        assert!(refused(&s).starts_with("--photon-radius: -1 is out of range"), "{}", refused(&s));
+        s.photon_radius.set(Some(0.05), flag("--photon-radius"));
+        let plan = s.plan(&cornell_box()).unwrap();
+        assert_eq!(plan.technique.ray_tree().unwrap().photons.unwrap().radius, 0.05);
+    }
+}
