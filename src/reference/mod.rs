@@ -13,6 +13,7 @@ pub mod glow;
 pub mod ibl;
 pub mod lightmap;
 pub mod pathtrace;
+pub mod photons;
 pub mod raycast;
 pub mod shadow;
 pub mod texture;

@@ -70,13 +70,13 @@ pub fn refracted(d: DVec3, n: DVec3, eta: f64) -> Option<DVec3> {
 /// (both toward the ray's side), whether it came from outside (the front
 /// face, the sphere's outside), the object.
 #[derive(Debug, Clone, Copy)]
-struct Meeting {
-    t: f64,
-    p: DVec3,
-    n: DVec3,
-    geometric: DVec3,
-    outside: bool,
-    object: usize,
+pub(crate) struct Meeting {
+    pub(crate) t: f64,
+    pub(crate) p: DVec3,
+    pub(crate) n: DVec3,
+    pub(crate) geometric: DVec3,
+    pub(crate) outside: bool,
+    pub(crate) object: usize,
 }
 
 /// The reference tracer over one scene.
@@ -87,7 +87,7 @@ pub struct Whitted<'a> {
     /// Triangles of every object but the analytic spheres, two-sided.
     bvh: Bvh,
     spheres: Vec<(usize, DVec3, f64)>,
-    offset: f64,
+    pub(crate) offset: f64,
     /// The least weight a child ray is traced with.
     pub prune: f64,
 }
@@ -135,7 +135,8 @@ impl<'a> Whitted<'a> {
         best
     }
 
-    fn meet(&self, o: DVec3, d: DVec3) -> Option<Meeting> {
+    /// What the ray (o, d) meets first (also `reference::photons`' tracer).
+    pub(crate) fn meet(&self, o: DVec3, d: DVec3) -> Option<Meeting> {
         let triangle = self.bvh.trace(o, d, &|_| true);
         let sphere = self.sphere_hit(o, d);
         match (triangle, sphere) {
