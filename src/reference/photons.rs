@@ -142,7 +142,13 @@ fn emit(light: &crate::scene::Light, (centre, r): (DVec3, f64), rng: &mut Rng) -
 }
 
 /// Follow one photon from (o, d) with flux `power`: where it is stored.
-fn follow(scene: &Scene, tracer: &Whitted, (mut o, mut d): (DVec3, DVec3), mut power: DVec3, rng: &mut Rng) -> Option<Photon> {
+fn follow(
+    scene: &Scene,
+    tracer: &Whitted,
+    (mut o, mut d): (DVec3, DVec3),
+    mut power: DVec3,
+    rng: &mut Rng,
+) -> Option<Photon> {
     let mut specular = false;
     for _ in 0..=MAX_BOUNCES {
         let m = tracer.meet(o, d)?;

@@ -492,7 +492,11 @@ impl Settings {
             RenderPath::Raytrace => {
                 self.raytrace_allowed(scene, &clip_planes)?;
                 let shadow_rays = self.shadows.is_default() || self.shadows.value != Shadows::None;
-                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays, photons: self.photons_planned(scene) })
+                Path::Raytrace(RayTree {
+                    depth: self.ray_depth.value,
+                    shadow_rays,
+                    photons: self.photons_planned(scene),
+                })
             }
             RenderPath::Pathtrace => {
                 self.raytrace_allowed(scene, &clip_planes)?;

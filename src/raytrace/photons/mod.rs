@@ -214,7 +214,8 @@ impl PhotonMap {
         let emitters = graph.import_buffer(&p.emitters, uploaded, None);
         let mut constants = of_u32(&[n, p.emitter_count, scene.sphere_count, MAX_BOUNCES]);
         constants.extend(of_f32(&[scene.offset, 0.0, 0.0, 0.0]));
-        let shoot = bvh.into_iter().fold(graph.compute_pass("photon map: shoot", &p.shoot).read(lights), |s, b| s.read(b));
+        let shoot =
+            bvh.into_iter().fold(graph.compute_pass("photon map: shoot", &p.shoot).read(lights), |s, b| s.read(b));
         (shoot.read(triangles).read(materials).read(spheres).read(emitters).write(photons))
             .constants(&constants)
             .dispatch([n, 1, 1]);
