@@ -5,7 +5,10 @@
 //! and at the default depth, each as a ratio to the forward frame, and
 //! its primary rays per second (one a pixel); then the path tracer's
 //! frame on the Cornell box at 1, 4 and 16 samples a pixel, as a ratio to
-//! the forward frame, and its samples (paths) per second.
+//! the forward frame, and its samples (paths) per second; then the
+//! Whitted frame of caustic.toml with photon maps of 2¹⁶ and 2¹⁸ photons
+//! against the same frame without, and the photons a second the
+//! difference buys.
 //!
 //! Run: `cargo bench --bench raytrace_paths`.
 
@@ -74,5 +77,24 @@ fn main() {
         let ms = frame_ms(&s);
         let samples = (SIZE.0 * SIZE.1 * spp) as f64 / (ms / 1e3);
         println!("| {spp} | {ms:.1} ({:.2}) | {samples:.3e} |", ms / forward);
+    }
+    let (scene, mut s) = asset("caustic.toml");
+    s.size.code(SIZE);
+    let photons_ms = |n: u32| {
+        let mut s = s.clone();
+        s.photons.code(n);
+        let plan = s.plan(&scene).expect("a valid plan");
+        let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
+        common::median_ms(FRAMES, || {
+            renderer.render(&plan.frame).expect("frame");
+        })
+    };
+    let without = photons_ms(0);
+    println!("\nphoton map, caustic.toml, Whitted depth {depth} (without photons {without:.1} ms)");
+    println!("| photons | frame ms (ratio to without) | photons/s (shot, gridded and gathered) |");
+    println!("| --- | --- | --- |");
+    for n in [1 << 16, 1 << 18] {
+        let ms = photons_ms(n);
+        println!("| {n} | {ms:.1} ({:.2}) | {:.3e} |", ms / without, n as f64 / ((ms - without).max(1e-3) / 1e3));
     }
 }

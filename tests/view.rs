@@ -166,6 +166,8 @@ fn the_viewer_cycles_every_setting_and_survives_resizes_with_zero_validation_mes
         "setting: glow = on (sigma 4 px)",
         "refused: viewer key G: glow is a pass of the GPU paths' post chain",
         "setting: glow = off",
+        "setting: photons = 65536",
+        "setting: photons = off",
         "settings accepted again",
         "setting: exposure = 2.500",
         "setting: exposure = 2.000",

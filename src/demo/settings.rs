@@ -51,6 +51,8 @@ pub enum Action {
     CycleOverlay,
     /// Glow around emitters on / off (lecture section 53).
     ToggleGlow,
+    /// The ray tracer's photon map off / VIEWER_PHOTONS photons (section 57).
+    TogglePhotons,
     ToggleFly,
     ResetCamera,
     PrintTimings,
@@ -98,6 +100,7 @@ pub const KEYS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::KeyN, "N", Action::ToggleAnisotropy, "anisotropic texture filtering on / off"),
     (KeyCode::KeyH, "H", Action::CycleOverlay, "hidden-line overlay: off, visible lines, visible and hidden (dashed)"),
     (KeyCode::KeyG, "G", Action::ToggleGlow, "glow around emitters and glowing lights on / off"),
+    (KeyCode::KeyK, "K", Action::TogglePhotons, "the ray tracer's caustic photon map: off / 65536 photons"),
     (KeyCode::Space, "Space", Action::TogglePause, "pause / resume the scene's animations"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "orbit / fly (WASD, Q/E down/up)"),
     (KeyCode::KeyR, "R", Action::ResetCamera, "reset the camera"),
@@ -233,6 +236,10 @@ pub fn apply(s: &mut Settings, action: Action, at: &Context) -> Option<String> {
             s.msaa.set(counts.get(i).copied().unwrap_or(1), origin);
             line("msaa", format!("{}x", s.msaa.value))
         }
+        Action::TogglePhotons => {
+            s.photons.set(if s.photons.value == 0 { VIEWER_PHOTONS } else { 0 }, origin);
+            line("photons", if s.photons.value == 0 { "off".into() } else { s.photons.value.to_string() })
+        }
         Action::ToggleAnisotropy => {
             s.anisotropy.set(!s.anisotropy.value, origin);
             line("anisotropy", if s.anisotropy.value { "on" } else { "off" }.into())
@@ -249,6 +256,9 @@ fn planes_text(planes: &[Vec4]) -> String {
         planes.iter().map(|p| format!("[{:.3}, {:.3}, {:.3}, {:.3}]", p.x, p.y, p.z, p.w)).collect();
     each.join(", ")
 }
+
+/// The photons key K turns on.
+pub const VIEWER_PHOTONS: u32 = 1 << 16;
 
 /// The script's steps, in order.
 const STEPS: &[Action] = {
@@ -299,8 +309,10 @@ const STEPS: &[Action] = {
         Screenshot,      // the software path's frame
         CycleVisibility, // painter, bsp, scanline, zbuffer
         CyclePath,       // raytrace (Whitted)
-        CyclePath,       // pathtrace (accumulating)
-        CyclePath,       // forward
+        TogglePhotons,
+        TogglePhotons, // its caustic map on, off
+        CyclePath,     // pathtrace (accumulating)
+        CyclePath,     // forward
         ToggleSsao,
         ToggleSsao, // refused on the forward path the key chose, off
         AddClipPlane,
@@ -411,6 +423,7 @@ mod tests {
             (Action::ToggleSsao, 2),
             (Action::CycleMsaa, 2),
             (Action::ToggleAnisotropy, 2),
+            (Action::TogglePhotons, 2),
         ];
         for (action, n) in presses {
             for _ in 0..n {
@@ -429,6 +442,7 @@ mod tests {
         assert_eq!(s.glow.value, start.glow.value);
         assert_eq!(s.ssao.value, start.ssao.value);
         assert_eq!((s.msaa.value, s.anisotropy.value), (start.msaa.value, start.anisotropy.value));
+        assert_eq!(s.photons.value, start.photons.value);
     }
 
     #[test]
