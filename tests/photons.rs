@@ -7,7 +7,9 @@
 //! many more photons; energy (the stored power against the light's, none
 //! stored without a specular surface, every stored photon in the grid
 //! once); and the Whitted image with photons differing from the one
-//! without by c/π·E where the reference's caustic lands and nowhere else.
+//! without by c/π·E where the reference's caustic lands and nowhere else;
+//! point, cosine-lobed and directional lights storing the reference's
+//! power.
 //! Validation on, silent.
 
 mod common;
@@ -225,4 +227,56 @@ fn photons_change_the_whitted_image_only_where_the_caustic_lands() {
     // photons a pixel at most.
     assert!(stray <= 3.5 && strays < 0.01 * seen, "{outside} pixels changed outside the caustic");
     assert!(expected > 0.0 && (seen / expected - 1.0).abs() < 0.05);
+}
+
+#[test]
+fn point_lobe_and_directional_lights_shoot_as_the_reference_does() {
+    use umbra::scene::LightKind;
+    let (scene, file) = asset("caustic.toml");
+    let plan = plan(&scene, &file);
+    let kinds = [
+        ("point", LightKind::Point { lobe_axis: None }, 1.0),
+        ("point with a cosine lobe", LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) }, 1.0),
+        ("directional", LightKind::Directional { direction: Vec3::NEG_Y }, 0.5),
+    ];
+    let count = 1 << 17;
+    with_gpu(|ctx| {
+        for (name, kind, intensity) in kinds {
+            let mut lit = scene.clone();
+            lit.lights[0].kind = kind;
+            lit.lights[0].intensity *= intensity;
+            let settings = PhotonSettings { count, radius: RADIUS };
+            let gpu = photons_on_gpu(ctx, &lit, settings, &[(Vec3::ZERO, Vec3::Y)]).unwrap();
+            let shot = shoot(&lit, &plan.technique, count as usize, 4);
+            let power = |p: &mut dyn Iterator<Item = DVec3>| p.map(mean).sum::<f64>();
+            let gpu_power = power(&mut gpu.stored.iter().map(|p| p.power.as_dvec3()));
+            let cpu_power = power(&mut shot.photons.iter().map(|p| p.power));
+            let centre = |p: &mut dyn Iterator<Item = DVec2>, n: usize| p.sum::<DVec2>() / n as f64;
+            let gc = centre(
+                &mut gpu.stored.iter().map(|p| DVec2::new(p.position.x as f64, p.position.z as f64)),
+                gpu.stored.len(),
+            );
+            let cc = centre(&mut shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z)), shot.photons.len());
+            // 4√2 standard deviations of a count of this many photons, and
+            // of the mean of their landing points.
+            let (n, sigmas) = (shot.photons.len() as f64, 4.0 * std::f64::consts::SQRT_2);
+            let bound = sigmas / n.sqrt();
+            let spread: f64 = shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z).distance_squared(cc)).sum();
+            let centre_bound = sigmas * (spread / n).sqrt() / n.sqrt();
+            eprintln!(
+                "{name}: stored GPU {} photons {gpu_power:.4} W, CPU {} photons {cpu_power:.4} W ({:.2}%, bound \
+                 {:.2}%), the light's {:.3} W; mean landing points {:.2} mm apart (bound {:.2} mm)",
+                gpu.stored.len(),
+                shot.photons.len(),
+                100.0 * (gpu_power / cpu_power - 1.0).abs(),
+                100.0 * bound,
+                mean(shot.emitted),
+                1e3 * gc.distance(cc),
+                1e3 * centre_bound
+            );
+            assert!((gpu_power / cpu_power - 1.0).abs() < bound, "{name}");
+            assert!(gpu_power < mean(shot.emitted), "{name}");
+            assert!(gc.distance(cc) < centre_bound, "{name}");
+        }
+    });
 }
