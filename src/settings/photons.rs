@@ -3,14 +3,16 @@
 //! lecture section 57): N from 0 (off, the default) to MAX_PHOTONS, r
 //! finite and positive (by default `photons::default_radius`, a share of
 //! the scene's size); only the Whitted tracer gathers photons, so another
-//! path with photons asked for is refused, naming both origins.
+//! path with photons asked for is refused, naming both origins; and so
+//! is a light with the lecture's (a, b, c) attenuation other than the
+//! inverse-square law, which photons cannot follow.
 //!
 //! Oracle: the tests below.
 
 use super::plan::refuse;
 use super::{PlanError, RenderPath, Settings};
 use crate::raytrace::photons::{default_radius, PhotonSettings, MAX_PHOTONS};
-use crate::scene::Scene;
+use crate::scene::{Scene, INVERSE_SQUARE};
 
 impl Settings {
     /// The photon count and radius each in range, on the Whitted path.
@@ -43,9 +45,30 @@ impl Settings {
     }
 
     /// The photon map for `scene`, None when off.
-    pub(super) fn photons_planned(&self, scene: &Scene) -> Option<PhotonSettings> {
+    pub(super) fn photons_planned(&self, scene: &Scene) -> Result<Option<PhotonSettings>, PlanError> {
+        if self.photons.value == 0 {
+            return Ok(None);
+        }
+        let physical = |l: &crate::scene::Light| {
+            matches!(l.kind, crate::scene::LightKind::Directional { .. }) || l.attenuation == INVERSE_SQUARE
+        };
+        if let Some(k) = scene.lights.iter().position(|l| !physical(l)) {
+            let a = scene.lights[k].attenuation;
+            return refuse(
+                &self.photons.origin,
+                format!(
+                    "photons follow the inverse-square law, and light {} (the scene's [[light]] number {}) has \
+                     attenuation [{}, {}, {}]: set its attenuation to [1, 0, 0], or photons = 0",
+                    k,
+                    k + 1,
+                    a.x,
+                    a.y,
+                    a.z
+                ),
+            );
+        }
         let radius = self.photon_radius.value.unwrap_or_else(|| default_radius(scene));
-        (self.photons.value > 0).then_some(PhotonSettings { count: self.photons.value, radius })
+        Ok(Some(PhotonSettings { count: self.photons.value, radius }))
     }
 }
 
@@ -74,5 +97,9 @@ mod tests {
         s.photon_radius.set(Some(0.05), flag("--photon-radius"));
         let plan = s.plan(&cornell_box()).unwrap();
         assert_eq!(plan.technique.ray_tree().unwrap().photons.unwrap().radius, 0.05);
+        let mut scene = cornell_box();
+        scene.lights[0].attenuation = glam::Vec3::new(1.0, 0.5, 0.0);
+        let e = s.plan(&scene).unwrap_err().to_string();
+        assert!(e.starts_with("--photons: photons follow the inverse-square law, and light 0"), "{e}");
     }
 }

@@ -495,7 +495,7 @@ impl Settings {
                 Path::Raytrace(RayTree {
                     depth: self.ray_depth.value,
                     shadow_rays,
-                    photons: self.photons_planned(scene),
+                    photons: self.photons_planned(scene)?,
                 })
             }
             RenderPath::Pathtrace => {

@@ -25,7 +25,7 @@
 //! diffuse surface, since Whitted's direct light and ambient term already
 //! stand for L D paths, and a global map's indirect light would need a
 //! final gather this tracer does not make. Photons follow the
-//! inverse-square law whatever a light's (a, b, c) attenuation says.
+//! inverse-square law (settings/photons.rs refuses another attenuation).
 //!
 //! Oracle: tests/photons.rs, against `reference::photons` (its own f64
 //! shooting and estimator): the caustic's centroid, peak and power; the
