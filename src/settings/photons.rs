@@ -2,20 +2,22 @@
 //! `[render] photons`, `[render] photon_radius`; `raytrace::photons`,
 //! lecture section 57): N from 0 (off, the default) to MAX_PHOTONS, r
 //! finite and positive (by default `photons::default_radius`, a share of
-//! the scene's size); only the Whitted tracer gathers photons, so another
-//! path with photons asked for is refused, naming both origins; and so
-//! is a light with the lecture's (a, b, c) attenuation other than the
-//! inverse-square law, which photons cannot follow.
+//! the scene's size). Only the Whitted tracer gathers photons: like
+//! `ray_depth` and `spp`, the other paths leave the setting unused (so a
+//! scene file that turns photons on for the tracer still renders on
+//! every path). With photons on, a light with the lecture's (a, b, c)
+//! attenuation other than the inverse-square law, which photons cannot
+//! follow, is refused by name.
 //!
 //! Oracle: the tests below.
 
 use super::plan::refuse;
-use super::{PlanError, RenderPath, Settings};
+use super::{PlanError, Settings};
 use crate::raytrace::photons::{default_radius, PhotonSettings, MAX_PHOTONS};
 use crate::scene::{Scene, INVERSE_SQUARE};
 
 impl Settings {
-    /// The photon count and radius each in range, on the Whitted path.
+    /// The photon count and radius each in range.
     pub(super) fn check_photons(&self) -> Result<(), PlanError> {
         let n = self.photons.value;
         if n > MAX_PHOTONS {
@@ -28,17 +30,6 @@ impl Settings {
             return refuse(
                 &self.photon_radius.origin,
                 format!("{r} is out of range: the photon radius must be a positive distance in metres"),
-            );
-        }
-        if n > 0 && self.path.value != RenderPath::Raytrace {
-            return refuse(
-                &self.photons.origin,
-                format!(
-                    "photons are gathered by the raytrace path only, and the {} path is chosen ({}): \
-                     use path = \"raytrace\", or photons = 0",
-                    self.path.value.name(),
-                    self.path.origin
-                ),
             );
         }
         Ok(())
@@ -79,11 +70,10 @@ mod tests {
     use crate::scene::cornell::cornell_box;
 
     #[test]
-    fn photons_out_of_range_or_off_the_raytrace_path_are_refused_by_name() {
+    fn photons_out_of_range_are_refused_by_name_and_unused_off_the_raytrace_path() {
         let mut s = Settings::default();
         s.photons.set(1000, flag("--photons"));
-        let e = refused(&s);
-        assert!(e.starts_with("--photons: photons are gathered by the raytrace path only"), "{e}");
+        assert_eq!(s.plan(&cornell_box()).unwrap().technique.ray_tree(), None);
         s.path.set(RenderPath::Raytrace, flag("--path"));
         let plan = s.plan(&cornell_box()).unwrap();
         let photons = plan.technique.ray_tree().unwrap().photons.unwrap();
