@@ -17,7 +17,8 @@
 //! spheres; `ray_tree.rs` holds its limits. The progressive path tracer
 //! (`pathtrace/`, `--path pathtrace`) is another, accumulating over
 //! frames; both cast the primary rays of `camera.rs` into the scene's
-//! buffers of `trace_scene.rs`.
+//! buffers of `trace_scene.rs`. The Whitted tracer's caustic photon map
+//! (section 57: shot, gridded and gathered in compute) is `photons/`.
 
 pub mod bezier;
 pub mod bvh;
