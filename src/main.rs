@@ -183,6 +183,10 @@ struct Common {
     /// file's, else 1].
     #[arg(long, value_name = "N")]
     spp: Option<u32>,
+    /// The ray tracers hit the teapot's Bézier patches directly (on) or
+    /// its tessellation (off) [default: the scene file's, else on].
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    true_surfaces: Option<bool>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -233,6 +237,9 @@ impl Common {
         }
         if let Some(v) = self.spp {
             s.spp.set(v, flag("--spp"));
+        }
+        if let Some(v) = self.true_surfaces {
+            s.true_surfaces.set(v, flag("--true-surfaces"));
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));

@@ -4,8 +4,12 @@
 #ifndef UMBRA_BOX_GLSL
 #define UMBRA_BOX_GLSL
 
-// Whether o + t d meets [lo, hi] for some t in [t_min, t_max].
+// Whether o + t d meets [lo, hi] for some t in [t_min, t_max]; an empty
+// box (lo > hi on some axis: the tracers' dummy records) meets nothing.
 bool ray_box(vec3 lo, vec3 hi, vec3 o, vec3 d, float t_min, float t_max) {
+    if (any(greaterThan(lo, hi))) {
+        return false;
+    }
     float near = t_min, far = t_max;
     for (uint k = 0u; k < 3u; ++k) {
         if (d[k] == 0.0) {

@@ -6,7 +6,8 @@
 // written as the frame's radiance. Lambertian and glossy surfaces (the
 // BRDF library, brdf.glsl, sampled by cosine-weighted bounces), next-event
 // estimation to the emissive triangles by area with the balance
-// heuristic against the bounce, shadow rays to the lights, cosine-
+// heuristic against the bounce, shadow rays to the lights (triangles,
+// CSG solids and Bézier patches: trace_scene.glsl), cosine-
 // weighted bounces, Russian roulette. CPU oracle:
 // src/reference/pathtrace.rs.
 #define BVH_SET 0
@@ -71,6 +72,27 @@ vec3 reflected(Surface s, bool lambertian, vec3 l, vec3 v) {
     return lambertian ? diffuse_color(s) / PI : brdf(s, l, v);
 }
 
+// The nearest triangle, CSG solid or Bézier patch on o + t d; `triangle`:
+// whether it is a triangle (the emitters next-event estimation samples).
+bool meet(vec3 o, vec3 d, out Meeting m, out bool triangle) {
+    BvhHit hit;
+    bool found = bvh_closest_hit(o, d, FAR, hit);
+    triangle = false;
+    if (solids_meet(o, d, found ? hit.t : FAR, m)) {
+        return true;
+    }
+    if (found) {
+        m = triangle_meeting(hit);
+        triangle = true;
+    }
+    return found;
+}
+
+// Whether anything lies on o + t d, 0 < t < t_max.
+bool blocked(vec3 o, vec3 d, float t_max) {
+    return bvh_any_hit(o, d, t_max) || solids_block(o, d, t_max);
+}
+
 // The light reaching x (face normal n) from one emitter sample and every
 // light, each times the BRDF toward it.
 vec3 direct(vec3 x, vec3 n, Surface s, bool lambertian, vec3 view) {
@@ -106,7 +128,7 @@ vec3 direct(vec3 x, vec3 n, Surface s, bool lambertian, vec3 view) {
         float cos_x = dot(n, w);
         float cos_y = -dot(E.normal.xyz, w);
         // Short of the emitter, so that it does not hide itself.
-        if (cos_x > 0.0 && cos_y > 0.0 && !bvh_any_hit(origin, w, r * (1.0 - 1e-4))) {
+        if (cos_x > 0.0 && cos_y > 0.0 && !blocked(origin, w, r * (1.0 - 1e-4))) {
             float weight = balance(r2 / (cos_y * total), cos_x / PI);
             sum += reflected(s, lambertian, w, view) * E.radiance.rgb * (cos_x * cos_y / r2 * total * weight);
         }
@@ -119,7 +141,7 @@ vec3 direct(vec3 x, vec3 n, Surface s, bool lambertian, vec3 view) {
         vec3 w = light_direction(i, x);
         Light L = lights.light[i];
         float t_max = uint(L.position.w) == LIGHT_DIRECTIONAL ? FAR : distance(L.position.xyz, origin);
-        if (!bvh_any_hit(origin, w, t_max)) {
+        if (!blocked(origin, w, t_max)) {
             sum += reflected(s, lambertian, w, view) * e;
         }
     }
@@ -166,20 +188,22 @@ vec3 path(Meeting first, vec3 p0, vec3 d) {
             break;
         }
         vec3 o = x + n * offset();
-        BvhHit hit;
-        if (!bvh_closest_hit(o, w, FAR, hit)) {
+        Meeting next;
+        bool triangle;
+        if (!meet(o, w, next, triangle)) {
             break; // no environment on this path
         }
-        Meeting next = triangle_meeting(hit);
         vec3 le = next.outside ? materials.m[next.material].emission.rgb : vec3(0.0);
         if (le != vec3(0.0)) {
-            // What next-event estimation would have drawn here.
+            // What next-event estimation would have drawn here (it draws
+            // emissive triangles only: a solid's emission is the bounce's).
             float cos_y = dot(next.g, -w);
-            float weight = trace.counts.y > 0u ? balance(dot(n, w) / PI, hit.t * hit.t / (cos_y * trace.origin_x.w)) : 1.0;
+            float t = next.t;
+            float weight = triangle && trace.counts.y > 0u ? balance(dot(n, w) / PI, t * t / (cos_y * trace.origin_x.w)) : 1.0;
             l += throughput * le * weight;
         }
         m = next;
-        x = o + w * hit.t;
+        x = o + w * next.t;
         d = w;
     }
     return l;
@@ -197,10 +221,10 @@ void main() {
     vec3 o = trace.origin0.xyz + at.x * trace.origin_x.xyz + at.y * trace.origin_y.xyz;
     vec3 d = normalize(trace.dir0.xyz + at.x * trace.dir_x.xyz + at.y * trace.dir_y.xyz);
     vec3 sum = vec3(0.0);
-    BvhHit hit;
-    if (bvh_closest_hit(o, d, FAR, hit)) {
-        Meeting first = triangle_meeting(hit);
-        vec3 p0 = o + d * hit.t;
+    Meeting first;
+    bool triangle;
+    if (meet(o, d, first, triangle)) {
+        vec3 p0 = o + d * first.t;
         for (uint k = 0u; k < trace.size.z; ++k) {
             sum += path(first, p0, d);
         }

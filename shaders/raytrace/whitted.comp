@@ -10,7 +10,8 @@
 // (dielectric.glsl). A child is pushed below the depth limit only, and
 // only when its weight reaches the pruning threshold in some channel.
 // Triangles through the BVH (bvh.glsl, hit from both sides), spheres by
-// section 59's test. Buffers: src/raytrace/trace_scene.rs. CPU twin:
+// section 59's test, CSG solids by interval lists and Bézier patches by
+// subdivision and Newton (trace_scene.glsl), the nearest of them. Buffers: src/raytrace/trace_scene.rs. CPU twin:
 // src/reference/whitted.rs.
 #define BVH_SET 0
 #define BVH_BINDING 1
@@ -77,6 +78,9 @@ bool meet(vec3 o, vec3 d, out Meeting m) {
             sphere = int(k);
         }
     }
+    if (solids_meet(o, d, t, m)) {
+        return true;
+    }
     if (sphere >= 0) {
         TraceSphere S = spheres.s[sphere];
         vec3 out_n = (o + d * t - S.centre.xyz) / S.info.x;
@@ -101,7 +105,7 @@ bool blocked(vec3 o, vec3 l, float t_max) {
             return true;
         }
     }
-    return bvh_any_hit(o, l, t_max);
+    return bvh_any_hit(o, l, t_max) || solids_block(o, l, t_max);
 }
 
 // Where a ray leaving p toward `dir` starts: off the surface on its side.

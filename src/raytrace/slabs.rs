@@ -6,8 +6,12 @@
 
 use glam::DVec3;
 
-/// Whether o + t d meets the box [lo, hi] for some t in [t_min, t_max].
+/// Whether o + t d meets the box [lo, hi] for some t in [t_min, t_max];
+/// an empty box (lo > hi on some axis) meets nothing.
 pub fn box_hit(lo: DVec3, hi: DVec3, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> bool {
+    if lo.cmpgt(hi).any() {
+        return false;
+    }
     let (mut near, mut far) = (t_min, t_max);
     for k in 0..3 {
         if d[k] == 0.0 {

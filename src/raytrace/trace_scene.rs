@@ -11,7 +11,19 @@
 //!   (mirror reflectance or glass tint, its kind) with the glass's ior,
 //!   the anisotropy and its angle, and whether it is double-sided;
 //! - the analytic spheres (`Object::analytic_sphere`): centre and r², the
-//!   radius and the material.
+//!   radius and the material;
+//! - the CSG solids (`Scene::csg`) as `Solids::gpu_buffers` lays them out
+//!   (csg.glsl), each leaf's material (an index into its object's
+//!   `materials`) renumbered into the materials above;
+//! - with `true_surfaces`, the Bézier patches of objects that have them
+//!   (`Object::patches`: the teapot) as `Patches::gpu_buffers` lays them
+//!   out (bezier.glsl), in place of their tessellation. The nets are
+//!   carried into world space here by the object's transform (a Bézier
+//!   surface is affinely invariant: the image of the net is the net of the
+//!   image, exactly), so the shader needs no per-object transform.
+//!
+//! Empty lists still bind: a dummy record with an empty box (lo > hi),
+//! which `ray_box` (box.glsl) never meets.
 //!
 //! Lights are the scene's light block (`scene::light_block`), shared with
 //! the raster paths.
@@ -19,7 +31,9 @@
 //! Oracle: the tracers' images against their CPU references
 //! (tests/raytrace.rs, tests/pathtrace.rs), which read the scene itself.
 
+use crate::raytrace::bezier::Patches;
 use crate::raytrace::bvh::Bvh;
+use crate::raytrace::csg::{Csg, Solids};
 use crate::scene::{Material, Optics, Scene};
 use crate::vk::bytes::of_f32;
 use crate::vk::{Buffer, Context, Error};
@@ -35,6 +49,10 @@ pub struct TraceScene {
     pub materials: Buffer,
     pub spheres: Buffer,
     pub sphere_count: u32,
+    /// The CSG solids' buffers, in binding order from CSG_BINDING.
+    pub csg: Vec<Buffer>,
+    /// The Bézier patches' buffer (BEZIER_BINDING).
+    pub patches: Vec<Buffer>,
     /// How far off a surface secondary and shadow rays start: 10⁻⁴ of the
     /// scene's diagonal.
     pub offset: f32,
@@ -46,6 +64,46 @@ fn upload_bvh(ctx: &Arc<Context>, triangles: &[[Vec3; 3]]) -> Result<Vec<Buffer>
     (Bvh::build(triangles).gpu_buffers().into_iter())
         .map(|(name, bytes)| Ok(Buffer::with_data(ctx, &format!("ray tracer: BVH {name}"), storage, &bytes)?))
         .collect()
+}
+
+/// Upload (name, bytes) buffers, an empty one as one dummy record of
+/// `records[k]` bytes (`dummy`).
+fn upload(ctx: &Arc<Context>, buffers: Vec<(&str, Vec<u8>)>, records: &[usize]) -> Result<Vec<Buffer>, Error> {
+    let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+    (buffers.into_iter().zip(records))
+        .map(|((name, bytes), &size)| {
+            let bytes = if bytes.is_empty() { dummy(size) } else { bytes };
+            Ok(Buffer::with_data(ctx, &format!("ray tracer: {name}"), storage, &bytes)?)
+        })
+        .collect()
+}
+
+/// A record of `size` bytes: zeros, and when it has a box (lo, hi in its
+/// first two vec4s) an empty one, lo = 1 > hi = −1.
+fn dummy(size: usize) -> Vec<u8> {
+    let mut words = vec![0u32; size / 4];
+    if words.len() >= 8 {
+        words[..3].fill(1f32.to_bits());
+        words[4..7].fill((-1f32).to_bits());
+    }
+    words.into_iter().flat_map(u32::to_le_bytes).collect()
+}
+
+/// `tree` with leaf material k renumbered to `ids[k]`.
+fn renumbered(tree: &Csg, ids: &[u32]) -> Csg {
+    match tree {
+        Csg::Leaf(p) => Csg::Leaf(crate::raytrace::csg::Primitive { material: ids[p.material as usize], ..*p }),
+        Csg::Node(op, a, b) => Csg::Node(*op, Box::new(renumbered(a, ids)), Box::new(renumbered(b, ids))),
+    }
+}
+
+impl TraceScene {
+    /// The buffers of set 0 after the lights, in binding order: the BVH's
+    /// (BVH_BINDING on), the CSG solids' (CSG_BINDING on), the patches'
+    /// (BEZIER_BINDING), as trace_scene.glsl numbers them.
+    pub fn set0(&self) -> impl Iterator<Item = &Buffer> {
+        self.bvh.iter().chain(&self.csg).chain(&self.patches)
+    }
 }
 
 /// A material's record (5 × vec4).
@@ -66,8 +124,9 @@ fn material_record(m: &Material) -> [Vec4; 5] {
 }
 
 impl TraceScene {
-    /// `scene`'s buffers, its spheres intersected as such when `analytic`.
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, analytic: bool) -> Result<TraceScene, Error> {
+    /// `scene`'s buffers, its spheres intersected as such when `analytic`,
+    /// its Bézier surfaces when `true_surfaces`.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, analytic: bool, true_surfaces: bool) -> Result<TraceScene, Error> {
         let mut materials: Vec<Material> = Vec::new();
         let mut index = |m: &Material| match materials.iter().position(|k| k == m) {
             Some(i) => i,
@@ -77,11 +136,17 @@ impl TraceScene {
             }
         };
         let (mut corners, mut records, mut spheres) = (Vec::new(), Vec::new(), Vec::new());
+        let mut patches = Patches::default();
         for o in &scene.objects {
-            let material = f32::from_bits(index(&o.material) as u32);
+            let id = index(&o.material) as u32;
+            let material = f32::from_bits(id);
             if let Some((c, r)) = o.analytic_sphere().filter(|_| analytic) {
                 let (c, r) = (c.as_vec3(), r as f32);
                 spheres.extend([c.extend(r * r), Vec4::new(r, material, 0.0, 0.0)]);
+                continue;
+            }
+            if let Some(nets) = o.patches.as_ref().filter(|_| true_surfaces) {
+                patches.patches.extend(Patches::new(nets, o.transform.as_dmat4(), id).patches);
                 continue;
             }
             let world = o.world_mesh();
@@ -93,6 +158,11 @@ impl TraceScene {
                 corners.push(p);
             }
         }
+ let trees: Vec<Csg> = (scene.csg.iter())
+            .map(|s| renumbered(&s.tree, &s.materials.iter().map(|m| index(m) as u32).collect::<Vec<_>>()))
+            .collect();
+        // The scene file refuses what Solids::new would (settings/file/csg.rs).
+        let solids = Solids::new(&trees).map_err(|e| Error::Unsupported(format!("scene `{}`: {e}", scene.name)))?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let flat = |v: &[Vec4]| of_f32(&v.iter().flat_map(|x| x.to_array()).collect::<Vec<_>>());
         let material_records: Vec<Vec4> = materials.iter().flat_map(material_record).collect();
@@ -103,6 +173,9 @@ impl TraceScene {
             materials: Buffer::with_data(ctx, "ray tracer: materials", storage, &flat(&material_records))?,
             spheres: Buffer::with_data(ctx, "ray tracer: spheres", storage, &flat(&spheres))?,
             sphere_count: (spheres.len() / 2) as u32,
+            // Record sizes: a solid, a node, a primitive (csg.glsl); a patch.
+            csg: upload(ctx, solids.gpu_buffers(), &[48, 4, 64])?,
+            patches: upload(ctx, patches.gpu_buffers(), &[304])?,
             offset,
         })
     }

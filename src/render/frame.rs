@@ -131,8 +131,10 @@ impl Techniques {
                     ShadowVolumes::new(ctx, scene, (counting, open_casters), technique.msaa.value)?,
                 ))),
             },
-            Path::Raytrace(tree) => Built::Raytrace(Box::new(Whitted::new(ctx, scene)?), tree),
-            Path::Pathtrace { spp } => Built::Pathtrace(Box::new(PathTracer::new(ctx, scene)?), spp),
+            Path::Raytrace(tree) => Built::Raytrace(Box::new(Whitted::new(ctx, scene, tree.true_surfaces)?), tree),
+            Path::Pathtrace { spp, true_surfaces } => {
+                Built::Pathtrace(Box::new(PathTracer::new(ctx, scene, true_surfaces)?), spp)
+            }
         };
         Ok(Techniques { technique: technique.clone(), pipelines, built })
     }

@@ -575,6 +575,7 @@ impl Loader<'_> {
                         material,
                         casts_shadows: true,
                         sphere: None,
+                        patches: None,
                     }
                 };
                 out.objects.push(object);

@@ -146,6 +146,10 @@ pub struct Object {
     /// (a scene file's `shape = "sphere"`): the ray tracer intersects that
     /// sphere (lecture section 59) where the transform keeps it one.
     pub sphere: Option<f32>,
+    /// The mesh tessellates these bicubic Bézier nets (mesh space: a scene
+    /// file's unreshaped `shape = "teapot"`): the ray tracers hit them
+    /// directly (lecture section 60) when `true_surfaces` is on.
+    pub patches: Option<Arc<Vec<crate::geom::bezier::Net>>>,
 }
 
 impl Object {
@@ -158,6 +162,7 @@ impl Object {
             material,
             casts_shadows: true,
             sphere: None,
+            patches: None,
         }
     }
 

@@ -49,6 +49,13 @@ pub fn y_up(p: DVec3) -> DVec3 {
     DVec3::new(p.x, p.z, -p.y)
 }
 
+/// The 32 control nets in the mesh's y-up frame (`teapot`'s at scale 1):
+/// a rotation of the data's, so the surface is the same Bézier surface
+/// and p_u × p_v still points inwards.
+pub fn mesh_patches() -> Vec<Net> {
+    patches().iter().map(|net| net.map(|row| row.map(y_up))).collect()
+}
+
 /// The outward unit normal at (u, v): p_v × p_u (the data's nets are
 /// ordered so that p_u × p_v points inwards).
 pub fn normal(net: &Net, u: f64, v: f64) -> DVec3 {

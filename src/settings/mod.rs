@@ -208,6 +208,11 @@ pub struct Settings {
     pub ray_depth: Sourced<u32>,
     /// The path tracer's samples a pixel a frame (`--spp`, `[render] spp`).
     pub spp: Sourced<u32>,
+    /// Whether the tracers hit Bézier surfaces (the teapot's patches)
+    /// directly instead of their tessellation (`--true-surfaces`,
+    /// `[render] true_surfaces`; on by default; raster paths draw the
+    /// tessellation either way).
+    pub true_surfaces: Sourced<bool>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -242,6 +247,7 @@ impl Default for Settings {
             glow: Sourced::default_value(GlowSettings::default()),
             ray_depth: Sourced::default_value(crate::raytrace::ray_tree::DEFAULT_DEPTH),
             spp: Sourced::default_value(1),
+            true_surfaces: Sourced::default_value(true),
         }
     }
 }

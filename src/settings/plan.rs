@@ -110,7 +110,7 @@ pub enum Path {
     Raytrace(RayTree),
     /// The progressive path tracer (`raytrace/pathtrace`), this many
     /// samples a pixel a frame.
-    Pathtrace { spp: u32 },
+    Pathtrace { spp: u32, true_surfaces: bool },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -491,12 +491,13 @@ impl Settings {
             RenderPath::Raytrace => {
                 self.raytrace_allowed(scene, &clip_planes)?;
                 let shadow_rays = self.shadows.is_default() || self.shadows.value != Shadows::None;
-                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays })
+                let true_surfaces = self.true_surfaces.value;
+                Path::Raytrace(RayTree { depth: self.ray_depth.value, shadow_rays, true_surfaces })
             }
             RenderPath::Pathtrace => {
                 self.raytrace_allowed(scene, &clip_planes)?;
                 self.pathtrace_allowed(scene)?;
-                Path::Pathtrace { spp: self.spp.value }
+                Path::Pathtrace { spp: self.spp.value, true_surfaces: self.true_surfaces.value }
             }
         };
         let glow = self.glow_planned(scene)?;

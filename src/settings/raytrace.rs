@@ -32,6 +32,9 @@ pub struct RayTree {
     /// said outright: maps and volumes name shadow rays here, as on the
     /// software path).
     pub shadow_rays: bool,
+    /// Bézier surfaces (the teapot's) hit directly, not their
+    /// tessellation (`Settings::true_surfaces`).
+    pub true_surfaces: bool,
 }
 
 impl Settings {
@@ -189,7 +192,7 @@ mod tests {
     fn shadow_rays_are_on_unless_none_is_said_outright() {
         let tree = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap();
         let mut s = raytrace();
-        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true });
+        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true, true_surfaces: true });
         s.shadows.set(Shadows::Maps, flag("--shadows"));
         assert!(tree(&s).shadow_rays);
         s.shadows.set(Shadows::None, flag("--shadows"));

@@ -110,7 +110,9 @@ fn emitters(scene: &Scene) -> (Vec<Vec4>, u32, f32) {
 }
 
 impl PathTracer {
-    pub fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<PathTracer, Error> {
+    /// The tracer of `scene`, its Bézier surfaces hit as such when
+    /// `true_surfaces` (else their tessellation).
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, true_surfaces: bool) -> Result<PathTracer, Error> {
         let pipeline = Pipeline::compute(ctx, "path tracer", &shaders::RAYTRACE_PATHTRACE_COMP)?;
         let (records, emitter_count, emitter_area) = emitters(scene);
         let flat: Vec<f32> = records.iter().flat_map(|v| v.to_array()).collect();
@@ -121,7 +123,7 @@ impl PathTracer {
         Ok(PathTracer {
             ctx: ctx.clone(),
             pipeline,
-            scene: TraceScene::new(ctx, scene, false)?,
+            scene: TraceScene::new(ctx, scene, false, true_surfaces)?,
             emitters,
             emitter_count,
             emitter_area,
@@ -199,7 +201,7 @@ impl PathTracer {
         a.view = Some((*camera, w, h));
         drop(a);
         let uploaded = Some(Access::TransferDst);
-        let bvh: Vec<BufferHandle> = self.scene.bvh.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+        let bvh: Vec<BufferHandle> = self.scene.set0().map(|b| graph.import_buffer(b, uploaded, None)).collect();
         let triangles = graph.import_buffer(&self.scene.triangles, uploaded, None);
         let materials = graph.import_buffer(&self.scene.materials, uploaded, None);
         let emitters = graph.import_buffer(&self.emitters, uploaded, None);

@@ -43,10 +43,12 @@ pub struct Whitted {
 }
 
 impl Whitted {
-    pub fn new(ctx: &Arc<Context>, scene: &crate::scene::Scene) -> Result<Whitted, Error> {
+    /// The tracer of `scene`, its Bézier surfaces hit as such when
+    /// `true_surfaces` (else their tessellation).
+    pub fn new(ctx: &Arc<Context>, scene: &crate::scene::Scene, true_surfaces: bool) -> Result<Whitted, Error> {
         let pipeline = Pipeline::compute(ctx, "ray tracer: Whitted", &shaders::RAYTRACE_WHITTED_COMP)?;
         let lights = scene.lights.len() as u32;
-        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true)?, lights })
+        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true, true_surfaces)?, lights })
     }
 
     /// Declare the trace of a frame seen by `camera`, lit by the scene's
@@ -69,7 +71,7 @@ impl Whitted {
         constants.extend(of_u32(&[w, h, tree.depth, u32::from(tree.shadow_rays)]));
         constants.extend(of_u32(&[self.lights, self.scene.sphere_count, model, 0]));
         let uploaded = Some(crate::graph::Access::TransferDst);
-        let bvh: Vec<BufferHandle> = self.scene.bvh.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+        let bvh: Vec<BufferHandle> = self.scene.set0().map(|b| graph.import_buffer(b, uploaded, None)).collect();
         let triangles = graph.import_buffer(&self.scene.triangles, uploaded, None);
         let materials = graph.import_buffer(&self.scene.materials, uploaded, None);
         let spheres = graph.import_buffer(&self.scene.spheres, uploaded, None);

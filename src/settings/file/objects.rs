@@ -311,7 +311,9 @@ pub(super) fn object(
     // A sphere stays one for the ray tracer unless reshaped.
     let reshaped = s.subdivide.is_some() || s.deform.is_some();
     let sphere = (s.shape == Shape::Sphere && !reshaped).then(|| s.radius.unwrap_or(0.5));
-    Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows, sphere }, lattice))
+    // So does the teapot's Bézier surface (its nets in the mesh's y-up frame).
+    let patches = (s.shape == Shape::Teapot && !reshaped).then(|| Arc::new(teapot::mesh_patches()));
+    Ok((Object { name, mesh, transform, material, casts_shadows: s.casts_shadows, sphere, patches }, lattice))
 }
 
 /// The object's material from its albedo, emission, metallic, roughness

@@ -48,6 +48,9 @@ pub(super) struct RenderSpec {
     ray_depth: Option<Spanned<u32>>,
     /// The path tracer's samples a pixel a frame (`raytrace::pathtrace::SPP`).
     spp: Option<Spanned<u32>>,
+    /// Whether the tracers hit the teapot's Bézier patches, not its
+    /// tessellation (default true).
+    true_surfaces: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -127,6 +130,9 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     }
     if let Some(v) = &spec.spp {
         s.spp.set(*v.get_ref(), src.origin(v, "render.spp"));
+    }
+    if let Some(v) = &spec.true_surfaces {
+        s.true_surfaces.set(*v.get_ref(), src.origin(v, "render.true_surfaces"));
     }
     if let Some(v) = &spec.lighting {
         let model = src.choice::<Model>(v, "render.lighting")?;

@@ -83,5 +83,5 @@ pub(super) fn lattice_object(name: &str, mesh: Arc<Mesh>, transform: Mat4) -> Ob
     if transform.determinant() < 0.0 {
         return Object { casts_shadows: false, ..Object::new(&name, mesh.transformed(transform), material) };
     }
-    Object { name, mesh, transform, material, casts_shadows: false, sphere: None }
+    Object { name, mesh, transform, material, casts_shadows: false, sphere: None, patches: None }
 }
