@@ -15,5 +15,6 @@ pub mod lightmap;
 pub mod pathtrace;
 pub mod raycast;
 pub mod shadow;
+pub mod solids;
 pub mod texture;
 pub mod whitted;

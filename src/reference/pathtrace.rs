@@ -28,6 +28,10 @@
 //!   unless the scene's point lights stand for its emitters (the Cornell
 //!   box: then they are ignored and its emissive quad is the only light).
 //!   Every triangle blocks them, whatever its `casts_shadows` says.
+//! - CSG solids (`Scene::csg`) by `solids.rs`'s point-membership caster,
+//!   shaded like any surface at their own normal (base colour, no
+//!   textures); their emission is met by bounces only (NEE samples the
+//!   emissive triangles), in full. They block shadow rays too.
 //! - Paths: cosine-weighted bounces (throughput × c, or × f π), Russian roulette from
 //!   the fourth vertex on (survival max(throughput), at most 0.95), at most
 //!   `MAX_VERTICES` vertices.
@@ -127,8 +131,8 @@ struct Emitter {
     radiance: DVec3,
 }
 
-/// What a pixel's centre sees: the object and the hit triangle's plane
-/// normal (toward the camera).
+/// What a pixel's centre sees: the object (objects.len() + k: CSG solid
+/// k) and the hit surface's geometric normal (toward the camera).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Seen {
     pub object: usize,
@@ -159,6 +163,66 @@ pub struct PathTracer<'a> {
     /// How far a ray's origin is moved off its surface, and the least
     /// distance a hit may have (relative to the scene's size).
     epsilon: f64,
+}
+
+/// A path's vertex: what a ray met, wherever it was.
+struct Vertex {
+    t: f64,
+    x: DVec3,
+    /// The geometric normal, toward the side the ray came from.
+    n: DVec3,
+    /// Met from the front (the triangle's winding; the solid entered).
+    front: bool,
+    double_sided: bool,
+    /// Lambertian's diffuse colour c, and the BRDF of another model.
+    c: DVec3,
+    glossy: Option<super::brdf::Surface>,
+    /// The emitted radiance toward the ray (front only).
+    emitted: DVec3,
+    /// Whether NEE samples it (an emissive triangle).
+    sampled: bool,
+    seen: Seen,
+}
+
+impl Vertex {
+    fn of_hit(scene: &Scene, hit: &Hit) -> Vertex {
+        let tri = &hit.triangle;
+        let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
+        let n = if face.dot(hit.dir) < 0.0 { face } else { -face };
+        let m = &scene.objects[hit.object].material;
+        Vertex {
+            t: hit.t,
+            x: tri.v[0] + (tri.v[1] - tri.v[0]) * hit.u + (tri.v[2] - tri.v[0]) * hit.v,
+            n,
+            front: hit.front,
+            double_sided: m.double_sided,
+            c: diffuse(scene, hit),
+            glossy: glossy(scene, hit, n),
+            emitted: emitted(scene, hit),
+            sampled: true,
+            seen: Seen { object: hit.object, normal: n },
+        }
+    }
+
+    /// Solid `h` of `scene`'s CSG solids (seen as object objects.len() + its index).
+    fn of_solid(scene: &Scene, h: &super::solids::SolidHit) -> Vertex {
+        let m = &h.material;
+        let base = m.base_color().as_dvec4().truncate();
+        let lambertian = matches!(m.lighting.model, Model::Lambert | Model::Hemispherical);
+        let surface = || super::raycast::surface(m, base, glam::DVec4::ONE, h.n, DVec3::ZERO);
+        Vertex {
+            t: h.t,
+            x: h.p,
+            n: h.n,
+            front: h.entering,
+            double_sided: m.double_sided,
+            c: base * (1.0 - m.metallic as f64),
+            glossy: (!lambertian).then(surface),
+            emitted: if h.entering { m.emission.as_dvec3() } else { DVec3::ZERO },
+            sampled: false,
+            seen: Seen { object: scene.objects.len() + h.solid, normal: h.n },
+        }
+    }
 }
 
 /// The diffuse colour at a hit.
@@ -231,10 +295,20 @@ impl<'a> PathTracer<'a> {
         PathTracer { scene, bvh, emitters, cdf, epsilon: 1e-9 * size }
     }
 
+    /// The nearest triangle or solid along a ray from `origin` (already
+    /// off its surface), beyond `t_min`.
+    fn meet(&self, origin: DVec3, dir: DVec3, t_min: f64) -> Option<Vertex> {
+        let triangle = self.bvh.trace(origin, dir, &|h| h.t > t_min);
+        let limit = triangle.as_ref().map_or(f64::INFINITY, |h| h.t);
+        match super::solids::nearest_solid(self.scene, origin, dir, t_min, limit) {
+            Some(h) => Some(Vertex::of_solid(self.scene, &h)),
+            None => triangle.map(|h| Vertex::of_hit(self.scene, &h)),
+        }
+    }
+
     /// The nearest hit along a ray from `origin` (already off its surface).
-    fn trace(&self, origin: DVec3, dir: DVec3) -> Option<Hit> {
-        let eps = self.epsilon;
-        self.bvh.trace(origin, dir, &|h| h.t > eps)
+    fn trace(&self, origin: DVec3, dir: DVec3) -> Option<Vertex> {
+        self.meet(origin, dir, self.epsilon)
     }
 
     /// Whether nothing lies between `from` and the point `distance` along `dir`.
@@ -290,27 +364,25 @@ impl<'a> PathTracer<'a> {
     /// One sample of the radiance leaving `hit` back along its ray; the
     /// first vertex's emitter sample and bounce from `first` (uniform in
     /// [0, 1)⁵), the rest from `rng`.
-    fn sample(&self, hit: &Hit, first: [f64; 5], rng: &mut Pcg) -> DVec3 {
+    fn sample(&self, hit: &Vertex, first: [f64; 5], rng: &mut Pcg, dir: DVec3) -> DVec3 {
         let scene = self.scene;
         let mut l = DVec3::ZERO;
         let mut throughput = DVec3::ONE;
-        let mut hit = *hit;
+        let mut hit = hit;
+        let mut next;
+        let mut dir = dir;
         for vertex in 0..MAX_VERTICES {
-            if !hit.front && !scene.objects[hit.object].material.double_sided {
+            if !hit.front && !hit.double_sided {
                 break;
             }
             if vertex == 0 {
-                l += emitted(scene, &hit);
+                l += hit.emitted;
             }
-            let c = diffuse(scene, &hit);
-            let tri = &hit.triangle;
-            let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
-            let n = if face.dot(hit.dir) < 0.0 { face } else { -face };
-            let x = tri.v[0] + (tri.v[1] - tri.v[0]) * hit.u + (tri.v[2] - tri.v[0]) * hit.v;
+            let (c, n, x) = (hit.c, hit.n, hit.x);
             // Lambertian: c/π; another model: its BRDF at the face normal,
             // toward the path's previous vertex.
-            let glossy = glossy(scene, &hit, n);
-            let f = |l: DVec3| glossy.as_ref().map_or(c / PI, |s| super::brdf::brdf(s, l, -hit.dir));
+            let glossy = hit.glossy.as_ref();
+            let f = |l: DVec3| glossy.map_or(c / PI, |s| super::brdf::brdf(s, l, -dir));
             let mut numbers = |k: usize| if vertex == 0 { first[k] } else { rng.unit() };
             l += throughput * self.direct(x, n, &f, [numbers(0), numbers(1), numbers(2)]);
             // Cosine-weighted: f cos / pdf = f π (c for Lambert).
@@ -331,16 +403,17 @@ impl<'a> PathTracer<'a> {
             }
             match self.trace(x + n * (100.0 * self.epsilon), w) {
                 Some(h) => {
-                    let le = emitted(scene, &h);
-                    if le != DVec3::ZERO {
-                        // What NEE would have sampled here: MIS's other half.
+                    if h.emitted != DVec3::ZERO {
+                        // What NEE would have sampled here: MIS's other
+                        // half (a solid's emission is the bounce's alone).
                         let total = self.cdf.last().copied().unwrap_or(f64::INFINITY);
-                        let t = &h.triangle;
-                        let cos_y = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize().dot(-w);
-                        let weight = balance(n.dot(w) / PI, h.t * h.t / (cos_y * total));
-                        l += throughput * le * weight;
+                        let cos_y = h.n.dot(-w);
+                        let weight = if h.sampled { balance(n.dot(w) / PI, h.t * h.t / (cos_y * total)) } else { 1.0 };
+                        l += throughput * h.emitted * weight;
                     }
-                    hit = h;
+                    next = h;
+                    hit = &next;
+                    dir = w;
                 }
                 None => {
                     if let Some(env) = &scene.environment {
@@ -365,13 +438,11 @@ impl<'a> PathTracer<'a> {
             .into_par_iter()
             .map(|i| {
                 let (o, d) = pinhole_ray(&scene.camera, width, height, i % width, i / width);
-                let Some(hit) = self.bvh.trace(o, d, &|_| true) else {
+                let Some(hit) = self.meet(o, d, 0.0) else {
                     let background = scene.environment.as_ref().map_or(DVec3::ZERO, |e| e.background_f64(d));
                     return (background, DVec3::ZERO, None);
                 };
-                let tri = &hit.triangle;
-                let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
-                let seen = Seen { object: hit.object, normal: if face.dot(d) < 0.0 { face } else { -face } };
+                let seen = hit.seen;
                 let mut rng = Pcg::new(seed, u64::from(i));
                 let means: Vec<DVec3> = (0..replicas)
                     .map(|_| {
@@ -384,7 +455,7 @@ impl<'a> PathTracer<'a> {
                                         std::array::from_fn(|k| (shift[k] + f64::from(j + 1) * R5[k]).fract())
                                     }
                                 };
-                                self.sample(&hit, first, &mut rng)
+                                self.sample(&hit, first, &mut rng, d)
                             })
                             .sum();
                         sum / f64::from(per_replica)

@@ -22,6 +22,10 @@
 //!   `raycast::irradiance`), each light only where a shadow ray reaches it
 //!   (when shadow rays are on). Every surface blocks shadow rays, glass
 //!   too (Whitted's: light is not refracted toward a light).
+//! - CSG solids (`Scene::csg`) by the point-membership caster and Bézier
+//!   surfaces, with `true_surfaces`, as a fine tessellation (`solids.rs`,
+//!   each saying why it shares nothing with the GPU's interval lists and
+//!   subdivision); the nearest of triangles, spheres and solids is met.
 //! - A ray that meets nothing adds nothing (no environment on this path).
 //! - Secondary and shadow rays start `offset` off the surface along its
 //!   geometric normal, to the side they leave on.
@@ -33,7 +37,7 @@
 use super::brdf::{ambient, brdf};
 use super::bvh::Bvh;
 use super::raycast::{irradiance, pinhole_ray, shading_normal, surface, toward, Hit, ReferenceImage};
-use crate::scene::{LightKind, Optics, Scene};
+use crate::scene::{LightKind, Material, Optics, Scene};
 use crate::settings::plan::RayTree;
 use crate::settings::Technique;
 use glam::{DVec3, DVec4};
@@ -68,7 +72,7 @@ pub fn refracted(d: DVec3, n: DVec3, eta: f64) -> Option<DVec3> {
 
 /// What a ray meets: the point, the shading normal and the geometric one
 /// (both toward the ray's side), whether it came from outside (the front
-/// face, the sphere's outside), the object.
+/// face, the sphere's or solid's outside), the material.
 #[derive(Debug, Clone, Copy)]
 struct Meeting {
     t: f64,
@@ -76,7 +80,7 @@ struct Meeting {
     n: DVec3,
     geometric: DVec3,
     outside: bool,
-    object: usize,
+    material: Material,
 }
 
 /// The reference tracer over one scene.
@@ -96,7 +100,7 @@ impl<'a> Whitted<'a> {
     /// `technique` must be a ray tracer's (its `ray_tree`).
     pub fn new(scene: &'a Scene, technique: &'a Technique) -> Whitted<'a> {
         let tree = technique.ray_tree().expect("a ray tracer's technique");
-        let mut two_sided = scene.clone();
+        let mut two_sided = if tree.true_surfaces { super::solids::with_fine_patches(scene) } else { scene.clone() };
         for o in &mut two_sided.objects {
             o.material.double_sided = true;
         }
@@ -136,6 +140,16 @@ impl<'a> Whitted<'a> {
     }
 
     fn meet(&self, o: DVec3, d: DVec3) -> Option<Meeting> {
+        let near = self.meet_mesh(o, d);
+        let solid = super::solids::nearest_solid(self.scene, o, d, 0.0, near.map_or(f64::INFINITY, |m| m.t));
+        match solid {
+            Some(h) => Some(Meeting { t: h.t, p: h.p, n: h.n, geometric: h.n, outside: h.entering, material: h.material }),
+            None => near,
+        }
+    }
+
+    /// The nearest triangle or sphere.
+    fn meet_mesh(&self, o: DVec3, d: DVec3) -> Option<Meeting> {
         let triangle = self.bvh.trace(o, d, &|_| true);
         let sphere = self.sphere_hit(o, d);
         match (triangle, sphere) {
@@ -146,7 +160,8 @@ impl<'a> Whitted<'a> {
                 let out = (p - c) / r;
                 let outside = out.dot(d) < 0.0;
                 let n = if outside { out } else { -out };
-                Some(Meeting { t, p, n, geometric: n, outside, object })
+                let material = self.scene.objects[object].material;
+                Some(Meeting { t, p, n, geometric: n, outside, material })
             }
             _ => None,
         }
@@ -158,7 +173,7 @@ impl<'a> Whitted<'a> {
         let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize() * side;
         let n = shading_normal(tri.n, h.u, h.v) * side;
         let p = tri.v[0] * (1.0 - h.u - h.v) + tri.v[1] * h.u + tri.v[2] * h.v;
-        Meeting { t: h.t, p, n, geometric: face, outside: h.front, object: h.object }
+        Meeting { t: h.t, p, n, geometric: face, outside: h.front, material: self.scene.objects[h.object].material }
     }
 
     /// Whether a shadow ray from `p` (geometric normal `g`) reaches `light`.
@@ -178,7 +193,7 @@ impl<'a> Whitted<'a> {
     /// Emission, ambient and the lights' direct light at a meeting seen
     /// along `d`.
     fn local(&self, m: &Meeting, d: DVec3) -> DVec3 {
-        let material = &self.scene.objects[m.object].material;
+        let material = &m.material;
         let base = material.base_color().as_dvec4().truncate();
         let mut s = surface(material, base, DVec4::ONE, m.n, DVec3::ZERO);
         s.model = self.technique.lighting_of(&material.lighting).model;
@@ -206,7 +221,7 @@ impl<'a> Whitted<'a> {
                 }
             };
             let mirrored = d - m.n * (2.0 * m.n.dot(d));
-            match self.scene.objects[m.object].material.optics {
+            match m.material.optics {
                 Optics::Opaque => sum += w * self.local(&m, d),
                 Optics::Mirror { reflectance } => {
                     let c = reflectance.as_dvec3();

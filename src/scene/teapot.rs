@@ -74,16 +74,24 @@ pub fn normal(net: &Net, u: f64, v: f64) -> DVec3 {
 /// each, counter-clockwise from outside; TEXCOORD_0 is each patch's own
 /// (u, v) in [0, 1]² (bump mapping's domain, `scene/bump.rs`).
 pub fn teapot(density: u32, scale: f32) -> Mesh {
+    tessellate(&mesh_patches(), density, scale)
+}
+
+/// `nets` (whose p_u × p_v points inwards, as the teapot's) with `density`
+/// x `density` quads per patch, positions times `scale`, two triangles
+/// each, counter-clockwise around the outward normal p_v × p_u; the
+/// slivers of collapsed patch edges left out.
+pub fn tessellate(nets: &[Net], density: u32, scale: f32) -> Mesh {
     let n = density.max(1) as usize;
     let mut mesh = Mesh::default();
-    for net in patches() {
+    for net in nets {
         let grid: Vec<Vec<(Vec3, Vec3, Vec2)>> = (0..=n)
             .map(|i| {
                 (0..=n)
                     .map(|j| {
                         let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
-                        let p = y_up(patch_point(&net, u, v, de_casteljau)) * scale as f64;
-                        (p.as_vec3(), y_up(normal(&net, u, v)).as_vec3(), Vec2::new(u as f32, v as f32))
+                        let p = patch_point(net, u, v, de_casteljau) * scale as f64;
+                        (p.as_vec3(), normal(net, u, v).as_vec3(), Vec2::new(u as f32, v as f32))
                     })
                     .collect()
             })
