@@ -4,7 +4,10 @@
 //! goldens `tests/golden/raytrace-*.png` (with `UMBRA_BLESS=1` written from
 //! the reference only); and the transmittance of the Fresnel amplitude
 //! coefficients, against which the shader's own Fresnel reflectance is
-//! checked through a probe shader. Validation on, silent.
+//! checked through a probe shader. Validation on, silent. The CSG scene
+//! (assets/csg.toml) likewise, the reference meeting its solid by point
+//! membership (`reference::solids`); the teapot traced as its Bézier
+//! patches against the reference's fine tessellation of them.
 
 mod common;
 
@@ -180,4 +183,75 @@ fn the_cornell_box_traced_is_the_ray_casters_with_shadows() {
     let mean = flip_mean(&reference, &frame.ldr, 96, 96, None);
     eprintln!("Cornell box traced vs the ray caster with shadow rays: mean FLIP {mean:.2e} (bound {TRACE_FLIP})");
     assert!(mean < TRACE_FLIP, "{mean}");
+}
+
+/// The CSG scene: the drilled ball (every operation and leaf kind) on a
+/// floor, its shadow on the floor and the floor's light on it, traced on
+/// the GPU by interval lists against the reference's point-membership
+/// caster (its golden, `tests/golden/raytrace-csg.png`); the same image
+/// without the solid is what the comparison must tell apart.
+#[test]
+fn the_csg_scene_matches_the_cpu_reference() {
+    let (scene, file_settings) = asset("csg.toml");
+    let s = with(settings(&file_settings), |s| s.read_hdr = true);
+    let (file, golden, radiance) = reference_golden("csg", &s);
+    let (w, h) = (plan(&scene, &s).frame.width, plan(&scene, &s).frame.height);
+    let frame = common::render(scene.clone(), &s);
+    let mean = flip_mean(&golden, &frame.ldr, w, h, None);
+    let hdr = frame.hdr.as_ref().unwrap();
+    let off = (radiance.iter().enumerate())
+        .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
+        .count() as f64
+        / radiance.len() as f64;
+    let mut bare = scene.clone();
+    bare.csg.clear();
+    let without = common::render(bare, &s);
+    let wrong = flip_mean(&golden, &without.ldr, w, h, None);
+    eprintln!(
+        "csg: mean FLIP GPU vs reference {mean:.2e} (bound {TRACE_FLIP}); {:.3}% of pixels' radiance more than \
+         0.1% off; without the solid: {wrong:.4}",
+        100.0 * off
+    );
+    if mean >= TRACE_FLIP {
+        let out = output_dir();
+        write_png(&out.join(format!("{file}.actual.png")), w, h, &frame.ldr);
+        flip_mean(&golden, &frame.ldr, w, h, Some(&out.join(format!("{file}.flip.png"))));
+    }
+    assert!(mean < TRACE_FLIP, "csg: mean FLIP {mean}: see target/test-output/{file}.*.png");
+    assert!(off < 0.01, "csg: {off}");
+    assert!(wrong > 10.0 * TRACE_FLIP, "csg: the scene without its solid is not told apart ({wrong})");
+}
+
+/// The teapot (assets/teapot.toml) traced as its 32 Bézier patches
+/// (`true_surfaces`, section 60 in bezier.glsl) against the reference's
+/// fine tessellation of the same nets (`reference::solids`,
+/// FINE_DENSITY quads a patch side): silhouettes and shading agree; the
+/// same GPU tracer on a coarse tessellation (3 quads a patch side, what
+/// true surfaces replace) is told apart from the reference.
+#[test]
+fn the_teapot_traced_as_its_patches_is_its_fine_tessellation() {
+    let (mut scene, file_settings) = asset("teapot.toml");
+    let coarse = std::sync::Arc::new(umbra::scene::teapot::teapot(3, 1.0));
+    for o in scene.objects.iter_mut().filter(|o| o.patches.is_some()) {
+        o.mesh = coarse.clone();
+    }
+    let s = settings(&file_settings);
+    let plan = plan(&scene, &s);
+    let (w, h) = (plan.frame.width, plan.frame.height);
+    let reference = Whitted::new(&scene, &plan.technique).render(w, h).display(plan.frame.exposure as f64);
+    let patches = common::render(scene.clone(), &s).ldr;
+    let tessellated = common::render(scene, &with(s, |s| s.true_surfaces.code(false))).ldr;
+    let mean = flip_mean(&reference, &patches, w, h, None);
+    let wrong = flip_mean(&reference, &tessellated, w, h, None);
+    eprintln!(
+        "teapot: mean FLIP of its patches vs the reference's fine tessellation {mean:.2e} (bound {TRACE_FLIP}); \
+         its 3-a-side tessellation instead: {wrong:.4}"
+    );
+    if mean >= TRACE_FLIP {
+        let out = output_dir();
+        write_png(&out.join("raytrace-teapot.reference.png"), w, h, &reference);
+        write_png(&out.join("raytrace-teapot.actual.png"), w, h, &patches);
+    }
+    assert!(mean < TRACE_FLIP, "teapot: mean FLIP {mean}: see target/test-output/raytrace-teapot.*.png");
+    assert!(wrong > 3.0 * mean.max(TRACE_FLIP / 3.0), "the coarse tessellation is not told apart ({wrong})");
 }
