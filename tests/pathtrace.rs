@@ -96,6 +96,16 @@ fn the_glossy_cornell_boxs_mean_is_the_cpu_references_at_equal_samples() {
     means_agree(scene, 48);
 }
 
+/// A CSG solid (assets/csg.toml: the drilled ball on a floor under a
+/// point light), met on the GPU by interval lists and in the reference by
+/// point membership, shaded and shadowing as any surface, at 24 × 24.
+#[test]
+fn a_csg_solids_mean_is_the_cpu_references_at_equal_samples() {
+    let (scene, _) = common::asset("csg.toml");
+    assert_eq!(scene.csg.len(), 1);
+    means_agree(scene, 24);
+}
+
 fn means_agree(scene: umbra::scene::Scene, size: u32) {
     let spp = 64;
     let reference = PathTracer::new(&scene).render(size, size, spp, 7, Sampling::Independent);

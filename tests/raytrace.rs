@@ -253,5 +253,5 @@ fn the_teapot_traced_as_its_patches_is_its_fine_tessellation() {
         write_png(&out.join("raytrace-teapot.actual.png"), w, h, &patches);
     }
     assert!(mean < TRACE_FLIP, "teapot: mean FLIP {mean}: see target/test-output/raytrace-teapot.*.png");
-    assert!(wrong > 3.0 * mean.max(TRACE_FLIP / 3.0), "the coarse tessellation is not told apart ({wrong})");
+    assert!(wrong > 10.0 * TRACE_FLIP, "the coarse tessellation is not told apart ({wrong})");
 }

@@ -158,7 +158,7 @@ impl TraceScene {
                 corners.push(p);
             }
         }
- let trees: Vec<Csg> = (scene.csg.iter())
+        let trees: Vec<Csg> = (scene.csg.iter())
             .map(|s| renumbered(&s.tree, &s.materials.iter().map(|m| index(m) as u32).collect::<Vec<_>>()))
             .collect();
         // The scene file refuses what Solids::new would (settings/file/csg.rs).

@@ -143,7 +143,9 @@ impl<'a> Whitted<'a> {
         let near = self.meet_mesh(o, d);
         let solid = super::solids::nearest_solid(self.scene, o, d, 0.0, near.map_or(f64::INFINITY, |m| m.t));
         match solid {
-            Some(h) => Some(Meeting { t: h.t, p: h.p, n: h.n, geometric: h.n, outside: h.entering, material: h.material }),
+            Some(h) => {
+                Some(Meeting { t: h.t, p: h.p, n: h.n, geometric: h.n, outside: h.entering, material: h.material })
+            }
             None => near,
         }
     }

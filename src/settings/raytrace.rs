@@ -192,7 +192,10 @@ mod tests {
     fn shadow_rays_are_on_unless_none_is_said_outright() {
         let tree = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap();
         let mut s = raytrace();
-        assert_eq!(tree(&s), RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true, true_surfaces: true });
+        assert_eq!(
+            tree(&s),
+            RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true, true_surfaces: true }
+        );
         s.shadows.set(Shadows::Maps, flag("--shadows"));
         assert!(tree(&s).shadow_rays);
         s.shadows.set(Shadows::None, flag("--shadows"));
