@@ -255,3 +255,96 @@ fn the_teapot_traced_as_its_patches_is_its_fine_tessellation() {
     assert!(mean < TRACE_FLIP, "teapot: mean FLIP {mean}: see target/test-output/raytrace-teapot.*.png");
     assert!(wrong > 10.0 * TRACE_FLIP, "the coarse tessellation is not told apart ({wrong})");
 }
+
+/// Rays from the camera through a `k` × `k` grid over the box [lo, hi]'s
+/// middle `share` (as seen from the eye).
+fn rays_at(
+    eye: glam::DVec3,
+    (lo, hi): (glam::DVec3, glam::DVec3),
+    k: u32,
+    share: f64,
+) -> Vec<(glam::DVec3, glam::DVec3)> {
+    let centre = (lo + hi) / 2.0;
+    let forward = (centre - eye).normalize();
+    let right = forward.cross(glam::DVec3::Y).normalize();
+    let up = right.cross(forward);
+    let half = (hi - lo).length() / 2.0 * share;
+    let at = |i: u32| (2.0 * i as f64 / (k - 1) as f64 - 1.0) * half;
+    let grid = (0..k).flat_map(|i| (0..k).map(move |j| (i, j)));
+    grid.map(|(i, j)| (eye, (centre + right * at(i) + up * at(j) - eye).normalize())).collect()
+}
+
+/// What the tracers' shader meets on the uploaded scene (trace_scene.rs's
+/// buffers, `solids_meet`, through a probe shader): on the teapot's
+/// patches (placed in the world at upload) the nearest hit of
+/// `raytrace::bezier` in f64, its t to 10⁻⁵ of the teapot's size, its
+/// normal face-forwarded, its side; within the tessellation's error of the
+/// reference's fine tessellation; on the CSG solid, `reference::csg`'s
+/// point-membership hit.
+#[test]
+fn the_tracers_meet_the_patches_and_the_solid_where_the_cpu_does() {
+    use glam::DVec3;
+    use umbra::raytrace::{meet_probe::meet_on_gpu, trace_scene::TraceScene};
+    let probe = |scene: &umbra::scene::Scene, rays: &[(DVec3, DVec3)]| {
+        let rays: Vec<_> = rays.iter().map(|(o, d)| (o.as_vec3(), d.as_vec3())).collect();
+        let lights = umbra::scene::light_block::lights_block(scene);
+        with_gpu(|ctx| {
+            let buffers = TraceScene::new(ctx, scene, true, true).unwrap();
+            meet_on_gpu(ctx, (&buffers, &lights), &rays).unwrap()
+        })
+    };
+    // The teapot alone.
+    let (mut scene, _) = asset("teapot.toml");
+    scene.objects.retain(|o| o.patches.is_some());
+    let teapot = &scene.objects[0];
+    let patches =
+        umbra::raytrace::bezier::Patches::new(teapot.patches.as_ref().unwrap(), teapot.transform.as_dmat4(), 0);
+    let positions: Vec<DVec3> = teapot.world_positions().map(|p| p.as_dvec3()).collect();
+    let bounds = positions.iter().fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let size = (bounds.1 - bounds.0).length();
+    let rays = rays_at(scene.camera.position.as_dvec3(), bounds, 12, 0.45);
+    let met = probe(&scene, &rays);
+    let fine = umbra::reference::bvh::Bvh::new(&umbra::reference::solids::with_fine_patches(&scene));
+    let (mut hits, mut worst_t, mut worst_n, mut worst_tessellation) = (0, 0.0f64, 0.0f64, 0.0f64);
+    for ((o, d), gpu) in rays.iter().zip(&met) {
+        let cpu = patches.closest_hit(*o, *d, 0.0, f64::INFINITY).0;
+        assert_eq!(cpu.is_some(), gpu.is_some(), "ray {d}: CPU {cpu:?}, GPU {gpu:?}");
+        let (Some(cpu), Some(gpu)) = (cpu, gpu) else { continue };
+        hits += 1;
+        let toward = if cpu.normal.dot(*d) < 0.0 { cpu.normal } else { -cpu.normal };
+        worst_t = worst_t.max((gpu.t as f64 - cpu.t).abs() / size);
+        worst_n = worst_n.max(1.0 - gpu.n.as_dvec3().dot(toward));
+        // p_u x p_v points inwards: the ray comes from outside where it runs along it.
+        assert_eq!(gpu.outside, cpu.normal.dot(*d) > 0.0, "ray {d}");
+        let tessellated = fine.trace(*o, *d, &|_| true).expect("the tessellation is hit where the patches are");
+        worst_tessellation = worst_tessellation.max((tessellated.t - cpu.t).abs() / size);
+    }
+    eprintln!(
+        "teapot: {hits} of {} rays hit; GPU t vs raytrace::bezier (f64) {worst_t:.1e} of the size, 1 - cos of \
+         the normals {worst_n:.1e}; the fine tessellation's t {worst_tessellation:.1e} of the size",
+        rays.len()
+    );
+    assert!(hits > rays.len() / 3, "the rays miss the teapot");
+    assert!(worst_t < 1e-5 && worst_n < 1e-4, "{worst_t} {worst_n}");
+    assert!(worst_tessellation < 1e-3, "{worst_tessellation}");
+    // The CSG solid.
+    let (scene, _) = asset("csg.toml");
+    let tree = &scene.csg[0].tree;
+    let bounds = tree.bounds();
+    let size = (bounds.1 - bounds.0).length();
+    let rays = rays_at(scene.camera.position.as_dvec3(), bounds, 12, 0.45);
+    let met = probe(&scene, &rays);
+    let (mut hits, mut worst_t, mut worst_n) = (0, 0.0f64, 0.0f64);
+    for ((o, d), gpu) in rays.iter().zip(&met) {
+        let cpu = umbra::reference::csg::hit(tree, *o, *d, 0.0);
+        assert_eq!(cpu.is_some(), gpu.is_some(), "ray {d}: CPU {cpu:?}, GPU {gpu:?}");
+        let (Some(cpu), Some(gpu)) = (cpu, gpu) else { continue };
+        hits += 1;
+        worst_t = worst_t.max((gpu.t as f64 - cpu.t).abs() / size);
+        worst_n = worst_n.max(1.0 - gpu.n.as_dvec3().dot(cpu.normal));
+        assert_eq!(gpu.outside, cpu.entering, "ray {d}");
+    }
+    eprintln!("csg: {hits} of {} rays hit; GPU t vs reference::csg {worst_t:.1e} of the size, 1 - cos of the normals {worst_n:.1e}", rays.len());
+    assert!(hits > rays.len() / 3, "the rays miss the solid");
+    assert!(worst_t < 1e-5 && worst_n < 1e-4, "{worst_t} {worst_n}");
+}

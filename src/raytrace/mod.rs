@@ -23,6 +23,7 @@ pub mod bezier;
 pub mod bvh;
 pub mod camera;
 pub mod csg;
+pub mod meet_probe;
 pub mod pathtrace;
 pub mod query;
 pub mod ray_tree;
