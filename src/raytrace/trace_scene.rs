@@ -60,20 +60,22 @@ pub struct TraceScene {
 
 /// Upload the BVH over `triangles`: the one place that knows its buffers.
 fn upload_bvh(ctx: &Arc<Context>, triangles: &[[Vec3; 3]]) -> Result<Vec<Buffer>, Error> {
-    let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-    (Bvh::build(triangles).gpu_buffers().into_iter())
-        .map(|(name, bytes)| Ok(Buffer::with_data(ctx, &format!("ray tracer: BVH {name}"), storage, &bytes)?))
-        .collect()
+    upload(ctx, "BVH ", Bvh::build(triangles).gpu_buffers(), &[])
 }
 
-/// Upload (name, bytes) buffers, an empty one as one dummy record of
-/// `records[k]` bytes (`dummy`).
-fn upload(ctx: &Arc<Context>, buffers: Vec<(&str, Vec<u8>)>, records: &[usize]) -> Result<Vec<Buffer>, Error> {
+/// Upload (name, bytes) buffers, names after `what`; an empty one as one
+/// dummy record of `records[k]` bytes (`dummy`; none past `records`).
+fn upload(
+    ctx: &Arc<Context>,
+    what: &str,
+    buffers: Vec<(&str, Vec<u8>)>,
+    records: &[usize],
+) -> Result<Vec<Buffer>, Error> {
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-    (buffers.into_iter().zip(records))
-        .map(|((name, bytes), &size)| {
-            let bytes = if bytes.is_empty() { dummy(size) } else { bytes };
-            Ok(Buffer::with_data(ctx, &format!("ray tracer: {name}"), storage, &bytes)?)
+    (buffers.into_iter().enumerate())
+        .map(|(k, (name, bytes))| {
+            let bytes = if bytes.is_empty() { dummy(records.get(k).copied().unwrap_or(0)) } else { bytes };
+            Buffer::with_data(ctx, &format!("ray tracer: {what}{name}"), storage, &bytes)
         })
         .collect()
 }
@@ -174,8 +176,8 @@ impl TraceScene {
             spheres: Buffer::with_data(ctx, "ray tracer: spheres", storage, &flat(&spheres))?,
             sphere_count: (spheres.len() / 2) as u32,
             // Record sizes: a solid, a node, a primitive (csg.glsl); a patch.
-            csg: upload(ctx, solids.gpu_buffers(), &[48, 4, 64])?,
-            patches: upload(ctx, patches.gpu_buffers(), &[304])?,
+            csg: upload(ctx, "", solids.gpu_buffers(), &[48, 4, 64])?,
+            patches: upload(ctx, "", patches.gpu_buffers(), &[304])?,
             offset,
         })
     }

@@ -37,7 +37,8 @@ mod tests {
     #[test]
     fn a_raster_path_refuses_a_csg_solid_by_name_and_the_tracers_take_it() {
         let text = "[camera]\nposition = [0, 1, 3]\nlook_at = [0, 0, 0]\n[[object]]\nname = \"drilled\"\nshape = \"csg\"\n\
-                    csg = { op = \"difference\", a = { shape = \"sphere\" }, b = { shape = \"cylinder\", radius = 0.2 } }\n";
+                    csg = { op = \"difference\", a = { shape = \"sphere\" }, b = { shape = \"cylinder\", radius = 0.2 } }\n\
+                    [[light]]\nkind = \"point\"\nposition = [1, 2, 2]\nintensity = [1, 1, 1]\n";
         let (scene, mut settings) = file::parse("drill.toml", text).unwrap();
         assert_eq!(scene.csg.len(), 1);
         assert_eq!(scene.csg[0].tree.leaves(), 2);

@@ -203,6 +203,30 @@ mod tests {
     }
 
     #[test]
+    fn true_surfaces_are_on_unless_a_file_or_flag_turns_them_off() {
+        use crate::settings::plan::Path;
+        let plan = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.path;
+        let mut s = raytrace();
+        assert!(
+            plan(&s)
+                == Path::Raytrace(RayTree {
+                    true_surfaces: true,
+                    ..s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap()
+                })
+        );
+        s.true_surfaces.set(false, flag("--true-surfaces"));
+        assert!(!s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap().true_surfaces);
+        s.path.set(RenderPath::Pathtrace, flag("--path"));
+        assert_eq!(plan(&s), Path::Pathtrace { spp: 1, true_surfaces: false });
+        let text = "[camera]\nposition = [0, 1, 3]\nlook_at = [0, 0, 0]\n[render]\ntrue_surfaces = false\n\
+                    [[object]]\nname = \"pot\"\nshape = \"teapot\"\n";
+        let (scene, settings) = crate::settings::file::parse("pot.toml", text).unwrap();
+        assert!(scene.objects[0].patches.as_ref().is_some_and(|p| p.len() == 32), "the teapot keeps its nets");
+        assert!(!settings.true_surfaces.value);
+        assert!(format!("{:?}", settings.true_surfaces.origin).contains("render.true_surfaces"));
+    }
+
+    #[test]
     fn what_the_ray_tracer_does_not_do_is_refused_by_name() {
         let mut s = raytrace();
         s.shading.set(Shading::Flat, flag("--shading"));
