@@ -5,7 +5,9 @@
 //! and at the default depth, each as a ratio to the forward frame, and
 //! its primary rays per second (one a pixel); then the path tracer's
 //! frame on the Cornell box at 1, 4 and 16 samples a pixel, as a ratio to
-//! the forward frame, and its samples (paths) per second.
+//! the forward frame, and its samples (paths) per second; last, the
+//! teapot (assets/teapot.toml) traced as its 32 Bézier patches
+//! (`true_surfaces`) against its tessellation, as a ratio.
 //!
 //! Run: `cargo bench --bench raytrace_paths`.
 
@@ -38,11 +40,7 @@ fn main() {
             s.size.code(SIZE);
             s.path.code(path);
             s.ray_depth.code(ray_depth);
-            let plan = s.plan(&scene).expect("a valid plan");
-            let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
-            common::median_ms(FRAMES, || {
-                renderer.render(&plan.frame).expect("frame");
-            })
+            median_frame_ms(&ctx, &scene, &s)
         };
         let forward = frame_ms(RenderPath::Forward, depth);
         let shallow = frame_ms(RenderPath::Raytrace, 1);
@@ -55,13 +53,7 @@ fn main() {
         );
     }
     let scene = umbra::scene::Scene::builtin("cornell").unwrap();
-    let frame_ms = |s: &Settings| {
-        let plan = s.plan(&scene).expect("a valid plan");
-        let renderer = Renderer::new(&ctx, scene.clone(), &plan.technique, None).expect("renderer");
-        common::median_ms(FRAMES, || {
-            renderer.render(&plan.frame).expect("frame");
-        })
-    };
+    let frame_ms = |s: &Settings| median_frame_ms(&ctx, &scene, s);
     let mut s = Settings::default();
     s.size.code(SIZE);
     let forward = frame_ms(&s);
@@ -75,4 +67,28 @@ fn main() {
         let samples = (SIZE.0 * SIZE.1 * spp) as f64 / (ms / 1e3);
         println!("| {spp} | {ms:.1} ({:.2}) | {samples:.3e} |", ms / forward);
     }
+    let (teapot, mut s) = asset("teapot.toml");
+    s.size.code(SIZE);
+    s.path.code(RenderPath::Raytrace);
+    let triangles: usize = teapot.objects.iter().filter(|o| o.patches.is_some()).map(|o| o.mesh.triangle_count()).sum();
+    println!("\nteapot.toml traced (Whitted, depth {depth}): its 32 Bézier patches against its {triangles} triangles");
+    println!("| teapot as | frame ms | ratio to the tessellation | primary rays/s |");
+    println!("| --- | --- | --- | --- |");
+    s.true_surfaces.code(false);
+    let tessellated = median_frame_ms(&ctx, &teapot, &s);
+    s.true_surfaces.code(true);
+    let patches = median_frame_ms(&ctx, &teapot, &s);
+    for (label, ms) in [("tessellation", tessellated), ("patches", patches)] {
+        let rays = (SIZE.0 * SIZE.1) as f64 / (ms / 1e3);
+        println!("| {label} | {ms:.1} | {:.2} | {rays:.3e} |", ms / tessellated);
+    }
+}
+
+/// The median wall time of a frame of `scene` under `s`.
+fn median_frame_ms(ctx: &std::sync::Arc<Context>, scene: &umbra::scene::Scene, s: &Settings) -> f64 {
+    let plan = s.plan(scene).expect("a valid plan");
+    let renderer = Renderer::new(ctx, scene.clone(), &plan.technique, None).expect("renderer");
+    common::median_ms(FRAMES, || {
+        renderer.render(&plan.frame).expect("frame");
+    })
 }
