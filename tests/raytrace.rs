@@ -49,6 +49,15 @@ fn reference_golden(name: &str, settings: &Settings) -> (String, Vec<u8>, Vec<gl
     (file, stored, image.radiance)
 }
 
+/// The share of pixels whose linear radiance in `hdr` (RGBA) is more than
+/// 0.1% off the reference's (edges met on the other side in f32).
+fn share_off(radiance: &[glam::DVec3], hdr: &[f32]) -> f64 {
+    (radiance.iter().enumerate())
+        .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
+        .count() as f64
+        / radiance.len() as f64
+}
+
 #[test]
 fn the_mirror_and_glass_scenes_match_the_cpu_reference() {
     with_gpu(|ctx| {
@@ -62,11 +71,7 @@ fn the_mirror_and_glass_scenes_match_the_cpu_reference() {
             let mean = flip_mean(&golden, &frame.ldr, w, h, None);
             // Linear radiance, pixel by pixel: the share of pixels off by
             // more than 0.1% (edges met on the other side in f32).
-            let hdr = frame.hdr.as_ref().unwrap();
-            let off = (radiance.iter().enumerate())
-                .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
-                .count() as f64
-                / radiance.len() as f64;
+            let off = share_off(&radiance, frame.hdr.as_ref().unwrap());
             eprintln!("{name}: {:.3}% of pixels' radiance more than 0.1% from the reference's", 100.0 * off);
             assert!(off < 0.01, "{name}: {off}");
             // The same scene traced one level deep (no reflections or
@@ -198,11 +203,7 @@ fn the_csg_scene_matches_the_cpu_reference() {
     let (w, h) = (plan(&scene, &s).frame.width, plan(&scene, &s).frame.height);
     let frame = common::render(scene.clone(), &s);
     let mean = flip_mean(&golden, &frame.ldr, w, h, None);
-    let hdr = frame.hdr.as_ref().unwrap();
-    let off = (radiance.iter().enumerate())
-        .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
-        .count() as f64
-        / radiance.len() as f64;
+    let off = share_off(&radiance, frame.hdr.as_ref().unwrap());
     let mut bare = scene.clone();
     bare.csg.clear();
     let without = common::render(bare, &s);
