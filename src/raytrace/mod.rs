@@ -9,7 +9,9 @@
 //! the radiosity bake's shadowed L_e (`radiosity::emission`).
 //!
 //! CSG solids by interval lists (section 61) are in `csg/`, Bézier
-//! patches hit by subdivision and Newton (section 60) in `bezier/`.
+//! patches hit by subdivision and Newton (section 60) in `bezier/`; both
+//! tracers meet them (`trace_scene.rs` uploads them, `meet_probe.rs`
+//! checks what the shaders meet).
 //!
 //! The BVH itself uses only `glam` and the scene model; `query.rs` runs it
 //! on the GPU. The Whitted tracer (`whitted/`, `--path raytrace`) is a

@@ -49,5 +49,12 @@ mod tests {
             settings.path.set(path, crate::settings::plan::tests::flag("--path"));
             assert!(settings.plan(&scene).is_ok(), "{:?}", settings.plan(&scene).err());
         }
+        // A glass solid: the Whitted tracer takes it, the path tracer refuses it by name.
+        let mut glass = scene.clone();
+        glass.csg[0].materials[0].optics = crate::scene::Optics::Glass { ior: 1.5, tint: glam::Vec3::ONE };
+        let e = settings.plan(&glass).unwrap_err().to_string();
+        assert!(e.contains("object `drilled` is a mirror or glass"), "{e}");
+        settings.path.set(RenderPath::Raytrace, crate::settings::plan::tests::flag("--path"));
+        assert!(settings.plan(&glass).is_ok());
     }
 }

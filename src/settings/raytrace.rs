@@ -161,13 +161,15 @@ impl Settings {
                 ),
             );
         }
-        if let Some(o) = scene.objects.iter().find(|o| o.material.optics != Optics::Opaque) {
+        let solids = scene.csg.iter().flat_map(|s| s.materials.iter().map(move |m| (&s.name, m)));
+        let mut materials = scene.objects.iter().map(|o| (&o.name, &o.material)).chain(solids);
+        if let Some((name, _)) = materials.find(|(_, m)| m.optics != Optics::Opaque) {
             return refuse(
                 path,
                 format!(
                     "scene `{}`: object `{}` is a mirror or glass, which the path tracer does not sample: use path \
                      = \"raytrace\"",
-                    scene.name, o.name
+                    scene.name, name
                 ),
             );
         }

@@ -4,13 +4,17 @@
 //! radiance the post chain takes. It follows `reference::pathtrace`, its
 //! oracle, with its own code:
 //! - one camera ray through each pixel's centre (`camera.rs`), its hit
-//!   found once, every sample of the pixel continuing from it;
+//!   found once, every sample of the pixel continuing from it; hits on
+//!   triangles (the spheres' tessellations), CSG solids and, with
+//!   `true_surfaces`, Bézier patches (`trace_scene.rs`);
 //! - each material's BRDF (brdf.glsl; Lambertian: c/π, c = base colour ×
 //!   (1 − metallic)) at the face's own normal, seen from the path's
 //!   previous vertex; back faces of single-sided materials end the path;
 //! - emissive triangles as area lights: next-event estimation to a point
 //!   drawn uniformly by area over all of them (one shadow ray a vertex),
-//!   and emission met by a bounce, combined by the balance heuristic;
+//!   and emission met by a bounce, combined by the balance heuristic (a
+//!   solid's or patch's emission, which NEE does not draw, is the
+//!   bounce's in full);
 //!   point, spot and directional lights by a shadow ray each, unless the
 //!   scene's lights stand for its emitters (the Cornell box's 16 samples
 //!   of its light quad: then its quad is the light, not them);
@@ -30,7 +34,7 @@
 //!
 //! Oracle: tests/pathtrace.rs (the Cornell box's image mean within 1% of
 //! `reference::pathtrace`'s at equal samples, with Lambertian and with
-//! glossy blocks; the error against a long
+//! glossy blocks, and of assets/csg.toml's CSG solid; the error against a long
 //! accumulation falling as 1/√spp, validation silent over an accumulation).
 
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle};

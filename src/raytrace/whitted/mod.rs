@@ -4,7 +4,9 @@
 //! the post chain takes. Per pixel: the primary ray from the camera
 //! through the pixel's centre, then the ray tree searched depth-first on
 //! an explicit stack (`ray_tree.rs`: its depth, its pruning weight), as
-//! `reference::whitted` describes; the scene's buffers are `trace_scene.rs`'s.
+//! `reference::whitted` describes; the scene's buffers are `trace_scene.rs`'s:
+//! triangles, analytic spheres (section 59), CSG solids (section 61) and,
+//! with `true_surfaces`, Bézier patches (section 60), the nearest of them.
 //!
 //! Why primary rays from the camera, not from the G-buffer (section 63):
 //! the G-buffer's points are the rasterised tessellation's, which would
@@ -15,8 +17,9 @@
 //! given to the shader as six vectors.
 //!
 //! Oracle: tests/raytrace.rs (the GPU image against `reference::whitted`'s
-//! by FLIP on the mirror and glass scenes; the shader's Fresnel through a
-//! probe shader; validation silent).
+//! by FLIP on the mirror, glass and CSG scenes, and on the teapot's
+//! patches against the reference's fine tessellation; the shader's
+//! Fresnel and its solids' hits through probe shaders; validation silent).
 
 pub mod probe;
 
