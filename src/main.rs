@@ -191,6 +191,10 @@ struct Common {
     /// file's, else 1/200 of the scene's bounding box diagonal].
     #[arg(long, value_name = "R")]
     photon_radius: Option<f32>,
+    /// The ray tracers hit the teapot's Bézier patches directly (on) or
+    /// its tessellation (off) [default: the scene file's, else on].
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    true_surfaces: Option<bool>,
 }
 
 fn flag(name: &str) -> Origin {
@@ -247,6 +251,9 @@ impl Common {
         }
         if let Some(v) = self.photon_radius {
             s.photon_radius.set(Some(v), flag("--photon-radius"));
+        }
+        if let Some(v) = self.true_surfaces {
+            s.true_surfaces.set(v, flag("--true-surfaces"));
         }
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));

@@ -4,7 +4,10 @@
 //! goldens `tests/golden/raytrace-*.png` (with `UMBRA_BLESS=1` written from
 //! the reference only); and the transmittance of the Fresnel amplitude
 //! coefficients, against which the shader's own Fresnel reflectance is
-//! checked through a probe shader. Validation on, silent.
+//! checked through a probe shader. Validation on, silent. The CSG scene
+//! (assets/csg.toml) likewise, the reference meeting its solid by point
+//! membership (`reference::solids`); the teapot traced as its Bézier
+//! patches against the reference's fine tessellation of them.
 
 mod common;
 
@@ -46,6 +49,15 @@ fn reference_golden(name: &str, settings: &Settings) -> (String, Vec<u8>, Vec<gl
     (file, stored, image.radiance)
 }
 
+/// The share of pixels whose linear radiance in `hdr` (RGBA) is more than
+/// 0.1% off the reference's (edges met on the other side in f32).
+fn share_off(radiance: &[glam::DVec3], hdr: &[f32]) -> f64 {
+    (radiance.iter().enumerate())
+        .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
+        .count() as f64
+        / radiance.len() as f64
+}
+
 #[test]
 fn the_mirror_and_glass_scenes_match_the_cpu_reference() {
     with_gpu(|ctx| {
@@ -59,11 +71,7 @@ fn the_mirror_and_glass_scenes_match_the_cpu_reference() {
             let mean = flip_mean(&golden, &frame.ldr, w, h, None);
             // Linear radiance, pixel by pixel: the share of pixels off by
             // more than 0.1% (edges met on the other side in f32).
-            let hdr = frame.hdr.as_ref().unwrap();
-            let off = (radiance.iter().enumerate())
-                .filter(|(i, l)| (0..3).any(|c| (hdr[4 * i + c] as f64 - l[c]).abs() > 1e-3 * l[c].max(1e-2)))
-                .count() as f64
-                / radiance.len() as f64;
+            let off = share_off(&radiance, frame.hdr.as_ref().unwrap());
             eprintln!("{name}: {:.3}% of pixels' radiance more than 0.1% from the reference's", 100.0 * off);
             assert!(off < 0.01, "{name}: {off}");
             // The same scene traced one level deep (no reflections or
@@ -181,4 +189,164 @@ fn the_cornell_box_traced_is_the_ray_casters_with_shadows() {
     let mean = flip_mean(&reference, &frame.ldr, 96, 96, None);
     eprintln!("Cornell box traced vs the ray caster with shadow rays: mean FLIP {mean:.2e} (bound {TRACE_FLIP})");
     assert!(mean < TRACE_FLIP, "{mean}");
+}
+
+/// The CSG scene: the drilled ball (every operation and leaf kind) on a
+/// floor, its shadow on the floor and the floor's light on it, traced on
+/// the GPU by interval lists against the reference's point-membership
+/// caster (its golden, `tests/golden/raytrace-csg.png`); the same image
+/// without the solid is what the comparison must tell apart.
+#[test]
+fn the_csg_scene_matches_the_cpu_reference() {
+    let (scene, file_settings) = asset("csg.toml");
+    let s = with(settings(&file_settings), |s| s.read_hdr = true);
+    let (file, golden, radiance) = reference_golden("csg", &s);
+    let (w, h) = (plan(&scene, &s).frame.width, plan(&scene, &s).frame.height);
+    let frame = common::render(scene.clone(), &s);
+    let mean = flip_mean(&golden, &frame.ldr, w, h, None);
+    let off = share_off(&radiance, frame.hdr.as_ref().unwrap());
+    let mut bare = scene.clone();
+    bare.csg.clear();
+    let without = common::render(bare, &s);
+    let wrong = flip_mean(&golden, &without.ldr, w, h, None);
+    eprintln!(
+        "csg: mean FLIP GPU vs reference {mean:.2e} (bound {TRACE_FLIP}); {:.3}% of pixels' radiance more than \
+         0.1% off; without the solid: {wrong:.4}",
+        100.0 * off
+    );
+    if mean >= TRACE_FLIP {
+        let out = output_dir();
+        write_png(&out.join(format!("{file}.actual.png")), w, h, &frame.ldr);
+        flip_mean(&golden, &frame.ldr, w, h, Some(&out.join(format!("{file}.flip.png"))));
+    }
+    assert!(mean < TRACE_FLIP, "csg: mean FLIP {mean}: see target/test-output/{file}.*.png");
+    assert!(off < 0.01, "csg: {off}");
+    assert!(wrong > 10.0 * TRACE_FLIP, "csg: the scene without its solid is not told apart ({wrong})");
+}
+
+/// The teapot (assets/teapot.toml) traced as its 32 Bézier patches
+/// (`true_surfaces`, section 60 in bezier.glsl) against the reference's
+/// fine tessellation of the same nets (`reference::solids`,
+/// FINE_DENSITY quads a patch side): silhouettes and shading agree; the
+/// same GPU tracer on a coarse tessellation (3 quads a patch side, what
+/// true surfaces replace) is told apart from the reference.
+#[test]
+fn the_teapot_traced_as_its_patches_is_its_fine_tessellation() {
+    let (mut scene, file_settings) = asset("teapot.toml");
+    let coarse = std::sync::Arc::new(umbra::scene::teapot::teapot(3, 1.0));
+    for o in scene.objects.iter_mut().filter(|o| o.patches.is_some()) {
+        o.mesh = coarse.clone();
+    }
+    let s = settings(&file_settings);
+    let plan = plan(&scene, &s);
+    let (w, h) = (plan.frame.width, plan.frame.height);
+    let reference = Whitted::new(&scene, &plan.technique).render(w, h).display(plan.frame.exposure as f64);
+    let patches = common::render(scene.clone(), &s).ldr;
+    let tessellated = common::render(scene, &with(s, |s| s.true_surfaces.code(false))).ldr;
+    let mean = flip_mean(&reference, &patches, w, h, None);
+    let wrong = flip_mean(&reference, &tessellated, w, h, None);
+    eprintln!(
+        "teapot: mean FLIP of its patches vs the reference's fine tessellation {mean:.2e} (bound {TRACE_FLIP}); \
+         its 3-a-side tessellation instead: {wrong:.4}"
+    );
+    if mean >= TRACE_FLIP {
+        let out = output_dir();
+        write_png(&out.join("raytrace-teapot.reference.png"), w, h, &reference);
+        write_png(&out.join("raytrace-teapot.actual.png"), w, h, &patches);
+    }
+    assert!(mean < TRACE_FLIP, "teapot: mean FLIP {mean}: see target/test-output/raytrace-teapot.*.png");
+    assert!(wrong > 10.0 * TRACE_FLIP, "the coarse tessellation is not told apart ({wrong})");
+}
+
+/// Rays from the camera through a `k` × `k` grid over the box [lo, hi]'s
+/// middle `share` (as seen from the eye).
+fn rays_at(
+    eye: glam::DVec3,
+    (lo, hi): (glam::DVec3, glam::DVec3),
+    k: u32,
+    share: f64,
+) -> Vec<(glam::DVec3, glam::DVec3)> {
+    let centre = (lo + hi) / 2.0;
+    let forward = (centre - eye).normalize();
+    let right = forward.cross(glam::DVec3::Y).normalize();
+    let up = right.cross(forward);
+    let half = (hi - lo).length() / 2.0 * share;
+    let at = |i: u32| (2.0 * i as f64 / (k - 1) as f64 - 1.0) * half;
+    let grid = (0..k).flat_map(|i| (0..k).map(move |j| (i, j)));
+    grid.map(|(i, j)| (eye, (centre + right * at(i) + up * at(j) - eye).normalize())).collect()
+}
+
+/// What the tracers' shader meets on the uploaded scene (trace_scene.rs's
+/// buffers, `solids_meet`, through a probe shader): on the teapot's
+/// patches (placed in the world at upload) the nearest hit of
+/// `raytrace::bezier` in f64, its t to 10⁻⁵ of the teapot's size, its
+/// normal face-forwarded, its side; within the tessellation's error of the
+/// reference's fine tessellation; on the CSG solid, `reference::csg`'s
+/// point-membership hit.
+#[test]
+fn the_tracers_meet_the_patches_and_the_solid_where_the_cpu_does() {
+    use glam::DVec3;
+    use umbra::raytrace::{meet_probe::meet_on_gpu, trace_scene::TraceScene};
+    let probe = |scene: &umbra::scene::Scene, rays: &[(DVec3, DVec3)]| {
+        let rays: Vec<_> = rays.iter().map(|(o, d)| (o.as_vec3(), d.as_vec3())).collect();
+        let lights = umbra::scene::light_block::lights_block(scene);
+        with_gpu(|ctx| {
+            let buffers = TraceScene::new(ctx, scene, true, true).unwrap();
+            meet_on_gpu(ctx, (&buffers, &lights), &rays).unwrap()
+        })
+    };
+    // The teapot alone.
+    let (mut scene, _) = asset("teapot.toml");
+    scene.objects.retain(|o| o.patches.is_some());
+    let teapot = &scene.objects[0];
+    let patches =
+        umbra::raytrace::bezier::Patches::new(teapot.patches.as_ref().unwrap(), teapot.transform.as_dmat4(), 0);
+    let positions: Vec<DVec3> = teapot.world_positions().map(|p| p.as_dvec3()).collect();
+    let bounds = positions.iter().fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let size = (bounds.1 - bounds.0).length();
+    let rays = rays_at(scene.camera.position.as_dvec3(), bounds, 12, 0.45);
+    let met = probe(&scene, &rays);
+    let fine = umbra::reference::bvh::Bvh::new(&umbra::reference::solids::with_fine_patches(&scene));
+    let (mut hits, mut worst_t, mut worst_n, mut worst_tessellation) = (0, 0.0f64, 0.0f64, 0.0f64);
+    for ((o, d), gpu) in rays.iter().zip(&met) {
+        let cpu = patches.closest_hit(*o, *d, 0.0, f64::INFINITY).0;
+        assert_eq!(cpu.is_some(), gpu.is_some(), "ray {d}: CPU {cpu:?}, GPU {gpu:?}");
+        let (Some(cpu), Some(gpu)) = (cpu, gpu) else { continue };
+        hits += 1;
+        let toward = if cpu.normal.dot(*d) < 0.0 { cpu.normal } else { -cpu.normal };
+        worst_t = worst_t.max((gpu.t as f64 - cpu.t).abs() / size);
+        worst_n = worst_n.max(1.0 - gpu.n.as_dvec3().dot(toward));
+        // p_u x p_v points inwards: the ray comes from outside where it runs along it.
+        assert_eq!(gpu.outside, cpu.normal.dot(*d) > 0.0, "ray {d}");
+        let tessellated = fine.trace(*o, *d, &|_| true).expect("the tessellation is hit where the patches are");
+        worst_tessellation = worst_tessellation.max((tessellated.t - cpu.t).abs() / size);
+    }
+    eprintln!(
+        "teapot: {hits} of {} rays hit; GPU t vs raytrace::bezier (f64) {worst_t:.1e} of the size, 1 - cos of \
+         the normals {worst_n:.1e}; the fine tessellation's t {worst_tessellation:.1e} of the size",
+        rays.len()
+    );
+    assert!(hits > rays.len() / 3, "the rays miss the teapot");
+    assert!(worst_t < 1e-5 && worst_n < 1e-4, "{worst_t} {worst_n}");
+    assert!(worst_tessellation < 1e-3, "{worst_tessellation}");
+    // The CSG solid.
+    let (scene, _) = asset("csg.toml");
+    let tree = &scene.csg[0].tree;
+    let bounds = tree.bounds();
+    let size = (bounds.1 - bounds.0).length();
+    let rays = rays_at(scene.camera.position.as_dvec3(), bounds, 12, 0.45);
+    let met = probe(&scene, &rays);
+    let (mut hits, mut worst_t, mut worst_n) = (0, 0.0f64, 0.0f64);
+    for ((o, d), gpu) in rays.iter().zip(&met) {
+        let cpu = umbra::reference::csg::hit(tree, *o, *d, 0.0);
+        assert_eq!(cpu.is_some(), gpu.is_some(), "ray {d}: CPU {cpu:?}, GPU {gpu:?}");
+        let (Some(cpu), Some(gpu)) = (cpu, gpu) else { continue };
+        hits += 1;
+        worst_t = worst_t.max((gpu.t as f64 - cpu.t).abs() / size);
+        worst_n = worst_n.max(1.0 - gpu.n.as_dvec3().dot(cpu.normal));
+        assert_eq!(gpu.outside, cpu.entering, "ray {d}");
+    }
+    eprintln!("csg: {hits} of {} rays hit; GPU t vs reference::csg {worst_t:.1e} of the size, 1 - cos of the normals {worst_n:.1e}", rays.len());
+    assert!(hits > rays.len() / 3, "the rays miss the solid");
+    assert!(worst_t < 1e-5 && worst_n < 1e-4, "{worst_t} {worst_n}");
 }

@@ -16,5 +16,6 @@ pub mod pathtrace;
 pub mod photons;
 pub mod raycast;
 pub mod shadow;
+pub mod solids;
 pub mod texture;
 pub mod whitted;

@@ -142,18 +142,12 @@ fn emit(light: &crate::scene::Light, (centre, r): (DVec3, f64), rng: &mut Rng) -
 }
 
 /// Follow one photon from (o, d) with flux `power`: where it is stored.
-fn follow(
-    scene: &Scene,
-    tracer: &Whitted,
-    (mut o, mut d): (DVec3, DVec3),
-    mut power: DVec3,
-    rng: &mut Rng,
-) -> Option<Photon> {
+fn follow(tracer: &Whitted, (mut o, mut d): (DVec3, DVec3), mut power: DVec3, rng: &mut Rng) -> Option<Photon> {
     let mut specular = false;
     for _ in 0..=MAX_BOUNCES {
         let m = tracer.meet(o, d)?;
         let reflected = d - m.n * (2.0 * d.dot(m.n));
-        match scene.objects[m.object].material.optics {
+        match m.material.optics {
             Optics::Glass { ior, tint } => {
                 let (from, into) = if m.outside { (1.0, ior as f64) } else { (ior as f64, 1.0) };
                 let through = refracted(d, m.n, from / into);
@@ -205,7 +199,7 @@ pub fn shoot(scene: &Scene, technique: &Technique, count: usize, seed: u64) -> S
             let light = light.unwrap_or(powers.len().checked_sub(1)?);
             let chance = powers[light].element_sum() / total;
             let ray = emit(&scene.lights[light], disc, &mut rng);
-            follow(scene, &tracer, ray, powers[light] / (count as f64 * chance), &mut rng)
+            follow(&tracer, ray, powers[light] / (count as f64 * chance), &mut rng)
         })
         .collect();
     Shot { photons, emitted }

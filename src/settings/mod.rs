@@ -215,6 +215,11 @@ pub struct Settings {
     /// The photon map's search radius in metres (`--photon-radius`,
     /// `[render] photon_radius`); None: `photons::default_radius`.
     pub photon_radius: Sourced<Option<f32>>,
+    /// Whether the tracers hit Bézier surfaces (the teapot's patches)
+    /// directly instead of their tessellation (`--true-surfaces`,
+    /// `[render] true_surfaces`; on by default; raster paths draw the
+    /// tessellation either way).
+    pub true_surfaces: Sourced<bool>,
 }
 
 /// The default exposure: puts the Cornell box's directly lit floor near the
@@ -251,6 +256,7 @@ impl Default for Settings {
             spp: Sourced::default_value(1),
             photons: Sourced::default_value(0),
             photon_radius: Sourced::default_value(None),
+            true_surfaces: Sourced::default_value(true),
         }
     }
 }

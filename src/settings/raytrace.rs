@@ -34,6 +34,9 @@ pub struct RayTree {
     pub shadow_rays: bool,
     /// The photon map gathered at diffuse hits (`settings/photons.rs`).
     pub photons: Option<crate::raytrace::photons::PhotonSettings>,
+    /// Bézier surfaces (the teapot's) hit directly, not their
+    /// tessellation (`Settings::true_surfaces`).
+    pub true_surfaces: bool,
 }
 
 impl Settings {
@@ -160,13 +163,15 @@ impl Settings {
                 ),
             );
         }
-        if let Some(o) = scene.objects.iter().find(|o| o.material.optics != Optics::Opaque) {
+        let solids = scene.csg.iter().flat_map(|s| s.materials.iter().map(move |m| (&s.name, m)));
+        let mut materials = scene.objects.iter().map(|o| (&o.name, &o.material)).chain(solids);
+        if let Some((name, _)) = materials.find(|(_, m)| m.optics != Optics::Opaque) {
             return refuse(
                 path,
                 format!(
                     "scene `{}`: object `{}` is a mirror or glass, which the path tracer does not sample: use path \
                      = \"raytrace\"",
-                    scene.name, o.name
+                    scene.name, name
                 ),
             );
         }
@@ -193,12 +198,41 @@ mod tests {
         let mut s = raytrace();
         assert_eq!(
             tree(&s),
-            RayTree { depth: crate::raytrace::ray_tree::DEFAULT_DEPTH, shadow_rays: true, photons: None }
+            RayTree {
+                depth: crate::raytrace::ray_tree::DEFAULT_DEPTH,
+                shadow_rays: true,
+                photons: None,
+                true_surfaces: true,
+            }
         );
         s.shadows.set(Shadows::Maps, flag("--shadows"));
         assert!(tree(&s).shadow_rays);
         s.shadows.set(Shadows::None, flag("--shadows"));
         assert!(!tree(&s).shadow_rays);
+    }
+
+    #[test]
+    fn true_surfaces_are_on_unless_a_file_or_flag_turns_them_off() {
+        use crate::settings::plan::Path;
+        let plan = |s: &Settings| s.plan(&cornell_box()).unwrap().technique.path;
+        let mut s = raytrace();
+        assert!(
+            plan(&s)
+                == Path::Raytrace(RayTree {
+                    true_surfaces: true,
+                    ..s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap()
+                })
+        );
+        s.true_surfaces.set(false, flag("--true-surfaces"));
+        assert!(!s.plan(&cornell_box()).unwrap().technique.ray_tree().unwrap().true_surfaces);
+        s.path.set(RenderPath::Pathtrace, flag("--path"));
+        assert_eq!(plan(&s), Path::Pathtrace { spp: 1, true_surfaces: false });
+        let text = "[camera]\nposition = [0, 1, 3]\nlook_at = [0, 0, 0]\n[render]\ntrue_surfaces = false\n\
+                    [[object]]\nname = \"pot\"\nshape = \"teapot\"\n";
+        let (scene, settings) = crate::settings::file::parse("pot.toml", text).unwrap();
+        assert!(scene.objects[0].patches.as_ref().is_some_and(|p| p.len() == 32), "the teapot keeps its nets");
+        assert!(!settings.true_surfaces.value);
+        assert!(format!("{:?}", settings.true_surfaces.origin).contains("render.true_surfaces"));
     }
 
     #[test]

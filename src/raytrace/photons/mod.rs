@@ -207,7 +207,7 @@ impl PhotonMap {
         };
         let (n, table) = (p.settings.count, p.table);
         let photons = graph.create_buffer("photon map: photons", PHOTON_BYTES * n as u64);
-        let bvh: Vec<BufferHandle> = scene.bvh.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+        let bvh: Vec<BufferHandle> = scene.set0().map(|b| graph.import_buffer(b, uploaded, None)).collect();
         let triangles = graph.import_buffer(&scene.triangles, uploaded, None);
         let materials = graph.import_buffer(&scene.materials, uploaded, None);
         let spheres = graph.import_buffer(&scene.spheres, uploaded, None);

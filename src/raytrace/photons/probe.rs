@@ -45,7 +45,7 @@ pub fn photons_on_gpu(
     points: &[(Vec3, Vec3)],
 ) -> Result<Readback, Error> {
     let map = PhotonMap::new(ctx, scene, Some(settings))?;
-    let traced = TraceScene::new(ctx, scene, true)?;
+    let traced = TraceScene::new(ctx, scene, true, true)?;
     let query = Pipeline::compute(ctx, "photon map: query", &shaders::RAYTRACE_PHOTONS_QUERY_COMP)?;
     let lights = crate::scene::light_block::lights_block(scene);
     let lights = Buffer::with_data(ctx, "photon map: lights", vk::BufferUsageFlags::UNIFORM_BUFFER, &lights)?;

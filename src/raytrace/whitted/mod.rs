@@ -4,7 +4,9 @@
 //! the post chain takes. Per pixel: the primary ray from the camera
 //! through the pixel's centre, then the ray tree searched depth-first on
 //! an explicit stack (`ray_tree.rs`: its depth, its pruning weight), as
-//! `reference::whitted` describes; the scene's buffers are `trace_scene.rs`'s.
+//! `reference::whitted` describes; the scene's buffers are `trace_scene.rs`'s:
+//! triangles, analytic spheres (section 59), CSG solids (section 61) and,
+//! with `true_surfaces`, Bézier patches (section 60), the nearest of them.
 //!
 //! Why primary rays from the camera, not from the G-buffer (section 63):
 //! the G-buffer's points are the rasterised tessellation's, which would
@@ -19,8 +21,9 @@
 //! hits (photon_gather.glsl); off, it binds the map's stand-ins.
 //!
 //! Oracle: tests/raytrace.rs (the GPU image against `reference::whitted`'s
-//! by FLIP on the mirror and glass scenes; the shader's Fresnel through a
-//! probe shader; validation silent).
+//! by FLIP on the mirror, glass and CSG scenes, and on the teapot's
+//! patches against the reference's fine tessellation; the shader's
+//! Fresnel and its solids' hits through probe shaders; validation silent).
 
 pub mod probe;
 
@@ -49,15 +52,18 @@ pub struct Whitted {
 }
 
 impl Whitted {
+    /// The tracer of `scene`, its Bézier surfaces hit as such when
+    /// `true_surfaces` (else their tessellation), with its photon map.
     pub fn new(
         ctx: &Arc<Context>,
         scene: &crate::scene::Scene,
         photons: Option<PhotonSettings>,
+        true_surfaces: bool,
     ) -> Result<Whitted, Error> {
         let pipeline = Pipeline::compute(ctx, "ray tracer: Whitted", &shaders::RAYTRACE_WHITTED_COMP)?;
         let lights = scene.lights.len() as u32;
         let photons = PhotonMap::new(ctx, scene, photons)?;
-        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true)?, lights, photons })
+        Ok(Whitted { pipeline, scene: TraceScene::new(ctx, scene, true, true_surfaces)?, lights, photons })
     }
 
     /// Declare the trace of a frame seen by `camera`, lit by the scene's
@@ -80,7 +86,7 @@ impl Whitted {
         constants.extend(of_u32(&[w, h, tree.depth, u32::from(tree.shadow_rays)]));
         constants.extend(of_u32(&[self.lights, self.scene.sphere_count, model, 0]));
         let uploaded = Some(crate::graph::Access::TransferDst);
-        let bvh: Vec<BufferHandle> = self.scene.bvh.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
+        let bvh: Vec<BufferHandle> = self.scene.set0().map(|b| graph.import_buffer(b, uploaded, None)).collect();
         let triangles = graph.import_buffer(&self.scene.triangles, uploaded, None);
         let materials = graph.import_buffer(&self.scene.materials, uploaded, None);
         let spheres = graph.import_buffer(&self.scene.spheres, uploaded, None);

@@ -52,6 +52,9 @@ pub(super) struct RenderSpec {
     photons: Option<Spanned<u32>>,
     /// The photon map's search radius in metres.
     photon_radius: Option<Spanned<f32>>,
+    /// Whether the tracers hit the teapot's Bézier patches, not its
+    /// tessellation (default true).
+    true_surfaces: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -137,6 +140,9 @@ pub(super) fn settings(src: &Source, spec: &RenderSpec) -> Result<Settings, Scen
     }
     if let Some(v) = &spec.photon_radius {
         s.photon_radius.set(Some(*v.get_ref()), src.origin(v, "render.photon_radius"));
+    }
+    if let Some(v) = &spec.true_surfaces {
+        s.true_surfaces.set(*v.get_ref(), src.origin(v, "render.true_surfaces"));
     }
     if let Some(v) = &spec.lighting {
         let model = src.choice::<Model>(v, "render.lighting")?;
