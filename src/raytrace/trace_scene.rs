@@ -2,7 +2,11 @@
 //! as `shaders/raytrace/trace_scene.glsl` and `whitted.comp` declare them):
 //! - the BVH over the world triangles of every object but the analytic
 //!   spheres (`raytrace::bvh`, uploaded by `upload_bvh` alone; the path
-//!   tracer traces the spheres' tessellations, as its oracle does);
+//!   tracer traces the spheres' tessellations, as its oracle does). It is
+//!   the BVH's one-level case (`Bvh::build`: one instance, unmoved) over
+//!   the triangles kept, in the order of the records below; the two-level
+//!   build (`scene_bvh::of_scene`) numbers triangles in the whole world's
+//!   order, and would need the records kept in that order too;
 //! - per triangle, in the order given to `Bvh::build` (so `BvhHit.triangle`
 //!   indexes it): its three unit vertex normals and its unit geometric
 //!   normal (v₁ × v₂, the counter-clockwise front), w the material's index;

@@ -65,8 +65,10 @@ pub const SAMPLES_PER_DISPATCH: u32 = 32;
 struct Accumulation {
     /// The sums (RGBA32F: rgb the radiance summed, a the samples).
     image: Option<Image>,
-    /// Images of earlier sizes, kept until the tracer goes (frames in
-    /// flight may still use them).
+    /// Images of earlier sizes that frames in flight may still read: the
+    /// last `demo::FRAMES_IN_FLIGHT` replaced (a frame's work ends before
+    /// the frame that many later is recorded, and an image is replaced at
+    /// most once a frame).
     retired: Vec<Image>,
     /// Frames summed into `image` (0: the next one starts again).
     frames: u32,
@@ -173,6 +175,8 @@ impl PathTracer {
                 .unwrap_or_else(|e| panic!("the path tracer's {w}x{h} accumulation image: {e}"));
             if let Some(old) = a.image.replace(image) {
                 a.retired.push(old);
+                let spent = a.retired.len().saturating_sub(crate::demo::FRAMES_IN_FLIGHT);
+                a.retired.drain(..spent);
             }
             a.frames = 0;
         }
