@@ -31,7 +31,9 @@ use umbra::software::Software;
 
 const SIZE: (u32, u32) = (64, 48);
 
-/// Every asset and built-in scene, at `SIZE`.
+/// Every asset and built-in scene, at `SIZE`, but those with CSG solids,
+/// which only the ray tracers draw (the raster paths refuse them by name:
+/// `settings/csg.rs`; tests/raytrace.rs renders assets/csg.toml).
 fn scenes() -> Vec<(String, Scene, Settings)> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
@@ -46,6 +48,7 @@ fn scenes() -> Vec<(String, Scene, Settings)> {
             let (scene, settings) = common::asset(&n);
             (n, scene, settings)
         })
+        .filter(|(_, scene, _)| scene.csg.is_empty())
         .collect();
     // User clip planes: the teapot cut level with its belly.
     let (scene, settings) = common::asset("teapot.toml");

@@ -340,24 +340,25 @@ mod tests {
     #[test]
     fn bindings_of_several_sets_follow_set_then_binding() {
         // emission_average.comp: the lights' uniform block and the BVH's
-        // nodes and triangles in set 0, the samples, their sampler, the
-        // elements and L_e in set 1.
+        // nodes, triangles and instances in set 0, the samples, their
+        // sampler, the elements and L_e in set 1.
         let r = reflected(&shaders::RADIOSITY_EMISSION_AVERAGE_COMP);
         let order: Vec<(u32, u32)> = r.iter().map(|b| (b.binding.set, b.binding.binding)).collect();
-        assert_eq!(order, [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2), (1, 3)]);
+        assert_eq!(order, [(0, 0), (0, 1), (0, 2), (0, 3), (1, 0), (1, 1), (1, 2), (1, 3)]);
         let refs: Vec<&LayoutBinding> = r.iter().collect();
         let named = [
             (Bind::read(buffer(0)), "lights".to_string()),
             (Bind::read(buffer(1)), "BVH nodes".into()),
             (Bind::read(buffer(2)), "BVH triangles".into()),
-            (Bind::read(image(3)), "samples".into()),
+            (Bind::read(buffer(3)), "BVH instances".into()),
+            (Bind::read(image(4)), "samples".into()),
             (Bind::sampler(vk::Sampler::null()), "sampler".into()),
-            (Bind::read(buffer(4)), "elements".into()),
-            (Bind::write(buffer(5)), "L_e".into()),
+            (Bind::read(buffer(5)), "elements".into()),
+            (Bind::write(buffer(6)), "L_e".into()),
         ];
         let accesses = match_bindings("emission", &refs, &named).unwrap();
         assert_eq!(accesses[0], Some(Access::UniformRead));
         assert_eq!(accesses[1], Some(Access::StorageReadCompute));
-        assert_eq!(accesses[6], Some(Access::StorageWriteCompute));
+        assert_eq!(accesses[7], Some(Access::StorageWriteCompute));
     }
 }
