@@ -5,6 +5,7 @@
 
 mod bake_command;
 mod ssao_flags;
+mod tracer_flags;
 
 use anyhow::{bail, Result};
 use bake_command::{BakeArgs, BakeKnobs};
@@ -173,28 +174,8 @@ struct Common {
     /// file's, else on where the device has samplerAnisotropy].
     #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
     anisotropy: Option<bool>,
-    /// The ray tracer's deepest ray tree (`--path raytrace`), 1 to 8: 1 is
-    /// the primary ray alone [default: the scene file's, else 5].
-    #[arg(long, value_name = "N")]
-    ray_depth: Option<u32>,
-    /// The path tracer's samples a pixel a frame (`--path pathtrace`), 1
-    /// to 4096: a still render is one frame of them, the viewer
-    /// accumulates frames until the camera moves [default: the scene
-    /// file's, else 1].
-    #[arg(long, value_name = "N")]
-    spp: Option<u32>,
-    /// Photons the ray tracer shoots for its caustic map (`--path
-    /// raytrace`), 0 (off) to 1048576 [default: the scene file's, else 0].
-    #[arg(long, value_name = "N")]
-    photons: Option<u32>,
-    /// The photon map's search radius in metres [default: the scene
-    /// file's, else 1/200 of the scene's bounding box diagonal].
-    #[arg(long, value_name = "R")]
-    photon_radius: Option<f32>,
-    /// The ray tracers hit the teapot's Bézier patches directly (on) or
-    /// its tessellation (off) [default: the scene file's, else on].
-    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
-    true_surfaces: Option<bool>,
+    #[command(flatten)]
+    tracers: tracer_flags::TracerFlags,
 }
 
 fn flag(name: &str) -> Origin {
@@ -240,21 +221,7 @@ impl Common {
         if let Some(v) = self.anisotropy {
             s.anisotropy.set(v, flag("--anisotropy"));
         }
-        if let Some(v) = self.ray_depth {
-            s.ray_depth.set(v, flag("--ray-depth"));
-        }
-        if let Some(v) = self.spp {
-            s.spp.set(v, flag("--spp"));
-        }
-        if let Some(v) = self.photons {
-            s.photons.set(v, flag("--photons"));
-        }
-        if let Some(v) = self.photon_radius {
-            s.photon_radius.set(Some(v), flag("--photon-radius"));
-        }
-        if let Some(v) = self.true_surfaces {
-            s.true_surfaces.set(v, flag("--true-surfaces"));
-        }
+        self.tracers.apply(s);
         if !self.clip.is_empty() {
             s.clip_planes.set(self.clip.iter().map(|p| glam::Vec4::from_array(*p)).collect(), flag("--clip"));
         }
