@@ -15,7 +15,7 @@
 //! ([`bindings`]); a compute pass is one chain ([`compute`]).
 //!
 //! Oracles: the compiler's, the binding checks' and the cache's unit tests
-//! (no GPU) in `compile.rs`, `bindings.rs` and `cache.rs`, and the GPU
+//! (no GPU) in `compile/` (order, aliasing, barriers), `bindings.rs` and `cache.rs`, and the GPU
 //! aliasing and steady-frame tests in `tests/graph_gpu.rs`.
 
 pub mod access;
