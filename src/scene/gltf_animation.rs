@@ -4,7 +4,7 @@
 //!
 //! Every animation's translation, rotation and scale channels are read
 //! with the `gltf` crate's readers after the loader's accessor checks
-//! (`gltf::readable`: the types the specification allows, counts and
+//! (`gltf_primitive::readable`: the types the specification allows, counts and
 //! spans); each channel is then checked (`animation::Channel::new`: key
 //! times finite and strictly increasing, as many finite values as its
 //! interpolation needs). A bad channel is an error naming the file, the
@@ -22,7 +22,8 @@
 //! unit test below (skins and morph targets load in their bind pose).
 
 use super::animation::{Channel, Interpolation, Parent, PoseNode, Property, SceneAnimation, Trs};
-use super::gltf::{label, readable, GltfScene};
+use super::gltf::{label, GltfScene};
+use super::gltf_primitive::readable;
 use glam::{Mat4, Quat, Vec3, Vec4};
 use gltf::accessor::{DataType as T, Dimensions as D};
 

@@ -17,6 +17,7 @@ pub mod framing;
 pub mod gltf;
 mod gltf_animation;
 mod gltf_material;
+mod gltf_primitive;
 pub mod halfedge;
 pub mod light_block;
 pub mod light_views;
