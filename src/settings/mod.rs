@@ -18,6 +18,7 @@ mod photons;
 pub mod plan;
 mod raytrace;
 pub mod ssao;
+mod technique;
 
 pub use choices::{
     parse_choice, Aov, Choice, Hidden, OpenCasters, PositionSource, RenderPath, Shading, Shadows, Show, Style,
