@@ -3,7 +3,8 @@
 //! progress bars and the lecture's table. Oracle: tests/cli.rs (bad
 //! options refused by name) and tests/radiosity*.rs for the bake itself.
 
-use crate::{context, load_scene, Common};
+use crate::cli::Common;
+use crate::{context, load_scene};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;

@@ -4,7 +4,7 @@
 //! so the plan's refusals name it. Oracle: tests/ssao.rs and
 //! `settings/ssao.rs`'s tests (the ranges, the refusals).
 
-use crate::{flag, parse_on_off};
+use crate::cli::{flag, parse_on_off};
 use clap::Args;
 use umbra::settings::{Settings, SsaoSettings};
 

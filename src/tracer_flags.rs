@@ -5,7 +5,7 @@
 //! plan's refusals name it. Oracle: tests/cli.rs and the tracers' settings
 //! tests (`settings/raytrace.rs`, `settings/photons.rs`).
 
-use crate::{flag, parse_on_off};
+use crate::cli::{flag, parse_on_off};
 use clap::Args;
 use umbra::settings::Settings;
 
