@@ -8,10 +8,10 @@
 //! through the same lightmap (`reference::raycast::render_baked`).
 
 use super::Error;
+use crate::render::texture_upload::upload_texture;
 use crate::scene::lightmap::Baked;
 use crate::vk::descriptors::{Descriptor, DescriptorSet};
 use crate::vk::pipeline::{PipelineLayout, Sampler};
-use crate::vk::texture::upload_texture;
 use crate::vk::{Context, Image};
 use ash::vk;
 use std::sync::Arc;

@@ -2,7 +2,7 @@
 //! block (`Material` in shaders/common/material.glsl, std140) and one
 //! descriptor set (set 2) with its five textures and their samplers.
 //! Textures are uploaded once per (texture, colour space) as linear float
-//! texels (`vk/texture.rs` says why), colour slots sRGB-decoded here, each
+//! texels (`render/texture_upload.rs` says why), colour slots sRGB-decoded here, each
 //! with its full mip chain; empty slots read a 1×1 white texture (a flat
 //! normal for normal maps). A bump map's displacement (`scene/bump.rs`)
 //! sits in the normal slot, its height in the normal scale's place.
@@ -18,12 +18,12 @@
 //! tests/msaa.rs measures the filtering's steadier distant floor.
 
 use super::Error;
+use crate::render::texture_upload::upload_texture;
 use crate::scene::material::{Filter, Sampler as SamplerDesc, Wrap};
 use crate::scene::{AlphaMode, Material, Scene, Texture};
 use crate::vk::bytes::of_f32;
 use crate::vk::descriptors::{Descriptor, DescriptorSet};
 use crate::vk::pipeline::{PipelineLayout, Sampler};
-use crate::vk::texture::upload_texture;
 use crate::vk::{Buffer, Context, Image};
 use ash::vk;
 use std::collections::HashMap;

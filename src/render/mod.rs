@@ -34,6 +34,7 @@ pub mod shadow_casters;
 pub mod shadow_maps;
 pub mod shadow_volumes;
 pub mod stereo;
+pub mod texture_upload;
 
 pub use crate::settings::{RenderOptions, Show, DEFAULT_EXPOSURE};
 pub use draw::DrawCounts;

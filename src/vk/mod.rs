@@ -33,7 +33,6 @@ pub mod pipeline;
 pub mod pipeline_cache;
 pub mod reflect;
 pub mod swapchain;
-pub mod texture;
 pub mod timestamps;
 
 pub use adapter::DeviceInfo;

@@ -343,7 +343,7 @@ impl SceneGpu {
             blocks,
             lights: graph.import_buffer(&self.lights, Some(Access::HostWrite), None),
             material_blocks: self.materials.blocks.iter().map(|b| uploaded(graph, b)).collect(),
-            // Left sampled-ready by their upload (vk/texture.rs); the
+            // Left sampled-ready by their upload (render/texture_upload.rs); the
             // lightmap with them.
             textures: (self.materials.images.iter().chain([&self.lightmap.image]))
                 .map(|i| graph.import_image(i, Some(Access::SampledFragment), None))
