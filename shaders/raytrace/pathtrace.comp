@@ -8,7 +8,11 @@
 // estimation to the emissive triangles by area with the balance
 // heuristic against the bounce, shadow rays to the lights (triangles,
 // CSG solids and Bézier patches: trace_scene.glsl), cosine-
-// weighted bounces, Russian roulette. CPU oracle:
+// weighted bounces, Russian roulette. The environment (environment_light.glsl):
+// a camera ray that escapes shows the background, a bounce that escapes
+// gathers its radiance, and next-event estimation draws a direction from
+// its importance distribution (a shadow ray toward it), the two combined
+// by the balance heuristic as the emitters' are. CPU oracle:
 // src/reference/pathtrace.rs.
 #define BVH_SET 0
 #define BVH_BINDING 1
@@ -33,11 +37,14 @@ struct Emitter {
 layout(std430, set = 1, binding = 2) readonly buffer Emitters { Emitter e[]; } emitters;
 layout(set = 1, binding = 3, rgba32f) uniform image2D accumulated;
 layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D radiance;
+#define ENVIRONMENT_LIGHT_SET 1
+#define ENVIRONMENT_LIGHT_BINDING 5
+#include "environment_light.glsl"
 layout(push_constant) uniform Trace {
     vec4 origin0;  // the camera's rays as whitted.comp's; w: the ray offset
     vec4 origin_x; // w: the emitters' total area
     vec4 origin_y;
-    vec4 dir0;
+    vec4 dir0;     // w: 1 to draw the environment by next-event estimation, 0 to meet it by bounces alone
     vec4 dir_x;
     vec4 dir_y;
     uvec4 size;   // width, height, samples this dispatch, frames summed before (0: start again)
@@ -93,8 +100,13 @@ bool blocked(vec3 o, vec3 d, float t_max) {
     return bvh_any_hit(o, d, t_max) || solids_block(o, d, t_max);
 }
 
-// The light reaching x (face normal n) from one emitter sample and every
-// light, each times the BRDF toward it.
+// Whether next-event estimation draws the environment.
+bool environment_drawn() {
+    return environment_lit() && trace.dir0.w != 0.0;
+}
+
+// The light reaching x (face normal n) from one emitter sample, one
+// environment sample and every light, each times the BRDF toward it.
 vec3 direct(vec3 x, vec3 n, Surface s, bool lambertian, vec3 view) {
     vec3 sum = vec3(0.0);
     vec3 origin = x + n * offset();
@@ -131,6 +143,16 @@ vec3 direct(vec3 x, vec3 n, Surface s, bool lambertian, vec3 view) {
         if (cos_x > 0.0 && cos_y > 0.0 && !blocked(origin, w, r * (1.0 - 1e-4))) {
             float weight = balance(r2 / (cos_y * total), cos_x / PI);
             sum += reflected(s, lambertian, w, view) * E.radiance.rgb * (cos_x * cos_y / r2 * total * weight);
+        }
+    }
+    vec2 xi = vec2(unit(), unit());
+    vec3 l;
+    float pdf;
+    if (environment_drawn() && environment_light_sample(xi, l, pdf)) {
+        float cos_x = dot(n, l);
+        if (cos_x > 0.0 && !blocked(origin, l, FAR)) {
+            float weight = balance(pdf, cos_x / PI);
+            sum += reflected(s, lambertian, l, view) * environment_light(l) * (cos_x / pdf * weight);
         }
     }
     for (uint i = 0u; i < trace.counts.x; ++i) {
@@ -191,7 +213,11 @@ vec3 path(Meeting first, vec3 p0, vec3 d) {
         Meeting next;
         bool triangle;
         if (!meet(o, w, next, triangle)) {
-            break; // no environment on this path
+            // The environment, weighted against what next-event
+            // estimation would have drawn here.
+            float weight = environment_drawn() ? balance(dot(n, w) / PI, environment_light_pdf(w)) : 1.0;
+            l += throughput * environment_light(w) * weight;
+            break;
         }
         vec3 le = next.outside ? materials.m[next.material].emission.rgb : vec3(0.0);
         if (le != vec3(0.0)) {
@@ -228,6 +254,8 @@ void main() {
         for (uint k = 0u; k < trace.size.z; ++k) {
             sum += path(first, p0, d);
         }
+    } else {
+        sum = environment_light_background(d) * float(trace.size.z);
     }
     vec4 so_far = frame == 0u && dispatch == 0u ? vec4(0.0) : imageLoad(accumulated, ivec2(px));
     so_far += vec4(sum, float(trace.size.z));

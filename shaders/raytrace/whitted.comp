@@ -11,8 +11,12 @@
 // only when its weight reaches the pruning threshold in some channel.
 // Triangles through the BVH (bvh.glsl, hit from both sides), spheres by
 // section 59's test, CSG solids by interval lists and Bézier patches by
-// subdivision and Newton (trace_scene.glsl), the nearest of them. Buffers: src/raytrace/trace_scene.rs. CPU twin:
-// src/reference/whitted.rs.
+// subdivision and Newton (trace_scene.glsl), the nearest of them. Buffers: src/raytrace/trace_scene.rs.
+// The environment (set 5, as the raster paths read it): a primary ray that
+// meets nothing shows the background, a reflected or refracted one the
+// environment's radiance, and a hit's local radiance adds what it reflects
+// of the environment, unshadowed (environment_lighting.glsl, the forward
+// path's term). CPU twin: src/reference/whitted.rs.
 #define BVH_SET 0
 #define BVH_BINDING 1
 #include "brdf.glsl"
@@ -22,6 +26,7 @@
 #define PHOTON_SET 2
 #define PHOTON_BINDING 0
 #include "photon_gather.glsl"
+#include "environment_lighting.glsl"
 
 // src/raytrace/ray_tree.rs: MAX_DEPTH; a depth-first search pushing both
 // children of a ray holds at most one pending ray a level.
@@ -116,13 +121,15 @@ vec3 leaving(vec3 p, vec3 g, vec3 dir) {
     return p + g * (trace.origin0.w * (dot(g, dir) < 0.0 ? -1.0 : 1.0));
 }
 
-// Emission, ambient and every light a shadow ray reaches, seen along d.
+// Emission, ambient, the environment and every light a shadow ray
+// reaches, seen along d.
 vec3 local_radiance(Meeting m, vec3 p, vec3 d) {
     TraceMaterial M = materials.m[m.material];
     Surface s = material_surface(M, m.n, trace.counts.z);
     vec3 v = -d;
     vec3 sum = M.emission.rgb
-        + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, 1.0);
+        + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, 1.0)
+        + environment_reflected(s, v, 1.0);
     for (uint i = 0u; i < trace.counts.x; ++i) {
         vec3 l = light_direction(i, p);
         if (trace.size.w != 0u) {
@@ -161,6 +168,7 @@ void main() {
         Ray r = stack[--top];
         Meeting m;
         if (!meet(r.o, r.d, m)) {
+            sum += r.w * (r.depth == 1u ? environment_background(r.d) : environment_radiance_from(r.d));
             continue;
         }
         vec3 p = r.o + r.d * m.t;

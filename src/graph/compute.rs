@@ -66,6 +66,12 @@ impl<'a> ComputePass<'_, 'a> {
         self.next(Bind::read_write(h))
     }
 
+    /// The next bindings, each as declared (a set another module declares,
+    /// as `render::environment::EnvironmentInputs::binds`).
+    pub fn binds(self, binds: impl IntoIterator<Item = Bind>) -> Self {
+        binds.into_iter().fold(self, Self::next)
+    }
+
     /// The next binding: a sampler.
     pub fn sampler(self, s: &Sampler) -> Self {
         self.next(Bind::sampler(s.raw))

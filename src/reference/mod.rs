@@ -8,6 +8,7 @@ pub mod bvh;
 pub mod color;
 pub mod csg;
 pub mod environment_integral;
+pub mod environment_sampling;
 pub mod form_factors;
 pub mod glow;
 pub mod ibl;

@@ -26,7 +26,14 @@
 //!   surfaces, with `true_surfaces`, as a fine tessellation (`solids.rs`,
 //!   each saying why it shares nothing with the GPU's interval lists and
 //!   subdivision); the nearest of triangles, spheres and solids is met.
-//! - A ray that meets nothing adds nothing (no environment on this path).
+//! - The environment (`Scene::environment`): a primary ray that meets
+//!   nothing adds the background (`Environment::background_f64`), a
+//!   reflected or refracted one the environment's radiance
+//!   (`radiance_f64`), and the local radiance adds the environment's
+//!   reflected radiance, unshadowed, by the exact integral of
+//!   `environment_integral.rs` (the raster reference's term: its own
+//!   quadrature, not the GPU's split sum). Without one, a ray that meets
+//!   nothing adds nothing.
 //! - Secondary and shadow rays start `offset` off the surface along its
 //!   geometric normal, to the side they leave on.
 //!
@@ -36,6 +43,7 @@
 
 use super::brdf::{ambient, brdf};
 use super::bvh::Bvh;
+use super::environment_integral::EnvironmentIntegral;
 use super::raycast::{irradiance, pinhole_ray, shading_normal, surface, toward, Hit, ReferenceImage};
 use crate::scene::{LightKind, Material, Optics, Scene};
 use crate::settings::plan::RayTree;
@@ -94,6 +102,8 @@ pub struct Whitted<'a> {
     pub(crate) offset: f64,
     /// The least weight a child ray is traced with.
     pub prune: f64,
+    /// The scene's environment, integrated once.
+    environment: Option<EnvironmentIntegral<'a>>,
 }
 
 impl<'a> Whitted<'a> {
@@ -113,7 +123,8 @@ impl<'a> Whitted<'a> {
         let offset = crate::scene::framing::scene_bounds(scene)
             .map_or(0.0, |b| 1e-4 * b.aabb.lo.as_dvec3().distance(b.aabb.hi.as_dvec3()));
         let prune = crate::raytrace::ray_tree::PRUNE_WEIGHT;
-        Whitted { scene, technique, tree, bvh: Bvh::new(&two_sided), spheres, offset, prune }
+        let environment = scene.environment.as_ref().map(|e| EnvironmentIntegral::new(move |d| e.radiance_f64(d)));
+        Whitted { scene, technique, tree, bvh: Bvh::new(&two_sided), spheres, offset, prune, environment }
     }
 
     /// The nearest sphere hit at t > 0: (t, sphere).
@@ -203,6 +214,9 @@ impl<'a> Whitted<'a> {
         let v = -d;
         let sky = self.scene.sky_and_ground();
         let mut l = material.emission.as_dvec3() + ambient(&s, v, self.scene.ambient.as_dvec3(), &sky, 1.0);
+        if let Some(integral) = &self.environment {
+            l += integral.reflect(&s, v).total();
+        }
         for light in &self.scene.lights {
             if self.reaches(light, m.p, m.geometric) {
                 l += brdf(&s, toward(light, m.p), v) * irradiance(light, m.p, m.n);
@@ -216,7 +230,12 @@ impl<'a> Whitted<'a> {
         let mut stack = vec![(o, d, DVec3::ONE, 1u32)];
         let mut sum = DVec3::ZERO;
         while let Some((o, d, w, depth)) = stack.pop() {
-            let Some(m) = self.meet(o, d) else { continue };
+            let Some(m) = self.meet(o, d) else {
+                if let Some(env) = &self.scene.environment {
+                    sum += w * if depth == 1 { env.background_f64(d) } else { env.radiance_f64(d) };
+                }
+                continue;
+            };
             let mut push = |dir: DVec3, weight: DVec3| {
                 if depth < self.tree.depth && weight.max_element() >= self.prune {
                     let start = m.p + m.geometric * (self.offset * m.geometric.dot(dir).signum());

@@ -213,8 +213,8 @@ impl Techniques {
             }
             Built::Raytrace(whitted, tree) => {
                 let depth = depth_prepass::declare(graph, &geometry, depth_format(technique));
-                let lights = geometry.inputs.lights;
-                let radiance = whitted.declare(graph, lights, (camera, options), *tree, technique.lighting);
+                let lit = (geometry.inputs.lights, &geometry.inputs.environment);
+                let radiance = whitted.declare(graph, lit, (camera, options), *tree, technique.lighting);
                 GeometryImages { depth, radiance, gbuffer: None }
             }
             Built::Pathtrace(tracer, spp) => {

@@ -6,9 +6,12 @@
 //! every hit with interpolated normals (no Gouraud or flat shading), reads
 //! no textures (no descriptor arrays on lavapipe) or vertex colours, has no alpha masks or
 //! blending (glass is its transparency), no clip planes, lightmaps or MSAA
-//! (one primary ray a pixel), no environment yet, and no animation (its
+//! (one primary ray a pixel), and no animation (its
 //! BVH is built at rest); each is refused with the object or setting
-//! named. The path tracer (`--path pathtrace`) refuses the same, and what
+//! named. Both tracers light with the scene's environment (the Whitted
+//! tracer as the raster paths' IBL does, the path tracer by importance
+//! sampling it: `raytrace/whitted`, `raytrace/pathtrace`), so it is not
+//! refused. The path tracer (`--path pathtrace`) refuses the same, and what
 //! it does not sample: mirrors and glass, a lighting override (it shades
 //! every material by its own BRDF, as `reference::pathtrace`, its oracle,
 //! does), and frames past `MAX_ACCUMULATED_PIXELS`.
@@ -100,16 +103,6 @@ impl Settings {
                 format!(
                     "scene `{}` is animated, and the ray tracers build their BVH once, at rest: use path = \
                      \"forward\"",
-                    scene.name
-                ),
-            );
-        }
-        if scene.environment.is_some() {
-            return refuse(
-                path,
-                format!(
-                    "scene `{}` has an environment, which the ray tracers do not light with: remove it or use \
-                     path = \"forward\"",
                     scene.name
                 ),
             );

@@ -18,6 +18,14 @@
 //!   point, spot and directional lights by a shadow ray each, unless the
 //!   scene's lights stand for its emitters (the Cornell box's 16 samples
 //!   of its light quad: then its quad is the light, not them);
+//! - the environment (`environment.rs`): a camera ray that escapes shows
+//!   the background (the environment unless the scene sets a colour), a
+//!   bounce that escapes gathers the environment's radiance, and each
+//!   vertex draws one direction from the environment's importance
+//!   distribution (luminance × sin θ over its image) with a shadow ray,
+//!   the two combined by the balance heuristic as for the emitters
+//!   (`PathTracer::sample_environment` turns the draw off, for the tests'
+//!   comparison with escapes alone);
 //! - cosine-weighted bounces (throughput × f π; c for Lambert: unbiased
 //!   for any lobe, noisy for a sharp one), Russian roulette from the fourth vertex
 //!   (survival max(throughput), at most 0.95), at most `MAX_VERTICES`;
@@ -35,7 +43,13 @@
 //! Oracle: tests/pathtrace.rs (the Cornell box's image mean within 1% of
 //! `reference::pathtrace`'s at equal samples, with Lambertian and with
 //! glossy blocks, and of assets/csg.toml's CSG solid; the error against a long
-//! accumulation falling as 1/√spp, validation silent over an accumulation).
+//! accumulation falling as 1/√spp, validation silent over an accumulation);
+//! tests/raytrace_environment.rs (the white furnace; the sky and an image
+//! environment against the reference; MIS against escapes alone).
+
+mod environment;
+
+pub use environment::EnvironmentLight;
 
 use crate::graph::{Access, BufferHandle, FrameGraph, ImageHandle};
 use crate::raytrace::trace_scene::TraceScene;
@@ -86,6 +100,10 @@ pub struct PathTracer {
     emitter_count: u32,
     emitter_area: f32,
     lights: u32,
+    /// The environment's image and its distribution (`environment.rs`).
+    environment: [Buffer; 2],
+    /// Whether next-event estimation draws the environment.
+    sample_environment: std::sync::atomic::AtomicBool,
     accumulation: Mutex<Accumulation>,
 }
 
@@ -125,6 +143,12 @@ impl PathTracer {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let emitters = Buffer::with_data(ctx, "path tracer: emitters", storage, &of_f32(&flat))?;
         let lights = if scene.lights_stand_for_emitters { 0 } else { scene.lights.len() as u32 };
+        let light = EnvironmentLight::new(scene.environment.as_ref());
+        let texels: Vec<f32> = light.texels.iter().flat_map(|v| v.to_array()).collect();
+        let environment = [
+            Buffer::with_data(ctx, "path tracer: environment texels", storage, &of_f32(&texels))?,
+            Buffer::with_data(ctx, "path tracer: environment rows", storage, &of_f32(&light.rows))?,
+        ];
         let accumulation = Accumulation { image: None, retired: Vec::new(), frames: 0, view: None, seed: 0 };
         Ok(PathTracer {
             ctx: ctx.clone(),
@@ -134,6 +158,8 @@ impl PathTracer {
             emitter_count,
             emitter_area,
             lights,
+            environment,
+            sample_environment: true.into(),
             accumulation: Mutex::new(accumulation),
         })
     }
@@ -143,6 +169,14 @@ impl PathTracer {
     pub fn restart(&self, seed: u32) {
         let mut a = self.accumulation.lock().unwrap_or_else(|e| e.into_inner());
         (a.frames, a.seed) = (0, seed);
+    }
+
+    /// Draw the environment by next-event estimation (the default), or
+    /// meet it by escaping bounces alone (the tests' comparison); the
+    /// accumulation starts again.
+    pub fn sample_environment(&self, on: bool) {
+        self.sample_environment.store(on, std::sync::atomic::Ordering::Relaxed);
+        self.accumulation.lock().unwrap_or_else(|e| e.into_inner()).frames = 0;
     }
 
     /// Frames summed so far (the ones declared).
@@ -198,7 +232,8 @@ impl PathTracer {
                 });
             });
         }
-        let extra = [self.scene.offset, self.emitter_area, 0.0, 0.0, 0.0, 0.0];
+        let drawn = f32::from(u8::from(self.sample_environment.load(std::sync::atomic::Ordering::Relaxed)));
+        let extra = [self.scene.offset, self.emitter_area, 0.0, drawn, 0.0, 0.0];
         let rays = super::camera::ray_constants(camera, (w, h), extra);
         // (samples, the dispatch's number in the frame) per dispatch.
         let chunks: Vec<(u32, u32)> = (0..spp.div_ceil(SAMPLES_PER_DISPATCH))
@@ -213,6 +248,7 @@ impl PathTracer {
         let triangles = graph.import_buffer(&self.scene.triangles, uploaded, None);
         let materials = graph.import_buffer(&self.scene.materials, uploaded, None);
         let emitters = graph.import_buffer(&self.emitters, uploaded, None);
+        let [texels, rows] = self.environment.each_ref().map(|b| graph.import_buffer(b, uploaded, None));
         let radiance = graph.create_image("path traced radiance", ImageDesc::new(w, h, HDR_FORMAT));
         for (samples, k) in chunks {
             let mut constants = rays.clone();
@@ -230,6 +266,8 @@ impl PathTracer {
             (pass.read(triangles).read(materials).read(emitters))
                 .read_write(accumulated)
                 .write(radiance)
+                .read(texels)
+                .read(rows)
                 .constants(&constants)
                 .dispatch([w, h, 1]);
         }

@@ -16,6 +16,15 @@
 //! The camera's rays are affine in the pixel position (`camera.rs`),
 //! given to the shader as six vectors.
 //!
+//! The environment is read as the raster paths read it (the IBL's
+//! precomputed set, `render::environment`, bound as set 5): a primary ray
+//! that meets nothing shows the background, a reflected or refracted one
+//! the radiance cube's level 0, and every opaque hit (a mirror's unmirrored
+//! share too) adds the environment's reflected radiance by the forward
+//! path's term, unshadowed (no occlusion, as forward without SSAO): c/π
+//! times the irradiance for a Lambertian surface, the split sum for a
+//! glossy lobe. So a scene is lit the same way on raytrace as on forward.
+//!
 //! With photons on (`--photons N`), the photon map's passes
 //! (`raytrace::photons`) run first and the tracer adds c/π·E at diffuse
 //! hits (photon_gather.glsl); off, it binds the map's stand-ins.
@@ -23,13 +32,16 @@
 //! Oracle: tests/raytrace.rs (the GPU image against `reference::whitted`'s
 //! by FLIP on the mirror, glass and CSG scenes, and on the teapot's
 //! patches against the reference's fine tessellation; the shader's
-//! Fresnel and its solids' hits through probe shaders; validation silent).
+//! Fresnel and its solids' hits through probe shaders; validation silent;
+//! tests/raytrace_environment.rs: a mirror and a diffuse sphere under the
+//! sky against the reference, and the white furnace).
 
 pub mod probe;
 
 use super::photons::{PhotonMap, PhotonSettings};
 use super::trace_scene::TraceScene;
 use crate::graph::{BufferHandle, FrameGraph, ImageHandle};
+use crate::render::environment::EnvironmentInputs;
 use crate::render::{RenderOptions, HDR_FORMAT};
 use crate::scene::lighting::Model;
 use crate::scene::Camera;
@@ -67,12 +79,12 @@ impl Whitted {
     }
 
     /// Declare the trace of a frame seen by `camera`, lit by the scene's
-    /// light block `lights`, with `lighting` overriding every material's
-    /// model; returns its radiance (HDR_FORMAT).
+    /// light block `lights` and its environment, with `lighting`
+    /// overriding every material's model; returns its radiance (HDR_FORMAT).
     pub fn declare<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
-        lights: BufferHandle,
+        (lights, environment): (BufferHandle, &EnvironmentInputs),
         (camera, options): (&Camera, &RenderOptions),
         tree: RayTree,
         lighting: Option<Model>,
@@ -97,7 +109,7 @@ impl Whitted {
             pass = pass.read(b);
         }
         let pass = pass.read(triangles).read(materials).read(spheres).write(radiance);
-        let pass = pass.read(grid.header).read(grid.starts).read(grid.sorted);
+        let pass = pass.read(grid.header).read(grid.starts).read(grid.sorted).binds(environment.binds());
         pass.constants(&constants).dispatch([w, h, 1]);
         radiance
     }

@@ -15,7 +15,7 @@
 pub mod background;
 mod precompute;
 
-pub use precompute::{Precomputed, Sizes};
+pub use precompute::{within_side, Precomputed, Sizes, MAX_UPLOAD_SIDE};
 
 use super::Error;
 use crate::graph::{Access, Bind, BufferHandle, FrameGraph, ImageHandle, PassBuilder};

@@ -112,11 +112,11 @@ impl Sizes {
 /// (an 8K HDR is 512 MiB as RGBA32F, past lavapipe's 128 MiB storage
 /// buffer range) is halved on the CPU first, which loses nothing the cube
 /// keeps.
-const MAX_UPLOAD_SIDE: u32 = 2048;
+pub const MAX_UPLOAD_SIDE: u32 = 2048;
 
 /// `image`, halved by 2×2 boxes (an odd last row or column averaged with
 /// itself) until it is at most `width` texels wide and high.
-fn within_side(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
+pub fn within_side(image: &EquirectImage, width: u32) -> std::borrow::Cow<'_, EquirectImage> {
     let mut out = std::borrow::Cow::Borrowed(image);
     while out.width > width || out.height > width {
         let (w, h) = (out.width.div_ceil(2), out.height.div_ceil(2));
