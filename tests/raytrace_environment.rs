@@ -20,10 +20,22 @@ mod common;
 use common::{flip_mean, golden, output_dir, read_png, with, with_gpu, write_png};
 use glam::DVec3;
 use std::sync::Arc;
-use umbra::reference::pathtrace::{luminance, PathTracer, Sampling, Traced};
+use umbra::reference::pathtrace::{luminance, PathTracer, Sampling};
+use umbra::render::Renderer;
 use umbra::scene::Scene;
-use umbra::settings::{RenderPath, Settings};
+use umbra::settings::{FramePlan, RenderPath, Settings};
 use umbra::vk::Context;
+
+/// Mean FLIP allowed between the Whitted tracer's and the reference's
+/// image under an environment: the GPU reads the IBL's precomputed cubes
+/// (the radiance cube, a quarter of the image's width a face, for
+/// escapes; the irradiance cube for the reflected light) where the
+/// reference reads the image itself and integrates it exactly: measured
+/// 6.4e-3 on lavapipe under the studio image (the test prints it),
+/// against 0.10 for the trace one level deep. Under the sky it is 0.03,
+/// its ±1° horizon sharper than the cube's texels: the test takes the
+/// image.
+const WHITTED_FLIP: f32 = 0.01;
 
 /// A ball on a ground slab, lit by the environment `source` (turned by
 /// 30° about y and at intensity 0.8, so that both are honoured), with the
@@ -49,17 +61,15 @@ fn settings_for(path: RenderPath, size: u32, spp: u32) -> Settings {
     })
 }
 
-/// The path tracer's linear radiance of `scene` after `frames` frames of
-/// `spp` samples a pixel from `seed`, with or without next-event
-/// estimation of the environment.
-fn path_traced(
-    ctx: &Arc<Context>,
-    scene: &Scene,
-    size: u32,
-    (spp, frames, seed): (u32, u32, u32),
-    nee: bool,
-) -> Vec<DVec3> {
-    let (renderer, plan) = common::renderer(ctx, scene.clone(), &settings_for(RenderPath::Pathtrace, size, spp));
+/// A path tracer of `scene` at `size` × `size`, `spp` samples a pixel a
+/// frame.
+fn path_tracer(ctx: &Arc<Context>, scene: &Scene, size: u32, spp: u32) -> (Renderer, FramePlan) {
+    common::renderer(ctx, scene.clone(), &settings_for(RenderPath::Pathtrace, size, spp))
+}
+
+/// Its linear radiance after `frames` frames from `seed`, with or
+/// without next-event estimation of the environment.
+fn accumulated((renderer, plan): &(Renderer, FramePlan), (frames, seed): (u32, u32), nee: bool) -> Vec<DVec3> {
     let tracer = renderer.path_tracer().expect("the path tracer's path");
     tracer.sample_environment(nee);
     tracer.restart(seed);
@@ -67,7 +77,12 @@ fn path_traced(
     for _ in 0..frames {
         frame = Some(renderer.render(&plan.frame).unwrap());
     }
-    let hdr = frame.unwrap().hdr.unwrap();
+    linear(&frame.unwrap())
+}
+
+/// A frame's linear radiance.
+fn linear(frame: &umbra::render::Frame) -> Vec<DVec3> {
+    let hdr = frame.hdr.as_ref().expect("read_hdr is on");
     hdr.chunks_exact(4).map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect()
 }
 
@@ -99,12 +114,9 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
     let ball = on_ball.iter().filter(|&&b| b).count();
     assert!(ball > 200 && ball < on_ball.len() - 200, "{ball} of {} pixels on the ball", on_ball.len());
     let (traced, whitted) = with_gpu(|ctx| {
-        let traced = path_traced(ctx, &scene, size, (8, 4, 3), true);
+        let traced = accumulated(&path_tracer(ctx, &scene, size, 8), (16, 3), true);
         let (renderer, plan) = common::renderer(ctx, scene.clone(), &settings_for(RenderPath::Raytrace, size, 1));
-        let hdr = renderer.render(&plan.frame).unwrap().hdr.unwrap();
-        let whitted: Vec<DVec3> =
-            hdr.chunks_exact(4).map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
-        (traced, whitted)
+        (traced, linear(&renderer.render(&plan.frame).unwrap()))
     });
     let expect = rho * l;
     let pixels: Vec<DVec3> = traced.iter().zip(&on_ball).filter(|(_, &b)| b).map(|(p, _)| *p).collect();
@@ -112,10 +124,10 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
     let mean = pixels.iter().sum::<DVec3>() / n;
     let spread = pixels.iter().map(|p| (*p - mean) * (*p - mean)).sum::<DVec3>() / (n - 1.0);
     let sigma = (spread / n).map(f64::sqrt);
-    eprintln!("path tracer furnace, 32 spp, {ball} ball pixels: mean {mean:.5}, expected ρL {expect:.5}, σ of the mean {sigma:.5}");
+    eprintln!("path tracer furnace, 128 spp, {ball} ball pixels: mean {mean:.5}, expected ρL {expect:.5}, σ of the mean {sigma:.5}");
     for c in 0..3 {
         assert!((mean[c] - expect[c]).abs() < 4.0 * sigma[c] + 1e-5, "channel {c}: {} vs {}", mean[c], expect[c]);
-        assert!(sigma[c] < 0.003 * expect[c], "channel {c}: σ {} leaves the bound no meaning", sigma[c]);
+        assert!(sigma[c] < 0.0025 * expect[c], "channel {c}: σ {} leaves the bound no meaning", sigma[c]);
     }
     let worst_background = |image: &[DVec3]| {
         (image.iter().zip(&on_ball)).filter(|(_, &b)| !b).map(|(p, _)| (*p - l).abs().max_element()).fold(0.0, f64::max)
@@ -143,38 +155,104 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
     assert!(inner.len() > ball / 2 && worst < 2e-3, "{worst}");
 }
 
-/// The CPU reference's image of `scene` at `spp` samples a pixel.
-fn reference(scene: &Scene, size: u32, spp: u32) -> Traced {
-    PathTracer::new(scene).render(size, size, spp, 11, Sampling::Independent)
-}
-
-/// The path tracer's image mean within 1% of the reference's, whose own
+/// The path tracer's image mean (MIS, 64 samples a pixel as 8 frames of
+/// 8) within 1% of `reference::pathtrace`'s at equal samples, whose own
 /// standard error (it reports it) is small enough for 1% to mean
-/// something.
-fn means_agree(name: &str, scene: &Scene, (size, gpu_spp, cpu_spp): (u32, u32, u32), bound: f64) -> Vec<DVec3> {
-    let cpu = reference(scene, size, cpu_spp);
+/// something; then, on the same tracer, the RMS per-pixel luminance error
+/// against that image of MIS with next-event estimation of the
+/// environment and of escapes alone, at 8 samples a pixel each (the
+/// 64-sample image's share of it, σ²/64, is small beside either).
+/// Returns the two errors.
+fn means_agree_and_mis_beats_escapes(name: &str, scene: &Scene) -> (f64, f64) {
+    let (size, spp) = (32, 128);
+    let cpu = PathTracer::new(scene).render(size, size, spp, 11, Sampling::Independent);
     let (mean, error) = cpu.mean_luminance();
-    let traced = with_gpu(|ctx| path_traced(ctx, scene, size, (8, gpu_spp / 8, 1), true));
-    let gpu = mean_luminance(&traced);
+    let (truth, mis, escapes) = with_gpu(|ctx| {
+        let tracer = path_tracer(ctx, scene, size, 8);
+        let truth = accumulated(&tracer, (spp / 8, 1), true);
+        (truth, accumulated(&tracer, (1, 2), true), accumulated(&tracer, (1, 3), false))
+    });
+    let gpu = mean_luminance(&truth);
     let off = (gpu - mean) / mean;
     eprintln!(
-        "{name} {size}x{size}: GPU (MIS, {gpu_spp} spp) mean luminance {gpu:.5}, CPU reference (escapes, \
-         {cpu_spp} spp) {mean:.5} ± {error:.5}: {:+.3}% apart",
+        "{name} {size}x{size}: GPU (MIS, {spp} spp) mean luminance {gpu:.5}, CPU reference (its own NEE, {spp} \
+         spp) {mean:.5} ± {error:.5}: {:+.3}% apart",
         100.0 * off
     );
-    assert!(off.abs() < bound, "{name}: {:.3}%", 100.0 * off);
-    assert!(error / mean < bound / 3.0, "{name}: the reference's own error {error} leaves the bound no meaning");
-    traced
+    assert!(off.abs() < 0.01, "{name}: {:.3}%", 100.0 * off);
+    assert!(error / mean < 0.003, "{name}: the reference's own error {error} leaves 1% no meaning");
+    let rms = |image: &[DVec3]| {
+        let sum: f64 = image.iter().zip(&truth).map(|(a, b)| (luminance(*a) - luminance(*b)).powi(2)).sum();
+        (sum / image.len() as f64).sqrt()
+    };
+    let (e_mis, e_escapes) = (rms(&mis), rms(&escapes));
+    eprintln!(
+        "{name}: 8 spp, RMS luminance error against the {spp}-spp image: MIS with environment NEE {e_mis:.5}, \
+         escapes alone {e_escapes:.5} (ratio {:.2})",
+        e_escapes / e_mis
+    );
+    (e_mis, e_escapes)
 }
 
+/// The sky, whose sun is 0.6% of the sphere and most of its light:
+/// escapes find it by chance, NEE aims at it.
 #[test]
-fn under_the_sky_the_path_tracers_mean_is_the_references() {
+fn under_the_sky_the_path_tracers_mean_is_the_references_and_mis_beats_escapes() {
     let (scene, _) = ball_on_ground("sky", "albedo = [0.7, 0.5, 0.3]");
-    means_agree("sky", &scene, (32, 64, 64), 0.01);
+    let (mis, escapes) = means_agree_and_mis_beats_escapes("sky", &scene);
+    assert!(mis < 0.1 * escapes, "{mis} against {escapes}");
 }
 
+/// The studio image: bright panels, a larger share of the sphere.
 #[test]
-fn under_an_image_the_path_tracers_mean_is_the_references() {
+fn under_an_image_the_path_tracers_mean_is_the_references_and_mis_beats_escapes() {
     let (scene, _) = ball_on_ground("environments/studio.hdr", "albedo = [0.7, 0.5, 0.3]");
-    means_agree("studio.hdr", &scene, (32, 64, 64), 0.01);
+    let (mis, escapes) = means_agree_and_mis_beats_escapes("studio.hdr", &scene);
+    assert!(mis < 0.5 * escapes, "{mis} against {escapes}");
+}
+
+/// A mirror ball and a diffuse ball on a ground slab under the studio
+/// image (turned, dimmed), no lights: the Whitted tracer's image against
+/// the reference's (tests/golden/raytrace-environment.png, with
+/// `UMBRA_BLESS=1` written from the reference), by FLIP; the reference's
+/// own trace one level deep (the mirror showing no reflection) is that
+/// many times further from it.
+#[test]
+fn the_whitted_tracer_under_an_image_matches_the_cpu_reference() {
+    let (mut scene, _) =
+        ball_on_ground("environments/studio.hdr", "albedo = [0.05, 0.05, 0.05]\nmirror = [0.9, 0.9, 0.9]");
+    let (diffuse, _) = ball_on_ground("sky", "albedo = [0.7, 0.5, 0.3]");
+    let mut other = diffuse.objects.into_iter().find(|o| o.name == "ball").unwrap();
+    other.name = "diffuse ball".into();
+    other.transform = glam::Mat4::from_translation(glam::Vec3::new(0.62, 0.0, 0.1)) * other.transform;
+    scene.objects.push(other);
+    let s = with(settings_for(RenderPath::Raytrace, 64, 1), |s| s.size.code((64, 48)));
+    let plan = common::plan(&scene, &s);
+    let (w, h) = (plan.frame.width, plan.frame.height);
+    let reference = umbra::reference::whitted::Whitted::new(&scene, &plan.technique).render(w, h);
+    let display = reference.display(plan.frame.exposure as f64);
+    let file = "raytrace-environment.png";
+    let path = golden(file);
+    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
+        write_png(&path, w, h, &display);
+    }
+    let (_, _, stored) = read_png(&path);
+    let max = stored.iter().zip(&display).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(max <= 1, "tests/golden/{file} is not the reference's image (max difference {max} levels): rebless it");
+    let frame = with_gpu(|ctx| {
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &s);
+        renderer.render(&plan.frame).unwrap()
+    });
+    let shallow = common::plan(&scene, &with(s.clone(), |s| s.ray_depth.code(1)));
+    let shallow = umbra::reference::whitted::Whitted::new(&scene, &shallow.technique).render(w, h);
+    let mean = flip_mean(&stored, &frame.ldr, w, h, None);
+    let wrong = flip_mean(&stored, &shallow.display(plan.frame.exposure as f64), w, h, None);
+    eprintln!("Whitted under the studio image: mean FLIP GPU vs reference {mean:.2e} (bound {WHITTED_FLIP}); depth 1 instead: {wrong:.4}");
+    if mean >= WHITTED_FLIP {
+        let out = output_dir();
+        write_png(&out.join(format!("{file}.actual.png")), w, h, &frame.ldr);
+        flip_mean(&stored, &frame.ldr, w, h, Some(&out.join(format!("{file}.flip.png"))));
+    }
+    assert!(mean < WHITTED_FLIP, "mean FLIP {mean}: see target/test-output/{file}.*.png");
+    assert!(wrong > 5.0 * WHITTED_FLIP, "the depth-1 trace is not told apart ({wrong})");
 }
