@@ -17,7 +17,7 @@
 
 mod common;
 
-use common::{flip_mean, golden, output_dir, read_png, with, with_gpu, write_png};
+use common::{flip_mean, with, with_gpu};
 use glam::DVec3;
 use std::sync::Arc;
 use umbra::reference::pathtrace::{luminance, PathTracer, Sampling};
@@ -230,29 +230,16 @@ fn the_whitted_tracer_under_an_image_matches_the_cpu_reference() {
     let plan = common::plan(&scene, &s);
     let (w, h) = (plan.frame.width, plan.frame.height);
     let reference = umbra::reference::whitted::Whitted::new(&scene, &plan.technique).render(w, h);
-    let display = reference.display(plan.frame.exposure as f64);
     let file = "raytrace-environment.png";
-    let path = golden(file);
-    if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
-        write_png(&path, w, h, &display);
-    }
-    let (_, _, stored) = read_png(&path);
-    let max = stored.iter().zip(&display).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
-    assert!(max <= 1, "tests/golden/{file} is not the reference's image (max difference {max} levels): rebless it");
+    let stored = common::golden_is(file, (w, h), &reference.display(plan.frame.exposure as f64));
     let frame = with_gpu(|ctx| {
         let (renderer, plan) = common::renderer(ctx, scene.clone(), &s);
         renderer.render(&plan.frame).unwrap()
     });
     let shallow = common::plan(&scene, &with(s.clone(), |s| s.ray_depth.code(1)));
     let shallow = umbra::reference::whitted::Whitted::new(&scene, &shallow.technique).render(w, h);
-    let mean = flip_mean(&stored, &frame.ldr, w, h, None);
     let wrong = flip_mean(&stored, &shallow.display(plan.frame.exposure as f64), w, h, None);
-    eprintln!("Whitted under the studio image: mean FLIP GPU vs reference {mean:.2e} (bound {WHITTED_FLIP}); depth 1 instead: {wrong:.4}");
-    if mean >= WHITTED_FLIP {
-        let out = output_dir();
-        write_png(&out.join(format!("{file}.actual.png")), w, h, &frame.ldr);
-        flip_mean(&stored, &frame.ldr, w, h, Some(&out.join(format!("{file}.flip.png"))));
-    }
-    assert!(mean < WHITTED_FLIP, "mean FLIP {mean}: see target/test-output/{file}.*.png");
+    let mean = common::assert_flip_below(file, &stored, &frame, WHITTED_FLIP);
+    eprintln!("Whitted under the studio image: mean FLIP GPU vs reference {mean:.2e} (bound {WHITTED_FLIP}); the reference at depth 1 {wrong:.4}");
     assert!(wrong > 5.0 * WHITTED_FLIP, "the depth-1 trace is not told apart ({wrong})");
 }

@@ -229,6 +229,17 @@ mod tests {
     }
 
     #[test]
+    fn both_tracers_plan_a_scene_with_an_environment() {
+        let mut scene = cornell_box();
+        scene.environment = Some(crate::scene::environment::Environment::default());
+        for path in [RenderPath::Raytrace, RenderPath::Pathtrace] {
+            let mut s = raytrace();
+            s.path.set(path, flag("--path"));
+            assert!(s.plan(&scene).is_ok(), "{}", path.name());
+        }
+    }
+
+    #[test]
     fn what_the_ray_tracer_does_not_do_is_refused_by_name() {
         let mut s = raytrace();
         s.shading.set(Shading::Flat, flag("--shading"));

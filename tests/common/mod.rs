@@ -147,14 +147,22 @@ pub fn reference(scene: &Scene, settings: &Settings) -> umbra::reference::raycas
 pub fn golden_is_reference(name: &str, scene: &Scene, settings: &Settings) {
     let options = plan(scene, settings).frame;
     let reference = reference(scene, settings).display(options.exposure as f64);
+    golden_is(name, (options.width, options.height), &reference);
+}
+
+/// Golden `name`'s pixels, which must be `reference`'s (a reference's
+/// display image, `width` × `height`) to one 8-bit level; with
+/// `UMBRA_BLESS=1` it is written from `reference` first.
+pub fn golden_is(name: &str, (width, height): (u32, u32), reference: &[u8]) -> Vec<u8> {
     let path = golden(name);
     if std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1") {
-        write_png(&path, options.width, options.height, &reference);
+        write_png(&path, width, height, reference);
     }
     let (w, h, stored) = read_png(&path);
-    assert_eq!((w, h), (options.width, options.height), "{name}");
-    let max = stored.iter().zip(&reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert_eq!((w, h), (width, height), "{name}");
+    let max = stored.iter().zip(reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
     assert!(max <= 1, "tests/golden/{name} is not the reference's image (max difference {max} levels): rebless it");
+    stored
 }
 
 /// `assets/NAME` loaded, with the settings it gives.
@@ -176,13 +184,21 @@ pub fn render(scene: Scene, settings: &Settings) -> umbra::render::Frame {
 pub fn assert_matches_golden(name: &str, frame: &umbra::render::Frame) -> f32 {
     let (w, h, stored) = read_png(&golden(name));
     assert_eq!((frame.width, frame.height), (w, h));
-    let mean = flip_mean(&stored, &frame.ldr, w, h, None);
-    println!("mean FLIP, GPU render vs golden {name}: {mean:.5} (threshold {FLIP_THRESHOLD})");
-    if mean >= FLIP_THRESHOLD {
+    assert_flip_below(name, &stored, frame, FLIP_THRESHOLD)
+}
+
+/// Mean FLIP of `frame` against golden `name`'s pixels `stored`; at
+/// `bound` or more, writes the actual and the FLIP map under
+/// target/test-output/ and fails.
+pub fn assert_flip_below(name: &str, stored: &[u8], frame: &umbra::render::Frame, bound: f32) -> f32 {
+    let (w, h) = (frame.width, frame.height);
+    let mean = flip_mean(stored, &frame.ldr, w, h, None);
+    println!("mean FLIP, GPU render vs golden {name}: {mean:.5} (threshold {bound})");
+    if mean >= bound {
         let out = output_dir();
         write_png(&out.join(format!("{name}.actual.png")), w, h, &frame.ldr);
-        flip_mean(&stored, &frame.ldr, w, h, Some(&out.join(format!("{name}.flip.png"))));
-        panic!("mean FLIP {mean} >= {FLIP_THRESHOLD}: see target/test-output/{name}.*.png");
+        flip_mean(stored, &frame.ldr, w, h, Some(&out.join(format!("{name}.flip.png"))));
+        panic!("mean FLIP {mean} >= {bound}: see target/test-output/{name}.*.png");
     }
     mean
 }
