@@ -116,7 +116,10 @@ impl EnvironmentSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reference::pathtrace::{PathTracer, Sampling};
     use crate::scene::environment::Radiance;
+    use crate::scene::{Material, Mesh, Object, Scene};
+    use glam::Vec3;
 
     #[test]
     fn the_pdf_integrates_to_one_and_is_the_one_sampled() {
@@ -149,5 +152,30 @@ mod tests {
         assert!((integral - 1.0).abs() < 1e-3, "{integral}");
         assert!(worst < 1e-9, "{worst}");
         assert!(near_sun > 600, "{near_sun}");
+    }
+
+    /// Under an image environment (the studio's bright panels), next-event
+    /// estimation of the environment and escapes alone estimate the same
+    /// image (both unbiased; a pdf that is not the one sampled, or MIS
+    /// weights that do not sum to 1, would part them), NEE with less noise.
+    #[test]
+    fn environment_sampling_agrees_with_escapes_alone_and_is_less_noisy() {
+        let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+        let radiance = Radiance::parse("environments/studio.hdr", &assets).unwrap();
+        // A floor seen from above at an angle, half the image the
+        // environment.
+        let mut scene = Scene::empty("floor", crate::scene::cornell::cornell_box().camera);
+        let floor = [Vec3::new(-1., 0., -1.), Vec3::new(1., 0., -1.), Vec3::new(1., 0., 1.), Vec3::new(-1., 0., 1.)];
+        let mut mesh = Mesh::default();
+        mesh.push_quad(floor, Vec3::new(0.0, 1.0, 0.0));
+        scene.objects = vec![Object::new("floor", mesh, Material::lambert(Vec3::splat(0.6), Vec3::ZERO))];
+        (scene.camera.position, scene.camera.direction) = (Vec3::new(0.0, 0.6, 1.2), Vec3::new(0.0, -0.3, -1.0));
+        scene.environment = Some(Environment { rotation_deg: 40.0, intensity: 0.7, ..Environment::new(radiance) });
+        let (nee, en) = PathTracer::new(&scene).render(8, 8, 512, 5, Sampling::Independent).mean_luminance();
+        let (esc, ee) =
+            PathTracer::new(&scene).escapes_only().render(8, 8, 512, 6, Sampling::Independent).mean_luminance();
+        println!("studio floor, 512 spp: with environment NEE {nee:.5} ± {en:.5}, escapes alone {esc:.5} ± {ee:.5}");
+        assert!((nee - esc).abs() < 4.0 * (en * en + ee * ee).sqrt(), "{nee} vs {esc}");
+        assert!(en < 0.7 * ee, "{en} against {ee}");
     }
 }

@@ -22,15 +22,13 @@
 //!   an emitter's edges (1/r²), which the bounce's weight takes over. The
 //!   camera ray's hit shows its own emission in full. An emissive texture
 //!   is not sampled: the material's radiance stands for the triangle's.
-//! - An environment (`Environment::radiance_f64`: the analytic sky itself,
-//!   an image bilinearly): a camera ray that escapes shows its background;
-//!   each vertex draws one direction toward it by importance
-//!   (`environment_sampling.rs`, the reference's own cells) with a shadow
-//!   ray, and a bounce that escapes gathers it, the two combined by the
-//!   balance heuristic (escapes alone at the sun's 0.6% of the sphere
-//!   leave the image mean several per cent noisy at 64 spp).
-//!   `PathTracer::escapes_only` drops the draw (the test that the two
-//!   agree).
+//! - An environment (`radiance_f64`: the analytic sky itself, an image
+//!   bilinearly): an escaping camera ray shows its background; each vertex
+//!   draws a direction toward it by importance with a shadow ray
+//!   (`environment_sampling.rs`, whose tests check it against
+//!   `escapes_only`), an escaping bounce gathers it, the two combined by
+//!   the balance heuristic (escapes alone, the sun 0.6% of the sphere,
+//!   leave a 64-spp image mean several per cent noisy).
 //! - Point, spot and directional lights: a shadow ray each per vertex,
 //!   unless the scene's point lights stand for its emitters (the Cornell
 //!   box: then they are ignored and its emissive quad is the only light).
@@ -333,21 +331,19 @@ impl<'a> PathTracer<'a> {
         self.trace(from, dir).is_none_or(|h| h.t >= distance * (1.0 - 1e-9) - self.epsilon)
     }
 
-    /// Radiance reaching a hit's point directly from one emitter sample,
-    /// one environment sample (drawn by `toward_environment`) and every
-    /// light, each times the BRDF `f` toward it, at the point `x` with
-    /// normal `n`.
+    /// Radiance reaching a hit's point directly from one emitter sample and
+    /// one environment sample (by the two triples) and every light, each
+    /// times the BRDF `f` toward it, at the point `x` with normal `n`.
     fn direct(
         &self,
         (x, n): (DVec3, DVec3),
         f: &dyn Fn(DVec3) -> DVec3,
-        [pick, u, v]: [f64; 3],
-        toward_environment: [f64; 3],
+        [[pick, u, v], drawn]: [[f64; 3]; 2],
     ) -> DVec3 {
         let mut sum = DVec3::ZERO;
         let origin = x + n * (100.0 * self.epsilon);
         if let (Some(sampler), Some(env)) = (&self.environment, &self.scene.environment) {
-            let (w, pdf) = sampler.sample(toward_environment);
+            let (w, pdf) = sampler.sample(drawn);
             let cos_x = n.dot(w);
             if cos_x > 0.0 && pdf > 0.0 && self.clear(origin, w, f64::INFINITY) {
                 sum += f(w) * env.radiance_f64(w) * (cos_x / pdf * balance(pdf, cos_x / PI));
@@ -416,8 +412,7 @@ impl<'a> PathTracer<'a> {
             let f = |l: DVec3| glossy.map_or(c / PI, |s| super::brdf::brdf(s, l, -dir));
             let mut numbers = |k: usize| if vertex == 0 { first[k] } else { rng.unit() };
             let emitter = [numbers(0), numbers(1), numbers(2)];
-            let toward_environment = [rng.unit(), rng.unit(), rng.unit()];
-            l += throughput * self.direct((x, n), &f, emitter, toward_environment);
+            l += throughput * self.direct((x, n), &f, [emitter, [rng.unit(), rng.unit(), rng.unit()]]);
             // Cosine-weighted: f cos / pdf = f π (c for Lambert).
             let (u1, u2) = if vertex == 0 { (first[3], first[4]) } else { (rng.unit(), rng.unit()) };
             let (s, t) = n.any_orthonormal_pair();
@@ -615,32 +610,6 @@ mod tests {
         let ratio = spread[0] / spread[2];
         println!("error at 4 spp over error at 64 spp: {ratio:.2} (1/√spp: 4)");
         assert!((2.0..8.0).contains(&ratio), "{ratio}");
-    }
-
-    /// Under an image environment (the studio's bright panels), next-event
-    /// estimation of the environment and escapes alone estimate the same
-    /// image (both unbiased; a pdf that is not the one sampled, or MIS
-    /// weights that do not sum to 1, would part them), NEE with less noise.
-    #[test]
-    fn environment_sampling_agrees_with_escapes_alone_and_is_less_noisy() {
-        use crate::scene::environment::{Environment, Radiance};
-        let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
-        let radiance = Radiance::parse("environments/studio.hdr", &assets).unwrap();
-        let mut scene = furnace(0.6, 0.0);
-        // The box's floor alone, seen from above at an angle, half the
-        // image the environment.
-        let floor = [Vec3::new(-1., 0., -1.), Vec3::new(1., 0., -1.), Vec3::new(1., 0., 1.), Vec3::new(-1., 0., 1.)];
-        let mut mesh = Mesh::default();
-        mesh.push_quad(floor, Vec3::new(0.0, 1.0, 0.0));
-        scene.objects = vec![Object::new("floor", mesh, Material::lambert(Vec3::splat(0.6), Vec3::ZERO))];
-        (scene.camera.position, scene.camera.direction) = (Vec3::new(0.0, 0.6, 1.2), Vec3::new(0.0, -0.3, -1.0));
-        scene.environment = Some(Environment { rotation_deg: 40.0, intensity: 0.7, ..Environment::new(radiance) });
-        let (nee, en) = PathTracer::new(&scene).render(8, 8, 512, 5, Sampling::Independent).mean_luminance();
-        let (esc, ee) =
-            PathTracer::new(&scene).escapes_only().render(8, 8, 512, 6, Sampling::Independent).mean_luminance();
-        println!("studio floor, 512 spp: with environment NEE {nee:.5} ± {en:.5}, escapes alone {esc:.5} ± {ee:.5}");
-        assert!((nee - esc).abs() < 4.0 * (en * en + ee * ee).sqrt(), "{nee} vs {esc}");
-        assert!(en < 0.7 * ee, "{en} against {ee}");
     }
 
     /// The stratified sampling estimates the same image as the independent
