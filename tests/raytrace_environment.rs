@@ -155,15 +155,16 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
     assert!(inner.len() > ball / 2 && worst < 2e-3, "{worst}");
 }
 
-/// The path tracer's image mean (MIS, 64 samples a pixel as 8 frames of
-/// 8) within 1% of `reference::pathtrace`'s at equal samples, whose own
-/// standard error (it reports it) is small enough for 1% to mean
-/// something; then, on the same tracer, the RMS per-pixel luminance error
-/// against that image of MIS with next-event estimation of the
-/// environment and of escapes alone, at 8 samples a pixel each (the
-/// 64-sample image's share of it, σ²/64, is small beside either).
-/// Returns the two errors.
-fn means_agree_and_mis_beats_escapes(name: &str, scene: &Scene) -> (f64, f64) {
+/// At 32 × 32: the path tracer's image mean (MIS, 128 samples a pixel as
+/// 16 frames of 8) within 1% of `reference::pathtrace`'s at equal
+/// samples, whose own standard error (it reports it) is small enough for
+/// 1% to mean something; the background pixels the reference's
+/// `background_f64` to `background_bound` (relative); then, on the same
+/// tracer, the RMS per-pixel luminance error against that image of MIS
+/// with next-event estimation of the environment and of escapes alone,
+/// at 8 samples a pixel each (the 128-sample image's share of it,
+/// σ²/128, is small beside either). Returns the two errors.
+fn means_agree_and_mis_beats_escapes(name: &str, scene: &Scene, background_bound: f64) -> (f64, f64) {
     let (size, spp) = (32, 128);
     let cpu = PathTracer::new(scene).render(size, size, spp, 11, Sampling::Independent);
     let (mean, error) = cpu.mean_luminance();
@@ -181,6 +182,15 @@ fn means_agree_and_mis_beats_escapes(name: &str, scene: &Scene) -> (f64, f64) {
     );
     assert!(off.abs() < 0.01, "{name}: {:.3}%", 100.0 * off);
     assert!(error / mean < 0.003, "{name}: the reference's own error {error} leaves 1% no meaning");
+    // Where the camera sees the environment itself, the GPU's lookup
+    // (rotation, intensity, the image's orientation) against the
+    // reference's `background_f64`, pixel by pixel.
+    let sky_pixels = (truth.iter().zip(&cpu.radiance).zip(&cpu.seen)).filter(|(_, seen)| seen.is_none());
+    let (count, worst) = sky_pixels.fold((0, 0.0f64), |(n, worst), ((gpu, cpu), _)| {
+        (n + 1, worst.max(((*gpu - *cpu) / cpu.max(DVec3::splat(1e-3))).abs().max_element()))
+    });
+    eprintln!("{name}: {count} background pixels, worst relative difference from the reference's {worst:.2e}");
+    assert!(count > 100 && worst < background_bound, "{name}: {count} pixels, {worst}");
     let rms = |image: &[DVec3]| {
         let sum: f64 = image.iter().zip(&truth).map(|(a, b)| (luminance(*a) - luminance(*b)).powi(2)).sum();
         (sum / image.len() as f64).sqrt()
@@ -199,7 +209,9 @@ fn means_agree_and_mis_beats_escapes(name: &str, scene: &Scene) -> (f64, f64) {
 #[test]
 fn under_the_sky_the_path_tracers_mean_is_the_references_and_mis_beats_escapes() {
     let (scene, _) = ball_on_ground("sky", "albedo = [0.7, 0.5, 0.3]");
-    let (mis, escapes) = means_agree_and_mis_beats_escapes("sky", &scene);
+    // The raster the GPU reads against the analytic sky: 3.5% at worst
+    // (measured), at the ±1° horizon.
+    let (mis, escapes) = means_agree_and_mis_beats_escapes("sky", &scene, 0.05);
     assert!(mis < 0.1 * escapes, "{mis} against {escapes}");
 }
 
@@ -207,7 +219,9 @@ fn under_the_sky_the_path_tracers_mean_is_the_references_and_mis_beats_escapes()
 #[test]
 fn under_an_image_the_path_tracers_mean_is_the_references_and_mis_beats_escapes() {
     let (scene, _) = ball_on_ground("environments/studio.hdr", "albedo = [0.7, 0.5, 0.3]");
-    let (mis, escapes) = means_agree_and_mis_beats_escapes("studio.hdr", &scene);
+    // The same image read bilinearly on both sides: 1.1e-4 at worst
+    // (measured; f32 directions).
+    let (mis, escapes) = means_agree_and_mis_beats_escapes("studio.hdr", &scene, 5e-4);
     assert!(mis < 0.5 * escapes, "{mis} against {escapes}");
 }
 
