@@ -5,7 +5,10 @@
 //! and at the default depth, each as a ratio to the forward frame, and
 //! its primary rays per second (one a pixel); then the path tracer's
 //! frame on the Cornell box at 1, 4 and 16 samples a pixel, as a ratio to
-//! the forward frame, and its samples (paths) per second; then the
+//! the forward frame, and its samples (paths) per second, and on
+//! assets/ibl.toml (lit by the studio image alone) at 4 samples with the
+//! environment met by escapes alone against next-event estimation of it
+//! (one more shadow ray a vertex); then the
 //! Whitted frame of caustic.toml with photon maps of 2¹⁶ and 2¹⁸ photons
 //! against the same frame without, and the photons a second the
 //! difference buys; last, the teapot (assets/teapot.toml) traced as its
@@ -70,6 +73,27 @@ fn main() {
         let samples = (SIZE.0 * SIZE.1 * spp) as f64 / (ms / 1e3);
         println!("| {spp} | {ms:.1} ({:.2}) | {samples:.3e} |", ms / forward);
     }
+    let (ibl, mut s) = asset("ibl.toml");
+    s.size.code(SIZE);
+    s.path.code(RenderPath::Pathtrace);
+    s.spp.code(4);
+    let plan = s.plan(&ibl).expect("a valid plan");
+    let renderer = Renderer::new(&ctx, ibl, &plan.technique, None).expect("renderer");
+    let tracer = renderer.path_tracer().expect("the path tracer");
+    println!("\npath tracer, ibl.toml under studio.hdr, 4 spp a frame");
+    println!("| environment | frame ms (ratio to escapes alone) | samples/s |");
+    println!("| --- | --- | --- |");
+    let mut escapes = 0.0;
+    for (label, nee) in [("escapes alone", false), ("NEE + MIS", true)] {
+        tracer.sample_environment(nee);
+        let ms = common::median_ms(FRAMES, || {
+            renderer.render(&plan.frame).expect("frame");
+        });
+        escapes = if nee { escapes } else { ms };
+        let samples = (SIZE.0 * SIZE.1 * 4) as f64 / (ms / 1e3);
+        println!("| {label} | {ms:.1} ({:.2}) | {samples:.3e} |", ms / escapes);
+    }
+    drop(renderer);
     let (scene, mut s) = asset("caustic.toml");
     s.size.code(SIZE);
     let photons_ms = |n: u32| {

@@ -5,10 +5,11 @@
 //!   pixel on the sphere converges to ρL and every other pixel is L, in
 //!   both tracers;
 //! - the path tracer (`raytrace/pathtrace`, next-event estimation of the
-//!   environment by importance, MIS with the bounces) against
-//!   `reference::pathtrace` (which meets the environment by escaping
-//!   bounces only), under the sky with its sun and under the studio image,
-//!   and the error of MIS against escapes alone at equal samples;
+//!   environment by importance over the image's texels, MIS with the
+//!   bounces) against `reference::pathtrace` (f64, the analytic sky
+//!   itself, its own importance sampler over (θ, φ) cells, its own random
+//!   numbers and tracing), under the sky with its sun and under the studio
+//!   image, and the error of MIS against escapes alone at equal samples;
 //! - the Whitted tracer (`raytrace/whitted`, the environment as the raster
 //!   paths' IBL reads it) against `reference::whitted` (the exact
 //!   environment integral) by a golden image and FLIP.
