@@ -22,8 +22,13 @@
 //!   an emitter's edges (1/r²), which the bounce's weight takes over. The
 //!   camera ray's hit shows its own emission in full. An emissive texture
 //!   is not sampled: the material's radiance stands for the triangle's.
-//!   An environment, which NEE does not sample, is added where a bounce
-//!   escapes to it.
+//! - An environment (`radiance_f64`: the analytic sky itself, an image
+//!   bilinearly): an escaping camera ray shows its background; each vertex
+//!   draws a direction toward it by importance with a shadow ray
+//!   (`environment_sampling.rs`, whose tests check it against
+//!   `escapes_only`), an escaping bounce gathers it, the two combined by
+//!   the balance heuristic (escapes alone, the sun 0.6% of the sphere,
+//!   leave a 64-spp image mean several per cent noisy).
 //! - Point, spot and directional lights: a shadow ray each per vertex,
 //!   unless the scene's point lights stand for its emitters (the Cornell
 //!   box: then they are ignored and its emissive quad is the only light).
@@ -56,6 +61,7 @@
 //! ground truth.
 
 use super::bvh::Bvh;
+use super::environment_sampling::EnvironmentSampler;
 use super::raycast::{base_color, irradiance, pinhole_ray, toward, Hit};
 use crate::scene::lighting::Model;
 use crate::scene::{LightKind, Scene};
@@ -163,6 +169,9 @@ pub struct PathTracer<'a> {
     /// How far a ray's origin is moved off its surface, and the least
     /// distance a hit may have (relative to the scene's size).
     epsilon: f64,
+    /// The environment's importance sampler (None: no environment, or
+    /// escapes alone).
+    environment: Option<EnvironmentSampler>,
 }
 
 /// A path's vertex: what a ray met, wherever it was.
@@ -292,7 +301,13 @@ impl<'a> PathTracer<'a> {
             })
             .collect();
         let size = if lo.x <= hi.x { (hi - lo).length().max(1e-3) } else { 1.0 };
-        PathTracer { scene, bvh, emitters, cdf, epsilon: 1e-9 * size }
+        let environment = scene.environment.as_ref().and_then(EnvironmentSampler::new);
+        PathTracer { scene, bvh, emitters, cdf, epsilon: 1e-9 * size, environment }
+    }
+
+    /// The same tracer meeting the environment by escaping bounces alone.
+    pub fn escapes_only(self) -> PathTracer<'a> {
+        PathTracer { environment: None, ..self }
     }
 
     /// The nearest triangle or solid along a ray from `origin` (already
@@ -316,12 +331,24 @@ impl<'a> PathTracer<'a> {
         self.trace(from, dir).is_none_or(|h| h.t >= distance * (1.0 - 1e-9) - self.epsilon)
     }
 
-    /// Radiance reaching a hit's point directly from one emitter sample
-    /// and every light, each times the BRDF `f` toward it, at the point
-    /// `x` with normal `n`.
-    fn direct(&self, x: DVec3, n: DVec3, f: &dyn Fn(DVec3) -> DVec3, [pick, u, v]: [f64; 3]) -> DVec3 {
+    /// Radiance reaching a hit's point directly from one emitter sample and
+    /// one environment sample (by the two triples) and every light, each
+    /// times the BRDF `f` toward it, at the point `x` with normal `n`.
+    fn direct(
+        &self,
+        (x, n): (DVec3, DVec3),
+        f: &dyn Fn(DVec3) -> DVec3,
+        [[pick, u, v], drawn]: [[f64; 3]; 2],
+    ) -> DVec3 {
         let mut sum = DVec3::ZERO;
         let origin = x + n * (100.0 * self.epsilon);
+        if let (Some(sampler), Some(env)) = (&self.environment, &self.scene.environment) {
+            let (w, pdf) = sampler.sample(drawn);
+            let cos_x = n.dot(w);
+            if cos_x > 0.0 && pdf > 0.0 && self.clear(origin, w, f64::INFINITY) {
+                sum += f(w) * env.radiance_f64(w) * (cos_x / pdf * balance(pdf, cos_x / PI));
+            }
+        }
         if let Some(&total) = self.cdf.last() {
             let pick = pick * total;
             let k = self.cdf.partition_point(|&s| s <= pick).min(self.emitters.len() - 1);
@@ -384,7 +411,8 @@ impl<'a> PathTracer<'a> {
             let glossy = hit.glossy.as_ref();
             let f = |l: DVec3| glossy.map_or(c / PI, |s| super::brdf::brdf(s, l, -dir));
             let mut numbers = |k: usize| if vertex == 0 { first[k] } else { rng.unit() };
-            l += throughput * self.direct(x, n, &f, [numbers(0), numbers(1), numbers(2)]);
+            let emitter = [numbers(0), numbers(1), numbers(2)];
+            l += throughput * self.direct((x, n), &f, [emitter, [rng.unit(), rng.unit(), rng.unit()]]);
             // Cosine-weighted: f cos / pdf = f π (c for Lambert).
             let (u1, u2) = if vertex == 0 { (first[3], first[4]) } else { (rng.unit(), rng.unit()) };
             let (s, t) = n.any_orthonormal_pair();
@@ -417,7 +445,8 @@ impl<'a> PathTracer<'a> {
                 }
                 None => {
                     if let Some(env) = &scene.environment {
-                        l += throughput * env.radiance_f64(w);
+                        let weight = self.environment.as_ref().map_or(1.0, |s| balance(n.dot(w) / PI, s.pdf(w)));
+                        l += throughput * env.radiance_f64(w) * weight;
                     }
                     break;
                 }
