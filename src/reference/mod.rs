@@ -13,6 +13,7 @@ pub mod form_factors;
 pub mod glow;
 pub mod ibl;
 pub mod lightmap;
+mod path_vertex;
 pub mod pathtrace;
 pub mod photons;
 pub mod raycast;

@@ -4,7 +4,7 @@
 //! instead of the lecture's discretisation). It shares nothing with the
 //! bake but the scene; intersection is `bvh.rs`, the reference's own.
 //!
-//! - Materials: Lambertian, the diffuse colour c = base colour × texture ×
+//! - Materials (read at a hit by `path_vertex.rs`): Lambertian, the diffuse colour c = base colour × texture ×
 //!   vertex colour × (1 − metallic) at the hit (ρ = c/π); a material of
 //!   another lighting model has its BRDF (`brdf.rs`, at the face normal,
 //!   untextured but for the base colour), sampled by the same cosine-
@@ -62,8 +62,9 @@
 
 use super::bvh::Bvh;
 use super::environment_sampling::EnvironmentSampler;
-use super::raycast::{base_color, irradiance, pinhole_ray, toward, Hit};
-use crate::scene::lighting::Model;
+pub use super::path_vertex::Seen;
+use super::path_vertex::Vertex;
+use super::raycast::{irradiance, pinhole_ray, toward};
 use crate::scene::{LightKind, Scene};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -137,14 +138,6 @@ struct Emitter {
     radiance: DVec3,
 }
 
-/// What a pixel's centre sees: the object (objects.len() + k: CSG solid
-/// k) and the hit surface's geometric normal (toward the camera).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Seen {
-    pub object: usize,
-    pub normal: DVec3,
-}
-
 /// A path-traced image.
 pub struct Traced {
     pub width: u32,
@@ -172,96 +165,6 @@ pub struct PathTracer<'a> {
     /// The environment's importance sampler (None: no environment, or
     /// escapes alone).
     environment: Option<EnvironmentSampler>,
-}
-
-/// A path's vertex: what a ray met, wherever it was.
-struct Vertex {
-    t: f64,
-    x: DVec3,
-    /// The geometric normal, toward the side the ray came from.
-    n: DVec3,
-    /// Met from the front (the triangle's winding; the solid entered).
-    front: bool,
-    double_sided: bool,
-    /// Lambertian's diffuse colour c, and the BRDF of another model.
-    c: DVec3,
-    glossy: Option<super::brdf::Surface>,
-    /// The emitted radiance toward the ray (front only).
-    emitted: DVec3,
-    /// Whether NEE samples it (an emissive triangle).
-    sampled: bool,
-    seen: Seen,
-}
-
-impl Vertex {
-    fn of_hit(scene: &Scene, hit: &Hit) -> Vertex {
-        let tri = &hit.triangle;
-        let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize();
-        let n = if face.dot(hit.dir) < 0.0 { face } else { -face };
-        let m = &scene.objects[hit.object].material;
-        Vertex {
-            t: hit.t,
-            x: tri.v[0] + (tri.v[1] - tri.v[0]) * hit.u + (tri.v[2] - tri.v[0]) * hit.v,
-            n,
-            front: hit.front,
-            double_sided: m.double_sided,
-            c: diffuse(scene, hit),
-            glossy: glossy(scene, hit, n),
-            emitted: emitted(scene, hit),
-            sampled: true,
-            seen: Seen { object: hit.object, normal: n },
-        }
-    }
-
-    /// Solid `h` of `scene`'s CSG solids (seen as object objects.len() + its index).
-    fn of_solid(scene: &Scene, h: &super::solids::SolidHit) -> Vertex {
-        let m = &h.material;
-        let base = m.base_color().as_dvec4().truncate();
-        let lambertian = matches!(m.lighting.model, Model::Lambert | Model::Hemispherical);
-        let surface = || super::raycast::surface(m, base, glam::DVec4::ONE, h.n, DVec3::ZERO);
-        Vertex {
-            t: h.t,
-            x: h.p,
-            n: h.n,
-            front: h.entering,
-            double_sided: m.double_sided,
-            c: base * (1.0 - m.metallic as f64),
-            glossy: (!lambertian).then(surface),
-            emitted: if h.entering { m.emission.as_dvec3() } else { DVec3::ZERO },
-            sampled: false,
-            seen: Seen { object: scene.objects.len() + h.solid, normal: h.n },
-        }
-    }
-}
-
-/// The diffuse colour at a hit.
-fn diffuse(scene: &Scene, hit: &Hit) -> DVec3 {
-    let m = &scene.objects[hit.object].material;
-    let metallic = m.metallic as f64
-        * m.metallic_roughness_texture.map_or(1.0, |t| {
-            let uv = hit.uv(&m.uv_map(crate::scene::Slot::MetallicRoughness));
-            super::texture::sample(&scene.textures[t], uv, false).z
-        });
-    base_color(scene, hit).truncate() * (1.0 - metallic)
-}
-
-/// The BRDF of a hit's material when it is not Lambertian (None: c/π),
-/// at normal `n`, untextured (the GPU path tracer reads no textures).
-fn glossy(scene: &Scene, hit: &Hit, n: DVec3) -> Option<super::brdf::Surface> {
-    let m = &scene.objects[hit.object].material;
-    let lambertian = matches!(m.lighting.model, Model::Lambert | Model::Hemispherical);
-    (!lambertian)
-        .then(|| super::raycast::surface(m, base_color(scene, hit).truncate(), glam::DVec4::ONE, n, DVec3::ZERO))
-}
-
-/// The emitted radiance at a hit (front faces only; the material's, as
-/// the emitter samples take it).
-fn emitted(scene: &Scene, hit: &Hit) -> DVec3 {
-    if hit.front {
-        scene.objects[hit.object].material.emission.as_dvec3()
-    } else {
-        DVec3::ZERO
-    }
 }
 
 /// The balance heuristic's weight of a sample drawn with (solid-angle) pdf
