@@ -100,12 +100,12 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | step ms | copy of G ms | residual |"
+        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | step ms | copy of G ms | copy of packets ms | residual |"
     );
-    println!("|{}", " --- |".repeat(18));
+    println!("|{}", " --- |".repeat(19));
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.2} | {:.2} | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.2} | {:.2} | {:.2} | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
         b.atlas.charts.len(),
@@ -121,6 +121,7 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         t.texture,
         t.step_ms,
         t.copy_ms,
+        t.packets_copy_ms,
         b.solution.residuals.last().copied().unwrap_or(0.0),
         options.iterations
     );

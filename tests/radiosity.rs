@@ -389,13 +389,14 @@ fn closed_box(albedo: f32, emission: f32) -> Scene {
     )
 }
 
-/// The gather reads x from a uniform block up to `UNIFORM_X`
-/// macroelements and from a storage buffer past it: the test above takes
-/// the first, this one the second, on a made-up G with more columns.
+/// The CSR gather reads x from a uniform block up to `UNIFORM_X`
+/// macroelements and from a storage buffer past it: the test below takes
+/// the first, this one the second, on a made-up G with more columns; the
+/// bake's kernel (packets, x in an image) reads the same G too.
 #[test]
 fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
     use umbra::radiosity::matrix::{Matrix, Sparse};
-    use umbra::radiosity::solve::{iterate_on_cpu, Solver, UNIFORM_X};
+    use umbra::radiosity::solve::{iterate_on_cpu, Kernel, Solver, KERNEL, UNIFORM_X};
     let n = UNIFORM_X + 904;
     // Each macroelement one element; row i of G eight columns spread over
     // all of them, summing to 2.4 (below π: a closed room's rows sum to π).
@@ -413,19 +414,23 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
         (0..n).map(|i| if i % 97 == 0 { glam::DVec3::new(4.0, 3.0, 2.0) } else { glam::DVec3::ZERO }).collect();
     let reflectance: Vec<glam::DVec3> = (0..n).map(|i| glam::DVec3::splat(0.2 + 0.6 * (i % 5) as f64 / 4.0)).collect();
     let iterations = 12;
-    let solution = common::with_gpu(|ctx| {
-        let solver = Solver::new(ctx).unwrap();
-        let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
-        solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap()
-    });
     let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
-    let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
-    let worst = (0..n)
-        .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
-        .fold(0.0, f64::max);
-    println!("{n} macroelements: GPU against CPU, worst relative difference {worst:.2e}");
     assert!(cpu.iter().filter(|l| l.x > 0.0).count() > n / 2, "the light reaches too few elements");
-    assert!(worst < 1e-5, "{worst}");
+    for kernel in [Kernel::Csr, KERNEL] {
+        let (solution, ran) = common::with_gpu(|ctx| {
+            let solver = Solver::with_kernel(ctx, kernel).unwrap();
+            let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
+            let ran = solver.kernel_for(ctx, n);
+            (solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(), ran)
+        });
+        assert_eq!(ran, kernel, "the solve did not take the kernel asked for");
+        let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
+        let worst = (0..n)
+            .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
+            .fold(0.0, f64::max);
+        println!("{n} macroelements, {kernel:?}: GPU against CPU, worst relative difference {worst:.2e}");
+        assert!(worst < 1e-5, "{kernel:?}: {worst}");
+    }
 }
 
 /// The Neumann series on the GPU against the same iteration in f64, and
@@ -435,7 +440,7 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
     use umbra::radiosity::matrix::{Matrix, Sparse};
-    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Solver};
+    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Kernel, Solver};
     let scene = closed_box(0.5, 1.0);
     let (_, e, rows) = gpu_rows(&scene, 0.125, 2, BAKE_LIKE);
     let g = Sparse::from_rows(&rows);
@@ -445,13 +450,16 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     let black = vec![glam::DVec3::ZERO; reflectance.len()];
     // Sixteen steps: beyond, the residual reaches f32's rounding of L (1e-7).
     let iterations = 16;
-    // G in pages of at most 1000 entries: a dispatch per page.
-    let (solution, unreflected, pages, read_back) = common::with_gpu(|ctx| {
+    // G in pages of at most 1000 entries: a dispatch per page. The bake's
+    // kernel (packets) and the CSR's, x in a uniform block.
+    let (solution, csr, unreflected, pages, read_back) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
         let gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
+        let csr = Solver::with_kernel(ctx, Kernel::Csr).unwrap();
+        let csr = csr.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
         let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
-        (s, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
+        (s, csr, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
     });
     println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
     assert!(pages > 10, "{pages} pages");
@@ -462,12 +470,14 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     assert!(r[iterations - 1] < 1e-4 * r[0], "{} after {iterations} steps from {}", r[iterations - 1], r[0]);
     let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
     let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
-    let worst = (0..cpu.len())
-        .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
-        .fold(0.0, f64::max);
-    println!("GPU against CPU: worst relative difference {worst:.2e}");
-    // f32 against f64: 5.8e-7 measured.
-    assert!(worst < 1e-5, "{worst}");
+    for (kernel, solution) in [("packets", &solution), ("CSR", &csr)] {
+        let worst = (0..cpu.len())
+            .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
+            .fold(0.0, f64::max);
+        println!("GPU ({kernel}) against CPU: worst relative difference {worst:.2e}");
+        // f32 against f64: 5.8e-7 measured.
+        assert!(worst < 1e-5, "{kernel}: {worst}");
+    }
     assert!(
         unreflected.radiance.iter().zip(&emitted).all(|(l, le)| l.as_vec3() == le.as_vec3()),
         "rho = 0 must give L_e"

@@ -30,7 +30,8 @@ use super::elements::Elements;
 use super::form_factors::{FormFactors, MAX_BLOCK, MAX_RESOLUTION};
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
-use super::solve::{averaging_rows, Solution, Solver, Texels};
+use super::packets::Packets;
+use super::solve::{averaging_rows, Kernel, Solution, Solver, Texels};
 use super::BakeError;
 use crate::scene::Scene;
 use crate::vk::Context;
@@ -124,9 +125,12 @@ pub struct BakeTimes {
     pub iterations: f64,
     pub texture: f64,
     /// GPU milliseconds of a step of the solve, and of a copy of G's
-    /// entries (the memory floor a step compares with).
+    /// entries (the memory floor a step compares with): the CSR's columns
+    /// and values, and the packets the step reads (`packets.rs`; 0 where
+    /// the solve reads the CSR).
     pub step_ms: f64,
     pub copy_ms: f64,
+    pub packets_copy_ms: f64,
 }
 
 /// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
@@ -300,7 +304,7 @@ pub fn bake_refining(
     let start = Instant::now();
     let form_factors = FormFactors::new(ctx, &atlas, &elements, options.hemicube())?;
     let block = options.block;
-    let (g, draw) = form_factors.matrix(block, Matrix::page_entries(ctx), &mut |f| progress("form factors", f))?;
+    let (mut g, draw) = form_factors.matrix(block, Matrix::page_entries(ctx), &mut |f| progress("form factors", f))?;
     let draw = draw / 1000.0;
     let g_time = start.elapsed().as_secs_f64();
     let start = Instant::now();
@@ -310,8 +314,11 @@ pub fn bake_refining(
     let reflectance: Vec<DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
     let iterations_start = Instant::now();
     let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
-    let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
     let solver = Solver::new(ctx)?;
+    if solver.kernel_for(ctx, elements.macroelements) != Kernel::Csr {
+        g.packets = Some(Packets::new(ctx, &g)?);
+    }
+    let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
     let seams = if options.stitched { super::stitch::seam_points(scene, &atlas) } else { Vec::new() };
     let finished = |mut texels: Vec<[f32; 4]>| {
         super::stitch::stitch(&mut texels, &seams);
@@ -330,6 +337,10 @@ pub fn bake_refining(
     progress("solve", 1.0);
     let solve = start.elapsed().as_secs_f64();
     let copy_ms = g.copy_ms(ctx)?;
+    let packets_copy_ms = match &g.packets {
+        Some(packets) => packets.copy_ms(ctx)?,
+        None => 0.0,
+    };
     let lightmap = finished(solution.texels.take().expect("the solve's lightmap"));
     if let Some(shown) = shown {
         shown(options.iterations, &lightmap);
@@ -344,6 +355,7 @@ pub fn bake_refining(
         texture,
         step_ms: solution.step_ms,
         copy_ms,
+        packets_copy_ms,
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }

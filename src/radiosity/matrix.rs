@@ -89,6 +89,8 @@ pub struct Matrix {
     rows: usize,
     /// How its buffers were last written, for the next graph's barriers.
     pub written_by: Access,
+    /// Its entries repacked for the solve (`packets.rs`), once built.
+    pub packets: Option<super::packets::Packets>,
 }
 
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -108,7 +110,7 @@ impl Matrix {
     pub fn empty(ctx: &Arc<Context>, rows: usize) -> Result<Matrix, BakeError> {
         let usage = STORAGE | vk::BufferUsageFlags::TRANSFER_SRC;
         let start = Buffer::with_data(ctx, "G starts", usage, &vec![0; 4 * (rows + 1)])?;
-        Ok(Matrix { start, pages: Vec::new(), rows, written_by: Access::TransferDst })
+        Ok(Matrix { start, pages: Vec::new(), rows, written_by: Access::TransferDst, packets: None })
     }
 
     pub fn rows(&self) -> usize {
@@ -174,7 +176,7 @@ impl Matrix {
             }
         }
         let start = Buffer::with_data(ctx, "G starts", usage, &of_u32(&s.start))?;
-        Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst })
+        Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst, packets: None })
     }
 
     /// GPU milliseconds of one copy of its column and value arrays (each

@@ -21,6 +21,7 @@ pub mod form_factors;
 pub mod hemicube;
 pub mod macroelements;
 pub mod matrix;
+pub mod packets;
 pub mod prefix_sum;
 pub mod solve;
 pub mod stitch;

@@ -4,10 +4,12 @@
 //! summing to π; the lecture writes it L_k = L_e + D (G/π) A L_{k−1} with
 //! D = π ρ = diag(c): per step one dispatch averages
 //! the radiance over each macroelement (x = A L, shaders/radiosity/
-//! average.comp) and one gathers each element's irradiance from G and
-//! steps it (shaders/radiosity/gather.glsl: with x in a uniform block
-//! where it fits, `UNIFORM_X`), recording the step's residual
-//! max |L_k − L_{k−1}|. Then the irradiance G A L_K (without D), which the
+//! average.glsl) and one gathers each element's irradiance from G and
+//! steps it, recording the step's residual max |L_k − L_{k−1}|. The
+//! gather reads G in packets of four entries (`packets.rs`,
+//! shaders/radiosity/gather_packets.glsl) where m allows (`Kernel`), else
+//! the CSR (shaders/radiosity/gather.glsl: with x in a uniform block where
+//! it fits, `UNIFORM_X`, else in a storage buffer). Then the irradiance G A L_K (without D), which the
 //! lightmap holds: into its texels and dilated by a ring
 //! (shaders/radiosity/lightmap_texels.comp, lightmap_dilate.comp). All
 //! steps are passes of one frame graph.
@@ -18,12 +20,13 @@
 
 use super::elements::Elements;
 use super::matrix::{Matrix, Row, Sparse};
+use super::packets::{Packets, MAX_COLUMNS, PACKET_ROW};
 use super::BakeError;
-use crate::graph::{Access, BufferHandle, FrameGraph};
+use crate::graph::{Access, Bound, BufferHandle, FrameGraph};
 use crate::vk::bytes::{of_f32, of_u32, of_vec3s, vec3s, word};
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
-use crate::vk::{Buffer, Context};
+use crate::vk::{Buffer, Context, Image, ImageDesc};
 use ash::vk;
 use glam::DVec3;
 use gpu_allocator::MemoryLocation;
@@ -70,28 +73,86 @@ pub struct Texels<'a> {
     pub element: &'a [Option<u32>],
 }
 
+/// How a step's G x reads G: benches/solve.rs measures each against a
+/// copy of the bytes it reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    /// The CSR, an invocation a row (the gather before packets).
+    Csr,
+    /// Packets (`packets.rs`): with `subgroup`, a subgroup of 8 lanes a
+    /// row (where the device's subgroups are 8 lanes with arithmetic in
+    /// compute, else an invocation a row), else an invocation; with
+    /// `x_image`, x from an RGBA32F image, else from a uniform block.
+    /// Where m is past what it addresses (u16 columns; `UNIFORM_X` for the
+    /// uniform block) the solve takes `Csr`.
+    Packets { subgroup: bool, x_image: bool },
+}
+
+/// The kernel the bake uses (the fastest in benches/solve.rs).
+pub const KERNEL: Kernel = Kernel::Packets { subgroup: true, x_image: true };
+
 pub struct Solver {
+    kernel: Kernel,
     average: Pipeline,
+    /// x = A L into an image, for `x_image` packets.
+    average_image: Option<Pipeline>,
     gather: Pipeline,
     /// The gather with x in a uniform block (`UNIFORM_X`).
     gather_uniform: Pipeline,
+    /// The gather on packets, for `Kernel::Packets`.
+    gather_packets: Option<Pipeline>,
     texels: Pipeline,
     dilate: Pipeline,
 }
 
 impl Solver {
     pub fn new(ctx: &Arc<Context>) -> Result<Solver, BakeError> {
+        Self::with_kernel(ctx, KERNEL)
+    }
+
+    pub fn with_kernel(ctx: &Arc<Context>, kernel: Kernel) -> Result<Solver, BakeError> {
+        let kernel = match kernel {
+            Kernel::Packets { subgroup: true, x_image } if !eight_lane_subgroups(ctx) => {
+                Kernel::Packets { subgroup: false, x_image }
+            }
+            k => k,
+        };
+        let compute = |name: &str, shader| Pipeline::compute(ctx, name, shader);
+        let (average_image, gather_packets) = match kernel {
+            Kernel::Csr => (None, None),
+            Kernel::Packets { subgroup, x_image } => {
+                let shader = match (subgroup, x_image) {
+                    (false, false) => &shaders::RADIOSITY_GATHER_PACKETS_UNIFORM_COMP,
+                    (false, true) => &shaders::RADIOSITY_GATHER_PACKETS_IMAGE_COMP,
+                    (true, false) => &shaders::RADIOSITY_GATHER_PACKETS_SUBGROUP_COMP,
+                    (true, true) => &shaders::RADIOSITY_GATHER_PACKETS_SUBGROUP_IMAGE_COMP,
+                };
+                let average = match x_image {
+                    true => Some(compute("radiosity: A L into an image", &shaders::RADIOSITY_AVERAGE_IMAGE_COMP)?),
+                    false => None,
+                };
+                (average, Some(compute("radiosity: G x on packets", shader)?))
+            }
+        };
         Ok(Solver {
-            average: Pipeline::compute(ctx, "radiosity: A L", &shaders::RADIOSITY_AVERAGE_COMP)?,
-            gather: Pipeline::compute(ctx, "radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
-            gather_uniform: Pipeline::compute(
-                ctx,
-                "radiosity: G x, x uniform",
-                &shaders::RADIOSITY_GATHER_UNIFORM_COMP,
-            )?,
-            texels: Pipeline::compute(ctx, "lightmap texels", &shaders::RADIOSITY_LIGHTMAP_TEXELS_COMP)?,
-            dilate: Pipeline::compute(ctx, "lightmap dilation", &shaders::RADIOSITY_LIGHTMAP_DILATE_COMP)?,
+            kernel,
+            average: compute("radiosity: A L", &shaders::RADIOSITY_AVERAGE_COMP)?,
+            average_image,
+            gather: compute("radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
+            gather_uniform: compute("radiosity: G x, x uniform", &shaders::RADIOSITY_GATHER_UNIFORM_COMP)?,
+            gather_packets,
+            texels: compute("lightmap texels", &shaders::RADIOSITY_LIGHTMAP_TEXELS_COMP)?,
+            dilate: compute("lightmap dilation", &shaders::RADIOSITY_LIGHTMAP_DILATE_COMP)?,
         })
+    }
+
+    /// The kernel a solve with `m` macroelements runs: `self.kernel`, or
+    /// `Kernel::Csr` where m is past what it addresses.
+    pub fn kernel_for(&self, ctx: &Context, m: usize) -> Kernel {
+        match self.kernel {
+            Kernel::Packets { x_image, .. } if m <= MAX_COLUMNS && (x_image || x_fits_uniforms(ctx, m)) => self.kernel,
+            _ => Kernel::Csr,
+        }
     }
 
     /// K = `iterations` steps from L_0 = L_e (`emitted`), with the elements'
@@ -129,15 +190,37 @@ impl Solver {
             Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuOnly)
         };
         let radiance = [device("radiance 0", 16 * n)?, device("radiance 1", 16 * n)?];
+        let kernel = self.kernel_for(ctx, m);
+        let x_image = matches!(kernel, Kernel::Packets { x_image: true, .. });
         // x as a uniform block where it fits: its declared size bound.
-        let x_in_uniforms = m <= UNIFORM_X && 16 * UNIFORM_X <= ctx.info.max_uniform_buffer_range as usize;
+        let x_in_uniforms = !x_image && x_fits_uniforms(ctx, m);
         let macro_radiance = if x_in_uniforms {
             let usage = storage | vk::BufferUsageFlags::UNIFORM_BUFFER;
             Buffer::new(ctx, "macroelement radiance", 16 * UNIFORM_X as u64, usage, MemoryLocation::GpuOnly)?
         } else {
             device("macroelement radiance", 16 * m)?
         };
-        let gather = if x_in_uniforms { &self.gather_uniform } else { &self.gather };
+        let x_texels =
+            ImageDesc::new(PACKET_ROW, (m as u32).div_ceil(PACKET_ROW).max(1), vk::Format::R32G32B32A32_SFLOAT);
+        let macro_image = match x_image {
+            true => Some(Image::new(ctx, "macroelement radiance", &x_texels, vk::ImageUsageFlags::STORAGE)?),
+            false => None,
+        };
+        let owned;
+        let packets = match (kernel, &g.packets) {
+            (Kernel::Csr, _) => None,
+            (_, Some(packets)) => Some(packets),
+            (_, None) => {
+                owned = Packets::new(ctx, g)?;
+                Some(&owned)
+            }
+        };
+        let gather = match (kernel, &self.gather_packets) {
+            (Kernel::Packets { .. }, Some(p)) => p,
+            _ if x_in_uniforms => &self.gather_uniform,
+            _ => &self.gather,
+        };
+        let per_row_group = matches!(kernel, Kernel::Packets { subgroup: true, .. });
         let mut final_radiance = host("radiance L_K", 16 * n)?;
         let mut irradiance = host("irradiance", 16 * n)?;
         let mut residuals = host("residuals", 4 * iterations.max(1))?;
@@ -158,17 +241,30 @@ impl Solver {
             let ins: Vec<BufferHandle> = inputs.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
             let written = Some(g.written_by);
             let g_start = graph.import_buffer(&g.start, written, None);
-            let pages: Vec<PageHandles> = (g.pages.iter())
-                .map(|p| PageHandles {
-                    rows: p.rows.clone(),
-                    base: p.base,
-                    column: graph.import_buffer(&p.column, written, None),
-                    value: graph.import_buffer(&p.value, written, None),
-                })
-                .collect();
+            let pages: Vec<PageHandles> = match packets {
+                Some(packets) => (packets.pages.iter())
+                    .map(|p| PageHandles {
+                        rows: p.rows.clone(),
+                        base: p.base,
+                        value: graph.import_image(&p.values, Some(packets.written_by()), None).into(),
+                        column: graph.import_image(&p.columns, Some(packets.written_by()), None).into(),
+                    })
+                    .collect(),
+                None => (g.pages.iter())
+                    .map(|p| PageHandles {
+                        rows: p.rows.clone(),
+                        base: p.base,
+                        column: graph.import_buffer(&p.column, written, None).into(),
+                        value: graph.import_buffer(&p.value, written, None).into(),
+                    })
+                    .collect(),
+            };
             let l = [graph.import_buffer(&radiance[0], None, None), graph.import_buffer(&radiance[1], None, None)];
             let l_k = graph.import_buffer(&final_radiance, None, Some(Access::HostRead));
-            let x = graph.import_buffer(&macro_radiance, None, None);
+            let x: Bound = match &macro_image {
+                Some(image) => graph.import_image(image, None, None).into(),
+                None => graph.import_buffer(&macro_radiance, None, None).into(),
+            };
             let e = graph.import_buffer(&irradiance, None, Some(Access::HostRead));
             let r = graph.import_buffer(&residuals, None, Some(Access::HostRead));
             graph.fill_buffer("radiosity: clear residuals", r, 0);
@@ -185,7 +281,7 @@ impl Solver {
                 self.declare_average(&mut graph, &average, (&ins[0..3], current, x), m);
                 let step = [k as u32, u32::from(last), 0, 0];
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
-                declare_gather(&mut graph, gather, &name, (g_start, &pages), vectors, step);
+                declare_gather(&mut graph, (gather, per_row_group), &name, (g_start, &pages), vectors, step);
             }
             graph.copy_buffer("radiosity: L_K to the host", l[iterations % 2], l_k, bytes);
             if let (Some(t), Some([table, undilated, dilated])) = (texels, &lightmap) {
@@ -229,10 +325,11 @@ impl Solver {
         &'a self,
         graph: &mut FrameGraph<'a>,
         name: &str,
-        (a, l, x): (&[BufferHandle], BufferHandle, BufferHandle),
+        (a, l, x): (&[BufferHandle], BufferHandle, Bound),
         m: usize,
     ) {
-        (graph.compute_pass(name, &self.average))
+        let average = self.average_image.as_ref().filter(|_| matches!(x, Bound::Image(_)));
+        (graph.compute_pass(name, average.unwrap_or(&self.average)))
             .read(a[0])
             .read(a[1])
             .read(a[2])
@@ -243,11 +340,11 @@ impl Solver {
     }
 }
 
-/// The passes of one G x: a pass per page of G, its rows' threads, each
-/// writing its rows of the new radiance.
+/// The passes of one G x: a pass per page of G, its rows' threads (or
+/// workgroups, `per_row_group`), each writing its rows of the new radiance.
 fn declare_gather<'a>(
     graph: &mut FrameGraph<'a>,
-    gather: &'a Pipeline,
+    (gather, per_row_group): (&'a Pipeline, bool),
     name: &str,
     (start, pages): (BufferHandle, &[PageHandles]),
     v: Vectors,
@@ -257,19 +354,41 @@ fn declare_gather<'a>(
         let name = if pages.len() == 1 { name.to_string() } else { format!("{name}, page {k}") };
         let rows = page.rows.len() as u32;
         let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
-        (graph.compute_pass(&name, gather))
-            .read(start)
-            .read(page.column)
-            .read(page.value)
+        let pass = (graph.compute_pass(&name, gather)).read(start);
+        // The CSR binds columns then values; packets values then columns.
+        let pass = match page.value {
+            Bound::Image(_) => pass.read(page.value).read(page.column),
+            _ => pass.read(page.column).read(page.value),
+        };
+        let pass = pass
             .read(v.x)
             .read(v.emitted)
             .read(v.reflectance)
             .read(v.old)
             .write(v.new)
             .read_write(v.residuals)
-            .constants(&of_u32(&push))
-            .dispatch([rows, 1, 1]);
+            .constants(&of_u32(&push));
+        match per_row_group {
+            true => pass.dispatch_groups([rows.div_ceil(8), 1, 1]),
+            false => pass.dispatch([rows, 1, 1]),
+        }
     }
+}
+
+/// Whether the device's compute subgroups are 8 lanes with arithmetic (a
+/// row's lanes in gather_packets.glsl's SUBGROUP_ROW: lavapipe's are).
+fn eight_lane_subgroups(ctx: &Context) -> bool {
+    let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
+    let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
+    unsafe { ctx.instance.get_physical_device_properties2(ctx.physical, &mut properties) };
+    subgroups.subgroup_size == 8
+        && subgroups.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
+        && subgroups.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
+}
+
+/// Whether x fits the gather's uniform block on this device.
+fn x_fits_uniforms(ctx: &Context, m: usize) -> bool {
+    m <= UNIFORM_X && 16 * UNIFORM_X <= ctx.info.max_uniform_buffer_range as usize
 }
 
 /// A page of G in a frame graph.
@@ -277,15 +396,15 @@ fn declare_gather<'a>(
 struct PageHandles {
     rows: std::ops::Range<usize>,
     base: u32,
-    column: BufferHandle,
-    value: BufferHandle,
+    column: Bound,
+    value: Bound,
 }
 
 /// The vectors of one step: x = A L, L_e, c, L_{k−1}, L_k (or the
 /// irradiance) and the residuals.
 #[derive(Clone, Copy)]
 struct Vectors {
-    x: BufferHandle,
+    x: Bound,
     emitted: BufferHandle,
     reflectance: BufferHandle,
     old: BufferHandle,

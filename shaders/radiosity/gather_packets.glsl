@@ -1,0 +1,103 @@
+// One step of the Neumann series (lecture section 51.6), as gather.glsl
+// computes it, with G read in packets (src/radiosity/packets.rs): each
+// row's entries in runs of four, padded with zero weights, row i's first
+// packet at (start_i - base + 3 (i - first row) + 3) / 4 of its page (so no
+// prefix sum is needed: packets.rs says why rows never overlap). A packet
+// is one RGBA32F texel of weights and one RGBA16UI texel of columns, of
+// two images of PACKET_ROW texels a row, texel t at (t % PACKET_ROW,
+// t / PACKET_ROW). On llvmpipe an image load is one vector gather where a
+// storage-buffer load at a divergent offset is a loop over the lanes, and
+// a packet is a quarter of the loop's trips over a row.
+// Variants (defines): SUBGROUP_ROW, a subgroup of 8 lanes per row, 8 rows
+// a workgroup (the lanes take every eighth packet, a subgroupAdd ends it:
+// solve.rs takes it only where subgroups are 8 lanes), else an invocation
+// per row; X_IMAGE, x from an RGBA32F image (average_image.comp writes it),
+// else from a uniform block (at most UNIFORM_X macroelements).
+// Oracle: src/radiosity/solve.rs's CPU iteration (tests/radiosity.rs).
+#ifdef SUBGROUP_ROW
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_basic : require
+#endif
+#define UNIFORM_X 4096
+#define PACKET_ROW_BITS 12
+#ifdef SUBGROUP_ROW
+layout(local_size_x = 64) in;
+#else
+layout(local_size_x = 64) in;
+#endif
+layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
+layout(set = 0, binding = 1, rgba32f) readonly uniform image2D g_value;
+layout(set = 0, binding = 2, rgba16ui) readonly uniform uimage2D g_column;
+#ifdef X_IMAGE
+layout(set = 0, binding = 3, rgba32f) readonly uniform image2D macro;
+#else
+layout(std140, set = 0, binding = 3) uniform Macro { vec4 x[UNIFORM_X]; } macro;
+#endif
+layout(std430, set = 0, binding = 4) readonly buffer Emitted { vec4 le[]; } emitted;
+layout(std430, set = 0, binding = 5) readonly buffer Reflectance { vec4 c[]; } reflectance;
+layout(std430, set = 0, binding = 6) readonly buffer Old { vec4 l[]; } old;
+layout(std430, set = 0, binding = 7) writeonly buffer New { vec4 l[]; } new_radiance;
+layout(std430, set = 0, binding = 8) buffer Residual { uint bits[]; } residual;
+layout(push_constant) uniform Step {
+    uvec4 page; // x: its first row, y: its rows, z: its first offset
+    uvec4 step; // x: the iteration (residual slot), y: 1 to write irradiance
+} p;
+const float PI = 3.14159265358979323846;
+ivec2 texel(uint t) {
+    return ivec2(t & ((1u << PACKET_ROW_BITS) - 1u), t >> PACKET_ROW_BITS);
+}
+vec3 x_at(uint j) {
+#ifdef X_IMAGE
+    return imageLoad(macro, texel(j)).xyz;
+#else
+    return macro.x[j].xyz;
+#endif
+}
+vec3 packet(uint t) {
+    vec4 v = imageLoad(g_value, texel(t));
+    uvec4 c = imageLoad(g_column, texel(t));
+    return v.x * x_at(c.x) + v.y * x_at(c.y) + v.z * x_at(c.z) + v.w * x_at(c.w);
+}
+// Row i's first packet and its packets.
+uvec2 packets_of(uint i) {
+    uint s = g_start.start[i] - p.page.z;
+    uint e = g_start.start[i + 1u] - p.page.z;
+    return uvec2((s + 3u * (i - p.page.x) + 3u) >> 2, (e - s + 3u) >> 2);
+}
+void finish(uint i, vec3 y) {
+    if (p.step.y == 1u) {
+        new_radiance.l[i] = vec4(y, 1.0);
+        return;
+    }
+    vec3 l = emitted.le[i].xyz + reflectance.c[i].xyz / PI * y;
+    vec3 d = abs(l - old.l[i].xyz);
+    new_radiance.l[i] = vec4(l, 1.0);
+    atomicMax(residual.bits[p.step.x], floatBitsToUint(max(d.x, max(d.y, d.z))));
+}
+void main() {
+#ifdef SUBGROUP_ROW
+    // Row r of the page: the workgroup's (r % 8)th subgroup of 8 lanes.
+    uint r = gl_WorkGroupID.x * 8u + gl_LocalInvocationID.x / 8u;
+    uint i = p.page.x + r;
+    uvec2 run = r < p.page.y ? packets_of(i) : uvec2(0u);
+    vec3 y = vec3(0.0);
+    for (uint t = gl_LocalInvocationID.x % 8u; t < run.y; t += 8u) {
+        y += packet(run.x + t);
+    }
+    y = subgroupAdd(y);
+    if (gl_LocalInvocationID.x % 8u == 0u && r < p.page.y) {
+        finish(i, y);
+    }
+#else
+    if (gl_GlobalInvocationID.x >= p.page.y) {
+        return;
+    }
+    uint i = p.page.x + gl_GlobalInvocationID.x;
+    uvec2 run = packets_of(i);
+    vec3 y = vec3(0.0);
+    for (uint t = run.x; t < run.x + run.y; ++t) {
+        y += packet(t);
+    }
+    finish(i, y);
+#endif
+}
