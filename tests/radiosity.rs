@@ -420,7 +420,7 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
         let (solution, ran) = common::with_gpu(|ctx| {
             let solver = Solver::with_kernel(ctx, kernel).unwrap();
             let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
-            let ran = solver.kernel_for(ctx, n);
+            let ran = solver.kernel_for(ctx, &gpu_g, n);
             (solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(), ran)
         });
         assert_eq!(ran, kernel, "the solve did not take the kernel asked for");

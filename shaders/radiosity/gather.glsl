@@ -14,7 +14,10 @@
 // invocations, one scalar load (and bounds check) per component each,
 // where a uniform block's is one vector gather; x's three components are
 // three of the five loads of an entry. `umbra bake` prints a step's time
-// against a copy of G's bytes.
+// against a copy of G's bytes. The bake reads G in packets instead
+// (gather_packets.glsl, 2.5 to 5 times faster here: benches/solve.rs);
+// this CSR gather is its fallback past 65536 macroelements and the
+// bench's baseline.
 // Oracle: src/radiosity/solve.rs's CPU iteration.
 // UNIFORM_X: solve.rs's UNIFORM_X (64 KiB of vec4, a uniform block's
 // range on the devices that allow it).
@@ -28,16 +31,7 @@ layout(std140, set = 0, binding = 3) uniform Macro { vec4 x[UNIFORM_X]; } macro;
 #else
 layout(std430, set = 0, binding = 3) readonly buffer Macro { vec4 x[]; } macro;
 #endif
-layout(std430, set = 0, binding = 4) readonly buffer Emitted { vec4 le[]; } emitted;
-layout(std430, set = 0, binding = 5) readonly buffer Reflectance { vec4 c[]; } reflectance;
-layout(std430, set = 0, binding = 6) readonly buffer Old { vec4 l[]; } old;
-layout(std430, set = 0, binding = 7) writeonly buffer New { vec4 l[]; } new_radiance;
-layout(std430, set = 0, binding = 8) buffer Residual { uint bits[]; } residual;
-layout(push_constant) uniform Step {
-    uvec4 page; // x: its first row, y: its rows, z: its first offset
-    uvec4 step; // x: the iteration (residual slot), y: 1 to write irradiance
-} p;
-const float PI = 3.14159265358979323846;
+#include "gather_step.glsl"
 void main() {
     if (gl_GlobalInvocationID.x >= p.page.y) {
         return;
@@ -48,12 +42,5 @@ void main() {
     for (uint k = g_start.start[i] - p.page.z; k < end; ++k) {
         y += g_value.value[k] * macro.x[g_column.column[k]].xyz;
     }
-    if (p.step.y == 1u) {
-        new_radiance.l[i] = vec4(y, 1.0);
-        return;
-    }
-    vec3 l = emitted.le[i].xyz + reflectance.c[i].xyz / PI * y;
-    vec3 d = abs(l - old.l[i].xyz);
-    new_radiance.l[i] = vec4(l, 1.0);
-    atomicMax(residual.bits[p.step.x], floatBitsToUint(max(d.x, max(d.y, d.z))));
+    finish(i, y);
 }

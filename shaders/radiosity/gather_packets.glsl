@@ -33,16 +33,7 @@ layout(set = 0, binding = 3, rgba32f) readonly uniform image2D macro;
 #else
 layout(std140, set = 0, binding = 3) uniform Macro { vec4 x[UNIFORM_X]; } macro;
 #endif
-layout(std430, set = 0, binding = 4) readonly buffer Emitted { vec4 le[]; } emitted;
-layout(std430, set = 0, binding = 5) readonly buffer Reflectance { vec4 c[]; } reflectance;
-layout(std430, set = 0, binding = 6) readonly buffer Old { vec4 l[]; } old;
-layout(std430, set = 0, binding = 7) writeonly buffer New { vec4 l[]; } new_radiance;
-layout(std430, set = 0, binding = 8) buffer Residual { uint bits[]; } residual;
-layout(push_constant) uniform Step {
-    uvec4 page; // x: its first row, y: its rows, z: its first offset
-    uvec4 step; // x: the iteration (residual slot), y: 1 to write irradiance
-} p;
-const float PI = 3.14159265358979323846;
+#include "gather_step.glsl"
 ivec2 texel(uint t) {
     return ivec2(t & ((1u << PACKET_ROW_BITS) - 1u), t >> PACKET_ROW_BITS);
 }
@@ -63,16 +54,6 @@ uvec2 packets_of(uint i) {
     uint s = g_start.start[i] - p.page.z;
     uint e = g_start.start[i + 1u] - p.page.z;
     return uvec2((s + 3u * (i - p.page.x) + 3u) >> 2, (e - s + 3u) >> 2);
-}
-void finish(uint i, vec3 y) {
-    if (p.step.y == 1u) {
-        new_radiance.l[i] = vec4(y, 1.0);
-        return;
-    }
-    vec3 l = emitted.le[i].xyz + reflectance.c[i].xyz / PI * y;
-    vec3 d = abs(l - old.l[i].xyz);
-    new_radiance.l[i] = vec4(l, 1.0);
-    atomicMax(residual.bits[p.step.x], floatBitsToUint(max(d.x, max(d.y, d.z))));
 }
 void main() {
 #ifdef SUBGROUP_ROW

@@ -315,7 +315,7 @@ pub fn bake_refining(
     let iterations_start = Instant::now();
     let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
     let solver = Solver::new(ctx)?;
-    if solver.kernel_for(ctx, elements.macroelements) != Kernel::Csr {
+    if solver.kernel_for(ctx, &g, elements.macroelements) != Kernel::Csr {
         g.packets = Some(Packets::new(ctx, &g)?);
     }
     let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));

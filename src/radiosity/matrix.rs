@@ -7,8 +7,10 @@
 //! on lavapipe, 32M entries a page, where the Cornell box at 171k elements
 //! has 301M.
 //!
-//! `Matrix::copy_ms` times a copy of its entries, the floor a step of the
-//! solve is measured against.
+//! `Matrix::copy_ms` times a copy of its entries (columns and values),
+//! the floor a step of the solve is measured against; the solve reads
+//! them repacked (`packets.rs`, whose `Packets::copy_ms` copies the
+//! packets as stored): `umbra bake` prints both copies.
 //!
 //! Oracle: tests/radiosity.rs: an uploaded `Sparse` reads back the same,
 //! the assembled rows equal ray-cast ones, and the solve through several

@@ -57,14 +57,20 @@ pub struct Packets {
 }
 
 impl Packets {
+    /// Whether `g`'s pages fit packet images on this device (their height
+    /// within `maxImageDimension2D`; where not, the solve reads the CSR).
+    pub fn fit(ctx: &Context, g: &Matrix) -> bool {
+        let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
+        g.pages.iter().all(|p| height(p.used, p.rows.len()) <= limits.max_image_dimension2_d)
+    }
+
     /// Repack `g` (each page one dispatch, a row an invocation).
     pub fn new(ctx: &Arc<Context>, g: &Matrix) -> Result<Packets, BakeError> {
         let repack = Pipeline::compute(ctx, "radiosity: G into packets", &shaders::RADIOSITY_PACKETS_COMP)?;
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
         let mut pages = Vec::new();
         for (k, p) in g.pages.iter().enumerate() {
-            let texels = (p.used + 3 * p.rows.len() as u64).div_ceil(4).max(1);
-            let height = texels.div_ceil(PACKET_ROW as u64) as u32;
+            let height = height(p.used, p.rows.len());
             let image = |what: &str, format| {
                 Image::new(
                     ctx,
@@ -132,6 +138,12 @@ impl Packets {
         }
         Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
     }
+}
+
+/// The rows of a page's packet images: its entries and its rows' padding.
+fn height(entries: u64, rows: usize) -> u32 {
+    let texels = (entries + 3 * rows as u64).div_ceil(4).max(1);
+    texels.div_ceil(u64::from(PACKET_ROW)).min(u64::from(u32::MAX)) as u32
 }
 
 fn texel_bytes(format: vk::Format) -> u64 {

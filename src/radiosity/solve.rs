@@ -146,11 +146,16 @@ impl Solver {
         })
     }
 
-    /// The kernel a solve with `m` macroelements runs: `self.kernel`, or
-    /// `Kernel::Csr` where m is past what it addresses.
-    pub fn kernel_for(&self, ctx: &Context, m: usize) -> Kernel {
+    /// The kernel a solve of `g` with `m` macroelements runs:
+    /// `self.kernel`, or `Kernel::Csr` where m is past what it addresses or
+    /// G's pages are past the packet images' largest.
+    pub fn kernel_for(&self, ctx: &Context, g: &Matrix, m: usize) -> Kernel {
         match self.kernel {
-            Kernel::Packets { x_image, .. } if m <= MAX_COLUMNS && (x_image || x_fits_uniforms(ctx, m)) => self.kernel,
+            Kernel::Packets { x_image, .. }
+                if m <= MAX_COLUMNS && (x_image || x_fits_uniforms(ctx, m)) && Packets::fit(ctx, g) =>
+            {
+                self.kernel
+            }
             _ => Kernel::Csr,
         }
     }
@@ -190,7 +195,7 @@ impl Solver {
             Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuOnly)
         };
         let radiance = [device("radiance 0", 16 * n)?, device("radiance 1", 16 * n)?];
-        let kernel = self.kernel_for(ctx, m);
+        let kernel = self.kernel_for(ctx, g, m);
         let x_image = matches!(kernel, Kernel::Packets { x_image: true, .. });
         // x as a uniform block where it fits: its declared size bound.
         let x_in_uniforms = !x_image && x_fits_uniforms(ctx, m);
