@@ -9,7 +9,7 @@
 //! the mean over STEPS steps. Each kernel's L_K is checked against the
 //! CSR's (the same sums up to f32 rounding in another order).
 //!
-//! Run: `cargo bench --bench solve` (about a minute on two cores).
+//! Run: `cargo bench --bench solve` (under a minute on two cores).
 
 use umbra::radiosity::bake::BakeOptions;
 use umbra::radiosity::matrix::Matrix;
