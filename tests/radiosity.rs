@@ -440,7 +440,7 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
     use umbra::radiosity::matrix::{Matrix, Sparse};
-    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Kernel, Solver};
+    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Kernel, Solver, KERNEL};
     let scene = closed_box(0.5, 1.0);
     let (_, e, rows) = gpu_rows(&scene, 0.125, 2, BAKE_LIKE);
     let g = Sparse::from_rows(&rows);
@@ -451,15 +451,20 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     // Sixteen steps: beyond, the residual reaches f32's rounding of L (1e-7).
     let iterations = 16;
     // G in pages of at most 1000 entries: a dispatch per page. The bake's
-    // kernel (packets) and the CSR's, x in a uniform block.
-    let (solution, csr, unreflected, pages, read_back) = common::with_gpu(|ctx| {
+    // kernel (packets, a subgroup a row), packets an invocation a row (its
+    // fallback where subgroups are not 8 lanes), and the CSR's, x in a
+    // uniform block.
+    let others = [Kernel::Packets { subgroup: false, x_image: true }, Kernel::Csr];
+    let (solution, others, unreflected, pages, read_back) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
         let gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
-        let csr = Solver::with_kernel(ctx, Kernel::Csr).unwrap();
-        let csr = csr.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
+        let others = others.map(|k| {
+            let other = Solver::with_kernel(ctx, k).unwrap();
+            (k, other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap())
+        });
         let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
-        (s, csr, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
+        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
     });
     println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
     assert!(pages > 10, "{pages} pages");
@@ -470,13 +475,13 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     assert!(r[iterations - 1] < 1e-4 * r[0], "{} after {iterations} steps from {}", r[iterations - 1], r[0]);
     let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
     let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
-    for (kernel, solution) in [("packets", &solution), ("CSR", &csr)] {
+    for (kernel, solution) in std::iter::once((KERNEL, &solution)).chain(others.iter().map(|(k, s)| (*k, s))) {
         let worst = (0..cpu.len())
             .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
             .fold(0.0, f64::max);
-        println!("GPU ({kernel}) against CPU: worst relative difference {worst:.2e}");
+        println!("GPU ({kernel:?}) against CPU: worst relative difference {worst:.2e}");
         // f32 against f64: 5.8e-7 measured.
-        assert!(worst < 1e-5, "{kernel}: {worst}");
+        assert!(worst < 1e-5, "{kernel:?}: {worst}");
     }
     assert!(
         unreflected.radiance.iter().zip(&emitted).all(|(l, le)| l.as_vec3() == le.as_vec3()),
