@@ -7,8 +7,10 @@
 //! on lavapipe, 32M entries a page, where the Cornell box at 171k elements
 //! has 301M.
 //!
-//! `Matrix::copy_ms` times a copy of its entries, the floor a step of the
-//! solve is measured against.
+//! `Matrix::copy_ms` times a copy of its entries (columns and values),
+//! the floor a step of the solve is measured against; the solve reads
+//! them repacked (`packets.rs`, whose `Packets::copy_ms` copies the
+//! packets as stored): `umbra bake` prints both copies.
 //!
 //! Oracle: tests/radiosity.rs: an uploaded `Sparse` reads back the same,
 //! the assembled rows equal ray-cast ones, and the solve through several
@@ -89,6 +91,8 @@ pub struct Matrix {
     rows: usize,
     /// How its buffers were last written, for the next graph's barriers.
     pub written_by: Access,
+    /// Its entries repacked for the solve (`packets.rs`), once built.
+    pub packets: Option<super::packets::Packets>,
 }
 
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -108,7 +112,7 @@ impl Matrix {
     pub fn empty(ctx: &Arc<Context>, rows: usize) -> Result<Matrix, BakeError> {
         let usage = STORAGE | vk::BufferUsageFlags::TRANSFER_SRC;
         let start = Buffer::with_data(ctx, "G starts", usage, &vec![0; 4 * (rows + 1)])?;
-        Ok(Matrix { start, pages: Vec::new(), rows, written_by: Access::TransferDst })
+        Ok(Matrix { start, pages: Vec::new(), rows, written_by: Access::TransferDst, packets: None })
     }
 
     pub fn rows(&self) -> usize {
@@ -174,7 +178,7 @@ impl Matrix {
             }
         }
         let start = Buffer::with_data(ctx, "G starts", usage, &of_u32(&s.start))?;
-        Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst })
+        Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst, packets: None })
     }
 
     /// GPU milliseconds of one copy of its column and value arrays (each
