@@ -106,7 +106,8 @@ pub(crate) struct Common {
     #[arg(long, value_parser = parse_choice::<Shading>)]
     pub(crate) shading: Option<Shading>,
     /// Rendering path: forward, deferred (a G-buffer, then one lighting
-    /// pass) or software (the lecture's CPU pipeline, no Vulkan)
+    /// pass), software (the lecture's CPU pipeline, no Vulkan), raytrace
+    /// (Whitted, in compute) or pathtrace (progressive, in compute)
     /// [default: the scene file's, else forward].
     #[arg(long, value_parser = parse_choice::<RenderPath>)]
     pub(crate) path: Option<RenderPath>,
