@@ -292,7 +292,7 @@ fn the_tracers_meet_the_patches_and_the_solid_where_the_cpu_does() {
         let lights = umbra::scene::light_block::lights_block(scene);
         with_gpu(|ctx| {
             let buffers = TraceScene::new(ctx, scene, true, true).unwrap();
-            meet_on_gpu(ctx, (&buffers, &lights), &rays).unwrap()
+            meet_on_gpu(ctx, (&buffers, &lights), &rays, false).unwrap()
         })
     };
     // The teapot alone.

@@ -1,11 +1,14 @@
 //! The two-level BVH of a scene (lecture section 63's BLAS/TLAS): one
 //! BLAS per distinct mesh (objects sharing an `Arc<Mesh>`, as glTF nodes
 //! sharing a mesh do, share it), one instance per object with the object's
-//! transform. A hit's triangle is its index in the scene's world-triangle
-//! order, objects in order and each mesh's triangles in order: the order
-//! of `reference::raycast::world_triangles`, so a tracer looks up
-//! per-triangle normals and materials by it. Objects left out by `keep`
-//! place nothing but keep their indices.
+//! transform. A hit's triangle is its index in the kept objects'
+//! triangle order, objects in order and each mesh's triangles in order: the
+//! order of `reference::raycast::world_triangles` over the objects `keep`
+//! keeps (over all of them when it keeps every one), so a tracer looks up
+//! per-triangle normals and materials by it (`trace_scene.rs` pushes its
+//! records for the same objects in the same order). Objects left out by
+//! `keep` (analytic spheres, surfaces traced as Bézier patches) place
+//! nothing and take no indices.
 //!
 //! Oracle: tests/raytrace_bvh.rs (every asset's hits, and four placed
 //! teapots', against brute force over `world_triangles`).
@@ -28,15 +31,15 @@ pub fn of_scene(scene: &Scene, keep: impl Fn(&Object) -> bool) -> Bvh {
     let mut placements = Vec::new();
     let mut base = 0u32;
     for o in &scene.objects {
-        let count = o.mesh.positions.len() as u32 / 3;
-        if keep(o) {
-            let mesh = *index.entry(Arc::as_ptr(&o.mesh)).or_insert_with(|| {
-                meshes.push(triangles(o));
-                meshes.len() - 1
-            });
-            placements.push(Placement { mesh, to_world: o.transform, base });
+        if !keep(o) {
+            continue;
         }
-        base += count;
+        let mesh = *index.entry(Arc::as_ptr(&o.mesh)).or_insert_with(|| {
+            meshes.push(triangles(o));
+            meshes.len() - 1
+        });
+        placements.push(Placement { mesh, to_world: o.transform, base });
+        base += o.mesh.positions.len() as u32 / 3;
     }
     let slices: Vec<&[[Vec3; 3]]> = meshes.iter().map(Vec::as_slice).collect();
     Bvh::instanced(&slices, &placements)
@@ -44,16 +47,11 @@ pub fn of_scene(scene: &Scene, keep: impl Fn(&Object) -> bool) -> Bvh {
 
 /// The one-level BVH of the same objects' world triangles (every
 /// instance flattened into one BLAS): the baseline the two levels are
-/// measured against (benches/raytrace.rs).
+/// measured against (benches/raytrace.rs), numbering triangles as
+/// `of_scene` does.
 pub fn flattened(scene: &Scene, keep: impl Fn(&Object) -> bool) -> Bvh {
-    // Left-out objects' triangles stay in the list with no area, so that
-    // the indices stay the world's.
-    let world: Vec<[Vec3; 3]> = (scene.objects.iter())
-        .flat_map(|o| {
-            let kept = keep(o);
-            let p: Vec<Vec3> = o.world_mesh().positions.iter().map(|&p| if kept { p } else { Vec3::ZERO }).collect();
-            p.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect::<Vec<_>>()
-        })
+    let world: Vec<[Vec3; 3]> = (scene.objects.iter().filter(|o| keep(o)))
+        .flat_map(|o| o.world_mesh().positions.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect::<Vec<_>>())
         .collect();
     Bvh::build(&world)
 }

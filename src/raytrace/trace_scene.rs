@@ -1,15 +1,21 @@
 //! The scene as the ray tracers read it (std430 storage buffers, laid out
 //! as `shaders/raytrace/trace_scene.glsl` and `whitted.comp` declare them):
-//! - the BVH over the world triangles of every object but the analytic
-//!   spheres (`raytrace::bvh`, uploaded by `upload_bvh` alone; the path
-//!   tracer traces the spheres' tessellations, as its oracle does). It is
-//!   the BVH's one-level case (`Bvh::build`: one instance, unmoved) over
-//!   the triangles kept, in the order of the records below; the two-level
-//!   build (`scene_bvh::of_scene`) numbers triangles in the whole world's
-//!   order, and would need the records kept in that order too;
-//! - per triangle, in the order given to `Bvh::build` (so `BvhHit.triangle`
-//!   indexes it): its three unit vertex normals and its unit geometric
-//!   normal (v₁ × v₂, the counter-clockwise front), w the material's index;
+//! - the two-level BVH (`scene_bvh::of_scene`: a BLAS per distinct mesh,
+//!   a TLAS over the objects' instances; uploaded by `upload_bvh` alone)
+//!   over every object traced as triangles: all but the analytic spheres
+//!   (when `analytic`; the path tracer traces the spheres' tessellations,
+//!   as its oracle does) and the objects traced as Bézier patches (with
+//!   `true_surfaces`). `traced_as_triangles` decides both the BVH's
+//!   objects and the records' below, so that the BVH's numbering (kept
+//!   objects in order, each mesh's triangles in order) is the records';
+//! - per triangle, in that order (so `BvhHit.triangle` indexes it): its
+//!   three unit vertex normals and its unit geometric normal (v₁ × v₂, the
+//!   counter-clockwise front), w the material's index, all in world space
+//!   from `Object::world_mesh`: vertex normals by the inverse transpose of
+//!   the object's transform (right under non-uniform scale), and a
+//!   mirroring transform's triangles listed with vertices 2 and 3 swapped,
+//!   as the BVH reports a mirrored instance's hits (its weights swapped,
+//!   its front the mesh's front: bvh.rs);
 //! - the distinct materials: base colour and the BRDF's ior; roughness,
 //!   exponent, metallic, k_s; emission and the model code; the optics
 //!   (mirror reflectance or glass tint, its kind) with the glass's ior,
@@ -38,7 +44,8 @@
 use crate::raytrace::bezier::Patches;
 use crate::raytrace::bvh::Bvh;
 use crate::raytrace::csg::{Csg, Solids};
-use crate::scene::{Material, Optics, Scene};
+use crate::raytrace::scene_bvh;
+use crate::scene::{Material, Object, Optics, Scene};
 use crate::vk::bytes::of_f32;
 use crate::vk::{Buffer, Context, Error};
 use ash::vk;
@@ -62,9 +69,16 @@ pub struct TraceScene {
     pub offset: f32,
 }
 
-/// Upload the BVH over `triangles`: the one place that knows its buffers.
-fn upload_bvh(ctx: &Arc<Context>, triangles: &[[Vec3; 3]]) -> Result<Vec<Buffer>, Error> {
-    upload(ctx, "BVH ", Bvh::build(triangles).gpu_buffers(), &[])
+/// Upload `bvh`: the one place that knows its buffers.
+fn upload_bvh(ctx: &Arc<Context>, bvh: &Bvh) -> Result<Vec<Buffer>, Error> {
+    upload(ctx, "BVH ", bvh.gpu_buffers(), &[])
+}
+
+/// Whether the tracers meet `o` through the BVH, as triangles: not when it
+/// is an analytic sphere met as such (`analytic`), nor when its Bézier
+/// patches are (`true_surfaces`).
+fn traced_as_triangles(o: &Object, analytic: bool, true_surfaces: bool) -> bool {
+    !(analytic && o.analytic_sphere().is_some()) && !(true_surfaces && o.patches.is_some())
 }
 
 /// Upload (name, bytes) buffers, names after `what`; an empty one as one
@@ -141,27 +155,25 @@ impl TraceScene {
                 materials.len() - 1
             }
         };
-        let (mut corners, mut records, mut spheres) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut records, mut spheres) = (Vec::new(), Vec::new());
         let mut patches = Patches::default();
+        let as_triangles = |o: &Object| traced_as_triangles(o, analytic, true_surfaces);
         for o in &scene.objects {
             let id = index(&o.material) as u32;
             let material = f32::from_bits(id);
-            if let Some((c, r)) = o.analytic_sphere().filter(|_| analytic) {
+            if as_triangles(o) {
+                let world = o.world_mesh();
+                for t in 0..world.triangle_count() {
+                    let p: [Vec3; 3] = std::array::from_fn(|k| world.positions[3 * t + k]);
+                    let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+                    records.extend((0..3).map(|k| world.normals[3 * t + k].normalize_or_zero().extend(0.0)));
+                    records.push(face.extend(material));
+                }
+            } else if let Some((c, r)) = o.analytic_sphere().filter(|_| analytic) {
                 let (c, r) = (c.as_vec3(), r as f32);
                 spheres.extend([c.extend(r * r), Vec4::new(r, material, 0.0, 0.0)]);
-                continue;
-            }
-            if let Some(nets) = o.patches.as_ref().filter(|_| true_surfaces) {
+            } else if let Some(nets) = &o.patches {
                 patches.patches.extend(Patches::new(nets, o.transform.as_dmat4(), id).patches);
-                continue;
-            }
-            let world = o.world_mesh();
-            for t in 0..world.triangle_count() {
-                let p: [Vec3; 3] = std::array::from_fn(|k| world.positions[3 * t + k]);
-                let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
-                records.extend((0..3).map(|k| world.normals[3 * t + k].normalize_or_zero().extend(0.0)));
-                records.push(face.extend(material));
-                corners.push(p);
             }
         }
         let trees: Vec<Csg> = (scene.csg.iter())
@@ -174,7 +186,7 @@ impl TraceScene {
         let material_records: Vec<Vec4> = materials.iter().flat_map(material_record).collect();
         let offset = crate::scene::framing::scene_bounds(scene).map_or(0.0, |b| 1e-4 * b.aabb.lo.distance(b.aabb.hi));
         Ok(TraceScene {
-            bvh: upload_bvh(ctx, &corners)?,
+            bvh: upload_bvh(ctx, &scene_bvh::of_scene(scene, as_triangles))?,
             triangles: Buffer::with_data(ctx, "ray tracer: triangles", storage, &flat(&records))?,
             materials: Buffer::with_data(ctx, "ray tracer: materials", storage, &flat(&material_records))?,
             spheres: Buffer::with_data(ctx, "ray tracer: spheres", storage, &flat(&spheres))?,
