@@ -1,7 +1,9 @@
 //! Photon mapping (src/raytrace/photons, lecture section 57) against the
 //! CPU f64 reference `reference::photons` (its own sampling, random
-//! numbers, tracing and estimator): on assets/caustic.toml, the caustic
-//! irradiance the GPU's grid gives at a grid of floor points against the
+//! numbers, tracing and estimator): on assets/caustic.toml (a glass
+//! ball) and assets/lens.toml (a glass CSG lens, met by the tracers'
+//! interval lists on the GPU and the reference's point-membership caster
+//! on the CPU), the caustic irradiance the GPU's grid gives at a grid of floor points against the
 //! reference's kernel estimate there (the caustic's centroid, peak and
 //! power), and the reference's own estimate against its density over
 //! many more photons; energy (the stored power against the light's, none
@@ -50,7 +52,24 @@ fn mean(v: DVec3) -> f64 {
 
 #[test]
 fn the_caustic_lands_where_the_reference_photons_land() {
-    let (scene, file) = asset("caustic.toml");
+    caustic_against_the_reference("caustic.toml", true);
+}
+
+/// The lens of assets/lens.toml is a CSG solid (the intersection of two
+/// balls): photons meet it by the tracers' interval lists on the GPU and by
+/// the reference's point-membership caster on the CPU.
+#[test]
+fn a_glass_csg_lens_casts_the_reference_caustic() {
+    caustic_against_the_reference("lens.toml", false);
+}
+
+/// The caustic of asset `name` (a glass object over the floor y = 0) on
+/// the GPU against the reference's: centroid, peak and power on the
+/// floor's grid, and energy; with `density`, the reference's kernel
+/// estimate against its density over 8 times the photons too (the
+/// reference checked on itself: once, on the ball, is enough).
+fn caustic_against_the_reference(name: &str, density: bool) {
+    let (scene, file) = asset(name);
     let plan = plan(&scene, &file);
     let points = floor_points();
     let queries: Vec<(Vec3, Vec3)> = points.iter().map(|p| (p.as_vec3(), Vec3::Y)).collect();
@@ -62,40 +81,28 @@ fn the_caustic_lands_where_the_reference_photons_land() {
     let gpu_e: Vec<f64> = gpu.irradiance.iter().map(|e| mean(e.as_dvec3())).collect();
     let (gc, gp, gt) = caustic(&points, &gpu_e);
     let (cc, cp, ct) = caustic(&points, &cpu_e);
-    // The reference's density over 8 times the photons, no kernel.
-    let many = shoot(&scene, &plan.technique, 8 * PHOTONS as usize, 2);
-    let density = density_on_plane(&many.photons, 0.0, (DVec2::splat(-HALF), DVec2::splat(HALF)), CELLS, 1e-3);
-    let density: Vec<f64> = density.into_iter().map(mean).collect();
-    let (dc, _, dt) = caustic(&points, &density);
     // The estimators' noise: photons within r of the peak.
     let in_peak = cp * std::f64::consts::PI * (RADIUS as f64).powi(2) / mean(shot.photons[0].power);
     eprintln!(
-        "caustic, GPU: centroid ({:+.5}, {:+.5}) m, peak {gp:.3} W/m², power {gt:.4} W ({} photons stored)",
+        "{name}: caustic, GPU: centroid ({:+.5}, {:+.5}) m, peak {gp:.3} W/m², power {gt:.4} W ({} photons stored)",
         gc.x,
         gc.y,
         gpu.stored.len()
     );
     eprintln!(
-        "caustic, CPU: centroid ({:+.5}, {:+.5}) m, peak {cp:.3} W/m², power {ct:.4} W ({} stored; ~{in_peak:.0} photons \
+        "{name}: caustic, CPU: centroid ({:+.5}, {:+.5}) m, peak {cp:.3} W/m², power {ct:.4} W ({} stored; ~{in_peak:.0} photons \
          in the peak's kernel: 1/sqrt = {:.2}%)",
         cc.x,
         cc.y,
         shot.photons.len(),
         100.0 / in_peak.sqrt()
     );
-    eprintln!(
-        "caustic, CPU density of {} photons: centroid ({:+.5}, {:+.5}) m, power {dt:.4} W",
-        8 * PHOTONS,
-        dc.x,
-        dc.y
-    );
     let (moved, peak, power) = (gc.distance(cc), (gp / cp - 1.0).abs(), (gt / ct - 1.0).abs());
     eprintln!(
-        "GPU vs CPU: centroids {:.2} mm apart, peak {:.2}%, power {:.2}%; CPU kernel vs density: power {:.2}%",
+        "{name}: GPU vs CPU: centroids {:.2} mm apart, peak {:.2}%, power {:.2}%",
         1e3 * moved,
         100.0 * peak,
-        100.0 * power,
-        100.0 * (ct / dt - 1.0).abs()
+        100.0 * power
     );
     // Bounds from the estimators' noise, from the reference's photons in
     // the grid's square: the centroid's standard error, the peak's kernel
@@ -117,10 +124,25 @@ fn the_caustic_lands_where_the_reference_photons_land() {
     assert!(moved < centroid_bound, "the GPU's caustic is {moved} m from the reference's");
     assert!(peak < peak_bound, "the GPU's caustic peak {gp} against the reference's {cp}");
     assert!(power < power_bound, "the GPU's caustic power {gt} against the reference's {ct}");
-    assert!(
-        dc.distance(cc) < centroid_bound && (ct / dt - 1.0).abs() < power_bound,
-        "the reference's kernel vs density"
-    );
+    if density {
+        // The reference's density over 8 times the photons, no kernel.
+        let many = shoot(&scene, &plan.technique, 8 * PHOTONS as usize, 2);
+        let density = density_on_plane(&many.photons, 0.0, (DVec2::splat(-HALF), DVec2::splat(HALF)), CELLS, 1e-3);
+        let density: Vec<f64> = density.into_iter().map(mean).collect();
+        let (dc, _, dt) = caustic(&points, &density);
+        eprintln!(
+            "{name}: caustic, CPU density of {} photons: centroid ({:+.5}, {:+.5}) m, power {dt:.4} W; CPU kernel vs \
+             density: power {:.2}%",
+            8 * PHOTONS,
+            dc.x,
+            dc.y,
+            100.0 * (ct / dt - 1.0).abs()
+        );
+        assert!(
+            dc.distance(cc) < centroid_bound && (ct / dt - 1.0).abs() < power_bound,
+            "the reference's kernel vs density"
+        );
+    }
     // Energy: every stored photon gridded once; the stored power within
     // the light's; as much as the reference stores.
     assert_eq!(gpu.gridded as usize, gpu.stored.len());

@@ -5,8 +5,9 @@
 // profile (point: the uniform sphere, or the cosine lobe about its axis;
 // spot: within the outer cone with the raster path's smoothstep falloff
 // by rejection; directional: over a disc across the scene's bounds),
-// traced through the BVH (triangles, both sides) and the analytic
-// spheres: glass reflects or refracts by Russian roulette on the exact
+// traced through the BVH (triangles, both sides), the analytic spheres,
+// the CSG solids and the Bézier patches (trace_scene.glsl's solids_meet,
+// as the tracers meet them): glass reflects or refracts by Russian roulette on the exact
 // Fresnel reflectance (dielectric.glsl; the tint on entering), a mirror
 // reflects with probability its mean reflectance (the flux scaled by
 // reflectance / probability), and the first diffuse surface stores it if
@@ -82,6 +83,11 @@ bool photon_meet(vec3 o, vec3 d, out Meeting m) {
             t = ts;
             nearest = int(k);
         }
+    }
+    // The CSG solids and Bézier patches nearer than both (trace_scene.glsl,
+    // as the tracers meet them).
+    if (solids_meet(o, d, t, m)) {
+        return true;
     }
     if (nearest >= 0) {
         PhotonSphere S = spheres.s[nearest];

@@ -8,7 +8,9 @@
 //!    rejection; directional: a disc across the scene's bounding sphere),
 //!    each light given a share of N by its power ([`emitters`]) and each
 //!    photon carrying Φ = the light's power / its share; traced through
-//!    the BVH and the analytic spheres, glass reflecting or refracting by
+//!    the BVH, the analytic spheres, the CSG solids and (with
+//!    `true_surfaces`) the Bézier patches, as the Whitted tracer meets
+//!    them (trace_scene.glsl's `solids_meet`), glass reflecting or refracting by
 //!    Russian roulette on the exact Fresnel reflectance, mirrors
 //!    reflecting with probability their mean reflectance; stored at the
 //!    first diffuse surface after at least one specular bounce.
