@@ -1,7 +1,9 @@
 //! Rays per second through the two-level BVH (lecture sections 62 and 63;
-//! `raytrace::bvh`, shaders/raytrace/bvh.glsl) on three scenes: the
-//! Cornell box (36 triangles, 8 objects), the teapot (7,292 triangles) and
-//! the courtyard (5,026 triangles, 17 instances of 6 meshes). Three kinds
+//! `raytrace::bvh`, shaders/raytrace/bvh.glsl) on four scenes: the
+//! Cornell box (36 triangles, 8 objects), the teapot (7,292 triangles),
+//! the courtyard (5,026 triangles, 17 instances of 6 meshes) and seven
+//! teapots sharing one mesh (assets/teapots.toml: one mirrored, one
+//! squashed; 16,140 triangles, 8 instances of 2 meshes). Three kinds
 //! of ray per scene, from the scene's camera at SIZE:
 //! - primary: one a pixel through the pinhole camera (closest hit);
 //! - shadow: from each primary hit toward the scene's first light (any
@@ -17,8 +19,9 @@
 //! tested, triangles tested, instances entered.
 //!
 //! The second table is the two-level BVH against the one-level one over
-//! the same world triangles (`scene_bvh::flattened`): build time and rays
-//! per second on both sides.
+//! the same world triangles (`scene_bvh::flattened`): build time, the
+//! BVH's bytes on the GPU (`Bvh::gpu_buffers`: nodes, triangles,
+//! instances) and rays per second on both sides.
 //!
 //! Run: `cargo bench --bench raytrace` (about a minute on two cores).
 
@@ -138,7 +141,7 @@ fn load(name: &str) -> Scene {
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");
-    let scenes = ["cornell", "teapot.toml", "courtyard.toml"].map(|n| (n, load(n)));
+    let scenes = ["cornell", "teapot.toml", "courtyard.toml", "teapots.toml"].map(|n| (n, load(n)));
     println!(
         "BVH rays on {} ({}x{} primary rays), Mrays/s, GPU median of {RUNS}; CPU one thread",
         ctx.info.name, SIZE.0, SIZE.1
@@ -168,6 +171,7 @@ fn main() {
                 name,
                 kind,
                 [build_ms, flat_ms],
+                [&bvh, &flat].map(|b| b.gpu_buffers().iter().map(|(_, bytes)| bytes.len()).sum::<usize>() / 1024),
                 [cpu_rate, flat_cpu],
                 [gpu_rate, flat_gpu],
                 [stats, flat_stats],
@@ -176,15 +180,28 @@ fn main() {
     }
     println!("\ntwo-level (TLAS over instances, BLAS per mesh) against one level over the world triangles, Mrays/s");
     println!(
-        "{:<15} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "scene", "rays", "build 2", "build 1", "CPU 2", "CPU 1", "GPU 2", "GPU 1", "GPU 2/1", "boxes 2/1"
+        "{:<15} {:<8} {:>9} {:>9} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "scene",
+        "rays",
+        "build 2",
+        "build 1",
+        "KiB 2",
+        "KiB 1",
+        "CPU 2",
+        "CPU 1",
+        "GPU 2",
+        "GPU 1",
+        "GPU 2/1",
+        "boxes 2/1"
     );
-    for (name, kind, build, cpu, gpu, stats) in two_vs_one {
+    for (name, kind, build, kib, cpu, gpu, stats) in two_vs_one {
         let boxes = stats.map(|s| s.per_ray()[1]);
         println!(
-            "{name:<15} {kind:<8} {:>9.2} {:>9.2} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.2} {:>9.2}",
+            "{name:<15} {kind:<8} {:>9.2} {:>9.2} {:>7} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.2} {:>9.2}",
             build[0],
             build[1],
+            kib[0],
+            kib[1],
             cpu[0] / 1e6,
             cpu[1] / 1e6,
             gpu[0] / 1e6,

@@ -78,7 +78,7 @@ fn upload_bvh(ctx: &Arc<Context>, bvh: &Bvh) -> Result<Vec<Buffer>, Error> {
 /// is an analytic sphere met as such (`analytic`), nor when its Bézier
 /// patches are (`true_surfaces`).
 fn traced_as_triangles(o: &Object, analytic: bool, true_surfaces: bool) -> bool {
-    !(analytic && o.analytic_sphere().is_some()) && !(true_surfaces && o.patches.is_some())
+    !(analytic && o.analytic_sphere().is_some() || true_surfaces && o.patches.is_some())
 }
 
 /// Upload (name, bytes) buffers, names after `what`; an empty one as one
