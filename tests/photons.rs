@@ -261,44 +261,76 @@ fn point_lobe_and_directional_lights_shoot_as_the_reference_does() {
         ("point with a cosine lobe", LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) }, 1.0),
         ("directional", LightKind::Directional { direction: Vec3::NEG_Y }, 0.5),
     ];
-    let count = 1 << 17;
     with_gpu(|ctx| {
         for (name, kind, intensity) in kinds {
             let mut lit = scene.clone();
             lit.lights[0].kind = kind;
             lit.lights[0].intensity *= intensity;
-            let settings = PhotonSettings { count, radius: RADIUS };
-            let gpu = photons_on_gpu(ctx, &lit, settings, &[(Vec3::ZERO, Vec3::Y)]).unwrap();
-            let shot = shoot(&lit, &plan.technique, count as usize, 4);
-            let power = |p: &mut dyn Iterator<Item = DVec3>| p.map(mean).sum::<f64>();
-            let gpu_power = power(&mut gpu.stored.iter().map(|p| p.power.as_dvec3()));
-            let cpu_power = power(&mut shot.photons.iter().map(|p| p.power));
-            let centre = |p: &mut dyn Iterator<Item = DVec2>, n: usize| p.sum::<DVec2>() / n as f64;
-            let gc = centre(
-                &mut gpu.stored.iter().map(|p| DVec2::new(p.position.x as f64, p.position.z as f64)),
-                gpu.stored.len(),
-            );
-            let cc = centre(&mut shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z)), shot.photons.len());
-            // 4√2 standard deviations of a count of this many photons, and
-            // of the mean of their landing points.
-            let (n, sigmas) = (shot.photons.len() as f64, 4.0 * std::f64::consts::SQRT_2);
-            let bound = sigmas / n.sqrt();
-            let spread: f64 = shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z).distance_squared(cc)).sum();
-            let centre_bound = sigmas * (spread / n).sqrt() / n.sqrt();
-            eprintln!(
-                "{name}: stored GPU {} photons {gpu_power:.4} W, CPU {} photons {cpu_power:.4} W ({:.2}%, bound \
-                 {:.2}%), the light's {:.3} W; mean landing points {:.2} mm apart (bound {:.2} mm)",
-                gpu.stored.len(),
-                shot.photons.len(),
-                100.0 * (gpu_power / cpu_power - 1.0).abs(),
-                100.0 * bound,
-                mean(shot.emitted),
-                1e3 * gc.distance(cc),
-                1e3 * centre_bound
-            );
-            assert!((gpu_power / cpu_power - 1.0).abs() < bound, "{name}");
-            assert!(gpu_power < mean(shot.emitted), "{name}");
-            assert!(gc.distance(cc) < centre_bound, "{name}");
+            stores_as_the_reference(ctx, name, &lit, &plan.technique, 1 << 17);
         }
     });
+}
+
+/// The teapot (assets/teapot.toml's) made glass in place of caustic.toml's
+/// ball: photons meet its 32 Bézier patches by bezier.glsl's subdivision
+/// and Newton on the GPU, and the reference's fine tessellation of the
+/// same nets on the CPU (`reference::solids`); without the patches met,
+/// the photons would pass through and none be stored.
+#[test]
+fn a_glass_teapot_traced_as_its_patches_stores_the_references_photons() {
+    let (mut scene, file) = asset("caustic.toml");
+    let (teapot_scene, _) = asset("teapot.toml");
+    let mut teapot = teapot_scene.objects.into_iter().find(|o| o.patches.is_some()).unwrap();
+    teapot.transform = glam::Mat4::from_translation(Vec3::new(0.0, 0.45, 0.0)) * teapot.transform;
+    let glass = scene.objects.iter().find(|o| o.analytic_sphere().is_some()).unwrap().material;
+    teapot.material = glass;
+    scene.objects.retain(|o| o.analytic_sphere().is_none());
+    scene.objects.push(teapot);
+    let plan = plan(&scene, &file);
+    let stored = with_gpu(|ctx| stores_as_the_reference(ctx, "glass teapot", &scene, &plan.technique, 1 << 14));
+    assert!(stored > 500, "{stored} photons stored under the glass teapot");
+}
+
+/// `count` photons of `scene` on the GPU and the reference: the stored
+/// power and the mean landing point (x, z) agree within 4√2 standard
+/// deviations of the reference's photon count and landing points.
+/// Returns how many the GPU stored.
+fn stores_as_the_reference(
+    ctx: &std::sync::Arc<umbra::vk::Context>,
+    name: &str,
+    scene: &umbra::scene::Scene,
+    technique: &umbra::settings::Technique,
+    count: u32,
+) -> usize {
+    let settings = PhotonSettings { count, radius: RADIUS };
+    let gpu = photons_on_gpu(ctx, scene, settings, &[(Vec3::ZERO, Vec3::Y)]).unwrap();
+    let shot = shoot(scene, technique, count as usize, 4);
+    let power = |p: &mut dyn Iterator<Item = DVec3>| p.map(mean).sum::<f64>();
+    let gpu_power = power(&mut gpu.stored.iter().map(|p| p.power.as_dvec3()));
+    let cpu_power = power(&mut shot.photons.iter().map(|p| p.power));
+    let centre = |p: &mut dyn Iterator<Item = DVec2>, n: usize| p.sum::<DVec2>() / n as f64;
+    let gc =
+        centre(&mut gpu.stored.iter().map(|p| DVec2::new(p.position.x as f64, p.position.z as f64)), gpu.stored.len());
+    let cc = centre(&mut shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z)), shot.photons.len());
+    // 4√2 standard deviations of a count of this many photons, and of
+    // the mean of their landing points.
+    let (n, sigmas) = (shot.photons.len() as f64, 4.0 * std::f64::consts::SQRT_2);
+    let bound = sigmas / n.sqrt();
+    let spread: f64 = shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z).distance_squared(cc)).sum();
+    let centre_bound = sigmas * (spread / n).sqrt() / n.sqrt();
+    eprintln!(
+        "{name}: stored GPU {} photons {gpu_power:.4} W, CPU {} photons {cpu_power:.4} W ({:.2}%, bound \
+         {:.2}%), the light's {:.3} W; mean landing points {:.2} mm apart (bound {:.2} mm)",
+        gpu.stored.len(),
+        shot.photons.len(),
+        100.0 * (gpu_power / cpu_power - 1.0).abs(),
+        100.0 * bound,
+        mean(shot.emitted),
+        1e3 * gc.distance(cc),
+        1e3 * centre_bound
+    );
+    assert!((gpu_power / cpu_power - 1.0).abs() < bound, "{name}");
+    assert!(gpu_power < mean(shot.emitted), "{name}");
+    assert!(gc.distance(cc) < centre_bound, "{name}");
+    gpu.stored.len()
 }
