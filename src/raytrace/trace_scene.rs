@@ -39,7 +39,10 @@
 //! the raster paths.
 //!
 //! Oracle: the tracers' images against their CPU references
-//! (tests/raytrace.rs, tests/pathtrace.rs), which read the scene itself.
+//! (tests/raytrace.rs, tests/pathtrace.rs), which read the scene itself;
+//! tests/raytrace_levels.rs for instanced, mirrored and squashed meshes
+//! (what the shader meets on the uploaded buffers against each object's
+//! object-space mesh carried in f64, and the Whitted image).
 
 use crate::raytrace::bezier::Patches;
 use crate::raytrace::bvh::Bvh;
