@@ -1,7 +1,9 @@
 //! Photon mapping (src/raytrace/photons, lecture section 57) against the
 //! CPU f64 reference `reference::photons` (its own sampling, random
-//! numbers, tracing and estimator): on assets/caustic.toml, the caustic
-//! irradiance the GPU's grid gives at a grid of floor points against the
+//! numbers, tracing and estimator): on assets/caustic.toml (a glass
+//! ball) and assets/lens.toml (a glass CSG lens, met by the tracers'
+//! interval lists on the GPU and the reference's point-membership caster
+//! on the CPU), the caustic irradiance the GPU's grid gives at a grid of floor points against the
 //! reference's kernel estimate there (the caustic's centroid, peak and
 //! power), and the reference's own estimate against its density over
 //! many more photons; energy (the stored power against the light's, none
@@ -50,7 +52,24 @@ fn mean(v: DVec3) -> f64 {
 
 #[test]
 fn the_caustic_lands_where_the_reference_photons_land() {
-    let (scene, file) = asset("caustic.toml");
+    caustic_against_the_reference("caustic.toml", true);
+}
+
+/// The lens of assets/lens.toml is a CSG solid (the intersection of two
+/// balls): photons meet it by the tracers' interval lists on the GPU and by
+/// the reference's point-membership caster on the CPU.
+#[test]
+fn a_glass_csg_lens_casts_the_reference_caustic() {
+    caustic_against_the_reference("lens.toml", false);
+}
+
+/// The caustic of asset `name` (a glass object over the floor y = 0) on
+/// the GPU against the reference's: centroid, peak and power on the
+/// floor's grid, and energy; with `density`, the reference's kernel
+/// estimate against its density over 8 times the photons too (the
+/// reference checked on itself: once, on the ball, is enough).
+fn caustic_against_the_reference(name: &str, density: bool) {
+    let (scene, file) = asset(name);
     let plan = plan(&scene, &file);
     let points = floor_points();
     let queries: Vec<(Vec3, Vec3)> = points.iter().map(|p| (p.as_vec3(), Vec3::Y)).collect();
@@ -62,40 +81,28 @@ fn the_caustic_lands_where_the_reference_photons_land() {
     let gpu_e: Vec<f64> = gpu.irradiance.iter().map(|e| mean(e.as_dvec3())).collect();
     let (gc, gp, gt) = caustic(&points, &gpu_e);
     let (cc, cp, ct) = caustic(&points, &cpu_e);
-    // The reference's density over 8 times the photons, no kernel.
-    let many = shoot(&scene, &plan.technique, 8 * PHOTONS as usize, 2);
-    let density = density_on_plane(&many.photons, 0.0, (DVec2::splat(-HALF), DVec2::splat(HALF)), CELLS, 1e-3);
-    let density: Vec<f64> = density.into_iter().map(mean).collect();
-    let (dc, _, dt) = caustic(&points, &density);
     // The estimators' noise: photons within r of the peak.
     let in_peak = cp * std::f64::consts::PI * (RADIUS as f64).powi(2) / mean(shot.photons[0].power);
     eprintln!(
-        "caustic, GPU: centroid ({:+.5}, {:+.5}) m, peak {gp:.3} W/m², power {gt:.4} W ({} photons stored)",
+        "{name}: caustic, GPU: centroid ({:+.5}, {:+.5}) m, peak {gp:.3} W/m², power {gt:.4} W ({} photons stored)",
         gc.x,
         gc.y,
         gpu.stored.len()
     );
     eprintln!(
-        "caustic, CPU: centroid ({:+.5}, {:+.5}) m, peak {cp:.3} W/m², power {ct:.4} W ({} stored; ~{in_peak:.0} photons \
+        "{name}: caustic, CPU: centroid ({:+.5}, {:+.5}) m, peak {cp:.3} W/m², power {ct:.4} W ({} stored; ~{in_peak:.0} photons \
          in the peak's kernel: 1/sqrt = {:.2}%)",
         cc.x,
         cc.y,
         shot.photons.len(),
         100.0 / in_peak.sqrt()
     );
-    eprintln!(
-        "caustic, CPU density of {} photons: centroid ({:+.5}, {:+.5}) m, power {dt:.4} W",
-        8 * PHOTONS,
-        dc.x,
-        dc.y
-    );
     let (moved, peak, power) = (gc.distance(cc), (gp / cp - 1.0).abs(), (gt / ct - 1.0).abs());
     eprintln!(
-        "GPU vs CPU: centroids {:.2} mm apart, peak {:.2}%, power {:.2}%; CPU kernel vs density: power {:.2}%",
+        "{name}: GPU vs CPU: centroids {:.2} mm apart, peak {:.2}%, power {:.2}%",
         1e3 * moved,
         100.0 * peak,
-        100.0 * power,
-        100.0 * (ct / dt - 1.0).abs()
+        100.0 * power
     );
     // Bounds from the estimators' noise, from the reference's photons in
     // the grid's square: the centroid's standard error, the peak's kernel
@@ -117,10 +124,25 @@ fn the_caustic_lands_where_the_reference_photons_land() {
     assert!(moved < centroid_bound, "the GPU's caustic is {moved} m from the reference's");
     assert!(peak < peak_bound, "the GPU's caustic peak {gp} against the reference's {cp}");
     assert!(power < power_bound, "the GPU's caustic power {gt} against the reference's {ct}");
-    assert!(
-        dc.distance(cc) < centroid_bound && (ct / dt - 1.0).abs() < power_bound,
-        "the reference's kernel vs density"
-    );
+    if density {
+        // The reference's density over 8 times the photons, no kernel.
+        let many = shoot(&scene, &plan.technique, 8 * PHOTONS as usize, 2);
+        let density = density_on_plane(&many.photons, 0.0, (DVec2::splat(-HALF), DVec2::splat(HALF)), CELLS, 1e-3);
+        let density: Vec<f64> = density.into_iter().map(mean).collect();
+        let (dc, _, dt) = caustic(&points, &density);
+        eprintln!(
+            "{name}: caustic, CPU density of {} photons: centroid ({:+.5}, {:+.5}) m, power {dt:.4} W; CPU kernel vs \
+             density: power {:.2}%",
+            8 * PHOTONS,
+            dc.x,
+            dc.y,
+            100.0 * (ct / dt - 1.0).abs()
+        );
+        assert!(
+            dc.distance(cc) < centroid_bound && (ct / dt - 1.0).abs() < power_bound,
+            "the reference's kernel vs density"
+        );
+    }
     // Energy: every stored photon gridded once; the stored power within
     // the light's; as much as the reference stores.
     assert_eq!(gpu.gridded as usize, gpu.stored.len());
@@ -239,44 +261,76 @@ fn point_lobe_and_directional_lights_shoot_as_the_reference_does() {
         ("point with a cosine lobe", LightKind::Point { lobe_axis: Some(Vec3::NEG_Y) }, 1.0),
         ("directional", LightKind::Directional { direction: Vec3::NEG_Y }, 0.5),
     ];
-    let count = 1 << 17;
     with_gpu(|ctx| {
         for (name, kind, intensity) in kinds {
             let mut lit = scene.clone();
             lit.lights[0].kind = kind;
             lit.lights[0].intensity *= intensity;
-            let settings = PhotonSettings { count, radius: RADIUS };
-            let gpu = photons_on_gpu(ctx, &lit, settings, &[(Vec3::ZERO, Vec3::Y)]).unwrap();
-            let shot = shoot(&lit, &plan.technique, count as usize, 4);
-            let power = |p: &mut dyn Iterator<Item = DVec3>| p.map(mean).sum::<f64>();
-            let gpu_power = power(&mut gpu.stored.iter().map(|p| p.power.as_dvec3()));
-            let cpu_power = power(&mut shot.photons.iter().map(|p| p.power));
-            let centre = |p: &mut dyn Iterator<Item = DVec2>, n: usize| p.sum::<DVec2>() / n as f64;
-            let gc = centre(
-                &mut gpu.stored.iter().map(|p| DVec2::new(p.position.x as f64, p.position.z as f64)),
-                gpu.stored.len(),
-            );
-            let cc = centre(&mut shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z)), shot.photons.len());
-            // 4√2 standard deviations of a count of this many photons, and
-            // of the mean of their landing points.
-            let (n, sigmas) = (shot.photons.len() as f64, 4.0 * std::f64::consts::SQRT_2);
-            let bound = sigmas / n.sqrt();
-            let spread: f64 = shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z).distance_squared(cc)).sum();
-            let centre_bound = sigmas * (spread / n).sqrt() / n.sqrt();
-            eprintln!(
-                "{name}: stored GPU {} photons {gpu_power:.4} W, CPU {} photons {cpu_power:.4} W ({:.2}%, bound \
-                 {:.2}%), the light's {:.3} W; mean landing points {:.2} mm apart (bound {:.2} mm)",
-                gpu.stored.len(),
-                shot.photons.len(),
-                100.0 * (gpu_power / cpu_power - 1.0).abs(),
-                100.0 * bound,
-                mean(shot.emitted),
-                1e3 * gc.distance(cc),
-                1e3 * centre_bound
-            );
-            assert!((gpu_power / cpu_power - 1.0).abs() < bound, "{name}");
-            assert!(gpu_power < mean(shot.emitted), "{name}");
-            assert!(gc.distance(cc) < centre_bound, "{name}");
+            stores_as_the_reference(ctx, name, &lit, &plan.technique, 1 << 17);
         }
     });
+}
+
+/// The teapot (assets/teapot.toml's) made glass in place of caustic.toml's
+/// ball: photons meet its 32 Bézier patches by bezier.glsl's subdivision
+/// and Newton on the GPU, and the reference's fine tessellation of the
+/// same nets on the CPU (`reference::solids`); without the patches met,
+/// the photons would pass through and none be stored.
+#[test]
+fn a_glass_teapot_traced_as_its_patches_stores_the_references_photons() {
+    let (mut scene, file) = asset("caustic.toml");
+    let (teapot_scene, _) = asset("teapot.toml");
+    let mut teapot = teapot_scene.objects.into_iter().find(|o| o.patches.is_some()).unwrap();
+    teapot.transform = glam::Mat4::from_translation(Vec3::new(0.0, 0.45, 0.0)) * teapot.transform;
+    let glass = scene.objects.iter().find(|o| o.analytic_sphere().is_some()).unwrap().material;
+    teapot.material = glass;
+    scene.objects.retain(|o| o.analytic_sphere().is_none());
+    scene.objects.push(teapot);
+    let plan = plan(&scene, &file);
+    let stored = with_gpu(|ctx| stores_as_the_reference(ctx, "glass teapot", &scene, &plan.technique, 1 << 14));
+    assert!(stored > 500, "{stored} photons stored under the glass teapot");
+}
+
+/// `count` photons of `scene` on the GPU and the reference: the stored
+/// power and the mean landing point (x, z) agree within 4√2 standard
+/// deviations of the reference's photon count and landing points.
+/// Returns how many the GPU stored.
+fn stores_as_the_reference(
+    ctx: &std::sync::Arc<umbra::vk::Context>,
+    name: &str,
+    scene: &umbra::scene::Scene,
+    technique: &umbra::settings::Technique,
+    count: u32,
+) -> usize {
+    let settings = PhotonSettings { count, radius: RADIUS };
+    let gpu = photons_on_gpu(ctx, scene, settings, &[(Vec3::ZERO, Vec3::Y)]).unwrap();
+    let shot = shoot(scene, technique, count as usize, 4);
+    let power = |p: &mut dyn Iterator<Item = DVec3>| p.map(mean).sum::<f64>();
+    let gpu_power = power(&mut gpu.stored.iter().map(|p| p.power.as_dvec3()));
+    let cpu_power = power(&mut shot.photons.iter().map(|p| p.power));
+    let centre = |p: &mut dyn Iterator<Item = DVec2>, n: usize| p.sum::<DVec2>() / n as f64;
+    let gc =
+        centre(&mut gpu.stored.iter().map(|p| DVec2::new(p.position.x as f64, p.position.z as f64)), gpu.stored.len());
+    let cc = centre(&mut shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z)), shot.photons.len());
+    // 4√2 standard deviations of a count of this many photons, and of
+    // the mean of their landing points.
+    let (n, sigmas) = (shot.photons.len() as f64, 4.0 * std::f64::consts::SQRT_2);
+    let bound = sigmas / n.sqrt();
+    let spread: f64 = shot.photons.iter().map(|p| DVec2::new(p.p.x, p.p.z).distance_squared(cc)).sum();
+    let centre_bound = sigmas * (spread / n).sqrt() / n.sqrt();
+    eprintln!(
+        "{name}: stored GPU {} photons {gpu_power:.4} W, CPU {} photons {cpu_power:.4} W ({:.2}%, bound \
+         {:.2}%), the light's {:.3} W; mean landing points {:.2} mm apart (bound {:.2} mm)",
+        gpu.stored.len(),
+        shot.photons.len(),
+        100.0 * (gpu_power / cpu_power - 1.0).abs(),
+        100.0 * bound,
+        mean(shot.emitted),
+        1e3 * gc.distance(cc),
+        1e3 * centre_bound
+    );
+    assert!((gpu_power / cpu_power - 1.0).abs() < bound, "{name}");
+    assert!(gpu_power < mean(shot.emitted), "{name}");
+    assert!(gc.distance(cc) < centre_bound, "{name}");
+    gpu.stored.len()
 }
