@@ -81,8 +81,13 @@ fn main() {
         "kernel", "step ms", "/ CSR copy", "/ packet copy", "/ before", "L_K vs CSR"
     );
     let before = median(steps[0].clone());
-    for ((label, _), (s, w)) in kernels.iter().zip(steps.into_iter().zip(worst)) {
+    for (((label, asked), solver), (s, w)) in kernels.iter().zip(&solvers).zip(steps.into_iter().zip(worst)) {
         let s = median(s);
+        // Where subgroups are not 8 lanes, packets run an invocation a row.
+        let label = match solver.kernel() == *asked {
+            true => label.to_string(),
+            false => format!("{label} (ran as {:?})", solver.kernel()),
+        };
         println!(
             "{label:<36} {s:>9.2} {:>12.2} {:>14.2} {:>11.2} {w:>12.1e}",
             s / csr_copy,

@@ -421,9 +421,13 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
             let solver = Solver::with_kernel(ctx, kernel).unwrap();
             let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
             let ran = solver.kernel_for(ctx, &gpu_g, n);
-            (solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(), ran)
+            (
+                solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(),
+                (ran, solver.kernel()),
+            )
         });
-        assert_eq!(ran, kernel, "the solve did not take the kernel asked for");
+        let (ran, kernel) = ran;
+        assert_eq!(ran, kernel, "the solve did not take the solver's kernel");
         let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
         let worst = (0..n)
             .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
@@ -440,7 +444,7 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
     use umbra::radiosity::matrix::{Matrix, Sparse};
-    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Kernel, Solver, KERNEL};
+    use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Kernel, Solver};
     let scene = closed_box(0.5, 1.0);
     let (_, e, rows) = gpu_rows(&scene, 0.125, 2, BAKE_LIKE);
     let g = Sparse::from_rows(&rows);
@@ -455,8 +459,9 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     // fallback where subgroups are not 8 lanes), and the CSR's, x in a
     // uniform block.
     let others = [Kernel::Packets { subgroup: false, x_image: true }, Kernel::Csr];
-    let (solution, others, unreflected, pages, read_back) = common::with_gpu(|ctx| {
+    let (solution, others, unreflected, pages, read_back, bakes) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
+        let bakes = solver.kernel();
         let gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
         let others = others.map(|k| {
@@ -464,7 +469,7 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
             (k, other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap())
         });
         let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
-        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
+        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap(), bakes)
     });
     println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
     assert!(pages > 10, "{pages} pages");
@@ -475,7 +480,7 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     assert!(r[iterations - 1] < 1e-4 * r[0], "{} after {iterations} steps from {}", r[iterations - 1], r[0]);
     let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
     let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
-    for (kernel, solution) in std::iter::once((KERNEL, &solution)).chain(others.iter().map(|(k, s)| (*k, s))) {
+    for (kernel, solution) in std::iter::once((bakes, &solution)).chain(others.iter().map(|(k, s)| (*k, s))) {
         let worst = (0..cpu.len())
             .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
             .fold(0.0, f64::max);

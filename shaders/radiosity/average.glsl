@@ -10,6 +10,7 @@ layout(std430, set = 0, binding = 1) readonly buffer Element { uint element[]; }
 layout(std430, set = 0, binding = 2) readonly buffer Weight { float weight[]; } a_weight;
 layout(std430, set = 0, binding = 3) readonly buffer Radiance { vec4 l[]; } radiance;
 #ifdef X_IMAGE
+#include "packet_texel.glsl"
 layout(set = 0, binding = 4, rgba32f) writeonly uniform image2D macro;
 #else
 layout(std430, set = 0, binding = 4) writeonly buffer Macro { vec4 x[]; } macro;
@@ -27,7 +28,7 @@ void main() {
         sum += a_weight.weight[k] * radiance.l[a_element.element[k]].xyz;
     }
 #ifdef X_IMAGE
-    imageStore(macro, ivec2(j & 4095u, j >> 12), vec4(sum, 0.0));
+    imageStore(macro, packet_texel(j), vec4(sum, 0.0));
 #else
     macro.x[j] = vec4(sum, 0.0);
 #endif

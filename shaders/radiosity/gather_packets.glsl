@@ -19,12 +19,8 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #endif
 #define UNIFORM_X 4096
-#define PACKET_ROW_BITS 12
-#ifdef SUBGROUP_ROW
+#include "packet_texel.glsl"
 layout(local_size_x = 64) in;
-#else
-layout(local_size_x = 64) in;
-#endif
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
 layout(set = 0, binding = 1, rgba32f) readonly uniform image2D g_value;
 layout(set = 0, binding = 2, rgba16ui) readonly uniform uimage2D g_column;
@@ -34,19 +30,16 @@ layout(set = 0, binding = 3, rgba32f) readonly uniform image2D macro;
 layout(std140, set = 0, binding = 3) uniform Macro { vec4 x[UNIFORM_X]; } macro;
 #endif
 #include "gather_step.glsl"
-ivec2 texel(uint t) {
-    return ivec2(t & ((1u << PACKET_ROW_BITS) - 1u), t >> PACKET_ROW_BITS);
-}
 vec3 x_at(uint j) {
 #ifdef X_IMAGE
-    return imageLoad(macro, texel(j)).xyz;
+    return imageLoad(macro, packet_texel(j)).xyz;
 #else
     return macro.x[j].xyz;
 #endif
 }
 vec3 packet(uint t) {
-    vec4 v = imageLoad(g_value, texel(t));
-    uvec4 c = imageLoad(g_column, texel(t));
+    vec4 v = imageLoad(g_value, packet_texel(t));
+    uvec4 c = imageLoad(g_column, packet_texel(t));
     return v.x * x_at(c.x) + v.y * x_at(c.y) + v.z * x_at(c.z) + v.w * x_at(c.w);
 }
 // Row i's first packet and its packets.
@@ -57,16 +50,18 @@ uvec2 packets_of(uint i) {
 }
 void main() {
 #ifdef SUBGROUP_ROW
-    // Row r of the page: the workgroup's (r % 8)th subgroup of 8 lanes.
-    uint r = gl_WorkGroupID.x * 8u + gl_LocalInvocationID.x / 8u;
+    // Row r of the page: the workgroup's (r % 8)th subgroup of 8 lanes,
+    // by the subgroup's own numbering (Vulkan does not promise that a
+    // subgroup is 8 consecutive local invocations).
+    uint r = gl_WorkGroupID.x * 8u + gl_SubgroupID;
     uint i = p.page.x + r;
     uvec2 run = r < p.page.y ? packets_of(i) : uvec2(0u);
     vec3 y = vec3(0.0);
-    for (uint t = gl_LocalInvocationID.x % 8u; t < run.y; t += 8u) {
+    for (uint t = gl_SubgroupInvocationID; t < run.y; t += 8u) {
         y += packet(run.x + t);
     }
     y = subgroupAdd(y);
-    if (gl_LocalInvocationID.x % 8u == 0u && r < p.page.y) {
+    if (gl_SubgroupInvocationID == 0u && r < p.page.y) {
         finish(i, y);
     }
 #else

@@ -6,7 +6,7 @@
 // columns (below 65536) into an RGBA16UI one, texel t at
 // (t % PACKET_ROW, t / PACKET_ROW).
 // Oracle: tests/radiosity.rs, the solve on packets against the CPU's on CSR.
-#define PACKET_ROW_BITS 12
+#include "packet_texel.glsl"
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
 layout(std430, set = 0, binding = 1) readonly buffer Column { uint column[]; } g_column;
@@ -32,7 +32,7 @@ void main() {
             c[q] = g_column.column[k + q];
         }
         uint t = first + (k - s) / 4u;
-        ivec2 at = ivec2(t & ((1u << PACKET_ROW_BITS) - 1u), t >> PACKET_ROW_BITS);
+        ivec2 at = packet_texel(t);
         imageStore(values, at, v);
         imageStore(columns, at, c);
     }

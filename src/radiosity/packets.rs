@@ -36,7 +36,7 @@ use std::ops::Range;
 use std::sync::Arc;
 
 /// Texels a row of a packet image (`PACKET_ROW_BITS` in
-/// shaders/radiosity/gather_packets.glsl and packets.comp).
+/// shaders/radiosity/packet_texel.glsl).
 pub const PACKET_ROW: u32 = 1 << 12;
 
 /// The most macroelements a packet's u16 columns address.

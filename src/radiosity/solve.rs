@@ -146,6 +146,12 @@ impl Solver {
         })
     }
 
+    /// The kernel this solver runs where G's packets fit: the one asked
+    /// for, or packets an invocation a row where subgroups are not 8 lanes.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
     /// The kernel a solve of `g` with `m` macroelements runs:
     /// `self.kernel`, or `Kernel::Csr` where m is past what it addresses or
     /// G's pages are past the packet images' largest.
