@@ -138,7 +138,7 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
         worst_background(&traced),
         worst_background(&whitted)
     );
-    assert!(worst_background(&traced) < 1e-6 && worst_background(&whitted) < 1e-5);
+    assert!(worst_background(&traced) < 1e-6 && worst_background(&whitted) < 2e-6);
     // The Whitted tracer meets the analytic sphere, a pixel or so wider
     // than the reference's tessellation: its inner pixels.
     let inner: Vec<DVec3> = (0..traced.len())
@@ -153,11 +153,11 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
         .collect();
     let worst = inner.iter().map(|p| ((*p - expect) / expect).abs().max_element()).fold(0.0, f64::max);
     eprintln!("Whitted furnace: {} inner ball pixels, worst relative error {worst:.2e}", inner.len());
-    assert!(inner.len() > ball / 2 && worst < 2e-3, "{worst}");
+    assert!(inner.len() > ball / 2 && worst < 5e-4, "{worst}");
 }
 
-/// At 32 × 32: the path tracer's image mean (MIS, 128 samples a pixel as
-/// 16 frames of 8) within 1% of `reference::pathtrace`'s at equal
+/// At 32 × 32: the path tracer's mean over the pixels that see a surface
+/// (MIS, 128 samples a pixel as 16 frames of 8) within 1% of `reference::pathtrace`'s at equal
 /// samples, whose own standard error (it reports it) is small enough for
 /// 1% to mean something; the background pixels the reference's
 /// `background_f64` to `background_bound` (relative); then, on the same
@@ -168,13 +168,18 @@ fn a_diffuse_ball_in_a_white_furnace_is_its_albedo_times_the_environment() {
 fn means_agree_and_mis_beats_escapes(name: &str, scene: &Scene, background_bound: f64) -> (f64, f64) {
     let (size, spp) = (32, 128);
     let cpu = PathTracer::new(scene).render(size, size, spp, 11, Sampling::Independent);
-    let (mean, error) = cpu.mean_luminance();
+    // Over the pixels that see a surface: the background's are lookups,
+    // checked pixel by pixel below, and would dilute a bias in the
+    // sampled light.
+    let surface = |i: usize| cpu.seen[i].is_some();
+    let (mean, error) = cpu.mean_luminance_where(surface);
     let (truth, mis, escapes) = with_gpu(|ctx| {
         let tracer = path_tracer(ctx, scene, size, 8);
         let truth = accumulated(&tracer, (spp / 8, 1), true);
         (truth, accumulated(&tracer, (1, 2), true), accumulated(&tracer, (1, 3), false))
     });
-    let gpu = mean_luminance(&truth);
+    let on_surfaces: Vec<DVec3> = (0..truth.len()).filter(|&i| surface(i)).map(|i| truth[i]).collect();
+    let gpu = mean_luminance(&on_surfaces);
     let off = (gpu - mean) / mean;
     eprintln!(
         "{name} {size}x{size}: GPU (MIS, {spp} spp) mean luminance {gpu:.5}, CPU reference (its own NEE, {spp} \

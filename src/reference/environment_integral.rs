@@ -6,6 +6,7 @@
 //! uniform disc against their closed forms (below).
 
 use super::brdf::{brdf_parts, Surface};
+use super::color::luminance;
 use super::ibl::{gltf_alpha, half_vector_grid};
 use crate::scene::lighting::{Model, MIN_ROUGHNESS};
 use glam::DVec3;
@@ -65,10 +66,6 @@ pub struct EnvironmentIntegral<'a> {
 /// Level `k`'s size in cells.
 fn level_size(k: usize) -> (usize, usize) {
     (TOP.0 << (2 * k), TOP.1 << (2 * k))
-}
-
-fn luminance(c: DVec3) -> f64 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
 
 impl<'a> EnvironmentIntegral<'a> {

@@ -16,6 +16,7 @@
 //! (the pdf integrates to 1 and is the sampling's) and `pathtrace.rs`'s
 //! test that next-event estimation and escapes alone agree.
 
+use super::color::luminance;
 use crate::scene::environment::Environment;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -28,11 +29,6 @@ pub struct EnvironmentSampler {
     /// The cells' probabilities summed up to and including each, row-major
     /// (θ rows, φ columns); ends at 1.
     cdf: Vec<f64>,
-}
-
-/// Rec. 709 luminance.
-fn luminance(l: DVec3) -> f64 {
-    0.2126 * l.x + 0.7152 * l.y + 0.0722 * l.z
 }
 
 /// The unit direction at polar angle θ (from +y) and azimuth φ.
@@ -149,17 +145,20 @@ mod tests {
             near_sun += usize::from(luminance(env.radiance_f64(d)) > 100.0);
         }
         eprintln!("∫ pdf dω = {integral:.6}; {near_sun} of 2000 samples on the sun; pdf(sample) off by {worst:.1e}");
-        assert!((integral - 1.0).abs() < 1e-3, "{integral}");
+        assert!((integral - 1.0).abs() < 1e-5, "{integral}");
         assert!(worst < 1e-9, "{worst}");
         assert!(near_sun > 600, "{near_sun}");
     }
 
-    /// Under an image environment (the studio's bright panels), next-event
-    /// estimation of the environment and escapes alone estimate the same
-    /// image (both unbiased; a pdf that is not the one sampled, or MIS
+    /// Under an image environment (the studio's bright panels), a lone
+    /// Lambertian floor sees nothing but the upper hemisphere, so each of
+    /// its pixels is exactly ρ/π E(up), E from `environment_integral`'s
+    /// quadrature (no sampling): next-event estimation of the environment
+    /// (MIS with the escapes) and escapes alone both meet it within their
+    /// own standard errors (a pdf that is not the one sampled, or MIS
     /// weights that do not sum to 1, would part them), NEE with less noise.
     #[test]
-    fn environment_sampling_agrees_with_escapes_alone_and_is_less_noisy() {
+    fn environment_sampling_meets_the_floors_exact_radiance_and_is_less_noisy() {
         let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
         let radiance = Radiance::parse("environments/studio.hdr", &assets).unwrap();
         // A floor seen from above at an angle, half the image the
@@ -171,11 +170,27 @@ mod tests {
         scene.objects = vec![Object::new("floor", mesh, Material::lambert(Vec3::splat(0.6), Vec3::ZERO))];
         (scene.camera.position, scene.camera.direction) = (Vec3::new(0.0, 0.6, 1.2), Vec3::new(0.0, -0.3, -1.0));
         scene.environment = Some(Environment { rotation_deg: 40.0, intensity: 0.7, ..Environment::new(radiance) });
-        let (nee, en) = PathTracer::new(&scene).render(8, 8, 512, 5, Sampling::Independent).mean_luminance();
-        let (esc, ee) =
-            PathTracer::new(&scene).escapes_only().render(8, 8, 512, 6, Sampling::Independent).mean_luminance();
-        println!("studio floor, 512 spp: with environment NEE {nee:.5} ± {en:.5}, escapes alone {esc:.5} ± {ee:.5}");
-        assert!((nee - esc).abs() < 4.0 * (en * en + ee * ee).sqrt(), "{nee} vs {esc}");
-        assert!(en < 0.7 * ee, "{en} against {ee}");
+        let env = scene.environment.clone().expect("set above");
+        let m = &scene.objects[0].material;
+        let floor = crate::reference::raycast::surface(m, m.albedo.as_dvec3(), glam::DVec4::ONE, DVec3::Y, DVec3::X);
+        let radiance = |d: DVec3| env.radiance_f64(d);
+        let exact =
+            luminance(crate::reference::environment_integral::reflected_environment(&radiance, &floor, DVec3::Y));
+        let floor_mean = |t: crate::reference::pathtrace::Traced| {
+            let on_floor = |i: usize| t.seen[i].is_some();
+            let (mean, sigma) = t.mean_luminance_where(on_floor);
+            (mean, sigma, (0..t.seen.len()).filter(|&i| on_floor(i)).count())
+        };
+        let (nee, en, pixels) = floor_mean(PathTracer::new(&scene).render(8, 8, 512, 5, Sampling::Independent));
+        let (esc, ee, _) =
+            floor_mean(PathTracer::new(&scene).escapes_only().render(8, 8, 512, 6, Sampling::Independent));
+        println!(
+            "studio floor, {pixels} pixels, 512 spp: exact {exact:.5}; environment NEE {nee:.5} ± {en:.5}, \
+             escapes alone {esc:.5} ± {ee:.5}"
+        );
+        assert!(pixels >= 16, "{pixels} floor pixels");
+        assert!((nee - exact).abs() < 4.0 * en, "NEE {nee} against {exact}");
+        assert!((esc - exact).abs() < 4.0 * ee, "escapes {esc} against {exact}");
+        assert!(en < 0.7 * ee && en < 0.01 * exact, "{en} against {ee}");
     }
 }

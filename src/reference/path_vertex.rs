@@ -1,4 +1,5 @@
-//! A vertex of `pathtrace.rs`'s paths: what a ray met (a triangle through
+//! A vertex of `pathtrace.rs`'s paths (lecture section 51.1's rendering
+//! equation, sampled one vertex at a time): what a ray met (a triangle through
 //! the reference's BVH, or a CSG solid), with the material at the hit
 //! read the reference's own way: the Lambertian diffuse colour c = base
 //! colour × texture × vertex colour × (1 − metallic), the BRDF of another

@@ -61,6 +61,7 @@
 //! ground truth.
 
 use super::bvh::Bvh;
+pub use super::color::luminance;
 use super::environment_sampling::EnvironmentSampler;
 pub use super::path_vertex::Seen;
 use super::path_vertex::Vertex;
@@ -414,19 +415,21 @@ impl<'a> PathTracer<'a> {
     }
 }
 
-/// Rec. 709 luminance.
-pub fn luminance(l: DVec3) -> f64 {
-    0.2126 * l.x + 0.7152 * l.y + 0.0722 * l.z
-}
-
 impl Traced {
     /// The image's mean luminance and the standard error of that mean.
     pub fn mean_luminance(&self) -> (f64, f64) {
-        let n = self.radiance.len().max(1) as f64;
-        let mean = self.radiance.iter().map(|&l| luminance(l)).sum::<f64>() / n;
+        self.mean_luminance_where(|_| true)
+    }
+
+    /// The mean luminance of the pixels `keep` keeps (by index), and the
+    /// standard error of that mean.
+    pub fn mean_luminance_where(&self, keep: impl Fn(usize) -> bool) -> (f64, f64) {
+        let kept: Vec<usize> = (0..self.radiance.len()).filter(|&i| keep(i)).collect();
+        let n = kept.len().max(1) as f64;
+        let mean = kept.iter().map(|&i| luminance(self.radiance[i])).sum::<f64>() / n;
         // The pixels are independent: their errors add in quadrature
         // (each channel's error is bounded into the luminance's linearly).
-        let variance: f64 = self.error.iter().map(|&e| luminance(e).powi(2)).sum();
+        let variance: f64 = kept.iter().map(|&i| luminance(self.error[i]).powi(2)).sum();
         (mean, variance.sqrt() / n)
     }
 }

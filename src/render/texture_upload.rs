@@ -24,6 +24,7 @@
 use crate::graph::{Access, FrameGraph};
 use crate::vk::{Buffer, Context, Error, Image, ImageDesc};
 use ash::vk;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// The texture format: RGBA32F where the device filters it linearly
@@ -56,8 +57,9 @@ fn halve(level: &Level) -> Level {
         let (x, y) = (x.clamp(0, level.width as i64 - 1), y.clamp(0, level.height as i64 - 1));
         level.texels[y as usize * level.width as usize + x as usize]
     };
-    let texels = (0..h)
-        .flat_map(|j| (0..w).map(move |i| (i, j)))
+    let texels = (0..w * h)
+        .into_par_iter()
+        .map(|k| (k % w, k / w))
         .map(|(i, j)| {
             // The texel centre in the level above's texel coordinates.
             let x = (i as f64 + 0.5) * level.width as f64 / w as f64 - 0.5;

@@ -16,9 +16,14 @@
 //!
 //! Why the image itself and not the IBL's radiance cube: the path tracer
 //! is the project's ground truth, so it reads the source at its own
-//! resolution, the way `Environment::radiance_f64` (its oracle's) does,
-//! and the distribution's texels are the radiance's texels (one fetch
-//! gives both); the cube is a resampling of it at a quarter of its width.
+//! resolution up to `MAX_UPLOAD_SIDE` (past it, halved as the IBL's upload
+//! is, so that the buffer stays within the storage-buffer range: an 8K
+//! HDR would be 512 MiB of RGBA32F, past lavapipe's 128 MiB), the way
+//! `Environment::radiance_f64` (its oracle's) does, and the
+//! distribution's texels are the radiance's texels (one fetch gives both);
+//! the cube is a resampling of it at a quarter of its width. Only images
+//! within the side are tested against the reference (the studio image,
+//! 512 × 256).
 //!
 //! Buffers: `texels` (RGBA32F a texel: rgb the radiance before the
 //! intensity, a the conditional CDF up to and including it), `rows` (a

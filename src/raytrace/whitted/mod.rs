@@ -34,7 +34,7 @@
 //! patches against the reference's fine tessellation; the shader's
 //! Fresnel and its solids' hits through probe shaders; validation silent;
 //! tests/raytrace_environment.rs: a mirror and a diffuse sphere under the
-//! sky against the reference, and the white furnace).
+//! studio image against the reference, and the white furnace).
 
 pub mod probe;
 
