@@ -191,6 +191,62 @@ fn the_cornell_box_traced_is_the_ray_casters_with_shadows() {
     assert!(mean < TRACE_FLIP, "{mean}");
 }
 
+/// Base-colour textures and vertex colours (`raytrace/trace_scene.rs`):
+/// the textured Cornell box (tests/common/textured.rs: a linear checker
+/// wrapping two ways through TEXCOORD_1 and a texture transform, a
+/// nearest clamped one, vertex colours) traced on the GPU against
+/// `reference::whitted`'s golden (`tests/golden/raytrace-textured.png`),
+/// which samples by `reference::texture::sample`. The same tracer with
+/// the floor's texture transform dropped, with its UV set swapped, and
+/// with no textures or vertex colours at all, are what the comparison
+/// must tell apart.
+#[test]
+fn the_textured_and_vertex_coloured_box_matches_the_cpu_reference() {
+    use common::textured::{textured_cornell_box, FLOOR_MAP};
+    use umbra::scene::{Slot, UvMap};
+    let scene = textured_cornell_box();
+    let s = with(common::sized(64, 64), |s| s.path.code(RenderPath::Raytrace));
+    let p = plan(&scene, &s);
+    let (w, h) = (p.frame.width, p.frame.height);
+    let display = Whitted::new(&scene, &p.technique).render(w, h).display(p.frame.exposure as f64);
+    let file = "raytrace-textured.png";
+    let golden = common::golden_is(file, (w, h), &display);
+    let floor_map = |map: UvMap| {
+        let mut changed = scene.clone();
+        let floor = changed.objects.iter_mut().find(|o| o.name == "floor").unwrap();
+        floor.material.uv_maps[Slot::BaseColor as usize] = map;
+        changed
+    };
+    let mut bare = scene.clone();
+    for o in &mut bare.objects {
+        o.material.base_color_texture = None;
+        std::sync::Arc::make_mut(&mut o.mesh).colors.clear();
+    }
+    let variants = [
+        ("the floor's texture transform ignored", floor_map(UvMap { set: 1, ..UvMap::IDENTITY })),
+        ("the floor's UV set ignored", floor_map(UvMap { set: 0, ..FLOOR_MAP })),
+        ("no textures or vertex colours", bare),
+    ];
+    with_gpu(|ctx| {
+        let (renderer, plan) = common::renderer(ctx, scene.clone(), &s);
+        let frame = renderer.render(&plan.frame).unwrap();
+        let mean = flip_mean(&golden, &frame.ldr, w, h, None);
+        eprintln!("textured Cornell box: mean FLIP GPU vs reference {mean:.2e} (bound {TRACE_FLIP})");
+        if mean >= TRACE_FLIP {
+            let out = output_dir();
+            write_png(&out.join(format!("{file}.actual.png")), w, h, &frame.ldr);
+            flip_mean(&golden, &frame.ldr, w, h, Some(&out.join(format!("{file}.flip.png"))));
+        }
+        assert!(mean < TRACE_FLIP, "mean FLIP {mean}: see target/test-output/{file}.*.png");
+        for (what, variant) in variants {
+            let (renderer, plan) = common::renderer(ctx, variant, &s);
+            let wrong = flip_mean(&golden, &renderer.render(&plan.frame).unwrap().ldr, w, h, None);
+            eprintln!("  {what}: mean FLIP {wrong:.4} (bound from below {})", 10.0 * TRACE_FLIP);
+            assert!(wrong > 10.0 * TRACE_FLIP, "{what}: not told apart ({wrong})");
+        }
+    });
+}
+
 /// The CSG scene: the drilled ball (every operation and leaf kind) on a
 /// floor, its shadow on the floor and the floor's light on it, traced on
 /// the GPU by interval lists against the reference's point-membership

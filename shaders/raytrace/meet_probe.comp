@@ -30,7 +30,7 @@ void main() {
     }
     vec3 o = rays.ray[i].o.xyz;
     vec3 d = rays.ray[i].d.xyz;
-    Meeting m = Meeting(0.0, vec3(0.0), vec3(0.0), false, 0u);
+    Meeting m = Meeting(0.0, vec3(0.0), vec3(0.0), false, 0u, vec3(0.0));
     float t_max = 3.0e38;
     BvhHit hit;
     bool found = probe.triangles != 0u && bvh_closest_hit(o, d, t_max, hit);

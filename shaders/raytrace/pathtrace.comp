@@ -186,7 +186,7 @@ vec3 path(Meeting first, vec3 p0, vec3 d) {
             l += M.emission.rgb;
         }
         vec3 n = m.g;
-        Surface s = material_surface(M, n, NO_OVERRIDE);
+        Surface s = material_surface(M, m.base, n, NO_OVERRIDE);
         uint model = s.code & 7u;
         bool lambertian = model == MODEL_LAMBERT || model == MODEL_HEMISPHERICAL;
         vec3 v = -d;

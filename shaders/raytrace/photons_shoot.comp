@@ -94,7 +94,7 @@ bool photon_meet(vec3 o, vec3 d, out Meeting m) {
         vec3 out_n = (o + d * t - S.centre.xyz) / S.info.x;
         bool outside = dot(out_n, d) < 0.0;
         vec3 n = outside ? out_n : -out_n;
-        m = Meeting(t, n, n, outside, floatBitsToUint(S.info.y));
+        m = plain_meeting(t, n, n, outside, floatBitsToUint(S.info.y));
         return true;
     }
     if (found) {

@@ -94,11 +94,11 @@ bool meet(vec3 o, vec3 d, out Meeting m) {
         vec3 out_n = (o + d * t - S.centre.xyz) / S.info.x;
         bool outside = dot(out_n, d) < 0.0;
         vec3 n = outside ? out_n : -out_n;
-        m = Meeting(t, n, n, outside, floatBitsToUint(S.info.y));
+        m = plain_meeting(t, n, n, outside, floatBitsToUint(S.info.y));
         return true;
     }
     if (!found) {
-        m = Meeting(FAR, vec3(0.0), vec3(0.0), false, 0u);
+        m = Meeting(FAR, vec3(0.0), vec3(0.0), false, 0u, vec3(0.0));
         return false;
     }
     m = triangle_meeting(hit);
@@ -125,7 +125,7 @@ vec3 leaving(vec3 p, vec3 g, vec3 dir) {
 // reaches, seen along d.
 vec3 local_radiance(Meeting m, vec3 p, vec3 d) {
     TraceMaterial M = materials.m[m.material];
-    Surface s = material_surface(M, m.n, trace.counts.z);
+    Surface s = material_surface(M, m.base, m.n, trace.counts.z);
     vec3 v = -d;
     vec3 sum = M.emission.rgb
         + ambient_reflected(s, v, lights.ambient.rgb, lights.sky.rgb, lights.ground.rgb, lights.zenith.xyz, 1.0)
@@ -198,7 +198,7 @@ void main() {
             weights[0] = r.w * M.optics.rgb;
             children = 1u;
         } else {
-            sum += r.w * (local_radiance(m, p, r.d) + M.base.rgb / PI * photon_irradiance(p, m.n));
+            sum += r.w * (local_radiance(m, p, r.d) + m.base / PI * photon_irradiance(p, m.n));
         }
         for (uint k = 0u; k < children; ++k) {
             vec3 w = weights[k];

@@ -19,7 +19,22 @@
 //! - the distinct materials: base colour and the BRDF's ior; roughness,
 //!   exponent, metallic, k_s; emission and the model code; the optics
 //!   (mirror reflectance or glass tint, its kind) with the glass's ior,
-//!   the anisotropy and its angle, and whether it is double-sided;
+//!   the anisotropy and its angle, and whether it is double-sided; the
+//!   base-colour slot's UV map (`UvMap::rows`, its UV set) and texture
+//!   (its first texel, size, wrap modes and magnification filter);
+//! - per triangle, in the records' order, its vertices' TEXCOORD_0 and
+//!   TEXCOORD_1 and COLOR_0 (white where the mesh has none: the
+//!   `surfaces` buffer, after the patches in set 0);
+//! - the base-colour textures' texels, linear RGBA in f32 (sRGB-decoded as
+//!   the raster path decodes them, `render::materials::linear_texels`),
+//!   each texture whole at its own offset (`texels`, after the surfaces).
+//!   A storage buffer, not a `texture2DArray` of one common size as first
+//!   planned: lavapipe has no descriptor arrays, and an array would have
+//!   resampled every texture not of that size, where this keeps each
+//!   texture's own texels; the shader filters by hand (trace_scene.glsl:
+//!   level 0, the texture's magnification filter and wrap modes, no ray
+//!   cones), as `reference::texture::sample` does, which is its oracle.
+//!   The texels' total is bounded by `MAX_TEXELS` (the plan refuses more);
 //! - the analytic spheres (`Object::analytic_sphere`): centre and r², the
 //!   radius and the material;
 //! - the CSG solids (`Scene::csg`) as `Solids::gpu_buffers` lays them out
@@ -48,7 +63,8 @@ use crate::raytrace::bezier::Patches;
 use crate::raytrace::bvh::Bvh;
 use crate::raytrace::csg::{Csg, Solids};
 use crate::raytrace::scene_bvh;
-use crate::scene::{Material, Object, Optics, Scene};
+use crate::scene::material::{Filter, Wrap};
+use crate::scene::{Material, Object, Optics, Scene, Slot, Texture};
 use crate::vk::bytes::of_f32;
 use crate::vk::{Buffer, Context, Error};
 use ash::vk;
@@ -67,6 +83,9 @@ pub struct TraceScene {
     pub csg: Vec<Buffer>,
     /// The Bézier patches' buffer (BEZIER_BINDING).
     pub patches: Vec<Buffer>,
+    /// Each triangle's UVs and vertex colours (SURFACE_BINDING), then the
+    /// base-colour textures' texels (TEXELS_BINDING).
+    pub surfaces: Vec<Buffer>,
     /// How far off a surface secondary and shadow rays start: 10⁻⁴ of the
     /// scene's diagonal.
     pub offset: f32,
@@ -123,15 +142,50 @@ fn renumbered(tree: &Csg, ids: &[u32]) -> Csg {
 impl TraceScene {
     /// The buffers of set 0 after the lights, in binding order: the BVH's
     /// (BVH_BINDING on), the CSG solids' (CSG_BINDING on), the patches'
-    /// (BEZIER_BINDING), as trace_scene.glsl numbers them.
+    /// (BEZIER_BINDING), the surfaces' and texels' (SURFACE_BINDING on), as
+    /// trace_scene.glsl numbers them.
     pub fn set0(&self) -> impl Iterator<Item = &Buffer> {
-        self.bvh.iter().chain(&self.csg).chain(&self.patches)
+        self.bvh.iter().chain(&self.csg).chain(&self.patches).chain(&self.surfaces)
     }
 }
 
-/// A material's record (5 × vec4).
-fn material_record(m: &Material) -> [Vec4; 5] {
+/// The most texels of base-colour textures the tracers hold: a vec4 each
+/// in one storage buffer, within lavapipe's 128 MiB `maxStorageBufferRange`.
+pub const MAX_TEXELS: u64 = (128 << 20) / 16;
+
+/// The distinct base-colour textures of `scene`'s objects, in first-use order.
+fn base_color_textures(scene: &Scene) -> Vec<usize> {
+    let mut seen = Vec::new();
+    for t in scene.objects.iter().filter_map(|o| o.material.base_color_texture) {
+        if !seen.contains(&t) {
+            seen.push(t);
+        }
+    }
+    seen
+}
+
+/// How many texels the tracers' texel buffer holds for `scene`.
+pub fn base_color_texels(scene: &Scene) -> u64 {
+    base_color_textures(scene).iter().map(|&t| scene.textures[t].width as u64 * scene.textures[t].height as u64).sum()
+}
+
+/// The texture word `texture.w` (trace_scene.glsl's WRAP_* and TEXTURE_LINEAR).
+fn texture_mode(t: &Texture) -> u32 {
+    let wrap = |w: Wrap| match w {
+        Wrap::Repeat => 0,
+        Wrap::MirroredRepeat => 1,
+        Wrap::ClampToEdge => 2,
+    };
+    let linear = if t.sampler.mag == Filter::Linear { 16 } else { 0 };
+    wrap(t.sampler.wrap_u) | wrap(t.sampler.wrap_v) << 2 | linear
+}
+
+/// A material's record (8 × vec4), its base-colour texture's
+/// (first texel, width, height, mode) in `texture` (first texel u32::MAX: none).
+fn material_record(m: &Material, texture: [u32; 4]) -> [Vec4; 8] {
     let l = &m.lighting;
+    let map = m.uv_map(Slot::BaseColor);
+    let [r0, r1] = map.rows();
     let (optics, kind, glass_ior) = match m.optics {
         Optics::Opaque => (Vec3::ZERO, 0.0, 1.0),
         Optics::Mirror { reflectance } => (reflectance, 1.0, 1.0),
@@ -143,7 +197,22 @@ fn material_record(m: &Material) -> [Vec4; 5] {
         m.emission.extend(f32::from_bits(l.code())),
         optics.extend(kind),
         Vec4::new(glass_ior, l.anisotropy, l.anisotropy_angle, if m.double_sided { 1.0 } else { 0.0 }),
+        Vec3::from(r0).extend(map.set as f32),
+        Vec3::from(r1).extend(0.0),
+        Vec4::from_array(texture.map(f32::from_bits)),
     ]
+}
+
+/// The texel buffer of `scene`'s base-colour textures (`textures`, in
+/// order) and each one's texture word quadruple.
+fn texel_buffer(scene: &Scene, textures: &[usize]) -> (Vec<Vec4>, Vec<[u32; 4]>) {
+    let (mut texels, mut words) = (Vec::new(), Vec::new());
+    for &k in textures {
+        let t = &scene.textures[k];
+        words.push([texels.len() as u32, t.width, t.height, texture_mode(t)]);
+        texels.extend(crate::render::materials::linear_texels(t, true).into_iter().map(Vec4::from_array));
+    }
+    (texels, words)
 }
 
 impl TraceScene {
@@ -158,7 +227,7 @@ impl TraceScene {
                 materials.len() - 1
             }
         };
-        let (mut records, mut spheres) = (Vec::new(), Vec::new());
+        let (mut records, mut surfaces, mut spheres) = (Vec::new(), Vec::new(), Vec::new());
         let mut patches = Patches::default();
         let as_triangles = |o: &Object| traced_as_triangles(o, analytic, true_surfaces);
         for o in &scene.objects {
@@ -171,6 +240,13 @@ impl TraceScene {
                     let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
                     records.extend((0..3).map(|k| world.normals[3 * t + k].normalize_or_zero().extend(0.0)));
                     records.push(face.extend(material));
+                    let at = |k: usize| 3 * t + k;
+                    let uv = |uvs: &[glam::Vec2], k: usize| uvs.get(at(k)).copied().unwrap_or_default();
+                    surfaces.extend((0..3).map(|k| {
+                        let (uv0, uv1) = (uv(&world.uvs, k), uv(&world.uvs1, k));
+                        Vec4::new(uv0.x, uv0.y, uv1.x, uv1.y)
+                    }));
+                    surfaces.extend((0..3).map(|k| world.colors.get(at(k)).copied().unwrap_or(Vec4::ONE)));
                 }
             } else if let Some((c, r)) = o.analytic_sphere().filter(|_| analytic) {
                 let (c, r) = (c.as_vec3(), r as f32);
@@ -186,7 +262,14 @@ impl TraceScene {
         let solids = Solids::new(&trees).map_err(|e| Error::Unsupported(format!("scene `{}`: {e}", scene.name)))?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let flat = |v: &[Vec4]| of_f32(&v.iter().flat_map(|x| x.to_array()).collect::<Vec<_>>());
-        let material_records: Vec<Vec4> = materials.iter().flat_map(material_record).collect();
+        let textures = base_color_textures(scene);
+        let (texels, words) = texel_buffer(scene, &textures);
+        let texture_of = |m: &Material| {
+            let k = m.base_color_texture.and_then(|t| textures.iter().position(|&u| u == t));
+            k.map_or([u32::MAX, 0, 0, 0], |k| words[k])
+        };
+        let material_records: Vec<Vec4> = materials.iter().flat_map(|m| material_record(m, texture_of(m))).collect();
+        let attributes = vec![("surfaces", flat(&surfaces)), ("texels", flat(&texels))];
         let offset = crate::scene::framing::scene_bounds(scene).map_or(0.0, |b| 1e-4 * b.aabb.lo.distance(b.aabb.hi));
         Ok(TraceScene {
             bvh: upload_bvh(ctx, &scene_bvh::of_scene(scene, as_triangles))?,
@@ -197,6 +280,8 @@ impl TraceScene {
             // Record sizes: a solid, a node, a primitive (csg.glsl); a patch.
             csg: upload(ctx, "", solids.gpu_buffers(), &[48, 4, 64])?,
             patches: upload(ctx, "", patches.gpu_buffers(), &[304])?,
+            // Record sizes: a triangle's surface (6 vec4), a texel.
+            surfaces: upload(ctx, "", attributes, &[96, 16])?,
             offset,
         })
     }

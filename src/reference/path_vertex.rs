@@ -92,7 +92,7 @@ fn diffuse(scene: &Scene, hit: &Hit) -> DVec3 {
 }
 
 /// The BRDF of a hit's material when it is not Lambertian (None: c/π),
-/// at normal `n`, untextured (the GPU path tracer reads no textures).
+/// at normal `n`, of the textured base colour (as the GPU path tracer's).
 fn glossy(scene: &Scene, hit: &Hit, n: DVec3) -> Option<crate::reference::brdf::Surface> {
     let m = &scene.objects[hit.object].material;
     let lambertian = matches!(m.lighting.model, Model::Lambert | Model::Hemispherical);

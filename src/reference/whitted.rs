@@ -20,7 +20,11 @@
 //! - Local radiance: emission + the ambient term + Σ over the lights of
 //!   ρ(l, v) E (the material's lighting model, `brdf.rs`; E as
 //!   `raycast::irradiance`), each light only where a shadow ray reaches it
-//!   (when shadow rays are on). Every surface blocks shadow rays, glass
+//!   (when shadow rays are on). The BRDF's base colour at a triangle is
+//!   `raycast::base_color`'s: the material's × its base-colour texture
+//!   (`texture::sample`: level 0, the magnification filter, sRGB-decoded)
+//!   × the interpolated vertex colour; the other texture slots are refused
+//!   by the plan (`settings/raytrace.rs`). Every surface blocks shadow rays, glass
 //!   too (Whitted's: light is not refracted toward a light).
 //! - CSG solids (`Scene::csg`) by the point-membership caster and Bézier
 //!   surfaces, with `true_surfaces`, as a fine tessellation (`solids.rs`,
@@ -80,7 +84,9 @@ pub fn refracted(d: DVec3, n: DVec3, eta: f64) -> Option<DVec3> {
 
 /// What a ray meets: the point, the shading normal and the geometric one
 /// (both toward the ray's side), whether it came from outside (the front
-/// face, the sphere's or solid's outside), the material.
+/// face, the sphere's or solid's outside), the material, and its base
+/// colour there (a triangle's × its base-colour texture × its vertex
+/// colour, `raycast::base_color`; a sphere's or solid's the material's).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Meeting {
     pub(crate) t: f64,
@@ -89,6 +95,7 @@ pub(crate) struct Meeting {
     pub(crate) geometric: DVec3,
     pub(crate) outside: bool,
     pub(crate) material: Material,
+    pub(crate) base: DVec3,
 }
 
 /// The reference tracer over one scene.
@@ -156,7 +163,16 @@ impl<'a> Whitted<'a> {
         let solid = super::solids::nearest_solid(self.scene, o, d, 0.0, near.map_or(f64::INFINITY, |m| m.t));
         match solid {
             Some(h) => {
-                Some(Meeting { t: h.t, p: h.p, n: h.n, geometric: h.n, outside: h.entering, material: h.material })
+                let base = h.material.albedo.as_dvec3();
+                Some(Meeting {
+                    t: h.t,
+                    p: h.p,
+                    n: h.n,
+                    geometric: h.n,
+                    outside: h.entering,
+                    material: h.material,
+                    base,
+                })
             }
             None => near,
         }
@@ -175,7 +191,7 @@ impl<'a> Whitted<'a> {
                 let outside = out.dot(d) < 0.0;
                 let n = if outside { out } else { -out };
                 let material = self.scene.objects[object].material;
-                Some(Meeting { t, p, n, geometric: n, outside, material })
+                Some(Meeting { t, p, n, geometric: n, outside, material, base: material.albedo.as_dvec3() })
             }
             _ => None,
         }
@@ -187,7 +203,9 @@ impl<'a> Whitted<'a> {
         let face = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]).normalize() * side;
         let n = shading_normal(tri.n, h.u, h.v) * side;
         let p = tri.v[0] * (1.0 - h.u - h.v) + tri.v[1] * h.u + tri.v[2] * h.v;
-        Meeting { t: h.t, p, n, geometric: face, outside: h.front, material: self.scene.objects[h.object].material }
+        let material = self.scene.objects[h.object].material;
+        let base = super::raycast::base_color(self.scene, h).truncate();
+        Meeting { t: h.t, p, n, geometric: face, outside: h.front, material, base }
     }
 
     /// Whether a shadow ray from `p` (geometric normal `g`) reaches `light`.
@@ -208,8 +226,7 @@ impl<'a> Whitted<'a> {
     /// along `d`.
     fn local(&self, m: &Meeting, d: DVec3) -> DVec3 {
         let material = &m.material;
-        let base = material.base_color().as_dvec4().truncate();
-        let mut s = surface(material, base, DVec4::ONE, m.n, DVec3::ZERO);
+        let mut s = surface(material, m.base, DVec4::ONE, m.n, DVec3::ZERO);
         s.model = self.technique.lighting_of(&material.lighting).model;
         let v = -d;
         let sky = self.scene.sky_and_ground();

@@ -122,7 +122,7 @@ fn srgb_to_linear(code: u8) -> f32 {
 
 /// A texture's texels as linear RGBA: colour slots decoded from sRGB,
 /// data slots (and alpha) as the 8-bit values over 255.
-fn linear_texels(texture: &Texture, srgb: bool) -> Vec<[f32; 4]> {
+pub(crate) fn linear_texels(texture: &Texture, srgb: bool) -> Vec<[f32; 4]> {
     texture
         .rgba
         .chunks_exact(4)

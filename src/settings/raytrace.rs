@@ -4,7 +4,11 @@
 //! flag's `maps` or `volumes` name shadow rays (as on the software path),
 //! and only `shadows = "none"` said outright turns them off. It shades
 //! every hit with interpolated normals (no Gouraud or flat shading), reads
-//! no textures (no descriptor arrays on lavapipe) or vertex colours, has no alpha masks or
+//! the base-colour texture and vertex colours (`raytrace/trace_scene.rs`)
+//! but no other texture slot: a metallic-roughness, normal, bump,
+//! occlusion or emissive texture is refused by name, not ignored, since
+//! ignoring it would change the image without a word (and the path
+//! tracer's oracle reads the metallic-roughness texture). No alpha masks or
 //! blending (glass is its transparency), no clip planes, lightmaps or MSAA
 //! (one primary ray a pixel), and no animation (its
 //! BVH is built at rest); each is refused with the object or setting
@@ -109,21 +113,40 @@ impl Settings {
         }
         for o in &scene.objects {
             let m = &o.material;
-            let what = if m.textures().next().is_some() {
-                "has textures, which the ray tracers do not read"
+            let unread = [
+                (m.metallic_roughness_texture.is_some(), "a metallic-roughness texture"),
+                (m.normal_texture.is_some(), "a normal map"),
+                (m.bump.is_some(), "a bump map"),
+                (m.occlusion_texture.is_some(), "an occlusion texture"),
+                (m.emissive_texture.is_some(), "an emissive texture"),
+            ];
+            let what = if let Some((_, slot)) = unread.iter().find(|(has, _)| *has) {
+                format!(
+                    "has {slot}, which the ray tracers do not read (they read the base-colour texture and vertex \
+                     colours only)"
+                )
             } else if m.alpha_mode != AlphaMode::Opaque {
-                "is alpha-masked or blended, which the ray tracers do not do (glass is its transparency)"
-            } else if !o.mesh.colors.is_empty() {
-                "is tinted by vertex colours, which the ray tracers do not read"
+                "is alpha-masked or blended, which the ray tracers do not do (glass is its transparency)".into()
             } else {
                 continue;
             };
             return refuse(
                 path,
                 format!(
-                    "scene `{}`: object `{}`'s material {what}: use path = \"forward\", or an untextured opaque \
-                     material",
+                    "scene `{}`: object `{}`'s material {what}: use path = \"forward\", or a material without it",
                     scene.name, o.name
+                ),
+            );
+        }
+        let texels = crate::raytrace::trace_scene::base_color_texels(scene);
+        let most = crate::raytrace::trace_scene::MAX_TEXELS;
+        if texels > most {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}`'s base-colour textures hold {texels} texels, more than the ray tracers' texel \
+                     buffer's {most}: use smaller textures, or path = \"forward\"",
+                    scene.name
                 ),
             );
         }
@@ -257,5 +280,45 @@ mod tests {
         scene.objects[0].material.alpha_mode = crate::scene::AlphaMode::Blend;
         let e = raytrace().plan(&scene).unwrap_err().to_string();
         assert!(e.contains(&format!("object `{}`'s material is alpha-masked", scene.objects[0].name)), "{e}");
+    }
+
+    #[test]
+    fn both_tracers_take_base_colour_textures_and_vertex_colours_and_refuse_the_other_slots_by_name() {
+        use crate::scene::material::{Sampler, Texture};
+        let mut scene = cornell_box();
+        scene.textures.push(Texture {
+            name: "t".into(),
+            width: 1,
+            height: 1,
+            rgba: vec![255; 4],
+            sampler: Sampler::default(),
+        });
+        scene.objects[0].material.base_color_texture = Some(0);
+        let colours = vec![glam::Vec4::ONE; scene.objects[1].mesh.positions.len()];
+        std::sync::Arc::make_mut(&mut scene.objects[1].mesh).colors = colours;
+        for path in [RenderPath::Raytrace, RenderPath::Pathtrace] {
+            let mut s = raytrace();
+            s.path.set(path, flag("--path"));
+            assert!(s.plan(&scene).is_ok(), "{}: {:?}", path.name(), s.plan(&scene).err());
+        }
+        let slots: [(fn(&mut crate::scene::Material), &str); 4] = [
+            (|m| m.normal_texture = Some((0, 1.0)), "has a normal map"),
+            (|m| m.metallic_roughness_texture = Some(0), "has a metallic-roughness texture"),
+            (|m| m.occlusion_texture = Some((0, 1.0)), "has an occlusion texture"),
+            (|m| m.emissive_texture = Some(0), "has an emissive texture"),
+        ];
+        for (set, what) in slots {
+            let mut refused_scene = scene.clone();
+            set(&mut refused_scene.objects[2].material);
+            let e = raytrace().plan(&refused_scene).unwrap_err().to_string();
+            let named =
+                format!("object `{}`'s material {what}, which the ray tracers do not read", scene.objects[2].name);
+            assert!(e.starts_with("--path: ") && e.contains(&named), "{e}");
+        }
+        let mut huge = scene.clone();
+        let side = 4096;
+        huge.textures[0] = Texture { width: side, height: side, rgba: Vec::new(), ..huge.textures[0].clone() };
+        let e = raytrace().plan(&huge).unwrap_err().to_string();
+        assert!(e.contains("more than the ray tracers' texel buffer's"), "{e}");
     }
 }

@@ -5,6 +5,8 @@
 //! says what to install, never a skip.
 #![allow(dead_code)]
 
+pub mod textured;
+
 use std::path::PathBuf;
 use std::sync::Arc;
 use umbra::scene::Scene;
