@@ -106,7 +106,32 @@ fn a_csg_solids_mean_is_the_cpu_references_at_equal_samples() {
     means_agree(scene, 24);
 }
 
-fn means_agree(scene: umbra::scene::Scene, size: u32) {
+/// Base-colour textures and vertex colours: the textured Cornell box
+/// (tests/common/textured.rs) at 24 × 24, read on the GPU as
+/// `reference::pathtrace` reads them (`raycast::base_color`); the GPU's
+/// mean with no textures or vertex colours is what the 1% must tell apart.
+#[test]
+fn the_textured_cornell_boxs_mean_is_the_cpu_references_at_equal_samples() {
+    let scene = common::textured::textured_cornell_box();
+    let size = 24;
+    let cpu = means_agree(scene.clone(), size);
+    let mut bare = scene;
+    for o in &mut bare.objects {
+        o.material.base_color_texture = None;
+        std::sync::Arc::make_mut(&mut o.mesh).colors.clear();
+    }
+    let untextured = with_gpu(|ctx| mean_luminance(&traced_at(ctx, &bare, size, (4, 16, 1))));
+    let apart = (untextured - cpu) / cpu;
+    eprintln!(
+        "without textures or vertex colours: GPU mean luminance {untextured:.5}, {:+.2}% from the reference",
+        100.0 * apart
+    );
+    assert!(apart.abs() > 0.03, "{apart}");
+}
+
+/// Whether the GPU's image mean of `scene` at `size` × `size` is the
+/// reference's to 1% at 64 samples a pixel; returns the reference's.
+fn means_agree(scene: umbra::scene::Scene, size: u32) -> f64 {
     let spp = 64;
     let reference = PathTracer::new(&scene).render(size, size, spp, 7, Sampling::Independent);
     let (cpu, cpu_error) = reference.mean_luminance();
@@ -120,6 +145,7 @@ fn means_agree(scene: umbra::scene::Scene, size: u32) {
     );
     assert!(off.abs() < 0.01, "{:.3}%", 100.0 * off);
     assert!(cpu_error / cpu < 0.003, "the reference's own error {cpu_error} leaves 1% no meaning");
+    cpu
 }
 
 /// The RMS per-pixel luminance error of n samples a pixel against an

@@ -57,7 +57,10 @@
 //! (tests/raytrace.rs, tests/pathtrace.rs), which read the scene itself;
 //! tests/raytrace_levels.rs for instanced, mirrored and squashed meshes
 //! (what the shader meets on the uploaded buffers against each object's
-//! object-space mesh carried in f64, and the Whitted image).
+//! object-space mesh carried in f64, and the Whitted image); for the
+//! textures and vertex colours, the textured Cornell box
+//! (tests/common/textured.rs) against both references, which sample by
+//! `reference::texture::sample` (`raycast::base_color`).
 
 use crate::raytrace::bezier::Patches;
 use crate::raytrace::bvh::Bvh;

@@ -301,7 +301,8 @@ mod tests {
             s.path.set(path, flag("--path"));
             assert!(s.plan(&scene).is_ok(), "{}: {:?}", path.name(), s.plan(&scene).err());
         }
-        let slots: [(fn(&mut crate::scene::Material), &str); 4] = [
+        type Give = fn(&mut crate::scene::Material);
+        let slots: [(Give, &str); 4] = [
             (|m| m.normal_texture = Some((0, 1.0)), "has a normal map"),
             (|m| m.metallic_roughness_texture = Some(0), "has a metallic-roughness texture"),
             (|m| m.occlusion_texture = Some((0, 1.0)), "has an occlusion texture"),

@@ -14,7 +14,7 @@ use umbra::scene::{Scene, Slot, Texture, UvMap};
 fn checker(name: &str, n: u32, a: [u8; 3], b: [u8; 3], sampler: Sampler) -> Texture {
     let rgba = (0..n * n)
         .flat_map(|i| {
-            let c = if (i % n + i / n) % 2 == 0 { a } else { b };
+            let c = if (i % n + i / n).is_multiple_of(2) { a } else { b };
             [c[0], c[1], c[2], 255]
         })
         .collect();

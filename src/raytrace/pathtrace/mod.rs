@@ -8,7 +8,9 @@
 //!   triangles (the spheres' tessellations), CSG solids and, with
 //!   `true_surfaces`, Bézier patches (`trace_scene.rs`);
 //! - each material's BRDF (brdf.glsl; Lambertian: c/π, c = base colour ×
-//!   (1 − metallic)) at the face's own normal, seen from the path's
+//!   base-colour texture × vertex colour × (1 − metallic), the texture at
+//!   level 0 by its magnification filter, as `reference::pathtrace` reads
+//!   it; a glossy lobe's base colour the same) at the face's own normal, seen from the path's
 //!   previous vertex; back faces of single-sided materials end the path;
 //! - emissive triangles as area lights: next-event estimation to a point
 //!   drawn uniformly by area over all of them (one shadow ray a vertex),

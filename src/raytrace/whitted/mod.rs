@@ -6,7 +6,10 @@
 //! an explicit stack (`ray_tree.rs`: its depth, its pruning weight), as
 //! `reference::whitted` describes; the scene's buffers are `trace_scene.rs`'s:
 //! triangles, analytic spheres (section 59), CSG solids (section 61) and,
-//! with `true_surfaces`, Bézier patches (section 60), the nearest of them.
+//! with `true_surfaces`, Bézier patches (section 60), the nearest of them;
+//! a triangle's base colour is the material's × its base-colour texture
+//! (level 0, its magnification filter) × its vertex colour, as
+//! `reference::whitted` reads it.
 //!
 //! Why primary rays from the camera, not from the G-buffer (section 63):
 //! the G-buffer's points are the rasterised tessellation's, which would
