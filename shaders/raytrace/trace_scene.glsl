@@ -49,10 +49,10 @@ layout(std430, set = 1, binding = 1) readonly buffer Materials { TraceMaterial m
 layout(std430, set = BVH_SET, binding = SURFACE_BINDING) readonly buffer Surfaces { TraceSurface s[]; } surfaces;
 layout(std430, set = BVH_SET, binding = TEXELS_BINDING) readonly buffer Texels { vec4 t[]; } texels;
 
-// TraceMaterial.texture.w: wrap_u in bits 0-1, wrap_v in 2-3 (WRAP_*),
+// TraceMaterial.texture.w: wrap_u in bits 0-1, wrap_v in 2-3 (WRAP_*;
+// 0 repeats),
 // TEXTURE_LINEAR for a linear magnification filter (else nearest).
 #define NO_TEXTURE 0xffffffffu
-#define WRAP_REPEAT 0u
 #define WRAP_MIRRORED 1u
 #define WRAP_CLAMP 2u
 #define TEXTURE_LINEAR 16u
@@ -72,9 +72,13 @@ Meeting plain_meeting(float t, vec3 n, vec3 g, bool outside, uint material) {
     return Meeting(t, n, g, outside, material, materials.m[material].base.rgb);
 }
 
-// i mod size, in [0, size), for negative i too.
+// i mod size, in [0, size), for negative i too: in integers (a float
+// division may round k size / size below k on devices whose division is
+// not exact, a texel past the row), and % on non-negative operands only
+// (GLSL leaves it undefined on negative ones).
 int floor_mod(int i, int size) {
-    return i - size * int(floor(float(i) / float(size)));
+    int r = abs(i) % size;
+    return i < 0 && r != 0 ? size - r : r;
 }
 
 // Texel index i wrapped into [0, size) by `mode` (the Vulkan spec's

@@ -156,6 +156,11 @@ impl TraceScene {
 /// in one storage buffer, within lavapipe's 128 MiB `maxStorageBufferRange`.
 pub const MAX_TEXELS: u64 = (128 << 20) / 16;
 
+/// The most triangles the tracers hold: each one's surface record (UVs of
+/// both sets and colours at its corners, 96 bytes, the largest of its
+/// records) in one storage buffer within the same 128 MiB.
+pub const MAX_TRIANGLES: u64 = (128 << 20) / 96;
+
 /// The distinct base-colour textures of `scene`'s objects, in first-use order.
 fn base_color_textures(scene: &Scene) -> Vec<usize> {
     let mut seen = Vec::new();

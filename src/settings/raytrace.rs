@@ -66,6 +66,15 @@ impl Settings {
         Ok(())
     }
 
+    /// Whether this path's tracer meets `o` as its true surface, not its
+    /// triangles: the Whitted tracer an analytic sphere, both tracers the
+    /// Bézier patches of an object that has them, with `true_surfaces`
+    /// (`trace_scene::traced_as_triangles`).
+    fn meets_unmapped(&self, o: &crate::scene::Object) -> bool {
+        let sphere = self.path.value == super::RenderPath::Raytrace && o.analytic_sphere().is_some();
+        sphere || self.true_surfaces.value && o.patches.is_some()
+    }
+
     pub(super) fn raytrace_allowed(&self, scene: &Scene, clip_planes: &[Vec4]) -> Result<(), PlanError> {
         let path = &self.path.origin;
         let tracer = format!("the {} path ({path})", self.path.value.name());
@@ -127,6 +136,10 @@ impl Settings {
                 )
             } else if m.alpha_mode != AlphaMode::Opaque {
                 "is alpha-masked or blended, which the ray tracers do not do (glass is its transparency)".into()
+            } else if (m.base_color_texture.is_some() || !o.mesh.colors.is_empty()) && self.meets_unmapped(o) {
+                "is textured or vertex-coloured, but the tracer meets the object as its true surface (a sphere or \
+                 Bézier patches), which has no texture coordinates"
+                    .into()
             } else {
                 continue;
             };
@@ -135,6 +148,28 @@ impl Settings {
                 format!(
                     "scene `{}`: object `{}`'s material {what}: use path = \"forward\", or a material without it",
                     scene.name, o.name
+                ),
+            );
+        }
+        if let Some(solid) = scene.csg.iter().find(|s| s.materials.iter().any(|m| m.textures().next().is_some())) {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}`: CSG solid `{}` has a textured material, and the ray tracers shade solids by \
+                     their base colour alone: remove its textures",
+                    scene.name, solid.name
+                ),
+            );
+        }
+        let triangles: u64 = scene.objects.iter().map(|o| o.mesh.positions.len() as u64 / 3).sum();
+        let most = crate::raytrace::trace_scene::MAX_TRIANGLES;
+        if triangles > most {
+            return refuse(
+                path,
+                format!(
+                    "scene `{}` has {triangles} triangles, more than the ray tracers' {most} (their per-triangle \
+                     records fill one storage buffer): simplify it, or use path = \"forward\"",
+                    scene.name
                 ),
             );
         }
@@ -321,5 +356,24 @@ mod tests {
         huge.textures[0] = Texture { width: side, height: side, rgba: Vec::new(), ..huge.textures[0].clone() };
         let e = raytrace().plan(&huge).unwrap_err().to_string();
         assert!(e.contains("more than the ray tracers' texel buffer's"), "{e}");
+        // A textured true sphere: the Whitted tracer meets the sphere
+        // itself, which has no UVs; the path tracer its tessellation.
+        let mut ball = scene.clone();
+        let mesh = crate::scene::primitives::sphere(1.0, 8);
+        let mut object = crate::scene::Object::new("ball", mesh, scene.objects[0].material);
+        object.sphere = Some(1.0);
+        ball.objects.push(object);
+        let e = raytrace().plan(&ball).unwrap_err().to_string();
+        assert!(e.contains("object `ball`'s material is textured or vertex-coloured, but the tracer meets"), "{e}");
+        let mut s = raytrace();
+        s.path.set(RenderPath::Pathtrace, flag("--path"));
+        assert!(s.plan(&ball).is_ok(), "{:?}", s.plan(&ball).err());
+        // Past the triangle records' buffer.
+        let mut dense = cornell_box();
+        let triangles = crate::raytrace::trace_scene::MAX_TRIANGLES as usize + 1;
+        let mesh = crate::scene::Mesh { positions: vec![glam::Vec3::ZERO; 3 * triangles], ..Default::default() };
+        dense.objects.push(crate::scene::Object::new("dense", mesh, scene.objects[1].material));
+        let e = raytrace().plan(&dense).unwrap_err().to_string();
+        assert!(e.contains("triangles, more than the ray tracers'"), "{e}");
     }
 }
