@@ -198,7 +198,9 @@ void main() {
             weights[0] = r.w * M.optics.rgb;
             children = 1u;
         } else {
-            sum += r.w * (local_radiance(m, p, r.d) + m.base / PI * photon_irradiance(p, m.n));
+            // The caustic by c / pi E, c the diffuse colour base (1 - metallic).
+            vec3 c = m.base * (1.0 - M.lobe.z);
+            sum += r.w * (local_radiance(m, p, r.d) + c / PI * photon_irradiance(p, m.n));
         }
         for (uint k = 0u; k < children; ++k) {
             vec3 w = weights[k];

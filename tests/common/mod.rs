@@ -5,6 +5,7 @@
 //! says what to install, never a skip.
 #![allow(dead_code)]
 
+pub mod quads;
 pub mod textured;
 
 use std::path::PathBuf;
