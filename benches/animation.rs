@@ -7,6 +7,9 @@
 //!
 //! Run: `cargo bench --bench animation` (a table on stdout; seconds).
 
+mod common;
+
+use common::median;
 use glam::{Mat4, Vec3};
 use std::time::Instant;
 use umbra::render::Renderer;
@@ -14,11 +17,6 @@ use umbra::scene::{Object, Scene};
 use umbra::vk::{Context, ContextOptions};
 
 const CALLS: usize = 50;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");

@@ -25,6 +25,9 @@
 //!
 //! Run: `cargo bench --bench raytrace` (about a minute on two cores).
 
+mod common;
+
+use common::median;
 use glam::DVec3;
 use std::hint::black_box;
 use std::time::Instant;
@@ -39,11 +42,6 @@ use umbra::vk::{Context, ContextOptions};
 
 const SIZE: (u32, u32) = (256, 192);
 const RUNS: usize = 5;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 /// The primary, shadow and bounce rays of `scene`.
 fn rays(scene: &Scene, bvh: &Bvh) -> [(&'static str, Queries, Vec<Ray>); 3] {

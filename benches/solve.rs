@@ -11,6 +11,9 @@
 //!
 //! Run: `cargo bench --bench solve` (under a minute on two cores).
 
+mod common;
+
+use common::median;
 use umbra::radiosity::bake::BakeOptions;
 use umbra::radiosity::matrix::Matrix;
 use umbra::radiosity::packets::Packets;
@@ -21,11 +24,6 @@ use umbra::vk::{Context, ContextOptions};
 
 const ROUNDS: usize = 5;
 const STEPS: usize = 8;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 fn main() {
     let ctx = Context::new(&ContextOptions::from_env()).expect("a Vulkan device");

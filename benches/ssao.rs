@@ -8,6 +8,9 @@
 //!
 //! Run: `cargo bench --bench ssao` (about a minute on two cores).
 
+mod common;
+
+use common::median;
 use umbra::render::Renderer;
 use umbra::scene::Scene;
 use umbra::settings::{RenderPath, Settings, SsaoSettings};
@@ -15,11 +18,6 @@ use umbra::vk::{Context, ContextOptions};
 
 const FRAMES: usize = 5;
 const SIZE: (u32, u32) = (640, 360);
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 /// The median GPU ms of the SSAO passes and of the frame (readbacks left out).
 fn measure(ctx: &std::sync::Arc<Context>, scene: &Scene, ssao: Option<SsaoSettings>) -> (f64, f64) {

@@ -11,7 +11,7 @@
 //! Shares the tree's data (`Csg`, `Primitive`: shapes and placements) and
 //! nothing of its evaluation.
 
-use crate::raytrace::csg::{Csg, Op, Primitive, Shape};
+use crate::scene::csg::{Csg, Op, Primitive, Shape};
 use glam::{DMat4, DVec3};
 
 /// A surface point seen along a ray.

@@ -7,6 +7,7 @@ pub mod bump;
 pub mod bvh;
 pub mod color;
 pub mod csg;
+mod direct_shading;
 pub mod environment_integral;
 pub mod environment_sampling;
 pub mod form_factors;

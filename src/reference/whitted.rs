@@ -55,6 +55,12 @@ use crate::settings::Technique;
 use glam::{DVec3, DVec4};
 use rayon::prelude::*;
 
+/// A ray whose weight is below this in every channel is not traced: the
+/// issue's 1/256 (the display's least step for a radiance of 1), the
+/// reference's own copy of the GPU tracer's `ray_tree::PRUNE_WEIGHT` (the
+/// test below holds them equal).
+const PRUNE: f64 = 1.0 / 256.0;
+
 /// The exact Fresnel reflectance of unpolarised light (section 45) for
 /// the relative index η = η₂/η₁ at incidence cosine c > 0: ½ (g − c)²/(g +
 /// c)² (1 + (c(g + c) − 1)²/(c(g − c) + 1)²), g = √(η² + c² − 1); 1 where
@@ -129,9 +135,8 @@ impl<'a> Whitted<'a> {
         }
         let offset = crate::scene::framing::scene_bounds(scene)
             .map_or(0.0, |b| 1e-4 * b.aabb.lo.as_dvec3().distance(b.aabb.hi.as_dvec3()));
-        let prune = crate::raytrace::ray_tree::PRUNE_WEIGHT;
         let environment = scene.environment.as_ref().map(|e| EnvironmentIntegral::new(move |d| e.radiance_f64(d)));
-        Whitted { scene, technique, tree, bvh: Bvh::new(&two_sided), spheres, offset, prune, environment }
+        Whitted { scene, technique, tree, bvh: Bvh::new(&two_sided), spheres, offset, prune: PRUNE, environment }
     }
 
     /// The nearest sphere hit at t > 0: (t, sphere).
@@ -313,6 +318,11 @@ pub fn transmittance(eta1: f64, eta2: f64, cos1: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_reference_prunes_where_the_gpu_tracer_does() {
+        assert_eq!(PRUNE, crate::raytrace::ray_tree::PRUNE_WEIGHT);
+    }
 
     #[test]
     fn reflectance_and_transmittance_sum_to_one_and_reflection_is_total_past_the_critical_angle() {

@@ -16,15 +16,7 @@
 //! tests below.
 
 use super::primitive::Endpoint;
-
-/// A set operation of a CSG tree's inner node.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Op {
-    Union,
-    Intersection,
-    /// The left operand less the right.
-    Difference,
-}
+use crate::scene::csg::Op;
 
 impl Op {
     fn inside(self, a: bool, b: bool) -> bool {

@@ -35,10 +35,9 @@ pub mod merge;
 pub mod primitive;
 
 use super::slabs::box_hit;
+pub use crate::scene::csg::{Csg, Op, Primitive, Shape};
 use glam::{DMat4, DVec3};
-pub use merge::Op;
 use primitive::{interval, world_normal, Endpoint};
-pub use primitive::{Primitive, Shape};
 
 /// The most leaves a solid may have: the evaluation stack's depth and
 /// the longest interval list (csg.glsl's CSG_MAX_PRIMITIVES).
@@ -49,48 +48,7 @@ pub const UNION: u32 = 1;
 pub const INTERSECTION: u32 = 2;
 pub const DIFFERENCE: u32 = 3;
 
-/// A CSG tree.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Csg {
-    Leaf(Primitive),
-    Node(Op, Box<Csg>, Box<Csg>),
-}
-
 impl Csg {
-    pub fn union(a: Csg, b: Csg) -> Csg {
-        Csg::Node(Op::Union, Box::new(a), Box::new(b))
-    }
-
-    pub fn intersection(a: Csg, b: Csg) -> Csg {
-        Csg::Node(Op::Intersection, Box::new(a), Box::new(b))
-    }
-
-    pub fn difference(a: Csg, b: Csg) -> Csg {
-        Csg::Node(Op::Difference, Box::new(a), Box::new(b))
-    }
-
-    pub fn leaves(&self) -> usize {
-        match self {
-            Csg::Leaf(_) => 1,
-            Csg::Node(_, a, b) => a.leaves() + b.leaves(),
-        }
-    }
-
-    /// A box holding the solid (empty, lo > hi, when an intersection is).
-    pub fn bounds(&self) -> (DVec3, DVec3) {
-        match self {
-            Csg::Leaf(p) => p.bounds(),
-            Csg::Node(op, a, b) => {
-                let (a, b) = (a.bounds(), b.bounds());
-                match op {
-                    Op::Union => (a.0.min(b.0), a.1.max(b.1)),
-                    Op::Intersection => (a.0.max(b.0), a.1.min(b.1)),
-                    Op::Difference => a,
-                }
-            }
-        }
-    }
-
     /// Post-order nodes, leaves numbered from `first` in `leaves`.
     fn flatten(&self, nodes: &mut Vec<u32>, leaves: &mut Vec<Primitive>) {
         match self {

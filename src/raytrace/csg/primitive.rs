@@ -1,4 +1,5 @@
-//! CSG leaves (lecture section 61): a sphere, a box and a capped cylinder,
+//! A ray through a CSG leaf (lecture section 61; the leaves' data, a
+//! `Primitive`, is in `scene::csg`): a sphere, a box and a capped cylinder,
 //! each in its canonical frame (the unit sphere; the cube [-1, 1]³; the
 //! cylinder x² + z² ≤ 1, |y| ≤ 1) placed by an affine `to_world`. A ray
 //! meets a convex leaf in at most one interval [t_in, t_out]: the ray is
@@ -9,18 +10,8 @@
 //! Oracle: the analytic interval answers of tests/raytrace_prims.rs and the
 //! unit tests below.
 
+use crate::scene::csg::Shape;
 use glam::{DMat4, DVec3, DVec4};
-
-/// A leaf's canonical shape.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Shape {
-    /// |p| ≤ 1.
-    Sphere,
-    /// max |p_k| ≤ 1.
-    Cuboid,
-    /// x² + z² ≤ 1 and |y| ≤ 1.
-    Cylinder,
-}
 
 impl Shape {
     /// Its code in the flat layout (`csg.glsl`'s CSG_SPHERE, …).
@@ -33,68 +24,11 @@ impl Shape {
     }
 }
 
-/// A leaf: its shape placed in the world, and the material its surface
-/// shows (an id of the caller's).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Primitive {
-    pub shape: Shape,
-    /// Canonical frame to world: affine and invertible.
-    pub to_world: DMat4,
-    pub material: u32,
-}
-
 /// Faces named by endpoints: the sphere's one; the box's 2k (the plane
 /// p_k = -1) and 2k + 1 (p_k = +1); the cylinder's side, top and bottom.
 pub const SIDE: u32 = 0;
 pub const TOP: u32 = 1;
 pub const BOTTOM: u32 = 2;
-
-impl Primitive {
-    pub fn sphere(centre: DVec3, radius: f64, material: u32) -> Primitive {
-        let to_world = DMat4::from_translation(centre) * DMat4::from_scale(DVec3::splat(radius));
-        Primitive { shape: Shape::Sphere, to_world, material }
-    }
-
-    /// The box centre ± half.
-    pub fn cuboid(centre: DVec3, half: DVec3, material: u32) -> Primitive {
-        let to_world = DMat4::from_translation(centre) * DMat4::from_scale(half);
-        Primitive { shape: Shape::Cuboid, to_world, material }
-    }
-
-    /// The cylinder of `radius` about the y axis through `centre`, from
-    /// y - half_height to y + half_height, capped.
-    pub fn cylinder(centre: DVec3, radius: f64, half_height: f64, material: u32) -> Primitive {
-        let to_world = DMat4::from_translation(centre) * DMat4::from_scale(DVec3::new(radius, half_height, radius));
-        Primitive { shape: Shape::Cylinder, to_world, material }
-    }
-
-    /// The same leaf moved by `m` (applied after its own placement).
-    pub fn transformed(self, m: DMat4) -> Primitive {
-        Primitive { to_world: m * self.to_world, ..self }
-    }
-
-    /// World to canonical frame.
-    pub fn to_local(&self) -> DMat4 {
-        self.to_world.inverse()
-    }
-
-    /// The world box around it: the canonical cube's corners placed.
-    pub fn bounds(&self) -> (DVec3, DVec3) {
-        let mut lo = DVec3::INFINITY;
-        let mut hi = DVec3::NEG_INFINITY;
-        for k in 0..8 {
-            let c = DVec3::new(
-                if k & 1 == 0 { -1.0 } else { 1.0 },
-                if k & 2 == 0 { -1.0 } else { 1.0 },
-                if k & 4 == 0 { -1.0 } else { 1.0 },
-            );
-            let p = self.to_world.transform_point3(c);
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
-        (lo, hi)
-    }
-}
 
 /// One end of an interval: where the ray crosses a leaf's face, and
 /// whether the surface is seen reversed (it bounds a subtracted solid).
@@ -209,6 +143,7 @@ pub fn world_normal(shape: Shape, to_local: &DMat4, e: &Endpoint, o: DVec3, d: D
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::csg::Primitive;
 
     fn ends(p: &Primitive, o: DVec3, d: DVec3) -> Option<(f64, f64, u32, u32)> {
         interval(p.shape, &p.to_local(), 0, o, d).map(|[a, b]| (a.t, b.t, a.face, b.face))
