@@ -101,7 +101,7 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | step ms | copy of G ms | copy of packets ms | residual |"
+        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | step ms | copy of G ms | copy of G as read ms | residual |"
     );
     println!("|{}", " --- |".repeat(19));
     let t = b.times;
@@ -122,7 +122,7 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         t.texture,
         t.step_ms,
         t.copy_ms,
-        t.packets_copy_ms,
+        t.repacked_copy_ms,
         b.solution.residuals.last().copied().unwrap_or(0.0),
         options.iterations
     );

@@ -349,23 +349,19 @@ fn macroelements_numbered_on_the_gpu_are_the_cpus() {
     }
 }
 
-/// The CSR gather reads x from a uniform block up to `UNIFORM_X`
-/// macroelements and from a storage buffer past it: the test below takes
-/// the first, this one the second, on a made-up G with more columns; the
-/// bake's kernel (packets, x in an image) reads the same G too.
-#[test]
-fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
+/// A made-up G of `n` elements, each its own macroelement: row i eight
+/// columns spread over all of them and the first repeated, out of column
+/// order (so the row blocks' merge meets unsorted rows and a column twice),
+/// summing to 2.7 (below π: a closed room's rows sum to π). Each kernel's
+/// solve against the CPU's f64 iteration; returns what each ran.
+fn made_up_solve_agrees_with_the_cpu(n: usize, kernels: &[umbra::radiosity::solve::Kernel]) -> Vec<String> {
     use umbra::radiosity::matrix::{Matrix, Sparse};
-    use umbra::radiosity::solve::{iterate_on_cpu, Kernel, Solver, KERNEL, UNIFORM_X};
-    let n = UNIFORM_X + 904;
-    // Each macroelement one element; row i of G eight columns spread over
-    // all of them, summing to 2.4 (below π: a closed room's rows sum to π).
+    use umbra::radiosity::solve::{iterate_on_cpu, Solver};
     let a = Sparse::from_rows(&(0..n).map(|j| vec![(j as u32, 1.0)]).collect::<Vec<Row>>());
     let rows: Vec<Row> = (0..n)
         .map(|i| {
             let mut row: Row = (0..8).map(|k| (((7 * i + 613 * k) % n) as u32, 0.3)).collect();
-            row.sort_by_key(|e| e.0);
-            row.dedup_by_key(|e| e.0);
+            row.push((row[0].0, 0.3));
             row
         })
         .collect();
@@ -376,25 +372,48 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
     let iterations = 12;
     let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
     assert!(cpu.iter().filter(|l| l.x > 0.0).count() > n / 2, "the light reaches too few elements");
-    for kernel in [Kernel::Csr, KERNEL] {
-        let (solution, ran) = common::with_gpu(|ctx| {
+    let mut ran = Vec::new();
+    for &kernel in kernels {
+        let (solution, kernel) = common::with_gpu(|ctx| {
             let solver = Solver::with_kernel(ctx, kernel).unwrap();
             let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
-            let ran = solver.kernel_for(ctx, &gpu_g, n);
-            (
-                solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(),
-                (ran, solver.kernel()),
-            )
+            let kernel = solver.kernel_for(ctx, &gpu_g, n);
+            (solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(), kernel)
         });
-        let (ran, kernel) = ran;
-        assert_eq!(ran, kernel, "the solve did not take the solver's kernel");
         let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
         let worst = (0..n)
             .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
             .fold(0.0, f64::max);
         println!("{n} macroelements, {kernel:?}: GPU against CPU, worst relative difference {worst:.2e}");
         assert!(worst < 1e-5, "{kernel:?}: {worst}");
+        ran.push(format!("{kernel:?}"));
     }
+    ran
+}
+
+/// The CSR gather reads x from a uniform block up to `UNIFORM_X`
+/// macroelements and from a storage buffer past it: the test below takes
+/// the first, this one the second; the bake's kernel reads the same G too.
+#[test]
+fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
+    use umbra::radiosity::solve::{Kernel, Solver, KERNEL, UNIFORM_X};
+    let bakes = common::with_gpu(|ctx| Solver::new(ctx).unwrap().kernel());
+    let ran = made_up_solve_agrees_with_the_cpu(UNIFORM_X + 904, &[Kernel::Csr, KERNEL]);
+    assert_eq!(ran, [format!("{:?}", Kernel::Csr), format!("{bakes:?}")], "a solve did not take its solver's kernel");
+}
+
+/// Packets hold columns in u16: up to 65,536 macroelements they run, past
+/// it the solve reads the CSR; row blocks hold u32 columns and run on both
+/// sides of it. Each agrees with the CPU.
+#[test]
+fn the_solve_on_both_sides_of_the_packets_u16_columns_agrees_with_the_cpu() {
+    use umbra::radiosity::packets::MAX_COLUMNS;
+    use umbra::radiosity::solve::{Kernel, Solver, KERNEL};
+    let bakes = format!("{:?}", common::with_gpu(|ctx| Solver::new(ctx).unwrap().kernel()));
+    let ran = made_up_solve_agrees_with_the_cpu(MAX_COLUMNS, &[Kernel::Packets, KERNEL]);
+    assert_eq!(ran, ["Packets".to_string(), bakes.clone()]);
+    let ran = made_up_solve_agrees_with_the_cpu(MAX_COLUMNS + 1, &[Kernel::Packets, KERNEL]);
+    assert_eq!(ran, ["Csr".to_string(), bakes]);
 }
 
 /// The Neumann series on the GPU against the same iteration in f64, and
@@ -403,6 +422,7 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
 /// or reflected lands somewhere in the box).
 #[test]
 fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance() {
+    use umbra::radiosity::blocks::Blocks;
     use umbra::radiosity::matrix::{Matrix, Sparse};
     use umbra::radiosity::solve::{averaging_rows, iterate_on_cpu, Kernel, Solver};
     let scene = closed_box(0.5, 1.0);
@@ -415,15 +435,19 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     // Sixteen steps: beyond, the residual reaches f32's rounding of L (1e-7).
     let iterations = 16;
     // G in pages of at most 1000 entries: a dispatch per page. The bake's
-    // kernel (packets, a subgroup a row), packets an invocation a row (its
-    // fallback where subgroups are not 8 lanes), and the CSR's, x in a
-    // uniform block.
-    let others = [Kernel::Packets { subgroup: false, x_image: true }, Kernel::Csr];
+    // kernel (row blocks), again with G's pages cut into pages of blocks of
+    // at most 20 chunks, packets (its fallback where subgroups are not 8
+    // lanes), and the CSR's, x in a uniform block.
+    let others = [Kernel::Blocks, Kernel::Packets, Kernel::Csr];
     let (solution, others, unreflected, pages, read_back, bakes) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
         let bakes = solver.kernel();
-        let gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
+        let mut gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
+        let blocks = Blocks::in_pages_of(ctx, &gpu_g, 20).unwrap();
+        println!("G's {} pages in {} pages of row blocks", gpu_g.pages.len(), blocks.pages.len());
+        assert!(blocks.pages.len() > gpu_g.pages.len(), "no page of G was cut");
+        gpu_g.blocks = Some(blocks);
         let others = others.map(|k| {
             let other = Solver::with_kernel(ctx, k).unwrap();
             (k, other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap())

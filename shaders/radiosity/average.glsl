@@ -2,7 +2,7 @@
 // radiance over its elements weighted by their areas (A's row j, CSR:
 // start[j]..start[j + 1] into element and weight). RGB in xyz.
 // With X_IMAGE, x goes into an RGBA32F image, macroelement j at
-// (j % 4096, j / 4096) (gather_packets.glsl's X_IMAGE), else a buffer.
+// (j % 4096, j / 4096) (packet_texel.glsl), else a buffer.
 // Oracle: src/radiosity/solve.rs's CPU iteration, through tests/radiosity.rs.
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } a_start;

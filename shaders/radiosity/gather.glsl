@@ -14,10 +14,10 @@
 // invocations, one scalar load (and bounds check) per component each,
 // where a uniform block's is one vector gather; x's three components are
 // three of the five loads of an entry. `umbra bake` prints a step's time
-// against a copy of G's bytes. The bake reads G in packets instead
-// (gather_packets.glsl, 2.5 to 5 times faster here: benches/solve.rs);
-// this CSR gather is its fallback past 65536 macroelements and the
-// bench's baseline.
+// against a copy of G's bytes. The bake reads G in row blocks instead
+// (gather_blocks.comp, about 5 times faster here: benches/solve.rs), or
+// in packets (gather_packets.comp); this CSR gather is the packets'
+// fallback past 65536 macroelements and the bench's baseline.
 // Oracle: src/radiosity/solve.rs's CPU iteration.
 // UNIFORM_X: solve.rs's UNIFORM_X (64 KiB of vec4, a uniform block's
 // range on the devices that allow it).

@@ -1,6 +1,6 @@
 #version 450
 // G's CSR page repacked into packets (src/radiosity/packets.rs, read by
-// gather_packets.glsl): per row i of the page, its entries in runs of
+// gather_packets.comp): per row i of the page, its entries in runs of
 // four from packet (start_i - base + 3 (i - first row) + 3) / 4, the last
 // run padded with zero weights (column 0); weights into an RGBA32F image,
 // columns (below 65536) into an RGBA16UI one, texel t at

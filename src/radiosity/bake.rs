@@ -26,6 +26,7 @@
 //! CPU reference through the same lightmap.
 
 use super::atlas::{self, Atlas};
+use super::blocks::Blocks;
 use super::elements::Elements;
 use super::form_factors::{FormFactors, MAX_BLOCK, MAX_RESOLUTION};
 use super::hemicube::Hemicube;
@@ -126,11 +127,11 @@ pub struct BakeTimes {
     pub texture: f64,
     /// GPU milliseconds of a step of the solve, and of a copy of G's
     /// entries (the memory floor a step compares with): the CSR's columns
-    /// and values, and the packets the step reads (`packets.rs`; 0 where
-    /// the solve reads the CSR).
+    /// and values, and G as the step reads it (row blocks, `blocks.rs`, or
+    /// packets, `packets.rs`; 0 where the solve reads the CSR).
     pub step_ms: f64,
     pub copy_ms: f64,
-    pub packets_copy_ms: f64,
+    pub repacked_copy_ms: f64,
 }
 
 /// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
@@ -315,8 +316,10 @@ pub fn bake_refining(
     let iterations_start = Instant::now();
     let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
     let solver = Solver::new(ctx)?;
-    if solver.kernel_for(ctx, &g, elements.macroelements) != Kernel::Csr {
-        g.packets = Some(Packets::new(ctx, &g)?);
+    match solver.kernel_for(ctx, &g, elements.macroelements) {
+        Kernel::Blocks => g.blocks = Some(Blocks::new(ctx, &g)?),
+        Kernel::Packets => g.packets = Some(Packets::new(ctx, &g)?),
+        Kernel::Csr => {}
     }
     let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
     let seams = if options.stitched { super::stitch::seam_points(scene, &atlas) } else { Vec::new() };
@@ -337,9 +340,10 @@ pub fn bake_refining(
     progress("solve", 1.0);
     let solve = start.elapsed().as_secs_f64();
     let copy_ms = g.copy_ms(ctx)?;
-    let packets_copy_ms = match &g.packets {
-        Some(packets) => packets.copy_ms(ctx)?,
-        None => 0.0,
+    let repacked_copy_ms = match (&g.blocks, &g.packets) {
+        (Some(blocks), _) => blocks.copy_ms(ctx)?,
+        (_, Some(packets)) => packets.copy_ms(ctx)?,
+        _ => 0.0,
     };
     let lightmap = finished(solution.texels.take().expect("the solve's lightmap"));
     if let Some(shown) = shown {
@@ -355,7 +359,7 @@ pub fn bake_refining(
         texture,
         step_ms: solution.step_ms,
         copy_ms,
-        packets_copy_ms,
+        repacked_copy_ms,
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }

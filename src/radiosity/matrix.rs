@@ -93,6 +93,8 @@ pub struct Matrix {
     pub written_by: Access,
     /// Its entries repacked for the solve (`packets.rs`), once built.
     pub packets: Option<super::packets::Packets>,
+    /// Its rows in blocks for the solve (`blocks.rs`), once built.
+    pub blocks: Option<super::blocks::Blocks>,
 }
 
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -112,7 +114,7 @@ impl Matrix {
     pub fn empty(ctx: &Arc<Context>, rows: usize) -> Result<Matrix, BakeError> {
         let usage = STORAGE | vk::BufferUsageFlags::TRANSFER_SRC;
         let start = Buffer::with_data(ctx, "G starts", usage, &vec![0; 4 * (rows + 1)])?;
-        Ok(Matrix { start, pages: Vec::new(), rows, written_by: Access::TransferDst, packets: None })
+        Ok(Matrix { start, pages: Vec::new(), rows, written_by: Access::TransferDst, packets: None, blocks: None })
     }
 
     pub fn rows(&self) -> usize {
@@ -178,7 +180,7 @@ impl Matrix {
             }
         }
         let start = Buffer::with_data(ctx, "G starts", usage, &of_u32(&s.start))?;
-        Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst, packets: None })
+        Ok(Matrix { start, pages, rows: s.rows(), written_by: Access::TransferDst, packets: None, blocks: None })
     }
 
     /// GPU milliseconds of one copy of its column and value arrays (each

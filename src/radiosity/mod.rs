@@ -14,6 +14,7 @@
 
 pub mod atlas;
 pub mod bake;
+pub mod blocks;
 pub mod coverage;
 pub mod elements;
 pub mod emission;

@@ -1,6 +1,6 @@
 //! G in packets (lecture section 51.6, the solve's G x): the GPU-built CSR
 //! (`matrix.rs`) repacked once, page by page, into runs of four entries,
-//! which the solve's gather reads (shaders/radiosity/gather_packets.glsl;
+//! which the solve's gather reads (shaders/radiosity/gather_packets.comp;
 //! the oracles keep reading the CSR). Row i of a page starts at packet
 //! ⌈(s_i + 3 r)/4⌉, with s_i its first entry's offset in the page and r its
 //! rank in the page: with Q_r = s_i + 3 r, ⌈Q_r/4⌉ + ⌈len_i/4⌉ ≤ ⌈Q_{r+1}/4⌉
@@ -13,8 +13,9 @@
 //! Why: on llvmpipe 22.3 (8 lanes) a storage-buffer load at a per-lane
 //! offset is a loop over the lanes, an image load one vector gather, and
 //! the loop over a row's entries costs by itself; a packet is two gathers
-//! and a quarter of the trips (benches/solve.rs measures the variants
-//! against a copy of the same bytes).
+//! and a quarter of the trips (benches/solve.rs measures it against a copy
+//! of the same bytes). The solve reads packets where it cannot read row
+//! blocks (`blocks.rs`, which need 8-lane subgroups).
 //!
 //! [`Packets::copy_ms`] times a copy of the packets as stored (the bytes a
 //! step reads: 24 bytes a packet, 6 an entry, against the CSR's 8).

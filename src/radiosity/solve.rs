@@ -2,22 +2,25 @@
 //! series L_k = L_e + ρ G A L_{k−1} in compute, RGB, with ρ = c/π per
 //! element (c its diffuse reflectance) and G the hemicube's weights, rows
 //! summing to π; the lecture writes it L_k = L_e + D (G/π) A L_{k−1} with
-//! D = π ρ = diag(c): per step one dispatch averages
-//! the radiance over each macroelement (x = A L, shaders/radiosity/
-//! average.glsl) and one gathers each element's irradiance from G and
-//! steps it, recording the step's residual max |L_k − L_{k−1}|. The
-//! gather reads G in packets of four entries (`packets.rs`,
-//! shaders/radiosity/gather_packets.glsl) where m allows (`Kernel`), else
-//! the CSR (shaders/radiosity/gather.glsl: with x in a uniform block where
-//! it fits, `UNIFORM_X`, else in a storage buffer). Then the irradiance G A L_K (without D), which the
-//! lightmap holds: into its texels and dilated by a ring
-//! (shaders/radiosity/lightmap_texels.comp, lightmap_dilate.comp). All
-//! steps are passes of one frame graph.
+//! D = π ρ = diag(c): per step one dispatch averages the radiance over
+//! each macroelement (x = A L, shaders/radiosity/average.glsl) and one
+//! gathers each element's irradiance from G and steps it, recording the
+//! step's residual max |L_k − L_{k−1}|. The gather reads G as `Kernel`
+//! says: in row blocks (`blocks.rs`, shaders/radiosity/gather_blocks.comp)
+//! where subgroups allow, else in packets of four entries (`packets.rs`,
+//! gather_packets.comp) where m allows, else the CSR
+//! (shaders/radiosity/gather.glsl: with x in a uniform block where it
+//! fits, `UNIFORM_X`, else in a storage buffer). Then the irradiance
+//! G A L_K (without D), which the lightmap holds: into its texels and
+//! dilated by a ring (shaders/radiosity/lightmap_texels.comp,
+//! lightmap_dilate.comp). All steps are passes of one frame graph.
 //!
 //! Oracle: `iterate_on_cpu`, the same iteration in f64 (tests/radiosity.rs
-//! compares them), `bake::lightmap` for the texels, and two laws: with ρ = 0 the solution is L_e exactly,
-//! and the residual falls geometrically.
+//! compares them, on every kernel), `bake::lightmap` for the texels, and
+//! two laws: with ρ = 0 the solution is L_e exactly, and the residual
+//! falls geometrically.
 
+use super::blocks::Blocks;
 use super::elements::Elements;
 use super::matrix::{Matrix, Row, Sparse};
 use super::packets::{Packets, MAX_COLUMNS, PACKET_ROW};
@@ -77,30 +80,32 @@ pub struct Texels<'a> {
 /// copy of the bytes it reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kernel {
-    /// The CSR, an invocation a row (the gather before packets).
+    /// The CSR, an invocation a row (the gather before packets), x in a
+    /// uniform block where it fits (`UNIFORM_X`).
     Csr,
-    /// Packets (`packets.rs`): with `subgroup`, a subgroup of 8 lanes a
-    /// row (where the device's subgroups are 8 lanes with arithmetic in
-    /// compute, else an invocation a row), else an invocation; with
-    /// `x_image`, x from an RGBA32F image, else from a uniform block.
-    /// Where m is past what it addresses (u16 columns; `UNIFORM_X` for the
-    /// uniform block) the solve takes `Csr`.
-    Packets { subgroup: bool, x_image: bool },
+    /// Packets (`packets.rs`), an invocation a row, x in an RGBA32F image;
+    /// where m is past the u16 columns or the pages past the packet images
+    /// the solve takes `Csr`.
+    Packets,
+    /// Row blocks (`blocks.rs`): a subgroup of 8 lanes a block of 8 rows,
+    /// x in an RGBA32F image; where subgroups are not 8 lanes with
+    /// shuffles in compute the solver takes `Packets`.
+    Blocks,
 }
 
 /// The kernel the bake uses (the fastest in benches/solve.rs).
-pub const KERNEL: Kernel = Kernel::Packets { subgroup: true, x_image: true };
+pub const KERNEL: Kernel = Kernel::Blocks;
 
 pub struct Solver {
     kernel: Kernel,
     average: Pipeline,
-    /// x = A L into an image, for `x_image` packets.
+    /// x = A L into an image, for packets and blocks.
     average_image: Option<Pipeline>,
     gather: Pipeline,
     /// The gather with x in a uniform block (`UNIFORM_X`).
     gather_uniform: Pipeline,
-    /// The gather on packets, for `Kernel::Packets`.
-    gather_packets: Option<Pipeline>,
+    /// The gather on packets or blocks, for `Kernel::Packets` or `Blocks`.
+    gather_repacked: Option<Pipeline>,
     texels: Pipeline,
     dilate: Pipeline,
 }
@@ -112,27 +117,18 @@ impl Solver {
 
     pub fn with_kernel(ctx: &Arc<Context>, kernel: Kernel) -> Result<Solver, BakeError> {
         let kernel = match kernel {
-            Kernel::Packets { subgroup: true, x_image } if !eight_lane_subgroups(ctx) => {
-                Kernel::Packets { subgroup: false, x_image }
-            }
+            Kernel::Blocks if !eight_lane_shuffles(ctx) => Kernel::Packets,
             k => k,
         };
         let compute = |name: &str, shader| Pipeline::compute(ctx, name, shader);
-        let (average_image, gather_packets) = match kernel {
-            Kernel::Csr => (None, None),
-            Kernel::Packets { subgroup, x_image } => {
-                let shader = match (subgroup, x_image) {
-                    (false, false) => &shaders::RADIOSITY_GATHER_PACKETS_UNIFORM_COMP,
-                    (false, true) => &shaders::RADIOSITY_GATHER_PACKETS_IMAGE_COMP,
-                    (true, false) => &shaders::RADIOSITY_GATHER_PACKETS_SUBGROUP_COMP,
-                    (true, true) => &shaders::RADIOSITY_GATHER_PACKETS_SUBGROUP_IMAGE_COMP,
-                };
-                let average = match x_image {
-                    true => Some(compute("radiosity: A L into an image", &shaders::RADIOSITY_AVERAGE_IMAGE_COMP)?),
-                    false => None,
-                };
-                (average, Some(compute("radiosity: G x on packets", shader)?))
-            }
+        let gather_repacked = match kernel {
+            Kernel::Csr => None,
+            Kernel::Packets => Some(compute("radiosity: G x on packets", &shaders::RADIOSITY_GATHER_PACKETS_COMP)?),
+            Kernel::Blocks => Some(compute("radiosity: G x on blocks", &shaders::RADIOSITY_GATHER_BLOCKS_COMP)?),
+        };
+        let average_image = match kernel {
+            Kernel::Csr => None,
+            _ => Some(compute("radiosity: A L into an image", &shaders::RADIOSITY_AVERAGE_IMAGE_COMP)?),
         };
         Ok(Solver {
             kernel,
@@ -140,29 +136,25 @@ impl Solver {
             average_image,
             gather: compute("radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
             gather_uniform: compute("radiosity: G x, x uniform", &shaders::RADIOSITY_GATHER_UNIFORM_COMP)?,
-            gather_packets,
+            gather_repacked,
             texels: compute("lightmap texels", &shaders::RADIOSITY_LIGHTMAP_TEXELS_COMP)?,
             dilate: compute("lightmap dilation", &shaders::RADIOSITY_LIGHTMAP_DILATE_COMP)?,
         })
     }
 
-    /// The kernel this solver runs where G's packets fit: the one asked
-    /// for, or packets an invocation a row where subgroups are not 8 lanes.
+    /// The kernel this solver runs where G fits it: the one asked for, or
+    /// packets where subgroups are not 8 lanes with shuffles.
     pub fn kernel(&self) -> Kernel {
         self.kernel
     }
 
     /// The kernel a solve of `g` with `m` macroelements runs:
-    /// `self.kernel`, or `Kernel::Csr` where m is past what it addresses or
+    /// `self.kernel`, or `Kernel::Csr` where packets cannot address m or
     /// G's pages are past the packet images' largest.
     pub fn kernel_for(&self, ctx: &Context, g: &Matrix, m: usize) -> Kernel {
         match self.kernel {
-            Kernel::Packets { x_image, .. }
-                if m <= MAX_COLUMNS && (x_image || x_fits_uniforms(ctx, m)) && Packets::fit(ctx, g) =>
-            {
-                self.kernel
-            }
-            _ => Kernel::Csr,
+            Kernel::Packets if m > MAX_COLUMNS || !Packets::fit(ctx, g) => Kernel::Csr,
+            k => k,
         }
     }
 
@@ -202,7 +194,7 @@ impl Solver {
         };
         let radiance = [device("radiance 0", 16 * n)?, device("radiance 1", 16 * n)?];
         let kernel = self.kernel_for(ctx, g, m);
-        let x_image = matches!(kernel, Kernel::Packets { x_image: true, .. });
+        let x_image = kernel != Kernel::Csr;
         // x as a uniform block where it fits: its declared size bound.
         let x_in_uniforms = !x_image && x_fits_uniforms(ctx, m);
         let macro_radiance = if x_in_uniforms {
@@ -219,19 +211,27 @@ impl Solver {
         };
         let owned;
         let packets = match (kernel, &g.packets) {
-            (Kernel::Csr, _) => None,
+            (Kernel::Csr | Kernel::Blocks, _) => None,
             (_, Some(packets)) => Some(packets),
             (_, None) => {
                 owned = Packets::new(ctx, g)?;
                 Some(&owned)
             }
         };
-        let gather = match (kernel, &self.gather_packets) {
-            (Kernel::Packets { .. }, Some(p)) => p,
+        let gather = match (kernel, &self.gather_repacked) {
+            (Kernel::Packets | Kernel::Blocks, Some(p)) => p,
             _ if x_in_uniforms => &self.gather_uniform,
             _ => &self.gather,
         };
-        let per_row_group = matches!(kernel, Kernel::Packets { subgroup: true, .. });
+        let owned_blocks;
+        let blocks = match (kernel, &g.blocks) {
+            (Kernel::Blocks, Some(b)) => Some(b),
+            (Kernel::Blocks, None) => {
+                owned_blocks = Blocks::new(ctx, g)?;
+                Some(&owned_blocks)
+            }
+            _ => None,
+        };
         let mut final_radiance = host("radiance L_K", 16 * n)?;
         let mut irradiance = host("irradiance", 16 * n)?;
         let mut residuals = host("residuals", 4 * iterations.max(1))?;
@@ -252,21 +252,38 @@ impl Solver {
             let ins: Vec<BufferHandle> = inputs.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
             let written = Some(g.written_by);
             let g_start = graph.import_buffer(&g.start, written, None);
-            let pages: Vec<PageHandles> = match packets {
-                Some(packets) => (packets.pages.iter())
+            let pages: Vec<PageHandles> = match (packets, blocks) {
+                (_, Some(blocks)) => (blocks.pages.iter())
                     .map(|p| PageHandles {
                         rows: p.rows.clone(),
-                        base: p.base,
-                        value: graph.import_image(&p.values, Some(packets.written_by()), None).into(),
-                        column: graph.import_image(&p.columns, Some(packets.written_by()), None).into(),
+                        base: 0,
+                        inputs: [
+                            graph.import_buffer(&p.first, Some(Access::TransferDst), None).into(),
+                            graph.import_image(&p.weights, Some(blocks.written_by()), None).into(),
+                            graph.import_image(&p.columns, Some(blocks.written_by()), None).into(),
+                        ],
                     })
                     .collect(),
-                None => (g.pages.iter())
+                (Some(packets), _) => (packets.pages.iter())
                     .map(|p| PageHandles {
                         rows: p.rows.clone(),
                         base: p.base,
-                        column: graph.import_buffer(&p.column, written, None).into(),
-                        value: graph.import_buffer(&p.value, written, None).into(),
+                        inputs: [
+                            g_start.into(),
+                            graph.import_image(&p.values, Some(packets.written_by()), None).into(),
+                            graph.import_image(&p.columns, Some(packets.written_by()), None).into(),
+                        ],
+                    })
+                    .collect(),
+                (None, None) => (g.pages.iter())
+                    .map(|p| PageHandles {
+                        rows: p.rows.clone(),
+                        base: p.base,
+                        inputs: [
+                            g_start.into(),
+                            graph.import_buffer(&p.column, written, None).into(),
+                            graph.import_buffer(&p.value, written, None).into(),
+                        ],
                     })
                     .collect(),
             };
@@ -292,7 +309,7 @@ impl Solver {
                 self.declare_average(&mut graph, &average, (&ins[0..3], current, x), m);
                 let step = [k as u32, u32::from(last), 0, 0];
                 let vectors = Vectors { x, emitted: ins[3], reflectance: ins[4], old: current, new: out, residuals: r };
-                declare_gather(&mut graph, (gather, per_row_group), &name, (g_start, &pages), vectors, step);
+                declare_gather(&mut graph, (gather, kernel), &name, &pages, vectors, step);
             }
             graph.copy_buffer("radiosity: L_K to the host", l[iterations % 2], l_k, bytes);
             if let (Some(t), Some([table, undilated, dilated])) = (texels, &lightmap) {
@@ -351,13 +368,14 @@ impl Solver {
     }
 }
 
-/// The passes of one G x: a pass per page of G, its rows' threads (or
-/// workgroups, `per_row_group`), each writing its rows of the new radiance.
+/// The passes of one G x: a pass per page of G (of its blocks, for
+/// `Kernel::Blocks`), its rows' invocations, each writing its row of the
+/// new radiance.
 fn declare_gather<'a>(
     graph: &mut FrameGraph<'a>,
-    (gather, per_row_group): (&'a Pipeline, bool),
+    (gather, kernel): (&'a Pipeline, Kernel),
     name: &str,
-    (start, pages): (BufferHandle, &[PageHandles]),
+    pages: &[PageHandles],
     v: Vectors,
     step: [u32; 4],
 ) {
@@ -365,13 +383,10 @@ fn declare_gather<'a>(
         let name = if pages.len() == 1 { name.to_string() } else { format!("{name}, page {k}") };
         let rows = page.rows.len() as u32;
         let push = [page.rows.start as u32, rows, page.base, 0, step[0], step[1], step[2], step[3]];
-        let pass = (graph.compute_pass(&name, gather)).read(start);
-        // The CSR binds columns then values; packets values then columns.
-        let pass = match page.value {
-            Bound::Image(_) => pass.read(page.value).read(page.column),
-            _ => pass.read(page.column).read(page.value),
-        };
-        let pass = pass
+        let pass = (graph.compute_pass(&name, gather))
+            .read(page.inputs[0])
+            .read(page.inputs[1])
+            .read(page.inputs[2])
             .read(v.x)
             .read(v.emitted)
             .read(v.reflectance)
@@ -379,22 +394,23 @@ fn declare_gather<'a>(
             .write(v.new)
             .read_write(v.residuals)
             .constants(&of_u32(&push));
-        match per_row_group {
-            true => pass.dispatch_groups([rows.div_ceil(8), 1, 1]),
-            false => pass.dispatch([rows, 1, 1]),
+        match kernel {
+            // 8 blocks of 8 rows a workgroup (gather_blocks.comp).
+            Kernel::Blocks => pass.dispatch_groups([rows.div_ceil(64), 1, 1]),
+            _ => pass.dispatch([rows, 1, 1]),
         }
     }
 }
 
-/// Whether the device's compute subgroups are 8 lanes with arithmetic (a
-/// row's lanes in gather_packets.glsl's SUBGROUP_ROW: lavapipe's are).
-fn eight_lane_subgroups(ctx: &Context) -> bool {
+/// Whether the device's compute subgroups are 8 lanes with shuffles (a
+/// block's rows in gather_blocks.comp: lavapipe's are).
+fn eight_lane_shuffles(ctx: &Context) -> bool {
     let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
     let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
     unsafe { ctx.instance.get_physical_device_properties2(ctx.physical, &mut properties) };
     subgroups.subgroup_size == 8
         && subgroups.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
-        && subgroups.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
+        && subgroups.supported_operations.contains(vk::SubgroupFeatureFlags::SHUFFLE)
 }
 
 /// Whether x fits the gather's uniform block on this device.
@@ -407,8 +423,10 @@ fn x_fits_uniforms(ctx: &Context, m: usize) -> bool {
 struct PageHandles {
     rows: std::ops::Range<usize>,
     base: u32,
-    column: Bound,
-    value: Bound,
+    /// The gather's first three bindings: G's row starts, columns and
+    /// values (CSR); its row starts, weights and columns (packets); the
+    /// blocks' first chunks, weights and columns.
+    inputs: [Bound; 3],
 }
 
 /// The vectors of one step: x = A L, L_e, c, L_{k−1}, L_k (or the

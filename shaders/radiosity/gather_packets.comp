@@ -1,3 +1,4 @@
+#version 450
 // One step of the Neumann series (lecture section 51.6), as gather.glsl
 // computes it, with G read in packets (src/radiosity/packets.rs): each
 // row's entries in runs of four, padded with zero weights, row i's first
@@ -8,34 +9,19 @@
 // t / PACKET_ROW). On llvmpipe an image load is one vector gather where a
 // storage-buffer load at a divergent offset is a loop over the lanes, and
 // a packet is a quarter of the loop's trips over a row.
-// Variants (defines): SUBGROUP_ROW, a subgroup of 8 lanes per row, 8 rows
-// a workgroup (the lanes take every eighth packet, a subgroupAdd ends it:
-// solve.rs takes it only where subgroups are 8 lanes), else an invocation
-// per row; X_IMAGE, x from an RGBA32F image (average_image.comp writes it),
-// else from a uniform block (at most UNIFORM_X macroelements).
+// An invocation a row; x from an RGBA32F image (average_image.comp writes
+// it). The solve's fallback from row blocks (gather_blocks.comp) where
+// subgroups are not 8 lanes with shuffles.
 // Oracle: src/radiosity/solve.rs's CPU iteration (tests/radiosity.rs).
-#ifdef SUBGROUP_ROW
-#extension GL_KHR_shader_subgroup_arithmetic : require
-#extension GL_KHR_shader_subgroup_basic : require
-#endif
-#define UNIFORM_X 4096
 #include "packet_texel.glsl"
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
 layout(set = 0, binding = 1, rgba32f) readonly uniform image2D g_value;
 layout(set = 0, binding = 2, rgba16ui) readonly uniform uimage2D g_column;
-#ifdef X_IMAGE
 layout(set = 0, binding = 3, rgba32f) readonly uniform image2D macro;
-#else
-layout(std140, set = 0, binding = 3) uniform Macro { vec4 x[UNIFORM_X]; } macro;
-#endif
 #include "gather_step.glsl"
 vec3 x_at(uint j) {
-#ifdef X_IMAGE
     return imageLoad(macro, packet_texel(j)).xyz;
-#else
-    return macro.x[j].xyz;
-#endif
 }
 vec3 packet(uint t) {
     vec4 v = imageLoad(g_value, packet_texel(t));
@@ -49,22 +35,6 @@ uvec2 packets_of(uint i) {
     return uvec2((s + 3u * (i - p.page.x) + 3u) >> 2, (e - s + 3u) >> 2);
 }
 void main() {
-#ifdef SUBGROUP_ROW
-    // Row r of the page: the workgroup's (r % 8)th subgroup of 8 lanes,
-    // by the subgroup's own numbering (Vulkan does not promise that a
-    // subgroup is 8 consecutive local invocations).
-    uint r = gl_WorkGroupID.x * 8u + gl_SubgroupID;
-    uint i = p.page.x + r;
-    uvec2 run = r < p.page.y ? packets_of(i) : uvec2(0u);
-    vec3 y = vec3(0.0);
-    for (uint t = gl_SubgroupInvocationID; t < run.y; t += 8u) {
-        y += packet(run.x + t);
-    }
-    y = subgroupAdd(y);
-    if (gl_SubgroupInvocationID == 0u && r < p.page.y) {
-        finish(i, y);
-    }
-#else
     if (gl_GlobalInvocationID.x >= p.page.y) {
         return;
     }
@@ -75,5 +45,4 @@ void main() {
         y += packet(t);
     }
     finish(i, y);
-#endif
 }

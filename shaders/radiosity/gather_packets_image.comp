@@ -1,4 +1,0 @@
-#version 450
-// A step of the solve on G's packets: gather_packets.glsl (image).
-#define X_IMAGE
-#include "gather_packets.glsl"

@@ -1,0 +1,220 @@
+//! G in row blocks (lecture section 51.6, the solve's G x): the GPU-built
+//! CSR (`matrix.rs`) repacked once into blocks of 8 consecutive rows, each
+//! the union of its rows' columns in chunks of four, with per chunk and
+//! row the row's four weights (0 where it has no entry there): a dense
+//! 8-row slab over the block's columns (shaders/radiosity/blocks.glsl
+//! builds it, gather_blocks.comp reads it; the oracles keep reading the
+//! CSR). Neighbouring elements see nearly the same macroelements, so the
+//! union is little more than each row: `Blocks::fill` says how much.
+//!
+//! Why: a workgroup takes a block, an invocation a row, so a chunk's
+//! columns and their x are one address for the whole workgroup, which
+//! llvmpipe loads once for its 8 lanes, where the packets' per-lane
+//! columns (`packets.rs`) cost a gather for the columns and four for x.
+//! Here only the weights are gathered, one RGBA32F texel per row and
+//! chunk. Columns are u32, so m is unbounded.
+//!
+//! The build counts each block's chunks (blocks_count.comp), reads the
+//! counts back, cuts the blocks into pages that fit an image (a page is a
+//! run of whole blocks within one page of G) and writes each page's chunks
+//! from their prefix sums (blocks.comp).
+//!
+//! [`Blocks::copy_ms`] times a copy of the blocks as stored (the bytes a
+//! step reads: 16 bytes a row and chunk of weights, 16 a chunk of columns).
+//!
+//! Oracle: tests/radiosity.rs: the solve on blocks, through many pages of
+//! G, against the CPU's f64 iteration on the CSR.
+
+use super::matrix::Matrix;
+use super::packets::PACKET_ROW;
+use super::BakeError;
+use crate::graph::{Access, FrameGraph};
+use crate::vk::bytes::{of_u32, word};
+use crate::vk::commands::copy_image_to_buffer;
+use crate::vk::pipeline::Pipeline;
+use crate::vk::reflect::shaders;
+use crate::vk::{Buffer, Context, Image, ImageDesc};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::ops::Range;
+use std::sync::Arc;
+
+/// Rows a block (`ROWS` in shaders/radiosity/blocks.glsl, the gather's
+/// workgroup).
+pub const BLOCK_ROWS: usize = 8;
+
+/// Columns a chunk (`CHUNK` in shaders/radiosity/blocks.glsl).
+const CHUNK: u64 = 8;
+
+/// The most chunks a page of blocks holds: 8 weight texels a chunk within
+/// an image of `PACKET_ROW` by at most 16384 texels (1 GiB), columns
+/// within a storage buffer's range.
+fn page_chunks(ctx: &Context) -> u64 {
+    let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
+    let rows = u64::from(limits.max_image_dimension2_d.min(16384));
+    u64::from(PACKET_ROW) * rows / (2 * BLOCK_ROWS as u64)
+}
+
+/// The blocks of one page.
+pub struct BlockPage {
+    pub rows: Range<usize>,
+    /// Per block its first chunk in the page, and the page's chunks last.
+    pub first: Buffer,
+    pub weights: Image,
+    pub columns: Image,
+    pub chunks: u64,
+}
+
+/// G's rows in blocks.
+pub struct Blocks {
+    pub pages: Vec<BlockPage>,
+}
+
+impl Blocks {
+    /// Repack `g` (an invocation a block), in pages as large as the device
+    /// allows.
+    pub fn new(ctx: &Arc<Context>, g: &Matrix) -> Result<Blocks, BakeError> {
+        Self::in_pages_of(ctx, g, page_chunks(ctx))
+    }
+
+    /// Repack `g` in pages of at most `limit` chunks (at most what the
+    /// device allows; tests take fewer, to have several pages of blocks in
+    /// one page of G).
+    pub fn in_pages_of(ctx: &Arc<Context>, g: &Matrix, limit: u64) -> Result<Blocks, BakeError> {
+        let limit = limit.min(page_chunks(ctx));
+        let count = Pipeline::compute(ctx, "radiosity: G's blocks counted", &shaders::RADIOSITY_BLOCKS_COUNT_COMP)?;
+        let write = Pipeline::compute(ctx, "radiosity: G into blocks", &shaders::RADIOSITY_BLOCKS_COMP)?;
+        let blocks_of = |rows: &Range<usize>| rows.len().div_ceil(BLOCK_ROWS);
+        let total: usize = g.pages.iter().map(|p| blocks_of(&p.rows)).sum();
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+        let mut counts = Buffer::new(ctx, "G block chunks", 4 * total.max(1) as u64, usage, MemoryLocation::GpuToCpu)?;
+        let written = Some(g.written_by);
+        {
+            let mut graph = FrameGraph::new();
+            let start = graph.import_buffer(&g.start, written, None);
+            let out = graph.import_buffer(&counts, None, Some(Access::HostRead));
+            let mut slot = 0;
+            for (k, csr) in g.pages.iter().enumerate().filter(|(_, p)| !p.rows.is_empty()) {
+                let (column, value) =
+                    (graph.import_buffer(&csr.column, written, None), graph.import_buffer(&csr.value, written, None));
+                let blocks = blocks_of(&csr.rows) as u32;
+                (graph.compute_pass(&format!("radiosity: G page {k}'s blocks counted"), &count))
+                    .read(start)
+                    .read(column)
+                    .read(value)
+                    .write(out)
+                    .constants(&of_u32(&[csr.rows.start as u32, csr.rows.len() as u32, csr.base, slot]))
+                    .dispatch([blocks, 1, 1]);
+                slot += blocks;
+            }
+            graph.execute(ctx)?;
+        }
+        let counts = counts.read()?;
+        // Each page of G cut into pages of whole blocks within `limit`.
+        let mut cuts: Vec<(usize, Range<usize>, Vec<u32>)> = Vec::new();
+        let mut slot = 0;
+        for (k, csr) in g.pages.iter().enumerate() {
+            let mut first = vec![0u32];
+            let mut start = csr.rows.start;
+            for b in 0..blocks_of(&csr.rows) {
+                let chunks = u64::from(word(&counts, slot + b));
+                let row = csr.rows.start + b * BLOCK_ROWS;
+                if u64::from(*first.last().expect("a start")) + chunks > limit && row > start {
+                    cuts.push((k, start..row, std::mem::replace(&mut first, vec![0])));
+                    start = row;
+                }
+                if chunks > limit {
+                    return Err(BakeError::Options(format!(
+                        "a block of G's rows {row}.. has {chunks} chunks, past a page's {limit}: bake with larger macroelements"
+                    )));
+                }
+                first.push(first.last().expect("a start") + chunks as u32);
+            }
+            if start < csr.rows.end {
+                cuts.push((k, start..csr.rows.end, first));
+            }
+            slot += blocks_of(&csr.rows);
+        }
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC;
+        let mut pages = Vec::new();
+        for (k, (_, rows, first)) in cuts.iter().enumerate() {
+            let chunks = u64::from(*first.last().expect("a start"));
+            let image = |texels: u64, format| {
+                let height = texels.div_ceil(u64::from(PACKET_ROW)).max(1) as u32;
+                ImageDesc::new(PACKET_ROW, height, format)
+            };
+            let weights = image(chunks * 2 * BLOCK_ROWS as u64, vk::Format::R32G32B32A32_SFLOAT);
+            let columns = image(chunks * CHUNK, vk::Format::R32_UINT);
+            let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+            pages.push(BlockPage {
+                rows: rows.clone(),
+                first: Buffer::with_data(ctx, &format!("G blocks {k} first chunks"), storage, &of_u32(first))?,
+                weights: Image::new(ctx, &format!("G blocks {k} weights"), &weights, usage)?,
+                columns: Image::new(ctx, &format!("G blocks {k} columns"), &columns, usage)?,
+                chunks,
+            });
+        }
+        let mut graph = FrameGraph::new();
+        let start = graph.import_buffer(&g.start, written, None);
+        for (k, ((g_page, rows, _), page)) in cuts.iter().zip(&pages).enumerate() {
+            let csr = &g.pages[*g_page];
+            let (column, value) =
+                (graph.import_buffer(&csr.column, written, None), graph.import_buffer(&csr.value, written, None));
+            let kept = Some(Access::StorageWriteCompute);
+            let first = graph.import_buffer(&page.first, Some(Access::TransferDst), None);
+            let weights = graph.import_image(&page.weights, None, kept);
+            let columns = graph.import_image(&page.columns, None, kept);
+            (graph.compute_pass(&format!("radiosity: G blocks {k}"), &write))
+                .read(start)
+                .read(column)
+                .read(value)
+                .read(first)
+                .write(weights)
+                .write(columns)
+                .constants(&of_u32(&[rows.start as u32, rows.len() as u32, csr.base, 0]))
+                .dispatch([blocks_of(rows) as u32, 1, 1]);
+        }
+        graph.execute(ctx)?;
+        Ok(Blocks { pages })
+    }
+
+    /// How the pages were last written, for the next graph's barriers.
+    pub fn written_by(&self) -> Access {
+        Access::StorageWriteCompute
+    }
+
+    /// The share of the blocks' slots that hold an entry of G (`entries`
+    /// of them): 1 where every row of a block has the same columns.
+    pub fn fill(&self, entries: u64) -> f64 {
+        let slots: u64 = self.pages.iter().map(|p| CHUNK * BLOCK_ROWS as u64 * p.chunks).sum();
+        entries as f64 / slots.max(1) as f64
+    }
+
+    /// GPU milliseconds of one copy of the blocks as stored (weights and
+    /// columns, into a scratch buffer the size of the largest, through
+    /// the frame graph): the memory floor of a step on blocks.
+    pub fn copy_ms(&self, ctx: &Arc<Context>) -> Result<f64, BakeError> {
+        let images = || self.pages.iter().flat_map(|p| [&p.weights, &p.columns]);
+        let bytes = |i: &Image| {
+            let texel = if i.desc.format == vk::Format::R32_UINT { 4 } else { 16 };
+            texel * u64::from(i.desc.width) * u64::from(i.desc.height)
+        };
+        let largest = images().map(bytes).max().unwrap_or(0);
+        let usage = vk::BufferUsageFlags::TRANSFER_DST;
+        let scratch = Buffer::new(ctx, "G blocks copy", largest.max(16), usage, MemoryLocation::GpuOnly)?;
+        let mut graph = FrameGraph::new();
+        let to = graph.import_buffer(&scratch, None, None);
+        for image in images() {
+            let from = graph.import_image(image, Some(self.written_by()), None);
+            graph.add_pass(&format!("copy {}", image.name), |p| {
+                p.read(from, Access::TransferSrc);
+                p.write(to, Access::TransferDst);
+                p.transfer(move |cmd, res| {
+                    let color = vk::ImageAspectFlags::COLOR;
+                    copy_image_to_buffer(res.device(), cmd, res.image(from), color, res.extent(from), res.buffer(to))
+                });
+            });
+        }
+        Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
+    }
+}
