@@ -350,17 +350,21 @@ fn macroelements_numbered_on_the_gpu_are_the_cpus() {
 }
 
 /// A made-up G of `n` elements, each its own macroelement: row i eight
-/// columns spread over all of them and the first repeated, out of column
-/// order (so the row blocks' merge meets unsorted rows and a column twice),
-/// summing to 2.7 (below π: a closed room's rows sum to π). Each kernel's
-/// solve against the CPU's f64 iteration; returns what each ran.
+/// columns spread over all of them, four shared with its neighbours i ± 1
+/// … (those of i / 4) and four its own, and the first repeated, out of
+/// column order (so the row blocks' merge meets shared heads, unsorted
+/// rows and a column twice), summing to 2.7 (below π: a closed room's
+/// rows sum to π). Each kernel's solve against the CPU's f64 iteration;
+/// returns what each ran.
 fn made_up_solve_agrees_with_the_cpu(n: usize, kernels: &[umbra::radiosity::solve::Kernel]) -> Vec<String> {
     use umbra::radiosity::matrix::{Matrix, Sparse};
     use umbra::radiosity::solve::{iterate_on_cpu, Solver};
     let a = Sparse::from_rows(&(0..n).map(|j| vec![(j as u32, 1.0)]).collect::<Vec<Row>>());
     let rows: Vec<Row> = (0..n)
         .map(|i| {
-            let mut row: Row = (0..8).map(|k| (((7 * i + 613 * k) % n) as u32, 0.3)).collect();
+            let shared = (0..4).map(|k| (7 * (i / 4) + 613 * k) % n);
+            let own = (4..8).map(|k| (7 * i + 613 * k) % n);
+            let mut row: Row = shared.chain(own).map(|j| (j as u32, 0.3)).collect();
             row.push((row[0].0, 0.3));
             row
         })
@@ -409,11 +413,14 @@ fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
 fn the_solve_on_both_sides_of_the_packets_u16_columns_agrees_with_the_cpu() {
     use umbra::radiosity::packets::MAX_COLUMNS;
     use umbra::radiosity::solve::{Kernel, Solver, KERNEL};
-    let bakes = format!("{:?}", common::with_gpu(|ctx| Solver::new(ctx).unwrap().kernel()));
+    // Where the device cannot run row blocks the bake's solver reads
+    // packets, and so the CSR past the u16 columns.
+    let bakes = common::with_gpu(|ctx| Solver::new(ctx).unwrap().kernel());
+    let past = if bakes == Kernel::Blocks { Kernel::Blocks } else { Kernel::Csr };
     let ran = made_up_solve_agrees_with_the_cpu(MAX_COLUMNS, &[Kernel::Packets, KERNEL]);
-    assert_eq!(ran, ["Packets".to_string(), bakes.clone()]);
+    assert_eq!(ran, [format!("{:?}", Kernel::Packets), format!("{bakes:?}")]);
     let ran = made_up_solve_agrees_with_the_cpu(MAX_COLUMNS + 1, &[Kernel::Packets, KERNEL]);
-    assert_eq!(ran, ["Csr".to_string(), bakes]);
+    assert_eq!(ran, [format!("{:?}", Kernel::Csr), format!("{past:?}")]);
 }
 
 /// The Neumann series on the GPU against the same iteration in f64, and
@@ -444,13 +451,15 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
         let bakes = solver.kernel();
         let mut gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
-        let blocks = Blocks::in_pages_of(ctx, &gpu_g, 20).unwrap();
-        println!("G's {} pages in {} pages of row blocks", gpu_g.pages.len(), blocks.pages.len());
-        assert!(blocks.pages.len() > gpu_g.pages.len(), "no page of G was cut");
-        gpu_g.blocks = Some(blocks);
+        if Blocks::supported(ctx) {
+            let blocks = Blocks::in_pages_of(ctx, &gpu_g, 20).unwrap();
+            println!("G's {} pages in {} pages of row blocks", gpu_g.pages.len(), blocks.pages.len());
+            assert!(blocks.pages.len() > gpu_g.pages.len(), "no page of G was cut");
+            gpu_g.blocks = Some(blocks);
+        }
         let others = others.map(|k| {
             let other = Solver::with_kernel(ctx, k).unwrap();
-            (k, other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap())
+            (other.kernel(), other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap())
         });
         let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
         (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap(), bakes)

@@ -1,21 +1,23 @@
 // G's CSR page into row blocks (src/radiosity/blocks.rs, read by
 // gather_blocks.comp): per block of 8 consecutive rows, the union of its
-// rows' columns in chunks of four (the last padded with column 0), and per
-// chunk and row of the block the row's four weights there (0 where the
-// row has no entry in that column). An invocation a block merges its
-// rows' columns: each step takes the least column at the rows' heads and
-// moves on every head holding it, so each entry lands once in a slot of
-// its own column (rows in column order, as scatter.comp writes them, give
-// the union; unsorted rows only waste slots). COUNT: each block's chunks
-// into `chunks`; else the chunks themselves, from the block's first chunk
-// (the prefix sum of the counts, relative to the block page), weights
-// into an RGBA32F image (chunk q, row l at texel 8 q + l), columns into a
-// buffer (a uvec4 a chunk).
+// rows' columns in chunks of 8 (the last padded with column 0), and per
+// chunk and row of the block the row's 8 weights there (0 where the row
+// has no entry in that column). A subgroup of 8 lanes merges a block, a
+// lane a row, 8 blocks a workgroup: each step takes the least column at
+// the rows' heads (subgroupMin) and moves on every head holding it, so
+// each entry lands once in a slot of its own column (rows in column order,
+// as scatter.comp writes them, give the union; unsorted rows or a column
+// twice only waste slots). COUNT: each block's chunks into `chunks`; else
+// the chunks themselves, from the block's first chunk (the prefix sum of
+// the counts, relative to the page of blocks): row l's weights of chunk q
+// into an RGBA32F image at texels 16 q + l (its first four columns) and
+// 16 q + 8 + l, the chunk's column s into an R32UI image at texel 8 q + s.
 // Oracle: tests/radiosity.rs, the solve on blocks against the CPU's f64
 // iteration on the CSR.
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "packet_texel.glsl"
 #define ROWS 8u
-#define CHUNK 8u
 #define NONE 0xffffffffu
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Start { uint start[]; } g_start;
@@ -32,74 +34,74 @@ layout(push_constant) uniform Page {
     uvec4 page; // x: the blocks' first row, y: their rows, z: the G page's first offset, w: the first block's count slot
 } p;
 #ifndef COUNT
-// Chunk q: row l's weights at texels 16 q + l (its first four columns)
-// and 16 q + 8 + l, its columns at texels 8 q to 8 q + 7.
-void store(uint q, vec4 w[2 * ROWS], uint c[CHUNK]) {
-    for (uint l = 0u; l < ROWS; ++l) {
-        imageStore(weights, packet_texel(2u * ROWS * q + l), w[2u * l]);
-        imageStore(weights, packet_texel(2u * ROWS * q + ROWS + l), w[2u * l + 1u]);
-    }
-    for (uint s = 0u; s < CHUNK; ++s) {
-        imageStore(columns, packet_texel(CHUNK * q + s), uvec4(c[s]));
-    }
+// Chunk q's texels of row l (its weights) and of column l (its column).
+void store(uint q, uint l, vec4 w[2], uint column) {
+    imageStore(weights, packet_texel(16u * q + l), w[0]);
+    imageStore(weights, packet_texel(16u * q + 8u + l), w[1]);
+    imageStore(columns, packet_texel(8u * q + l), uvec4(column));
 }
 #endif
 void main() {
-    uint b = gl_GlobalInvocationID.x;
+    // Block b of the page, by the subgroup's own numbering: the whole
+    // subgroup takes the same branches, so every lane reaches subgroupMin.
+    uint b = gl_WorkGroupID.x * 8u + gl_SubgroupID;
+    uint l = gl_SubgroupInvocationID;
     if (b * ROWS >= p.page.y) {
         return;
     }
-    uint head[ROWS];
-    uint end[ROWS];
-    for (uint l = 0u; l < ROWS; ++l) {
-        uint r = b * ROWS + l;
-        bool row = r < p.page.y;
-        head[l] = row ? g_start.start[p.page.x + r] - p.page.z : 0u;
-        end[l] = row ? g_start.start[p.page.x + r + 1u] - p.page.z : 0u;
+    uint r = b * ROWS + l;
+    uint head = 0u;
+    uint end = 0u;
+    if (r < p.page.y) {
+        head = g_start.start[p.page.x + r] - p.page.z;
+        end = g_start.start[p.page.x + r + 1u] - p.page.z;
     }
     uint k = 0u;
 #ifndef COUNT
     uint q = first.chunk[b];
-    vec4 w[2 * ROWS];
-    uint c[CHUNK];
+    vec4 w[2];
+    uint mine = 0u;
 #endif
     while (true) {
-        uint least = NONE;
-        for (uint l = 0u; l < ROWS; ++l) {
-            if (head[l] < end[l]) {
-                least = min(least, g_column.column[head[l]]);
-            }
+        uint c = NONE;
+        if (head < end) {
+            c = g_column.column[head];
         }
+        uint least = subgroupMin(c);
         if (least == NONE) {
             break;
         }
-        for (uint l = 0u; l < ROWS; ++l) {
-            bool here = head[l] < end[l] && g_column.column[head[l]] == least;
+        bool here = c == least;
 #ifndef COUNT
-            w[2u * l + ((k >> 2) & 1u)][k & 3u] = here ? g_value.value[head[l]] : 0.0;
-#endif
-            head[l] += here ? 1u : 0u;
+        float v = 0.0;
+        if (here) {
+            v = g_value.value[head];
         }
-#ifndef COUNT
-        c[k & 7u] = least;
+        w[(k >> 2) & 1u][k & 3u] = v;
+        if ((k & 7u) == l) {
+            mine = least;
+        }
         if ((k & 7u) == 7u) {
-            store(q, w, c);
+            store(q, l, w, mine);
             q += 1u;
         }
 #endif
+        head += here ? 1u : 0u;
         k += 1u;
     }
 #ifdef COUNT
-    counts.chunks[p.page.w + b] = (k + 7u) >> 3;
+    if (l == 0u) {
+        counts.chunks[p.page.w + b] = (k + 7u) >> 3;
+    }
 #else
     if ((k & 7u) != 0u) {
-        for (uint s = k & 7u; s < CHUNK; ++s) {
-            c[s] = 0u;
-            for (uint l = 0u; l < ROWS; ++l) {
-                w[2u * l + (s >> 2)][s & 3u] = 0.0;
+        for (uint s = k & 7u; s < 8u; ++s) {
+            w[s >> 2][s & 3u] = 0.0;
+            if (s == l) {
+                mine = 0u;
             }
         }
-        store(q, w, c);
+        store(q, l, w, mine);
     }
 #endif
 }

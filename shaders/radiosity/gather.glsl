@@ -15,7 +15,7 @@
 // where a uniform block's is one vector gather; x's three components are
 // three of the five loads of an entry. `umbra bake` prints a step's time
 // against a copy of G's bytes. The bake reads G in row blocks instead
-// (gather_blocks.comp, about 5 times faster here: benches/solve.rs), or
+// (gather_blocks.comp, 4 to 5 times faster here: benches/solve.rs), or
 // in packets (gather_packets.comp); this CSR gather is the packets'
 // fallback past 65536 macroelements and the bench's baseline.
 // Oracle: src/radiosity/solve.rs's CPU iteration.

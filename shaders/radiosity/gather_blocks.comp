@@ -6,10 +6,14 @@
 // s loads column s and its x (one gather each for the 8), and every lane
 // takes the 8 x by shuffles from lanes 0 to 7, so a row pays for its own
 // weights only, two RGBA32F texels a chunk. Shuffles, not broadcasts:
-// on llvmpipe 22.3 a shuffle from a constant lane is cheap where the same
-// step with broadcasts took 3.1 times as long (5.9 against 1.9 ms on the
-// Cornell box), and a load at one address for all lanes is still a
-// gather, so x is not loaded by every lane.
+// on llvmpipe 22.3 this step with subgroupBroadcast in place of
+// subgroupShuffle took 3.1 times as long (5.9 against 1.9 ms on the
+// Cornell box in benches/solve.rs, measured once by swapping the two).
+// Nor does every lane load each x: a load at one address for all lanes
+// is still a gather there. The workgroup is 8 subgroups of 8 lanes
+// (solve.rs takes this kernel only where subgroups are 8 lanes), and
+// every lane of a subgroup runs its block's whole loop, so the shuffles
+// always find their lanes active.
 // Oracle: src/radiosity/solve.rs's CPU iteration (tests/radiosity.rs).
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_shuffle : require

@@ -1,29 +1,32 @@
 //! G in row blocks (lecture section 51.6, the solve's G x): the GPU-built
 //! CSR (`matrix.rs`) repacked once into blocks of 8 consecutive rows, each
-//! the union of its rows' columns in chunks of four, with per chunk and
-//! row the row's four weights (0 where it has no entry there): a dense
-//! 8-row slab over the block's columns (shaders/radiosity/blocks.glsl
-//! builds it, gather_blocks.comp reads it; the oracles keep reading the
-//! CSR). Neighbouring elements see nearly the same macroelements, so the
-//! union is little more than each row: `Blocks::fill` says how much.
+//! the union of its rows' columns in chunks of 8, with per chunk and row
+//! the row's 8 weights (0 where it has no entry there): a dense 8-row slab
+//! over the block's columns (shaders/radiosity/blocks.glsl builds it,
+//! gather_blocks.comp reads it; the oracles keep reading the CSR).
+//! Neighbouring elements see nearly the same macroelements, so the union
+//! is little more than each row: `Blocks::fill` says how much.
 //!
-//! Why: a workgroup takes a block, an invocation a row, so a chunk's
-//! columns and their x are one address for the whole workgroup, which
-//! llvmpipe loads once for its 8 lanes, where the packets' per-lane
-//! columns (`packets.rs`) cost a gather for the columns and four for x.
-//! Here only the weights are gathered, one RGBA32F texel per row and
-//! chunk. Columns are u32, so m is unbounded.
+//! Why: a subgroup of 8 lanes takes a block, a lane a row. Lane s gathers
+//! a chunk's column s and its x, and the lanes share the 8 x by shuffles,
+//! so a row pays for its own weights only (two RGBA32F texels a chunk):
+//! four gathers for 64 slots, where packets (`packets.rs`) cost six for a
+//! row's four entries (the columns, the weights and four of x). Columns
+//! are u32, so m is bounded only by x's image (4096 ×
+//! `maxImageDimension2D` macroelements).
 //!
 //! The build counts each block's chunks (blocks_count.comp), reads the
 //! counts back, cuts the blocks into pages that fit an image (a page is a
 //! run of whole blocks within one page of G) and writes each page's chunks
-//! from their prefix sums (blocks.comp).
+//! from their prefix sums (blocks.comp). Both need subgroups of 8 lanes
+//! (`Blocks::supported`).
 //!
 //! [`Blocks::copy_ms`] times a copy of the blocks as stored (the bytes a
-//! step reads: 16 bytes a row and chunk of weights, 16 a chunk of columns).
+//! step reads: 32 bytes a row and chunk of weights, 32 a chunk of
+//! columns, 4.5 bytes a slot).
 //!
 //! Oracle: tests/radiosity.rs: the solve on blocks, through many pages of
-//! G, against the CPU's f64 iteration on the CSR.
+//! G and of blocks, against the CPU's f64 iteration on the CSR.
 
 use super::matrix::Matrix;
 use super::packets::PACKET_ROW;
@@ -39,16 +42,20 @@ use gpu_allocator::MemoryLocation;
 use std::ops::Range;
 use std::sync::Arc;
 
-/// Rows a block (`ROWS` in shaders/radiosity/blocks.glsl, the gather's
-/// workgroup).
+/// Rows a block (`ROWS` in shaders/radiosity/blocks.glsl: a subgroup's
+/// lanes; the build's and the gather's workgroups hold 8 blocks).
 pub const BLOCK_ROWS: usize = 8;
 
-/// Columns a chunk (`CHUNK` in shaders/radiosity/blocks.glsl).
+/// Columns a chunk (8 in shaders/radiosity/blocks.glsl).
 const CHUNK: u64 = 8;
 
-/// The most chunks a page of blocks holds: 8 weight texels a chunk within
-/// an image of `PACKET_ROW` by at most 16384 texels (1 GiB), columns
-/// within a storage buffer's range.
+/// The invocations of the build's and the gather's workgroups (their
+/// `local_size_x`): 8 blocks of `BLOCK_ROWS`.
+pub const WORKGROUP: u32 = 64;
+
+/// The most chunks a page of blocks holds: 16 weight texels a chunk (two a
+/// row) within an image of `PACKET_ROW` by at most 16384 texels (1 GiB);
+/// the columns' image (8 texels a chunk) is then half as high.
 fn page_chunks(ctx: &Context) -> u64 {
     let limits = unsafe { ctx.instance.get_physical_device_properties(ctx.physical) }.limits;
     let rows = u64::from(limits.max_image_dimension2_d.min(16384));
@@ -71,7 +78,25 @@ pub struct Blocks {
 }
 
 impl Blocks {
-    /// Repack `g` (an invocation a block), in pages as large as the device
+    /// Whether the device's compute subgroups are 8 lanes with arithmetic
+    /// and shuffles, which the build (a block's merge) and the gather
+    /// take for a block's rows: lavapipe's are. Their pipelines require
+    /// full subgroups, so a workgroup of 64 is 8 subgroups of 8 (which
+    /// needs 64 to be a multiple of the device's largest subgroup).
+    pub fn supported(ctx: &Context) -> bool {
+        let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
+        let mut sizes = vk::PhysicalDeviceSubgroupSizeControlProperties::default();
+        let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups).push_next(&mut sizes);
+        unsafe { ctx.instance.get_physical_device_properties2(ctx.physical, &mut properties) };
+        let operations = vk::SubgroupFeatureFlags::ARITHMETIC | vk::SubgroupFeatureFlags::SHUFFLE;
+        subgroups.subgroup_size == 8
+            && sizes.max_subgroup_size > 0
+            && WORKGROUP.is_multiple_of(sizes.max_subgroup_size)
+            && subgroups.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
+            && subgroups.supported_operations.contains(operations)
+    }
+
+    /// Repack `g` (a subgroup a block), in pages as large as the device
     /// allows.
     pub fn new(ctx: &Arc<Context>, g: &Matrix) -> Result<Blocks, BakeError> {
         Self::in_pages_of(ctx, g, page_chunks(ctx))
@@ -81,9 +106,20 @@ impl Blocks {
     /// device allows; tests take fewer, to have several pages of blocks in
     /// one page of G).
     pub fn in_pages_of(ctx: &Arc<Context>, g: &Matrix, limit: u64) -> Result<Blocks, BakeError> {
+        if !Self::supported(ctx) {
+            return Err(BakeError::Options(format!(
+                "G's row blocks need compute subgroups of 8 lanes with arithmetic and shuffles, which {} lacks: the solve reads packets there",
+                ctx.info.name
+            )));
+        }
         let limit = limit.min(page_chunks(ctx));
-        let count = Pipeline::compute(ctx, "radiosity: G's blocks counted", &shaders::RADIOSITY_BLOCKS_COUNT_COMP)?;
-        let write = Pipeline::compute(ctx, "radiosity: G into blocks", &shaders::RADIOSITY_BLOCKS_COMP)?;
+        let count = Pipeline::compute_full_subgroups(
+            ctx,
+            "radiosity: G's blocks counted",
+            &shaders::RADIOSITY_BLOCKS_COUNT_COMP,
+        )?;
+        let write = Pipeline::compute_full_subgroups(ctx, "radiosity: G into blocks", &shaders::RADIOSITY_BLOCKS_COMP)?;
+        debug_assert!([&count, &write].iter().all(|p| p.workgroup_size()[0] == WORKGROUP));
         let blocks_of = |rows: &Range<usize>| rows.len().div_ceil(BLOCK_ROWS);
         let total: usize = g.pages.iter().map(|p| blocks_of(&p.rows)).sum();
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
@@ -104,7 +140,7 @@ impl Blocks {
                     .read(value)
                     .write(out)
                     .constants(&of_u32(&[csr.rows.start as u32, csr.rows.len() as u32, csr.base, slot]))
-                    .dispatch([blocks, 1, 1]);
+                    .dispatch_groups([blocks.div_ceil(8), 1, 1]);
                 slot += blocks;
             }
             graph.execute(ctx)?;
@@ -172,7 +208,7 @@ impl Blocks {
                 .write(weights)
                 .write(columns)
                 .constants(&of_u32(&[rows.start as u32, rows.len() as u32, csr.base, 0]))
-                .dispatch([blocks_of(rows) as u32, 1, 1]);
+                .dispatch_groups([(blocks_of(rows) as u32).div_ceil(8), 1, 1]);
         }
         graph.execute(ctx)?;
         Ok(Blocks { pages })

@@ -88,8 +88,9 @@ pub enum Kernel {
     /// the solve takes `Csr`.
     Packets,
     /// Row blocks (`blocks.rs`): a subgroup of 8 lanes a block of 8 rows,
-    /// x in an RGBA32F image; where subgroups are not 8 lanes with
-    /// shuffles in compute the solver takes `Packets`.
+    /// x in an RGBA32F image; where `Blocks::supported` says no (subgroups
+    /// not of 8 lanes with arithmetic and shuffles) the solver takes
+    /// `Packets`.
     Blocks,
 }
 
@@ -117,14 +118,18 @@ impl Solver {
 
     pub fn with_kernel(ctx: &Arc<Context>, kernel: Kernel) -> Result<Solver, BakeError> {
         let kernel = match kernel {
-            Kernel::Blocks if !eight_lane_shuffles(ctx) => Kernel::Packets,
+            Kernel::Blocks if !Blocks::supported(ctx) => Kernel::Packets,
             k => k,
         };
         let compute = |name: &str, shader| Pipeline::compute(ctx, name, shader);
         let gather_repacked = match kernel {
             Kernel::Csr => None,
             Kernel::Packets => Some(compute("radiosity: G x on packets", &shaders::RADIOSITY_GATHER_PACKETS_COMP)?),
-            Kernel::Blocks => Some(compute("radiosity: G x on blocks", &shaders::RADIOSITY_GATHER_BLOCKS_COMP)?),
+            Kernel::Blocks => Some(Pipeline::compute_full_subgroups(
+                ctx,
+                "radiosity: G x on blocks",
+                &shaders::RADIOSITY_GATHER_BLOCKS_COMP,
+            )?),
         };
         let average_image = match kernel {
             Kernel::Csr => None,
@@ -143,7 +148,7 @@ impl Solver {
     }
 
     /// The kernel this solver runs where G fits it: the one asked for, or
-    /// packets where subgroups are not 8 lanes with shuffles.
+    /// packets where the device cannot run row blocks.
     pub fn kernel(&self) -> Kernel {
         self.kernel
     }
@@ -396,21 +401,10 @@ fn declare_gather<'a>(
             .constants(&of_u32(&push));
         match kernel {
             // 8 blocks of 8 rows a workgroup (gather_blocks.comp).
-            Kernel::Blocks => pass.dispatch_groups([rows.div_ceil(64), 1, 1]),
+            Kernel::Blocks => pass.dispatch_groups([rows.div_ceil(super::blocks::WORKGROUP), 1, 1]),
             _ => pass.dispatch([rows, 1, 1]),
         }
     }
-}
-
-/// Whether the device's compute subgroups are 8 lanes with shuffles (a
-/// block's rows in gather_blocks.comp: lavapipe's are).
-fn eight_lane_shuffles(ctx: &Context) -> bool {
-    let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
-    let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
-    unsafe { ctx.instance.get_physical_device_properties2(ctx.physical, &mut properties) };
-    subgroups.subgroup_size == 8
-        && subgroups.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
-        && subgroups.supported_operations.contains(vk::SubgroupFeatureFlags::SHUFFLE)
 }
 
 /// Whether x fits the gather's uniform block on this device.

@@ -226,7 +226,13 @@ impl Context {
         let queue_info =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let mut f12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
-        let mut f13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        // Full subgroups (which Vulkan 1.3 requires devices to offer) for
+        // kernels whose lanes are rows of a block (radiosity/blocks.rs).
+        let mut f13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true)
+            .subgroup_size_control(true)
+            .compute_full_subgroups(true);
         let extensions: Vec<*const c_char> =
             if partial.surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { Vec::new() };
         let core = vk::PhysicalDeviceFeatures::default()

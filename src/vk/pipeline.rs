@@ -390,12 +390,30 @@ impl Pipeline {
 
     /// A compute pipeline.
     pub fn compute(ctx: &Arc<Context>, name: &str, shader: &Shader) -> Result<Pipeline, Error> {
+        Self::compute_with(ctx, name, shader, vk::PipelineShaderStageCreateFlags::empty())
+    }
+
+    /// A compute pipeline whose workgroups come in full subgroups
+    /// (`REQUIRE_FULL_SUBGROUPS`: its workgroup's width a multiple of the
+    /// device's largest subgroup), for shaders that take a subgroup's lanes
+    /// as the rows of a block.
+    pub fn compute_full_subgroups(ctx: &Arc<Context>, name: &str, shader: &Shader) -> Result<Pipeline, Error> {
+        Self::compute_with(ctx, name, shader, vk::PipelineShaderStageCreateFlags::REQUIRE_FULL_SUBGROUPS)
+    }
+
+    fn compute_with(
+        ctx: &Arc<Context>,
+        name: &str,
+        shader: &Shader,
+        flags: vk::PipelineShaderStageCreateFlags,
+    ) -> Result<Pipeline, Error> {
         if shader.reflection.stage != Stage::Compute {
             return Err(Error::Mismatch(format!("{} is not a compute shader", shader.name)));
         }
         let layout = PipelineLayout::new(ctx, name, &[shader])?;
         let module = ShaderModule::new(ctx, shader)?;
         let stage = vk::PipelineShaderStageCreateInfo::default()
+            .flags(flags)
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module.raw)
             .name(c"main");
