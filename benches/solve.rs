@@ -18,7 +18,7 @@ mod common;
 
 use common::median;
 use umbra::radiosity::bake::BakeOptions;
-use umbra::radiosity::blocks::Blocks;
+use umbra::radiosity::blocks::{Blocks, MIN_FILL};
 use umbra::radiosity::matrix::Matrix;
 use umbra::radiosity::packets::Packets;
 use umbra::radiosity::solve::{averaging_rows, Kernel, Solver};
@@ -38,16 +38,19 @@ fn main() {
     macroelements::on_gpu(&ctx, &atlas, &mut elements, options.macro_size).expect("macroelements");
     let form_factors = FormFactors::new(&ctx, &atlas, &elements, options.hemicube()).expect("form factors");
     let (mut g, _) = form_factors.matrix(options.block, Matrix::page_entries(&ctx), &mut |_| {}).expect("G");
+    let packed = std::time::Instant::now();
     g.packets = Some(Packets::new(&ctx, &g).expect("packets"));
+    let packed = packed.elapsed().as_secs_f64() * 1e3;
     let built = std::time::Instant::now();
-    g.blocks = Some(Blocks::new(&ctx, &g).expect("blocks"));
+    g.blocks = Some(Blocks::in_pages_of(&ctx, &g, u64::MAX).expect("blocks"));
     let built = built.elapsed().as_secs_f64() * 1e3;
     let le = emission::emission_on_gpu(&ctx, &scene, &atlas, &elements, options.shadowed).expect("L_e");
     let c: Vec<glam::DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
     let a = averaging_rows(&elements);
     let kernels = [
         ("CSR (before)", Kernel::Csr),
-        ("packets, an invocation a row", Kernel::Packets),
+        ("packets, an invocation a row", Kernel::Packets { subgroup: false }),
+        ("packets, 8 lanes a row", Kernel::Packets { subgroup: true }),
         ("row blocks, 8 lanes a block", Kernel::Blocks),
     ];
     let solvers: Vec<Solver> = kernels.iter().map(|k| Solver::with_kernel(&ctx, k.1).expect("solver")).collect();
@@ -63,13 +66,13 @@ fn main() {
             let csr_copy = g.copy_ms(&ctx).expect("copy");
             let own_copy = match solver.kernel() {
                 Kernel::Csr => csr_copy,
-                Kernel::Packets => packets.copy_ms(&ctx).expect("copy"),
+                Kernel::Packets { .. } => packets.copy_ms(&ctx).expect("copy"),
                 Kernel::Blocks => blocks.copy_ms(&ctx).expect("copy"),
             };
             csr_copies.push(csr_copy);
             match solver.kernel() {
                 Kernel::Csr => {}
-                Kernel::Packets => packet_copies.push(own_copy),
+                Kernel::Packets { .. } => packet_copies.push(own_copy),
                 Kernel::Blocks => block_copies.push(own_copy),
             }
             let s = solver.solve(&ctx, (&g, &a), (&le, &c), STEPS, None).expect("solve");
@@ -91,8 +94,9 @@ fn main() {
         g.nonzeros()
     );
     println!(
-        "row blocks: {:.1}% of their slots hold an entry; built in {built:.0} ms",
-        100.0 * blocks.fill(g.nonzeros())
+        "row blocks: {:.1}% of their slots hold an entry (the bake reads them from {:.0}%); built in {built:.0} ms (packets in {packed:.0} ms)",
+        100.0 * blocks.fill(g.nonzeros()),
+        100.0 * MIN_FILL
     );
     println!(
         "copy of the CSR's columns and values: {csr_copy:.2} ms; of the packets as stored: {packet_copy:.2} ms; of the row blocks as stored: {block_copy:.2} ms"
@@ -103,7 +107,7 @@ fn main() {
     );
     for (((label, asked), solver), (r, w)) in kernels.iter().zip(&solvers).zip(rounds.into_iter().zip(worst)) {
         let m: [f64; 4] = std::array::from_fn(|k| median(r.iter().map(|x| x[k]).collect()));
-        // Where subgroups are not 8 lanes with shuffles, blocks run as packets.
+        // Where the device cannot run a kernel its solver runs another.
         let label = match solver.kernel() == *asked {
             true => label.to_string(),
             false => format!("{label} (ran as {:?})", solver.kernel()),

@@ -101,12 +101,12 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         ctx.info.name
     );
     println!(
-        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | iterations s | texture s | step ms | copy of G ms | copy of G as read ms | residual |"
+        "| n | m | w × h | charts | packing | nonzeros of G | density | t_prep s | t_G s | t_draw s | t_solve s | L_e s | direct light | repack s | iterations s | texture s | step ms | copy of G ms | copy of G as read ms | block fill | residual |"
     );
-    println!("|{}", " --- |".repeat(19));
+    println!("|{}", " --- |".repeat(21));
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.3} | {:.2} | {:.2} | {:.2} | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.2} | {:.3} | {:.2} | {:.2} | {:.2} | {:.1}% | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
         b.atlas.charts.len(),
@@ -118,11 +118,13 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         t.solve,
         t.emission,
         if options.shadowed { "shadowed" } else { "unshadowed" },
+        t.repack,
         t.iterations,
         t.texture,
         t.step_ms,
         t.copy_ms,
         t.repacked_copy_ms,
+        100.0 * t.block_fill,
         b.solution.residuals.last().copied().unwrap_or(0.0),
         options.iterations
     );

@@ -354,11 +354,17 @@ fn macroelements_numbered_on_the_gpu_are_the_cpus() {
 /// … (those of i / 4) and four its own, and the first repeated, out of
 /// column order (so the row blocks' merge meets shared heads, unsorted
 /// rows and a column twice), summing to 2.7 (below π: a closed room's
-/// rows sum to π). Each kernel's solve against the CPU's f64 iteration;
-/// returns what each ran.
-fn made_up_solve_agrees_with_the_cpu(n: usize, kernels: &[umbra::radiosity::solve::Kernel]) -> Vec<String> {
+/// rows sum to π). Each kernel's solve against the CPU's f64 iteration
+/// (with `forced`, row blocks built whatever their fill, which is low
+/// here); returns the kernel each ran.
+fn made_up_solve_agrees_with_the_cpu(
+    n: usize,
+    kernels: &[umbra::radiosity::solve::Kernel],
+    forced: bool,
+) -> Vec<umbra::radiosity::solve::Kernel> {
+    use umbra::radiosity::blocks::Blocks;
     use umbra::radiosity::matrix::{Matrix, Sparse};
-    use umbra::radiosity::solve::{iterate_on_cpu, Solver};
+    use umbra::radiosity::solve::{iterate_on_cpu, Kernel, Solver};
     let a = Sparse::from_rows(&(0..n).map(|j| vec![(j as u32, 1.0)]).collect::<Vec<Row>>());
     let rows: Vec<Row> = (0..n)
         .map(|i| {
@@ -378,19 +384,22 @@ fn made_up_solve_agrees_with_the_cpu(n: usize, kernels: &[umbra::radiosity::solv
     assert!(cpu.iter().filter(|l| l.x > 0.0).count() > n / 2, "the light reaches too few elements");
     let mut ran = Vec::new();
     for &kernel in kernels {
-        let (solution, kernel) = common::with_gpu(|ctx| {
+        let solution = common::with_gpu(|ctx| {
             let solver = Solver::with_kernel(ctx, kernel).unwrap();
-            let gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
-            let kernel = solver.kernel_for(ctx, &gpu_g, n);
-            (solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap(), kernel)
+            let mut gpu_g = Matrix::upload(ctx, &g, u64::MAX).unwrap();
+            if forced && solver.kernel() == Kernel::Blocks {
+                gpu_g.blocks = Some(Blocks::in_pages_of(ctx, &gpu_g, u64::MAX).unwrap());
+            }
+            solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap()
         });
+        let kernel = solution.kernel;
         let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
         let worst = (0..n)
             .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
             .fold(0.0, f64::max);
         println!("{n} macroelements, {kernel:?}: GPU against CPU, worst relative difference {worst:.2e}");
         assert!(worst < 1e-5, "{kernel:?}: {worst}");
-        ran.push(format!("{kernel:?}"));
+        ran.push(kernel);
     }
     ran
 }
@@ -402,8 +411,12 @@ fn made_up_solve_agrees_with_the_cpu(n: usize, kernels: &[umbra::radiosity::solv
 fn the_solve_past_the_uniform_range_agrees_with_the_cpu() {
     use umbra::radiosity::solve::{Kernel, Solver, KERNEL, UNIFORM_X};
     let bakes = common::with_gpu(|ctx| Solver::new(ctx).unwrap().kernel());
-    let ran = made_up_solve_agrees_with_the_cpu(UNIFORM_X + 904, &[Kernel::Csr, KERNEL]);
-    assert_eq!(ran, [format!("{:?}", Kernel::Csr), format!("{bakes:?}")], "a solve did not take its solver's kernel");
+    let ran = made_up_solve_agrees_with_the_cpu(UNIFORM_X + 904, &[Kernel::Csr, KERNEL], true);
+    assert_eq!(ran, [Kernel::Csr, bakes], "a solve did not take its solver's kernel");
+    // Left to itself, the bake's solver finds row blocks of this G too
+    // empty (four of its rows' eight columns shared) and reads packets.
+    let fallback = if bakes == Kernel::Blocks { Kernel::Packets { subgroup: true } } else { bakes };
+    assert_eq!(made_up_solve_agrees_with_the_cpu(UNIFORM_X + 904, &[KERNEL], false), [fallback]);
 }
 
 /// Packets hold columns in u16: up to 65,536 macroelements they run, past
@@ -415,12 +428,12 @@ fn the_solve_on_both_sides_of_the_packets_u16_columns_agrees_with_the_cpu() {
     use umbra::radiosity::solve::{Kernel, Solver, KERNEL};
     // Where the device cannot run row blocks the bake's solver reads
     // packets, and so the CSR past the u16 columns.
-    let bakes = common::with_gpu(|ctx| Solver::new(ctx).unwrap().kernel());
+    let asked = Kernel::Packets { subgroup: true };
+    let (packets, bakes) =
+        common::with_gpu(|ctx| (Solver::with_kernel(ctx, asked).unwrap().kernel(), Solver::new(ctx).unwrap().kernel()));
     let past = if bakes == Kernel::Blocks { Kernel::Blocks } else { Kernel::Csr };
-    let ran = made_up_solve_agrees_with_the_cpu(MAX_COLUMNS, &[Kernel::Packets, KERNEL]);
-    assert_eq!(ran, [format!("{:?}", Kernel::Packets), format!("{bakes:?}")]);
-    let ran = made_up_solve_agrees_with_the_cpu(MAX_COLUMNS + 1, &[Kernel::Packets, KERNEL]);
-    assert_eq!(ran, [format!("{:?}", Kernel::Csr), format!("{past:?}")]);
+    assert_eq!(made_up_solve_agrees_with_the_cpu(MAX_COLUMNS, &[asked, KERNEL], true), [packets, bakes]);
+    assert_eq!(made_up_solve_agrees_with_the_cpu(MAX_COLUMNS + 1, &[asked, KERNEL], true), [Kernel::Csr, past]);
 }
 
 /// The Neumann series on the GPU against the same iteration in f64, and
@@ -442,13 +455,13 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     // Sixteen steps: beyond, the residual reaches f32's rounding of L (1e-7).
     let iterations = 16;
     // G in pages of at most 1000 entries: a dispatch per page. The bake's
-    // kernel (row blocks), again with G's pages cut into pages of blocks of
-    // at most 20 chunks, packets (its fallback where subgroups are not 8
-    // lanes), and the CSR's, x in a uniform block.
-    let others = [Kernel::Blocks, Kernel::Packets, Kernel::Csr];
-    let (solution, others, unreflected, pages, read_back, bakes) = common::with_gpu(|ctx| {
+    // solver (row blocks, or packets where they would not pay), row blocks
+    // whatever their fill with G's pages cut into pages of blocks of at
+    // most 20 chunks, packets a subgroup a row and an invocation a row
+    // (the fallbacks), and the CSR's, x in a uniform block.
+    let others = [Kernel::Blocks, Kernel::Packets { subgroup: true }, Kernel::Packets { subgroup: false }, Kernel::Csr];
+    let (solution, others, unreflected, pages, read_back) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
-        let bakes = solver.kernel();
         let mut gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
         if Blocks::supported(ctx) {
@@ -459,10 +472,10 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
         }
         let others = others.map(|k| {
             let other = Solver::with_kernel(ctx, k).unwrap();
-            (other.kernel(), other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap())
+            other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap()
         });
         let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
-        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap(), bakes)
+        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
     });
     println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
     assert!(pages > 10, "{pages} pages");
@@ -473,7 +486,8 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     assert!(r[iterations - 1] < 1e-4 * r[0], "{} after {iterations} steps from {}", r[iterations - 1], r[0]);
     let (cpu, cpu_e) = iterate_on_cpu((&g, &a), &emitted, &reflectance, iterations);
     let rel = |a: glam::DVec3, b: glam::DVec3| (a - b).abs().max_element() / b.abs().max_element().max(1e-6);
-    for (kernel, solution) in std::iter::once((bakes, &solution)).chain(others.iter().map(|(k, s)| (*k, s))) {
+    for solution in std::iter::once(&solution).chain(&others) {
+        let kernel = solution.kernel;
         let worst = (0..cpu.len())
             .map(|i| rel(solution.radiance[i], cpu[i]).max(rel(solution.irradiance[i], cpu_e[i])))
             .fold(0.0, f64::max);

@@ -7,7 +7,9 @@
 // the rows' heads (subgroupMin) and moves on every head holding it, so
 // each entry lands once in a slot of its own column (rows in column order,
 // as scatter.comp writes them, give the union; unsorted rows or a column
-// twice only waste slots). COUNT: each block's chunks into `chunks`; else
+// twice only waste slots). COUNT: each counted block's chunks and entries
+// into `chunks` (every block, or every `counting.x`th for an estimate of the
+// fill, `Blocks::new`); else
 // the chunks themselves, from the block's first chunk (the prefix sum of
 // the counts, relative to the page of blocks): row l's weights of chunk q
 // into an RGBA32F image at texels 16 q + l (its first four columns) and
@@ -32,6 +34,7 @@ layout(set = 0, binding = 5, r32ui) writeonly uniform uimage2D columns;
 #endif
 layout(push_constant) uniform Page {
     uvec4 page; // x: the blocks' first row, y: their rows, z: the G page's first offset, w: the first block's count slot
+    uvec4 counting; // x: the stride between the blocks counted (COUNT)
 } p;
 #ifndef COUNT
 // Chunk q's texels of row l (its weights) and of column l (its column).
@@ -45,6 +48,10 @@ void main() {
     // Block b of the page, by the subgroup's own numbering: the whole
     // subgroup takes the same branches, so every lane reaches subgroupMin.
     uint b = gl_WorkGroupID.x * 8u + gl_SubgroupID;
+#ifdef COUNT
+    uint slot = p.page.w + b;
+    b *= p.counting.x;
+#endif
     uint l = gl_SubgroupInvocationID;
     if (b * ROWS >= p.page.y) {
         return;
@@ -57,9 +64,13 @@ void main() {
         end = g_start.start[p.page.x + r + 1u] - p.page.z;
     }
     uint k = 0u;
-#ifndef COUNT
+#ifdef COUNT
+    uint entries_of_row = end - head;
+#else
+    // The chunk's weights so far shift in from the end (a register move,
+    // where an index into them would be a store to memory on llvmpipe).
     uint q = first.chunk[b];
-    vec4 w[2];
+    vec4 w[2] = vec4[2](vec4(0.0), vec4(0.0));
     uint mine = 0u;
 #endif
     while (true) {
@@ -77,7 +88,7 @@ void main() {
         if (here) {
             v = g_value.value[head];
         }
-        w[(k >> 2) & 1u][k & 3u] = v;
+        w = vec4[2](vec4(w[0].yzw, w[1].x), vec4(w[1].yzw, v));
         if ((k & 7u) == l) {
             mine = least;
         }
@@ -90,18 +101,17 @@ void main() {
         k += 1u;
     }
 #ifdef COUNT
+    uint entries = subgroupAdd(entries_of_row);
     if (l == 0u) {
-        counts.chunks[p.page.w + b] = (k + 7u) >> 3;
+        counts.chunks[2u * slot] = (k + 7u) >> 3;
+        counts.chunks[2u * slot + 1u] = entries;
     }
 #else
     if ((k & 7u) != 0u) {
         for (uint s = k & 7u; s < 8u; ++s) {
-            w[s >> 2][s & 3u] = 0.0;
-            if (s == l) {
-                mine = 0u;
-            }
+            w = vec4[2](vec4(w[0].yzw, w[1].x), vec4(w[1].yzw, 0.0));
         }
-        store(q, l, w, mine);
+        store(q, l, w, l < (k & 7u) ? mine : 0u);
     }
 #endif
 }

@@ -26,13 +26,11 @@
 //! CPU reference through the same lightmap.
 
 use super::atlas::{self, Atlas};
-use super::blocks::Blocks;
 use super::elements::Elements;
 use super::form_factors::{FormFactors, MAX_BLOCK, MAX_RESOLUTION};
 use super::hemicube::Hemicube;
 use super::matrix::Matrix;
-use super::packets::Packets;
-use super::solve::{averaging_rows, Kernel, Solution, Solver, Texels};
+use super::solve::{averaging_rows, Solution, Solver, Texels};
 use super::BakeError;
 use crate::scene::Scene;
 use crate::vk::Context;
@@ -119,10 +117,12 @@ pub struct BakeTimes {
     pub g: f64,
     /// Of which the hemicube raster passes, GPU time.
     pub draw: f64,
-    /// The solve, wall time, and its parts (the iterations' wall time less
-    /// the lightmap passes' GPU time, which is `texture`).
+    /// The solve, wall time, and its parts (G repacked for the step, in
+    /// blocks or packets; the iterations' wall time less the lightmap
+    /// passes' GPU time, which is `texture`).
     pub solve: f64,
     pub emission: f64,
+    pub repack: f64,
     pub iterations: f64,
     pub texture: f64,
     /// GPU milliseconds of a step of the solve, and of a copy of G's
@@ -132,6 +132,9 @@ pub struct BakeTimes {
     pub step_ms: f64,
     pub copy_ms: f64,
     pub repacked_copy_ms: f64,
+    /// The share of the row blocks' slots that hold an entry (0 where the
+    /// solve reads packets or the CSR).
+    pub block_fill: f64,
 }
 
 /// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
@@ -316,11 +319,9 @@ pub fn bake_refining(
     let iterations_start = Instant::now();
     let texels = Texels { width: atlas.width, height: atlas.height, element: &elements.texel_element };
     let solver = Solver::new(ctx)?;
-    match solver.kernel_for(ctx, &g, elements.macroelements) {
-        Kernel::Blocks => g.blocks = Some(Blocks::new(ctx, &g)?),
-        Kernel::Packets => g.packets = Some(Packets::new(ctx, &g)?),
-        Kernel::Csr => {}
-    }
+    let repack_start = Instant::now();
+    solver.repack(ctx, &g, elements.macroelements)?.store(&mut g);
+    let repack = repack_start.elapsed().as_secs_f64();
     let (matrices, vectors) = ((&g, &averaging_rows(&elements)), (&le[..], &reflectance[..]));
     let seams = if options.stitched { super::stitch::seam_points(scene, &atlas) } else { Vec::new() };
     let finished = |mut texels: Vec<[f32; 4]>| {
@@ -336,7 +337,7 @@ pub fn bake_refining(
     }
     let mut solution = solver.solve(ctx, matrices, vectors, options.iterations, Some(texels))?;
     let texture = solution.texture_ms / 1000.0;
-    let iterations = iterations_start.elapsed().as_secs_f64() - texture;
+    let iterations = iterations_start.elapsed().as_secs_f64() - texture - repack;
     progress("solve", 1.0);
     let solve = start.elapsed().as_secs_f64();
     let copy_ms = g.copy_ms(ctx)?;
@@ -355,11 +356,13 @@ pub fn bake_refining(
         draw,
         solve,
         emission: emission_time,
+        repack,
         iterations,
         texture,
         step_ms: solution.step_ms,
         copy_ms,
         repacked_copy_ms,
+        block_fill: g.blocks.as_ref().map_or(0.0, |b| b.fill(g.nonzeros())),
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }

@@ -49,6 +49,20 @@ pub const BLOCK_ROWS: usize = 8;
 /// Columns a chunk (8 in shaders/radiosity/blocks.glsl).
 const CHUNK: u64 = 8;
 
+/// The least share of the slots holding an entry at which the solve reads
+/// blocks rather than packets: below it the blocks' bytes a step (4.5 a
+/// slot, 7.5 an entry at 0.6) outgrow the packets' (6 an entry), and their
+/// build (two merges) outweighs what the steps save. Measured on the
+/// Cornell box (`umbra bake cornell --hemicube 36 --macro 4`): at 5118
+/// elements a fill of 0.72 and a step 0.75 of the packets'; at 98,667
+/// elements 0.56, a step 0.8 of theirs but t_solve 6.2 s against 5.9; at
+/// 170,684 elements 0.45, a step 1.48 of theirs.
+pub const MIN_FILL: f64 = 0.6;
+
+/// Every how manyth block `Blocks::new` counts for its estimate of the
+/// fill.
+const SAMPLE: usize = 16;
+
 /// The invocations of the build's and the gather's workgroups (their
 /// `local_size_x`): 8 blocks of `BLOCK_ROWS`.
 pub const WORKGROUP: u32 = 64;
@@ -97,55 +111,30 @@ impl Blocks {
     }
 
     /// Repack `g` (a subgroup a block), in pages as large as the device
-    /// allows.
-    pub fn new(ctx: &Arc<Context>, g: &Matrix) -> Result<Blocks, BakeError> {
-        Self::in_pages_of(ctx, g, page_chunks(ctx))
+    /// allows, where it pays: where an estimate of the fill from every
+    /// `SAMPLE`th block is at least `MIN_FILL`; else `None` (the solve
+    /// reads packets).
+    pub fn new(ctx: &Arc<Context>, g: &Matrix) -> Result<Option<Blocks>, BakeError> {
+        let sampled = count(ctx, g, SAMPLE)?;
+        let (entries, chunks) =
+            sampled.iter().fold((0u64, 0u64), |(e, c), s| (e + u64::from(s[1]), c + u64::from(s[0])));
+        let slots = CHUNK * BLOCK_ROWS as u64 * chunks;
+        if slots == 0 || (entries as f64) < MIN_FILL * slots as f64 {
+            return Ok(None);
+        }
+        Self::in_pages_of(ctx, g, page_chunks(ctx)).map(Some)
     }
 
     /// Repack `g` in pages of at most `limit` chunks (at most what the
     /// device allows; tests take fewer, to have several pages of blocks in
-    /// one page of G).
+    /// one page of G), whatever the fill.
     pub fn in_pages_of(ctx: &Arc<Context>, g: &Matrix, limit: u64) -> Result<Blocks, BakeError> {
-        if !Self::supported(ctx) {
-            return Err(BakeError::Options(format!(
-                "G's row blocks need compute subgroups of 8 lanes with arithmetic and shuffles, which {} lacks: the solve reads packets there",
-                ctx.info.name
-            )));
-        }
         let limit = limit.min(page_chunks(ctx));
-        let count = Pipeline::compute_full_subgroups(
-            ctx,
-            "radiosity: G's blocks counted",
-            &shaders::RADIOSITY_BLOCKS_COUNT_COMP,
-        )?;
         let write = Pipeline::compute_full_subgroups(ctx, "radiosity: G into blocks", &shaders::RADIOSITY_BLOCKS_COMP)?;
-        debug_assert!([&count, &write].iter().all(|p| p.workgroup_size()[0] == WORKGROUP));
-        let blocks_of = |rows: &Range<usize>| rows.len().div_ceil(BLOCK_ROWS);
-        let total: usize = g.pages.iter().map(|p| blocks_of(&p.rows)).sum();
-        let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
-        let mut counts = Buffer::new(ctx, "G block chunks", 4 * total.max(1) as u64, usage, MemoryLocation::GpuToCpu)?;
+        debug_assert_eq!(write.workgroup_size()[0], WORKGROUP);
+        let counts = count(ctx, g, 1)?;
         let written = Some(g.written_by);
-        {
-            let mut graph = FrameGraph::new();
-            let start = graph.import_buffer(&g.start, written, None);
-            let out = graph.import_buffer(&counts, None, Some(Access::HostRead));
-            let mut slot = 0;
-            for (k, csr) in g.pages.iter().enumerate().filter(|(_, p)| !p.rows.is_empty()) {
-                let (column, value) =
-                    (graph.import_buffer(&csr.column, written, None), graph.import_buffer(&csr.value, written, None));
-                let blocks = blocks_of(&csr.rows) as u32;
-                (graph.compute_pass(&format!("radiosity: G page {k}'s blocks counted"), &count))
-                    .read(start)
-                    .read(column)
-                    .read(value)
-                    .write(out)
-                    .constants(&of_u32(&[csr.rows.start as u32, csr.rows.len() as u32, csr.base, slot]))
-                    .dispatch_groups([blocks.div_ceil(8), 1, 1]);
-                slot += blocks;
-            }
-            graph.execute(ctx)?;
-        }
-        let counts = counts.read()?;
+        let blocks_of = |rows: &Range<usize>| rows.len().div_ceil(BLOCK_ROWS);
         // Each page of G cut into pages of whole blocks within `limit`.
         let mut cuts: Vec<(usize, Range<usize>, Vec<u32>)> = Vec::new();
         let mut slot = 0;
@@ -153,7 +142,7 @@ impl Blocks {
             let mut first = vec![0u32];
             let mut start = csr.rows.start;
             for b in 0..blocks_of(&csr.rows) {
-                let chunks = u64::from(word(&counts, slot + b));
+                let chunks = u64::from(counts[slot + b][0]);
                 let row = csr.rows.start + b * BLOCK_ROWS;
                 if u64::from(*first.last().expect("a start")) + chunks > limit && row > start {
                     cuts.push((k, start..row, std::mem::replace(&mut first, vec![0])));
@@ -207,8 +196,8 @@ impl Blocks {
                 .read(first)
                 .write(weights)
                 .write(columns)
-                .constants(&of_u32(&[rows.start as u32, rows.len() as u32, csr.base, 0]))
-                .dispatch_groups([(blocks_of(rows) as u32).div_ceil(8), 1, 1]);
+                .constants(&of_u32(&[rows.start as u32, rows.len() as u32, csr.base, 0, 1, 0, 0, 0]))
+                .dispatch_groups([(blocks_of(rows) as u32).div_ceil(WORKGROUP / BLOCK_ROWS as u32), 1, 1]);
         }
         graph.execute(ctx)?;
         Ok(Blocks { pages })
@@ -253,4 +242,46 @@ impl Blocks {
         }
         Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
     }
+}
+
+/// Every `stride`th block's chunks and entries, of each page of G in turn
+/// (blocks_count.comp).
+fn count(ctx: &Arc<Context>, g: &Matrix, stride: usize) -> Result<Vec<[u32; 2]>, BakeError> {
+    if !Blocks::supported(ctx) {
+        return Err(BakeError::Options(format!(
+            "G's row blocks need compute subgroups of 8 lanes with arithmetic and shuffles, which {} lacks: the solve reads packets there",
+            ctx.info.name
+        )));
+    }
+    let pipeline =
+        Pipeline::compute_full_subgroups(ctx, "radiosity: G's blocks counted", &shaders::RADIOSITY_BLOCKS_COUNT_COMP)?;
+    debug_assert_eq!(pipeline.workgroup_size()[0], WORKGROUP);
+    let counted = |rows: &Range<usize>| rows.len().div_ceil(BLOCK_ROWS).div_ceil(stride);
+    let total: usize = g.pages.iter().map(|p| counted(&p.rows)).sum();
+    let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+    let mut out = Buffer::new(ctx, "G block chunks", 8 * total.max(1) as u64, usage, MemoryLocation::GpuToCpu)?;
+    let written = Some(g.written_by);
+    {
+        let mut graph = FrameGraph::new();
+        let start = graph.import_buffer(&g.start, written, None);
+        let counts = graph.import_buffer(&out, None, Some(Access::HostRead));
+        let mut slot = 0;
+        for (k, csr) in g.pages.iter().enumerate().filter(|(_, p)| !p.rows.is_empty()) {
+            let (column, value) =
+                (graph.import_buffer(&csr.column, written, None), graph.import_buffer(&csr.value, written, None));
+            let blocks = counted(&csr.rows) as u32;
+            let constants = [csr.rows.start as u32, csr.rows.len() as u32, csr.base, slot, stride as u32, 0, 0, 0];
+            (graph.compute_pass(&format!("radiosity: G page {k}'s blocks counted"), &pipeline))
+                .read(start)
+                .read(column)
+                .read(value)
+                .write(counts)
+                .constants(&of_u32(&constants))
+                .dispatch_groups([blocks.div_ceil(WORKGROUP / BLOCK_ROWS as u32), 1, 1]);
+            slot += blocks;
+        }
+        graph.execute(ctx)?;
+    }
+    let words = out.read()?;
+    Ok((0..total).map(|b| [word(&words, 2 * b), word(&words, 2 * b + 1)]).collect())
 }

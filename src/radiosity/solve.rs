@@ -66,6 +66,8 @@ pub struct Solution {
     pub texture_ms: f64,
     /// GPU milliseconds of a step (A L and G x), the mean over the steps.
     pub step_ms: f64,
+    /// The kernel the steps ran.
+    pub kernel: Kernel,
 }
 
 /// Where the lightmap's texels are: its size and each texel's element.
@@ -83,19 +85,54 @@ pub enum Kernel {
     /// The CSR, an invocation a row (the gather before packets), x in a
     /// uniform block where it fits (`UNIFORM_X`).
     Csr,
-    /// Packets (`packets.rs`), an invocation a row, x in an RGBA32F image;
-    /// where m is past the u16 columns or the pages past the packet images
-    /// the solve takes `Csr`.
-    Packets,
+    /// Packets (`packets.rs`), x in an RGBA32F image: with `subgroup` a
+    /// subgroup of 8 lanes a row (where the device's subgroups are 8 lanes
+    /// with arithmetic; else the solver takes an invocation a row). Past
+    /// the u16 columns or the packet images the solve reads the CSR.
+    Packets { subgroup: bool },
     /// Row blocks (`blocks.rs`): a subgroup of 8 lanes a block of 8 rows,
-    /// x in an RGBA32F image; where `Blocks::supported` says no (subgroups
-    /// not of 8 lanes with arithmetic and shuffles) the solver takes
-    /// `Packets`.
+    /// x in an RGBA32F image. Where `Blocks::supported` says no the solver
+    /// takes packets, and where blocks would hold too many empty slots
+    /// (`blocks::MIN_FILL`) the solve reads packets.
     Blocks,
 }
 
 /// The kernel the bake uses (the fastest in benches/solve.rs).
 pub const KERNEL: Kernel = Kernel::Blocks;
+
+/// G repacked for a solver's steps (`Solver::repack`).
+pub enum Repacked {
+    Csr,
+    Packets(Packets),
+    Blocks(Blocks),
+}
+
+impl Repacked {
+    /// Into `g`, where its later solves read it.
+    pub fn store(self, g: &mut Matrix) {
+        match self {
+            Repacked::Csr => {}
+            Repacked::Packets(p) => g.packets = Some(p),
+            Repacked::Blocks(b) => g.blocks = Some(b),
+        }
+    }
+
+    fn read(&self) -> Read<'_> {
+        match self {
+            Repacked::Csr => Read::Csr,
+            Repacked::Packets(p) => Read::Packets(p),
+            Repacked::Blocks(b) => Read::Blocks(b),
+        }
+    }
+}
+
+/// What a solve's steps read.
+#[derive(Clone, Copy)]
+enum Read<'g> {
+    Csr,
+    Packets(&'g Packets),
+    Blocks(&'g Blocks),
+}
 
 pub struct Solver {
     kernel: Kernel,
@@ -105,8 +142,12 @@ pub struct Solver {
     gather: Pipeline,
     /// The gather with x in a uniform block (`UNIFORM_X`).
     gather_uniform: Pipeline,
-    /// The gather on packets or blocks, for `Kernel::Packets` or `Blocks`.
-    gather_repacked: Option<Pipeline>,
+    /// The gather on packets (`Kernel::Packets`, and `Blocks` where blocks
+    /// would not pay), a subgroup a row where `subgroup_packets`.
+    gather_packets: Option<Pipeline>,
+    subgroup_packets: bool,
+    /// The gather on blocks, for `Kernel::Blocks`.
+    gather_blocks: Option<Pipeline>,
     texels: Pipeline,
     dilate: Pipeline,
 }
@@ -118,22 +159,35 @@ impl Solver {
 
     pub fn with_kernel(ctx: &Arc<Context>, kernel: Kernel) -> Result<Solver, BakeError> {
         let kernel = match kernel {
-            Kernel::Blocks if !Blocks::supported(ctx) => Kernel::Packets,
+            Kernel::Blocks if !Blocks::supported(ctx) => Kernel::Packets { subgroup: true },
             k => k,
         };
+        let kernel = match kernel {
+            Kernel::Packets { subgroup: true } if !eight_lane_subgroups(ctx) => Kernel::Packets { subgroup: false },
+            k => k,
+        };
+        let subgroup_packets = matches!(kernel, Kernel::Blocks | Kernel::Packets { subgroup: true });
         let compute = |name: &str, shader| Pipeline::compute(ctx, name, shader);
-        let gather_repacked = match kernel {
-            Kernel::Csr => None,
-            Kernel::Packets => Some(compute("radiosity: G x on packets", &shaders::RADIOSITY_GATHER_PACKETS_COMP)?),
+        let (average_image, gather_packets) = match (kernel, subgroup_packets) {
+            (Kernel::Csr, _) => (None, None),
+            (_, subgroup) => (
+                Some(compute("radiosity: A L into an image", &shaders::RADIOSITY_AVERAGE_IMAGE_COMP)?),
+                Some(match subgroup {
+                    true => compute(
+                        "radiosity: G x on packets, 8 lanes a row",
+                        &shaders::RADIOSITY_GATHER_PACKETS_SUBGROUP_COMP,
+                    )?,
+                    false => compute("radiosity: G x on packets", &shaders::RADIOSITY_GATHER_PACKETS_COMP)?,
+                }),
+            ),
+        };
+        let gather_blocks = match kernel {
             Kernel::Blocks => Some(Pipeline::compute_full_subgroups(
                 ctx,
                 "radiosity: G x on blocks",
                 &shaders::RADIOSITY_GATHER_BLOCKS_COMP,
             )?),
-        };
-        let average_image = match kernel {
-            Kernel::Csr => None,
-            _ => Some(compute("radiosity: A L into an image", &shaders::RADIOSITY_AVERAGE_IMAGE_COMP)?),
+            _ => None,
         };
         Ok(Solver {
             kernel,
@@ -141,25 +195,37 @@ impl Solver {
             average_image,
             gather: compute("radiosity: G x", &shaders::RADIOSITY_GATHER_COMP)?,
             gather_uniform: compute("radiosity: G x, x uniform", &shaders::RADIOSITY_GATHER_UNIFORM_COMP)?,
-            gather_repacked,
+            gather_packets,
+            subgroup_packets,
+            gather_blocks,
             texels: compute("lightmap texels", &shaders::RADIOSITY_LIGHTMAP_TEXELS_COMP)?,
             dilate: compute("lightmap dilation", &shaders::RADIOSITY_LIGHTMAP_DILATE_COMP)?,
         })
     }
 
-    /// The kernel this solver runs where G fits it: the one asked for, or
-    /// packets where the device cannot run row blocks.
+    /// The kernel this solver runs where G suits it: the one asked for, or
+    /// the one the device can run in its place (`Kernel`'s fallbacks).
     pub fn kernel(&self) -> Kernel {
         self.kernel
     }
 
-    /// The kernel a solve of `g` with `m` macroelements runs:
-    /// `self.kernel`, or `Kernel::Csr` where packets cannot address m or
-    /// G's pages are past the packet images' largest.
-    pub fn kernel_for(&self, ctx: &Context, g: &Matrix, m: usize) -> Kernel {
+    /// `g` (of `m` macroelements) repacked for this solver's steps: row
+    /// blocks where they pay (`Blocks::new`), else packets where m and
+    /// the images allow, else nothing (the CSR).
+    pub fn repack(&self, ctx: &Arc<Context>, g: &Matrix, m: usize) -> Result<Repacked, BakeError> {
+        let packets = || -> Result<Repacked, BakeError> {
+            match m <= MAX_COLUMNS && Packets::fit(ctx, g) {
+                true => Ok(Repacked::Packets(Packets::new(ctx, g)?)),
+                false => Ok(Repacked::Csr),
+            }
+        };
         match self.kernel {
-            Kernel::Packets if m > MAX_COLUMNS || !Packets::fit(ctx, g) => Kernel::Csr,
-            k => k,
+            Kernel::Csr => Ok(Repacked::Csr),
+            Kernel::Packets { .. } => packets(),
+            Kernel::Blocks => match Blocks::new(ctx, g)? {
+                Some(blocks) => Ok(Repacked::Blocks(blocks)),
+                None => packets(),
+            },
         }
     }
 
@@ -198,7 +264,23 @@ impl Solver {
             Buffer::new(ctx, name, size.max(16) as u64, usage, MemoryLocation::GpuOnly)
         };
         let radiance = [device("radiance 0", 16 * n)?, device("radiance 1", 16 * n)?];
-        let kernel = self.kernel_for(ctx, g, m);
+        // G as the steps read it: what `g` holds for this kernel, else
+        // built for this solve.
+        let built;
+        let read = match (self.kernel, &g.blocks, &g.packets) {
+            (Kernel::Csr, _, _) => Read::Csr,
+            (Kernel::Blocks, Some(blocks), _) => Read::Blocks(blocks),
+            (_, _, Some(packets)) if m <= MAX_COLUMNS => Read::Packets(packets),
+            _ => {
+                built = self.repack(ctx, g, m)?;
+                built.read()
+            }
+        };
+        let kernel = match read {
+            Read::Csr => Kernel::Csr,
+            Read::Packets(_) => Kernel::Packets { subgroup: self.subgroup_packets },
+            Read::Blocks(_) => Kernel::Blocks,
+        };
         let x_image = kernel != Kernel::Csr;
         // x as a uniform block where it fits: its declared size bound.
         let x_in_uniforms = !x_image && x_fits_uniforms(ctx, m);
@@ -214,28 +296,10 @@ impl Solver {
             true => Some(Image::new(ctx, "macroelement radiance", &x_texels, vk::ImageUsageFlags::STORAGE)?),
             false => None,
         };
-        let owned;
-        let packets = match (kernel, &g.packets) {
-            (Kernel::Csr | Kernel::Blocks, _) => None,
-            (_, Some(packets)) => Some(packets),
-            (_, None) => {
-                owned = Packets::new(ctx, g)?;
-                Some(&owned)
-            }
-        };
-        let gather = match (kernel, &self.gather_repacked) {
-            (Kernel::Packets | Kernel::Blocks, Some(p)) => p,
+        let gather = match (read, &self.gather_packets, &self.gather_blocks) {
+            (Read::Blocks(_), _, Some(p)) | (Read::Packets(_), Some(p), _) => p,
             _ if x_in_uniforms => &self.gather_uniform,
             _ => &self.gather,
-        };
-        let owned_blocks;
-        let blocks = match (kernel, &g.blocks) {
-            (Kernel::Blocks, Some(b)) => Some(b),
-            (Kernel::Blocks, None) => {
-                owned_blocks = Blocks::new(ctx, g)?;
-                Some(&owned_blocks)
-            }
-            _ => None,
         };
         let mut final_radiance = host("radiance L_K", 16 * n)?;
         let mut irradiance = host("irradiance", 16 * n)?;
@@ -257,8 +321,8 @@ impl Solver {
             let ins: Vec<BufferHandle> = inputs.iter().map(|b| graph.import_buffer(b, uploaded, None)).collect();
             let written = Some(g.written_by);
             let g_start = graph.import_buffer(&g.start, written, None);
-            let pages: Vec<PageHandles> = match (packets, blocks) {
-                (_, Some(blocks)) => (blocks.pages.iter())
+            let pages: Vec<PageHandles> = match read {
+                Read::Blocks(blocks) => (blocks.pages.iter())
                     .map(|p| PageHandles {
                         rows: p.rows.clone(),
                         base: 0,
@@ -269,7 +333,7 @@ impl Solver {
                         ],
                     })
                     .collect(),
-                (Some(packets), _) => (packets.pages.iter())
+                Read::Packets(packets) => (packets.pages.iter())
                     .map(|p| PageHandles {
                         rows: p.rows.clone(),
                         base: p.base,
@@ -280,7 +344,7 @@ impl Solver {
                         ],
                     })
                     .collect(),
-                (None, None) => (g.pages.iter())
+                Read::Csr => (g.pages.iter())
                     .map(|p| PageHandles {
                         rows: p.rows.clone(),
                         base: p.base,
@@ -351,7 +415,7 @@ impl Solver {
         let bits = residuals.read()?;
         let residuals = (0..iterations).map(|k| f32::from_bits(word(&bits, k)) as f64).collect();
         let irradiance = vec3s(&irradiance.read()?)[..n].to_vec();
-        Ok(Solution { radiance: final_radiance, irradiance, residuals, texels, texture_ms, step_ms })
+        Ok(Solution { radiance: final_radiance, irradiance, residuals, texels, texture_ms, step_ms, kernel })
     }
 
     fn declare_average<'a>(
@@ -402,9 +466,22 @@ fn declare_gather<'a>(
         match kernel {
             // 8 blocks of 8 rows a workgroup (gather_blocks.comp).
             Kernel::Blocks => pass.dispatch_groups([rows.div_ceil(super::blocks::WORKGROUP), 1, 1]),
+            // 8 rows a workgroup (gather_packets.glsl's SUBGROUP_ROW).
+            Kernel::Packets { subgroup: true } => pass.dispatch_groups([rows.div_ceil(8), 1, 1]),
             _ => pass.dispatch([rows, 1, 1]),
         }
     }
+}
+
+/// Whether the device's compute subgroups are 8 lanes with arithmetic (a
+/// row's lanes in gather_packets.glsl's SUBGROUP_ROW: lavapipe's are).
+fn eight_lane_subgroups(ctx: &Context) -> bool {
+    let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
+    let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
+    unsafe { ctx.instance.get_physical_device_properties2(ctx.physical, &mut properties) };
+    subgroups.subgroup_size == 8
+        && subgroups.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
+        && subgroups.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
 }
 
 /// Whether x fits the gather's uniform block on this device.
