@@ -29,11 +29,10 @@
 //! G and of blocks, against the CPU's f64 iteration on the CSR.
 
 use super::matrix::Matrix;
-use super::packets::PACKET_ROW;
+use super::packets::{copy_images_ms, PACKET_ROW};
 use super::BakeError;
 use crate::graph::{Access, FrameGraph};
 use crate::vk::bytes::{of_u32, word};
-use crate::vk::commands::copy_image_to_buffer;
 use crate::vk::pipeline::Pipeline;
 use crate::vk::reflect::shaders;
 use crate::vk::{Buffer, Context, Image, ImageDesc};
@@ -216,31 +215,10 @@ impl Blocks {
     }
 
     /// GPU milliseconds of one copy of the blocks as stored (weights and
-    /// columns, into a scratch buffer the size of the largest, through
-    /// the frame graph): the memory floor of a step on blocks.
+    /// columns): the memory floor of a step on blocks.
     pub fn copy_ms(&self, ctx: &Arc<Context>) -> Result<f64, BakeError> {
-        let images = || self.pages.iter().flat_map(|p| [&p.weights, &p.columns]);
-        let bytes = |i: &Image| {
-            let texel = if i.desc.format == vk::Format::R32_UINT { 4 } else { 16 };
-            texel * u64::from(i.desc.width) * u64::from(i.desc.height)
-        };
-        let largest = images().map(bytes).max().unwrap_or(0);
-        let usage = vk::BufferUsageFlags::TRANSFER_DST;
-        let scratch = Buffer::new(ctx, "G blocks copy", largest.max(16), usage, MemoryLocation::GpuOnly)?;
-        let mut graph = FrameGraph::new();
-        let to = graph.import_buffer(&scratch, None, None);
-        for image in images() {
-            let from = graph.import_image(image, Some(self.written_by()), None);
-            graph.add_pass(&format!("copy {}", image.name), |p| {
-                p.read(from, Access::TransferSrc);
-                p.write(to, Access::TransferDst);
-                p.transfer(move |cmd, res| {
-                    let color = vk::ImageAspectFlags::COLOR;
-                    copy_image_to_buffer(res.device(), cmd, res.image(from), color, res.extent(from), res.buffer(to))
-                });
-            });
-        }
-        Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
+        let images: Vec<&Image> = self.pages.iter().flat_map(|p| [&p.weights, &p.columns]).collect();
+        copy_images_ms(ctx, "G blocks copy", &images, self.written_by())
     }
 }
 

@@ -115,30 +115,41 @@ impl Packets {
         Access::StorageWriteCompute
     }
 
-    /// GPU milliseconds of one copy of the packets as stored (each image
-    /// into a scratch buffer the size of the largest, through the frame
-    /// graph): the memory floor of a step on packets.
+    /// GPU milliseconds of one copy of the packets as stored: the memory
+    /// floor of a step on packets.
     pub fn copy_ms(&self, ctx: &Arc<Context>) -> Result<f64, BakeError> {
-        let images = || self.pages.iter().flat_map(|p| [&p.values, &p.columns]);
-        let bytes = |i: &Image| u64::from(i.desc.width) * u64::from(i.desc.height) * texel_bytes(i.desc.format);
-        let largest = images().map(bytes).max().unwrap_or(0);
-        let usage = vk::BufferUsageFlags::TRANSFER_DST;
-        let scratch = Buffer::new(ctx, "G packets copy", largest.max(4), usage, MemoryLocation::GpuOnly)?;
-        let mut graph = FrameGraph::new();
-        let to = graph.import_buffer(&scratch, None, None);
-        for image in images() {
-            let from = graph.import_image(image, Some(self.written_by()), None);
-            graph.add_pass(&format!("copy {}", image.name), |p| {
-                p.read(from, Access::TransferSrc);
-                p.write(to, Access::TransferDst);
-                p.transfer(move |cmd, res| {
-                    let color = vk::ImageAspectFlags::COLOR;
-                    copy_image_to_buffer(res.device(), cmd, res.image(from), color, res.extent(from), res.buffer(to))
-                });
-            });
-        }
-        Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
+        let images: Vec<&Image> = self.pages.iter().flat_map(|p| [&p.values, &p.columns]).collect();
+        copy_images_ms(ctx, "G packets copy", &images, self.written_by())
     }
+}
+
+/// GPU milliseconds of one copy of `images` (each into a scratch buffer
+/// the size of the largest, through the frame graph), last written as
+/// `written_by`: the packets' and the row blocks' copies.
+pub(super) fn copy_images_ms(
+    ctx: &Arc<Context>,
+    name: &str,
+    images: &[&Image],
+    written_by: Access,
+) -> Result<f64, BakeError> {
+    let bytes = |i: &Image| u64::from(i.desc.width) * u64::from(i.desc.height) * texel_bytes(i.desc.format);
+    let largest = images.iter().map(|i| bytes(i)).max().unwrap_or(0);
+    let usage = vk::BufferUsageFlags::TRANSFER_DST;
+    let scratch = Buffer::new(ctx, name, largest.max(16), usage, MemoryLocation::GpuOnly)?;
+    let mut graph = FrameGraph::new();
+    let to = graph.import_buffer(&scratch, None, None);
+    for image in images {
+        let from = graph.import_image(image, Some(written_by), None);
+        graph.add_pass(&format!("copy {}", image.name), |p| {
+            p.read(from, Access::TransferSrc);
+            p.write(to, Access::TransferDst);
+            p.transfer(move |cmd, res| {
+                let color = vk::ImageAspectFlags::COLOR;
+                copy_image_to_buffer(res.device(), cmd, res.image(from), color, res.extent(from), res.buffer(to))
+            });
+        });
+    }
+    Ok(graph.execute(ctx)?.passes.iter().map(|p| p.gpu_ms).sum())
 }
 
 /// The rows of a page's packet images: its entries and its rows' padding.
@@ -148,9 +159,9 @@ fn height(entries: u64, rows: usize) -> u32 {
 }
 
 fn texel_bytes(format: vk::Format) -> u64 {
-    if format == vk::Format::R32G32B32A32_SFLOAT {
-        16
-    } else {
-        8
+    match format {
+        vk::Format::R32G32B32A32_SFLOAT => 16,
+        vk::Format::R16G16B16A16_UINT => 8,
+        _ => 4,
     }
 }
