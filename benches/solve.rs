@@ -41,8 +41,11 @@ fn main() {
     let packed = std::time::Instant::now();
     g.packets = Some(Packets::new(&ctx, &g).expect("packets"));
     let packed = packed.elapsed().as_secs_f64() * 1e3;
+    // Blocks whatever their fill, where the device runs them.
     let built = std::time::Instant::now();
-    g.blocks = Some(Blocks::in_pages_of(&ctx, &g, u64::MAX).expect("blocks"));
+    if Blocks::supported(&ctx) {
+        g.blocks = Some(Blocks::in_pages_of(&ctx, &g, u64::MAX).expect("blocks"));
+    }
     let built = built.elapsed().as_secs_f64() * 1e3;
     let le = emission::emission_on_gpu(&ctx, &scene, &atlas, &elements, options.shadowed).expect("L_e");
     let c: Vec<glam::DVec3> = elements.elements.iter().map(|e| e.reflectance).collect();
@@ -54,7 +57,7 @@ fn main() {
         ("row blocks, 8 lanes a block", Kernel::Blocks),
     ];
     let solvers: Vec<Solver> = kernels.iter().map(|k| Solver::with_kernel(&ctx, k.1).expect("solver")).collect();
-    let (packets, blocks) = (g.packets.as_ref().expect("packed"), g.blocks.as_ref().expect("blocked"));
+    let (packets, blocks) = (g.packets.as_ref().expect("packed"), g.blocks.as_ref());
     // Per kernel and round: its step, and the ratios to the copies and to
     // the CSR's step measured beside it in the same round.
     let mut rounds: Vec<Vec<[f64; 4]>> = vec![Vec::new(); kernels.len()];
@@ -67,7 +70,7 @@ fn main() {
             let own_copy = match solver.kernel() {
                 Kernel::Csr => csr_copy,
                 Kernel::Packets { .. } => packets.copy_ms(&ctx).expect("copy"),
-                Kernel::Blocks => blocks.copy_ms(&ctx).expect("copy"),
+                Kernel::Blocks => blocks.expect("run only where built").copy_ms(&ctx).expect("copy"),
             };
             csr_copies.push(csr_copy);
             match solver.kernel() {
@@ -95,7 +98,7 @@ fn main() {
     );
     println!(
         "row blocks: {:.1}% of their slots hold an entry (the bake reads them from {:.0}%); built in {built:.0} ms (packets in {packed:.0} ms)",
-        100.0 * blocks.fill(g.nonzeros()),
+        100.0 * blocks.map_or(0.0, |b| b.fill(g.nonzeros())),
         100.0 * MIN_FILL
     );
     println!(

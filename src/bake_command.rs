@@ -106,7 +106,7 @@ pub fn bake(args: BakeArgs) -> Result<()> {
     println!("|{}", " --- |".repeat(21));
     let t = b.times;
     println!(
-        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.2} | {:.3} | {:.2} | {:.2} | {:.2} | {:.1}% | {:.1e} after {} |",
+        "| {n} | {m} | {}×{} | {} | {:.1}% | {nnz} | {:.2}% | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {:.2} | {:.2} | {:.3} | {:.2} | {:.2} | {:.2} | {} | {:.1e} after {} |",
         b.atlas.width,
         b.atlas.height,
         b.atlas.charts.len(),
@@ -124,7 +124,7 @@ pub fn bake(args: BakeArgs) -> Result<()> {
         t.step_ms,
         t.copy_ms,
         t.repacked_copy_ms,
-        100.0 * t.block_fill,
+        t.block_fill.map_or("packets or CSR".to_string(), |f| format!("{:.1}%", 100.0 * f)),
         b.solution.residuals.last().copied().unwrap_or(0.0),
         options.iterations
     );

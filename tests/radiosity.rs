@@ -434,6 +434,9 @@ fn the_solve_on_both_sides_of_the_packets_u16_columns_agrees_with_the_cpu() {
     let past = if bakes == Kernel::Blocks { Kernel::Blocks } else { Kernel::Csr };
     assert_eq!(made_up_solve_agrees_with_the_cpu(MAX_COLUMNS, &[asked, KERNEL], true), [packets, bakes]);
     assert_eq!(made_up_solve_agrees_with_the_cpu(MAX_COLUMNS + 1, &[asked, KERNEL], true), [Kernel::Csr, past]);
+    // Left to itself past the u16 columns, the bake's solver reads row
+    // blocks however empty (this G's are), not the CSR.
+    assert_eq!(made_up_solve_agrees_with_the_cpu(MAX_COLUMNS + 1, &[KERNEL], false), [past]);
 }
 
 /// The Neumann series on the GPU against the same iteration in f64, and
@@ -460,7 +463,7 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
     // most 20 chunks, packets a subgroup a row and an invocation a row
     // (the fallbacks), and the CSR's, x in a uniform block.
     let others = [Kernel::Blocks, Kernel::Packets { subgroup: true }, Kernel::Packets { subgroup: false }, Kernel::Csr];
-    let (solution, others, unreflected, pages, read_back) = common::with_gpu(|ctx| {
+    let (solution, others, unreflected, pages, read_back, supported) = common::with_gpu(|ctx| {
         let solver = Solver::new(ctx).unwrap();
         let mut gpu_g = Matrix::upload(ctx, &g, 1000).unwrap();
         let s = solver.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap();
@@ -475,9 +478,14 @@ fn the_solve_converges_geometrically_agrees_with_the_cpu_and_keeps_the_balance()
             other.solve(ctx, (&gpu_g, &a), (&emitted, &reflectance), iterations, None).unwrap()
         });
         let unreflected = solver.solve(ctx, (&gpu_g, &a), (&emitted, &black), 3, None).unwrap();
-        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap())
+        (s, others, unreflected, gpu_g.pages.len(), gpu_g.read(ctx).unwrap(), Blocks::supported(ctx))
     });
     println!("G: {} rows, {} entries in {pages} pages", g.rows(), g.nonzeros());
+    // The closed box's rows share most columns (blocks' fill past
+    // MIN_FILL): where the device runs them the bake's solver takes blocks.
+    if supported {
+        assert_eq!(solution.kernel, Kernel::Blocks, "the bake's solver passed over full row blocks");
+    }
     assert!(pages > 10, "{pages} pages");
     assert!(read_back == g, "G uploaded in pages does not read back the same");
     let r = &solution.residuals;

@@ -1,5 +1,5 @@
 // The end of a step of the Neumann series, shared by gather.glsl (CSR),
-// gather_packets.comp (packets) and gather_blocks.comp (row blocks):
+// gather_packets.glsl (packets) and gather_blocks.comp (row blocks):
 // bindings 4 to 8 and the push constants of all, and finish(i, y): L_new = L_e + c / pi * y for element i (c its
 // diffuse reflectance, rho = c / pi), and the step's residual
 // max |L_new - L_old| by an atomic max on the bits of the non-negative

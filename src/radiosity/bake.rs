@@ -132,9 +132,9 @@ pub struct BakeTimes {
     pub step_ms: f64,
     pub copy_ms: f64,
     pub repacked_copy_ms: f64,
-    /// The share of the row blocks' slots that hold an entry (0 where the
-    /// solve reads packets or the CSR).
-    pub block_fill: f64,
+    /// The share of the row blocks' slots that hold an entry, where the
+    /// solve reads blocks.
+    pub block_fill: Option<f64>,
 }
 
 /// An irradiance lightmap: RGBA f32 per texel (w y + x), A = 1 where
@@ -362,7 +362,7 @@ pub fn bake_refining(
         step_ms: solution.step_ms,
         copy_ms,
         repacked_copy_ms,
-        block_fill: g.blocks.as_ref().map_or(0.0, |b| b.fill(g.nonzeros())),
+        block_fill: g.blocks.as_ref().map(|b| b.fill(g.nonzeros())),
     };
     Ok(Bake { atlas, elements, nonzeros: g.nonzeros(), solution, lightmap, times })
 }

@@ -15,11 +15,13 @@
 //! are u32, so m is bounded only by x's image (4096 ×
 //! `maxImageDimension2D` macroelements).
 //!
-//! The build counts each block's chunks (blocks_count.comp), reads the
-//! counts back, cuts the blocks into pages that fit an image (a page is a
-//! run of whole blocks within one page of G) and writes each page's chunks
-//! from their prefix sums (blocks.comp). Both need subgroups of 8 lanes
-//! (`Blocks::supported`).
+//! The build first counts every 16th block's chunks and entries for an
+//! estimate of the fill (`Blocks::new`, `MIN_FILL`: below it the solve
+//! reads packets); then it counts each block's chunks (blocks_count.comp),
+//! reads the counts back, cuts the blocks into pages that fit an image (a
+//! page is a run of whole blocks within one page of G) and writes each
+//! page's chunks from their prefix sums (blocks.comp). All need subgroups
+//! of 8 lanes (`Blocks::supported`).
 //!
 //! [`Blocks::copy_ms`] times a copy of the blocks as stored (the bytes a
 //! step reads: 32 bytes a row and chunk of weights, 32 a chunk of
@@ -49,13 +51,16 @@ pub const BLOCK_ROWS: usize = 8;
 const CHUNK: u64 = 8;
 
 /// The least share of the slots holding an entry at which the solve reads
-/// blocks rather than packets: below it the blocks' bytes a step (4.5 a
-/// slot, 7.5 an entry at 0.6) outgrow the packets' (6 an entry), and their
-/// build (two merges) outweighs what the steps save. Measured on the
-/// Cornell box (`umbra bake cornell --hemicube 36 --macro 4`): at 5118
-/// elements a fill of 0.72 and a step 0.75 of the packets'; at 98,667
-/// elements 0.56, a step 0.8 of theirs but t_solve 6.2 s against 5.9; at
-/// 170,684 elements 0.45, a step 1.48 of theirs.
+/// blocks rather than packets, set from measurements, not derived: the
+/// blocks' bytes an entry (4.5 a slot over the fill) pass the packets' 6
+/// below a fill of 0.75, yet their fewer gathers still won down to 0.56.
+/// On the Cornell box (`umbra bake cornell`, `--hemicube 36 --macro 4`
+/// for the large sizes): at 5118 elements a fill of 0.72 and a step 0.75
+/// of the packets'; at 98,667 elements 0.56, a step 0.8 of theirs but
+/// t_solve 6.2 s against 5.9 (the build: a sampled count, a count and a
+/// write, each a merge, against the packets' one pass); at 170,684
+/// elements 0.45, a step 1.48 of theirs. Where packets cannot run (past
+/// their u16 columns) the solve reads blocks whatever the fill.
 pub const MIN_FILL: f64 = 0.6;
 
 /// Every how manyth block `Blocks::new` counts for its estimate of the
@@ -94,26 +99,24 @@ impl Blocks {
     /// Whether the device's compute subgroups are 8 lanes with arithmetic
     /// and shuffles, which the build (a block's merge) and the gather
     /// take for a block's rows: lavapipe's are. Their pipelines require
-    /// full subgroups, so a workgroup of 64 is 8 subgroups of 8 (which
-    /// needs 64 to be a multiple of the device's largest subgroup).
+    /// full subgroups, so a workgroup of 64 (a multiple of the subgroup
+    /// size, as `REQUIRE_FULL_SUBGROUPS` asks) is 8 subgroups of 8.
     pub fn supported(ctx: &Context) -> bool {
         let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
-        let mut sizes = vk::PhysicalDeviceSubgroupSizeControlProperties::default();
-        let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups).push_next(&mut sizes);
+        let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
         unsafe { ctx.instance.get_physical_device_properties2(ctx.physical, &mut properties) };
         let operations = vk::SubgroupFeatureFlags::ARITHMETIC | vk::SubgroupFeatureFlags::SHUFFLE;
         subgroups.subgroup_size == 8
-            && sizes.max_subgroup_size > 0
-            && WORKGROUP.is_multiple_of(sizes.max_subgroup_size)
             && subgroups.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
             && subgroups.supported_operations.contains(operations)
     }
 
     /// Repack `g` (a subgroup a block), in pages as large as the device
-    /// allows, where it pays: where an estimate of the fill from every
-    /// `SAMPLE`th block is at least `MIN_FILL`; else `None` (the solve
-    /// reads packets).
+    /// allows, where their step beats the packets': where an estimate of
+    /// the fill from every `SAMPLE`th block is at least `MIN_FILL`; else
+    /// `None` (the solve reads packets).
     pub fn new(ctx: &Arc<Context>, g: &Matrix) -> Result<Option<Blocks>, BakeError> {
+        require_support(ctx)?;
         let sampled = count(ctx, g, SAMPLE)?;
         let (entries, chunks) =
             sampled.iter().fold((0u64, 0u64), |(e, c), s| (e + u64::from(s[1]), c + u64::from(s[0])));
@@ -128,6 +131,7 @@ impl Blocks {
     /// device allows; tests take fewer, to have several pages of blocks in
     /// one page of G), whatever the fill.
     pub fn in_pages_of(ctx: &Arc<Context>, g: &Matrix, limit: u64) -> Result<Blocks, BakeError> {
+        require_support(ctx)?;
         let limit = limit.min(page_chunks(ctx));
         let write = Pipeline::compute_full_subgroups(ctx, "radiosity: G into blocks", &shaders::RADIOSITY_BLOCKS_COMP)?;
         debug_assert_eq!(write.workgroup_size()[0], WORKGROUP);
@@ -225,12 +229,6 @@ impl Blocks {
 /// Every `stride`th block's chunks and entries, of each page of G in turn
 /// (blocks_count.comp).
 fn count(ctx: &Arc<Context>, g: &Matrix, stride: usize) -> Result<Vec<[u32; 2]>, BakeError> {
-    if !Blocks::supported(ctx) {
-        return Err(BakeError::Options(format!(
-            "G's row blocks need compute subgroups of 8 lanes with arithmetic and shuffles, which {} lacks: the solve reads packets there",
-            ctx.info.name
-        )));
-    }
     let pipeline =
         Pipeline::compute_full_subgroups(ctx, "radiosity: G's blocks counted", &shaders::RADIOSITY_BLOCKS_COUNT_COMP)?;
     debug_assert_eq!(pipeline.workgroup_size()[0], WORKGROUP);
@@ -262,4 +260,16 @@ fn count(ctx: &Arc<Context>, g: &Matrix, stride: usize) -> Result<Vec<[u32; 2]>,
     }
     let words = out.read()?;
     Ok((0..total).map(|b| [word(&words, 2 * b), word(&words, 2 * b + 1)]).collect())
+}
+
+/// An error where `Blocks::supported` says no, before any of the blocks'
+/// pipelines is made.
+fn require_support(ctx: &Context) -> Result<(), BakeError> {
+    match Blocks::supported(ctx) {
+        true => Ok(()),
+        false => Err(BakeError::Options(format!(
+            "G's row blocks need compute subgroups of 8 lanes with arithmetic and shuffles, which {} lacks: the solve reads packets there",
+            ctx.info.name
+        ))),
+    }
 }

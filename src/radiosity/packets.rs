@@ -15,7 +15,8 @@
 //! the loop over a row's entries costs by itself; a packet is two gathers
 //! and a quarter of the trips (benches/solve.rs measures it against a copy
 //! of the same bytes). The solve reads packets where it cannot read row
-//! blocks (`blocks.rs`, which need 8-lane subgroups).
+//! blocks (`blocks.rs`, which need 8-lane subgroups) or where their fill
+//! is too low to pay (`blocks::MIN_FILL`).
 //!
 //! [`Packets::copy_ms`] times a copy of the packets as stored (the bytes a
 //! step reads: 24 bytes a packet, 6 an entry, against the CSR's 8).

@@ -7,8 +7,9 @@
 //! gathers each element's irradiance from G and steps it, recording the
 //! step's residual max |L_k − L_{k−1}|. The gather reads G as `Kernel`
 //! says: in row blocks (`blocks.rs`, shaders/radiosity/gather_blocks.comp)
-//! where subgroups allow, else in packets of four entries (`packets.rs`,
-//! gather_packets.comp) where m allows, else the CSR
+//! where subgroups allow and the blocks' fill makes them pay, else in
+//! packets of four entries (`packets.rs`, gather_packets.glsl) where m
+//! allows, else the CSR
 //! (shaders/radiosity/gather.glsl: with x in a uniform block where it
 //! fits, `UNIFORM_X`, else in a storage buffer). Then the irradiance
 //! G A L_K (without D), which the lightmap holds: into its texels and
@@ -93,7 +94,8 @@ pub enum Kernel {
     /// Row blocks (`blocks.rs`): a subgroup of 8 lanes a block of 8 rows,
     /// x in an RGBA32F image. Where `Blocks::supported` says no the solver
     /// takes packets, and where blocks would hold too many empty slots
-    /// (`blocks::MIN_FILL`) the solve reads packets.
+    /// (`blocks::MIN_FILL`) the solve reads packets, unless packets cannot
+    /// run there (past their u16 columns).
     Blocks,
 }
 
@@ -173,7 +175,8 @@ impl Solver {
             (_, subgroup) => (
                 Some(compute("radiosity: A L into an image", &shaders::RADIOSITY_AVERAGE_IMAGE_COMP)?),
                 Some(match subgroup {
-                    true => compute(
+                    true => Pipeline::compute_full_subgroups(
+                        ctx,
                         "radiosity: G x on packets, 8 lanes a row",
                         &shaders::RADIOSITY_GATHER_PACKETS_SUBGROUP_COMP,
                     )?,
@@ -210,11 +213,13 @@ impl Solver {
     }
 
     /// `g` (of `m` macroelements) repacked for this solver's steps: row
-    /// blocks where they pay (`Blocks::new`), else packets where m and
-    /// the images allow, else nothing (the CSR).
+    /// blocks where their step beats the packets' (`Blocks::new`) or
+    /// packets cannot run, else packets where m and the images allow,
+    /// else nothing (the CSR).
     pub fn repack(&self, ctx: &Arc<Context>, g: &Matrix, m: usize) -> Result<Repacked, BakeError> {
+        let packets_run = m <= MAX_COLUMNS && Packets::fit(ctx, g);
         let packets = || -> Result<Repacked, BakeError> {
-            match m <= MAX_COLUMNS && Packets::fit(ctx, g) {
+            match packets_run {
                 true => Ok(Repacked::Packets(Packets::new(ctx, g)?)),
                 false => Ok(Repacked::Csr),
             }
@@ -222,6 +227,8 @@ impl Solver {
         match self.kernel {
             Kernel::Csr => Ok(Repacked::Csr),
             Kernel::Packets { .. } => packets(),
+            // Where packets cannot run, blocks beat the CSR at any fill.
+            Kernel::Blocks if !packets_run => Ok(Repacked::Blocks(Blocks::in_pages_of(ctx, g, u64::MAX)?)),
             Kernel::Blocks => match Blocks::new(ctx, g)? {
                 Some(blocks) => Ok(Repacked::Blocks(blocks)),
                 None => packets(),

@@ -394,9 +394,10 @@ impl Pipeline {
     }
 
     /// A compute pipeline whose workgroups come in full subgroups
-    /// (`REQUIRE_FULL_SUBGROUPS`: its workgroup's width a multiple of the
-    /// device's largest subgroup), for shaders that take a subgroup's lanes
-    /// as the rows of a block.
+    /// (`REQUIRE_FULL_SUBGROUPS`, without varying sizes: its workgroup's
+    /// width a multiple of the device's subgroup size), for shaders that
+    /// take a subgroup's lanes as the rows of a block or the lanes of a
+    /// row.
     pub fn compute_full_subgroups(ctx: &Arc<Context>, name: &str, shader: &Shader) -> Result<Pipeline, Error> {
         Self::compute_with(ctx, name, shader, vk::PipelineShaderStageCreateFlags::REQUIRE_FULL_SUBGROUPS)
     }
