@@ -20,3 +20,11 @@ pub const DEFAULT_DEPTH: u32 = 5;
 /// every channel is not traced. 1/256 is the display's least step for a
 /// radiance of 1.
 pub const PRUNE_WEIGHT: f64 = 1.0 / 256.0;
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_gpu_tracer_prunes_where_the_reference_does() {
+        assert_eq!(super::PRUNE_WEIGHT, crate::reference::whitted::PRUNE);
+    }
+}

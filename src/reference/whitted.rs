@@ -57,9 +57,10 @@ use rayon::prelude::*;
 
 /// A ray whose weight is below this in every channel is not traced: the
 /// issue's 1/256 (the display's least step for a radiance of 1), the
-/// reference's own copy of the GPU tracer's `ray_tree::PRUNE_WEIGHT` (the
-/// test below holds them equal).
-const PRUNE: f64 = 1.0 / 256.0;
+/// reference's own copy of the GPU tracer's `ray_tree::PRUNE_WEIGHT`
+/// (a test beside that constant holds them equal, so the oracle imports
+/// nothing of the tracer).
+pub(crate) const PRUNE: f64 = 1.0 / 256.0;
 
 /// The exact Fresnel reflectance of unpolarised light (section 45) for
 /// the relative index η = η₂/η₁ at incidence cosine c > 0: ½ (g − c)²/(g +
@@ -318,11 +319,6 @@ pub fn transmittance(eta1: f64, eta2: f64, cos1: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_reference_prunes_where_the_gpu_tracer_does() {
-        assert_eq!(PRUNE, crate::raytrace::ray_tree::PRUNE_WEIGHT);
-    }
 
     #[test]
     fn reflectance_and_transmittance_sum_to_one_and_reflection_is_total_past_the_critical_angle() {
